@@ -1,0 +1,30 @@
+//! Mesh build and reference-shading micro-benchmarks.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use phongmix::geometry;
+use phongmix::mask::BlendMask;
+use phongmix::scene::{Scene, Shape, Tube};
+use phongmix::shading::{ReferenceOptions, render_reference};
+
+fn tube_mesh(c: &mut Criterion) {
+    let shape = Shape::Tube(Tube { segments_along: 4096, segments_around: 64, ..Tube::default() });
+    c.bench_function("tube mesh 4096x64", |b| b.iter(|| geometry::build(black_box(&shape))));
+    let default = Scene::default().shape;
+    c.bench_function("tube mesh default 600x32", |b| b.iter(|| geometry::build(black_box(&default))));
+}
+
+fn reference(c: &mut Criterion) {
+    let scene = Scene::default();
+    let mask = BlendMask::default();
+    let mut group = c.benchmark_group("reference");
+    group.sample_size(10);
+    group.bench_function("tube 128x128 1 spp", |b| {
+        b.iter(|| render_reference(black_box(&scene), &mask, 128, 128, ReferenceOptions::default()))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, tube_mesh, reference);
+criterion_main!(benches);

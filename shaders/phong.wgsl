@@ -1,0 +1,156 @@
+// phongmix: the seed's appendix A (vertex) and B (fragment) shaders in WGSL.
+//
+// Line for line the same math as src/shading/phong.rs (the f64 reference),
+// including its guards: no zero vector is normalized (each has a defined
+// fallback), pow(0, 0) is defined (shininess 0 gives a constant specular of 1)
+// and beta is clamped to [0, 1]. The output is written unconverted into a
+// non-sRGB target, as the seed's WebGL canvas does.
+
+struct Material {
+    ambient: vec4f,
+    diffuse: vec4f,
+    // rgb = specular, w = shininess
+    specular: vec4f,
+}
+
+struct Frame {
+    model_view_projection: mat4x4f,
+    model_view: mat4x4f,
+    normal_matrix: mat3x3f,
+    // uv -> (texture_matrix * vec3(uv, 1)).xy
+    texture_matrix: mat3x3f,
+    // view space
+    light_position: vec4f,
+    light_color: vec4f,
+    ambient_light: vec4f,
+    materials: array<Material, 2>,
+}
+
+@group(0) @binding(0) var<uniform> frame: Frame;
+@group(0) @binding(1) var blend_mask: texture_2d<f32>;
+@group(0) @binding(2) var mask_sampler: sampler;
+
+struct VertexInput {
+    @location(0) position: vec3f,
+    @location(1) normal: vec3f,
+    @location(2) tangent: vec3f,
+    @location(3) tex_coord: vec2f,
+}
+
+const NORMALIZE_EPS_SQ: f32 = 1e-24;
+
+fn safe_normalize(v: vec3f, fallback: vec3f) -> vec3f {
+    let len_sq = dot(v, v);
+    if len_sq > NORMALIZE_EPS_SQ {
+        return v * inverseSqrt(len_sq);
+    }
+    return fallback;
+}
+
+// A unit vector perpendicular to unit n (Duff et al. 2017).
+fn any_perpendicular(n: vec3f) -> vec3f {
+    let s = select(-1.0, 1.0, n.z >= 0.0);
+    let a = -1.0 / (s + n.z);
+    let b = n.x * n.y * a;
+    return vec3f(1.0 + s * n.x * n.x * a, s * b, -s * n.x);
+}
+
+struct TangentSpace {
+    light_dir: vec3f,
+    view_dir: vec3f,
+}
+
+// Appendix A: the TBN frame in view space; light and view directions projected onto it.
+fn tangent_space(v: VertexInput) -> TangentSpace {
+    let p = (frame.model_view * vec4f(v.position, 1.0)).xyz;
+    let n = safe_normalize(frame.normal_matrix * v.normal, vec3f(0.0, 0.0, 1.0));
+    let t0 = safe_normalize((frame.model_view * vec4f(v.tangent, 0.0)).xyz, any_perpendicular(n));
+    let b = safe_normalize(cross(n, t0), any_perpendicular(n));
+    let t = cross(b, n);
+    let l = safe_normalize(frame.light_position.xyz - p, n);
+    let e = safe_normalize(-p, n);
+    return TangentSpace(vec3f(dot(l, t), dot(l, b), dot(l, n)), vec3f(dot(e, t), dot(e, b), dot(e, n)));
+}
+
+fn texture_coordinate(uv: vec2f) -> vec2f {
+    return (frame.texture_matrix * vec3f(uv, 1.0)).xy;
+}
+
+fn specular_term(r_dot_v: f32, shininess: f32) -> f32 {
+    if shininess <= 0.0 {
+        return 1.0;
+    }
+    if r_dot_v <= 0.0 {
+        return 0.0;
+    }
+    return pow(r_dot_v, shininess);
+}
+
+// Appendix B for one blended material.
+fn phong(m: Material, light_dir: vec3f, view_dir: vec3f) -> vec3f {
+    let l = safe_normalize(light_dir, vec3f(0.0, 0.0, 1.0));
+    let v = safe_normalize(view_dir, vec3f(0.0, 0.0, 1.0));
+    let r = vec3f(-l.x, -l.y, l.z);
+    let diffuse = max(l.z, 0.0);
+    let specular = specular_term(dot(v, r), m.specular.w);
+    return m.ambient.rgb * frame.ambient_light.rgb
+        + m.diffuse.rgb * frame.light_color.rgb * diffuse
+        + m.specular.rgb * frame.light_color.rgb * specular;
+}
+
+fn blend(beta: f32) -> Material {
+    let m0 = frame.materials[0];
+    let m1 = frame.materials[1];
+    return Material(mix(m0.ambient, m1.ambient, beta), mix(m0.diffuse, m1.diffuse, beta), mix(m0.specular, m1.specular, beta));
+}
+
+fn sample_beta(tex_coord: vec2f) -> f32 {
+    return clamp(textureSample(blend_mask, mask_sampler, tex_coord).r, 0.0, 1.0);
+}
+
+// ---- two-material per-fragment Phong (sections 3 and 4) ----
+
+struct PhongVarying {
+    @builtin(position) clip: vec4f,
+    @location(0) tex_coord: vec2f,
+    @location(1) light_dir: vec3f,
+    @location(2) view_dir: vec3f,
+}
+
+@vertex
+fn vs_phong(v: VertexInput) -> PhongVarying {
+    let ts = tangent_space(v);
+    return PhongVarying(frame.model_view_projection * vec4f(v.position, 1.0), texture_coordinate(v.tex_coord), ts.light_dir, ts.view_dir);
+}
+
+@fragment
+fn fs_phong(f: PhongVarying) -> @location(0) vec4f {
+    let beta = sample_beta(f.tex_coord);
+    return vec4f(phong(blend(beta), f.light_dir, f.view_dir), 1.0);
+}
+
+// The blend mask itself as grey.
+@fragment
+fn fs_blend_mask(f: PhongVarying) -> @location(0) vec4f {
+    return vec4f(vec3f(sample_beta(f.tex_coord)), 1.0);
+}
+
+// ---- section 2: per-vertex lighting of material 0, modulated by the texel ----
+
+struct ModulatedVarying {
+    @builtin(position) clip: vec4f,
+    @location(0) tex_coord: vec2f,
+    @location(1) color: vec3f,
+}
+
+@vertex
+fn vs_modulated(v: VertexInput) -> ModulatedVarying {
+    let ts = tangent_space(v);
+    let color = phong(frame.materials[0], ts.light_dir, ts.view_dir);
+    return ModulatedVarying(frame.model_view_projection * vec4f(v.position, 1.0), texture_coordinate(v.tex_coord), color);
+}
+
+@fragment
+fn fs_modulated(f: ModulatedVarying) -> @location(0) vec4f {
+    return vec4f(f.color * sample_beta(f.tex_coord), 1.0);
+}

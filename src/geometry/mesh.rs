@@ -1,0 +1,90 @@
+//! The one mesh type every shape builds: a grid of vertices with the seed's attributes.
+
+use glam::{Vec2, Vec3};
+
+/// Grids with fewer vertices build on one thread (a thread costs more than it saves).
+const PARALLEL_MIN_VERTICES: usize = 50_000;
+
+/// Vertex attributes in separate streams (one GPU buffer each), plus u32 indices.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mesh {
+    /// `vertexPosition`, model space.
+    pub positions: Vec<Vec3>,
+    /// `vertexNormal`, unit.
+    pub normals: Vec<Vec3>,
+    /// `vertexTangent`, unit, perpendicular to the normal.
+    pub tangents: Vec<Vec3>,
+    /// `vertexTexCoord`: exactly `(i/N, j/M)`.
+    pub uvs: Vec<Vec2>,
+    /// Triangle list over the grid cells (drawn without face culling).
+    pub indices: Vec<u32>,
+    /// Grid resolution `(N, M)` the mesh was built at.
+    pub resolution: (u32, u32),
+}
+
+impl Mesh {
+    /// The (N + 1) × (M + 1) grid mesh whose vertices `fill` pushes, in
+    /// order `(i, j)` with j fastest. Large grids build their indices on a
+    /// second thread meanwhile (the index list is as big as the vertex data).
+    pub fn grid(n: u32, m: u32, fill: impl FnOnce(&mut Mesh)) -> Self {
+        let vertices = (n as usize + 1) * (m as usize + 1);
+        let mut mesh = Self {
+            positions: Vec::with_capacity(vertices),
+            normals: Vec::with_capacity(vertices),
+            tangents: Vec::with_capacity(vertices),
+            uvs: Vec::with_capacity(vertices),
+            indices: Vec::new(),
+            resolution: (n, m),
+        };
+        if vertices < PARALLEL_MIN_VERTICES {
+            fill(&mut mesh);
+            mesh.indices = grid_indices(n, m);
+        } else {
+            mesh.indices = std::thread::scope(|scope| {
+                let indices = scope.spawn(|| grid_indices(n, m));
+                fill(&mut mesh);
+                indices.join().unwrap_or_else(|_| grid_indices(n, m))
+            });
+        }
+        debug_assert_eq!(mesh.vertex_count(), vertices);
+        mesh
+    }
+
+    /// Number of vertices.
+    pub fn vertex_count(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// Number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+
+    /// Appends one vertex.
+    pub fn push(&mut self, position: Vec3, normal: Vec3, tangent: Vec3, uv: Vec2) {
+        self.positions.push(position);
+        self.normals.push(normal);
+        self.tangents.push(tangent);
+        self.uvs.push(uv);
+    }
+}
+
+/// Indices of the two triangles of each grid cell; vertex `(i, j)` is `i·(M+1) + j`
+/// (the seed's loop order: i along, j around).
+pub fn grid_indices(n: u32, m: u32) -> Vec<u32> {
+    let row = m + 1;
+    let mut indices = Vec::with_capacity(n as usize * m as usize * 6);
+    for i in 0..n {
+        for j in 0..m {
+            let v00 = i * row + j;
+            let v10 = v00 + row;
+            indices.extend_from_slice(&[v00, v10, v00 + 1, v00 + 1, v10, v10 + 1]);
+        }
+    }
+    indices
+}
+
+/// Texcoord `(i/N, j/M)` of grid vertex `(i, j)`, exact at the ends.
+pub fn grid_uv(i: u32, j: u32, n: u32, m: u32) -> Vec2 {
+    Vec2::new(i as f32 / n as f32, j as f32 / m as f32)
+}

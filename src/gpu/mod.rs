@@ -1,0 +1,66 @@
+//! wgpu only: the headless context, render targets, the one `Renderer` that
+//! serves the editor, the CLI and the tests, and its read-back.
+
+mod context;
+mod mask_texture;
+mod offscreen;
+mod pipelines;
+mod renderer;
+mod target;
+mod uniforms;
+
+pub use context::GpuContext;
+pub use offscreen::OffscreenRenderer;
+pub use pipelines::PipelineKey;
+pub use renderer::{RenderStats, Renderer};
+pub use target::{COLOR_FORMAT, DEPTH_FORMAT, FLOAT_COLOR_FORMAT, RenderTarget};
+pub use uniforms::FrameUniforms;
+
+use thiserror::Error;
+
+/// The WGSL source of the seed's shaders.
+pub const PHONG_WGSL: &str = include_str!("../../shaders/phong.wgsl");
+
+/// Why the GPU path could not run.
+#[derive(Debug, Error)]
+pub enum GpuError {
+    /// No adapter: no GPU driver and no software driver installed.
+    #[error(
+        "no GPU adapter found ({0}). Install a Vulkan driver; without a GPU, Mesa's software driver works: \
+         `apt-get install mesa-vulkan-drivers libvulkan1` (Debian/Ubuntu). WGPU_BACKEND=vulkan|gl selects a backend."
+    )]
+    NoAdapter(String),
+    /// The adapter refused to create a device.
+    #[error("the GPU adapter `{adapter}` could not create a device: {reason}")]
+    NoDevice {
+        /// Adapter name.
+        adapter: String,
+        /// wgpu's reason.
+        reason: String,
+    },
+    /// A mesh does not fit the device's buffer limits.
+    #[error(
+        "the mesh is too large for this GPU: {vertices} vertices need a {bytes}-byte buffer, the device allows {limit} bytes; lower the resolution"
+    )]
+    MeshTooLarge {
+        /// Vertex count of the mesh.
+        vertices: usize,
+        /// Size of the largest buffer it needs.
+        bytes: u64,
+        /// The device's `max_buffer_size`.
+        limit: u64,
+    },
+    /// The blend mask is larger than the device's texture limit.
+    #[error("the blend mask is {width}×{height}; this GPU allows at most {limit} texels per side")]
+    MaskTooLarge {
+        /// Mask width.
+        width: u32,
+        /// Mask height.
+        height: u32,
+        /// The device's `max_texture_dimension_2d`.
+        limit: u32,
+    },
+    /// Reading a rendered image back failed.
+    #[error("reading the rendered image back from the GPU failed: {0}")]
+    ReadBack(String),
+}

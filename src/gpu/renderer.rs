@@ -1,0 +1,297 @@
+//! The one renderer: keeps the scene's mesh, mask and uniforms on the GPU,
+//! doing only the work a change asks for, and draws into a `RenderTarget`.
+
+use std::collections::HashMap;
+use std::time::{Duration, Instant};
+
+use eframe::wgpu;
+use eframe::wgpu::util::DeviceExt;
+
+use super::mask_texture::{MaskTexture, mask_sampler};
+use super::pipelines::{PipelineKey, create_pipeline};
+use super::target::RenderTarget;
+use super::uniforms::FrameUniforms;
+use super::{GpuError, PHONG_WGSL};
+use crate::geometry::{self, Mesh};
+use crate::mask::BlendMask;
+use crate::scene::{BACKGROUND, MaskFilter, Scene, Shape};
+
+/// Counters of the work the renderer has done, for tests and the debug panel.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RenderStats {
+    /// Meshes built and uploaded.
+    pub mesh_builds: u64,
+    /// Pipelines compiled.
+    pub pipeline_compiles: u64,
+    /// Uniform buffer writes.
+    pub uniform_writes: u64,
+    /// Mask uploads (whole or partial).
+    pub mask_uploads: u64,
+    /// Mask bytes sent to the GPU.
+    pub mask_bytes_uploaded: u64,
+    /// Frames drawn.
+    pub frames: u64,
+}
+
+/// A mesh on the GPU with the shape it was built from.
+struct GpuMesh {
+    shape: Shape,
+    streams: [wgpu::Buffer; 4],
+    indices: wgpu::Buffer,
+    index_count: u32,
+    vertex_count: usize,
+}
+
+/// Draws scenes with the seed's shaders. Holds clones of the device and queue.
+pub struct Renderer {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    shader: wgpu::ShaderModule,
+    bind_group_layout: wgpu::BindGroupLayout,
+    pipeline_layout: wgpu::PipelineLayout,
+    pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
+    uniform_buffer: wgpu::Buffer,
+    uniforms: Option<FrameUniforms>,
+    mesh: Option<GpuMesh>,
+    mask: Option<(MaskTexture, u64)>,
+    samplers: [wgpu::Sampler; 2],
+    bind_group: Option<(wgpu::BindGroup, MaskFilter)>,
+    stats: RenderStats,
+    last_mesh_build: Duration,
+}
+
+fn filter_index(filter: MaskFilter) -> usize {
+    match filter {
+        MaskFilter::Nearest => 0,
+        MaskFilter::Bilinear => 1,
+    }
+}
+
+impl Renderer {
+    /// A renderer on `device`; nothing is uploaded until [`Renderer::prepare`].
+    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Self {
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("phong.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(PHONG_WGSL.into()),
+        });
+        let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("phongmix frame"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("phongmix"),
+            bind_group_layouts: &[Some(&bind_group_layout)],
+            immediate_size: 0,
+        });
+        let uniform_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("phongmix frame uniforms"),
+            size: std::mem::size_of::<FrameUniforms>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        Self {
+            samplers: [MaskFilter::Nearest, MaskFilter::Bilinear].map(|f| mask_sampler(device, f)),
+            device: device.clone(),
+            queue: queue.clone(),
+            shader,
+            bind_group_layout,
+            pipeline_layout,
+            pipelines: HashMap::new(),
+            uniform_buffer,
+            uniforms: None,
+            mesh: None,
+            mask: None,
+            bind_group: None,
+            stats: RenderStats::default(),
+            last_mesh_build: Duration::ZERO,
+        }
+    }
+
+    /// Brings the GPU state up to date with `scene` and `mask` for a target of
+    /// aspect `aspect`: rebuilds the mesh only if the shape changed, uploads the
+    /// mask only if its revision changed, writes uniforms only if they differ.
+    pub fn prepare(&mut self, scene: &Scene, mask: &BlendMask, aspect: f64) -> Result<(), GpuError> {
+        if self.mesh.as_ref().is_none_or(|m| m.shape != scene.shape) {
+            let start = Instant::now();
+            let mesh = geometry::build(&scene.shape);
+            self.last_mesh_build = start.elapsed();
+            self.upload_mesh(scene.shape, &mesh)?;
+        }
+        self.sync_mask(mask)?;
+        self.sync_bind_group(scene.quality.mask_filter);
+        let uniforms = FrameUniforms::new(scene, aspect);
+        if self.uniforms != Some(uniforms) {
+            self.queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&uniforms));
+            self.uniforms = Some(uniforms);
+            self.stats.uniform_writes += 1;
+        }
+        Ok(())
+    }
+
+    /// Uploads a mesh built elsewhere for `shape` (replaces the current one).
+    pub fn upload_mesh(&mut self, shape: Shape, mesh: &Mesh) -> Result<(), GpuError> {
+        let limit = self.device.limits().max_buffer_size;
+        let bytes = (mesh.vertex_count() * 12).max(mesh.indices.len() * 4) as u64;
+        if bytes > limit || u32::try_from(mesh.vertex_count()).is_err() {
+            return Err(GpuError::MeshTooLarge { vertices: mesh.vertex_count(), bytes, limit });
+        }
+        let buffer = |label: &str, contents: &[u8], usage| {
+            self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
+        };
+        let vertex = wgpu::BufferUsages::VERTEX;
+        self.mesh = Some(GpuMesh {
+            shape,
+            streams: [
+                buffer("positions", bytemuck::cast_slice(&mesh.positions), vertex),
+                buffer("normals", bytemuck::cast_slice(&mesh.normals), vertex),
+                buffer("tangents", bytemuck::cast_slice(&mesh.tangents), vertex),
+                buffer("uvs", bytemuck::cast_slice(&mesh.uvs), vertex),
+            ],
+            indices: buffer("indices", bytemuck::cast_slice(&mesh.indices), wgpu::BufferUsages::INDEX),
+            index_count: mesh.indices.len() as u32,
+            vertex_count: mesh.vertex_count(),
+        });
+        self.stats.mesh_builds += 1;
+        Ok(())
+    }
+
+    fn sync_mask(&mut self, mask: &BlendMask) -> Result<(), GpuError> {
+        let bytes = match &mut self.mask {
+            Some((_, revision)) if *revision == mask.revision() => return Ok(()),
+            Some((texture, revision)) if texture.fits(mask) => {
+                *revision = mask.revision();
+                texture.write(&self.queue, mask)
+            }
+            _ => {
+                let (texture, bytes) = MaskTexture::upload(&self.device, &self.queue, mask)?;
+                self.mask = Some((texture, mask.revision()));
+                self.bind_group = None;
+                bytes
+            }
+        };
+        self.stats.mask_uploads += 1;
+        self.stats.mask_bytes_uploaded += bytes;
+        Ok(())
+    }
+
+    fn sync_bind_group(&mut self, filter: MaskFilter) {
+        if self.bind_group.as_ref().is_some_and(|(_, f)| *f == filter) {
+            return;
+        }
+        let Some((mask, _)) = &self.mask else { return };
+        let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("phongmix frame"),
+            layout: &self.bind_group_layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: self.uniform_buffer.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&mask.view) },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(&self.samplers[filter_index(filter)]),
+                },
+            ],
+        });
+        self.bind_group = Some((group, filter));
+    }
+
+    /// Records the drawing of the prepared scene into `target` (cleared first).
+    /// Does nothing if [`Renderer::prepare`] has not succeeded yet.
+    pub fn encode(&mut self, encoder: &mut wgpu::CommandEncoder, target: &RenderTarget, scene: &Scene) {
+        let key = PipelineKey { shading: scene.shading, format: target.format, sample_count: target.sample_count };
+        if !self.pipelines.contains_key(&key) {
+            let pipeline = create_pipeline(&self.device, &self.pipeline_layout, &self.shader, key);
+            self.pipelines.insert(key, pipeline);
+            self.stats.pipeline_compiles += 1;
+        }
+        let (Some(mesh), Some((bind_group, _)), Some(pipeline)) =
+            (&self.mesh, &self.bind_group, self.pipelines.get(&key))
+        else {
+            return;
+        };
+        let bg = BACKGROUND.as_dvec3();
+        let (view, resolve_target) = match &target.msaa_view {
+            Some(msaa) => (msaa, Some(&target.color_view)),
+            None => (&target.color_view, None),
+        };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("phongmix scene"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color { r: bg.x, g: bg.y, b: bg.z, a: 1.0 }),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &target.depth_view,
+                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(0.0), store: wgpu::StoreOp::Discard }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, bind_group, &[]);
+        for (slot, buffer) in mesh.streams.iter().enumerate() {
+            pass.set_vertex_buffer(slot as u32, buffer.slice(..));
+        }
+        pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+        self.stats.frames += 1;
+    }
+
+    /// The work counters so far.
+    pub fn stats(&self) -> RenderStats {
+        self.stats
+    }
+
+    /// Vertex and triangle counts of the current mesh.
+    pub fn mesh_counts(&self) -> Option<(usize, usize)> {
+        self.mesh.as_ref().map(|m| (m.vertex_count, m.index_count as usize / 3))
+    }
+
+    /// How long the last mesh build took on the CPU.
+    pub fn last_mesh_build(&self) -> Duration {
+        self.last_mesh_build
+    }
+
+    /// The device this renderer draws with.
+    pub fn device(&self) -> &wgpu::Device {
+        &self.device
+    }
+
+    /// The queue this renderer submits to.
+    pub fn queue(&self) -> &wgpu::Queue {
+        &self.queue
+    }
+}

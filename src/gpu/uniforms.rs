@@ -1,0 +1,77 @@
+//! The uniform block of `shaders/phong.wgsl`, filled from a `Scene`.
+
+use bytemuck::{Pod, Zeroable};
+use glam::{DMat3, DMat4, Vec3};
+
+use crate::scene::{Material, Scene, SceneMatrices};
+
+/// One material as the WGSL `Material` struct (`specular.w` = shininess).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct MaterialUniform {
+    ambient: [f32; 4],
+    diffuse: [f32; 4],
+    specular: [f32; 4],
+}
+
+/// The WGSL `Frame` uniform block: matrices, light and both materials.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct FrameUniforms {
+    model_view_projection: [[f32; 4]; 4],
+    model_view: [[f32; 4]; 4],
+    normal_matrix: [[f32; 4]; 3],
+    texture_matrix: [[f32; 4]; 3],
+    light_position: [f32; 4],
+    light_color: [f32; 4],
+    ambient_light: [f32; 4],
+    materials: [MaterialUniform; 2],
+}
+
+fn vec4(v: Vec3, w: f32) -> [f32; 4] {
+    [v.x, v.y, v.z, w]
+}
+
+fn mat4(m: DMat4) -> [[f32; 4]; 4] {
+    m.as_mat4().to_cols_array_2d()
+}
+
+/// A mat3x3f in a uniform block: each column padded to 16 bytes.
+fn mat3(m: DMat3) -> [[f32; 4]; 3] {
+    let m = m.as_mat3();
+    [vec4(m.x_axis, 0.0), vec4(m.y_axis, 0.0), vec4(m.z_axis, 0.0)]
+}
+
+impl From<&Material> for MaterialUniform {
+    fn from(m: &Material) -> Self {
+        Self { ambient: vec4(m.ambient, 0.0), diffuse: vec4(m.diffuse, 0.0), specular: vec4(m.specular, m.shininess) }
+    }
+}
+
+impl FrameUniforms {
+    /// The uniforms of `scene` for a target of aspect ratio `aspect`.
+    pub fn new(scene: &Scene, aspect: f64) -> Self {
+        let m = SceneMatrices::new(scene, aspect);
+        Self {
+            model_view_projection: mat4(m.model_view_projection),
+            model_view: mat4(m.model_view),
+            normal_matrix: mat3(m.normal),
+            texture_matrix: mat3(m.texture),
+            light_position: vec4(m.light_position_view.as_vec3(), 1.0),
+            light_color: vec4(scene.light.color, 0.0),
+            ambient_light: vec4(scene.ambient_light, 0.0),
+            materials: [(&scene.materials[0]).into(), (&scene.materials[1]).into()],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn block_size_matches_the_wgsl_layout() {
+        // 2 mat4 + 2 mat3 (48 bytes each) + 3 vec4 + 2 × 3 vec4.
+        assert_eq!(std::mem::size_of::<FrameUniforms>(), 128 + 96 + 48 + 96);
+    }
+}

@@ -1,0 +1,13 @@
+//! phongmix: a live editor for spatially varying two-material Phong shading.
+//!
+//! Layers (see DESIGN.md): [`scene`], [`geometry`], [`shading`] and [`mask`]
+//! are pure; [`gpu`] holds all wgpu code and the one [`gpu::Renderer`] that
+//! the editor, the CLI and the tests share.
+
+pub mod accuracy;
+pub mod atomic_file;
+pub mod geometry;
+pub mod gpu;
+pub mod mask;
+pub mod scene;
+pub mod shading;

@@ -1,0 +1,71 @@
+//! Mask lookups in f64 with repeat wrapping, matching the GPU sampler's conventions
+//! (texel centers at `(k + ½) / size`).
+
+use glam::DVec2;
+
+use super::BlendMask;
+use crate::scene::MaskFilter;
+
+impl BlendMask {
+    /// β at texcoord `uv` with the given filter, repeating outside [0, 1).
+    pub fn sample(&self, uv: DVec2, filter: MaskFilter) -> f64 {
+        match filter {
+            MaskFilter::Nearest => self.sample_nearest(uv),
+            MaskFilter::Bilinear => self.sample_bilinear(uv),
+        }
+    }
+
+    /// The texel containing `uv`.
+    pub fn sample_nearest(&self, uv: DVec2) -> f64 {
+        let x = wrap_index((uv.x * f64::from(self.width)).floor(), self.width);
+        let y = wrap_index((uv.y * f64::from(self.height)).floor(), self.height);
+        f64::from(self.texel(x, y))
+    }
+
+    /// Bilinear interpolation between the four texel centers around `uv`.
+    pub fn sample_bilinear(&self, uv: DVec2) -> f64 {
+        let fx = uv.x * f64::from(self.width) - 0.5;
+        let fy = uv.y * f64::from(self.height) - 0.5;
+        let (x0, y0) = (fx.floor(), fy.floor());
+        let (wx, wy) = (fx - x0, fy - y0);
+        let (xa, xb) = (wrap_index(x0, self.width), wrap_index(x0 + 1.0, self.width));
+        let (ya, yb) = (wrap_index(y0, self.height), wrap_index(y0 + 1.0, self.height));
+        let t = |x, y| f64::from(self.texel(x, y));
+        let top = t(xa, ya) * (1.0 - wx) + t(xb, ya) * wx;
+        let bottom = t(xa, yb) * (1.0 - wx) + t(xb, yb) * wx;
+        top * (1.0 - wy) + bottom * wy
+    }
+}
+
+/// `k mod size` for any finite (possibly huge or negative) integer-valued `k`.
+fn wrap_index(k: f64, size: u32) -> u32 {
+    let r = k.rem_euclid(f64::from(size));
+    // rem_euclid can round up to `size` for tiny negative k.
+    (r as u32).min(size - 1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ramp() -> BlendMask {
+        BlendMask::from_values(4, 1, vec![0.0, 1.0, 0.0, 1.0])
+    }
+
+    #[test]
+    fn nearest_wraps_in_both_directions() {
+        let m = ramp();
+        assert_eq!(m.sample_nearest(DVec2::new(0.30, 0.5)), 1.0);
+        assert_eq!(m.sample_nearest(DVec2::new(-0.70, 0.5)), 1.0);
+        assert_eq!(m.sample_nearest(DVec2::new(5.30, 7.5)), 1.0);
+    }
+
+    #[test]
+    fn bilinear_is_exact_at_texel_centers_and_halfway_between() {
+        let m = ramp();
+        assert_eq!(m.sample_bilinear(DVec2::new(0.375, 0.5)), 1.0);
+        assert_eq!(m.sample_bilinear(DVec2::new(0.25, 0.5)), 0.5);
+        // across the wrap: between texel 3 (1.0) and texel 0 (0.0)
+        assert_eq!(m.sample_bilinear(DVec2::new(1.0, 0.5)), 0.5);
+    }
+}

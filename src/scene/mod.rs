@@ -1,0 +1,196 @@
+//! The document a user edits: shape, two materials, light, texture transform,
+//! camera, shading mode and quality. Pure data: no GPU, no UI.
+
+mod camera;
+mod matrices;
+mod shape;
+mod validate;
+
+pub use camera::Camera;
+pub use matrices::SceneMatrices;
+pub use shape::{Plane, Shape, ShapeKind, Sphere, Tube};
+pub use validate::{FieldProblem, InvalidScene};
+
+use glam::{Vec2, Vec3};
+use serde::{Deserialize, Serialize};
+
+/// The color behind the surface, in every renderer (linear, non-sRGB).
+pub const BACKGROUND: Vec3 = Vec3::new(0.055, 0.06, 0.07);
+
+/// One Phong material set, as in the seed's fragment shader uniforms.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Material {
+    /// Reflectance of the ambient light (`materialAmbient`).
+    pub ambient: Vec3,
+    /// Diffuse reflectance (`materialDiffuse`).
+    pub diffuse: Vec3,
+    /// Specular reflectance (`materialSpecular`).
+    pub specular: Vec3,
+    /// Phong exponent `n` (`materialShininess`); 0 allowed.
+    pub shininess: f32,
+}
+
+impl Material {
+    /// The seed's shiny blue "background" material (material 0, β = 0).
+    pub fn glossy_blue() -> Self {
+        Self {
+            ambient: Vec3::new(0.10, 0.16, 0.55),
+            diffuse: Vec3::new(0.10, 0.20, 0.75),
+            specular: Vec3::new(0.90, 0.90, 0.90),
+            shininess: 90.0,
+        }
+    }
+
+    /// The seed's duller red "pattern" material (material 1, β = 1).
+    pub fn dull_red() -> Self {
+        Self {
+            ambient: Vec3::new(0.55, 0.08, 0.06),
+            diffuse: Vec3::new(0.75, 0.12, 0.08),
+            specular: Vec3::new(0.25, 0.22, 0.20),
+            shininess: 6.0,
+        }
+    }
+}
+
+/// In which frame the light position is given.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum LightSpace {
+    /// Fixed relative to the eye, as in the seed (`light0Position` in view coordinates).
+    #[default]
+    View,
+    /// Fixed in the world: it stays put while the camera orbits.
+    World,
+}
+
+/// The single point light of the seed.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Light {
+    /// Light position (`light0Position`), in the frame given by `space`.
+    pub position: Vec3,
+    /// Light color (`light0Color`).
+    pub color: Vec3,
+    /// Whether `position` is in view or world coordinates.
+    pub space: LightSpace,
+}
+
+impl Default for Light {
+    fn default() -> Self {
+        Self { position: Vec3::new(2.0, 3.0, 2.0), color: Vec3::ONE, space: LightSpace::View }
+    }
+}
+
+/// The seed's `TextureMatrix`: tiling, rotation and offset of the blend mask.
+///
+/// Applied to the surface texcoords as `offset + R(rotation) · (scale ⊙ uv)`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TextureTransform {
+    /// Number of mask copies along s and t (the seed scales by 38 × 2).
+    pub scale: Vec2,
+    /// Translation of the mask in tile units.
+    pub offset: Vec2,
+    /// Rotation of the mask in degrees, counter-clockwise.
+    pub rotation_deg: f32,
+}
+
+impl Default for TextureTransform {
+    fn default() -> Self {
+        Self::tiled(38.0, 2.0)
+    }
+}
+
+impl TextureTransform {
+    /// A plain tiling `s × t` with no offset or rotation.
+    pub fn tiled(s: f32, t: f32) -> Self {
+        Self { scale: Vec2::new(s, t), offset: Vec2::ZERO, rotation_deg: 0.0 }
+    }
+}
+
+/// How a fragment's color is computed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum ShadingMode {
+    /// The seed's per-fragment Phong with two materials blended by β (sections 3–4).
+    #[default]
+    TwoMaterialPhong,
+    /// The seed's section 2 test: Phong lighting of material 0 per vertex,
+    /// multiplied per fragment by the mask texel.
+    Modulated,
+    /// Shows β itself as grey, to see where each material goes.
+    BlendMask,
+}
+
+/// How the blend mask is filtered when sampled.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum MaskFilter {
+    /// Nearest texel.
+    Nearest,
+    /// Bilinear between the four nearest texels.
+    #[default]
+    Bilinear,
+}
+
+/// Quality choices that trade accuracy for time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Quality {
+    /// Mask filtering.
+    pub mask_filter: MaskFilter,
+    /// Multisample count of the color target: 1 or 4.
+    pub msaa: u32,
+}
+
+impl Default for Quality {
+    fn default() -> Self {
+        Self { mask_filter: MaskFilter::Bilinear, msaa: 1 }
+    }
+}
+
+/// Everything that defines one rendered image, except the blend mask pixels.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Scene {
+    /// The surface and its tessellation.
+    pub shape: Shape,
+    /// Material 0 (β = 0) and material 1 (β = 1).
+    pub materials: [Material; 2],
+    /// The point light.
+    pub light: Light,
+    /// The ambient light color (`ambientLight`).
+    pub ambient_light: Vec3,
+    /// The texture matrix applied to the surface texcoords.
+    pub texture_transform: TextureTransform,
+    /// Per-axis scale of the model matrix (1 = unscaled).
+    pub model_scale: Vec3,
+    /// The orbit camera.
+    pub camera: Camera,
+    /// Which shading the fragments get.
+    pub shading: ShadingMode,
+    /// Filtering and antialiasing.
+    pub quality: Quality,
+}
+
+impl Default for Scene {
+    /// The seed's look: a tube tiled 38 × 2, glossy blue background, duller red pattern.
+    fn default() -> Self {
+        Self {
+            shape: Shape::Tube(Tube::default()),
+            materials: [Material::glossy_blue(), Material::dull_red()],
+            light: Light::default(),
+            ambient_light: Vec3::splat(0.25),
+            texture_transform: TextureTransform::default(),
+            model_scale: Vec3::ONE,
+            camera: Camera::default(),
+            shading: ShadingMode::default(),
+            quality: Quality::default(),
+        }
+    }
+}
+
+impl Scene {
+    /// The default scene on the given shape, with that shape's usual tiling and framing.
+    pub fn with_shape(kind: ShapeKind) -> Self {
+        let texture_transform = match kind {
+            ShapeKind::Tube => TextureTransform::default(),
+            ShapeKind::Sphere => TextureTransform::tiled(6.0, 3.0),
+            ShapeKind::Plane => TextureTransform::tiled(3.0, 3.0),
+        };
+        Self { shape: Shape::default_of(kind), texture_transform, camera: Camera::framing(kind), ..Self::default() }
+    }
+}

@@ -1,0 +1,143 @@
+//! The surfaces phongmix shades, with their parameters and tessellation.
+
+use serde::{Deserialize, Serialize};
+
+/// The seed's tube: a disc of `radius` swept along a toroidal spiral.
+///
+/// Center curve `C(t) = ((a + b cos qt) cos pt, (a + b cos qt) sin pt, b sin qt)`, t ∈ [0, 2π).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Tube {
+    /// Turns around the Z axis.
+    pub p: u32,
+    /// Windings around the torus core.
+    pub q: u32,
+    /// Radius of the torus core circle.
+    pub a: f32,
+    /// Radius of the spiral around the core.
+    pub b: f32,
+    /// Radius of the swept disc.
+    pub radius: f32,
+    /// Segments along the curve (the seed's `TUBE_N`).
+    pub segments_along: u32,
+    /// Segments around the disc (the seed's `TUBE_M`).
+    pub segments_around: u32,
+}
+
+impl Default for Tube {
+    fn default() -> Self {
+        Self { p: 2, q: 5, a: 1.0, b: 0.38, radius: 0.12, segments_along: 600, segments_around: 32 }
+    }
+}
+
+/// A latitude/longitude sphere centred at the origin.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Sphere {
+    /// Sphere radius.
+    pub radius: f32,
+    /// Segments around the Z axis (longitude; texcoord s).
+    pub segments_around: u32,
+    /// Segments from pole to pole (latitude; texcoord t).
+    pub segments_pole_to_pole: u32,
+}
+
+impl Default for Sphere {
+    fn default() -> Self {
+        Self { radius: 1.0, segments_around: 96, segments_pole_to_pole: 48 }
+    }
+}
+
+/// A square in the z = 0 plane, centred at the origin, facing +Z.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Plane {
+    /// Edge length.
+    pub size: f32,
+    /// Segments along each edge.
+    pub segments: u32,
+}
+
+impl Default for Plane {
+    fn default() -> Self {
+        Self { size: 2.0, segments: 16 }
+    }
+}
+
+/// The surface of a scene.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Shape {
+    /// The seed's toroidal-spiral tube.
+    Tube(Tube),
+    /// A sphere (poles are a hard case: ∂P/∂φ vanishes there).
+    Sphere(Sphere),
+    /// A flat square.
+    Plane(Plane),
+}
+
+/// Which kind of surface a `Shape` is, without its parameters.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum ShapeKind {
+    /// See [`Tube`].
+    Tube,
+    /// See [`Sphere`].
+    Sphere,
+    /// See [`Plane`].
+    Plane,
+}
+
+impl ShapeKind {
+    /// All kinds, in menu order.
+    pub const ALL: [ShapeKind; 3] = [ShapeKind::Tube, ShapeKind::Sphere, ShapeKind::Plane];
+
+    /// Lower-case name, as used on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            ShapeKind::Tube => "tube",
+            ShapeKind::Sphere => "sphere",
+            ShapeKind::Plane => "plane",
+        }
+    }
+}
+
+impl Shape {
+    /// The default parameters of a shape kind.
+    pub fn default_of(kind: ShapeKind) -> Self {
+        match kind {
+            ShapeKind::Tube => Shape::Tube(Tube::default()),
+            ShapeKind::Sphere => Shape::Sphere(Sphere::default()),
+            ShapeKind::Plane => Shape::Plane(Plane::default()),
+        }
+    }
+
+    /// The kind of this shape.
+    pub fn kind(&self) -> ShapeKind {
+        match self {
+            Shape::Tube(_) => ShapeKind::Tube,
+            Shape::Sphere(_) => ShapeKind::Sphere,
+            Shape::Plane(_) => ShapeKind::Plane,
+        }
+    }
+
+    /// Grid resolution `(N, M)`: the mesh has (N + 1) × (M + 1) vertices.
+    pub fn resolution(&self) -> (u32, u32) {
+        match self {
+            Shape::Tube(t) => (t.segments_along, t.segments_around),
+            Shape::Sphere(s) => (s.segments_around, s.segments_pole_to_pole),
+            Shape::Plane(p) => (p.segments, p.segments),
+        }
+    }
+
+    /// The same shape with another grid resolution `(N, M)` (a plane takes `N`).
+    pub fn with_resolution(mut self, n: u32, m: u32) -> Self {
+        match &mut self {
+            Shape::Tube(t) => {
+                t.segments_along = n;
+                t.segments_around = m;
+            }
+            Shape::Sphere(s) => {
+                s.segments_around = n;
+                s.segments_pole_to_pole = m;
+            }
+            Shape::Plane(p) => p.segments = n,
+        }
+        self
+    }
+}

@@ -1,0 +1,14 @@
+//! The CPU reference: the seed's shader math in f64 and a small rasterizer
+//! that renders a whole scene from the exact surface. The oracle for tests and
+//! for accuracy measurements.
+
+mod phong;
+mod raster;
+mod reference;
+
+pub use phong::{
+    BlendedMaterial, Lights, NORMALIZE_EPS_SQ, TangentSpaceDirs, blend, fragment_color, phong, safe_normalize,
+    specular_term, vertex_stage,
+};
+pub use raster::{ClipVertex, SampleHit, rasterize};
+pub use reference::{ReferenceImage, ReferenceOptions, render_reference};

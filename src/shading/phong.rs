@@ -1,0 +1,173 @@
+//! The seed's appendix A (vertex) and B (fragment) shaders in f64.
+//!
+//! `shaders/phong.wgsl` follows these functions line by line, with the same
+//! guards, so the GPU and the reference differ only by precision and by
+//! interpolation across triangles.
+
+use glam::{DVec3, Vec3};
+
+use crate::geometry::{SurfacePoint, any_perpendicular};
+use crate::scene::{Material, Scene, SceneMatrices, ShadingMode};
+
+/// Squared length below which a vector counts as zero and is not normalized.
+/// Also used by the WGSL (`NORMALIZE_EPS_SQ`), so both take the same fallbacks.
+pub const NORMALIZE_EPS_SQ: f64 = 1e-24;
+
+/// `normalize(v)`, or `fallback` when `v` is (numerically) zero.
+pub fn safe_normalize(v: DVec3, fallback: DVec3) -> DVec3 {
+    let len_sq = v.length_squared();
+    if len_sq > NORMALIZE_EPS_SQ && len_sq.is_finite() { v / len_sq.sqrt() } else { fallback }
+}
+
+/// The seed's `pow(max(R·V, 0), n)` with `pow(0, 0)` defined.
+///
+/// For n = 0 the term is 1 everywhere: the limit of xⁿ as n → 0 for every
+/// x > 0, extended to x = 0 so shininess 0 gives a constant (not a NaN) specular.
+pub fn specular_term(r_dot_v: f64, shininess: f64) -> f64 {
+    if shininess <= 0.0 {
+        1.0
+    } else if r_dot_v <= 0.0 {
+        0.0
+    } else {
+        r_dot_v.powf(shininess)
+    }
+}
+
+/// The light and view directions in tangent space (the seed's `lightDir`, `viewDir`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TangentSpaceDirs {
+    /// Light direction projected on (T, B, N).
+    pub light: DVec3,
+    /// View direction projected on (T, B, N).
+    pub view: DVec3,
+}
+
+/// Appendix A for one surface point: the TBN frame in view space and the
+/// projected light and view directions.
+pub fn vertex_stage(m: &SceneMatrices, point: &SurfacePoint) -> TangentSpaceDirs {
+    let p = m.model_view.transform_point3(point.position);
+    let n = safe_normalize(m.normal * point.normal, DVec3::Z);
+    let t = safe_normalize(m.model_view.transform_vector3(point.tangent), any_perpendicular(n));
+    let b = safe_normalize(n.cross(t), any_perpendicular(n));
+    let t = b.cross(n);
+    let l = safe_normalize(m.light_position_view - p, n);
+    let v = safe_normalize(-p, n);
+    TangentSpaceDirs { light: DVec3::new(l.dot(t), l.dot(b), l.dot(n)), view: DVec3::new(v.dot(t), v.dot(b), v.dot(n)) }
+}
+
+/// One material after blending by β, in f64.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BlendedMaterial {
+    /// Ambient reflectance.
+    pub ambient: DVec3,
+    /// Diffuse reflectance.
+    pub diffuse: DVec3,
+    /// Specular reflectance.
+    pub specular: DVec3,
+    /// Phong exponent.
+    pub shininess: f64,
+}
+
+impl From<&Material> for BlendedMaterial {
+    fn from(m: &Material) -> Self {
+        Self {
+            ambient: m.ambient.as_dvec3(),
+            diffuse: m.diffuse.as_dvec3(),
+            specular: m.specular.as_dvec3(),
+            shininess: f64::from(m.shininess),
+        }
+    }
+}
+
+/// `mix(P0, P1, β)` of all four properties, β clamped to [0, 1].
+pub fn blend(materials: &[Material; 2], beta: f64) -> BlendedMaterial {
+    let beta = beta.clamp(0.0, 1.0);
+    let (a, b) = (BlendedMaterial::from(&materials[0]), BlendedMaterial::from(&materials[1]));
+    BlendedMaterial {
+        ambient: a.ambient.lerp(b.ambient, beta),
+        diffuse: a.diffuse.lerp(b.diffuse, beta),
+        specular: a.specular.lerp(b.specular, beta),
+        shininess: a.shininess + (b.shininess - a.shininess) * beta,
+    }
+}
+
+/// The scene's light colors in f64.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lights {
+    /// `ambientLight`.
+    pub ambient: DVec3,
+    /// `light0Color`.
+    pub color: DVec3,
+}
+
+impl Lights {
+    /// The lights of a scene.
+    pub fn of(scene: &Scene) -> Self {
+        let v = |c: Vec3| c.as_dvec3();
+        Self { ambient: v(scene.ambient_light), color: v(scene.light.color) }
+    }
+}
+
+/// Appendix B: `I = a·ambientLight + d·light·max(Lz, 0) + s·light·pow(max(R·V, 0), n)`.
+pub fn phong(m: &BlendedMaterial, lights: &Lights, dirs: &TangentSpaceDirs) -> DVec3 {
+    let l = safe_normalize(dirs.light, DVec3::Z);
+    let v = safe_normalize(dirs.view, DVec3::Z);
+    let r = DVec3::new(-l.x, -l.y, l.z);
+    let diffuse = l.z.max(0.0);
+    let specular = specular_term(v.dot(r), m.shininess);
+    m.ambient * lights.ambient + m.diffuse * lights.color * diffuse + m.specular * lights.color * specular
+}
+
+/// The color of one fragment in the given shading mode, evaluated exactly.
+///
+/// `Modulated` is the seed's section 2 test: material 0's Phong lighting times
+/// the texel (here evaluated per fragment; the GPU evaluates it per vertex).
+pub fn fragment_color(scene: &Scene, lights: &Lights, dirs: &TangentSpaceDirs, beta: f64) -> DVec3 {
+    match scene.shading {
+        ShadingMode::TwoMaterialPhong => phong(&blend(&scene.materials, beta), lights, dirs),
+        ShadingMode::Modulated => phong(&(&scene.materials[0]).into(), lights, dirs) * beta.clamp(0.0, 1.0),
+        ShadingMode::BlendMask => DVec3::splat(beta.clamp(0.0, 1.0)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lights() -> Lights {
+        Lights { ambient: DVec3::splat(0.2), color: DVec3::ONE }
+    }
+
+    #[test]
+    fn head_on_light_and_eye_give_ambient_plus_diffuse_plus_specular() {
+        let m = BlendedMaterial { ambient: DVec3::ONE, diffuse: DVec3::ONE, specular: DVec3::ONE, shininess: 10.0 };
+        let dirs = TangentSpaceDirs { light: DVec3::Z, view: DVec3::Z };
+        assert!((phong(&m, &lights(), &dirs) - DVec3::splat(2.2)).length() < 1e-12);
+    }
+
+    #[test]
+    fn mirror_direction_is_the_highlight() {
+        let m = BlendedMaterial { ambient: DVec3::ZERO, diffuse: DVec3::ZERO, specular: DVec3::ONE, shininess: 50.0 };
+        let l = DVec3::new(0.6, 0.0, 0.8);
+        let mirror = TangentSpaceDirs { light: l, view: DVec3::new(-0.6, 0.0, 0.8) };
+        let off = TangentSpaceDirs { light: l, view: DVec3::new(0.6, 0.0, 0.8) };
+        assert!((phong(&m, &lights(), &mirror).x - 1.0).abs() < 1e-12);
+        assert!(phong(&m, &lights(), &off).x < 1e-6);
+    }
+
+    #[test]
+    fn shininess_zero_and_zero_vectors_stay_finite() {
+        assert_eq!(specular_term(0.0, 0.0), 1.0);
+        assert_eq!(specular_term(-0.5, 3.0), 0.0);
+        let m = BlendedMaterial { ambient: DVec3::ONE, diffuse: DVec3::ONE, specular: DVec3::ONE, shininess: 0.0 };
+        let dirs = TangentSpaceDirs { light: DVec3::ZERO, view: DVec3::ZERO };
+        assert!(phong(&m, &lights(), &dirs).is_finite());
+    }
+
+    #[test]
+    fn blend_clamps_beta() {
+        let mats = [Material::glossy_blue(), Material::dull_red()];
+        assert_eq!(blend(&mats, 2.0), blend(&mats, 1.0));
+        assert_eq!(blend(&mats, -1.0).shininess, f64::from(mats[0].shininess));
+    }
+}

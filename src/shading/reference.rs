@@ -1,0 +1,97 @@
+//! The reference renderer: rasterizes the scene's parameter grid, then shades
+//! every sample from the exact surface at its interpolated parameter, in f64.
+
+use glam::{DVec2, DVec3};
+use image::{Rgba, RgbaImage};
+
+use super::phong::{Lights, fragment_color, vertex_stage};
+use super::raster::{ClipVertex, rasterize};
+use crate::geometry::{self, grid_indices};
+use crate::mask::BlendMask;
+use crate::scene::{BACKGROUND, Scene, SceneMatrices};
+
+/// How the reference samples the image.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ReferenceOptions {
+    /// Samples per pixel along each axis (1 = one sample at the pixel center).
+    pub supersample: u32,
+    /// Grid used to find which surface point a sample sees; `None` = the scene's own.
+    /// Shading always uses the exact surface at the interpolated parameter.
+    pub raster_grid: Option<(u32, u32)>,
+}
+
+impl Default for ReferenceOptions {
+    fn default() -> Self {
+        Self { supersample: 1, raster_grid: None }
+    }
+}
+
+/// A linear, unclamped f64 image.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReferenceImage {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Row-major colors, row 0 at the top.
+    pub pixels: Vec<DVec3>,
+}
+
+impl ReferenceImage {
+    /// Quantizes to 8 bits per channel the way a unorm render target does.
+    pub fn to_rgba8(&self) -> RgbaImage {
+        RgbaImage::from_fn(self.width, self.height, |x, y| {
+            let c = self.pixels[(y * self.width + x) as usize];
+            let q = |v: f64| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
+            Rgba([q(c.x), q(c.y), q(c.z), 255])
+        })
+    }
+}
+
+/// Renders `scene` with `mask` to a `width × height` f64 image.
+pub fn render_reference(
+    scene: &Scene,
+    mask: &BlendMask,
+    width: u32,
+    height: u32,
+    options: ReferenceOptions,
+) -> ReferenceImage {
+    let ss = options.supersample.max(1);
+    let (sw, sh) = (width * ss, height * ss);
+    let matrices = SceneMatrices::new(scene, f64::from(width) / f64::from(height));
+    let (n, m) = options.raster_grid.unwrap_or_else(|| scene.shape.resolution());
+    let vertices = grid_vertices(scene, &matrices, n, m);
+    let hits = rasterize(&vertices, &grid_indices(n, m), sw, sh, scene.camera.near());
+    let lights = Lights::of(scene);
+    let background = BACKGROUND.as_dvec3();
+    let shade = |uv: DVec2| {
+        let point = geometry::eval(&scene.shape, uv);
+        let dirs = vertex_stage(&matrices, &point);
+        let beta = mask.sample(matrices.texcoord(uv), scene.quality.mask_filter);
+        fragment_color(scene, &lights, &dirs, beta)
+    };
+    let samples: Vec<DVec3> = hits.iter().map(|h| h.map_or(background, |h| shade(h.uv))).collect();
+    let pixels = (0..height)
+        .flat_map(|y| (0..width).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let mut sum = DVec3::ZERO;
+            for sy in 0..ss {
+                let row = (y * ss + sy) as usize * sw as usize;
+                for sx in 0..ss {
+                    sum += samples[row + (x * ss + sx) as usize];
+                }
+            }
+            sum / f64::from(ss * ss)
+        })
+        .collect();
+    ReferenceImage { width, height, pixels }
+}
+
+/// Clip-space corners of the (N + 1) × (M + 1) parameter grid on the exact surface.
+fn grid_vertices(scene: &Scene, matrices: &SceneMatrices, n: u32, m: u32) -> Vec<ClipVertex> {
+    let shape = scene.shape.with_resolution(n, m);
+    (0..=n)
+        .flat_map(|i| (0..=m).map(move |j| DVec2::new(f64::from(i) / f64::from(n), f64::from(j) / f64::from(m))))
+        .map(|uv| ClipVertex { clip: matrices.clip(geometry::eval(&shape, uv).position), uv })
+        .collect()
+}

@@ -1,0 +1,141 @@
+//! Mesh invariants of the tube, sphere and plane (issue: rendering core).
+
+use glam::{DVec2, Vec3};
+use phongmix::geometry::{self, Mesh, ToroidalSpiral, frenet_frame};
+use phongmix::scene::{Plane, Shape, Sphere, Tube};
+
+fn shapes() -> Vec<Shape> {
+    vec![
+        Shape::Tube(Tube { segments_along: 120, segments_around: 12, ..Tube::default() }),
+        Shape::Sphere(Sphere { segments_around: 40, segments_pole_to_pole: 20, ..Sphere::default() }),
+        Shape::Plane(Plane { segments: 7, ..Plane::default() }),
+    ]
+}
+
+fn vertex(mesh: &Mesh, i: u32, j: u32) -> usize {
+    (i * (mesh.resolution.1 + 1) + j) as usize
+}
+
+#[test]
+fn vertex_and_index_counts_follow_the_grid() {
+    for shape in shapes() {
+        let mesh = geometry::build(&shape);
+        let (n, m) = shape.resolution();
+        let vertices = ((n + 1) * (m + 1)) as usize;
+        assert_eq!(mesh.vertex_count(), vertices, "{shape:?}");
+        for stream in [mesh.normals.len(), mesh.tangents.len(), mesh.uvs.len()] {
+            assert_eq!(stream, vertices);
+        }
+        assert_eq!(mesh.triangle_count(), (2 * n * m) as usize);
+        assert!(mesh.indices.iter().all(|&k| (k as usize) < vertices));
+    }
+}
+
+#[test]
+fn texcoords_are_exactly_i_over_n_and_j_over_m() {
+    for shape in shapes() {
+        let mesh = geometry::build(&shape);
+        let (n, m) = mesh.resolution;
+        for i in 0..=n {
+            for j in 0..=m {
+                let uv = mesh.uvs[vertex(&mesh, i, j)];
+                assert_eq!(uv.x, i as f32 / n as f32);
+                assert_eq!(uv.y, j as f32 / m as f32);
+            }
+        }
+    }
+}
+
+#[test]
+fn normals_are_unit_and_perpendicular_to_tangents() {
+    for shape in shapes() {
+        let mesh = geometry::build(&shape);
+        for (n, t) in mesh.normals.iter().zip(&mesh.tangents) {
+            assert!((n.length() - 1.0).abs() < 1e-5, "{shape:?}: |N| = {}", n.length());
+            assert!((t.length() - 1.0).abs() < 1e-5, "{shape:?}: |T| = {}", t.length());
+            assert!(n.dot(*t).abs() < 1e-5, "{shape:?}: N·T = {}", n.dot(*t));
+        }
+    }
+}
+
+#[test]
+fn tube_seam_row_and_column_repeat_the_first_exactly() {
+    let shape = shapes()[0];
+    let mesh = geometry::build(&shape);
+    let (n, m) = mesh.resolution;
+    let same = |a: usize, b: usize| {
+        assert_eq!(mesh.positions[a], mesh.positions[b]);
+        assert_eq!(mesh.normals[a], mesh.normals[b]);
+        assert_eq!(mesh.tangents[a], mesh.tangents[b]);
+    };
+    for j in 0..=m {
+        same(vertex(&mesh, 0, j), vertex(&mesh, n, j));
+    }
+    for i in 0..=n {
+        same(vertex(&mesh, i, 0), vertex(&mesh, i, m));
+    }
+}
+
+#[test]
+fn sphere_seam_matches_and_poles_have_finite_tangents() {
+    let shape = shapes()[1];
+    let mesh = geometry::build(&shape);
+    let (n, m) = mesh.resolution;
+    for j in 0..=m {
+        assert_eq!(mesh.positions[vertex(&mesh, 0, j)], mesh.positions[vertex(&mesh, n, j)]);
+    }
+    for i in 0..=n {
+        for j in [0, m] {
+            let t = mesh.tangents[vertex(&mesh, i, j)];
+            assert!(t.is_finite() && (t.length() - 1.0).abs() < 1e-5);
+        }
+    }
+}
+
+#[test]
+fn tube_frenet_frames_are_orthonormal_and_vertices_lie_on_the_tube() {
+    let tube = Tube::default();
+    let curve = ToroidalSpiral::of(&tube);
+    for k in 0..1000 {
+        let t = f64::from(k) * std::f64::consts::TAU / 1000.0;
+        let f = frenet_frame(curve.first_derivative(t), curve.second_derivative(t));
+        for v in [f.tangent, f.normal, f.binormal] {
+            assert!((v.length() - 1.0).abs() < 1e-5);
+        }
+        assert!(f.tangent.dot(f.normal).abs() < 1e-5);
+        assert!(f.tangent.dot(f.binormal).abs() < 1e-5);
+        assert!(f.normal.dot(f.binormal).abs() < 1e-5);
+        assert!((f.tangent.cross(f.normal) - f.binormal).length() < 1e-5, "right-handed");
+    }
+    let shape = Shape::Tube(tube);
+    let mesh = geometry::build(&shape);
+    let (n, m) = mesh.resolution;
+    for i in (0..=n).step_by(37) {
+        let center = curve.position(ToroidalSpiral::parameter(f64::from(i) / f64::from(n))).as_vec3();
+        for j in 0..=m {
+            let k = vertex(&mesh, i, j);
+            let offset = mesh.positions[k] - center;
+            assert!((offset.length() - tube.radius).abs() < 1e-5, "vertex at distance R from C(t)");
+            assert!((offset / tube.radius - mesh.normals[k]).length() < 1e-4, "normal = (P − C)/R");
+        }
+    }
+}
+
+#[test]
+fn mesh_vertices_agree_with_the_exact_surface() {
+    for shape in shapes() {
+        let mesh = geometry::build(&shape);
+        let (n, m) = mesh.resolution;
+        for i in 0..=n {
+            for j in 0..=m {
+                let uv = DVec2::new(f64::from(i) / f64::from(n), f64::from(j) / f64::from(m));
+                let exact = geometry::eval(&shape, uv);
+                let k = vertex(&mesh, i, j);
+                let close = |a: Vec3, b: glam::DVec3| (a.as_dvec3() - b).length() < 1e-5;
+                assert!(close(mesh.positions[k], exact.position), "{shape:?} ({i},{j})");
+                assert!(close(mesh.normals[k], exact.normal));
+                assert!(close(mesh.tangents[k], exact.tangent));
+            }
+        }
+    }
+}

@@ -1,0 +1,102 @@
+//! The GPU `Renderer` against the f64 reference, shape by shape and mode by mode.
+//!
+//! Tolerance: FLIP mean ≤ 0.01 per-fragment, ≤ 0.02 modulated (measured on
+//! lavapipe: ≤ 0.002 and ≤ 0.004, so a real shading bug, e.g. swapped
+//! materials or a wrong frame, fails by far). Both renderers
+//! sample pixel centers of the same parameter grid, so what differs is f32 vs
+//! f64 math, the f16 mask texture, the GPU's fixed-point filtering weights,
+//! rasterization ties on silhouette pixels, and (per-fragment) interpolating
+//! the TBN-space light/view vectors linearly across a triangle where the
+//! reference evaluates them exactly; the modulated mode also interpolates the
+//! lighting itself per vertex (Gouraud), which the reference does not.
+
+mod common;
+
+use phongmix::accuracy::image_error;
+use phongmix::mask::BlendMask;
+use phongmix::scene::{Scene, ShadingMode, ShapeKind};
+use phongmix::shading::{ReferenceOptions, render_reference};
+
+const SIZE: u32 = 256;
+
+fn check(kind: ShapeKind, shading: ShadingMode, bound: f32) {
+    let mut scene = Scene::with_shape(kind);
+    scene.shading = shading;
+    let mask = BlendMask::default();
+    let gpu = common::offscreen().render_rgba8(&scene, &mask, (SIZE, SIZE)).unwrap_or_else(|e| panic!("{e}"));
+    let reference = render_reference(&scene, &mask, SIZE, SIZE, ReferenceOptions::default()).to_rgba8();
+    let error = image_error(&reference, &gpu);
+    let name = format!("{}-{shading:?}", kind.name());
+    println!("{name}: FLIP mean {:.4}, RMSE {:.4}", error.flip_mean, error.rmse);
+    if error.flip_mean > bound {
+        let dir = common::artifact_dir();
+        let _ = gpu.save(dir.join(format!("{name}-gpu.png")));
+        let _ = reference.save(dir.join(format!("{name}-reference.png")));
+    }
+    assert!(error.flip_mean <= bound, "{name}: FLIP mean {} > {bound}", error.flip_mean);
+    let covered = gpu.pixels().filter(|p| p.0[2] > 40 || p.0[0] > 40).count();
+    assert!(covered > (SIZE * SIZE / 20) as usize, "{name}: the surface covers the image ({covered} px)");
+}
+
+#[test]
+fn tube_phong_matches_reference() {
+    check(ShapeKind::Tube, ShadingMode::TwoMaterialPhong, 0.01);
+}
+
+#[test]
+fn sphere_phong_matches_reference() {
+    check(ShapeKind::Sphere, ShadingMode::TwoMaterialPhong, 0.01);
+}
+
+#[test]
+fn plane_phong_matches_reference() {
+    check(ShapeKind::Plane, ShadingMode::TwoMaterialPhong, 0.01);
+}
+
+#[test]
+fn tube_modulated_matches_reference() {
+    check(ShapeKind::Tube, ShadingMode::Modulated, 0.02);
+}
+
+#[test]
+fn sphere_modulated_matches_reference() {
+    check(ShapeKind::Sphere, ShadingMode::Modulated, 0.02);
+}
+
+#[test]
+fn plane_modulated_matches_reference() {
+    check(ShapeKind::Plane, ShadingMode::Modulated, 0.02);
+}
+
+#[test]
+fn blend_mask_view_matches_reference() {
+    check(ShapeKind::Tube, ShadingMode::BlendMask, 0.01);
+}
+
+#[test]
+fn msaa_4x_matches_the_supersampled_reference() {
+    let mut scene = Scene::default();
+    scene.quality.msaa = 4;
+    let mask = BlendMask::default();
+    let gpu = common::offscreen().render_rgba8(&scene, &mask, (SIZE, SIZE)).unwrap_or_else(|e| panic!("{e}"));
+    let options = ReferenceOptions { supersample: 4, raster_grid: None };
+    let reference = render_reference(&scene, &mask, SIZE, SIZE, options).to_rgba8();
+    let error = image_error(&reference, &gpu);
+    println!("tube msaa 4x vs reference 4x4: FLIP mean {:.4}", error.flip_mean);
+    assert!(error.flip_mean <= 0.02, "FLIP mean {}", error.flip_mean);
+}
+
+#[test]
+fn float_target_has_no_nan_or_inf_in_any_default_scene() {
+    let mut offscreen = common::offscreen();
+    let mask = BlendMask::default();
+    for kind in ShapeKind::ALL {
+        for shading in [ShadingMode::TwoMaterialPhong, ShadingMode::Modulated, ShadingMode::BlendMask] {
+            let mut scene = Scene::with_shape(kind);
+            scene.shading = shading;
+            let image = offscreen.render_rgba32f(&scene, &mask, (64, 64)).unwrap_or_else(|e| panic!("{e}"));
+            let bad = image.as_raw().iter().filter(|v| !v.is_finite()).count();
+            assert_eq!(bad, 0, "{kind:?} {shading:?}: {bad} non-finite channels");
+        }
+    }
+}
