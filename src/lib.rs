@@ -11,3 +11,4 @@ pub mod gpu;
 pub mod mask;
 pub mod scene;
 pub mod shading;
+pub mod ui;

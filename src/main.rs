@@ -27,7 +27,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Render the default scene headless to a PNG.
+    /// Render the default scene headless to a PNG (without a subcommand, the editor opens).
     Render(RenderArgs),
     /// Write the built-in figure blend mask as a PNG.
     Mask {
@@ -139,24 +139,7 @@ fn run(cli: Cli) -> Result<()> {
             println!("wrote {}", out.display());
             Ok(())
         }
-        None => {
-            let args = RenderArgs::default_render();
-            render(&args)
-        }
-    }
-}
-
-impl RenderArgs {
-    fn default_render() -> Self {
-        Self {
-            shape: ShapeArg::Tube,
-            size: (800, 600),
-            out: PathBuf::from("phongmix.png"),
-            mode: ModeArg::Phong,
-            mask: None,
-            reference: false,
-            supersample: 2,
-        }
+        None => phongmix::ui::run().map_err(|e| anyhow::anyhow!("the editor could not start: {e}")),
     }
 }
 

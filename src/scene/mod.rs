@@ -1,7 +1,7 @@
 //! The document a user edits: shape, two materials, light, texture transform,
 //! camera, shading mode and quality. Pure data: no GPU, no UI.
 
-mod camera;
+pub mod camera;
 mod matrices;
 mod shape;
 mod validate;

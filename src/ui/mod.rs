@@ -1,0 +1,200 @@
+//! The eframe editor: panels that edit the scene live around a wgpu viewport.
+//! The only egui code in phongmix.
+
+mod composite;
+mod panels;
+mod viewport;
+mod widgets;
+
+pub use viewport::ViewportResources;
+
+use std::sync::Arc;
+
+use eframe::egui::util::undoer::{Settings as UndoSettings, Undoer};
+use eframe::{egui, egui_wgpu};
+
+use crate::gpu::RenderStats;
+use crate::mask::BlendMask;
+use crate::scene::{Camera, Scene};
+
+/// The editor application.
+pub struct EditorApp {
+    scene: Scene,
+    mask: Arc<BlendMask>,
+    undoer: Undoer<Scene>,
+    render_state: Option<egui_wgpu::RenderState>,
+    mask_thumbnail: Option<(u64, egui::TextureHandle)>,
+}
+
+/// The part of the scene undo tracks: everything but the camera (orbiting
+/// is viewing, not editing).
+fn undo_state(scene: &Scene) -> Scene {
+    Scene { camera: Camera::default(), ..scene.clone() }
+}
+
+impl EditorApp {
+    /// The editor on the default scene; registers the viewport's GPU resources.
+    pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
+        Self::with_scene(cc, Scene::default(), BlendMask::default())
+    }
+
+    /// The editor on a given scene and mask.
+    pub fn with_scene(cc: &eframe::CreationContext<'_>, scene: Scene, mask: BlendMask) -> Self {
+        if let Some(render_state) = &cc.wgpu_render_state {
+            ViewportResources::install(render_state);
+        }
+        let settings = UndoSettings { stable_time: 0.3, ..Default::default() };
+        Self {
+            scene,
+            mask: Arc::new(mask),
+            undoer: Undoer::with_settings(settings),
+            render_state: cc.wgpu_render_state.clone(),
+            mask_thumbnail: None,
+        }
+    }
+
+    /// The scene being edited.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// Mutable access to the scene (for tests and scripted edits).
+    pub fn scene_mut(&mut self) -> &mut Scene {
+        &mut self.scene
+    }
+
+    /// The viewport renderer's work counters (None without a wgpu backend).
+    pub fn render_stats(&self) -> Option<RenderStats> {
+        self.with_viewport(ViewportResources::stats)
+    }
+
+    fn with_viewport<T>(&self, f: impl FnOnce(&ViewportResources) -> T) -> Option<T> {
+        let state = self.render_state.as_ref()?;
+        let renderer = state.renderer.read();
+        renderer.callback_resources.get::<ViewportResources>().map(f)
+    }
+
+    /// Steps back one edit; the camera stays where it is.
+    pub fn undo(&mut self) {
+        if let Some(previous) = self.undoer.undo(&undo_state(&self.scene)) {
+            self.scene = Scene { camera: self.scene.camera, ..previous.clone() };
+        }
+    }
+
+    /// Steps forward one undone edit.
+    pub fn redo(&mut self) {
+        if let Some(next) = self.undoer.redo(&undo_state(&self.scene)) {
+            self.scene = Scene { camera: self.scene.camera, ..next.clone() };
+        }
+    }
+
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        use egui::{Key, KeyboardShortcut, Modifiers};
+        let redo = KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+        let undo = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
+        if ctx.input_mut(|i| i.consume_shortcut(&redo)) {
+            self.redo();
+        } else if ctx.input_mut(|i| i.consume_shortcut(&undo)) {
+            self.undo();
+        }
+    }
+
+    /// Re-creates the mask thumbnail when the mask changed.
+    fn refresh_thumbnail(&mut self, ctx: &egui::Context) {
+        let revision = self.mask.revision();
+        if self.mask_thumbnail.as_ref().is_some_and(|(r, _)| *r == revision) {
+            return;
+        }
+        let m = &self.mask;
+        let pixels: Vec<u8> = m.values().iter().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8).collect();
+        let image = egui::ColorImage::from_gray([m.width() as usize, m.height() as usize], &pixels);
+        self.mask_thumbnail = Some((revision, ctx.load_texture("blend mask", image, egui::TextureOptions::LINEAR)));
+    }
+
+    fn menu(&mut self, ui: &mut egui::Ui) {
+        egui::MenuBar::new().ui(ui, |ui| {
+            ui.menu_button("Edit", |ui| {
+                if ui
+                    .add_enabled(self.undoer.has_undo(&undo_state(&self.scene)), egui::Button::new("Undo  (Ctrl+Z)"))
+                    .clicked()
+                {
+                    self.undo();
+                }
+                if ui
+                    .add_enabled(
+                        self.undoer.has_redo(&undo_state(&self.scene)),
+                        egui::Button::new("Redo  (Ctrl+Shift+Z)"),
+                    )
+                    .clicked()
+                {
+                    self.redo();
+                }
+            });
+            ui.menu_button("View", |ui| {
+                if ui.button("Reset camera").clicked() {
+                    self.scene.camera = Camera::framing(self.scene.shape.kind());
+                }
+            });
+        });
+    }
+
+    fn status_bar(&self, ui: &mut egui::Ui, frame: &eframe::Frame) {
+        ui.horizontal(|ui| {
+            match &self.render_state {
+                Some(state) => {
+                    let info = state.adapter.get_info();
+                    ui.label(format!("{} ({:?})", info.name, info.backend));
+                }
+                None => {
+                    ui.colored_label(ui.visuals().error_fg_color, "no wgpu backend: the viewport cannot draw");
+                }
+            }
+            ui.separator();
+            if let Some(cpu) = frame.info().cpu_usage {
+                ui.label(format!("frame {:.2} ms (CPU)", cpu * 1000.0));
+                ui.separator();
+            }
+            if let Some((vertices, triangles)) = self.with_viewport(ViewportResources::mesh_counts).flatten() {
+                ui.label(format!("{vertices} vertices, {triangles} triangles"));
+                ui.separator();
+            }
+            if let Some(stats) = self.render_stats() {
+                ui.label(format!("{} frames drawn, {} mesh builds", stats.frames, stats.mesh_builds));
+            }
+            if let Some(error) = self.with_viewport(|v| v.error().map(str::to_owned)).flatten() {
+                ui.separator();
+                ui.colored_label(ui.visuals().error_fg_color, error);
+            }
+        });
+    }
+}
+
+impl eframe::App for EditorApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        self.shortcuts(&ctx);
+        egui::Panel::top("menu").show(ui, |ui| self.menu(ui));
+        egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui, frame));
+        self.refresh_thumbnail(&ctx);
+        let thumbnail = self.mask_thumbnail.as_ref().map(|(_, t)| t.clone());
+        egui::Panel::left("controls").resizable(true).default_size(340.0).show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                panels::show(ui, &mut self.scene, &panels::PanelInfo { mask_thumbnail: thumbnail.as_ref() });
+            });
+        });
+        egui::CentralPanel::no_frame().show(ui, |ui| {
+            viewport::show(ui, &mut self.scene, &self.mask);
+        });
+        self.undoer.feed_state(ctx.input(|i| i.time), &undo_state(&self.scene));
+    }
+}
+
+/// Opens the editor window on the default scene.
+pub fn run() -> eframe::Result {
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default().with_inner_size([1280.0, 800.0]).with_title("phongmix"),
+        renderer: eframe::Renderer::Wgpu,
+        ..Default::default()
+    };
+    eframe::run_native("phongmix", options, Box::new(|cc| Ok(Box::new(EditorApp::new(cc)))))
+}

@@ -1,0 +1,146 @@
+//! The 3D viewport: an egui_wgpu paint callback that draws the scene with
+//! the shared `Renderer` into its own color + depth target in `prepare`, then
+//! copies it into egui's pass in `paint`. Also the orbit-camera input.
+
+use std::sync::Arc;
+
+use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor};
+use eframe::{egui, wgpu};
+
+use super::composite::Composite;
+use crate::gpu::{COLOR_FORMAT, RenderStats, RenderTarget, Renderer};
+use crate::mask::BlendMask;
+use crate::scene::{Camera, Scene, camera::MAX_PITCH_DEG};
+
+/// What was last drawn into the target, to skip frames nothing changed.
+#[derive(Clone, PartialEq)]
+struct Drawn {
+    scene: Scene,
+    mask_revision: u64,
+    size: (u32, u32),
+}
+
+/// GPU state of the viewport, kept in egui_wgpu's callback resources.
+pub struct ViewportResources {
+    renderer: Renderer,
+    target: Option<RenderTarget>,
+    composite: Composite,
+    drawn: Option<Drawn>,
+    error: Option<String>,
+}
+
+impl ViewportResources {
+    /// Creates the resources and registers them with egui's renderer.
+    pub fn install(render_state: &egui_wgpu::RenderState) {
+        let resources = Self {
+            renderer: Renderer::new(&render_state.device, &render_state.queue),
+            target: None,
+            composite: Composite::new(&render_state.device, render_state.target_format),
+            drawn: None,
+            error: None,
+        };
+        render_state.renderer.write().callback_resources.insert(resources);
+    }
+
+    /// The renderer's work counters.
+    pub fn stats(&self) -> RenderStats {
+        self.renderer.stats()
+    }
+
+    /// Vertex and triangle counts of the mesh on the GPU.
+    pub fn mesh_counts(&self) -> Option<(usize, usize)> {
+        self.renderer.mesh_counts()
+    }
+
+    /// The last GPU error (e.g. a mesh beyond the device's limits), if any.
+    pub fn error(&self) -> Option<&str> {
+        self.error.as_deref()
+    }
+
+    fn draw(&mut self, device: &wgpu::Device, encoder: &mut wgpu::CommandEncoder, frame: &ViewportCallback) {
+        let drawn = Drawn { scene: frame.scene.clone(), mask_revision: frame.mask.revision(), size: frame.size };
+        if self.drawn.as_ref() == Some(&drawn) {
+            return;
+        }
+        let samples = frame.scene.quality.msaa;
+        if !self.target.as_ref().is_some_and(|t| t.matches(frame.size, COLOR_FORMAT, samples)) {
+            let target = RenderTarget::new(device, frame.size, COLOR_FORMAT, samples);
+            self.composite.set_source(device, &target.color_view);
+            self.target = Some(target);
+        }
+        let Some(target) = &self.target else { return };
+        match self.renderer.prepare(&frame.scene, &frame.mask, target.aspect()) {
+            Ok(()) => {
+                self.renderer.encode(encoder, target, &frame.scene);
+                self.error = None;
+                self.drawn = Some(drawn);
+            }
+            Err(e) => self.error = Some(e.to_string()),
+        }
+    }
+}
+
+/// One frame's request: the scene to show, its mask and the size in pixels.
+pub struct ViewportCallback {
+    scene: Scene,
+    mask: Arc<BlendMask>,
+    size: (u32, u32),
+}
+
+impl CallbackTrait for ViewportCallback {
+    fn prepare(
+        &self,
+        device: &wgpu::Device,
+        _queue: &wgpu::Queue,
+        _screen: &ScreenDescriptor,
+        encoder: &mut wgpu::CommandEncoder,
+        resources: &mut CallbackResources,
+    ) -> Vec<wgpu::CommandBuffer> {
+        if let Some(viewport) = resources.get_mut::<ViewportResources>() {
+            viewport.draw(device, encoder, self);
+        }
+        Vec::new()
+    }
+
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        pass: &mut wgpu::RenderPass<'static>,
+        resources: &CallbackResources,
+    ) {
+        if let Some(viewport) = resources.get::<ViewportResources>() {
+            viewport.composite.draw(pass);
+        }
+    }
+}
+
+/// Degrees of orbit per point dragged.
+const ORBIT_DEG_PER_POINT: f32 = 0.4;
+
+/// Shows the scene in the remaining space; drag orbits, scroll zooms,
+/// double-click resets the camera. Returns whether the camera changed.
+pub fn show(ui: &mut egui::Ui, scene: &mut Scene, mask: &Arc<BlendMask>) -> bool {
+    let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
+    let response = response.accessible_name("3D viewport");
+    let before = scene.camera;
+    let camera = &mut scene.camera;
+    if response.dragged() {
+        let delta = response.drag_delta();
+        camera.yaw_deg -= delta.x * ORBIT_DEG_PER_POINT;
+        camera.pitch_deg = (camera.pitch_deg + delta.y * ORBIT_DEG_PER_POINT).clamp(-MAX_PITCH_DEG, MAX_PITCH_DEG);
+    }
+    if response.hovered() {
+        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+        if scroll != 0.0 {
+            camera.distance = (camera.distance * (-scroll * 0.002).exp()).clamp(1e-3, 1e5);
+        }
+    }
+    if response.double_clicked() {
+        *camera = Camera::framing(scene.shape.kind());
+    }
+    let ppp = ui.ctx().pixels_per_point();
+    let size = ((rect.width() * ppp).round().max(1.0) as u32, (rect.height() * ppp).round().max(1.0) as u32);
+    let callback = ViewportCallback { scene: scene.clone(), mask: Arc::clone(mask), size };
+    ui.painter().add(egui_wgpu::Callback::new_paint_callback(rect, callback));
+    scene.camera != before
+}
