@@ -1,0 +1,135 @@
+//! The editor driven through AccessKit with egui_kittest, rendered with wgpu
+//! on lavapipe: what the user sees, and that idle frames do no work.
+
+use eframe::egui;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use image::RgbaImage;
+use phongmix::scene::ShapeKind;
+use phongmix::ui::EditorApp;
+
+fn editor() -> Harness<'static, EditorApp> {
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1100.0, 720.0))
+        .with_step_dt(0.05)
+        .with_render_every_step(true)
+        .wgpu()
+        .build_eframe(|cc| EditorApp::new(cc));
+    harness.run();
+    harness
+}
+
+/// The viewport's pixels from a full render of the window.
+fn viewport_pixels(harness: &mut Harness<'static, EditorApp>) -> RgbaImage {
+    let rect = harness.get_by_label("3D viewport").rect();
+    let image = harness.render().unwrap_or_else(|e| panic!("render: {e}"));
+    let ppp = harness.ctx.pixels_per_point();
+    let (x, y) = ((rect.min.x * ppp) as u32, (rect.min.y * ppp) as u32);
+    let (w, h) = ((rect.width() * ppp) as u32, (rect.height() * ppp) as u32);
+    image::imageops::crop_imm(&image, x, y, w, h).to_image()
+}
+
+/// Mean of each RGB channel over an image.
+fn channel_means(image: &RgbaImage) -> [f64; 3] {
+    let mut sum = [0.0; 3];
+    for p in image.pixels() {
+        for c in 0..3 {
+            sum[c] += f64::from(p.0[c]);
+        }
+    }
+    sum.map(|s| s / f64::from(image.width() * image.height()))
+}
+
+fn count(image: &RgbaImage, pred: impl Fn([u8; 3]) -> bool) -> usize {
+    image.pixels().filter(|p| pred([p.0[0], p.0[1], p.0[2]])).count()
+}
+
+#[test]
+fn default_editor_shows_the_shaded_two_material_tube() {
+    let mut harness = editor();
+    let viewport = viewport_pixels(&mut harness);
+    let blue = count(&viewport, |[r, g, b]| b > 150 && r < 80 && g < 90);
+    let red = count(&viewport, |[r, g, b]| r > 150 && g < 80 && b < 80);
+    let total = (viewport.width() * viewport.height()) as usize;
+    assert!(blue > total / 20, "glossy blue material 0 visible ({blue} px)");
+    assert!(red > total / 100, "dull red material 1 visible ({red} px)");
+    assert!(blue > red, "the figure covers less than the background");
+    harness.snapshot("editor_default");
+}
+
+#[test]
+fn material_edit_through_accesskit_changes_the_viewport_towards_red() {
+    let mut harness = editor();
+    let before = channel_means(&viewport_pixels(&mut harness));
+    harness.get_by_label("Material 1 diffuse red").set_value_accesskit(1.0);
+    harness.get_by_label("Material 1 ambient red").set_value_accesskit(1.0);
+    harness.run();
+    let material = harness.state().scene().materials[1];
+    assert_eq!((material.diffuse.x, material.ambient.x), (1.0, 1.0));
+    let after = channel_means(&viewport_pixels(&mut harness));
+    assert!(after[0] > before[0] + 1.0, "more red: {before:?} → {after:?}");
+    for c in [1, 2] {
+        assert!((after[c] - before[c]).abs() < 0.5, "green and blue unchanged: {before:?} → {after:?}");
+    }
+}
+
+#[test]
+fn switching_shape_renders_sphere_and_plane() {
+    let mut harness = editor();
+    let tube = viewport_pixels(&mut harness);
+    for (label, kind) in [("Sphere", ShapeKind::Sphere), ("Plane", ShapeKind::Plane)] {
+        harness.get_by_label(label).click_accesskit();
+        harness.run();
+        assert_eq!(harness.state().scene().shape.kind(), kind);
+        let image = viewport_pixels(&mut harness);
+        let center = image.get_pixel(image.width() / 2, image.height() / 2).0;
+        assert!(center[2] > 100 || center[0] > 100, "{label}: the surface covers the viewport center ({center:?})");
+        assert_ne!(image, tube, "{label} looks different from the tube");
+    }
+}
+
+#[test]
+fn undo_restores_the_previous_image_and_redo_reapplies() {
+    let mut harness = editor();
+    let original = viewport_pixels(&mut harness);
+    harness.get_by_label("Material 0 diffuse green").set_value_accesskit(1.0);
+    harness.run();
+    let edited = viewport_pixels(&mut harness);
+    assert_ne!(edited, original);
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert_eq!(harness.state().scene().materials[0].diffuse.y, 0.2);
+    assert_eq!(viewport_pixels(&mut harness), original, "undo restores the image");
+    harness.key_press_modifiers(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z);
+    harness.run();
+    assert_eq!(harness.state().scene().materials[0].diffuse.y, 1.0, "redo");
+}
+
+#[test]
+fn idle_frames_do_no_renderer_work() {
+    let mut harness = editor();
+    let settled = harness.state().render_stats().expect("wgpu viewport");
+    assert!(settled.frames >= 1);
+    assert!(!harness.ctx.has_requested_repaint(), "no continuous repaint when idle");
+    for _ in 0..10 {
+        harness.step();
+    }
+    let idle = harness.state().render_stats().expect("wgpu viewport");
+    assert_eq!(idle, settled, "egui frames without a change draw nothing and upload nothing");
+}
+
+#[test]
+fn material_edit_keeps_the_mesh_and_resolution_edit_rebuilds_it() {
+    let mut harness = editor();
+    let start = harness.state().render_stats().expect("wgpu viewport");
+    harness.get_by_label("Material 1 specular red").set_value_accesskit(0.7);
+    harness.run();
+    let after_material = harness.state().render_stats().expect("wgpu viewport");
+    assert_eq!(after_material.mesh_builds, start.mesh_builds, "material edit: no mesh build");
+    assert_eq!(after_material.pipeline_compiles, start.pipeline_compiles, "material edit: no pipeline compile");
+    assert!(after_material.uniform_writes > start.uniform_writes, "material edit: uniforms written");
+    harness.get_by_label("Segments along").set_value_accesskit(300.0);
+    harness.run();
+    let after_resolution = harness.state().render_stats().expect("wgpu viewport");
+    assert_eq!(after_resolution.mesh_builds, start.mesh_builds + 1, "resolution edit: one mesh build");
+}
