@@ -33,8 +33,8 @@ fn viewport_pixels(harness: &mut Harness<'static, EditorApp>) -> RgbaImage {
 fn channel_means(image: &RgbaImage) -> [f64; 3] {
     let mut sum = [0.0; 3];
     for p in image.pixels() {
-        for c in 0..3 {
-            sum[c] += f64::from(p.0[c]);
+        for (total, value) in sum.iter_mut().zip(p.0) {
+            *total += f64::from(value);
         }
     }
     sum.map(|s| s / f64::from(image.width() * image.height()))
