@@ -17,6 +17,10 @@ use crate::gpu::RenderStats;
 use crate::mask::BlendMask;
 use crate::scene::{Camera, Scene};
 
+/// Environment variable naming a file that receives each frame's CPU time
+/// in ms, one per line (for the README's measurements).
+pub const FRAME_LOG_VAR: &str = "PHONGMIX_FRAME_LOG";
+
 /// The editor application.
 pub struct EditorApp {
     scene: Scene,
@@ -24,6 +28,7 @@ pub struct EditorApp {
     undoer: Undoer<Scene>,
     render_state: Option<egui_wgpu::RenderState>,
     mask_thumbnail: Option<(u64, egui::TextureHandle)>,
+    frame_log: Option<std::fs::File>,
 }
 
 /// The part of the scene undo tracks: everything but the camera (orbiting
@@ -50,6 +55,7 @@ impl EditorApp {
             undoer: Undoer::with_settings(settings),
             render_state: cc.wgpu_render_state.clone(),
             mask_thumbnail: None,
+            frame_log: std::env::var_os(FRAME_LOG_VAR).and_then(|p| std::fs::File::create(p).ok()),
         }
     }
 
@@ -172,6 +178,10 @@ impl EditorApp {
 impl eframe::App for EditorApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
+        if let (Some(log), Some(cpu)) = (&mut self.frame_log, frame.info().cpu_usage) {
+            use std::io::Write;
+            let _ = writeln!(log, "{:.3}", cpu * 1000.0);
+        }
         self.shortcuts(&ctx);
         egui::Panel::top("menu").show(ui, |ui| self.menu(ui));
         egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui, frame));

@@ -1,0 +1,42 @@
+//! GPU-side costs on the current adapter (lavapipe in CI-like machines):
+//! a mesh rebuild + upload as when dragging the resolution slider, and one
+//! default-scene frame at the editor's size.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use phongmix::gpu::{COLOR_FORMAT, OffscreenRenderer};
+use phongmix::mask::BlendMask;
+use phongmix::scene::{Scene, Shape, Tube};
+
+fn gpu(c: &mut Criterion) {
+    let Ok(mut offscreen) = OffscreenRenderer::new() else {
+        eprintln!("no GPU adapter: skipping GPU benchmarks");
+        return;
+    };
+    let mask = BlendMask::default();
+    let mut scene = Scene::default();
+    let mut group = c.benchmark_group("gpu");
+    group.sample_size(20);
+    let mut flip = false;
+    group.bench_function("tube 4096x64 rebuild + upload", |b| {
+        b.iter(|| {
+            flip = !flip;
+            let n = if flip { 4096 } else { 4095 };
+            scene.shape = Shape::Tube(Tube { segments_along: n, segments_around: 64, ..Tube::default() });
+            offscreen.renderer.prepare(&scene, &mask, 1.6).expect("prepare");
+        })
+    });
+    let scene = Scene::default();
+    group.bench_function("default frame 1280x800 draw + wait", |b| {
+        let mut yaw = 0.0;
+        b.iter(|| {
+            yaw += 1.0;
+            let mut s = scene.clone();
+            s.camera.yaw_deg = yaw;
+            offscreen.draw(&s, &mask, (1280, 800), COLOR_FORMAT).map(|_| ()).expect("draw");
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, gpu);
+criterion_main!(benches);
