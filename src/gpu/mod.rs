@@ -2,6 +2,7 @@
 //! serves the editor, the CLI and the tests, and its read-back.
 
 mod context;
+pub mod layout;
 mod mask_texture;
 mod offscreen;
 mod pipelines;

@@ -11,7 +11,7 @@ use super::mask_texture::{MaskTexture, mask_sampler};
 use super::pipelines::{PipelineKey, create_pipeline};
 use super::target::RenderTarget;
 use super::uniforms::FrameUniforms;
-use super::{GpuError, PHONG_WGSL};
+use super::{GpuError, PHONG_WGSL, layout};
 use crate::geometry::{self, Mesh};
 use crate::mask::BlendMask;
 use crate::scene::{BACKGROUND, MaskFilter, Scene, Shape};
@@ -87,22 +87,8 @@ impl Renderer {
                     },
                     count: None,
                 },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 2,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
+                layout::fragment_texture(1),
+                layout::fragment_sampler(2),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -139,6 +125,9 @@ impl Renderer {
     /// mask only if its revision changed, writes uniforms only if they differ.
     pub fn prepare(&mut self, scene: &Scene, mask: &BlendMask, aspect: f64) -> Result<(), GpuError> {
         if self.mesh.as_ref().is_none_or(|m| m.shape != scene.shape) {
+            let (n, m) = scene.shape.resolution();
+            let vertices = (n as usize + 1) * (m as usize + 1);
+            self.check_mesh_size(vertices, n as usize * m as usize * 6)?;
             let start = Instant::now();
             let mesh = geometry::build(&scene.shape);
             self.last_mesh_build = start.elapsed();
@@ -157,11 +146,7 @@ impl Renderer {
 
     /// Uploads a mesh built elsewhere for `shape` (replaces the current one).
     pub fn upload_mesh(&mut self, shape: Shape, mesh: &Mesh) -> Result<(), GpuError> {
-        let limit = self.device.limits().max_buffer_size;
-        let bytes = (mesh.vertex_count() * 12).max(mesh.indices.len() * 4) as u64;
-        if bytes > limit || u32::try_from(mesh.vertex_count()).is_err() {
-            return Err(GpuError::MeshTooLarge { vertices: mesh.vertex_count(), bytes, limit });
-        }
+        self.check_mesh_size(mesh.vertex_count(), mesh.indices.len())?;
         let buffer = |label: &str, contents: &[u8], usage| {
             self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
         };
@@ -179,6 +164,17 @@ impl Renderer {
             vertex_count: mesh.vertex_count(),
         });
         self.stats.mesh_builds += 1;
+        Ok(())
+    }
+
+    /// Refuses meshes whose largest buffer exceeds the device's limit, before
+    /// anything is built or allocated.
+    fn check_mesh_size(&self, vertices: usize, indices: usize) -> Result<(), GpuError> {
+        let limit = self.device.limits().max_buffer_size;
+        let bytes = (vertices as u64 * 12).max(indices as u64 * 4);
+        if bytes > limit || u32::try_from(vertices).is_err() {
+            return Err(GpuError::MeshTooLarge { vertices, bytes, limit });
+        }
         Ok(())
     }
 
