@@ -133,3 +133,26 @@ fn material_edit_keeps_the_mesh_and_resolution_edit_rebuilds_it() {
     let after_resolution = harness.state().render_stats().expect("wgpu viewport");
     assert_eq!(after_resolution.mesh_builds, start.mesh_builds + 1, "resolution edit: one mesh build");
 }
+
+#[test]
+fn dragging_the_viewport_orbits_and_does_not_enter_undo() {
+    let mut harness = editor();
+    let before = viewport_pixels(&mut harness);
+    let yaw = harness.state().scene().camera.yaw_deg;
+    let center = harness.get_by_label("3D viewport").rect().center();
+    harness.hover_at(center);
+    harness.drag_at(center);
+    harness.step();
+    for k in 1..=10 {
+        harness.hover_at(center + egui::vec2(8.0 * k as f32, 0.0));
+        harness.step();
+    }
+    harness.drop_at(center + egui::vec2(80.0, 0.0));
+    harness.run();
+    let camera = harness.state().scene().camera;
+    assert!(camera.yaw_deg < yaw - 10.0, "dragging right orbits: yaw {yaw} → {}", camera.yaw_deg);
+    assert_ne!(viewport_pixels(&mut harness), before, "the view changed");
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert_eq!(harness.state().scene().camera, camera, "undo does not move the camera back");
+}
