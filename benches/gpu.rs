@@ -23,6 +23,8 @@ fn gpu(c: &mut Criterion) {
             let n = if flip { 4096 } else { 4095 };
             scene.shape = Shape::Tube(Tube { segments_along: n, segments_around: 64, ..Tube::default() });
             offscreen.renderer.prepare(&scene, &mask, 1.6).expect("prepare");
+            // Let the device finish the upload and free the replaced buffers, as a frame would.
+            let _ = offscreen.context.device.poll(eframe::wgpu::PollType::wait_indefinitely());
         })
     });
     let scene = Scene::default();

@@ -113,15 +113,16 @@ fn render(args: &RenderArgs) -> Result<()> {
         None => BlendMask::default(),
     };
     let (w, h) = args.size;
-    let image = if args.reference {
+    let (image, renderer) = if args.reference {
         let options = ReferenceOptions { supersample: args.supersample, raster_grid: None };
-        render_reference(&scene, &mask, w, h, options).to_rgba8()
+        let spp = args.supersample * args.supersample;
+        (render_reference(&scene, &mask, w, h, options).to_rgba8(), format!("f64 reference, {spp} samples/pixel"))
     } else {
         let mut offscreen = OffscreenRenderer::new()?;
-        offscreen.render_rgba8(&scene, &mask, (w, h))?
+        (offscreen.render_rgba8(&scene, &mask, (w, h))?, offscreen.context.adapter_summary())
     };
     save_png(&image, &args.out)?;
-    println!("wrote {} ({w}×{h})", args.out.display());
+    println!("wrote {} ({w}×{h}, {renderer})", args.out.display());
     Ok(())
 }
 

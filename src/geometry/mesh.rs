@@ -43,7 +43,7 @@ impl Mesh {
             mesh.indices = std::thread::scope(|scope| {
                 let indices = scope.spawn(|| grid_indices(n, m));
                 fill(&mut mesh);
-                indices.join().unwrap_or_else(|_| grid_indices(n, m))
+                indices.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))
             });
         }
         debug_assert_eq!(mesh.vertex_count(), vertices);

@@ -280,14 +280,4 @@ impl Renderer {
     pub fn last_mesh_build(&self) -> Duration {
         self.last_mesh_build
     }
-
-    /// The device this renderer draws with.
-    pub fn device(&self) -> &wgpu::Device {
-        &self.device
-    }
-
-    /// The queue this renderer submits to.
-    pub fn queue(&self) -> &wgpu::Queue {
-        &self.queue
-    }
 }

@@ -80,12 +80,6 @@ impl BlendMask {
         self.revision = next_revision();
         &mut self.values
     }
-
-    /// The single value of a constant mask, if it is one.
-    pub fn constant_value(&self) -> Option<f32> {
-        let first = self.values[0];
-        self.values.iter().all(|v| *v == first).then_some(first)
-    }
 }
 
 impl Default for BlendMask {

@@ -87,6 +87,15 @@ impl ShapeKind {
     /// All kinds, in menu order.
     pub const ALL: [ShapeKind; 3] = [ShapeKind::Tube, ShapeKind::Sphere, ShapeKind::Plane];
 
+    /// Capitalized name, for menus and panels.
+    pub fn label(self) -> &'static str {
+        match self {
+            ShapeKind::Tube => "Tube",
+            ShapeKind::Sphere => "Sphere",
+            ShapeKind::Plane => "Plane",
+        }
+    }
+
     /// Lower-case name, as used on the command line.
     pub fn name(self) -> &'static str {
         match self {

@@ -6,7 +6,7 @@ mod panels;
 mod viewport;
 mod widgets;
 
-pub use viewport::ViewportResources;
+pub use viewport::{ViewportResources, ViewportStatus};
 
 use std::sync::Arc;
 
@@ -160,14 +160,16 @@ impl EditorApp {
                 ui.label(format!("frame {:.2} ms (CPU)", cpu * 1000.0));
                 ui.separator();
             }
-            if let Some((vertices, triangles)) = self.with_viewport(ViewportResources::mesh_counts).flatten() {
-                ui.label(format!("{vertices} vertices, {triangles} triangles"));
+            let Some(status) = self.with_viewport(ViewportResources::status) else { return };
+            if let Some((vertices, triangles)) = status.mesh_counts {
+                let build_ms = status.last_mesh_build.as_secs_f64() * 1000.0;
+                ui.label(format!("{vertices} vertices, {triangles} triangles"))
+                    .on_hover_text(format!("mesh built in {build_ms:.1} ms on the CPU"));
                 ui.separator();
             }
-            if let Some(stats) = self.render_stats() {
-                ui.label(format!("{} frames drawn, {} mesh builds", stats.frames, stats.mesh_builds));
-            }
-            if let Some(error) = self.with_viewport(|v| v.error().map(str::to_owned)).flatten() {
+            let stats = status.stats;
+            ui.label(format!("{} frames drawn, {} mesh builds", stats.frames, stats.mesh_builds));
+            if let Some(error) = status.error {
                 ui.separator();
                 ui.colored_label(ui.visuals().error_fg_color, error);
             }

@@ -20,6 +20,18 @@ struct Drawn {
     size: (u32, u32),
 }
 
+/// A snapshot of the viewport renderer for the status bar.
+pub struct ViewportStatus {
+    /// Work counters.
+    pub stats: RenderStats,
+    /// Vertex and triangle counts of the mesh on the GPU.
+    pub mesh_counts: Option<(usize, usize)>,
+    /// CPU time of the last mesh build.
+    pub last_mesh_build: std::time::Duration,
+    /// The last GPU error (e.g. a mesh beyond the device's limits), if any.
+    pub error: Option<String>,
+}
+
 /// GPU state of the viewport, kept in egui_wgpu's callback resources.
 pub struct ViewportResources {
     renderer: Renderer,
@@ -47,14 +59,14 @@ impl ViewportResources {
         self.renderer.stats()
     }
 
-    /// Vertex and triangle counts of the mesh on the GPU.
-    pub fn mesh_counts(&self) -> Option<(usize, usize)> {
-        self.renderer.mesh_counts()
-    }
-
-    /// The last GPU error (e.g. a mesh beyond the device's limits), if any.
-    pub fn error(&self) -> Option<&str> {
-        self.error.as_deref()
+    /// What the status bar shows about the viewport's renderer.
+    pub fn status(&self) -> ViewportStatus {
+        ViewportStatus {
+            stats: self.renderer.stats(),
+            mesh_counts: self.renderer.mesh_counts(),
+            last_mesh_build: self.renderer.last_mesh_build(),
+            error: self.error.clone(),
+        }
     }
 
     fn draw(&mut self, device: &wgpu::Device, encoder: &mut wgpu::CommandEncoder, frame: &ViewportCallback) {

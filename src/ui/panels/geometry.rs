@@ -12,12 +12,7 @@ const MAX_PANEL_SEGMENTS: u32 = 8192;
 pub fn show(ui: &mut egui::Ui, shape: &mut Shape) {
     ui.horizontal(|ui| {
         for kind in ShapeKind::ALL {
-            let label = match kind {
-                ShapeKind::Tube => "Tube",
-                ShapeKind::Sphere => "Sphere",
-                ShapeKind::Plane => "Plane",
-            };
-            if ui.radio(shape.kind() == kind, label).clicked() && shape.kind() != kind {
+            if ui.radio(shape.kind() == kind, kind.label()).clicked() && shape.kind() != kind {
                 *shape = Shape::default_of(kind);
             }
         }
