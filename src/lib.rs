@@ -1,3 +1,4 @@
+#![warn(missing_docs)]
 //! phongmix: a live editor for spatially varying two-material Phong shading.
 //!
 //! Layers (see DESIGN.md): [`scene`], [`geometry`], [`shading`] and [`mask`]
@@ -9,6 +10,7 @@ pub mod atomic_file;
 pub mod geometry;
 pub mod gpu;
 pub mod mask;
+pub mod preset;
 pub mod scene;
 pub mod shading;
 pub mod ui;

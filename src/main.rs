@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 use phongmix::gpu::OffscreenRenderer;
 use phongmix::mask::{BlendMask, figure_mask};
+use phongmix::preset;
 use phongmix::scene::{Scene, ShadingMode, ShapeKind};
 use phongmix::shading::{ReferenceOptions, render_reference};
 
@@ -20,7 +21,10 @@ const MAX_SIDE: u32 = 16384;
     version,
     about = "Two-material Phong shading on a toroidal-spiral tube, a sphere or a plane"
 )]
+#[command(args_conflicts_with_subcommands = true)]
 struct Cli {
+    /// A preset (.ron) to open in the editor.
+    preset: Option<PathBuf>,
     #[command(subcommand)]
     command: Option<Command>,
 }
@@ -29,6 +33,12 @@ struct Cli {
 enum Command {
     /// Render the default scene headless to a PNG (without a subcommand, the editor opens).
     Render(RenderArgs),
+    /// Validate presets: print each problem as FILE:LINE:COLUMN: field `F`: problem; exit 1 if any.
+    Check {
+        /// Preset files (.ron).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
     /// Write the built-in figure blend mask as a PNG.
     Mask {
         /// Output file.
@@ -59,7 +69,10 @@ enum ModeArg {
 
 #[derive(clap::Args)]
 struct RenderArgs {
-    /// Which surface to render.
+    /// Render this preset (its scene and mask) instead of a default scene.
+    #[arg(long, conflicts_with_all = ["shape", "mask"])]
+    preset: Option<PathBuf>,
+    /// Which surface to render (default scene of that shape).
     #[arg(long, value_enum, default_value = "tube")]
     shape: ShapeArg,
     /// Image size as WIDTHxHEIGHT.
@@ -68,9 +81,9 @@ struct RenderArgs {
     /// Output PNG.
     #[arg(long, default_value = "phongmix.png")]
     out: PathBuf,
-    /// Shading mode.
-    #[arg(long, value_enum, default_value = "phong")]
-    mode: ModeArg,
+    /// Shading mode (default: the preset's, else phong).
+    #[arg(long, value_enum)]
+    mode: Option<ModeArg>,
     /// Blend mask image (red channel = β); default: the built-in figure.
     #[arg(long)]
     mask: Option<PathBuf>,
@@ -91,27 +104,62 @@ fn parse_size(text: &str) -> Result<(u32, u32), String> {
     Ok((side(w)?, side(h)?))
 }
 
-fn scene_of(args: &RenderArgs) -> Scene {
-    let kind = match args.shape {
-        ShapeArg::Tube => ShapeKind::Tube,
-        ShapeArg::Sphere => ShapeKind::Sphere,
-        ShapeArg::Plane => ShapeKind::Plane,
+/// The scene and mask `render` draws: the preset's, or a default scene of the chosen shape.
+fn scene_of(args: &RenderArgs) -> Result<(Scene, BlendMask)> {
+    let (mut scene, mask) = match &args.preset {
+        Some(path) => {
+            let loaded = preset::load(path)?;
+            if let Some(problem) = &loaded.mask_problem {
+                eprintln!("phongmix: warning: {}:{problem}", path.display());
+            }
+            (loaded.scene, loaded.mask)
+        }
+        None => {
+            let kind = match args.shape {
+                ShapeArg::Tube => ShapeKind::Tube,
+                ShapeArg::Sphere => ShapeKind::Sphere,
+                ShapeArg::Plane => ShapeKind::Plane,
+            };
+            let mask = match &args.mask {
+                Some(path) => BlendMask::load(path)?,
+                None => BlendMask::default(),
+            };
+            (Scene::with_shape(kind), mask)
+        }
     };
-    let mut scene = Scene::with_shape(kind);
-    scene.shading = match args.mode {
-        ModeArg::Phong => ShadingMode::TwoMaterialPhong,
-        ModeArg::Modulated => ShadingMode::Modulated,
-        ModeArg::Mask => ShadingMode::BlendMask,
-    };
-    scene
+    if let Some(mode) = args.mode {
+        scene.shading = match mode {
+            ModeArg::Phong => ShadingMode::TwoMaterialPhong,
+            ModeArg::Modulated => ShadingMode::Modulated,
+            ModeArg::Mask => ShadingMode::BlendMask,
+        };
+    }
+    Ok((scene, mask))
+}
+
+/// `phongmix check`: true when every file is a valid preset.
+fn check(files: &[PathBuf]) -> bool {
+    let mut all_ok = true;
+    for path in files {
+        match preset::check(path) {
+            Ok(problems) if problems.is_empty() => println!("{}: ok", path.display()),
+            Ok(problems) => {
+                all_ok = false;
+                for problem in problems {
+                    println!("{}:{problem}", path.display());
+                }
+            }
+            Err(e) => {
+                all_ok = false;
+                println!("{e}");
+            }
+        }
+    }
+    all_ok
 }
 
 fn render(args: &RenderArgs) -> Result<()> {
-    let scene = scene_of(args);
-    let mask = match &args.mask {
-        Some(path) => BlendMask::load(path)?,
-        None => BlendMask::default(),
-    };
+    let (scene, mask) = scene_of(args)?;
     let (w, h) = args.size;
     let (image, renderer) = if args.reference {
         let options = ReferenceOptions { supersample: args.supersample, raster_grid: None };
@@ -132,21 +180,24 @@ fn save_png(image: &image::RgbaImage, path: &Path) -> Result<()> {
     phongmix::atomic_file::write(path, &bytes).with_context(|| format!("cannot write `{}`", path.display()))
 }
 
-fn run(cli: Cli) -> Result<()> {
+fn run(cli: Cli) -> Result<ExitCode> {
     match cli.command {
-        Some(Command::Render(args)) => render(&args),
+        Some(Command::Render(args)) => render(&args).map(|()| ExitCode::SUCCESS),
+        Some(Command::Check { files }) => Ok(if check(&files) { ExitCode::SUCCESS } else { ExitCode::FAILURE }),
         Some(Command::Mask { out, size }) => {
             figure_mask(size).save(&out)?;
             println!("wrote {}", out.display());
-            Ok(())
+            Ok(ExitCode::SUCCESS)
         }
-        None => phongmix::ui::run().map_err(|e| anyhow::anyhow!("the editor could not start: {e}")),
+        None => phongmix::ui::run(cli.preset)
+            .map(|()| ExitCode::SUCCESS)
+            .map_err(|e| anyhow::anyhow!("the editor could not start: {e}")),
     }
 }
 
 fn main() -> ExitCode {
     match run(Cli::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(code) => code,
         Err(e) => {
             eprintln!("phongmix: {e:#}");
             ExitCode::FAILURE

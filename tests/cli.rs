@@ -62,3 +62,45 @@ fn missing_mask_file_is_named_and_exits_1() {
     assert_eq!(result.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&result.stderr).contains("/nonexistent/m.png"));
 }
+
+fn library(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("presets").join(name)
+}
+
+#[test]
+fn render_draws_a_preset_like_the_library_renderer() {
+    let out = temp_png("preset");
+    let result = phongmix()
+        .args(["render", "--preset"])
+        .arg(library("glossy-sphere.ron"))
+        .args(["--size", "200x150", "--out"])
+        .arg(&out)
+        .output()
+        .expect("run phongmix");
+    assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
+    let golden = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/glossy-sphere.png");
+    let error = phongmix::accuracy::image_error(&image::open(&out).unwrap().to_rgba8(), &image::open(golden).unwrap().to_rgba8());
+    assert!(error.flip_mean < 0.01, "the CLI renders the preset as the golden image: {error:?}");
+    std::fs::remove_file(&out).ok();
+}
+
+#[test]
+fn check_accepts_the_library_and_reports_bad_files_with_line_column_and_field() {
+    let ok = phongmix().arg("check").args(phongmix::preset::list(&library(""))).output().expect("run phongmix");
+    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stdout));
+    let dir = std::env::temp_dir().join(format!("phongmix-check-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.ron");
+    let seed = std::fs::read_to_string(library("seed-tube.ron")).unwrap();
+    std::fs::write(&bad, seed.replace("shininess: 6.0", "shininess: -1.0").replace("radius: 0.12", "radius: 0.0"))
+        .unwrap();
+    let result = phongmix().arg("check").arg(library("seed-tube.ron")).arg(&bad).output().expect("run phongmix");
+    assert_eq!(result.status.code(), Some(1), "a bad file fails the check");
+    let stdout = String::from_utf8_lossy(&result.stdout);
+    let lines: Vec<&str> = stdout.lines().collect();
+    assert!(lines[0].ends_with("seed-tube.ron: ok"), "{stdout}");
+    let bad = bad.display().to_string();
+    assert!(lines.iter().any(|l| l.starts_with(&format!("{bad}:11:21: field `scene.shape.Tube.radius`"))), "{stdout}");
+    assert!(lines.iter().any(|l| l.starts_with(&format!("{bad}:24:24: field `scene.materials[1].shininess`"))), "{stdout}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,33 +1,13 @@
 //! The editor driven through AccessKit with egui_kittest, rendered with wgpu
 //! on lavapipe: what the user sees, and that idle frames do no work.
 
+mod common;
+
+use common::editor::{editor, viewport_pixels};
 use eframe::egui;
-use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use image::RgbaImage;
 use phongmix::scene::ShapeKind;
-use phongmix::ui::EditorApp;
-
-fn editor() -> Harness<'static, EditorApp> {
-    let mut harness = Harness::builder()
-        .with_size(egui::vec2(1100.0, 720.0))
-        .with_step_dt(0.05)
-        .with_render_every_step(true)
-        .wgpu()
-        .build_eframe(|cc| EditorApp::new(cc));
-    harness.run();
-    harness
-}
-
-/// The viewport's pixels from a full render of the window.
-fn viewport_pixels(harness: &mut Harness<'static, EditorApp>) -> RgbaImage {
-    let rect = harness.get_by_label("3D viewport").rect();
-    let image = harness.render().unwrap_or_else(|e| panic!("render: {e}"));
-    let ppp = harness.ctx.pixels_per_point();
-    let (x, y) = ((rect.min.x * ppp) as u32, (rect.min.y * ppp) as u32);
-    let (w, h) = ((rect.width() * ppp) as u32, (rect.height() * ppp) as u32);
-    image::imageops::crop_imm(&image, x, y, w, h).to_image()
-}
 
 /// Mean of each RGB channel over an image.
 fn channel_means(image: &RgbaImage) -> [f64; 3] {

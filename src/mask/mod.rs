@@ -3,10 +3,12 @@
 
 mod figure;
 mod io;
+mod patterns;
 mod sample;
 
 pub use figure::figure_mask;
 pub use io::{MAX_MASK_SIDE, MaskError};
+pub use patterns::MaskPattern;
 
 use std::sync::atomic::{AtomicU64, Ordering};
 

@@ -7,6 +7,7 @@ use super::ShapeKind;
 
 /// An orbit camera around `target`, with world +Z up.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Camera {
     /// The point the camera looks at and orbits around.
     pub target: Vec3,

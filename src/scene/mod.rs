@@ -19,6 +19,7 @@ pub const BACKGROUND: Vec3 = Vec3::new(0.055, 0.06, 0.07);
 
 /// One Phong material set, as in the seed's fragment shader uniforms.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Material {
     /// Reflectance of the ambient light (`materialAmbient`).
     pub ambient: Vec3,
@@ -64,6 +65,7 @@ pub enum LightSpace {
 
 /// The single point light of the seed.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Light {
     /// Light position (`light0Position`), in the frame given by `space`.
     pub position: Vec3,
@@ -83,6 +85,7 @@ impl Default for Light {
 ///
 /// Applied to the surface texcoords as `offset + R(rotation) · (scale ⊙ uv)`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct TextureTransform {
     /// Number of mask copies along s and t (the seed scales by 38 × 2).
     pub scale: Vec2,
@@ -130,6 +133,7 @@ pub enum MaskFilter {
 
 /// Quality choices that trade accuracy for time.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Quality {
     /// Mask filtering.
     pub mask_filter: MaskFilter,
@@ -145,6 +149,7 @@ impl Default for Quality {
 
 /// Everything that defines one rendered image, except the blend mask pixels.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Scene {
     /// The surface and its tessellation.
     pub shape: Shape,

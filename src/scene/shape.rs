@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 ///
 /// Center curve `C(t) = ((a + b cos qt) cos pt, (a + b cos qt) sin pt, b sin qt)`, t ∈ [0, 2π).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Tube {
     /// Turns around the Z axis.
     pub p: u32,
@@ -31,6 +32,7 @@ impl Default for Tube {
 
 /// A latitude/longitude sphere centred at the origin.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Sphere {
     /// Sphere radius.
     pub radius: f32,
@@ -48,6 +50,7 @@ impl Default for Sphere {
 
 /// A square in the z = 0 plane, centred at the origin, facing +Z.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Plane {
     /// Edge length.
     pub size: f32,

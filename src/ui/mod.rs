@@ -1,13 +1,19 @@
 //! The eframe editor: panels that edit the scene live around a wgpu viewport.
 //! The only egui code in phongmix.
 
+mod browser;
 mod composite;
+mod document;
+mod files;
 mod panels;
 mod viewport;
 mod widgets;
 
+pub use document::{Document, Session};
+pub use files::{Banner, DialogKind, Pending};
 pub use viewport::{ViewportResources, ViewportStatus};
 
+use std::path::PathBuf;
 use std::sync::Arc;
 
 use eframe::egui::util::undoer::{Settings as UndoSettings, Undoer};
@@ -16,6 +22,10 @@ use eframe::{egui, egui_wgpu};
 use crate::gpu::RenderStats;
 use crate::mask::BlendMask;
 use crate::scene::{Camera, Scene};
+use document::edit_state as undo_state;
+
+/// eframe storage key of the [`Session`].
+const SESSION_KEY: &str = "phongmix-session";
 
 /// Environment variable naming a file that receives each frame's CPU time
 /// in ms, one per line (for the README's measurements).
@@ -29,34 +39,92 @@ pub struct EditorApp {
     render_state: Option<egui_wgpu::RenderState>,
     mask_thumbnail: Option<(u64, egui::TextureHandle)>,
     frame_log: Option<std::fs::File>,
+    document: Document,
+    session: Session,
+    banner: Option<Banner>,
+    pending: Option<Pending>,
+    after_save: Option<Pending>,
+    dialog: Option<files::OpenDialog>,
+    allow_close: bool,
+    thumbnails: browser::Thumbnails,
+    title: String,
 }
 
-/// The part of the scene undo tracks: everything but the camera (orbiting
-/// is viewing, not editing).
-fn undo_state(scene: &Scene) -> Scene {
-    Scene { camera: Camera::default(), ..scene.clone() }
+/// Undo history settings: an edit is one step once values rest for 0.3 s.
+fn new_undoer() -> Undoer<Scene> {
+    Undoer::with_settings(UndoSettings { stable_time: 0.3, ..Default::default() })
 }
 
 impl EditorApp {
-    /// The editor on the default scene; registers the viewport's GPU resources.
-    pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
-        Self::with_scene(cc, Scene::default(), BlendMask::default())
+    /// The editor as the `phongmix` binary starts it: `preset` if given, else
+    /// the file open in the last session (restored from eframe storage), else the default scene.
+    pub fn new(cc: &eframe::CreationContext<'_>, preset: Option<PathBuf>) -> Self {
+        let session: Session = cc.storage.and_then(|s| eframe::get_value(s, SESSION_KEY)).unwrap_or_default();
+        let mut app = Self::with_scene(cc, Scene::default(), BlendMask::default());
+        app.session = session;
+        if let Some(path) = preset.or_else(|| app.session.document.clone()) {
+            app.open_path(&path);
+        }
+        app
     }
 
-    /// The editor on a given scene and mask.
+    /// The editor on a given untitled scene and mask, with a fresh session.
     pub fn with_scene(cc: &eframe::CreationContext<'_>, scene: Scene, mask: BlendMask) -> Self {
         if let Some(render_state) = &cc.wgpu_render_state {
             ViewportResources::install(render_state);
         }
-        let settings = UndoSettings { stable_time: 0.3, ..Default::default() };
         Self {
+            document: Document::clean(None, &scene, &mask),
             scene,
             mask: Arc::new(mask),
-            undoer: Undoer::with_settings(settings),
+            undoer: new_undoer(),
             render_state: cc.wgpu_render_state.clone(),
             mask_thumbnail: None,
             frame_log: std::env::var_os(FRAME_LOG_VAR).and_then(|p| std::fs::File::create(p).ok()),
+            session: Session::default(),
+            banner: None,
+            pending: None,
+            after_save: None,
+            dialog: None,
+            allow_close: false,
+            thumbnails: browser::Thumbnails::default(),
+            title: String::new(),
         }
+    }
+
+    /// The blend mask being edited.
+    pub fn mask(&self) -> &BlendMask {
+        &self.mask
+    }
+
+    /// The open document (file and saved state).
+    pub fn document(&self) -> &Document {
+        &self.document
+    }
+
+    /// What will be restored next start (recent files, open file, panels).
+    pub fn session(&self) -> &Session {
+        &self.session
+    }
+
+    /// The message shown across the viewport (errors and warnings), if any.
+    pub fn banner(&self) -> Option<&Banner> {
+        self.banner.as_ref()
+    }
+
+    /// The action waiting for the "unsaved changes" answer, if any.
+    pub fn pending(&self) -> Option<&Pending> {
+        self.pending.as_ref()
+    }
+
+    /// True while a preset browser thumbnail is still being rendered.
+    pub fn thumbnails_pending(&self) -> bool {
+        self.thumbnails.pending()
+    }
+
+    /// The window title as last sent (file name, `*` when dirty).
+    pub fn title(&self) -> &str {
+        &self.title
     }
 
     /// The scene being edited.
@@ -119,6 +187,7 @@ impl EditorApp {
 
     fn menu(&mut self, ui: &mut egui::Ui) {
         egui::MenuBar::new().ui(ui, |ui| {
+            self.file_menu(ui);
             ui.menu_button("Edit", |ui| {
                 if ui
                     .add_enabled(self.undoer.has_undo(&undo_state(&self.scene)), egui::Button::new("Undo  (Ctrl+Z)"))
@@ -140,6 +209,7 @@ impl EditorApp {
                 if ui.button("Reset camera").clicked() {
                     self.scene.camera = Camera::framing(self.scene.shape.kind());
                 }
+                ui.checkbox(&mut self.session.show_browser, "Preset browser");
             });
         });
     }
@@ -185,8 +255,23 @@ impl eframe::App for EditorApp {
             let _ = writeln!(log, "{:.3}", cpu * 1000.0);
         }
         self.shortcuts(&ctx);
+        self.file_shortcuts(&ctx);
+        self.poll_dialog(&ctx);
+        self.handle_drops(&ctx);
+        self.guard_close(&ctx);
         egui::Panel::top("menu").show(ui, |ui| self.menu(ui));
         egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui, frame));
+        if self.session.show_browser {
+            let recent = self.session.recent.clone();
+            let picked = egui::Panel::right("presets")
+                .resizable(true)
+                .default_size(200.0)
+                .show(ui, |ui| self.thumbnails.show(ui, &recent))
+                .inner;
+            if let Some(path) = picked {
+                self.request(&ctx, Pending::Open(path));
+            }
+        }
         self.refresh_thumbnail(&ctx);
         let thumbnail = self.mask_thumbnail.as_ref().map(|(_, t)| t.clone());
         egui::Panel::left("controls").resizable(true).default_size(340.0).show(ui, |ui| {
@@ -195,18 +280,51 @@ impl eframe::App for EditorApp {
             });
         });
         egui::CentralPanel::no_frame().show(ui, |ui| {
+            self.show_banner(ui);
             viewport::show(ui, &mut self.scene, &self.mask);
         });
+        self.confirm_modal(&ctx);
         self.undoer.feed_state(ctx.input(|i| i.time), &undo_state(&self.scene));
+        self.update_title(&ctx);
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        self.session.document = self.document.path().map(ToOwned::to_owned);
+        eframe::set_value(storage, SESSION_KEY, &self.session);
     }
 }
 
-/// Opens the editor window on the default scene.
-pub fn run() -> eframe::Result {
+impl EditorApp {
+    fn update_title(&mut self, ctx: &egui::Context) {
+        let title = self.document.title(self.is_dirty());
+        if title != self.title {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
+            self.title = title;
+        }
+    }
+
+    fn show_banner(&mut self, ui: &mut egui::Ui) {
+        let Some(banner) = &self.banner else { return };
+        let color = if banner.is_error { ui.visuals().error_fg_color } else { ui.visuals().warn_fg_color };
+        let mut close = false;
+        egui::Frame::new().fill(ui.visuals().extreme_bg_color).inner_margin(6.0).show(ui, |ui| {
+            ui.horizontal(|ui| {
+                close = ui.button("Dismiss").clicked();
+                ui.add(egui::Label::new(egui::RichText::new(&banner.message).color(color)).wrap());
+            });
+        });
+        if close {
+            self.banner = None;
+        }
+    }
+}
+
+/// Opens the editor window on `preset` (or the last session's file).
+pub fn run(preset: Option<PathBuf>) -> eframe::Result {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default().with_inner_size([1280.0, 800.0]).with_title("phongmix"),
         renderer: eframe::Renderer::Wgpu,
         ..Default::default()
     };
-    eframe::run_native("phongmix", options, Box::new(|cc| Ok(Box::new(EditorApp::new(cc)))))
+    eframe::run_native("phongmix", options, Box::new(|cc| Ok(Box::new(EditorApp::new(cc, preset)))))
 }

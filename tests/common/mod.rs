@@ -1,6 +1,8 @@
 //! Shared helpers of the GPU tests.
 #![allow(dead_code)]
 
+pub mod editor;
+
 use std::path::PathBuf;
 
 use phongmix::gpu::OffscreenRenderer;

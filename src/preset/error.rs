@@ -1,0 +1,97 @@
+//! Why a preset could not be read or written; every message names the file,
+//! and where it can, the line:column and the field.
+
+use std::fmt;
+use std::path::PathBuf;
+
+use thiserror::Error;
+
+use super::locate::TextPosition;
+use crate::mask::MaskError;
+
+/// One problem in a preset file, at a field.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LocatedProblem {
+    /// Path of the field from the file's top level, e.g. `scene.materials[1].shininess`.
+    pub field: String,
+    /// Where the field's value is written, when the file spells it out.
+    pub position: Option<TextPosition>,
+    /// What is wrong.
+    pub problem: String,
+}
+
+impl fmt::Display for LocatedProblem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.position {
+            Some(p) => write!(f, "{}:{}: field `{}`: {}", p.line, p.col, self.field, self.problem),
+            None => write!(f, "field `{}`: {}", self.field, self.problem),
+        }
+    }
+}
+
+fn lines(path: &std::path::Path, problems: &[LocatedProblem]) -> String {
+    let all: Vec<String> = problems.iter().map(|p| format!("{}:{p}", path.display())).collect();
+    all.join("\n")
+}
+
+/// Why loading or saving a preset failed. The editor keeps its scene on any of these.
+#[derive(Debug, Error)]
+pub enum PresetError {
+    /// The file could not be opened or read.
+    #[error("preset `{}`: cannot read: {source}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The text is not a preset: a RON syntax error, an unknown, missing or
+    /// mistyped field. One problem: parsing stops at the first.
+    #[error("{}", lines(path, std::slice::from_ref(problem)))]
+    Syntax {
+        /// The file.
+        path: PathBuf,
+        /// Where and in which field parsing stopped.
+        problem: LocatedProblem,
+    },
+    /// The file parses, but values are out of range (NaN, negative colors, resolutions).
+    #[error("{}", lines(path, problems))]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// Every invalid value found.
+        problems: Vec<LocatedProblem>,
+    },
+    /// The file was written by a newer phongmix.
+    #[error("preset `{}`: format version {version} is newer than this phongmix supports (up to {supported}); update phongmix to open it", path.display())]
+    TooNew {
+        /// The file.
+        path: PathBuf,
+        /// The file's `version`.
+        version: u32,
+        /// The newest version this build reads.
+        supported: u32,
+    },
+    /// The RON file could not be written; the previous file is untouched.
+    #[error("preset `{}`: cannot save: {source} (the previous file is unchanged)", path.display())]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The mask next to the preset could not be written; the previous files are untouched.
+    #[error("{0} (the previous preset is unchanged)")]
+    MaskWrite(#[source] MaskError),
+}
+
+impl PresetError {
+    /// Every located problem this error carries (empty for I/O errors).
+    pub fn problems(&self) -> Vec<LocatedProblem> {
+        match self {
+            Self::Syntax { problem, .. } => vec![problem.clone()],
+            Self::Invalid { problems, .. } => problems.clone(),
+            _ => Vec::new(),
+        }
+    }
+}

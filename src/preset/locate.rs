@@ -1,0 +1,210 @@
+//! Finds where a field path such as `scene.materials[1].shininess` is written
+//! in a RON text, so a validation problem can be reported at line:column.
+//!
+//! A small tokenizer is enough: RON values nest with `(`, `[` and `{`, fields
+//! are `name: value`, enum variants are `Name(...)`, and vectors are tuples
+//! whose elements the validator calls `x`, `y`, `z`.
+
+/// A 1-based line and column (in characters) in a text.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TextPosition {
+    /// Line number, from 1.
+    pub line: usize,
+    /// Column in characters, from 1.
+    pub col: usize,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+enum Kind {
+    Ident(String),
+    Open,
+    Close,
+    Colon,
+    Comma,
+    Other,
+}
+
+struct Token {
+    kind: Kind,
+    at: TextPosition,
+}
+
+fn tokenize(text: &str) -> Vec<Token> {
+    let chars: Vec<char> = text.chars().collect();
+    let mut tokens = Vec::new();
+    let (mut i, mut line, mut col) = (0, 1, 1);
+    let advance = |i: &mut usize, line: &mut usize, col: &mut usize| {
+        if chars[*i] == '\n' {
+            *line += 1;
+            *col = 1;
+        } else {
+            *col += 1;
+        }
+        *i += 1;
+    };
+    while i < chars.len() {
+        let c = chars[i];
+        let at = TextPosition { line, col };
+        if c.is_whitespace() {
+            advance(&mut i, &mut line, &mut col);
+        } else if c == '/' && chars.get(i + 1) == Some(&'/') {
+            while i < chars.len() && chars[i] != '\n' {
+                advance(&mut i, &mut line, &mut col);
+            }
+        } else if c == '/' && chars.get(i + 1) == Some(&'*') {
+            while i < chars.len() && !(chars[i] == '*' && chars.get(i + 1) == Some(&'/')) {
+                advance(&mut i, &mut line, &mut col);
+            }
+            for _ in 0..2.min(chars.len() - i) {
+                advance(&mut i, &mut line, &mut col);
+            }
+        } else if c == '"' || c == '\'' {
+            advance(&mut i, &mut line, &mut col);
+            while i < chars.len() && chars[i] != c {
+                if chars[i] == '\\' && i + 1 < chars.len() {
+                    advance(&mut i, &mut line, &mut col);
+                }
+                advance(&mut i, &mut line, &mut col);
+            }
+            if i < chars.len() {
+                advance(&mut i, &mut line, &mut col);
+            }
+            tokens.push(Token { kind: Kind::Other, at });
+        } else if c.is_alphanumeric() || c == '_' || c == '-' || c == '+' || c == '.' {
+            let start = i;
+            while i < chars.len() && (chars[i].is_alphanumeric() || "_-+.".contains(chars[i])) {
+                advance(&mut i, &mut line, &mut col);
+            }
+            let word: String = chars[start..i].iter().collect();
+            let is_ident = c.is_alphabetic() || c == '_';
+            tokens.push(Token { kind: if is_ident { Kind::Ident(word) } else { Kind::Other }, at });
+        } else {
+            let kind = match c {
+                '(' | '[' | '{' => Kind::Open,
+                ')' | ']' | '}' => Kind::Close,
+                ':' => Kind::Colon,
+                ',' => Kind::Comma,
+                _ => Kind::Other,
+            };
+            tokens.push(Token { kind, at });
+            advance(&mut i, &mut line, &mut col);
+        }
+    }
+    tokens
+}
+
+/// The start token index of each element directly inside the bracket at `open`.
+fn elements(tokens: &[Token], open: usize) -> Vec<usize> {
+    let mut starts = Vec::new();
+    let mut depth = 0usize;
+    let mut expecting = true;
+    for (i, token) in tokens.iter().enumerate().skip(open + 1) {
+        match token.kind {
+            Kind::Close if depth == 0 => break,
+            Kind::Comma if depth == 0 => {
+                expecting = true;
+                continue;
+            }
+            _ => {}
+        }
+        if expecting {
+            starts.push(i);
+            expecting = false;
+        }
+        match token.kind {
+            Kind::Open => depth += 1,
+            Kind::Close => depth -= 1,
+            _ => {}
+        }
+    }
+    starts
+}
+
+/// The bracket that opens the value starting at `start` (skipping a struct or variant name).
+fn opening(tokens: &[Token], start: usize) -> Option<usize> {
+    match tokens.get(start)?.kind {
+        Kind::Open => Some(start),
+        Kind::Ident(_) if tokens.get(start + 1)?.kind == Kind::Open => Some(start + 1),
+        _ => None,
+    }
+}
+
+/// One step of the walk: returns the token where the next value starts.
+fn step(tokens: &[Token], value: usize, segment: &str) -> Option<usize> {
+    if let Some(index) = segment.strip_prefix('[').and_then(|s| s.strip_suffix(']')) {
+        let open = opening(tokens, value)?;
+        return elements(tokens, open).get(index.parse::<usize>().ok()?).copied();
+    }
+    // An enum variant: `Name(inner)`.
+    if tokens.get(value)?.kind == Kind::Ident(segment.to_owned()) && tokens.get(value + 1)?.kind == Kind::Open {
+        return elements(tokens, value + 1).first().copied();
+    }
+    let open = opening(tokens, value)?;
+    let children = elements(tokens, open);
+    let named = children.iter().find(|&&i| {
+        tokens[i].kind == Kind::Ident(segment.to_owned()) && tokens.get(i + 1).is_some_and(|t| t.kind == Kind::Colon)
+    });
+    if let Some(&i) = named {
+        return Some(i + 2);
+    }
+    let axis = ["x", "y", "z", "w"].iter().position(|a| *a == segment)?;
+    children.get(axis).copied()
+}
+
+/// Splits `a.b[1].c` into `a`, `b`, `[1]`, `c`.
+fn segments(path: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    for part in path.split('.') {
+        let mut rest = part;
+        while let Some(i) = rest.find('[') {
+            if i > 0 {
+                out.push(rest[..i].to_owned());
+            }
+            let end = rest[i..].find(']').map_or(rest.len(), |e| i + e + 1);
+            out.push(rest[i..end].to_owned());
+            rest = &rest[end..];
+        }
+        if !rest.is_empty() {
+            out.push(rest.to_owned());
+        }
+    }
+    out
+}
+
+/// Where the value of `field_path` starts in `text`; None if the text does
+/// not spell that path out (the caller then reports no position).
+pub fn locate(text: &str, field_path: &str) -> Option<TextPosition> {
+    let tokens = tokenize(text);
+    let mut value = 0;
+    for segment in segments(field_path) {
+        value = step(&tokens, value, &segment)?;
+    }
+    tokens.get(value).map(|t| t.at)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TEXT: &str = "// comment (\n(\n    version: 2,\n    scene: (\n        shape: Tube((p: 2, a: 1.0)),\n        materials: [\n            (shininess: 90.0),\n            (shininess: NaN, s: \"x,)\"),\n        ],\n        light: (position: (1.0, 2.0, inf)),\n    ),\n)\n";
+
+    fn at(path: &str) -> Option<(usize, usize)> {
+        locate(TEXT, path).map(|p| (p.line, p.col))
+    }
+
+    #[test]
+    fn finds_fields_indices_variants_and_axes() {
+        assert_eq!(at("version"), Some((3, 14)));
+        assert_eq!(at("scene.shape.Tube.a"), Some((5, 31)));
+        assert_eq!(at("scene.materials[1].shininess"), Some((8, 25)));
+        assert_eq!(at("scene.light.position.z"), Some((10, 38)));
+    }
+
+    #[test]
+    fn unknown_paths_give_none() {
+        assert_eq!(at("scene.camera"), None);
+        assert_eq!(at("scene.materials[5]"), None);
+        assert_eq!(locate("", "a.b"), None);
+        assert_eq!(locate("((((", "a[3].b"), None);
+    }
+}

@@ -1,0 +1,324 @@
+//! File operations of the editor: New, Open, Save, Save As, Open Recent,
+//! importing a mask, drag & drop, native dialogs (rfd, on a worker thread so
+//! the UI keeps drawing) and the "unsaved changes" confirmation.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::mpsc::{Receiver, TryRecvError};
+
+use eframe::egui;
+
+use super::EditorApp;
+use super::document::Document;
+use crate::mask::BlendMask;
+use crate::preset;
+use crate::scene::Scene;
+
+/// A message across the top of the viewport.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Banner {
+    /// What happened, naming the file and field.
+    pub message: String,
+    /// Errors are red; warnings (e.g. a replaced mask) are yellow.
+    pub is_error: bool,
+}
+
+/// Something that would discard unsaved changes, waiting for the user's answer.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Pending {
+    /// File → New.
+    New,
+    /// Open a given file (recent, browser, drop or command line).
+    Open(PathBuf),
+    /// File → Open… (the dialog comes after the answer).
+    OpenDialog,
+    /// Closing the window.
+    Quit,
+}
+
+/// Which native dialog is open.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DialogKind {
+    /// Pick a preset to open.
+    Open,
+    /// Choose where to save the preset.
+    SaveAs,
+    /// Pick an image to use as the blend mask.
+    ImportMask,
+}
+
+/// A native dialog running on its own thread.
+pub struct OpenDialog {
+    kind: DialogKind,
+    answer: Receiver<Option<PathBuf>>,
+}
+
+fn is_image(path: &Path) -> bool {
+    let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase());
+    matches!(ext.as_deref(), Some("png" | "jpg" | "jpeg"))
+}
+
+impl EditorApp {
+    /// Opens the preset at `path`. On failure the current scene stays as it was
+    /// and the banner names the file, line:column and field.
+    pub fn open_path(&mut self, path: &Path) -> bool {
+        match preset::load(path) {
+            Ok(loaded) => {
+                self.banner =
+                    loaded.mask_problem.map(|p| Banner { message: format!("{}:{p}", path.display()), is_error: false });
+                self.replace_document(loaded.scene, loaded.mask, Some(path.to_owned()));
+                self.session.remember(path);
+                true
+            }
+            Err(e) => {
+                self.banner = Some(Banner { message: e.to_string(), is_error: true });
+                false
+            }
+        }
+    }
+
+    /// Saves to `path` (scene and `NAME.mask.png`), atomically; on failure the
+    /// old files are intact and the banner says why.
+    pub fn save_to(&mut self, path: &Path) -> bool {
+        match preset::save(path, &self.scene, &self.mask) {
+            Ok(()) => {
+                self.document = Document::clean(Some(path.to_owned()), &self.scene, &self.mask);
+                self.session.remember(path);
+                self.banner = None;
+                self.thumbnails.invalidate(path);
+                true
+            }
+            Err(e) => {
+                self.banner = Some(Banner { message: e.to_string(), is_error: true });
+                false
+            }
+        }
+    }
+
+    /// Uses the image at `path` as the blend mask (an edit: the document becomes dirty).
+    pub fn import_mask(&mut self, path: &Path) -> bool {
+        match BlendMask::load(path) {
+            Ok(mask) => {
+                self.mask = Arc::new(mask);
+                true
+            }
+            Err(e) => {
+                self.banner = Some(Banner { message: e.to_string(), is_error: true });
+                false
+            }
+        }
+    }
+
+    fn replace_document(&mut self, scene: Scene, mask: BlendMask, path: Option<PathBuf>) {
+        self.document = Document::clean(path, &scene, &mask);
+        self.scene = scene;
+        self.mask = Arc::new(mask);
+        self.undoer = super::new_undoer();
+    }
+
+    /// True when there are unsaved changes.
+    pub fn is_dirty(&self) -> bool {
+        self.document.is_dirty(&self.scene, &self.mask)
+    }
+
+    /// Runs `action` now, or asks first when it would discard unsaved changes.
+    pub(super) fn request(&mut self, ctx: &egui::Context, action: Pending) {
+        if self.is_dirty() { self.pending = Some(action) } else { self.perform(ctx, action) }
+    }
+
+    fn perform(&mut self, ctx: &egui::Context, action: Pending) {
+        match action {
+            Pending::New => self.replace_document(Scene::default(), BlendMask::default(), None),
+            Pending::Open(path) => {
+                self.open_path(&path);
+            }
+            Pending::OpenDialog => self.spawn_dialog(ctx, DialogKind::Open),
+            Pending::Quit => {
+                self.allow_close = true;
+                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+            }
+        }
+    }
+
+    /// File → Save: to the document's file, or through Save As for an untitled one.
+    pub(super) fn save(&mut self, ctx: &egui::Context) -> bool {
+        match self.document.path().map(Path::to_owned) {
+            Some(path) => self.save_to(&path),
+            None => {
+                self.spawn_dialog(ctx, DialogKind::SaveAs);
+                false
+            }
+        }
+    }
+
+    pub(super) fn spawn_dialog(&mut self, ctx: &egui::Context, kind: DialogKind) {
+        if self.dialog.is_some() {
+            return;
+        }
+        let (tx, rx) = std::sync::mpsc::channel();
+        let start = self.document.path().and_then(Path::parent).map_or_else(preset::library_dir, Path::to_owned);
+        let ctx = ctx.clone();
+        std::thread::spawn(move || {
+            let dialog = rfd::AsyncFileDialog::new().set_directory(start);
+            let picked = pollster::block_on(async {
+                match kind {
+                    DialogKind::Open => dialog.add_filter("phongmix preset", &["ron"]).pick_file().await,
+                    DialogKind::SaveAs => {
+                        dialog.add_filter("phongmix preset", &["ron"]).set_file_name("untitled.ron").save_file().await
+                    }
+                    DialogKind::ImportMask => dialog.add_filter("image", &["png", "jpg", "jpeg"]).pick_file().await,
+                }
+            });
+            let _ = tx.send(picked.map(|h| h.path().to_owned()));
+            ctx.request_repaint();
+        });
+        self.dialog = Some(OpenDialog { kind, answer: rx });
+    }
+
+    /// Acts on a dialog's answer once its thread has one.
+    pub(super) fn poll_dialog(&mut self, ctx: &egui::Context) {
+        let Some(dialog) = &self.dialog else { return };
+        let picked = match dialog.answer.try_recv() {
+            Ok(picked) => picked,
+            Err(TryRecvError::Empty) => return,
+            Err(TryRecvError::Disconnected) => None,
+        };
+        let kind = dialog.kind;
+        self.dialog = None;
+        let Some(path) = picked else {
+            self.after_save = None;
+            return;
+        };
+        match kind {
+            DialogKind::Open => {
+                self.open_path(&path);
+            }
+            DialogKind::SaveAs => {
+                let path = if path.extension().is_some() { path } else { path.with_extension(preset::EXTENSION) };
+                if self.save_to(&path)
+                    && let Some(next) = self.after_save.take()
+                {
+                    self.perform(ctx, next);
+                }
+            }
+            DialogKind::ImportMask => {
+                self.import_mask(&path);
+            }
+        }
+    }
+
+    /// Files dropped on the window: a `.ron` opens (asking first if dirty), an image becomes the mask.
+    pub(super) fn handle_drops(&mut self, ctx: &egui::Context) {
+        let dropped: Vec<PathBuf> = ctx.input(|i| i.raw.dropped_files.iter().map(|f| f.path().to_owned()).collect());
+        for path in dropped {
+            if path.extension().is_some_and(|e| e == preset::EXTENSION) {
+                self.request(ctx, Pending::Open(path));
+            } else if is_image(&path) {
+                self.import_mask(&path);
+            } else {
+                let message = format!("`{}`: drop a preset (.ron) or a mask image (.png, .jpg)", path.display());
+                self.banner = Some(Banner { message, is_error: true });
+            }
+        }
+    }
+
+    /// Turns a window close into a question while there are unsaved changes.
+    pub(super) fn guard_close(&mut self, ctx: &egui::Context) {
+        if ctx.input(|i| i.viewport().close_requested()) && !self.allow_close && self.is_dirty() {
+            ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
+            self.pending = Some(Pending::Quit);
+        }
+    }
+
+    /// The "save changes?" modal while an action waits for an answer.
+    pub(super) fn confirm_modal(&mut self, ctx: &egui::Context) {
+        let Some(action) = self.pending.clone() else { return };
+        let name = self.document.path().and_then(Path::file_name).map(|n| n.to_string_lossy().into_owned());
+        let mut answer = None;
+        egui::Modal::new(egui::Id::unique("unsaved changes")).show(ctx, |ui| {
+            ui.heading("Unsaved changes");
+            ui.label(format!("Save the changes to {} first?", name.as_deref().unwrap_or("the untitled preset")));
+            ui.horizontal(|ui| {
+                for (label, choice) in [("Save", 0), ("Don't save", 1), ("Cancel", 2)] {
+                    if ui.button(label).clicked() {
+                        answer = Some(choice);
+                    }
+                }
+            });
+        });
+        match answer {
+            Some(0) => {
+                self.pending = None;
+                if self.document.path().is_some() {
+                    if self.save(ctx) {
+                        self.perform(ctx, action);
+                    }
+                } else {
+                    self.after_save = Some(action);
+                    self.save(ctx);
+                }
+            }
+            Some(1) => {
+                self.pending = None;
+                self.perform(ctx, action);
+            }
+            Some(_) => self.pending = None,
+            None => {}
+        }
+    }
+
+    /// The File menu.
+    pub(super) fn file_menu(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        ui.menu_button("File", |ui| {
+            if ui.button("New  (Ctrl+N)").clicked() {
+                self.request(&ctx, Pending::New);
+            }
+            if ui.button("Open…  (Ctrl+O)").clicked() {
+                self.request(&ctx, Pending::OpenDialog);
+            }
+            ui.menu_button("Open Recent", |ui| {
+                if self.session.recent.is_empty() {
+                    ui.label("(none yet)");
+                }
+                for path in self.session.recent.clone() {
+                    if ui.button(path.display().to_string()).clicked() {
+                        self.request(&ctx, Pending::Open(path));
+                    }
+                }
+            });
+            ui.separator();
+            if ui.button("Save  (Ctrl+S)").clicked() {
+                self.save(&ctx);
+            }
+            if ui.button("Save As…  (Ctrl+Shift+S)").clicked() {
+                self.spawn_dialog(&ctx, DialogKind::SaveAs);
+            }
+            ui.separator();
+            if ui.button("Import mask…").clicked() {
+                self.spawn_dialog(&ctx, DialogKind::ImportMask);
+            }
+            ui.separator();
+            if ui.button("Quit").clicked() {
+                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+            }
+        });
+    }
+
+    /// Ctrl+N, Ctrl+O, Ctrl+S, Ctrl+Shift+S.
+    pub(super) fn file_shortcuts(&mut self, ctx: &egui::Context) {
+        use egui::{Key, KeyboardShortcut, Modifiers};
+        let shortcut = |m, k| ctx.input_mut(|i| i.consume_shortcut(&KeyboardShortcut::new(m, k)));
+        if shortcut(Modifiers::COMMAND | Modifiers::SHIFT, Key::S) {
+            self.spawn_dialog(ctx, DialogKind::SaveAs);
+        } else if shortcut(Modifiers::COMMAND, Key::S) {
+            self.save(ctx);
+        }
+        if shortcut(Modifiers::COMMAND, Key::O) {
+            self.request(ctx, Pending::OpenDialog);
+        }
+        if shortcut(Modifiers::COMMAND, Key::N) {
+            self.request(ctx, Pending::New);
+        }
+    }
+}

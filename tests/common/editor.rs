@@ -1,0 +1,65 @@
+//! Driving the editor in tests: a settled harness, the viewport's pixels, dropped files.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use eframe::egui;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use image::RgbaImage;
+use phongmix::ui::EditorApp;
+
+/// The editor as the binary starts it (no preset, no stored session), settled.
+pub fn editor() -> Harness<'static, EditorApp> {
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1100.0, 720.0))
+        .with_step_dt(0.05)
+        .with_render_every_step(true)
+        .wgpu()
+        .build_eframe(|cc| EditorApp::new(cc, None));
+    settle(&mut harness);
+    harness
+}
+
+/// Steps until the preset browser's thumbnails have arrived and nothing asks for a repaint.
+pub fn settle(harness: &mut Harness<'static, EditorApp>) {
+    harness.step();
+    let start = Instant::now();
+    while harness.state().thumbnails_pending() {
+        assert!(start.elapsed() < Duration::from_secs(60), "thumbnails never arrived");
+        std::thread::sleep(Duration::from_millis(5));
+        harness.step();
+    }
+    harness.run();
+}
+
+/// A file dropped on the window.
+#[derive(Debug)]
+pub struct Dropped(pub PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &Path {
+        &self.0
+    }
+
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+/// Drops `path` onto the editor window and lets it react.
+pub fn drop_file(harness: &mut Harness<'static, EditorApp>, path: &Path) {
+    harness.input_mut().dropped_files.push(Arc::new(Dropped(path.to_owned())));
+    settle(harness);
+}
+
+/// The viewport's pixels from a full render of the window.
+pub fn viewport_pixels(harness: &mut Harness<'static, EditorApp>) -> RgbaImage {
+    let rect = harness.get_by_label("3D viewport").rect();
+    let image = harness.render().unwrap_or_else(|e| panic!("render: {e}"));
+    let ppp = harness.ctx.pixels_per_point();
+    let (x, y) = ((rect.min.x * ppp) as u32, (rect.min.y * ppp) as u32);
+    let (w, h) = ((rect.width() * ppp) as u32, (rect.height() * ppp) as u32);
+    image::imageops::crop_imm(&image, x, y, w, h).to_image()
+}

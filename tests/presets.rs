@@ -1,0 +1,209 @@
+//! Presets: the shipped library round-trips and renders as its golden image;
+//! every kind of bad file is reported with its file, position and field.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use phongmix::mask::BlendMask;
+use phongmix::preset::{self, FORMAT_VERSION, PresetError};
+use phongmix::scene::Scene;
+
+fn library() -> Vec<PathBuf> {
+    let presets = preset::list(&Path::new(env!("CARGO_MANIFEST_DIR")).join("presets"));
+    assert!(presets.len() >= 6, "the library ships at least six presets: {presets:?}");
+    presets
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("presets-{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn seed_text() -> String {
+    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("presets/seed-tube.ron")).unwrap()
+}
+
+#[test]
+fn every_shipped_preset_round_trips() {
+    let dir = temp_dir("round-trip");
+    for path in library() {
+        let loaded = preset::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(loaded.mask_problem, None, "{} ships its mask", path.display());
+        let copy = dir.join(path.file_name().unwrap());
+        preset::save(&copy, &loaded.scene, &loaded.mask).unwrap();
+        let again = preset::load(&copy).unwrap();
+        assert_eq!(again.scene, loaded.scene, "{}", path.display());
+        assert_eq!(again.mask, loaded.mask, "{}", path.display());
+        assert_eq!(again.mask_path, preset::mask_path_for(&copy));
+    }
+}
+
+#[test]
+fn shipped_presets_differ_from_each_other() {
+    let scenes: Vec<Scene> = library().iter().map(|p| preset::load(p).unwrap().scene).collect();
+    for (i, a) in scenes.iter().enumerate() {
+        for b in &scenes[i + 1..] {
+            assert_ne!(a, b);
+        }
+    }
+}
+
+/// Golden renders of each shipped preset; `PHONGMIX_BLESS=1` rewrites them.
+#[test]
+fn shipped_presets_match_their_golden_renders() {
+    let golden_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
+    let bless = std::env::var_os("PHONGMIX_BLESS").is_some();
+    let mut offscreen = common::offscreen();
+    for path in library() {
+        let loaded = preset::load(&path).unwrap();
+        let image = offscreen.render_rgba8(&loaded.scene, &loaded.mask, (200, 150)).unwrap();
+        let golden_path = golden_dir.join(format!("{}.png", path.file_stem().unwrap().to_string_lossy()));
+        if bless {
+            std::fs::create_dir_all(&golden_dir).unwrap();
+            image.save(&golden_path).unwrap();
+            continue;
+        }
+        let golden = image::open(&golden_path)
+            .unwrap_or_else(|e| panic!("{}: {e} (PHONGMIX_BLESS=1 writes it)", golden_path.display()))
+            .to_rgba8();
+        let error = phongmix::accuracy::image_error(&image, &golden);
+        if error.flip_mean > 0.01 {
+            let out = common::artifact_dir().join(golden_path.file_name().unwrap());
+            image.save(&out).unwrap();
+            panic!("{}: FLIP {} vs golden (got {})", path.display(), error.flip_mean, out.display());
+        }
+    }
+}
+
+/// Writes `text` as a preset next to a valid mask and loads it.
+fn load_text(dir: &Path, name: &str, text: &str) -> Result<preset::LoadedPreset, PresetError> {
+    let path = dir.join(format!("{name}.ron"));
+    std::fs::write(&path, text).unwrap();
+    BlendMask::filled(4, 4, 0.5).save(&dir.join("seed-tube.mask.png")).unwrap();
+    preset::load(&path)
+}
+
+/// A bad preset: its message names the file, the field and a line:column.
+fn assert_rejected(text: &str, field: &str, what: &str) {
+    let dir = temp_dir(&format!("bad-{}", field.replace(['[', ']', '.'], "_")));
+    let err = load_text(&dir, "bad", text).map(|_| ()).unwrap_err();
+    let message = err.to_string();
+    assert!(message.contains("bad.ron"), "names the file: {message}");
+    assert!(message.contains(what), "says `{what}`: {message}");
+    let problem = err.problems().into_iter().find(|p| p.field == field);
+    let problem = problem.unwrap_or_else(|| panic!("names field `{field}`: {message}"));
+    assert!(problem.position.is_some(), "has a position: {message}");
+}
+
+#[test]
+fn malformed_ron_reports_line_and_column() {
+    let text = seed_text().replace("shininess: 90.0,", "shininess: 90.0,,");
+    let dir = temp_dir("malformed");
+    let err = load_text(&dir, "bad", &text).map(|_| ()).unwrap_err();
+    let problem = &err.problems()[0];
+    let line = text.lines().position(|l| l.contains("90.0,,")).unwrap() + 1;
+    assert_eq!(problem.position.map(|p| p.line), Some(line), "{err}");
+    assert!(err.to_string().contains(&format!("bad.ron:{line}:")), "{err}");
+}
+
+#[test]
+fn unknown_and_missing_fields_are_named() {
+    assert_rejected(&seed_text().replace("msaa: 1,", "msaa: 1, sparkle: 3,"), "scene.quality.sparkle", "sparkle");
+    assert_rejected(&seed_text().replace("            shininess: 6.0,\n", ""), "scene.materials[1]", "shininess");
+}
+
+#[test]
+fn out_of_range_values_are_named() {
+    assert_rejected(&seed_text().replace("shininess: 6.0", "shininess: NaN"), "scene.materials[1].shininess", "finite");
+    assert_rejected(
+        &seed_text().replace("color: (1.0, 1.0, 1.0)", "color: (1.0, inf, 1.0)"),
+        "scene.light.color.y",
+        "finite",
+    );
+    assert_rejected(&seed_text().replace("shininess: 90.0", "shininess: -2.0"), "scene.materials[0].shininess", "[0,");
+    let negative = seed_text().replace("diffuse: (0.1, 0.2, 0.75)", "diffuse: (0.1, -0.2, 0.75)");
+    assert_rejected(&negative, "scene.materials[0].diffuse.y", "got -0.2");
+    let resolution = seed_text().replace("segments_along: 600", "segments_along: 1000000");
+    assert_rejected(&resolution, "scene.shape.Tube.segments_along", "65536");
+}
+
+#[test]
+fn a_newer_version_is_refused_with_the_supported_one() {
+    let dir = temp_dir("newer");
+    let text = seed_text().replace("version: 2", "version: 9");
+    let err = load_text(&dir, "future", &text).map(|_| ()).unwrap_err();
+    assert!(matches!(err, PresetError::TooNew { version: 9, supported: FORMAT_VERSION, .. }), "{err}");
+    assert!(err.to_string().contains("future.ron") && err.to_string().contains("newer"), "{err}");
+}
+
+#[test]
+fn version_1_migrates_with_defaults_for_newer_fields() {
+    let dir = temp_dir("v1");
+    let text = seed_text()
+        .replace("version: 2", "version: 1")
+        .replace("            space: View,\n", "")
+        .replace("        model_scale: (1.0, 1.0, 1.0),\n", "");
+    let quality = text.find("        quality: (").unwrap();
+    let end = quality + text[quality..].find("        ),\n").unwrap() + "        ),\n".len();
+    let text = format!("{}{}", &text[..quality], &text[end..]);
+    let loaded = load_text(&dir, "old", &text).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(loaded.scene, Scene::default());
+}
+
+fn mask_warning(dir: &Path, mask_bytes: Option<&[u8]>) -> String {
+    let text = seed_text().replace("seed-tube.mask.png", "broken.mask.png");
+    let path = dir.join("m.ron");
+    std::fs::write(&path, text).unwrap();
+    if let Some(bytes) = mask_bytes {
+        std::fs::write(dir.join("broken.mask.png"), bytes).unwrap();
+    }
+    let loaded = preset::load(&path).unwrap_or_else(|e| panic!("the rest still loads: {e}"));
+    assert_eq!(loaded.scene, Scene::default());
+    assert_eq!(loaded.mask, BlendMask::default(), "falls back to the built-in mask");
+    let problem = loaded.mask_problem.expect("says so");
+    assert_eq!(problem.field, "mask");
+    assert_eq!(problem.position.map(|p| p.line), Some(4));
+    problem.problem
+}
+
+#[test]
+fn missing_corrupt_or_huge_masks_fall_back_and_say_so() {
+    let dir = temp_dir("masks");
+    assert!(mask_warning(&dir, None).contains("broken.mask.png"));
+    assert!(mask_warning(&dir, Some(b"\x89PNG\r\n\x1a\n garbage")).contains("not a valid image"));
+    let mut huge = Vec::new();
+    image::GrayImage::new(9000, 1).write_to(&mut std::io::Cursor::new(&mut huge), image::ImageFormat::Png).unwrap();
+    let message = mask_warning(&dir, Some(&huge));
+    assert!(message.contains("9000×1") && message.contains("8192"), "states the limit: {message}");
+}
+
+#[test]
+fn a_failed_save_leaves_the_old_files_intact() {
+    let dir = temp_dir("failed-save");
+    let path = dir.join("keep.ron");
+    let mask = BlendMask::filled(8, 8, 0.25);
+    preset::save(&path, &Scene::default(), &mask).unwrap();
+    let (old_ron, old_mask) = (std::fs::read(&path).unwrap(), std::fs::read(preset::mask_path_for(&path)).unwrap());
+    // A folder where the temporary file must go makes the write fail, even for root.
+    std::fs::create_dir(dir.join(format!(".keep.ron.tmp-{}", std::process::id()))).unwrap();
+    let mut edited = Scene::default();
+    edited.materials[0].shininess = 5.0;
+    let err = preset::save(&path, &edited, &BlendMask::filled(8, 8, 0.75)).unwrap_err();
+    assert!(err.to_string().contains("keep.ron") && err.to_string().contains("unchanged"), "{err}");
+    assert_eq!(std::fs::read(&path).unwrap(), old_ron);
+    assert_eq!(std::fs::read(preset::mask_path_for(&path)).unwrap(), old_mask, "the mask is not replaced either");
+    let leftovers: Vec<_> =
+        std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok()).filter(|e| e.path().is_file()).collect();
+    assert_eq!(leftovers.len(), 2, "no temporary file is left behind: {leftovers:?}");
+    assert_eq!(preset::load(&path).unwrap().scene, Scene::default());
+}
+
+#[test]
+fn saving_into_a_missing_folder_says_why() {
+    let path = temp_dir("missing").join("no/such/dir/x.ron");
+    let err = preset::save(&path, &Scene::default(), &BlendMask::default()).unwrap_err();
+    assert!(err.to_string().contains("x.mask.png") && err.to_string().contains("No such file"), "{err}");
+}
