@@ -79,7 +79,10 @@ fn render_draws_a_preset_like_the_library_renderer() {
         .expect("run phongmix");
     assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
     let golden = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/glossy-sphere.png");
-    let error = phongmix::accuracy::image_error(&image::open(&out).unwrap().to_rgba8(), &image::open(golden).unwrap().to_rgba8());
+    let error = phongmix::accuracy::image_error(
+        &image::open(&out).unwrap().to_rgba8(),
+        &image::open(golden).unwrap().to_rgba8(),
+    );
     assert!(error.flip_mean < 0.01, "the CLI renders the preset as the golden image: {error:?}");
     std::fs::remove_file(&out).ok();
 }
@@ -101,6 +104,9 @@ fn check_accepts_the_library_and_reports_bad_files_with_line_column_and_field() 
     assert!(lines[0].ends_with("seed-tube.ron: ok"), "{stdout}");
     let bad = bad.display().to_string();
     assert!(lines.iter().any(|l| l.starts_with(&format!("{bad}:11:21: field `scene.shape.Tube.radius`"))), "{stdout}");
-    assert!(lines.iter().any(|l| l.starts_with(&format!("{bad}:24:24: field `scene.materials[1].shininess`"))), "{stdout}");
+    assert!(
+        lines.iter().any(|l| l.starts_with(&format!("{bad}:24:24: field `scene.materials[1].shininess`"))),
+        "{stdout}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -62,6 +62,7 @@ impl EditorApp {
     /// Opens the preset at `path`. On failure the current scene stays as it was
     /// and the banner names the file, line:column and field.
     pub fn open_path(&mut self, path: &Path) -> bool {
+        let path = &std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned());
         match preset::load(path) {
             Ok(loaded) => {
                 self.banner =
@@ -82,6 +83,7 @@ impl EditorApp {
     pub fn save_to(&mut self, path: &Path) -> bool {
         match preset::save(path, &self.scene, &self.mask) {
             Ok(()) => {
+                let path = &std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned());
                 self.document = Document::clean(Some(path.to_owned()), &self.scene, &self.mask);
                 self.session.remember(path);
                 self.banner = None;
