@@ -1,6 +1,8 @@
 //! GPU-side costs on the current adapter (lavapipe in CI-like machines):
-//! a mesh rebuild + upload as when dragging the resolution slider, and one
-//! default-scene frame at the editor's size.
+//! a mesh rebuild + upload as when dragging the resolution slider (new
+//! buffers) or the radius slider (buffers rewritten in place), one
+//! default-scene frame at the editor's size. (Specialized against full
+//! shader: `benches/specialization.rs`.)
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use phongmix::gpu::{COLOR_FORMAT, OffscreenRenderer};
@@ -24,6 +26,16 @@ fn gpu(c: &mut Criterion) {
             scene.shape = Shape::Tube(Tube { segments_along: n, segments_around: 64, ..Tube::default() });
             offscreen.renderer.prepare(&scene, &mask, 1.6).expect("prepare");
             // Let the device finish the upload and free the replaced buffers, as a frame would.
+            let _ = offscreen.context.device.poll(eframe::wgpu::PollType::wait_indefinitely());
+        })
+    });
+    let mut wide = false;
+    group.bench_function("tube 4096x64 radius edit (same grid) + upload", |b| {
+        b.iter(|| {
+            wide = !wide;
+            let radius = if wide { 0.13 } else { 0.12 };
+            scene.shape = Shape::Tube(Tube { segments_along: 4096, segments_around: 64, radius, ..Tube::default() });
+            offscreen.renderer.prepare(&scene, &mask, 1.6).expect("prepare");
             let _ = offscreen.context.device.poll(eframe::wgpu::PollType::wait_indefinitely());
         })
     });

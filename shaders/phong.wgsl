@@ -5,6 +5,18 @@
 // fallback), pow(0, 0) is defined (shininess 0 gives a constant specular of 1)
 // and beta is clamped to [0, 1]. The output is written unconverted into a
 // non-sRGB target, as the seed's WebGL canvas does.
+//
+// Pipeline-overridable constants switch off the effects a scene does not call
+// for (`shading::Features`); with all of them true this is the full shader.
+
+// Sample beta from the mask (else it is constant: frame.ambient_light.w).
+override HAS_MASK: bool = true;
+// Blend two materials by beta (else material 0, premixed on the CPU).
+override HAS_MIX: bool = true;
+// Evaluate the specular term.
+override HAS_SPECULAR: bool = true;
+// Add the ambient term.
+override HAS_AMBIENT: bool = true;
 
 struct Material {
     ambient: vec4f,
@@ -22,6 +34,7 @@ struct Frame {
     // view space
     light_position: vec4f,
     light_color: vec4f,
+    // w = beta where the mask is constant (HAS_MASK off)
     ambient_light: vec4f,
     materials: array<Material, 2>,
 }
@@ -91,11 +104,14 @@ fn phong(m: Material, light_dir: vec3f, view_dir: vec3f) -> vec3f {
     let l = safe_normalize(light_dir, vec3f(0.0, 0.0, 1.0));
     let v = safe_normalize(view_dir, vec3f(0.0, 0.0, 1.0));
     let r = vec3f(-l.x, -l.y, l.z);
-    let diffuse = max(l.z, 0.0);
-    let specular = specular_term(dot(v, r), m.specular.w);
-    return m.ambient.rgb * frame.ambient_light.rgb
-        + m.diffuse.rgb * frame.light_color.rgb * diffuse
-        + m.specular.rgb * frame.light_color.rgb * specular;
+    var color = m.diffuse.rgb * frame.light_color.rgb * max(l.z, 0.0);
+    if HAS_AMBIENT {
+        color += m.ambient.rgb * frame.ambient_light.rgb;
+    }
+    if HAS_SPECULAR {
+        color += m.specular.rgb * frame.light_color.rgb * specular_term(dot(v, r), m.specular.w);
+    }
+    return color;
 }
 
 fn blend(beta: f32) -> Material {
@@ -105,7 +121,17 @@ fn blend(beta: f32) -> Material {
 }
 
 fn sample_beta(tex_coord: vec2f) -> f32 {
-    return clamp(textureSample(blend_mask, mask_sampler, tex_coord).r, 0.0, 1.0);
+    if HAS_MASK {
+        return clamp(textureSample(blend_mask, mask_sampler, tex_coord).r, 0.0, 1.0);
+    }
+    return frame.ambient_light.w;
+}
+
+fn material_at(beta: f32) -> Material {
+    if HAS_MIX {
+        return blend(beta);
+    }
+    return frame.materials[0];
 }
 
 // ---- two-material per-fragment Phong (sections 3 and 4) ----
@@ -125,8 +151,7 @@ fn vs_phong(v: VertexInput) -> PhongVarying {
 
 @fragment
 fn fs_phong(f: PhongVarying) -> @location(0) vec4f {
-    let beta = sample_beta(f.tex_coord);
-    return vec4f(phong(blend(beta), f.light_dir, f.view_dir), 1.0);
+    return vec4f(phong(material_at(sample_beta(f.tex_coord)), f.light_dir, f.view_dir), 1.0);
 }
 
 // The blend mask itself as grey.

@@ -136,3 +136,24 @@ fn dragging_the_viewport_orbits_and_does_not_enter_undo() {
     harness.run();
     assert_eq!(harness.state().scene().camera, camera, "undo does not move the camera back");
 }
+
+#[test]
+fn the_status_bar_and_renderer_window_show_what_is_simulated() {
+    let mut harness = editor();
+    harness.get_by_label("mask·mix·specular·ambient");
+    harness.get_by_label("View").click();
+    harness.run();
+    harness.get_by_label("Renderer statistics").click();
+    harness.run();
+    harness.get_by_label("phong: mask·mix·specular·ambient · bilinear · 1× MSAA");
+    let compiles = harness.state().render_stats().expect("wgpu viewport").pipeline_compiles;
+    for material in ["Material 0", "Material 1"] {
+        for channel in ["red", "green", "blue"] {
+            harness.get_by_label(&format!("{material} specular {channel}")).set_value_accesskit(0.0);
+        }
+    }
+    harness.run();
+    harness.get_by_label("mask·mix·ambient");
+    let stats = harness.state().render_stats().expect("wgpu viewport");
+    assert_eq!(stats.pipeline_compiles, compiles + 1, "no specular: one specialized pipeline");
+}

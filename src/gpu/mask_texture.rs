@@ -4,7 +4,7 @@
 use eframe::wgpu;
 
 use super::GpuError;
-use crate::mask::BlendMask;
+use crate::mask::{BlendMask, TexelRect};
 use crate::scene::MaskFilter;
 
 /// The mask texture and its view.
@@ -44,13 +44,31 @@ impl MaskTexture {
 
     /// Rewrites the whole texture from `mask`; returns the bytes written.
     pub fn write(&self, queue: &wgpu::Queue, mask: &BlendMask) -> u64 {
-        let halves: Vec<half::f16> = mask.values().iter().map(|v| half::f16::from_f32(*v)).collect();
+        self.write_region(queue, mask, TexelRect::full(mask.width(), mask.height()))
+    }
+
+    /// Rewrites only the texels of `rect` from `mask`; returns the bytes written.
+    pub fn write_region(&self, queue: &wgpu::Queue, mask: &BlendMask, rect: TexelRect) -> u64 {
+        let rect = rect.clamped(mask.width(), mask.height());
+        if rect.is_empty() {
+            return 0;
+        }
+        let mut halves = Vec::with_capacity(rect.area() as usize);
+        for row in rect.y..rect.y + rect.height {
+            let start = row as usize * mask.width() as usize + rect.x as usize;
+            halves.extend(mask.values()[start..start + rect.width as usize].iter().map(|v| half::f16::from_f32(*v)));
+        }
         let data: &[u8] = bytemuck::cast_slice(&halves);
         queue.write_texture(
-            self.texture.as_image_copy(),
+            wgpu::TexelCopyTextureInfo {
+                texture: &self.texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d { x: rect.x, y: rect.y, z: 0 },
+                aspect: wgpu::TextureAspect::All,
+            },
             data,
-            wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(2 * mask.width()), rows_per_image: None },
-            self.texture.size(),
+            wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(2 * rect.width), rows_per_image: None },
+            wgpu::Extent3d { width: rect.width, height: rect.height, depth_or_array_layers: 1 },
         );
         data.len() as u64
     }

@@ -13,7 +13,7 @@ mod uniforms;
 pub use context::GpuContext;
 pub use offscreen::OffscreenRenderer;
 pub use pipelines::PipelineKey;
-pub use renderer::{RenderStats, Renderer};
+pub use renderer::{RenderStats, Renderer, Specialization};
 pub use target::{COLOR_FORMAT, DEPTH_FORMAT, FLOAT_COLOR_FORMAT, RenderTarget};
 pub use uniforms::FrameUniforms;
 

@@ -1,19 +1,40 @@
-//! Render pipelines for each shading mode, target format and sample count.
+//! Render pipelines specialized to a scene's features (WGSL `override`
+//! constants), for each shading mode, target format and sample count.
 
 use eframe::wgpu;
 
 use super::target::DEPTH_FORMAT;
 use crate::scene::ShadingMode;
+use crate::shading::Features;
 
 /// What distinguishes one pipeline from another; pipelines are cached by it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct PipelineKey {
     /// Which shader entry points run.
     pub shading: ShadingMode,
+    /// The `override` switches: mask, mix, specular, ambient.
+    pub switches: [bool; 4],
     /// Color target format.
     pub format: wgpu::TextureFormat,
     /// Samples per pixel.
     pub sample_count: u32,
+}
+
+impl PipelineKey {
+    /// The pipeline that simulates `features` into a target of `format` with `sample_count` samples.
+    pub fn new(features: &Features, format: wgpu::TextureFormat, sample_count: u32) -> Self {
+        let switches = [features.mask, features.mix, features.specular, features.ambient];
+        Self { shading: features.shading, switches, format, sample_count }
+    }
+
+    fn constants(&self) -> [(&'static str, f64); 4] {
+        let names = ["HAS_MASK", "HAS_MIX", "HAS_SPECULAR", "HAS_AMBIENT"];
+        let mut constants = names.map(|n| (n, 0.0));
+        for (c, on) in constants.iter_mut().zip(self.switches) {
+            c.1 = f64::from(u8::from(on));
+        }
+        constants
+    }
 }
 
 /// The vertex and fragment entry points of a shading mode in `phong.wgsl`.
@@ -46,13 +67,16 @@ pub fn create_pipeline(
 ) -> wgpu::RenderPipeline {
     let (vs, fs) = entry_points(key.shading);
     let buffers = vertex_buffers();
+    let constants = key.constants();
+    let compilation_options =
+        wgpu::PipelineCompilationOptions { constants: &constants, zero_initialize_workgroup_memory: true };
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some("phongmix scene"),
         layout: Some(layout),
         vertex: wgpu::VertexState {
             module: shader,
             entry_point: Some(vs),
-            compilation_options: Default::default(),
+            compilation_options: compilation_options.clone(),
             buffers: &buffers,
         },
         primitive: wgpu::PrimitiveState {
@@ -71,7 +95,7 @@ pub fn create_pipeline(
         fragment: Some(wgpu::FragmentState {
             module: shader,
             entry_point: Some(fs),
-            compilation_options: Default::default(),
+            compilation_options,
             targets: &[Some(wgpu::ColorTargetState {
                 format: key.format,
                 blend: None,

@@ -15,6 +15,7 @@ use super::{GpuError, PHONG_WGSL, layout};
 use crate::geometry::{self, Mesh};
 use crate::mask::BlendMask;
 use crate::scene::{BACKGROUND, MaskFilter, Scene, Shape};
+use crate::shading::Features;
 
 /// Counters of the work the renderer has done, for tests and the debug panel.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -53,11 +54,31 @@ pub struct Renderer {
     uniform_buffer: wgpu::Buffer,
     uniforms: Option<FrameUniforms>,
     mesh: Option<GpuMesh>,
-    mask: Option<(MaskTexture, u64)>,
+    mask: Option<UploadedMask>,
     samplers: [wgpu::Sampler; 2],
     bind_group: Option<(wgpu::BindGroup, MaskFilter)>,
     stats: RenderStats,
     last_mesh_build: Duration,
+    specialization: Specialization,
+    features: Option<Features>,
+}
+
+/// How the renderer picks the features a pipeline simulates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Specialization {
+    /// `Features::of(scene, mask)`: only what the scene calls for (the default).
+    ByScene,
+    /// Every effect on: the unspecialized shader (for comparisons and benchmarks).
+    Full,
+    /// Exactly these features, whatever the scene (for tests and debugging).
+    Forced(Features),
+}
+
+/// The mask texture and which version of which mask it holds.
+struct UploadedMask {
+    texture: MaskTexture,
+    lineage: u64,
+    revision: u64,
 }
 
 fn filter_index(filter: MaskFilter) -> usize {
@@ -117,7 +138,21 @@ impl Renderer {
             bind_group: None,
             stats: RenderStats::default(),
             last_mesh_build: Duration::ZERO,
+            specialization: Specialization::ByScene,
+            features: None,
         }
+    }
+
+    /// Chooses how pipelines are specialized (by default to the scene's [`Features`]).
+    pub fn set_specialization(&mut self, specialization: Specialization) {
+        self.specialization = specialization;
+        self.features = None;
+        self.uniforms = None;
+    }
+
+    /// The features the last [`Renderer::prepare`] chose.
+    pub fn features(&self) -> Option<Features> {
+        self.features
     }
 
     /// Brings the GPU state up to date with `scene` and `mask` for a target of
@@ -135,7 +170,13 @@ impl Renderer {
         }
         self.sync_mask(mask)?;
         self.sync_bind_group(scene.quality.mask_filter);
-        let uniforms = FrameUniforms::new(scene, aspect);
+        let features = match self.specialization {
+            Specialization::ByScene => Features::of(scene, mask),
+            Specialization::Full => Features::full(scene),
+            Specialization::Forced(features) => features,
+        };
+        self.features = Some(features);
+        let uniforms = FrameUniforms::new(scene, aspect, &features, mask.uniform_value());
         if self.uniforms != Some(uniforms) {
             self.queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&uniforms));
             self.uniforms = Some(uniforms);
@@ -145,24 +186,52 @@ impl Renderer {
     }
 
     /// Uploads a mesh built elsewhere for `shape` (replaces the current one).
+    /// Buffers of the same size are rewritten in place; the index list is
+    /// skipped when only the shape's parameters, not its grid, changed.
     pub fn upload_mesh(&mut self, shape: Shape, mesh: &Mesh) -> Result<(), GpuError> {
         self.check_mesh_size(mesh.vertex_count(), mesh.indices.len())?;
-        let buffer = |label: &str, contents: &[u8], usage| {
-            self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
-        };
-        let vertex = wgpu::BufferUsages::VERTEX;
-        self.mesh = Some(GpuMesh {
-            shape,
-            streams: [
-                buffer("positions", bytemuck::cast_slice(&mesh.positions), vertex),
-                buffer("normals", bytemuck::cast_slice(&mesh.normals), vertex),
-                buffer("tangents", bytemuck::cast_slice(&mesh.tangents), vertex),
-                buffer("uvs", bytemuck::cast_slice(&mesh.uvs), vertex),
-            ],
-            indices: buffer("indices", bytemuck::cast_slice(&mesh.indices), wgpu::BufferUsages::INDEX),
-            index_count: mesh.indices.len() as u32,
-            vertex_count: mesh.vertex_count(),
-        });
+        let streams: [&[u8]; 4] = [
+            bytemuck::cast_slice(&mesh.positions),
+            bytemuck::cast_slice(&mesh.normals),
+            bytemuck::cast_slice(&mesh.tangents),
+            bytemuck::cast_slice(&mesh.uvs),
+        ];
+        let same_grid = |m: &GpuMesh| m.shape.kind() == shape.kind() && m.shape.resolution() == shape.resolution();
+        match &mut self.mesh {
+            Some(gpu) if gpu.vertex_count == mesh.vertex_count() && gpu.index_count as usize == mesh.indices.len() => {
+                for (buffer, data) in gpu.streams.iter().zip(streams) {
+                    self.queue.write_buffer(buffer, 0, data);
+                }
+                if !same_grid(gpu) {
+                    self.queue.write_buffer(&gpu.indices, 0, bytemuck::cast_slice(&mesh.indices));
+                }
+                gpu.shape = shape;
+            }
+            _ => {
+                let buffer = |label: &str, contents: &[u8], usage| {
+                    let usage = usage | wgpu::BufferUsages::COPY_DST;
+                    self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                        label: Some(label),
+                        contents,
+                        usage,
+                    })
+                };
+                let vertex = wgpu::BufferUsages::VERTEX;
+                let [p, n, t, uv] = streams;
+                self.mesh = Some(GpuMesh {
+                    shape,
+                    streams: [
+                        buffer("positions", p, vertex),
+                        buffer("normals", n, vertex),
+                        buffer("tangents", t, vertex),
+                        buffer("uvs", uv, vertex),
+                    ],
+                    indices: buffer("indices", bytemuck::cast_slice(&mesh.indices), wgpu::BufferUsages::INDEX),
+                    index_count: mesh.indices.len() as u32,
+                    vertex_count: mesh.vertex_count(),
+                });
+            }
+        }
         self.stats.mesh_builds += 1;
         Ok(())
     }
@@ -178,16 +247,21 @@ impl Renderer {
         Ok(())
     }
 
+    /// Uploads what changed in the mask: nothing, the dirty rectangle, or all of it.
     fn sync_mask(&mut self, mask: &BlendMask) -> Result<(), GpuError> {
         let bytes = match &mut self.mask {
-            Some((_, revision)) if *revision == mask.revision() => return Ok(()),
-            Some((texture, revision)) if texture.fits(mask) => {
-                *revision = mask.revision();
-                texture.write(&self.queue, mask)
+            Some(m) if m.revision == mask.revision() && m.lineage == mask.lineage() => return Ok(()),
+            Some(m) if m.texture.fits(mask) => {
+                let dirty = mask.changed_since(m.lineage, m.revision);
+                (m.lineage, m.revision) = (mask.lineage(), mask.revision());
+                match dirty {
+                    Some(rect) => m.texture.write_region(&self.queue, mask, rect),
+                    None => m.texture.write(&self.queue, mask),
+                }
             }
             _ => {
                 let (texture, bytes) = MaskTexture::upload(&self.device, &self.queue, mask)?;
-                self.mask = Some((texture, mask.revision()));
+                self.mask = Some(UploadedMask { texture, lineage: mask.lineage(), revision: mask.revision() });
                 self.bind_group = None;
                 bytes
             }
@@ -201,7 +275,7 @@ impl Renderer {
         if self.bind_group.as_ref().is_some_and(|(_, f)| *f == filter) {
             return;
         }
-        let Some((mask, _)) = &self.mask else { return };
+        let Some(UploadedMask { texture: mask, .. }) = &self.mask else { return };
         let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("phongmix frame"),
             layout: &self.bind_group_layout,
@@ -220,7 +294,8 @@ impl Renderer {
     /// Records the drawing of the prepared scene into `target` (cleared first).
     /// Does nothing if [`Renderer::prepare`] has not succeeded yet.
     pub fn encode(&mut self, encoder: &mut wgpu::CommandEncoder, target: &RenderTarget, scene: &Scene) {
-        let key = PipelineKey { shading: scene.shading, format: target.format, sample_count: target.sample_count };
+        let features = self.features.filter(|f| f.shading == scene.shading).unwrap_or_else(|| Features::full(scene));
+        let key = PipelineKey::new(&features, target.format, target.sample_count);
         if !self.pipelines.contains_key(&key) {
             let pipeline = create_pipeline(&self.device, &self.pipeline_layout, &self.shader, key);
             self.pipelines.insert(key, pipeline);

@@ -3,7 +3,8 @@
 use bytemuck::{Pod, Zeroable};
 use glam::{DMat3, DMat4, Vec3};
 
-use crate::scene::{Material, Scene, SceneMatrices};
+use crate::scene::{Material, Scene, SceneMatrices, ShadingMode};
+use crate::shading::Features;
 
 /// One material as the WGSL `Material` struct (`specular.w` = shininess).
 #[repr(C)]
@@ -48,10 +49,27 @@ impl From<&Material> for MaterialUniform {
     }
 }
 
+/// `a + (b − a)·β` for every property, as the shader's `mix`.
+fn premix(a: &Material, b: &Material, beta: f32) -> Material {
+    Material {
+        ambient: a.ambient.lerp(b.ambient, beta),
+        diffuse: a.diffuse.lerp(b.diffuse, beta),
+        specular: a.specular.lerp(b.specular, beta),
+        shininess: a.shininess + (b.shininess - a.shininess) * beta,
+    }
+}
+
 impl FrameUniforms {
-    /// The uniforms of `scene` for a target of aspect ratio `aspect`.
-    pub fn new(scene: &Scene, aspect: f64) -> Self {
+    /// The uniforms of `scene` for a target of aspect ratio `aspect`, as the
+    /// shader specialized to `features` reads them: where the mask is constant
+    /// (`constant_beta`) its β rides in `ambient_light.w`, and where no mixing
+    /// runs, material 0 is the premixed material.
+    pub fn new(scene: &Scene, aspect: f64, features: &Features, constant_beta: Option<f32>) -> Self {
         let m = SceneMatrices::new(scene, aspect);
+        let beta = constant_beta.unwrap_or(0.0).clamp(0.0, 1.0);
+        let [m0, m1] = &scene.materials;
+        let first =
+            if features.shading == ShadingMode::TwoMaterialPhong && !features.mix { premix(m0, m1, beta) } else { *m0 };
         Self {
             model_view_projection: mat4(m.model_view_projection),
             model_view: mat4(m.model_view),
@@ -59,8 +77,8 @@ impl FrameUniforms {
             texture_matrix: mat3(m.texture),
             light_position: vec4(m.light_position_view.as_vec3(), 1.0),
             light_color: vec4(scene.light.color, 0.0),
-            ambient_light: vec4(scene.ambient_light, 0.0),
-            materials: [(&scene.materials[0]).into(), (&scene.materials[1]).into()],
+            ambient_light: vec4(scene.ambient_light, beta),
+            materials: [(&first).into(), m1.into()],
         }
     }
 }

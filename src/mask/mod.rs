@@ -4,13 +4,20 @@
 mod figure;
 mod io;
 mod patterns;
+mod region;
 mod sample;
 
 pub use figure::figure_mask;
 pub use io::{MAX_MASK_SIDE, MaskError};
 pub use patterns::MaskPattern;
+pub use region::TexelRect;
 
+use std::collections::VecDeque;
+use std::sync::OnceLock;
 use std::sync::atomic::{AtomicU64, Ordering};
+
+/// How many region edits a mask remembers for [`BlendMask::changed_since`].
+const CHANGE_LOG_LEN: usize = 256;
 
 static NEXT_REVISION: AtomicU64 = AtomicU64::new(1);
 
@@ -21,13 +28,36 @@ fn next_revision() -> u64 {
 /// A W × H grid of β values, row 0 at texcoord t = 0.
 ///
 /// Every content change gets a new process-unique `revision`, so a renderer
-/// can tell in O(1) whether it must upload again.
-#[derive(Clone, Debug)]
+/// can tell in O(1) whether it must upload again, and edits of a region are
+/// logged so it can upload only the rectangle that changed.
+#[derive(Debug)]
 pub struct BlendMask {
     width: u32,
     height: u32,
     values: Vec<f32>,
     revision: u64,
+    /// Identifies this value's history: a clone starts a new one.
+    lineage: u64,
+    /// Region edits after `log_start`, oldest first: (revision after the edit, rect).
+    log: VecDeque<(u64, TexelRect)>,
+    log_start: u64,
+    uniform: OnceLock<Option<f32>>,
+}
+
+impl Clone for BlendMask {
+    /// Same content and revision; a new lineage with an empty change log.
+    fn clone(&self) -> Self {
+        Self {
+            width: self.width,
+            height: self.height,
+            values: self.values.clone(),
+            revision: self.revision,
+            lineage: next_revision(),
+            log: VecDeque::new(),
+            log_start: self.revision,
+            uniform: self.uniform.clone(),
+        }
+    }
 }
 
 impl PartialEq for BlendMask {
@@ -49,7 +79,17 @@ impl BlendMask {
     pub fn from_values(width: u32, height: u32, values: Vec<f32>) -> Self {
         assert_eq!(values.len(), width as usize * height as usize, "mask size mismatch");
         assert!(width > 0 && height > 0, "mask must not be empty");
-        Self { width, height, values, revision: next_revision() }
+        let revision = next_revision();
+        Self {
+            width,
+            height,
+            values,
+            revision,
+            lineage: next_revision(),
+            log: VecDeque::new(),
+            log_start: revision,
+            uniform: OnceLock::new(),
+        }
     }
 
     /// Width in texels.
@@ -77,10 +117,51 @@ impl BlendMask {
         self.values[y as usize * self.width as usize + x as usize]
     }
 
-    /// Mutable access to the values; bumps the revision.
+    /// Mutable access to all values; bumps the revision (a whole-mask change).
     pub fn values_mut(&mut self) -> &mut [f32] {
         self.revision = next_revision();
+        self.log.clear();
+        self.log_start = self.revision;
+        self.uniform = OnceLock::new();
         &mut self.values
+    }
+
+    /// Mutable access for an edit that changes only texels inside `rect`
+    /// (the caller's promise); bumps the revision and logs the rectangle.
+    pub fn values_mut_within(&mut self, rect: TexelRect) -> &mut [f32] {
+        self.revision = next_revision();
+        self.log.push_back((self.revision, rect.clamped(self.width, self.height)));
+        if self.log.len() > CHANGE_LOG_LEN
+            && let Some((dropped, _)) = self.log.pop_front()
+        {
+            self.log_start = dropped;
+        }
+        self.uniform = OnceLock::new();
+        &mut self.values
+    }
+
+    /// Identifies this mask's edit history; [`BlendMask::changed_since`] takes it.
+    pub fn lineage(&self) -> u64 {
+        self.lineage
+    }
+
+    /// The rectangle that covers every change since this mask (same `lineage`)
+    /// was at `revision`: empty if nothing changed, None if unknown (another
+    /// mask, or older than the log) — then everything must be treated as changed.
+    pub fn changed_since(&self, lineage: u64, revision: u64) -> Option<TexelRect> {
+        if lineage != self.lineage || revision < self.log_start || revision > self.revision {
+            return None;
+        }
+        let newer = self.log.iter().filter(|(r, _)| *r > revision);
+        Some(newer.fold(TexelRect::default(), |acc, (_, rect)| acc.union(*rect)))
+    }
+
+    /// β if every texel has the same value (cached until the next edit).
+    pub fn uniform_value(&self) -> Option<f32> {
+        *self.uniform.get_or_init(|| {
+            let first = self.values[0];
+            self.values.iter().all(|v| v.to_bits() == first.to_bits()).then_some(first)
+        })
     }
 }
 
@@ -88,5 +169,46 @@ impl Default for BlendMask {
     /// The built-in figure pattern.
     fn default() -> Self {
         figure_mask(256)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn region_edits_are_reported_since_a_revision() {
+        let mut mask = BlendMask::filled(16, 16, 0.0);
+        let (lineage, start) = (mask.lineage(), mask.revision());
+        assert_eq!(mask.changed_since(lineage, start), Some(TexelRect::default()));
+        mask.values_mut_within(TexelRect { x: 2, y: 2, width: 3, height: 3 })[2 * 16 + 2] = 1.0;
+        let middle = mask.revision();
+        mask.values_mut_within(TexelRect { x: 10, y: 1, width: 2, height: 2 })[16 + 10] = 1.0;
+        assert_eq!(mask.changed_since(lineage, start), Some(TexelRect { x: 2, y: 1, width: 10, height: 4 }));
+        assert_eq!(mask.changed_since(lineage, middle), Some(TexelRect { x: 10, y: 1, width: 2, height: 2 }));
+        assert_eq!(mask.changed_since(lineage + 1, start), None, "another mask's revision");
+        let copy = mask.clone();
+        assert_eq!(copy.changed_since(lineage, start), None, "a clone has its own history");
+        mask.values_mut()[0] = 0.5;
+        assert_eq!(mask.changed_since(lineage, middle), None, "a whole-mask edit");
+    }
+
+    #[test]
+    fn the_log_forgets_old_edits_safely() {
+        let mut mask = BlendMask::filled(4, 4, 0.0);
+        let start = mask.revision();
+        for _ in 0..=CHANGE_LOG_LEN {
+            mask.values_mut_within(TexelRect { x: 0, y: 0, width: 1, height: 1 });
+        }
+        assert_eq!(mask.changed_since(mask.lineage(), start), None);
+    }
+
+    #[test]
+    fn uniform_value_follows_edits() {
+        let mut mask = BlendMask::filled(4, 4, 0.25);
+        assert_eq!(mask.uniform_value(), Some(0.25));
+        mask.values_mut_within(TexelRect { x: 1, y: 1, width: 1, height: 1 })[5] = 0.5;
+        assert_eq!(mask.uniform_value(), None);
+        assert_eq!(BlendMask::default().uniform_value(), None);
     }
 }

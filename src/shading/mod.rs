@@ -2,10 +2,12 @@
 //! that renders a whole scene from the exact surface. The oracle for tests and
 //! for accuracy measurements.
 
+mod features;
 mod phong;
 mod raster;
 mod reference;
 
+pub use features::Features;
 pub use phong::{
     BlendedMaterial, Lights, NORMALIZE_EPS_SQ, TangentSpaceDirs, blend, fragment_color, phong, safe_normalize,
     specular_term, vertex_stage,

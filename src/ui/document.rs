@@ -59,11 +59,13 @@ pub struct Session {
     pub recent: Vec<PathBuf>,
     /// Whether the preset browser was shown.
     pub show_browser: bool,
+    /// Whether the renderer statistics window was shown.
+    pub show_debug: bool,
 }
 
 impl Default for Session {
     fn default() -> Self {
-        Self { document: None, recent: Vec::new(), show_browser: true }
+        Self { document: None, recent: Vec::new(), show_browser: true, show_debug: false }
     }
 }
 

@@ -3,6 +3,7 @@
 
 mod browser;
 mod composite;
+mod debug;
 mod document;
 mod files;
 mod panels;
@@ -48,6 +49,7 @@ pub struct EditorApp {
     allow_close: bool,
     thumbnails: browser::Thumbnails,
     title: String,
+    full_shader: bool,
 }
 
 /// Undo history settings: an edit is one step once values rest for 0.3 s.
@@ -89,6 +91,7 @@ impl EditorApp {
             allow_close: false,
             thumbnails: browser::Thumbnails::default(),
             title: String::new(),
+            full_shader: false,
         }
     }
 
@@ -210,6 +213,7 @@ impl EditorApp {
                     self.scene.camera = Camera::framing(self.scene.shape.kind());
                 }
                 ui.checkbox(&mut self.session.show_browser, "Preset browser");
+                ui.checkbox(&mut self.session.show_debug, "Renderer statistics");
             });
         });
     }
@@ -235,6 +239,10 @@ impl EditorApp {
                 let build_ms = status.last_mesh_build.as_secs_f64() * 1000.0;
                 ui.label(format!("{vertices} vertices, {triangles} triangles"))
                     .on_hover_text(format!("mesh built in {build_ms:.1} ms on the CPU"));
+                ui.separator();
+            }
+            if let Some(features) = status.features {
+                ui.label(features.key()).on_hover_text(format!("simulated effects: {features}"));
                 ui.separator();
             }
             let stats = status.stats;
@@ -283,6 +291,7 @@ impl eframe::App for EditorApp {
             self.show_banner(ui);
             viewport::show(ui, &mut self.scene, &self.mask);
         });
+        self.debug_window(&ctx);
         self.confirm_modal(&ctx);
         self.undoer.feed_state(ctx.input(|i| i.time), &undo_state(&self.scene));
         self.update_title(&ctx);

@@ -8,9 +8,10 @@ use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor
 use eframe::{egui, wgpu};
 
 use super::composite::Composite;
-use crate::gpu::{COLOR_FORMAT, RenderStats, RenderTarget, Renderer};
+use crate::gpu::{COLOR_FORMAT, RenderStats, RenderTarget, Renderer, Specialization};
 use crate::mask::BlendMask;
 use crate::scene::{Camera, Scene, camera::MAX_PITCH_DEG};
+use crate::shading::Features;
 
 /// What was last drawn into the target, to skip frames nothing changed.
 #[derive(Clone, PartialEq)]
@@ -30,6 +31,8 @@ pub struct ViewportStatus {
     pub last_mesh_build: std::time::Duration,
     /// The last GPU error (e.g. a mesh beyond the device's limits), if any.
     pub error: Option<String>,
+    /// The effects the current pipeline simulates.
+    pub features: Option<Features>,
 }
 
 /// GPU state of the viewport, kept in egui_wgpu's callback resources.
@@ -66,7 +69,14 @@ impl ViewportResources {
             mesh_counts: self.renderer.mesh_counts(),
             last_mesh_build: self.renderer.last_mesh_build(),
             error: self.error.clone(),
+            features: self.renderer.features(),
         }
+    }
+
+    /// Switches between scene-specialized pipelines and the full shader; redraws.
+    pub fn set_specialization(&mut self, specialization: Specialization) {
+        self.renderer.set_specialization(specialization);
+        self.drawn = None;
     }
 
     fn draw(&mut self, device: &wgpu::Device, encoder: &mut wgpu::CommandEncoder, frame: &ViewportCallback) {

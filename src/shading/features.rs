@@ -1,0 +1,170 @@
+//! Which effects a scene needs: the renderer compiles a shader specialized
+//! to exactly these (WGSL `override` constants) and skips the rest.
+
+use std::fmt;
+
+use glam::Vec3;
+
+use crate::mask::BlendMask;
+use crate::scene::{MaskFilter, Material, Scene, ShadingMode};
+
+/// The effects one frame of a scene simulates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Features {
+    /// The shading mode (entry points).
+    pub shading: ShadingMode,
+    /// β is sampled from the mask texture (else it is the mask's constant value).
+    pub mask: bool,
+    /// Two materials are blended by β (else one material, premixed on the CPU).
+    pub mix: bool,
+    /// The specular term (a `pow` per fragment) is evaluated.
+    pub specular: bool,
+    /// The ambient term is added.
+    pub ambient: bool,
+    /// Mask filtering (irrelevant without `mask`).
+    pub filter: MaskFilter,
+    /// Samples per pixel.
+    pub msaa: u32,
+}
+
+fn lit(materials: &[Material], light: Vec3, term: impl Fn(&Material) -> Vec3) -> bool {
+    light != Vec3::ZERO && materials.iter().any(|m| term(m) != Vec3::ZERO)
+}
+
+impl Features {
+    /// What `scene` with `mask` calls for:
+    /// - mask sampling and material mixing, unless the mask is constant or
+    ///   both materials are equal (mixing also only in two-material Phong);
+    /// - specular, unless the light color or every specular that can show is zero;
+    /// - ambient, unless the ambient light or every ambient that can show is zero;
+    /// - the shading mode, the mask filter and the MSAA count as set.
+    pub fn of(scene: &Scene, mask: &BlendMask) -> Self {
+        let [m0, m1] = &scene.materials;
+        let constant_beta = mask.uniform_value();
+        let (mask_needed, mix, shown): (bool, bool, Vec<Material>) = match scene.shading {
+            ShadingMode::TwoMaterialPhong => {
+                let varies = m0 != m1 && constant_beta.is_none();
+                (varies, varies, vec![*m0, *m1])
+            }
+            ShadingMode::Modulated => (constant_beta.is_none(), false, vec![*m0]),
+            ShadingMode::BlendMask => (constant_beta.is_none(), false, Vec::new()),
+        };
+        Self {
+            shading: scene.shading,
+            mask: mask_needed,
+            mix,
+            specular: lit(&shown, scene.light.color, |m| m.specular),
+            ambient: lit(&shown, scene.ambient_light, |m| m.ambient),
+            filter: scene.quality.mask_filter,
+            msaa: scene.quality.msaa,
+        }
+    }
+
+    /// Every effect on: the unspecialized shader of the scene's mode.
+    pub fn full(scene: &Scene) -> Self {
+        Self {
+            shading: scene.shading,
+            mask: true,
+            mix: scene.shading == ShadingMode::TwoMaterialPhong,
+            specular: scene.shading != ShadingMode::BlendMask,
+            ambient: scene.shading != ShadingMode::BlendMask,
+            filter: scene.quality.mask_filter,
+            msaa: scene.quality.msaa,
+        }
+    }
+
+    /// The names of the effects that are on, e.g. `mask·mix·specular·ambient`.
+    pub fn key(&self) -> String {
+        let names = [(self.mask, "mask"), (self.mix, "mix"), (self.specular, "specular"), (self.ambient, "ambient")];
+        let on: Vec<&str> = names.iter().filter(|(on, _)| *on).map(|(_, name)| *name).collect();
+        if on.is_empty() { "diffuse only".to_owned() } else { on.join("·") }
+    }
+}
+
+impl fmt::Display for Features {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mode = match self.shading {
+            ShadingMode::TwoMaterialPhong => "phong",
+            ShadingMode::Modulated => "modulated",
+            ShadingMode::BlendMask => "β view",
+        };
+        let filter = if self.mask { format!(" · {:?}", self.filter).to_lowercase() } else { String::new() };
+        write!(f, "{mode}: {}{filter} · {}× MSAA", self.key(), self.msaa)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::ShadingMode;
+
+    fn of(scene: &Scene) -> Features {
+        Features::of(scene, &BlendMask::default())
+    }
+
+    #[test]
+    fn the_seed_scene_needs_everything() {
+        let f = of(&Scene::default());
+        assert!(f.mask && f.mix && f.specular && f.ambient);
+        assert_eq!(f.key(), "mask·mix·specular·ambient");
+        assert_eq!(Features::full(&Scene::default()), f);
+    }
+
+    #[test]
+    fn a_constant_mask_needs_no_sampling_and_no_mixing() {
+        let f = Features::of(&Scene::default(), &BlendMask::filled(8, 8, 0.3));
+        assert!(!f.mask && !f.mix && f.specular && f.ambient);
+    }
+
+    #[test]
+    fn equal_materials_need_no_sampling_and_no_mixing() {
+        let mut scene = Scene::default();
+        scene.materials[1] = scene.materials[0];
+        assert!(!of(&scene).mask && !of(&scene).mix);
+    }
+
+    #[test]
+    fn zero_specular_drops_the_specular_term() {
+        let mut scene = Scene::default();
+        assert!(of(&scene).specular);
+        scene.materials[0].specular = Vec3::ZERO;
+        assert!(of(&scene).specular, "material 1 still shines");
+        scene.materials[1].specular = Vec3::ZERO;
+        assert!(!of(&scene).specular);
+        let mut dark = Scene::default();
+        dark.light.color = Vec3::ZERO;
+        assert!(!of(&dark).specular, "no light, no highlight");
+    }
+
+    #[test]
+    fn zero_ambient_light_or_reflectance_drops_the_ambient_term() {
+        let scene = Scene { ambient_light: Vec3::ZERO, ..Scene::default() };
+        assert!(!of(&scene).ambient);
+        let mut scene = Scene::default();
+        scene.materials[0].ambient = Vec3::ZERO;
+        scene.materials[1].ambient = Vec3::ZERO;
+        assert!(!of(&scene).ambient);
+    }
+
+    #[test]
+    fn modes_decide_what_is_shown() {
+        let mut scene = Scene { shading: ShadingMode::Modulated, ..Scene::default() };
+        scene.materials[0].specular = Vec3::ZERO;
+        let f = of(&scene);
+        assert!(f.mask && !f.mix && !f.specular, "modulated lights material 0 only: {f}");
+        scene.shading = ShadingMode::BlendMask;
+        let f = of(&scene);
+        assert!(f.mask && !f.mix && !f.specular && !f.ambient, "{f}");
+        assert!(!Features::of(&scene, &BlendMask::filled(2, 2, 1.0)).mask);
+    }
+
+    #[test]
+    fn filter_and_msaa_come_from_the_quality() {
+        let mut scene = Scene::default();
+        scene.quality.mask_filter = MaskFilter::Nearest;
+        scene.quality.msaa = 4;
+        let f = of(&scene);
+        assert_eq!((f.filter, f.msaa), (MaskFilter::Nearest, 4));
+        assert_eq!(f.to_string(), "phong: mask·mix·specular·ambient · nearest · 4× MSAA");
+    }
+}

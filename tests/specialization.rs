@@ -1,0 +1,172 @@
+//! Scene-driven specialization: every feature combination renders the same
+//! image as the full shader, and the renderer does only the work a change
+//! asks for (compiles, mesh builds, mask bytes).
+
+mod common;
+
+use glam::Vec3;
+use phongmix::gpu::Specialization;
+use phongmix::mask::{BlendMask, TexelRect};
+use phongmix::scene::{Scene, ShadingMode, Shape, Tube};
+use phongmix::shading::Features;
+
+const SIZE: (u32, u32) = (160, 120);
+
+/// A scene and mask with the given effects switched on or off.
+fn combination(
+    shading: ShadingMode,
+    varying_mask: bool,
+    distinct: bool,
+    specular: bool,
+    ambient: bool,
+) -> (Scene, BlendMask) {
+    let mut scene = Scene { shading, ..Scene::default() };
+    if !distinct {
+        scene.materials[1] = scene.materials[0];
+    }
+    if !specular {
+        scene.materials.iter_mut().for_each(|m| m.specular = Vec3::ZERO);
+    }
+    if !ambient {
+        scene.ambient_light = Vec3::ZERO;
+    }
+    let mask = if varying_mask { BlendMask::default() } else { BlendMask::filled(8, 8, 0.35) };
+    (scene, mask)
+}
+
+fn all_combinations() -> Vec<(String, Scene, BlendMask)> {
+    let mut out = Vec::new();
+    for shading in [ShadingMode::TwoMaterialPhong, ShadingMode::Modulated, ShadingMode::BlendMask] {
+        for bits in 0..16u8 {
+            let [m, d, s, a] = [0, 1, 2, 3].map(|i| bits & (1 << i) != 0);
+            let (scene, mask) = combination(shading, m, d, s, a);
+            out.push((format!("{shading:?} mask={m} distinct={d} specular={s} ambient={a}"), scene, mask));
+        }
+    }
+    out
+}
+
+#[test]
+fn features_follow_the_combination() {
+    for (name, scene, mask) in all_combinations() {
+        let f = Features::of(&scene, &mask);
+        if scene.shading == ShadingMode::TwoMaterialPhong {
+            let distinct = scene.materials[0] != scene.materials[1];
+            let varying = mask.uniform_value().is_none();
+            assert_eq!(f.mix, distinct && varying, "{name}: {f}");
+            assert_eq!(f.specular, scene.materials.iter().any(|m| m.specular != Vec3::ZERO), "{name}: {f}");
+            assert_eq!(f.ambient, scene.ambient_light != Vec3::ZERO, "{name}: {f}");
+        }
+    }
+}
+
+#[test]
+fn specialized_pipelines_render_what_the_full_shader_renders() {
+    let mut specialized = common::offscreen();
+    let mut full = common::offscreen();
+    full.renderer.set_specialization(Specialization::Full);
+    let mut keys = std::collections::HashSet::new();
+    for (name, scene, mask) in all_combinations() {
+        let a = specialized.render_rgba8(&scene, &mask, SIZE).unwrap();
+        let b = full.render_rgba8(&scene, &mask, SIZE).unwrap();
+        keys.insert(specialized.renderer.features().expect("prepared").to_string());
+        let worst = a.pixels().zip(b.pixels()).flat_map(|(p, q)| (0..3).map(move |c| p.0[c].abs_diff(q.0[c]))).max();
+        assert!(worst <= Some(1), "{name}: specialized differs from full by {worst:?}/255");
+        let lit = a.pixels().filter(|p| p.0[..3].iter().any(|c| *c > 40)).count();
+        assert!(lit > 500, "{name}: the tube is visible ({lit} px)");
+    }
+    assert!(keys.len() >= 16, "the combinations reach many distinct pipelines: {keys:?}");
+    assert_eq!(full.renderer.stats().pipeline_compiles, 3, "the full shader: one pipeline per mode");
+}
+
+#[test]
+fn toggling_a_feature_twice_compiles_once_and_material_edits_compile_nothing() {
+    let mut offscreen = common::offscreen();
+    let mask = BlendMask::default();
+    let mut scene = Scene::default();
+    offscreen.render_rgba8(&scene, &mask, SIZE).unwrap();
+    let start = offscreen.renderer.stats();
+    scene.materials[0].diffuse.x = 0.9;
+    offscreen.render_rgba8(&scene, &mask, SIZE).unwrap();
+    let edited = offscreen.renderer.stats();
+    assert_eq!((edited.pipeline_compiles, edited.mesh_builds), (start.pipeline_compiles, start.mesh_builds));
+    assert_eq!(edited.uniform_writes, start.uniform_writes + 1);
+    assert_eq!(edited.mask_uploads, start.mask_uploads, "the mask did not change");
+    let speculars = scene.materials.map(|m| m.specular);
+    for _ in 0..2 {
+        scene.materials.iter_mut().for_each(|m| m.specular = Vec3::ZERO);
+        offscreen.render_rgba8(&scene, &mask, SIZE).unwrap();
+        for (m, s) in scene.materials.iter_mut().zip(speculars) {
+            m.specular = s;
+        }
+        offscreen.render_rgba8(&scene, &mask, SIZE).unwrap();
+    }
+    assert_eq!(
+        offscreen.renderer.stats().pipeline_compiles,
+        start.pipeline_compiles + 1,
+        "one new pipeline, then cached"
+    );
+}
+
+#[test]
+fn a_region_edit_uploads_only_its_rectangle() {
+    let mut offscreen = common::offscreen();
+    let scene = Scene::default();
+    let mut mask = BlendMask::filled(512, 512, 0.0);
+    mask.values_mut()[0] = 1.0;
+    offscreen.render_rgba8(&scene, &mask, SIZE).unwrap();
+    let start = offscreen.renderer.stats();
+    assert_eq!(start.mask_bytes_uploaded, 512 * 512 * 2, "first upload: the whole R16Float mask");
+    let rect = TexelRect { x: 100, y: 40, width: 20, height: 10 };
+    let values = mask.values_mut_within(rect);
+    for y in 40..50 {
+        values[y * 512 + 100..y * 512 + 120].fill(1.0);
+    }
+    let image = offscreen.render_rgba8(&scene, &mask, SIZE).unwrap();
+    let after = offscreen.renderer.stats();
+    assert_eq!(after.mask_uploads, start.mask_uploads + 1);
+    assert_eq!(after.mask_bytes_uploaded - start.mask_bytes_uploaded, 20 * 10 * 2, "only the rectangle");
+    let mut fresh = common::offscreen();
+    assert_eq!(image, fresh.render_rgba8(&scene, &mask, SIZE).unwrap(), "same image as a full upload");
+}
+
+#[test]
+fn a_shape_edit_with_the_same_grid_rewrites_the_buffers_in_place() {
+    let mut offscreen = common::offscreen();
+    let mask = BlendMask::default();
+    let mut scene = Scene::default();
+    offscreen.render_rgba8(&scene, &mask, SIZE).unwrap();
+    scene.shape = Shape::Tube(Tube { radius: 0.2, ..Tube::default() });
+    let image = offscreen.render_rgba8(&scene, &mask, SIZE).unwrap();
+    assert_eq!(offscreen.renderer.stats().mesh_builds, 2);
+    let mut fresh = common::offscreen();
+    assert_eq!(image, fresh.render_rgba8(&scene, &mask, SIZE).unwrap(), "same image as new buffers");
+}
+
+#[test]
+fn each_switch_really_removes_its_effect() {
+    let mask = BlendMask::default();
+    let seed = Scene::default();
+    let mut forced = common::offscreen();
+    let mut plain = common::offscreen();
+    let all = Features::of(&seed, &mask);
+    let mut no_specular = seed.clone();
+    no_specular.materials.iter_mut().for_each(|m| m.specular = Vec3::ZERO);
+    let mut no_ambient = seed.clone();
+    no_ambient.ambient_light = Vec3::ZERO;
+    for (switch, features, expected) in [
+        ("specular", Features { specular: false, ..all }, &no_specular),
+        ("ambient", Features { ambient: false, ..all }, &no_ambient),
+    ] {
+        forced.renderer.set_specialization(Specialization::Forced(features));
+        let image = forced.render_rgba8(&seed, &mask, SIZE).unwrap();
+        assert_ne!(image, plain.render_rgba8(&seed, &mask, SIZE).unwrap(), "{switch} off changes the image");
+        let reference = plain.render_rgba8(expected, &mask, SIZE).unwrap();
+        let worst = image
+            .pixels()
+            .zip(reference.pixels())
+            .flat_map(|(p, q)| (0..3).map(move |c| p.0[c].abs_diff(q.0[c])))
+            .max();
+        assert!(worst <= Some(1), "{switch} off = the scene without {switch} ({worst:?})");
+    }
+}
