@@ -2,8 +2,10 @@
 //
 // Line for line the same math as src/shading/phong.rs (the f64 reference),
 // including its guards: no zero vector is normalized (each has a defined
-// fallback), pow(0, 0) is defined (shininess 0 gives a constant specular of 1)
-// and beta is clamped to [0, 1]. The output is written unconverted into a
+// fallback), pow(0, 0) is defined (shininess 0 gives a constant specular of 1),
+// beta is clamped to [0, 1], and the specular term is only added where the
+// light is in front of the surface (Lz > 0; the seed's formula lets a
+// highlight shine through from behind). The output is written unconverted into a
 // non-sRGB target, as the seed's WebGL canvas does.
 //
 // Pipeline-overridable constants switch off the effects a scene does not call
@@ -108,7 +110,8 @@ fn phong(m: Material, light_dir: vec3f, view_dir: vec3f) -> vec3f {
     if HAS_AMBIENT {
         color += m.ambient.rgb * frame.ambient_light.rgb;
     }
-    if HAS_SPECULAR {
+    // Deviation from the seed: no highlight where the light is behind the surface.
+    if HAS_SPECULAR && l.z > 0.0 {
         color += m.specular.rgb * frame.light_color.rgb * specular_term(dot(v, r), m.specular.w);
     }
     return color;

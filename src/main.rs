@@ -39,6 +39,18 @@ enum Command {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
+    /// Render every hard case on the GPU (float target) and with the f64 reference; print a table; exit 1 if any fails.
+    CheckHardCases {
+        /// Image size as WIDTHxHEIGHT.
+        #[arg(long, default_value = "128x96", value_parser = parse_size)]
+        size: (u32, u32),
+        /// Also write the table to this markdown file.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Write each case's GPU and reference images (NN-gpu.png, NN-reference.png) into this folder.
+        #[arg(long)]
+        images: Option<PathBuf>,
+    },
     /// Write the built-in figure blend mask as a PNG.
     Mask {
         /// Output file.
@@ -158,6 +170,30 @@ fn check(files: &[PathBuf]) -> bool {
     all_ok
 }
 
+/// `phongmix check-hard-cases`: true when every case passes.
+fn check_hard_cases(size: (u32, u32), out: Option<&Path>, images: Option<&Path>) -> Result<bool> {
+    use phongmix::accuracy::{hard_case_check, hard_cases};
+    let mut offscreen = OffscreenRenderer::new()?;
+    let cases = hard_cases::catalogue();
+    let mut results = Vec::new();
+    for (k, case) in cases.iter().enumerate() {
+        eprintln!("[{}/{}] {}", k + 1, cases.len(), case.name);
+        let result = hard_case_check::check(case, &mut offscreen, size);
+        if let (Some(dir), Some((gpu, reference))) = (images, &result.images) {
+            save_png(gpu, &dir.join(format!("{:02}-gpu.png", k + 1)))?;
+            save_png(reference, &dir.join(format!("{:02}-reference.png", k + 1)))?;
+        }
+        results.push(result);
+    }
+    let table = hard_case_check::table(&results);
+    println!("{} at {}×{}\n\n{table}", offscreen.context.adapter_summary(), size.0, size.1);
+    if let Some(path) = out {
+        phongmix::atomic_file::write(path, table.as_bytes())
+            .with_context(|| format!("cannot write `{}`", path.display()))?;
+    }
+    Ok(results.iter().all(|r| r.passed))
+}
+
 fn render(args: &RenderArgs) -> Result<()> {
     let (scene, mask) = scene_of(args)?;
     let (w, h) = args.size;
@@ -184,6 +220,10 @@ fn run(cli: Cli) -> Result<ExitCode> {
     match cli.command {
         Some(Command::Render(args)) => render(&args).map(|()| ExitCode::SUCCESS),
         Some(Command::Check { files }) => Ok(if check(&files) { ExitCode::SUCCESS } else { ExitCode::FAILURE }),
+        Some(Command::CheckHardCases { size, out, images }) => {
+            let passed = check_hard_cases(size, out.as_deref(), images.as_deref())?;
+            Ok(if passed { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+        }
         Some(Command::Mask { out, size }) => {
             figure_mask(size).save(&out)?;
             println!("wrote {}", out.display());

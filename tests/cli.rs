@@ -95,18 +95,19 @@ fn check_accepts_the_library_and_reports_bad_files_with_line_column_and_field() 
     std::fs::create_dir_all(&dir).unwrap();
     let bad = dir.join("bad.ron");
     let seed = std::fs::read_to_string(library("seed-tube.ron")).unwrap();
-    std::fs::write(&bad, seed.replace("shininess: 6.0", "shininess: -1.0").replace("radius: 0.12", "radius: 0.0"))
-        .unwrap();
+    let text = seed.replace("shininess: 6.0", "shininess: -1.0").replace("radius: 0.12", "radius: 0.0");
+    std::fs::write(&bad, &text).unwrap();
+    let line_of = |needle: &str| text.lines().position(|l| l.contains(needle)).unwrap() + 1;
+    let (radius, shininess) = (line_of("radius: 0.0"), line_of("shininess: -1.0"));
     let result = phongmix().arg("check").arg(library("seed-tube.ron")).arg(&bad).output().expect("run phongmix");
     assert_eq!(result.status.code(), Some(1), "a bad file fails the check");
     let stdout = String::from_utf8_lossy(&result.stdout);
     let lines: Vec<&str> = stdout.lines().collect();
     assert!(lines[0].ends_with("seed-tube.ron: ok"), "{stdout}");
     let bad = bad.display().to_string();
-    assert!(lines.iter().any(|l| l.starts_with(&format!("{bad}:11:21: field `scene.shape.Tube.radius`"))), "{stdout}");
-    assert!(
-        lines.iter().any(|l| l.starts_with(&format!("{bad}:24:24: field `scene.materials[1].shininess`"))),
-        "{stdout}"
-    );
+    let radius_line = format!("{bad}:{radius}:21: field `scene.shape.Tube.radius`");
+    let shininess_line = format!("{bad}:{shininess}:24: field `scene.materials[1].shininess`");
+    assert!(lines.iter().any(|l| l.starts_with(&radius_line)), "{radius_line} in {stdout}");
+    assert!(lines.iter().any(|l| l.starts_with(&shininess_line)), "{shininess_line} in {stdout}");
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -125,11 +125,12 @@ fn tube_frenet_frames_are_orthonormal_and_vertices_lie_on_the_tube() {
 fn mesh_vertices_agree_with_the_exact_surface() {
     for shape in shapes() {
         let mesh = geometry::build(&shape);
+        let surface = geometry::Surface::new(&shape);
         let (n, m) = mesh.resolution;
         for i in 0..=n {
             for j in 0..=m {
                 let uv = DVec2::new(f64::from(i) / f64::from(n), f64::from(j) / f64::from(m));
-                let exact = geometry::eval(&shape, uv);
+                let exact = surface.eval(uv);
                 let k = vertex(&mesh, i, j);
                 let close = |a: Vec3, b: glam::DVec3| (a.as_dvec3() - b).length() < 1e-5;
                 assert!(close(mesh.positions[k], exact.position), "{shape:?} ({i},{j})");

@@ -1,5 +1,8 @@
 //! Image error measures against the reference: NVIDIA FLIP (perceptual) and RMSE.
 
+pub mod hard_case_check;
+pub mod hard_cases;
+
 use image::RgbaImage;
 
 /// Error of one image against a reference of the same size.

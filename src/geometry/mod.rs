@@ -6,12 +6,14 @@ mod curve;
 mod frame;
 mod mesh;
 mod plane;
+mod rmf;
 mod sphere;
 mod tube;
 
 pub use curve::ToroidalSpiral;
 pub use frame::{Frame, any_perpendicular, frenet_frame};
 pub use mesh::{Mesh, grid_indices};
+pub use rmf::{CurveFrames, angle_between, frenet_degenerates, rotation_minimizing_normals};
 
 use glam::{DVec2, DVec3};
 
@@ -37,14 +39,39 @@ pub fn build(shape: &Shape) -> Mesh {
     }
 }
 
-/// Evaluates the exact surface of `shape` at texcoord `uv` ∈ [0, 1]².
-///
-/// `uv` is the same `(i/N, j/M)` parameter the mesh vertices carry, so a point
-/// interpolated on a mesh triangle maps back onto the true surface.
-pub fn eval(shape: &Shape, uv: DVec2) -> SurfacePoint {
-    match shape {
-        Shape::Tube(t) => tube::eval(t, uv),
-        Shape::Sphere(s) => sphere::eval(s, uv),
-        Shape::Plane(p) => plane::eval(p, uv),
+/// The exact surface of a shape, with what evaluating it needs precomputed
+/// (the tube's frame table), for evaluating many points.
+#[derive(Clone, Debug)]
+pub struct Surface {
+    shape: Shape,
+    frames: Option<CurveFrames>,
+}
+
+impl Surface {
+    /// Prepares `shape` for evaluation.
+    pub fn new(shape: &Shape) -> Self {
+        let frames = match shape {
+            Shape::Tube(t) => Some(CurveFrames::new(t)),
+            _ => None,
+        };
+        Self { shape: *shape, frames }
     }
+
+    /// The exact surface at texcoord `uv` ∈ [0, 1]².
+    ///
+    /// `uv` is the same `(i/N, j/M)` parameter the mesh vertices carry, so a point
+    /// interpolated on a mesh triangle maps back onto the true surface.
+    pub fn eval(&self, uv: DVec2) -> SurfacePoint {
+        match (&self.shape, &self.frames) {
+            (Shape::Tube(t), Some(frames)) => tube::eval(t, frames, uv),
+            (Shape::Tube(t), None) => tube::eval(t, &CurveFrames::new(t), uv),
+            (Shape::Sphere(s), _) => sphere::eval(s, uv),
+            (Shape::Plane(p), _) => plane::eval(p, uv),
+        }
+    }
+}
+
+/// Evaluates the exact surface of `shape` at `uv` (one point; for many, use [`Surface`]).
+pub fn eval(shape: &Shape, uv: DVec2) -> SurfacePoint {
+    Surface::new(shape).eval(uv)
 }

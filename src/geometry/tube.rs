@@ -1,4 +1,5 @@
-//! The seed's tube: a disc swept along the toroidal spiral with the Frenet frame.
+//! The seed's tube: a disc swept along the toroidal spiral with a moving
+//! frame (the seed's Frenet frame, or a rotation-minimizing one).
 
 use std::f64::consts::TAU;
 
@@ -6,20 +7,15 @@ use glam::DVec2;
 
 use super::SurfacePoint;
 use super::curve::ToroidalSpiral;
-use super::frame::{Frame, frenet_frame};
 use super::mesh::{Mesh, grid_uv};
+use super::rmf::CurveFrames;
 use crate::scene::Tube;
 
-/// The frame at curve parameter `t`.
-fn frame_at(curve: &ToroidalSpiral, t: f64) -> Frame {
-    frenet_frame(curve.first_derivative(t), curve.second_derivative(t))
-}
-
 /// The exact tube surface at `uv`: s along the curve, t around the disc.
-pub(super) fn eval(tube: &Tube, uv: DVec2) -> SurfacePoint {
-    let curve = ToroidalSpiral::of(tube);
+pub(super) fn eval(tube: &Tube, frames: &CurveFrames, uv: DVec2) -> SurfacePoint {
+    let curve = frames.curve();
     let t = ToroidalSpiral::parameter(uv.x);
-    let frame = frame_at(&curve, t);
+    let frame = frames.at(t);
     let (sin_u, cos_u) = (TAU * uv.y).sin_cos();
     let normal = cos_u * frame.normal + sin_u * frame.binormal;
     SurfacePoint { position: curve.position(t) + f64::from(tube.radius) * normal, normal, tangent: frame.tangent }
@@ -29,7 +25,8 @@ pub(super) fn eval(tube: &Tube, uv: DVec2) -> SurfacePoint {
 /// exactly (seam vertices are bit-identical), as the seed requires.
 pub(super) fn mesh(tube: &Tube) -> Mesh {
     let (n, m) = (tube.segments_along, tube.segments_around);
-    let curve = ToroidalSpiral::of(tube);
+    let frames = CurveFrames::new(tube);
+    let curve = frames.curve();
     let radius = tube.radius;
     let around: Vec<(f32, f32)> = (0..=m)
         .map(|j| {
@@ -41,7 +38,7 @@ pub(super) fn mesh(tube: &Tube) -> Mesh {
     Mesh::grid(n, m, |mesh| {
         for i in 0..=n {
             let t = TAU * f64::from(i % n) / f64::from(n);
-            let frame = frame_at(&curve, t);
+            let frame = frames.at(t);
             let center = curve.position(t).as_vec3();
             let (frame_n, frame_b, tangent) =
                 (frame.normal.as_vec3(), frame.binormal.as_vec3(), frame.tangent.as_vec3());

@@ -5,7 +5,9 @@
 //! - 1: the scene without `model_scale` and `quality`, and a light without
 //!   `space` (the light was always fixed in view space, as in the seed).
 //!   Migrates by filling those fields with their defaults.
-//! - 2: the current layout, [`PresetFile`].
+//! - 2: the current layout, [`PresetFile`]. `shape.Tube.frame` may be left
+//!   out (it defaults to `Auto`): files written before the frame choice
+//!   existed read unchanged.
 
 use std::path::Path;
 

@@ -68,10 +68,18 @@ pub fn normal_matrix(m: DMat3) -> DMat3 {
 }
 
 /// The seed's `TextureMatrix`: uv ↦ offset + R(rotation) · (scale ⊙ uv).
+///
+/// The mask repeats with period 1, so the translation is reduced modulo 1 in
+/// f64 before the matrix reaches f32: a huge offset keeps full precision.
+/// (The scale·uv product itself is rounded in f32 on the GPU: an error of
+/// about |scale|·2⁻²⁴ tiles, 0.6 % of a tile at a tiling of 10⁵.)
 pub fn texture_matrix(t: &TextureTransform) -> DMat3 {
-    DMat3::from_translation(t.offset.as_dvec2())
+    let mut m = DMat3::from_translation(t.offset.as_dvec2())
         * DMat3::from_angle(f64::from(t.rotation_deg).to_radians())
-        * DMat3::from_scale(t.scale.as_dvec2())
+        * DMat3::from_scale(t.scale.as_dvec2());
+    m.z_axis.x = m.z_axis.x.rem_euclid(1.0);
+    m.z_axis.y = m.z_axis.y.rem_euclid(1.0);
+    m
 }
 
 #[cfg(test)]
@@ -90,6 +98,15 @@ mod tests {
     fn normal_matrix_of_a_flattened_model_is_finite() {
         let n = normal_matrix(DMat3::from_diagonal(DVec3::new(1.0, 1.0, 0.0)));
         assert_eq!(n * DVec3::new(0.3, 0.4, 0.5), DVec3::new(0.0, 0.0, 0.5));
+    }
+
+    #[test]
+    fn huge_offsets_are_reduced_to_one_period() {
+        let t = TextureTransform { offset: glam::Vec2::new(1.0e6 + 0.25, -3.5), ..TextureTransform::default() };
+        let m = texture_matrix(&t);
+        assert_eq!((m.z_axis.x, m.z_axis.y), (0.25, 0.5));
+        let f32_offset = m.as_mat3().z_axis.truncate();
+        assert_eq!(f32_offset, glam::Vec2::new(0.25, 0.5), "exact in f32 too");
     }
 
     #[test]

@@ -8,7 +8,7 @@ mod validate;
 
 pub use camera::Camera;
 pub use matrices::SceneMatrices;
-pub use shape::{Plane, Shape, ShapeKind, Sphere, Tube};
+pub use shape::{Plane, Shape, ShapeKind, Sphere, Tube, TubeFrame};
 pub use validate::{FieldProblem, InvalidScene};
 
 use glam::{Vec2, Vec3};

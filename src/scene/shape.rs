@@ -22,12 +22,38 @@ pub struct Tube {
     pub segments_along: u32,
     /// Segments around the disc (the seed's `TUBE_M`).
     pub segments_around: u32,
+    /// Which frame sweeps the disc along the curve.
+    #[serde(default)]
+    pub frame: TubeFrame,
 }
 
 impl Default for Tube {
     fn default() -> Self {
-        Self { p: 2, q: 5, a: 1.0, b: 0.38, radius: 0.12, segments_along: 600, segments_around: 32 }
+        Self {
+            p: 2,
+            q: 5,
+            a: 1.0,
+            b: 0.38,
+            radius: 0.12,
+            segments_along: 600,
+            segments_around: 32,
+            frame: TubeFrame::Auto,
+        }
     }
+}
+
+/// The moving frame along the tube's center curve.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum TubeFrame {
+    /// The seed's Frenet frame (T, N, B): undefined where the curvature
+    /// vanishes, and it spins half a turn across an inflection.
+    Frenet,
+    /// A rotation-minimizing frame (double reflection, Wang et al. 2008),
+    /// twist-corrected so it closes on itself.
+    RotationMinimizing,
+    /// Frenet where it is well defined over the whole curve, else rotation-minimizing.
+    #[default]
+    Auto,
 }
 
 /// A latitude/longitude sphere centred at the origin.

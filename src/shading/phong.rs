@@ -108,13 +108,16 @@ impl Lights {
     }
 }
 
-/// Appendix B: `I = a·ambientLight + d·light·max(Lz, 0) + s·light·pow(max(R·V, 0), n)`.
+/// Appendix B: `I = a·ambientLight + d·light·max(Lz, 0) + s·light·pow(max(R·V, 0), n)`,
+/// with the specular term only where the light is in front of the surface
+/// (`Lz > 0`). The seed's formula adds it wherever R·V > 0, which lets a
+/// highlight show on a surface lit from behind; phongmix does not.
 pub fn phong(m: &BlendedMaterial, lights: &Lights, dirs: &TangentSpaceDirs) -> DVec3 {
     let l = safe_normalize(dirs.light, DVec3::Z);
     let v = safe_normalize(dirs.view, DVec3::Z);
     let r = DVec3::new(-l.x, -l.y, l.z);
     let diffuse = l.z.max(0.0);
-    let specular = specular_term(v.dot(r), m.shininess);
+    let specular = if l.z > 0.0 { specular_term(v.dot(r), m.shininess) } else { 0.0 };
     m.ambient * lights.ambient + m.diffuse * lights.color * diffuse + m.specular * lights.color * specular
 }
 
@@ -162,6 +165,18 @@ mod tests {
         let m = BlendedMaterial { ambient: DVec3::ONE, diffuse: DVec3::ONE, specular: DVec3::ONE, shininess: 0.0 };
         let dirs = TangentSpaceDirs { light: DVec3::ZERO, view: DVec3::ZERO };
         assert!(phong(&m, &lights(), &dirs).is_finite());
+    }
+
+    #[test]
+    fn no_highlight_with_the_light_behind_the_surface() {
+        let m = BlendedMaterial { ambient: DVec3::ZERO, diffuse: DVec3::ZERO, specular: DVec3::ONE, shininess: 4.0 };
+        // Light from below: the seed's R·V = 0.8 > 0 would give a highlight.
+        let dirs = TangentSpaceDirs { light: DVec3::new(0.6, 0.0, -0.8), view: DVec3::new(-0.6, 0.0, -0.8) };
+        assert_eq!(phong(&m, &lights(), &dirs), DVec3::ZERO);
+        let zero = BlendedMaterial { shininess: 0.0, ..m };
+        assert_eq!(phong(&zero, &lights(), &dirs), DVec3::ZERO, "shininess 0: constant only where lit");
+        let lit = TangentSpaceDirs { light: DVec3::Z, view: DVec3::X };
+        assert_eq!(phong(&zero, &lights(), &lit), DVec3::ONE);
     }
 
     #[test]

@@ -64,8 +64,9 @@ pub fn render_reference(
     let hits = rasterize(&vertices, &grid_indices(n, m), sw, sh, scene.camera.near());
     let lights = Lights::of(scene);
     let background = BACKGROUND.as_dvec3();
+    let surface = geometry::Surface::new(&scene.shape);
     let shade = |uv: DVec2| {
-        let point = geometry::eval(&scene.shape, uv);
+        let point = surface.eval(uv);
         let dirs = vertex_stage(&matrices, &point);
         let beta = mask.sample(matrices.texcoord(uv), scene.quality.mask_filter);
         fragment_color(scene, &lights, &dirs, beta)
@@ -89,9 +90,9 @@ pub fn render_reference(
 
 /// Clip-space corners of the (N + 1) × (M + 1) parameter grid on the exact surface.
 fn grid_vertices(scene: &Scene, matrices: &SceneMatrices, n: u32, m: u32) -> Vec<ClipVertex> {
-    let shape = scene.shape.with_resolution(n, m);
+    let surface = geometry::Surface::new(&scene.shape.with_resolution(n, m));
     (0..=n)
         .flat_map(|i| (0..=m).map(move |j| DVec2::new(f64::from(i) / f64::from(n), f64::from(j) / f64::from(m))))
-        .map(|uv| ClipVertex { clip: matrices.clip(geometry::eval(&shape, uv).position), uv })
+        .map(|uv| ClipVertex { clip: matrices.clip(surface.eval(uv).position), uv })
         .collect()
 }

@@ -1,0 +1,223 @@
+//! The hard-case catalogue: named scenes where naive math breaks (zero
+//! vectors, vanishing curvature, poles, extreme scales and exponents), each
+//! with what phongmix does about it and the FLIP bound its render must meet.
+
+use glam::{Vec2, Vec3};
+
+use crate::mask::BlendMask;
+use crate::scene::{Camera, LightSpace, Scene, Shape, ShapeKind, Sphere, TextureTransform, Tube, TubeFrame};
+
+/// One hard case.
+#[derive(Clone, Debug)]
+pub struct HardCase {
+    /// Short name (also the CLI's row label).
+    pub name: &'static str,
+    /// What phongmix does about it.
+    pub handling: &'static str,
+    /// The scene.
+    pub scene: Scene,
+    /// The blend mask.
+    pub mask: BlendMask,
+    /// Largest mean FLIP against the f64 reference the GPU image may have.
+    pub flip_bound: f32,
+    /// True when the renderer must refuse the scene with an error instead of drawing it.
+    pub must_refuse: bool,
+}
+
+fn case(name: &'static str, handling: &'static str, scene: Scene) -> HardCase {
+    HardCase { name, handling, scene, mask: BlendMask::default(), flip_bound: 0.05, must_refuse: false }
+}
+
+fn tube(tube: Tube) -> Scene {
+    Scene { shape: Shape::Tube(tube), ..Scene::default() }
+}
+
+fn looking_at(mut scene: Scene, target: Vec3, distance: f32) -> Scene {
+    scene.camera = Camera { target, distance, ..scene.camera };
+    scene
+}
+
+/// The tube scaled by `k` (curve, radius and camera distance alike).
+fn scaled_tube(k: f32) -> Scene {
+    let t = Tube::default();
+    let mut scene = tube(Tube { a: t.a * k, b: t.b * k, radius: t.radius * k, ..t });
+    scene.camera.distance *= k;
+    scene.light.position *= k;
+    scene
+}
+
+/// A float mask with β from −1 to 2 (clamped when shading).
+fn out_of_range_mask() -> BlendMask {
+    let values = (0..64 * 64).map(|i| ((i % 64) as f32 / 63.0) * 3.0 - 1.0).collect();
+    BlendMask::from_values(64, 64, values)
+}
+
+fn curve_cases() -> Vec<HardCase> {
+    let inflection = Tube { p: 1, q: 2, a: 1.0, b: 0.2, ..Tube::default() };
+    vec![
+        case(
+            "Frenet inflection (p=1, q=2, b=0.2), auto frame",
+            "the curvature vanishes and the Frenet normal flips; Auto switches to the twist-corrected rotation-minimizing frame",
+            tube(inflection),
+        ),
+        HardCase {
+            flip_bound: 0.1,
+            ..case(
+                "Frenet inflection, Frenet frame forced",
+                "finite (fallback perpendicular where C′×C″ = 0) but the disc turns half a turn: visible seam",
+                tube(Tube { frame: TubeFrame::Frenet, ..inflection }),
+            )
+        },
+        case(
+            "near-straight spiral (a=100, b=0)",
+            "curvature 0.01: Frenet well defined; seen up close",
+            looking_at(
+                tube(Tube { p: 1, q: 0, a: 100.0, b: 0.0, radius: 0.3, ..Tube::default() }),
+                Vec3::new(100.0, 0.0, 0.0),
+                3.0,
+            ),
+        ),
+        case(
+            "p = 0 (a circle in a vertical plane)",
+            "a circle: ordinary Frenet frame",
+            tube(Tube { p: 0, q: 1, ..Tube::default() }),
+        ),
+        case("q = 0 (a flat ring)", "a circle: ordinary Frenet frame", tube(Tube { p: 1, q: 0, ..Tube::default() })),
+        case(
+            "b = 0 (the core circle)",
+            "a circle: ordinary Frenet frame",
+            tube(Tube { p: 1, q: 5, b: 0.0, ..Tube::default() }),
+        ),
+        HardCase {
+            flip_bound: 1.0,
+            ..case(
+                "p = q = 0 (the curve is a point)",
+                "C′ = 0 everywhere: the tangent falls back to +X, the frame to a perpendicular; zero-area triangles, nothing NaN",
+                tube(Tube { p: 0, q: 0, ..Tube::default() }),
+            )
+        },
+        case(
+            "N = 3, M = 3",
+            "the coarsest grid validation allows: a triangular tube",
+            tube(Tube { segments_along: 3, segments_around: 3, ..Tube::default() }),
+        ),
+    ]
+}
+
+fn shading_cases() -> Vec<HardCase> {
+    let mut pole = Scene::with_shape(ShapeKind::Sphere);
+    pole.shape = Shape::Sphere(Sphere { segments_around: 4096, segments_pole_to_pole: 2048, ..Sphere::default() });
+    pole.camera.pitch_deg = 80.0;
+    let mut light_on_surface = Scene::with_shape(ShapeKind::Sphere);
+    light_on_surface.light.position = light_on_surface.camera.eye().as_vec3().normalize();
+    light_on_surface.light.space = LightSpace::World;
+    let eye_on_surface = looking_at(Scene::with_shape(ShapeKind::Sphere), Vec3::ZERO, 1.0);
+    let start = crate::geometry::ToroidalSpiral::of(&Tube::default()).position(0.0).as_vec3();
+    let eye_inside = looking_at(Scene::default(), start, 0.05);
+    let mut shininess_zero = Scene::default();
+    shininess_zero.materials.iter_mut().for_each(|m| m.shininess = 0.0);
+    let mut shininess_max = Scene::default();
+    shininess_max.materials.iter_mut().for_each(|m| m.shininess = 1.0e4);
+    vec![
+        case(
+            "sphere poles at 4096 × 2048",
+            "∂P/∂φ vanishes at the poles: the tangent is its limit along each meridian; degenerate tangents fall back to Duff's basis in the shader",
+            pole,
+        ),
+        case(
+            "light on the surface",
+            "L → 0 at that point: normalize falls back to N (fully lit), never 0/0",
+            light_on_surface,
+        ),
+        HardCase {
+            flip_bound: 0.1,
+            ..case(
+                "eye on the surface",
+                "V → 0 where the eye touches: falls back to N; reversed-Z keeps depth at near = distance/1000",
+                eye_on_surface,
+            )
+        },
+        HardCase {
+            flip_bound: 0.1,
+            ..case("eye inside the tube", "back faces drawn (no culling), V finite everywhere", eye_inside)
+        },
+        HardCase {
+            flip_bound: 0.1,
+            ..case(
+                "shininess 0",
+                "pow(0, 0) defined: constant specular where the light faces the surface (a hard step at the terminator, where GPU and reference differ by a pixel)",
+                shininess_zero,
+            )
+        },
+        case("shininess 10⁴", "a pinpoint highlight; pow of a number ≤ 1 never overflows", shininess_max),
+        HardCase {
+            mask: out_of_range_mask(),
+            ..case(
+                "β outside [0, 1] (float mask −1…2)",
+                "the R16Float texture keeps the values; β is clamped before mixing",
+                Scene::default(),
+            )
+        },
+    ]
+}
+
+fn scale_cases() -> Vec<HardCase> {
+    let mut tiling = Scene::with_shape(ShapeKind::Plane);
+    tiling.texture_transform =
+        TextureTransform { scale: Vec2::splat(1.0e5), offset: Vec2::new(12345.678, -9876.5), rotation_deg: 0.0 };
+    let flat = Scene { model_scale: Vec3::new(1.0, 1.0, 0.0), ..Scene::default() };
+    let mut too_large = Scene::default();
+    too_large.shape = too_large.shape.with_resolution(65536, 65536);
+    vec![
+        HardCase {
+            flip_bound: 0.6,
+            ..case(
+                "tiling 10⁵ with offset 12345.678",
+                "the offset is reduced modulo 1 in f64; the mask aliases (10⁵ tiles on 16 segments): the bound only checks stability",
+                tiling,
+            )
+        },
+        HardCase {
+            flip_bound: 0.2,
+            ..case(
+                "zero model scale on z",
+                "the cofactor normal matrix stays finite: the flattened tube gets the plane's normal (its coplanar layers z-fight, differently in GPU and reference)",
+                flat,
+            )
+        },
+        case(
+            "huge scene (a = 10⁴)",
+            "reversed-Z with an infinite far plane: depth precision does not depend on the scale",
+            scaled_tube(1.0e4),
+        ),
+        case("tiny scene (a = 10⁻⁴)", "the same: near = distance/1000 scales with the scene", scaled_tube(1.0e-4)),
+        HardCase {
+            must_refuse: true,
+            ..case(
+                "N × M = 65536² (past the buffer limit)",
+                "refused before anything is built, with the sizes and the device's limit",
+                too_large,
+            )
+        },
+    ]
+}
+
+/// Every hard case, in the order the report lists them.
+pub fn catalogue() -> Vec<HardCase> {
+    let mut all = curve_cases();
+    all.extend(shading_cases());
+    all.extend(scale_cases());
+    all
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_case_is_a_valid_scene() {
+        for case in catalogue() {
+            assert_eq!(case.scene.validate(), Ok(()), "{}", case.name);
+        }
+    }
+}
