@@ -5,6 +5,7 @@
 mod curve;
 mod frame;
 mod mesh;
+mod pick;
 mod plane;
 mod rmf;
 mod sphere;
@@ -13,6 +14,7 @@ mod tube;
 pub use curve::ToroidalSpiral;
 pub use frame::{Frame, any_perpendicular, frenet_frame};
 pub use mesh::{Mesh, grid_indices};
+pub use pick::{PickHit, Ray, pick};
 pub use rmf::{CurveFrames, angle_between, frenet_degenerates, rotation_minimizing_normals};
 
 use glam::{DVec2, DVec3};

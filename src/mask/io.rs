@@ -52,9 +52,24 @@ pub enum MaskError {
     },
 }
 
+/// Which channel of an imported image becomes β.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ImportChannel {
+    /// The red channel (the seed's convention; a grey image's grey).
+    #[default]
+    Red,
+    /// Luminance (Rec. 709 weights of the stored values, no gamma decoding).
+    Luminance,
+}
+
 impl BlendMask {
     /// Reads a mask from an image file; β = the red (or grey) channel in [0, 1].
     pub fn load(path: &Path) -> Result<Self, MaskError> {
+        Self::load_channel(path, ImportChannel::Red)
+    }
+
+    /// Reads a mask from an image file, β from `channel`.
+    pub fn load_channel(path: &Path, channel: ImportChannel) -> Result<Self, MaskError> {
         let read_err = |source| MaskError::Read { path: path.to_owned(), source };
         let decode_err = |source| MaskError::Decode { path: path.to_owned(), source };
         let bytes = std::fs::read(path).map_err(read_err)?;
@@ -69,7 +84,22 @@ impl BlendMask {
         limits.max_image_height = Some(MAX_MASK_SIDE);
         reader.limits(limits);
         let image = reader.decode().map_err(decode_err)?;
-        Ok(Self::from_image(&image))
+        Ok(match channel {
+            ImportChannel::Red => Self::from_image(&image),
+            ImportChannel::Luminance => Self::from_image_luminance(&image),
+        })
+    }
+
+    /// β from the luminance of a decoded image, at the image's own bit depth.
+    pub fn from_image_luminance(image: &DynamicImage) -> Self {
+        let color = image.color();
+        let (w, h) = (image.width(), image.height());
+        let values = match color.bytes_per_pixel() / color.channel_count() {
+            1 => image.to_luma8().pixels().map(|p| f32::from(p.0[0]) / 255.0).collect(),
+            2 => image.to_luma16().pixels().map(|p| f32::from(p.0[0]) / 65535.0).collect(),
+            _ => image.to_luma32f().pixels().map(|p| p.0[0]).collect(),
+        };
+        Self::from_values(w, h, values)
     }
 
     /// β from the red channel of any decoded image (grey images: their grey value),
@@ -137,6 +167,16 @@ mod tests {
         for (a, b) in back.values().iter().zip(mask.values()) {
             assert!((a - b).abs() < 1.0 / 65535.0);
         }
+    }
+
+    #[test]
+    fn rgb_imports_as_red_or_luminance() {
+        let rgb = DynamicImage::ImageRgb8(image::RgbImage::from_pixel(2, 2, image::Rgb([255, 0, 0])));
+        assert_eq!(BlendMask::from_image(&rgb).texel(0, 0), 1.0);
+        let luma = BlendMask::from_image_luminance(&rgb).texel(0, 0);
+        assert!((luma - 0.2126).abs() < 0.01, "{luma}");
+        let grey16 = DynamicImage::ImageLuma16(image::ImageBuffer::from_pixel(1, 1, image::Luma([32768u16])));
+        assert_eq!(BlendMask::from_image_luminance(&grey16).texel(0, 0), 32768.0 / 65535.0);
     }
 
     #[test]

@@ -1,14 +1,18 @@
 //! The grey blend mask: β per texel (the red channel of the seed's texture),
 //! its PNG input/output and the built-in figure pattern.
 
+mod brush;
 mod figure;
+mod history;
 mod io;
 mod patterns;
 mod region;
 mod sample;
 
+pub use brush::{Brush, RADIUS_RANGE, SPACING_FRACTION, Stroke, blend_toward, falloff};
 pub use figure::figure_mask;
-pub use io::{MAX_MASK_SIDE, MaskError};
+pub use history::{DEFAULT_BUDGET_BYTES, MaskHistory, StrokeRecorder, TILE};
+pub use io::{ImportChannel, MAX_MASK_SIDE, MaskError};
 pub use patterns::MaskPattern;
 pub use region::TexelRect;
 

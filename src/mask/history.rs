@@ -1,0 +1,351 @@
+//! Undo and redo of mask edits, storing only the tiles an edit changed.
+//!
+//! A stroke saves each 32 × 32 tile the first time it touches it; undo swaps
+//! the saved tiles with the mask's (so the same storage then holds the redo).
+//! Tiles are kept losslessly and compactly: one value if uniform, 16-bit if
+//! every value is on the 1/65535 grid (brush output always is, so are masks
+//! read from 8- or 16-bit PNGs), else f32. Whole-mask edits keep the old mask.
+
+use std::collections::VecDeque;
+
+use super::{BlendMask, TexelRect};
+
+/// Tile side in texels.
+pub const TILE: u32 = 32;
+/// Default memory budget of a history: the oldest steps go first beyond it.
+pub const DEFAULT_BUDGET_BYTES: usize = 64 << 20;
+
+#[derive(Clone, Debug)]
+enum TileData {
+    Uniform(f32),
+    Quantized(Box<[u16]>),
+    Exact(Box<[f32]>),
+}
+
+impl TileData {
+    fn encode(values: Vec<f32>) -> Self {
+        let first = values[0];
+        if values.iter().all(|v| v.to_bits() == first.to_bits()) {
+            return Self::Uniform(first);
+        }
+        // The brush's own rounding (`blend_toward`): exact for every value it writes.
+        let quantize = |v: f32| (v * 65535.0 + 0.5) as u16;
+        let on_grid = |v: f32| (0.0..=1.0).contains(&v) && (f32::from(quantize(v)) / 65535.0).to_bits() == v.to_bits();
+        if values.iter().all(|v| on_grid(*v)) {
+            Self::Quantized(values.iter().map(|v| quantize(*v)).collect())
+        } else {
+            Self::Exact(values.into_boxed_slice())
+        }
+    }
+
+    fn value(&self, k: usize) -> f32 {
+        match self {
+            Self::Uniform(v) => *v,
+            Self::Quantized(q) => f32::from(q[k]) / 65535.0,
+            Self::Exact(e) => e[k],
+        }
+    }
+
+    fn bytes(&self) -> usize {
+        match self {
+            Self::Uniform(_) => 4,
+            Self::Quantized(q) => q.len() * 2,
+            Self::Exact(e) => e.len() * 4,
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+struct Tile {
+    rect: TexelRect,
+    data: TileData,
+}
+
+/// The unwrapped texel range `lo..hi` of a repeating axis of `size` texels,
+/// as runs `(start, length)` inside `0..size` (at most one full period).
+pub fn wrapped_runs(lo: i64, hi: i64, size: u32) -> Vec<(u32, u32)> {
+    let size_i = i64::from(size);
+    let hi = hi.min(lo + size_i);
+    let mut runs = Vec::with_capacity(2);
+    let mut x = lo;
+    while x < hi {
+        let start = x.rem_euclid(size_i);
+        let run = (hi - x).min(size_i - start);
+        runs.push((start as u32, run as u32));
+        x += run;
+    }
+    runs
+}
+
+fn tile_rect(index: u32, width: u32, height: u32) -> TexelRect {
+    let per_row = width.div_ceil(TILE);
+    let (x, y) = ((index % per_row) * TILE, (index / per_row) * TILE);
+    TexelRect { x, y, width: TILE.min(width - x), height: TILE.min(height - y) }
+}
+
+fn read_raw(values: &[f32], width: u32, rect: TexelRect) -> Vec<f32> {
+    let mut out = Vec::with_capacity(rect.area() as usize);
+    for y in rect.y..rect.y + rect.height {
+        let start = (y * width + rect.x) as usize;
+        out.extend_from_slice(&values[start..start + rect.width as usize]);
+    }
+    out
+}
+
+fn read_tile(values: &[f32], width: u32, rect: TexelRect) -> TileData {
+    TileData::encode(read_raw(values, width, rect))
+}
+
+/// Collects the tiles a stroke is about to change, before it changes them
+/// (raw while painting, the cheapest copy; encoded when the stroke is committed).
+pub struct StrokeRecorder {
+    width: u32,
+    height: u32,
+    touched: Vec<bool>,
+    saved: Vec<(TexelRect, Vec<f32>)>,
+}
+
+impl StrokeRecorder {
+    /// Saves every tile under a stamp's footprint `(x0, y0, x1, y1)` (texels,
+    /// unwrapped: the mask repeats) unless this stroke already did.
+    pub fn before_stamp(&mut self, values: &[f32], footprint: (i64, i64, i64, i64)) {
+        let (x0, y0, x1, y1) = footprint;
+        let tiles_x = self.width.div_ceil(TILE);
+        for (ys, yn) in wrapped_runs(y0, y1, self.height) {
+            for ty in ys / TILE..=(ys + yn - 1) / TILE {
+                for (xs, xn) in wrapped_runs(x0, x1, self.width) {
+                    for tx in xs / TILE..=(xs + xn - 1) / TILE {
+                        let tile = (ty * tiles_x + tx) as usize;
+                        if !self.touched[tile] {
+                            self.touched[tile] = true;
+                            let rect = tile_rect(tile as u32, self.width, self.height);
+                            self.saved.push((rect, read_raw(values, self.width, rect)));
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Tiles saved so far.
+    pub fn tile_count(&self) -> usize {
+        self.saved.len()
+    }
+}
+
+#[derive(Clone, Debug)]
+enum Change {
+    Tiles(Vec<Tile>),
+    Replace(Box<BlendMask>),
+}
+
+impl Change {
+    fn bytes(&self) -> usize {
+        match self {
+            Self::Tiles(tiles) => tiles.iter().map(|t| t.data.bytes() + std::mem::size_of::<Tile>()).sum(),
+            Self::Replace(mask) => mask.values().len() * 4,
+        }
+    }
+
+    /// Puts the stored content into `mask` and keeps what was there instead.
+    fn swap(&mut self, mask: &mut BlendMask) {
+        match self {
+            Self::Replace(other) => std::mem::swap(mask, other),
+            Self::Tiles(tiles) => {
+                let (w, h) = (mask.width(), mask.height());
+                let union = tiles.iter().fold(TexelRect::default(), |r, t| r.union(t.rect));
+                let values = mask.values_mut_within(union.clamped(w, h));
+                for tile in tiles.iter_mut() {
+                    let current = read_tile(values, w, tile.rect);
+                    let mut k = 0;
+                    for y in tile.rect.y..tile.rect.y + tile.rect.height {
+                        let start = (y * w + tile.rect.x) as usize;
+                        for v in &mut values[start..start + tile.rect.width as usize] {
+                            *v = tile.data.value(k);
+                            k += 1;
+                        }
+                    }
+                    tile.data = current;
+                }
+            }
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+struct Entry {
+    before: u64,
+    after: u64,
+    change: Change,
+}
+
+/// The undo and redo stacks of one document's mask.
+#[derive(Clone, Debug)]
+pub struct MaskHistory {
+    undo: VecDeque<Entry>,
+    redo: Vec<Entry>,
+    current: u64,
+    next_id: u64,
+    budget: usize,
+}
+
+impl Default for MaskHistory {
+    fn default() -> Self {
+        Self::with_budget(DEFAULT_BUDGET_BYTES)
+    }
+}
+
+impl MaskHistory {
+    /// An empty history that keeps at most `budget` bytes of saved tiles.
+    pub fn with_budget(budget: usize) -> Self {
+        Self { undo: VecDeque::new(), redo: Vec::new(), current: 0, next_id: 1, budget }
+    }
+
+    /// Identifies the mask's current state in this history (0 = as loaded).
+    pub fn current(&self) -> u64 {
+        self.current
+    }
+
+    /// Bytes held by all undo and redo steps.
+    pub fn bytes(&self) -> usize {
+        self.undo.iter().chain(&self.redo).map(|e| e.change.bytes()).sum()
+    }
+
+    /// Steps that can be undone.
+    pub fn undo_len(&self) -> usize {
+        self.undo.len()
+    }
+
+    /// A recorder for a stroke on `mask`.
+    pub fn begin_stroke(&self, mask: &BlendMask) -> StrokeRecorder {
+        let tiles = mask.width().div_ceil(TILE) * mask.height().div_ceil(TILE);
+        StrokeRecorder {
+            width: mask.width(),
+            height: mask.height(),
+            touched: vec![false; tiles as usize],
+            saved: Vec::new(),
+        }
+    }
+
+    /// Ends a stroke on `mask`: one undo step holding the tiles it really
+    /// changed, if any. Returns the new state id.
+    pub fn commit(&mut self, stroke: StrokeRecorder, mask: &BlendMask) -> u64 {
+        let changed: Vec<Tile> = stroke
+            .saved
+            .into_iter()
+            .filter(|(rect, old)| {
+                let now = read_raw(mask.values(), mask.width(), *rect);
+                now.iter().zip(old).any(|(a, b)| a.to_bits() != b.to_bits())
+            })
+            .map(|(rect, old)| Tile { rect, data: TileData::encode(old) })
+            .collect();
+        if !changed.is_empty() {
+            self.push(Change::Tiles(changed));
+        }
+        self.current
+    }
+
+    /// Records a whole-mask edit (new, clear, invert, fill, import): `previous` is the mask before it.
+    pub fn record_replace(&mut self, previous: BlendMask) -> u64 {
+        self.push(Change::Replace(Box::new(previous)));
+        self.current
+    }
+
+    fn push(&mut self, change: Change) {
+        let after = self.next_id;
+        self.next_id += 1;
+        self.undo.push_back(Entry { before: self.current, after, change });
+        self.current = after;
+        self.redo.clear();
+        while self.undo.len() > 1 && self.bytes() > self.budget {
+            self.undo.pop_front();
+        }
+    }
+
+    /// Undoes the last step on `mask`; false if there is none.
+    pub fn undo(&mut self, mask: &mut BlendMask) -> bool {
+        let Some(mut entry) = self.undo.pop_back() else { return false };
+        entry.change.swap(mask);
+        self.current = entry.before;
+        self.redo.push(entry);
+        true
+    }
+
+    /// Redoes the last undone step on `mask`; false if there is none.
+    pub fn redo(&mut self, mask: &mut BlendMask) -> bool {
+        let Some(mut entry) = self.redo.pop() else { return false };
+        entry.change.swap(mask);
+        self.current = entry.after;
+        self.undo.push_back(entry);
+        true
+    }
+
+    /// Undoes or redoes until the mask is in state `target`; false if that
+    /// state is no longer reachable (older than the budget kept).
+    pub fn seek(&mut self, mask: &mut BlendMask, target: u64) -> bool {
+        if self.undo.iter().any(|e| e.before == target) || self.current == target {
+            while self.current != target && self.undo(mask) {}
+        } else if self.redo.iter().any(|e| e.after == target) {
+            while self.current != target && self.redo(mask) {}
+        }
+        self.current == target
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mask::Brush;
+
+    fn stroke(history: &mut MaskHistory, mask: &mut BlendMask, brush: &Brush, centers: &[(f32, f32)]) -> u64 {
+        let mut recorder = history.begin_stroke(mask);
+        mask.paint(brush, centers, &mut |v, f| recorder.before_stamp(v, f));
+        history.commit(recorder, mask)
+    }
+
+    #[test]
+    fn undo_and_redo_are_bit_exact() {
+        let mut mask =
+            BlendMask::from_values(100, 70, (0..7000).map(|i| (i as f32 * 0.37).sin() * 0.7 + 0.2).collect());
+        let original = mask.clone();
+        let mut history = MaskHistory::default();
+        let brush = Brush { radius: 9.0, hardness: 0.3, strength: 0.6, value: 0.8, eraser: false };
+        stroke(&mut history, &mut mask, &brush, &[(10.0, 10.0), (14.0, 12.0), (99.0, 69.0)]);
+        let after_one = mask.clone();
+        stroke(&mut history, &mut mask, &Brush { eraser: true, ..brush }, &[(50.0, 35.0)]);
+        let after_two = mask.clone();
+        assert!(history.undo(&mut mask));
+        assert_eq!(mask.values(), after_one.values());
+        assert!(history.undo(&mut mask));
+        assert!(mask.values().iter().zip(original.values()).all(|(a, b)| a.to_bits() == b.to_bits()));
+        assert!(!history.undo(&mut mask));
+        assert!(history.redo(&mut mask) && history.redo(&mut mask));
+        assert!(mask.values().iter().zip(after_two.values()).all(|(a, b)| a.to_bits() == b.to_bits()));
+    }
+
+    #[test]
+    fn seek_reaches_any_kept_state_and_whole_mask_edits_undo() {
+        let mut mask = BlendMask::filled(64, 64, 0.0);
+        let mut history = MaskHistory::default();
+        let brush = Brush::default();
+        let first = stroke(&mut history, &mut mask, &brush, &[(5.0, 5.0)]);
+        let painted = mask.clone();
+        let previous = std::mem::replace(&mut mask, BlendMask::filled(16, 16, 1.0));
+        let replaced = history.record_replace(previous);
+        assert!(history.seek(&mut mask, 0));
+        assert_eq!(mask, BlendMask::filled(64, 64, 0.0));
+        assert!(history.seek(&mut mask, replaced));
+        assert_eq!(mask, BlendMask::filled(16, 16, 1.0));
+        assert!(history.seek(&mut mask, first));
+        assert_eq!(mask, painted);
+        assert!(!history.seek(&mut mask, 999));
+    }
+
+    #[test]
+    fn a_stroke_that_changes_nothing_is_no_step() {
+        let mut mask = BlendMask::filled(64, 64, 1.0);
+        let mut history = MaskHistory::default();
+        stroke(&mut history, &mut mask, &Brush::default(), &[(5.0, 5.0)]);
+        assert_eq!(history.undo_len(), 0);
+    }
+}
