@@ -61,11 +61,23 @@ pub struct Session {
     pub show_browser: bool,
     /// Whether the renderer statistics window was shown.
     pub show_debug: bool,
+    /// Which tab the right panel showed.
+    pub right_tab: RightTab,
+}
+
+/// The tabs of the right panel.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum RightTab {
+    /// Mask painting.
+    Mask,
+    /// The preset browser.
+    #[default]
+    Presets,
 }
 
 impl Default for Session {
     fn default() -> Self {
-        Self { document: None, recent: Vec::new(), show_browser: true, show_debug: false }
+        Self { document: None, recent: Vec::new(), show_browser: true, show_debug: false, right_tab: RightTab::Presets }
     }
 }
 

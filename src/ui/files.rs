@@ -45,6 +45,8 @@ pub enum DialogKind {
     SaveAs,
     /// Pick an image to use as the blend mask.
     ImportMask,
+    /// Choose where to write the mask as PNG.
+    ExportMask,
 }
 
 /// A native dialog running on its own thread.
@@ -97,18 +99,10 @@ impl EditorApp {
         }
     }
 
-    /// Uses the image at `path` as the blend mask (an edit: the document becomes dirty).
+    /// Uses the image at `path` as the blend mask, β from the chosen channel
+    /// (an undoable edit: the document becomes dirty).
     pub fn import_mask(&mut self, path: &Path) -> bool {
-        match BlendMask::load(path) {
-            Ok(mask) => {
-                self.mask = Arc::new(mask);
-                true
-            }
-            Err(e) => {
-                self.banner = Some(Banner { message: e.to_string(), is_error: true });
-                false
-            }
-        }
+        self.import_mask_channel(path, self.painter.import_channel)
     }
 
     fn replace_document(&mut self, scene: Scene, mask: BlendMask, path: Option<PathBuf>) {
@@ -116,6 +110,7 @@ impl EditorApp {
         self.scene = scene;
         self.mask = Arc::new(mask);
         self.undoer = super::new_undoer();
+        self.painter.history = crate::mask::MaskHistory::default();
     }
 
     /// True when there are unsaved changes.
@@ -169,6 +164,9 @@ impl EditorApp {
                         dialog.add_filter("phongmix preset", &["ron"]).set_file_name("untitled.ron").save_file().await
                     }
                     DialogKind::ImportMask => dialog.add_filter("image", &["png", "jpg", "jpeg"]).pick_file().await,
+                    DialogKind::ExportMask => {
+                        dialog.add_filter("PNG image", &["png"]).set_file_name("mask.png").save_file().await
+                    }
                 }
             });
             let _ = tx.send(picked.map(|h| h.path().to_owned()));
@@ -205,6 +203,10 @@ impl EditorApp {
             }
             DialogKind::ImportMask => {
                 self.import_mask(&path);
+            }
+            DialogKind::ExportMask => {
+                let path = if path.extension().is_some() { path } else { path.with_extension("png") };
+                self.export_mask(&path);
             }
         }
     }

@@ -6,24 +6,31 @@ mod composite;
 mod debug;
 mod document;
 mod files;
+mod mask_canvas;
+mod mask_panel;
+mod mask_view;
+mod painting;
 mod panels;
+mod undo;
 mod viewport;
 mod widgets;
 
 pub use document::{Document, Session};
 pub use files::{Banner, DialogKind, Pending};
+pub use painting::{Painter, StrokeEvent};
 pub use viewport::{ViewportResources, ViewportStatus};
 
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use eframe::egui::util::undoer::{Settings as UndoSettings, Undoer};
+use eframe::egui::util::undoer::Undoer;
 use eframe::{egui, egui_wgpu};
 
 use crate::gpu::RenderStats;
 use crate::mask::BlendMask;
 use crate::scene::{Camera, Scene};
-use document::edit_state as undo_state;
+use document::RightTab;
+use undo::{EditState, new_undoer};
 
 /// eframe storage key of the [`Session`].
 const SESSION_KEY: &str = "phongmix-session";
@@ -36,9 +43,11 @@ pub const FRAME_LOG_VAR: &str = "PHONGMIX_FRAME_LOG";
 pub struct EditorApp {
     scene: Scene,
     mask: Arc<BlendMask>,
-    undoer: Undoer<Scene>,
+    undoer: Undoer<EditState>,
     render_state: Option<egui_wgpu::RenderState>,
-    mask_thumbnail: Option<(u64, egui::TextureHandle)>,
+    mask_image: mask_view::MaskImage,
+    canvas_view: mask_canvas::CanvasView,
+    painter: Painter,
     frame_log: Option<std::fs::File>,
     document: Document,
     session: Session,
@@ -50,11 +59,6 @@ pub struct EditorApp {
     thumbnails: browser::Thumbnails,
     title: String,
     full_shader: bool,
-}
-
-/// Undo history settings: an edit is one step once values rest for 0.3 s.
-fn new_undoer() -> Undoer<Scene> {
-    Undoer::with_settings(UndoSettings { stable_time: 0.3, ..Default::default() })
 }
 
 impl EditorApp {
@@ -81,7 +85,9 @@ impl EditorApp {
             mask: Arc::new(mask),
             undoer: new_undoer(),
             render_state: cc.wgpu_render_state.clone(),
-            mask_thumbnail: None,
+            mask_image: mask_view::MaskImage::default(),
+            canvas_view: mask_canvas::CanvasView::default(),
+            painter: Painter::default(),
             frame_log: std::env::var_os(FRAME_LOG_VAR).and_then(|p| std::fs::File::create(p).ok()),
             session: Session::default(),
             banner: None,
@@ -151,63 +157,10 @@ impl EditorApp {
         renderer.callback_resources.get::<ViewportResources>().map(f)
     }
 
-    /// Steps back one edit; the camera stays where it is.
-    pub fn undo(&mut self) {
-        if let Some(previous) = self.undoer.undo(&undo_state(&self.scene)) {
-            self.scene = Scene { camera: self.scene.camera, ..previous.clone() };
-        }
-    }
-
-    /// Steps forward one undone edit.
-    pub fn redo(&mut self) {
-        if let Some(next) = self.undoer.redo(&undo_state(&self.scene)) {
-            self.scene = Scene { camera: self.scene.camera, ..next.clone() };
-        }
-    }
-
-    fn shortcuts(&mut self, ctx: &egui::Context) {
-        use egui::{Key, KeyboardShortcut, Modifiers};
-        let redo = KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
-        let undo = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
-        if ctx.input_mut(|i| i.consume_shortcut(&redo)) {
-            self.redo();
-        } else if ctx.input_mut(|i| i.consume_shortcut(&undo)) {
-            self.undo();
-        }
-    }
-
-    /// Re-creates the mask thumbnail when the mask changed.
-    fn refresh_thumbnail(&mut self, ctx: &egui::Context) {
-        let revision = self.mask.revision();
-        if self.mask_thumbnail.as_ref().is_some_and(|(r, _)| *r == revision) {
-            return;
-        }
-        let m = &self.mask;
-        let pixels: Vec<u8> = m.values().iter().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8).collect();
-        let image = egui::ColorImage::from_gray([m.width() as usize, m.height() as usize], &pixels);
-        self.mask_thumbnail = Some((revision, ctx.load_texture("blend mask", image, egui::TextureOptions::LINEAR)));
-    }
-
     fn menu(&mut self, ui: &mut egui::Ui) {
         egui::MenuBar::new().ui(ui, |ui| {
             self.file_menu(ui);
-            ui.menu_button("Edit", |ui| {
-                if ui
-                    .add_enabled(self.undoer.has_undo(&undo_state(&self.scene)), egui::Button::new("Undo  (Ctrl+Z)"))
-                    .clicked()
-                {
-                    self.undo();
-                }
-                if ui
-                    .add_enabled(
-                        self.undoer.has_redo(&undo_state(&self.scene)),
-                        egui::Button::new("Redo  (Ctrl+Shift+Z)"),
-                    )
-                    .clicked()
-                {
-                    self.redo();
-                }
-            });
+            self.edit_menu(ui);
             ui.menu_button("View", |ui| {
                 if ui.button("Reset camera").clicked() {
                     self.scene.camera = Camera::framing(self.scene.shape.kind());
@@ -262,38 +215,33 @@ impl eframe::App for EditorApp {
             use std::io::Write;
             let _ = writeln!(log, "{:.3}", cpu * 1000.0);
         }
-        self.shortcuts(&ctx);
+        self.undo_shortcuts(&ctx);
         self.file_shortcuts(&ctx);
+        self.brush_keys(&ctx);
         self.poll_dialog(&ctx);
         self.handle_drops(&ctx);
         self.guard_close(&ctx);
         egui::Panel::top("menu").show(ui, |ui| self.menu(ui));
         egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui, frame));
         if self.session.show_browser {
-            let recent = self.session.recent.clone();
-            let picked = egui::Panel::right("presets")
-                .resizable(true)
-                .default_size(200.0)
-                .show(ui, |ui| self.thumbnails.show(ui, &recent))
-                .inner;
-            if let Some(path) = picked {
-                self.request(&ctx, Pending::Open(path));
-            }
+            egui::Panel::right("side").resizable(true).default_size(260.0).show(ui, |ui| self.side_panel(ui));
         }
-        self.refresh_thumbnail(&ctx);
-        let thumbnail = self.mask_thumbnail.as_ref().map(|(_, t)| t.clone());
+        let thumbnail = self.mask_image.sync(&ctx, &self.mask);
         egui::Panel::left("controls").resizable(true).default_size(340.0).show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
-                panels::show(ui, &mut self.scene, &panels::PanelInfo { mask_thumbnail: thumbnail.as_ref() });
+                panels::show(ui, &mut self.scene, &panels::PanelInfo { mask_thumbnail: Some(&thumbnail) });
             });
         });
         egui::CentralPanel::no_frame().show(ui, |ui| {
             self.show_banner(ui);
-            viewport::show(ui, &mut self.scene, &self.mask);
+            let response = viewport::show(ui, &mut self.scene, &self.mask, self.painter.on_model);
+            if self.painter.on_model {
+                self.paint_on_model(ui, &response);
+            }
         });
         self.debug_window(&ctx);
         self.confirm_modal(&ctx);
-        self.undoer.feed_state(ctx.input(|i| i.time), &undo_state(&self.scene));
+        self.feed_undo(&ctx);
         self.update_title(&ctx);
     }
 
@@ -304,6 +252,25 @@ impl eframe::App for EditorApp {
 }
 
 impl EditorApp {
+    /// The right panel: the Mask tab or the preset browser.
+    fn side_panel(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            ui.selectable_value(&mut self.session.right_tab, RightTab::Mask, "Mask");
+            ui.selectable_value(&mut self.session.right_tab, RightTab::Presets, "Presets");
+        });
+        ui.separator();
+        match self.session.right_tab {
+            RightTab::Mask => self.mask_panel(ui),
+            RightTab::Presets => {
+                let recent = self.session.recent.clone();
+                if let Some(path) = self.thumbnails.show(ui, &recent) {
+                    let ctx = ui.ctx().clone();
+                    self.request(&ctx, Pending::Open(path));
+                }
+            }
+        }
+    }
+
     fn update_title(&mut self, ctx: &egui::Context) {
         let title = self.document.title(self.is_dirty());
         if title != self.title {

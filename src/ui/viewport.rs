@@ -139,14 +139,19 @@ impl CallbackTrait for ViewportCallback {
 /// Degrees of orbit per point dragged.
 const ORBIT_DEG_PER_POINT: f32 = 0.4;
 
-/// Shows the scene in the remaining space; drag orbits, scroll zooms,
-/// double-click resets the camera. Returns whether the camera changed.
-pub fn show(ui: &mut egui::Ui, scene: &mut Scene, mask: &Arc<BlendMask>) -> bool {
+/// Shows the scene in the remaining space; drag orbits (with the right
+/// button only while `painting`: the left one paints), scroll zooms,
+/// double-click resets the camera. Returns the viewport's response.
+pub fn show(ui: &mut egui::Ui, scene: &mut Scene, mask: &Arc<BlendMask>, painting: bool) -> egui::Response {
     let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
     let response = response.accessible_name("3D viewport");
-    let before = scene.camera;
     let camera = &mut scene.camera;
-    if response.dragged() {
+    let orbiting = if painting {
+        response.dragged_by(egui::PointerButton::Secondary) || response.dragged_by(egui::PointerButton::Middle)
+    } else {
+        response.dragged()
+    };
+    if orbiting {
         let delta = response.drag_delta();
         camera.yaw_deg -= delta.x * ORBIT_DEG_PER_POINT;
         camera.pitch_deg = (camera.pitch_deg + delta.y * ORBIT_DEG_PER_POINT).clamp(-MAX_PITCH_DEG, MAX_PITCH_DEG);
@@ -157,12 +162,12 @@ pub fn show(ui: &mut egui::Ui, scene: &mut Scene, mask: &Arc<BlendMask>) -> bool
             camera.distance = (camera.distance * (-scroll * 0.002).exp()).clamp(1e-3, 1e5);
         }
     }
-    if response.double_clicked() {
+    if response.double_clicked() && !painting {
         *camera = Camera::framing(scene.shape.kind());
     }
     let ppp = ui.ctx().pixels_per_point();
     let size = ((rect.width() * ppp).round().max(1.0) as u32, (rect.height() * ppp).round().max(1.0) as u32);
     let callback = ViewportCallback { scene: scene.clone(), mask: Arc::clone(mask), size };
     ui.painter().add(egui_wgpu::Callback::new_paint_callback(rect, callback));
-    scene.camera != before
+    response
 }

@@ -1,0 +1,143 @@
+//! The Mask tab: mask operations, the brush, the canvas, and painting on
+//! the model in the 3D view.
+
+use eframe::egui;
+use glam::DVec2;
+
+use super::EditorApp;
+use super::files::DialogKind;
+use super::mask_canvas;
+use super::painting::StrokeEvent;
+use crate::mask::{BlendMask, ImportChannel, RADIUS_RANGE};
+
+/// Sizes offered for a new mask.
+const NEW_SIZES: [u32; 5] = [256, 512, 1024, 2048, 4096];
+
+impl EditorApp {
+    fn mask_operations(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        ui.horizontal_wrapped(|ui| {
+            ui.menu_button("New…", |ui| {
+                egui::ComboBox::from_label("size").selected_text(format!("{0} × {0}", self.painter.new_size)).show_ui(
+                    ui,
+                    |ui| {
+                        for size in NEW_SIZES {
+                            ui.selectable_value(&mut self.painter.new_size, size, format!("{size} × {size}"));
+                        }
+                    },
+                );
+                ui.add(egui::Slider::new(&mut self.painter.new_fill, 0.0..=1.0).text("fill β"));
+                if ui.button("Create").clicked() {
+                    let size = self.painter.new_size;
+                    self.replace_mask(BlendMask::filled(size, size, self.painter.new_fill));
+                    ui.close();
+                }
+            });
+            if ui.button("Clear").on_hover_text("β = 0 everywhere (material 0)").clicked() {
+                self.fill_mask(0.0);
+            }
+            if ui.button("Invert").on_hover_text("β ↦ 1 − β").clicked() {
+                self.invert_mask();
+            }
+            if ui.button("Fill").on_hover_text("Everything to the brush value").clicked() {
+                self.fill_mask(self.painter.brush.target());
+            }
+            if ui.button("Import…").clicked() {
+                self.spawn_dialog(&ctx, DialogKind::ImportMask);
+            }
+            if ui.button("Export…").clicked() {
+                self.spawn_dialog(&ctx, DialogKind::ExportMask);
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.label("Import β from");
+            ui.radio_value(&mut self.painter.import_channel, ImportChannel::Red, "red");
+            ui.radio_value(&mut self.painter.import_channel, ImportChannel::Luminance, "luminance");
+        });
+    }
+
+    fn brush_settings(&mut self, ui: &mut egui::Ui) {
+        let b = &mut self.painter.brush;
+        egui::Grid::new("brush").num_columns(2).show(ui, |ui| {
+            ui.label("Radius").on_hover_text("[ and ] change it");
+            let (lo, hi) = RADIUS_RANGE;
+            ui.add(egui::Slider::new(&mut b.radius, lo..=hi).logarithmic(true).suffix(" px"))
+                .accessible_name("Brush radius");
+            ui.end_row();
+            ui.label("Hardness");
+            ui.add(egui::Slider::new(&mut b.hardness, 0.0..=1.0)).accessible_name("Brush hardness");
+            ui.end_row();
+            ui.label("Strength");
+            ui.add(egui::Slider::new(&mut b.strength, 0.0..=1.0)).accessible_name("Brush strength");
+            ui.end_row();
+            ui.label("Value β");
+            ui.add(egui::Slider::new(&mut b.value, 0.0..=1.0))
+                .on_hover_text("0 = material 0, 1 = material 1")
+                .accessible_name("Brush value");
+            ui.end_row();
+        });
+        ui.checkbox(&mut b.eraser, "Eraser (paints β toward 0)");
+        ui.checkbox(&mut self.painter.on_model, "Paint on the model")
+            .on_hover_text("Left drag in the 3D view paints; right drag orbits");
+    }
+
+    /// The Mask tab's content.
+    pub(super) fn mask_panel(&mut self, ui: &mut egui::Ui) {
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            self.mask_operations(ui);
+            ui.separator();
+            self.brush_settings(ui);
+            ui.separator();
+            let texture = self.mask_image.sync(ui.ctx(), &self.mask);
+            let size = (self.mask.width(), self.mask.height());
+            let events = mask_canvas::show(ui, &mut self.canvas_view, &texture, size, self.painter.brush.radius);
+            for event in events {
+                self.stroke(event);
+            }
+            let bytes = self.painter.history.bytes() as f64;
+            let history = if bytes < 1_048_576.0 {
+                format!("{:.0} KB", bytes / 1024.0)
+            } else {
+                format!("{:.1} MB", bytes / 1_048_576.0)
+            };
+            ui.weak(format!("{} × {} texels · undo history {history}", size.0, size.1));
+            ui.weak("Scroll: zoom · right drag: pan");
+        });
+    }
+
+    /// Painting in the 3D view: left drag paints where the surface is under
+    /// the pointer; the brush outline follows the pointer.
+    pub(super) fn paint_on_model(&mut self, ui: &egui::Ui, response: &egui::Response) {
+        let rect = response.rect;
+        let aspect = f64::from(rect.width() / rect.height().max(1.0));
+        let ndc = |pos: egui::Pos2| {
+            DVec2::new(
+                f64::from((pos.x - rect.min.x) / rect.width()) * 2.0 - 1.0,
+                1.0 - f64::from((pos.y - rect.min.y) / rect.height()) * 2.0,
+            )
+        };
+        let pick = |app: &mut Self, pos: egui::Pos2| app.painter.pick(&app.scene, &app.mask, aspect, ndc(pos));
+        let primary = egui::PointerButton::Primary;
+        if let Some(pos) = response.interact_pointer_pos() {
+            let pressed = response.drag_started_by(primary) || response.clicked_by(primary);
+            if (pressed || response.dragged_by(primary))
+                && let Some(point) = pick(self, pos)
+            {
+                let event =
+                    if self.painter.is_stroking() { StrokeEvent::Move(point) } else { StrokeEvent::Begin(point) };
+                self.stroke(event);
+            }
+        }
+        if response.drag_stopped_by(primary) || response.clicked_by(primary) {
+            self.stroke(StrokeEvent::End);
+        }
+        if let Some(pos) = response.hover_pos()
+            && let (Some(a), Some(b)) = (pick(self, pos), pick(self, pos + egui::vec2(1.0, 0.0)))
+        {
+            // Texels per point on screen, from the neighbouring point's texel.
+            let per_point = (a.0 - b.0).hypot(a.1 - b.1).max(1e-6);
+            let radius = (self.painter.brush.radius / per_point).clamp(1.0, rect.width());
+            ui.painter().with_clip_rect(rect).circle_stroke(pos, radius, egui::Stroke::new(1.0, egui::Color32::YELLOW));
+        }
+    }
+}

@@ -1,0 +1,194 @@
+//! Painting the blend mask from the editor: strokes from the canvas or from
+//! the 3D view (picked through the drawn mesh and the texture matrix),
+//! whole-mask operations, and their place in the one undo timeline.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use eframe::egui;
+use glam::DVec2;
+
+use super::EditorApp;
+use super::files::Banner;
+use crate::geometry::{self, Mesh, Ray};
+use crate::mask::{BlendMask, Brush, ImportChannel, MaskHistory, Stroke, StrokeRecorder};
+use crate::scene::{Scene, SceneMatrices, Shape};
+
+/// A move longer than this many brush radii starts a new run of stamps
+/// instead of joining the points (the pointer jumped to another strand).
+const JUMP_RADII: f32 = 8.0;
+
+/// The painting state: brush, mask history, the stroke in progress.
+pub struct Painter {
+    /// Brush settings.
+    pub brush: Brush,
+    /// Undo steps of the mask.
+    pub history: MaskHistory,
+    /// Whether dragging the 3D view paints (else it orbits).
+    pub on_model: bool,
+    /// How imported images become β.
+    pub import_channel: ImportChannel,
+    /// Size of a new mask.
+    pub new_size: u32,
+    /// β of a new mask.
+    pub new_fill: f32,
+    stroke: Option<(Stroke, StrokeRecorder, (f32, f32))>,
+    pick_mesh: Option<(Shape, Arc<Mesh>)>,
+}
+
+impl Default for Painter {
+    fn default() -> Self {
+        Self {
+            brush: Brush::default(),
+            history: MaskHistory::default(),
+            on_model: false,
+            import_channel: ImportChannel::Red,
+            new_size: 1024,
+            new_fill: 0.0,
+            stroke: None,
+            pick_mesh: None,
+        }
+    }
+}
+
+/// What a pointer does to the stroke.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StrokeEvent {
+    /// Press at a mask point (texels, unwrapped).
+    Begin((f32, f32)),
+    /// Drag to a mask point.
+    Move((f32, f32)),
+    /// Release.
+    End,
+}
+
+impl Painter {
+    /// The mesh the viewport draws, for picking (rebuilt only when the shape changes).
+    fn mesh(&mut self, shape: &Shape) -> Arc<Mesh> {
+        match &self.pick_mesh {
+            Some((s, mesh)) if s == shape => Arc::clone(mesh),
+            _ => {
+                let mesh = Arc::new(geometry::build(shape));
+                self.pick_mesh = Some((*shape, Arc::clone(&mesh)));
+                mesh
+            }
+        }
+    }
+
+    /// The mask point (texels, unwrapped) under normalized device coordinates
+    /// `ndc` of a view with aspect `aspect`, or None off the surface.
+    pub fn pick(&mut self, scene: &Scene, mask: &BlendMask, aspect: f64, ndc: DVec2) -> Option<(f32, f32)> {
+        let matrices = SceneMatrices::new(scene, aspect);
+        let ray = Ray::through(matrices.model_view_projection, ndc)?;
+        let hit = geometry::pick(&self.mesh(&scene.shape), &ray)?;
+        let st = matrices.texcoord(hit.uv);
+        Some(((st.x * f64::from(mask.width())) as f32, (st.y * f64::from(mask.height())) as f32))
+    }
+
+    /// True while a stroke is in progress.
+    pub fn is_stroking(&self) -> bool {
+        self.stroke.is_some()
+    }
+}
+
+impl EditorApp {
+    /// Applies a stroke event to the mask; a stroke is one undo step.
+    pub fn stroke(&mut self, event: StrokeEvent) {
+        let brush = self.painter.brush;
+        match event {
+            StrokeEvent::Begin(p) => {
+                self.end_stroke();
+                let state = self.edit_state();
+                self.undoer.add_undo(&state);
+                let (stroke, centers) = Stroke::begin(p);
+                let mut recorder = self.painter.history.begin_stroke(&self.mask);
+                Arc::make_mut(&mut self.mask).paint(&brush, &centers, &mut |v, f| recorder.before_stamp(v, f));
+                self.painter.stroke = Some((stroke, recorder, p));
+            }
+            StrokeEvent::Move(p) => {
+                let Some((stroke, recorder, last)) = &mut self.painter.stroke else { return };
+                let jump = (p.0 - last.0).hypot(p.1 - last.1) > JUMP_RADII * brush.radius.max(1.0);
+                let centers = if jump {
+                    let (fresh, centers) = Stroke::begin(p);
+                    *stroke = fresh;
+                    centers
+                } else {
+                    stroke.to(p, brush.spacing())
+                };
+                *last = p;
+                Arc::make_mut(&mut self.mask).paint(&brush, &centers, &mut |v, f| recorder.before_stamp(v, f));
+            }
+            StrokeEvent::End => self.end_stroke(),
+        }
+    }
+
+    fn end_stroke(&mut self) {
+        if let Some((_, recorder, _)) = self.painter.stroke.take() {
+            self.painter.history.commit(recorder, &self.mask);
+            let state = self.edit_state();
+            self.undoer.add_undo(&state);
+        }
+    }
+
+    /// Replaces the whole mask as one undo step (new, clear, invert, fill, import).
+    pub fn replace_mask(&mut self, mask: BlendMask) {
+        self.end_stroke();
+        let before = self.edit_state();
+        self.undoer.add_undo(&before);
+        let previous = std::mem::replace(Arc::make_mut(&mut self.mask), mask);
+        self.painter.history.record_replace(previous);
+        let after = self.edit_state();
+        self.undoer.add_undo(&after);
+    }
+
+    /// Every texel set to `beta`.
+    pub fn fill_mask(&mut self, beta: f32) {
+        self.replace_mask(BlendMask::filled(self.mask.width(), self.mask.height(), beta));
+    }
+
+    /// β ↦ 1 − β everywhere.
+    pub fn invert_mask(&mut self) {
+        let values = self.mask.values().iter().map(|v| 1.0 - v.clamp(0.0, 1.0)).collect();
+        self.replace_mask(BlendMask::from_values(self.mask.width(), self.mask.height(), values));
+    }
+
+    /// Uses the image at `path` as the mask, β from `channel`; errors go to the banner.
+    pub fn import_mask_channel(&mut self, path: &Path, channel: ImportChannel) -> bool {
+        match BlendMask::load_channel(path, channel) {
+            Ok(mask) => {
+                self.replace_mask(mask);
+                true
+            }
+            Err(e) => {
+                self.banner = Some(Banner { message: e.to_string(), is_error: true });
+                false
+            }
+        }
+    }
+
+    /// Writes the mask as a PNG (atomically); errors go to the banner.
+    pub fn export_mask(&mut self, path: &Path) -> bool {
+        let result = self.mask.save(path);
+        if let Err(e) = &result {
+            self.banner = Some(Banner { message: e.to_string(), is_error: true });
+        }
+        result.is_ok()
+    }
+
+    /// `[` and `]` shrink and grow the brush (unless a text field has the keyboard).
+    pub(super) fn brush_keys(&mut self, ctx: &egui::Context) {
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        let (smaller, larger) =
+            ctx.input(|i| (i.key_pressed(egui::Key::OpenBracket), i.key_pressed(egui::Key::CloseBracket)));
+        let (lo, hi) = crate::mask::RADIUS_RANGE;
+        let r = &mut self.painter.brush.radius;
+        if smaller {
+            *r = (*r / 1.25).clamp(lo, hi);
+        }
+        if larger {
+            *r = (*r * 1.25).clamp(lo, hi);
+        }
+    }
+}

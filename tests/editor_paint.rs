@@ -1,0 +1,110 @@
+//! Painting the mask in the editor through egui_kittest: on the 2D canvas
+//! and directly on the model; both show in the viewport in the same frame.
+
+mod common;
+
+use common::editor::{editor, settle, viewport_pixels};
+use eframe::egui;
+use egui_kittest::kittest::Queryable;
+use image::RgbaImage;
+
+fn red_pixels(image: &RgbaImage) -> usize {
+    image.pixels().filter(|p| p.0[0] > 150 && p.0[1] < 90 && p.0[2] < 90).count()
+}
+
+type Editor = egui_kittest::Harness<'static, phongmix::ui::EditorApp>;
+
+/// Presses the left button at `from` and drags to `to`.
+fn drag(harness: &mut Editor, from: egui::Pos2, to: egui::Pos2) {
+    harness.hover_at(from);
+    harness.drag_at(from);
+    harness.step();
+    move_to(harness, from, to);
+}
+
+/// With the button held, moves from `from` to `to` in eight steps and releases.
+fn move_to(harness: &mut Editor, from: egui::Pos2, to: egui::Pos2) {
+    for k in 1..=8 {
+        harness.hover_at(from + (to - from) * (k as f32 / 8.0));
+        harness.step();
+    }
+    harness.drop_at(to);
+    harness.step();
+}
+
+#[test]
+fn dragging_on_the_canvas_paints_the_mask_and_the_viewport_in_that_frame() {
+    let mut harness = editor();
+    harness.get_by_label("Mask").click();
+    settle(&mut harness);
+    harness.get_by_label("Brush value").set_value_accesskit(0.0);
+    harness.get_by_label("Brush radius").set_value_accesskit(24.0);
+    settle(&mut harness);
+    let before_mask = harness.state().mask().clone();
+    let before = viewport_pixels(&mut harness);
+    assert_eq!(before_mask.texel(128, 140), 1.0, "the star's middle is material 1");
+    let canvas = harness.get_by_label("Mask canvas").rect();
+    let (from, to) = (
+        canvas.center() - egui::vec2(canvas.width() * 0.2, 0.0),
+        canvas.center() + egui::vec2(canvas.width() * 0.2, 0.0),
+    );
+    // Mouse to updated frame: the frame in which the first stamp lands in the
+    // mask (once egui recognizes the drag) already shows it in the viewport.
+    harness.hover_at(from);
+    harness.drag_at(from);
+    harness.step();
+    let mut at = from;
+    while harness.state().mask() == &before_mask {
+        assert!(at.x < to.x, "the drag never painted");
+        at += egui::vec2(3.0, 0.0);
+        harness.hover_at(at);
+        harness.step();
+    }
+    assert!(viewport_pixels(&mut harness) != before, "the first stamp shows in the frame that painted it");
+    move_to(&mut harness, at, to);
+    let after = viewport_pixels(&mut harness);
+    let mask = harness.state().mask().clone();
+    assert_eq!(mask.texel(128, 128), 0.0, "painted to material 0 under the stroke");
+    assert_eq!(mask.texel(250, 250), before_mask.texel(250, 250), "untouched far away");
+    assert!(red_pixels(&after) < red_pixels(&before), "the viewport lost red where the stars were painted over");
+
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    settle(&mut harness);
+    assert_eq!(harness.state().mask(), &before_mask, "Ctrl+Z undoes the stroke exactly");
+    assert_eq!(viewport_pixels(&mut harness), before, "and the image with it");
+    harness.key_press_modifiers(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z);
+    settle(&mut harness);
+    assert_eq!(harness.state().mask(), &mask, "Ctrl+Shift+Z redoes it");
+}
+
+#[test]
+fn dragging_on_the_model_paints_the_surface_there() {
+    let mut harness = editor();
+    harness.get_by_label("Mask").click();
+    settle(&mut harness);
+    harness.get_by_label("Paint on the model").click();
+    harness.get_by_label("Brush radius").set_value_accesskit(40.0);
+    settle(&mut harness);
+    let yaw = harness.state().scene().camera.yaw_deg;
+    let before = viewport_pixels(&mut harness);
+    let rect = harness.get_by_label("3D viewport").rect();
+    let ppp = harness.ctx.pixels_per_point();
+    // A blue (material 0) surface pixel near the middle of the view.
+    let (w, h) = before.dimensions();
+    let blue = |x: u32, y: u32| {
+        let p = before.get_pixel(x, y).0;
+        p[2] > 150 && p[0] < 80
+    };
+    let (px, py) = (0..h / 2)
+        .flat_map(|r| [(w / 2 + r, h / 2), (w / 2 - r, h / 2), (w / 2, h / 2 + r), (w / 2, h / 2 - r)])
+        .find(|&(x, y)| (3..8).all(|d| blue(x - d, y) && blue(x + d, y) && blue(x, y - d) && blue(x, y + d)))
+        .expect("some blue surface near the middle");
+    let at = rect.min + egui::vec2(px as f32, py as f32) / ppp;
+    drag(&mut harness, at, at + egui::vec2(2.0, 0.0));
+    settle(&mut harness);
+    let after = viewport_pixels(&mut harness);
+    let p = after.get_pixel(px, py).0;
+    assert!(p[0] > 120 && p[2] < 120, "the surface under the stroke is now material 1 (red): {p:?}");
+    assert_eq!(harness.state().scene().camera.yaw_deg, yaw, "painting does not orbit");
+    assert!(harness.state().is_dirty(), "painting is an unsaved change");
+}
