@@ -1,150 +1,8 @@
-// phongmix: the seed's appendix A (vertex) and B (fragment) shaders in WGSL.
-//
-// Line for line the same math as src/shading/phong.rs (the f64 reference),
-// including its guards: no zero vector is normalized (each has a defined
-// fallback), pow(0, 0) is defined (shininess 0 gives a constant specular of 1),
-// beta is clamped to [0, 1], and the specular term is only added where the
-// light is in front of the surface (Lz > 0; the seed's formula lets a
-// highlight shine through from behind). The output is written unconverted into a
-// non-sRGB target, as the seed's WebGL canvas does.
-//
-// Pipeline-overridable constants switch off the effects a scene does not call
-// for (`shading::Features`); with all of them true this is the full shader.
-
-// Sample beta from the mask (else it is constant: frame.ambient_light.w).
-override HAS_MASK: bool = true;
-// Blend two materials by beta (else material 0, premixed on the CPU).
-override HAS_MIX: bool = true;
-// Evaluate the specular term.
-override HAS_SPECULAR: bool = true;
-// Add the ambient term.
-override HAS_AMBIENT: bool = true;
-
-struct Material {
-    ambient: vec4f,
-    diffuse: vec4f,
-    // rgb = specular, w = shininess
-    specular: vec4f,
-}
-
-struct Frame {
-    model_view_projection: mat4x4f,
-    model_view: mat4x4f,
-    normal_matrix: mat3x3f,
-    // uv -> (texture_matrix * vec3(uv, 1)).xy
-    texture_matrix: mat3x3f,
-    // view space
-    light_position: vec4f,
-    light_color: vec4f,
-    // w = beta where the mask is constant (HAS_MASK off)
-    ambient_light: vec4f,
-    materials: array<Material, 2>,
-}
-
-@group(0) @binding(0) var<uniform> frame: Frame;
-@group(0) @binding(1) var blend_mask: texture_2d<f32>;
-@group(0) @binding(2) var mask_sampler: sampler;
-
-struct VertexInput {
-    @location(0) position: vec3f,
-    @location(1) normal: vec3f,
-    @location(2) tangent: vec3f,
-    @location(3) tex_coord: vec2f,
-}
-
-const NORMALIZE_EPS_SQ: f32 = 1e-24;
-
-fn safe_normalize(v: vec3f, fallback: vec3f) -> vec3f {
-    let len_sq = dot(v, v);
-    if len_sq > NORMALIZE_EPS_SQ {
-        return v * inverseSqrt(len_sq);
-    }
-    return fallback;
-}
-
-// A unit vector perpendicular to unit n (Duff et al. 2017).
-fn any_perpendicular(n: vec3f) -> vec3f {
-    let s = select(-1.0, 1.0, n.z >= 0.0);
-    let a = -1.0 / (s + n.z);
-    let b = n.x * n.y * a;
-    return vec3f(1.0 + s * n.x * n.x * a, s * b, -s * n.x);
-}
-
-struct TangentSpace {
-    light_dir: vec3f,
-    view_dir: vec3f,
-}
-
-// Appendix A: the TBN frame in view space; light and view directions projected onto it.
-fn tangent_space(v: VertexInput) -> TangentSpace {
-    let p = (frame.model_view * vec4f(v.position, 1.0)).xyz;
-    let n = safe_normalize(frame.normal_matrix * v.normal, vec3f(0.0, 0.0, 1.0));
-    let t0 = safe_normalize((frame.model_view * vec4f(v.tangent, 0.0)).xyz, any_perpendicular(n));
-    let b = safe_normalize(cross(n, t0), any_perpendicular(n));
-    let t = cross(b, n);
-    let l = safe_normalize(frame.light_position.xyz - p, n);
-    let e = safe_normalize(-p, n);
-    return TangentSpace(vec3f(dot(l, t), dot(l, b), dot(l, n)), vec3f(dot(e, t), dot(e, b), dot(e, n)));
-}
-
-fn texture_coordinate(uv: vec2f) -> vec2f {
-    return (frame.texture_matrix * vec3f(uv, 1.0)).xy;
-}
-
-fn specular_term(r_dot_v: f32, shininess: f32) -> f32 {
-    if shininess <= 0.0 {
-        return 1.0;
-    }
-    if r_dot_v <= 0.0 {
-        return 0.0;
-    }
-    return pow(r_dot_v, shininess);
-}
-
-// Appendix B for one blended material.
-fn phong(m: Material, light_dir: vec3f, view_dir: vec3f) -> vec3f {
-    let l = safe_normalize(light_dir, vec3f(0.0, 0.0, 1.0));
-    let v = safe_normalize(view_dir, vec3f(0.0, 0.0, 1.0));
-    let r = vec3f(-l.x, -l.y, l.z);
-    var color = m.diffuse.rgb * frame.light_color.rgb * max(l.z, 0.0);
-    if HAS_AMBIENT {
-        color += m.ambient.rgb * frame.ambient_light.rgb;
-    }
-    // Deviation from the seed: no highlight where the light is behind the surface.
-    if HAS_SPECULAR && l.z > 0.0 {
-        color += m.specular.rgb * frame.light_color.rgb * specular_term(dot(v, r), m.specular.w);
-    }
-    return color;
-}
-
-fn blend(beta: f32) -> Material {
-    let m0 = frame.materials[0];
-    let m1 = frame.materials[1];
-    return Material(mix(m0.ambient, m1.ambient, beta), mix(m0.diffuse, m1.diffuse, beta), mix(m0.specular, m1.specular, beta));
-}
-
-fn sample_beta(tex_coord: vec2f) -> f32 {
-    if HAS_MASK {
-        return clamp(textureSample(blend_mask, mask_sampler, tex_coord).r, 0.0, 1.0);
-    }
-    return frame.ambient_light.w;
-}
-
-fn material_at(beta: f32) -> Material {
-    if HAS_MIX {
-        return blend(beta);
-    }
-    return frame.materials[0];
-}
+// phongmix: the entry points of the seed's shaders (appendix A vertex, B
+// fragment, section 2's modulated mode), and a per-vertex (Gouraud) variant of
+// the two-material shading for the quality ladder. Appended to common.wgsl.
 
 // ---- two-material per-fragment Phong (sections 3 and 4) ----
-
-struct PhongVarying {
-    @builtin(position) clip: vec4f,
-    @location(0) tex_coord: vec2f,
-    @location(1) light_dir: vec3f,
-    @location(2) view_dir: vec3f,
-}
 
 @vertex
 fn vs_phong(v: VertexInput) -> PhongVarying {
@@ -181,4 +39,34 @@ fn vs_modulated(v: VertexInput) -> ModulatedVarying {
 @fragment
 fn fs_modulated(f: ModulatedVarying) -> @location(0) vec4f {
     return vec4f(f.color * sample_beta(f.tex_coord), 1.0);
+}
+
+// ---- per-vertex lighting of both materials, mixed per fragment by beta ----
+// (the seed's section 2 idea extended to two materials: the cheap end of the
+// quality ladder)
+
+struct GouraudVarying {
+    @builtin(position) clip: vec4f,
+    @location(0) tex_coord: vec2f,
+    @location(1) color0: vec3f,
+    @location(2) color1: vec3f,
+}
+
+@vertex
+fn vs_gouraud(v: VertexInput) -> GouraudVarying {
+    let ts = tangent_space(v);
+    let c0 = phong(frame.materials[0], ts.light_dir, ts.view_dir);
+    var c1 = c0;
+    if HAS_MIX {
+        c1 = phong(frame.materials[1], ts.light_dir, ts.view_dir);
+    }
+    return GouraudVarying(frame.model_view_projection * vec4f(v.position, 1.0), texture_coordinate(v.tex_coord), c0, c1);
+}
+
+@fragment
+fn fs_gouraud(f: GouraudVarying) -> @location(0) vec4f {
+    if HAS_MIX {
+        return vec4f(mix(f.color0, f.color1, sample_beta(f.tex_coord)), 1.0);
+    }
+    return vec4f(f.color0, 1.0);
 }

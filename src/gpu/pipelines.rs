@@ -4,7 +4,7 @@
 use eframe::wgpu;
 
 use super::target::DEPTH_FORMAT;
-use crate::scene::ShadingMode;
+use crate::scene::{Lighting, Precision, ShadingMode};
 use crate::shading::Features;
 
 /// What distinguishes one pipeline from another; pipelines are cached by it.
@@ -14,6 +14,10 @@ pub struct PipelineKey {
     pub shading: ShadingMode,
     /// The `override` switches: mask, mix, specular, ambient.
     pub switches: [bool; 4],
+    /// Per-fragment or per-vertex lighting.
+    pub lighting: Lighting,
+    /// f32 or f16 fragment lighting.
+    pub precision: Precision,
     /// Color target format.
     pub format: wgpu::TextureFormat,
     /// Samples per pixel.
@@ -24,7 +28,14 @@ impl PipelineKey {
     /// The pipeline that simulates `features` into a target of `format` with `sample_count` samples.
     pub fn new(features: &Features, format: wgpu::TextureFormat, sample_count: u32) -> Self {
         let switches = [features.mask, features.mix, features.specular, features.ambient];
-        Self { shading: features.shading, switches, format, sample_count }
+        Self {
+            shading: features.shading,
+            switches,
+            lighting: features.lighting,
+            precision: features.precision,
+            format,
+            sample_count,
+        }
     }
 
     fn constants(&self) -> [(&'static str, f64); 4] {
@@ -37,12 +48,14 @@ impl PipelineKey {
     }
 }
 
-/// The vertex and fragment entry points of a shading mode in `phong.wgsl`.
-fn entry_points(shading: ShadingMode) -> (&'static str, &'static str) {
-    match shading {
-        ShadingMode::TwoMaterialPhong => ("vs_phong", "fs_phong"),
-        ShadingMode::Modulated => ("vs_modulated", "fs_modulated"),
-        ShadingMode::BlendMask => ("vs_phong", "fs_blend_mask"),
+/// The vertex and fragment entry points of a pipeline (`fs_phong_f16` is in the f16 module).
+fn entry_points(key: &PipelineKey) -> (&'static str, &'static str) {
+    match (key.shading, key.lighting, key.precision) {
+        (ShadingMode::TwoMaterialPhong, Lighting::PerVertex, _) => ("vs_gouraud", "fs_gouraud"),
+        (ShadingMode::TwoMaterialPhong, Lighting::PerFragment, Precision::F16) => ("vs_phong", "fs_phong_f16"),
+        (ShadingMode::TwoMaterialPhong, Lighting::PerFragment, Precision::F32) => ("vs_phong", "fs_phong"),
+        (ShadingMode::Modulated, ..) => ("vs_modulated", "fs_modulated"),
+        (ShadingMode::BlendMask, ..) => ("vs_phong", "fs_blend_mask"),
     }
 }
 
@@ -58,14 +71,17 @@ fn vertex_buffers() -> [Option<wgpu::VertexBufferLayout<'static>>; 4] {
     })
 }
 
-/// Compiles the pipeline for `key`.
+/// Compiles the pipeline for `key`; `f16_shader` is the half-precision module
+/// (None where the device lacks `shader-f16`: then the key must be f32).
 pub fn create_pipeline(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
     shader: &wgpu::ShaderModule,
+    f16_shader: Option<&wgpu::ShaderModule>,
     key: PipelineKey,
 ) -> wgpu::RenderPipeline {
-    let (vs, fs) = entry_points(key.shading);
+    let (vs, fs) = entry_points(&key);
+    let fragment_module = if key.precision == Precision::F16 { f16_shader.unwrap_or(shader) } else { shader };
     let buffers = vertex_buffers();
     let constants = key.constants();
     let compilation_options =
@@ -93,7 +109,7 @@ pub fn create_pipeline(
         }),
         multisample: wgpu::MultisampleState { count: key.sample_count, ..Default::default() },
         fragment: Some(wgpu::FragmentState {
-            module: shader,
+            module: fragment_module,
             entry_point: Some(fs),
             compilation_options,
             targets: &[Some(wgpu::ColorTargetState {

@@ -11,10 +11,10 @@ use super::mask_texture::{MaskTexture, mask_sampler};
 use super::pipelines::{PipelineKey, create_pipeline};
 use super::target::RenderTarget;
 use super::uniforms::FrameUniforms;
-use super::{GpuError, PHONG_WGSL, layout};
+use super::{GpuError, PHONG_F16_WGSL, PHONG_WGSL, layout};
 use crate::geometry::{self, Mesh};
 use crate::mask::BlendMask;
-use crate::scene::{BACKGROUND, MaskFilter, Scene, Shape};
+use crate::scene::{BACKGROUND, MaskFilter, Precision, Scene, Shape};
 use crate::shading::Features;
 
 /// Counters of the work the renderer has done, for tests and the debug panel.
@@ -48,6 +48,7 @@ pub struct Renderer {
     device: wgpu::Device,
     queue: wgpu::Queue,
     shader: wgpu::ShaderModule,
+    f16_shader: Option<wgpu::ShaderModule>,
     bind_group_layout: wgpu::BindGroupLayout,
     pipeline_layout: wgpu::PipelineLayout,
     pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
@@ -55,7 +56,7 @@ pub struct Renderer {
     uniforms: Option<FrameUniforms>,
     mesh: Option<GpuMesh>,
     mask: Option<UploadedMask>,
-    samplers: [wgpu::Sampler; 2],
+    samplers: [wgpu::Sampler; 4],
     bind_group: Option<(wgpu::BindGroup, MaskFilter)>,
     stats: RenderStats,
     last_mesh_build: Duration,
@@ -82,10 +83,7 @@ struct UploadedMask {
 }
 
 fn filter_index(filter: MaskFilter) -> usize {
-    match filter {
-        MaskFilter::Nearest => 0,
-        MaskFilter::Bilinear => 1,
-    }
+    MaskFilter::ALL.iter().position(|f| *f == filter).unwrap_or(1)
 }
 
 impl Renderer {
@@ -94,6 +92,12 @@ impl Renderer {
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("phong.wgsl"),
             source: wgpu::ShaderSource::Wgsl(PHONG_WGSL.into()),
+        });
+        let f16_shader = device.features().contains(wgpu::Features::SHADER_F16).then(|| {
+            device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("phong_f16.wgsl"),
+                source: wgpu::ShaderSource::Wgsl(PHONG_F16_WGSL.into()),
+            })
         });
         let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("phongmix frame"),
@@ -124,10 +128,11 @@ impl Renderer {
             mapped_at_creation: false,
         });
         Self {
-            samplers: [MaskFilter::Nearest, MaskFilter::Bilinear].map(|f| mask_sampler(device, f)),
+            samplers: MaskFilter::ALL.map(|f| mask_sampler(device, f)),
             device: device.clone(),
             queue: queue.clone(),
             shader,
+            f16_shader,
             bind_group_layout,
             pipeline_layout,
             pipelines: HashMap::new(),
@@ -150,6 +155,11 @@ impl Renderer {
         self.uniforms = None;
     }
 
+    /// Whether the device runs the half-precision shader (`shader-f16`).
+    pub fn supports_f16(&self) -> bool {
+        self.f16_shader.is_some()
+    }
+
     /// The features the last [`Renderer::prepare`] chose.
     pub fn features(&self) -> Option<Features> {
         self.features
@@ -168,13 +178,16 @@ impl Renderer {
             self.last_mesh_build = start.elapsed();
             self.upload_mesh(scene.shape, &mesh)?;
         }
-        self.sync_mask(mask)?;
+        self.sync_mask(mask, scene.quality.mask_filter.uses_mipmaps())?;
         self.sync_bind_group(scene.quality.mask_filter);
-        let features = match self.specialization {
+        let mut features = match self.specialization {
             Specialization::ByScene => Features::of(scene, mask),
             Specialization::Full => Features::full(scene),
             Specialization::Forced(features) => features,
         };
+        if !self.supports_f16() {
+            features.precision = Precision::F32;
+        }
         self.features = Some(features);
         let uniforms = FrameUniforms::new(scene, aspect, &features, mask.uniform_value());
         if self.uniforms != Some(uniforms) {
@@ -248,10 +261,16 @@ impl Renderer {
     }
 
     /// Uploads what changed in the mask: nothing, the dirty rectangle, or all of it.
-    fn sync_mask(&mut self, mask: &BlendMask) -> Result<(), GpuError> {
+    fn sync_mask(&mut self, mask: &BlendMask, mipmapped: bool) -> Result<(), GpuError> {
         let bytes = match &mut self.mask {
-            Some(m) if m.revision == mask.revision() && m.lineage == mask.lineage() => return Ok(()),
-            Some(m) if m.texture.fits(mask) => {
+            Some(m)
+                if m.revision == mask.revision()
+                    && m.lineage == mask.lineage()
+                    && m.texture.is_mipmapped() == mipmapped =>
+            {
+                return Ok(());
+            }
+            Some(m) if m.texture.fits(mask, mipmapped) => {
                 let dirty = mask.changed_since(m.lineage, m.revision);
                 (m.lineage, m.revision) = (mask.lineage(), mask.revision());
                 match dirty {
@@ -260,7 +279,7 @@ impl Renderer {
                 }
             }
             _ => {
-                let (texture, bytes) = MaskTexture::upload(&self.device, &self.queue, mask)?;
+                let (texture, bytes) = MaskTexture::upload(&self.device, &self.queue, mask, mipmapped)?;
                 self.mask = Some(UploadedMask { texture, lineage: mask.lineage(), revision: mask.revision() });
                 self.bind_group = None;
                 bytes
@@ -297,7 +316,8 @@ impl Renderer {
         let features = self.features.filter(|f| f.shading == scene.shading).unwrap_or_else(|| Features::full(scene));
         let key = PipelineKey::new(&features, target.format, target.sample_count);
         if !self.pipelines.contains_key(&key) {
-            let pipeline = create_pipeline(&self.device, &self.pipeline_layout, &self.shader, key);
+            let pipeline =
+                create_pipeline(&self.device, &self.pipeline_layout, &self.shader, self.f16_shader.as_ref(), key);
             self.pipelines.insert(key, pipeline);
             self.stats.pipeline_compiles += 1;
         }

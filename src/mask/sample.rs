@@ -8,10 +8,14 @@ use crate::scene::MaskFilter;
 
 impl BlendMask {
     /// β at texcoord `uv` with the given filter, repeating outside [0, 1).
+    ///
+    /// The mip-mapped filters sample the bilinear reconstruction: a point
+    /// lookup has no footprint, and the reference's supersampling does the
+    /// area filtering those filters approximate.
     pub fn sample(&self, uv: DVec2, filter: MaskFilter) -> f64 {
         match filter {
             MaskFilter::Nearest => self.sample_nearest(uv),
-            MaskFilter::Bilinear => self.sample_bilinear(uv),
+            MaskFilter::Bilinear | MaskFilter::Trilinear | MaskFilter::Anisotropic16 => self.sample_bilinear(uv),
         }
     }
 

@@ -129,6 +129,52 @@ pub enum MaskFilter {
     /// Bilinear between the four nearest texels.
     #[default]
     Bilinear,
+    /// Bilinear within and linear between mip levels (the mask gets a mip chain).
+    Trilinear,
+    /// Trilinear with up to 16× anisotropic filtering.
+    Anisotropic16,
+}
+
+impl MaskFilter {
+    /// All filters, cheapest first.
+    pub const ALL: [MaskFilter; 4] =
+        [MaskFilter::Nearest, MaskFilter::Bilinear, MaskFilter::Trilinear, MaskFilter::Anisotropic16];
+
+    /// Whether the mask needs a mip chain for this filter.
+    pub fn uses_mipmaps(self) -> bool {
+        matches!(self, MaskFilter::Trilinear | MaskFilter::Anisotropic16)
+    }
+
+    /// Short name, for panels and reports.
+    pub fn label(self) -> &'static str {
+        match self {
+            MaskFilter::Nearest => "nearest",
+            MaskFilter::Bilinear => "bilinear",
+            MaskFilter::Trilinear => "trilinear",
+            MaskFilter::Anisotropic16 => "anisotropic 16×",
+        }
+    }
+}
+
+/// Where the lighting is evaluated.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Lighting {
+    /// Per fragment, in tangent space (the seed's sections 3–4).
+    #[default]
+    PerFragment,
+    /// Per vertex for both materials, mixed per fragment by β (the seed's
+    /// section 2 idea, extended to two materials; Gouraud).
+    PerVertex,
+}
+
+/// Arithmetic precision of the fragment lighting.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Precision {
+    /// 32-bit floats.
+    #[default]
+    F32,
+    /// 16-bit floats where the adapter has `shader-f16` (else it falls back to f32).
+    F16,
 }
 
 /// Quality choices that trade accuracy for time.
@@ -139,11 +185,17 @@ pub struct Quality {
     pub mask_filter: MaskFilter,
     /// Multisample count of the color target: 1 or 4.
     pub msaa: u32,
+    /// Per-fragment or per-vertex lighting (two-material Phong only).
+    #[serde(default)]
+    pub lighting: Lighting,
+    /// f32 or f16 fragment lighting (per-fragment two-material Phong only).
+    #[serde(default)]
+    pub precision: Precision,
 }
 
 impl Default for Quality {
     fn default() -> Self {
-        Self { mask_filter: MaskFilter::Bilinear, msaa: 1 }
+        Self { mask_filter: MaskFilter::Bilinear, msaa: 1, lighting: Lighting::PerFragment, precision: Precision::F32 }
     }
 }
 

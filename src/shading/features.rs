@@ -6,7 +6,7 @@ use std::fmt;
 use glam::Vec3;
 
 use crate::mask::BlendMask;
-use crate::scene::{MaskFilter, Material, Scene, ShadingMode};
+use crate::scene::{Lighting, MaskFilter, Material, Precision, Scene, ShadingMode};
 
 /// The effects one frame of a scene simulates.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -25,6 +25,20 @@ pub struct Features {
     pub filter: MaskFilter,
     /// Samples per pixel.
     pub msaa: u32,
+    /// Per-fragment or per-vertex lighting (per vertex only in two-material Phong).
+    pub lighting: Lighting,
+    /// Fragment lighting precision (f16 only for per-fragment two-material Phong).
+    pub precision: Precision,
+}
+
+/// The lighting and precision a scene's quality asks for, where its mode has them.
+fn lighting_of(scene: &Scene) -> (Lighting, Precision) {
+    if scene.shading != ShadingMode::TwoMaterialPhong {
+        return (Lighting::PerFragment, Precision::F32);
+    }
+    let q = scene.quality;
+    let precision = if q.lighting == Lighting::PerFragment { q.precision } else { Precision::F32 };
+    (q.lighting, precision)
 }
 
 fn lit(materials: &[Material], light: Vec3, term: impl Fn(&Material) -> Vec3) -> bool {
@@ -49,6 +63,7 @@ impl Features {
             ShadingMode::Modulated => (constant_beta.is_none(), false, vec![*m0]),
             ShadingMode::BlendMask => (constant_beta.is_none(), false, Vec::new()),
         };
+        let (lighting, precision) = lighting_of(scene);
         Self {
             shading: scene.shading,
             mask: mask_needed,
@@ -57,6 +72,8 @@ impl Features {
             ambient: lit(&shown, scene.ambient_light, |m| m.ambient),
             filter: scene.quality.mask_filter,
             msaa: scene.quality.msaa,
+            lighting,
+            precision,
         }
     }
 
@@ -70,6 +87,8 @@ impl Features {
             ambient: scene.shading != ShadingMode::BlendMask,
             filter: scene.quality.mask_filter,
             msaa: scene.quality.msaa,
+            lighting: lighting_of(scene).0,
+            precision: lighting_of(scene).1,
         }
     }
 
@@ -88,8 +107,10 @@ impl fmt::Display for Features {
             ShadingMode::Modulated => "modulated",
             ShadingMode::BlendMask => "β view",
         };
-        let filter = if self.mask { format!(" · {:?}", self.filter).to_lowercase() } else { String::new() };
-        write!(f, "{mode}: {}{filter} · {}× MSAA", self.key(), self.msaa)
+        let filter = if self.mask { format!(" · {}", self.filter.label()) } else { String::new() };
+        let lighting = if self.lighting == Lighting::PerVertex { " · per vertex" } else { "" };
+        let precision = if self.precision == Precision::F16 { " · f16" } else { "" };
+        write!(f, "{mode}: {}{filter}{lighting}{precision} · {}× MSAA", self.key(), self.msaa)
     }
 }
 

@@ -6,7 +6,7 @@ mod material;
 use eframe::egui;
 
 use super::widgets::{color_row, drag_row, grid, vec3_row};
-use crate::scene::{LightSpace, MaskFilter, Scene, ShadingMode};
+use crate::scene::{LightSpace, Lighting, MaskFilter, Precision, Scene, ShadingMode};
 
 /// What the panels show besides the scene itself.
 pub struct PanelInfo<'a> {
@@ -39,10 +39,11 @@ fn texture(ui: &mut egui::Ui, scene: &mut Scene, info: &PanelInfo<'_>) {
         ui.add(egui::Slider::new(&mut t.rotation_deg, -180.0..=180.0).suffix("°")).accessible_name("Rotation");
         ui.end_row();
         ui.label("Filter");
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             let filter = &mut scene.quality.mask_filter;
-            ui.radio_value(filter, MaskFilter::Nearest, "Nearest");
-            ui.radio_value(filter, MaskFilter::Bilinear, "Bilinear");
+            for f in MaskFilter::ALL {
+                ui.radio_value(filter, f, f.label());
+            }
         });
         ui.end_row();
     });
@@ -74,5 +75,16 @@ fn shading(ui: &mut egui::Ui, scene: &mut Scene) {
         ui.label("MSAA");
         ui.radio_value(&mut scene.quality.msaa, 1, "1×");
         ui.radio_value(&mut scene.quality.msaa, 4, "4×");
+    });
+    ui.horizontal(|ui| {
+        ui.label("Lighting");
+        ui.radio_value(&mut scene.quality.lighting, Lighting::PerFragment, "per fragment");
+        ui.radio_value(&mut scene.quality.lighting, Lighting::PerVertex, "per vertex");
+    });
+    ui.horizontal(|ui| {
+        ui.label("Precision");
+        ui.radio_value(&mut scene.quality.precision, Precision::F32, "f32");
+        ui.radio_value(&mut scene.quality.precision, Precision::F16, "f16")
+            .on_hover_text("Half-precision fragment lighting where the GPU has shader-f16");
     });
 }
