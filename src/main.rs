@@ -39,6 +39,18 @@ enum Command {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
+    /// Run the quality ladder: error against the f64 reference and time of each quality level.
+    Bench {
+        /// The scene to measure (default: the seed's tube).
+        #[arg(long)]
+        preset: Option<PathBuf>,
+        /// Image size as WIDTHxHEIGHT.
+        #[arg(long, default_value = "480x360", value_parser = parse_size)]
+        size: (u32, u32),
+        /// Folder for results.csv, report.md, accuracy.png and the FLIP maps.
+        #[arg(long, default_value = "bench")]
+        out: PathBuf,
+    },
     /// Render every hard case on the GPU (float target) and with the f64 reference; print a table; exit 1 if any fails.
     CheckHardCases {
         /// Image size as WIDTHxHEIGHT.
@@ -170,6 +182,57 @@ fn check(files: &[PathBuf]) -> bool {
     all_ok
 }
 
+/// `phongmix bench`: the quality ladder with a progress bar; writes the three reports.
+fn bench(preset_path: Option<&Path>, size: (u32, u32), out: &Path) -> Result<()> {
+    use phongmix::accuracy::{ladder, report};
+    let (scene, mask) = match preset_path {
+        Some(path) => {
+            let loaded = preset::load(path)?;
+            (loaded.scene, loaded.mask)
+        }
+        None => (Scene::default(), BlendMask::default()),
+    };
+    let mut offscreen = OffscreenRenderer::new()?;
+    let (levels, skipped) = ladder::levels(&scene, offscreen.renderer.supports_f16());
+    for reason in &skipped {
+        eprintln!("skipped: {reason}");
+    }
+    let bar = indicatif::ProgressBar::new(levels.len() as u64 + 1);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let results = ladder::run(&mut offscreen, &scene, &mask, size, &levels, &mut |done, _, name| {
+        bar.set_position(done as u64);
+        bar.set_message(name.to_owned());
+        true
+    })?;
+    bar.finish_with_message("done");
+    std::fs::create_dir_all(out.join("flip")).with_context(|| format!("cannot create `{}`", out.display()))?;
+    let scene_name = preset_path.map_or("the default scene (seed tube)".to_owned(), |p| p.display().to_string());
+    let context =
+        format!("Quality ladder of {scene_name} at {}×{} on {}.", size.0, size.1, offscreen.context.adapter_summary());
+    let mut md = report::markdown(&results, &context);
+    for reason in &skipped {
+        md.push_str(&format!("\nSkipped: {reason}.\n"));
+    }
+    let write = |name: &str, bytes: &[u8]| {
+        let path = out.join(name);
+        phongmix::atomic_file::write(&path, bytes).with_context(|| format!("cannot write `{}`", path.display()))
+    };
+    write("results.csv", report::csv(&results).as_bytes())?;
+    write("report.md", md.as_bytes())?;
+    write("accuracy.png", &report::plot_png(&results, "phongmix quality ladder").map_err(|e| anyhow::anyhow!(e))?)?;
+    for (k, r) in results.iter().enumerate() {
+        let name = format!("flip/{:02}-{}.png", k + 1, r.level.name.replace([' ', '×', '/'], "_"));
+        let mut png = Vec::new();
+        r.flip_map.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)?;
+        write(&name, &png)?;
+    }
+    println!("{md}\nwrote {}/results.csv, report.md, accuracy.png and flip/", out.display());
+    Ok(())
+}
+
 /// `phongmix check-hard-cases`: true when every case passes.
 fn check_hard_cases(size: (u32, u32), out: Option<&Path>, images: Option<&Path>) -> Result<bool> {
     use phongmix::accuracy::{hard_case_check, hard_cases};
@@ -220,6 +283,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
     match cli.command {
         Some(Command::Render(args)) => render(&args).map(|()| ExitCode::SUCCESS),
         Some(Command::Check { files }) => Ok(if check(&files) { ExitCode::SUCCESS } else { ExitCode::FAILURE }),
+        Some(Command::Bench { preset, size, out }) => bench(preset.as_deref(), size, &out).map(|()| ExitCode::SUCCESS),
         Some(Command::CheckHardCases { size, out, images }) => {
             let passed = check_hard_cases(size, out.as_deref(), images.as_deref())?;
             Ok(if passed { ExitCode::SUCCESS } else { ExitCode::FAILURE })

@@ -1,7 +1,10 @@
 //! Image error measures against the reference: NVIDIA FLIP (perceptual) and RMSE.
 
+pub mod geometric;
 pub mod hard_case_check;
 pub mod hard_cases;
+pub mod ladder;
+pub mod report;
 
 use image::RgbaImage;
 

@@ -13,6 +13,9 @@ use crate::scene::{Tube, TubeFrame};
 
 /// Curve samples per turn of the curve for the rotation-minimizing table.
 const SAMPLES_PER_TURN: usize = 2048;
+/// Curve samples per turn when deciding whether the Frenet frame degenerates
+/// (a flip shows as a half-turn of the normal between two samples).
+const DETECT_SAMPLES_PER_TURN: usize = 256;
 /// Most samples in a table (p, q up to 64).
 const MAX_SAMPLES: usize = 1 << 18;
 /// Relative |C′ × C″| below which the Frenet frame counts as undefined.
@@ -52,7 +55,8 @@ fn tangent(curve: &ToroidalSpiral, t: f64, previous: DVec3) -> DVec3 {
 /// Whether the Frenet frame is undefined somewhere (vanishing curvature) or
 /// flips between neighbouring samples.
 pub fn frenet_degenerates(curve: &ToroidalSpiral) -> bool {
-    let count = samples(curve);
+    let turns = (curve.p.abs() + curve.q.abs()).max(1.0) as usize;
+    let count = (DETECT_SAMPLES_PER_TURN * turns).min(MAX_SAMPLES);
     let mut previous: Option<Frame> = None;
     for k in 0..=count {
         let t = parameter(k, count);

@@ -11,7 +11,7 @@ mod target;
 mod uniforms;
 
 pub use context::GpuContext;
-pub use offscreen::OffscreenRenderer;
+pub use offscreen::{FrameTime, OffscreenRenderer};
 pub use pipelines::PipelineKey;
 pub use renderer::{RenderStats, Renderer, Specialization};
 pub use target::{COLOR_FORMAT, DEPTH_FORMAT, FLOAT_COLOR_FORMAT, RenderTarget};

@@ -313,6 +313,18 @@ impl Renderer {
     /// Records the drawing of the prepared scene into `target` (cleared first).
     /// Does nothing if [`Renderer::prepare`] has not succeeded yet.
     pub fn encode(&mut self, encoder: &mut wgpu::CommandEncoder, target: &RenderTarget, scene: &Scene) {
+        self.encode_timed(encoder, target, scene, None);
+    }
+
+    /// [`Renderer::encode`], writing GPU timestamps at the start and end of
+    /// the pass when `timestamps` is given (the device needs `TIMESTAMP_QUERY`).
+    pub fn encode_timed(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &RenderTarget,
+        scene: &Scene,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
         let features = self.features.filter(|f| f.shading == scene.shading).unwrap_or_else(|| Features::full(scene));
         let key = PipelineKey::new(&features, target.format, target.sample_count);
         if !self.pipelines.contains_key(&key) {
@@ -347,7 +359,7 @@ impl Renderer {
                 depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(0.0), store: wgpu::StoreOp::Discard }),
                 stencil_ops: None,
             }),
-            timestamp_writes: None,
+            timestamp_writes: timestamps,
             occlusion_query_set: None,
             multiview_mask: None,
         });

@@ -1,0 +1,264 @@
+//! The quality ladder: named quality settings of a scene, each rendered on
+//! the GPU, compared with the f64 reference (FLIP and RMSE), timed, and for
+//! tessellation levels given the mesh's analytic geometric error.
+
+use serde::{Deserialize, Serialize};
+
+use super::{geometric, image_error};
+use crate::geometry;
+use crate::gpu::{GpuError, OffscreenRenderer};
+use crate::mask::BlendMask;
+use crate::scene::{Lighting, MaskFilter, Precision, Quality, Scene, Shape};
+use crate::shading::{ReferenceOptions, render_reference};
+
+/// Frames timed per level, after warm-up.
+pub const TIMED_FRAMES: usize = 20;
+/// Frames drawn before timing.
+pub const WARM_UP_FRAMES: usize = 3;
+/// Samples per pixel side of the reference.
+pub const REFERENCE_SUPERSAMPLE: u32 = 4;
+
+/// Which quality dimension a level varies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Dimension {
+    /// Per-vertex or per-fragment lighting.
+    Shading,
+    /// Mesh resolution N × M.
+    Tessellation,
+    /// Mask filter.
+    Filtering,
+    /// Multisampling.
+    Msaa,
+    /// f32 or f16 fragment lighting.
+    Precision,
+}
+
+/// One rung: the scene's quality and (optionally) resolution to use.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Level {
+    /// Name, e.g. `tessellation 600×32`.
+    pub name: String,
+    /// The dimension it varies from the base scene.
+    pub dimension: Dimension,
+    /// The quality setting.
+    pub quality: Quality,
+    /// Grid resolution `(N, M)`, None: the scene's own.
+    pub resolution: Option<(u32, u32)>,
+}
+
+impl Level {
+    /// `scene` at this level.
+    pub fn apply(&self, scene: &Scene) -> Scene {
+        let mut s = scene.clone();
+        s.quality = self.quality;
+        if let Some((n, m)) = self.resolution {
+            s.shape = s.shape.with_resolution(n, m);
+        }
+        s
+    }
+}
+
+/// Resolutions the tessellation rungs use for each shape, coarse to fine.
+fn resolutions(shape: &Shape) -> Vec<(u32, u32)> {
+    match shape {
+        Shape::Tube(_) => vec![(64, 8), (128, 12), (256, 16), (600, 32), (1024, 32), (2048, 48), (4096, 64)],
+        Shape::Sphere(_) => vec![(12, 6), (24, 12), (48, 24), (96, 48), (192, 96), (384, 192)],
+        Shape::Plane(_) => vec![(1, 1), (4, 4), (16, 16), (64, 64)],
+    }
+}
+
+/// The ladder for `scene`: each level changes one dimension of the scene's
+/// own quality. Returns the levels and the ones skipped, with the reason.
+pub fn levels(scene: &Scene, supports_f16: bool) -> (Vec<Level>, Vec<String>) {
+    let base = scene.quality;
+    let level = |name: String, dimension, quality, resolution| Level { name, dimension, quality, resolution };
+    let mut out = vec![
+        level(
+            "per-vertex lighting".into(),
+            Dimension::Shading,
+            Quality { lighting: Lighting::PerVertex, ..base },
+            None,
+        ),
+        level(
+            "per-fragment lighting".into(),
+            Dimension::Shading,
+            Quality { lighting: Lighting::PerFragment, ..base },
+            None,
+        ),
+    ];
+    for (n, m) in resolutions(&scene.shape) {
+        out.push(level(format!("tessellation {n}×{m}"), Dimension::Tessellation, base, Some((n, m))));
+    }
+    for filter in MaskFilter::ALL {
+        let q = Quality { mask_filter: filter, ..base };
+        out.push(level(format!("mask {}", filter.label()), Dimension::Filtering, q, None));
+    }
+    for msaa in [1, 4] {
+        out.push(level(format!("MSAA {msaa}×"), Dimension::Msaa, Quality { msaa, ..base }, None));
+    }
+    let mut skipped = Vec::new();
+    let f32_level =
+        level("f32 lighting".into(), Dimension::Precision, Quality { precision: Precision::F32, ..base }, None);
+    if supports_f16 {
+        out.push(f32_level);
+        out.push(level(
+            "f16 lighting".into(),
+            Dimension::Precision,
+            Quality { precision: Precision::F16, ..base },
+            None,
+        ));
+    } else {
+        skipped.push("f16 lighting: the adapter has no shader-f16".to_owned());
+    }
+    (out, skipped)
+}
+
+/// Which clock timed a level.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Clock {
+    /// GPU timestamp queries around the render pass.
+    GpuTimestamps,
+    /// CPU wall time of submit-and-wait.
+    WallClock,
+}
+
+/// What one level measured.
+#[derive(Clone, Debug)]
+pub struct LevelResult {
+    /// The level.
+    pub level: Level,
+    /// Mean FLIP against the reference.
+    pub flip_mean: f32,
+    /// RMSE against the reference (channels in [0, 1]).
+    pub rmse: f64,
+    /// Analytic geometric error of the mesh (tessellation levels), model units.
+    pub geometric_error: Option<f64>,
+    /// Median frame time, ms.
+    pub time_ms: f64,
+    /// The clock that measured `time_ms`.
+    pub clock: Clock,
+    /// Median CPU time of building the mesh, ms (tessellation levels).
+    pub mesh_build_ms: Option<f64>,
+    /// The FLIP error map, colored (magma).
+    pub flip_map: image::RgbImage,
+}
+
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
+}
+
+/// The reference image of `scene` the ladder measures against: exact surface,
+/// f64, 4 × 4 samples per pixel, the mask's bilinear reconstruction.
+pub fn reference_image(scene: &Scene, mask: &BlendMask, size: (u32, u32)) -> image::RgbaImage {
+    let mut exact = scene.clone();
+    exact.quality = Quality {
+        mask_filter: MaskFilter::Bilinear,
+        lighting: Lighting::PerFragment,
+        precision: Precision::F32,
+        ..exact.quality
+    };
+    let (n, m) = resolutions(&scene.shape).last().copied().unwrap_or(scene.shape.resolution());
+    let options = ReferenceOptions { supersample: REFERENCE_SUPERSAMPLE, raster_grid: Some((n, m)) };
+    render_reference(&exact, mask, size.0, size.1, options).to_rgba8()
+}
+
+fn time_level(
+    offscreen: &mut OffscreenRenderer,
+    scene: &Scene,
+    mask: &BlendMask,
+    size: (u32, u32),
+) -> Result<(f64, Clock), GpuError> {
+    let mut times = Vec::with_capacity(TIMED_FRAMES);
+    let mut clock = Clock::WallClock;
+    for frame in 0..WARM_UP_FRAMES + TIMED_FRAMES {
+        // A new camera angle each frame, so every frame really draws.
+        let mut s = scene.clone();
+        s.camera.yaw_deg += (frame % 2) as f32 * 1e-3;
+        let t = offscreen.time_frame(&s, mask, size)?;
+        if frame >= WARM_UP_FRAMES {
+            clock = if t.gpu.is_some() { Clock::GpuTimestamps } else { Clock::WallClock };
+            times.push(t.gpu.unwrap_or(t.wall).as_secs_f64() * 1e3);
+        }
+    }
+    Ok((median(times), clock))
+}
+
+fn mesh_build_ms(shape: &Shape) -> f64 {
+    let times = (0..5)
+        .map(|_| {
+            let start = std::time::Instant::now();
+            std::hint::black_box(geometry::build(shape));
+            start.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    median(times)
+}
+
+/// Measures one level of `scene` against `reference`.
+pub fn measure(
+    offscreen: &mut OffscreenRenderer,
+    scene: &Scene,
+    mask: &BlendMask,
+    reference: &image::RgbaImage,
+    level: &Level,
+) -> Result<LevelResult, GpuError> {
+    let size = reference.dimensions();
+    let s = level.apply(scene);
+    let image = offscreen.render_rgba8(&s, mask, size)?;
+    let error = image_error(reference, &image);
+    let map = super::flip_map(reference, &image);
+    let flip_map = image::RgbImage::from_raw(size.0, size.1, map.apply_color_lut(&nv_flip::magma_lut()).to_vec())
+        .unwrap_or_else(|| image::RgbImage::new(size.0, size.1));
+    let (time_ms, clock) = time_level(offscreen, &s, mask, size)?;
+    let tessellation = level.dimension == Dimension::Tessellation;
+    Ok(LevelResult {
+        level: level.clone(),
+        flip_mean: error.flip_mean,
+        rmse: error.rmse,
+        geometric_error: tessellation.then(|| geometric::analytic_error(&s.shape)),
+        time_ms,
+        clock,
+        mesh_build_ms: tessellation.then(|| mesh_build_ms(&s.shape)),
+        flip_map,
+    })
+}
+
+/// Runs every level; `progress(done, total, name)` is called before each
+/// and may return false to cancel (the results so far are returned).
+pub fn run(
+    offscreen: &mut OffscreenRenderer,
+    scene: &Scene,
+    mask: &BlendMask,
+    size: (u32, u32),
+    levels: &[Level],
+    progress: &mut dyn FnMut(usize, usize, &str) -> bool,
+) -> Result<Vec<LevelResult>, GpuError> {
+    if !progress(0, levels.len() + 1, "f64 reference") {
+        return Ok(Vec::new());
+    }
+    let reference = reference_image(scene, mask, size);
+    let mut results = Vec::with_capacity(levels.len());
+    for (k, level) in levels.iter().enumerate() {
+        if !progress(k + 1, levels.len() + 1, &level.name) {
+            break;
+        }
+        results.push(measure(offscreen, scene, mask, &reference, level)?);
+    }
+    Ok(results)
+}
+
+/// For each result, whether it is on the Pareto front: no other level is
+/// both faster and more accurate (FLIP).
+pub fn pareto_front(results: &[LevelResult]) -> Vec<bool> {
+    results
+        .iter()
+        .map(|r| {
+            !results.iter().any(|o| {
+                o.time_ms <= r.time_ms
+                    && o.flip_mean <= r.flip_mean
+                    && (o.time_ms < r.time_ms || o.flip_mean < r.flip_mean)
+            })
+        })
+        .collect()
+}

@@ -1,0 +1,138 @@
+//! The ladder's results as `results.csv`, `report.md` and `accuracy.png`
+//! (error against time, with the Pareto front).
+
+use std::fmt::Write as _;
+
+use plotters::prelude::*;
+
+use super::ladder::{Clock, LevelResult, pareto_front};
+
+/// Plot size in pixels.
+const PLOT_SIZE: (u32, u32) = (960, 640);
+
+fn clock_name(clock: Clock) -> &'static str {
+    match clock {
+        Clock::GpuTimestamps => "gpu-timestamps",
+        Clock::WallClock => "wall-clock",
+    }
+}
+
+fn cheapest(results: &[LevelResult]) -> f64 {
+    results.iter().map(|r| r.time_ms).fold(f64::INFINITY, f64::min).max(1e-9)
+}
+
+/// One CSV row per level (header first).
+pub fn csv(results: &[LevelResult]) -> String {
+    let mut out = String::from(
+        "level,dimension,flip_mean,rmse,geometric_error,time_ms,clock,mesh_build_ms,relative_cost,pareto\n",
+    );
+    let (base, front) = (cheapest(results), pareto_front(results));
+    for (r, on_front) in results.iter().zip(front) {
+        let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6e}"));
+        let _ = writeln!(
+            out,
+            "{},{:?},{:.6},{:.6},{},{:.4},{},{},{:.3},{}",
+            r.level.name,
+            r.level.dimension,
+            r.flip_mean,
+            r.rmse,
+            opt(r.geometric_error),
+            r.time_ms,
+            clock_name(r.clock),
+            opt(r.mesh_build_ms),
+            r.time_ms / base,
+            on_front
+        );
+    }
+    out
+}
+
+/// The markdown table: level, FLIP, RMSE, geometric error, time, cost relative to the cheapest.
+pub fn markdown(results: &[LevelResult], context: &str) -> String {
+    let clock = results.first().map_or("no levels", |r| match r.clock {
+        Clock::GpuTimestamps => "GPU timestamp queries around the render pass",
+        Clock::WallClock => "CPU wall time of submit-and-wait",
+    });
+    let mut out = format!(
+        "{context}\n\nTime: median of 20 frames after 3 warm-up frames, {clock}. \
+         Error: against the f64 reference (exact surface, 4×4 samples per pixel). \
+         ★ = on the Pareto front (no level is both faster and more accurate).\n\n\
+         | level | FLIP mean | RMSE | geometric error | time (ms) | cost × cheapest | mesh build (ms) |\n\
+         | --- | --- | --- | --- | --- | --- | --- |\n"
+    );
+    let (base, front) = (cheapest(results), pareto_front(results));
+    for (r, on_front) in results.iter().zip(front) {
+        let star = if on_front { " ★" } else { "" };
+        let geo = r.geometric_error.map_or("–".to_owned(), |g| format!("{g:.2e}"));
+        let build = r.mesh_build_ms.map_or("–".to_owned(), |b| format!("{b:.2}"));
+        let _ = writeln!(
+            out,
+            "| {}{star} | {:.4} | {:.4} | {geo} | {:.2} | {:.2} | {build} |",
+            r.level.name,
+            r.flip_mean,
+            r.rmse,
+            r.time_ms,
+            r.time_ms / base
+        );
+    }
+    out
+}
+
+/// Registers the bundled font with plotters (once).
+fn register_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT);
+    });
+}
+
+/// Error (FLIP) against time (log scale), one point per level, the Pareto
+/// front as a red line with its levels named; PNG bytes.
+pub fn plot_png(results: &[LevelResult], title: &str) -> Result<Vec<u8>, String> {
+    register_font();
+    let (w, h) = PLOT_SIZE;
+    let mut pixels = vec![255u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut pixels, (w, h)).into_drawing_area();
+        let max_t = results.iter().map(|r| r.time_ms).fold(1e-3, f64::max) * 1.5;
+        let min_t = results.iter().map(|r| r.time_ms).fold(f64::INFINITY, f64::min).max(1e-3) / 1.5;
+        let max_e = results.iter().map(|r| f64::from(r.flip_mean)).fold(0.0, f64::max) * 1.15 + 1e-6;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 22))
+            .margin(16)
+            .x_label_area_size(44)
+            .y_label_area_size(64)
+            .build_cartesian_2d((min_t..max_t).log_scale(), 0.0..max_e)
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc("frame time (ms, log scale)")
+            .y_desc("FLIP mean vs f64 reference")
+            .draw()
+            .map_err(|e| e.to_string())?;
+        let front = pareto_front(results);
+        let mut line: Vec<(f64, f64)> = results
+            .iter()
+            .zip(&front)
+            .filter(|(_, on)| **on)
+            .map(|(r, _)| (r.time_ms, f64::from(r.flip_mean)))
+            .collect();
+        line.sort_by(|a, b| a.0.total_cmp(&b.0));
+        chart.draw_series(LineSeries::new(line, RED.stroke_width(2))).map_err(|e| e.to_string())?;
+        for (r, on_front) in results.iter().zip(&front) {
+            let color = if *on_front { RED } else { BLUE };
+            let point = (r.time_ms, f64::from(r.flip_mean));
+            chart.draw_series(std::iter::once(Circle::new(point, 5, color.filled()))).map_err(|e| e.to_string())?;
+            // Labels only on the front: the dominated levels crowd together (see report.md).
+            if *on_front {
+                let label = Text::new(format!("  {}", r.level.name), point, ("sans-serif", 14).into_font());
+                chart.draw_series(std::iter::once(label)).map_err(|e| e.to_string())?;
+            }
+        }
+        root.present().map_err(|e| e.to_string())?;
+    }
+    let image = image::RgbImage::from_raw(w, h, pixels).ok_or("plot buffer size")?;
+    let mut png = Vec::new();
+    image.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png).map_err(|e| e.to_string())?;
+    Ok(png)
+}

@@ -1,0 +1,135 @@
+//! The quality ladder: the reference converges, error falls with
+//! tessellation, the analytic geometric error matches a brute-force
+//! measurement, per-fragment beats per-vertex, filtering beats nearest on a
+//! high-tiling scene, and `phongmix bench` writes its three files.
+
+mod common;
+
+use std::path::Path;
+
+use phongmix::accuracy::geometric::{analytic_error, measured_error};
+use phongmix::accuracy::image_error;
+use phongmix::accuracy::ladder::{self, Dimension, LevelResult};
+use phongmix::geometry;
+use phongmix::mask::BlendMask;
+use phongmix::preset;
+use phongmix::scene::{Scene, Shape, Tube};
+use phongmix::shading::{ReferenceOptions, render_reference};
+
+const SIZE: (u32, u32) = (192, 144);
+
+fn flip_of<'a>(results: &'a [LevelResult], name: &str) -> &'a LevelResult {
+    results.iter().find(|r| r.level.name == name).unwrap_or_else(|| panic!("level {name}"))
+}
+
+#[test]
+fn the_default_scene_ladder_behaves_as_expected() {
+    let (scene, mask) = (Scene::default(), BlendMask::default());
+    let mut offscreen = common::offscreen();
+    let (levels, _) = ladder::levels(&scene, offscreen.renderer.supports_f16());
+    let results = ladder::run(&mut offscreen, &scene, &mask, SIZE, &levels, &mut |_, _, _| true).unwrap();
+    assert_eq!(results.len(), levels.len());
+
+    // The reference converges: 2×2 against 4×4 supersampling is closer than any level.
+    let (n, m) = (4096, 64);
+    let coarse =
+        render_reference(&scene, &mask, SIZE.0, SIZE.1, ReferenceOptions { supersample: 2, raster_grid: Some((n, m)) });
+    let convergence = image_error(&ladder::reference_image(&scene, &mask, SIZE), &coarse.to_rgba8()).flip_mean;
+    for r in &results {
+        assert!(convergence < r.flip_mean, "reference 2×2 vs 4×4 ({convergence}) < {} ({})", r.level.name, r.flip_mean);
+    }
+
+    // Error falls as tessellation rises until it reaches the image's sampling
+    // floor (1 sample per pixel against 16); past it, it stays within 0.003.
+    let tess: Vec<&LevelResult> = results.iter().filter(|r| r.level.dimension == Dimension::Tessellation).collect();
+    for w in tess.windows(2) {
+        assert!(w[1].flip_mean <= w[0].flip_mean + 0.003, "{} → {}", w[0].level.name, w[1].level.name);
+        assert!(
+            w[1].geometric_error < w[0].geometric_error,
+            "geometric error falls: {} → {}",
+            w[0].level.name,
+            w[1].level.name
+        );
+    }
+    assert!(tess[0].flip_mean > tess.last().unwrap().flip_mean * 1.5, "the coarsest mesh is clearly worse");
+    let front = ladder::pareto_front(&results);
+    assert!(front.iter().any(|on| *on) && !front.iter().all(|on| *on));
+    for r in &results {
+        assert!(r.time_ms > 0.0 && r.time_ms.is_finite(), "{}: measured time", r.level.name);
+        assert_eq!(r.flip_map.dimensions(), SIZE);
+    }
+}
+
+#[test]
+fn per_fragment_lighting_beats_per_vertex_on_the_default_scene() {
+    let (scene, mask) = (Scene::default(), BlendMask::default());
+    let mut offscreen = common::offscreen();
+    let (levels, _) = ladder::levels(&scene, false);
+    let shading: Vec<_> = levels.into_iter().filter(|l| l.dimension == Dimension::Shading).collect();
+    let results = ladder::run(&mut offscreen, &scene, &mask, (320, 240), &shading, &mut |_, _, _| true).unwrap();
+    let (fragment, vertex) = (flip_of(&results, "per-fragment lighting"), flip_of(&results, "per-vertex lighting"));
+    assert!(
+        fragment.flip_mean < vertex.flip_mean,
+        "per fragment {} < per vertex {}",
+        fragment.flip_mean,
+        vertex.flip_mean
+    );
+}
+
+#[test]
+fn analytic_geometric_error_matches_a_brute_force_measurement() {
+    // From 256×16 up (a segment of the default curve turns under ~0.7 rad);
+    // at 128×12 the second-order formula overestimates by about 10 %.
+    for (n, m) in [(256, 16), (600, 32), (1024, 32), (2048, 48)] {
+        let shape = Shape::Tube(Tube { segments_along: n, segments_around: m, ..Tube::default() });
+        let mesh = geometry::build(&shape);
+        let (analytic, measured) = (analytic_error(&shape), measured_error(&shape, &mesh, 4));
+        let ratio = analytic / measured;
+        assert!((ratio - 1.0).abs() < 0.05, "{n}×{m}: analytic {analytic:.3e} vs measured {measured:.3e}");
+    }
+}
+
+#[test]
+fn mipmapped_and_bilinear_filtering_beat_nearest_on_a_high_tiling_scene() {
+    let loaded = preset::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("presets/high-tiling-checker.ron")).unwrap();
+    let mut offscreen = common::offscreen();
+    let (levels, _) = ladder::levels(&loaded.scene, false);
+    let filters: Vec<_> = levels.into_iter().filter(|l| l.dimension == Dimension::Filtering).collect();
+    let results =
+        ladder::run(&mut offscreen, &loaded.scene, &loaded.mask, SIZE, &filters, &mut |_, _, _| true).unwrap();
+    let nearest = flip_of(&results, "mask nearest").flip_mean;
+    for name in ["mask bilinear", "mask trilinear", "mask anisotropic 16×"] {
+        assert!(flip_of(&results, name).flip_mean < nearest, "{name} < nearest ({nearest})");
+    }
+}
+
+#[test]
+fn bench_writes_a_csv_a_report_and_a_plot() {
+    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("bench-cli");
+    let _ = std::fs::remove_dir_all(&out);
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_phongmix"))
+        .args(["bench", "--size", "64x48", "--out"])
+        .arg(&out)
+        .output()
+        .expect("run phongmix bench");
+    assert!(status.status.success(), "{}", String::from_utf8_lossy(&status.stderr));
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let mut rows = csv.lines();
+    let header: Vec<&str> = rows.next().unwrap().split(',').collect();
+    assert_eq!(header[0], "level");
+    let rows: Vec<Vec<&str>> = rows.map(|l| l.split(',').collect()).collect();
+    let mut offscreen = common::offscreen();
+    let (levels, _) = ladder::levels(&Scene::default(), offscreen.renderer.supports_f16());
+    assert_eq!(rows.len(), levels.len(), "one row per level");
+    for (row, level) in rows.iter().zip(&levels) {
+        assert_eq!(row.len(), header.len());
+        assert_eq!(row[0], level.name);
+        let flip: f64 = row[2].parse().unwrap();
+        let time: f64 = row[5].parse().unwrap();
+        assert!(flip > 0.0 && time > 0.0, "{row:?}");
+    }
+    assert!(std::fs::read_to_string(out.join("report.md")).unwrap().contains("| level | FLIP mean |"));
+    let plot = image::open(out.join("accuracy.png")).expect("a PNG plot");
+    assert!(plot.width() > 400);
+    let _ = &mut offscreen;
+}
