@@ -63,6 +63,8 @@ pub struct Session {
     pub show_debug: bool,
     /// Which tab the right panel showed.
     pub right_tab: RightTab,
+    /// Whether the accuracy window was shown.
+    pub show_accuracy: bool,
 }
 
 /// The tabs of the right panel.
@@ -77,7 +79,14 @@ pub enum RightTab {
 
 impl Default for Session {
     fn default() -> Self {
-        Self { document: None, recent: Vec::new(), show_browser: true, show_debug: false, right_tab: RightTab::Presets }
+        Self {
+            document: None,
+            recent: Vec::new(),
+            show_browser: true,
+            show_debug: false,
+            right_tab: RightTab::Presets,
+            show_accuracy: false,
+        }
     }
 }
 

@@ -1,6 +1,7 @@
 //! The eframe editor: panels that edit the scene live around a wgpu viewport.
 //! The only egui code in phongmix.
 
+mod accuracy_panel;
 mod browser;
 mod composite;
 mod debug;
@@ -59,6 +60,8 @@ pub struct EditorApp {
     thumbnails: browser::Thumbnails,
     title: String,
     full_shader: bool,
+    accuracy: accuracy_panel::AccuracyPanel,
+    viewport_aspect: f32,
 }
 
 impl EditorApp {
@@ -98,6 +101,8 @@ impl EditorApp {
             thumbnails: browser::Thumbnails::default(),
             title: String::new(),
             full_shader: false,
+            accuracy: accuracy_panel::AccuracyPanel::default(),
+            viewport_aspect: 1.5,
         }
     }
 
@@ -167,6 +172,7 @@ impl EditorApp {
                 }
                 ui.checkbox(&mut self.session.show_browser, "Preset browser");
                 ui.checkbox(&mut self.session.show_debug, "Renderer statistics");
+                ui.checkbox(&mut self.session.show_accuracy, "Accuracy ladder");
             });
         });
     }
@@ -235,11 +241,14 @@ impl eframe::App for EditorApp {
         egui::CentralPanel::no_frame().show(ui, |ui| {
             self.show_banner(ui);
             let response = viewport::show(ui, &mut self.scene, &self.mask, self.painter.on_model);
+            self.viewport_aspect = response.rect.width() / response.rect.height().max(1.0);
+            self.accuracy_overlay(ui, response.rect);
             if self.painter.on_model {
                 self.paint_on_model(ui, &response);
             }
         });
         self.debug_window(&ctx);
+        self.accuracy_window(&ctx);
         self.confirm_modal(&ctx);
         self.feed_undo(&ctx);
         self.update_title(&ctx);

@@ -1,0 +1,69 @@
+//! The Accuracy window: the ladder runs in the background while the editor
+//! keeps drawing frames, can be cancelled, and a level applies with a click.
+
+mod common;
+
+use std::time::{Duration, Instant};
+
+use common::editor::{editor, settle};
+use egui_kittest::kittest::Queryable;
+use phongmix::accuracy::ladder;
+use phongmix::scene::Scene;
+
+fn open_window(harness: &mut egui_kittest::Harness<'static, phongmix::ui::EditorApp>) {
+    harness.get_by_label("View").click();
+    harness.run();
+    harness.get_by_label("Accuracy ladder").click();
+    settle(harness);
+}
+
+#[test]
+fn the_ladder_runs_in_the_background_and_a_level_applies() {
+    let mut harness = editor();
+    open_window(&mut harness);
+    harness.get_by_label("Measure the quality ladder").click();
+    harness.step();
+    assert!(harness.state().accuracy().is_running());
+    let start = Instant::now();
+    let mut frames = 0;
+    while harness.state().accuracy().is_running() {
+        assert!(start.elapsed() < Duration::from_secs(300), "the ladder finishes");
+        let frame = Instant::now();
+        harness.step();
+        assert!(frame.elapsed() < Duration::from_secs(2), "the UI keeps drawing while it measures");
+        frames += 1;
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    settle(&mut harness);
+    assert!(frames > 5, "frames were drawn during the run ({frames})");
+    let (levels, _) = ladder::levels(&Scene::default(), true);
+    let results = harness.state().accuracy().results();
+    assert!(results.len() + 2 >= levels.len() && !results.is_empty(), "{} of {} levels", results.len(), levels.len());
+    // The rows sit in a scroll area: AccessKit's click reaches rows scrolled out of view too.
+    harness.get_by_label("Apply tessellation 256×16").click_accesskit();
+    settle(&mut harness);
+    assert_eq!(harness.state().scene().shape.resolution(), (256, 16));
+    harness.get_by_label("Apply mask anisotropic 16×").click_accesskit();
+    settle(&mut harness);
+    assert_eq!(harness.state().scene().quality.mask_filter, phongmix::scene::MaskFilter::Anisotropic16);
+    harness.get_by_label("Show the FLIP error map over the viewport").click();
+    settle(&mut harness);
+}
+
+#[test]
+fn a_run_can_be_cancelled() {
+    let mut harness = editor();
+    open_window(&mut harness);
+    harness.get_by_label("Measure the quality ladder").click();
+    harness.step();
+    harness.step();
+    harness.get_by_label("Cancel").click();
+    let start = Instant::now();
+    while harness.state().accuracy().is_running() {
+        assert!(start.elapsed() < Duration::from_secs(60), "cancel stops the run");
+        harness.step();
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let (levels, _) = ladder::levels(&Scene::default(), true);
+    assert!(harness.state().accuracy().results().len() < levels.len(), "stopped early");
+}
