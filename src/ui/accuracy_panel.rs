@@ -50,7 +50,7 @@ fn spawn(ctx: egui::Context, scene: Scene, mask: BlendMask, size: (u32, u32)) ->
     let cancel = Arc::new(AtomicBool::new(false));
     let stop = Arc::clone(&cancel);
     std::thread::spawn(move || {
-        let result = OffscreenRenderer::new().map_err(|e| e.to_string()).and_then(|mut offscreen| {
+        let result = OffscreenRenderer::new().map_err(|e| e.to_string()).map(|mut offscreen| {
             let (levels, skipped) = ladder::levels(&scene, offscreen.renderer.supports_f16());
             let mut progress = |done: usize, total: usize, name: &str| {
                 let _ = tx.send(Message::Progress(done, total, name.to_owned()));
@@ -58,7 +58,7 @@ fn spawn(ctx: egui::Context, scene: Scene, mask: BlendMask, size: (u32, u32)) ->
                 !stop.load(Ordering::Relaxed)
             };
             let results = ladder::run(&mut offscreen, &scene, &mask, size, &levels, &mut progress);
-            Ok((results.map_err(|e| e.to_string()), skipped))
+            (results.map_err(|e| e.to_string()), skipped)
         });
         let message = match result {
             Ok((results, skipped)) => Message::Done(results, skipped),
