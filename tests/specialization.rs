@@ -170,3 +170,25 @@ fn each_switch_really_removes_its_effect() {
         assert!(worst <= Some(1), "{switch} off = the scene without {switch} ({worst:?})");
     }
 }
+
+#[test]
+fn a_region_edit_with_a_mip_chain_rewrites_only_the_texels_above_it() {
+    use phongmix::scene::MaskFilter;
+    let mut offscreen = common::offscreen();
+    let mut scene = Scene::default();
+    scene.quality.mask_filter = MaskFilter::Trilinear;
+    let mut mask = BlendMask::filled(256, 256, 0.0);
+    mask.values_mut()[0] = 1.0;
+    offscreen.render_rgba8(&scene, &mask, SIZE).unwrap();
+    let start = offscreen.renderer.stats();
+    let full_chain: u64 = (0..9).map(|k| (256u64 >> k).pow(2) * 2).sum();
+    assert_eq!(start.mask_bytes_uploaded, full_chain, "first upload: all nine levels");
+    let rect = TexelRect { x: 64, y: 32, width: 16, height: 8 };
+    mask.values_mut_within(rect)[35 * 256 + 70] = 1.0;
+    let image = offscreen.render_rgba8(&scene, &mask, SIZE).unwrap();
+    let uploaded = offscreen.renderer.stats().mask_bytes_uploaded - start.mask_bytes_uploaded;
+    // 16×8, then 8×4, 4×2, 2×1, and one texel for each of the five levels above.
+    assert_eq!(uploaded, (128 + 32 + 8 + 2 + 5) * 2);
+    let mut fresh = common::offscreen();
+    assert!(image == fresh.render_rgba8(&scene, &mask, SIZE).unwrap(), "same image as a full upload");
+}
