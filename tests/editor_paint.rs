@@ -61,7 +61,17 @@ fn dragging_on_the_canvas_paints_the_mask_and_the_viewport_in_that_frame() {
         harness.step();
     }
     assert!(viewport_pixels(&mut harness) != before, "the first stamp shows in the frame that painted it");
+    let uploads_before = harness.state().render_stats().expect("wgpu viewport");
     move_to(&mut harness, at, to);
+    let uploads = harness.state().render_stats().expect("wgpu viewport");
+    let (count, bytes) = (
+        uploads.mask_uploads - uploads_before.mask_uploads,
+        uploads.mask_bytes_uploaded - uploads_before.mask_bytes_uploaded,
+    );
+    assert!(
+        count > 0 && bytes < count * 256 * 256 * 2 / 4,
+        "each frame uploads only the stroke's rectangle ({bytes} bytes in {count} uploads)"
+    );
     let after = viewport_pixels(&mut harness);
     let mask = harness.state().mask().clone();
     assert_eq!(mask.texel(128, 128), 0.0, "painted to material 0 under the stroke");

@@ -75,10 +75,9 @@ pub enum Specialization {
     Forced(Features),
 }
 
-/// The mask texture and which version of which mask it holds.
+/// The mask texture and which mask revision it holds.
 struct UploadedMask {
     texture: MaskTexture,
-    lineage: u64,
     revision: u64,
 }
 
@@ -263,16 +262,10 @@ impl Renderer {
     /// Uploads what changed in the mask: nothing, the dirty rectangle, or all of it.
     fn sync_mask(&mut self, mask: &BlendMask, mipmapped: bool) -> Result<(), GpuError> {
         let bytes = match &mut self.mask {
-            Some(m)
-                if m.revision == mask.revision()
-                    && m.lineage == mask.lineage()
-                    && m.texture.is_mipmapped() == mipmapped =>
-            {
-                return Ok(());
-            }
+            Some(m) if m.revision == mask.revision() && m.texture.is_mipmapped() == mipmapped => return Ok(()),
             Some(m) if m.texture.fits(mask, mipmapped) => {
-                let dirty = mask.changed_since(m.lineage, m.revision);
-                (m.lineage, m.revision) = (mask.lineage(), mask.revision());
+                let dirty = mask.changed_since(m.revision);
+                m.revision = mask.revision();
                 match dirty {
                     Some(rect) => m.texture.write_region(&self.queue, mask, rect),
                     None => m.texture.write(&self.queue, mask),
@@ -280,7 +273,7 @@ impl Renderer {
             }
             _ => {
                 let (texture, bytes) = MaskTexture::upload(&self.device, &self.queue, mask, mipmapped)?;
-                self.mask = Some(UploadedMask { texture, lineage: mask.lineage(), revision: mask.revision() });
+                self.mask = Some(UploadedMask { texture, revision: mask.revision() });
                 self.bind_group = None;
                 bytes
             }

@@ -33,35 +33,18 @@ fn next_revision() -> u64 {
 ///
 /// Every content change gets a new process-unique `revision`, so a renderer
 /// can tell in O(1) whether it must upload again, and edits of a region are
-/// logged so it can upload only the rectangle that changed.
-#[derive(Debug)]
+/// logged so it can upload only the rectangle that changed. A clone keeps
+/// the history it shares with the original.
+#[derive(Clone, Debug)]
 pub struct BlendMask {
     width: u32,
     height: u32,
     values: Vec<f32>,
     revision: u64,
-    /// Identifies this value's history: a clone starts a new one.
-    lineage: u64,
     /// Region edits after `log_start`, oldest first: (revision after the edit, rect).
     log: VecDeque<(u64, TexelRect)>,
     log_start: u64,
     uniform: OnceLock<Option<f32>>,
-}
-
-impl Clone for BlendMask {
-    /// Same content and revision; a new lineage with an empty change log.
-    fn clone(&self) -> Self {
-        Self {
-            width: self.width,
-            height: self.height,
-            values: self.values.clone(),
-            revision: self.revision,
-            lineage: next_revision(),
-            log: VecDeque::new(),
-            log_start: self.revision,
-            uniform: self.uniform.clone(),
-        }
-    }
 }
 
 impl PartialEq for BlendMask {
@@ -84,16 +67,7 @@ impl BlendMask {
         assert_eq!(values.len(), width as usize * height as usize, "mask size mismatch");
         assert!(width > 0 && height > 0, "mask must not be empty");
         let revision = next_revision();
-        Self {
-            width,
-            height,
-            values,
-            revision,
-            lineage: next_revision(),
-            log: VecDeque::new(),
-            log_start: revision,
-            uniform: OnceLock::new(),
-        }
+        Self { width, height, values, revision, log: VecDeque::new(), log_start: revision, uniform: OnceLock::new() }
     }
 
     /// Width in texels.
@@ -144,16 +118,13 @@ impl BlendMask {
         &mut self.values
     }
 
-    /// Identifies this mask's edit history; [`BlendMask::changed_since`] takes it.
-    pub fn lineage(&self) -> u64 {
-        self.lineage
-    }
-
-    /// The rectangle that covers every change since this mask (same `lineage`)
-    /// was at `revision`: empty if nothing changed, None if unknown (another
-    /// mask, or older than the log) — then everything must be treated as changed.
-    pub fn changed_since(&self, lineage: u64, revision: u64) -> Option<TexelRect> {
-        if lineage != self.lineage || revision < self.log_start || revision > self.revision {
+    /// The rectangle that covers every change since this mask was at
+    /// `revision`: empty if nothing changed, None if `revision` is not a
+    /// state of this mask's history (another mask, a copy that went its own
+    /// way, or older than the log) — then everything must be treated as changed.
+    pub fn changed_since(&self, revision: u64) -> Option<TexelRect> {
+        let known = revision == self.log_start || self.log.iter().any(|(r, _)| *r == revision);
+        if !known {
             return None;
         }
         let newer = self.log.iter().filter(|(r, _)| *r > revision);
@@ -183,18 +154,21 @@ mod tests {
     #[test]
     fn region_edits_are_reported_since_a_revision() {
         let mut mask = BlendMask::filled(16, 16, 0.0);
-        let (lineage, start) = (mask.lineage(), mask.revision());
-        assert_eq!(mask.changed_since(lineage, start), Some(TexelRect::default()));
+        let start = mask.revision();
+        assert_eq!(mask.changed_since(start), Some(TexelRect::default()));
         mask.values_mut_within(TexelRect { x: 2, y: 2, width: 3, height: 3 })[2 * 16 + 2] = 1.0;
         let middle = mask.revision();
         mask.values_mut_within(TexelRect { x: 10, y: 1, width: 2, height: 2 })[16 + 10] = 1.0;
-        assert_eq!(mask.changed_since(lineage, start), Some(TexelRect { x: 2, y: 1, width: 10, height: 4 }));
-        assert_eq!(mask.changed_since(lineage, middle), Some(TexelRect { x: 10, y: 1, width: 2, height: 2 }));
-        assert_eq!(mask.changed_since(lineage + 1, start), None, "another mask's revision");
-        let copy = mask.clone();
-        assert_eq!(copy.changed_since(lineage, start), None, "a clone has its own history");
+        assert_eq!(mask.changed_since(start), Some(TexelRect { x: 2, y: 1, width: 10, height: 4 }));
+        assert_eq!(mask.changed_since(middle), Some(TexelRect { x: 10, y: 1, width: 2, height: 2 }));
+        assert_eq!(mask.changed_since(BlendMask::filled(2, 2, 0.0).revision()), None, "another mask's revision");
+        let mut copy = mask.clone();
+        assert_eq!(copy.changed_since(start), mask.changed_since(start), "a clone shares the history so far");
+        copy.values_mut_within(TexelRect { x: 0, y: 0, width: 1, height: 1 })[0] = 1.0;
+        mask.values_mut_within(TexelRect { x: 5, y: 5, width: 1, height: 1 })[85] = 1.0;
+        assert_eq!(mask.changed_since(copy.revision()), None, "the copy's own edit is not in the original's history");
         mask.values_mut()[0] = 0.5;
-        assert_eq!(mask.changed_since(lineage, middle), None, "a whole-mask edit");
+        assert_eq!(mask.changed_since(middle), None, "a whole-mask edit");
     }
 
     #[test]
@@ -204,7 +178,7 @@ mod tests {
         for _ in 0..=CHANGE_LOG_LEN {
             mask.values_mut_within(TexelRect { x: 0, y: 0, width: 1, height: 1 });
         }
-        assert_eq!(mask.changed_since(mask.lineage(), start), None);
+        assert_eq!(mask.changed_since(start), None);
     }
 
     #[test]

@@ -30,6 +30,18 @@ struct Job {
     messages: Receiver<Message>,
     cancel: Arc<AtomicBool>,
     progress: (usize, usize, String),
+    thread: Option<std::thread::JoinHandle<()>>,
+}
+
+impl Drop for Job {
+    /// Cancels the run and waits for its thread, so its device is gone
+    /// before the process exits.
+    fn drop(&mut self) {
+        self.cancel.store(true, Ordering::Relaxed);
+        if let Some(thread) = self.thread.take() {
+            let _ = thread.join();
+        }
+    }
 }
 
 /// The Accuracy window's state.
@@ -49,7 +61,7 @@ fn spawn(ctx: egui::Context, scene: Scene, mask: BlendMask, size: (u32, u32)) ->
     let (tx, rx) = std::sync::mpsc::channel();
     let cancel = Arc::new(AtomicBool::new(false));
     let stop = Arc::clone(&cancel);
-    std::thread::spawn(move || {
+    let thread = std::thread::spawn(move || {
         let result = OffscreenRenderer::new().map_err(|e| e.to_string()).map(|mut offscreen| {
             let (levels, skipped) = ladder::levels(&scene, offscreen.renderer.supports_f16());
             let mut progress = |done: usize, total: usize, name: &str| {
@@ -67,7 +79,7 @@ fn spawn(ctx: egui::Context, scene: Scene, mask: BlendMask, size: (u32, u32)) ->
         let _ = tx.send(message);
         ctx.request_repaint();
     });
-    Job { messages: rx, cancel, progress: (0, 1, "starting".into()) }
+    Job { messages: rx, cancel, progress: (0, 1, "starting".into()), thread: Some(thread) }
 }
 
 impl AccuracyPanel {
@@ -220,7 +232,8 @@ impl EditorApp {
                 ladder::TIMED_FRAMES
             ));
             let mut overlay_on = self.accuracy.overlay.is_some();
-            ui.checkbox(&mut overlay_on, "Show the FLIP error map over the viewport");
+            ui.checkbox(&mut overlay_on, "Show the FLIP error map over the viewport")
+                .on_hover_text("Bright = large error. The map is of the camera at the time of the run.");
             egui::ScrollArea::vertical().max_height(220.0).show(ui, |ui| {
                 egui::Grid::new("levels").striped(true).show(ui, |ui| {
                     for (k, r) in self.accuracy.results.iter().enumerate() {

@@ -21,11 +21,29 @@ enum Thumb {
 
 type Rendered = (PathBuf, Result<image::RgbaImage, String>);
 
+/// The thread that renders thumbnails, with its own headless device.
+struct Worker {
+    requests: Option<Sender<PathBuf>>,
+    results: Receiver<Rendered>,
+    thread: Option<std::thread::JoinHandle<()>>,
+}
+
+impl Drop for Worker {
+    /// Ends the thread and waits for it, so its device is gone before the
+    /// process exits (a GPU driver torn down under a live device can crash).
+    fn drop(&mut self) {
+        self.requests = None;
+        if let Some(thread) = self.thread.take() {
+            let _ = thread.join();
+        }
+    }
+}
+
 /// Thumbnails by preset path, and the worker that renders missing ones.
 #[derive(Default)]
 pub struct Thumbnails {
     thumbs: HashMap<PathBuf, Thumb>,
-    worker: Option<(Sender<PathBuf>, Receiver<Rendered>)>,
+    worker: Option<Worker>,
     library: Option<Vec<PathBuf>>,
 }
 
@@ -35,10 +53,10 @@ fn render_one(renderer: &mut Result<OffscreenRenderer, String>, path: &Path) -> 
     renderer.render_rgba8(&loaded.scene, &loaded.mask, THUMBNAIL_SIZE).map_err(|e| e.to_string())
 }
 
-fn spawn_worker(ctx: egui::Context) -> (Sender<PathBuf>, Receiver<Rendered>) {
+fn spawn_worker(ctx: egui::Context) -> Worker {
     let (request_tx, request_rx) = std::sync::mpsc::channel::<PathBuf>();
     let (result_tx, result_rx) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
+    let thread = std::thread::spawn(move || {
         let mut renderer = OffscreenRenderer::new().map_err(|e| e.to_string());
         for path in request_rx {
             let image = render_one(&mut renderer, &path);
@@ -48,7 +66,7 @@ fn spawn_worker(ctx: egui::Context) -> (Sender<PathBuf>, Receiver<Rendered>) {
             ctx.request_repaint();
         }
     });
-    (request_tx, result_rx)
+    Worker { requests: Some(request_tx), results: result_rx, thread: Some(thread) }
 }
 
 impl Thumbnails {
@@ -64,8 +82,8 @@ impl Thumbnails {
     }
 
     fn receive(&mut self, ctx: &egui::Context) {
-        let Some((_, results)) = &self.worker else { return };
-        for (path, image) in results.try_iter() {
+        let Some(worker) = &self.worker else { return };
+        for (path, image) in worker.results.try_iter() {
             let thumb = match image {
                 Ok(image) => {
                     let size = [image.width() as usize, image.height() as usize];
@@ -81,8 +99,8 @@ impl Thumbnails {
 
     fn thumbnail(&mut self, ui: &mut egui::Ui, path: &Path) {
         if !self.thumbs.contains_key(path) {
-            let (requests, _) = self.worker.get_or_insert_with(|| spawn_worker(ui.ctx().clone()));
-            if requests.send(path.to_owned()).is_ok() {
+            let worker = self.worker.get_or_insert_with(|| spawn_worker(ui.ctx().clone()));
+            if worker.requests.as_ref().is_some_and(|r| r.send(path.to_owned()).is_ok()) {
                 self.thumbs.insert(path.to_owned(), Thumb::Pending);
             }
         }

@@ -13,11 +13,10 @@ const OPTIONS: egui::TextureOptions = egui::TextureOptions {
     mipmap_mode: None,
 };
 
-/// The egui texture of the mask and which version of which mask it shows.
+/// The egui texture of the mask and which revision it shows.
 #[derive(Default)]
 pub struct MaskImage {
     handle: Option<egui::TextureHandle>,
-    lineage: u64,
     revision: u64,
 }
 
@@ -35,7 +34,7 @@ impl MaskImage {
     pub fn sync(&mut self, ctx: &egui::Context, mask: &BlendMask) -> egui::TextureHandle {
         let same_size =
             self.handle.as_ref().is_some_and(|h| h.size() == [mask.width() as usize, mask.height() as usize]);
-        let dirty = if same_size { mask.changed_since(self.lineage, self.revision) } else { None };
+        let dirty = if same_size { mask.changed_since(self.revision) } else { None };
         let handle = match (self.handle.take(), dirty) {
             (Some(handle), Some(rect)) if rect.is_empty() => handle,
             (Some(mut handle), Some(rect)) => {
@@ -44,7 +43,7 @@ impl MaskImage {
             }
             _ => ctx.load_texture("blend mask", grey(mask, TexelRect::full(mask.width(), mask.height())), OPTIONS),
         };
-        (self.lineage, self.revision) = (mask.lineage(), mask.revision());
+        self.revision = mask.revision();
         self.handle = Some(handle.clone());
         handle
     }
