@@ -122,7 +122,8 @@ impl EditorApp {
         }
     }
 
-    fn end_stroke(&mut self) {
+    /// Commits the stroke in progress, if any, as one undo step.
+    pub(super) fn end_stroke(&mut self) {
         if let Some((_, recorder, _)) = self.painter.stroke.take() {
             self.painter.history.commit(recorder, &self.mask);
             let state = self.edit_state();

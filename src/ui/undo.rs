@@ -43,6 +43,7 @@ impl EditorApp {
 
     /// Steps back one edit (scene or mask); the camera stays where it is.
     pub fn undo(&mut self) {
+        self.end_stroke();
         let current = self.edit_state();
         if let Some(previous) = self.undoer.undo(&current).cloned() {
             self.apply(previous);
@@ -51,6 +52,7 @@ impl EditorApp {
 
     /// Steps forward one undone edit.
     pub fn redo(&mut self) {
+        self.end_stroke();
         let current = self.edit_state();
         if let Some(next) = self.undoer.redo(&current).cloned() {
             self.apply(next);
