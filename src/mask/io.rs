@@ -84,35 +84,33 @@ impl BlendMask {
         limits.max_image_height = Some(MAX_MASK_SIDE);
         reader.limits(limits);
         let image = reader.decode().map_err(decode_err)?;
-        Ok(match channel {
-            ImportChannel::Red => Self::from_image(&image),
-            ImportChannel::Luminance => Self::from_image_luminance(&image),
-        })
+        Ok(Self::from_channel(&image, channel))
     }
 
     /// β from the luminance of a decoded image, at the image's own bit depth.
     pub fn from_image_luminance(image: &DynamicImage) -> Self {
-        let color = image.color();
-        let (w, h) = (image.width(), image.height());
-        let values = match color.bytes_per_pixel() / color.channel_count() {
-            1 => image.to_luma8().pixels().map(|p| f32::from(p.0[0]) / 255.0).collect(),
-            2 => image.to_luma16().pixels().map(|p| f32::from(p.0[0]) / 65535.0).collect(),
-            _ => image.to_luma32f().pixels().map(|p| p.0[0]).collect(),
-        };
-        Self::from_values(w, h, values)
+        Self::from_channel(image, ImportChannel::Luminance)
     }
 
     /// β from the red channel of any decoded image (grey images: their grey value),
     /// as `k / 255` for 8-bit and `k / 65535` for 16-bit channels.
     pub fn from_image(image: &DynamicImage) -> Self {
+        Self::from_channel(image, ImportChannel::Red)
+    }
+
+    /// β from `channel` at the image's own bit depth (exact `k / 255`, `k / 65535`).
+    fn from_channel(image: &DynamicImage, channel: ImportChannel) -> Self {
         let color = image.color();
-        let (w, h) = (image.width(), image.height());
+        let luma = channel == ImportChannel::Luminance;
         let values = match color.bytes_per_pixel() / color.channel_count() {
+            1 if luma => image.to_luma8().pixels().map(|p| f32::from(p.0[0]) / 255.0).collect(),
             1 => image.to_rgba8().pixels().map(|p| f32::from(p.0[0]) / 255.0).collect(),
+            2 if luma => image.to_luma16().pixels().map(|p| f32::from(p.0[0]) / 65535.0).collect(),
             2 => image.to_rgba16().pixels().map(|p| f32::from(p.0[0]) / 65535.0).collect(),
+            _ if luma => image.to_luma32f().pixels().map(|p| p.0[0]).collect(),
             _ => image.to_rgba32f().pixels().map(|p| p.0[0]).collect(),
         };
-        Self::from_values(w, h, values)
+        Self::from_values(image.width(), image.height(), values)
     }
 
     /// Encodes the mask as a grey PNG: 8-bit when every value is a multiple of
