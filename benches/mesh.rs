@@ -15,6 +15,21 @@ fn tube_mesh(c: &mut Criterion) {
     c.bench_function("tube mesh default 600x32", |b| b.iter(|| geometry::build(black_box(&default))));
 }
 
+fn picking(c: &mut Criterion) {
+    use glam::{DVec2, DVec3};
+    use phongmix::geometry::{PickIndex, Ray, pick};
+    use phongmix::scene::SceneMatrices;
+    let mut scene = Scene::default();
+    scene.shape = Shape::Tube(Tube { segments_along: 4096, segments_around: 64, ..Tube::default() });
+    let mesh = geometry::build(&scene.shape);
+    let index = PickIndex::new(&mesh);
+    let matrices = SceneMatrices::new(&scene, 1.5);
+    let ray = Ray::through(matrices.model_view_projection, DVec2::new(0.1, -0.2))
+        .unwrap_or(Ray { origin: DVec3::ZERO, direction: DVec3::Z });
+    c.bench_function("pick 4096x64, every triangle", |b| b.iter(|| pick(black_box(&mesh), &ray)));
+    c.bench_function("pick 4096x64, row index", |b| b.iter(|| index.pick(black_box(&mesh), &ray)));
+}
+
 fn reference(c: &mut Criterion) {
     let scene = Scene::default();
     let mask = BlendMask::default();
@@ -26,5 +41,5 @@ fn reference(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, tube_mesh, reference);
+criterion_group!(benches, tube_mesh, picking, reference);
 criterion_main!(benches);

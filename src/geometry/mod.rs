@@ -14,7 +14,7 @@ mod tube;
 pub use curve::ToroidalSpiral;
 pub use frame::{Frame, any_perpendicular, frenet_frame};
 pub use mesh::{Mesh, grid_indices};
-pub use pick::{PickHit, Ray, pick};
+pub use pick::{PickHit, PickIndex, Ray, pick};
 pub use rmf::{CurveFrames, angle_between, frenet_degenerates, rotation_minimizing_normals};
 
 use glam::{DVec2, DVec3};

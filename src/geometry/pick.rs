@@ -68,17 +68,75 @@ fn intersect(ray: &Ray, a: DVec3, b: DVec3, c: DVec3) -> Option<(f64, f64, f64)>
     (t >= 0.0).then_some((t, u, v))
 }
 
-/// The nearest triangle of `mesh` that `ray` hits, with its interpolated uv.
-pub fn pick(mesh: &Mesh, ray: &Ray) -> Option<PickHit> {
-    let mut best: Option<(f64, [u32; 3], f64, f64)> = None;
-    for tri in mesh.indices.chunks_exact(3) {
+type Best = Option<(f64, [u32; 3], f64, f64)>;
+
+fn test_triangles(mesh: &Mesh, ray: &Ray, indices: &[u32], best: &mut Best) {
+    for tri in indices.chunks_exact(3) {
         let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| mesh.positions[i as usize].as_dvec3());
         if let Some((t, u, v)) = intersect(ray, a, b, c)
             && best.is_none_or(|(bt, ..)| t < bt)
         {
-            best = Some((t, [tri[0], tri[1], tri[2]], u, v));
+            *best = Some((t, [tri[0], tri[1], tri[2]], u, v));
         }
     }
+}
+
+/// The nearest triangle of `mesh` that `ray` hits, with its interpolated uv
+/// (every triangle tested; [`PickIndex`] skips most of them).
+pub fn pick(mesh: &Mesh, ray: &Ray) -> Option<PickHit> {
+    let mut best = None;
+    test_triangles(mesh, ray, &mesh.indices, &mut best);
+    hit(mesh, ray, best)
+}
+
+/// A bounding sphere per row of grid cells, so a pick tests only the rows
+/// the ray passes near (a few of a dense tube's thousands).
+#[derive(Clone, Debug)]
+pub struct PickIndex {
+    rows: Vec<(DVec3, f64)>,
+}
+
+impl PickIndex {
+    /// The index of a grid mesh (rows of `M` cells along the first grid direction).
+    pub fn new(mesh: &Mesh) -> Self {
+        let (n, m) = mesh.resolution;
+        let ring = m as usize + 1;
+        let rows = (0..n as usize)
+            .map(|i| {
+                let points = &mesh.positions[i * ring..(i + 2) * ring];
+                let (lo, hi) = points
+                    .iter()
+                    .fold((DVec3::MAX, DVec3::MIN), |(lo, hi), p| (lo.min(p.as_dvec3()), hi.max(p.as_dvec3())));
+                let center = (lo + hi) / 2.0;
+                let radius = points.iter().map(|p| p.as_dvec3().distance(center)).fold(0.0, f64::max);
+                (center, radius * (1.0 + 1e-9) + 1e-12)
+            })
+            .collect();
+        Self { rows }
+    }
+
+    /// [`pick`], testing only the rows whose sphere the ray meets nearer than the best hit so far.
+    pub fn pick(&self, mesh: &Mesh, ray: &Ray) -> Option<PickHit> {
+        let per_row = mesh.resolution.1 as usize * 6;
+        let d = ray.direction.normalize();
+        let scale = ray.direction.length();
+        let mut best = None;
+        for (i, &(center, radius)) in self.rows.iter().enumerate() {
+            let to_center = center - ray.origin;
+            let along = to_center.dot(d);
+            if to_center.length_squared() - along * along > radius * radius || along + radius < 0.0 {
+                continue;
+            }
+            if best.is_some_and(|(t, ..): (f64, [u32; 3], f64, f64)| (along - radius) / scale > t) {
+                continue;
+            }
+            test_triangles(mesh, ray, &mesh.indices[i * per_row..(i + 1) * per_row], &mut best);
+        }
+        hit(mesh, ray, best)
+    }
+}
+
+fn hit(mesh: &Mesh, ray: &Ray, best: Best) -> Option<PickHit> {
     let (distance, [i0, i1, i2], u, v) = best?;
     let uv = |i: u32| mesh.uvs[i as usize].as_dvec2();
     let w = 1.0 - u - v;
@@ -101,6 +159,23 @@ mod tests {
         assert!(
             intersect(&ray, DVec3::new(1.0, 1.0, 0.0), DVec3::new(2.0, 1.0, 0.0), DVec3::new(1.0, 2.0, 0.0)).is_none()
         );
+    }
+
+    #[test]
+    fn the_index_finds_what_testing_every_triangle_finds() {
+        use crate::scene::{Shape, Tube};
+        let mesh =
+            crate::geometry::build(&Shape::Tube(Tube { segments_along: 200, segments_around: 12, ..Tube::default() }));
+        let index = PickIndex::new(&mesh);
+        let mut hits = 0;
+        for k in 0..400 {
+            let (x, y) = ((k % 20) as f64 / 10.0 - 1.0, (k / 20) as f64 / 10.0 - 1.0);
+            let ray = Ray { origin: DVec3::new(x * 1.5, y * 1.5, 3.0), direction: DVec3::new(0.01 * x, -0.02, -1.0) };
+            let (a, b) = (pick(&mesh, &ray), index.pick(&mesh, &ray));
+            assert_eq!(a, b, "ray {k}");
+            hits += usize::from(a.is_some());
+        }
+        assert!(hits > 40, "{hits} rays hit the tube");
     }
 
     #[test]

@@ -10,7 +10,7 @@ use glam::DVec2;
 
 use super::EditorApp;
 use super::files::Banner;
-use crate::geometry::{self, Mesh, Ray};
+use crate::geometry::{self, Mesh, PickIndex, Ray};
 use crate::mask::{BlendMask, Brush, ImportChannel, MaskHistory, Stroke, StrokeRecorder};
 use crate::scene::{Scene, SceneMatrices, Shape};
 
@@ -33,7 +33,7 @@ pub struct Painter {
     /// β of a new mask.
     pub new_fill: f32,
     stroke: Option<(Stroke, StrokeRecorder, (f32, f32))>,
-    pick_mesh: Option<(Shape, Arc<Mesh>)>,
+    pick_mesh: Option<(Shape, Arc<(Mesh, PickIndex)>)>,
 }
 
 impl Default for Painter {
@@ -63,14 +63,16 @@ pub enum StrokeEvent {
 }
 
 impl Painter {
-    /// The mesh the viewport draws, for picking (rebuilt only when the shape changes).
-    fn mesh(&mut self, shape: &Shape) -> Arc<Mesh> {
+    /// The mesh the viewport draws and its pick index (rebuilt only when the shape changes).
+    fn mesh(&mut self, shape: &Shape) -> Arc<(Mesh, PickIndex)> {
         match &self.pick_mesh {
             Some((s, mesh)) if s == shape => Arc::clone(mesh),
             _ => {
-                let mesh = Arc::new(geometry::build(shape));
-                self.pick_mesh = Some((*shape, Arc::clone(&mesh)));
-                mesh
+                let mesh = geometry::build(shape);
+                let index = PickIndex::new(&mesh);
+                let entry = Arc::new((mesh, index));
+                self.pick_mesh = Some((*shape, Arc::clone(&entry)));
+                entry
             }
         }
     }
@@ -80,7 +82,8 @@ impl Painter {
     pub fn pick(&mut self, scene: &Scene, mask: &BlendMask, aspect: f64, ndc: DVec2) -> Option<(f32, f32)> {
         let matrices = SceneMatrices::new(scene, aspect);
         let ray = Ray::through(matrices.model_view_projection, ndc)?;
-        let hit = geometry::pick(&self.mesh(&scene.shape), &ray)?;
+        let picked = self.mesh(&scene.shape);
+        let hit = picked.1.pick(&picked.0, &ray)?;
         let st = matrices.texcoord(hit.uv);
         Some(((st.x * f64::from(mask.width())) as f32, (st.y * f64::from(mask.height())) as f32))
     }
