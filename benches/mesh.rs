@@ -19,8 +19,8 @@ fn picking(c: &mut Criterion) {
     use glam::{DVec2, DVec3};
     use phongmix::geometry::{PickIndex, Ray, pick};
     use phongmix::scene::SceneMatrices;
-    let mut scene = Scene::default();
-    scene.shape = Shape::Tube(Tube { segments_along: 4096, segments_around: 64, ..Tube::default() });
+    let shape = Shape::Tube(Tube { segments_along: 4096, segments_around: 64, ..Tube::default() });
+    let scene = Scene { shape, ..Scene::default() };
     let mesh = geometry::build(&scene.shape);
     let index = PickIndex::new(&mesh);
     let matrices = SceneMatrices::new(&scene, 1.5);
