@@ -64,7 +64,11 @@ fn killed_saves_leave_the_old_or_the_new_file() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("big.ron");
     let docs = documents();
+    // Kill moments scale with how long one save takes here, so they land
+    // both inside saves and between them on fast and slow disks alike.
+    let started = std::time::Instant::now();
     preset::save(&path, &docs[0].0, &docs[0].1).unwrap();
+    let save_ms = (started.elapsed().as_millis() as u64).max(10);
     let mut rng = SystemTime::now().duration_since(UNIX_EPOCH).map_or(88, |d| d.as_nanos() as u64) | 1;
     let mut seen = [0usize; 2];
     for _ in 0..KILLS {
@@ -75,7 +79,7 @@ fn killed_saves_leave_the_old_or_the_new_file() {
             .stderr(std::process::Stdio::null())
             .spawn()
             .expect("spawn the saving child");
-        std::thread::sleep(Duration::from_millis(40 + next(&mut rng) % 400));
+        std::thread::sleep(Duration::from_millis(40 + save_ms + next(&mut rng) % (4 * save_ms)));
         child.kill().expect("SIGKILL");
         child.wait().unwrap();
         let (scene, _) = which(&path, &docs);
