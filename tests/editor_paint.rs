@@ -81,6 +81,7 @@ fn dragging_on_the_canvas_paints_the_mask_and_the_viewport_in_that_frame() {
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     settle(&mut harness);
     assert_eq!(harness.state().mask(), &before_mask, "Ctrl+Z undoes the stroke exactly");
+    assert!(!harness.state().is_dirty(), "undone back to the saved state: nothing to save");
     assert_eq!(viewport_pixels(&mut harness), before, "and the image with it");
     harness.key_press_modifiers(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z);
     settle(&mut harness);

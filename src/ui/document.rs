@@ -23,12 +23,19 @@ pub struct Document {
     path: Option<PathBuf>,
     saved_scene: Option<Scene>,
     saved_mask_revision: u64,
+    saved_mask_step: u64,
 }
 
 impl Document {
-    /// A document whose current content counts as saved (at `path`, if any).
-    pub fn clean(path: Option<PathBuf>, scene: &Scene, mask: &BlendMask) -> Self {
-        Self { path, saved_scene: Some(edit_state(scene)), saved_mask_revision: mask.revision() }
+    /// A document whose current content counts as saved (at `path`, if any);
+    /// `mask_step` is the mask history's current step.
+    pub fn clean(path: Option<PathBuf>, scene: &Scene, mask: &BlendMask, mask_step: u64) -> Self {
+        Self {
+            path,
+            saved_scene: Some(edit_state(scene)),
+            saved_mask_revision: mask.revision(),
+            saved_mask_step: mask_step,
+        }
     }
 
     /// The file, None for an untitled document.
@@ -36,9 +43,12 @@ impl Document {
         self.path.as_deref()
     }
 
-    /// True when the scene or the mask differ from what was last saved or loaded.
-    pub fn is_dirty(&self, scene: &Scene, mask: &BlendMask) -> bool {
-        self.saved_mask_revision != mask.revision() || self.saved_scene.as_ref() != Some(&edit_state(scene))
+    /// True when the scene or the mask differ from what was last saved or
+    /// loaded. The mask counts as unchanged at the saved revision, or when
+    /// undo brought its history back to the saved step.
+    pub fn is_dirty(&self, scene: &Scene, mask: &BlendMask, mask_step: u64) -> bool {
+        let mask_changed = self.saved_mask_revision != mask.revision() && self.saved_mask_step != mask_step;
+        mask_changed || self.saved_scene.as_ref() != Some(&edit_state(scene))
     }
 
     /// The window title: file name (or "untitled"), `*` when dirty.
@@ -107,17 +117,18 @@ mod tests {
     fn dirty_tracks_edits_but_not_the_camera() {
         let mut scene = Scene::default();
         let mask = BlendMask::filled(2, 2, 0.0);
-        let doc = Document::clean(Some("a/b.ron".into()), &scene, &mask);
-        assert!(!doc.is_dirty(&scene, &mask));
+        let doc = Document::clean(Some("a/b.ron".into()), &scene, &mask, 0);
+        assert!(!doc.is_dirty(&scene, &mask, 0));
         assert_eq!(doc.title(false), "b.ron — phongmix");
         scene.camera.yaw_deg += 10.0;
-        assert!(!doc.is_dirty(&scene, &mask), "orbiting is not an edit");
+        assert!(!doc.is_dirty(&scene, &mask, 0), "orbiting is not an edit");
         scene.materials[0].shininess = 3.0;
-        assert!(doc.is_dirty(&scene, &mask));
+        assert!(doc.is_dirty(&scene, &mask, 0));
         assert_eq!(doc.title(true), "b.ron* — phongmix");
         let mut painted = mask.clone();
         painted.values_mut()[0] = 1.0;
-        assert!(doc.is_dirty(&Scene::default(), &painted), "a mask edit is an edit");
+        assert!(doc.is_dirty(&Scene::default(), &painted, 7), "a mask edit is an edit");
+        assert!(!doc.is_dirty(&Scene::default(), &painted, 0), "undone back to the saved step");
     }
 
     #[test]

@@ -86,7 +86,8 @@ impl EditorApp {
         match preset::save(path, &self.scene, &self.mask) {
             Ok(()) => {
                 let path = &std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned());
-                self.document = Document::clean(Some(path.to_owned()), &self.scene, &self.mask);
+                let step = self.painter.history.current();
+                self.document = Document::clean(Some(path.to_owned()), &self.scene, &self.mask, step);
                 self.session.remember(path);
                 self.banner = None;
                 self.thumbnails.invalidate(path);
@@ -106,7 +107,7 @@ impl EditorApp {
     }
 
     fn replace_document(&mut self, scene: Scene, mask: BlendMask, path: Option<PathBuf>) {
-        self.document = Document::clean(path, &scene, &mask);
+        self.document = Document::clean(path, &scene, &mask, 0);
         self.scene = scene;
         self.mask = Arc::new(mask);
         self.undoer = super::new_undoer();
@@ -115,7 +116,7 @@ impl EditorApp {
 
     /// True when there are unsaved changes.
     pub fn is_dirty(&self) -> bool {
-        self.document.is_dirty(&self.scene, &self.mask)
+        self.document.is_dirty(&self.scene, &self.mask, self.painter.history.current())
     }
 
     /// Runs `action` now, or asks first when it would discard unsaved changes.

@@ -83,7 +83,7 @@ impl EditorApp {
             ViewportResources::install(render_state);
         }
         Self {
-            document: Document::clean(None, &scene, &mask),
+            document: Document::clean(None, &scene, &mask, 0),
             scene,
             mask: Arc::new(mask),
             undoer: new_undoer(),
