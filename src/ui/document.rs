@@ -67,7 +67,7 @@ pub struct Session {
     pub document: Option<PathBuf>,
     /// Most recent first.
     pub recent: Vec<PathBuf>,
-    /// Whether the preset browser was shown.
+    /// Whether the right panel (Mask and Presets tabs) was shown.
     pub show_browser: bool,
     /// Whether the renderer statistics window was shown.
     pub show_debug: bool,

@@ -61,6 +61,12 @@ fn is_image(path: &Path) -> bool {
 }
 
 impl EditorApp {
+    /// Shows `error` in the banner (the scene stays as it is); returns false, for `… => self.report_error(e)`.
+    pub(super) fn report_error(&mut self, error: impl std::fmt::Display) -> bool {
+        self.banner = Some(Banner { message: error.to_string(), is_error: true });
+        false
+    }
+
     /// Opens the preset at `path`. On failure the current scene stays as it was
     /// and the banner names the file, line:column and field.
     pub fn open_path(&mut self, path: &Path) -> bool {
@@ -73,10 +79,7 @@ impl EditorApp {
                 self.session.remember(path);
                 true
             }
-            Err(e) => {
-                self.banner = Some(Banner { message: e.to_string(), is_error: true });
-                false
-            }
+            Err(e) => self.report_error(e),
         }
     }
 
@@ -93,10 +96,7 @@ impl EditorApp {
                 self.thumbnails.invalidate(path);
                 true
             }
-            Err(e) => {
-                self.banner = Some(Banner { message: e.to_string(), is_error: true });
-                false
-            }
+            Err(e) => self.report_error(e),
         }
     }
 
@@ -221,8 +221,7 @@ impl EditorApp {
             } else if is_image(&path) {
                 self.import_mask(&path);
             } else {
-                let message = format!("`{}`: drop a preset (.ron) or a mask image (.png, .jpg)", path.display());
-                self.banner = Some(Banner { message, is_error: true });
+                self.report_error(format!("`{}`: drop a preset (.ron) or a mask image (.png, .jpg)", path.display()));
             }
         }
     }

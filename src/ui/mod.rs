@@ -170,7 +170,7 @@ impl EditorApp {
                 if ui.button("Reset camera").clicked() {
                     self.scene.camera = Camera::framing(self.scene.shape.kind());
                 }
-                ui.checkbox(&mut self.session.show_browser, "Preset browser");
+                ui.checkbox(&mut self.session.show_browser, "Side panel (Mask, Presets)");
                 ui.checkbox(&mut self.session.show_debug, "Renderer statistics");
                 ui.checkbox(&mut self.session.show_accuracy, "Accuracy ladder");
             });

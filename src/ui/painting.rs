@@ -9,7 +9,6 @@ use eframe::egui;
 use glam::DVec2;
 
 use super::EditorApp;
-use super::files::Banner;
 use crate::geometry::{self, Mesh, PickIndex, Ray};
 use crate::mask::{BlendMask, Brush, ImportChannel, MaskHistory, Stroke, StrokeRecorder};
 use crate::scene::{Scene, SceneMatrices, Shape};
@@ -163,20 +162,16 @@ impl EditorApp {
                 self.replace_mask(mask);
                 true
             }
-            Err(e) => {
-                self.banner = Some(Banner { message: e.to_string(), is_error: true });
-                false
-            }
+            Err(e) => self.report_error(e),
         }
     }
 
     /// Writes the mask as a PNG (atomically); errors go to the banner.
     pub fn export_mask(&mut self, path: &Path) -> bool {
-        let result = self.mask.save(path);
-        if let Err(e) = &result {
-            self.banner = Some(Banner { message: e.to_string(), is_error: true });
+        match self.mask.save(path) {
+            Ok(()) => true,
+            Err(e) => self.report_error(e),
         }
-        result.is_ok()
     }
 
     /// `[` and `]` shrink and grow the brush (unless a text field has the keyboard).
