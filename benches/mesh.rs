@@ -36,7 +36,7 @@ fn reference(c: &mut Criterion) {
     let mut group = c.benchmark_group("reference");
     group.sample_size(10);
     group.bench_function("tube 128x128 1 spp", |b| {
-        b.iter(|| render_reference(black_box(&scene), &mask, 128, 128, ReferenceOptions::default()))
+        b.iter(|| render_reference(black_box(&scene), &mask, 128, 128, ReferenceOptions::default()).unwrap())
     });
     group.finish();
 }

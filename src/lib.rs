@@ -6,7 +6,8 @@
 //! the editor, the CLI and the tests share.
 
 pub mod accuracy;
-pub mod atomic_file;
+pub mod budget;
+pub mod fsio;
 pub mod geometry;
 pub mod gpu;
 pub mod mask;

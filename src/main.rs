@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 
+use phongmix::fsio::{self, shown};
 use phongmix::gpu::OffscreenRenderer;
 use phongmix::mask::{BlendMask, figure_mask};
 use phongmix::preset;
@@ -24,7 +25,12 @@ const MAX_SIDE: u32 = 16384;
 #[command(args_conflicts_with_subcommands = true)]
 struct Cli {
     /// A preset (.ron) to open in the editor.
+    #[arg(value_parser = parse_preset_arg)]
     preset: Option<PathBuf>,
+    /// Memory budget for large allocations (meshes, images, the reference), e.g. 6G or 512M;
+    /// default: a quarter of physical memory, or $PHONGMIX_MEMORY_BUDGET.
+    #[arg(long, global = true, value_parser = parse_budget)]
+    memory_budget: Option<u64>,
     #[command(subcommand)]
     command: Option<Command>,
 }
@@ -102,7 +108,7 @@ struct RenderArgs {
     /// Image size as WIDTHxHEIGHT.
     #[arg(long, default_value = "800x600", value_parser = parse_size)]
     size: (u32, u32),
-    /// Output PNG.
+    /// Output image: PNG (.png) or JPEG (.jpg, .jpeg), chosen by the extension.
     #[arg(long, default_value = "phongmix.png")]
     out: PathBuf,
     /// Shading mode (default: the preset's, else phong).
@@ -114,8 +120,8 @@ struct RenderArgs {
     /// Render with the CPU f64 reference instead of the GPU.
     #[arg(long)]
     reference: bool,
-    /// Reference samples per pixel along each axis.
-    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..=8))]
+    /// Reference samples per pixel along each axis (only with --reference).
+    #[arg(long, default_value_t = 2, requires = "reference", value_parser = clap::value_parser!(u32).range(1..=8))]
     supersample: u32,
 }
 
@@ -128,13 +134,31 @@ fn parse_size(text: &str) -> Result<(u32, u32), String> {
     Ok((side(w)?, side(h)?))
 }
 
+/// The commands, for the message that a mistyped one gets.
+const COMMANDS: &str = "render, check, bench, check-hard-cases, mask";
+
+/// The editor's preset argument: a `.ron` file; anything else is most likely
+/// a mistyped command, and is refused as a usage error that lists them.
+fn parse_preset_arg(text: &str) -> Result<PathBuf, String> {
+    let path = PathBuf::from(text);
+    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case(preset::EXTENSION)) {
+        Ok(path)
+    } else {
+        Err(format!("`{text}` is neither a command ({COMMANDS}) nor a preset file (.ron)"))
+    }
+}
+
+fn parse_budget(text: &str) -> Result<u64, String> {
+    phongmix::budget::parse_bytes(text).ok_or_else(|| format!("`{text}` is not a size such as 6G, 512M or 1000000"))
+}
+
 /// The scene and mask `render` draws: the preset's, or a default scene of the chosen shape.
 fn scene_of(args: &RenderArgs) -> Result<(Scene, BlendMask)> {
     let (mut scene, mask) = match &args.preset {
         Some(path) => {
             let loaded = preset::load(path)?;
             if let Some(problem) = &loaded.mask_problem {
-                eprintln!("phongmix: warning: {}:{problem}", path.display());
+                eprintln!("phongmix: warning: {}:{problem}", shown(path));
             }
             (loaded.scene, loaded.mask)
         }
@@ -166,12 +190,17 @@ fn check(files: &[PathBuf]) -> bool {
     let mut all_ok = true;
     for path in files {
         match preset::check(path) {
-            Ok(problems) if problems.is_empty() => println!("{}: ok", path.display()),
-            Ok(problems) => {
-                all_ok = false;
-                for problem in problems {
-                    println!("{}:{problem}", path.display());
+            Ok(report) => {
+                for warning in &report.warnings {
+                    println!("{}:{warning} (warning)", shown(path));
                 }
+                for problem in &report.problems {
+                    println!("{}:{problem}", shown(path));
+                }
+                if report.problems.is_empty() {
+                    println!("{}: ok", shown(path));
+                }
+                all_ok &= report.problems.is_empty();
             }
             Err(e) => {
                 all_ok = false;
@@ -192,6 +221,10 @@ fn bench(preset_path: Option<&Path>, size: (u32, u32), out: &Path) -> Result<()>
         }
         None => (Scene::default(), BlendMask::default()),
     };
+    std::fs::create_dir_all(out.join("flip")).with_context(|| format!("cannot create `{}`", shown(out)))?;
+    for name in ["results.csv", "report.md", "accuracy.png"] {
+        fsio::resolve_destination(&out.join(name))?;
+    }
     let mut offscreen = OffscreenRenderer::new()?;
     let (levels, skipped) = ladder::levels(&scene, offscreen.renderer.supports_f16());
     for reason in &skipped {
@@ -208,78 +241,139 @@ fn bench(preset_path: Option<&Path>, size: (u32, u32), out: &Path) -> Result<()>
         true
     })?;
     bar.finish_with_message("done");
-    std::fs::create_dir_all(out.join("flip")).with_context(|| format!("cannot create `{}`", out.display()))?;
-    let scene_name = preset_path.map_or("the default scene (seed tube)".to_owned(), |p| p.display().to_string());
+    let scene_name = preset_path.map_or("the default scene (seed tube)".to_owned(), shown);
     let context =
         format!("Quality ladder of {scene_name} at {}×{} on {}.", size.0, size.1, offscreen.context.adapter_summary());
     let mut md = report::markdown(&results, &context);
     for reason in &skipped {
         md.push_str(&format!("\nSkipped: {reason}.\n"));
     }
-    let write = |name: &str, bytes: &[u8]| {
-        let path = out.join(name);
-        phongmix::atomic_file::write(&path, bytes).with_context(|| format!("cannot write `{}`", path.display()))
-    };
-    write("results.csv", report::csv(&results).as_bytes())?;
-    write("report.md", md.as_bytes())?;
-    write("accuracy.png", &report::plot_png(&results, "phongmix quality ladder").map_err(|e| anyhow::anyhow!(e))?)?;
+    let mut files: Vec<(PathBuf, Vec<u8>)> = vec![
+        (out.join("results.csv"), report::csv(&results).into_bytes()),
+        (out.join("report.md"), md.clone().into_bytes()),
+        (
+            out.join("accuracy.png"),
+            report::plot_png(&results, "phongmix quality ladder").map_err(|e| anyhow::anyhow!(e))?,
+        ),
+    ];
     for (k, r) in results.iter().enumerate() {
         let name = format!("flip/{:02}-{}.png", k + 1, r.level.name.replace([' ', '×', '/'], "_"));
         let mut png = Vec::new();
         r.flip_map.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)?;
-        write(&name, &png)?;
+        files.push((out.join(name), png));
     }
-    println!("{md}\nwrote {}/results.csv, report.md, accuracy.png and flip/", out.display());
+    write_set(&files)?;
+    println!("{md}\nwrote {}/results.csv, report.md, accuracy.png and flip/", shown(out));
     Ok(())
 }
 
 /// `phongmix check-hard-cases`: true when every case passes.
 fn check_hard_cases(size: (u32, u32), out: Option<&Path>, images: Option<&Path>) -> Result<bool> {
     use phongmix::accuracy::{hard_case_check, hard_cases};
+    if let Some(path) = out {
+        fsio::resolve_destination(path)?;
+    }
+    if let Some(dir) = images {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create `{}`", shown(dir)))?;
+    }
     let mut offscreen = OffscreenRenderer::new()?;
     let cases = hard_cases::catalogue();
     let mut results = Vec::new();
+    let mut files = Vec::new();
     for (k, case) in cases.iter().enumerate() {
         eprintln!("[{}/{}] {}", k + 1, cases.len(), case.name);
         let result = hard_case_check::check(case, &mut offscreen, size);
         if let (Some(dir), Some((gpu, reference))) = (images, &result.images) {
-            save_png(gpu, &dir.join(format!("{:02}-gpu.png", k + 1)))?;
-            save_png(reference, &dir.join(format!("{:02}-reference.png", k + 1)))?;
+            files.push((dir.join(format!("{:02}-gpu.png", k + 1)), encode_image(gpu, ImageKind::Png)?));
+            files.push((dir.join(format!("{:02}-reference.png", k + 1)), encode_image(reference, ImageKind::Png)?));
         }
         results.push(result);
     }
     let table = hard_case_check::table(&results);
     println!("{} at {}×{}\n\n{table}", offscreen.context.adapter_summary(), size.0, size.1);
     if let Some(path) = out {
-        phongmix::atomic_file::write(path, table.as_bytes())
-            .with_context(|| format!("cannot write `{}`", path.display()))?;
+        files.push((path.to_owned(), table.into_bytes()));
     }
+    write_set(&files)?;
     Ok(results.iter().all(|r| r.passed))
 }
 
 fn render(args: &RenderArgs) -> Result<()> {
+    fsio::resolve_destination(&args.out)?;
+    let kind = ImageKind::of(&args.out)?;
     let (scene, mask) = scene_of(args)?;
     let (w, h) = args.size;
     let (image, renderer) = if args.reference {
         let options = ReferenceOptions { supersample: args.supersample, raster_grid: None };
         let spp = args.supersample * args.supersample;
-        (render_reference(&scene, &mask, w, h, options).to_rgba8(), format!("f64 reference, {spp} samples/pixel"))
+        (render_reference(&scene, &mask, w, h, options)?.to_rgba8(), format!("f64 reference, {spp} samples/pixel"))
     } else {
         let mut offscreen = OffscreenRenderer::new()?;
         (offscreen.render_rgba8(&scene, &mask, (w, h))?, offscreen.context.adapter_summary())
     };
-    save_png(&image, &args.out)?;
-    println!("wrote {} ({w}×{h}, {renderer})", args.out.display());
+    write_set(&[(args.out.clone(), encode_image(&image, kind)?)])?;
+    println!("wrote {} ({w}×{h}, {renderer})", shown(&args.out));
     Ok(())
 }
 
-fn save_png(image: &image::RgbaImage, path: &Path) -> Result<()> {
+/// An output image format, chosen by the file's extension.
+#[derive(Clone, Copy)]
+enum ImageKind {
+    Png,
+    Jpeg,
+}
+
+impl ImageKind {
+    fn of(path: &Path) -> Result<Self> {
+        let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase());
+        match ext.as_deref() {
+            Some("png") => Ok(Self::Png),
+            Some("jpg" | "jpeg") => Ok(Self::Jpeg),
+            _ => anyhow::bail!("`{}`: the output must end in .png, .jpg or .jpeg", shown(path)),
+        }
+    }
+}
+
+fn encode_image(image: &image::RgbaImage, kind: ImageKind) -> Result<Vec<u8>> {
     let mut bytes = Vec::new();
-    image.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)?;
-    phongmix::atomic_file::write(path, &bytes).with_context(|| format!("cannot write `{}`", path.display()))
+    let mut cursor = std::io::Cursor::new(&mut bytes);
+    match kind {
+        ImageKind::Png => image.write_to(&mut cursor, image::ImageFormat::Png)?,
+        // JPEG has no alpha: the opaque render's colour channels.
+        ImageKind::Jpeg => {
+            image::DynamicImage::ImageRgba8(image.clone()).to_rgb8().write_to(&mut cursor, image::ImageFormat::Jpeg)?
+        }
+    }
+    Ok(bytes)
+}
+
+/// Writes every file, replacing old ones only once all new ones are complete.
+fn write_set(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
+    let set: Vec<(&Path, &[u8])> = files.iter().map(|(p, b)| (p.as_path(), b.as_slice())).collect();
+    fsio::Writer::default().write_set(&set)?;
+    Ok(())
+}
+
+/// The error and its causes, each said once (a cause whose text the message
+/// already holds is not repeated).
+fn error_text(error: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in error.chain() {
+        let part = cause.to_string();
+        if !text.contains(&part) {
+            if !text.is_empty() {
+                text.push_str(": ");
+            }
+            text.push_str(&part);
+        }
+    }
+    text
 }
 
 fn run(cli: Cli) -> Result<ExitCode> {
+    if let Some(bytes) = cli.memory_budget {
+        phongmix::budget::set_limit(bytes);
+    }
     match cli.command {
         Some(Command::Render(args)) => render(&args).map(|()| ExitCode::SUCCESS),
         Some(Command::Check { files }) => Ok(if check(&files) { ExitCode::SUCCESS } else { ExitCode::FAILURE }),
@@ -289,13 +383,12 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(if passed { ExitCode::SUCCESS } else { ExitCode::FAILURE })
         }
         Some(Command::Mask { out, size }) => {
+            fsio::resolve_destination(&out)?;
             figure_mask(size).save(&out)?;
-            println!("wrote {}", out.display());
+            println!("wrote {}", shown(&out));
             Ok(ExitCode::SUCCESS)
         }
-        None => phongmix::ui::run(cli.preset)
-            .map(|()| ExitCode::SUCCESS)
-            .map_err(|e| anyhow::anyhow!("the editor could not start: {e}")),
+        None => Ok(phongmix::ui::run(cli.preset).map(|()| ExitCode::SUCCESS)?),
     }
 }
 
@@ -303,7 +396,7 @@ fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("phongmix: {e:#}");
+            eprintln!("phongmix: {}", error_text(&e));
             ExitCode::FAILURE
         }
     }

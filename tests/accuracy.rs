@@ -33,8 +33,9 @@ fn the_default_scene_ladder_behaves_as_expected() {
     // The reference converges: 2×2 against 4×4 supersampling is closer than any level.
     let (n, m) = (4096, 64);
     let coarse =
-        render_reference(&scene, &mask, SIZE.0, SIZE.1, ReferenceOptions { supersample: 2, raster_grid: Some((n, m)) });
-    let convergence = image_error(&ladder::reference_image(&scene, &mask, SIZE), &coarse.to_rgba8()).flip_mean;
+        render_reference(&scene, &mask, SIZE.0, SIZE.1, ReferenceOptions { supersample: 2, raster_grid: Some((n, m)) })
+            .unwrap();
+    let convergence = image_error(&ladder::reference_image(&scene, &mask, SIZE).unwrap(), &coarse.to_rgba8()).flip_mean;
     for r in &results {
         assert!(convergence < r.flip_mean, "reference 2×2 vs 4×4 ({convergence}) < {} ({})", r.level.name, r.flip_mean);
     }

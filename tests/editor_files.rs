@@ -110,11 +110,13 @@ fn bad_presets_keep_the_scene_and_name_the_field() {
 fn a_preset_with_a_missing_mask_loads_with_the_built_in_one_and_says_so() {
     let dir = temp_dir("missing-mask");
     let path = copy_preset(&dir, "candy-stripes.ron", "candy.ron");
-    std::fs::remove_file(preset::mask_path_for(&path)).unwrap();
+    let mask_path = preset::load(&path).unwrap().mask_path;
+    std::fs::remove_file(&mask_path).unwrap();
     let mut harness = editor();
     drop_file(&mut harness, &path);
     let banner = harness.state().banner().expect("a warning").clone();
-    assert!(!banner.is_error && banner.message.contains("candy.mask.png") && banner.message.contains("built-in"));
+    let mask_name = mask_path.file_name().unwrap().to_string_lossy().into_owned();
+    assert!(!banner.is_error && banner.message.contains(&mask_name) && banner.message.contains("built-in"));
     assert_eq!(harness.state().scene(), &preset::load(&library("candy-stripes.ron")).unwrap().scene);
 }
 

@@ -24,7 +24,7 @@ fn check(kind: ShapeKind, shading: ShadingMode, bound: f32) {
     scene.shading = shading;
     let mask = BlendMask::default();
     let gpu = common::offscreen().render_rgba8(&scene, &mask, (SIZE, SIZE)).unwrap_or_else(|e| panic!("{e}"));
-    let reference = render_reference(&scene, &mask, SIZE, SIZE, ReferenceOptions::default()).to_rgba8();
+    let reference = render_reference(&scene, &mask, SIZE, SIZE, ReferenceOptions::default()).unwrap().to_rgba8();
     let error = image_error(&reference, &gpu);
     let name = format!("{}-{shading:?}", kind.name());
     println!("{name}: FLIP mean {:.4}, RMSE {:.4}", error.flip_mean, error.rmse);
@@ -80,7 +80,7 @@ fn msaa_4x_matches_the_supersampled_reference() {
     let mask = BlendMask::default();
     let gpu = common::offscreen().render_rgba8(&scene, &mask, (SIZE, SIZE)).unwrap_or_else(|e| panic!("{e}"));
     let options = ReferenceOptions { supersample: 4, raster_grid: None };
-    let reference = render_reference(&scene, &mask, SIZE, SIZE, options).to_rgba8();
+    let reference = render_reference(&scene, &mask, SIZE, SIZE, options).unwrap().to_rgba8();
     let error = image_error(&reference, &gpu);
     println!("tube msaa 4x vs reference 4x4: FLIP mean {:.4}", error.flip_mean);
     assert!(error.flip_mean <= 0.02, "FLIP mean {}", error.flip_mean);

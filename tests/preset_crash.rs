@@ -1,11 +1,14 @@
 //! Crash safety: a child process saves a large preset in a loop and is killed
 //! with SIGKILL at random moments; after every kill the files on disk are
-//! complete and hold either the old or the new document.
+//! complete and hold either the old or the new document — its scene and its
+//! mask from the same save. The durable order of every step is checked
+//! through the writer's hook, not left to chance.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
+use phongmix::fsio::{Op, Writer};
 use phongmix::mask::BlendMask;
 use phongmix::preset;
 use phongmix::scene::Scene;
@@ -82,8 +85,56 @@ fn killed_saves_leave_the_old_or_the_new_file() {
         std::thread::sleep(Duration::from_millis(40 + save_ms + next(&mut rng) % (4 * save_ms)));
         child.kill().expect("SIGKILL");
         child.wait().unwrap();
-        let (scene, _) = which(&path, &docs);
+        let (scene, mask) = which(&path, &docs);
+        assert_eq!(scene, mask, "the scene and the mask come from the same save");
         seen[scene] += 1;
     }
     assert!(seen[0] > 0 && seen[1] > 0, "the child really saved between kills: {seen:?}");
+}
+
+/// Every file is synced before its rename, every rename is followed by a
+/// sync of its folder before anything else happens, and the preset's rename
+/// (the commit) comes after the mask is durable; old masks go only after it.
+#[test]
+fn saves_take_their_steps_in_durable_order() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("durable-order");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("doc.ron");
+    let docs = documents();
+    preset::save(&path, &docs[0].0, &docs[0].1).unwrap();
+    let mut log = Vec::new();
+    let mut writer = Writer::with_hook(|op| {
+        log.push(op.clone());
+        Ok(())
+    });
+    preset::save_with(&mut writer, &path, &docs[1].0, &docs[1].1).unwrap();
+    drop(writer);
+    let names: Vec<String> = log.iter().map(|op| format!("{op:?}")).collect();
+    let position = |want: &dyn Fn(&Op) -> bool| log.iter().position(want).unwrap_or_else(|| panic!("{names:#?}"));
+    let is_preset = |p: &Path| p == path;
+    let commit = position(&|op| matches!(op, Op::Rename { dest } if is_preset(dest)));
+    let mask_rename = position(&|op| matches!(op, Op::Rename { dest } if !is_preset(dest)));
+    assert!(mask_rename < commit, "the mask is in place before the commit: {names:#?}");
+    for (k, op) in log.iter().enumerate() {
+        match op {
+            Op::Rename { dest } => {
+                let synced = log[..k].iter().rposition(|o| matches!(o, Op::SyncFile { dest: d } if d == dest));
+                let written = log[..k].iter().rposition(|o| matches!(o, Op::Write { dest: d } if d == dest));
+                assert!(
+                    synced > written && written.is_some(),
+                    "{dest:?}: fsync after write, before rename: {names:#?}"
+                );
+                assert!(
+                    matches!(log.get(k + 1), Some(Op::SyncDir { .. })),
+                    "folder fsync right after the rename: {names:#?}"
+                );
+            }
+            Op::Remove { .. } => assert!(k > commit + 1, "old files go only after the commit is durable: {names:#?}"),
+            _ => {}
+        }
+    }
+    assert!(log.iter().any(|op| matches!(op, Op::Remove { .. })), "the old mask is removed: {names:#?}");
+    let (scene, mask) = which(&path, &docs);
+    assert_eq!((scene, mask), (1, 1));
 }

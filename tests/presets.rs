@@ -37,7 +37,10 @@ fn every_shipped_preset_round_trips() {
         let again = preset::load(&copy).unwrap();
         assert_eq!(again.scene, loaded.scene, "{}", path.display());
         assert_eq!(again.mask, loaded.mask, "{}", path.display());
-        assert_eq!(again.mask_path, preset::mask_path_for(&copy));
+        assert_eq!(again.mask_path.parent(), copy.parent(), "the mask is saved beside the preset");
+        let name = again.mask_path.file_name().unwrap().to_string_lossy().into_owned();
+        let stem = copy.file_stem().unwrap().to_string_lossy().into_owned();
+        assert!(name.starts_with(&format!("{stem}.mask-")) && name.ends_with(".png"), "{name}");
     }
 }
 
@@ -186,24 +189,53 @@ fn a_failed_save_leaves_the_old_files_intact() {
     let path = dir.join("keep.ron");
     let mask = BlendMask::filled(8, 8, 0.25);
     preset::save(&path, &Scene::default(), &mask).unwrap();
-    let (old_ron, old_mask) = (std::fs::read(&path).unwrap(), std::fs::read(preset::mask_path_for(&path)).unwrap());
-    // A folder where the temporary file must go makes the write fail, even for root.
-    std::fs::create_dir(dir.join(format!(".keep.ron.tmp-{}", std::process::id()))).unwrap();
+    let mask = preset::load(&path).unwrap().mask; // as its 16-bit PNG holds it
+    let before = folder_contents(&dir);
     let mut edited = Scene::default();
     edited.materials[0].shininess = 5.0;
-    let err = preset::save(&path, &edited, &BlendMask::filled(8, 8, 0.75)).unwrap_err();
-    assert!(err.to_string().contains("keep.ron") && err.to_string().contains("unchanged"), "{err}");
-    assert_eq!(std::fs::read(&path).unwrap(), old_ron);
-    assert_eq!(std::fs::read(preset::mask_path_for(&path)).unwrap(), old_mask, "the mask is not replaced either");
-    let leftovers: Vec<_> =
-        std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok()).filter(|e| e.path().is_file()).collect();
-    assert_eq!(leftovers.len(), 2, "no temporary file is left behind: {leftovers:?}");
-    assert_eq!(preset::load(&path).unwrap().scene, Scene::default());
+    // A full disk at each step of the save in turn: the old document stays whole.
+    for failing_step in 0..8 {
+        // Each failure on its own: what an earlier one left (an unreferenced mask) goes first.
+        for name in folder_contents(&dir).iter().filter(|f| !before.contains(f)) {
+            std::fs::remove_file(dir.join(name)).unwrap();
+        }
+        let mut step = 0;
+        let mut writer = phongmix::fsio::Writer::with_hook(|_| {
+            step += 1;
+            if step > failing_step { Err(std::io::Error::from_raw_os_error(28)) } else { Ok(()) }
+        });
+        let result = preset::save_with(&mut writer, &path, &edited, &BlendMask::filled(8, 8, 0.75));
+        let err = result.expect_err("the injected failure is reported");
+        assert!(err.to_string().contains("unchanged") && err.to_string().contains("No space left"), "{err}");
+        let loaded = preset::load(&path).unwrap();
+        assert_eq!((loaded.scene, loaded.mask), (Scene::default(), mask.clone()), "step {failing_step}");
+        let after = folder_contents(&dir);
+        let new_files: Vec<_> = after.iter().filter(|f| !before.contains(f)).collect();
+        // Before the commit only the new, unreferenced mask may be left; the next save removes it.
+        assert!(
+            new_files.iter().all(|f| f.contains(".mask-")),
+            "step {failing_step}: no temporary file left: {new_files:?}"
+        );
+    }
+    preset::save(&path, &edited, &BlendMask::filled(8, 8, 0.75)).unwrap();
+    assert_eq!(
+        folder_contents(&dir).len(),
+        2,
+        "the save removes the masks no preset names: {:?}",
+        folder_contents(&dir)
+    );
+}
+
+fn folder_contents(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> =
+        std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    names.sort();
+    names
 }
 
 #[test]
 fn saving_into_a_missing_folder_says_why() {
     let path = temp_dir("missing").join("no/such/dir/x.ron");
     let err = preset::save(&path, &Scene::default(), &BlendMask::default()).unwrap_err();
-    assert!(err.to_string().contains("x.mask.png") && err.to_string().contains("No such file"), "{err}");
+    assert!(err.to_string().contains("x.ron") && err.to_string().contains("No such file"), "{err}");
 }

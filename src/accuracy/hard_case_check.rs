@@ -94,7 +94,13 @@ pub fn check(case: &HardCase, offscreen: &mut OffscreenRenderer, size: (u32, u32
     let (n, m) = case.scene.shape.resolution();
     let options =
         ReferenceOptions { supersample: 2, raster_grid: Some((n.min(REFERENCE_GRID.0), m.min(REFERENCE_GRID.1))) };
-    let reference = render_reference(&case.scene, &case.mask, size.0, size.1, options);
+    let reference = match render_reference(&case.scene, &case.mask, size.0, size.1, options) {
+        Ok(reference) => reference,
+        Err(e) => {
+            result.refusal = Some(e.to_string());
+            return result;
+        }
+    };
     result.reference_non_finite = non_finite(reference.pixels.iter().flat_map(|p| p.to_array()));
     let quantize = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
     let gpu8 = image::RgbaImage::from_fn(size.0, size.1, |x, y| image::Rgba(gpu.get_pixel(x, y).0.map(quantize)));

@@ -5,7 +5,7 @@
 use glam::{Vec2, Vec3};
 
 use crate::mask::BlendMask;
-use crate::scene::{Camera, LightSpace, Scene, Shape, ShapeKind, Sphere, TextureTransform, Tube, TubeFrame};
+use crate::scene::{Camera, LightSpace, Plane, Scene, Shape, ShapeKind, Sphere, TextureTransform, Tube, TubeFrame};
 
 /// One hard case.
 #[derive(Clone, Debug)]
@@ -166,6 +166,13 @@ fn scale_cases() -> Vec<HardCase> {
     tiling.texture_transform =
         TextureTransform { scale: Vec2::splat(1.0e5), offset: Vec2::new(12345.678, -9876.5), rotation_deg: 0.0 };
     let flat = Scene { model_scale: Vec3::new(1.0, 1.0, 0.0), ..Scene::default() };
+    let giant_plane = |size: f32, pitch_deg: f32| {
+        let mut scene = Scene::with_shape(ShapeKind::Plane);
+        scene.shape = Shape::Plane(Plane { size, segments: 3 });
+        scene.camera.pitch_deg = pitch_deg;
+        scene.camera.distance = 0.001 / pitch_deg.to_radians().sin();
+        scene
+    };
     let mut too_large = Scene::default();
     too_large.shape = too_large.shape.with_resolution(65536, 65536);
     vec![
@@ -191,6 +198,16 @@ fn scale_cases() -> Vec<HardCase> {
             scaled_tube(1.0e4),
         ),
         case("tiny scene (a = 10⁻⁴)", "the same: near = distance/1000 scales with the scene", scaled_tube(1.0e-4)),
+        case(
+            "plane 10⁵ in 3 segments, eye 0.001 above, looking down",
+            "cells 10⁷× the eye's height are clipped to the view in f64 first: f32 clipping lost half the plane",
+            giant_plane(1.0e5, 89.0),
+        ),
+        case(
+            "plane 10⁶ in 3 segments, eye 0.001 above, toward the horizon",
+            "the same at a grazing view: the horizon is where the reference puts it",
+            giant_plane(1.0e6, 5.0),
+        ),
         HardCase {
             must_refuse: true,
             ..case(

@@ -150,7 +150,7 @@ fn median(mut values: Vec<f64>) -> f64 {
 
 /// The reference image of `scene` the ladder measures against: exact surface,
 /// f64, 4 × 4 samples per pixel, the mask's bilinear reconstruction.
-pub fn reference_image(scene: &Scene, mask: &BlendMask, size: (u32, u32)) -> image::RgbaImage {
+pub fn reference_image(scene: &Scene, mask: &BlendMask, size: (u32, u32)) -> Result<image::RgbaImage, GpuError> {
     let mut exact = scene.clone();
     exact.quality = Quality {
         mask_filter: MaskFilter::Bilinear,
@@ -160,7 +160,7 @@ pub fn reference_image(scene: &Scene, mask: &BlendMask, size: (u32, u32)) -> ima
     };
     let (n, m) = resolutions(&scene.shape).last().copied().unwrap_or(scene.shape.resolution());
     let options = ReferenceOptions { supersample: REFERENCE_SUPERSAMPLE, raster_grid: Some((n, m)) };
-    render_reference(&exact, mask, size.0, size.1, options).to_rgba8()
+    Ok(render_reference(&exact, mask, size.0, size.1, options)?.to_rgba8())
 }
 
 fn time_level(
@@ -237,7 +237,7 @@ pub fn run(
     if !progress(0, levels.len() + 1, "f64 reference") {
         return Ok(Vec::new());
     }
-    let reference = reference_image(scene, mask, size);
+    let reference = reference_image(scene, mask, size)?;
     let mut results = Vec::with_capacity(levels.len());
     for (k, level) in levels.iter().enumerate() {
         if !progress(k + 1, levels.len() + 1, &level.name) {

@@ -10,12 +10,14 @@ mod plane;
 mod rmf;
 mod sphere;
 mod tube;
+mod view_clip;
 
 pub use curve::ToroidalSpiral;
 pub use frame::{Frame, any_perpendicular, frenet_frame};
 pub use mesh::{Mesh, grid_indices};
 pub use pick::{PickHit, PickIndex, Ray, pick};
 pub use rmf::{CurveFrames, angle_between, frenet_degenerates, rotation_minimizing_normals};
+pub use view_clip::{clip_to_view, needs_view_clip};
 
 use glam::{DVec2, DVec3};
 
@@ -30,6 +32,22 @@ pub struct SurfacePoint {
     pub normal: DVec3,
     /// Unit tangent (the seed's `vertexTangent`), perpendicular to `normal`.
     pub tangent: DVec3,
+}
+
+/// Bytes the mesh of `shape` takes on the CPU: (N+1)(M+1) vertices of
+/// position, normal, tangent and texture coordinate, and 6NM indices. The
+/// GPU holds a copy of the same size.
+pub fn mesh_bytes(shape: &Shape) -> u64 {
+    let (n, m) = shape.resolution();
+    let (n, m) = (u64::from(n), u64::from(m));
+    let vertex = (3 * 12 + 8) as u64;
+    ((n + 1) * (m + 1)).saturating_mul(vertex).saturating_add((n * m).saturating_mul(6 * 4))
+}
+
+/// Asks the memory budget for the mesh of `shape`: its CPU copy and the GPU's.
+pub fn check_mesh_budget(shape: &Shape) -> Result<(), crate::budget::BudgetError> {
+    let (n, m) = shape.resolution();
+    crate::budget::check(|| format!("a {n}×{m} mesh"), mesh_bytes(shape).saturating_mul(2))
 }
 
 /// Builds the mesh of `shape` at its own resolution.

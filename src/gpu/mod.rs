@@ -69,4 +69,25 @@ pub enum GpuError {
     /// Reading a rendered image back failed.
     #[error("reading the rendered image back from the GPU failed: {0}")]
     ReadBack(String),
+    /// A render target larger than the device allows.
+    #[error("a {width}×{height} image is larger than this GPU allows ({limit} pixels per side); choose a smaller size")]
+    TargetTooLarge {
+        /// Requested width.
+        width: u32,
+        /// Requested height.
+        height: u32,
+        /// The device's `max_texture_dimension_2d`.
+        limit: u32,
+    },
+    /// The device could not allocate what was asked (its own memory, not the budget).
+    #[error("the GPU could not allocate {what}: {reason}")]
+    OutOfDeviceMemory {
+        /// What was being allocated.
+        what: String,
+        /// wgpu's error.
+        reason: String,
+    },
+    /// An allocation would exceed the memory budget.
+    #[error("{0}")]
+    Budget(#[from] crate::budget::BudgetError),
 }

@@ -116,7 +116,8 @@ impl OffscreenRenderer {
     pub fn time_frame(&mut self, scene: &Scene, mask: &BlendMask, size: (u32, u32)) -> Result<FrameTime, GpuError> {
         let samples = scene.quality.msaa;
         if !self.target.as_ref().is_some_and(|t| t.matches(size, COLOR_FORMAT, samples)) {
-            self.target = Some(RenderTarget::new(&self.context.device, size, COLOR_FORMAT, samples));
+            self.target = None;
+            self.target = Some(RenderTarget::new(&self.context.device, size, COLOR_FORMAT, samples)?);
         }
         let Some(target) = &self.target else { return Err(GpuError::ReadBack("no target".into())) };
         self.renderer.prepare(scene, mask, target.aspect())?;
@@ -159,7 +160,10 @@ fn draw<'t>(
     if !slot.as_ref().is_some_and(|t| t.matches(size, format, samples)) {
         *slot = None;
     }
-    let target = slot.get_or_insert_with(|| RenderTarget::new(&context.device, size, format, samples));
+    let target = match slot {
+        Some(target) => target,
+        None => slot.insert(RenderTarget::new(&context.device, size, format, samples)?),
+    };
     renderer.prepare(scene, mask, target.aspect())?;
     let mut encoder = context.device.create_command_encoder(&Default::default());
     renderer.encode(&mut encoder, target, scene);

@@ -14,7 +14,7 @@ use super::uniforms::FrameUniforms;
 use super::{GpuError, PHONG_F16_WGSL, PHONG_WGSL, layout};
 use crate::geometry::{self, Mesh};
 use crate::mask::BlendMask;
-use crate::scene::{BACKGROUND, MaskFilter, Precision, Scene, Shape};
+use crate::scene::{BACKGROUND, Camera, MaskFilter, Precision, Scene, SceneMatrices, Shape};
 use crate::shading::Features;
 
 /// Counters of the work the renderer has done, for tests and the debug panel.
@@ -37,6 +37,8 @@ pub struct RenderStats {
 /// A mesh on the GPU with the shape it was built from.
 struct GpuMesh {
     shape: Shape,
+    /// The camera and aspect (bits) a view-clipped mesh was clipped for; None: the whole mesh.
+    view: Option<(Camera, u64)>,
     streams: [wgpu::Buffer; 4],
     indices: wgpu::Buffer,
     index_count: u32,
@@ -168,14 +170,25 @@ impl Renderer {
     /// aspect `aspect`: rebuilds the mesh only if the shape changed, uploads the
     /// mask only if its revision changed, writes uniforms only if they differ.
     pub fn prepare(&mut self, scene: &Scene, mask: &BlendMask, aspect: f64) -> Result<(), GpuError> {
-        if self.mesh.as_ref().is_none_or(|m| m.shape != scene.shape) {
+        // Triangles huge next to the eye's distance are clipped here in f64
+        // (see geometry::clip_to_view); such a mesh follows the camera.
+        let view = geometry::needs_view_clip(scene).then_some((scene.camera, aspect.to_bits()));
+        if self.mesh.as_ref().is_none_or(|m| m.shape != scene.shape || m.view != view) {
             let (n, m) = scene.shape.resolution();
             let vertices = (n as usize + 1) * (m as usize + 1);
             self.check_mesh_size(vertices, n as usize * m as usize * 6)?;
+            geometry::check_mesh_budget(&scene.shape)?;
             let start = Instant::now();
-            let mesh = geometry::build(&scene.shape);
+            let mut mesh = geometry::build(&scene.shape);
+            if view.is_some() {
+                let matrices = SceneMatrices::new(scene, aspect);
+                mesh = geometry::clip_to_view(&mesh, &matrices.model_view_projection, scene.camera.near());
+            }
             self.last_mesh_build = start.elapsed();
             self.upload_mesh(scene.shape, &mesh)?;
+            if let Some(gpu) = &mut self.mesh {
+                gpu.view = view;
+            }
         }
         self.sync_mask(mask, scene.quality.mask_filter.uses_mipmaps())?;
         self.sync_bind_group(scene.quality.mask_filter);
@@ -218,6 +231,7 @@ impl Renderer {
                     self.queue.write_buffer(&gpu.indices, 0, bytemuck::cast_slice(&mesh.indices));
                 }
                 gpu.shape = shape;
+                gpu.view = None;
             }
             _ => {
                 let buffer = |label: &str, contents: &[u8], usage| {
@@ -232,6 +246,7 @@ impl Renderer {
                 let [p, n, t, uv] = streams;
                 self.mesh = Some(GpuMesh {
                     shape,
+                    view: None,
                     streams: [
                         buffer("positions", p, vertex),
                         buffer("normals", n, vertex),

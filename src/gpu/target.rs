@@ -52,10 +52,45 @@ fn texture(
 }
 
 impl RenderTarget {
+    /// Bytes a target of `size` with `sample_count` samples needs: colour
+    /// (and its multisampled copy), depth, and the read-back buffer.
+    pub fn bytes(size: (u32, u32), format: wgpu::TextureFormat, sample_count: u32) -> u64 {
+        let texel = u64::from(format.block_copy_size(None).unwrap_or(16));
+        let pixels = u64::from(size.0.max(1)) * u64::from(size.1.max(1));
+        let msaa = if sample_count > 1 { u64::from(sample_count) } else { 0 };
+        pixels.saturating_mul(texel * (2 + msaa) + 4 * u64::from(sample_count.max(1)))
+    }
+
     /// A target of `size` pixels; the color texture can be sampled (the editor
-    /// composites it) and copied (read-back).
-    pub fn new(device: &wgpu::Device, size: (u32, u32), format: wgpu::TextureFormat, sample_count: u32) -> Self {
+    /// composites it) and copied (read-back). Checked first against the
+    /// device's texture limit and the memory budget; an allocation the device
+    /// refuses anyway is an error (through a wgpu error scope), never a panic.
+    pub fn new(
+        device: &wgpu::Device,
+        size: (u32, u32),
+        format: wgpu::TextureFormat,
+        sample_count: u32,
+    ) -> Result<Self, GpuError> {
         let size = (size.0.max(1), size.1.max(1));
+        let limit = device.limits().max_texture_dimension_2d;
+        if size.0 > limit || size.1 > limit {
+            return Err(GpuError::TargetTooLarge { width: size.0, height: size.1, limit });
+        }
+        let what = || format!("a {}×{} render target with {sample_count} samples per pixel", size.0, size.1);
+        crate::budget::check(what, Self::bytes(size, format, sample_count))?;
+        let scope = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let target = Self::allocate(device, size, format, sample_count);
+        // Pop inner first; an out-of-memory error explains the validation errors that follow it.
+        let invalid = validation.pop();
+        let out_of_memory = pollster::block_on(scope.pop());
+        match out_of_memory.or(pollster::block_on(invalid)) {
+            Some(e) => Err(GpuError::OutOfDeviceMemory { what: what(), reason: e.to_string() }),
+            None => Ok(target),
+        }
+    }
+
+    fn allocate(device: &wgpu::Device, size: (u32, u32), format: wgpu::TextureFormat, sample_count: u32) -> Self {
         let usage = wgpu::TextureUsages::RENDER_ATTACHMENT
             | wgpu::TextureUsages::TEXTURE_BINDING
             | wgpu::TextureUsages::COPY_SRC;

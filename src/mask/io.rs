@@ -4,28 +4,32 @@
 use std::io::Cursor;
 use std::path::{Path, PathBuf};
 
-use image::{DynamicImage, ImageFormat, ImageReader, Limits};
+use std::io::Read;
+
+use image::{DynamicImage, ImageDecoder, ImageFormat, ImageReader, Limits};
 use thiserror::Error;
 
 use super::BlendMask;
-use crate::atomic_file;
+use crate::budget::{self, BudgetError};
+use crate::fsio::{self, FileError, shown};
 
 /// Largest mask width or height accepted, in texels.
 pub const MAX_MASK_SIDE: u32 = 8192;
 
+/// Bytes of a mask file read to learn its declared size before the rest.
+const HEADER_BYTES: u64 = 256 << 10;
+/// Most bytes per texel any accepted file needs (16-bit RGBA, uncompressed),
+/// plus room for metadata: a file larger than its declared size can explain is refused.
+const MAX_FILE_BYTES_PER_TEXEL: u64 = 9;
+
 /// Why a mask file could not be read or written.
 #[derive(Debug, Error)]
 pub enum MaskError {
-    /// The file could not be opened or read.
-    #[error("mask `{path}`: cannot read: {source}")]
-    Read {
-        /// The file.
-        path: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
-    },
+    /// The file could not be read or written (missing, not a regular file, too large).
+    #[error("mask: {0}")]
+    File(FileError),
     /// The file is not a decodable image.
-    #[error("mask `{path}`: not a valid image: {source}")]
+    #[error("mask `{}`: not a valid image: {source}", shown(path))]
     Decode {
         /// The file.
         path: PathBuf,
@@ -33,7 +37,10 @@ pub enum MaskError {
         source: image::ImageError,
     },
     /// The image is larger than [`MAX_MASK_SIDE`] or empty.
-    #[error("mask `{path}`: {width}×{height} is outside the supported size (1 to {MAX_MASK_SIDE} texels per side)")]
+    #[error(
+        "mask `{}`: {width}×{height} is outside the supported size (1 to {MAX_MASK_SIDE} texels per side)",
+        shown(path)
+    )]
     Size {
         /// The file.
         path: PathBuf,
@@ -42,13 +49,13 @@ pub enum MaskError {
         /// Image height.
         height: u32,
     },
-    /// The file could not be written.
-    #[error("mask `{path}`: cannot save: {source}")]
-    Write {
+    /// Decoding would need more memory than the budget allows.
+    #[error("mask `{}`: {error}", shown(path))]
+    Budget {
         /// The file.
         path: PathBuf,
-        /// The I/O or encoder error.
-        source: std::io::Error,
+        /// The budget's refusal.
+        error: BudgetError,
     },
 }
 
@@ -68,22 +75,31 @@ impl BlendMask {
         Self::load_channel(path, ImportChannel::Red)
     }
 
-    /// Reads a mask from an image file, β from `channel`.
+    /// Reads a mask from an image file, β from `channel`, through the guarded
+    /// path: a regular file only; its declared size (read from the header
+    /// first) must be within [`MAX_MASK_SIDE`], the file no larger than that
+    /// size can explain, and the decoded image within the memory budget.
     pub fn load_channel(path: &Path, channel: ImportChannel) -> Result<Self, MaskError> {
-        let read_err = |source| MaskError::Read { path: path.to_owned(), source };
         let decode_err = |source| MaskError::Decode { path: path.to_owned(), source };
-        let bytes = std::fs::read(path).map_err(read_err)?;
-        let reader = ImageReader::new(Cursor::new(&bytes)).with_guessed_format().map_err(read_err)?;
-        let (width, height) = reader.into_dimensions().map_err(decode_err)?;
+        let (mut file, file_size) = fsio::open_regular(path).map_err(MaskError::File)?;
+        let mut bytes = fsio::read_capped((&mut file).take(HEADER_BYTES), path, "mask header", HEADER_BYTES)
+            .map_err(MaskError::File)?;
+        let (width, height) = ImageReader::new(Cursor::new(&bytes))
+            .with_guessed_format()
+            .map_err(|e| decode_err(e.into()))?
+            .into_dimensions()
+            .map_err(decode_err)?;
         if !(1..=MAX_MASK_SIDE).contains(&width) || !(1..=MAX_MASK_SIDE).contains(&height) {
             return Err(MaskError::Size { path: path.to_owned(), width, height });
         }
-        let mut reader = ImageReader::new(Cursor::new(&bytes)).with_guessed_format().map_err(read_err)?;
-        let mut limits = Limits::default();
-        limits.max_image_width = Some(MAX_MASK_SIDE);
-        limits.max_image_height = Some(MAX_MASK_SIDE);
-        reader.limits(limits);
-        let image = reader.decode().map_err(decode_err)?;
+        let cap = budget::product(&[u64::from(width), u64::from(height), MAX_FILE_BYTES_PER_TEXEL]) + HEADER_BYTES;
+        let what = format!("mask image of {width}×{height}");
+        if file_size > cap {
+            let e = FileError::TooLarge { path: path.to_owned(), size: file_size, limit: cap, what };
+            return Err(MaskError::File(e));
+        }
+        bytes.extend(fsio::read_capped(file, path, &what, cap - bytes.len() as u64).map_err(MaskError::File)?);
+        let image = decode(path, &bytes, width, height)?;
         Ok(Self::from_channel(&image, channel))
     }
 
@@ -98,17 +114,24 @@ impl BlendMask {
         Self::from_channel(image, ImportChannel::Red)
     }
 
-    /// β from `channel` at the image's own bit depth (exact `k / 255`, `k / 65535`).
+    /// β from `channel` at the image's own bit depth (exact `k / 255`,
+    /// `k / 65535`), read straight from the decoded buffer without a
+    /// converted copy of the whole image.
     fn from_channel(image: &DynamicImage, channel: ImportChannel) -> Self {
-        let color = image.color();
+        use DynamicImage as D;
         let luma = channel == ImportChannel::Luminance;
-        let values = match color.bytes_per_pixel() / color.channel_count() {
-            1 if luma => image.to_luma8().pixels().map(|p| f32::from(p.0[0]) / 255.0).collect(),
-            1 => image.to_rgba8().pixels().map(|p| f32::from(p.0[0]) / 255.0).collect(),
-            2 if luma => image.to_luma16().pixels().map(|p| f32::from(p.0[0]) / 65535.0).collect(),
-            2 => image.to_rgba16().pixels().map(|p| f32::from(p.0[0]) / 65535.0).collect(),
-            _ if luma => image.to_luma32f().pixels().map(|p| p.0[0]).collect(),
-            _ => image.to_rgba32f().pixels().map(|p| p.0[0]).collect(),
+        let values = match image {
+            D::ImageLuma8(b) => beta(b.as_raw(), 1, 255.0, false),
+            D::ImageLumaA8(b) => beta(b.as_raw(), 2, 255.0, false),
+            D::ImageRgb8(b) => beta(b.as_raw(), 3, 255.0, luma),
+            D::ImageRgba8(b) => beta(b.as_raw(), 4, 255.0, luma),
+            D::ImageLuma16(b) => beta(b.as_raw(), 1, 65535.0, false),
+            D::ImageLumaA16(b) => beta(b.as_raw(), 2, 65535.0, false),
+            D::ImageRgb16(b) => beta(b.as_raw(), 3, 65535.0, luma),
+            D::ImageRgba16(b) => beta(b.as_raw(), 4, 65535.0, luma),
+            D::ImageRgb32F(b) => beta(b.as_raw(), 3, 1.0, luma),
+            D::ImageRgba32F(b) => beta(b.as_raw(), 4, 1.0, luma),
+            other => beta(other.to_rgba32f().as_raw(), 4, 1.0, luma),
         };
         Self::from_values(image.width(), image.height(), values)
     }
@@ -136,8 +159,38 @@ impl BlendMask {
     /// Saves the mask as PNG, atomically: an existing file is replaced only once
     /// the new one is completely on disk.
     pub fn save(&self, path: &Path) -> Result<(), MaskError> {
-        atomic_file::write(path, &self.to_png()).map_err(|source| MaskError::Write { path: path.to_owned(), source })
+        fsio::Writer::default().write(path, &self.to_png()).map(drop).map_err(MaskError::File)
     }
+}
+
+/// β per texel from interleaved channels: the first channel, or Rec. 709
+/// luminance of the first three, each divided by `full`.
+fn beta<T: Copy + Into<f32>>(raw: &[T], channels: usize, full: f32, luminance: bool) -> Vec<f32> {
+    let texel = |t: &[T]| {
+        if luminance { 0.2126 * t[0].into() + 0.7152 * t[1].into() + 0.0722 * t[2].into() } else { t[0].into() }
+    };
+    raw.chunks_exact(channels).map(|t| texel(t) / full).collect()
+}
+
+/// Decodes `bytes` (declared `width`×`height`) within the image crate's
+/// limits, after asking the memory budget for the decoded image and β.
+fn decode(path: &Path, bytes: &[u8], width: u32, height: u32) -> Result<DynamicImage, MaskError> {
+    let decode_err = |source| MaskError::Decode { path: path.to_owned(), source };
+    let mut decoder = ImageReader::new(Cursor::new(bytes))
+        .with_guessed_format()
+        .map_err(|e| decode_err(e.into()))?
+        .into_decoder()
+        .map_err(decode_err)?;
+    let texels = u64::from(width) * u64::from(height);
+    let needed = decoder.total_bytes().saturating_add(texels * 4);
+    budget::check(|| format!("decoding this {width}×{height} image"), needed)
+        .map_err(|error| MaskError::Budget { path: path.to_owned(), error })?;
+    let mut limits = Limits::default();
+    limits.max_image_width = Some(MAX_MASK_SIDE);
+    limits.max_image_height = Some(MAX_MASK_SIDE);
+    limits.max_alloc = Some(budget::limit());
+    decoder.set_limits(limits).map_err(decode_err)?;
+    DynamicImage::from_decoder(decoder).map_err(decode_err)
 }
 
 #[cfg(test)]

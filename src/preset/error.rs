@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use thiserror::Error;
 
 use super::locate::TextPosition;
+use crate::fsio::{FileError, shown};
 use crate::mask::MaskError;
 
 /// One problem in a preset file, at a field.
@@ -23,27 +24,32 @@ pub struct LocatedProblem {
 impl fmt::Display for LocatedProblem {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.position {
+            Some(p) if self.field.is_empty() => write!(f, "{}:{}: {}", p.line, p.col, self.problem),
             Some(p) => write!(f, "{}:{}: field `{}`: {}", p.line, p.col, self.field, self.problem),
-            None => write!(f, "field `{}`: {}", self.field, self.problem),
+            None if self.field.is_empty() => write!(f, " {}", self.problem),
+            None => write!(f, " field `{}`: {}", self.field, self.problem),
         }
     }
 }
 
 fn lines(path: &std::path::Path, problems: &[LocatedProblem]) -> String {
-    let all: Vec<String> = problems.iter().map(|p| format!("{}:{p}", path.display())).collect();
+    let all: Vec<String> = problems.iter().map(|p| format!("{}:{p}", shown(path))).collect();
     all.join("\n")
 }
 
 /// Why loading or saving a preset failed. The editor keeps its scene on any of these.
 #[derive(Debug, Error)]
 pub enum PresetError {
-    /// The file could not be opened or read.
-    #[error("preset `{}`: cannot read: {source}", path.display())]
-    Read {
+    /// The file could not be read (missing, not a regular file, too large).
+    #[error("preset: {0}")]
+    File(FileError),
+    /// The file is not UTF-8 text.
+    #[error("preset `{}`: not UTF-8 text (invalid byte at offset {offset})", shown(path))]
+    NotText {
         /// The file.
         path: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
+        /// Where the first invalid byte is.
+        offset: usize,
     },
     /// The text is not a preset: a RON syntax error, an unknown, missing or
     /// mistyped field. One problem: parsing stops at the first.
@@ -63,7 +69,10 @@ pub enum PresetError {
         problems: Vec<LocatedProblem>,
     },
     /// The file was written by a newer phongmix.
-    #[error("preset `{}`: format version {version} is newer than this phongmix supports (up to {supported}); update phongmix to open it", path.display())]
+    #[error(
+        "preset `{}`: format version {version} is newer than this phongmix supports (up to {supported}); update phongmix to open it",
+        shown(path)
+    )]
     TooNew {
         /// The file.
         path: PathBuf,
@@ -72,17 +81,20 @@ pub enum PresetError {
         /// The newest version this build reads.
         supported: u32,
     },
-    /// The RON file could not be written; the previous file is untouched.
-    #[error("preset `{}`: cannot save: {source} (the previous file is unchanged)", path.display())]
-    Write {
+    /// The preset could not be written; the previous preset and its mask are untouched.
+    #[error("preset: {0} (the previous preset is unchanged)")]
+    Write(FileError),
+    /// The scene could not be encoded as RON (a bug, not a user error).
+    #[error("preset `{}`: cannot encode the scene: {problem}", shown(path))]
+    Encode {
         /// The file.
         path: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
+        /// The encoder's message.
+        problem: String,
     },
     /// The mask next to the preset could not be written; the previous files are untouched.
     #[error("{0} (the previous preset is unchanged)")]
-    MaskWrite(#[source] MaskError),
+    MaskWrite(MaskError),
 }
 
 impl PresetError {

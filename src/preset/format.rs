@@ -31,7 +31,7 @@ const HEADER: &str =
 pub struct PresetFile {
     /// Format version, [`FORMAT_VERSION`] when written by this build.
     pub version: u32,
-    /// The blend mask PNG, relative to the preset's folder (or absolute).
+    /// The blend mask PNG, a relative path inside the preset's folder (see [`super::mask_location`]).
     pub mask: String,
     /// Everything else the image depends on.
     pub scene: Scene,
@@ -89,59 +89,131 @@ impl From<PresetFileV1> for PresetFile {
     }
 }
 
+/// Deepest nesting a preset may have (the real format needs 6 levels).
+const MAX_NESTING: usize = 64;
+
 fn position(p: ron::error::Position) -> TextPosition {
     TextPosition { line: p.line.max(1), col: p.col.max(1) }
 }
 
+/// Where the value at `at` begins: the parser's span may start at the
+/// white space (or comment-free gap) before it.
+fn value_start(text: &str, at: TextPosition) -> TextPosition {
+    let Some(line) = text.lines().nth(at.line - 1) else { return at };
+    let skipped = line.chars().skip(at.col - 1).take_while(|c| c.is_whitespace()).count();
+    if at.col - 1 + skipped < line.chars().count() { TextPosition { line: at.line, col: at.col + skipped } } else { at }
+}
+
+/// A syntax or type problem at `span`, in the file's own terms.
+fn syntax_problem(text: &str, field: String, error: &ron::error::SpannedError) -> LocatedProblem {
+    let problem = match &error.code {
+        ron::Error::ExceededRecursionLimit => format!("nested more than {MAX_NESTING} levels deep"),
+        code => user_terms(&code.to_string()),
+    };
+    LocatedProblem { field, position: Some(value_start(text, position(error.span.start))), problem }
+}
+
+/// Replaces the program's internal type names in a parser message by what
+/// the file calls those values.
+fn user_terms(message: &str) -> String {
+    const TERMS: [(&str, &str); 6] = [
+        ("VersionProbe", "preset"),
+        ("PresetFileV1", "preset"),
+        ("PresetFile", "preset"),
+        ("SceneV1", "scene"),
+        ("LightV1", "light"),
+        ("`Scene`", "`scene`"),
+    ];
+    TERMS.iter().fold(message.to_owned(), |m, (internal, term)| m.replace(internal, term))
+}
+
+/// The field path of a deserialization error in the file's own terms
+/// (`scene.shape.Tube.radius`): an enum's variant is named, not indexed, and
+/// a path deeper than the format is shortened.
+fn field_path(path: &serde_path_to_error::Path) -> String {
+    use serde_path_to_error::Segment;
+    let mut out = String::new();
+    let mut variant = false;
+    for (depth, segment) in path.iter().enumerate() {
+        if depth >= 12 {
+            out.push_str(".…");
+            break;
+        }
+        match segment {
+            Segment::Seq { index } if !variant => out.push_str(&format!("[{index}]")),
+            Segment::Seq { .. } => {}
+            Segment::Map { key } => push_name(&mut out, key),
+            Segment::Enum { variant: name } => push_name(&mut out, name),
+            Segment::Unknown => {}
+        }
+        variant = matches!(segment, Segment::Enum { .. });
+    }
+    out
+}
+
+fn push_name(out: &mut String, name: &str) {
+    if !out.is_empty() {
+        out.push('.');
+    }
+    out.push_str(name);
+}
+
 /// Deserializes `text` as `T`, reporting the first problem with its position and field path.
 fn deserialize<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T, PresetError> {
-    let syntax = |field: String, error: ron::error::SpannedError| PresetError::Syntax {
-        path: path.to_owned(),
-        problem: LocatedProblem { field, position: Some(position(error.span.start)), problem: error.code.to_string() },
-    };
-    let mut de = ron::Deserializer::from_str(text).map_err(|e| syntax(String::new(), e))?;
+    let syntax = |problem| PresetError::Syntax { path: path.to_owned(), problem };
+    let options = ron::Options::default().with_recursion_limit(MAX_NESTING);
+    let mut de = ron::Deserializer::from_str_with_options(text, &options)
+        .map_err(|e| syntax(syntax_problem(text, String::new(), &e)))?;
     let value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-        let field = e.path().to_string();
-        let field = if field == "." { String::new() } else { field };
-        syntax(field, de.span_error(e.into_inner()))
+        let field = field_path(e.path());
+        syntax(syntax_problem(text, field, &de.span_error(e.into_inner())))
     })?;
-    de.end().map_err(|e| syntax(String::new(), de.span_error(e)))?;
+    de.end().map_err(|e| syntax(syntax_problem(text, String::new(), &de.span_error(e))))?;
     Ok(value)
+}
+
+/// Parses a preset text of any supported version without validating its
+/// values (`check` uses it to report every problem at once).
+pub fn parse_unvalidated(path: &Path, text: &str) -> Result<PresetFile, PresetError> {
+    let probe: VersionProbe = deserialize(path, text)?;
+    match probe.version {
+        FORMAT_VERSION => deserialize(path, text),
+        1 => Ok(deserialize::<PresetFileV1>(path, text)?.into()),
+        v if v > FORMAT_VERSION => {
+            Err(PresetError::TooNew { path: path.to_owned(), version: v, supported: FORMAT_VERSION })
+        }
+        v => Err(PresetError::Syntax {
+            path: path.to_owned(),
+            problem: LocatedProblem {
+                field: "version".to_owned(),
+                position: locate(text, "version"),
+                problem: format!("version {v} never existed (supported: 1 to {FORMAT_VERSION})"),
+            },
+        }),
+    }
 }
 
 /// Parses a preset text (any supported version) and validates its scene.
 /// `path` only names the file in messages.
 pub fn parse(path: &Path, text: &str) -> Result<PresetFile, PresetError> {
-    let probe: VersionProbe = deserialize(path, text)?;
-    let file: PresetFile = match probe.version {
-        FORMAT_VERSION => deserialize(path, text)?,
-        1 => deserialize::<PresetFileV1>(path, text)?.into(),
-        v if v > FORMAT_VERSION => {
-            return Err(PresetError::TooNew { path: path.to_owned(), version: v, supported: FORMAT_VERSION });
-        }
-        v => {
-            return Err(PresetError::Syntax {
-                path: path.to_owned(),
-                problem: LocatedProblem {
-                    field: "version".to_owned(),
-                    position: locate(text, "version"),
-                    problem: format!("version {v} never existed (supported: 1 to {FORMAT_VERSION})"),
-                },
-            });
-        }
-    };
-    if let Err(invalid) = file.scene.validate() {
-        let problems = invalid
-            .problems
-            .into_iter()
-            .map(|p| {
-                let field = format!("scene.{}", p.field);
-                LocatedProblem { position: locate(text, &field), field, problem: p.problem }
-            })
-            .collect();
-        return Err(PresetError::Invalid { path: path.to_owned(), problems });
+    let file = parse_unvalidated(path, text)?;
+    match file.scene.validate() {
+        Ok(()) => Ok(file),
+        Err(invalid) => Err(PresetError::Invalid { path: path.to_owned(), problems: located(text, invalid) }),
     }
-    Ok(file)
+}
+
+/// Validation problems as located problems: field paths from the file's
+/// top level, positions where `text` spells the field out.
+pub(super) fn located(text: &str, invalid: crate::scene::InvalidScene) -> Vec<LocatedProblem> {
+    invalid
+        .problems
+        .into_iter()
+        .map(|p| {
+            let field = format!("scene.{}", p.field);
+            LocatedProblem { position: locate(text, &field), field, problem: p.problem }
+        })
+        .collect()
 }
 
 /// The pretty-printed RON text of a preset, fields in declaration order.

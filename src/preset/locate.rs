@@ -52,12 +52,40 @@ fn tokenize(text: &str) -> Vec<Token> {
                 advance(&mut i, &mut line, &mut col);
             }
         } else if c == '/' && chars.get(i + 1) == Some(&'*') {
-            while i < chars.len() && !(chars[i] == '*' && chars.get(i + 1) == Some(&'/')) {
+            // Block comments nest in RON: `/* a /* b */ c */` is one comment.
+            let mut depth = 0usize;
+            while i < chars.len() {
+                let pair = (chars[i], chars.get(i + 1).copied());
+                let steps = match pair {
+                    ('/', Some('*')) => {
+                        depth += 1;
+                        2
+                    }
+                    ('*', Some('/')) => {
+                        depth -= 1;
+                        2
+                    }
+                    _ => 1,
+                };
+                for _ in 0..steps {
+                    advance(&mut i, &mut line, &mut col);
+                }
+                if depth == 0 {
+                    break;
+                }
+            }
+        } else if let Some(hashes) = raw_string_start(&chars[i..]) {
+            // `r"…"` or `r#"…"#`: no escapes; ends at a quote followed by as many `#`.
+            for _ in 0..hashes + 2 {
                 advance(&mut i, &mut line, &mut col);
             }
-            for _ in 0..2.min(chars.len() - i) {
+            while i < chars.len() && !raw_string_end(&chars[i..], hashes) {
                 advance(&mut i, &mut line, &mut col);
             }
+            for _ in 0..(hashes + 1).min(chars.len() - i) {
+                advance(&mut i, &mut line, &mut col);
+            }
+            tokens.push(Token { kind: Kind::Other, at });
         } else if c == '"' || c == '\'' {
             advance(&mut i, &mut line, &mut col);
             while i < chars.len() && chars[i] != c {
@@ -91,6 +119,20 @@ fn tokenize(text: &str) -> Vec<Token> {
         }
     }
     tokens
+}
+
+/// The number of `#` of a raw string starting at `rest[0]` (`r"`, `r#"`, …), if one does.
+fn raw_string_start(rest: &[char]) -> Option<usize> {
+    if rest.first() != Some(&'r') {
+        return None;
+    }
+    let hashes = rest[1..].iter().take_while(|&&c| c == '#').count();
+    (rest.get(1 + hashes) == Some(&'"')).then_some(hashes)
+}
+
+/// True when `rest` starts with the closing quote of a raw string with `hashes` `#`.
+fn raw_string_end(rest: &[char], hashes: usize) -> bool {
+    rest.first() == Some(&'"') && rest.len() > hashes && rest[1..=hashes].iter().all(|&c| c == '#')
 }
 
 /// The start token index of each element directly inside the bracket at `open`.
@@ -198,6 +240,13 @@ mod tests {
         assert_eq!(at("scene.shape.Tube.a"), Some((5, 31)));
         assert_eq!(at("scene.materials[1].shininess"), Some((8, 25)));
         assert_eq!(at("scene.light.position.z"), Some((10, 38)));
+    }
+
+    #[test]
+    fn raw_strings_and_nested_comments_keep_positions() {
+        let text = "(\n    a: r#\"x \"( ]\"#, /* one /* two */ still ( */\n    b: 5,\n)\n";
+        assert_eq!(locate(text, "b").map(|p| (p.line, p.col)), Some((3, 8)));
+        assert_eq!(locate("(a: r\"(\", b: 1)", "b").map(|p| p.col), Some(14));
     }
 
     #[test]

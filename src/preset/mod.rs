@@ -1,25 +1,33 @@
-//! Presets: a scene saved as `NAME.ron` with its blend mask as
-//! `NAME.mask.png` beside it. Loading validates every field and reports
-//! problems with line:column; saving is atomic for both files.
+//! Presets: a scene saved as `NAME.ron` with its blend mask as a PNG beside
+//! it. Loading reads through the guarded file path ([`crate::fsio`]),
+//! validates every field and reports problems with line:column; saving has a
+//! single commit point (see [`save`]).
+//!
+//! Path policy: a preset's `mask` is a relative path inside the preset's own
+//! folder (or below it). Absolute paths, `..` and symbolic links that lead
+//! out of the folder are refused with a message and the built-in mask is
+//! used, so opening a downloaded preset never reads a file elsewhere.
 
 mod error;
 mod format;
 mod locate;
+mod paths;
+mod save;
 
 pub use error::{LocatedProblem, PresetError};
-pub use format::{FORMAT_VERSION, PresetFile, parse, to_text};
+pub use format::{FORMAT_VERSION, PresetFile, parse, parse_unvalidated, to_text};
 pub use locate::{TextPosition, locate};
+pub use paths::{mask_location, mask_path_for};
+pub use save::{save, save_with, tidy_folder};
 
 use std::path::{Path, PathBuf};
 
-use crate::atomic_file;
-use crate::mask::{BlendMask, MaskError};
+use crate::fsio::{self, MAX_PRESET_BYTES};
+use crate::mask::BlendMask;
 use crate::scene::Scene;
 
 /// File extension of presets.
 pub const EXTENSION: &str = "ron";
-/// What follows `NAME` in the file name of a preset's mask.
-pub const MASK_SUFFIX: &str = ".mask.png";
 
 /// A preset read from disk.
 #[derive(Clone, Debug)]
@@ -34,67 +42,82 @@ pub struct LoadedPreset {
     pub mask_problem: Option<LocatedProblem>,
 }
 
-/// The mask file that belongs to the preset at `preset`: `NAME.mask.png` beside `NAME.ron`.
-pub fn mask_path_for(preset: &Path) -> PathBuf {
-    let stem = preset.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    preset.with_file_name(format!("{stem}{MASK_SUFFIX}"))
+/// Reads a preset's text: a regular file of at most [`MAX_PRESET_BYTES`],
+/// UTF-8, with a leading byte-order mark dropped.
+pub fn read_text(path: &Path) -> Result<String, PresetError> {
+    let bytes = fsio::read_regular(path, "preset", MAX_PRESET_BYTES)?;
+    let mut text = String::from_utf8(bytes)
+        .map_err(|e| PresetError::NotText { path: path.to_owned(), offset: e.utf8_error().valid_up_to() })?;
+    if text.starts_with('\u{feff}') {
+        text.drain(..'\u{feff}'.len_utf8());
+    }
+    Ok(text)
 }
 
-/// Reads, parses and validates a preset and its mask. A missing or broken mask
-/// is not fatal: the built-in mask is used and `mask_problem` says why.
+/// Reads, parses and validates a preset and its mask. A missing, broken or
+/// refused mask is not fatal: the built-in mask is used and `mask_problem`
+/// says why.
 pub fn load(path: &Path) -> Result<LoadedPreset, PresetError> {
-    let text = std::fs::read_to_string(path).map_err(|source| PresetError::Read { path: path.to_owned(), source })?;
+    let text = read_text(path)?;
     let file = parse(path, &text)?;
-    let mask_path = match Path::new(&file.mask) {
-        p if p.is_absolute() => p.to_owned(),
-        p => path.parent().unwrap_or(Path::new(".")).join(p),
-    };
-    let (mask, mask_problem) = match BlendMask::load(&mask_path) {
-        Ok(mask) => (mask, None),
-        Err(e) => {
-            let problem = format!("{e}; using the built-in figure mask instead");
-            let located = LocatedProblem { field: "mask".to_owned(), position: locate(&text, "mask"), problem };
-            (BlendMask::default(), Some(located))
-        }
-    };
+    let (mask, mask_path, mask_problem) = load_mask(path, &text, &file.mask);
     Ok(LoadedPreset { scene: file.scene, mask, mask_path, mask_problem })
 }
 
-/// Saves `scene` as `path` and `mask` as its `NAME.mask.png`, atomically:
-/// both new files are complete on disk before either replaces its old one
-/// (mask first, so the preset never names a mask that is not there).
-/// On failure the previous files are intact and the error says why.
-pub fn save(path: &Path, scene: &Scene, mask: &BlendMask) -> Result<(), PresetError> {
-    if let Err(invalid) = scene.validate() {
-        let problems = invalid
-            .problems
-            .into_iter()
-            .map(|p| LocatedProblem { field: format!("scene.{}", p.field), position: None, problem: p.problem })
-            .collect();
-        return Err(PresetError::Invalid { path: path.to_owned(), problems });
+/// The mask a preset names, or the built-in one and the problem with its field.
+fn load_mask(path: &Path, text: &str, named: &str) -> (BlendMask, PathBuf, Option<LocatedProblem>) {
+    let located = |problem: String| LocatedProblem {
+        field: "mask".to_owned(),
+        position: locate(text, "mask"),
+        problem: format!("{problem}; using the built-in figure mask instead"),
+    };
+    // Through a link, the mask is beside the file the link names.
+    let real = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned());
+    let mask_path = match mask_location(&real, named) {
+        Ok(p) => p,
+        Err(refused) => return (BlendMask::default(), fsio::folder(&real).to_owned(), Some(located(refused))),
+    };
+    match BlendMask::load(&mask_path) {
+        Ok(mask) => (mask, mask_path, None),
+        Err(e) => (BlendMask::default(), mask_path, Some(located(e.to_string()))),
     }
-    let mask_path = mask_path_for(path);
-    let mask_name = mask_path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let file = PresetFile { version: FORMAT_VERSION, mask: mask_name, scene: scene.clone() };
-    let write_error = |source| PresetError::Write { path: path.to_owned(), source };
-    let text = to_text(&file).map_err(|e| write_error(std::io::Error::other(e)))?;
-    let mask_png = mask.to_png();
-    atomic_file::write_all(&[(&mask_path, &mask_png), (path, text.as_bytes())]).map_err(|(failed, source)| {
-        if failed == mask_path {
-            PresetError::MaskWrite(MaskError::Write { path: failed, source })
-        } else {
-            write_error(source)
-        }
-    })
 }
 
-/// Every problem in the preset at `path`, its mask included (empty: the file is fine).
-pub fn check(path: &Path) -> Result<Vec<LocatedProblem>, PresetError> {
-    match load(path) {
-        Ok(loaded) => Ok(loaded.mask_problem.into_iter().collect()),
-        Err(e @ (PresetError::Syntax { .. } | PresetError::Invalid { .. })) => Ok(e.problems()),
-        Err(e) => Err(e),
+/// What [`check`] found in one preset.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct CheckReport {
+    /// What makes the file invalid or its mask unusable (empty: the file is fine).
+    pub problems: Vec<LocatedProblem>,
+    /// What a valid file will meet when used (e.g. a mesh over the memory budget).
+    pub warnings: Vec<LocatedProblem>,
+}
+
+/// Every problem in the preset at `path`: syntax, each invalid value and its
+/// mask, all at once, and warnings for a valid scene too large for the memory
+/// budget. Errors only when the file itself cannot be read.
+pub fn check(path: &Path) -> Result<CheckReport, PresetError> {
+    let text = read_text(path)?;
+    let file = match parse_unvalidated(path, &text) {
+        Ok(file) => file,
+        Err(e) => return Ok(CheckReport { problems: e.problems(), warnings: Vec::new() }),
+    };
+    let mut report = CheckReport::default();
+    match file.scene.validate() {
+        Ok(()) => {
+            if let Err(e) = crate::geometry::check_mesh_budget(&file.scene.shape) {
+                let field = "scene.shape".to_owned();
+                let position = locate(&text, &field);
+                report.warnings.push(LocatedProblem {
+                    field,
+                    position,
+                    problem: format!("{e}; drawing it will be refused"),
+                });
+            }
+        }
+        Err(invalid) => report.problems = format::located(&text, invalid),
     }
+    report.problems.extend(load_mask(path, &text, &file.mask).2);
+    Ok(report)
 }
 
 /// The folder of shipped presets: `presets/` next to the executable, else the source tree's.

@@ -13,4 +13,4 @@ pub use phong::{
     specular_term, vertex_stage,
 };
 pub use raster::{ClipVertex, SampleHit, rasterize};
-pub use reference::{ReferenceImage, ReferenceOptions, render_reference};
+pub use reference::{ReferenceImage, ReferenceOptions, reference_bytes, render_reference};

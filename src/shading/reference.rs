@@ -5,7 +5,8 @@ use glam::{DVec2, DVec3};
 use image::{Rgba, RgbaImage};
 
 use super::phong::{Lights, fragment_color, vertex_stage};
-use super::raster::{ClipVertex, rasterize};
+use super::raster::{ClipVertex, SampleHit, rasterize};
+use crate::budget::{self, BudgetError};
 use crate::geometry::{self, grid_indices};
 use crate::mask::BlendMask;
 use crate::scene::{BACKGROUND, Scene, SceneMatrices};
@@ -48,18 +49,32 @@ impl ReferenceImage {
     }
 }
 
-/// Renders `scene` with `mask` to a `width × height` f64 image.
+/// Bytes [`render_reference`] allocates for an image of `width × height`
+/// with `supersample²` samples per pixel on an `n × m` grid.
+pub fn reference_bytes(width: u32, height: u32, supersample: u32, (n, m): (u32, u32)) -> u64 {
+    let ss = u64::from(supersample.max(1));
+    let samples = budget::product(&[u64::from(width), u64::from(height), ss, ss]);
+    let per_sample = (std::mem::size_of::<Option<SampleHit>>() + std::mem::size_of::<DVec3>()) as u64;
+    let grid = budget::product(&[u64::from(n) + 1, u64::from(m) + 1, std::mem::size_of::<ClipVertex>() as u64]);
+    let indices = budget::product(&[u64::from(n), u64::from(m), 6 * 4]);
+    samples.saturating_mul(per_sample) + budget::product(&[u64::from(width), u64::from(height), 24]) + grid + indices
+}
+
+/// Renders `scene` with `mask` to a `width × height` f64 image, after asking
+/// the memory budget for its sample buffers.
 pub fn render_reference(
     scene: &Scene,
     mask: &BlendMask,
     width: u32,
     height: u32,
     options: ReferenceOptions,
-) -> ReferenceImage {
+) -> Result<ReferenceImage, BudgetError> {
     let ss = options.supersample.max(1);
+    let (n, m) = options.raster_grid.unwrap_or_else(|| scene.shape.resolution());
+    let what = || format!("the f64 reference at {width}×{height} with {} samples per pixel on a {n}×{m} grid", ss * ss);
+    budget::check(what, reference_bytes(width, height, ss, (n, m)))?;
     let (sw, sh) = (width * ss, height * ss);
     let matrices = SceneMatrices::new(scene, f64::from(width) / f64::from(height));
-    let (n, m) = options.raster_grid.unwrap_or_else(|| scene.shape.resolution());
     let vertices = grid_vertices(scene, &matrices, n, m);
     let hits = rasterize(&vertices, &grid_indices(n, m), sw, sh, scene.camera.near());
     let lights = Lights::of(scene);
@@ -85,7 +100,7 @@ pub fn render_reference(
             sum / f64::from(ss * ss)
         })
         .collect();
-    ReferenceImage { width, height, pixels }
+    Ok(ReferenceImage { width, height, pixels })
 }
 
 /// Clip-space corners of the (N + 1) × (M + 1) parameter grid on the exact surface.

@@ -10,6 +10,7 @@ use eframe::egui;
 
 use super::EditorApp;
 use super::document::Document;
+use crate::fsio::shown;
 use crate::mask::BlendMask;
 use crate::preset;
 use crate::scene::Scene;
@@ -67,20 +68,13 @@ impl EditorApp {
         false
     }
 
-    /// Opens the preset at `path`. On failure the current scene stays as it was
-    /// and the banner names the file, line:column and field.
+    /// Opens the preset at `path` now, on this thread (tests; the editor's
+    /// own actions read in the background through [`EditorApp::start_open`]).
+    /// On failure the current scene stays as it was and the banner names the
+    /// file, line:column and field.
     pub fn open_path(&mut self, path: &Path) -> bool {
         let path = &std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned());
-        match preset::load(path) {
-            Ok(loaded) => {
-                self.banner =
-                    loaded.mask_problem.map(|p| Banner { message: format!("{}:{p}", path.display()), is_error: false });
-                self.replace_document(loaded.scene, loaded.mask, Some(path.to_owned()));
-                self.session.remember(path);
-                true
-            }
-            Err(e) => self.report_error(e),
-        }
+        self.apply_loaded(path, preset::load(path))
     }
 
     /// Saves to `path` (scene and `NAME.mask.png`), atomically; on failure the
@@ -106,7 +100,7 @@ impl EditorApp {
         self.import_mask_channel(path, self.painter.import_channel)
     }
 
-    fn replace_document(&mut self, scene: Scene, mask: BlendMask, path: Option<PathBuf>) {
+    pub(super) fn replace_document(&mut self, scene: Scene, mask: BlendMask, path: Option<PathBuf>) {
         self.document = Document::clean(path, &scene, &mask, 0);
         self.scene = scene;
         self.mask = Arc::new(mask);
@@ -127,9 +121,7 @@ impl EditorApp {
     fn perform(&mut self, ctx: &egui::Context, action: Pending) {
         match action {
             Pending::New => self.replace_document(Scene::default(), BlendMask::default(), None),
-            Pending::Open(path) => {
-                self.open_path(&path);
-            }
+            Pending::Open(path) => self.start_open(ctx, &path),
             Pending::OpenDialog => self.spawn_dialog(ctx, DialogKind::Open),
             Pending::Quit => {
                 self.allow_close = true;
@@ -191,9 +183,7 @@ impl EditorApp {
             return;
         };
         match kind {
-            DialogKind::Open => {
-                self.open_path(&path);
-            }
+            DialogKind::Open => self.start_open(ctx, &path),
             DialogKind::SaveAs => {
                 let path = if path.extension().is_some() { path } else { path.with_extension(preset::EXTENSION) };
                 if self.save_to(&path)
@@ -202,9 +192,7 @@ impl EditorApp {
                     self.perform(ctx, next);
                 }
             }
-            DialogKind::ImportMask => {
-                self.import_mask(&path);
-            }
+            DialogKind::ImportMask => self.start_import_mask(ctx, &path, self.painter.import_channel),
             DialogKind::ExportMask => {
                 let path = if path.extension().is_some() { path } else { path.with_extension("png") };
                 self.export_mask(&path);
@@ -219,9 +207,9 @@ impl EditorApp {
             if path.extension().is_some_and(|e| e == preset::EXTENSION) {
                 self.request(ctx, Pending::Open(path));
             } else if is_image(&path) {
-                self.import_mask(&path);
+                self.start_import_mask(ctx, &path, self.painter.import_channel);
             } else {
-                self.report_error(format!("`{}`: drop a preset (.ron) or a mask image (.png, .jpg)", path.display()));
+                self.report_error(format!("`{}`: drop a preset (.ron) or a mask image (.png, .jpg)", shown(&path)));
             }
         }
     }
@@ -286,7 +274,7 @@ impl EditorApp {
                     ui.label("(none yet)");
                 }
                 for path in self.session.recent.clone() {
-                    if ui.button(path.display().to_string()).clicked() {
+                    if ui.button(shown(&path)).clicked() {
                         self.request(&ctx, Pending::Open(path));
                     }
                 }

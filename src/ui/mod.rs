@@ -7,6 +7,7 @@ mod composite;
 mod debug;
 mod document;
 mod files;
+mod loading;
 mod mask_canvas;
 mod mask_panel;
 mod mask_view;
@@ -53,6 +54,7 @@ pub struct EditorApp {
     document: Document,
     session: Session,
     banner: Option<Banner>,
+    loading: Option<loading::Loading>,
     pending: Option<Pending>,
     after_save: Option<Pending>,
     dialog: Option<files::OpenDialog>,
@@ -72,7 +74,7 @@ impl EditorApp {
         let mut app = Self::with_scene(cc, Scene::default(), BlendMask::default());
         app.session = session;
         if let Some(path) = preset.or_else(|| app.session.document.clone()) {
-            app.open_path(&path);
+            app.start_open(&cc.egui_ctx, &path);
         }
         app
     }
@@ -94,6 +96,7 @@ impl EditorApp {
             frame_log: std::env::var_os(FRAME_LOG_VAR).and_then(|p| std::fs::File::create(p).ok()),
             session: Session::default(),
             banner: None,
+            loading: None,
             pending: None,
             after_save: None,
             dialog: None,
@@ -225,6 +228,7 @@ impl eframe::App for EditorApp {
         self.file_shortcuts(&ctx);
         self.brush_keys(&ctx);
         self.poll_dialog(&ctx);
+        self.poll_loading();
         self.handle_drops(&ctx);
         self.guard_close(&ctx);
         egui::Panel::top("menu").show(ui, |ui| self.menu(ui));
@@ -250,6 +254,7 @@ impl eframe::App for EditorApp {
         self.debug_window(&ctx);
         self.accuracy_window(&ctx);
         self.confirm_modal(&ctx);
+        self.loading_window(&ctx);
         self.feed_undo(&ctx);
         self.update_title(&ctx);
     }
@@ -304,8 +309,37 @@ impl EditorApp {
     }
 }
 
-/// Opens the editor window on `preset` (or the last session's file).
-pub fn run(preset: Option<PathBuf>) -> eframe::Result {
+/// Why the editor could not start, in words for the user.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct StartError(String);
+
+/// Opens the editor window on `preset` (or the last session's file); blocks until it closes.
+pub fn run(preset: Option<PathBuf>) -> Result<(), StartError> {
+    let has_display = ["DISPLAY", "WAYLAND_DISPLAY"].iter().any(|v| std::env::var_os(v).is_some_and(|d| !d.is_empty()));
+    if !has_display {
+        return Err(StartError(
+            "no display: neither DISPLAY nor WAYLAND_DISPLAY is set. Without a display, `phongmix render` draws \
+             a preset to a PNG; `xvfb-run -a phongmix` runs the editor on a virtual display"
+                .to_owned(),
+        ));
+    }
+    run_window(preset)
+        .map_err(|e| StartError(format!("the editor could not start: {}", without_source_paths(&e.to_string()))))
+}
+
+/// Drops the ` at /path/to/file.rs:123:45` locations some errors carry.
+fn without_source_paths(message: &str) -> String {
+    message
+        .split(' ')
+        .filter(|word| !(word.contains(".rs:") && word.contains('/')))
+        .collect::<Vec<_>>()
+        .join(" ")
+        .replace(" at :", ":")
+        .replace(" at ", " ")
+}
+
+fn run_window(preset: Option<PathBuf>) -> eframe::Result {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default().with_inner_size([1280.0, 800.0]).with_title("phongmix"),
         renderer: eframe::Renderer::Wgpu,

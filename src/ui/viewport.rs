@@ -86,9 +86,17 @@ impl ViewportResources {
         }
         let samples = frame.scene.quality.msaa;
         if !self.target.as_ref().is_some_and(|t| t.matches(frame.size, COLOR_FORMAT, samples)) {
-            let target = RenderTarget::new(device, frame.size, COLOR_FORMAT, samples);
-            self.composite.set_source(device, &target.color_view);
-            self.target = Some(target);
+            self.target = None;
+            match RenderTarget::new(device, frame.size, COLOR_FORMAT, samples) {
+                Ok(target) => {
+                    self.composite.set_source(device, &target.color_view);
+                    self.target = Some(target);
+                }
+                Err(e) => {
+                    self.error = Some(e.to_string());
+                    return;
+                }
+            }
         }
         let Some(target) = &self.target else { return };
         match self.renderer.prepare(&frame.scene, &frame.mask, target.aspect()) {

@@ -22,11 +22,12 @@ pub fn editor() -> Harness<'static, EditorApp> {
     harness
 }
 
-/// Steps until the preset browser's thumbnails have arrived and nothing asks for a repaint.
+/// Steps until the preset browser's thumbnails and any file being read have
+/// arrived and nothing asks for a repaint.
 pub fn settle(harness: &mut Harness<'static, EditorApp>) {
     harness.step();
     let start = Instant::now();
-    while harness.state().thumbnails_pending() {
+    while harness.state().thumbnails_pending() || harness.state().loading_pending() {
         assert!(start.elapsed() < Duration::from_secs(60), "thumbnails never arrived");
         std::thread::sleep(Duration::from_millis(5));
         harness.step();

@@ -1,0 +1,124 @@
+//! The memory budget: every large allocation (meshes, render targets, the
+//! reference's sample buffers, decoded mask images) asks [`check`] first, so
+//! a scene or file too large for this machine is refused with numbers instead
+//! of aborting the process.
+//!
+//! The limit is a quarter of physical memory unless `PHONGMIX_MEMORY_BUDGET`
+//! (bytes, or with a K/M/G suffix: `6G`) or the command line's
+//! `--memory-budget` says otherwise.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use thiserror::Error;
+
+/// The environment variable that overrides the default limit.
+pub const ENV_VAR: &str = "PHONGMIX_MEMORY_BUDGET";
+
+/// Used when physical memory cannot be read: 4 GiB.
+const FALLBACK_BYTES: u64 = 4 << 30;
+
+/// 0: not decided yet.
+static LIMIT: AtomicU64 = AtomicU64::new(0);
+
+/// A refused allocation: what, how much it needs, and the limit.
+#[derive(Clone, Debug, PartialEq, Eq, Error)]
+#[error(
+    "{what} needs {} of memory, over phongmix's budget of {} (set {ENV_VAR}, e.g. {ENV_VAR}=16G, or --memory-budget to change it)",
+    bytes_text(*needed),
+    bytes_text(*limit)
+)]
+pub struct BudgetError {
+    /// What asked (e.g. "the f64 reference at 4096×4096, 64 samples per pixel").
+    pub what: String,
+    /// Bytes it needs.
+    pub needed: u64,
+    /// The budget in force.
+    pub limit: u64,
+}
+
+/// The budget in bytes now in force.
+pub fn limit() -> u64 {
+    match LIMIT.load(Ordering::Relaxed) {
+        0 => {
+            let decided = std::env::var(ENV_VAR).ok().and_then(|v| parse_bytes(&v)).unwrap_or_else(default_limit);
+            LIMIT.store(decided, Ordering::Relaxed);
+            decided
+        }
+        limit => limit,
+    }
+}
+
+/// Sets the budget (the command line's `--memory-budget`).
+pub fn set_limit(bytes: u64) {
+    LIMIT.store(bytes.max(1), Ordering::Relaxed);
+}
+
+/// A quarter of physical memory (`MemTotal` of `/proc/meminfo`).
+pub fn default_limit() -> u64 {
+    let total = std::fs::read_to_string("/proc/meminfo").ok().and_then(|text| {
+        let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
+        let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+        Some(kib * 1024)
+    });
+    total.map_or(FALLBACK_BYTES, |t| t / 4)
+}
+
+/// Asks whether `needed` bytes for `what` fit the budget.
+pub fn check(what: impl FnOnce() -> String, needed: u64) -> Result<(), BudgetError> {
+    let limit = limit();
+    if needed <= limit { Ok(()) } else { Err(BudgetError { what: what(), needed, limit }) }
+}
+
+/// `a × b × …` in bytes, saturating (a product too large for u64 is refused, not wrapped).
+pub fn product(factors: &[u64]) -> u64 {
+    factors.iter().fold(1u64, |acc, &f| acc.saturating_mul(f))
+}
+
+/// Parses `1234`, `512K`, `64M`, `6G`, `1T` (binary units; a trailing `B`/`iB` is allowed).
+pub fn parse_bytes(text: &str) -> Option<u64> {
+    let t = text.trim().trim_end_matches(['B', 'b']).trim_end_matches(['i', 'I']);
+    let (digits, shift) = match t.chars().last()? {
+        'k' | 'K' => (&t[..t.len() - 1], 10),
+        'm' | 'M' => (&t[..t.len() - 1], 20),
+        'g' | 'G' => (&t[..t.len() - 1], 30),
+        't' | 'T' => (&t[..t.len() - 1], 40),
+        _ => (t, 0),
+    };
+    let value: f64 = digits.trim().parse().ok()?;
+    let bytes = value * (1u64 << shift) as f64;
+    (bytes.is_finite() && bytes >= 1.0 && bytes < u64::MAX as f64).then_some(bytes as u64)
+}
+
+/// `1.5 GiB`, `640 MiB`, `12 KiB`, `100 bytes`.
+pub fn bytes_text(bytes: u64) -> String {
+    const UNITS: [(&str, u64); 4] = [("TiB", 1 << 40), ("GiB", 1 << 30), ("MiB", 1 << 20), ("KiB", 1 << 10)];
+    match UNITS.iter().find(|(_, size)| bytes >= *size) {
+        Some((unit, size)) => format!("{:.1} {unit}", bytes as f64 / *size as f64),
+        None => format!("{bytes} bytes"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_parse_in_binary_units() {
+        assert_eq!(parse_bytes("6G"), Some(6 << 30));
+        assert_eq!(parse_bytes("512MiB"), Some(512 << 20));
+        assert_eq!(parse_bytes("1000"), Some(1000));
+        assert_eq!(parse_bytes("1.5k"), Some(1536));
+        for bad in ["", "G", "-1G", "nanG", "0", "1e30T"] {
+            assert_eq!(parse_bytes(bad), None, "{bad}");
+        }
+    }
+
+    #[test]
+    fn a_refusal_says_what_how_much_and_the_limit() {
+        let err = BudgetError { what: "a mesh".into(), needed: 9 << 30, limit: 6 << 30 };
+        let text = err.to_string();
+        assert!(text.contains("a mesh needs 9.0 GiB") && text.contains("budget of 6.0 GiB"), "{text}");
+        assert!(text.contains(ENV_VAR), "{text}");
+        assert_eq!(product(&[u64::MAX, 2]), u64::MAX);
+    }
+}

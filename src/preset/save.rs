@@ -1,0 +1,128 @@
+//! Saving a preset with a single commit point.
+//!
+//! The mask is written first under a new name derived from its content
+//! (`NAME.mask-<hash>.png`) that only the new preset text references; then
+//! the preset text replaces the old one — that rename is the commit. A crash
+//! before it leaves the old preset naming its old, untouched mask; a crash
+//! after it leaves the new preset naming its complete new mask. Masks no
+//! preset names any more (the old one, leftovers of a killed save) are
+//! removed after the commit and on the next save or open.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use super::PresetError;
+use super::format::{FORMAT_VERSION, PresetFile, located, to_text};
+use super::paths::stem;
+use crate::fsio::{self, FileError, Writer};
+use crate::mask::{BlendMask, MaskError};
+use crate::scene::Scene;
+
+/// Longest file name most file systems allow, in bytes.
+const MAX_NAME_BYTES: usize = 255;
+
+/// Saves `scene` as `path` and `mask` beside it, with one commit point (see
+/// the module docs). On failure the previous preset and its mask are intact
+/// and the error says which file failed.
+pub fn save(path: &Path, scene: &Scene, mask: &BlendMask) -> Result<(), PresetError> {
+    save_with(&mut Writer::default(), path, scene, mask)
+}
+
+/// [`save`] through a given writer (tests observe and fail its steps).
+pub fn save_with(writer: &mut Writer, path: &Path, scene: &Scene, mask: &BlendMask) -> Result<(), PresetError> {
+    if let Err(invalid) = scene.validate() {
+        return Err(PresetError::Invalid { path: path.to_owned(), problems: located("", invalid) });
+    }
+    let dest = fsio::resolve_destination(path).map_err(PresetError::Write)?;
+    let png = mask.to_png();
+    let mask_path = fresh_mask_path(&dest, &png);
+    let mask_name = mask_path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let file = PresetFile { version: FORMAT_VERSION, mask: mask_name, scene: scene.clone() };
+    let text = to_text(&file).map_err(|e| PresetError::Encode { path: path.to_owned(), problem: e.to_string() })?;
+    if !same_content(&mask_path, &png) {
+        writer.write(&mask_path, &png).map_err(|e| PresetError::MaskWrite(MaskError::File(e)))?;
+    }
+    writer.write(&dest, text.as_bytes()).map_err(PresetError::Write)?;
+    remove_unreferenced_masks(writer, &dest, &mask_path);
+    Ok(())
+}
+
+/// Tidies the folder of the preset at `preset`, whose mask is `keep`: removes
+/// masks of this preset no text names and temporary files of killed saves.
+/// Errors are ignored (a read-only folder simply stays as it is).
+pub fn tidy_folder(preset: &Path, keep: &Path) {
+    remove_unreferenced_masks(&mut Writer::default(), preset, keep);
+}
+
+fn remove_unreferenced_masks(writer: &mut Writer, preset: &Path, keep: &Path) {
+    let dir = fsio::folder(preset);
+    fsio::remove_stale_temporaries(dir);
+    let Ok(entries) = fs::read_dir(dir) else { return };
+    let stem = stem(preset);
+    let keep = keep.file_name();
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        if Some(name.as_os_str()) != keep && is_saved_mask_name(&stem, &name.to_string_lossy()) {
+            let _ = writer.remove(&entry.path());
+        }
+    }
+}
+
+/// `STEM.mask.png` (older saves) or `STEM.mask-<16 hex>[-N].png` (this writer's names).
+fn is_saved_mask_name(stem: &str, name: &str) -> bool {
+    let Some(rest) = name.strip_prefix(stem) else { return false };
+    if rest == ".mask.png" {
+        return true;
+    }
+    let Some(tag) = rest.strip_prefix(".mask-").and_then(|r| r.strip_suffix(".png")) else { return false };
+    let (hash, counter) = tag.split_once('-').unwrap_or((tag, "0"));
+    hash.len() == 16 && hash.chars().all(|c| c.is_ascii_hexdigit()) && counter.chars().all(|c| c.is_ascii_digit())
+}
+
+/// A mask name for these PNG bytes that no other file occupies: the content
+/// hash, with a counter when a different file (or a planted link) holds it.
+fn fresh_mask_path(preset: &Path, png: &[u8]) -> PathBuf {
+    let hash = format!("{:016x}", fnv1a(png));
+    let mut stem = stem(preset);
+    let longest_suffix = ".mask-".len() + 16 + "-99".len() + ".png".len();
+    while stem.len() + longest_suffix > MAX_NAME_BYTES {
+        stem.pop();
+    }
+    let candidate = |k: usize| {
+        let counter = if k == 0 { String::new() } else { format!("-{k}") };
+        preset.with_file_name(format!("{stem}.mask-{hash}{counter}.png"))
+    };
+    (0..100).map(candidate).find(|p| same_content(p, png) || fs::symlink_metadata(p).is_err()).unwrap_or(candidate(99))
+}
+
+/// True when `path` is a regular file (not a link) holding exactly `bytes`.
+fn same_content(path: &Path, bytes: &[u8]) -> bool {
+    let regular = fs::symlink_metadata(path).is_ok_and(|m| m.is_file() && m.len() == bytes.len() as u64);
+    regular && fsio::read_regular(path, "mask image", bytes.len() as u64).is_ok_and(|old| old == bytes)
+}
+
+/// 64-bit FNV-1a: a content tag for mask file names (not a security hash).
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+}
+
+impl From<FileError> for PresetError {
+    fn from(e: FileError) -> Self {
+        Self::File(e)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn saved_mask_names_are_recognised_exactly() {
+        assert!(is_saved_mask_name("a", "a.mask.png"));
+        assert!(is_saved_mask_name("a", "a.mask-0123456789abcdef.png"));
+        assert!(is_saved_mask_name("a", "a.mask-0123456789abcdef-3.png"));
+        for other in ["a.mask.mask.png", "ab.mask.png", "a.mask-xyz.png", "a.png", "shared.png"] {
+            assert!(!is_saved_mask_name("a", other), "{other}");
+        }
+    }
+}

@@ -1,0 +1,121 @@
+//! Files are read off the UI thread: a preset to open or an image to use as
+//! the mask loads on a worker while the window keeps drawing, with a spinner
+//! and Cancel. Whatever the file is, the editor cannot freeze on it (the
+//! guarded read refuses FIFOs and devices and caps sizes anyway).
+
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::{Receiver, TryRecvError};
+
+use eframe::egui;
+
+use super::EditorApp;
+use super::files::Banner;
+use crate::fsio::shown;
+use crate::mask::{BlendMask, ImportChannel, MaskError};
+use crate::preset::{self, LoadedPreset, PresetError};
+
+/// What a worker read.
+enum Loaded {
+    Preset(Box<Result<LoadedPreset, PresetError>>),
+    Mask(Result<BlendMask, MaskError>),
+}
+
+/// A file being read on a worker thread.
+pub struct Loading {
+    path: PathBuf,
+    answer: Receiver<Loaded>,
+}
+
+impl Loading {
+    fn spawn(ctx: &egui::Context, path: &Path, read: impl FnOnce(&Path) -> Loaded + Send + 'static) -> Self {
+        let (tx, rx) = std::sync::mpsc::channel();
+        let (ctx, owned) = (ctx.clone(), path.to_owned());
+        std::thread::spawn(move || {
+            // The receiver is gone when the user cancelled: nothing to do.
+            let _ = tx.send(read(&owned));
+            ctx.request_repaint();
+        });
+        Self { path: path.to_owned(), answer: rx }
+    }
+}
+
+impl EditorApp {
+    /// Starts reading the preset at `path` in the background; it replaces the
+    /// document when it has loaded (the current one stays until then, and if
+    /// loading fails).
+    pub fn start_open(&mut self, ctx: &egui::Context, path: &Path) {
+        let path = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned());
+        self.loading = Some(Loading::spawn(ctx, &path, |p| Loaded::Preset(Box::new(preset::load(p)))));
+    }
+
+    /// Starts reading the image at `path` as the new mask, β from `channel`.
+    pub fn start_import_mask(&mut self, ctx: &egui::Context, path: &Path, channel: ImportChannel) {
+        self.loading = Some(Loading::spawn(ctx, path, move |p| Loaded::Mask(BlendMask::load_channel(p, channel))));
+    }
+
+    /// True while a file is being read.
+    pub fn loading_pending(&self) -> bool {
+        self.loading.is_some()
+    }
+
+    /// Applies what a worker read, once it has.
+    pub(super) fn poll_loading(&mut self) {
+        let Some(loading) = &self.loading else { return };
+        let loaded = match loading.answer.try_recv() {
+            Ok(loaded) => loaded,
+            Err(TryRecvError::Empty) => return,
+            Err(TryRecvError::Disconnected) => {
+                let message = format!("reading `{}` stopped unexpectedly", shown(&loading.path));
+                self.loading = None;
+                self.report_error(message);
+                return;
+            }
+        };
+        let path = loading.path.clone();
+        self.loading = None;
+        match loaded {
+            Loaded::Preset(result) => {
+                self.apply_loaded(&path, *result);
+            }
+            Loaded::Mask(Ok(mask)) => self.replace_mask(mask),
+            Loaded::Mask(Err(e)) => {
+                self.report_error(e);
+            }
+        }
+    }
+
+    /// Makes a loaded preset the document, or reports why it could not load.
+    pub(super) fn apply_loaded(&mut self, path: &Path, result: Result<LoadedPreset, PresetError>) -> bool {
+        match result {
+            Ok(loaded) => {
+                self.banner =
+                    loaded.mask_problem.map(|p| Banner { message: format!("{}:{p}", shown(path)), is_error: false });
+                preset::tidy_folder(path, &loaded.mask_path);
+                self.replace_document(loaded.scene, loaded.mask, Some(path.to_owned()));
+                self.session.remember(path);
+                true
+            }
+            Err(e) => self.report_error(e),
+        }
+    }
+
+    /// The "Loading…" window with a spinner and Cancel while a file is read.
+    pub(super) fn loading_window(&mut self, ctx: &egui::Context) {
+        let Some(loading) = &self.loading else { return };
+        let mut cancel = false;
+        egui::Window::new("Loading")
+            .collapsible(false)
+            .resizable(false)
+            .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
+            .show(ctx, |ui| {
+                ui.horizontal(|ui| {
+                    ui.spinner();
+                    ui.label(format!("Reading {}…", shown(&loading.path)));
+                });
+                cancel = ui.button("Cancel").clicked();
+            });
+        if cancel {
+            self.loading = None;
+        }
+    }
+}
