@@ -100,3 +100,42 @@ fn float_target_has_no_nan_or_inf_in_any_default_scene() {
         }
     }
 }
+
+/// A plane lit from below at a grazing angle, seen from above on the far
+/// side: over the whole plane the light is behind the surface (Lz < 0) while
+/// the mirrored direction R = (−Lx, −Ly, Lz) still faces the eye (R·V > 0),
+/// with a low shininess so an ungated specular term would be a broad, bright
+/// highlight. The gate "specular only where the light is in front" is all
+/// that keeps it dark; checked for f32 and f16 shading.
+#[test]
+fn back_lit_plane_has_no_specular_in_f32_and_f16() {
+    use phongmix::scene::{LightSpace, Precision};
+    let mut scene = Scene::with_shape(ShapeKind::Plane);
+    scene.light.position = glam::Vec3::new(-0.83, 3.1, -0.2);
+    scene.light.space = LightSpace::World;
+    for material in &mut scene.materials {
+        material.shininess = 2.0;
+        material.specular = glam::Vec3::ONE;
+    }
+    // The premise, at the plane's centre: light behind, mirror direction towards the eye.
+    let to_light = scene.light.position.as_dvec3().normalize();
+    let to_eye = scene.camera.eye().normalize();
+    let mirrored = glam::DVec3::new(-to_light.x, -to_light.y, to_light.z);
+    assert!(to_light.z < 0.0 && mirrored.dot(to_eye) > 0.3, "L·N {} R·V {}", to_light.z, mirrored.dot(to_eye));
+    let mask = BlendMask::default();
+    let reference = render_reference(&scene, &mask, SIZE, SIZE, ReferenceOptions::default()).unwrap().to_rgba8();
+    let mut offscreen = common::offscreen();
+    for precision in [Precision::F32, Precision::F16] {
+        if precision == Precision::F16 && !offscreen.renderer.supports_f16() {
+            println!("f16 skipped: this adapter has no shader-f16");
+            continue;
+        }
+        scene.quality.precision = precision;
+        let gpu = offscreen.render_rgba8(&scene, &mask, (SIZE, SIZE)).unwrap_or_else(|e| panic!("{e}"));
+        let error = image_error(&reference, &gpu);
+        println!("back-lit plane {precision:?}: FLIP mean {:.4}", error.flip_mean);
+        assert!(error.flip_mean <= 0.01, "{precision:?}: FLIP mean {}", error.flip_mean);
+        let brightest = gpu.pixels().map(|p| p.0[0].max(p.0[1]).max(p.0[2])).max().unwrap_or(0);
+        assert!(brightest < 160, "{precision:?}: no highlight (brightest channel {brightest})");
+    }
+}
