@@ -150,18 +150,26 @@ fn each_switch_really_removes_its_effect() {
     let mut forced = common::offscreen();
     let mut plain = common::offscreen();
     let all = Features::of(&seed, &mask);
+    assert!(all.mask && all.mix && all.specular && all.ambient, "the seed scene needs every switch: {all:?}");
     let mut no_specular = seed.clone();
     no_specular.materials.iter_mut().for_each(|m| m.specular = Vec3::ZERO);
     let mut no_ambient = seed.clone();
     no_ambient.ambient_light = Vec3::ZERO;
-    for (switch, features, expected) in [
-        ("specular", Features { specular: false, ..all }, &no_specular),
-        ("ambient", Features { ambient: false, ..all }, &no_ambient),
+    // Without the mask texture β is the constant 0 of a non-uniform mask;
+    // without mixing, material 0 is the premixed material (at that β).
+    let black = BlendMask::filled(mask.width(), mask.height(), 0.0);
+    let mut one_material = seed.clone();
+    one_material.materials[1] = one_material.materials[0];
+    for (switch, features, expected, expected_mask) in [
+        ("specular", Features { specular: false, ..all }, &no_specular, &mask),
+        ("ambient", Features { ambient: false, ..all }, &no_ambient, &mask),
+        ("mask", Features { mask: false, ..all }, &seed, &black),
+        ("mix", Features { mix: false, ..all }, &one_material, &mask),
     ] {
         forced.renderer.set_specialization(Specialization::Forced(features));
         let image = forced.render_rgba8(&seed, &mask, SIZE).unwrap();
         assert_ne!(image, plain.render_rgba8(&seed, &mask, SIZE).unwrap(), "{switch} off changes the image");
-        let reference = plain.render_rgba8(expected, &mask, SIZE).unwrap();
+        let reference = plain.render_rgba8(expected, expected_mask, SIZE).unwrap();
         let worst = image
             .pixels()
             .zip(reference.pixels())

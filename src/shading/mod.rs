@@ -3,6 +3,7 @@
 //! for accuracy measurements.
 
 mod features;
+mod gouraud;
 mod phong;
 mod raster;
 mod reference;

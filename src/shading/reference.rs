@@ -4,12 +4,13 @@
 use glam::{DVec2, DVec3};
 use image::{Rgba, RgbaImage};
 
+use super::gouraud::VertexColors;
 use super::phong::{Lights, fragment_color, vertex_stage};
 use super::raster::{ClipVertex, SampleHit, rasterize};
 use crate::budget::{self, BudgetError};
 use crate::geometry::{self, grid_indices};
 use crate::mask::BlendMask;
-use crate::scene::{BACKGROUND, Scene, SceneMatrices};
+use crate::scene::{BACKGROUND, Lighting, Scene, SceneMatrices, ShadingMode};
 
 /// How the reference samples the image.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -61,7 +62,10 @@ pub fn reference_bytes(width: u32, height: u32, supersample: u32, (n, m): (u32, 
 }
 
 /// Renders `scene` with `mask` to a `width × height` f64 image, after asking
-/// the memory budget for its sample buffers.
+/// the memory budget for its sample buffers. Two-material Phong with
+/// per-vertex lighting (`quality.lighting`) is rendered as the GPU's Gouraud
+/// path computes it, in f64 (see `gouraud`); everything else per sample on
+/// the exact surface.
 pub fn render_reference(
     scene: &Scene,
     mask: &BlendMask,
@@ -80,10 +84,16 @@ pub fn render_reference(
     let lights = Lights::of(scene);
     let background = BACKGROUND.as_dvec3();
     let surface = geometry::Surface::new(&scene.shape);
+    let per_vertex = (scene.shading == ShadingMode::TwoMaterialPhong && scene.quality.lighting == Lighting::PerVertex)
+        .then(|| VertexColors::new(scene, &matrices, &lights, scene.shape.resolution()));
     let shade = |uv: DVec2| {
+        let beta = mask.sample(matrices.texcoord(uv), scene.quality.mask_filter);
+        if let Some(colors) = &per_vertex {
+            let [c0, c1] = colors.at(uv);
+            return c0.lerp(c1, beta.clamp(0.0, 1.0));
+        }
         let point = surface.eval(uv);
         let dirs = vertex_stage(&matrices, &point);
-        let beta = mask.sample(matrices.texcoord(uv), scene.quality.mask_filter);
         fragment_color(scene, &lights, &dirs, beta)
     };
     let samples: Vec<DVec3> = hits.iter().map(|h| h.map_or(background, |h| shade(h.uv))).collect();
