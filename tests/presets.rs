@@ -73,13 +73,47 @@ fn shipped_presets_match_their_golden_renders() {
             .unwrap_or_else(|e| panic!("{}: {e} (PHONGMIX_BLESS=1 writes it)", golden_path.display()))
             .to_rgba8();
         let error = phongmix::accuracy::image_error(&image, &golden);
-        if error.flip_mean > 0.01 {
+        // The renderer is deterministic on one driver; this leaves room for rasterization ties only.
+        if error.flip_mean > 0.002 {
             let out = common::artifact_dir().join(golden_path.file_name().unwrap());
             image.save(&out).unwrap();
             panic!("{}: FLIP {} vs golden (got {})", path.display(), error.flip_mean, out.display());
         }
     }
 }
+
+/// Every shipped preset against the f64 reference, so a golden that
+/// recorded a bug of the renderer under test cannot hide it.
+#[test]
+fn shipped_presets_match_the_f64_reference() {
+    use phongmix::shading::{ReferenceOptions, render_reference};
+    let mut offscreen = common::offscreen();
+    let mut sensitive = 0;
+    for path in library() {
+        let loaded = preset::load(&path).unwrap();
+        let gpu = offscreen.render_rgba8(&loaded.scene, &loaded.mask, (200, 150)).unwrap();
+        let reference = render_reference(&loaded.scene, &loaded.mask, 200, 150, ReferenceOptions::default()).unwrap();
+        let flip = phongmix::accuracy::image_error(&reference.to_rgba8(), &gpu).flip_mean;
+        println!("{}: FLIP {flip:.4} against the reference", path.display());
+        // Measured ≤ 0.0018 on lavapipe.
+        assert!(flip <= REFERENCE_BOUND, "{}: FLIP {flip} > {REFERENCE_BOUND}", path.display());
+        // The bound is tight enough to see a doubled shininess.
+        let mut doubled = loaded.scene.clone();
+        doubled.materials.iter_mut().for_each(|m| m.shininess *= 2.0);
+        let wrong = offscreen.render_rgba8(&doubled, &loaded.mask, (200, 150)).unwrap();
+        let visible = phongmix::accuracy::image_error(&gpu, &wrong).flip_mean > REFERENCE_BOUND;
+        let wrong_flip = phongmix::accuracy::image_error(&reference.to_rgba8(), &wrong).flip_mean;
+        println!("  doubled shininess: FLIP {wrong_flip:.4} (visible in this view: {visible})");
+        if visible {
+            sensitive += 1;
+            assert!(wrong_flip > REFERENCE_BOUND, "{}: a doubled shininess passes ({wrong_flip})", path.display());
+        }
+    }
+    assert!(sensitive >= 5, "the check saw a doubled shininess in {sensitive} presets");
+}
+
+/// FLIP a shipped preset's GPU image may have against the f64 reference.
+const REFERENCE_BOUND: f32 = 0.003;
 
 /// Writes `text` as a preset next to a valid mask and loads it.
 fn load_text(dir: &Path, name: &str, text: &str) -> Result<preset::LoadedPreset, PresetError> {

@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 
 use glam::Vec3;
 
-use super::hard_cases::HardCase;
+use super::hard_cases::{Drawn, HardCase};
 use super::image_error;
 use crate::geometry::{self, Mesh, angle_between};
 use crate::gpu::{GpuError, OffscreenRenderer};
@@ -37,6 +37,8 @@ pub struct HardCaseResult {
     pub continuity_deg: f64,
     /// The renderer's refusal, for cases that must be refused.
     pub refusal: Option<String>,
+    /// Fraction of pixels that differ from the background: GPU, reference.
+    pub coverage: (f32, f32),
     /// Whether every requirement of the case holds.
     pub passed: bool,
     /// The GPU image (8-bit) and the reference, to look at.
@@ -63,6 +65,23 @@ pub fn frame_metrics(mesh: &Mesh) -> (f64, f64) {
     (ortho, worst.to_degrees())
 }
 
+/// Fraction of pixels more than 2/255 away from the background colour.
+fn coverage(image: &image::RgbaImage) -> f32 {
+    let background = crate::scene::BACKGROUND.to_array().map(|c| (c * 255.0).round() as i32);
+    let differs = |p: &image::Rgba<u8>| (0..3).any(|c| (i32::from(p.0[c]) - background[c]).abs() > 2);
+    image.pixels().filter(|p| differs(p)).count() as f32 / (image.width() * image.height()).max(1) as f32
+}
+
+/// Standard deviation of the pixels' luminance (0…1).
+fn luminance_spread(image: &image::RgbaImage) -> f32 {
+    let luma: Vec<f32> = image
+        .pixels()
+        .map(|p| (0.2126 * f32::from(p.0[0]) + 0.7152 * f32::from(p.0[1]) + 0.0722 * f32::from(p.0[2])) / 255.0)
+        .collect();
+    let mean = luma.iter().sum::<f32>() / luma.len().max(1) as f32;
+    (luma.iter().map(|l| (l - mean).powi(2)).sum::<f32>() / luma.len().max(1) as f32).sqrt()
+}
+
 fn non_finite(values: impl Iterator<Item = f64>) -> usize {
     values.filter(|v| !v.is_finite()).count()
 }
@@ -79,6 +98,7 @@ pub fn check(case: &HardCase, offscreen: &mut OffscreenRenderer, size: (u32, u32
         orthonormality_error: 0.0,
         continuity_deg: 0.0,
         refusal: None,
+        coverage: (0.0, 0.0),
         passed: false,
         images: None,
     };
@@ -106,12 +126,21 @@ pub fn check(case: &HardCase, offscreen: &mut OffscreenRenderer, size: (u32, u32
     let gpu8 = image::RgbaImage::from_fn(size.0, size.1, |x, y| image::Rgba(gpu.get_pixel(x, y).0.map(quantize)));
     let reference8 = reference.to_rgba8();
     let flip = image_error(&reference8, &gpu8).flip_mean;
+    result.coverage = (coverage(&gpu8), coverage(&reference8));
+    let drawn_ok = match case.drawn {
+        Drawn::AtLeast(fraction) => result.coverage.0 >= fraction && result.coverage.1 >= fraction,
+        Drawn::Varied { at_least, spread } => {
+            result.coverage.0 >= at_least && result.coverage.1 >= at_least && luminance_spread(&gpu8) >= spread
+        }
+        Drawn::Nothing(_) => result.coverage == (0.0, 0.0),
+    };
     result.images = Some((gpu8, reference8));
     (result.orthonormality_error, result.continuity_deg) = frame_metrics(&geometry::build(&case.scene.shape));
     result.passed = !case.must_refuse
         && gpu_non_finite == 0
         && result.reference_non_finite == 0
         && flip <= case.flip_bound
+        && drawn_ok
         && result.orthonormality_error < 1e-5;
     result.gpu_non_finite = Some(gpu_non_finite);
     result.flip = Some(flip);
@@ -121,20 +150,27 @@ pub fn check(case: &HardCase, offscreen: &mut OffscreenRenderer, size: (u32, u32
 /// The results as a markdown table.
 pub fn table(results: &[HardCaseResult]) -> String {
     let mut out = String::from(
-        "| hard case | NaN/inf GPU | NaN/inf ref | FLIP (bound) | frame ortho. err | max frame turn | result | what phongmix does |\n\
-         | --- | --- | --- | --- | --- | --- | --- | --- |\n",
+        "| hard case | NaN/inf GPU | NaN/inf ref | FLIP (bound) | drawn GPU / ref | frame ortho. err | max frame turn | result | what phongmix does |\n\
+         | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
     );
     for r in results {
         let verdict = if r.passed { "ok" } else { "FAIL" };
         let row = match (&r.refusal, r.gpu_non_finite, r.flip) {
             (Some(why), _, _) => {
-                format!("| {} | refused | – | – | – | – | {verdict} | {} ({why}) |", r.name, r.handling)
+                format!("| {} | refused | – | – | – | – | – | {verdict} | {} ({why}) |", r.name, r.handling)
             }
             (None, Some(nan), Some(flip)) => format!(
-                "| {} | {nan} | {} | {flip:.4} ({}) | {:.1e} | {:.1}° | {verdict} | {} |",
-                r.name, r.reference_non_finite, r.flip_bound, r.orthonormality_error, r.continuity_deg, r.handling
+                "| {} | {nan} | {} | {flip:.4} ({}) | {:.0} % / {:.0} % | {:.1e} | {:.1}° | {verdict} | {} |",
+                r.name,
+                r.reference_non_finite,
+                r.flip_bound,
+                r.coverage.0 * 100.0,
+                r.coverage.1 * 100.0,
+                r.orthonormality_error,
+                r.continuity_deg,
+                r.handling
             ),
-            _ => format!("| {} | – | – | – | – | – | {verdict} | {} |", r.name, r.handling),
+            _ => format!("| {} | – | – | – | – | – | – | {verdict} | {} |", r.name, r.handling),
         };
         let _ = writeln!(out, "{row}");
     }

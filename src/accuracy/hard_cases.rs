@@ -22,10 +22,31 @@ pub struct HardCase {
     pub flip_bound: f32,
     /// True when the renderer must refuse the scene with an error instead of drawing it.
     pub must_refuse: bool,
+    /// What the image must show, so a NaN check or a FLIP bound is never
+    /// passed by an empty picture.
+    pub drawn: Drawn,
+}
+
+/// How much of the image a hard case must cover (GPU and reference alike).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Drawn {
+    /// At least this fraction of the pixels differ from the background.
+    AtLeast(f32),
+    /// At least `at_least` of the pixels differ from the background, and
+    /// their luminance varies (standard deviation ≥ `spread`): not a flat fill.
+    Varied {
+        /// Fraction of pixels that must be covered.
+        at_least: f32,
+        /// Smallest standard deviation of pixel luminance (0…1).
+        spread: f32,
+    },
+    /// No pixel may differ from the background, for the reason given.
+    Nothing(&'static str),
 }
 
 fn case(name: &'static str, handling: &'static str, scene: Scene) -> HardCase {
-    HardCase { name, handling, scene, mask: BlendMask::default(), flip_bound: 0.05, must_refuse: false }
+    let drawn = Drawn::AtLeast(0.02);
+    HardCase { name, handling, scene, mask: BlendMask::default(), flip_bound: 0.05, must_refuse: false, drawn }
 }
 
 fn tube(tube: Tube) -> Scene {
@@ -89,7 +110,8 @@ fn curve_cases() -> Vec<HardCase> {
             tube(Tube { p: 1, q: 5, b: 0.0, ..Tube::default() }),
         ),
         HardCase {
-            flip_bound: 1.0,
+            flip_bound: 0.0,
+            drawn: Drawn::Nothing("every ring sits at the same point, so every triangle has zero area"),
             ..case(
                 "p = q = 0 (the curve is a point)",
                 "C′ = 0 everywhere: the tangent falls back to +X, the frame to a perpendicular; zero-area triangles, nothing NaN",
@@ -112,8 +134,14 @@ fn shading_cases() -> Vec<HardCase> {
     light_on_surface.light.position = light_on_surface.camera.eye().as_vec3().normalize();
     light_on_surface.light.space = LightSpace::World;
     let eye_on_surface = looking_at(Scene::with_shape(ShapeKind::Sphere), Vec3::ZERO, 1.0);
-    let start = crate::geometry::ToroidalSpiral::of(&Tube::default()).position(0.0).as_vec3();
-    let eye_inside = looking_at(Scene::default(), start, 0.05);
+    // Inside the tube on its centre line, looking along it: the inner wall
+    // recedes over many tiles of the mask, so both materials show.
+    let curve = crate::geometry::ToroidalSpiral::of(&Tube::default());
+    let (eye, ahead) = (curve.position(0.0), curve.position(0.03));
+    let back = (eye - ahead).normalize();
+    let mut eye_inside = looking_at(Scene::default(), ahead.as_vec3(), (eye - ahead).length() as f32);
+    eye_inside.camera.yaw_deg = back.y.atan2(back.x).to_degrees() as f32;
+    eye_inside.camera.pitch_deg = back.z.asin().to_degrees() as f32;
     let mut shininess_zero = Scene::default();
     shininess_zero.materials.iter_mut().for_each(|m| m.shininess = 0.0);
     let mut shininess_max = Scene::default();
@@ -138,8 +166,13 @@ fn shading_cases() -> Vec<HardCase> {
             )
         },
         HardCase {
-            flip_bound: 0.1,
-            ..case("eye inside the tube", "back faces drawn (no culling), V finite everywhere", eye_inside)
+            flip_bound: 0.03,
+            drawn: Drawn::Varied { at_least: 0.9, spread: 0.02 },
+            ..case(
+                "eye inside the tube, looking along it",
+                "back faces drawn (no culling), V finite everywhere; the inner wall (lit from outside: ambient only) fills the view with both materials",
+                eye_inside,
+            )
         },
         HardCase {
             flip_bound: 0.1,
@@ -177,7 +210,7 @@ fn scale_cases() -> Vec<HardCase> {
     too_large.shape = too_large.shape.with_resolution(65536, 65536);
     vec![
         HardCase {
-            flip_bound: 0.6,
+            flip_bound: 0.25,
             ..case(
                 "tiling 10⁵ with offset 12345.678",
                 "the offset is reduced modulo 1 in f64; the mask aliases (10⁵ tiles on 16 segments): the bound only checks stability",
@@ -185,7 +218,7 @@ fn scale_cases() -> Vec<HardCase> {
             )
         },
         HardCase {
-            flip_bound: 0.2,
+            flip_bound: 0.12,
             ..case(
                 "zero model scale on z",
                 "the cofactor normal matrix stays finite: the flattened tube gets the plane's normal (its coplanar layers z-fight, differently in GPU and reference)",
