@@ -26,7 +26,10 @@ fn flip_of<'a>(results: &'a [LevelResult], name: &str) -> &'a LevelResult {
 fn the_default_scene_ladder_behaves_as_expected() {
     let (scene, mask) = (Scene::default(), BlendMask::default());
     let mut offscreen = common::offscreen();
-    let (levels, _) = ladder::levels(&scene, offscreen.renderer.supports_f16());
+    let (levels, skipped) = ladder::levels(&scene, offscreen.renderer.supports_f16());
+    for reason in &skipped {
+        println!("level skipped: {reason}");
+    }
     let results = ladder::run(&mut offscreen, &scene, &mask, SIZE, &levels, &mut |_, _, _| true).unwrap();
     assert_eq!(results.len(), levels.len());
 

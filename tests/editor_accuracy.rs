@@ -36,9 +36,13 @@ fn the_ladder_runs_in_the_background_and_a_level_applies() {
     }
     settle(&mut harness);
     assert!(frames > 5, "frames were drawn during the run ({frames})");
-    let (levels, _) = ladder::levels(&Scene::default(), true);
+    let supports_f16 = common::offscreen().renderer.supports_f16();
+    let (levels, skipped) = ladder::levels(&Scene::default(), supports_f16);
+    for reason in &skipped {
+        println!("level skipped: {reason}");
+    }
     let results = harness.state().accuracy().results();
-    assert!(results.len() + 2 >= levels.len() && !results.is_empty(), "{} of {} levels", results.len(), levels.len());
+    assert_eq!(results.len(), levels.len(), "every level of this adapter was measured");
     // The rows sit in a scroll area: AccessKit's click reaches rows scrolled out of view too.
     harness.get_by_label("Apply tessellation 256×16").click_accesskit();
     settle(&mut harness);
@@ -46,8 +50,13 @@ fn the_ladder_runs_in_the_background_and_a_level_applies() {
     harness.get_by_label("Apply mask anisotropic 16×").click_accesskit();
     settle(&mut harness);
     assert_eq!(harness.state().scene().quality.mask_filter, phongmix::scene::MaskFilter::Anisotropic16);
+    let before = common::editor::viewport_pixels(&mut harness);
     harness.get_by_label("Show the FLIP error map over the viewport").click();
     settle(&mut harness);
+    assert_eq!(harness.state().accuracy().overlay_level(), Some(0), "the first level's map is shown");
+    let after = common::editor::viewport_pixels(&mut harness);
+    let changed = before.pixels().zip(after.pixels()).filter(|(a, b)| a != b).count();
+    assert!(changed > (after.width() * after.height() / 4) as usize, "the map covers the viewport ({changed} px)");
 }
 
 #[test]

@@ -114,18 +114,21 @@ fn a_region_edit_uploads_only_its_rectangle() {
     let scene = Scene::default();
     let mut mask = BlendMask::filled(512, 512, 0.0);
     mask.values_mut()[0] = 1.0;
-    offscreen.render_rgba8(&scene, &mask, SIZE).unwrap();
+    let before = offscreen.render_rgba8(&scene, &mask, SIZE).unwrap();
     let start = offscreen.renderer.stats();
     assert_eq!(start.mask_bytes_uploaded, 512 * 512 * 2, "first upload: the whole R16Float mask");
-    let rect = TexelRect { x: 100, y: 40, width: 20, height: 10 };
+    // A band a third of the mask high: with the 38 × 2 tiling it shows all along the tube.
+    let rect = TexelRect { x: 64, y: 128, width: 320, height: 170 };
     let values = mask.values_mut_within(rect);
-    for y in 40..50 {
-        values[y * 512 + 100..y * 512 + 120].fill(1.0);
+    for y in 128..298 {
+        values[y * 512 + 64..y * 512 + 384].fill(1.0);
     }
     let image = offscreen.render_rgba8(&scene, &mask, SIZE).unwrap();
     let after = offscreen.renderer.stats();
     assert_eq!(after.mask_uploads, start.mask_uploads + 1);
-    assert_eq!(after.mask_bytes_uploaded - start.mask_bytes_uploaded, 20 * 10 * 2, "only the rectangle");
+    assert_eq!(after.mask_bytes_uploaded - start.mask_bytes_uploaded, 320 * 170 * 2, "only the rectangle");
+    let changed = image.pixels().zip(before.pixels()).filter(|(a, b)| a != b).count();
+    assert!(changed > (SIZE.0 * SIZE.1 / 40) as usize, "the edit is visible ({changed} pixels changed)");
     let mut fresh = common::offscreen();
     assert_eq!(image, fresh.render_rgba8(&scene, &mask, SIZE).unwrap(), "same image as a full upload");
 }

@@ -117,6 +117,11 @@ impl AccuracyPanel {
         }
     }
 
+    /// The level whose FLIP map is shown over the viewport, if any.
+    pub fn overlay_level(&self) -> Option<usize> {
+        self.overlay
+    }
+
     /// The overlay texture of the chosen level's FLIP map, if the overlay is on.
     pub fn overlay(&mut self, ctx: &egui::Context) -> Option<egui::TextureHandle> {
         let k = self.overlay?;
