@@ -24,8 +24,11 @@ struct Field {
     /// Must be greater than `lo` (0), not equal to it.
     open_low: bool,
     integer: bool,
-    get: Box<dyn Fn(&mut Scene) -> Option<Number<'_>>>,
+    get: Accessor,
 }
+
+/// Reaches one number field of a scene (None: the field of another shape).
+type Accessor = Box<dyn Fn(&mut Scene) -> Option<Number<'_>>>;
 
 enum Number<'a> {
     F(&'a mut f32),
