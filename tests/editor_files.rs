@@ -134,3 +134,22 @@ fn closing_with_unsaved_changes_asks_first() {
     assert!(harness.state().pending().is_none());
     assert_eq!(harness.state().scene().materials[0].diffuse.x, 0.9, "cancel keeps the edit");
 }
+
+#[test]
+fn a_fifo_or_a_device_dropped_on_the_window_cannot_freeze_it() {
+    let dir = temp_dir("fifo");
+    let fifo = dir.join("pipe.ron");
+    assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let mut harness = editor();
+    let before = harness.state().scene().clone();
+    drop_file(&mut harness, &fifo);
+    let banner = harness.state().banner().expect("an error").clone();
+    assert!(banner.is_error && banner.message.contains("FIFO"), "{}", banner.message);
+    assert_eq!(harness.state().scene(), &before, "the scene is kept");
+    let zero = dir.join("zero.png");
+    std::os::unix::fs::symlink("/dev/zero", &zero).unwrap();
+    drop_file(&mut harness, &zero);
+    let banner = harness.state().banner().expect("an error").clone();
+    assert!(banner.message.contains("character device"), "{}", banner.message);
+    assert_eq!(harness.state().scene(), &before);
+}

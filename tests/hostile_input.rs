@@ -315,3 +315,34 @@ fn a_preset_cannot_point_its_mask_out_of_its_folder() {
         assert!(problem.contains("its own folder"), "{named}: {problem}");
     }
 }
+
+#[test]
+fn check_reports_every_problem_of_a_file_at_once() {
+    let dir = temp_dir("check-all");
+    let path = seed_preset(&dir);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mask_name = preset::load(&path).unwrap().mask_path.file_name().unwrap().to_string_lossy().into_owned();
+    let text = text.replace(&mask_name, "missing.png").replace("shininess: 90.0", "shininess: -1.0");
+    std::fs::write(&path, text).unwrap();
+    let report = preset::check(&path).unwrap();
+    let fields: Vec<&str> = report.problems.iter().map(|p| p.field.as_str()).collect();
+    assert_eq!(fields, ["scene.materials[0].shininess", "mask"], "{report:?}");
+}
+
+#[test]
+fn syntax_messages_point_at_the_value_and_name_the_field_as_the_file_does() {
+    let dir = temp_dir("syntax");
+    let path = seed_preset(&dir);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let (line_no, line) = text.lines().enumerate().find(|(_, l)| l.trim_start().starts_with("radius:")).unwrap();
+    let col = line.find("radius:").unwrap() + "radius: ".len() + 1;
+    std::fs::write(&path, text.replacen(line, &line.replace("0.12", "\"x\""), 1)).unwrap();
+    let problem = preset::load(&path).unwrap_err().problems().remove(0);
+    assert_eq!(problem.field, "scene.shape.Tube.radius", "the same path validation uses");
+    let at = problem.position.unwrap();
+    assert_eq!((at.line, at.col), (line_no + 1, col), "points at the value itself");
+    // Deep nesting is refused as such, with a short path.
+    std::fs::write(&path, text.replacen("p: 2,", &format!("p: {},", "[".repeat(100_000)), 1)).unwrap();
+    let message = preset::load(&path).unwrap_err().to_string();
+    assert!(message.contains("nested more than 64 levels") && message.len() < 400, "{message}");
+}

@@ -60,7 +60,14 @@ fn check(text: &str) {
             let again = preset::parse(path, &preset::to_text(&file).expect("serializes")).expect("re-parses");
             assert_eq!(again, file);
         }
-        Err(e) => assert!(e.to_string().contains("fuzz.ron"), "names the file: {e}"),
+        Err(e) => {
+            let message = e.to_string();
+            assert!(message.contains("fuzz.ron"), "names the file: {message}");
+            assert!(!message.contains("field ``") && !message.contains(".?") && !message.contains("`?`"), "{message}");
+            for internal in ["VersionProbe", "PresetFileV1", "SceneV1", "LightV1", "PresetFile", "serde_stacker"] {
+                assert!(!message.contains(internal), "no internal names: {message}");
+            }
+        }
     }
 }
 
