@@ -62,16 +62,19 @@ pub enum StrokeEvent {
 }
 
 impl Painter {
-    /// The mesh the viewport draws and its pick index (rebuilt only when the shape changes).
-    fn mesh(&mut self, shape: &Shape) -> Arc<(Mesh, PickIndex)> {
+    /// The mesh the viewport draws and its pick index (rebuilt only when the
+    /// shape changes); None when the memory budget refuses it (the viewport
+    /// then shows the refusal and nothing can be picked).
+    fn mesh(&mut self, shape: &Shape) -> Option<Arc<(Mesh, PickIndex)>> {
         match &self.pick_mesh {
-            Some((s, mesh)) if s == shape => Arc::clone(mesh),
+            Some((s, mesh)) if s == shape => Some(Arc::clone(mesh)),
             _ => {
+                geometry::check_mesh_budget(shape).ok()?;
                 let mesh = geometry::build(shape);
                 let index = PickIndex::new(&mesh);
                 let entry = Arc::new((mesh, index));
                 self.pick_mesh = Some((*shape, Arc::clone(&entry)));
-                entry
+                Some(entry)
             }
         }
     }
@@ -81,7 +84,7 @@ impl Painter {
     pub fn pick(&mut self, scene: &Scene, mask: &BlendMask, aspect: f64, ndc: DVec2) -> Option<(f32, f32)> {
         let matrices = SceneMatrices::new(scene, aspect);
         let ray = Ray::through(matrices.model_view_projection, ndc)?;
-        let picked = self.mesh(&scene.shape);
+        let picked = self.mesh(&scene.shape)?;
         let hit = picked.1.pick(&picked.0, &ray)?;
         let st = matrices.texcoord(hit.uv);
         Some(((st.x * f64::from(mask.width())) as f32, (st.y * f64::from(mask.height())) as f32))
