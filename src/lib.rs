@@ -1,7 +1,6 @@
-#![warn(missing_docs)]
 //! phongmix: a live editor for spatially varying two-material Phong shading.
 //!
-//! Layers (see DESIGN.md): [`scene`], [`geometry`], [`shading`] and [`mask`]
+//! Layers (see docs/ARCHITECTURE.md): [`scene`], [`geometry`], [`shading`] and [`mask`]
 //! are pure; [`gpu`] holds all wgpu code and the one [`gpu::Renderer`] that
 //! the editor, the CLI and the tests share.
 

@@ -7,7 +7,7 @@ mod shape;
 mod validate;
 
 pub use camera::Camera;
-pub use matrices::SceneMatrices;
+pub use matrices::{SceneMatrices, normal_matrix, texture_matrix};
 pub use shape::{Plane, Shape, ShapeKind, Sphere, Tube, TubeFrame};
 pub use validate::{FieldProblem, InvalidScene};
 
