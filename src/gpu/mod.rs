@@ -1,6 +1,7 @@
 //! wgpu only: the headless context, render targets, the one `Renderer` that
 //! serves the editor, the CLI and the tests, and its read-back.
 
+mod composite;
 mod context;
 pub mod layout;
 mod mask_texture;
@@ -10,6 +11,7 @@ mod renderer;
 mod target;
 mod uniforms;
 
+pub use composite::Composite;
 pub use context::GpuContext;
 pub use offscreen::{FrameTime, OffscreenRenderer};
 pub use pipelines::PipelineKey;

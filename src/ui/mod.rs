@@ -3,7 +3,6 @@
 
 mod accuracy_panel;
 mod browser;
-mod composite;
 mod debug;
 mod document;
 mod files;

@@ -7,7 +7,7 @@ use std::sync::Arc;
 use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor};
 use eframe::{egui, wgpu};
 
-use super::composite::Composite;
+use crate::gpu::Composite;
 use crate::gpu::{COLOR_FORMAT, RenderStats, RenderTarget, Renderer, Specialization};
 use crate::mask::BlendMask;
 use crate::scene::{Camera, Scene, camera::MAX_PITCH_DEG};

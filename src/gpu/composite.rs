@@ -1,10 +1,10 @@
-//! Draws the scene's offscreen color target into egui's render pass.
-//! egui's pass has no depth buffer, so the scene is rendered with depth (and
+//! Draws the scene's offscreen color target into another render pass (the
+//! editor's egui pass). egui's pass has no depth buffer, so the scene is rendered with depth (and
 //! MSAA) into its own target first and only copied here.
 
 use eframe::wgpu;
 
-use crate::gpu::layout;
+use super::layout;
 
 /// The copy pipeline and the bind group of the current target.
 pub struct Composite {
