@@ -5,14 +5,14 @@ use eframe::wgpu;
 
 use super::target::DEPTH_FORMAT;
 use crate::scene::{Lighting, Precision, ShadingMode};
-use crate::shading::Features;
+use crate::shading::{Features, Switch};
 
 /// What distinguishes one pipeline from another; pipelines are cached by it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct PipelineKey {
     /// Which shader entry points run.
     pub shading: ShadingMode,
-    /// The `override` switches: mask, mix, specular, ambient.
+    /// The `override` switches, in [`Switch::ALL`] order.
     pub switches: [bool; 4],
     /// Per-fragment or per-vertex lighting.
     pub lighting: Lighting,
@@ -27,10 +27,9 @@ pub struct PipelineKey {
 impl PipelineKey {
     /// The pipeline that simulates `features` into a target of `format` with `sample_count` samples.
     pub fn new(features: &Features, format: wgpu::TextureFormat, sample_count: u32) -> Self {
-        let switches = [features.mask, features.mix, features.specular, features.ambient];
         Self {
             shading: features.shading,
-            switches,
+            switches: features.switches(),
             lighting: features.lighting,
             precision: features.precision,
             format,
@@ -38,13 +37,9 @@ impl PipelineKey {
         }
     }
 
+    /// The WGSL `override` constants of the switches.
     fn constants(&self) -> [(&'static str, f64); 4] {
-        let names = ["HAS_MASK", "HAS_MIX", "HAS_SPECULAR", "HAS_AMBIENT"];
-        let mut constants = names.map(|n| (n, 0.0));
-        for (c, on) in constants.iter_mut().zip(self.switches) {
-            c.1 = f64::from(u8::from(on));
-        }
-        constants
+        std::array::from_fn(|k| (Switch::ALL[k].constant(), f64::from(u8::from(self.switches[k]))))
     }
 }
 

@@ -8,6 +8,47 @@ use glam::Vec3;
 use crate::mask::BlendMask;
 use crate::scene::{Lighting, MaskFilter, Material, Precision, Scene, ShadingMode};
 
+/// A shader switch: an effect a specialized pipeline can leave out. This is
+/// the one table of switches: pipeline keys, the WGSL `override` constants
+/// and the feature key are all derived from it (a new switch adds a variant
+/// here, its field in [`Features`] and its `override` in `common.wgsl`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Switch {
+    /// β sampled from the mask texture.
+    Mask,
+    /// Two materials blended by β.
+    Mix,
+    /// The specular term.
+    Specular,
+    /// The ambient term.
+    Ambient,
+}
+
+impl Switch {
+    /// Every switch, in the order keys and constants list them.
+    pub const ALL: [Switch; 4] = [Switch::Mask, Switch::Mix, Switch::Specular, Switch::Ambient];
+
+    /// The WGSL `override` constant that carries the switch.
+    pub fn constant(self) -> &'static str {
+        match self {
+            Switch::Mask => "HAS_MASK",
+            Switch::Mix => "HAS_MIX",
+            Switch::Specular => "HAS_SPECULAR",
+            Switch::Ambient => "HAS_AMBIENT",
+        }
+    }
+
+    /// Its name in the feature key (`mask·mix·specular·ambient`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Switch::Mask => "mask",
+            Switch::Mix => "mix",
+            Switch::Specular => "specular",
+            Switch::Ambient => "ambient",
+        }
+    }
+}
+
 /// The effects one frame of a scene simulates.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Features {
@@ -92,10 +133,24 @@ impl Features {
         }
     }
 
+    /// Whether `switch` is on.
+    pub fn switch(&self, switch: Switch) -> bool {
+        match switch {
+            Switch::Mask => self.mask,
+            Switch::Mix => self.mix,
+            Switch::Specular => self.specular,
+            Switch::Ambient => self.ambient,
+        }
+    }
+
+    /// Every switch's state, in [`Switch::ALL`] order.
+    pub fn switches(&self) -> [bool; 4] {
+        Switch::ALL.map(|s| self.switch(s))
+    }
+
     /// The names of the effects that are on, e.g. `mask·mix·specular·ambient`.
     pub fn key(&self) -> String {
-        let names = [(self.mask, "mask"), (self.mix, "mix"), (self.specular, "specular"), (self.ambient, "ambient")];
-        let on: Vec<&str> = names.iter().filter(|(on, _)| *on).map(|(_, name)| *name).collect();
+        let on: Vec<&str> = Switch::ALL.iter().filter(|s| self.switch(**s)).map(|s| s.name()).collect();
         if on.is_empty() { "diffuse only".to_owned() } else { on.join("·") }
     }
 }
@@ -121,6 +176,15 @@ mod tests {
 
     fn of(scene: &Scene) -> Features {
         Features::of(scene, &BlendMask::default())
+    }
+
+    #[test]
+    fn every_switch_is_an_override_of_the_shader() {
+        let wgsl = include_str!("../../shaders/common.wgsl");
+        for switch in Switch::ALL {
+            assert!(wgsl.contains(&format!("override {}: bool", switch.constant())), "{switch:?}");
+        }
+        assert_eq!(wgsl.matches("override ").count(), Switch::ALL.len(), "no override without a switch");
     }
 
     #[test]
