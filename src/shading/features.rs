@@ -184,7 +184,8 @@ mod tests {
         for switch in Switch::ALL {
             assert!(wgsl.contains(&format!("override {}: bool", switch.constant())), "{switch:?}");
         }
-        assert_eq!(wgsl.matches("override ").count(), Switch::ALL.len(), "no override without a switch");
+        let declared = wgsl.lines().filter(|l| l.trim_start().starts_with("override ")).count();
+        assert_eq!(declared, Switch::ALL.len(), "no override without a switch");
     }
 
     #[test]
