@@ -1,6 +1,9 @@
 // phongmix: what every phongmix shader module shares: the uniforms, the
-// bindings, the override switches and the seed's math (appendix A and B).
-// Prepended to shaders/phong.wgsl and shaders/phong_f16.wgsl.
+// bindings, the override switches and the seed's vertex math (appendix A).
+// The lighting (appendix B) is shaders/lighting.wgsl, written once for every
+// precision. A module is real_f32.wgsl or real_f16.wgsl (the precision of
+// `real`), then this file, lighting.wgsl, and phong.wgsl or phong_f16.wgsl
+// (the entry points); see gpu::PHONG_WGSL.
 //
 // Line for line the same math as src/shading/phong.rs (the f64 reference),
 // including its guards: no zero vector is normalized (each has a defined
@@ -91,32 +94,6 @@ fn tangent_space(v: VertexInput) -> TangentSpace {
 
 fn texture_coordinate(uv: vec2f) -> vec2f {
     return (frame.texture_matrix * vec3f(uv, 1.0)).xy;
-}
-
-fn specular_term(r_dot_v: f32, shininess: f32) -> f32 {
-    if shininess <= 0.0 {
-        return 1.0;
-    }
-    if r_dot_v <= 0.0 {
-        return 0.0;
-    }
-    return pow(r_dot_v, shininess);
-}
-
-// Appendix B for one blended material.
-fn phong(m: Material, light_dir: vec3f, view_dir: vec3f) -> vec3f {
-    let l = safe_normalize(light_dir, vec3f(0.0, 0.0, 1.0));
-    let v = safe_normalize(view_dir, vec3f(0.0, 0.0, 1.0));
-    let r = vec3f(-l.x, -l.y, l.z);
-    var color = m.diffuse.rgb * frame.light_color.rgb * max(l.z, 0.0);
-    if HAS_AMBIENT {
-        color += m.ambient.rgb * frame.ambient_light.rgb;
-    }
-    // Deviation from the seed: no highlight where the light is behind the surface.
-    if HAS_SPECULAR && l.z > 0.0 {
-        color += m.specular.rgb * frame.light_color.rgb * specular_term(dot(v, r), m.specular.w);
-    }
-    return color;
 }
 
 fn blend(beta: f32) -> Material {

@@ -22,12 +22,20 @@ pub use uniforms::FrameUniforms;
 use thiserror::Error;
 
 /// The WGSL source of the seed's shaders (common declarations + entry points).
-pub const PHONG_WGSL: &str =
-    concat!(include_str!("../../shaders/common.wgsl"), include_str!("../../shaders/phong.wgsl"));
+pub const PHONG_WGSL: &str = concat!(
+    include_str!("../../shaders/real_f32.wgsl"),
+    include_str!("../../shaders/common.wgsl"),
+    include_str!("../../shaders/lighting.wgsl"),
+    include_str!("../../shaders/phong.wgsl")
+);
 
 /// The half-precision fragment stage (needs the adapter's `shader-f16`).
-pub const PHONG_F16_WGSL: &str =
-    concat!("enable f16;\n", include_str!("../../shaders/common.wgsl"), include_str!("../../shaders/phong_f16.wgsl"));
+pub const PHONG_F16_WGSL: &str = concat!(
+    include_str!("../../shaders/real_f16.wgsl"),
+    include_str!("../../shaders/common.wgsl"),
+    include_str!("../../shaders/lighting.wgsl"),
+    include_str!("../../shaders/phong_f16.wgsl")
+);
 
 /// Why the GPU path could not run.
 #[derive(Debug, Error)]

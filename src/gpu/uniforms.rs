@@ -4,7 +4,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{DMat3, DMat4, Vec3};
 
 use crate::scene::{Material, Scene, SceneMatrices, ShadingMode};
-use crate::shading::Features;
+use crate::shading::{BlendedMaterial, Features, blend};
 
 /// One material as the WGSL `Material` struct (`specular.w` = shininess).
 #[repr(C)]
@@ -49,13 +49,14 @@ impl From<&Material> for MaterialUniform {
     }
 }
 
-/// `a + (b − a)·β` for every property, as the shader's `mix`.
-fn premix(a: &Material, b: &Material, beta: f32) -> Material {
-    Material {
-        ambient: a.ambient.lerp(b.ambient, beta),
-        diffuse: a.diffuse.lerp(b.diffuse, beta),
-        specular: a.specular.lerp(b.specular, beta),
-        shininess: a.shininess + (b.shininess - a.shininess) * beta,
+/// A material blended on the CPU (the same `blend` the f64 reference uses).
+impl From<&BlendedMaterial> for MaterialUniform {
+    fn from(m: &BlendedMaterial) -> Self {
+        Self {
+            ambient: vec4(m.ambient.as_vec3(), 0.0),
+            diffuse: vec4(m.diffuse.as_vec3(), 0.0),
+            specular: vec4(m.specular.as_vec3(), m.shininess as f32),
+        }
     }
 }
 
@@ -68,8 +69,8 @@ impl FrameUniforms {
         let m = SceneMatrices::new(scene, aspect);
         let beta = constant_beta.unwrap_or(0.0).clamp(0.0, 1.0);
         let [m0, m1] = &scene.materials;
-        let first =
-            if features.shading == ShadingMode::TwoMaterialPhong && !features.mix { premix(m0, m1, beta) } else { *m0 };
+        let premixed = features.shading == ShadingMode::TwoMaterialPhong && !features.mix;
+        let first = if premixed { (&blend(&scene.materials, f64::from(beta))).into() } else { m0.into() };
         Self {
             model_view_projection: mat4(m.model_view_projection),
             model_view: mat4(m.model_view),
@@ -78,7 +79,7 @@ impl FrameUniforms {
             light_position: vec4(m.light_position_view.as_vec3(), 1.0),
             light_color: vec4(scene.light.color, 0.0),
             ambient_light: vec4(scene.ambient_light, beta),
-            materials: [(&first).into(), m1.into()],
+            materials: [first, m1.into()],
         }
     }
 }

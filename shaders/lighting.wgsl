@@ -1,0 +1,44 @@
+// phongmix: the seed's lighting (appendix B), written once for every
+// precision: `real` and `real3` are f32 and vec3f in the f32 module and f16
+// and vec3h in the f16 module (shaders/real_f32.wgsl, real_f16.wgsl). Inputs
+// arrive as f32 (uniforms, varyings) and are converted once, here.
+//
+// Guards, as in src/shading/phong.rs: no zero vector is normalized (each has
+// a fallback), pow(0, 0) is defined (shininess 0 gives a constant specular of
+// 1), and the specular term is only added where the light is in front of the
+// surface (Lz > 0; a deviation from the seed, whose formula lets a highlight
+// shine through from behind).
+
+fn safe_normalize_real(v: real3, fallback: real3) -> real3 {
+    let len_sq = dot(v, v);
+    if len_sq > LIGHTING_EPS_SQ {
+        return v * inverseSqrt(len_sq);
+    }
+    return fallback;
+}
+
+fn specular_term(r_dot_v: real, shininess: real) -> real {
+    if shininess <= 0.0 {
+        return 1.0;
+    }
+    if r_dot_v <= 0.0 {
+        return 0.0;
+    }
+    return pow(r_dot_v, shininess);
+}
+
+// Appendix B for one blended material.
+fn phong(m: Material, light_dir: vec3f, view_dir: vec3f) -> real3 {
+    let l = safe_normalize_real(real3(light_dir), real3(0.0, 0.0, 1.0));
+    let v = safe_normalize_real(real3(view_dir), real3(0.0, 0.0, 1.0));
+    let r = real3(-l.x, -l.y, l.z);
+    let light = real3(frame.light_color.rgb);
+    var color = real3(m.diffuse.rgb) * light * max(l.z, 0.0);
+    if HAS_AMBIENT {
+        color += real3(m.ambient.rgb) * real3(frame.ambient_light.rgb);
+    }
+    if HAS_SPECULAR && l.z > 0.0 {
+        color += real3(m.specular.rgb) * light * specular_term(dot(v, r), real(m.specular.w));
+    }
+    return color;
+}
