@@ -6,6 +6,7 @@
 
 pub mod accuracy;
 pub mod budget;
+pub mod editor;
 pub mod fsio;
 pub mod geometry;
 pub mod gpu;

@@ -180,7 +180,8 @@ impl EditorApp {
         if self.accuracy.job.is_none() {
             let height = (MEASURE_WIDTH as f32 / self.viewport_aspect.max(0.1)).round().clamp(16.0, 1024.0) as u32;
             self.accuracy.size = (MEASURE_WIDTH, height);
-            self.accuracy.job = Some(spawn(ctx.clone(), self.scene.clone(), (*self.mask).clone(), self.accuracy.size));
+            self.accuracy.job =
+                Some(spawn(ctx.clone(), self.scene.clone(), (**self.document.mask()).clone(), self.accuracy.size));
         }
     }
 

@@ -3,13 +3,12 @@
 //! the UI keeps drawing) and the "unsaved changes" confirmation.
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use std::sync::mpsc::{Receiver, TryRecvError};
 
 use eframe::egui;
 
 use super::EditorApp;
-use super::document::Document;
+use crate::editor::Document;
 use crate::fsio::shown;
 use crate::mask::BlendMask;
 use crate::preset;
@@ -35,6 +34,17 @@ pub enum Pending {
     OpenDialog,
     /// Closing the window.
     Quit,
+}
+
+/// The answers of the "unsaved changes" question.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Answer {
+    /// Save first, then go on.
+    Save,
+    /// Go on without saving.
+    DontSave,
+    /// Do nothing.
+    Cancel,
 }
 
 /// Which native dialog is open.
@@ -80,11 +90,12 @@ impl EditorApp {
     /// Saves to `path` (scene and `NAME.mask.png`), atomically; on failure the
     /// old files are intact and the banner says why.
     pub fn save_to(&mut self, path: &Path) -> bool {
-        match preset::save(path, &self.scene, &self.mask) {
+        self.end_stroke();
+        self.take_edits();
+        match preset::save(path, &self.scene, self.document.mask()) {
             Ok(()) => {
                 let path = &std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned());
-                let step = self.painter.history.current();
-                self.document = Document::clean(Some(path.to_owned()), &self.scene, &self.mask, step);
+                self.document.mark_saved(path);
                 self.session.remember(path);
                 self.banner = None;
                 self.thumbnails.invalidate(path);
@@ -101,16 +112,14 @@ impl EditorApp {
     }
 
     pub(super) fn replace_document(&mut self, scene: Scene, mask: BlendMask, path: Option<PathBuf>) {
-        self.document = Document::clean(path, &scene, &mask, 0);
+        self.end_stroke();
+        self.document = Document::new(&scene, mask, path);
         self.scene = scene;
-        self.mask = Arc::new(mask);
-        self.undoer = super::new_undoer();
-        self.painter.history = crate::mask::MaskHistory::default();
     }
 
     /// True when there are unsaved changes.
     pub fn is_dirty(&self) -> bool {
-        self.document.is_dirty(&self.scene, &self.mask, self.painter.history.current())
+        self.document.is_dirty() || self.document.differs(&self.scene)
     }
 
     /// Runs `action` now, or asks first when it would discard unsaved changes.
@@ -231,7 +240,9 @@ impl EditorApp {
             ui.heading("Unsaved changes");
             ui.label(format!("Save the changes to {} first?", name.as_deref().unwrap_or("the untitled preset")));
             ui.horizontal(|ui| {
-                for (label, choice) in [("Save", 0), ("Don't save", 1), ("Cancel", 2)] {
+                for (label, choice) in
+                    [("Save", Answer::Save), ("Don't save", Answer::DontSave), ("Cancel", Answer::Cancel)]
+                {
                     if ui.button(label).clicked() {
                         answer = Some(choice);
                     }
@@ -239,7 +250,7 @@ impl EditorApp {
             });
         });
         match answer {
-            Some(0) => {
+            Some(Answer::Save) => {
                 self.pending = None;
                 if self.document.path().is_some() {
                     if self.save(ctx) {
@@ -250,11 +261,11 @@ impl EditorApp {
                     self.save(ctx);
                 }
             }
-            Some(1) => {
+            Some(Answer::DontSave) => {
                 self.pending = None;
                 self.perform(ctx, action);
             }
-            Some(_) => self.pending = None,
+            Some(Answer::Cancel) => self.pending = None,
             None => {}
         }
     }

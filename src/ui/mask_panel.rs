@@ -88,13 +88,13 @@ impl EditorApp {
             ui.separator();
             self.brush_settings(ui);
             ui.separator();
-            let texture = self.mask_image.sync(ui.ctx(), &self.mask);
-            let size = (self.mask.width(), self.mask.height());
+            let texture = self.mask_image.sync(ui.ctx(), self.document.mask());
+            let size = (self.document.mask().width(), self.document.mask().height());
             let events = mask_canvas::show(ui, &mut self.canvas_view, &texture, size, self.painter.brush.radius);
             for event in events {
                 self.stroke(event);
             }
-            let bytes = self.painter.history.bytes() as f64;
+            let bytes = self.document.mask_history_bytes() as f64;
             let history = if bytes < 1_048_576.0 {
                 format!("{:.0} KB", bytes / 1024.0)
             } else {
@@ -116,7 +116,8 @@ impl EditorApp {
                 1.0 - f64::from((pos.y - rect.min.y) / rect.height()) * 2.0,
             )
         };
-        let pick = |app: &mut Self, pos: egui::Pos2| app.painter.pick(&app.scene, &app.mask, aspect, ndc(pos));
+        let pick =
+            |app: &mut Self, pos: egui::Pos2| app.painter.pick(&app.scene, app.document.mask(), aspect, ndc(pos));
         let primary = egui::PointerButton::Primary;
         if let Some(pos) = response.interact_pointer_pos() {
             let pressed = response.drag_started_by(primary) || response.clicked_by(primary);

@@ -4,7 +4,6 @@
 mod accuracy_panel;
 mod browser;
 mod debug;
-mod document;
 mod files;
 mod loading;
 mod mask_canvas;
@@ -12,26 +11,25 @@ mod mask_panel;
 mod mask_view;
 mod painting;
 mod panels;
+mod session;
 mod undo;
 mod viewport;
 mod widgets;
 
-pub use document::{Document, Session};
 pub use files::{Banner, DialogKind, Pending};
 pub use painting::{Painter, StrokeEvent};
+pub use session::Session;
 pub use viewport::{ViewportResources, ViewportStatus};
 
 use std::path::PathBuf;
-use std::sync::Arc;
 
-use eframe::egui::util::undoer::Undoer;
 use eframe::{egui, egui_wgpu};
 
+use crate::editor::Document;
 use crate::gpu::RenderStats;
 use crate::mask::BlendMask;
 use crate::scene::{Camera, Scene};
-use document::RightTab;
-use undo::{EditState, new_undoer};
+use session::RightTab;
 
 /// eframe storage key of the [`Session`].
 const SESSION_KEY: &str = "phongmix-session";
@@ -40,17 +38,20 @@ const SESSION_KEY: &str = "phongmix-session";
 /// in ms, one per line (for the README's measurements).
 pub const FRAME_LOG_VAR: &str = "PHONGMIX_FRAME_LOG";
 
-/// The editor application.
+/// The editor application: the document (content, history, file) and the
+/// view and UI state around it.
 pub struct EditorApp {
+    /// The working copy the panels edit: the document's content plus the
+    /// view's camera; changes become commands at the end of each frame.
     scene: Scene,
-    mask: Arc<BlendMask>,
-    undoer: Undoer<EditState>,
+    document: Document,
+    /// The time of the current frame (seconds), for merging edits into steps.
+    now: f64,
     render_state: Option<egui_wgpu::RenderState>,
     mask_image: mask_view::MaskImage,
     canvas_view: mask_canvas::CanvasView,
     painter: Painter,
     frame_log: Option<std::fs::File>,
-    document: Document,
     session: Session,
     banner: Option<Banner>,
     loading: Option<loading::Loading>,
@@ -84,10 +85,9 @@ impl EditorApp {
             ViewportResources::install(render_state);
         }
         Self {
-            document: Document::clean(None, &scene, &mask, 0),
+            document: Document::new(&scene, mask, None),
             scene,
-            mask: Arc::new(mask),
-            undoer: new_undoer(),
+            now: 0.0,
             render_state: cc.wgpu_render_state.clone(),
             mask_image: mask_view::MaskImage::default(),
             canvas_view: mask_canvas::CanvasView::default(),
@@ -110,7 +110,7 @@ impl EditorApp {
 
     /// The blend mask being edited.
     pub fn mask(&self) -> &BlendMask {
-        &self.mask
+        self.document.mask()
     }
 
     /// The open document (file and saved state).
@@ -219,6 +219,7 @@ impl EditorApp {
 impl eframe::App for EditorApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
+        self.now = ctx.input(|i| i.time);
         if let (Some(log), Some(cpu)) = (&mut self.frame_log, frame.info().cpu_usage) {
             use std::io::Write;
             let _ = writeln!(log, "{:.3}", cpu * 1000.0);
@@ -235,7 +236,7 @@ impl eframe::App for EditorApp {
         if self.session.show_browser {
             egui::Panel::right("side").resizable(true).default_size(260.0).show(ui, |ui| self.side_panel(ui));
         }
-        let thumbnail = self.mask_image.sync(&ctx, &self.mask);
+        let thumbnail = self.mask_image.sync(&ctx, self.document.mask());
         egui::Panel::left("controls").resizable(true).default_size(340.0).show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
                 panels::show(ui, &mut self.scene, &panels::PanelInfo { mask_thumbnail: Some(&thumbnail) });
@@ -243,7 +244,7 @@ impl eframe::App for EditorApp {
         });
         egui::CentralPanel::no_frame().show(ui, |ui| {
             self.show_banner(ui);
-            let response = viewport::show(ui, &mut self.scene, &self.mask, self.painter.on_model);
+            let response = viewport::show(ui, &mut self.scene, self.document.mask(), self.painter.on_model);
             self.viewport_aspect = response.rect.width() / response.rect.height().max(1.0);
             self.accuracy_overlay(ui, response.rect);
             if self.painter.on_model {
@@ -254,7 +255,7 @@ impl eframe::App for EditorApp {
         self.accuracy_window(&ctx);
         self.confirm_modal(&ctx);
         self.loading_window(&ctx);
-        self.feed_undo(&ctx);
+        self.take_edits();
         self.update_title(&ctx);
     }
 

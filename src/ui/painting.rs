@@ -10,19 +10,18 @@ use glam::DVec2;
 
 use super::EditorApp;
 use crate::geometry::{self, Mesh, PickIndex, Ray};
-use crate::mask::{BlendMask, Brush, ImportChannel, MaskHistory, Stroke, StrokeRecorder};
+use crate::mask::{BlendMask, Brush, ImportChannel, Stroke, StrokeRecorder};
 use crate::scene::{Scene, SceneMatrices, Shape};
 
 /// A move longer than this many brush radii starts a new run of stamps
 /// instead of joining the points (the pointer jumped to another strand).
 const JUMP_RADII: f32 = 8.0;
 
-/// The painting state: brush, mask history, the stroke in progress.
+/// The painting tool's state: brush, new-mask settings, the stroke in
+/// progress (its tiles go to the document's history when it ends).
 pub struct Painter {
     /// Brush settings.
     pub brush: Brush,
-    /// Undo steps of the mask.
-    pub history: MaskHistory,
     /// Whether dragging the 3D view paints (else it orbits).
     pub on_model: bool,
     /// How imported images become β.
@@ -39,7 +38,6 @@ impl Default for Painter {
     fn default() -> Self {
         Self {
             brush: Brush::default(),
-            history: MaskHistory::default(),
             on_model: false,
             import_channel: ImportChannel::Red,
             new_size: 1024,
@@ -103,11 +101,10 @@ impl EditorApp {
         match event {
             StrokeEvent::Begin(p) => {
                 self.end_stroke();
-                let state = self.edit_state();
-                self.undoer.add_undo(&state);
+                self.take_edits();
                 let (stroke, centers) = Stroke::begin(p);
-                let mut recorder = self.painter.history.begin_stroke(&self.mask);
-                Arc::make_mut(&mut self.mask).paint(&brush, &centers, &mut |v, f| recorder.before_stamp(v, f));
+                let mut recorder = self.document.begin_stroke();
+                self.document.mask_for_stroke().paint(&brush, &centers, &mut |v, f| recorder.before_stamp(v, f));
                 self.painter.stroke = Some((stroke, recorder, p));
             }
             StrokeEvent::Move(p) => {
@@ -121,7 +118,7 @@ impl EditorApp {
                     stroke.to(p, brush.spacing())
                 };
                 *last = p;
-                Arc::make_mut(&mut self.mask).paint(&brush, &centers, &mut |v, f| recorder.before_stamp(v, f));
+                self.document.mask_for_stroke().paint(&brush, &centers, &mut |v, f| recorder.before_stamp(v, f));
             }
             StrokeEvent::End => self.end_stroke(),
         }
@@ -130,32 +127,28 @@ impl EditorApp {
     /// Commits the stroke in progress, if any, as one undo step.
     pub(super) fn end_stroke(&mut self) {
         if let Some((_, recorder, _)) = self.painter.stroke.take() {
-            self.painter.history.commit(recorder, &self.mask);
-            let state = self.edit_state();
-            self.undoer.add_undo(&state);
+            self.document.commit_stroke(recorder);
         }
     }
 
     /// Replaces the whole mask as one undo step (new, clear, invert, fill, import).
     pub fn replace_mask(&mut self, mask: BlendMask) {
         self.end_stroke();
-        let before = self.edit_state();
-        self.undoer.add_undo(&before);
-        let previous = std::mem::replace(Arc::make_mut(&mut self.mask), mask);
-        self.painter.history.record_replace(previous);
-        let after = self.edit_state();
-        self.undoer.add_undo(&after);
+        self.take_edits();
+        self.document.replace_mask(mask);
     }
 
     /// Every texel set to `beta`.
     pub fn fill_mask(&mut self, beta: f32) {
-        self.replace_mask(BlendMask::filled(self.mask.width(), self.mask.height(), beta));
+        let mask = self.document.mask();
+        self.replace_mask(BlendMask::filled(mask.width(), mask.height(), beta));
     }
 
     /// β ↦ 1 − β everywhere.
     pub fn invert_mask(&mut self) {
-        let values = self.mask.values().iter().map(|v| 1.0 - v.clamp(0.0, 1.0)).collect();
-        self.replace_mask(BlendMask::from_values(self.mask.width(), self.mask.height(), values));
+        let mask = self.document.mask();
+        let values = mask.values().iter().map(|v| 1.0 - v.clamp(0.0, 1.0)).collect();
+        self.replace_mask(BlendMask::from_values(mask.width(), mask.height(), values));
     }
 
     /// Uses the image at `path` as the mask, β from `channel`; errors go to the banner.
@@ -171,7 +164,7 @@ impl EditorApp {
 
     /// Writes the mask as a PNG (atomically); errors go to the banner.
     pub fn export_mask(&mut self, path: &Path) -> bool {
-        match self.mask.save(path) {
+        match self.document.mask().save(path) {
             Ok(()) => true,
             Err(e) => self.report_error(e),
         }

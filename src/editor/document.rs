@@ -1,0 +1,233 @@
+//! The open document: its content, its history and its file.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use super::command::{Command, Content, HistoryLost};
+use super::history::History;
+use crate::mask::{BlendMask, StrokeRecorder};
+use crate::scene::{Camera, Scene};
+
+/// The content being edited, the one history of its changes and the file
+/// it belongs to. "Unsaved" is the history's position against the save point.
+#[derive(Clone, Debug)]
+pub struct Document {
+    content: Content,
+    history: History,
+    path: Option<PathBuf>,
+}
+
+/// The scene as content: everything but the camera.
+fn content_of(scene: &Scene) -> Scene {
+    Scene { camera: Camera::default(), ..scene.clone() }
+}
+
+impl Document {
+    /// A document whose content counts as saved (at `path`, if any). The
+    /// scene's camera is not content: the caller keeps it as view state.
+    pub fn new(scene: &Scene, mask: BlendMask, path: Option<PathBuf>) -> Self {
+        let content = Content { scene: content_of(scene), mask: Arc::new(mask), mask_history: Default::default() };
+        Self { content, history: History::new(), path }
+    }
+
+    /// The scene's content (its camera is the default, not the view's).
+    pub fn scene(&self) -> &Scene {
+        &self.content.scene
+    }
+
+    /// The scene as drawn and saved: the content seen through `camera`.
+    pub fn compose(&self, camera: Camera) -> Scene {
+        Scene { camera, ..self.content.scene.clone() }
+    }
+
+    /// The blend mask.
+    pub fn mask(&self) -> &Arc<BlendMask> {
+        &self.content.mask
+    }
+
+    /// Bytes the mask's undo tiles take.
+    pub fn mask_history_bytes(&self) -> usize {
+        self.content.mask_history.bytes()
+    }
+
+    /// The file, None for an untitled document.
+    pub fn path(&self) -> Option<&Path> {
+        self.path.as_deref()
+    }
+
+    /// True when the content differs from what was last saved or loaded.
+    pub fn is_dirty(&self) -> bool {
+        self.history.is_dirty()
+    }
+
+    /// True when `scene` (a working copy) has content changes not yet taken
+    /// in by [`Document::edit`].
+    pub fn differs(&self, scene: &Scene) -> bool {
+        content_of(scene) != self.content.scene
+    }
+
+    /// The window title: file name (or "untitled"), `*` when `dirty`.
+    pub fn title(&self, dirty: bool) -> String {
+        let name = self.path.as_ref().and_then(|p| p.file_name()).map(|n| n.to_string_lossy().into_owned());
+        let star = if dirty { "*" } else { "" };
+        format!("{}{star} — phongmix", name.as_deref().unwrap_or("untitled"))
+    }
+
+    /// Takes `scene` (a working copy the panels edited at time `now`, in
+    /// seconds) as the new content if anything but its camera changed: one
+    /// command, merged with the previous edit while edits keep coming.
+    pub fn edit(&mut self, scene: &Scene, now: f64) -> bool {
+        let after = content_of(scene);
+        if after == self.content.scene {
+            return false;
+        }
+        let before = std::mem::replace(&mut self.content.scene, after.clone());
+        self.history.push_edit(before, after, now);
+        true
+    }
+
+    /// Replaces the whole mask as one command (new, clear, invert, fill, import).
+    pub fn replace_mask(&mut self, mask: BlendMask) {
+        let from = self.content.mask_history.current();
+        let previous = std::mem::replace(Arc::make_mut(&mut self.content.mask), mask);
+        let to = self.content.mask_history.record_replace(previous);
+        self.history.push(Command::Mask { from, to });
+    }
+
+    /// Starts recording a stroke: the recorder keeps each tile before the
+    /// stamps change it; paint through [`Document::mask_for_stroke`].
+    pub fn begin_stroke(&mut self) -> StrokeRecorder {
+        self.history.break_merge();
+        self.content.mask_history.begin_stroke(&self.content.mask)
+    }
+
+    /// The mask, for the stamps of a stroke in progress.
+    pub fn mask_for_stroke(&mut self) -> &mut BlendMask {
+        Arc::make_mut(&mut self.content.mask)
+    }
+
+    /// Ends a stroke: its tile diffs become one command.
+    pub fn commit_stroke(&mut self, stroke: StrokeRecorder) {
+        let from = self.content.mask_history.current();
+        let to = self.content.mask_history.commit(stroke, &self.content.mask);
+        if to != from {
+            self.history.push(Command::Mask { from, to });
+        }
+    }
+
+    /// True when there is a step to undo.
+    pub fn has_undo(&self) -> bool {
+        self.history.has_undo()
+    }
+
+    /// True when there is an undone step to redo.
+    pub fn has_redo(&self) -> bool {
+        self.history.has_redo()
+    }
+
+    /// Undoes the last step (false: none). An error says the mask part could
+    /// not be restored (its tiles were dropped by the memory budget).
+    pub fn undo(&mut self) -> Result<bool, HistoryLost> {
+        self.history.undo(&mut self.content)
+    }
+
+    /// Redoes the last undone step (false: none).
+    pub fn redo(&mut self) -> Result<bool, HistoryLost> {
+        self.history.redo(&mut self.content)
+    }
+
+    /// The content was written to `path`: that file, and the current state saved.
+    pub fn mark_saved(&mut self, path: &Path) {
+        self.path = Some(path.to_owned());
+        self.history.mark_saved();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn painted(doc: &mut Document, texel: usize) {
+        let mut stroke = doc.begin_stroke();
+        let mask = doc.mask_for_stroke();
+        stroke.before_stamp(mask.values(), (0, 0, 2, 2));
+        mask.values_mut()[texel] = 1.0;
+        doc.commit_stroke(stroke);
+    }
+
+    #[test]
+    fn commands_then_undo_all_give_back_the_original_bit_for_bit() {
+        let original = Scene::default();
+        let mut doc = Document::new(&original, BlendMask::filled(4, 4, 0.0), None);
+        let mask_before = (**doc.mask()).clone();
+        let mut scene = original.clone();
+        for (k, t) in [(1.0, 0.0), (2.0, 1.0), (3.0, 2.0)] {
+            scene.materials[0].shininess = k * 10.0;
+            doc.edit(&scene, t);
+        }
+        painted(&mut doc, 5);
+        doc.replace_mask(BlendMask::filled(4, 4, 0.5));
+        scene.texture_transform.scale.x = 3.0;
+        doc.edit(&scene, 10.0);
+        assert!(doc.is_dirty());
+        while doc.undo().unwrap() {}
+        assert_eq!(doc.scene(), &content_of(&original));
+        assert_eq!(doc.mask().values(), mask_before.values());
+        assert!(!doc.is_dirty(), "back at the saved state");
+        while doc.redo().unwrap() {}
+        assert_eq!(doc.scene().texture_transform.scale.x, 3.0);
+        assert_eq!(doc.mask().values(), BlendMask::filled(4, 4, 0.5).values());
+    }
+
+    #[test]
+    fn dirty_state_follows_save_undo_and_redo() {
+        let mut doc = Document::new(&Scene::default(), BlendMask::filled(2, 2, 0.0), None);
+        let mut scene = Scene::default();
+        scene.camera.yaw_deg += 30.0;
+        assert!(!doc.edit(&scene, 0.0), "orbiting is not an edit");
+        assert!(!doc.is_dirty());
+        scene.materials[1].shininess = 1.0;
+        doc.edit(&scene, 1.0);
+        assert!(doc.is_dirty());
+        doc.mark_saved(Path::new("a.ron"));
+        assert!(!doc.is_dirty());
+        assert_eq!(doc.title(doc.is_dirty()), "a.ron — phongmix");
+        doc.undo().unwrap();
+        assert!(doc.is_dirty(), "undone past the save point");
+        assert_eq!(doc.title(doc.is_dirty()), "a.ron* — phongmix");
+        doc.redo().unwrap();
+        assert!(!doc.is_dirty(), "redone back to it");
+        // An edit right after a save is a new step, not merged into the saved one.
+        scene.materials[1].shininess = 2.0;
+        doc.edit(&scene, 1.1);
+        assert!(doc.is_dirty());
+        doc.undo().unwrap();
+        assert!(!doc.is_dirty());
+        // A new edit after undoing past the save point makes it unreachable.
+        doc.undo().unwrap();
+        scene.materials[1].shininess = 5.0;
+        doc.edit(&scene, 9.0);
+        doc.undo().unwrap();
+        doc.redo().unwrap();
+        assert!(doc.is_dirty());
+    }
+
+    #[test]
+    fn a_drag_is_one_step_and_a_stroke_is_another() {
+        let mut doc = Document::new(&Scene::default(), BlendMask::filled(4, 4, 0.0), None);
+        let mut scene = Scene::default();
+        for k in 0..20 {
+            scene.materials[0].shininess = k as f32;
+            doc.edit(&scene, f64::from(k) * 0.05);
+        }
+        painted(&mut doc, 0);
+        scene.materials[0].shininess = 50.0;
+        doc.edit(&scene, 1.0);
+        assert!(doc.undo().unwrap());
+        assert!(doc.undo().unwrap(), "the stroke");
+        assert_eq!(doc.mask().values()[0], 0.0);
+        assert!(doc.undo().unwrap(), "the whole drag");
+        assert_eq!(doc.scene().materials[0].shininess, Scene::default().materials[0].shininess);
+        assert!(!doc.undo().unwrap());
+    }
+}
