@@ -5,7 +5,7 @@
 //! shader: `benches/specialization.rs`.)
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use phongmix::gpu::{COLOR_FORMAT, OffscreenRenderer};
+use phongmix::gpu::{COLOR_FORMAT, OffscreenRenderer, RenderTarget};
 use phongmix::mask::BlendMask;
 use phongmix::scene::{Scene, Shape, Tube};
 
@@ -16,6 +16,7 @@ fn gpu(c: &mut Criterion) {
     };
     let mask = BlendMask::default();
     let mut scene = Scene::default();
+    let target = RenderTarget::new(&offscreen.context.device, (1280, 800), COLOR_FORMAT, 1).expect("a target");
     let mut group = c.benchmark_group("gpu");
     group.sample_size(20);
     let mut flip = false;
@@ -24,8 +25,10 @@ fn gpu(c: &mut Criterion) {
             flip = !flip;
             let n = if flip { 4096 } else { 4095 };
             scene.shape = Shape::Tube(Tube { segments_along: n, segments_around: 64, ..Tube::default() });
-            offscreen.renderer.prepare(&scene, &mask, 1.6).expect("prepare");
-            // Let the device finish the upload and free the replaced buffers, as a frame would.
+            offscreen.renderer.prepare(&scene, &mask, &target).expect("prepare");
+            // Submit (as a frame would) so the device finishes the upload and
+            // frees the replaced buffers; without it memory grows each iteration.
+            offscreen.context.queue.submit([]);
             let _ = offscreen.context.device.poll(eframe::wgpu::PollType::wait_indefinitely());
         })
     });
@@ -35,7 +38,8 @@ fn gpu(c: &mut Criterion) {
             wide = !wide;
             let radius = if wide { 0.13 } else { 0.12 };
             scene.shape = Shape::Tube(Tube { segments_along: 4096, segments_around: 64, radius, ..Tube::default() });
-            offscreen.renderer.prepare(&scene, &mask, 1.6).expect("prepare");
+            offscreen.renderer.prepare(&scene, &mask, &target).expect("prepare");
+            offscreen.context.queue.submit([]);
             let _ = offscreen.context.device.poll(eframe::wgpu::PollType::wait_indefinitely());
         })
     });

@@ -118,4 +118,13 @@ fn dragging_on_the_model_paints_the_surface_there() {
     assert!(p[0] > 120 && p[2] < 120, "the surface under the stroke is now material 1 (red): {p:?}");
     assert_eq!(harness.state().scene().camera.yaw_deg, yaw, "painting does not orbit");
     assert!(harness.state().is_dirty(), "painting is an unsaved change");
+    // The viewport and picking share one mesh: built once for this shape.
+    assert_eq!(harness.state().mesh_builds(), 1, "one mesh build for the viewport and the picks");
+    let uploads = harness.state().render_stats().unwrap().mesh_builds;
+    harness.state_mut().scene_mut().shape =
+        phongmix::scene::Shape::Tube(phongmix::scene::Tube { radius: 0.15, ..phongmix::scene::Tube::default() });
+    drag(&mut harness, at, at + egui::vec2(2.0, 0.0));
+    settle(&mut harness);
+    assert_eq!(harness.state().mesh_builds(), 2, "a shape change builds once more, painting included");
+    assert_eq!(harness.state().render_stats().unwrap().mesh_builds, uploads + 1, "and uploads it once");
 }

@@ -5,6 +5,7 @@ mod composite;
 mod context;
 pub mod layout;
 mod mask_texture;
+mod mesh_buffers;
 mod offscreen;
 mod pipelines;
 mod renderer;
@@ -15,7 +16,7 @@ pub use composite::Composite;
 pub use context::GpuContext;
 pub use offscreen::{FrameTime, OffscreenRenderer};
 pub use pipelines::PipelineKey;
-pub use renderer::{RenderStats, Renderer, Specialization};
+pub use renderer::{PreparedFrame, RenderStats, Renderer, Specialization};
 pub use target::{COLOR_FORMAT, DEPTH_FORMAT, FLOAT_COLOR_FORMAT, RenderTarget};
 pub use uniforms::FrameUniforms;
 

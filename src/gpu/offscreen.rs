@@ -120,7 +120,7 @@ impl OffscreenRenderer {
             self.target = Some(RenderTarget::new(&self.context.device, size, COLOR_FORMAT, samples)?);
         }
         let Some(target) = &self.target else { return Err(GpuError::ReadBack("no target".into())) };
-        self.renderer.prepare(scene, mask, target.aspect())?;
+        let frame = self.renderer.prepare(scene, mask, target)?;
         if self.timer.is_none() {
             self.timer = PassTimer::new(&self.context.device);
         }
@@ -130,7 +130,7 @@ impl OffscreenRenderer {
             beginning_of_pass_write_index: Some(0),
             end_of_pass_write_index: Some(1),
         });
-        self.renderer.encode_timed(&mut encoder, target, scene, writes);
+        self.renderer.encode_timed(&mut encoder, target, &frame, writes);
         if let Some(t) = &self.timer {
             encoder.resolve_query_set(&t.queries, 0..2, &t.resolve, 0);
             encoder.copy_buffer_to_buffer(&t.resolve, 0, &t.readback, 0, 16);
@@ -164,9 +164,9 @@ fn draw<'t>(
         Some(target) => target,
         None => slot.insert(RenderTarget::new(&context.device, size, format, samples)?),
     };
-    renderer.prepare(scene, mask, target.aspect())?;
+    let frame = renderer.prepare(scene, mask, target)?;
     let mut encoder = context.device.create_command_encoder(&Default::default());
-    renderer.encode(&mut encoder, target, scene);
+    renderer.encode(&mut encoder, target, &frame);
     context.queue.submit([encoder.finish()]);
     context.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| GpuError::ReadBack(e.to_string()))?;
     Ok(target)

@@ -2,19 +2,20 @@
 //! doing only the work a change asks for, and draws into a `RenderTarget`.
 
 use std::collections::HashMap;
-use std::time::{Duration, Instant};
+use std::sync::Arc;
+use std::time::Duration;
 
 use eframe::wgpu;
-use eframe::wgpu::util::DeviceExt;
 
 use super::mask_texture::{MaskTexture, mask_sampler};
+use super::mesh_buffers::{self, GpuMesh, check_mesh_size};
 use super::pipelines::{PipelineKey, create_pipeline};
 use super::target::RenderTarget;
 use super::uniforms::FrameUniforms;
 use super::{GpuError, PHONG_F16_WGSL, PHONG_WGSL, layout};
-use crate::geometry::{self, Mesh};
+use crate::geometry::{self, Mesh, MeshCache, ShapeMesh};
 use crate::mask::BlendMask;
-use crate::scene::{BACKGROUND, Camera, MaskFilter, Precision, Scene, SceneMatrices, Shape};
+use crate::scene::{BACKGROUND, MaskFilter, Precision, Scene, SceneMatrices, Shape};
 use crate::shading::Features;
 
 /// Counters of the work the renderer has done, for tests and the debug panel.
@@ -34,15 +35,14 @@ pub struct RenderStats {
     pub frames: u64,
 }
 
-/// A mesh on the GPU with the shape it was built from.
-struct GpuMesh {
-    shape: Shape,
-    /// The camera and aspect (bits) a view-clipped mesh was clipped for; None: the whole mesh.
-    view: Option<(Camera, u64)>,
-    streams: [wgpu::Buffer; 4],
-    indices: wgpu::Buffer,
-    index_count: u32,
-    vertex_count: usize,
+/// What [`Renderer::prepare`] decided for one frame; [`Renderer::draw`]
+/// uses exactly this.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PreparedFrame {
+    /// The effects the frame simulates.
+    pub features: Features,
+    /// The pipeline it draws with (compiled by `prepare`).
+    pub key: PipelineKey,
 }
 
 /// Draws scenes with the seed's shaders. Holds clones of the device and queue.
@@ -61,7 +61,7 @@ pub struct Renderer {
     samplers: [wgpu::Sampler; 4],
     bind_group: Option<(wgpu::BindGroup, MaskFilter)>,
     stats: RenderStats,
-    last_mesh_build: Duration,
+    meshes: MeshCache,
     specialization: Specialization,
     features: Option<Features>,
 }
@@ -143,7 +143,7 @@ impl Renderer {
             mask: None,
             bind_group: None,
             stats: RenderStats::default(),
-            last_mesh_build: Duration::ZERO,
+            meshes: MeshCache::default(),
             specialization: Specialization::ByScene,
             features: None,
         }
@@ -166,30 +166,30 @@ impl Renderer {
         self.features
     }
 
-    /// Brings the GPU state up to date with `scene` and `mask` for a target of
-    /// aspect `aspect`: rebuilds the mesh only if the shape changed, uploads the
-    /// mask only if its revision changed, writes uniforms only if they differ.
-    pub fn prepare(&mut self, scene: &Scene, mask: &BlendMask, aspect: f64) -> Result<(), GpuError> {
-        // Triangles huge next to the eye's distance are clipped here in f64
-        // (see geometry::clip_to_view); such a mesh follows the camera.
-        let view = geometry::needs_view_clip(scene).then_some((scene.camera, aspect.to_bits()));
-        if self.mesh.as_ref().is_none_or(|m| m.shape != scene.shape || m.view != view) {
-            let (n, m) = scene.shape.resolution();
-            let vertices = (n as usize + 1) * (m as usize + 1);
-            self.check_mesh_size(vertices, n as usize * m as usize * 6)?;
-            geometry::check_mesh_budget(&scene.shape)?;
-            let start = Instant::now();
-            let mut mesh = geometry::build(&scene.shape);
-            if view.is_some() {
-                let matrices = SceneMatrices::new(scene, aspect);
-                mesh = geometry::clip_to_view(&mesh, &matrices.model_view_projection, scene.camera.near());
-            }
-            self.last_mesh_build = start.elapsed();
-            self.upload_mesh(scene.shape, &mesh)?;
-            if let Some(gpu) = &mut self.mesh {
-                gpu.view = view;
-            }
-        }
+    /// Brings the GPU state up to date with `scene` and `mask` for `target`
+    /// and decides the frame once: the features, the one pipeline it will use
+    /// (compiled now if new) and its uniforms. Only what changed is redone:
+    /// the mesh when the shape changed (built through the renderer's own
+    /// [`MeshCache`]), the mask's dirty rectangle, uniforms that differ.
+    pub fn prepare(
+        &mut self,
+        scene: &Scene,
+        mask: &BlendMask,
+        target: &RenderTarget,
+    ) -> Result<PreparedFrame, GpuError> {
+        self.prepare_with(scene, mask, target, None)
+    }
+
+    /// [`Renderer::prepare`] with a mesh the caller built for `scene.shape`
+    /// (the editor shares its mesh with picking); None: the renderer's own.
+    pub fn prepare_with(
+        &mut self,
+        scene: &Scene,
+        mask: &BlendMask,
+        target: &RenderTarget,
+        mesh: Option<Arc<ShapeMesh>>,
+    ) -> Result<PreparedFrame, GpuError> {
+        self.sync_mesh(scene, target.aspect(), mesh)?;
         self.sync_mask(mask, scene.quality.mask_filter.uses_mipmaps())?;
         self.sync_bind_group(scene.quality.mask_filter);
         let mut features = match self.specialization {
@@ -201,76 +201,58 @@ impl Renderer {
             features.precision = Precision::F32;
         }
         self.features = Some(features);
-        let uniforms = FrameUniforms::new(scene, aspect, &features, mask.uniform_value());
+        let key = PipelineKey::new(&features, target.format, target.sample_count);
+        if !self.pipelines.contains_key(&key) {
+            let pipeline =
+                create_pipeline(&self.device, &self.pipeline_layout, &self.shader, self.f16_shader.as_ref(), key);
+            self.pipelines.insert(key, pipeline);
+            self.stats.pipeline_compiles += 1;
+        }
+        let uniforms = FrameUniforms::new(scene, target.aspect(), &features, mask.uniform_value());
         if self.uniforms != Some(uniforms) {
             self.queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&uniforms));
             self.uniforms = Some(uniforms);
             self.stats.uniform_writes += 1;
         }
-        Ok(())
+        Ok(PreparedFrame { features, key })
     }
 
-    /// Uploads a mesh built elsewhere for `shape` (replaces the current one).
-    /// Buffers of the same size are rewritten in place; the index list is
-    /// skipped when only the shape's parameters, not its grid, changed.
-    pub fn upload_mesh(&mut self, shape: Shape, mesh: &Mesh) -> Result<(), GpuError> {
-        self.check_mesh_size(mesh.vertex_count(), mesh.indices.len())?;
-        let streams: [&[u8]; 4] = [
-            bytemuck::cast_slice(&mesh.positions),
-            bytemuck::cast_slice(&mesh.normals),
-            bytemuck::cast_slice(&mesh.tangents),
-            bytemuck::cast_slice(&mesh.uvs),
-        ];
-        let same_grid = |m: &GpuMesh| m.shape.kind() == shape.kind() && m.shape.resolution() == shape.resolution();
-        match &mut self.mesh {
-            Some(gpu) if gpu.vertex_count == mesh.vertex_count() && gpu.index_count as usize == mesh.indices.len() => {
-                for (buffer, data) in gpu.streams.iter().zip(streams) {
-                    self.queue.write_buffer(buffer, 0, data);
-                }
-                if !same_grid(gpu) {
-                    self.queue.write_buffer(&gpu.indices, 0, bytemuck::cast_slice(&mesh.indices));
-                }
-                gpu.shape = shape;
-                gpu.view = None;
-            }
-            _ => {
-                let buffer = |label: &str, contents: &[u8], usage| {
-                    let usage = usage | wgpu::BufferUsages::COPY_DST;
-                    self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                        label: Some(label),
-                        contents,
-                        usage,
-                    })
-                };
-                let vertex = wgpu::BufferUsages::VERTEX;
-                let [p, n, t, uv] = streams;
-                self.mesh = Some(GpuMesh {
-                    shape,
-                    view: None,
-                    streams: [
-                        buffer("positions", p, vertex),
-                        buffer("normals", n, vertex),
-                        buffer("tangents", t, vertex),
-                        buffer("uvs", uv, vertex),
-                    ],
-                    indices: buffer("indices", bytemuck::cast_slice(&mesh.indices), wgpu::BufferUsages::INDEX),
-                    index_count: mesh.indices.len() as u32,
-                    vertex_count: mesh.vertex_count(),
-                });
-            }
+    /// Uploads the mesh of `scene.shape` if it is not the one on the GPU.
+    /// Triangles huge next to the eye's distance are clipped in f64 first
+    /// (see `geometry::clip_to_view`); such a mesh follows the camera.
+    fn sync_mesh(&mut self, scene: &Scene, aspect: f64, given: Option<Arc<ShapeMesh>>) -> Result<(), GpuError> {
+        let view = geometry::needs_view_clip(scene).then_some((scene.camera, aspect.to_bits()));
+        if self.mesh.as_ref().is_some_and(|m| m.shape == scene.shape && m.view == view) {
+            return Ok(());
+        }
+        let (n, m) = scene.shape.resolution();
+        check_mesh_size(&self.device, (n as usize + 1) * (m as usize + 1), n as usize * m as usize * 6)?;
+        let shared = match given.filter(|g| g.shape == scene.shape) {
+            Some(mesh) => mesh,
+            None => self.meshes.get(&scene.shape)?,
+        };
+        let clipped = view.map(|_| {
+            let matrices = SceneMatrices::new(scene, aspect);
+            geometry::clip_to_view(&shared.mesh, &matrices.model_view_projection, scene.camera.near())
+        });
+        mesh_buffers::upload(
+            &self.device,
+            &self.queue,
+            &mut self.mesh,
+            scene.shape,
+            clipped.as_ref().unwrap_or(&shared.mesh),
+        )?;
+        if let Some(gpu) = &mut self.mesh {
+            gpu.view = view;
         }
         self.stats.mesh_builds += 1;
         Ok(())
     }
 
-    /// Refuses meshes whose largest buffer exceeds the device's limit, before
-    /// anything is built or allocated.
-    fn check_mesh_size(&self, vertices: usize, indices: usize) -> Result<(), GpuError> {
-        let limit = self.device.limits().max_buffer_size;
-        let bytes = (vertices as u64 * 12).max(indices as u64 * 4);
-        if bytes > limit || u32::try_from(vertices).is_err() {
-            return Err(GpuError::MeshTooLarge { vertices, bytes, limit });
-        }
+    /// Uploads a mesh built elsewhere for `shape` (replaces the current one).
+    pub fn upload_mesh(&mut self, shape: Shape, mesh: &Mesh) -> Result<(), GpuError> {
+        mesh_buffers::upload(&self.device, &self.queue, &mut self.mesh, shape, mesh)?;
+        self.stats.mesh_builds += 1;
         Ok(())
     }
 
@@ -318,10 +300,9 @@ impl Renderer {
         self.bind_group = Some((group, filter));
     }
 
-    /// Records the drawing of the prepared scene into `target` (cleared first).
-    /// Does nothing if [`Renderer::prepare`] has not succeeded yet.
-    pub fn encode(&mut self, encoder: &mut wgpu::CommandEncoder, target: &RenderTarget, scene: &Scene) {
-        self.encode_timed(encoder, target, scene, None);
+    /// Records the prepared frame into `target` (cleared first).
+    pub fn encode(&mut self, encoder: &mut wgpu::CommandEncoder, target: &RenderTarget, frame: &PreparedFrame) {
+        self.encode_timed(encoder, target, frame, None);
     }
 
     /// [`Renderer::encode`], writing GPU timestamps at the start and end of
@@ -330,22 +311,9 @@ impl Renderer {
         &mut self,
         encoder: &mut wgpu::CommandEncoder,
         target: &RenderTarget,
-        scene: &Scene,
+        frame: &PreparedFrame,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
-        let features = self.features.filter(|f| f.shading == scene.shading).unwrap_or_else(|| Features::full(scene));
-        let key = PipelineKey::new(&features, target.format, target.sample_count);
-        if !self.pipelines.contains_key(&key) {
-            let pipeline =
-                create_pipeline(&self.device, &self.pipeline_layout, &self.shader, self.f16_shader.as_ref(), key);
-            self.pipelines.insert(key, pipeline);
-            self.stats.pipeline_compiles += 1;
-        }
-        let (Some(mesh), Some((bind_group, _)), Some(pipeline)) =
-            (&self.mesh, &self.bind_group, self.pipelines.get(&key))
-        else {
-            return;
-        };
         let bg = BACKGROUND.as_dvec3();
         let (view, resolve_target) = match &target.msaa_view {
             Some(msaa) => (msaa, Some(&target.color_view)),
@@ -371,6 +339,17 @@ impl Renderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
+        self.draw(frame, &mut pass);
+    }
+
+    /// Draws the prepared frame into `pass` with exactly the pipeline
+    /// [`Renderer::prepare`] chose (nothing if it has not succeeded yet).
+    pub fn draw(&mut self, frame: &PreparedFrame, pass: &mut wgpu::RenderPass<'_>) {
+        let (Some(mesh), Some((bind_group, _)), Some(pipeline)) =
+            (&self.mesh, &self.bind_group, self.pipelines.get(&frame.key))
+        else {
+            return;
+        };
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, bind_group, &[]);
         for (slot, buffer) in mesh.streams.iter().enumerate() {
@@ -391,8 +370,8 @@ impl Renderer {
         self.mesh.as_ref().map(|m| (m.vertex_count, m.index_count as usize / 3))
     }
 
-    /// How long the last mesh build took on the CPU.
+    /// How long the last mesh build of the renderer's own cache took on the CPU.
     pub fn last_mesh_build(&self) -> Duration {
-        self.last_mesh_build
+        self.meshes.last_build()
     }
 }

@@ -7,7 +7,7 @@ use glam::DVec2;
 use super::EditorApp;
 use super::files::DialogKind;
 use super::mask_canvas;
-use super::painting::StrokeEvent;
+use super::painting::{Painter, StrokeEvent};
 use crate::mask::{BlendMask, ImportChannel, RADIUS_RANGE};
 
 /// Sizes offered for a new mask.
@@ -116,8 +116,10 @@ impl EditorApp {
                 1.0 - f64::from((pos.y - rect.min.y) / rect.height()) * 2.0,
             )
         };
-        let pick =
-            |app: &mut Self, pos: egui::Pos2| app.painter.pick(&app.scene, app.document.mask(), aspect, ndc(pos));
+        let pick = |app: &mut Self, pos: egui::Pos2| {
+            let mesh = app.meshes.get(&app.scene.shape).ok()?;
+            Painter::pick(&mesh, &app.scene, app.document.mask(), aspect, ndc(pos))
+        };
         let primary = egui::PointerButton::Primary;
         if let Some(pos) = response.interact_pointer_pos() {
             let pressed = response.drag_started_by(primary) || response.clicked_by(primary);

@@ -26,6 +26,7 @@ use std::path::PathBuf;
 use eframe::{egui, egui_wgpu};
 
 use crate::editor::Document;
+use crate::geometry::MeshCache;
 use crate::gpu::RenderStats;
 use crate::mask::BlendMask;
 use crate::scene::{Camera, Scene};
@@ -45,6 +46,8 @@ pub struct EditorApp {
     /// view's camera; changes become commands at the end of each frame.
     scene: Scene,
     document: Document,
+    /// The current shape's mesh, shared by the viewport's upload and picking.
+    meshes: MeshCache,
     /// The time of the current frame (seconds), for merging edits into steps.
     now: f64,
     render_state: Option<egui_wgpu::RenderState>,
@@ -87,6 +90,7 @@ impl EditorApp {
         Self {
             document: Document::new(&scene, mask, None),
             scene,
+            meshes: MeshCache::default(),
             now: 0.0,
             render_state: cc.wgpu_render_state.clone(),
             mask_image: mask_view::MaskImage::default(),
@@ -153,6 +157,12 @@ impl EditorApp {
         &mut self.scene
     }
 
+    /// How many meshes the editor has built for its shapes (the viewport and
+    /// picking share each one).
+    pub fn mesh_builds(&self) -> u64 {
+        self.meshes.builds()
+    }
+
     /// The viewport renderer's work counters (None without a wgpu backend).
     pub fn render_stats(&self) -> Option<RenderStats> {
         self.with_viewport(ViewportResources::stats)
@@ -195,13 +205,14 @@ impl EditorApp {
                 ui.label(format!("frame {:.2} ms (CPU)", cpu * 1000.0));
                 ui.separator();
             }
-            let Some(status) = self.with_viewport(ViewportResources::status) else { return };
-            if let Some((vertices, triangles)) = status.mesh_counts {
-                let build_ms = status.last_mesh_build.as_secs_f64() * 1000.0;
+            if let Some(shape_mesh) = self.meshes.current() {
+                let (vertices, triangles) = (shape_mesh.mesh.vertex_count(), shape_mesh.mesh.triangle_count());
+                let build_ms = self.meshes.last_build().as_secs_f64() * 1000.0;
                 ui.label(format!("{vertices} vertices, {triangles} triangles"))
                     .on_hover_text(format!("mesh built in {build_ms:.1} ms on the CPU"));
                 ui.separator();
             }
+            let Some(status) = self.with_viewport(ViewportResources::status) else { return };
             if let Some(features) = status.features {
                 ui.label(features.key()).on_hover_text(format!("simulated effects: {features}"));
                 ui.separator();
@@ -244,7 +255,8 @@ impl eframe::App for EditorApp {
         });
         egui::CentralPanel::no_frame().show(ui, |ui| {
             self.show_banner(ui);
-            let response = viewport::show(ui, &mut self.scene, self.document.mask(), self.painter.on_model);
+            let mesh = self.meshes.get(&self.scene.shape).ok();
+            let response = viewport::show(ui, &mut self.scene, self.document.mask(), mesh, self.painter.on_model);
             self.viewport_aspect = response.rect.width() / response.rect.height().max(1.0);
             self.accuracy_overlay(ui, response.rect);
             if self.painter.on_model {

@@ -3,15 +3,14 @@
 //! whole-mask operations, and their place in the one undo timeline.
 
 use std::path::Path;
-use std::sync::Arc;
 
 use eframe::egui;
 use glam::DVec2;
 
 use super::EditorApp;
-use crate::geometry::{self, Mesh, PickIndex, Ray};
+use crate::geometry::{Ray, ShapeMesh};
 use crate::mask::{BlendMask, Brush, ImportChannel, Stroke, StrokeRecorder};
-use crate::scene::{Scene, SceneMatrices, Shape};
+use crate::scene::{Scene, SceneMatrices};
 
 /// A move longer than this many brush radii starts a new run of stamps
 /// instead of joining the points (the pointer jumped to another strand).
@@ -31,7 +30,6 @@ pub struct Painter {
     /// β of a new mask.
     pub new_fill: f32,
     stroke: Option<(Stroke, StrokeRecorder, (f32, f32))>,
-    pick_mesh: Option<(Shape, Arc<(Mesh, PickIndex)>)>,
 }
 
 impl Default for Painter {
@@ -43,7 +41,6 @@ impl Default for Painter {
             new_size: 1024,
             new_fill: 0.0,
             stroke: None,
-            pick_mesh: None,
         }
     }
 }
@@ -60,30 +57,13 @@ pub enum StrokeEvent {
 }
 
 impl Painter {
-    /// The mesh the viewport draws and its pick index (rebuilt only when the
-    /// shape changes); None when the memory budget refuses it (the viewport
-    /// then shows the refusal and nothing can be picked).
-    fn mesh(&mut self, shape: &Shape) -> Option<Arc<(Mesh, PickIndex)>> {
-        match &self.pick_mesh {
-            Some((s, mesh)) if s == shape => Some(Arc::clone(mesh)),
-            _ => {
-                geometry::check_mesh_budget(shape).ok()?;
-                let mesh = geometry::build(shape);
-                let index = PickIndex::new(&mesh);
-                let entry = Arc::new((mesh, index));
-                self.pick_mesh = Some((*shape, Arc::clone(&entry)));
-                Some(entry)
-            }
-        }
-    }
-
-    /// The mask point (texels, unwrapped) under normalized device coordinates
+    /// The mask point (texels, unwrapped) of `mesh` (the shape's shared
+    /// mesh, the one the viewport draws) under normalized device coordinates
     /// `ndc` of a view with aspect `aspect`, or None off the surface.
-    pub fn pick(&mut self, scene: &Scene, mask: &BlendMask, aspect: f64, ndc: DVec2) -> Option<(f32, f32)> {
+    pub fn pick(mesh: &ShapeMesh, scene: &Scene, mask: &BlendMask, aspect: f64, ndc: DVec2) -> Option<(f32, f32)> {
         let matrices = SceneMatrices::new(scene, aspect);
         let ray = Ray::through(matrices.model_view_projection, ndc)?;
-        let picked = self.mesh(&scene.shape)?;
-        let hit = picked.1.pick(&picked.0, &ray)?;
+        let hit = mesh.pick_index().pick(&mesh.mesh, &ray)?;
         let st = matrices.texcoord(hit.uv);
         Some(((st.x * f64::from(mask.width())) as f32, (st.y * f64::from(mask.height())) as f32))
     }

@@ -7,6 +7,7 @@ use std::sync::Arc;
 use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor};
 use eframe::{egui, wgpu};
 
+use crate::geometry::ShapeMesh;
 use crate::gpu::Composite;
 use crate::gpu::{COLOR_FORMAT, RenderStats, RenderTarget, Renderer, Specialization};
 use crate::mask::BlendMask;
@@ -25,10 +26,6 @@ struct Drawn {
 pub struct ViewportStatus {
     /// Work counters.
     pub stats: RenderStats,
-    /// Vertex and triangle counts of the mesh on the GPU.
-    pub mesh_counts: Option<(usize, usize)>,
-    /// CPU time of the last mesh build.
-    pub last_mesh_build: std::time::Duration,
     /// The last GPU error (e.g. a mesh beyond the device's limits), if any.
     pub error: Option<String>,
     /// The effects the current pipeline simulates.
@@ -64,13 +61,7 @@ impl ViewportResources {
 
     /// What the status bar shows about the viewport's renderer.
     pub fn status(&self) -> ViewportStatus {
-        ViewportStatus {
-            stats: self.renderer.stats(),
-            mesh_counts: self.renderer.mesh_counts(),
-            last_mesh_build: self.renderer.last_mesh_build(),
-            error: self.error.clone(),
-            features: self.renderer.features(),
-        }
+        ViewportStatus { stats: self.renderer.stats(), error: self.error.clone(), features: self.renderer.features() }
     }
 
     /// Switches between scene-specialized pipelines and the full shader; redraws.
@@ -99,9 +90,9 @@ impl ViewportResources {
             }
         }
         let Some(target) = &self.target else { return };
-        match self.renderer.prepare(&frame.scene, &frame.mask, target.aspect()) {
-            Ok(()) => {
-                self.renderer.encode(encoder, target, &frame.scene);
+        match self.renderer.prepare_with(&frame.scene, &frame.mask, target, frame.mesh.clone()) {
+            Ok(prepared) => {
+                self.renderer.encode(encoder, target, &prepared);
                 self.error = None;
                 self.drawn = Some(drawn);
             }
@@ -110,10 +101,12 @@ impl ViewportResources {
     }
 }
 
-/// One frame's request: the scene to show, its mask and the size in pixels.
+/// One frame's request: the scene to show, its mask, the shape's shared
+/// mesh (None: the renderer builds its own) and the size in pixels.
 pub struct ViewportCallback {
     scene: Scene,
     mask: Arc<BlendMask>,
+    mesh: Option<Arc<ShapeMesh>>,
     size: (u32, u32),
 }
 
@@ -150,7 +143,13 @@ const ORBIT_DEG_PER_POINT: f32 = 0.4;
 /// Shows the scene in the remaining space; drag orbits (with the right
 /// button only while `painting`: the left one paints), scroll zooms,
 /// double-click resets the camera. Returns the viewport's response.
-pub fn show(ui: &mut egui::Ui, scene: &mut Scene, mask: &Arc<BlendMask>, painting: bool) -> egui::Response {
+pub fn show(
+    ui: &mut egui::Ui,
+    scene: &mut Scene,
+    mask: &Arc<BlendMask>,
+    mesh: Option<Arc<ShapeMesh>>,
+    painting: bool,
+) -> egui::Response {
     let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
     let response = response.accessible_name("3D viewport");
     let camera = &mut scene.camera;
@@ -175,7 +174,7 @@ pub fn show(ui: &mut egui::Ui, scene: &mut Scene, mask: &Arc<BlendMask>, paintin
     }
     let ppp = ui.ctx().pixels_per_point();
     let size = ((rect.width() * ppp).round().max(1.0) as u32, (rect.height() * ppp).round().max(1.0) as u32);
-    let callback = ViewportCallback { scene: scene.clone(), mask: Arc::clone(mask), size };
+    let callback = ViewportCallback { scene: scene.clone(), mask: Arc::clone(mask), mesh, size };
     ui.painter().add(egui_wgpu::Callback::new_paint_callback(rect, callback));
     response
 }
