@@ -157,3 +157,28 @@ fn the_status_bar_and_renderer_window_show_what_is_simulated() {
     let stats = harness.state().render_stats().expect("wgpu viewport");
     assert_eq!(stats.pipeline_compiles, compiles + 1, "no specular: one specialized pipeline");
 }
+
+#[test]
+fn a_large_mesh_builds_in_the_background_while_the_old_one_stays_on_screen() {
+    use phongmix::scene::{Shape, Tube};
+    let mut harness = editor();
+    let builds = harness.state().mesh_builds();
+    let before = common::editor::viewport_pixels(&mut harness);
+    let large = Shape::Tube(Tube { segments_along: 8192, segments_around: 128, ..Tube::default() });
+    harness.state_mut().scene_mut().shape = large;
+    harness.step();
+    assert!(harness.state().mesh_building(), "a 8192×128 tube builds on a worker");
+    assert_eq!(harness.state().mesh_builds(), builds, "not built on the UI thread");
+    let start = std::time::Instant::now();
+    while harness.state().mesh_building() {
+        assert!(start.elapsed() < std::time::Duration::from_secs(60), "the build finishes");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+        harness.step();
+    }
+    harness.step();
+    assert_eq!(harness.state().mesh_builds(), builds + 1, "built once");
+    let after = common::editor::viewport_pixels(&mut harness);
+    assert_eq!(before.dimensions(), after.dimensions());
+    let counts = harness.state().render_stats().unwrap();
+    assert!(counts.mesh_builds >= 2, "the new mesh was uploaded");
+}

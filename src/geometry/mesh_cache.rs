@@ -1,9 +1,11 @@
 //! One mesh per shape, built once per shape change and shared through an
 //! `Arc` by everything that needs it: the renderer's upload and the
 //! editor's picking (whose index is built from the same mesh, once, on the
-//! first pick).
+//! first pick). Large meshes can be built on a worker thread while the
+//! previous one stays in use ([`MeshCache::request`]).
 
 use std::sync::{Arc, OnceLock};
+use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use super::{Mesh, PickIndex, build, check_mesh_budget};
@@ -27,12 +29,24 @@ impl ShapeMesh {
     }
 }
 
+/// Meshes with more vertices than this are built on a worker thread by
+/// [`MeshCache::request`] (a 1024 × 128 tube builds in about 2 ms; 4096 × 64
+/// in about 6 ms on this machine's cores).
+pub const BACKGROUND_BUILD_VERTICES: u64 = 1 << 18;
+
 /// The current shape's mesh, rebuilt only when the shape changes.
 #[derive(Debug, Default)]
 pub struct MeshCache {
     current: Option<Arc<ShapeMesh>>,
+    pending: Option<(Shape, JoinHandle<(ShapeMesh, Duration)>)>,
     builds: u64,
     last_build: Duration,
+}
+
+fn build_entry(shape: &Shape) -> (ShapeMesh, Duration) {
+    let start = Instant::now();
+    let mesh = ShapeMesh { shape: *shape, mesh: build(shape), pick: OnceLock::new() };
+    (mesh, start.elapsed())
 }
 
 impl MeshCache {
@@ -43,12 +57,52 @@ impl MeshCache {
             return Ok(Arc::clone(current));
         }
         check_mesh_budget(shape)?;
-        let start = Instant::now();
-        let entry = Arc::new(ShapeMesh { shape: *shape, mesh: build(shape), pick: OnceLock::new() });
-        self.last_build = start.elapsed();
+        let (entry, took) = build_entry(shape);
+        Ok(self.install(entry, took))
+    }
+
+    /// Like [`MeshCache::get`], but a mesh of more than
+    /// [`BACKGROUND_BUILD_VERTICES`] vertices is built on a worker thread:
+    /// until it is ready this returns the previous mesh (of another shape),
+    /// so the view keeps showing it; ask again each frame while
+    /// [`MeshCache::is_building`].
+    pub fn request(&mut self, shape: &Shape) -> Result<Arc<ShapeMesh>, BudgetError> {
+        if let Some(current) = self.current.as_ref().filter(|m| m.shape == *shape) {
+            return Ok(Arc::clone(current));
+        }
+        let (n, m) = shape.resolution();
+        let large = (u64::from(n) + 1) * (u64::from(m) + 1) > BACKGROUND_BUILD_VERTICES;
+        let Some(previous) = self.current.clone().filter(|_| large) else { return self.get(shape) };
+        check_mesh_budget(shape)?;
+        // One worker at a time: while it runs, the previous mesh stays; a
+        // result for a shape the user has since left is dropped.
+        if let Some((_, worker)) = &self.pending
+            && !worker.is_finished()
+        {
+            return Ok(previous);
+        }
+        if let Some((built_for, worker)) = self.pending.take()
+            && let Ok((entry, took)) = worker.join()
+            && built_for == *shape
+        {
+            return Ok(self.install(entry, took));
+        }
+        let owned = *shape;
+        self.pending = Some((*shape, std::thread::spawn(move || build_entry(&owned))));
+        Ok(previous)
+    }
+
+    /// True while a background build is under way.
+    pub fn is_building(&self) -> bool {
+        self.pending.is_some()
+    }
+
+    fn install(&mut self, entry: ShapeMesh, took: Duration) -> Arc<ShapeMesh> {
+        let entry = Arc::new(entry);
+        self.last_build = took;
         self.builds += 1;
         self.current = Some(Arc::clone(&entry));
-        Ok(entry)
+        entry
     }
 
     /// The mesh built last, if any.
@@ -84,5 +138,28 @@ mod tests {
         cache.get(&Shape::Sphere(Sphere::default())).unwrap();
         cache.get(&Shape::Tube(Tube { radius: 0.2, ..Tube::default() })).unwrap();
         assert_eq!(cache.builds(), 3);
+    }
+
+    #[test]
+    fn a_large_mesh_builds_in_the_background_while_the_previous_one_stays() {
+        let mut cache = MeshCache::default();
+        let small = Shape::Tube(Tube::default());
+        let large = Shape::Tube(Tube { segments_along: 8192, segments_around: 64, ..Tube::default() });
+        cache.request(&small).unwrap();
+        let first = cache.request(&large).unwrap();
+        assert_eq!(first.shape, small, "the previous mesh until the new one is ready");
+        assert!(cache.is_building());
+        let start = Instant::now();
+        let done = loop {
+            let mesh = cache.request(&large).unwrap();
+            if mesh.shape == large {
+                break mesh;
+            }
+            assert!(start.elapsed() < Duration::from_secs(30), "the build finishes");
+            std::thread::sleep(Duration::from_millis(2));
+        };
+        assert!(!cache.is_building());
+        assert_eq!(done.mesh.vertex_count(), 8193 * 65);
+        assert_eq!(cache.builds(), 2, "built once, not once per request");
     }
 }

@@ -217,31 +217,31 @@ impl Renderer {
         Ok(PreparedFrame { features, key })
     }
 
-    /// Uploads the mesh of `scene.shape` if it is not the one on the GPU.
-    /// Triangles huge next to the eye's distance are clipped in f64 first
-    /// (see `geometry::clip_to_view`); such a mesh follows the camera.
+    /// Uploads the mesh to draw if it is not the one on the GPU: the given
+    /// one (the editor's, which may still be the previous shape's while a
+    /// large mesh builds in the background), else the renderer's own
+    /// [`MeshCache`] mesh of `scene.shape`. Triangles huge next to the eye's
+    /// distance are clipped in f64 first (see `geometry::clip_to_view`);
+    /// such a mesh follows the camera.
     fn sync_mesh(&mut self, scene: &Scene, aspect: f64, given: Option<Arc<ShapeMesh>>) -> Result<(), GpuError> {
-        let view = geometry::needs_view_clip(scene).then_some((scene.camera, aspect.to_bits()));
-        if self.mesh.as_ref().is_some_and(|m| m.shape == scene.shape && m.view == view) {
+        let shape = given.as_ref().map_or(scene.shape, |g| g.shape);
+        let view =
+            geometry::needs_view_clip(&Scene { shape, ..scene.clone() }).then_some((scene.camera, aspect.to_bits()));
+        if self.mesh.as_ref().is_some_and(|m| m.shape == shape && m.view == view) {
             return Ok(());
         }
-        let (n, m) = scene.shape.resolution();
+        let (n, m) = shape.resolution();
         check_mesh_size(&self.device, (n as usize + 1) * (m as usize + 1), n as usize * m as usize * 6)?;
-        let shared = match given.filter(|g| g.shape == scene.shape) {
+        let shared = match given {
             Some(mesh) => mesh,
-            None => self.meshes.get(&scene.shape)?,
+            None => self.meshes.get(&shape)?,
         };
         let clipped = view.map(|_| {
             let matrices = SceneMatrices::new(scene, aspect);
             geometry::clip_to_view(&shared.mesh, &matrices.model_view_projection, scene.camera.near())
         });
-        mesh_buffers::upload(
-            &self.device,
-            &self.queue,
-            &mut self.mesh,
-            scene.shape,
-            clipped.as_ref().unwrap_or(&shared.mesh),
-        )?;
+        let mesh = clipped.as_ref().unwrap_or(&shared.mesh);
+        mesh_buffers::upload(&self.device, &self.queue, &mut self.mesh, shape, mesh)?;
         if let Some(gpu) = &mut self.mesh {
             gpu.view = view;
         }

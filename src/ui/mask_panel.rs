@@ -117,7 +117,7 @@ impl EditorApp {
             )
         };
         let pick = |app: &mut Self, pos: egui::Pos2| {
-            let mesh = app.meshes.get(&app.scene.shape).ok()?;
+            let mesh = app.meshes.request(&app.scene.shape).ok()?;
             Painter::pick(&mesh, &app.scene, app.document.mask(), aspect, ndc(pos))
         };
         let primary = egui::PointerButton::Primary;

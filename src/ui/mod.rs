@@ -163,6 +163,12 @@ impl EditorApp {
         self.meshes.builds()
     }
 
+    /// True while a large mesh is being built in the background (the
+    /// viewport keeps showing the previous one).
+    pub fn mesh_building(&self) -> bool {
+        self.meshes.is_building()
+    }
+
     /// The viewport renderer's work counters (None without a wgpu backend).
     pub fn render_stats(&self) -> Option<RenderStats> {
         self.with_viewport(ViewportResources::stats)
@@ -203,6 +209,11 @@ impl EditorApp {
             ui.separator();
             if let Some(cpu) = frame.info().cpu_usage {
                 ui.label(format!("frame {:.2} ms (CPU)", cpu * 1000.0));
+                ui.separator();
+            }
+            if self.meshes.is_building() {
+                ui.spinner();
+                ui.label("building the mesh…");
                 ui.separator();
             }
             if let Some(shape_mesh) = self.meshes.current() {
@@ -255,7 +266,10 @@ impl eframe::App for EditorApp {
         });
         egui::CentralPanel::no_frame().show(ui, |ui| {
             self.show_banner(ui);
-            let mesh = self.meshes.get(&self.scene.shape).ok();
+            let mesh = self.meshes.request(&self.scene.shape).ok();
+            if self.meshes.is_building() {
+                ui.ctx().request_repaint_after(std::time::Duration::from_millis(30));
+            }
             let response = viewport::show(ui, &mut self.scene, self.document.mask(), mesh, self.painter.on_model);
             self.viewport_aspect = response.rect.width() / response.rect.height().max(1.0);
             self.accuracy_overlay(ui, response.rect);

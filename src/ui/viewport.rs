@@ -11,7 +11,7 @@ use crate::geometry::ShapeMesh;
 use crate::gpu::Composite;
 use crate::gpu::{COLOR_FORMAT, RenderStats, RenderTarget, Renderer, Specialization};
 use crate::mask::BlendMask;
-use crate::scene::{Camera, Scene, camera::MAX_PITCH_DEG};
+use crate::scene::{Camera, Scene, Shape, camera::MAX_PITCH_DEG};
 use crate::shading::Features;
 
 /// What was last drawn into the target, to skip frames nothing changed.
@@ -20,6 +20,8 @@ struct Drawn {
     scene: Scene,
     mask_revision: u64,
     size: (u32, u32),
+    /// The shape of the mesh drawn (the previous one while a new one builds).
+    mesh_shape: Option<Shape>,
 }
 
 /// A snapshot of the viewport renderer for the status bar.
@@ -71,7 +73,12 @@ impl ViewportResources {
     }
 
     fn draw(&mut self, device: &wgpu::Device, encoder: &mut wgpu::CommandEncoder, frame: &ViewportCallback) {
-        let drawn = Drawn { scene: frame.scene.clone(), mask_revision: frame.mask.revision(), size: frame.size };
+        let drawn = Drawn {
+            scene: frame.scene.clone(),
+            mask_revision: frame.mask.revision(),
+            size: frame.size,
+            mesh_shape: frame.mesh.as_ref().map(|m| m.shape),
+        };
         if self.drawn.as_ref() == Some(&drawn) {
             return;
         }
