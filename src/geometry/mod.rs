@@ -16,7 +16,7 @@ mod view_clip;
 pub use curve::ToroidalSpiral;
 pub use frame::{Frame, any_perpendicular, frenet_frame};
 pub use mesh::{Mesh, grid_indices};
-pub use mesh_cache::{MeshCache, ShapeMesh};
+pub use mesh_cache::{BACKGROUND_BUILD_VERTICES, MeshCache, ShapeMesh};
 pub use pick::{PickHit, PickIndex, Ray, pick};
 pub use rmf::{CurveFrames, angle_between, frenet_degenerates, rotation_minimizing_normals};
 pub use view_clip::{clip_to_view, needs_view_clip};
