@@ -346,3 +346,17 @@ fn syntax_messages_point_at_the_value_and_name_the_field_as_the_file_does() {
     let message = preset::load(&path).unwrap_err().to_string();
     assert!(message.contains("nested more than 64 levels") && message.len() < 400, "{message}");
 }
+
+#[test]
+fn a_mask_another_preset_still_names_is_never_removed() {
+    let dir = temp_dir("shared-mask");
+    let a = dir.join("a.ron");
+    preset::save(&a, &Scene::default(), &BlendMask::filled(4, 4, 1.0)).unwrap();
+    // The user copies a.ron by hand: b.ron names a's mask file.
+    std::fs::copy(&a, dir.join("b.ron")).unwrap();
+    let shared = preset::load(&a).unwrap().mask_path;
+    preset::save(&a, &Scene::default(), &BlendMask::filled(4, 4, 0.0)).unwrap();
+    assert!(shared.exists(), "b.ron's mask stays");
+    assert_eq!(preset::load(&dir.join("b.ron")).unwrap().mask, BlendMask::filled(4, 4, 1.0));
+    assert_eq!(preset::load(&a).unwrap().mask, BlendMask::filled(4, 4, 0.0));
+}

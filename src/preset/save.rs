@@ -60,12 +60,32 @@ fn remove_unreferenced_masks(writer: &mut Writer, preset: &Path, keep: &Path) {
     let Ok(entries) = fs::read_dir(dir) else { return };
     let stem = stem(preset);
     let keep = keep.file_name();
-    for entry in entries.flatten() {
-        let name = entry.file_name();
-        if Some(name.as_os_str()) != keep && is_saved_mask_name(&stem, &name.to_string_lossy()) {
-            let _ = writer.remove(&entry.path());
+    let candidates: Vec<(PathBuf, String)> = entries
+        .flatten()
+        .map(|e| (e.path(), e.file_name().to_string_lossy().into_owned()))
+        .filter(|(_, name)| Some(std::ffi::OsStr::new(name)) != keep && is_saved_mask_name(&stem, name))
+        .collect();
+    if candidates.is_empty() {
+        return;
+    }
+    // A preset copied by hand may still name one of them: those stay.
+    let others = other_preset_texts(dir, preset);
+    for (path, name) in candidates {
+        if !others.iter().any(|text| text.contains(&name)) {
+            let _ = writer.remove(&path);
         }
     }
+}
+
+/// The texts of the other presets in `dir` (unreadable ones are skipped).
+fn other_preset_texts(dir: &Path, preset: &Path) -> Vec<String> {
+    let this = preset.file_name();
+    super::list(dir)
+        .into_iter()
+        .filter(|p| p.file_name() != this)
+        .filter_map(|p| fsio::read_regular(&p, "preset", fsio::MAX_PRESET_BYTES).ok())
+        .map(|bytes| String::from_utf8_lossy(&bytes).into_owned())
+        .collect()
 }
 
 /// `STEM.mask.png` (older saves) or `STEM.mask-<16 hex>[-N].png` (this writer's names).
