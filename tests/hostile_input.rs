@@ -360,3 +360,20 @@ fn a_mask_another_preset_still_names_is_never_removed() {
     assert_eq!(preset::load(&dir.join("b.ron")).unwrap().mask, BlendMask::filled(4, 4, 1.0));
     assert_eq!(preset::load(&a).unwrap().mask, BlendMask::filled(4, 4, 0.0));
 }
+
+#[test]
+fn a_file_under_the_old_mask_name_that_no_text_named_is_kept() {
+    let dir = temp_dir("stray-mask");
+    let path = dir.join("doc.ron");
+    // The user's own file happens to sit at the old naming scheme's name.
+    std::fs::write(dir.join("doc.mask.png"), BlendMask::filled(2, 2, 1.0).to_png()).unwrap();
+    preset::save(&path, &Scene::default(), &BlendMask::filled(4, 4, 0.0)).unwrap();
+    preset::save(&path, &Scene::default(), &BlendMask::filled(4, 4, 1.0)).unwrap();
+    assert!(dir.join("doc.mask.png").exists(), "not named by the replaced text: kept");
+    // A text that named it, replaced by a save, lets it go.
+    let text = std::fs::read_to_string(&path).unwrap();
+    let name = preset::load(&path).unwrap().mask_path.file_name().unwrap().to_string_lossy().into_owned();
+    std::fs::write(&path, text.replace(&name, "doc.mask.png")).unwrap();
+    preset::save(&path, &Scene::default(), &BlendMask::filled(4, 4, 0.0)).unwrap();
+    assert!(!dir.join("doc.mask.png").exists(), "the old text's mask is replaced");
+}

@@ -34,6 +34,7 @@ pub fn save_with(writer: &mut Writer, path: &Path, scene: &Scene, mask: &BlendMa
         return Err(PresetError::Invalid { path: path.to_owned(), problems: located("", invalid) });
     }
     let dest = fsio::resolve_destination(path).map_err(PresetError::Write)?;
+    let old_mask = referenced_mask(&dest);
     let png = mask.to_png();
     let mask_path = fresh_mask_path(&dest, &png);
     let mask_name = mask_path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
@@ -43,18 +44,30 @@ pub fn save_with(writer: &mut Writer, path: &Path, scene: &Scene, mask: &BlendMa
         writer.write(&mask_path, &png).map_err(|e| PresetError::MaskWrite(MaskError::File(e)))?;
     }
     writer.write(&dest, text.as_bytes()).map_err(PresetError::Write)?;
-    remove_unreferenced_masks(writer, &dest, &mask_path);
+    remove_unreferenced_masks(writer, &dest, &mask_path, old_mask.as_deref());
     Ok(())
 }
 
-/// Tidies the folder of the preset at `preset`, whose mask is `keep`: removes
-/// masks of this preset no text names and temporary files of killed saves.
-/// Errors are ignored (a read-only folder simply stays as it is).
-pub fn tidy_folder(preset: &Path, keep: &Path) {
-    remove_unreferenced_masks(&mut Writer::default(), preset, keep);
+/// The mask file the preset now at `preset` names, if it is readable and valid.
+fn referenced_mask(preset: &Path) -> Option<PathBuf> {
+    let text = super::read_text(preset).ok()?;
+    let file = super::parse_unvalidated(preset, &text).ok()?;
+    super::mask_location(preset, &file.mask).ok()
 }
 
-fn remove_unreferenced_masks(writer: &mut Writer, preset: &Path, keep: &Path) {
+/// Tidies the folder of the preset at `preset`, whose mask `keep` loaded:
+/// removes what killed saves left (their temporary files, and masks under
+/// this preset's saved-mask names that no preset names). Errors are ignored
+/// (a read-only folder simply stays as it is).
+pub fn tidy_folder(preset: &Path, keep: &Path) {
+    remove_unreferenced_masks(&mut Writer::default(), preset, keep, None);
+}
+
+/// Removes this preset's saved masks other than `keep` that no other preset
+/// in the folder names: every `STEM.mask-<hash>.png` (only saves write those),
+/// and the older `STEM.mask.png` only when it is `old` (what the replaced
+/// text named), so a file the user put there is never taken.
+fn remove_unreferenced_masks(writer: &mut Writer, preset: &Path, keep: &Path, old: Option<&Path>) {
     let dir = fsio::folder(preset);
     fsio::remove_stale_temporaries(dir);
     let Ok(entries) = fs::read_dir(dir) else { return };
@@ -64,6 +77,7 @@ fn remove_unreferenced_masks(writer: &mut Writer, preset: &Path, keep: &Path) {
         .flatten()
         .map(|e| (e.path(), e.file_name().to_string_lossy().into_owned()))
         .filter(|(_, name)| Some(std::ffi::OsStr::new(name)) != keep && is_saved_mask_name(&stem, name))
+        .filter(|(path, name)| *name != format!("{stem}.mask.png") || old.is_some_and(|o| same_file(o, path)))
         .collect();
     if candidates.is_empty() {
         return;
@@ -74,6 +88,13 @@ fn remove_unreferenced_masks(writer: &mut Writer, preset: &Path, keep: &Path) {
         if !others.iter().any(|text| text.contains(&name)) {
             let _ = writer.remove(&path);
         }
+    }
+}
+
+fn same_file(a: &Path, b: &Path) -> bool {
+    match (fs::canonicalize(a), fs::canonicalize(b)) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
     }
 }
 

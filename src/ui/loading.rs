@@ -88,9 +88,13 @@ impl EditorApp {
     pub(super) fn apply_loaded(&mut self, path: &Path, result: Result<LoadedPreset, PresetError>) -> bool {
         match result {
             Ok(loaded) => {
-                self.banner =
-                    loaded.mask_problem.map(|p| Banner { message: format!("{}:{p}", shown(path)), is_error: false });
-                preset::tidy_folder(path, &loaded.mask_path);
+                self.banner = loaded
+                    .mask_problem
+                    .as_ref()
+                    .map(|p| Banner { message: format!("{}:{p}", shown(path)), is_error: false });
+                if loaded.mask_problem.is_none() {
+                    preset::tidy_folder(path, &loaded.mask_path);
+                }
                 self.replace_document(loaded.scene, loaded.mask, Some(path.to_owned()));
                 self.session.remember(path);
                 true
