@@ -55,7 +55,12 @@ pub fn set_limit(bytes: u64) {
 
 /// A quarter of physical memory (`MemTotal` of `/proc/meminfo`).
 pub fn default_limit() -> u64 {
-    let total = std::fs::read_to_string("/proc/meminfo").ok().and_then(|text| {
+    limit_from_meminfo(std::fs::read_to_string("/proc/meminfo").ok().as_deref())
+}
+
+/// A quarter of `MemTotal` in a `/proc/meminfo` text; 4 GiB where there is none.
+fn limit_from_meminfo(meminfo: Option<&str>) -> u64 {
+    let total = meminfo.and_then(|text| {
         let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
         let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
         Some(kib * 1024)
@@ -103,7 +108,16 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_default_is_a_quarter_of_physical_memory_or_4_gib() {
+        assert_eq!(limit_from_meminfo(Some("MemTotal:       25165824 kB\nMemFree: 1 kB\n")), 6 << 30);
+        assert_eq!(limit_from_meminfo(None), 4 << 30);
+        assert_eq!(limit_from_meminfo(Some("no such line")), 4 << 30);
+    }
+
+    #[test]
     fn sizes_parse_in_binary_units() {
+        assert_eq!(parse_bytes("2T"), Some(2 << 40));
+        assert_eq!(parse_bytes("3k"), Some(3 << 10));
         assert_eq!(parse_bytes("6G"), Some(6 << 30));
         assert_eq!(parse_bytes("512MiB"), Some(512 << 20));
         assert_eq!(parse_bytes("1000"), Some(1000));
