@@ -82,19 +82,21 @@ impl History {
 
     /// Undoes the last step; false when there is none.
     pub fn undo(&mut self, content: &mut Content) -> Result<bool, HistoryLost> {
-        self.merge_until = None;
-        let Some(command) = self.done.pop() else { return Ok(false) };
-        let result = command.undo(content);
-        self.undone.push(command);
-        result.map(|()| true)
+        self.step(content, false)
     }
 
     /// Redoes the last undone step; false when there is none.
     pub fn redo(&mut self, content: &mut Content) -> Result<bool, HistoryLost> {
+        self.step(content, true)
+    }
+
+    /// Moves one command between the done and undone lists, applying or undoing it.
+    fn step(&mut self, content: &mut Content, forward: bool) -> Result<bool, HistoryLost> {
         self.merge_until = None;
-        let Some(command) = self.undone.pop() else { return Ok(false) };
-        let result = command.apply(content);
-        self.done.push(command);
+        let (from, to) = if forward { (&mut self.undone, &mut self.done) } else { (&mut self.done, &mut self.undone) };
+        let Some(command) = from.pop() else { return Ok(false) };
+        let result = if forward { command.apply(content) } else { command.undo(content) };
+        to.push(command);
         result.map(|()| true)
     }
 }
