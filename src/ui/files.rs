@@ -108,7 +108,7 @@ impl EditorApp {
     /// Uses the image at `path` as the blend mask, β from the chosen channel
     /// (an undoable edit: the document becomes dirty).
     pub fn import_mask(&mut self, path: &Path) -> bool {
-        self.import_mask_channel(path, self.painter.import_channel)
+        self.import_mask_channel(path, self.paint_tool.import_channel)
     }
 
     pub(super) fn replace_document(&mut self, scene: Scene, mask: BlendMask, path: Option<PathBuf>) {
@@ -201,7 +201,7 @@ impl EditorApp {
                     self.perform(ctx, next);
                 }
             }
-            DialogKind::ImportMask => self.start_import_mask(ctx, &path, self.painter.import_channel),
+            DialogKind::ImportMask => self.start_import_mask(ctx, &path, self.paint_tool.import_channel),
             DialogKind::ExportMask => {
                 let path = if path.extension().is_some() { path } else { path.with_extension("png") };
                 self.export_mask(&path);
@@ -216,7 +216,7 @@ impl EditorApp {
             if path.extension().is_some_and(|e| e == preset::EXTENSION) {
                 self.request(ctx, Pending::Open(path));
             } else if is_image(&path) {
-                self.start_import_mask(ctx, &path, self.painter.import_channel);
+                self.start_import_mask(ctx, &path, self.paint_tool.import_channel);
             } else {
                 self.report_error(format!("`{}`: drop a preset (.ron) or a mask image (.png, .jpg)", shown(&path)));
             }

@@ -7,7 +7,7 @@ use glam::DVec2;
 use super::EditorApp;
 use super::files::DialogKind;
 use super::mask_canvas;
-use super::painting::{Painter, StrokeEvent};
+use super::painting::{PaintTool, StrokeEvent};
 use crate::mask::{BlendMask, ImportChannel, RADIUS_RANGE};
 
 /// Sizes offered for a new mask.
@@ -18,18 +18,17 @@ impl EditorApp {
         let ctx = ui.ctx().clone();
         ui.horizontal_wrapped(|ui| {
             ui.menu_button("New…", |ui| {
-                egui::ComboBox::from_label("size").selected_text(format!("{0} × {0}", self.painter.new_size)).show_ui(
-                    ui,
-                    |ui| {
+                egui::ComboBox::from_label("size")
+                    .selected_text(format!("{0} × {0}", self.paint_tool.new_size))
+                    .show_ui(ui, |ui| {
                         for size in NEW_SIZES {
-                            ui.selectable_value(&mut self.painter.new_size, size, format!("{size} × {size}"));
+                            ui.selectable_value(&mut self.paint_tool.new_size, size, format!("{size} × {size}"));
                         }
-                    },
-                );
-                ui.add(egui::Slider::new(&mut self.painter.new_fill, 0.0..=1.0).text("fill β"));
+                    });
+                ui.add(egui::Slider::new(&mut self.paint_tool.new_fill, 0.0..=1.0).text("fill β"));
                 if ui.button("Create").clicked() {
-                    let size = self.painter.new_size;
-                    self.replace_mask(BlendMask::filled(size, size, self.painter.new_fill));
+                    let size = self.paint_tool.new_size;
+                    self.replace_mask(BlendMask::filled(size, size, self.paint_tool.new_fill));
                     ui.close();
                 }
             });
@@ -40,7 +39,7 @@ impl EditorApp {
                 self.invert_mask();
             }
             if ui.button("Fill").on_hover_text("Everything to the brush value").clicked() {
-                self.fill_mask(self.painter.brush.target());
+                self.fill_mask(self.paint_tool.brush.target());
             }
             if ui.button("Import…").clicked() {
                 self.spawn_dialog(&ctx, DialogKind::ImportMask);
@@ -51,13 +50,13 @@ impl EditorApp {
         });
         ui.horizontal(|ui| {
             ui.label("Import β from");
-            ui.radio_value(&mut self.painter.import_channel, ImportChannel::Red, "red");
-            ui.radio_value(&mut self.painter.import_channel, ImportChannel::Luminance, "luminance");
+            ui.radio_value(&mut self.paint_tool.import_channel, ImportChannel::Red, "red");
+            ui.radio_value(&mut self.paint_tool.import_channel, ImportChannel::Luminance, "luminance");
         });
     }
 
     fn brush_settings(&mut self, ui: &mut egui::Ui) {
-        let b = &mut self.painter.brush;
+        let b = &mut self.paint_tool.brush;
         egui::Grid::new("brush").num_columns(2).show(ui, |ui| {
             ui.label("Radius").on_hover_text("[ and ] change it");
             let (lo, hi) = RADIUS_RANGE;
@@ -77,7 +76,7 @@ impl EditorApp {
             ui.end_row();
         });
         ui.checkbox(&mut b.eraser, "Eraser (paints β toward 0)");
-        ui.checkbox(&mut self.painter.on_model, "Paint on the model")
+        ui.checkbox(&mut self.paint_tool.on_model, "Paint on the model")
             .on_hover_text("Left drag in the 3D view paints; right drag orbits");
     }
 
@@ -90,7 +89,7 @@ impl EditorApp {
             ui.separator();
             let texture = self.mask_image.sync(ui.ctx(), self.document.mask());
             let size = (self.document.mask().width(), self.document.mask().height());
-            let events = mask_canvas::show(ui, &mut self.canvas_view, &texture, size, self.painter.brush.radius);
+            let events = mask_canvas::show(ui, &mut self.canvas_view, &texture, size, self.paint_tool.brush.radius);
             for event in events {
                 self.stroke(event);
             }
@@ -118,7 +117,7 @@ impl EditorApp {
         };
         let pick = |app: &mut Self, pos: egui::Pos2| {
             let mesh = app.meshes.request(&app.scene.shape).ok()?;
-            Painter::pick(&mesh, &app.scene, app.document.mask(), aspect, ndc(pos))
+            PaintTool::pick(&mesh, &app.scene, app.document.mask(), aspect, ndc(pos))
         };
         let primary = egui::PointerButton::Primary;
         if let Some(pos) = response.interact_pointer_pos() {
@@ -127,7 +126,7 @@ impl EditorApp {
                 && let Some(point) = pick(self, pos)
             {
                 let event =
-                    if self.painter.is_stroking() { StrokeEvent::Move(point) } else { StrokeEvent::Begin(point) };
+                    if self.paint_tool.is_stroking() { StrokeEvent::Move(point) } else { StrokeEvent::Begin(point) };
                 self.stroke(event);
             }
         }
@@ -139,7 +138,7 @@ impl EditorApp {
         {
             // Texels per point on screen, from the neighbouring point's texel.
             let per_point = (a.0 - b.0).hypot(a.1 - b.1).max(1e-6);
-            let radius = (self.painter.brush.radius / per_point).clamp(1.0, rect.width());
+            let radius = (self.paint_tool.brush.radius / per_point).clamp(1.0, rect.width());
             ui.painter().with_clip_rect(rect).circle_stroke(pos, radius, egui::Stroke::new(1.0, egui::Color32::YELLOW));
         }
     }

@@ -17,7 +17,7 @@ mod viewport;
 mod widgets;
 
 pub use files::{Banner, DialogKind, Pending};
-pub use painting::{Painter, StrokeEvent};
+pub use painting::{PaintTool, StrokeEvent};
 pub use session::Session;
 pub use viewport::{ViewportResources, ViewportStatus};
 
@@ -53,7 +53,7 @@ pub struct EditorApp {
     render_state: Option<egui_wgpu::RenderState>,
     mask_image: mask_view::MaskImage,
     canvas_view: mask_canvas::CanvasView,
-    painter: Painter,
+    paint_tool: PaintTool,
     frame_log: Option<std::fs::File>,
     session: Session,
     banner: Option<Banner>,
@@ -95,7 +95,7 @@ impl EditorApp {
             render_state: cc.wgpu_render_state.clone(),
             mask_image: mask_view::MaskImage::default(),
             canvas_view: mask_canvas::CanvasView::default(),
-            painter: Painter::default(),
+            paint_tool: PaintTool::default(),
             frame_log: std::env::var_os(FRAME_LOG_VAR).and_then(|p| std::fs::File::create(p).ok()),
             session: Session::default(),
             banner: None,
@@ -270,10 +270,10 @@ impl eframe::App for EditorApp {
             if self.meshes.is_building() {
                 ui.ctx().request_repaint_after(std::time::Duration::from_millis(30));
             }
-            let response = viewport::show(ui, &mut self.scene, self.document.mask(), mesh, self.painter.on_model);
+            let response = viewport::show(ui, &mut self.scene, self.document.mask(), mesh, self.paint_tool.on_model);
             self.viewport_aspect = response.rect.width() / response.rect.height().max(1.0);
             self.accuracy_overlay(ui, response.rect);
-            if self.painter.on_model {
+            if self.paint_tool.on_model {
                 self.paint_on_model(ui, &response);
             }
         });

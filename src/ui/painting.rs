@@ -18,7 +18,7 @@ const JUMP_RADII: f32 = 8.0;
 
 /// The painting tool's state: brush, new-mask settings, the stroke in
 /// progress (its tiles go to the document's history when it ends).
-pub struct Painter {
+pub struct PaintTool {
     /// Brush settings.
     pub brush: Brush,
     /// Whether dragging the 3D view paints (else it orbits).
@@ -32,7 +32,7 @@ pub struct Painter {
     stroke: Option<(Stroke, StrokeRecorder, (f32, f32))>,
 }
 
-impl Default for Painter {
+impl Default for PaintTool {
     fn default() -> Self {
         Self {
             brush: Brush::default(),
@@ -56,7 +56,7 @@ pub enum StrokeEvent {
     End,
 }
 
-impl Painter {
+impl PaintTool {
     /// The mask point (texels, unwrapped) of `mesh` (the shape's shared
     /// mesh, the one the viewport draws) under normalized device coordinates
     /// `ndc` of a view with aspect `aspect`, or None off the surface.
@@ -77,7 +77,7 @@ impl Painter {
 impl EditorApp {
     /// Applies a stroke event to the mask; a stroke is one undo step.
     pub fn stroke(&mut self, event: StrokeEvent) {
-        let brush = self.painter.brush;
+        let brush = self.paint_tool.brush;
         match event {
             StrokeEvent::Begin(p) => {
                 self.end_stroke();
@@ -85,10 +85,10 @@ impl EditorApp {
                 let (stroke, centers) = Stroke::begin(p);
                 let mut recorder = self.document.begin_stroke();
                 self.document.mask_for_stroke().paint(&brush, &centers, &mut |v, f| recorder.before_stamp(v, f));
-                self.painter.stroke = Some((stroke, recorder, p));
+                self.paint_tool.stroke = Some((stroke, recorder, p));
             }
             StrokeEvent::Move(p) => {
-                let Some((stroke, recorder, last)) = &mut self.painter.stroke else { return };
+                let Some((stroke, recorder, last)) = &mut self.paint_tool.stroke else { return };
                 let jump = (p.0 - last.0).hypot(p.1 - last.1) > JUMP_RADII * brush.radius.max(1.0);
                 let centers = if jump {
                     let (fresh, centers) = Stroke::begin(p);
@@ -106,7 +106,7 @@ impl EditorApp {
 
     /// Commits the stroke in progress, if any, as one undo step.
     pub(super) fn end_stroke(&mut self) {
-        if let Some((_, recorder, _)) = self.painter.stroke.take() {
+        if let Some((_, recorder, _)) = self.paint_tool.stroke.take() {
             self.document.commit_stroke(recorder);
         }
     }
@@ -158,7 +158,7 @@ impl EditorApp {
         let (smaller, larger) =
             ctx.input(|i| (i.key_pressed(egui::Key::OpenBracket), i.key_pressed(egui::Key::CloseBracket)));
         let (lo, hi) = crate::mask::RADIUS_RANGE;
-        let r = &mut self.painter.brush.radius;
+        let r = &mut self.paint_tool.brush.radius;
         if smaller {
             *r = (*r / 1.25).clamp(lo, hi);
         }
