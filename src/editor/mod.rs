@@ -5,6 +5,8 @@
 //! and never an undo step. Panels edit a working copy of the scene and the
 //! app hands it to [`Document::edit`], which turns any change into a command;
 //! undo, redo and "unsaved" all go through the history.
+//!
+//! `docs/ARCHITECTURE.md` §2 follows one edit through this model.
 
 mod command;
 mod document;

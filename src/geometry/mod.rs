@@ -1,6 +1,8 @@
 //! Curves, frames and the (N + 1) × (M + 1) grid meshes of the tube, sphere
 //! and plane. Pure math: the same surface functions feed the GPU mesh and the
 //! CPU reference.
+//!
+//! The curve, frame and grid formulas are specified in `docs/ARCHITECTURE.md` §3.
 
 mod curve;
 mod frame;

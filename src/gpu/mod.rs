@@ -1,5 +1,8 @@
 //! wgpu only: the headless context, render targets, the one `Renderer` that
 //! serves the editor, the CLI and the tests, and its read-back.
+//!
+//! `docs/ARCHITECTURE.md` §1–2 (layers, the path of a frame) and §3 (the
+//! rendering specification the shaders implement).
 
 mod composite;
 mod context;

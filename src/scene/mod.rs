@@ -1,5 +1,7 @@
 //! The document a user edits: shape, two materials, light, texture transform,
 //! camera, shading mode and quality. Pure data: no GPU, no UI.
+//!
+//! Conventions (matrices, camera, texture transform): `docs/ARCHITECTURE.md` §3.
 
 pub mod camera;
 mod matrices;

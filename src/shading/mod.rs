@@ -1,6 +1,9 @@
 //! The CPU reference: the seed's shader math in f64 and a small rasterizer
 //! that renders a whole scene from the exact surface. The oracle for tests and
 //! for accuracy measurements.
+//!
+//! The math is specified in `docs/ARCHITECTURE.md` §3 (the seed = the
+//! original assignment it describes).
 
 mod features;
 mod gouraud;

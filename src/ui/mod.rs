@@ -1,5 +1,7 @@
 //! The eframe editor: panels that edit the scene live around a wgpu viewport.
 //! The only egui code in phongmix.
+//!
+//! `docs/ARCHITECTURE.md` §2 follows one edit from a widget to the screen.
 
 mod accuracy_panel;
 mod browser;
