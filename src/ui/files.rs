@@ -36,6 +36,18 @@ pub enum Pending {
     Quit,
 }
 
+/// What the file operations have in flight: a native dialog, a file being
+/// read, an action waiting for the "unsaved changes" answer (and one to run
+/// after the save it asked for), and whether closing is confirmed.
+#[derive(Default)]
+pub struct FileFlow {
+    pub(super) loading: Option<super::loading::Loading>,
+    pub(super) pending: Option<Pending>,
+    pub(super) after_save: Option<Pending>,
+    pub(super) dialog: Option<OpenDialog>,
+    pub(super) allow_close: bool,
+}
+
 /// The answers of the "unsaved changes" question.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Answer {
@@ -124,7 +136,7 @@ impl EditorApp {
 
     /// Runs `action` now, or asks first when it would discard unsaved changes.
     pub(super) fn request(&mut self, ctx: &egui::Context, action: Pending) {
-        if self.is_dirty() { self.pending = Some(action) } else { self.perform(ctx, action) }
+        if self.is_dirty() { self.flow.pending = Some(action) } else { self.perform(ctx, action) }
     }
 
     fn perform(&mut self, ctx: &egui::Context, action: Pending) {
@@ -133,7 +145,7 @@ impl EditorApp {
             Pending::Open(path) => self.start_open(ctx, &path),
             Pending::OpenDialog => self.spawn_dialog(ctx, DialogKind::Open),
             Pending::Quit => {
-                self.allow_close = true;
+                self.flow.allow_close = true;
                 ctx.send_viewport_cmd(egui::ViewportCommand::Close);
             }
         }
@@ -151,7 +163,7 @@ impl EditorApp {
     }
 
     pub(super) fn spawn_dialog(&mut self, ctx: &egui::Context, kind: DialogKind) {
-        if self.dialog.is_some() {
+        if self.flow.dialog.is_some() {
             return;
         }
         let (tx, rx) = std::sync::mpsc::channel();
@@ -174,21 +186,21 @@ impl EditorApp {
             let _ = tx.send(picked.map(|h| h.path().to_owned()));
             ctx.request_repaint();
         });
-        self.dialog = Some(OpenDialog { kind, answer: rx });
+        self.flow.dialog = Some(OpenDialog { kind, answer: rx });
     }
 
     /// Acts on a dialog's answer once its thread has one.
     pub(super) fn poll_dialog(&mut self, ctx: &egui::Context) {
-        let Some(dialog) = &self.dialog else { return };
+        let Some(dialog) = &self.flow.dialog else { return };
         let picked = match dialog.answer.try_recv() {
             Ok(picked) => picked,
             Err(TryRecvError::Empty) => return,
             Err(TryRecvError::Disconnected) => None,
         };
         let kind = dialog.kind;
-        self.dialog = None;
+        self.flow.dialog = None;
         let Some(path) = picked else {
-            self.after_save = None;
+            self.flow.after_save = None;
             return;
         };
         match kind {
@@ -196,7 +208,7 @@ impl EditorApp {
             DialogKind::SaveAs => {
                 let path = if path.extension().is_some() { path } else { path.with_extension(preset::EXTENSION) };
                 if self.save_to(&path)
-                    && let Some(next) = self.after_save.take()
+                    && let Some(next) = self.flow.after_save.take()
                 {
                     self.perform(ctx, next);
                 }
@@ -225,15 +237,15 @@ impl EditorApp {
 
     /// Turns a window close into a question while there are unsaved changes.
     pub(super) fn guard_close(&mut self, ctx: &egui::Context) {
-        if ctx.input(|i| i.viewport().close_requested()) && !self.allow_close && self.is_dirty() {
+        if ctx.input(|i| i.viewport().close_requested()) && !self.flow.allow_close && self.is_dirty() {
             ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
-            self.pending = Some(Pending::Quit);
+            self.flow.pending = Some(Pending::Quit);
         }
     }
 
     /// The "save changes?" modal while an action waits for an answer.
     pub(super) fn confirm_modal(&mut self, ctx: &egui::Context) {
-        let Some(action) = self.pending.clone() else { return };
+        let Some(action) = self.flow.pending.clone() else { return };
         let name = self.document.path().and_then(Path::file_name).map(|n| n.to_string_lossy().into_owned());
         let mut answer = None;
         egui::Modal::new(egui::Id::unique("unsaved changes")).show(ctx, |ui| {
@@ -251,21 +263,21 @@ impl EditorApp {
         });
         match answer {
             Some(Answer::Save) => {
-                self.pending = None;
+                self.flow.pending = None;
                 if self.document.path().is_some() {
                     if self.save(ctx) {
                         self.perform(ctx, action);
                     }
                 } else {
-                    self.after_save = Some(action);
+                    self.flow.after_save = Some(action);
                     self.save(ctx);
                 }
             }
             Some(Answer::DontSave) => {
-                self.pending = None;
+                self.flow.pending = None;
                 self.perform(ctx, action);
             }
-            Some(Answer::Cancel) => self.pending = None,
+            Some(Answer::Cancel) => self.flow.pending = None,
             None => {}
         }
     }

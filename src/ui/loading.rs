@@ -45,34 +45,34 @@ impl EditorApp {
     /// loading fails).
     pub fn start_open(&mut self, ctx: &egui::Context, path: &Path) {
         let path = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned());
-        self.loading = Some(Loading::spawn(ctx, &path, |p| Loaded::Preset(Box::new(preset::load(p)))));
+        self.flow.loading = Some(Loading::spawn(ctx, &path, |p| Loaded::Preset(Box::new(preset::load(p)))));
     }
 
     /// Starts reading the image at `path` as the new mask, β from `channel`.
     pub fn start_import_mask(&mut self, ctx: &egui::Context, path: &Path, channel: ImportChannel) {
-        self.loading = Some(Loading::spawn(ctx, path, move |p| Loaded::Mask(BlendMask::load_channel(p, channel))));
+        self.flow.loading = Some(Loading::spawn(ctx, path, move |p| Loaded::Mask(BlendMask::load_channel(p, channel))));
     }
 
     /// True while a file is being read.
     pub fn loading_pending(&self) -> bool {
-        self.loading.is_some()
+        self.flow.loading.is_some()
     }
 
     /// Applies what a worker read, once it has.
     pub(super) fn poll_loading(&mut self) {
-        let Some(loading) = &self.loading else { return };
+        let Some(loading) = &self.flow.loading else { return };
         let loaded = match loading.answer.try_recv() {
             Ok(loaded) => loaded,
             Err(TryRecvError::Empty) => return,
             Err(TryRecvError::Disconnected) => {
                 let message = format!("reading `{}` stopped unexpectedly", shown(&loading.path));
-                self.loading = None;
+                self.flow.loading = None;
                 self.report_error(message);
                 return;
             }
         };
         let path = loading.path.clone();
-        self.loading = None;
+        self.flow.loading = None;
         match loaded {
             Loaded::Preset(result) => {
                 self.apply_loaded(&path, *result);
@@ -105,7 +105,7 @@ impl EditorApp {
 
     /// The "Loading…" window with a spinner and Cancel while a file is read.
     pub(super) fn loading_window(&mut self, ctx: &egui::Context) {
-        let Some(loading) = &self.loading else { return };
+        let Some(loading) = &self.flow.loading else { return };
         let mut cancel = false;
         egui::Window::new("Loading")
             .collapsible(false)
@@ -119,7 +119,7 @@ impl EditorApp {
                 cancel = ui.button("Cancel").clicked();
             });
         if cancel {
-            self.loading = None;
+            self.flow.loading = None;
         }
     }
 }

@@ -59,11 +59,7 @@ pub struct EditorApp {
     frame_log: Option<std::fs::File>,
     session: Session,
     banner: Option<Banner>,
-    loading: Option<loading::Loading>,
-    pending: Option<Pending>,
-    after_save: Option<Pending>,
-    dialog: Option<files::OpenDialog>,
-    allow_close: bool,
+    flow: files::FileFlow,
     thumbnails: browser::Thumbnails,
     title: String,
     full_shader: bool,
@@ -101,11 +97,7 @@ impl EditorApp {
             frame_log: std::env::var_os(FRAME_LOG_VAR).and_then(|p| std::fs::File::create(p).ok()),
             session: Session::default(),
             banner: None,
-            loading: None,
-            pending: None,
-            after_save: None,
-            dialog: None,
-            allow_close: false,
+            flow: files::FileFlow::default(),
             thumbnails: browser::Thumbnails::default(),
             title: String::new(),
             full_shader: false,
@@ -136,7 +128,7 @@ impl EditorApp {
 
     /// The action waiting for the "unsaved changes" answer, if any.
     pub fn pending(&self) -> Option<&Pending> {
-        self.pending.as_ref()
+        self.flow.pending.as_ref()
     }
 
     /// True while a preset browser thumbnail is still being rendered.
