@@ -17,7 +17,7 @@ mod save;
 pub use error::{LocatedProblem, PresetError};
 pub use format::{FORMAT_VERSION, PresetFile, parse, parse_unvalidated, to_text};
 pub use locate::{TextPosition, locate};
-pub use paths::{mask_location, mask_path_for};
+pub use paths::mask_location;
 pub use save::{save, save_with, tidy_folder};
 
 use std::path::{Path, PathBuf};

@@ -4,12 +4,6 @@ use std::path::{Component, Path, PathBuf};
 
 use crate::fsio::{folder, shown};
 
-/// The mask file name older phongmix wrote for `NAME.ron`: `NAME.mask.png`
-/// beside it (the shipped library still uses it).
-pub fn mask_path_for(preset: &Path) -> PathBuf {
-    preset.with_file_name(format!("{}.mask.png", stem(preset)))
-}
-
 /// The file name of `preset` without `.ron`.
 pub(super) fn stem(preset: &Path) -> String {
     preset.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
