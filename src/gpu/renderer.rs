@@ -225,8 +225,9 @@ impl Renderer {
     /// such a mesh follows the camera.
     fn sync_mesh(&mut self, scene: &Scene, aspect: f64, given: Option<Arc<ShapeMesh>>) -> Result<(), GpuError> {
         let shape = given.as_ref().map_or(scene.shape, |g| g.shape);
-        let view =
-            geometry::needs_view_clip(&Scene { shape, ..scene.clone() }).then_some((scene.camera, aspect.to_bits()));
+        // A previous shape's mesh (shown while a new one builds) is drawn unclipped.
+        let clip = shape == scene.shape && geometry::needs_view_clip(scene);
+        let view = clip.then_some((scene.camera, aspect.to_bits()));
         if self.mesh.as_ref().is_some_and(|m| m.shape == shape && m.view == view) {
             return Ok(());
         }
