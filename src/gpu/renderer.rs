@@ -3,7 +3,6 @@
 
 use std::collections::HashMap;
 use std::sync::Arc;
-use std::time::Duration;
 
 use eframe::wgpu;
 
@@ -13,9 +12,9 @@ use super::pipelines::{PipelineKey, create_pipeline};
 use super::target::RenderTarget;
 use super::uniforms::FrameUniforms;
 use super::{GpuError, PHONG_F16_WGSL, PHONG_WGSL, layout};
-use crate::geometry::{self, Mesh, MeshCache, ShapeMesh};
+use crate::geometry::{self, MeshCache, ShapeMesh};
 use crate::mask::BlendMask;
-use crate::scene::{BACKGROUND, MaskFilter, Precision, Scene, SceneMatrices, Shape};
+use crate::scene::{BACKGROUND, MaskFilter, Precision, Scene, SceneMatrices};
 use crate::shading::Features;
 
 /// Counters of the work the renderer has done, for tests and the debug panel.
@@ -250,13 +249,6 @@ impl Renderer {
         Ok(())
     }
 
-    /// Uploads a mesh built elsewhere for `shape` (replaces the current one).
-    pub fn upload_mesh(&mut self, shape: Shape, mesh: &Mesh) -> Result<(), GpuError> {
-        mesh_buffers::upload(&self.device, &self.queue, &mut self.mesh, shape, mesh)?;
-        self.stats.mesh_builds += 1;
-        Ok(())
-    }
-
     /// Uploads what changed in the mask: nothing, the dirty rectangle, or all of it.
     fn sync_mask(&mut self, mask: &BlendMask, mipmapped: bool) -> Result<(), GpuError> {
         let bytes = match &mut self.mask {
@@ -364,15 +356,5 @@ impl Renderer {
     /// The work counters so far.
     pub fn stats(&self) -> RenderStats {
         self.stats
-    }
-
-    /// Vertex and triangle counts of the current mesh.
-    pub fn mesh_counts(&self) -> Option<(usize, usize)> {
-        self.mesh.as_ref().map(|m| (m.vertex_count, m.index_count as usize / 3))
-    }
-
-    /// How long the last mesh build of the renderer's own cache took on the CPU.
-    pub fn last_mesh_build(&self) -> Duration {
-        self.meshes.last_build()
     }
 }
