@@ -12,38 +12,7 @@ use phongmix::mask::BlendMask;
 use phongmix::preset;
 
 const SEED: &str = include_str!("../presets/seed-tube.ron");
-const TOKENS: &[&str] = &[
-    "(",
-    ")",
-    "[",
-    "]",
-    ",",
-    ":",
-    "\"",
-    "NaN",
-    "inf",
-    "-inf",
-    "-1.0",
-    "1e39",
-    "0",
-    "4294967296",
-    "Tube",
-    "Sphere",
-    "Plane",
-    "//",
-    "/*",
-    "*/",
-    "r#\"",
-    "\"#",
-    "\u{feff}",
-    "x",
-    " ",
-    "\n",
-    "../",
-    "/etc/passwd",
-    "mask",
-    "version: 1",
-];
+include!("../tests/common/fuzz_tokens.rs");
 
 /// xorshift64*: reproducible streams without a dependency.
 struct Rng(u64);

@@ -11,28 +11,7 @@ use phongmix::preset;
 
 const SEED: &str = include_str!("../presets/seed-tube.ron");
 
-/// Fragments that are likely to reach deep into the parser and validator.
-const TOKENS: &[&str] = &[
-    "(",
-    ")",
-    "[",
-    "]",
-    ",",
-    ":",
-    "\"",
-    "NaN",
-    "inf",
-    "-inf",
-    "-1.0",
-    "1e39",
-    "0",
-    "4294967296",
-    "Tube",
-    "//",
-    "/*",
-    "x",
-    " ",
-];
+include!("common/fuzz_tokens.rs");
 
 /// Applies one edit: 0 replace a char, 1 delete a run, 2 insert a token, 3 duplicate a run.
 fn mutate(text: &mut String, at: Index, op: u8, pick: u8) {
