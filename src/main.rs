@@ -47,7 +47,7 @@ enum Command {
     },
     /// Run the quality ladder: error against the f64 reference and time of each quality level.
     Bench {
-        /// The scene to measure (default: the seed's tube).
+        /// The scene to measure: a .ron file or a built-in preset's name (default: the seed's tube).
         #[arg(long)]
         preset: Option<PathBuf>,
         /// Image size as WIDTHxHEIGHT.
@@ -99,7 +99,8 @@ enum ModeArg {
 
 #[derive(clap::Args)]
 struct RenderArgs {
-    /// Render this preset (its scene and mask) instead of a default scene.
+    /// Render this preset (a .ron file, or a built-in preset's name such as
+    /// seed-tube) instead of a default scene.
     #[arg(long, conflicts_with_all = ["shape", "mask"])]
     preset: Option<PathBuf>,
     /// Which surface to render (default scene of that shape).
@@ -137,14 +138,20 @@ fn parse_size(text: &str) -> Result<(u32, u32), String> {
 /// The commands, for the message that a mistyped one gets.
 const COMMANDS: &str = "render, check, bench, check-hard-cases, mask";
 
-/// The editor's preset argument: a `.ron` file; anything else is most likely
-/// a mistyped command, and is refused as a usage error that lists them.
+/// The editor's preset argument: a `.ron` file or a built-in preset's name;
+/// anything else is most likely a mistyped command, and is refused as a
+/// usage error that lists them.
 fn parse_preset_arg(text: &str) -> Result<PathBuf, String> {
     let path = PathBuf::from(text);
-    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case(preset::EXTENSION)) {
+    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case(preset::EXTENSION))
+        || preset::LIBRARY.iter().any(|p| p.name == text)
+    {
         Ok(path)
     } else {
-        Err(format!("`{text}` is neither a command ({COMMANDS}) nor a preset file (.ron)"))
+        Err(format!(
+            "`{text}` is neither a command ({COMMANDS}) nor a preset file (.ron) nor a built-in preset ({})",
+            preset::LIBRARY.iter().map(|p| p.name).collect::<Vec<_>>().join(", ")
+        ))
     }
 }
 
@@ -156,7 +163,7 @@ fn parse_budget(text: &str) -> Result<u64, String> {
 fn scene_of(args: &RenderArgs) -> Result<(Scene, BlendMask)> {
     let (mut scene, mask) = match &args.preset {
         Some(path) => {
-            let loaded = preset::load(path)?;
+            let loaded = preset::load_file_or_built_in(path)?;
             if let Some(problem) = &loaded.mask_problem {
                 eprintln!("phongmix: warning: {}:{problem}", shown(path));
             }
@@ -216,7 +223,7 @@ fn bench(preset_path: Option<&Path>, size: (u32, u32), out: &Path) -> Result<()>
     use phongmix::accuracy::{ladder, report};
     let (scene, mask) = match preset_path {
         Some(path) => {
-            let loaded = preset::load(path)?;
+            let loaded = preset::load_file_or_built_in(path)?;
             (loaded.scene, loaded.mask)
         }
         None => (Scene::default(), BlendMask::default()),

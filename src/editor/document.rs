@@ -15,6 +15,9 @@ pub struct Document {
     content: Content,
     history: History,
     path: Option<PathBuf>,
+    /// The built-in preset this untitled document was opened from, if any
+    /// (read-only: saving it asks where, in the user's own folder).
+    built_in: Option<&'static str>,
 }
 
 /// The scene as content: everything but the camera.
@@ -27,7 +30,18 @@ impl Document {
     /// scene's camera is not content: the caller keeps it as view state.
     pub fn new(scene: &Scene, mask: BlendMask, path: Option<PathBuf>) -> Self {
         let content = Content { scene: content_of(scene), mask: Arc::new(mask), mask_history: Default::default() };
-        Self { content, history: History::new(), path }
+        Self { content, history: History::new(), path, built_in: None }
+    }
+
+    /// An untitled document holding the built-in preset `name`: Save asks
+    /// for a new file, so the shipped library is never written.
+    pub fn from_built_in(scene: &Scene, mask: BlendMask, name: &'static str) -> Self {
+        Self { built_in: Some(name), ..Self::new(scene, mask, None) }
+    }
+
+    /// The built-in preset this document came from, until it is saved as a file.
+    pub fn built_in(&self) -> Option<&'static str> {
+        self.built_in
     }
 
     /// The scene's content (its camera is the default, not the view's).
@@ -70,7 +84,12 @@ impl Document {
     pub fn title(&self, dirty: bool) -> String {
         let name = self.path.as_ref().and_then(|p| p.file_name()).map(|n| n.to_string_lossy().into_owned());
         let star = if dirty { "*" } else { "" };
-        format!("{}{star} — phongmix", name.as_deref().unwrap_or("untitled"))
+        let name = match (name, self.built_in) {
+            (Some(name), _) => name,
+            (None, Some(built_in)) => format!("{built_in} (built-in, read-only)"),
+            (None, None) => "untitled".to_owned(),
+        };
+        format!("{name}{star} — phongmix")
     }
 
     /// Takes `scene` (a working copy the panels edited at time `now`, in
@@ -136,9 +155,15 @@ impl Document {
         self.history.redo(&mut self.content)
     }
 
+    /// The document's file was renamed to `path` (its saved state unchanged).
+    pub fn moved_to(&mut self, path: &Path) {
+        self.path = Some(path.to_owned());
+    }
+
     /// The content was written to `path`: that file, and the current state saved.
     pub fn mark_saved(&mut self, path: &Path) {
         self.path = Some(path.to_owned());
+        self.built_in = None;
         self.history.mark_saved();
     }
 }
@@ -197,6 +222,9 @@ mod tests {
         assert_eq!(doc.title(doc.is_dirty()), "a.ron* — phongmix");
         doc.redo().unwrap();
         assert!(!doc.is_dirty(), "redone back to it");
+        let built_in = Document::from_built_in(&Scene::default(), BlendMask::filled(2, 2, 0.0), "seed-tube");
+        assert_eq!(built_in.title(false), "seed-tube (built-in, read-only) — phongmix");
+        assert_eq!(built_in.path(), None, "a built-in preset has no file to save over");
         // An edit right after a save is a new step, not merged into the saved one.
         scene.materials[1].shininess = 2.0;
         doc.edit(&scene, 1.1);

@@ -80,18 +80,10 @@ impl BlendMask {
     /// first) must be within [`MAX_MASK_SIDE`], the file no larger than that
     /// size can explain, and the decoded image within the memory budget.
     pub fn load_channel(path: &Path, channel: ImportChannel) -> Result<Self, MaskError> {
-        let decode_err = |source| MaskError::Decode { path: path.to_owned(), source };
         let (mut file, file_size) = fsio::open_regular(path).map_err(MaskError::File)?;
         let mut bytes = fsio::read_capped((&mut file).take(HEADER_BYTES), path, "mask header", HEADER_BYTES)
             .map_err(MaskError::File)?;
-        let (width, height) = ImageReader::new(Cursor::new(&bytes))
-            .with_guessed_format()
-            .map_err(|e| decode_err(e.into()))?
-            .into_dimensions()
-            .map_err(decode_err)?;
-        if !(1..=MAX_MASK_SIDE).contains(&width) || !(1..=MAX_MASK_SIDE).contains(&height) {
-            return Err(MaskError::Size { path: path.to_owned(), width, height });
-        }
+        let (width, height) = declared_size(path, &bytes)?;
         let cap = budget::product(&[u64::from(width), u64::from(height), MAX_FILE_BYTES_PER_TEXEL]) + HEADER_BYTES;
         let what = format!("mask image of {width}×{height}");
         if file_size > cap {
@@ -101,6 +93,13 @@ impl BlendMask {
         bytes.extend(fsio::read_capped(file, path, &what, cap - bytes.len() as u64).map_err(MaskError::File)?);
         let image = decode(path, &bytes, width, height)?;
         Ok(Self::from_channel(&image, channel))
+    }
+
+    /// Decodes a mask from image bytes in memory (β = red), with the same
+    /// size and memory checks as a file; `label` names it in messages.
+    pub fn decode_png(label: &Path, bytes: &[u8]) -> Result<Self, MaskError> {
+        let (width, height) = declared_size(label, bytes)?;
+        Ok(Self::from_image(&decode(label, bytes, width, height)?))
     }
 
     /// β from the luminance of a decoded image, at the image's own bit depth.
@@ -174,6 +173,20 @@ fn beta<T: Copy + Into<f32>>(raw: &[T], channels: usize, full: f32, luminance: b
 
 /// Decodes `bytes` (declared `width`×`height`) within the image crate's
 /// limits, after asking the memory budget for the decoded image and β.
+/// The width and height an image's header declares, within [`MAX_MASK_SIDE`].
+fn declared_size(path: &Path, header: &[u8]) -> Result<(u32, u32), MaskError> {
+    let decode_err = |source| MaskError::Decode { path: path.to_owned(), source };
+    let (width, height) = ImageReader::new(Cursor::new(header))
+        .with_guessed_format()
+        .map_err(|e| decode_err(e.into()))?
+        .into_dimensions()
+        .map_err(decode_err)?;
+    if !(1..=MAX_MASK_SIDE).contains(&width) || !(1..=MAX_MASK_SIDE).contains(&height) {
+        return Err(MaskError::Size { path: path.to_owned(), width, height });
+    }
+    Ok((width, height))
+}
+
 fn decode(path: &Path, bytes: &[u8], width: u32, height: u32) -> Result<DynamicImage, MaskError> {
     let decode_err = |source| MaskError::Decode { path: path.to_owned(), source };
     let mut decoder = ImageReader::new(Cursor::new(bytes))

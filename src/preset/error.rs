@@ -95,6 +95,25 @@ pub enum PresetError {
     /// The mask next to the preset could not be written; the previous files are untouched.
     #[error("{0} (the previous preset is unchanged)")]
     MaskWrite(MaskError),
+    /// Neither a file nor a built-in preset has this name.
+    #[error("preset `{}`: no such file, and no built-in preset of that name (built-in: {built_in})", shown(path))]
+    NotFound {
+        /// What was asked for.
+        path: PathBuf,
+        /// The built-in presets' names.
+        built_in: String,
+    },
+    /// A new name for a preset (rename) is not usable.
+    #[error("preset name `{name}`: {why}")]
+    BadName {
+        /// The name given.
+        name: String,
+        /// Why it is refused.
+        why: String,
+    },
+    /// A built-in preset's mask could not be decoded (a broken build).
+    #[error("{0}")]
+    Mask(MaskError),
 }
 
 impl PresetError {

@@ -10,13 +10,17 @@
 
 mod error;
 mod format;
+mod library;
 mod locate;
+mod manage;
 mod paths;
 mod save;
 
 pub use error::{LocatedProblem, PresetError};
 pub use format::{FORMAT_VERSION, PresetFile, parse, parse_unvalidated, to_text};
+pub use library::{LIBRARY, LibraryPreset, load_file_or_built_in};
 pub use locate::{TextPosition, locate};
+pub use manage::{delete, duplicate, rename};
 pub use paths::mask_location;
 pub use save::{save, save_with, tidy_folder};
 

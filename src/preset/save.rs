@@ -49,7 +49,7 @@ pub fn save_with(writer: &mut Writer, path: &Path, scene: &Scene, mask: &BlendMa
 }
 
 /// The mask file the preset now at `preset` names, if it is readable and valid.
-fn referenced_mask(preset: &Path) -> Option<PathBuf> {
+pub(super) fn referenced_mask(preset: &Path) -> Option<PathBuf> {
     let text = super::read_text(preset).ok()?;
     let file = super::parse_unvalidated(preset, &text).ok()?;
     super::mask_location(preset, &file.mask).ok()
@@ -99,7 +99,7 @@ fn same_file(a: &Path, b: &Path) -> bool {
 }
 
 /// The texts of the other presets in `dir` (unreadable ones are skipped).
-fn other_preset_texts(dir: &Path, preset: &Path) -> Vec<String> {
+pub(super) fn other_preset_texts(dir: &Path, preset: &Path) -> Vec<String> {
     let this = preset.file_name();
     super::list(dir)
         .into_iter()
@@ -110,7 +110,7 @@ fn other_preset_texts(dir: &Path, preset: &Path) -> Vec<String> {
 }
 
 /// `STEM.mask.png` (older saves) or `STEM.mask-<16 hex>[-N].png` (this writer's names).
-fn is_saved_mask_name(stem: &str, name: &str) -> bool {
+pub(super) fn is_saved_mask_name(stem: &str, name: &str) -> bool {
     let Some(rest) = name.strip_prefix(stem) else { return false };
     if rest == ".mask.png" {
         return true;

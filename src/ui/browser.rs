@@ -1,5 +1,7 @@
-//! The preset browser: the shipped library and recent files, each with a
-//! thumbnail rendered offscreen by the shared `Renderer` on a worker thread.
+//! The preset browser: the built-in library (read-only, inside the binary),
+//! the user's own presets (duplicate, rename, delete) and recent files, each
+//! with a thumbnail rendered offscreen by the shared `Renderer` on a worker
+//! thread at the screen's pixels per point.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -8,10 +10,43 @@ use std::sync::mpsc::{Receiver, Sender};
 use eframe::egui;
 
 use crate::gpu::OffscreenRenderer;
-use crate::preset;
+use crate::preset::{self, LIBRARY, LoadedPreset, PresetError};
 
-/// Thumbnail size in pixels.
+/// Thumbnail size in points (rendered at the screen's pixels per point).
 pub const THUMBNAIL_SIZE: (u32, u32) = (96, 72);
+
+/// A preset the browser lists: built into the binary, or a file.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum PresetRef {
+    /// A built-in preset, by name (read-only).
+    BuiltIn(&'static str),
+    /// A preset file.
+    File(PathBuf),
+}
+
+impl PresetRef {
+    /// Reads the preset (the built-in one from memory, a file from disk).
+    pub fn load(&self) -> Result<LoadedPreset, PresetError> {
+        match self {
+            Self::BuiltIn(name) => match preset::LIBRARY.iter().find(|p| p.name == *name) {
+                Some(built_in) => built_in.load(),
+                None => Err(PresetError::NotFound { path: PathBuf::from(name), built_in: String::new() }),
+            },
+            Self::File(path) => preset::load(path),
+        }
+    }
+}
+
+/// What the user asked for in the browser.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BrowserAction {
+    /// Open this preset.
+    Open(PresetRef),
+    /// A file operation finished: say so (false) or report an error (true).
+    Said(String, bool),
+    /// A preset file was renamed (the open document may follow it).
+    Renamed(PathBuf, PathBuf),
+}
 
 enum Thumb {
     Pending,
@@ -19,11 +54,12 @@ enum Thumb {
     Failed(String),
 }
 
-type Rendered = (PathBuf, Result<image::RgbaImage, String>);
+type Request = (PresetRef, (u32, u32));
+type Rendered = (PresetRef, Result<image::RgbaImage, String>);
 
 /// The thread that renders thumbnails, with its own headless device.
 struct Worker {
-    requests: Option<Sender<PathBuf>>,
+    requests: Option<Sender<Request>>,
     results: Receiver<Rendered>,
     thread: Option<std::thread::JoinHandle<()>>,
 }
@@ -39,28 +75,37 @@ impl Drop for Worker {
     }
 }
 
-/// Thumbnails by preset path, and the worker that renders missing ones.
-#[derive(Default)]
-pub struct Thumbnails {
-    thumbs: HashMap<PathBuf, Thumb>,
-    worker: Option<Worker>,
-    library: Option<Vec<PathBuf>>,
+/// A rename or delete waiting for the user's answer.
+enum Managing {
+    Rename { path: PathBuf, name: String },
+    Delete(PathBuf),
 }
 
-fn render_one(renderer: &mut Result<OffscreenRenderer, String>, path: &Path) -> Result<image::RgbaImage, String> {
+/// Thumbnails by preset, the worker that renders missing ones, and the
+/// user's presets folder.
+#[derive(Default)]
+pub struct Thumbnails {
+    thumbs: HashMap<PresetRef, Thumb>,
+    worker: Option<Worker>,
+    mine: Option<Vec<PathBuf>>,
+    managing: Option<Managing>,
+    pixels_per_point: f32,
+}
+
+fn render_one(renderer: &mut Result<OffscreenRenderer, String>, request: &Request) -> Result<image::RgbaImage, String> {
     let renderer = renderer.as_mut().map_err(|e| e.clone())?;
-    let loaded = preset::load(path).map_err(|e| e.to_string())?;
-    renderer.render_rgba8(&loaded.scene, &loaded.mask, THUMBNAIL_SIZE).map_err(|e| e.to_string())
+    let loaded = request.0.load().map_err(|e| e.to_string())?;
+    renderer.render_rgba8(&loaded.scene, &loaded.mask, request.1).map_err(|e| e.to_string())
 }
 
 fn spawn_worker(ctx: egui::Context) -> Worker {
-    let (request_tx, request_rx) = std::sync::mpsc::channel::<PathBuf>();
+    let (request_tx, request_rx) = std::sync::mpsc::channel::<Request>();
     let (result_tx, result_rx) = std::sync::mpsc::channel();
     let thread = std::thread::spawn(move || {
         let mut renderer = OffscreenRenderer::new().map_err(|e| e.to_string());
-        for path in request_rx {
-            let image = render_one(&mut renderer, &path);
-            if result_tx.send((path, image)).is_err() {
+        for request in request_rx {
+            let image = render_one(&mut renderer, &request);
+            if result_tx.send((request.0, image)).is_err() {
                 break;
             }
             ctx.request_repaint();
@@ -69,11 +114,17 @@ fn spawn_worker(ctx: egui::Context) -> Worker {
     Worker { requests: Some(request_tx), results: result_rx, thread: Some(thread) }
 }
 
+/// The thumbnail's size in physical pixels at `pixels_per_point`.
+pub fn thumbnail_pixels(pixels_per_point: f32) -> (u32, u32) {
+    let scale = |points: u32| ((points as f32 * pixels_per_point).round() as u32).clamp(1, 4 * points);
+    (scale(THUMBNAIL_SIZE.0), scale(THUMBNAIL_SIZE.1))
+}
+
 impl Thumbnails {
     /// Forgets the thumbnail of `path` (it was saved) so it is rendered again.
     pub fn invalidate(&mut self, path: &Path) {
-        self.thumbs.remove(path);
-        self.library = None;
+        self.thumbs.remove(&PresetRef::File(path.to_owned()));
+        self.mine = None;
     }
 
     /// True while a requested thumbnail has not arrived.
@@ -81,31 +132,46 @@ impl Thumbnails {
         self.thumbs.values().any(|t| matches!(t, Thumb::Pending))
     }
 
+    /// The size in pixels of the thumbnail of `preset`, once rendered.
+    pub fn texture_size(&self, preset: &PresetRef) -> Option<[usize; 2]> {
+        match self.thumbs.get(preset) {
+            Some(Thumb::Ready(texture)) => Some(texture.size()),
+            _ => None,
+        }
+    }
+
     fn receive(&mut self, ctx: &egui::Context) {
+        let ppp = ctx.pixels_per_point();
+        if ppp != self.pixels_per_point {
+            // A new screen scale: render every thumbnail again at its pixels.
+            self.pixels_per_point = ppp;
+            self.thumbs.clear();
+        }
         let Some(worker) = &self.worker else { return };
-        for (path, image) in worker.results.try_iter() {
+        for (preset, image) in worker.results.try_iter() {
             let thumb = match image {
                 Ok(image) => {
                     let size = [image.width() as usize, image.height() as usize];
                     let color = egui::ColorImage::from_rgba_unmultiplied(size, image.as_raw());
-                    let name = format!("thumbnail {}", path.display());
+                    let name = format!("thumbnail {preset:?}");
                     Thumb::Ready(ctx.load_texture(name, color, egui::TextureOptions::LINEAR))
                 }
                 Err(e) => Thumb::Failed(e),
             };
-            self.thumbs.insert(path, thumb);
+            self.thumbs.insert(preset, thumb);
         }
     }
 
-    fn thumbnail(&mut self, ui: &mut egui::Ui, path: &Path) {
-        if !self.thumbs.contains_key(path) {
+    fn thumbnail(&mut self, ui: &mut egui::Ui, preset: &PresetRef) {
+        if !self.thumbs.contains_key(preset) {
             let worker = self.worker.get_or_insert_with(|| spawn_worker(ui.ctx().clone()));
-            if worker.requests.as_ref().is_some_and(|r| r.send(path.to_owned()).is_ok()) {
-                self.thumbs.insert(path.to_owned(), Thumb::Pending);
+            let request = (preset.clone(), thumbnail_pixels(self.pixels_per_point));
+            if worker.requests.as_ref().is_some_and(|r| r.send(request).is_ok()) {
+                self.thumbs.insert(preset.clone(), Thumb::Pending);
             }
         }
         let size = egui::vec2(THUMBNAIL_SIZE.0 as f32, THUMBNAIL_SIZE.1 as f32);
-        match self.thumbs.get(path) {
+        match self.thumbs.get(preset) {
             Some(Thumb::Ready(texture)) => {
                 ui.add(egui::Image::new(texture).fit_to_exact_size(size));
             }
@@ -118,41 +184,131 @@ impl Thumbnails {
         }
     }
 
-    /// One clickable row per preset; returns the one the user picked.
-    fn list(&mut self, ui: &mut egui::Ui, paths: &[PathBuf]) -> Option<PathBuf> {
-        let mut picked = None;
-        for path in paths {
-            ui.horizontal(|ui| {
-                self.thumbnail(ui, path);
-                let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-                let response = ui.button(name).on_hover_text(path.display().to_string());
-                if response.clicked() {
-                    picked = Some(path.clone());
+    /// One row: thumbnail, name (click opens) and, for the user's own files,
+    /// a menu with Duplicate, Rename and Delete.
+    fn row(&mut self, ui: &mut egui::Ui, preset: &PresetRef, name: &str, own: bool) -> Option<BrowserAction> {
+        let mut action = None;
+        ui.horizontal(|ui| {
+            self.thumbnail(ui, preset);
+            ui.vertical(|ui| {
+                let hover = match preset {
+                    PresetRef::BuiltIn(_) => {
+                        "Built into phongmix (read-only): Save puts a copy in My presets".to_owned()
+                    }
+                    PresetRef::File(path) => path.display().to_string(),
+                };
+                if ui.button(name).on_hover_text(hover).clicked() {
+                    action = Some(BrowserAction::Open(preset.clone()));
+                }
+                if let (true, PresetRef::File(path)) = (own, preset) {
+                    let more = ui.menu_button("More…", |ui| action = self.manage_menu(ui, path));
+                    more.response.on_hover_text("Duplicate, rename or delete").accessible_name(format!("More: {name}"));
                 }
             });
-        }
-        picked
+        });
+        action
     }
 
-    /// The browser panel's content; returns a preset to open.
-    pub fn show(&mut self, ui: &mut egui::Ui, recent: &[PathBuf]) -> Option<PathBuf> {
+    fn manage_menu(&mut self, ui: &mut egui::Ui, path: &Path) -> Option<BrowserAction> {
+        if ui.button("Duplicate").clicked() {
+            ui.close();
+            self.mine = None;
+            return Some(match preset::duplicate(path) {
+                Ok(copy) => BrowserAction::Said(format!("Duplicated as {}", file_name(&copy)), false),
+                Err(e) => BrowserAction::Said(e.to_string(), true),
+            });
+        }
+        if ui.button("Rename…").clicked() {
+            ui.close();
+            let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+            self.managing = Some(Managing::Rename { path: path.to_owned(), name });
+        }
+        if ui.button("Delete…").clicked() {
+            ui.close();
+            self.managing = Some(Managing::Delete(path.to_owned()));
+        }
+        None
+    }
+
+    /// The browser panel's content; returns what the user asked for.
+    pub fn show(&mut self, ui: &mut egui::Ui, mine_dir: &Path, recent: &[PathBuf]) -> Option<BrowserAction> {
         self.receive(ui.ctx());
-        let library = self.library.get_or_insert_with(|| preset::list(&preset::library_dir())).clone();
-        let mut picked = None;
+        let mine = self.mine.get_or_insert_with(|| preset::list(mine_dir)).clone();
+        let mut action = None;
         egui::ScrollArea::vertical().show(ui, |ui| {
-            ui.heading("Library");
+            ui.heading("Library").on_hover_text("Built into phongmix; read-only");
+            for built_in in LIBRARY {
+                action = self.row(ui, &PresetRef::BuiltIn(built_in.name), built_in.name, false).or(action.take());
+            }
+            ui.separator();
+            ui.heading("My presets").on_hover_text(mine_dir.display().to_string());
+            if mine.is_empty() {
+                ui.label("Presets you save appear here.");
+            }
+            for path in &mine {
+                action = self.row(ui, &PresetRef::File(path.clone()), &file_name(path), true).or(action.take());
+            }
             if ui.small_button("Refresh").clicked() {
-                self.library = None;
+                self.mine = None;
                 self.thumbs.clear();
             }
-            picked = self.list(ui, &library);
             ui.separator();
             ui.heading("Recent");
             if recent.is_empty() {
                 ui.label("Presets you open or save appear here.");
             }
-            picked = self.list(ui, recent).or(picked.take());
+            for path in recent {
+                action = self.row(ui, &PresetRef::File(path.clone()), &file_name(path), false).or(action.take());
+            }
         });
-        picked
+        self.managing_modal(ui.ctx()).or(action)
     }
+
+    /// The rename field or the delete confirmation, while one is open.
+    fn managing_modal(&mut self, ctx: &egui::Context) -> Option<BrowserAction> {
+        let managing = self.managing.as_mut()?;
+        let (enter, escape) = ctx.input(|i| (i.key_pressed(egui::Key::Enter), i.key_pressed(egui::Key::Escape)));
+        let mut confirmed = enter;
+        let mut cancelled = escape;
+        egui::Modal::new(egui::Id::unique("manage preset")).show(ctx, |ui| match managing {
+            Managing::Rename { path, name } => {
+                ui.heading(format!("Rename {}", file_name(path)));
+                ui.text_edit_singleline(name).accessible_name("New name").request_focus();
+                ui.horizontal(|ui| {
+                    confirmed |= ui.button("Rename").clicked();
+                    cancelled |= ui.button("Cancel").clicked();
+                });
+            }
+            Managing::Delete(path) => {
+                ui.heading(format!("Delete {}?", file_name(path)));
+                ui.label("The preset and its mask are removed from My presets.");
+                ui.horizontal(|ui| {
+                    confirmed |= ui.button("Delete").clicked();
+                    cancelled |= ui.button("Cancel").clicked();
+                });
+            }
+        });
+        if cancelled {
+            self.managing = None;
+            return None;
+        }
+        if !confirmed {
+            return None;
+        }
+        self.mine = None;
+        let result = match self.managing.take()? {
+            Managing::Rename { path, name } => preset::rename(&path, &name).map(|new| {
+                self.thumbs.remove(&PresetRef::File(path.clone()));
+                BrowserAction::Renamed(path, new)
+            }),
+            Managing::Delete(path) => {
+                preset::delete(&path).map(|()| BrowserAction::Said(format!("Deleted {}", file_name(&path)), false))
+            }
+        };
+        Some(result.unwrap_or_else(|e| BrowserAction::Said(e.to_string(), true)))
+    }
+}
+
+fn file_name(path: &Path) -> String {
+    path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
 }

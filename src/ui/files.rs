@@ -1,9 +1,8 @@
 //! File operations of the editor: New, Open, Save, Save As, Open Recent,
-//! importing a mask, drag & drop, native dialogs (rfd, on a worker thread so
-//! the UI keeps drawing) and the "unsaved changes" confirmation.
+//! importing a mask, drag & drop and the "unsaved changes" confirmation
+//! (the dialogs themselves: [`super::dialogs`]).
 
 use std::path::{Path, PathBuf};
-use std::sync::mpsc::{Receiver, TryRecvError};
 
 use eframe::egui;
 
@@ -13,6 +12,9 @@ use crate::fsio::shown;
 use crate::mask::BlendMask;
 use crate::preset;
 use crate::scene::Scene;
+
+/// How long a confirmation such as "Saved FILE" shows.
+const NOTICE_SECONDS: f64 = 4.0;
 
 /// A message across the top of the viewport.
 #[derive(Clone, Debug, PartialEq)]
@@ -30,6 +32,8 @@ pub enum Pending {
     New,
     /// Open a given file (recent, browser, drop or command line).
     Open(PathBuf),
+    /// Open a built-in preset (read-only: saving it asks for a new file).
+    OpenBuiltIn(&'static str),
     /// File → Open… (the dialog comes after the answer).
     OpenDialog,
     /// Closing the window.
@@ -39,13 +43,30 @@ pub enum Pending {
 /// What the file operations have in flight: a native dialog, a file being
 /// read, an action waiting for the "unsaved changes" answer (and one to run
 /// after the save it asked for), and whether closing is confirmed.
-#[derive(Default)]
 pub struct FileFlow {
     pub(super) loading: Option<super::loading::Loading>,
     pub(super) pending: Option<Pending>,
     pub(super) after_save: Option<Pending>,
-    pub(super) dialog: Option<OpenDialog>,
+    pub(super) dialog: Option<super::dialogs::NativeDialog>,
+    pub(super) built_in_dialog: Option<super::file_dialog::FileDialog>,
+    pub(super) dialog_source: super::dialogs::DialogSource,
+    pub(super) native_dialog: super::dialogs::NativeDialogFn,
     pub(super) allow_close: bool,
+}
+
+impl Default for FileFlow {
+    fn default() -> Self {
+        Self {
+            loading: None,
+            pending: None,
+            after_save: None,
+            dialog: None,
+            built_in_dialog: None,
+            dialog_source: super::dialogs::DialogSource::default(),
+            native_dialog: super::dialogs::rfd_dialog,
+            allow_close: false,
+        }
+    }
 }
 
 /// The answers of the "unsaved changes" question.
@@ -59,7 +80,7 @@ enum Answer {
     Cancel,
 }
 
-/// Which native dialog is open.
+/// Which file dialog is open.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DialogKind {
     /// Pick a preset to open.
@@ -70,12 +91,6 @@ pub enum DialogKind {
     ImportMask,
     /// Choose where to write the mask as PNG.
     ExportMask,
-}
-
-/// A native dialog running on its own thread.
-pub struct OpenDialog {
-    kind: DialogKind,
-    answer: Receiver<Option<PathBuf>>,
 }
 
 fn is_image(path: &Path) -> bool {
@@ -111,10 +126,39 @@ impl EditorApp {
                 self.session.remember(path);
                 self.banner = None;
                 self.thumbnails.invalidate(path);
+                self.notify(format!("Saved {}", shown(path)));
                 true
             }
             Err(e) => self.report_error(e),
         }
+    }
+
+    /// Opens the built-in preset `name` as an untitled, read-only document
+    /// (Save asks where to put the copy); false if there is no such preset.
+    pub fn open_built_in_preset(&mut self, name: &str) -> bool {
+        let Some(built_in) = preset::LIBRARY.iter().find(|p| p.name == name) else {
+            return self.report_error(format!("no built-in preset is called `{name}`"));
+        };
+        match built_in.load() {
+            Ok(loaded) => {
+                self.end_stroke();
+                self.document = Document::from_built_in(&loaded.scene, loaded.mask, built_in.name);
+                self.scene = loaded.scene;
+                self.banner = None;
+                true
+            }
+            Err(e) => self.report_error(e),
+        }
+    }
+
+    /// A short confirmation in the status bar ("Saved FILE"), for a few seconds.
+    pub(super) fn notify(&mut self, message: String) {
+        self.notice = Some((message, self.now + NOTICE_SECONDS));
+    }
+
+    /// The status bar's confirmation, while it shows.
+    pub fn notice(&self) -> Option<&str> {
+        self.notice.as_ref().map(|(message, _)| message.as_str())
     }
 
     /// Uses the image at `path` as the blend mask, β from the chosen channel
@@ -129,6 +173,11 @@ impl EditorApp {
         self.scene = scene;
     }
 
+    /// True once closing the window has been confirmed (nothing unsaved is lost).
+    pub fn quit_confirmed(&self) -> bool {
+        self.flow.allow_close
+    }
+
     /// True when there are unsaved changes.
     pub fn is_dirty(&self) -> bool {
         self.document.is_dirty() || self.document.differs(&self.scene)
@@ -139,10 +188,13 @@ impl EditorApp {
         if self.is_dirty() { self.flow.pending = Some(action) } else { self.perform(ctx, action) }
     }
 
-    fn perform(&mut self, ctx: &egui::Context, action: Pending) {
+    pub(super) fn perform(&mut self, ctx: &egui::Context, action: Pending) {
         match action {
             Pending::New => self.replace_document(Scene::default(), BlendMask::default(), None),
             Pending::Open(path) => self.start_open(ctx, &path),
+            Pending::OpenBuiltIn(name) => {
+                self.open_built_in_preset(name);
+            }
             Pending::OpenDialog => self.spawn_dialog(ctx, DialogKind::Open),
             Pending::Quit => {
                 self.flow.allow_close = true;
@@ -158,65 +210,6 @@ impl EditorApp {
             None => {
                 self.spawn_dialog(ctx, DialogKind::SaveAs);
                 false
-            }
-        }
-    }
-
-    pub(super) fn spawn_dialog(&mut self, ctx: &egui::Context, kind: DialogKind) {
-        if self.flow.dialog.is_some() {
-            return;
-        }
-        let (tx, rx) = std::sync::mpsc::channel();
-        let start = self.document.path().and_then(Path::parent).map_or_else(preset::library_dir, Path::to_owned);
-        let ctx = ctx.clone();
-        std::thread::spawn(move || {
-            let dialog = rfd::AsyncFileDialog::new().set_directory(start);
-            let picked = pollster::block_on(async {
-                match kind {
-                    DialogKind::Open => dialog.add_filter("phongmix preset", &["ron"]).pick_file().await,
-                    DialogKind::SaveAs => {
-                        dialog.add_filter("phongmix preset", &["ron"]).set_file_name("untitled.ron").save_file().await
-                    }
-                    DialogKind::ImportMask => dialog.add_filter("image", &["png", "jpg", "jpeg"]).pick_file().await,
-                    DialogKind::ExportMask => {
-                        dialog.add_filter("PNG image", &["png"]).set_file_name("mask.png").save_file().await
-                    }
-                }
-            });
-            let _ = tx.send(picked.map(|h| h.path().to_owned()));
-            ctx.request_repaint();
-        });
-        self.flow.dialog = Some(OpenDialog { kind, answer: rx });
-    }
-
-    /// Acts on a dialog's answer once its thread has one.
-    pub(super) fn poll_dialog(&mut self, ctx: &egui::Context) {
-        let Some(dialog) = &self.flow.dialog else { return };
-        let picked = match dialog.answer.try_recv() {
-            Ok(picked) => picked,
-            Err(TryRecvError::Empty) => return,
-            Err(TryRecvError::Disconnected) => None,
-        };
-        let kind = dialog.kind;
-        self.flow.dialog = None;
-        let Some(path) = picked else {
-            self.flow.after_save = None;
-            return;
-        };
-        match kind {
-            DialogKind::Open => self.start_open(ctx, &path),
-            DialogKind::SaveAs => {
-                let path = if path.extension().is_some() { path } else { path.with_extension(preset::EXTENSION) };
-                if self.save_to(&path)
-                    && let Some(next) = self.flow.after_save.take()
-                {
-                    self.perform(ctx, next);
-                }
-            }
-            DialogKind::ImportMask => self.start_import_mask(ctx, &path, self.paint_tool.import_channel),
-            DialogKind::ExportMask => {
-                let path = if path.extension().is_some() { path } else { path.with_extension("png") };
-                self.export_mask(&path);
             }
         }
     }
@@ -247,15 +240,25 @@ impl EditorApp {
     pub(super) fn confirm_modal(&mut self, ctx: &egui::Context) {
         let Some(action) = self.flow.pending.clone() else { return };
         let name = self.document.path().and_then(Path::file_name).map(|n| n.to_string_lossy().into_owned());
-        let mut answer = None;
+        let mut answer = ctx.input(|i| {
+            if i.key_pressed(egui::Key::Enter) {
+                Some(Answer::Save)
+            } else if i.key_pressed(egui::Key::Escape) {
+                Some(Answer::Cancel)
+            } else {
+                None
+            }
+        });
         egui::Modal::new(egui::Id::unique("unsaved changes")).show(ctx, |ui| {
             ui.heading("Unsaved changes");
             ui.label(format!("Save the changes to {} first?", name.as_deref().unwrap_or("the untitled preset")));
             ui.horizontal(|ui| {
-                for (label, choice) in
-                    [("Save", Answer::Save), ("Don't save", Answer::DontSave), ("Cancel", Answer::Cancel)]
-                {
-                    if ui.button(label).clicked() {
+                for (label, choice, hint) in [
+                    ("Save", Answer::Save, "Enter"),
+                    ("Don't save", Answer::DontSave, "Discard the changes"),
+                    ("Cancel", Answer::Cancel, "Esc"),
+                ] {
+                    if ui.button(label).on_hover_text(hint).clicked() {
                         answer = Some(choice);
                     }
                 }

@@ -6,6 +6,8 @@
 mod accuracy_panel;
 mod browser;
 mod debug;
+mod dialogs;
+mod file_dialog;
 mod files;
 mod loading;
 mod mask_canvas;
@@ -18,12 +20,14 @@ mod undo;
 mod viewport;
 mod widgets;
 
+pub use browser::{BrowserAction, PresetRef};
+pub use dialogs::{DialogSource, NativeDialogFn};
 pub use files::{Banner, DialogKind, Pending};
 pub use painting::{PaintTool, StrokeEvent};
 pub use session::Session;
 pub use viewport::{ViewportResources, ViewportStatus};
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use eframe::{egui, egui_wgpu};
 
@@ -65,6 +69,19 @@ pub struct EditorApp {
     full_shader: bool,
     accuracy: accuracy_panel::AccuracyPanel,
     viewport_aspect: f32,
+    /// The user's own presets ("My presets"; Save As starts here).
+    presets_dir: PathBuf,
+    /// A short confirmation in the status bar and when it disappears.
+    notice: Option<(String, f64)>,
+}
+
+/// The user's presets folder: `PHONGMIX_PRESETS_DIR`, else `presets/` in
+/// the platform's data folder (`~/.local/share/phongmix/presets` on Linux).
+pub fn default_presets_dir() -> PathBuf {
+    if let Some(dir) = std::env::var_os("PHONGMIX_PRESETS_DIR").filter(|d| !d.is_empty()) {
+        return PathBuf::from(dir);
+    }
+    eframe::storage_dir("phongmix").map_or_else(|| PathBuf::from("phongmix-presets"), |d| d.join("presets"))
 }
 
 impl EditorApp {
@@ -74,8 +91,15 @@ impl EditorApp {
         let session: Session = cc.storage.and_then(|s| eframe::get_value(s, SESSION_KEY)).unwrap_or_default();
         let mut app = Self::with_scene(cc, Scene::default(), BlendMask::default());
         app.session = session;
-        if let Some(path) = preset.or_else(|| app.session.document.clone()) {
-            app.start_open(&cc.egui_ctx, &path);
+        if let Some(why) = dialogs::native_unavailable() {
+            app.use_built_in_dialogs(&why);
+        }
+        match preset.or_else(|| app.session.document.clone()) {
+            Some(path) if !path.exists() && crate::preset::LIBRARY.iter().any(|p| path == Path::new(p.name)) => {
+                app.open_built_in_preset(&path.to_string_lossy());
+            }
+            Some(path) => app.start_open(&cc.egui_ctx, &path),
+            None => {}
         }
         app
     }
@@ -103,7 +127,20 @@ impl EditorApp {
             full_shader: false,
             accuracy: accuracy_panel::AccuracyPanel::default(),
             viewport_aspect: 1.5,
+            presets_dir: default_presets_dir(),
+            notice: None,
         }
+    }
+
+    /// Uses `dir` as the user's presets folder (tests: a temporary one).
+    pub fn set_presets_dir(&mut self, dir: PathBuf) {
+        self.thumbnails.invalidate(&dir);
+        self.presets_dir = dir;
+    }
+
+    /// The user's presets folder.
+    pub fn presets_dir(&self) -> &Path {
+        &self.presets_dir
     }
 
     /// The blend mask being edited.
@@ -134,6 +171,11 @@ impl EditorApp {
     /// True while a preset browser thumbnail is still being rendered.
     pub fn thumbnails_pending(&self) -> bool {
         self.thumbnails.pending()
+    }
+
+    /// The pixel size of a preset's browser thumbnail, once rendered.
+    pub fn thumbnail_texture_size(&self, preset: &PresetRef) -> Option<[usize; 2]> {
+        self.thumbnails.texture_size(preset)
     }
 
     /// The window title as last sent (file name, `*` when dirty).
@@ -189,8 +231,16 @@ impl EditorApp {
         });
     }
 
-    fn status_bar(&self, ui: &mut egui::Ui, frame: &eframe::Frame) {
+    fn status_bar(&mut self, ui: &mut egui::Ui, frame: &eframe::Frame) {
+        if self.notice.as_ref().is_some_and(|(_, until)| self.now >= *until) {
+            self.notice = None;
+        }
         ui.horizontal(|ui| {
+            if let Some((message, until)) = &self.notice {
+                ui.label(egui::RichText::new(message).strong());
+                ui.separator();
+                ui.ctx().request_repaint_after(std::time::Duration::from_secs_f64((until - self.now).max(0.05)));
+            }
             match &self.render_state {
                 Some(state) => {
                     let info = state.adapter.get_info();
@@ -274,6 +324,7 @@ impl eframe::App for EditorApp {
         self.debug_window(&ctx);
         self.accuracy_window(&ctx);
         self.confirm_modal(&ctx);
+        self.built_in_dialog_window(&ctx);
         self.loading_window(&ctx);
         self.take_edits();
         self.update_title(&ctx);
@@ -297,10 +348,27 @@ impl EditorApp {
             RightTab::Mask => self.mask_panel(ui),
             RightTab::Presets => {
                 let recent = self.session.recent.clone();
-                if let Some(path) = self.thumbnails.show(ui, &recent) {
-                    let ctx = ui.ctx().clone();
-                    self.request(&ctx, Pending::Open(path));
+                let action = self.thumbnails.show(ui, &self.presets_dir, &recent);
+                self.browser_action(ui.ctx(), action);
+            }
+        }
+    }
+
+    fn browser_action(&mut self, ctx: &egui::Context, action: Option<BrowserAction>) {
+        match action {
+            None => {}
+            Some(BrowserAction::Open(PresetRef::BuiltIn(name))) => self.request(ctx, Pending::OpenBuiltIn(name)),
+            Some(BrowserAction::Open(PresetRef::File(path))) => self.request(ctx, Pending::Open(path)),
+            Some(BrowserAction::Said(message, true)) => {
+                self.report_error(message);
+            }
+            Some(BrowserAction::Said(message, false)) => self.notify(message),
+            Some(BrowserAction::Renamed(from, to)) => {
+                self.session.recent.retain(|p| *p != from);
+                if self.document.path() == Some(from.as_path()) {
+                    self.document.moved_to(&to);
                 }
+                self.notify(format!("Renamed to {}", crate::fsio::shown(&to)));
             }
         }
     }

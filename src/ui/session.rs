@@ -24,6 +24,8 @@ pub struct Session {
     pub right_tab: RightTab,
     /// Whether the accuracy window was shown.
     pub show_accuracy: bool,
+    /// Folders files were recently opened from or saved to, most recent first.
+    pub recent_folders: Vec<PathBuf>,
 }
 
 /// The tabs of the right panel.
@@ -45,6 +47,7 @@ impl Default for Session {
             show_debug: false,
             right_tab: RightTab::Presets,
             show_accuracy: false,
+            recent_folders: Vec::new(),
         }
     }
 }
@@ -55,6 +58,13 @@ impl Session {
         self.recent.retain(|p| p != path);
         self.recent.insert(0, path.to_owned());
         self.recent.truncate(MAX_RECENT);
+    }
+
+    /// Moves `dir` to the front of the recent folders.
+    pub fn remember_folder(&mut self, dir: &Path) {
+        self.recent_folders.retain(|d| d != dir);
+        self.recent_folders.insert(0, dir.to_owned());
+        self.recent_folders.truncate(MAX_RECENT);
     }
 }
 

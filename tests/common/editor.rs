@@ -18,8 +18,19 @@ pub fn editor() -> Harness<'static, EditorApp> {
         .with_render_every_step(true)
         .wgpu()
         .build_eframe(|cc| EditorApp::new(cc, None));
+    harness.state_mut().set_presets_dir(presets_dir());
     settle(&mut harness);
     harness
+}
+
+/// A fresh "My presets" folder for this test process (never the user's own).
+pub fn presets_dir() -> PathBuf {
+    static COUNTER: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
+    let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("my-presets-{}-{n}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+    dir
 }
 
 /// Steps until the preset browser's thumbnails and any file being read have

@@ -1,0 +1,123 @@
+//! The shipped library: presets and their masks built into the binary, so an
+//! installed phongmix has them wherever it runs, and nothing can overwrite
+//! them (saving one means Save As into the user's own folder).
+//!
+//! The files under `presets/` are the source: the list below includes each
+//! one, and a test checks that it names every `.ron` there.
+
+use std::path::{Path, PathBuf};
+
+use super::{LoadedPreset, PresetError, format};
+use crate::mask::BlendMask;
+
+/// One built-in preset: its name, its RON text and its mask's PNG bytes.
+#[derive(Clone, Copy, Debug)]
+pub struct LibraryPreset {
+    /// The name a user types (`phongmix render --preset seed-tube`): the file stem.
+    pub name: &'static str,
+    /// The preset's text, as in `presets/NAME.ron`.
+    pub text: &'static str,
+    /// The mask it names, as in `presets/NAME.mask.png`.
+    pub mask_png: &'static [u8],
+}
+
+macro_rules! shipped {
+    ($($name:literal),* $(,)?) => {
+        &[$(LibraryPreset {
+            name: $name,
+            text: include_str!(concat!("../../presets/", $name, ".ron")),
+            mask_png: include_bytes!(concat!("../../presets/", $name, ".mask.png")),
+        }),*]
+    };
+}
+
+/// Every built-in preset, sorted by name.
+pub const LIBRARY: &[LibraryPreset] = shipped![
+    "brushed-metal-vs-rubber",
+    "candy-stripes",
+    "glossy-plane",
+    "glossy-sphere",
+    "high-tiling-checker",
+    "seed-tube",
+    "single-material-copper",
+];
+
+/// The built-in preset called `name` (its file stem, `.ron` optional).
+pub fn find(name: &str) -> Option<&'static LibraryPreset> {
+    let name = name.strip_suffix(".ron").unwrap_or(name);
+    LIBRARY.iter().find(|p| p.name == name)
+}
+
+/// The names of the built-in presets, for messages ("one of: …").
+pub fn names() -> String {
+    LIBRARY.iter().map(|p| p.name).collect::<Vec<_>>().join(", ")
+}
+
+/// What `phongmix render --preset X` and the editor's command line open: the
+/// file `X` if there is one, else the built-in preset named `X`.
+pub fn load_file_or_built_in(path: &Path) -> Result<LoadedPreset, PresetError> {
+    if path.exists() {
+        return super::load(path);
+    }
+    let bare = path.components().count() == 1;
+    match path.to_str().filter(|_| bare).and_then(find) {
+        Some(preset) => preset.load(),
+        None => Err(PresetError::NotFound { path: path.to_owned(), built_in: names() }),
+    }
+}
+
+impl LibraryPreset {
+    /// How messages name it: `seed-tube (built-in)`.
+    pub fn label(&self) -> PathBuf {
+        PathBuf::from(format!("{} (built-in)", self.name))
+    }
+
+    /// Parses and validates the preset and decodes its mask, as
+    /// [`super::load`] does for a file.
+    pub fn load(&self) -> Result<LoadedPreset, PresetError> {
+        let label = self.label();
+        let file = format::parse(&label, self.text)?;
+        let mask = BlendMask::decode_png(&label, self.mask_png).map_err(PresetError::Mask)?;
+        Ok(LoadedPreset { scene: file.scene, mask, mask_path: label, mask_problem: None })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_built_in_preset_loads_with_its_own_mask() {
+        for preset in LIBRARY {
+            let loaded = preset.load().unwrap_or_else(|e| panic!("{}: {e}", preset.name));
+            assert!(loaded.mask.width() > 1, "{} has its shipped mask", preset.name);
+        }
+    }
+
+    #[test]
+    fn the_library_names_every_shipped_file() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("presets");
+        let files: Vec<String> =
+            super::super::list(&dir).iter().filter_map(|p| p.file_stem()).map(|s| s.to_string_lossy().into()).collect();
+        let built_in: Vec<String> = LIBRARY.iter().map(|p| p.name.to_owned()).collect();
+        assert_eq!(files, built_in);
+    }
+
+    #[test]
+    fn names_are_found_with_or_without_the_extension() {
+        assert_eq!(find("seed-tube").map(|p| p.name), Some("seed-tube"));
+        assert_eq!(find("seed-tube.ron").map(|p| p.name), Some("seed-tube"));
+        assert!(find("no-such-preset").is_none());
+        assert!(names().contains("glossy-sphere"));
+    }
+
+    #[test]
+    fn a_missing_file_falls_back_to_the_library_by_name() {
+        let loaded = load_file_or_built_in(Path::new("glossy-sphere")).unwrap();
+        assert_eq!(loaded.scene.shape.kind(), crate::scene::ShapeKind::Sphere);
+        let e = load_file_or_built_in(Path::new("nowhere/glossy-sphere.ron")).unwrap_err().to_string();
+        assert!(e.contains("nowhere/glossy-sphere.ron") && e.contains("seed-tube"), "{e}");
+        let e = load_file_or_built_in(Path::new("no-such")).unwrap_err().to_string();
+        assert!(e.contains("no such file") && e.contains("built-in"), "{e}");
+    }
+}
