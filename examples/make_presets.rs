@@ -58,9 +58,17 @@ fn library() -> Vec<(&'static str, Scene, MaskPattern, u32)> {
 fn main() -> Result<(), preset::PresetError> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("presets");
     for (name, scene, pattern, size) in library() {
+        // The shipped names (`NAME.mask.png`), which the built-in library includes.
+        let mask_name = format!("{name}.mask.png");
+        pattern.generate(size).save(&dir.join(&mask_name)).map_err(preset::PresetError::MaskWrite)?;
+        let file =
+            preset::PresetFile { version: preset::FORMAT_VERSION, description: String::new(), mask: mask_name, scene };
+        let text = preset::to_text(&file)
+            .map_err(|e| preset::PresetError::Encode { path: dir.clone(), problem: e.to_string() })?;
         let path = dir.join(format!("{name}.ron"));
-        preset::save(&path, &scene, &pattern.generate(size))?;
-        println!("wrote {}", path.display());
+        std::fs::write(&path, text)
+            .map_err(|e| preset::PresetError::Write(phongmix::fsio::FileError::io("write", &path, e)))?;
+        println!("wrote {} (add its description by hand)", path.display());
     }
     Ok(())
 }

@@ -7,7 +7,7 @@ use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 
 use phongmix::fsio::{self, shown};
-use phongmix::gpu::OffscreenRenderer;
+use phongmix::gpu::{ImageKind, OffscreenRenderer};
 use phongmix::mask::{BlendMask, figure_mask};
 use phongmix::preset;
 use phongmix::scene::{Scene, ShadingMode, ShapeKind};
@@ -121,9 +121,11 @@ struct RenderArgs {
     /// Render with the CPU f64 reference instead of the GPU.
     #[arg(long)]
     reference: bool,
-    /// Reference samples per pixel along each axis (only with --reference).
-    #[arg(long, default_value_t = 2, requires = "reference", value_parser = clap::value_parser!(u32).range(1..=8))]
-    supersample: u32,
+    /// Samples per pixel along each axis: the GPU renders at this many times
+    /// the size and averages down (default 1); the reference takes this many
+    /// samples per pixel along each axis (default 2).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=8))]
+    supersample: Option<u32>,
 }
 
 fn parse_size(text: &str) -> Result<(u32, u32), String> {
@@ -291,8 +293,8 @@ fn check_hard_cases(size: (u32, u32), out: Option<&Path>, images: Option<&Path>)
         eprintln!("[{}/{}] {}", k + 1, cases.len(), case.name);
         let result = hard_case_check::check(case, &mut offscreen, size);
         if let (Some(dir), Some((gpu, reference))) = (images, &result.images) {
-            files.push((dir.join(format!("{:02}-gpu.png", k + 1)), encode_image(gpu, ImageKind::Png)?));
-            files.push((dir.join(format!("{:02}-reference.png", k + 1)), encode_image(reference, ImageKind::Png)?));
+            files.push((dir.join(format!("{:02}-gpu.png", k + 1)), ImageKind::Png.encode(gpu)?));
+            files.push((dir.join(format!("{:02}-reference.png", k + 1)), ImageKind::Png.encode(reference)?));
         }
         results.push(result);
     }
@@ -307,51 +309,25 @@ fn check_hard_cases(size: (u32, u32), out: Option<&Path>, images: Option<&Path>)
 
 fn render(args: &RenderArgs) -> Result<()> {
     fsio::resolve_destination(&args.out)?;
-    let kind = ImageKind::of(&args.out)?;
+    let kind = ImageKind::of(&args.out)
+        .ok_or_else(|| anyhow::anyhow!("`{}`: the output must end in .png, .jpg or .jpeg", shown(&args.out)))?;
     let (scene, mask) = scene_of(args)?;
     let (w, h) = args.size;
     let (image, renderer) = if args.reference {
-        let options = ReferenceOptions { supersample: args.supersample, raster_grid: None };
-        let spp = args.supersample * args.supersample;
+        let supersample = args.supersample.unwrap_or(2);
+        let options = ReferenceOptions { supersample, raster_grid: None };
+        let spp = supersample * supersample;
         (render_reference(&scene, &mask, w, h, options)?.to_rgba8(), format!("f64 reference, {spp} samples/pixel"))
     } else {
+        let supersample = args.supersample.unwrap_or(1);
         let mut offscreen = OffscreenRenderer::new()?;
-        (offscreen.render_rgba8(&scene, &mask, (w, h))?, offscreen.context.adapter_summary())
+        let image = phongmix::gpu::render_image(&mut offscreen, &scene, &mask, (w, h), supersample)?;
+        let spp = supersample * supersample;
+        (image, format!("{}, {spp} samples/pixel", offscreen.context.adapter_summary()))
     };
-    write_set(&[(args.out.clone(), encode_image(&image, kind)?)])?;
+    write_set(&[(args.out.clone(), kind.encode(&image)?)])?;
     println!("wrote {} ({w}×{h}, {renderer})", shown(&args.out));
     Ok(())
-}
-
-/// An output image format, chosen by the file's extension.
-#[derive(Clone, Copy)]
-enum ImageKind {
-    Png,
-    Jpeg,
-}
-
-impl ImageKind {
-    fn of(path: &Path) -> Result<Self> {
-        let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase());
-        match ext.as_deref() {
-            Some("png") => Ok(Self::Png),
-            Some("jpg" | "jpeg") => Ok(Self::Jpeg),
-            _ => anyhow::bail!("`{}`: the output must end in .png, .jpg or .jpeg", shown(path)),
-        }
-    }
-}
-
-fn encode_image(image: &image::RgbaImage, kind: ImageKind) -> Result<Vec<u8>> {
-    let mut bytes = Vec::new();
-    let mut cursor = std::io::Cursor::new(&mut bytes);
-    match kind {
-        ImageKind::Png => image.write_to(&mut cursor, image::ImageFormat::Png)?,
-        // JPEG has no alpha: the opaque render's colour channels.
-        ImageKind::Jpeg => {
-            image::DynamicImage::ImageRgba8(image.clone()).to_rgb8().write_to(&mut cursor, image::ImageFormat::Jpeg)?
-        }
-    }
-    Ok(bytes)
 }
 
 /// Writes every file, replacing old ones only once all new ones are complete.

@@ -88,6 +88,30 @@ fn render_draws_a_preset_like_the_library_renderer() {
 }
 
 #[test]
+fn a_built_in_preset_renders_by_name_from_any_folder() {
+    let out = temp_png("by-name");
+    let elsewhere = std::env::temp_dir();
+    let result = phongmix()
+        .current_dir(&elsewhere)
+        .args(["render", "--preset", "glossy-sphere", "--size", "200x150", "--out"])
+        .arg(&out)
+        .output()
+        .expect("run phongmix");
+    assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
+    let golden = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/glossy-sphere.png");
+    let error = phongmix::accuracy::image_error(
+        &image::open(&out).unwrap().to_rgba8(),
+        &image::open(golden).unwrap().to_rgba8(),
+    );
+    assert!(error.flip_mean < 0.01, "the built-in copy renders as the file does: {error:?}");
+    std::fs::remove_file(&out).ok();
+    let missing = phongmix().current_dir(&elsewhere).args(["render", "--preset", "no-such-look"]).output().unwrap();
+    assert_eq!(missing.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&missing.stderr);
+    assert!(stderr.contains("no-such-look") && stderr.contains("seed-tube"), "names the built-in ones: {stderr}");
+}
+
+#[test]
 fn check_accepts_the_library_and_reports_bad_files_with_line_column_and_field() {
     let ok = phongmix().arg("check").args(phongmix::preset::list(&library(""))).output().expect("run phongmix");
     assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stdout));

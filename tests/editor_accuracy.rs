@@ -41,9 +41,16 @@ fn the_ladder_runs_in_the_background_and_a_level_applies() {
     for reason in &skipped {
         println!("level skipped: {reason}");
     }
-    let results = harness.state().accuracy().results();
+    let results = harness.state().accuracy().results().to_vec();
     assert_eq!(results.len(), levels.len(), "every level of this adapter was measured");
-    // The rows sit in a scroll area: AccessKit's click reaches rows scrolled out of view too.
+    let shot = harness.render().expect("render");
+    shot.save(common::artifact_dir().join("accuracy-window.png")).expect("save");
+    // Every level's row is on screen without scrolling, and a point names its level on hover.
+    let screen = harness.ctx.content_rect();
+    for r in &results {
+        let row = harness.get_by_label(&format!("Apply {}", r.level.name)).rect();
+        assert!(screen.contains_rect(row), "{} is visible: {row:?} in {screen:?}", r.level.name);
+    }
     harness.get_by_label("Apply tessellation 256×16").click_accesskit();
     settle(&mut harness);
     assert_eq!(harness.state().scene().shape.resolution(), (256, 16));
@@ -51,12 +58,16 @@ fn the_ladder_runs_in_the_background_and_a_level_applies() {
     settle(&mut harness);
     assert_eq!(harness.state().scene().quality.mask_filter, phongmix::scene::MaskFilter::Anisotropic16);
     let before = common::editor::viewport_pixels(&mut harness);
-    harness.get_by_label("Show the FLIP error map over the viewport").click();
+    harness.get_by_label("Show the error map over the viewport").click();
     settle(&mut harness);
     assert_eq!(harness.state().accuracy().overlay_level(), Some(0), "the first level's map is shown");
+    harness.get_by_label("FLIP 0"); // with its colour scale
     let after = common::editor::viewport_pixels(&mut harness);
     let changed = before.pixels().zip(after.pixels()).filter(|(a, b)| a != b).count();
     assert!(changed > (after.width() * after.height() / 4) as usize, "the map covers the viewport ({changed} px)");
+    // Applying levels changed the scene: the results say they are of an earlier one.
+    harness.get_by_label("The scene or the view changed since this run.");
+    harness.get_by_label("Measure again");
 }
 
 #[test]

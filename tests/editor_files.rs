@@ -51,6 +51,8 @@ fn save_then_open_restores_the_scene() {
     harness.get_by_label("Material 1 diffuse red").set_value_accesskit(0.3);
     settle(&mut harness);
     // Open it again from the browser's Recent list: it asks first, we discard.
+    harness.get_by_label("my-look").scroll_to_me();
+    harness.run();
     harness.get_by_label("my-look").click();
     settle(&mut harness);
     assert!(harness.state().pending().is_some(), "unsaved changes: asks before opening");
@@ -86,7 +88,7 @@ fn bad_presets_keep_the_scene_and_name_the_field() {
         ("nan", seed.replace("shininess: 6.0", "shininess: NaN"), "scene.materials[1].shininess"),
         ("negative", seed.replace("specular: (0.9, 0.9, 0.9)", "specular: (0.9, -1.0, 0.9)"), "specular.y"),
         ("resolution", seed.replace("segments_around: 32", "segments_around: 1"), "shape.Tube.segments_around"),
-        ("future", seed.replace("version: 2", "version: 99"), "version 99"),
+        ("future", seed.replace("version: 3", "version: 99"), "version 99"),
     ];
     let mut harness = editor();
     harness.get_by_label("Material 0 diffuse green").set_value_accesskit(0.9);

@@ -169,9 +169,13 @@ fn my_presets_can_be_duplicated_renamed_and_deleted() {
 
 #[test]
 fn thumbnails_are_rendered_at_the_screens_pixels() {
-    let mut harness = editor();
-    harness.ctx.set_pixels_per_point(2.0);
+    // Twice the pixels of the usual window: at scale 2 it is as many points.
+    let mut harness = common::editor::editor_sized(2200.0, 1440.0);
+    harness.set_pixels_per_point(2.0);
     settle(&mut harness);
     let size = harness.state().thumbnail_texture_size(&PresetRef::BuiltIn("seed-tube")).expect("rendered");
     assert_eq!(size, [192, 144], "96×72 points at 2 pixels per point");
+    let description = harness.state().preset_description(&PresetRef::BuiltIn("seed-tube")).expect("loaded");
+    assert!(description.contains("toroidal-spiral"), "the browser shows the description: {description}");
+    harness.get_by_label(description);
 }

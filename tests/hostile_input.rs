@@ -267,8 +267,8 @@ fn messages_say_each_thing_once_and_name_no_internals() {
     let text = stderr_and_stdout(&result);
     assert_eq!(result.status.code(), Some(2), "{text}");
     assert!(text.contains("render, check, bench"), "lists the commands: {text}");
-    let result = phongmix(&["render", "--supersample", "2"], &[]);
-    assert_eq!(result.status.code(), Some(2), "--supersample needs --reference");
+    let result = phongmix(&["render", "--supersample", "9"], &[]);
+    assert_eq!(result.status.code(), Some(2), "--supersample is 1 to 8");
     let jpeg = dir.join("x.jpg");
     let result = phongmix(&["render", "--size", "8x8", "--out", jpeg.to_str().unwrap()], &[]);
     assert!(result.status.success());

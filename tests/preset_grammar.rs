@@ -203,7 +203,12 @@ fn every_field_is_located_and_validated_exactly_by_its_documented_range() {
     let mut runner = TestRunner::new(Config { cases: 60, failure_persistence: None, ..Config::default() });
     runner
         .run(&scene_strategy(), |scene| {
-            let file = preset::PresetFile { version: preset::FORMAT_VERSION, mask: "m.png".into(), scene };
+            let file = preset::PresetFile {
+                version: preset::FORMAT_VERSION,
+                description: String::new(),
+                mask: "m.png".into(),
+                scene,
+            };
             let text = preset::to_text(&file).unwrap();
             let base = preset::parse(path, &text).expect("the writer writes valid presets");
             prop_assert_eq!(&base.scene, &file.scene, "round trip");

@@ -170,7 +170,7 @@ fn out_of_range_values_are_named() {
 #[test]
 fn a_newer_version_is_refused_with_the_supported_one() {
     let dir = temp_dir("newer");
-    let text = seed_text().replace("version: 2", "version: 9");
+    let text = seed_text().replace("version: 3", "version: 9");
     let err = load_text(&dir, "future", &text).map(|_| ()).unwrap_err();
     assert!(matches!(err, PresetError::TooNew { version: 9, supported: FORMAT_VERSION, .. }), "{err}");
     assert!(err.to_string().contains("future.ron") && err.to_string().contains("newer"), "{err}");
@@ -179,8 +179,8 @@ fn a_newer_version_is_refused_with_the_supported_one() {
 #[test]
 fn version_1_migrates_with_defaults_for_newer_fields() {
     let dir = temp_dir("v1");
-    let text = seed_text()
-        .replace("version: 2", "version: 1")
+    let text = without_description(&seed_text())
+        .replace("version: 3", "version: 1")
         .replace("            space: View,\n", "")
         .replace("        model_scale: (1.0, 1.0, 1.0),\n", "");
     let quality = text.find("        quality: (").unwrap();
@@ -188,6 +188,50 @@ fn version_1_migrates_with_defaults_for_newer_fields() {
     let text = format!("{}{}", &text[..quality], &text[end..]);
     let loaded = load_text(&dir, "old", &text).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(loaded.scene, Scene::default());
+}
+
+/// The text without its `description` line (versions 1 and 2 have none).
+fn without_description(text: &str) -> String {
+    text.lines().filter(|l| !l.trim_start().starts_with("description:")).map(|l| format!("{l}\n")).collect()
+}
+
+#[test]
+fn version_2_migrates_with_no_description_and_default_shape_memory() {
+    let dir = temp_dir("v2");
+    let text = without_description(&seed_text()).replace("version: 3", "version: 2");
+    let loaded = load_text(&dir, "v2", &text).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(loaded.scene, Scene::default());
+    assert_eq!(loaded.scene.description, "");
+    let current = preset::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("presets/seed-tube.ron")).unwrap();
+    assert!(current.scene.description.contains("toroidal-spiral"), "version 3 keeps the description");
+}
+
+#[test]
+fn each_shapes_parameters_survive_a_save() {
+    let dir = temp_dir("shape-memory");
+    let mut scene = Scene::default();
+    if let phongmix::scene::Shape::Tube(tube) = &mut scene.shape {
+        tube.p = 3;
+        tube.segments_along = 900;
+    }
+    scene.switch_shape(phongmix::scene::ShapeKind::Sphere);
+    scene.description = "a sphere that remembers its tube".to_owned();
+    let path = dir.join("memory.ron");
+    preset::save(&path, &scene, &BlendMask::default()).unwrap();
+    let mut loaded = preset::load(&path).unwrap().scene;
+    assert_eq!(loaded, scene);
+    loaded.switch_shape(phongmix::scene::ShapeKind::Tube);
+    let phongmix::scene::Shape::Tube(tube) = loaded.shape else { panic!("a tube") };
+    assert_eq!((tube.p, tube.segments_along), (3, 900), "the tube comes back as it was");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let bad = text.replacen("radius: 1.0", "radius: -1.0", 1);
+    let e = preset::parse(&path, &bad).unwrap_err().to_string();
+    assert!(e.contains("shape_memory.sphere.radius") || e.contains("shape.Sphere.radius"), "{e}");
+}
+
+/// The 1-based line of the first line starting with `prefix`.
+fn text_line_of(text: &str, prefix: &str) -> usize {
+    text.lines().position(|l| l.starts_with(prefix)).expect("the line") + 1
 }
 
 fn mask_warning(dir: &Path, mask_bytes: Option<&[u8]>) -> String {
@@ -198,11 +242,12 @@ fn mask_warning(dir: &Path, mask_bytes: Option<&[u8]>) -> String {
         std::fs::write(dir.join("broken.mask.png"), bytes).unwrap();
     }
     let loaded = preset::load(&path).unwrap_or_else(|e| panic!("the rest still loads: {e}"));
-    assert_eq!(loaded.scene, Scene::default());
+    assert_eq!(Scene { description: String::new(), ..loaded.scene.clone() }, Scene::default());
     assert_eq!(loaded.mask, BlendMask::default(), "falls back to the built-in mask");
     let problem = loaded.mask_problem.expect("says so");
     assert_eq!(problem.field, "mask");
-    assert_eq!(problem.position.map(|p| p.line), Some(4));
+    let mask_line = text_line_of(&seed_text(), "    mask:");
+    assert_eq!(problem.position.map(|p| p.line), Some(mask_line), "the line of `mask:`");
     problem.problem
 }
 

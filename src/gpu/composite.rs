@@ -1,14 +1,56 @@
 //! Draws the scene's offscreen color target into another render pass (the
 //! editor's egui pass). egui's pass has no depth buffer, so the scene is rendered with depth (and
-//! MSAA) into its own target first and only copied here.
+//! MSAA) into its own target first and only copied here — over the viewport
+//! background the user chose, where nothing was drawn.
 
 use eframe::wgpu;
 
 use super::layout;
+use crate::scene::BACKGROUND;
 
-/// The copy pipeline and the bind group of the current target.
+/// What the viewport shows behind the surface (a view setting, not part of
+/// the scene: images keep the scene's own background).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum ViewBackground {
+    /// The scene's own dark background.
+    #[default]
+    Dark,
+    /// Light grey.
+    Light,
+    /// A grey checkerboard.
+    Checker,
+}
+
+impl ViewBackground {
+    /// All choices, in menu order.
+    pub const ALL: [Self; 3] = [Self::Dark, Self::Light, Self::Checker];
+
+    /// The menu label.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Dark => "Dark background",
+            Self::Light => "Light background",
+            Self::Checker => "Checker background",
+        }
+    }
+
+    fn index(self) -> usize {
+        match self {
+            Self::Dark => 0,
+            Self::Light => 1,
+            Self::Checker => 2,
+        }
+    }
+}
+
+/// The copy pipelines (one per background, made when first used), and the
+/// bind group of the current target.
 pub struct Composite {
-    pipeline: wgpu::RenderPipeline,
+    shader: wgpu::ShaderModule,
+    pipeline_layout: wgpu::PipelineLayout,
+    surface_format: wgpu::TextureFormat,
+    pipelines: [Option<wgpu::RenderPipeline>; 3],
+    background: ViewBackground,
     layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
     bind_group: Option<wgpu::BindGroup>,
@@ -30,30 +72,62 @@ impl Composite {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        let sampler =
+            device.create_sampler(&wgpu::SamplerDescriptor { label: Some("phongmix composite"), ..Default::default() });
+        let mut composite = Self {
+            shader,
+            pipeline_layout,
+            surface_format,
+            pipelines: [None, None, None],
+            background: ViewBackground::Dark,
+            layout,
+            sampler,
+            bind_group: None,
+        };
+        composite.set_background(device, ViewBackground::Dark);
+        composite
+    }
+
+    /// Chooses the background drawn where the scene's target is transparent
+    /// (its pipeline is compiled the first time it is chosen).
+    pub fn set_background(&mut self, device: &wgpu::Device, background: ViewBackground) {
+        self.background = background;
+        if self.pipelines[background.index()].is_none() {
+            let pipeline = self.create_pipeline(device, background);
+            self.pipelines[background.index()] = Some(pipeline);
+        }
+    }
+
+    fn create_pipeline(&self, device: &wgpu::Device, background: ViewBackground) -> wgpu::RenderPipeline {
+        let constants = [
+            ("background_kind", background.index() as f64),
+            ("clear_r", f64::from(BACKGROUND.x)),
+            ("clear_g", f64::from(BACKGROUND.y)),
+            ("clear_b", f64::from(BACKGROUND.z)),
+        ];
+        let options =
+            wgpu::PipelineCompilationOptions { constants: &constants, zero_initialize_workgroup_memory: true };
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("phongmix composite"),
-            layout: Some(&pipeline_layout),
+            layout: Some(&self.pipeline_layout),
             vertex: wgpu::VertexState {
-                module: &shader,
+                module: &self.shader,
                 entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
+                compilation_options: options.clone(),
                 buffers: &[],
             },
             primitive: Default::default(),
             depth_stencil: None,
             multisample: Default::default(),
             fragment: Some(wgpu::FragmentState {
-                module: &shader,
+                module: &self.shader,
                 entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(surface_format.into())],
+                compilation_options: options,
+                targets: &[Some(self.surface_format.into())],
             }),
             multiview_mask: None,
             cache: None,
-        });
-        let sampler =
-            device.create_sampler(&wgpu::SamplerDescriptor { label: Some("phongmix composite"), ..Default::default() });
-        Self { pipeline, layout, sampler, bind_group: None }
+        })
     }
 
     /// Points the copy at a new color target.
@@ -70,8 +144,9 @@ impl Composite {
 
     /// Records the copy; egui has set the viewport to the callback's rectangle.
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'static>) {
-        if let Some(bind_group) = &self.bind_group {
-            pass.set_pipeline(&self.pipeline);
+        let pipeline = self.pipelines[self.background.index()].as_ref();
+        if let (Some(bind_group), Some(pipeline)) = (&self.bind_group, pipeline) {
+            pass.set_pipeline(pipeline);
             pass.set_bind_group(0, bind_group, &[]);
             pass.draw(0..3, 0..1);
         }

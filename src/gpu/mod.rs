@@ -6,6 +6,7 @@
 
 mod composite;
 mod context;
+mod export;
 pub mod layout;
 mod mask_texture;
 mod mesh_buffers;
@@ -15,8 +16,9 @@ mod renderer;
 mod target;
 mod uniforms;
 
-pub use composite::Composite;
+pub use composite::{Composite, ViewBackground};
 pub use context::GpuContext;
+pub use export::{ImageKind, MAX_SUPERSAMPLE, render_image};
 pub use offscreen::{FrameTime, OffscreenRenderer};
 pub use pipelines::PipelineKey;
 pub use renderer::{PreparedFrame, RenderStats, Renderer, Specialization};
@@ -41,14 +43,17 @@ pub const PHONG_F16_WGSL: &str = concat!(
     include_str!("../../shaders/phong_f16.wgsl")
 );
 
+/// What to install or try when no GPU driver works: said by the headless
+/// renderer and by the editor when its window cannot get a GPU surface.
+pub const NO_DRIVER_HELP: &str = "Install a Vulkan driver; without a GPU, Mesa's software driver works: \
+     `apt-get install mesa-vulkan-drivers libvulkan1` (Debian/Ubuntu). WGPU_BACKEND=vulkan or WGPU_BACKEND=gl \
+     chooses the Vulkan or the OpenGL backend.";
+
 /// Why the GPU path could not run.
 #[derive(Debug, Error)]
 pub enum GpuError {
     /// No adapter: no GPU driver and no software driver installed.
-    #[error(
-        "no GPU adapter found ({0}). Install a Vulkan driver; without a GPU, Mesa's software driver works: \
-         `apt-get install mesa-vulkan-drivers libvulkan1` (Debian/Ubuntu). WGPU_BACKEND=vulkan|gl selects a backend."
-    )]
+    #[error("no GPU adapter found ({0}). {NO_DRIVER_HELP}")]
     NoAdapter(String),
     /// The adapter refused to create a device.
     #[error("the GPU adapter `{adapter}` could not create a device: {reason}")]

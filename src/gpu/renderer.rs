@@ -36,12 +36,15 @@ pub struct RenderStats {
 
 /// What [`Renderer::prepare`] decided for one frame; [`Renderer::draw`]
 /// uses exactly this.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct PreparedFrame {
     /// The effects the frame simulates.
     pub features: Features,
     /// The pipeline it draws with (compiled by `prepare`).
     pub key: PipelineKey,
+    /// Why the scene's mesh could not be uploaded, when the frame draws the
+    /// last mesh that could (the editor keeps it on screen and says why).
+    pub stale_mesh: Option<String>,
 }
 
 /// Draws scenes with the seed's shaders. Holds clones of the device and queue.
@@ -63,6 +66,8 @@ pub struct Renderer {
     meshes: MeshCache,
     specialization: Specialization,
     features: Option<Features>,
+    /// Clear to alpha 0 (the editor composites its chosen background there).
+    transparent_background: bool,
 }
 
 /// How the renderer picks the features a pipeline simulates.
@@ -145,7 +150,15 @@ impl Renderer {
             meshes: MeshCache::default(),
             specialization: Specialization::ByScene,
             features: None,
+            transparent_background: false,
         }
+    }
+
+    /// Clears the background to alpha 0 instead of 1 (its colour stays the
+    /// scene background): the editor's viewport composites a chosen
+    /// background where nothing is drawn. Images (`render`, tests) keep alpha 1.
+    pub fn set_transparent_background(&mut self, transparent: bool) {
+        self.transparent_background = transparent;
     }
 
     /// Chooses how pipelines are specialized (by default to the scene's [`Features`]).
@@ -165,6 +178,11 @@ impl Renderer {
         self.features
     }
 
+    /// Vertices and triangles of the mesh on the GPU (the one drawn), if any.
+    pub fn drawn_mesh(&self) -> Option<(usize, usize)> {
+        self.mesh.as_ref().map(|m| (m.vertex_count, m.index_count as usize / 3))
+    }
+
     /// Brings the GPU state up to date with `scene` and `mask` for `target`
     /// and decides the frame once: the features, the one pipeline it will use
     /// (compiled now if new) and its uniforms. Only what changed is redone:
@@ -176,11 +194,13 @@ impl Renderer {
         mask: &BlendMask,
         target: &RenderTarget,
     ) -> Result<PreparedFrame, GpuError> {
-        self.prepare_with(scene, mask, target, None)
+        self.prepare_frame(scene, mask, target, None, false)
     }
 
-    /// [`Renderer::prepare`] with a mesh the caller built for `scene.shape`
-    /// (the editor shares its mesh with picking); None: the renderer's own.
+    /// [`Renderer::prepare`] for the editor, with a mesh the caller built for
+    /// `scene.shape` (the editor shares its mesh with picking; None: the
+    /// renderer's own). A mesh the device refuses keeps the last one drawn
+    /// on screen, if there is one, and the frame's `stale_mesh` says why.
     pub fn prepare_with(
         &mut self,
         scene: &Scene,
@@ -188,7 +208,22 @@ impl Renderer {
         target: &RenderTarget,
         mesh: Option<Arc<ShapeMesh>>,
     ) -> Result<PreparedFrame, GpuError> {
-        self.sync_mesh(scene, target.aspect(), mesh)?;
+        self.prepare_frame(scene, mask, target, mesh, true)
+    }
+
+    fn prepare_frame(
+        &mut self,
+        scene: &Scene,
+        mask: &BlendMask,
+        target: &RenderTarget,
+        mesh: Option<Arc<ShapeMesh>>,
+        keep_last_mesh: bool,
+    ) -> Result<PreparedFrame, GpuError> {
+        let stale_mesh = match self.sync_mesh(scene, target.aspect(), mesh) {
+            Ok(()) => None,
+            Err(e) if keep_last_mesh && self.mesh.is_some() => Some(e.to_string()),
+            Err(e) => return Err(e),
+        };
         self.sync_mask(mask, scene.quality.mask_filter.uses_mipmaps())?;
         self.sync_bind_group(scene.quality.mask_filter);
         let mut features = match self.specialization {
@@ -213,7 +248,7 @@ impl Renderer {
             self.uniforms = Some(uniforms);
             self.stats.uniform_writes += 1;
         }
-        Ok(PreparedFrame { features, key })
+        Ok(PreparedFrame { features, key, stale_mesh })
     }
 
     /// Uploads the mesh to draw if it is not the one on the GPU: the given
@@ -319,7 +354,12 @@ impl Renderer {
                 depth_slice: None,
                 resolve_target,
                 ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color { r: bg.x, g: bg.y, b: bg.z, a: 1.0 }),
+                    load: wgpu::LoadOp::Clear(wgpu::Color {
+                        r: bg.x,
+                        g: bg.y,
+                        b: bg.z,
+                        a: if self.transparent_background { 0.0 } else { 1.0 },
+                    }),
                     store: wgpu::StoreOp::Store,
                 },
             })],

@@ -5,9 +5,12 @@
 //! - 1: the scene without `model_scale` and `quality`, and a light without
 //!   `space` (the light was always fixed in view space, as in the seed).
 //!   Migrates by filling those fields with their defaults.
-//! - 2: the current layout, [`PresetFile`]. `shape.Tube.frame` may be left
-//!   out (it defaults to `Auto`): files written before the frame choice
-//!   existed read unchanged.
+//! - 2: `shape.Tube.frame` may be left out (it defaults to `Auto`): files
+//!   written before the frame choice existed read unchanged.
+//! - 3: the current layout, [`PresetFile`]: adds the optional top-level
+//!   `description` and `scene.shape_memory` (each shape kind's parameters).
+//!   Version 2 files read as version 3 with an empty description and the
+//!   default parameters for the shapes not shown.
 
 use std::path::Path;
 
@@ -19,7 +22,7 @@ use super::locate::{TextPosition, locate};
 use crate::scene::{Camera, Light, LightSpace, Material, Quality, Scene, ShadingMode, Shape, TextureTransform};
 
 /// The format version this build writes, and the newest it reads.
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = 3;
 
 /// The first line of every saved preset.
 const HEADER: &str =
@@ -31,6 +34,9 @@ const HEADER: &str =
 pub struct PresetFile {
     /// Format version, [`FORMAT_VERSION`] when written by this build.
     pub version: u32,
+    /// What the preset is for, shown in the preset browser (may be empty).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub description: String,
     /// The blend mask PNG, a relative path inside the preset's folder (see [`super::mask_location`]).
     pub mask: String,
     /// Everything else the image depends on.
@@ -76,6 +82,7 @@ impl From<PresetFileV1> for PresetFile {
         let light = Light { position: s.light.position, color: s.light.color, space: LightSpace::View };
         let scene = Scene {
             shape: s.shape,
+            shape_memory: Default::default(),
             materials: s.materials,
             light,
             ambient_light: s.ambient_light,
@@ -84,8 +91,9 @@ impl From<PresetFileV1> for PresetFile {
             camera: s.camera,
             shading: s.shading,
             quality: Quality::default(),
+            description: String::new(),
         };
-        Self { version: FORMAT_VERSION, mask: old.mask, scene }
+        Self { version: FORMAT_VERSION, description: String::new(), mask: old.mask, scene }
     }
 }
 
@@ -176,21 +184,26 @@ fn deserialize<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T, Preset
 /// values (`check` uses it to report every problem at once).
 pub fn parse_unvalidated(path: &Path, text: &str) -> Result<PresetFile, PresetError> {
     let probe: VersionProbe = deserialize(path, text)?;
-    match probe.version {
-        FORMAT_VERSION => deserialize(path, text),
-        1 => Ok(deserialize::<PresetFileV1>(path, text)?.into()),
+    let mut file: PresetFile = match probe.version {
+        2 | FORMAT_VERSION => deserialize::<PresetFile>(path, text)?,
+        1 => deserialize::<PresetFileV1>(path, text)?.into(),
         v if v > FORMAT_VERSION => {
-            Err(PresetError::TooNew { path: path.to_owned(), version: v, supported: FORMAT_VERSION })
+            return Err(PresetError::TooNew { path: path.to_owned(), version: v, supported: FORMAT_VERSION });
         }
-        v => Err(PresetError::Syntax {
-            path: path.to_owned(),
-            problem: LocatedProblem {
-                field: "version".to_owned(),
-                position: locate(text, "version"),
-                problem: format!("version {v} never existed (supported: 1 to {FORMAT_VERSION})"),
-            },
-        }),
-    }
+        v => {
+            return Err(PresetError::Syntax {
+                path: path.to_owned(),
+                problem: LocatedProblem {
+                    field: "version".to_owned(),
+                    position: locate(text, "version"),
+                    problem: format!("version {v} never existed (supported: 1 to {FORMAT_VERSION})"),
+                },
+            });
+        }
+    };
+    file.version = FORMAT_VERSION;
+    file.scene.description = file.description.clone();
+    Ok(file)
 }
 
 /// Parses a preset text (any supported version) and validates its scene.

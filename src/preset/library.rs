@@ -54,13 +54,14 @@ pub fn names() -> String {
 }
 
 /// What `phongmix render --preset X` and the editor's command line open: the
-/// file `X` if there is one, else the built-in preset named `X`.
+/// file `X` if there is one (or if `X` names a folder), else the built-in
+/// preset named `X`.
 pub fn load_file_or_built_in(path: &Path) -> Result<LoadedPreset, PresetError> {
-    if path.exists() {
+    let bare = path.components().count() == 1 && path.extension().is_none_or(|e| e == "ron");
+    if path.exists() || !bare {
         return super::load(path);
     }
-    let bare = path.components().count() == 1;
-    match path.to_str().filter(|_| bare).and_then(find) {
+    match path.to_str().and_then(find) {
         Some(preset) => preset.load(),
         None => Err(PresetError::NotFound { path: path.to_owned(), built_in: names() }),
     }
@@ -116,7 +117,7 @@ mod tests {
         let loaded = load_file_or_built_in(Path::new("glossy-sphere")).unwrap();
         assert_eq!(loaded.scene.shape.kind(), crate::scene::ShapeKind::Sphere);
         let e = load_file_or_built_in(Path::new("nowhere/glossy-sphere.ron")).unwrap_err().to_string();
-        assert!(e.contains("nowhere/glossy-sphere.ron") && e.contains("seed-tube"), "{e}");
+        assert!(e.contains("nowhere/glossy-sphere.ron") && e.contains("No such file"), "a path is a file: {e}");
         let e = load_file_or_built_in(Path::new("no-such")).unwrap_err().to_string();
         assert!(e.contains("no such file") && e.contains("built-in"), "{e}");
     }

@@ -38,7 +38,8 @@ pub fn save_with(writer: &mut Writer, path: &Path, scene: &Scene, mask: &BlendMa
     let png = mask.to_png();
     let mask_path = fresh_mask_path(&dest, &png);
     let mask_name = mask_path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let file = PresetFile { version: FORMAT_VERSION, mask: mask_name, scene: scene.clone() };
+    let description = scene.description.clone();
+    let file = PresetFile { version: FORMAT_VERSION, description, mask: mask_name, scene: scene.clone() };
     let text = to_text(&file).map_err(|e| PresetError::Encode { path: path.to_owned(), problem: e.to_string() })?;
     if !same_content(&mask_path, &png) {
         writer.write(&mask_path, &png).map_err(|e| PresetError::MaskWrite(MaskError::File(e)))?;

@@ -10,7 +10,7 @@ mod validate;
 
 pub use camera::Camera;
 pub use matrices::{SceneMatrices, normal_matrix, texture_matrix};
-pub use shape::{Plane, Shape, ShapeKind, Sphere, Tube, TubeFrame};
+pub use shape::{Plane, Shape, ShapeKind, ShapeMemory, Sphere, Tube, TubeFrame};
 pub use validate::{FieldProblem, InvalidScene};
 
 use glam::{Vec2, Vec3};
@@ -207,6 +207,9 @@ impl Default for Quality {
 pub struct Scene {
     /// The surface and its tessellation.
     pub shape: Shape,
+    /// The parameters of each shape kind, restored when switching back to it.
+    #[serde(default)]
+    pub shape_memory: ShapeMemory,
     /// Material 0 (β = 0) and material 1 (β = 1).
     pub materials: [Material; 2],
     /// The point light.
@@ -223,6 +226,10 @@ pub struct Scene {
     pub shading: ShadingMode,
     /// Filtering and antialiasing.
     pub quality: Quality,
+    /// What the preset is for, in the user's words (shown in the preset
+    /// browser; stored at the preset file's top level, not in `scene`).
+    #[serde(skip)]
+    pub description: String,
 }
 
 impl Default for Scene {
@@ -230,6 +237,7 @@ impl Default for Scene {
     fn default() -> Self {
         Self {
             shape: Shape::Tube(Tube::default()),
+            shape_memory: ShapeMemory::default(),
             materials: [Material::glossy_blue(), Material::dull_red()],
             light: Light::default(),
             ambient_light: Vec3::splat(0.25),
@@ -238,6 +246,7 @@ impl Default for Scene {
             camera: Camera::default(),
             shading: ShadingMode::default(),
             quality: Quality::default(),
+            description: String::new(),
         }
     }
 }
@@ -251,5 +260,25 @@ impl Scene {
             ShapeKind::Plane => TextureTransform::tiled(3.0, 3.0),
         };
         Self { shape: Shape::default_of(kind), texture_transform, camera: Camera::framing(kind), ..Self::default() }
+    }
+
+    /// The radius of a sphere around the origin that contains the scaled surface.
+    pub fn bounding_radius(&self) -> f32 {
+        self.shape.bounding_radius() * self.model_scale.abs().max_element().max(1e-6)
+    }
+
+    /// The camera of [`Camera::framing`] for this shape, at the distance that
+    /// shows the whole surface in a view of `aspect` (width / height).
+    pub fn framed_camera(&self, aspect: f32) -> Camera {
+        Camera::framed(self.shape.kind(), self.bounding_radius(), aspect)
+    }
+
+    /// Switches the surface to `kind`, keeping the current shape's parameters
+    /// and restoring the ones `kind` had (a no-op for the current kind).
+    pub fn switch_shape(&mut self, kind: ShapeKind) {
+        if self.shape.kind() != kind {
+            self.shape_memory.keep(&self.shape);
+            self.shape = self.shape_memory.recall(kind);
+        }
     }
 }

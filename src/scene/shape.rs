@@ -101,6 +101,39 @@ pub enum Shape {
     Plane(Plane),
 }
 
+/// The parameters each shape kind returns to when the user switches back to
+/// it: switching tube → sphere → tube keeps p, q, N and M.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ShapeMemory {
+    /// The tube's parameters.
+    pub tube: Tube,
+    /// The sphere's parameters.
+    pub sphere: Sphere,
+    /// The plane's parameters.
+    pub plane: Plane,
+}
+
+impl ShapeMemory {
+    /// Remembers `shape`'s parameters for its kind.
+    pub fn keep(&mut self, shape: &Shape) {
+        match *shape {
+            Shape::Tube(t) => self.tube = t,
+            Shape::Sphere(s) => self.sphere = s,
+            Shape::Plane(p) => self.plane = p,
+        }
+    }
+
+    /// The shape of `kind` with the parameters it had last.
+    pub fn recall(&self, kind: ShapeKind) -> Shape {
+        match kind {
+            ShapeKind::Tube => Shape::Tube(self.tube),
+            ShapeKind::Sphere => Shape::Sphere(self.sphere),
+            ShapeKind::Plane => Shape::Plane(self.plane),
+        }
+    }
+}
+
 /// Which kind of surface a `Shape` is, without its parameters.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum ShapeKind {
@@ -142,6 +175,17 @@ impl Shape {
             ShapeKind::Tube => Shape::Tube(Tube::default()),
             ShapeKind::Sphere => Shape::Sphere(Sphere::default()),
             ShapeKind::Plane => Shape::Plane(Plane::default()),
+        }
+    }
+
+    /// The radius of a sphere around the origin that contains the surface
+    /// (before the model scale): the tube's curve reaches at most a + b from
+    /// the origin, plus the tube's radius; the plane's half-diagonal.
+    pub fn bounding_radius(&self) -> f32 {
+        match self {
+            Shape::Tube(t) => t.a + t.b + t.radius,
+            Shape::Sphere(s) => s.radius,
+            Shape::Plane(p) => p.size * std::f32::consts::FRAC_1_SQRT_2,
         }
     }
 

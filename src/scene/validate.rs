@@ -4,7 +4,7 @@
 use glam::{Vec2, Vec3};
 use thiserror::Error;
 
-use super::{Material, Scene, Shape};
+use super::{Material, Plane, Scene, Shape, Sphere, Tube};
 use crate::scene::camera::MAX_PITCH_DEG;
 
 /// Largest segment count along any grid direction.
@@ -94,30 +94,36 @@ impl Checker {
     }
 
     fn shape(&mut self, shape: &Shape) {
-        let m = MAX_MAGNITUDE;
         match shape {
-            Shape::Tube(t) => {
-                for (name, turns) in [("p", t.p), ("q", t.q)] {
-                    if turns > 64 {
-                        self.fail(&format!("shape.Tube.{name}"), format!("must be at most 64 (got {turns})"));
-                    }
-                }
-                self.range("shape.Tube.a", t.a, 0.0, m);
-                self.range("shape.Tube.b", t.b, 0.0, m);
-                self.positive("shape.Tube.radius", t.radius, m);
-                self.segments("shape.Tube.segments_along", t.segments_along);
-                self.segments("shape.Tube.segments_around", t.segments_around);
-            }
-            Shape::Sphere(s) => {
-                self.positive("shape.Sphere.radius", s.radius, m);
-                self.segments("shape.Sphere.segments_around", s.segments_around);
-                self.segments("shape.Sphere.segments_pole_to_pole", s.segments_pole_to_pole);
-            }
-            Shape::Plane(p) => {
-                self.positive("shape.Plane.size", p.size, m);
-                self.segments("shape.Plane.segments", p.segments);
+            Shape::Tube(t) => self.tube("shape.Tube", t),
+            Shape::Sphere(s) => self.sphere("shape.Sphere", s),
+            Shape::Plane(p) => self.plane("shape.Plane", p),
+        }
+    }
+
+    fn tube(&mut self, path: &str, t: &Tube) {
+        let m = MAX_MAGNITUDE;
+        for (name, turns) in [("p", t.p), ("q", t.q)] {
+            if turns > 64 {
+                self.fail(&format!("{path}.{name}"), format!("must be at most 64 (got {turns})"));
             }
         }
+        self.range(&format!("{path}.a"), t.a, 0.0, m);
+        self.range(&format!("{path}.b"), t.b, 0.0, m);
+        self.positive(&format!("{path}.radius"), t.radius, m);
+        self.segments(&format!("{path}.segments_along"), t.segments_along);
+        self.segments(&format!("{path}.segments_around"), t.segments_around);
+    }
+
+    fn sphere(&mut self, path: &str, s: &Sphere) {
+        self.positive(&format!("{path}.radius"), s.radius, MAX_MAGNITUDE);
+        self.segments(&format!("{path}.segments_around"), s.segments_around);
+        self.segments(&format!("{path}.segments_pole_to_pole"), s.segments_pole_to_pole);
+    }
+
+    fn plane(&mut self, path: &str, p: &Plane) {
+        self.positive(&format!("{path}.size"), p.size, MAX_MAGNITUDE);
+        self.segments(&format!("{path}.segments"), p.segments);
     }
 }
 
@@ -127,6 +133,9 @@ impl Scene {
         let mut c = Checker::default();
         let m = MAX_MAGNITUDE;
         c.shape(&self.shape);
+        c.tube("shape_memory.tube", &self.shape_memory.tube);
+        c.sphere("shape_memory.sphere", &self.shape_memory.sphere);
+        c.plane("shape_memory.plane", &self.shape_memory.plane);
         c.material("materials[0]", &self.materials[0]);
         c.material("materials[1]", &self.materials[1]);
         c.vec3("light.position", self.light.position, -m, m);

@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, TryRecvError};
 
 use eframe::egui;
-use egui_plot::{Line, Plot, PlotPoint, Points};
+use egui_plot::{HoverPosition, Line, Plot, PlotPoint, Points};
 
 use super::EditorApp;
 use crate::accuracy::ladder::{self, Level, LevelResult};
@@ -55,6 +55,9 @@ pub struct AccuracyPanel {
     overlay: Option<usize>,
     overlay_texture: Option<(usize, egui::TextureHandle)>,
     size: (u32, u32),
+    /// The scene (camera included) and mask revision the results measured.
+    measured: Option<(Scene, u64)>,
+    legend: Option<egui::TextureHandle>,
 }
 
 fn spawn(ctx: egui::Context, scene: Scene, mask: BlendMask, size: (u32, u32)) -> Job {
@@ -135,17 +138,43 @@ impl AccuracyPanel {
     }
 }
 
-/// The scatter plot; returns the level the user clicked.
+/// The plot's x coordinate of a time: log10 of milliseconds.
+fn log_ms(time_ms: f64) -> f64 {
+    time_ms.max(1e-3).log10()
+}
+
+/// A time for an axis tick or a label, from its log10(ms) coordinate.
+fn ms_label(log: f64) -> String {
+    let ms = 10f64.powf(log);
+    if ms >= 10.0 {
+        format!("{ms:.0} ms")
+    } else if ms >= 1.0 {
+        format!("{ms:.1} ms")
+    } else {
+        format!("{ms:.2} ms")
+    }
+}
+
+/// The scatter plot (time on a logarithmic axis labelled in ms, FLIP up);
+/// hovering a point names its level, FLIP and time. Returns the level the
+/// user clicked.
 fn plot(ui: &mut egui::Ui, results: &[LevelResult]) -> Option<usize> {
     let front = ladder::pareto_front(results);
-    let point = |r: &LevelResult| [r.time_ms.max(1e-3).log10(), f64::from(r.flip_mean)];
+    let point = |r: &LevelResult| [log_ms(r.time_ms), f64::from(r.flip_mean)];
     let mut front_points: Vec<[f64; 2]> =
         results.iter().zip(&front).filter(|(_, on)| **on).map(|(r, _)| point(r)).collect();
     front_points.sort_by(|a, b| a[0].total_cmp(&b[0]));
     let response = Plot::new("accuracy plot")
-        .height(240.0)
-        .x_axis_label("frame time, log10(ms)")
+        .height(170.0)
+        .x_axis_label("frame time (logarithmic)")
         .y_axis_label("FLIP mean")
+        .x_axis_formatter(|mark, _| ms_label(mark.value))
+        .label_formatter(|hover| match hover {
+            HoverPosition::NearDataPoint { plot_name, position, .. } => {
+                Some(format!("{plot_name}\nFLIP {:.4}\n{}", position.y, ms_label(position.x)))
+            }
+            HoverPosition::Elsewhere { .. } => None,
+        })
         .allow_drag(false)
         .allow_zoom(false)
         .allow_scroll(false)
@@ -169,6 +198,22 @@ fn plot(ui: &mut egui::Ui, results: &[LevelResult]) -> Option<usize> {
     (d < 12.0).then_some(k)
 }
 
+/// The FLIP map's colour scale (magma, 0 to 1) as a strip with its ends labelled.
+fn legend(ui: &mut egui::Ui, texture: &mut Option<egui::TextureHandle>) {
+    let strip = texture.get_or_insert_with(|| {
+        let lut = nv_flip::magma_lut();
+        let bytes = lut.to_vec();
+        let image = egui::ColorImage::from_rgb([bytes.len() / 3, 1], &bytes);
+        ui.ctx().load_texture("flip colour scale", image, egui::TextureOptions::LINEAR)
+    });
+    ui.horizontal(|ui| {
+        ui.label("FLIP 0");
+        let image = egui::Image::new(&*strip).fit_to_exact_size(egui::vec2(160.0, 10.0)).maintain_aspect_ratio(false);
+        ui.add(image);
+        ui.label("1 (clearly visible)");
+    });
+}
+
 impl EditorApp {
     /// Applies a ladder level's quality (and resolution) to the scene.
     pub fn apply_level(&mut self, level: &Level) {
@@ -182,6 +227,7 @@ impl EditorApp {
             self.accuracy.size = (MEASURE_WIDTH, height);
             self.accuracy.job =
                 Some(spawn(ctx.clone(), self.scene.clone(), (**self.document.mask()).clone(), self.accuracy.size));
+            self.accuracy.measured = Some((self.scene.clone(), self.document.mask().revision()));
         }
     }
 
@@ -195,11 +241,14 @@ impl EditorApp {
         self.accuracy.poll();
         let mut open = self.session.show_accuracy;
         let mut apply = None;
-        let window = egui::Window::new("Accuracy").open(&mut open).default_width(420.0);
-        window.default_pos(egui::pos2(560.0, 40.0)).show(ctx, |ui| {
+        let stale = self.accuracy_is_stale();
+        let window = egui::Window::new("Accuracy").open(&mut open).default_width(760.0);
+        window.default_pos(egui::pos2(320.0, 28.0)).auto_sized().show(ctx, |ui| {
+            ui.set_max_width(760.0);
             ui.label(format!(
-                "Each level changes one quality setting of this scene; error is FLIP against the f64 reference \
-                 (exact surface, 4×4 samples), measured at {} pixels wide with the viewport's camera.",
+                "Each level changes one quality setting of this scene. Error: how visible the difference from an \
+                 exact render is (FLIP; the exact render shades the true surface in double precision with 4×4 \
+                 samples per pixel), measured at {} pixels wide with the viewport's camera.",
                 MEASURE_WIDTH
             ));
             match &self.accuracy.job {
@@ -228,38 +277,14 @@ impl EditorApp {
             if self.accuracy.results.is_empty() {
                 return;
             }
-            apply = plot(ui, &self.accuracy.results);
-            let clock = match self.accuracy.results[0].clock {
-                ladder::Clock::GpuTimestamps => "GPU timestamps",
-                ladder::Clock::WallClock => "wall clock (submit + wait)",
-            };
-            ui.weak(format!(
-                "Time: median of {} frames, {clock}. Red: the Pareto front. Click a point to apply it.",
-                ladder::TIMED_FRAMES
-            ));
-            let mut overlay_on = self.accuracy.overlay.is_some();
-            ui.checkbox(&mut overlay_on, "Show the FLIP error map over the viewport")
-                .on_hover_text("Bright = large error. The map is of the camera at the time of the run.");
-            egui::ScrollArea::vertical().max_height(220.0).show(ui, |ui| {
-                egui::Grid::new("levels").striped(true).show(ui, |ui| {
-                    for (k, r) in self.accuracy.results.iter().enumerate() {
-                        let button = ui.button("Apply").accessible_name(format!("Apply {}", r.level.name));
-                        if button.clicked() {
-                            apply = Some(k);
-                        }
-                        ui.radio_value(&mut self.accuracy.overlay, Some(k), "map");
-                        ui.label(&r.level.name);
-                        ui.label(format!("FLIP {:.4}", r.flip_mean));
-                        ui.label(format!("{:.2} ms", r.time_ms));
-                        ui.end_row();
-                    }
+            ui.horizontal_top(|ui| {
+                ui.vertical(|ui| {
+                    ui.set_width(360.0);
+                    apply = plot(ui, &self.accuracy.results);
+                    self.results_notes(ui, ctx, stale);
                 });
+                ui.vertical(|ui| apply = self.level_table(ui).or(apply));
             });
-            if !overlay_on {
-                self.accuracy.overlay = None;
-            } else if self.accuracy.overlay.is_none() {
-                self.accuracy.overlay = Some(0);
-            }
         });
         self.session.show_accuracy = open;
         if let Some(level) = apply.and_then(|k| self.accuracy.results.get(k)).map(|r| r.level.clone()) {
@@ -267,11 +292,86 @@ impl EditorApp {
         }
     }
 
-    /// Draws the chosen FLIP map over the viewport, half transparent.
+    /// Below the plot: how time was measured, staleness, the overlay switch and its colour scale.
+    fn results_notes(&mut self, ui: &mut egui::Ui, ctx: &egui::Context, stale: bool) {
+        let clock = match self.accuracy.results[0].clock {
+            ladder::Clock::GpuTimestamps => "GPU timestamps",
+            ladder::Clock::WallClock => "wall clock (submit + wait)",
+        };
+        ui.weak(format!(
+            "Time: median of {} frames, {clock}. Red: the Pareto front. Click a point to apply it.",
+            ladder::TIMED_FRAMES
+        ));
+        if stale {
+            ui.horizontal(|ui| {
+                ui.colored_label(ui.visuals().warn_fg_color, "The scene or the view changed since this run.");
+                if ui.button("Measure again").clicked() {
+                    self.run_accuracy(ctx);
+                }
+            });
+        }
+        let mut overlay_on = self.accuracy.overlay.is_some();
+        ui.checkbox(&mut overlay_on, "Show the error map over the viewport")
+            .on_hover_text("Where the chosen level differs from the reference, as the run measured it");
+        legend(ui, &mut self.accuracy.legend);
+        if !overlay_on {
+            self.accuracy.overlay = None;
+        } else if self.accuracy.overlay.is_none() {
+            self.accuracy.overlay = Some(0);
+        }
+    }
+
+    /// One row per level: Apply, its error map, name, FLIP and time; returns the level to apply.
+    fn level_table(&mut self, ui: &mut egui::Ui) -> Option<usize> {
+        let mut apply = None;
+        egui::Grid::new("levels").striped(true).spacing([6.0, 2.0]).show(ui, |ui| {
+            for (k, r) in self.accuracy.results.iter().enumerate() {
+                let button = ui.small_button("Apply").accessible_name(format!("Apply {}", r.level.name));
+                if button.clicked() {
+                    apply = Some(k);
+                }
+                ui.radio_value(&mut self.accuracy.overlay, Some(k), "map");
+                ui.label(&r.level.name);
+                ui.label(format!("FLIP {:.4}", r.flip_mean));
+                ui.label(format!("{:.2} ms", r.time_ms));
+                ui.end_row();
+            }
+        });
+        apply
+    }
+
+    /// True when results exist for a scene, view or mask other than the current ones.
+    fn accuracy_is_stale(&self) -> bool {
+        let current = (&self.scene, self.document.mask().revision());
+        self.accuracy.measured.as_ref().is_some_and(|(scene, revision)| (scene, *revision) != current)
+    }
+
+    /// Draws the chosen FLIP map over the viewport, half transparent; a map
+    /// of an older view is dimmed and labelled as such.
     pub(super) fn accuracy_overlay(&mut self, ui: &egui::Ui, rect: egui::Rect) {
+        let stale = self.accuracy_is_stale();
         if let Some(texture) = self.accuracy.overlay(ui.ctx()) {
             let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-            ui.painter().with_clip_rect(rect).image(texture.id(), rect, uv, egui::Color32::from_white_alpha(170));
+            let alpha = if stale { 70 } else { 170 };
+            let painter = ui.painter().with_clip_rect(rect);
+            painter.image(texture.id(), rect, uv, egui::Color32::from_white_alpha(alpha));
+            if stale {
+                let text = "error map of an earlier view: measure again in the Accuracy window";
+                let at = rect.left_bottom() + egui::vec2(8.0, -8.0);
+                let font = egui::FontId::proportional(14.0);
+                painter.text(at, egui::Align2::LEFT_BOTTOM, text, font, ui.visuals().warn_fg_color);
+            }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_time_axis_is_labelled_in_milliseconds() {
+        assert_eq!(super::ms_label(super::log_ms(12.3)), "12 ms");
+        assert_eq!(super::ms_label(super::log_ms(2.5)), "2.5 ms");
+        assert_eq!(super::ms_label(super::log_ms(0.25)), "0.25 ms");
+        assert_eq!(super::ms_label(super::log_ms(0.0)), "0.00 ms");
     }
 }

@@ -50,12 +50,13 @@ pub enum BrowserAction {
 
 enum Thumb {
     Pending,
-    Ready(egui::TextureHandle),
+    /// The thumbnail and the preset's description.
+    Ready(egui::TextureHandle, String),
     Failed(String),
 }
 
 type Request = (PresetRef, (u32, u32));
-type Rendered = (PresetRef, Result<image::RgbaImage, String>);
+type Rendered = (PresetRef, Result<(image::RgbaImage, String), String>);
 
 /// The thread that renders thumbnails, with its own headless device.
 struct Worker {
@@ -92,10 +93,14 @@ pub struct Thumbnails {
     pixels_per_point: f32,
 }
 
-fn render_one(renderer: &mut Result<OffscreenRenderer, String>, request: &Request) -> Result<image::RgbaImage, String> {
+fn render_one(
+    renderer: &mut Result<OffscreenRenderer, String>,
+    request: &Request,
+) -> Result<(image::RgbaImage, String), String> {
     let renderer = renderer.as_mut().map_err(|e| e.clone())?;
     let loaded = request.0.load().map_err(|e| e.to_string())?;
-    renderer.render_rgba8(&loaded.scene, &loaded.mask, request.1).map_err(|e| e.to_string())
+    let image = renderer.render_rgba8(&loaded.scene, &loaded.mask, request.1).map_err(|e| e.to_string())?;
+    Ok((image, loaded.scene.description))
 }
 
 fn spawn_worker(ctx: egui::Context) -> Worker {
@@ -132,10 +137,18 @@ impl Thumbnails {
         self.thumbs.values().any(|t| matches!(t, Thumb::Pending))
     }
 
+    /// The description the browser shows for `preset`, once its thumbnail is in.
+    pub fn description(&self, preset: &PresetRef) -> Option<&str> {
+        match self.thumbs.get(preset) {
+            Some(Thumb::Ready(_, description)) => Some(description),
+            _ => None,
+        }
+    }
+
     /// The size in pixels of the thumbnail of `preset`, once rendered.
     pub fn texture_size(&self, preset: &PresetRef) -> Option<[usize; 2]> {
         match self.thumbs.get(preset) {
-            Some(Thumb::Ready(texture)) => Some(texture.size()),
+            Some(Thumb::Ready(texture, _)) => Some(texture.size()),
             _ => None,
         }
     }
@@ -148,13 +161,16 @@ impl Thumbnails {
             self.thumbs.clear();
         }
         let Some(worker) = &self.worker else { return };
+        let wanted = thumbnail_pixels(ppp);
         for (preset, image) in worker.results.try_iter() {
             let thumb = match image {
-                Ok(image) => {
+                // Rendered for an earlier screen scale: its new request is on the way.
+                Ok((image, _)) if image.dimensions() != wanted => continue,
+                Ok((image, description)) => {
                     let size = [image.width() as usize, image.height() as usize];
                     let color = egui::ColorImage::from_rgba_unmultiplied(size, image.as_raw());
                     let name = format!("thumbnail {preset:?}");
-                    Thumb::Ready(ctx.load_texture(name, color, egui::TextureOptions::LINEAR))
+                    Thumb::Ready(ctx.load_texture(name, color, egui::TextureOptions::LINEAR), description)
                 }
                 Err(e) => Thumb::Failed(e),
             };
@@ -172,7 +188,7 @@ impl Thumbnails {
         }
         let size = egui::vec2(THUMBNAIL_SIZE.0 as f32, THUMBNAIL_SIZE.1 as f32);
         match self.thumbs.get(preset) {
-            Some(Thumb::Ready(texture)) => {
+            Some(Thumb::Ready(texture, _)) => {
                 ui.add(egui::Image::new(texture).fit_to_exact_size(size));
             }
             Some(Thumb::Failed(why)) => {
@@ -197,8 +213,21 @@ impl Thumbnails {
                     }
                     PresetRef::File(path) => path.display().to_string(),
                 };
-                if ui.button(name).on_hover_text(hover).clicked() {
+                let description = match self.thumbs.get(preset) {
+                    Some(Thumb::Ready(_, description)) => description.clone(),
+                    _ => String::new(),
+                };
+                let button = egui::Button::new(name).truncate();
+                let tip = if description.is_empty() {
+                    format!("{name}\n{hover}")
+                } else {
+                    format!("{name}: {description}\n{hover}")
+                };
+                if ui.add(button).on_hover_text(tip).clicked() {
                     action = Some(BrowserAction::Open(preset.clone()));
+                }
+                if !description.is_empty() {
+                    ui.add(egui::Label::new(egui::RichText::new(&description).weak().small()).truncate());
                 }
                 if let (true, PresetRef::File(path)) = (own, preset) {
                     let more = ui.menu_button("More…", |ui| action = self.manage_menu(ui, path));

@@ -103,6 +103,7 @@ impl EditorApp {
         let name = match kind {
             DialogKind::SaveAs => format!("{stem}.{}", preset::EXTENSION),
             DialogKind::ExportMask => format!("{stem}-mask.png"),
+            DialogKind::ExportImage => format!("{stem}.png"),
             DialogKind::Open | DialogKind::ImportMask => String::new(),
         };
         (dir, name)
@@ -206,6 +207,7 @@ impl EditorApp {
                 let path = if path.extension().is_some() { path } else { path.with_extension("png") };
                 self.export_mask(&path);
             }
+            DialogKind::ExportImage => self.start_export(&path),
         }
     }
 }

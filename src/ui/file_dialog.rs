@@ -51,6 +51,7 @@ impl DialogKind {
             Self::SaveAs => "Save preset as",
             Self::ImportMask => "Import mask image",
             Self::ExportMask => "Export mask as PNG",
+            Self::ExportImage => "Export image",
         }
     }
 
@@ -60,12 +61,13 @@ impl DialogKind {
             Self::Open | Self::SaveAs => &["ron"],
             Self::ImportMask => &["png", "jpg", "jpeg"],
             Self::ExportMask => &["png"],
+            Self::ExportImage => &["png", "jpg", "jpeg"],
         }
     }
 
     /// True for the dialogs that choose a new file's name.
     pub fn saves(self) -> bool {
-        matches!(self, Self::SaveAs | Self::ExportMask)
+        matches!(self, Self::SaveAs | Self::ExportMask | Self::ExportImage)
     }
 
     fn filter_label(self) -> &'static str {
@@ -73,6 +75,7 @@ impl DialogKind {
             Self::Open | Self::SaveAs => "phongmix presets (*.ron)",
             Self::ImportMask => "images (*.png, *.jpg, *.jpeg)",
             Self::ExportMask => "PNG images (*.png)",
+            Self::ExportImage => "images (*.png, *.jpg, *.jpeg)",
         }
     }
 }
@@ -187,7 +190,8 @@ impl FileDialog {
     /// Draws the dialog; returns how it ended once it has.
     pub fn show(&mut self, ctx: &egui::Context) -> Option<DialogOutcome> {
         let keys = ctx.input(|i| (i.key_pressed(egui::Key::Enter), i.key_pressed(egui::Key::Escape)));
-        let (enter, escape) = if std::mem::take(&mut self.fresh) { (false, false) } else { keys };
+        let first_frame = std::mem::take(&mut self.fresh);
+        let (enter, escape) = if first_frame { (false, false) } else { keys };
         let mut outcome = None;
         egui::Modal::new(egui::Id::unique("built-in file dialog")).show(ctx, |ui| {
             ui.set_width(520.0_f32.min(ctx.content_rect().width() - 40.0));
@@ -199,7 +203,7 @@ impl FileDialog {
             let typed_folder = self.folder_row(ui);
             let enter = enter && !typed_folder;
             self.listing(ui, &mut outcome);
-            self.name_row(ui);
+            self.name_row(ui, first_frame);
             if let Some(error) = &self.error {
                 ui.colored_label(ui.visuals().error_fg_color, error);
             }
@@ -325,14 +329,20 @@ impl FileDialog {
         }
     }
 
-    fn name_row(&mut self, ui: &mut egui::Ui) {
+    /// The file name field; when saving it has the keyboard from the start,
+    /// with the name before the extension selected (typing replaces it).
+    fn name_row(&mut self, ui: &mut egui::Ui, first_frame: bool) {
         ui.horizontal(|ui| {
             ui.label("File name:");
-            let field = ui
-                .add(egui::TextEdit::singleline(&mut self.name).desired_width(f32::INFINITY))
-                .accessible_name("File name");
-            if self.kind.saves() && !field.has_focus() && self.name.is_empty() {
+            let output = egui::TextEdit::singleline(&mut self.name).desired_width(f32::INFINITY).show(ui);
+            let field = output.response.response.clone().accessible_name("File name");
+            if self.kind.saves() && first_frame {
                 field.request_focus();
+                let stem = Path::new(&self.name).file_stem().map_or(0, |s| s.to_string_lossy().chars().count());
+                let mut state = output.state;
+                let range = egui::text::CCursorRange::two(egui::text::CCursor::new(0), egui::text::CCursor::new(stem));
+                state.cursor.set_char_range(Some(range));
+                state.store(ui.ctx(), field.id);
             }
         });
     }

@@ -91,6 +91,8 @@ pub enum DialogKind {
     ImportMask,
     /// Choose where to write the mask as PNG.
     ExportMask,
+    /// Choose where to write the rendered image (PNG or JPEG).
+    ExportImage,
 }
 
 fn is_image(path: &Path) -> bool {
@@ -190,7 +192,10 @@ impl EditorApp {
 
     pub(super) fn perform(&mut self, ctx: &egui::Context, action: Pending) {
         match action {
-            Pending::New => self.replace_document(Scene::default(), BlendMask::default(), None),
+            Pending::New => {
+                self.replace_document(Scene::default(), BlendMask::default(), None);
+                self.frame_pending = true;
+            }
             Pending::Open(path) => self.start_open(ctx, &path),
             Pending::OpenBuiltIn(name) => {
                 self.open_built_in_preset(name);
@@ -315,6 +320,9 @@ impl EditorApp {
             ui.separator();
             if ui.button("Import mask…").clicked() {
                 self.spawn_dialog(&ctx, DialogKind::ImportMask);
+            }
+            if ui.button("Export image…").on_hover_text("Render the view to a PNG or JPEG file").clicked() {
+                self.open_export();
             }
             ui.separator();
             if ui.button("Quit").clicked() {

@@ -36,7 +36,8 @@ pub fn show(
     mask_size: (u32, u32),
     brush_radius: f32,
 ) -> Vec<StrokeEvent> {
-    let side = ui.available_width().max(64.0);
+    // Square, as wide as the panel but never taller than most of the window.
+    let side = ui.available_width().min(ui.ctx().content_rect().height() * 0.6).max(64.0);
     let (rect, response) = ui.allocate_exact_size(egui::vec2(side, side), egui::Sense::click_and_drag());
     let response = response.accessible_name("Mask canvas");
     let half = egui::Vec2::splat(0.5 / view.zoom);

@@ -8,6 +8,7 @@ use super::EditorApp;
 use super::files::DialogKind;
 use super::mask_canvas;
 use super::painting::{PaintTool, StrokeEvent};
+use super::view_controls::ViewTool;
 use crate::mask::{BlendMask, ImportChannel, RADIUS_RANGE};
 
 /// Sizes offered for a new mask.
@@ -25,7 +26,8 @@ impl EditorApp {
                             ui.selectable_value(&mut self.paint_tool.new_size, size, format!("{size} × {size}"));
                         }
                     });
-                ui.add(egui::Slider::new(&mut self.paint_tool.new_fill, 0.0..=1.0).text("fill β"));
+                ui.add(egui::Slider::new(&mut self.paint_tool.new_fill, 0.0..=1.0).text("fill β"))
+                    .on_hover_text("β of every texel of the new mask (0 = material 0)");
                 if ui.button("Create").clicked() {
                     let size = self.paint_tool.new_size;
                     self.replace_mask(BlendMask::filled(size, size, self.paint_tool.new_fill));
@@ -41,15 +43,15 @@ impl EditorApp {
             if ui.button("Fill").on_hover_text("Everything to the brush value").clicked() {
                 self.fill_mask(self.paint_tool.brush.target());
             }
-            if ui.button("Import…").clicked() {
+            if ui.button("Import…").on_hover_text("An image (PNG, JPEG) becomes the mask").clicked() {
                 self.spawn_dialog(&ctx, DialogKind::ImportMask);
             }
-            if ui.button("Export…").clicked() {
+            if ui.button("Export…").on_hover_text("Write the mask as a PNG").clicked() {
                 self.spawn_dialog(&ctx, DialogKind::ExportMask);
             }
         });
         ui.horizontal(|ui| {
-            ui.label("Import β from");
+            ui.label("Import β from").on_hover_text("Which channel of an imported image becomes β");
             ui.radio_value(&mut self.paint_tool.import_channel, ImportChannel::Red, "red");
             ui.radio_value(&mut self.paint_tool.import_channel, ImportChannel::Luminance, "luminance");
         });
@@ -58,26 +60,34 @@ impl EditorApp {
     fn brush_settings(&mut self, ui: &mut egui::Ui) {
         let b = &mut self.paint_tool.brush;
         egui::Grid::new("brush").num_columns(2).show(ui, |ui| {
-            ui.label("Radius").on_hover_text("[ and ] change it");
             let (lo, hi) = RADIUS_RANGE;
-            ui.add(egui::Slider::new(&mut b.radius, lo..=hi).logarithmic(true).suffix(" px"))
+            let help = format!("The brush's radius in mask texels ({lo} to {hi}; default 16). [ and ] change it");
+            ui.label("Radius").on_hover_text(&help);
+            ui.add(egui::Slider::new(&mut b.radius, lo..=hi).logarithmic(true).suffix(" texels"))
+                .on_hover_text(&help)
                 .accessible_name("Brush radius");
             ui.end_row();
-            ui.label("Hardness");
-            ui.add(egui::Slider::new(&mut b.hardness, 0.0..=1.0)).accessible_name("Brush hardness");
+            let help = "Fraction of the radius painted at full strength; the edge fades to 0 (0 to 1; default 0.6)";
+            ui.label("Hardness").on_hover_text(help);
+            ui.add(egui::Slider::new(&mut b.hardness, 0.0..=1.0)).on_hover_text(help).accessible_name("Brush hardness");
             ui.end_row();
-            ui.label("Strength");
-            ui.add(egui::Slider::new(&mut b.strength, 0.0..=1.0)).accessible_name("Brush strength");
+            let help = "How far one stamp moves β toward the value (0 to 1; default 1)";
+            ui.label("Strength").on_hover_text(help);
+            ui.add(egui::Slider::new(&mut b.strength, 0.0..=1.0)).on_hover_text(help).accessible_name("Brush strength");
             ui.end_row();
-            ui.label("Value β");
-            ui.add(egui::Slider::new(&mut b.value, 0.0..=1.0))
-                .on_hover_text("0 = material 0, 1 = material 1")
-                .accessible_name("Brush value");
+            let help = "The β the brush paints: 0 = material 0, 1 = material 1 (default 1)";
+            ui.label("Value β").on_hover_text(help);
+            ui.add(egui::Slider::new(&mut b.value, 0.0..=1.0)).on_hover_text(help).accessible_name("Brush value");
             ui.end_row();
         });
         ui.checkbox(&mut b.eraser, "Eraser (paints β toward 0)");
-        ui.checkbox(&mut self.paint_tool.on_model, "Paint on the model")
-            .on_hover_text("Left drag in the 3D view paints; right drag orbits");
+        let mut on_model = self.paint_tool.tool == ViewTool::Paint;
+        let response = ui
+            .checkbox(&mut on_model, "Paint on the model")
+            .on_hover_text("Left drag in the 3D view paints; right drag orbits (also the viewport's Paint button, P)");
+        if response.changed() {
+            self.paint_tool.tool = if on_model { ViewTool::Paint } else { ViewTool::Orbit };
+        }
     }
 
     /// The Mask tab's content.

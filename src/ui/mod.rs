@@ -5,10 +5,13 @@
 
 mod accuracy_panel;
 mod browser;
+mod chrome;
 mod debug;
 mod dialogs;
+mod export;
 mod file_dialog;
 mod files;
+mod light_gizmo;
 mod loading;
 mod mask_canvas;
 mod mask_panel;
@@ -16,15 +19,20 @@ mod mask_view;
 mod painting;
 mod panels;
 mod session;
+mod start;
 mod undo;
+mod view_controls;
 mod viewport;
 mod widgets;
 
 pub use browser::{BrowserAction, PresetRef};
 pub use dialogs::{DialogSource, NativeDialogFn};
+pub use export::ExportSettings;
 pub use files::{Banner, DialogKind, Pending};
 pub use painting::{PaintTool, StrokeEvent};
 pub use session::Session;
+pub use start::{StartError, run};
+pub use view_controls::ViewTool;
 pub use viewport::{ViewportResources, ViewportStatus};
 
 use std::path::{Path, PathBuf};
@@ -35,8 +43,8 @@ use crate::editor::Document;
 use crate::geometry::MeshCache;
 use crate::gpu::RenderStats;
 use crate::mask::BlendMask;
-use crate::scene::{Camera, Scene};
-use session::RightTab;
+use crate::scene::Scene;
+use chrome::panel_sizes;
 
 /// eframe storage key of the [`Session`].
 const SESSION_KEY: &str = "phongmix-session";
@@ -73,7 +81,22 @@ pub struct EditorApp {
     presets_dir: PathBuf,
     /// A short confirmation in the status bar and when it disappears.
     notice: Option<(String, f64)>,
+    /// Whether Help → Keyboard shortcuts is open.
+    show_shortcuts: bool,
+    /// File → Export image…: its settings and the export in progress.
+    export: export::ImageExport,
+    /// Frame the shape once the viewport's size is known (a new document).
+    frame_pending: bool,
+    /// Whether the window was narrower than [`NARROW_WINDOW`] last frame.
+    was_narrow: bool,
+    /// Why the current shape's mesh could not be built, if it could not.
+    mesh_problem: Option<String>,
+    /// The drawing problem the banner shows (to clear it when it is gone).
+    shown_problem: Option<String>,
 }
+
+/// Below this window width (points) the right panel starts folded away.
+const NARROW_WINDOW: f32 = 1000.0;
 
 /// The user's presets folder: `PHONGMIX_PRESETS_DIR`, else `presets/` in
 /// the platform's data folder (`~/.local/share/phongmix/presets` on Linux).
@@ -129,6 +152,12 @@ impl EditorApp {
             viewport_aspect: 1.5,
             presets_dir: default_presets_dir(),
             notice: None,
+            show_shortcuts: false,
+            export: export::ImageExport::default(),
+            frame_pending: true,
+            was_narrow: false,
+            mesh_problem: None,
+            shown_problem: None,
         }
     }
 
@@ -141,6 +170,11 @@ impl EditorApp {
     /// The user's presets folder.
     pub fn presets_dir(&self) -> &Path {
         &self.presets_dir
+    }
+
+    /// The painting tool's settings (brush, whether the view paints).
+    pub fn paint_tool(&self) -> &PaintTool {
+        &self.paint_tool
     }
 
     /// The blend mask being edited.
@@ -176,6 +210,11 @@ impl EditorApp {
     /// The pixel size of a preset's browser thumbnail, once rendered.
     pub fn thumbnail_texture_size(&self, preset: &PresetRef) -> Option<[usize; 2]> {
         self.thumbnails.texture_size(preset)
+    }
+
+    /// The description the preset browser shows for `preset`, once loaded.
+    pub fn preset_description(&self, preset: &PresetRef) -> Option<&str> {
+        self.thumbnails.description(preset)
     }
 
     /// The window title as last sent (file name, `*` when dirty).
@@ -215,71 +254,6 @@ impl EditorApp {
         let renderer = state.renderer.read();
         renderer.callback_resources.get::<ViewportResources>().map(f)
     }
-
-    fn menu(&mut self, ui: &mut egui::Ui) {
-        egui::MenuBar::new().ui(ui, |ui| {
-            self.file_menu(ui);
-            self.edit_menu(ui);
-            ui.menu_button("View", |ui| {
-                if ui.button("Reset camera").clicked() {
-                    self.scene.camera = Camera::framing(self.scene.shape.kind());
-                }
-                ui.checkbox(&mut self.session.show_browser, "Side panel (Mask, Presets)");
-                ui.checkbox(&mut self.session.show_debug, "Renderer statistics");
-                ui.checkbox(&mut self.session.show_accuracy, "Accuracy ladder");
-            });
-        });
-    }
-
-    fn status_bar(&mut self, ui: &mut egui::Ui, frame: &eframe::Frame) {
-        if self.notice.as_ref().is_some_and(|(_, until)| self.now >= *until) {
-            self.notice = None;
-        }
-        ui.horizontal(|ui| {
-            if let Some((message, until)) = &self.notice {
-                ui.label(egui::RichText::new(message).strong());
-                ui.separator();
-                ui.ctx().request_repaint_after(std::time::Duration::from_secs_f64((until - self.now).max(0.05)));
-            }
-            match &self.render_state {
-                Some(state) => {
-                    let info = state.adapter.get_info();
-                    ui.label(format!("{} ({:?})", info.name, info.backend));
-                }
-                None => {
-                    ui.colored_label(ui.visuals().error_fg_color, "no wgpu backend: the viewport cannot draw");
-                }
-            }
-            ui.separator();
-            if let Some(cpu) = frame.info().cpu_usage {
-                ui.label(format!("frame {:.2} ms (CPU)", cpu * 1000.0));
-                ui.separator();
-            }
-            if self.meshes.is_building() {
-                ui.spinner();
-                ui.label("building the mesh…");
-                ui.separator();
-            }
-            if let Some(shape_mesh) = self.meshes.current() {
-                let (vertices, triangles) = (shape_mesh.mesh.vertex_count(), shape_mesh.mesh.triangle_count());
-                let build_ms = self.meshes.last_build().as_secs_f64() * 1000.0;
-                ui.label(format!("{vertices} vertices, {triangles} triangles"))
-                    .on_hover_text(format!("mesh built in {build_ms:.1} ms on the CPU"));
-                ui.separator();
-            }
-            let Some(status) = self.with_viewport(ViewportResources::status) else { return };
-            if let Some(features) = status.features {
-                ui.label(features.key()).on_hover_text(format!("simulated effects: {features}"));
-                ui.separator();
-            }
-            let stats = status.stats;
-            ui.label(format!("{} frames drawn, {} mesh builds", stats.frames, stats.mesh_builds));
-            if let Some(error) = status.error {
-                ui.separator();
-                ui.colored_label(ui.visuals().error_fg_color, error);
-            }
-        });
-    }
 }
 
 impl eframe::App for EditorApp {
@@ -299,32 +273,61 @@ impl eframe::App for EditorApp {
         self.guard_close(&ctx);
         egui::Panel::top("menu").show(ui, |ui| self.menu(ui));
         egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui, frame));
-        if self.session.show_browser {
-            egui::Panel::right("side").resizable(true).default_size(260.0).show(ui, |ui| self.side_panel(ui));
+        let width = ctx.content_rect().width();
+        let (left, right) = panel_sizes(width);
+        // Entering a narrow window folds the right panel away (the user can
+        // open it again); the viewport keeps about half the width.
+        let narrow = width < NARROW_WINDOW;
+        if narrow && !self.was_narrow {
+            self.session.show_browser = false;
         }
+        self.was_narrow = narrow;
+        let mut show_browser = self.session.show_browser;
+        egui::Panel::right("side")
+            .resizable(true)
+            .default_size(right.0)
+            .size_range(right.1..=right.2)
+            .show_collapsible(ui, &mut show_browser, |ui| self.side_panel(ui));
+        self.session.show_browser = show_browser;
         let thumbnail = self.mask_image.sync(&ctx, self.document.mask());
-        egui::Panel::left("controls").resizable(true).default_size(340.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| {
-                panels::show(ui, &mut self.scene, &panels::PanelInfo { mask_thumbnail: Some(&thumbnail) });
+        let mut show_controls = self.session.show_controls;
+        egui::Panel::left("controls")
+            .resizable(true)
+            .default_size(left.0)
+            .size_range(left.1..=left.2)
+            .show_collapsible(ui, &mut show_controls, |ui| {
+                egui::ScrollArea::both().show(ui, |ui| {
+                    let drawn = self.drawn_mesh();
+                    panels::show(ui, &mut self.scene, &panels::PanelInfo { mask_thumbnail: Some(&thumbnail), drawn });
+                });
             });
-        });
+        self.session.show_controls = show_controls;
         egui::CentralPanel::no_frame().show(ui, |ui| {
             self.show_banner(ui);
-            let mesh = self.meshes.request(&self.scene.shape).ok();
+            let mesh = self.scene_mesh();
             if self.meshes.is_building() {
                 ui.ctx().request_repaint_after(std::time::Duration::from_millis(30));
             }
-            let response = viewport::show(ui, &mut self.scene, self.document.mask(), mesh, self.paint_tool.on_model);
+            let (tool, background) = (self.paint_tool.tool, self.session.background);
+            let response = viewport::show(ui, &mut self.scene, self.document.mask(), mesh, tool, background);
             self.viewport_aspect = response.rect.width() / response.rect.height().max(1.0);
+            if std::mem::take(&mut self.frame_pending) {
+                self.scene.camera = self.scene.framed_camera(self.viewport_aspect);
+            }
+            view_controls::view_keys(ui.ctx(), &mut self.scene, self.viewport_aspect);
+            view_controls::toolbar(ui, response.rect, &mut self.paint_tool.tool, &mut self.scene, self.viewport_aspect);
             self.accuracy_overlay(ui, response.rect);
-            if self.paint_tool.on_model {
+            if self.paint_tool.tool == ViewTool::Paint {
                 self.paint_on_model(ui, &response);
             }
         });
+        self.report_render_problem();
         self.debug_window(&ctx);
         self.accuracy_window(&ctx);
         self.confirm_modal(&ctx);
         self.built_in_dialog_window(&ctx);
+        self.export_window(&ctx);
+        self.shortcuts_window(&ctx);
         self.loading_window(&ctx);
         self.take_edits();
         self.update_title(&ctx);
@@ -337,42 +340,6 @@ impl eframe::App for EditorApp {
 }
 
 impl EditorApp {
-    /// The right panel: the Mask tab or the preset browser.
-    fn side_panel(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal(|ui| {
-            ui.selectable_value(&mut self.session.right_tab, RightTab::Mask, "Mask");
-            ui.selectable_value(&mut self.session.right_tab, RightTab::Presets, "Presets");
-        });
-        ui.separator();
-        match self.session.right_tab {
-            RightTab::Mask => self.mask_panel(ui),
-            RightTab::Presets => {
-                let recent = self.session.recent.clone();
-                let action = self.thumbnails.show(ui, &self.presets_dir, &recent);
-                self.browser_action(ui.ctx(), action);
-            }
-        }
-    }
-
-    fn browser_action(&mut self, ctx: &egui::Context, action: Option<BrowserAction>) {
-        match action {
-            None => {}
-            Some(BrowserAction::Open(PresetRef::BuiltIn(name))) => self.request(ctx, Pending::OpenBuiltIn(name)),
-            Some(BrowserAction::Open(PresetRef::File(path))) => self.request(ctx, Pending::Open(path)),
-            Some(BrowserAction::Said(message, true)) => {
-                self.report_error(message);
-            }
-            Some(BrowserAction::Said(message, false)) => self.notify(message),
-            Some(BrowserAction::Renamed(from, to)) => {
-                self.session.recent.retain(|p| *p != from);
-                if self.document.path() == Some(from.as_path()) {
-                    self.document.moved_to(&to);
-                }
-                self.notify(format!("Renamed to {}", crate::fsio::shown(&to)));
-            }
-        }
-    }
-
     fn update_title(&mut self, ctx: &egui::Context) {
         let title = self.document.title(self.is_dirty());
         if title != self.title {
@@ -380,58 +347,4 @@ impl EditorApp {
             self.title = title;
         }
     }
-
-    fn show_banner(&mut self, ui: &mut egui::Ui) {
-        let Some(banner) = &self.banner else { return };
-        let color = if banner.is_error { ui.visuals().error_fg_color } else { ui.visuals().warn_fg_color };
-        let mut close = false;
-        egui::Frame::new().fill(ui.visuals().extreme_bg_color).inner_margin(6.0).show(ui, |ui| {
-            ui.horizontal(|ui| {
-                close = ui.button("Dismiss").clicked();
-                ui.add(egui::Label::new(egui::RichText::new(&banner.message).color(color)).wrap());
-            });
-        });
-        if close {
-            self.banner = None;
-        }
-    }
-}
-
-/// Why the editor could not start, in words for the user.
-#[derive(Debug, thiserror::Error)]
-#[error("{0}")]
-pub struct StartError(String);
-
-/// Opens the editor window on `preset` (or the last session's file); blocks until it closes.
-pub fn run(preset: Option<PathBuf>) -> Result<(), StartError> {
-    let has_display = ["DISPLAY", "WAYLAND_DISPLAY"].iter().any(|v| std::env::var_os(v).is_some_and(|d| !d.is_empty()));
-    if !has_display {
-        return Err(StartError(
-            "no display: neither DISPLAY nor WAYLAND_DISPLAY is set. Without a display, `phongmix render` draws \
-             a preset to a PNG; `xvfb-run -a phongmix` runs the editor on a virtual display"
-                .to_owned(),
-        ));
-    }
-    run_window(preset)
-        .map_err(|e| StartError(format!("the editor could not start: {}", without_source_paths(&e.to_string()))))
-}
-
-/// Drops the ` at /path/to/file.rs:123:45` locations some errors carry.
-fn without_source_paths(message: &str) -> String {
-    message
-        .split(' ')
-        .filter(|word| !(word.contains(".rs:") && word.contains('/')))
-        .collect::<Vec<_>>()
-        .join(" ")
-        .replace(" at :", ":")
-        .replace(" at ", " ")
-}
-
-fn run_window(preset: Option<PathBuf>) -> eframe::Result {
-    let options = eframe::NativeOptions {
-        viewport: egui::ViewportBuilder::default().with_inner_size([1280.0, 800.0]).with_title("phongmix"),
-        renderer: eframe::Renderer::Wgpu,
-        ..Default::default()
-    };
-    eframe::run_native("phongmix", options, Box::new(|cc| Ok(Box::new(EditorApp::new(cc, preset)))))
 }

@@ -8,6 +8,7 @@ use eframe::egui;
 use glam::DVec2;
 
 use super::EditorApp;
+use super::view_controls::ViewTool;
 use crate::geometry::{Ray, ShapeMesh};
 use crate::mask::{BlendMask, Brush, ImportChannel, Stroke, StrokeRecorder};
 use crate::scene::{Scene, SceneMatrices};
@@ -21,8 +22,8 @@ const JUMP_RADII: f32 = 8.0;
 pub struct PaintTool {
     /// Brush settings.
     pub brush: Brush,
-    /// Whether dragging the 3D view paints (else it orbits).
-    pub on_model: bool,
+    /// What a left drag in the 3D view does: orbit or paint.
+    pub tool: ViewTool,
     /// How imported images become β.
     pub import_channel: ImportChannel,
     /// Size of a new mask.
@@ -36,7 +37,7 @@ impl Default for PaintTool {
     fn default() -> Self {
         Self {
             brush: Brush::default(),
-            on_model: false,
+            tool: ViewTool::Orbit,
             import_channel: ImportChannel::Red,
             new_size: 1024,
             new_fill: 0.0,
@@ -155,15 +156,16 @@ impl EditorApp {
         if ctx.egui_wants_keyboard_input() {
             return;
         }
+        if ctx.input(|i| i.key_pressed(egui::Key::P) && i.modifiers.is_none()) {
+            let tool = &mut self.paint_tool.tool;
+            *tool = if *tool == ViewTool::Paint { ViewTool::Orbit } else { ViewTool::Paint };
+        }
+        // Every press counts, also several within one frame.
         let (smaller, larger) =
-            ctx.input(|i| (i.key_pressed(egui::Key::OpenBracket), i.key_pressed(egui::Key::CloseBracket)));
+            ctx.input(|i| (i.num_presses(egui::Key::OpenBracket), i.num_presses(egui::Key::CloseBracket)));
         let (lo, hi) = crate::mask::RADIUS_RANGE;
         let r = &mut self.paint_tool.brush.radius;
-        if smaller {
-            *r = (*r / 1.25).clamp(lo, hi);
-        }
-        if larger {
-            *r = (*r * 1.25).clamp(lo, hi);
-        }
+        let steps = larger as i32 - smaller as i32;
+        *r = (*r * 1.25_f32.powi(steps)).clamp(lo, hi);
     }
 }

@@ -18,6 +18,8 @@ pub struct Session {
     pub recent: Vec<PathBuf>,
     /// Whether the right panel (Mask and Presets tabs) was shown.
     pub show_browser: bool,
+    /// Whether the left panel (materials, texture, light, geometry) was shown.
+    pub show_controls: bool,
     /// Whether the renderer statistics window was shown.
     pub show_debug: bool,
     /// Which tab the right panel showed.
@@ -26,6 +28,8 @@ pub struct Session {
     pub show_accuracy: bool,
     /// Folders files were recently opened from or saved to, most recent first.
     pub recent_folders: Vec<PathBuf>,
+    /// What the viewport shows behind the surface.
+    pub background: crate::gpu::ViewBackground,
 }
 
 /// The tabs of the right panel.
@@ -44,10 +48,12 @@ impl Default for Session {
             document: None,
             recent: Vec::new(),
             show_browser: true,
+            show_controls: true,
             show_debug: false,
             right_tab: RightTab::Presets,
             show_accuracy: false,
             recent_folders: Vec::new(),
+            background: crate::gpu::ViewBackground::Dark,
         }
     }
 }

@@ -7,11 +7,12 @@ use std::sync::Arc;
 use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor};
 use eframe::{egui, wgpu};
 
+use super::view_controls::{self, ViewTool};
 use crate::geometry::ShapeMesh;
-use crate::gpu::Composite;
 use crate::gpu::{COLOR_FORMAT, RenderStats, RenderTarget, Renderer, Specialization};
+use crate::gpu::{Composite, ViewBackground};
 use crate::mask::BlendMask;
-use crate::scene::{Camera, Scene, Shape, camera::MAX_PITCH_DEG};
+use crate::scene::{Scene, Shape};
 use crate::shading::Features;
 
 /// What was last drawn into the target, to skip frames nothing changed.
@@ -32,6 +33,8 @@ pub struct ViewportStatus {
     pub error: Option<String>,
     /// The effects the current pipeline simulates.
     pub features: Option<Features>,
+    /// Vertices and triangles of the mesh drawn.
+    pub drawn_mesh: Option<(usize, usize)>,
 }
 
 /// GPU state of the viewport, kept in egui_wgpu's callback resources.
@@ -46,8 +49,11 @@ pub struct ViewportResources {
 impl ViewportResources {
     /// Creates the resources and registers them with egui's renderer.
     pub fn install(render_state: &egui_wgpu::RenderState) {
+        let mut renderer = Renderer::new(&render_state.device, &render_state.queue);
+        // Alpha 0 where nothing is drawn: the composite puts the chosen background there.
+        renderer.set_transparent_background(true);
         let resources = Self {
-            renderer: Renderer::new(&render_state.device, &render_state.queue),
+            renderer,
             target: None,
             composite: Composite::new(&render_state.device, render_state.target_format),
             drawn: None,
@@ -63,7 +69,12 @@ impl ViewportResources {
 
     /// What the status bar shows about the viewport's renderer.
     pub fn status(&self) -> ViewportStatus {
-        ViewportStatus { stats: self.renderer.stats(), error: self.error.clone(), features: self.renderer.features() }
+        ViewportStatus {
+            stats: self.renderer.stats(),
+            error: self.error.clone(),
+            features: self.renderer.features(),
+            drawn_mesh: self.renderer.drawn_mesh(),
+        }
     }
 
     /// Switches between scene-specialized pipelines and the full shader; redraws.
@@ -73,6 +84,7 @@ impl ViewportResources {
     }
 
     fn draw(&mut self, device: &wgpu::Device, encoder: &mut wgpu::CommandEncoder, frame: &ViewportCallback) {
+        self.composite.set_background(device, frame.background);
         let drawn = Drawn {
             scene: frame.scene.clone(),
             mask_revision: frame.mask.revision(),
@@ -100,7 +112,7 @@ impl ViewportResources {
         match self.renderer.prepare_with(&frame.scene, &frame.mask, target, frame.mesh.clone()) {
             Ok(prepared) => {
                 self.renderer.encode(encoder, target, &prepared);
-                self.error = None;
+                self.error = prepared.stale_mesh.map(|e| format!("{e}; the last mesh that fits stays on screen"));
                 self.drawn = Some(drawn);
             }
             Err(e) => self.error = Some(e.to_string()),
@@ -115,6 +127,7 @@ pub struct ViewportCallback {
     mask: Arc<BlendMask>,
     mesh: Option<Arc<ShapeMesh>>,
     size: (u32, u32),
+    background: ViewBackground,
 }
 
 impl CallbackTrait for ViewportCallback {
@@ -144,44 +157,27 @@ impl CallbackTrait for ViewportCallback {
     }
 }
 
-/// Degrees of orbit per point dragged.
-const ORBIT_DEG_PER_POINT: f32 = 0.4;
-
-/// Shows the scene in the remaining space; drag orbits (with the right
-/// button only while `painting`: the left one paints), scroll zooms,
-/// double-click resets the camera. Returns the viewport's response.
+/// Shows the scene in the remaining space with the camera controls of
+/// [`super::view_controls`]. Returns the viewport's response.
 pub fn show(
     ui: &mut egui::Ui,
     scene: &mut Scene,
     mask: &Arc<BlendMask>,
     mesh: Option<Arc<ShapeMesh>>,
-    painting: bool,
+    tool: ViewTool,
+    background: ViewBackground,
 ) -> egui::Response {
     let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
     let response = response.accessible_name("3D viewport");
-    let camera = &mut scene.camera;
-    let orbiting = if painting {
-        response.dragged_by(egui::PointerButton::Secondary) || response.dragged_by(egui::PointerButton::Middle)
-    } else {
-        response.dragged()
-    };
-    if orbiting {
-        let delta = response.drag_delta();
-        camera.yaw_deg -= delta.x * ORBIT_DEG_PER_POINT;
-        camera.pitch_deg = (camera.pitch_deg + delta.y * ORBIT_DEG_PER_POINT).clamp(-MAX_PITCH_DEG, MAX_PITCH_DEG);
-    }
-    if response.hovered() {
-        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
-        if scroll != 0.0 {
-            camera.distance = (camera.distance * (-scroll * 0.002).exp()).clamp(1e-3, 1e5);
-        }
-    }
-    if response.double_clicked() && !painting {
-        *camera = Camera::framing(scene.shape.kind());
-    }
+    let aspect = rect.width() / rect.height().max(1.0);
+    // The scene is painted first (the slot is filled below, once the camera
+    // has moved), the light's handle on top; its drag is not an orbit.
+    let slot = ui.painter().add(egui::Shape::Noop);
+    super::light_gizmo::show(ui, rect, scene);
+    view_controls::camera_input(ui, &response, scene, tool, aspect);
     let ppp = ui.ctx().pixels_per_point();
     let size = ((rect.width() * ppp).round().max(1.0) as u32, (rect.height() * ppp).round().max(1.0) as u32);
-    let callback = ViewportCallback { scene: scene.clone(), mask: Arc::clone(mask), mesh, size };
-    ui.painter().add(egui_wgpu::Callback::new_paint_callback(rect, callback));
+    let callback = ViewportCallback { scene: scene.clone(), mask: Arc::clone(mask), mesh, size, background };
+    ui.painter().set(slot, egui_wgpu::Callback::new_paint_callback(rect, callback));
     response
 }

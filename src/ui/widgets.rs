@@ -1,63 +1,205 @@
-//! Small labelled editors shared by the panels. Every numeric field gets an
+//! Small labelled editors shared by the panels. Every field gets an
 //! accessible name ("Material 1 diffuse red"), so screen readers and the GUI
-//! tests find it.
+//! tests find it, a tooltip saying what it does, its range and its default,
+//! and a right-click menu that resets it to the default.
+//!
+//! Colours: the numbers are written to the framebuffer unconverted (the
+//! renderer's output is display-referred, as in the seed), so a swatch shows
+//! the number × 255 as its sRGB byte, and the picker edits in those terms.
 
 use std::ops::RangeInclusive;
 
 use eframe::egui;
 use glam::Vec3;
 
-/// A grid row: label, color button, then R, G, B drag values. Returns whether it changed.
-pub fn color_row(ui: &mut egui::Ui, name: &str, label: &str, color: &mut Vec3) -> bool {
-    ui.label(label);
+/// What a row edits: its accessible name, its visible label and what it does.
+#[derive(Clone, Copy, Debug)]
+pub struct Field<'a> {
+    /// The accessible name (unique in the window).
+    pub name: &'a str,
+    /// The visible label (plain language).
+    pub label: &'a str,
+    /// What it does, for the tooltip (range and default are added).
+    pub help: &'a str,
+}
+
+impl<'a> Field<'a> {
+    /// A field whose label is also its name.
+    pub fn new(name: &'a str, label: &'a str, help: &'a str) -> Self {
+        Self { name, label, help }
+    }
+}
+
+/// The swatch colour of a scene colour: each number × 255 as an sRGB byte,
+/// exactly what the renderer writes for it.
+pub fn swatch_color(color: Vec3) -> egui::Color32 {
+    let byte = |c: f32| (c.clamp(0.0, 1.0) * 255.0).round() as u8;
+    egui::Color32::from_rgb(byte(color.x), byte(color.y), byte(color.z))
+}
+
+/// `#rrggbb` of a scene colour (the swatch's bytes).
+pub fn hex_of(color: Vec3) -> String {
+    swatch_color(color).to_hex()[..7].to_owned()
+}
+
+/// A colour from `#rgb`, `#rrggbb` (the `#` optional), as numbers in [0, 1].
+pub fn parse_hex(text: &str) -> Option<Vec3> {
+    let digits = text.trim().trim_start_matches('#');
+    let wide = match digits.len() {
+        3 => digits.chars().flat_map(|c| [c, c]).collect::<String>(),
+        6 => digits.to_owned(),
+        _ => return None,
+    };
+    let color = egui::Color32::from_hex(&format!("#{wide}")).ok()?;
+    Some(Vec3::new(color.r() as f32, color.g() as f32, color.b() as f32) / 255.0)
+}
+
+fn tooltip(field: Field<'_>, range: &str, default: &str) -> String {
+    format!("{}\nRange {range}; default {default}. Right-click to reset.", field.help)
+}
+
+/// Adds "Reset to default" to `response`'s right-click menu; true when chosen.
+fn reset_menu(response: &egui::Response, default: &str) -> bool {
+    let mut reset = false;
+    response.context_menu(|ui| {
+        if ui.button(format!("Reset to default ({default})")).clicked() {
+            reset = true;
+            ui.close();
+        }
+    });
+    reset
+}
+
+/// A grid row: label, swatch (click: picker; right-click: hex entry and
+/// reset), then R, G, B drag values. Returns whether it changed.
+pub fn color_row(ui: &mut egui::Ui, field: Field<'_>, color: &mut Vec3, default: Vec3) -> bool {
+    let help = tooltip(field, "0 to 10 per channel (the swatch shows up to 1)", &hex_of(default));
+    ui.label(field.label).on_hover_text(&help);
     let mut changed = false;
     ui.horizontal(|ui| {
-        let mut rgb = color.to_array().map(|c| c.clamp(0.0, 1.0));
-        if ui.color_edit_button_rgb(&mut rgb).accessible_name(format!("{name} color")).changed() {
-            *color = Vec3::from_array(rgb);
+        // The picker edits linear values and shows them as sRGB: hand it the
+        // numbers decoded from sRGB so that it shows (and returns) the numbers.
+        let mut linear = color.to_array().map(|c| egui::ecolor::linear_from_gamma(c.clamp(0.0, 1.0)));
+        let swatch = ui.color_edit_button_rgb(&mut linear).on_hover_text(&help);
+        if swatch.changed() {
+            *color = Vec3::from_array(linear.map(egui::ecolor::gamma_from_linear));
             changed = true;
         }
+        let swatch = swatch.accessible_name(format!("{} color", field.name));
+        changed |= hex_menu(&swatch, field.name, color, default);
         for (channel, value) in ["red", "green", "blue"].iter().zip(color.as_mut()) {
             let drag = egui::DragValue::new(value).range(0.0..=10.0).speed(0.005).max_decimals(3);
-            changed |= ui.add(drag).accessible_name(format!("{name} {channel}")).changed();
+            let response = ui.add(drag).on_hover_text(&help).accessible_name(format!("{} {channel}", field.name));
+            changed |= response.changed();
         }
     });
     ui.end_row();
     changed
 }
 
+/// The swatch's right-click menu: a hex field (`#rrggbb` applies as soon as
+/// it is complete, `#rgb` on Enter) and reset.
+fn hex_menu(swatch: &egui::Response, name: &str, color: &mut Vec3, default: Vec3) -> bool {
+    let mut changed = false;
+    swatch.context_menu(|ui| {
+        let id = egui::Id::unique((name, "hex entry"));
+        let mut text = ui.data_mut(|d| d.get_temp::<String>(id)).unwrap_or_else(|| hex_of(*color));
+        ui.horizontal(|ui| {
+            ui.label("Hex");
+            let edit = egui::TextEdit::singleline(&mut text).desired_width(72.0).char_limit(7);
+            let response = ui.add(edit).accessible_name(format!("{name} hex"));
+            // Six digits apply as they are typed; a short code on Enter or focus loss.
+            let six_digits = text.trim().trim_start_matches('#').len() == 6;
+            let complete = (response.changed() && six_digits) || response.lost_focus();
+            match parse_hex(&text).filter(|_| complete) {
+                Some(parsed) => {
+                    *color = parsed;
+                    changed = true;
+                }
+                None if response.has_focus() || complete => {
+                    ui.data_mut(|d| d.insert_temp(id, text.clone()));
+                }
+                None => ui.data_mut(|d| d.remove::<String>(id)),
+            }
+            if response.lost_focus() {
+                ui.data_mut(|d| d.remove::<String>(id));
+            }
+        });
+        if parse_hex(&text).is_none() {
+            ui.colored_label(ui.visuals().error_fg_color, "#rrggbb or #rgb");
+        }
+        if ui.button(format!("Reset to default ({})", hex_of(default))).clicked() {
+            *color = default;
+            changed = true;
+            ui.close();
+        }
+    });
+    changed
+}
+
 /// A grid row: label and one f32 drag value.
 pub fn drag_row(
     ui: &mut egui::Ui,
-    name: &str,
-    label: &str,
+    field: Field<'_>,
     value: &mut f32,
+    default: f32,
     range: RangeInclusive<f32>,
     speed: f64,
 ) -> bool {
-    ui.label(label);
+    let help = tooltip(field, &format!("{} to {}", range.start(), range.end()), &default.to_string());
+    ui.label(field.label).on_hover_text(&help);
     let drag = egui::DragValue::new(value).range(range).speed(speed).max_decimals(4);
-    let changed = ui.add(drag).accessible_name(name).changed();
+    let response = ui.add(drag).on_hover_text(&help).accessible_name(field.name);
+    let mut changed = response.changed();
+    if reset_menu(&response, &default.to_string()) {
+        *value = default;
+        changed = true;
+    }
     ui.end_row();
     changed
 }
 
-/// A grid row: label and one whole-number drag value.
-pub fn count_row(ui: &mut egui::Ui, name: &str, label: &str, value: &mut u32, range: RangeInclusive<u32>) -> bool {
-    ui.label(label);
-    let changed = ui.add(egui::DragValue::new(value).range(range).speed(1.0)).accessible_name(name).changed();
+/// A grid row: label and one whole-number drag value. An `expensive` count
+/// (a mesh resolution) applies a typed number on Enter or when the field
+/// loses focus, not at every keystroke; dragging stays live.
+pub fn count_row(
+    ui: &mut egui::Ui,
+    field: Field<'_>,
+    value: &mut u32,
+    default: u32,
+    range: RangeInclusive<u32>,
+    expensive: bool,
+) -> bool {
+    let help = tooltip(field, &format!("{} to {}", range.start(), range.end()), &default.to_string());
+    ui.label(field.label).on_hover_text(&help);
+    let drag = egui::DragValue::new(value).range(range).speed(1.0).update_while_editing(!expensive);
+    let response = ui.add(drag).on_hover_text(&help).accessible_name(field.name);
+    let mut changed = response.changed();
+    if reset_menu(&response, &default.to_string()) {
+        *value = default;
+        changed = true;
+    }
     ui.end_row();
     changed
 }
 
 /// A grid row: label and x, y, z drag values.
-pub fn vec3_row(ui: &mut egui::Ui, name: &str, label: &str, value: &mut Vec3, speed: f64) -> bool {
-    ui.label(label);
+pub fn vec3_row(ui: &mut egui::Ui, field: Field<'_>, value: &mut Vec3, default: Vec3, speed: f64) -> bool {
+    let shown = format!("({}, {}, {})", default.x, default.y, default.z);
+    let help = tooltip(field, "−10000 to 10000", &shown);
+    ui.label(field.label).on_hover_text(&help);
     let mut changed = false;
     ui.horizontal(|ui| {
+        let mut reset = false;
         for (axis, v) in ["x", "y", "z"].iter().zip(value.as_mut()) {
             let drag = egui::DragValue::new(v).range(-1e4..=1e4).speed(speed).prefix(format!("{axis} "));
-            changed |= ui.add(drag).accessible_name(format!("{name} {axis}")).changed();
+            let response = ui.add(drag).on_hover_text(&help).accessible_name(format!("{} {axis}", field.name));
+            changed |= response.changed();
+            reset |= reset_menu(&response, &shown);
+        }
+        if reset {
+            *value = default;
+            changed = true;
         }
     });
     ui.end_row();
@@ -67,4 +209,36 @@ pub fn vec3_row(ui: &mut egui::Ui, name: &str, label: &str, value: &mut Vec3, sp
 /// A two-column grid with the given id.
 pub fn grid(ui: &mut egui::Ui, id: &str, add: impl FnOnce(&mut egui::Ui)) {
     egui::Grid::new(id).num_columns(2).spacing([8.0, 4.0]).show(ui, add);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_swatch_byte_is_the_number_times_255() {
+        assert_eq!(swatch_color(Vec3::new(0.55, 0.08, 0.06)), egui::Color32::from_rgb(140, 20, 15));
+        assert_eq!(swatch_color(Vec3::new(0.1, 2.0, -1.0)), egui::Color32::from_rgb(26, 255, 0));
+        assert_eq!(hex_of(Vec3::new(1.0, 0.0, 0.5)), "#ff0080");
+    }
+
+    #[test]
+    fn the_picker_shows_and_returns_the_numbers() {
+        for v in [0.0_f32, 0.1, 0.55, 0.999, 1.0] {
+            let linear = egui::ecolor::linear_from_gamma(v);
+            let shown = egui::Rgba::from_rgb(linear, linear, linear);
+            assert_eq!(egui::Color32::from(shown).r(), (v * 255.0).round() as u8, "{v}");
+            assert!((egui::ecolor::gamma_from_linear(linear) - v).abs() < 1e-5, "{v} round-trips");
+        }
+    }
+
+    #[test]
+    fn hex_entry_reads_short_and_long_forms() {
+        assert_eq!(parse_hex("#ff0000"), Some(Vec3::new(1.0, 0.0, 0.0)));
+        assert_eq!(parse_hex("0f0"), Some(Vec3::new(0.0, 1.0, 0.0)));
+        assert_eq!(parse_hex(" #8C140F "), Some(Vec3::new(140.0, 20.0, 15.0) / 255.0));
+        for bad in ["", "#12", "#1234567", "#gg0000", "red"] {
+            assert_eq!(parse_hex(bad), None, "{bad}");
+        }
+    }
 }

@@ -12,9 +12,15 @@ use phongmix::ui::EditorApp;
 
 /// The editor as the binary starts it (no preset, no stored session), settled.
 pub fn editor() -> Harness<'static, EditorApp> {
+    editor_sized(1100.0, 720.0)
+}
+
+/// [`editor`] in a window of `width` × `height` points.
+pub fn editor_sized(width: f32, height: f32) -> Harness<'static, EditorApp> {
     let mut harness = Harness::builder()
-        .with_size(egui::vec2(1100.0, 720.0))
+        .with_size(egui::vec2(width, height))
         .with_step_dt(0.05)
+        .with_max_steps(24)
         .with_render_every_step(true)
         .wgpu()
         .build_eframe(|cc| EditorApp::new(cc, None));

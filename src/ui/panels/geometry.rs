@@ -3,57 +3,83 @@
 use eframe::egui;
 
 use crate::geometry::CurveFrames;
-use crate::scene::{Shape, ShapeKind, Tube, TubeFrame};
-use crate::ui::widgets::{count_row, drag_row, grid};
+use crate::scene::{Plane, Scene, Shape, ShapeKind, Sphere, Tube, TubeFrame};
+use crate::ui::widgets::{Field, count_row, drag_row, grid};
 
 /// Largest segment count the panel offers along a direction.
 const MAX_PANEL_SEGMENTS: u32 = 8192;
 
-/// Shape choice, parameters, and vertex/triangle counts.
-pub fn show(ui: &mut egui::Ui, shape: &mut Shape) {
+/// Shape choice (each kind keeps its parameters), parameters, and the counts
+/// of the mesh on screen.
+pub fn show(ui: &mut egui::Ui, scene: &mut Scene, drawn: Option<(usize, usize)>) {
     ui.horizontal(|ui| {
         for kind in ShapeKind::ALL {
-            if ui.radio(shape.kind() == kind, kind.label()).clicked() && shape.kind() != kind {
-                *shape = Shape::default_of(kind);
+            if ui.radio(scene.shape.kind() == kind, kind.label()).clicked() {
+                scene.switch_shape(kind);
             }
         }
     });
-    grid(ui, "geometry", |ui| match shape {
-        Shape::Tube(t) => {
-            count_row(ui, "Tube p", "p (turns)", &mut t.p, 0..=64);
-            count_row(ui, "Tube q", "q (windings)", &mut t.q, 0..=64);
-            drag_row(ui, "Tube a", "a (core radius)", &mut t.a, 0.0..=100.0, 0.01);
-            drag_row(ui, "Tube b", "b (spiral radius)", &mut t.b, 0.0..=100.0, 0.01);
-            drag_row(ui, "Tube radius", "Tube radius", &mut t.radius, 0.001..=100.0, 0.005);
-            count_row(ui, "Segments along", "N (along)", &mut t.segments_along, 3..=MAX_PANEL_SEGMENTS);
-            count_row(ui, "Segments around", "M (around)", &mut t.segments_around, 3..=MAX_PANEL_SEGMENTS);
-            frame_row(ui, t);
-        }
-        Shape::Sphere(s) => {
-            drag_row(ui, "Sphere radius", "Radius", &mut s.radius, 0.001..=100.0, 0.01);
-            count_row(ui, "Segments around", "N (around)", &mut s.segments_around, 3..=MAX_PANEL_SEGMENTS);
-            count_row(
-                ui,
-                "Segments pole to pole",
-                "M (pole to pole)",
-                &mut s.segments_pole_to_pole,
-                3..=MAX_PANEL_SEGMENTS,
-            );
-        }
-        Shape::Plane(p) => {
-            drag_row(ui, "Plane size", "Size", &mut p.size, 0.001..=100.0, 0.01);
-            count_row(ui, "Plane segments", "Segments", &mut p.segments, 3..=MAX_PANEL_SEGMENTS);
-        }
+    grid(ui, "geometry", |ui| match &mut scene.shape {
+        Shape::Tube(t) => tube(ui, t),
+        Shape::Sphere(s) => sphere(ui, s),
+        Shape::Plane(p) => plane(ui, p),
     });
-    let (n, m) = shape.resolution();
-    let vertices = (u64::from(n) + 1) * (u64::from(m) + 1);
-    let triangles = 2 * u64::from(n) * u64::from(m);
-    ui.label(format!("{vertices} vertices, {triangles} triangles"));
+    match drawn {
+        Some((vertices, triangles)) => {
+            ui.label(format!("On screen: {vertices} vertices, {triangles} triangles"));
+        }
+        None => {
+            ui.weak("No mesh on screen yet");
+        }
+    }
+}
+
+fn tube(ui: &mut egui::Ui, t: &mut Tube) {
+    let d = Tube::default();
+    let turns = Field::new("Tube p", "Turns (p)", "How many times the curve goes around the torus's axis");
+    count_row(ui, turns, &mut t.p, d.p, 0..=64, false);
+    let windings = Field::new("Tube q", "Windings (q)", "How many times the curve winds around the torus's core");
+    count_row(ui, windings, &mut t.q, d.q, 0..=64, false);
+    let core = Field::new("Tube a", "Core radius (a)", "Distance from the centre to the torus's core circle");
+    drag_row(ui, core, &mut t.a, d.a, 0.0..=100.0, 0.01);
+    let spiral = Field::new("Tube b", "Spiral radius (b)", "Distance of the curve from the core circle");
+    drag_row(ui, spiral, &mut t.b, d.b, 0.0..=100.0, 0.01);
+    let radius = Field::new("Tube radius", "Radius", "Radius of the disc swept along the curve");
+    drag_row(ui, radius, &mut t.radius, d.radius, 0.001..=100.0, 0.005);
+    let along = Field::new("Segments along", "Segments along (N)", "Mesh resolution along the curve");
+    count_row(ui, along, &mut t.segments_along, d.segments_along, 3..=MAX_PANEL_SEGMENTS, true);
+    let around = Field::new("Segments around", "Segments around (M)", "Mesh resolution around the tube");
+    count_row(ui, around, &mut t.segments_around, d.segments_around, 3..=MAX_PANEL_SEGMENTS, true);
+    frame_row(ui, t);
+}
+
+fn sphere(ui: &mut egui::Ui, s: &mut Sphere) {
+    let d = Sphere::default();
+    let radius = Field::new("Sphere radius", "Radius", "The sphere's radius");
+    drag_row(ui, radius, &mut s.radius, d.radius, 0.001..=100.0, 0.01);
+    let around = Field::new("Segments around", "Segments around (N)", "Mesh resolution around the axis");
+    count_row(ui, around, &mut s.segments_around, d.segments_around, 3..=MAX_PANEL_SEGMENTS, true);
+    let poles = Field::new("Segments pole to pole", "Segments pole to pole (M)", "Mesh resolution from pole to pole");
+    count_row(ui, poles, &mut s.segments_pole_to_pole, d.segments_pole_to_pole, 3..=MAX_PANEL_SEGMENTS, true);
+}
+
+fn plane(ui: &mut egui::Ui, p: &mut Plane) {
+    let d = Plane::default();
+    drag_row(
+        ui,
+        Field::new("Plane size", "Size", "Edge length of the square"),
+        &mut p.size,
+        d.size,
+        0.001..=100.0,
+        0.01,
+    );
+    let segments = Field::new("Plane segments", "Segments", "Mesh resolution along each edge");
+    count_row(ui, segments, &mut p.segments, d.segments, 3..=MAX_PANEL_SEGMENTS, true);
 }
 
 /// The tube's frame choice; Auto says which frame it picked.
 fn frame_row(ui: &mut egui::Ui, tube: &mut Tube) {
-    ui.label("Frame");
+    ui.label("Frame").on_hover_text("How the disc is oriented as it sweeps along the curve");
     ui.vertical(|ui| {
         ui.horizontal(|ui| frame_choice(ui, tube));
         if tube.frame == TubeFrame::Auto {
@@ -70,7 +96,7 @@ fn frame_row(ui: &mut egui::Ui, tube: &mut Tube) {
 
 fn frame_choice(ui: &mut egui::Ui, tube: &mut Tube) {
     ui.radio_value(&mut tube.frame, TubeFrame::Frenet, "Frenet")
-        .on_hover_text("The seed's frame: flips where the curvature vanishes");
+        .on_hover_text("The assignment's frame: flips where the curvature vanishes");
     ui.radio_value(&mut tube.frame, TubeFrame::RotationMinimizing, "RMF")
         .on_hover_text("Rotation-minimizing (double reflection), closed without twist");
     ui.radio_value(&mut tube.frame, TubeFrame::Auto, "Auto")

@@ -1,0 +1,103 @@
+//! Rendering an image to a file: what `phongmix render` and the editor's
+//! File → Export image… both do, so the two write the same pixels — the
+//! GPU render at `supersample`× the size in each direction, averaged down
+//! (a box filter over the stored values, as an MSAA resolve does).
+
+use std::path::Path;
+
+use image::RgbaImage;
+
+use super::{GpuError, OffscreenRenderer};
+use crate::mask::BlendMask;
+use crate::scene::Scene;
+
+/// The largest supersampling factor per direction.
+pub const MAX_SUPERSAMPLE: u32 = 8;
+
+/// What an exported image is written as, by the file's extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ImageKind {
+    /// `.png`: 8-bit RGBA.
+    Png,
+    /// `.jpg`, `.jpeg`: 8-bit RGB.
+    Jpeg,
+}
+
+impl ImageKind {
+    /// The kind `path`'s extension names, if it names one.
+    pub fn of(path: &Path) -> Option<Self> {
+        let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase());
+        match ext.as_deref() {
+            Some("png") => Some(Self::Png),
+            Some("jpg" | "jpeg") => Some(Self::Jpeg),
+            _ => None,
+        }
+    }
+
+    /// `image` encoded as this kind (JPEG has no alpha: the opaque render's colour channels).
+    pub fn encode(self, image: &RgbaImage) -> Result<Vec<u8>, image::ImageError> {
+        let mut bytes = Vec::new();
+        let mut cursor = std::io::Cursor::new(&mut bytes);
+        match self {
+            Self::Png => image.write_to(&mut cursor, image::ImageFormat::Png)?,
+            Self::Jpeg => image::DynamicImage::ImageRgba8(image.clone())
+                .to_rgb8()
+                .write_to(&mut cursor, image::ImageFormat::Jpeg)?,
+        }
+        Ok(bytes)
+    }
+}
+
+/// Renders `scene` at `size` with `supersample`² samples per pixel (1: one).
+pub fn render_image(
+    offscreen: &mut OffscreenRenderer,
+    scene: &Scene,
+    mask: &BlendMask,
+    size: (u32, u32),
+    supersample: u32,
+) -> Result<RgbaImage, GpuError> {
+    let k = supersample.clamp(1, MAX_SUPERSAMPLE);
+    let large = (size.0.saturating_mul(k), size.1.saturating_mul(k));
+    let image = offscreen.render_rgba8(scene, mask, large)?;
+    Ok(if k == 1 { image } else { box_down(&image, k) })
+}
+
+/// Each `k` × `k` block of `image` averaged into one pixel (rounded).
+fn box_down(image: &RgbaImage, k: u32) -> RgbaImage {
+    let (w, h) = (image.width() / k, image.height() / k);
+    let count = k * k;
+    RgbaImage::from_fn(w, h, |x, y| {
+        let mut sum = [0u32; 4];
+        for dy in 0..k {
+            for dx in 0..k {
+                let p = image.get_pixel(x * k + dx, y * k + dy).0;
+                for (s, v) in sum.iter_mut().zip(p) {
+                    *s += u32::from(v);
+                }
+            }
+        }
+        image::Rgba(sum.map(|s| ((s + count / 2) / count) as u8))
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_box_filter_averages_each_block() {
+        let image = RgbaImage::from_fn(4, 2, |x, _| {
+            if x % 2 == 0 { image::Rgba([0, 0, 0, 255]) } else { image::Rgba([255, 100, 1, 255]) }
+        });
+        let down = box_down(&image, 2);
+        assert_eq!(down.dimensions(), (2, 1));
+        assert_eq!(down.get_pixel(0, 0).0, [128, 50, 1, 255]);
+    }
+
+    #[test]
+    fn kinds_follow_the_extension() {
+        assert_eq!(ImageKind::of(Path::new("a.PNG")), Some(ImageKind::Png));
+        assert_eq!(ImageKind::of(Path::new("a.jpeg")), Some(ImageKind::Jpeg));
+        assert_eq!(ImageKind::of(Path::new("a.tif")), None);
+    }
+}

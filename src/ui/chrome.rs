@@ -1,0 +1,232 @@
+//! The editor's frame around the viewport: the menu bar, the status bar,
+//! the side panel's tabs and browser actions, the banner and how drawing
+//! problems reach it, and the panels' sizes for the window.
+
+use eframe::egui;
+
+use super::browser::{BrowserAction, PresetRef};
+use super::files::{Banner, Pending};
+use super::session::RightTab;
+use super::view_controls;
+use super::{EditorApp, ViewportResources};
+
+/// The keys and gestures Help → Keyboard shortcuts lists.
+pub(super) const SHORTCUTS: &[(&str, &str)] = &[
+    ("Ctrl+N / Ctrl+O", "New / Open…"),
+    ("Ctrl+S / Ctrl+Shift+S", "Save / Save As…"),
+    ("Ctrl+Z / Ctrl+Shift+Z", "Undo / Redo"),
+    ("Left drag", "Orbit (Orbit tool) or paint (Paint tool)"),
+    ("Right drag", "Orbit while the Paint tool is on"),
+    ("Middle drag, Shift+drag", "Pan"),
+    ("Scroll", "Zoom"),
+    ("Double-click", "Reset the view (default direction, framed)"),
+    ("F", "Frame the whole shape"),
+    ("1 / 3 / 7", "Front / side / top view"),
+    ("P", "Switch between the Orbit and Paint tools"),
+    ("[ / ]", "Brush radius smaller / larger (×1.25)"),
+    ("Shift+drag a slider", "Shininess: ten times finer"),
+    ("Right-click a field", "Reset it to its default (colours: hex entry too)"),
+    ("Enter / Esc", "Confirm / cancel a dialog"),
+];
+
+impl EditorApp {
+    pub(super) fn menu(&mut self, ui: &mut egui::Ui) {
+        egui::MenuBar::new().ui(ui, |ui| {
+            self.file_menu(ui);
+            self.edit_menu(ui);
+            ui.menu_button("View", |ui| {
+                if ui.button("Reset view  (double-click)").clicked() {
+                    self.scene.camera = self.scene.framed_camera(self.viewport_aspect);
+                }
+                if ui.button("Frame the shape  (F)").clicked() {
+                    view_controls::frame(&mut self.scene, self.viewport_aspect);
+                }
+                ui.checkbox(&mut self.session.show_controls, "Controls panel (left)");
+                ui.checkbox(&mut self.session.show_browser, "Side panel (Mask, Presets)");
+                ui.checkbox(&mut self.session.show_debug, "Renderer statistics");
+                ui.checkbox(&mut self.session.show_accuracy, "Accuracy ladder");
+                ui.separator();
+                for background in crate::gpu::ViewBackground::ALL {
+                    ui.radio_value(&mut self.session.background, background, background.label());
+                }
+            });
+            ui.menu_button("Help", |ui| {
+                if ui.button("Keyboard shortcuts").clicked() {
+                    self.show_shortcuts = true;
+                    ui.close();
+                }
+            });
+        });
+    }
+
+    /// Help → Keyboard shortcuts: every key and mouse gesture the editor knows.
+    pub(super) fn shortcuts_window(&mut self, ctx: &egui::Context) {
+        let mut open = self.show_shortcuts;
+        egui::Window::new("Keyboard shortcuts").open(&mut open).collapsible(false).show(ctx, |ui| {
+            egui::Grid::new("shortcuts").num_columns(2).striped(true).show(ui, |ui| {
+                for (keys, what) in SHORTCUTS {
+                    ui.label(egui::RichText::new(*keys).strong());
+                    ui.label(*what);
+                    ui.end_row();
+                }
+            });
+        });
+        self.show_shortcuts = open;
+    }
+
+    pub(super) fn status_bar(&mut self, ui: &mut egui::Ui, frame: &eframe::Frame) {
+        if self.notice.as_ref().is_some_and(|(_, until)| self.now >= *until) {
+            self.notice = None;
+        }
+        ui.horizontal(|ui| {
+            if let Some((message, until)) = &self.notice {
+                ui.label(egui::RichText::new(message).strong());
+                ui.separator();
+                ui.ctx().request_repaint_after(std::time::Duration::from_secs_f64((until - self.now).max(0.05)));
+            }
+            match &self.render_state {
+                Some(state) => {
+                    let info = state.adapter.get_info();
+                    ui.label(format!("{} ({:?})", info.name, info.backend));
+                }
+                None => {
+                    ui.colored_label(ui.visuals().error_fg_color, "no wgpu backend: the viewport cannot draw");
+                }
+            }
+            ui.separator();
+            if let Some(cpu) = frame.info().cpu_usage {
+                ui.label(format!("frame {:.2} ms (CPU)", cpu * 1000.0));
+                ui.separator();
+            }
+            if self.meshes.is_building() {
+                ui.spinner();
+                ui.label("building the mesh…");
+                ui.separator();
+            }
+            if let Some((vertices, triangles)) = self.drawn_mesh() {
+                let build_ms = self.meshes.last_build().as_secs_f64() * 1000.0;
+                ui.label(format!("{vertices} vertices, {triangles} triangles"))
+                    .on_hover_text(format!("mesh built in {build_ms:.1} ms on the CPU"));
+                ui.separator();
+            }
+            let Some(status) = self.with_viewport(ViewportResources::status) else { return };
+            if let Some(features) = status.features {
+                ui.label(features.key()).on_hover_text(format!("simulated effects: {features}"));
+                ui.separator();
+            }
+            let stats = status.stats;
+            ui.label(format!(
+                "{}, {}",
+                plural(stats.frames, "frame drawn", "frames drawn"),
+                plural(stats.mesh_builds, "mesh build", "mesh builds")
+            ));
+            if status.error.is_some() {
+                ui.separator();
+                ui.colored_label(ui.visuals().error_fg_color, "the mesh on screen is an older one (see the message)");
+            }
+        });
+    }
+    /// The right panel: the Mask tab or the preset browser.
+    pub(super) fn side_panel(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            ui.selectable_value(&mut self.session.right_tab, RightTab::Mask, "Mask");
+            ui.selectable_value(&mut self.session.right_tab, RightTab::Presets, "Presets");
+        });
+        ui.separator();
+        match self.session.right_tab {
+            RightTab::Mask => self.mask_panel(ui),
+            RightTab::Presets => {
+                let recent = self.session.recent.clone();
+                let action = self.thumbnails.show(ui, &self.presets_dir, &recent);
+                self.browser_action(ui.ctx(), action);
+            }
+        }
+    }
+
+    fn browser_action(&mut self, ctx: &egui::Context, action: Option<BrowserAction>) {
+        match action {
+            None => {}
+            Some(BrowserAction::Open(PresetRef::BuiltIn(name))) => self.request(ctx, Pending::OpenBuiltIn(name)),
+            Some(BrowserAction::Open(PresetRef::File(path))) => self.request(ctx, Pending::Open(path)),
+            Some(BrowserAction::Said(message, true)) => {
+                self.report_error(message);
+            }
+            Some(BrowserAction::Said(message, false)) => self.notify(message),
+            Some(BrowserAction::Renamed(from, to)) => {
+                self.session.recent.retain(|p| *p != from);
+                if self.document.path() == Some(from.as_path()) {
+                    self.document.moved_to(&to);
+                }
+                self.notify(format!("Renamed to {}", crate::fsio::shown(&to)));
+            }
+        }
+    }
+
+    /// The mesh to draw: the current shape's, or while it cannot be built
+    /// (over the memory budget) the last one that could, with the reason in
+    /// the banner.
+    pub(super) fn scene_mesh(&mut self) -> Option<std::sync::Arc<crate::geometry::ShapeMesh>> {
+        match self.meshes.request(&self.scene.shape) {
+            Ok(mesh) => {
+                self.mesh_problem = None;
+                Some(mesh)
+            }
+            Err(e) => {
+                self.mesh_problem = Some(format!("{e}; the last mesh that fits stays on screen"));
+                self.meshes.current().cloned()
+            }
+        }
+    }
+
+    /// Vertices and triangles of the mesh on screen (the renderer's, else the cache's).
+    pub(super) fn drawn_mesh(&self) -> Option<(usize, usize)> {
+        self.with_viewport(|v| v.status().drawn_mesh)
+            .flatten()
+            .or_else(|| self.meshes.current().map(|m| (m.mesh.vertex_count(), m.mesh.triangle_count())))
+    }
+
+    /// Shows why the scene's mesh is not the one on screen (over the memory
+    /// budget, or beyond the device's limits) in the banner, whole, and
+    /// clears that banner once the problem is gone.
+    pub(super) fn report_render_problem(&mut self) {
+        let problem = self.mesh_problem.clone().or_else(|| self.with_viewport(|v| v.status().error).flatten());
+        if problem == self.shown_problem {
+            return;
+        }
+        if let Some(message) = &problem {
+            self.banner = Some(Banner { message: message.clone(), is_error: true });
+        } else if self.banner.as_ref().map(|b| &b.message) == self.shown_problem.as_ref() {
+            self.banner = None;
+        }
+        self.shown_problem = problem;
+    }
+
+    pub(super) fn show_banner(&mut self, ui: &mut egui::Ui) {
+        let Some(banner) = &self.banner else { return };
+        let color = if banner.is_error { ui.visuals().error_fg_color } else { ui.visuals().warn_fg_color };
+        let mut close = false;
+        egui::Frame::new().fill(ui.visuals().extreme_bg_color).inner_margin(6.0).show(ui, |ui| {
+            ui.horizontal(|ui| {
+                close = ui.button("Dismiss").clicked();
+                ui.add(egui::Label::new(egui::RichText::new(&banner.message).color(color)).wrap());
+            });
+        });
+        if close {
+            self.banner = None;
+        }
+    }
+}
+
+/// The (default, smallest, largest) widths of the left and right panels in
+/// a window `width` points wide: the viewport keeps about half the window
+/// from 800 points up, and stays usable at 640.
+pub(super) fn panel_sizes(width: f32) -> ((f32, f32, f32), (f32, f32, f32)) {
+    let left = ((0.27 * width).clamp(180.0, 340.0), 160.0, (0.4 * width).max(170.0));
+    let right = ((0.2 * width).clamp(150.0, 260.0), 140.0, (0.35 * width).max(150.0));
+    (left, right)
+}
+
+/// "1 frame drawn", "2 frames drawn".
+fn plural(n: u64, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}

@@ -1,0 +1,146 @@
+//! File → Export image…: the scene as the viewport shows it (camera
+//! included), rendered by the same function as `phongmix render` at a chosen
+//! size and supersampling, on a worker thread, written atomically.
+
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::{Receiver, TryRecvError};
+
+use eframe::egui;
+
+use super::EditorApp;
+use super::files::DialogKind;
+use crate::fsio::{Writer, shown};
+use crate::gpu::{ImageKind, MAX_SUPERSAMPLE, OffscreenRenderer, render_image};
+use crate::mask::BlendMask;
+use crate::scene::Scene;
+
+/// What an export renders.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ExportSettings {
+    /// Width and height in pixels.
+    pub size: (u32, u32),
+    /// Samples per pixel along each axis.
+    pub supersample: u32,
+}
+
+impl Default for ExportSettings {
+    fn default() -> Self {
+        Self { size: (1920, 1080), supersample: 2 }
+    }
+}
+
+/// The Export image window and the export in progress.
+#[derive(Default)]
+pub struct ImageExport {
+    /// The settings the next export uses.
+    pub settings: ExportSettings,
+    open: bool,
+    job: Option<Receiver<Result<String, String>>>,
+}
+
+/// Renders, encodes and writes one image; the message to show when done.
+fn export(scene: &Scene, mask: &BlendMask, path: &Path, settings: ExportSettings) -> Result<String, String> {
+    let kind = ImageKind::of(path).ok_or_else(|| format!("`{}`: export as .png, .jpg or .jpeg", shown(path)))?;
+    let mut offscreen = OffscreenRenderer::new().map_err(|e| e.to_string())?;
+    let image =
+        render_image(&mut offscreen, scene, mask, settings.size, settings.supersample).map_err(|e| e.to_string())?;
+    let bytes = kind.encode(&image).map_err(|e| format!("`{}`: {e}", shown(path)))?;
+    Writer::default().write(path, &bytes).map_err(|e| e.to_string())?;
+    let (w, h) = settings.size;
+    let spp = settings.supersample * settings.supersample;
+    Ok(format!("Exported {} ({w}×{h}, {spp} samples per pixel)", shown(path)))
+}
+
+impl EditorApp {
+    /// Starts exporting the current view to `path` (PNG unless the name says
+    /// JPEG) on a worker thread; the status bar says when it is written.
+    pub fn start_export(&mut self, path: &Path) {
+        let path: PathBuf = if ImageKind::of(path).is_some() { path.to_owned() } else { path.with_extension("png") };
+        let (scene, mask, settings) = (self.scene.clone(), (**self.document.mask()).clone(), self.export.settings);
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let _ = tx.send(export(&scene, &mask, &path, settings));
+        });
+        self.export.job = Some(rx);
+    }
+
+    /// The settings of the next image export (tests set them directly).
+    pub fn export_settings_mut(&mut self) -> &mut ExportSettings {
+        &mut self.export.settings
+    }
+
+    /// True while an image export is in progress.
+    pub fn export_pending(&self) -> bool {
+        self.export.job.is_some()
+    }
+
+    /// Opens the Export image window, 1920 pixels wide at the viewport's aspect.
+    pub(super) fn open_export(&mut self) {
+        let height = (1920.0 / self.viewport_aspect.max(0.05)).round().clamp(16.0, 8192.0) as u32;
+        self.export.settings.size = (1920, height);
+        self.export.open = true;
+    }
+
+    /// The Export image window, and the result of an export once it is in.
+    pub(super) fn export_window(&mut self, ctx: &egui::Context) {
+        self.poll_export(ctx);
+        if !self.export.open {
+            return;
+        }
+        let mut open = true;
+        let mut start = false;
+        egui::Window::new("Export image").open(&mut open).collapsible(false).resizable(false).show(ctx, |ui| {
+            let s = &mut self.export.settings;
+            ui.label("The view as the viewport shows it, rendered like `phongmix render`.");
+            egui::Grid::new("export settings").num_columns(2).show(ui, |ui| {
+                ui.label("Width");
+                ui.add(egui::DragValue::new(&mut s.size.0).range(16..=8192).update_while_editing(false))
+                    .accessible_name("Export width");
+                ui.end_row();
+                ui.label("Height");
+                ui.add(egui::DragValue::new(&mut s.size.1).range(16..=8192).update_while_editing(false))
+                    .accessible_name("Export height");
+                ui.end_row();
+                ui.label("Samples per pixel")
+                    .on_hover_text("Rendered at k× the size and averaged down: smoother edges");
+                ui.horizontal(|ui| {
+                    for k in [1, 2, 4].into_iter().filter(|k| *k <= MAX_SUPERSAMPLE) {
+                        ui.radio_value(&mut s.supersample, k, format!("{}", k * k));
+                    }
+                });
+                ui.end_row();
+            });
+            if self.export.job.is_some() {
+                ui.horizontal(|ui| {
+                    ui.spinner();
+                    ui.label("Exporting…");
+                });
+            } else {
+                start = ui.button("Export…").clicked();
+            }
+        });
+        self.export.open = open;
+        if start {
+            self.spawn_dialog(ctx, DialogKind::ExportImage);
+        }
+    }
+
+    fn poll_export(&mut self, ctx: &egui::Context) {
+        let Some(job) = &self.export.job else { return };
+        let result = match job.try_recv() {
+            Ok(result) => result,
+            Err(TryRecvError::Empty) => {
+                ctx.request_repaint_after(std::time::Duration::from_millis(50));
+                return;
+            }
+            Err(TryRecvError::Disconnected) => Err("the export stopped unexpectedly".to_owned()),
+        };
+        self.export.job = None;
+        match result {
+            Ok(message) => self.notify(message),
+            Err(e) => {
+                self.report_error(e);
+            }
+        }
+    }
+}
