@@ -40,6 +40,18 @@ fn a_swatch_shows_the_colour_the_viewport_renders() {
 }
 
 #[test]
+fn the_colour_picker_opens_with_every_glyph_drawn() {
+    let mut harness = editor();
+    let closed = harness.render().expect("render");
+    harness.get_by_label("Material 0 ambient color").click();
+    harness.run();
+    // kittest refuses to render a missing glyph: the picker's copy button needs the emoji font.
+    let open = harness.render().expect("the picker renders");
+    let changed = closed.pixels().zip(open.pixels()).filter(|(a, b)| a != b).count();
+    assert!(changed > 20_000, "the picker popup is on screen ({changed} pixels changed)");
+}
+
+#[test]
 fn a_typed_resolution_builds_one_mesh_on_enter() {
     let mut harness = editor();
     let builds = harness.state().mesh_builds();
@@ -86,7 +98,7 @@ fn each_shape_keeps_its_parameters_for_the_session() {
 }
 
 #[test]
-fn right_click_resets_a_field_and_the_swatch_takes_hex() {
+fn right_click_resets_a_field_and_the_swatch_popup_takes_hex() {
     let mut harness = editor();
     harness.get_by_label("Tube radius").set_value_accesskit(0.5);
     harness.run();
@@ -101,7 +113,7 @@ fn right_click_resets_a_field_and_the_swatch_takes_hex() {
 
     harness.get_by_label("Material 0 diffuse color").scroll_to_me();
     harness.run();
-    harness.get_by_label("Material 0 diffuse color").click_secondary();
+    harness.get_by_label("Material 0 diffuse color").click();
     harness.run();
     harness.get_by_label("Material 0 diffuse hex").set_text_value_accesskit("#ff8000");
     harness.run();

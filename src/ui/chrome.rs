@@ -25,7 +25,8 @@ pub(super) const SHORTCUTS: &[(&str, &str)] = &[
     ("P", "Switch between the Orbit and Paint tools"),
     ("[ / ]", "Brush radius smaller / larger (×1.25)"),
     ("Shift+drag a slider", "Shininess: ten times finer"),
-    ("Right-click a field", "Reset it to its default (colours: hex entry too)"),
+    ("Right-click a field", "Reset it to its default"),
+    ("Click a colour swatch", "Picker, hex entry and reset"),
     ("Enter / Esc", "Confirm / cancel a dialog"),
 ];
 

@@ -70,68 +70,92 @@ fn reset_menu(response: &egui::Response, default: &str) -> bool {
     reset
 }
 
-/// A grid row: label, swatch (click: picker; right-click: hex entry and
-/// reset), then R, G, B drag values. Returns whether it changed.
+/// A grid row: label, swatch (click: picker, hex entry and reset), then R,
+/// G, B drag values (right-click: reset). Returns whether it changed.
 pub fn color_row(ui: &mut egui::Ui, field: Field<'_>, color: &mut Vec3, default: Vec3) -> bool {
     let help = tooltip(field, "0 to 10 per channel (the swatch shows up to 1)", &hex_of(default));
     ui.label(field.label).on_hover_text(&help);
     let mut changed = false;
     ui.horizontal(|ui| {
-        // The picker edits linear values and shows them as sRGB: hand it the
-        // numbers decoded from sRGB so that it shows (and returns) the numbers.
-        let mut linear = color.to_array().map(|c| egui::ecolor::linear_from_gamma(c.clamp(0.0, 1.0)));
-        let swatch = ui.color_edit_button_rgb(&mut linear).on_hover_text(&help);
-        if swatch.changed() {
-            *color = Vec3::from_array(linear.map(egui::ecolor::gamma_from_linear));
-            changed = true;
-        }
-        let swatch = swatch.accessible_name(format!("{} color", field.name));
-        changed |= hex_menu(&swatch, field.name, color, default);
+        let swatch = swatch(ui, *color).on_hover_text(&help).accessible_name(format!("{} color", field.name));
+        changed |= swatch_popup(&swatch, field.name, color, default);
+        let mut reset = false;
         for (channel, value) in ["red", "green", "blue"].iter().zip(color.as_mut()) {
             let drag = egui::DragValue::new(value).range(0.0..=10.0).speed(0.005).max_decimals(3);
             let response = ui.add(drag).on_hover_text(&help).accessible_name(format!("{} {channel}", field.name));
             changed |= response.changed();
+            reset |= reset_menu(&response, &hex_of(default));
+        }
+        if reset {
+            *color = default;
+            changed = true;
         }
     });
     ui.end_row();
     changed
 }
 
-/// The swatch's right-click menu: a hex field (`#rrggbb` applies as soon as
-/// it is complete, `#rgb` on Enter) and reset.
-fn hex_menu(swatch: &egui::Response, name: &str, color: &mut Vec3, default: Vec3) -> bool {
+/// A button filled with the colour's swatch bytes.
+fn swatch(ui: &mut egui::Ui, color: Vec3) -> egui::Response {
+    let (rect, response) = ui.allocate_exact_size(ui.spacing().interact_size, egui::Sense::click());
+    let visuals = ui.style().interact(&response);
+    ui.painter().rect_filled(rect, visuals.corner_radius, swatch_color(color));
+    ui.painter().rect_stroke(rect, visuals.corner_radius, visuals.bg_stroke, egui::StrokeKind::Inside);
+    response
+}
+
+/// The swatch's popup (click): the colour picker, a hex field (`#rrggbb`
+/// applies as soon as it is complete, `#rgb` on Enter) and reset. The picker
+/// edits linear values and shows them as sRGB: it is handed the numbers
+/// decoded from sRGB, so it shows (and returns) the numbers themselves.
+fn swatch_popup(swatch: &egui::Response, name: &str, color: &mut Vec3, default: Vec3) -> bool {
     let mut changed = false;
-    swatch.context_menu(|ui| {
-        let id = egui::Id::unique((name, "hex entry"));
-        let mut text = ui.data_mut(|d| d.get_temp::<String>(id)).unwrap_or_else(|| hex_of(*color));
-        ui.horizontal(|ui| {
-            ui.label("Hex");
-            let edit = egui::TextEdit::singleline(&mut text).desired_width(72.0).char_limit(7);
-            let response = ui.add(edit).accessible_name(format!("{name} hex"));
-            // Six digits apply as they are typed; a short code on Enter or focus loss.
-            let six_digits = text.trim().trim_start_matches('#').len() == 6;
-            let complete = (response.changed() && six_digits) || response.lost_focus();
-            match parse_hex(&text).filter(|_| complete) {
-                Some(parsed) => {
-                    *color = parsed;
-                    changed = true;
-                }
-                None if response.has_focus() || complete => {
-                    ui.data_mut(|d| d.insert_temp(id, text.clone()));
-                }
-                None => ui.data_mut(|d| d.remove::<String>(id)),
-            }
-            if response.lost_focus() {
-                ui.data_mut(|d| d.remove::<String>(id));
-            }
-        });
-        if parse_hex(&text).is_none() {
-            ui.colored_label(ui.visuals().error_fg_color, "#rrggbb or #rgb");
+    egui::Popup::menu(swatch).close_behavior(egui::PopupCloseBehavior::CloseOnClickOutside).show(|ui| {
+        let linear = color.to_array().map(|c| egui::ecolor::linear_from_gamma(c.clamp(0.0, 1.0)));
+        let mut hsva = egui::ecolor::Hsva::from_rgb(linear);
+        ui.spacing_mut().slider_width = 240.0;
+        if egui::widgets::color_picker::color_picker_hsva_2d(ui, &mut hsva, egui::widgets::color_picker::Alpha::Opaque)
+        {
+            *color = Vec3::from_array(hsva.to_rgb().map(egui::ecolor::gamma_from_linear));
+            changed = true;
         }
+        changed |= hex_field(ui, name, color);
         if ui.button(format!("Reset to default ({})", hex_of(default))).clicked() {
             *color = default;
             changed = true;
             ui.close();
+        }
+    });
+    changed
+}
+
+/// The hex entry of a colour; true when it set the colour.
+fn hex_field(ui: &mut egui::Ui, name: &str, color: &mut Vec3) -> bool {
+    let id = egui::Id::unique((name, "hex entry"));
+    let mut text = ui.data_mut(|d| d.get_temp::<String>(id)).unwrap_or_else(|| hex_of(*color));
+    let mut changed = false;
+    ui.horizontal(|ui| {
+        ui.label("Hex");
+        let edit = egui::TextEdit::singleline(&mut text).desired_width(72.0).char_limit(7);
+        let response = ui.add(edit).accessible_name(format!("{name} hex"));
+        // Six digits apply as they are typed; a short code on Enter or focus loss.
+        let six_digits = text.trim().trim_start_matches('#').len() == 6;
+        let complete = (response.changed() && six_digits) || response.lost_focus();
+        match parse_hex(&text).filter(|_| complete) {
+            Some(parsed) => {
+                *color = parsed;
+                changed = true;
+                ui.data_mut(|d| d.remove::<String>(id));
+            }
+            None if response.has_focus() || complete => {
+                ui.data_mut(|d| d.insert_temp(id, text.clone()));
+            }
+            None => {
+                ui.data_mut(|d| d.remove::<String>(id));
+            }
+        }
+        if parse_hex(&text).is_none() {
+            ui.colored_label(ui.visuals().error_fg_color, "#rrggbb or #rgb");
         }
     });
     changed

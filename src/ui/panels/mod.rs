@@ -55,11 +55,19 @@ fn texture(ui: &mut egui::Ui, scene: &mut Scene, info: &PanelInfo<'_>) {
             .on_hover_text("Turns the mask on the surface. Range −180° to 180°; default 0°")
             .accessible_name("Rotation");
         ui.end_row();
-        ui.label("Filter");
+        ui.label("Filter").on_hover_text("How the mask is sampled between and across texels");
         ui.horizontal_wrapped(|ui| {
             let filter = &mut scene.quality.mask_filter;
             for f in MaskFilter::ALL {
-                ui.radio_value(filter, f, f.label());
+                let help = match f {
+                    MaskFilter::Nearest => "The nearest mask texel: blocky when magnified, shimmers when minified",
+                    MaskFilter::Bilinear => "Blends the four nearest texels: smooth when magnified (default)",
+                    MaskFilter::Trilinear => {
+                        "Blends between mipmap levels too: no shimmer when the mask is small on screen"
+                    }
+                    MaskFilter::Anisotropic16 => "Trilinear, stretched along the footprint: sharp at grazing angles",
+                };
+                ui.radio_value(filter, f, f.label()).on_hover_text(help);
             }
         });
         ui.end_row();
