@@ -78,13 +78,15 @@ fn render_draws_a_preset_like_the_library_renderer() {
         .output()
         .expect("run phongmix");
     assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
-    let golden = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/glossy-sphere.png");
-    let error = phongmix::accuracy::image_error(
-        &image::open(&out).unwrap().to_rgba8(),
-        &image::open(golden).unwrap().to_rgba8(),
-    );
+    let error = error_against_golden(&out, "glossy-sphere.png");
     assert!(error.flip_mean < 0.01, "the CLI renders the preset as the golden image: {error:?}");
     std::fs::remove_file(&out).ok();
+}
+
+/// The FLIP error of the image at `out` against `tests/golden/NAME`.
+fn error_against_golden(out: &std::path::Path, name: &str) -> phongmix::accuracy::ImageError {
+    let golden = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden").join(name);
+    phongmix::accuracy::image_error(&image::open(out).unwrap().to_rgba8(), &image::open(golden).unwrap().to_rgba8())
 }
 
 #[test]
@@ -98,11 +100,7 @@ fn a_built_in_preset_renders_by_name_from_any_folder() {
         .output()
         .expect("run phongmix");
     assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
-    let golden = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/glossy-sphere.png");
-    let error = phongmix::accuracy::image_error(
-        &image::open(&out).unwrap().to_rgba8(),
-        &image::open(golden).unwrap().to_rgba8(),
-    );
+    let error = error_against_golden(&out, "glossy-sphere.png");
     assert!(error.flip_mean < 0.01, "the built-in copy renders as the file does: {error:?}");
     std::fs::remove_file(&out).ok();
     let missing = phongmix().current_dir(&elsewhere).args(["render", "--preset", "no-such-look"]).output().unwrap();

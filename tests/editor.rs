@@ -120,14 +120,7 @@ fn dragging_the_viewport_orbits_and_does_not_enter_undo() {
     let before = viewport_pixels(&mut harness);
     let yaw = harness.state().scene().camera.yaw_deg;
     let center = harness.get_by_label("3D viewport").rect().center();
-    harness.hover_at(center);
-    harness.drag_at(center);
-    harness.step();
-    for k in 1..=10 {
-        harness.hover_at(center + egui::vec2(8.0 * k as f32, 0.0));
-        harness.step();
-    }
-    harness.drop_at(center + egui::vec2(80.0, 0.0));
+    common::editor::drag(&mut harness, center, center + egui::vec2(80.0, 0.0));
     harness.run();
     let camera = harness.state().scene().camera;
     assert!(camera.yaw_deg < yaw - 10.0, "dragging right orbits: yaw {yaw} → {}", camera.yaw_deg);

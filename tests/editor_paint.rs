@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::editor::{editor, settle, viewport_pixels};
+use common::editor::{drag, editor, settle, viewport_pixels};
 use eframe::egui;
 use egui_kittest::kittest::Queryable;
 use image::RgbaImage;
@@ -13,14 +13,6 @@ fn red_pixels(image: &RgbaImage) -> usize {
 }
 
 type Editor = egui_kittest::Harness<'static, phongmix::ui::EditorApp>;
-
-/// Presses the left button at `from` and drags to `to`.
-fn drag(harness: &mut Editor, from: egui::Pos2, to: egui::Pos2) {
-    harness.hover_at(from);
-    harness.drag_at(from);
-    harness.step();
-    move_to(harness, from, to);
-}
 
 /// With the button held, moves from `from` to `to` in eight steps and releases.
 fn move_to(harness: &mut Editor, from: egui::Pos2, to: egui::Pos2) {

@@ -92,15 +92,8 @@ fn standard_views_and_pan_move_the_camera() {
     assert_eq!(harness.state().scene().camera.pitch_deg, 0.0, "the toolbar's Front button");
     let target = harness.state().scene().camera.target;
     let center = harness.get_by_label("3D viewport").rect().center();
-    harness.hover_at(center);
-    harness.drag_at(center);
-    harness.step();
     harness.event(egui::Event::ModifiersChanged(egui::Modifiers::SHIFT));
-    for k in 1..=5 {
-        harness.hover_at(center + egui::vec2(10.0 * k as f32, 0.0));
-        harness.step();
-    }
-    harness.drop_at(center + egui::vec2(50.0, 0.0));
+    common::editor::drag(&mut harness, center, center + egui::vec2(50.0, 0.0));
     harness.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
     settle(&mut harness);
     let camera = harness.state().scene().camera;
@@ -182,14 +175,7 @@ fn dragging_the_light_handle_moves_the_light_not_the_camera() {
     let mut harness = editor();
     let (light, camera) = (harness.state().scene().light.position, harness.state().scene().camera);
     let at = harness.get_by_label("Light handle").rect().center();
-    harness.hover_at(at);
-    harness.drag_at(at);
-    harness.step();
-    for k in 1..=6 {
-        harness.hover_at(at + egui::vec2(8.0 * k as f32, 0.0));
-        harness.step();
-    }
-    harness.drop_at(at + egui::vec2(48.0, 0.0));
+    common::editor::drag(&mut harness, at, at + egui::vec2(48.0, 0.0));
     settle(&mut harness);
     let scene = harness.state().scene();
     assert_ne!(scene.light.position, light, "the light moved");

@@ -81,3 +81,16 @@ pub fn viewport_pixels(harness: &mut Harness<'static, EditorApp>) -> RgbaImage {
     let (w, h) = ((rect.width() * ppp) as u32, (rect.height() * ppp) as u32);
     image::imageops::crop_imm(&image, x, y, w, h).to_image()
 }
+
+/// Presses the left button at `from`, drags to `to` in eight steps and releases.
+pub fn drag(harness: &mut Harness<'static, EditorApp>, from: egui::Pos2, to: egui::Pos2) {
+    harness.hover_at(from);
+    harness.drag_at(from);
+    harness.step();
+    for k in 1..=8 {
+        harness.hover_at(from + (to - from) * (k as f32 / 8.0));
+        harness.step();
+    }
+    harness.drop_at(to);
+    harness.step();
+}
