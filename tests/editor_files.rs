@@ -131,6 +131,11 @@ fn closing_with_unsaved_changes_asks_first() {
     settle(&mut harness);
     assert!(harness.state().pending().is_some(), "the close waits for an answer");
     harness.get_by_label("Unsaved changes");
+    harness.key_press(egui::Key::Escape);
+    settle(&mut harness);
+    assert!(harness.state().pending().is_none(), "Esc answers Cancel");
+    harness.input_mut().viewports.entry(egui::ViewportId::ROOT).or_default().events.push(egui::ViewportEvent::Close);
+    settle(&mut harness);
     harness.get_by_label("Cancel").click();
     settle(&mut harness);
     assert!(harness.state().pending().is_none());
