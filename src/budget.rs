@@ -122,9 +122,11 @@ mod tests {
         assert_eq!(parse_bytes("512MiB"), Some(512 << 20));
         assert_eq!(parse_bytes("1000"), Some(1000));
         assert_eq!(parse_bytes("1.5k"), Some(1536));
-        for bad in ["", "G", "-1G", "nanG", "0", "1e30T"] {
+        // 16777216T is exactly 2^64 bytes: one past u64::MAX, refused (not saturated).
+        for bad in ["", "G", "-1G", "nanG", "0", "1e30T", "16777216T"] {
             assert_eq!(parse_bytes(bad), None, "{bad}");
         }
+        assert_eq!(parse_bytes("16777215T"), Some(16_777_215 << 40), "just below 2^64 still parses");
     }
 
     #[test]
