@@ -170,17 +170,7 @@ pub fn drag_row(
     range: RangeInclusive<f32>,
     speed: f64,
 ) -> bool {
-    let help = tooltip(field, &format!("{} to {}", range.start(), range.end()), &default.to_string());
-    ui.label(field.label).on_hover_text(&help);
-    let drag = egui::DragValue::new(value).range(range).speed(speed).max_decimals(4);
-    let response = ui.add(drag).on_hover_text(&help).accessible_name(field.name);
-    let mut changed = response.changed();
-    if reset_menu(&response, &default.to_string()) {
-        *value = default;
-        changed = true;
-    }
-    ui.end_row();
-    changed
+    number_row(ui, field, value, default, range, |drag| drag.speed(speed).max_decimals(4))
 }
 
 /// A grid row: label and one whole-number drag value. An `expensive` count
@@ -194,10 +184,23 @@ pub fn count_row(
     range: RangeInclusive<u32>,
     expensive: bool,
 ) -> bool {
+    number_row(ui, field, value, default, range, |drag| drag.speed(1.0).update_while_editing(!expensive))
+}
+
+/// The row both number rows share: label, the drag value `configure` sets
+/// up, tooltip with range and default, and the reset menu.
+fn number_row<N: egui::emath::Numeric + std::fmt::Display>(
+    ui: &mut egui::Ui,
+    field: Field<'_>,
+    value: &mut N,
+    default: N,
+    range: RangeInclusive<N>,
+    configure: impl FnOnce(egui::DragValue<'_>) -> egui::DragValue<'_>,
+) -> bool {
     let help = tooltip(field, &format!("{} to {}", range.start(), range.end()), &default.to_string());
     ui.label(field.label).on_hover_text(&help);
-    let drag = egui::DragValue::new(value).range(range).speed(1.0).update_while_editing(!expensive);
-    let response = ui.add(drag).on_hover_text(&help).accessible_name(field.name);
+    let response = ui.add(configure(egui::DragValue::new(value).range(range))).on_hover_text(&help);
+    let response = response.accessible_name(field.name);
     let mut changed = response.changed();
     if reset_menu(&response, &default.to_string()) {
         *value = default;

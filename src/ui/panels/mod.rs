@@ -51,9 +51,16 @@ fn texture(ui: &mut egui::Ui, scene: &mut Scene, info: &PanelInfo<'_>) {
         let help = "Shifts the mask around the surface, in repeats";
         drag_row(ui, Field::new("Offset t", "Shift around (t)", help), &mut t.offset.y, d.offset.y, -1e5..=1e5, 0.01);
         ui.label("Rotation");
-        ui.add(egui::Slider::new(&mut t.rotation_deg, -180.0..=180.0).suffix("°"))
-            .on_hover_text("Turns the mask on the surface. Range −180° to 180°; default 0°")
+        let rotation = ui
+            .add(egui::Slider::new(&mut t.rotation_deg, -180.0..=180.0).suffix("°"))
+            .on_hover_text("Turns the mask on the surface. Range −180° to 180°; default 0°. Right-click to reset.")
             .accessible_name("Rotation");
+        rotation.context_menu(|ui| {
+            if ui.button(format!("Reset to default ({}°)", d.rotation_deg)).clicked() {
+                t.rotation_deg = d.rotation_deg;
+                ui.close();
+            }
+        });
         ui.end_row();
         ui.label("Filter").on_hover_text("How the mask is sampled between and across texels");
         ui.horizontal_wrapped(|ui| {
