@@ -175,3 +175,32 @@ fn a_large_mesh_builds_in_the_background_while_the_old_one_stays_on_screen() {
     let counts = harness.state().render_stats().unwrap();
     assert!(counts.mesh_builds >= 2, "the new mesh was uploaded");
 }
+
+/// Pixels of `a` and `b` (same size) whose channels differ by more than `tolerance`.
+fn differing_pixels(a: &RgbaImage, b: &RgbaImage, tolerance: u8) -> usize {
+    a.pixels().zip(b.pixels()).filter(|(p, q)| p.0.iter().zip(q.0).any(|(x, y)| x.abs_diff(y) > tolerance)).count()
+}
+
+#[test]
+fn the_interface_painter_paints_what_egui_would() {
+    let mut ours = editor();
+    let painted = ours.state().frames_through_painter();
+    assert!(painted > 0, "the panels go through phongmix's painter once egui's textures are up");
+    let ours_image = ours.render().unwrap_or_else(|e| panic!("render: {e}"));
+    let mut theirs = editor();
+    theirs.state_mut().set_interface_painter(false);
+    theirs.step();
+    let before = theirs.state().frames_through_painter();
+    let theirs_image = theirs.render().unwrap_or_else(|e| panic!("render: {e}"));
+    theirs.step();
+    assert_eq!(theirs.state().frames_through_painter(), before, "switched off, egui paints");
+    assert_eq!(ours_image.dimensions(), theirs_image.dimensions());
+    // The same geometry, colours and blending; only texture filtering may
+    // round differently (egui's test renderer filters in the shader).
+    let total = (ours_image.width() * ours_image.height()) as usize;
+    let off = differing_pixels(&ours_image, &theirs_image, 2);
+    let far_off = differing_pixels(&ours_image, &theirs_image, 24);
+    eprintln!("pixels off by more than 2: {off} of {total}; by more than 24: {far_off}");
+    assert!(off * 200 < total, "{off} of {total} pixels differ by more than 2/255");
+    assert!(far_off * 2000 < total, "{far_off} of {total} pixels differ by more than 24/255");
+}

@@ -72,8 +72,14 @@ impl Composite {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let sampler =
-            device.create_sampler(&wgpu::SamplerDescriptor { label: Some("phongmix composite"), ..Default::default() });
+        // Linear: a target made smaller while the camera moves is scaled up
+        // smoothly (at equal sizes every pixel samples one texel centre).
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("phongmix composite"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
         let mut composite = Self {
             shader,
             pipeline_layout,

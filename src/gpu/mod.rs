@@ -14,6 +14,7 @@ mod offscreen;
 mod pipelines;
 mod renderer;
 mod target;
+mod ui_painter;
 mod uniforms;
 
 pub use composite::{Composite, ViewBackground};
@@ -23,6 +24,7 @@ pub use offscreen::{FrameTime, OffscreenRenderer};
 pub use pipelines::PipelineKey;
 pub use renderer::{PreparedFrame, RenderStats, Renderer, Specialization};
 pub use target::{COLOR_FORMAT, DEPTH_FORMAT, FLOAT_COLOR_FORMAT, RenderTarget};
+pub use ui_painter::{UI_VERTEX_SIZE, UiDraw, UiFrame, UiPainter};
 pub use uniforms::FrameUniforms;
 
 use thiserror::Error;

@@ -50,6 +50,10 @@ impl EditorApp {
                 for background in crate::gpu::ViewBackground::ALL {
                     ui.radio_value(&mut self.session.background, background, background.label());
                 }
+                ui.separator();
+                for navigation in super::NavigationResolution::ALL {
+                    ui.radio_value(&mut self.session.navigation, navigation, navigation.label());
+                }
             });
             ui.menu_button("Help", |ui| {
                 if ui.button("Keyboard shortcuts").clicked() {

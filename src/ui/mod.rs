@@ -11,6 +11,7 @@ mod dialogs;
 mod export;
 mod file_dialog;
 mod files;
+mod interface_paint;
 mod light_gizmo;
 mod loading;
 mod mask_canvas;
@@ -32,7 +33,7 @@ pub use files::{Banner, DialogKind, Pending};
 pub use painting::{PaintTool, StrokeEvent};
 pub use session::Session;
 pub use start::{StartError, run};
-pub use view_controls::ViewTool;
+pub use view_controls::{NavigationResolution, ViewTool};
 pub use viewport::{ViewportResources, ViewportStatus};
 
 use std::path::{Path, PathBuf};
@@ -53,6 +54,10 @@ const SESSION_KEY: &str = "phongmix-session";
 /// in ms, one per line (for the README's measurements).
 pub const FRAME_LOG_VAR: &str = "PHONGMIX_FRAME_LOG";
 
+/// Environment variable: `egui` leaves the panels to egui-wgpu's own
+/// pipeline instead of [`crate::gpu::UiPainter`] (for comparisons).
+pub const UI_PAINTER_VAR: &str = "PHONGMIX_UI_PAINTER";
+
 /// The editor application: the document (content, history, file) and the
 /// view and UI state around it.
 pub struct EditorApp {
@@ -65,6 +70,12 @@ pub struct EditorApp {
     /// The time of the current frame (seconds), for merging edits into steps.
     now: f64,
     render_state: Option<egui_wgpu::RenderState>,
+    /// The adapter is a CPU rasterizer (e.g. Mesa's lavapipe).
+    software_adapter: bool,
+    /// Whether the panels are painted by [`crate::gpu::UiPainter`].
+    interface_painter: bool,
+    /// Frames whose panels [`crate::gpu::UiPainter`] painted.
+    frames_through_painter: u64,
     mask_image: mask_view::MaskImage,
     canvas_view: mask_canvas::CanvasView,
     paint_tool: PaintTool,
@@ -131,6 +142,7 @@ impl EditorApp {
     pub fn with_scene(cc: &eframe::CreationContext<'_>, scene: Scene, mask: BlendMask) -> Self {
         if let Some(render_state) = &cc.wgpu_render_state {
             ViewportResources::install(render_state);
+            interface_paint::InterfacePaintResources::install(render_state);
         }
         Self {
             document: Document::new(&scene, mask, None),
@@ -138,6 +150,12 @@ impl EditorApp {
             meshes: MeshCache::default(),
             now: 0.0,
             render_state: cc.wgpu_render_state.clone(),
+            software_adapter: cc
+                .wgpu_render_state
+                .as_ref()
+                .is_some_and(|s| s.adapter.get_info().device_type == eframe::wgpu::DeviceType::Cpu),
+            interface_painter: std::env::var_os(UI_PAINTER_VAR).is_none_or(|v| v != "egui"),
+            frames_through_painter: 0,
             mask_image: mask_view::MaskImage::default(),
             canvas_view: mask_canvas::CanvasView::default(),
             paint_tool: PaintTool::default(),
@@ -249,6 +267,17 @@ impl EditorApp {
         self.with_viewport(ViewportResources::stats)
     }
 
+    /// Paints the panels with [`crate::gpu::UiPainter`] (true, the default)
+    /// or leaves them to egui-wgpu's pipeline (for comparisons).
+    pub fn set_interface_painter(&mut self, on: bool) {
+        self.interface_painter = on;
+    }
+
+    /// How many frames [`crate::gpu::UiPainter`] painted the panels of.
+    pub fn frames_through_painter(&self) -> u64 {
+        self.frames_through_painter
+    }
+
     fn with_viewport<T>(&self, f: impl FnOnce(&ViewportResources) -> T) -> Option<T> {
         let state = self.render_state.as_ref()?;
         let renderer = state.renderer.read();
@@ -308,8 +337,12 @@ impl eframe::App for EditorApp {
             if self.meshes.is_building() {
                 ui.ctx().request_repaint_after(std::time::Duration::from_millis(30));
             }
-            let (tool, background) = (self.paint_tool.tool, self.session.background);
-            let response = viewport::show(ui, &mut self.scene, self.document.mask(), mesh, tool, background);
+            let view = viewport::ViewSettings {
+                tool: self.paint_tool.tool,
+                background: self.session.background,
+                moving_divisor: self.session.navigation.divisor(self.software_adapter),
+            };
+            let response = viewport::show(ui, &mut self.scene, self.document.mask(), mesh, &view);
             self.viewport_aspect = response.rect.width() / response.rect.height().max(1.0);
             if std::mem::take(&mut self.frame_pending) {
                 self.scene.camera = self.scene.framed_camera(self.viewport_aspect);
@@ -331,6 +364,12 @@ impl eframe::App for EditorApp {
         self.loading_window(&ctx);
         self.take_edits();
         self.update_title(&ctx);
+        if let Some(render_state) = &self.render_state
+            && self.interface_painter
+            && interface_paint::route(&ctx, render_state)
+        {
+            self.frames_through_painter += 1;
+        }
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

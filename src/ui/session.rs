@@ -30,6 +30,8 @@ pub struct Session {
     pub recent_folders: Vec<PathBuf>,
     /// What the viewport shows behind the surface.
     pub background: crate::gpu::ViewBackground,
+    /// How finely the viewport renders while the camera moves.
+    pub navigation: super::NavigationResolution,
 }
 
 /// The tabs of the right panel.
@@ -54,6 +56,7 @@ impl Default for Session {
             show_accuracy: false,
             recent_folders: Vec::new(),
             background: crate::gpu::ViewBackground::Dark,
+            navigation: super::NavigationResolution::Auto,
         }
     }
 }

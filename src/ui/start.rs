@@ -56,6 +56,9 @@ fn run_window(preset: Option<PathBuf>) -> eframe::Result {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default().with_inner_size([1280.0, 800.0]).with_title("phongmix"),
         renderer: eframe::Renderer::Wgpu,
+        // The editor's painter does not dither (see `gpu::UiPainter`); egui's
+        // own frames (the first ones) match it.
+        dithering: false,
         ..Default::default()
     };
     eframe::run_native("phongmix", options, Box::new(|cc| Ok(Box::new(EditorApp::new(cc, preset)))))

@@ -22,9 +22,47 @@ pub enum ViewTool {
     Paint,
 }
 
+/// How finely the viewport renders while the camera moves (a view setting).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum NavigationResolution {
+    /// Half resolution on a software rasterizer (Mesa's llvmpipe: a quarter
+    /// of the fragments, 60 → 36 ms a frame at 1280 × 800), full elsewhere.
+    #[default]
+    Auto,
+    /// Always full resolution.
+    Full,
+    /// Always half resolution while the camera moves.
+    Half,
+}
+
+impl NavigationResolution {
+    /// All choices, in menu order.
+    pub const ALL: [Self; 3] = [Self::Auto, Self::Full, Self::Half];
+
+    /// The menu label.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Auto => "Half resolution while moving on a software GPU",
+            Self::Full => "Full resolution while moving",
+            Self::Half => "Half resolution while moving",
+        }
+    }
+
+    /// How many times smaller the viewport renders while the camera moves
+    /// (`software`: the adapter is a CPU rasterizer). The frame after the
+    /// movement stops is full size again.
+    pub fn divisor(self, software: bool) -> u32 {
+        match (self, software) {
+            (Self::Half, _) | (Self::Auto, true) => 2,
+            (Self::Full, _) | (Self::Auto, false) => 1,
+        }
+    }
+}
+
 /// Orbit, pan, zoom and framing from the pointer over the viewport's
-/// `response`; `aspect` is the viewport's width / height.
-pub fn camera_input(ui: &egui::Ui, response: &egui::Response, scene: &mut Scene, tool: ViewTool, aspect: f32) {
+/// `response`; `aspect` is the viewport's width / height. Returns whether
+/// the camera moved this frame.
+pub fn camera_input(ui: &egui::Ui, response: &egui::Response, scene: &mut Scene, tool: ViewTool, aspect: f32) -> bool {
     let shift = ui.input(|i| i.modifiers.shift);
     let panning = response.dragged_by(egui::PointerButton::Middle)
         || (shift && tool == ViewTool::Orbit && response.dragged_by(egui::PointerButton::Primary));
@@ -41,9 +79,11 @@ pub fn camera_input(ui: &egui::Ui, response: &egui::Response, scene: &mut Scene,
         camera.yaw_deg -= delta.x * ORBIT_DEG_PER_POINT;
         camera.pitch_deg = (camera.pitch_deg + delta.y * ORBIT_DEG_PER_POINT).clamp(-MAX_PITCH_DEG, MAX_PITCH_DEG);
     }
+    let mut zooming = false;
     if response.hovered() {
         let scroll = ui.input(|i| i.smooth_scroll_delta.y);
         if scroll != 0.0 {
+            zooming = true;
             camera.distance = (camera.distance * (-scroll * 0.002).exp()).clamp(1e-3, 1e5);
         }
         let icon = match (tool, panning || orbiting) {
@@ -57,6 +97,7 @@ pub fn camera_input(ui: &egui::Ui, response: &egui::Response, scene: &mut Scene,
     if response.double_clicked_by(egui::PointerButton::Primary) && tool == ViewTool::Orbit {
         scene.camera = scene.framed_camera(aspect);
     }
+    panning || orbiting || zooming
 }
 
 /// Frames the whole shape from the current direction.

@@ -8,6 +8,7 @@ use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor
 use eframe::{egui, wgpu};
 
 use super::view_controls::{self, ViewTool};
+
 use crate::geometry::ShapeMesh;
 use crate::gpu::{COLOR_FORMAT, RenderStats, RenderTarget, Renderer, Specialization};
 use crate::gpu::{Composite, ViewBackground};
@@ -157,6 +158,17 @@ impl CallbackTrait for ViewportCallback {
     }
 }
 
+/// How the viewport is drawn: the tool, the background and how many times
+/// smaller it renders while the camera moves.
+pub struct ViewSettings {
+    /// What a left drag does.
+    pub tool: ViewTool,
+    /// What shows behind the surface.
+    pub background: ViewBackground,
+    /// 1: full resolution while moving; 2: half (upscaled by the composite).
+    pub moving_divisor: u32,
+}
+
 /// Shows the scene in the remaining space with the camera controls of
 /// [`super::view_controls`]. Returns the viewport's response.
 pub fn show(
@@ -164,8 +176,7 @@ pub fn show(
     scene: &mut Scene,
     mask: &Arc<BlendMask>,
     mesh: Option<Arc<ShapeMesh>>,
-    tool: ViewTool,
-    background: ViewBackground,
+    view: &ViewSettings,
 ) -> egui::Response {
     let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
     let response = response.accessible_name("3D viewport");
@@ -174,9 +185,12 @@ pub fn show(
     // has moved), the light's handle on top; its drag is not an orbit.
     let slot = ui.painter().add(egui::Shape::Noop);
     super::light_gizmo::show(ui, rect, scene);
-    view_controls::camera_input(ui, &response, scene, tool, aspect);
-    let ppp = ui.ctx().pixels_per_point();
-    let size = ((rect.width() * ppp).round().max(1.0) as u32, (rect.height() * ppp).round().max(1.0) as u32);
+    let moving = view_controls::camera_input(ui, &response, scene, view.tool, aspect);
+    // While the camera moves the target may be smaller; the composite
+    // scales it up, and the first still frame is full size again.
+    let pixels = ui.ctx().pixels_per_point() / if moving { view.moving_divisor.max(1) as f32 } else { 1.0 };
+    let size = ((rect.width() * pixels).round().max(1.0) as u32, (rect.height() * pixels).round().max(1.0) as u32);
+    let background = view.background;
     let callback = ViewportCallback { scene: scene.clone(), mask: Arc::clone(mask), mesh, size, background };
     ui.painter().set(slot, egui_wgpu::Callback::new_paint_callback(rect, callback));
     response

@@ -1,0 +1,228 @@
+//! Draws the editor's own user interface (egui's tessellated meshes) with
+//! `shaders/ui.wgsl`: egui's arithmetic without the unused branches that
+//! make egui-wgpu's shader about 6× slower per pixel on a software
+//! rasterizer. The meshes keep egui's vertex layout and egui's texture bind
+//! groups; only the pipeline is ours.
+
+use std::ops::Range;
+
+use eframe::wgpu;
+
+use super::layout;
+
+/// Bytes per vertex in egui's layout: position (2 × f32), texture
+/// coordinate (2 × f32), premultiplied sRGBA colour (4 × u8).
+pub const UI_VERTEX_SIZE: usize = 20;
+
+/// One draw of a frame's user interface: a clip rectangle, a texture and a
+/// range of the frame's indices.
+pub struct UiDraw {
+    /// The clip rectangle in egui points: min x, min y, max x, max y.
+    pub clip: [f32; 4],
+    /// egui-wgpu's bind group of the texture (texture, sampler, flags).
+    pub texture: wgpu::BindGroup,
+    /// The indices drawn, in the frame's index list.
+    pub indices: Range<u32>,
+    /// Added to every index (the mesh's first vertex in the frame's list).
+    pub base_vertex: i32,
+    /// False when every vertex samples egui's white texel: drawn without
+    /// a texture fetch.
+    pub textured: bool,
+}
+
+/// All the user interface geometry of one frame, uploaded once.
+#[derive(Default)]
+pub struct UiFrame {
+    /// Vertices in egui's layout ([`UI_VERTEX_SIZE`] bytes each).
+    pub vertices: Vec<u8>,
+    /// Triangle indices, relative to each draw's `base_vertex`.
+    pub indices: Vec<u32>,
+    /// The draws, in painting order.
+    pub draws: Vec<UiDraw>,
+}
+
+/// The user interface pipeline and its growing vertex, index and screen
+/// buffers (reused from frame to frame, so nothing large is re-made).
+pub struct UiPainter {
+    textured: wgpu::RenderPipeline,
+    untextured: wgpu::RenderPipeline,
+    screen: wgpu::Buffer,
+    screen_group: wgpu::BindGroup,
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+}
+
+impl UiPainter {
+    /// The pipeline for a target of `format` (gamma-space blending as egui
+    /// does; an sRGB format decodes the result).
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("ui.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/ui.wgsl").into()),
+        });
+        let screen_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("phongmix ui screen"),
+            entries: &[layout::uniform(0, wgpu::ShaderStages::VERTEX, Some(16))],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("phongmix ui"),
+            bind_group_layouts: &[Some(&screen_layout), Some(&egui_texture_layout(device))],
+            immediate_size: 0,
+        });
+        let fragment = if format.is_srgb() { "fs_linear_target" } else { "fs_gamma_target" };
+        let textured = create_pipeline(device, &pipeline_layout, &shader, format, fragment);
+        let untextured = create_pipeline(device, &pipeline_layout, &shader, format, &format!("{fragment}_untextured"));
+        let screen = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("phongmix ui screen"),
+            size: 16,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let screen_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("phongmix ui screen"),
+            layout: &screen_layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: screen.as_entire_binding() }],
+        });
+        let vertices = geometry_buffer(device, wgpu::BufferUsages::VERTEX, 1 << 16);
+        let indices = geometry_buffer(device, wgpu::BufferUsages::INDEX, 1 << 16);
+        Self { textured, untextured, screen, screen_group, vertices, indices }
+    }
+
+    /// Uploads `frame`'s geometry and the screen size (in points), growing
+    /// the buffers (to the next power of two) only when the frame needs more.
+    pub fn upload(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, frame: &UiFrame, screen_points: [f32; 2]) {
+        let size = [screen_points[0], screen_points[1], 0.0, 0.0];
+        queue.write_buffer(&self.screen, 0, bytemuck::cast_slice(&size));
+        let index_bytes: &[u8] = bytemuck::cast_slice(&frame.indices);
+        grow(device, &mut self.vertices, wgpu::BufferUsages::VERTEX, frame.vertices.len());
+        grow(device, &mut self.indices, wgpu::BufferUsages::INDEX, index_bytes.len());
+        // Whole vertices (20 bytes) and u32 indices: always wgpu's 4-byte multiple.
+        for (buffer, bytes) in [(&self.vertices, frame.vertices.as_slice()), (&self.indices, index_bytes)] {
+            if !bytes.is_empty() {
+                queue.write_buffer(buffer, 0, bytes);
+            }
+        }
+    }
+
+    /// Records `frame.draws[draws]` into `pass` (a target of `target_px`
+    /// pixels at `pixels_per_point`), each clipped to its rectangle.
+    pub fn draw(
+        &self,
+        pass: &mut wgpu::RenderPass<'static>,
+        frame: &UiFrame,
+        draws: Range<usize>,
+        target_px: [u32; 2],
+        pixels_per_point: f32,
+    ) {
+        pass.set_viewport(0.0, 0.0, target_px[0] as f32, target_px[1] as f32, 0.0, 1.0);
+        pass.set_bind_group(0, &self.screen_group, &[]);
+        pass.set_vertex_buffer(0, self.vertices.slice(..));
+        pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
+        let mut textured = None;
+        for draw in frame.draws.get(draws).unwrap_or_default() {
+            let Some([x, y, width, height]) = scissor(draw.clip, pixels_per_point, target_px) else { continue };
+            if textured != Some(draw.textured) {
+                pass.set_pipeline(if draw.textured { &self.textured } else { &self.untextured });
+                textured = Some(draw.textured);
+            }
+            pass.set_scissor_rect(x, y, width, height);
+            pass.set_bind_group(1, &draw.texture, &[]);
+            pass.draw_indexed(draw.indices.clone(), draw.base_vertex, 0..1);
+        }
+    }
+}
+
+/// The clip rectangle in whole pixels inside the target (as egui-wgpu
+/// rounds it); None when nothing of it is inside.
+pub fn scissor(clip: [f32; 4], pixels_per_point: f32, target_px: [u32; 2]) -> Option<[u32; 4]> {
+    let pixel = |points: f32, limit: u32| ((points * pixels_per_point).round().max(0.0) as u32).min(limit);
+    let (x0, y0) = (pixel(clip[0], target_px[0]), pixel(clip[1], target_px[1]));
+    let (x1, y1) = (pixel(clip[2], target_px[0]).max(x0), pixel(clip[3], target_px[1]).max(y0));
+    (x1 > x0 && y1 > y0).then_some([x0, y0, x1 - x0, y1 - y0])
+}
+
+/// The layout of egui-wgpu's texture bind groups, entry for entry, so its
+/// bind groups fit this pipeline (wgpu treats equal layouts as one).
+fn egui_texture_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+    let flags = layout::uniform(2, wgpu::ShaderStages::FRAGMENT, Some(16));
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("phongmix ui texture (egui's layout)"),
+        entries: &[layout::fragment_texture(0), layout::fragment_sampler(1), flags],
+    })
+}
+
+fn create_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    shader: &wgpu::ShaderModule,
+    format: wgpu::TextureFormat,
+    fragment: &str,
+) -> wgpu::RenderPipeline {
+    // egui's premultiplied-alpha blending.
+    let blend = wgpu::BlendState {
+        color: wgpu::BlendComponent {
+            src_factor: wgpu::BlendFactor::One,
+            dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
+            operation: wgpu::BlendOperation::Add,
+        },
+        alpha: wgpu::BlendComponent {
+            src_factor: wgpu::BlendFactor::OneMinusDstAlpha,
+            dst_factor: wgpu::BlendFactor::One,
+            operation: wgpu::BlendOperation::Add,
+        },
+    };
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("phongmix ui"),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module: shader,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[Some(wgpu::VertexBufferLayout {
+                array_stride: UI_VERTEX_SIZE as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x2, 2 => Uint32],
+            })],
+        },
+        primitive: Default::default(),
+        depth_stencil: None,
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: shader,
+            entry_point: Some(fragment),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState { format, blend: Some(blend), write_mask: wgpu::ColorWrites::ALL })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+fn geometry_buffer(device: &wgpu::Device, usage: wgpu::BufferUsages, size: u64) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("phongmix ui geometry"),
+        size,
+        usage: usage | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
+}
+
+fn grow(device: &wgpu::Device, buffer: &mut wgpu::Buffer, usage: wgpu::BufferUsages, needed: usize) {
+    let needed = needed as u64;
+    if buffer.size() < needed {
+        *buffer = geometry_buffer(device, usage, needed.next_power_of_two());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::scissor;
+
+    #[test]
+    fn scissor_rounds_clamps_and_drops_empty_rectangles() {
+        assert_eq!(scissor([0.0, 0.0, 10.0, 5.0], 2.0, [100, 100]), Some([0, 0, 20, 10]));
+        assert_eq!(scissor([-5.0, 90.0, 200.0, 120.0], 1.0, [100, 100]), Some([0, 90, 100, 10]));
+        assert_eq!(scissor([50.0, 50.0, 50.2, 60.0], 1.0, [100, 100]), None);
+        assert_eq!(scissor([150.0, 0.0, 160.0, 10.0], 1.0, [100, 100]), None);
+    }
+}
