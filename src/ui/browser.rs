@@ -91,6 +91,9 @@ pub struct Thumbnails {
     mine: Option<Vec<PathBuf>>,
     managing: Option<Managing>,
     pixels_per_point: f32,
+    /// Thumbnails were asked for on the first frame, before the worker
+    /// (and its own GPU device) may start.
+    deferred: bool,
 }
 
 fn render_one(
@@ -134,7 +137,7 @@ impl Thumbnails {
 
     /// True while a requested thumbnail has not arrived.
     pub fn pending(&self) -> bool {
-        self.thumbs.values().any(|t| matches!(t, Thumb::Pending))
+        self.deferred || self.thumbs.values().any(|t| matches!(t, Thumb::Pending))
     }
 
     /// The description the browser shows for `preset`, once its thumbnail is in.
@@ -179,7 +182,13 @@ impl Thumbnails {
     }
 
     fn thumbnail(&mut self, ui: &mut egui::Ui, preset: &PresetRef) {
-        if !self.thumbs.contains_key(preset) {
+        // The worker starts its own device and compiles its pipelines: not
+        // while the window's first frame is being made (2 cores share both).
+        if self.worker.is_none() && ui.ctx().cumulative_frame_nr() == 0 {
+            self.deferred = true;
+            ui.ctx().request_repaint();
+        } else if !self.thumbs.contains_key(preset) {
+            self.deferred = false;
             let worker = self.worker.get_or_insert_with(|| spawn_worker(ui.ctx().clone()));
             let request = (preset.clone(), thumbnail_pixels(self.pixels_per_point));
             if worker.requests.as_ref().is_some_and(|r| r.send(request).is_ok()) {
