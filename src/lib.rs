@@ -5,6 +5,7 @@
 //! the editor, the CLI and the tests share.
 
 pub mod accuracy;
+pub mod allocator;
 pub mod budget;
 pub mod editor;
 pub mod fsio;

@@ -376,6 +376,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
 }
 
 fn main() -> ExitCode {
+    phongmix::allocator::reexec_with_tunables();
     match run(Cli::parse()) {
         Ok(code) => code,
         Err(e) => {

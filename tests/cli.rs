@@ -133,3 +133,45 @@ fn check_accepts_the_library_and_reports_bad_files_with_line_column_and_field() 
     assert!(lines.iter().any(|l| l.starts_with(&shininess_line)), "{shininess_line} in {stdout}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The environment of a running process (NUL-separated on Linux).
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+fn environment_of(pid: u32) -> String {
+    String::from_utf8_lossy(&std::fs::read(format!("/proc/{pid}/environ")).unwrap_or_default()).replace('\0', "\n")
+}
+
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+#[test]
+fn the_program_runs_with_its_allocator_tunables_unless_the_user_set_some() {
+    let out = temp_png("tunables");
+    let long_render = ["render", "--reference", "--supersample", "4", "--size", "900x900", "--out"];
+    let environment_while_running = |own: Option<&str>| {
+        let mut command = phongmix();
+        command.args(long_render).arg(&out).env_remove(phongmix::allocator::TUNABLES_VAR);
+        if let Some(own) = own {
+            command.env(phongmix::allocator::TUNABLES_VAR, own);
+        }
+        let mut child = command.spawn().expect("run phongmix");
+        let start = std::time::Instant::now();
+        let mut seen = String::new();
+        // The re-exec is the first thing main does; wait for the new image's environment.
+        while start.elapsed() < std::time::Duration::from_secs(5) && child.try_wait().ok().flatten().is_none() {
+            seen = environment_of(child.id());
+            if seen.contains(phongmix::allocator::TUNABLES_VAR) {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+        let _ = child.kill();
+        let _ = child.wait();
+        seen
+    };
+    let ours = environment_while_running(None);
+    // glibc rewrites the variable while it parses it and may show only the
+    // first tunable (`ld.so --list-tunables` shows both in effect).
+    let first = phongmix::allocator::TUNABLES.split(':').next().unwrap_or_default();
+    assert!(ours.contains(&format!("{}={first}", phongmix::allocator::TUNABLES_VAR)), "{ours}");
+    let theirs = environment_while_running(Some("glibc.malloc.arena_max=2"));
+    assert!(theirs.contains("GLIBC_TUNABLES=glibc.malloc.arena_max=2"), "the user's own tunables are kept: {theirs}");
+    std::fs::remove_file(&out).ok();
+}
