@@ -185,7 +185,10 @@ fn differing_pixels(a: &RgbaImage, b: &RgbaImage, tolerance: u8) -> usize {
 fn the_interface_painter_paints_what_egui_would() {
     let mut ours = editor();
     let painted = ours.state().frames_through_painter();
-    assert!(painted > 0, "the panels go through phongmix's painter once egui's textures are up");
+    assert!(painted > 0, "the panels go through phongmix's painter");
+    // The first frame too (egui's font atlas is not uploaded then): egui-wgpu's
+    // pipeline, a third of the cold start on llvmpipe, is never drawn with.
+    assert_eq!(ours.state().frames_left_to_egui(), 0);
     let ours_image = ours.render().unwrap_or_else(|e| panic!("render: {e}"));
     let mut theirs = editor();
     theirs.state_mut().set_interface_painter(false);

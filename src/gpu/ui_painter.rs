@@ -50,6 +50,9 @@ pub struct UiPainter {
     screen_group: wgpu::BindGroup,
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
+    texture_layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
+    texture_flags: wgpu::Buffer,
 }
 
 impl UiPainter {
@@ -60,13 +63,14 @@ impl UiPainter {
             label: Some("ui.wgsl"),
             source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/ui.wgsl").into()),
         });
+        let texture_layout = egui_texture_layout(device);
         let screen_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("phongmix ui screen"),
             entries: &[layout::uniform(0, wgpu::ShaderStages::VERTEX, Some(16))],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("phongmix ui"),
-            bind_group_layouts: &[Some(&screen_layout), Some(&egui_texture_layout(device))],
+            bind_group_layouts: &[Some(&screen_layout), Some(&texture_layout)],
             immediate_size: 0,
         });
         let fragment = if format.is_srgb() { "fs_linear_target" } else { "fs_gamma_target" };
@@ -85,7 +89,19 @@ impl UiPainter {
         });
         let vertices = geometry_buffer(device, wgpu::BufferUsages::VERTEX, 1 << 16);
         let indices = geometry_buffer(device, wgpu::BufferUsages::INDEX, 1 << 16);
-        Self { textured, untextured, screen, screen_group, vertices, indices }
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("phongmix ui texture"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let texture_flags = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("phongmix ui texture flags (unused)"),
+            size: 16,
+            usage: wgpu::BufferUsages::UNIFORM,
+            mapped_at_creation: false,
+        });
+        Self { textured, untextured, screen, screen_group, vertices, indices, texture_layout, sampler, texture_flags }
     }
 
     /// Uploads `frame`'s geometry and the screen size (in points), growing
@@ -102,6 +118,45 @@ impl UiPainter {
                 queue.write_buffer(buffer, 0, bytes);
             }
         }
+    }
+
+    /// A bind group (egui's layout) of a new `size` texture holding `rgba`
+    /// (premultiplied sRGBA bytes, as egui's images): for egui's font atlas
+    /// on the frames before egui-wgpu has uploaded it, so egui-wgpu's own
+    /// pipeline never has to be compiled (a third of a second on llvmpipe).
+    pub fn texture_bind_group(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        size: [u32; 2],
+        rgba: &[u8],
+    ) -> wgpu::BindGroup {
+        let extent = wgpu::Extent3d { width: size[0].max(1), height: size[1].max(1), depth_or_array_layers: 1 };
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("phongmix ui texture"),
+            size: extent,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8Unorm,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        });
+        if rgba.len() == 4 * size[0] as usize * size[1] as usize && !rgba.is_empty() {
+            let layout =
+                wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(4 * size[0]), rows_per_image: None };
+            queue.write_texture(texture.as_image_copy(), rgba, layout, extent);
+        }
+        let view = texture.create_view(&Default::default());
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("phongmix ui texture"),
+            layout: &self.texture_layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&view) },
+                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(&self.sampler) },
+                wgpu::BindGroupEntry { binding: 2, resource: self.texture_flags.as_entire_binding() },
+            ],
+        })
     }
 
     /// Records `frame.draws[draws]` into `pass` (a target of `target_px`

@@ -88,9 +88,16 @@ struct PlannedRun {
 /// Returns false (and changes nothing) when egui must paint the frame itself.
 pub fn route(ctx: &egui::Context, render_state: &egui_wgpu::RenderState) -> bool {
     let renderer = render_state.renderer.read();
-    if renderer.callback_resources.get::<InterfacePaintResources>().is_none() {
-        return false;
-    }
+    let Some(paint) = renderer.callback_resources.get::<InterfacePaintResources>() else { return false };
+    let font = egui::TextureId::default();
+    let mut textures = FrameTextures {
+        own_font: current_texture(ctx, &renderer, font).is_none().then(|| {
+            let image = ctx.fonts(|f| f.image());
+            let size = [image.size[0] as u32, image.size[1] as u32];
+            paint.painter.texture_bind_group(&render_state.device, &render_state.queue, size, image.as_raw())
+        }),
+        missing: false,
+    };
     let mut frame = UiFrame::default();
     let mut runs = Vec::new();
     let layers: Vec<egui::LayerId> = ctx.memory(|m| m.layer_ids().collect());
@@ -103,15 +110,25 @@ pub fn route(ctx: &egui::Context, render_state: &egui_wgpu::RenderState) -> bool
         for range in runs_between_callbacks(&shapes) {
             let primitives = ctx.tessellate(shapes[range.clone()].to_vec(), ctx.pixels_per_point());
             let first = frame.draws.len();
-            if !add_meshes(&mut frame, primitives, ctx, &renderer) {
+            if !add_meshes(&mut frame, primitives, ctx, &renderer, &mut textures) {
                 return false;
             }
             runs.push(PlannedRun { layer, shapes: range, draws: first..frame.draws.len() });
         }
     }
     drop(renderer);
+    if textures.missing {
+        ctx.request_repaint();
+    }
     replace_runs(ctx, runs, frame);
     true
+}
+
+/// This frame's texture situation: phongmix's own copy of egui's font
+/// atlas when egui-wgpu's is not current, and whether a mesh was held back.
+struct FrameTextures {
+    own_font: Option<wgpu::BindGroup>,
+    missing: bool,
 }
 
 fn emath_identity() -> egui::emath::TSTransform {
@@ -137,20 +154,26 @@ fn runs_between_callbacks(shapes: &[epaint::ClippedShape]) -> Vec<Range<usize>> 
     runs
 }
 
-/// Appends the meshes of `primitives` to `frame`; false when one of them
-/// cannot be drawn exactly as egui-wgpu would this frame.
+/// Appends the meshes of `primitives` to `frame`, holding back those whose
+/// texture is not on the GPU yet; false for a primitive egui must draw (a
+/// callback inside a shape).
 fn add_meshes(
     frame: &mut UiFrame,
     primitives: Vec<epaint::ClippedPrimitive>,
     ctx: &egui::Context,
     renderer: &egui_wgpu::Renderer,
+    textures: &mut FrameTextures,
 ) -> bool {
     for epaint::ClippedPrimitive { clip_rect, primitive } in primitives {
         let epaint::Primitive::Mesh(mesh) = primitive else { return false };
         if mesh.indices.is_empty() {
             continue;
         }
-        let Some(texture) = current_texture(ctx, renderer, mesh.texture_id) else { return false };
+        let own = (mesh.texture_id == egui::TextureId::default()).then(|| textures.own_font.clone()).flatten();
+        let Some(texture) = own.or_else(|| current_texture(ctx, renderer, mesh.texture_id)) else {
+            textures.missing = true;
+            continue;
+        };
         let base_vertex = (frame.vertices.len() / crate::gpu::UI_VERTEX_SIZE) as i32;
         let first = frame.indices.len() as u32;
         frame.vertices.extend_from_slice(bytemuck::cast_slice(&mesh.vertices));

@@ -76,6 +76,8 @@ pub struct EditorApp {
     interface_painter: bool,
     /// Frames whose panels [`crate::gpu::UiPainter`] painted.
     frames_through_painter: u64,
+    /// Frames it was on for but had to leave to egui-wgpu's pipeline.
+    frames_left_to_egui: u64,
     mask_image: mask_view::MaskImage,
     canvas_view: mask_canvas::CanvasView,
     paint_tool: PaintTool,
@@ -156,6 +158,7 @@ impl EditorApp {
                 .is_some_and(|s| s.adapter.get_info().device_type == eframe::wgpu::DeviceType::Cpu),
             interface_painter: std::env::var_os(UI_PAINTER_VAR).is_none_or(|v| v != "egui"),
             frames_through_painter: 0,
+            frames_left_to_egui: 0,
             mask_image: mask_view::MaskImage::default(),
             canvas_view: mask_canvas::CanvasView::default(),
             paint_tool: PaintTool::default(),
@@ -278,6 +281,12 @@ impl EditorApp {
         self.frames_through_painter
     }
 
+    /// How many frames, with the painter on, egui-wgpu's own pipeline had
+    /// to paint (0 keeps that pipeline from ever being compiled).
+    pub fn frames_left_to_egui(&self) -> u64 {
+        self.frames_left_to_egui
+    }
+
     fn with_viewport<T>(&self, f: impl FnOnce(&ViewportResources) -> T) -> Option<T> {
         let state = self.render_state.as_ref()?;
         let renderer = state.renderer.read();
@@ -366,9 +375,11 @@ impl eframe::App for EditorApp {
         self.update_title(&ctx);
         if let Some(render_state) = &self.render_state
             && self.interface_painter
-            && interface_paint::route(&ctx, render_state)
         {
-            self.frames_through_painter += 1;
+            match interface_paint::route(&ctx, render_state) {
+                true => self.frames_through_painter += 1,
+                false => self.frames_left_to_egui += 1,
+            }
         }
     }
 
