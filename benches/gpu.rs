@@ -4,7 +4,7 @@
 //! default-scene frame at the editor's size. (Specialized against full
 //! shader: `benches/specialization.rs`.)
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group};
 use phongmix::gpu::{COLOR_FORMAT, OffscreenRenderer, RenderTarget};
 use phongmix::mask::BlendMask;
 use phongmix::scene::{Scene, Shape, Tube};
@@ -57,4 +57,10 @@ fn gpu(c: &mut Criterion) {
 }
 
 criterion_group!(benches, gpu);
-criterion_main!(benches);
+/// criterion's main, after the allocator set-up the program itself makes
+/// (`phongmix::allocator`), so the figures are the program's.
+fn main() {
+    phongmix::allocator::reexec_with_tunables();
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

@@ -2,7 +2,7 @@
 
 use std::hint::black_box;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group};
 use phongmix::geometry;
 use phongmix::mask::BlendMask;
 use phongmix::scene::{Scene, Shape, Tube};
@@ -13,6 +13,34 @@ fn tube_mesh(c: &mut Criterion) {
     c.bench_function("tube mesh 4096x64", |b| b.iter(|| geometry::build(black_box(&shape))));
     let default = Scene::default().shape;
     c.bench_function("tube mesh default 600x32", |b| b.iter(|| geometry::build(black_box(&default))));
+}
+
+/// The tube build against its floor at three sizes: the floor allocates
+/// the same five arrays (positions, normals, tangents, uvs, indices) and
+/// fills them by copying a finished mesh — the least any build must do
+/// (allocating and writing its output once). The README's scaling table.
+fn tube_scaling(c: &mut Criterion) {
+    let mut group = c.benchmark_group("tube scaling");
+    group.sample_size(20);
+    for (n, m) in [(1024, 32), (4096, 64), (16384, 128)] {
+        let shape = Shape::Tube(Tube { segments_along: n, segments_around: m, ..Tube::default() });
+        let finished = geometry::build(&shape);
+        group.bench_function(format!("build {n}x{m}"), |b| b.iter(|| geometry::build(black_box(&shape))));
+        group.bench_function(format!("floor {n}x{m}"), |b| b.iter(|| copy_of(black_box(&finished))));
+    }
+    group.finish();
+}
+
+/// A fresh copy of `mesh`'s arrays (new allocations, one memcpy each).
+fn copy_of(mesh: &geometry::Mesh) -> geometry::Mesh {
+    geometry::Mesh {
+        positions: mesh.positions.to_vec(),
+        normals: mesh.normals.to_vec(),
+        tangents: mesh.tangents.to_vec(),
+        uvs: mesh.uvs.to_vec(),
+        indices: mesh.indices.to_vec(),
+        resolution: mesh.resolution,
+    }
 }
 
 fn picking(c: &mut Criterion) {
@@ -41,5 +69,11 @@ fn reference(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, tube_mesh, picking, reference);
-criterion_main!(benches);
+criterion_group!(benches, tube_mesh, tube_scaling, picking, reference);
+/// criterion's main, after the allocator set-up the program itself makes
+/// (`phongmix::allocator`), so the figures are the program's.
+fn main() {
+    phongmix::allocator::reexec_with_tunables();
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}
