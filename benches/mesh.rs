@@ -15,10 +15,13 @@ fn tube_mesh(c: &mut Criterion) {
     c.bench_function("tube mesh default 600x32", |b| b.iter(|| geometry::build(black_box(&default))));
 }
 
-/// The tube build against its floor at three sizes: the floor allocates
-/// the same five arrays (positions, normals, tangents, uvs, indices) and
-/// fills them by copying a finished mesh — the least any build must do
-/// (allocating and writing its output once). The README's scaling table.
+/// The tube build against its floor at three sizes, the README's scaling
+/// table. Fresh: the build allocates its five arrays (positions, normals,
+/// tangents, uvs, indices); its floor allocates the same and fills them by
+/// copying a finished mesh. Rebuild (as the editor's mesh cache does, into
+/// the replaced mesh's arrays, another grid each time so the index list is
+/// rebuilt too): its floor copies a finished mesh into arrays already
+/// mapped. Each floor is the least a build must do: write its output once.
 fn tube_scaling(c: &mut Criterion) {
     let mut group = c.benchmark_group("tube scaling");
     group.sample_size(20);
@@ -27,6 +30,19 @@ fn tube_scaling(c: &mut Criterion) {
         let finished = geometry::build(&shape);
         group.bench_function(format!("build {n}x{m}"), |b| b.iter(|| geometry::build(black_box(&shape))));
         group.bench_function(format!("floor {n}x{m}"), |b| b.iter(|| copy_of(black_box(&finished))));
+        let other = Shape::Tube(Tube { segments_along: n - 1, segments_around: m, ..Tube::default() });
+        let mut spare = Some(geometry::build(&other));
+        let mut flip = false;
+        group.bench_function(format!("rebuild {n}x{m}"), |b| {
+            b.iter(|| {
+                flip = !flip;
+                spare = Some(geometry::build_reusing(if flip { &shape } else { &other }, spare.take()));
+            })
+        });
+        let mut target = copy_of(&finished);
+        group.bench_function(format!("rebuild floor {n}x{m}"), |b| {
+            b.iter(|| copy_into(black_box(&finished), &mut target))
+        });
     }
     group.finish();
 }
@@ -41,6 +57,15 @@ fn copy_of(mesh: &geometry::Mesh) -> geometry::Mesh {
         indices: mesh.indices.to_vec(),
         resolution: mesh.resolution,
     }
+}
+
+/// `mesh`'s arrays copied into `target`'s (same sizes, already mapped).
+fn copy_into(mesh: &geometry::Mesh, target: &mut geometry::Mesh) {
+    target.positions.copy_from_slice(&mesh.positions);
+    target.normals.copy_from_slice(&mesh.normals);
+    target.tangents.copy_from_slice(&mesh.tangents);
+    target.uvs.copy_from_slice(&mesh.uvs);
+    target.indices.copy_from_slice(&mesh.indices);
 }
 
 fn picking(c: &mut Criterion) {

@@ -24,28 +24,42 @@ pub struct Mesh {
 
 impl Mesh {
     /// The (N + 1) × (M + 1) grid mesh whose vertices `fill` pushes, in
-    /// order `(i, j)` with j fastest. Large grids build their indices on a
-    /// second thread meanwhile (the index list is as big as the vertex data).
-    pub fn grid(n: u32, m: u32, fill: impl FnOnce(&mut Mesh)) -> Self {
+    /// order `(i, j)` with j fastest, written into `spare`'s arrays when
+    /// given (see [`super::build_reusing`]). Large grids build their indices
+    /// on a second thread meanwhile (the index list is as big as the vertex
+    /// data); a spare of the same grid keeps its indices.
+    pub fn grid(n: u32, m: u32, spare: Option<Mesh>, fill: impl FnOnce(&mut Mesh)) -> Self {
         let vertices = (n as usize + 1) * (m as usize + 1);
-        let mut mesh = Self {
-            positions: Vec::with_capacity(vertices),
-            normals: Vec::with_capacity(vertices),
-            tangents: Vec::with_capacity(vertices),
-            uvs: Vec::with_capacity(vertices),
+        let mut mesh = spare.unwrap_or_else(|| Self {
+            positions: Vec::new(),
+            normals: Vec::new(),
+            tangents: Vec::new(),
+            uvs: Vec::new(),
             indices: Vec::new(),
-            resolution: (n, m),
-        };
-        if vertices < PARALLEL_MIN_VERTICES {
+            resolution: (0, 0),
+        });
+        let same_grid = mesh.resolution == (n, m) && mesh.indices.len() == n as usize * m as usize * 6;
+        for stream in [&mut mesh.positions, &mut mesh.normals, &mut mesh.tangents] {
+            stream.clear();
+            stream.reserve(vertices);
+        }
+        mesh.uvs.clear();
+        mesh.uvs.reserve(vertices);
+        mesh.resolution = (n, m);
+        let mut indices = std::mem::take(&mut mesh.indices);
+        if same_grid {
             fill(&mut mesh);
-            mesh.indices = grid_indices(n, m);
+        } else if vertices < PARALLEL_MIN_VERTICES {
+            fill(&mut mesh);
+            grid_indices_into(n, m, &mut indices);
         } else {
-            mesh.indices = std::thread::scope(|scope| {
-                let indices = scope.spawn(|| grid_indices(n, m));
+            std::thread::scope(|scope| {
+                let worker = scope.spawn(|| grid_indices_into(n, m, &mut indices));
                 fill(&mut mesh);
-                indices.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+                worker.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))
             });
         }
+        mesh.indices = indices;
         debug_assert_eq!(mesh.vertex_count(), vertices);
         mesh
     }
@@ -72,8 +86,16 @@ impl Mesh {
 /// Indices of the two triangles of each grid cell; vertex `(i, j)` is `i·(M+1) + j`
 /// (the seed's loop order: i along, j around).
 pub fn grid_indices(n: u32, m: u32) -> Vec<u32> {
+    let mut indices = Vec::new();
+    grid_indices_into(n, m, &mut indices);
+    indices
+}
+
+/// [`grid_indices`] written into `indices` (cleared first; its memory reused).
+fn grid_indices_into(n: u32, m: u32, indices: &mut Vec<u32>) {
     let row = m + 1;
-    let mut indices = Vec::with_capacity(n as usize * m as usize * 6);
+    indices.clear();
+    indices.reserve(n as usize * m as usize * 6);
     for i in 0..n {
         for j in 0..m {
             let v00 = i * row + j;
@@ -81,7 +103,6 @@ pub fn grid_indices(n: u32, m: u32) -> Vec<u32> {
             indices.extend_from_slice(&[v00, v10, v00 + 1, v00 + 1, v10, v10 + 1]);
         }
     }
-    indices
 }
 
 /// Texcoord `(i/N, j/M)` of grid vertex `(i, j)`, exact at the ends.

@@ -8,7 +8,7 @@ use std::sync::{Arc, OnceLock};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use super::{Mesh, PickIndex, build, check_mesh_budget};
+use super::{Mesh, PickIndex, build_reusing, check_mesh_budget};
 use crate::budget::BudgetError;
 use crate::scene::Shape;
 
@@ -39,13 +39,16 @@ pub const BACKGROUND_BUILD_VERTICES: u64 = 1 << 18;
 pub struct MeshCache {
     current: Option<Arc<ShapeMesh>>,
     pending: Option<(Shape, JoinHandle<(ShapeMesh, Duration)>)>,
+    /// The arrays of the mesh replaced last, when nothing else held it:
+    /// the next build writes into them.
+    spare: Option<Mesh>,
     builds: u64,
     last_build: Duration,
 }
 
-fn build_entry(shape: &Shape) -> (ShapeMesh, Duration) {
+fn build_entry(shape: &Shape, spare: Option<Mesh>) -> (ShapeMesh, Duration) {
     let start = Instant::now();
-    let mesh = ShapeMesh { shape: *shape, mesh: build(shape), pick: OnceLock::new() };
+    let mesh = ShapeMesh { shape: *shape, mesh: build_reusing(shape, spare), pick: OnceLock::new() };
     (mesh, start.elapsed())
 }
 
@@ -57,7 +60,7 @@ impl MeshCache {
             return Ok(Arc::clone(current));
         }
         check_mesh_budget(shape)?;
-        let (entry, took) = build_entry(shape);
+        let (entry, took) = build_entry(shape, self.spare.take());
         Ok(self.install(entry, took))
     }
 
@@ -88,7 +91,8 @@ impl MeshCache {
             return Ok(self.install(entry, took));
         }
         let owned = *shape;
-        self.pending = Some((*shape, std::thread::spawn(move || build_entry(&owned))));
+        let spare = self.spare.take();
+        self.pending = Some((*shape, std::thread::spawn(move || build_entry(&owned, spare))));
         Ok(previous)
     }
 
@@ -101,8 +105,23 @@ impl MeshCache {
         let entry = Arc::new(entry);
         self.last_build = took;
         self.builds += 1;
-        self.current = Some(Arc::clone(&entry));
+        if let Some(previous) = self.current.replace(Arc::clone(&entry)) {
+            self.keep_spare(previous);
+        }
         entry
+    }
+
+    /// Keeps the replaced mesh's arrays for the next build when nothing
+    /// else (a frame in flight, a pick) still holds the mesh.
+    fn keep_spare(&mut self, previous: Arc<ShapeMesh>) {
+        if let Ok(previous) = Arc::try_unwrap(previous) {
+            self.spare = Some(previous.mesh);
+        }
+    }
+
+    /// Whether the next build can write into a replaced mesh's arrays.
+    pub fn has_spare(&self) -> bool {
+        self.spare.is_some()
     }
 
     /// The mesh built last, if any.
@@ -125,6 +144,30 @@ impl MeshCache {
 mod tests {
     use super::*;
     use crate::scene::{Sphere, Tube};
+
+    #[test]
+    fn a_rebuild_into_a_replaced_mesh_equals_a_fresh_build() {
+        let mut cache = MeshCache::default();
+        let shapes = [
+            Shape::Tube(Tube { segments_along: 700, segments_around: 40, ..Tube::default() }),
+            Shape::Tube(Tube { segments_along: 700, segments_around: 40, radius: 0.2, ..Tube::default() }),
+            Shape::Tube(Tube { segments_along: 300, segments_around: 12, ..Tube::default() }),
+            Shape::Sphere(Sphere::default()),
+            Shape::Tube(Tube { segments_along: 2000, segments_around: 64, ..Tube::default() }),
+        ];
+        let first = cache.get(&shapes[0]).unwrap();
+        drop(first);
+        for shape in &shapes[1..] {
+            assert!(cache.has_spare() || cache.builds() == 1, "the replaced mesh is kept for the next build");
+            let reused = cache.get(shape).unwrap();
+            assert_eq!(reused.mesh, crate::geometry::build(shape), "{shape:?}");
+        }
+        assert!(cache.has_spare());
+        // A mesh still held elsewhere is not reused.
+        let held = cache.get(&shapes[0]).unwrap();
+        let _ = cache.get(&shapes[1]).unwrap();
+        assert_eq!(held.mesh, crate::geometry::build(&shapes[0]));
+    }
 
     #[test]
     fn a_shape_is_built_once_and_shared() {

@@ -56,10 +56,18 @@ pub fn check_mesh_budget(shape: &Shape) -> Result<(), crate::budget::BudgetError
 
 /// Builds the mesh of `shape` at its own resolution.
 pub fn build(shape: &Shape) -> Mesh {
+    build_reusing(shape, None)
+}
+
+/// [`build`] into the arrays of a mesh no longer needed (`spare`): their
+/// memory is already mapped, so a rebuild writes without page faults
+/// (fresh arrays of a 16384 × 128 tube cost ~47k faults), and a spare of
+/// the same grid keeps its index list, which depends on the grid alone.
+pub fn build_reusing(shape: &Shape, spare: Option<Mesh>) -> Mesh {
     match shape {
-        Shape::Tube(t) => tube::mesh(t),
-        Shape::Sphere(s) => sphere::mesh(s),
-        Shape::Plane(p) => plane::mesh(p),
+        Shape::Tube(t) => tube::mesh(t, spare),
+        Shape::Sphere(s) => sphere::mesh(s, spare),
+        Shape::Plane(p) => plane::mesh(p, spare),
     }
 }
 

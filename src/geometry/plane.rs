@@ -18,9 +18,9 @@ pub(super) fn eval(plane: &Plane, uv: DVec2) -> SurfacePoint {
 }
 
 /// The (N + 1) × (N + 1) plane mesh.
-pub(super) fn mesh(plane: &Plane) -> Mesh {
+pub(super) fn mesh(plane: &Plane, spare: Option<Mesh>) -> Mesh {
     let n = plane.segments;
-    Mesh::grid(n, n, |mesh| {
+    Mesh::grid(n, n, spare, |mesh| {
         for i in 0..=n {
             for j in 0..=n {
                 let uv = DVec2::new(f64::from(i) / f64::from(n), f64::from(j) / f64::from(n));

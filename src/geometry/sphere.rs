@@ -22,9 +22,9 @@ pub(super) fn eval(sphere: &Sphere, uv: DVec2) -> SurfacePoint {
 }
 
 /// The (N + 1) × (M + 1) sphere mesh; the seam column repeats the first exactly.
-pub(super) fn mesh(sphere: &Sphere) -> Mesh {
+pub(super) fn mesh(sphere: &Sphere, spare: Option<Mesh>) -> Mesh {
     let (n, m) = (sphere.segments_around, sphere.segments_pole_to_pole);
-    Mesh::grid(n, m, |mesh| {
+    Mesh::grid(n, m, spare, |mesh| {
         for i in 0..=n {
             for j in 0..=m {
                 let p = eval(sphere, DVec2::new(f64::from(i % n) / f64::from(n), f64::from(j) / f64::from(m)));

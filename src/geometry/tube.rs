@@ -23,7 +23,7 @@ pub(super) fn eval(tube: &Tube, frames: &CurveFrames, uv: DVec2) -> SurfacePoint
 
 /// The (N + 1) × (M + 1) tube mesh; the last row and column repeat the first
 /// exactly (seam vertices are bit-identical), as the seed requires.
-pub(super) fn mesh(tube: &Tube) -> Mesh {
+pub(super) fn mesh(tube: &Tube, spare: Option<Mesh>) -> Mesh {
     let (n, m) = (tube.segments_along, tube.segments_around);
     let frames = CurveFrames::new(tube);
     let curve = frames.curve();
@@ -35,7 +35,7 @@ pub(super) fn mesh(tube: &Tube) -> Mesh {
             (c as f32, s as f32)
         })
         .collect();
-    Mesh::grid(n, m, |mesh| {
+    Mesh::grid(n, m, spare, |mesh| {
         for i in 0..=n {
             let t = TAU * f64::from(i % n) / f64::from(n);
             let frame = frames.at(t);
