@@ -24,7 +24,7 @@ pub use offscreen::{FrameTime, OffscreenRenderer};
 pub use pipelines::PipelineKey;
 pub use renderer::{PreparedFrame, RenderStats, Renderer, Specialization};
 pub use target::{COLOR_FORMAT, DEPTH_FORMAT, FLOAT_COLOR_FORMAT, RenderTarget};
-pub use ui_painter::{UI_VERTEX_SIZE, UiDraw, UiFrame, UiPainter};
+pub use ui_painter::{UI_VERTEX_SIZE, UiDraw, UiFrame, UiPainter, UiShading};
 pub use uniforms::FrameUniforms;
 
 use thiserror::Error;

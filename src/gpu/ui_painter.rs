@@ -25,9 +25,21 @@ pub struct UiDraw {
     pub indices: Range<u32>,
     /// Added to every index (the mesh's first vertex in the frame's list).
     pub base_vertex: i32,
-    /// False when every vertex samples egui's white texel: drawn without
-    /// a texture fetch.
-    pub textured: bool,
+    /// Which of the painter's pipelines draws it.
+    pub shading: UiShading,
+}
+
+/// How a draw's fragments are shaded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UiShading {
+    /// Colour × texture, blended (egui's own arithmetic).
+    Textured,
+    /// Every vertex samples egui's white texel: the colour alone, blended.
+    Fill,
+    /// A [`UiShading::Fill`] whose vertices are all opaque: blending would
+    /// give the source colour exactly, so it is written without reading
+    /// the target.
+    OpaqueFill,
 }
 
 /// All the user interface geometry of one frame, uploaded once.
@@ -45,7 +57,8 @@ pub struct UiFrame {
 /// buffers (reused from frame to frame, so nothing large is re-made).
 pub struct UiPainter {
     textured: wgpu::RenderPipeline,
-    untextured: wgpu::RenderPipeline,
+    fill: wgpu::RenderPipeline,
+    opaque_fill: wgpu::RenderPipeline,
     screen: wgpu::Buffer,
     screen_group: wgpu::BindGroup,
     vertices: wgpu::Buffer,
@@ -74,8 +87,10 @@ impl UiPainter {
             immediate_size: 0,
         });
         let fragment = if format.is_srgb() { "fs_linear_target" } else { "fs_gamma_target" };
-        let textured = create_pipeline(device, &pipeline_layout, &shader, format, fragment);
-        let untextured = create_pipeline(device, &pipeline_layout, &shader, format, &format!("{fragment}_untextured"));
+        let untextured = format!("{fragment}_untextured");
+        let textured = create_pipeline(device, &pipeline_layout, &shader, format, fragment, Some(BLEND));
+        let fill = create_pipeline(device, &pipeline_layout, &shader, format, &untextured, Some(BLEND));
+        let opaque_fill = create_pipeline(device, &pipeline_layout, &shader, format, &untextured, None);
         let screen = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("phongmix ui screen"),
             size: 16,
@@ -101,7 +116,18 @@ impl UiPainter {
             usage: wgpu::BufferUsages::UNIFORM,
             mapped_at_creation: false,
         });
-        Self { textured, untextured, screen, screen_group, vertices, indices, texture_layout, sampler, texture_flags }
+        Self {
+            textured,
+            fill,
+            opaque_fill,
+            screen,
+            screen_group,
+            vertices,
+            indices,
+            texture_layout,
+            sampler,
+            texture_flags,
+        }
     }
 
     /// Uploads `frame`'s geometry and the screen size (in points), growing
@@ -173,12 +199,16 @@ impl UiPainter {
         pass.set_bind_group(0, &self.screen_group, &[]);
         pass.set_vertex_buffer(0, self.vertices.slice(..));
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
-        let mut textured = None;
+        let mut shading = None;
         for draw in frame.draws.get(draws).unwrap_or_default() {
             let Some([x, y, width, height]) = scissor(draw.clip, pixels_per_point, target_px) else { continue };
-            if textured != Some(draw.textured) {
-                pass.set_pipeline(if draw.textured { &self.textured } else { &self.untextured });
-                textured = Some(draw.textured);
+            if shading != Some(draw.shading) {
+                pass.set_pipeline(match draw.shading {
+                    UiShading::Textured => &self.textured,
+                    UiShading::Fill => &self.fill,
+                    UiShading::OpaqueFill => &self.opaque_fill,
+                });
+                shading = Some(draw.shading);
             }
             pass.set_scissor_rect(x, y, width, height);
             pass.set_bind_group(1, &draw.texture, &[]);
@@ -206,26 +236,28 @@ fn egui_texture_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
     })
 }
 
+/// egui's premultiplied-alpha blending.
+const BLEND: wgpu::BlendState = wgpu::BlendState {
+    color: wgpu::BlendComponent {
+        src_factor: wgpu::BlendFactor::One,
+        dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
+        operation: wgpu::BlendOperation::Add,
+    },
+    alpha: wgpu::BlendComponent {
+        src_factor: wgpu::BlendFactor::OneMinusDstAlpha,
+        dst_factor: wgpu::BlendFactor::One,
+        operation: wgpu::BlendOperation::Add,
+    },
+};
+
 fn create_pipeline(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
     shader: &wgpu::ShaderModule,
     format: wgpu::TextureFormat,
     fragment: &str,
+    blend: Option<wgpu::BlendState>,
 ) -> wgpu::RenderPipeline {
-    // egui's premultiplied-alpha blending.
-    let blend = wgpu::BlendState {
-        color: wgpu::BlendComponent {
-            src_factor: wgpu::BlendFactor::One,
-            dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
-            operation: wgpu::BlendOperation::Add,
-        },
-        alpha: wgpu::BlendComponent {
-            src_factor: wgpu::BlendFactor::OneMinusDstAlpha,
-            dst_factor: wgpu::BlendFactor::One,
-            operation: wgpu::BlendOperation::Add,
-        },
-    };
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some("phongmix ui"),
         layout: Some(layout),
@@ -246,7 +278,7 @@ fn create_pipeline(
             module: shader,
             entry_point: Some(fragment),
             compilation_options: Default::default(),
-            targets: &[Some(wgpu::ColorTargetState { format, blend: Some(blend), write_mask: wgpu::ColorWrites::ALL })],
+            targets: &[Some(wgpu::ColorTargetState { format, blend, write_mask: wgpu::ColorWrites::ALL })],
         }),
         multiview_mask: None,
         cache: None,

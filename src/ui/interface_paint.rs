@@ -20,7 +20,7 @@ use eframe::egui::{self, epaint};
 use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor};
 use eframe::wgpu;
 
-use crate::gpu::{UiDraw, UiFrame, UiPainter};
+use crate::gpu::{UiDraw, UiFrame, UiPainter, UiShading};
 
 /// The painter, kept in egui-wgpu's callback resources, and which frame's
 /// geometry it holds.
@@ -178,13 +178,13 @@ fn add_meshes(
         let first = frame.indices.len() as u32;
         frame.vertices.extend_from_slice(bytemuck::cast_slice(&mesh.vertices));
         frame.indices.extend_from_slice(&mesh.indices);
-        for (indices, textured) in texture_runs(&mesh) {
+        for (indices, shading) in shading_runs(&mesh) {
             frame.draws.push(UiDraw {
                 clip: [clip_rect.min.x, clip_rect.min.y, clip_rect.max.x, clip_rect.max.y],
                 texture: texture.clone(),
                 indices: first + indices.start as u32..first + indices.end as u32,
                 base_vertex,
-                textured,
+                shading,
             });
         }
     }
@@ -193,33 +193,46 @@ fn add_meshes(
 
 /// Fills smaller than this (square points) stay in the textured draw
 /// around them: a draw call costs more than it saves below about a tile.
-const MIN_UNTEXTURED_AREA: f32 = 64.0 * 64.0;
+const MIN_FILL_AREA: f32 = 64.0 * 64.0;
 
-/// The mesh's indices as consecutive runs (in painting order) drawn with
-/// the texture or, for large runs of triangles that only sample egui's
-/// white texel, without it.
-fn texture_runs(mesh: &epaint::Mesh) -> Vec<(Range<usize>, bool)> {
-    let vertex = |i: u32| mesh.vertices.get(i as usize);
-    let mut raw: Vec<(Range<usize>, bool, f32)> = Vec::new();
+/// How one triangle can be shaded: with the texture, or (only egui's
+/// white texel sampled) as a fill, opaque when every corner is.
+fn triangle_shading(corners: &[&epaint::Vertex]) -> UiShading {
+    if corners.len() != 3 || corners.iter().any(|v| v.uv != epaint::WHITE_UV) {
+        UiShading::Textured
+    } else if corners.iter().all(|v| v.color.a() == 255) {
+        UiShading::OpaqueFill
+    } else {
+        UiShading::Fill
+    }
+}
+
+/// The mesh's indices as consecutive runs (in painting order) with the
+/// pipeline each is drawn with: large runs of fill triangles skip the
+/// texture fetch (and, when opaque, the blend); small ones stay textured.
+fn shading_runs(mesh: &epaint::Mesh) -> Vec<(Range<usize>, UiShading)> {
+    let mut raw: Vec<(Range<usize>, UiShading, f32)> = Vec::new();
     for (t, triangle) in mesh.indices.chunks_exact(3).enumerate() {
-        let corners: Option<Vec<&epaint::Vertex>> = triangle.iter().map(|&i| vertex(i)).collect();
-        let corners = corners.unwrap_or_default();
-        let white = corners.len() == 3 && corners.iter().all(|v| v.uv == epaint::WHITE_UV);
-        let area = if white { triangle_area(corners[0].pos, corners[1].pos, corners[2].pos) } else { 0.0 };
+        let corners: Vec<&epaint::Vertex> = triangle.iter().filter_map(|&i| mesh.vertices.get(i as usize)).collect();
+        let shading = triangle_shading(&corners);
+        let area = match shading {
+            UiShading::Textured => 0.0,
+            _ => triangle_area(corners[0].pos, corners[1].pos, corners[2].pos),
+        };
         match raw.last_mut() {
-            Some((range, run_white, run_area)) if *run_white == white => {
+            Some((range, run, run_area)) if *run == shading => {
                 range.end = 3 * t + 3;
                 *run_area += area;
             }
-            _ => raw.push((3 * t..3 * t + 3, white, area)),
+            _ => raw.push((3 * t..3 * t + 3, shading, area)),
         }
     }
-    let mut runs: Vec<(Range<usize>, bool)> = Vec::new();
-    for (range, white, area) in raw {
-        let textured = !(white && area >= MIN_UNTEXTURED_AREA);
+    let mut runs: Vec<(Range<usize>, UiShading)> = Vec::new();
+    for (range, shading, area) in raw {
+        let shading = if area >= MIN_FILL_AREA { shading } else { UiShading::Textured };
         match runs.last_mut() {
-            Some((last, last_textured)) if *last_textured == textured => last.end = range.end,
-            _ => runs.push((range, textured)),
+            Some((last, run)) if *run == shading => last.end = range.end,
+            _ => runs.push((range, shading)),
         }
     }
     runs
@@ -283,5 +296,28 @@ mod tests {
         assert_eq!(super::runs_between_callbacks(&shapes), vec![0..2, 3..4]);
         assert_eq!(super::runs_between_callbacks(&[callback()]), Vec::<std::ops::Range<usize>>::new());
         assert_eq!(super::runs_between_callbacks(&[plain()]), vec![0..1]);
+    }
+
+    #[test]
+    fn large_fills_skip_the_texture_and_opaque_ones_the_blend() {
+        use crate::gpu::UiShading;
+        let rect = |size: f32| egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(size, size));
+        let runs = |build: &dyn Fn(&mut epaint::Mesh)| {
+            let mut mesh = epaint::Mesh::default();
+            build(&mut mesh);
+            super::shading_runs(&mesh).into_iter().map(|(_, s)| s).collect::<Vec<_>>()
+        };
+        assert_eq!(runs(&|m| m.add_colored_rect(rect(200.0), egui::Color32::RED)), vec![UiShading::OpaqueFill]);
+        let translucent = egui::Color32::from_rgba_premultiplied(100, 0, 0, 100);
+        assert_eq!(runs(&|m| m.add_colored_rect(rect(200.0), translucent)), vec![UiShading::Fill]);
+        assert_eq!(runs(&|m| m.add_colored_rect(rect(10.0), egui::Color32::RED)), vec![UiShading::Textured]);
+        // A glyph-like textured quad between two panels keeps the order.
+        let order = runs(&|m| {
+            m.add_colored_rect(rect(200.0), egui::Color32::RED);
+            let uv = egui::Rect::from_min_max(egui::pos2(0.1, 0.1), egui::pos2(0.2, 0.2));
+            m.add_rect_with_uv(rect(8.0), uv, egui::Color32::WHITE);
+            m.add_colored_rect(rect(300.0), egui::Color32::BLUE);
+        });
+        assert_eq!(order, vec![UiShading::OpaqueFill, UiShading::Textured, UiShading::OpaqueFill]);
     }
 }
