@@ -197,8 +197,8 @@ const MIN_FILL_AREA: f32 = 64.0 * 64.0;
 
 /// How one triangle can be shaded: with the texture, or (only egui's
 /// white texel sampled) as a fill, opaque when every corner is.
-fn triangle_shading(corners: &[&epaint::Vertex]) -> UiShading {
-    if corners.len() != 3 || corners.iter().any(|v| v.uv != epaint::WHITE_UV) {
+fn triangle_shading(corners: &[&epaint::Vertex; 3]) -> UiShading {
+    if corners.iter().any(|v| v.uv != epaint::WHITE_UV) {
         UiShading::Textured
     } else if corners.iter().all(|v| v.color.a() == 255) {
         UiShading::OpaqueFill
@@ -213,11 +213,14 @@ fn triangle_shading(corners: &[&epaint::Vertex]) -> UiShading {
 fn shading_runs(mesh: &epaint::Mesh) -> Vec<(Range<usize>, UiShading)> {
     let mut raw: Vec<(Range<usize>, UiShading, f32)> = Vec::new();
     for (t, triangle) in mesh.indices.chunks_exact(3).enumerate() {
-        let corners: Vec<&epaint::Vertex> = triangle.iter().filter_map(|&i| mesh.vertices.get(i as usize)).collect();
-        let shading = triangle_shading(&corners);
-        let area = match shading {
-            UiShading::Textured => 0.0,
-            _ => triangle_area(corners[0].pos, corners[1].pos, corners[2].pos),
+        let corner = |k: usize| mesh.vertices.get(triangle[k] as usize);
+        let (shading, corners) = match (corner(0), corner(1), corner(2)) {
+            (Some(a), Some(b), Some(c)) => (triangle_shading(&[a, b, c]), Some([a, b, c])),
+            _ => (UiShading::Textured, None),
+        };
+        let area = match (shading, corners) {
+            (UiShading::Fill | UiShading::OpaqueFill, Some([a, b, c])) => triangle_area(a.pos, b.pos, c.pos),
+            _ => 0.0,
         };
         match raw.last_mut() {
             Some((range, run, run_area)) if *run == shading => {
