@@ -184,3 +184,45 @@ fn dragging_the_light_handle_moves_the_light_not_the_camera() {
     let moved = harness.get_by_label("Light handle").rect().center();
     assert!(moved.x > at.x + 10.0, "the handle followed the pointer: {at:?} → {moved:?}");
 }
+
+/// The viewport's scene target size while the left button drags across the
+/// viewport (sampled mid-drag), and after the button is released.
+fn target_sizes_while_orbiting(
+    harness: &mut egui_kittest::Harness<'static, phongmix::ui::EditorApp>,
+) -> ((u32, u32), (u32, u32)) {
+    let rect = harness.get_by_label("3D viewport").rect();
+    let from = rect.center();
+    harness.hover_at(from);
+    harness.drag_at(from);
+    harness.step();
+    for k in 1..=4 {
+        harness.hover_at(from + egui::vec2(10.0 * k as f32, 3.0));
+        harness.step();
+    }
+    let moving = harness.state().viewport_target_size().expect("drawn while moving");
+    harness.drop_at(from + egui::vec2(40.0, 3.0));
+    harness.step();
+    harness.run();
+    let still = harness.state().viewport_target_size().expect("drawn when still");
+    (moving, still)
+}
+
+#[test]
+fn a_moving_camera_renders_at_half_size_on_a_software_gpu_and_full_size_when_still() {
+    use phongmix::ui::NavigationResolution;
+    let mut harness = editor();
+    let rect = harness.get_by_label("3D viewport").rect();
+    let ppp = harness.ctx.pixels_per_point();
+    let full = ((rect.width() * ppp).round() as u32, (rect.height() * ppp).round() as u32);
+    let halved = |size: (u32, u32)| size.0.abs_diff(full.0 / 2) <= 1 && size.1.abs_diff(full.1 / 2) <= 1;
+    harness.state_mut().session_mut().navigation = NavigationResolution::Half;
+    let (moving, still) = target_sizes_while_orbiting(&mut harness);
+    assert!(halved(moving), "half of {full:?} while moving, got {moving:?}");
+    assert_eq!(still, full, "full size again once the camera stops");
+    harness.state_mut().session_mut().navigation = NavigationResolution::Full;
+    let (moving, still) = target_sizes_while_orbiting(&mut harness);
+    assert_eq!((moving, still), (full, full), "Full never reduces");
+    // Auto: half exactly when the adapter is a CPU rasterizer (lavapipe).
+    assert_eq!(NavigationResolution::Auto.divisor(true), 2);
+    assert_eq!(NavigationResolution::Auto.divisor(false), 1);
+}

@@ -208,6 +208,16 @@ impl EditorApp {
         &self.document
     }
 
+    /// The session's view settings to change (as the View menu does).
+    pub fn session_mut(&mut self) -> &mut Session {
+        &mut self.session
+    }
+
+    /// The size in pixels the viewport's scene was last rendered at.
+    pub fn viewport_target_size(&self) -> Option<(u32, u32)> {
+        self.with_viewport(ViewportResources::target_size).flatten()
+    }
+
     /// What will be restored next start (recent files, open file, panels).
     pub fn session(&self) -> &Session {
         &self.session

@@ -63,6 +63,12 @@ impl ViewportResources {
         render_state.renderer.write().callback_resources.insert(resources);
     }
 
+    /// The size in pixels of the target the scene was last drawn into
+    /// (smaller than the viewport while the camera moves on a software GPU).
+    pub fn target_size(&self) -> Option<(u32, u32)> {
+        self.drawn.as_ref().map(|d| d.size)
+    }
+
     /// The renderer's work counters.
     pub fn stats(&self) -> RenderStats {
         self.renderer.stats()
