@@ -113,7 +113,9 @@ fn reusable(capacity: u64, needed: u64) -> bool {
     capacity >= needed && capacity <= needed.max(1 << 16).saturating_mul(4)
 }
 
-fn write(queue: &wgpu::Queue, buffer: &wgpu::Buffer, bytes: &[u8]) {
+/// Writes `bytes` at the start of `buffer` (nothing for an empty slice,
+/// which wgpu would refuse to stage); a multiple of 4 bytes.
+pub(super) fn write(queue: &wgpu::Queue, buffer: &wgpu::Buffer, bytes: &[u8]) {
     if !bytes.is_empty() {
         queue.write_buffer(buffer, 0, bytes);
     }

@@ -139,11 +139,8 @@ impl UiPainter {
         grow(device, &mut self.vertices, wgpu::BufferUsages::VERTEX, frame.vertices.len());
         grow(device, &mut self.indices, wgpu::BufferUsages::INDEX, index_bytes.len());
         // Whole vertices (20 bytes) and u32 indices: always wgpu's 4-byte multiple.
-        for (buffer, bytes) in [(&self.vertices, frame.vertices.as_slice()), (&self.indices, index_bytes)] {
-            if !bytes.is_empty() {
-                queue.write_buffer(buffer, 0, bytes);
-            }
-        }
+        super::mesh_buffers::write(queue, &self.vertices, &frame.vertices);
+        super::mesh_buffers::write(queue, &self.indices, index_bytes);
     }
 
     /// A bind group (egui's layout) of a new `size` texture holding `rgba`

@@ -7,10 +7,13 @@
 //! At the end of each frame the shapes egui collected are tessellated here
 //! (egui would do the same work a moment later) and each run of them
 //! between paint callbacks becomes one callback drawing the run's meshes
-//! with egui's textures and clip rectangles, in egui's order. Whenever that
-//! cannot be exact — a texture egui-wgpu has not uploaded yet or is about to
-//! resize, a layer with a transform, a callback nested in a shape — the
-//! frame is left to egui as it is.
+//! with egui's textures and clip rectangles, in egui's order. A mesh whose
+//! texture egui-wgpu has not uploaded yet (or is about to re-make at
+//! another size) waits for the next frame — except egui's font atlas,
+//! which is uploaded here for those frames — so egui-wgpu's own pipeline is
+//! never drawn with and llvmpipe never compiles it (a third of the cold
+//! start). A layer with a transform, or a frame with a callback nested in
+//! a shape, stays with egui.
 
 use std::ops::Range;
 use std::sync::Arc;
@@ -102,13 +105,15 @@ pub fn route(ctx: &egui::Context, render_state: &egui_wgpu::RenderState) -> bool
     let mut runs = Vec::new();
     let layers: Vec<egui::LayerId> = ctx.memory(|m| m.layer_ids().collect());
     for layer in layers {
-        if ctx.layer_transform_to_global(layer).is_some_and(|t| t != emath_identity()) {
+        if ctx.layer_transform_to_global(layer).is_some_and(|t| t != egui::emath::TSTransform::IDENTITY) {
             continue;
         }
-        let shapes: Vec<epaint::ClippedShape> =
+        let mut shapes: Vec<epaint::ClippedShape> =
             ctx.graphics(|g| g.get(layer).map(|list| list.all_entries().cloned().collect()).unwrap_or_default());
         for range in runs_between_callbacks(&shapes) {
-            let primitives = ctx.tessellate(shapes[range.clone()].to_vec(), ctx.pixels_per_point());
+            // Moved out of the copy (each shape is tessellated once).
+            let run = shapes[range.clone()].iter_mut().map(|s| std::mem::replace(s, noop_shape())).collect();
+            let primitives = ctx.tessellate(run, ctx.pixels_per_point());
             let first = frame.draws.len();
             if !add_meshes(&mut frame, primitives, ctx, &renderer, &mut textures) {
                 return false;
@@ -131,8 +136,8 @@ struct FrameTextures {
     missing: bool,
 }
 
-fn emath_identity() -> egui::emath::TSTransform {
-    egui::emath::TSTransform::IDENTITY
+fn noop_shape() -> epaint::ClippedShape {
+    epaint::ClippedShape::new(egui::Rect::NOTHING, epaint::Shape::Noop)
 }
 
 /// The index ranges of the shapes between paint callbacks (callbacks stay
