@@ -24,6 +24,8 @@ override HAS_MIX: bool = true;
 override HAS_SPECULAR: bool = true;
 // Add the ambient term.
 override HAS_AMBIENT: bool = true;
+// Combine beta with the surface's paint layer (sampled at the untiled uv).
+override HAS_PAINT: bool = true;
 
 struct Material {
     ambient: vec4f,
@@ -49,6 +51,11 @@ struct Frame {
 @group(0) @binding(0) var<uniform> frame: Frame;
 @group(0) @binding(1) var blend_mask: texture_2d<f32>;
 @group(0) @binding(2) var mask_sampler: sampler;
+// The paint layer, premultiplied: value * coverage, and coverage (mask::PaintLayer).
+@group(0) @binding(3) var paint_value: texture_2d<f32>;
+@group(0) @binding(4) var paint_coverage: texture_2d<f32>;
+// Repeats along the surface's closed axes, clamps along its open ones.
+@group(0) @binding(5) var paint_sampler: sampler;
 
 struct VertexInput {
     @location(0) position: vec3f,
@@ -92,8 +99,10 @@ fn tangent_space(v: VertexInput) -> TangentSpace {
     return TangentSpace(vec3f(dot(l, t), dot(l, b), dot(l, n)), vec3f(dot(e, t), dot(e, b), dot(e, n)));
 }
 
-fn texture_coordinate(uv: vec2f) -> vec2f {
-    return (frame.texture_matrix * vec3f(uv, 1.0)).xy;
+// xy: the tiled pattern's texcoord (the texture matrix applied); zw: the
+// surface's own uv, where the paint layer is addressed.
+fn texture_coordinate(uv: vec2f) -> vec4f {
+    return vec4f((frame.texture_matrix * vec3f(uv, 1.0)).xy, uv);
 }
 
 fn blend(beta: f32) -> Material {
@@ -102,11 +111,19 @@ fn blend(beta: f32) -> Material {
     return Material(mix(m0.ambient, m1.ambient, beta), mix(m0.diffuse, m1.diffuse, beta), mix(m0.specular, m1.specular, beta));
 }
 
-fn sample_beta(tex_coord: vec2f) -> f32 {
+// beta = mix(pattern, painted value, coverage) = pattern * (1 - c) + value * c,
+// as mask::over_pattern computes it in f64.
+fn sample_beta(tex_coord: vec4f) -> f32 {
+    var beta = frame.ambient_light.w;
     if HAS_MASK {
-        return clamp(textureSample(blend_mask, mask_sampler, tex_coord).r, 0.0, 1.0);
+        beta = clamp(textureSample(blend_mask, mask_sampler, tex_coord.xy).r, 0.0, 1.0);
     }
-    return frame.ambient_light.w;
+    if HAS_PAINT {
+        let paint = textureSample(paint_value, paint_sampler, tex_coord.zw).r;
+        let coverage = textureSample(paint_coverage, paint_sampler, tex_coord.zw).r;
+        beta = clamp(beta * (1.0 - coverage) + paint, 0.0, 1.0);
+    }
+    return beta;
 }
 
 fn material_at(beta: f32) -> Material {
@@ -119,7 +136,7 @@ fn material_at(beta: f32) -> Material {
 // The per-fragment Phong stages' interface (tangent-space light and view directions).
 struct PhongVarying {
     @builtin(position) clip: vec4f,
-    @location(0) tex_coord: vec2f,
+    @location(0) tex_coord: vec4f,
     @location(1) light_dir: vec3f,
     @location(2) view_dir: vec3f,
 }

@@ -25,7 +25,7 @@ fn fs_blend_mask(f: PhongVarying) -> @location(0) vec4f {
 
 struct ModulatedVarying {
     @builtin(position) clip: vec4f,
-    @location(0) tex_coord: vec2f,
+    @location(0) tex_coord: vec4f,
     @location(1) color: vec3f,
 }
 
@@ -47,7 +47,7 @@ fn fs_modulated(f: ModulatedVarying) -> @location(0) vec4f {
 
 struct GouraudVarying {
     @builtin(position) clip: vec4f,
-    @location(0) tex_coord: vec2f,
+    @location(0) tex_coord: vec4f,
     @location(1) color0: vec3f,
     @location(2) color1: vec3f,
 }

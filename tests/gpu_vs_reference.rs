@@ -13,7 +13,7 @@
 mod common;
 
 use phongmix::accuracy::image_error;
-use phongmix::mask::BlendMask;
+use phongmix::mask::{BlendLayers, BlendMask};
 use phongmix::scene::{Scene, ShadingMode, ShapeKind};
 use phongmix::shading::{ReferenceOptions, render_reference};
 
@@ -36,6 +36,40 @@ fn check(kind: ShapeKind, shading: ShadingMode, bound: f32) {
     assert!(error.flip_mean <= bound, "{name}: FLIP mean {} > {bound}", error.flip_mean);
     let covered = gpu.pixels().filter(|p| p.0[2] > 40 || p.0[0] > 40).count();
     assert!(covered > (SIZE * SIZE / 20) as usize, "{name}: the surface covers the image ({covered} px)");
+}
+
+/// A painted scene: β from the pattern and the surface's paint layer (a
+/// stroke across the u seam, a stamp at the v = 0 edge) on each shape, in
+/// two-material Phong and in the β view, where a wrongly addressed or
+/// combined layer shows most.
+#[test]
+fn painted_scenes_match_the_reference() {
+    let mut gpu_renderer = common::offscreen();
+    for kind in [ShapeKind::Tube, ShapeKind::Sphere, ShapeKind::Plane] {
+        for shading in [ShadingMode::TwoMaterialPhong, ShadingMode::BlendMask] {
+            let scene = Scene { shading, ..Scene::with_shape(kind) };
+            let (mask, paint) = (BlendMask::default(), common::painted_layer(&scene.shape));
+            let layers = BlendLayers::new(&mask, &paint);
+            let gpu = gpu_renderer.render_rgba8(&scene, layers, (SIZE, SIZE)).unwrap_or_else(|e| panic!("{e}"));
+            let reference =
+                render_reference(&scene, layers, SIZE, SIZE, ReferenceOptions::default()).unwrap().to_rgba8();
+            let unpainted =
+                render_reference(&scene, &mask, SIZE, SIZE, ReferenceOptions::default()).unwrap().to_rgba8();
+            let name = format!("painted-{}-{shading:?}", kind.name());
+            let error = image_error(&reference, &gpu);
+            let paint_shows = image_error(&unpainted, &gpu);
+            println!(
+                "{name}: FLIP {:.4} against the reference, {:.4} against the unpainted",
+                error.flip_mean, paint_shows.flip_mean
+            );
+            if error.flip_mean > 0.01 {
+                let _ = gpu.save(common::artifact_dir().join(format!("{name}-gpu.png")));
+                let _ = reference.save(common::artifact_dir().join(format!("{name}-reference.png")));
+            }
+            assert!(error.flip_mean <= 0.01, "{name}: FLIP mean {}", error.flip_mean);
+            assert!(paint_shows.flip_mean > 2.0 * error.flip_mean.max(0.002), "{name}: the paint is visible");
+        }
+    }
 }
 
 #[test]

@@ -6,7 +6,7 @@ mod common;
 
 use glam::Vec3;
 use phongmix::gpu::Specialization;
-use phongmix::mask::{BlendMask, TexelRect};
+use phongmix::mask::{BlendLayers, BlendMask, PaintLayer, TexelRect};
 use phongmix::scene::{Scene, ShadingMode, Shape, Tube};
 use phongmix::shading::Features;
 
@@ -34,25 +34,39 @@ fn combination(
     (scene, mask)
 }
 
-fn all_combinations() -> Vec<(String, Scene, BlendMask)> {
+/// Every combination of the switches, the paint layer on or off (a painted
+/// layer or none).
+fn all_combinations() -> Vec<(String, Scene, BlendMask, Option<PaintLayer>)> {
     let mut out = Vec::new();
+    let paint = common::painted_layer(&Scene::default().shape);
     for shading in [ShadingMode::TwoMaterialPhong, ShadingMode::Modulated, ShadingMode::BlendMask] {
-        for bits in 0..16u8 {
-            let [m, d, s, a] = [0, 1, 2, 3].map(|i| bits & (1 << i) != 0);
+        for bits in 0..32u8 {
+            let [m, d, s, a, p] = [0, 1, 2, 3, 4].map(|i| bits & (1 << i) != 0);
             let (scene, mask) = combination(shading, m, d, s, a);
-            out.push((format!("{shading:?} mask={m} distinct={d} specular={s} ambient={a}"), scene, mask));
+            let name = format!("{shading:?} mask={m} distinct={d} specular={s} ambient={a} paint={p}");
+            out.push((name, scene, mask, p.then(|| paint.clone())));
         }
     }
     out
 }
 
+fn layers<'a>(mask: &'a BlendMask, paint: &'a Option<PaintLayer>) -> BlendLayers<'a> {
+    BlendLayers { pattern: mask, paint: paint.as_ref() }
+}
+
 #[test]
 fn features_follow_the_combination() {
-    for (name, scene, mask) in all_combinations() {
-        let f = Features::of(&scene, &mask);
+    for (name, scene, mask, paint) in all_combinations() {
+        let f = Features::of(&scene, layers(&mask, &paint));
+        assert_eq!(
+            f.paint,
+            paint.is_some()
+                && (scene.shading != ShadingMode::TwoMaterialPhong || scene.materials[0] != scene.materials[1]),
+            "{name}: {f}"
+        );
         if scene.shading == ShadingMode::TwoMaterialPhong {
             let distinct = scene.materials[0] != scene.materials[1];
-            let varying = mask.uniform_value().is_none();
+            let varying = mask.uniform_value().is_none() || paint.is_some();
             assert_eq!(f.mix, distinct && varying, "{name}: {f}");
             assert_eq!(f.specular, scene.materials.iter().any(|m| m.specular != Vec3::ZERO), "{name}: {f}");
             assert_eq!(f.ambient, scene.ambient_light != Vec3::ZERO, "{name}: {f}");
@@ -66,16 +80,16 @@ fn specialized_pipelines_render_what_the_full_shader_renders() {
     let mut full = common::offscreen();
     full.renderer.set_specialization(Specialization::Full);
     let mut keys = std::collections::HashSet::new();
-    for (name, scene, mask) in all_combinations() {
-        let a = specialized.render_rgba8(&scene, &mask, SIZE).unwrap();
-        let b = full.render_rgba8(&scene, &mask, SIZE).unwrap();
+    for (name, scene, mask, paint) in all_combinations() {
+        let a = specialized.render_rgba8(&scene, layers(&mask, &paint), SIZE).unwrap();
+        let b = full.render_rgba8(&scene, layers(&mask, &paint), SIZE).unwrap();
         keys.insert(specialized.renderer.features().expect("prepared").to_string());
         let worst = a.pixels().zip(b.pixels()).flat_map(|(p, q)| (0..3).map(move |c| p.0[c].abs_diff(q.0[c]))).max();
         assert!(worst <= Some(1), "{name}: specialized differs from full by {worst:?}/255");
         let lit = a.pixels().filter(|p| p.0[..3].iter().any(|c| *c > 40)).count();
         assert!(lit > 500, "{name}: the tube is visible ({lit} px)");
     }
-    assert!(keys.len() >= 16, "the combinations reach many distinct pipelines: {keys:?}");
+    assert!(keys.len() >= 24, "the combinations reach many distinct pipelines: {keys:?}");
     assert_eq!(full.renderer.stats().pipeline_compiles, 3, "the full shader: one pipeline per mode");
 }
 
@@ -150,29 +164,36 @@ fn a_shape_edit_with_the_same_grid_rewrites_the_buffers_in_place() {
 fn each_switch_really_removes_its_effect() {
     let mask = BlendMask::default();
     let seed = Scene::default();
+    let painted = Some(common::painted_layer(&seed.shape));
     let mut forced = common::offscreen();
     let mut plain = common::offscreen();
-    let all = Features::of(&seed, &mask);
-    assert!(all.mask && all.mix && all.specular && all.ambient, "the seed scene needs every switch: {all:?}");
+    let all = Features::of(&seed, layers(&mask, &painted));
+    assert!(
+        all.mask && all.mix && all.specular && all.ambient && all.paint,
+        "a painted seed scene needs every switch: {all:?}"
+    );
     let mut no_specular = seed.clone();
     no_specular.materials.iter_mut().for_each(|m| m.specular = Vec3::ZERO);
     let mut no_ambient = seed.clone();
     no_ambient.ambient_light = Vec3::ZERO;
     // Without the mask texture β is the constant 0 of a non-uniform mask;
-    // without mixing, material 0 is the premixed material (at that β).
+    // without mixing, material 0 is the premixed material (at that β);
+    // without the paint switch, the pattern alone.
     let black = BlendMask::filled(mask.width(), mask.height(), 0.0);
     let mut one_material = seed.clone();
     one_material.materials[1] = one_material.materials[0];
-    for (switch, features, expected, expected_mask) in [
-        ("specular", Features { specular: false, ..all }, &no_specular, &mask),
-        ("ambient", Features { ambient: false, ..all }, &no_ambient, &mask),
-        ("mask", Features { mask: false, ..all }, &seed, &black),
-        ("mix", Features { mix: false, ..all }, &one_material, &mask),
+    for (switch, features, expected, expected_mask, expected_paint) in [
+        ("specular", Features { specular: false, ..all }, &no_specular, &mask, &painted),
+        ("ambient", Features { ambient: false, ..all }, &no_ambient, &mask, &painted),
+        ("mask", Features { mask: false, ..all }, &seed, &black, &painted),
+        ("mix", Features { mix: false, ..all }, &one_material, &mask, &painted),
+        ("paint", Features { paint: false, ..all }, &seed, &mask, &None),
     ] {
         forced.renderer.set_specialization(Specialization::Forced(features));
-        let image = forced.render_rgba8(&seed, &mask, SIZE).unwrap();
-        assert_ne!(image, plain.render_rgba8(&seed, &mask, SIZE).unwrap(), "{switch} off changes the image");
-        let reference = plain.render_rgba8(expected, expected_mask, SIZE).unwrap();
+        let image = forced.render_rgba8(&seed, layers(&mask, &painted), SIZE).unwrap();
+        let unforced = plain.render_rgba8(&seed, layers(&mask, &painted), SIZE).unwrap();
+        assert_ne!(image, unforced, "{switch} off changes the image");
+        let reference = plain.render_rgba8(expected, layers(expected_mask, expected_paint), SIZE).unwrap();
         let worst = image
             .pixels()
             .zip(reference.pixels())
@@ -180,6 +201,44 @@ fn each_switch_really_removes_its_effect() {
             .max();
         assert!(worst <= Some(1), "{switch} off = the scene without {switch} ({worst:?})");
     }
+}
+
+/// Painting uploads only the paint layer's dirty rectangle (both planes),
+/// an empty layer uploads nothing and binds the stand-in, and erasing
+/// everything switches the layer off again.
+#[test]
+fn the_paint_layer_uploads_only_what_a_stroke_changed() {
+    use phongmix::geometry::surface_atlas;
+    use phongmix::mask::Brush;
+    let mut offscreen = common::offscreen();
+    let scene = Scene::default();
+    let mask = BlendMask::default();
+    let mut paint = PaintLayer::empty(1024, 48);
+    offscreen.render_rgba8(&scene, BlendLayers::new(&mask, &paint), SIZE).unwrap();
+    let start = offscreen.renderer.stats();
+    assert_eq!(
+        (start.paint_uploads, offscreen.renderer.features().map(|f| f.paint)),
+        (0, Some(false)),
+        "empty: no layer"
+    );
+    let atlas = surface_atlas(&scene.shape, &paint);
+    let brush = Brush { radius: 6.0, hardness: 1.0, strength: 1.0, value: 1.0, eraser: false };
+    paint.paint_on_surface(&atlas, &brush, &[(500.0, 24.0)], &mut |_, _| {});
+    offscreen.render_rgba8(&scene, BlendLayers::new(&mask, &paint), SIZE).unwrap();
+    let first = offscreen.renderer.stats();
+    assert_eq!(first.paint_bytes_uploaded, 2 * 1024 * 48 * 2, "the first stroke uploads both planes");
+    paint.paint_on_surface(&atlas, &brush, &[(700.0, 24.0)], &mut |_, _| {});
+    offscreen.render_rgba8(&scene, BlendLayers::new(&mask, &paint), SIZE).unwrap();
+    let second = offscreen.renderer.stats().paint_bytes_uploaded - first.paint_bytes_uploaded;
+    let whole = first.paint_bytes_uploaded - start.paint_bytes_uploaded;
+    assert!(second > 0 && second * 100 < whole, "one stamp's rectangle on each plane: {second} of {whole} bytes");
+    assert!(offscreen.renderer.features().is_some_and(|f| f.paint));
+    let eraser = Brush { radius: 20.0, eraser: true, ..brush };
+    paint.paint_on_surface(&atlas, &eraser, &[(500.0, 24.0), (700.0, 24.0)], &mut |_, _| {});
+    assert!(paint.is_empty());
+    let erased = offscreen.render_rgba8(&scene, BlendLayers::new(&mask, &paint), SIZE).unwrap();
+    assert!(offscreen.renderer.features().is_some_and(|f| !f.paint), "erased: the layer is off again");
+    assert_eq!(erased, common::offscreen().render_rgba8(&scene, &mask, SIZE).unwrap(), "the pattern alone");
 }
 
 #[test]

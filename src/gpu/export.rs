@@ -8,7 +8,7 @@ use std::path::Path;
 use image::RgbaImage;
 
 use super::{GpuError, OffscreenRenderer};
-use crate::mask::BlendMask;
+use crate::mask::BlendLayers;
 use crate::scene::Scene;
 
 /// The largest supersampling factor per direction.
@@ -49,10 +49,10 @@ impl ImageKind {
 }
 
 /// Renders `scene` at `size` with `supersample`² samples per pixel (1: one).
-pub fn render_image(
+pub fn render_image<'a>(
     offscreen: &mut OffscreenRenderer,
     scene: &Scene,
-    mask: &BlendMask,
+    mask: impl Into<BlendLayers<'a>>,
     size: (u32, u32),
     supersample: u32,
 ) -> Result<RgbaImage, GpuError> {

@@ -6,7 +6,7 @@
 use eframe::wgpu;
 
 use super::GpuError;
-use crate::mask::{BlendMask, TexelRect};
+use crate::mask::{Addressing, BlendMask, REPEAT, TexelRect};
 use crate::scene::MaskFilter;
 
 /// One mip level ≥ 1, kept on the CPU so a region can be rebuilt from the level below.
@@ -142,8 +142,60 @@ fn upload(texture: &wgpu::Texture, queue: &wgpu::Queue, mip: u32, values: &[f32]
     data.len() as u64
 }
 
+/// A mask texture and the revision of the mask it holds.
+pub struct UploadedMask {
+    /// The texture.
+    pub texture: MaskTexture,
+    revision: u64,
+}
+
+/// What [`sync`] did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Synced {
+    /// The texture already held the mask.
+    Unchanged,
+    /// Texels were rewritten in place (this many bytes).
+    Written(u64),
+    /// A new texture was made (this many bytes): bind groups must be rebuilt.
+    Created(u64),
+}
+
+/// Brings `slot` up to date with `mask`: nothing, its dirty rectangle,
+/// all of it, or a new texture when the size or the mip chain changed.
+pub fn sync(
+    slot: &mut Option<UploadedMask>,
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    mask: &BlendMask,
+    mipmapped: bool,
+) -> Result<Synced, GpuError> {
+    match slot {
+        Some(m) if m.revision == mask.revision() && m.texture.is_mipmapped() == mipmapped => Ok(Synced::Unchanged),
+        Some(m) if m.texture.fits(mask, mipmapped) => {
+            let dirty = mask.changed_since(m.revision);
+            m.revision = mask.revision();
+            Ok(Synced::Written(match dirty {
+                Some(rect) => m.texture.write_region(queue, mask, rect),
+                None => m.texture.write(queue, mask),
+            }))
+        }
+        _ => {
+            let (texture, bytes) = MaskTexture::upload(device, queue, mask, mipmapped)?;
+            *slot = Some(UploadedMask { texture, revision: mask.revision() });
+            Ok(Synced::Created(bytes))
+        }
+    }
+}
+
 /// A repeating sampler for a mask filter (the texture matrix tiles the mask).
 pub fn mask_sampler(device: &wgpu::Device, filter: MaskFilter) -> wgpu::Sampler {
+    sampler(device, filter, REPEAT)
+}
+
+/// A sampler for a mask filter that repeats along the axes `addressing`
+/// marks and clamps to the edge along the others (the paint layer follows
+/// the surface's closed axes).
+pub fn sampler(device: &wgpu::Device, filter: MaskFilter, addressing: Addressing) -> wgpu::Sampler {
     let (mode, mipmap, anisotropy) = match filter {
         MaskFilter::Nearest => (wgpu::FilterMode::Nearest, wgpu::MipmapFilterMode::Nearest, 1),
         MaskFilter::Bilinear => (wgpu::FilterMode::Linear, wgpu::MipmapFilterMode::Nearest, 1),
@@ -152,12 +204,16 @@ pub fn mask_sampler(device: &wgpu::Device, filter: MaskFilter) -> wgpu::Sampler 
     };
     device.create_sampler(&wgpu::SamplerDescriptor {
         label: Some("phongmix mask sampler"),
-        address_mode_u: wgpu::AddressMode::Repeat,
-        address_mode_v: wgpu::AddressMode::Repeat,
+        address_mode_u: address_mode(addressing.0),
+        address_mode_v: address_mode(addressing.1),
         mag_filter: mode,
         min_filter: mode,
         mipmap_filter: mipmap,
         anisotropy_clamp: anisotropy,
         ..Default::default()
     })
+}
+
+fn address_mode(repeat: bool) -> wgpu::AddressMode {
+    if repeat { wgpu::AddressMode::Repeat } else { wgpu::AddressMode::ClampToEdge }
 }

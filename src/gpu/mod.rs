@@ -11,6 +11,7 @@ pub mod layout;
 mod mask_texture;
 mod mesh_buffers;
 mod offscreen;
+mod paint_texture;
 mod pipelines;
 mod renderer;
 mod target;

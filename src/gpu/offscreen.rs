@@ -6,7 +6,7 @@ use image::{Rgba32FImage, RgbaImage};
 
 use super::target::{COLOR_FORMAT, FLOAT_COLOR_FORMAT, RenderTarget};
 use super::{GpuContext, GpuError, Renderer};
-use crate::mask::BlendMask;
+use crate::mask::BlendLayers;
 use crate::scene::Scene;
 
 /// A headless context with a renderer and a reusable target.
@@ -28,30 +28,36 @@ impl OffscreenRenderer {
     }
 
     /// Draws `scene` into a target of `size` and `format`, waiting for the GPU.
-    pub fn draw(
+    pub fn draw<'a>(
         &mut self,
         scene: &Scene,
-        mask: &BlendMask,
+        mask: impl Into<BlendLayers<'a>>,
         size: (u32, u32),
         format: wgpu::TextureFormat,
     ) -> Result<&RenderTarget, GpuError> {
-        draw(&self.context, &mut self.renderer, &mut self.target, scene, mask, size, format)
+        draw(&self.context, &mut self.renderer, &mut self.target, scene, mask.into(), size, format)
     }
 
     /// Renders to an 8-bit non-sRGB image.
-    pub fn render_rgba8(&mut self, scene: &Scene, mask: &BlendMask, size: (u32, u32)) -> Result<RgbaImage, GpuError> {
-        let target = draw(&self.context, &mut self.renderer, &mut self.target, scene, mask, size, COLOR_FORMAT)?;
+    pub fn render_rgba8<'a>(
+        &mut self,
+        scene: &Scene,
+        mask: impl Into<BlendLayers<'a>>,
+        size: (u32, u32),
+    ) -> Result<RgbaImage, GpuError> {
+        let target = draw(&self.context, &mut self.renderer, &mut self.target, scene, mask.into(), size, COLOR_FORMAT)?;
         target.read_rgba8(&self.context.device, &self.context.queue)
     }
 
     /// Renders to a float image, in which NaN, inf and values above 1 survive.
-    pub fn render_rgba32f(
+    pub fn render_rgba32f<'a>(
         &mut self,
         scene: &Scene,
-        mask: &BlendMask,
+        mask: impl Into<BlendLayers<'a>>,
         size: (u32, u32),
     ) -> Result<Rgba32FImage, GpuError> {
-        let target = draw(&self.context, &mut self.renderer, &mut self.target, scene, mask, size, FLOAT_COLOR_FORMAT)?;
+        let target =
+            draw(&self.context, &mut self.renderer, &mut self.target, scene, mask.into(), size, FLOAT_COLOR_FORMAT)?;
         target.read_rgba32f(&self.context.device, &self.context.queue)
     }
 }
@@ -113,7 +119,12 @@ impl OffscreenRenderer {
     /// Draws `scene` once into an 8-bit target of `size` and times it: the
     /// wall time of submit-and-wait, and the render pass on the GPU clock
     /// where the device has timestamp queries.
-    pub fn time_frame(&mut self, scene: &Scene, mask: &BlendMask, size: (u32, u32)) -> Result<FrameTime, GpuError> {
+    pub fn time_frame<'a>(
+        &mut self,
+        scene: &Scene,
+        mask: impl Into<BlendLayers<'a>>,
+        size: (u32, u32),
+    ) -> Result<FrameTime, GpuError> {
         let samples = scene.quality.msaa;
         if !self.target.as_ref().is_some_and(|t| t.matches(size, COLOR_FORMAT, samples)) {
             self.target = None;
@@ -152,7 +163,7 @@ fn draw<'t>(
     renderer: &mut Renderer,
     slot: &'t mut Option<RenderTarget>,
     scene: &Scene,
-    mask: &BlendMask,
+    mask: BlendLayers<'_>,
     size: (u32, u32),
     format: wgpu::TextureFormat,
 ) -> Result<&'t RenderTarget, GpuError> {

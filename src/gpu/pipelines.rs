@@ -5,7 +5,7 @@ use eframe::wgpu;
 
 use super::target::DEPTH_FORMAT;
 use crate::scene::{Lighting, Precision, ShadingMode};
-use crate::shading::{Features, Switch};
+use crate::shading::{Features, SWITCH_COUNT, Switch};
 
 /// What distinguishes one pipeline from another; pipelines are cached by it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -13,7 +13,7 @@ pub struct PipelineKey {
     /// Which shader entry points run.
     pub shading: ShadingMode,
     /// The `override` switches, in [`Switch::ALL`] order.
-    pub switches: [bool; 4],
+    pub switches: [bool; SWITCH_COUNT],
     /// Per-fragment or per-vertex lighting.
     pub lighting: Lighting,
     /// f32 or f16 fragment lighting.
@@ -38,7 +38,7 @@ impl PipelineKey {
     }
 
     /// The WGSL `override` constants of the switches.
-    fn constants(&self) -> [(&'static str, f64); 4] {
+    fn constants(&self) -> [(&'static str, f64); SWITCH_COUNT] {
         std::array::from_fn(|k| (Switch::ALL[k].constant(), f64::from(u8::from(self.switches[k]))))
     }
 }

@@ -6,14 +6,15 @@ use std::sync::Arc;
 
 use eframe::wgpu;
 
-use super::mask_texture::{MaskTexture, mask_sampler};
+use super::mask_texture::{self, Synced, UploadedMask, mask_sampler};
 use super::mesh_buffers::{self, GpuMesh, check_mesh_size};
+use super::paint_texture::PaintTextures;
 use super::pipelines::{PipelineKey, create_pipeline};
 use super::target::RenderTarget;
 use super::uniforms::FrameUniforms;
 use super::{GpuError, PHONG_F16_WGSL, PHONG_WGSL, layout};
 use crate::geometry::{self, MeshCache, ShapeMesh};
-use crate::mask::BlendMask;
+use crate::mask::{Addressing, BlendLayers, BlendMask};
 use crate::scene::{BACKGROUND, MaskFilter, Precision, Scene, SceneMatrices};
 use crate::shading::Features;
 
@@ -30,6 +31,10 @@ pub struct RenderStats {
     pub mask_uploads: u64,
     /// Mask bytes sent to the GPU.
     pub mask_bytes_uploaded: u64,
+    /// Paint layer uploads (whole or partial, both planes).
+    pub paint_uploads: u64,
+    /// Paint layer bytes sent to the GPU.
+    pub paint_bytes_uploaded: u64,
     /// Frames drawn.
     pub frames: u64,
 }
@@ -60,8 +65,9 @@ pub struct Renderer {
     uniforms: Option<FrameUniforms>,
     mesh: Option<GpuMesh>,
     mask: Option<UploadedMask>,
+    paint: PaintTextures,
     samplers: [wgpu::Sampler; 4],
-    bind_group: Option<(wgpu::BindGroup, MaskFilter)>,
+    bind_group: Option<(wgpu::BindGroup, MaskFilter, Addressing)>,
     stats: RenderStats,
     meshes: MeshCache,
     specialization: Specialization,
@@ -79,12 +85,6 @@ pub enum Specialization {
     Full,
     /// Exactly these features, whatever the scene (for tests and debugging).
     Forced(Features),
-}
-
-/// The mask texture and which mask revision it holds.
-struct UploadedMask {
-    texture: MaskTexture,
-    revision: u64,
 }
 
 fn filter_index(filter: MaskFilter) -> usize {
@@ -110,6 +110,9 @@ impl Renderer {
                 layout::uniform(0, wgpu::ShaderStages::VERTEX_FRAGMENT, None),
                 layout::fragment_texture(1),
                 layout::fragment_sampler(2),
+                layout::fragment_texture(3),
+                layout::fragment_texture(4),
+                layout::fragment_sampler(5),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -136,6 +139,7 @@ impl Renderer {
             uniforms: None,
             mesh: None,
             mask: None,
+            paint: PaintTextures::default(),
             bind_group: None,
             stats: RenderStats::default(),
             meshes: MeshCache::default(),
@@ -174,38 +178,39 @@ impl Renderer {
         self.mesh.as_ref().map(|m| (m.vertex_count, m.index_count as usize / 3))
     }
 
-    /// Brings the GPU state up to date with `scene` and `mask` for `target`
-    /// and decides the frame once: the features, the one pipeline it will use
+    /// Brings the GPU state up to date with `scene` and `layers` (a pattern
+    /// mask, and a paint layer if the scene has one) for `target` and
+    /// decides the frame once: the features, the one pipeline it will use
     /// (compiled now if new) and its uniforms. Only what changed is redone:
     /// the mesh when the shape changed (built through the renderer's own
-    /// [`MeshCache`]), the mask's dirty rectangle, uniforms that differ.
-    pub fn prepare(
+    /// [`MeshCache`]), the masks' dirty rectangles, uniforms that differ.
+    pub fn prepare<'a>(
         &mut self,
         scene: &Scene,
-        mask: &BlendMask,
+        layers: impl Into<BlendLayers<'a>>,
         target: &RenderTarget,
     ) -> Result<PreparedFrame, GpuError> {
-        self.prepare_frame(scene, mask, target, None, false)
+        self.prepare_frame(scene, layers.into(), target, None, false)
     }
 
     /// [`Renderer::prepare`] for the editor, with a mesh the caller built for
     /// `scene.shape` (the editor shares its mesh with picking; None: the
     /// renderer's own). A mesh the device refuses keeps the last one drawn
     /// on screen, if there is one, and the frame's `stale_mesh` says why.
-    pub fn prepare_with(
+    pub fn prepare_with<'a>(
         &mut self,
         scene: &Scene,
-        mask: &BlendMask,
+        layers: impl Into<BlendLayers<'a>>,
         target: &RenderTarget,
         mesh: Option<Arc<ShapeMesh>>,
     ) -> Result<PreparedFrame, GpuError> {
-        self.prepare_frame(scene, mask, target, mesh, true)
+        self.prepare_frame(scene, layers.into(), target, mesh, true)
     }
 
     fn prepare_frame(
         &mut self,
         scene: &Scene,
-        mask: &BlendMask,
+        layers: BlendLayers<'_>,
         target: &RenderTarget,
         mesh: Option<Arc<ShapeMesh>>,
         keep_last_mesh: bool,
@@ -215,10 +220,12 @@ impl Renderer {
             Err(e) if keep_last_mesh && self.mesh.is_some() => Some(e.to_string()),
             Err(e) => return Err(e),
         };
-        self.sync_mask(mask, scene.quality.mask_filter.uses_mipmaps())?;
-        self.sync_bind_group(scene.quality.mask_filter);
+        let mipmapped = scene.quality.mask_filter.uses_mipmaps();
+        self.sync_mask(layers.pattern, mipmapped)?;
+        self.sync_paint(layers, mipmapped)?;
+        self.sync_bind_group(scene.quality.mask_filter, scene.shape.periodic());
         let mut features = match self.specialization {
-            Specialization::ByScene => Features::of(scene, mask),
+            Specialization::ByScene => Features::of(scene, layers),
             Specialization::Full => Features::full(scene),
             Specialization::Forced(features) => features,
         };
@@ -233,7 +240,7 @@ impl Renderer {
             self.pipelines.insert(key, pipeline);
             self.stats.pipeline_compiles += 1;
         }
-        let uniforms = FrameUniforms::new(scene, target.aspect(), &features, mask.uniform_value());
+        let uniforms = FrameUniforms::new(scene, target.aspect(), &features, layers.pattern.uniform_value());
         if self.uniforms != Some(uniforms) {
             self.queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&uniforms));
             self.uniforms = Some(uniforms);
@@ -277,19 +284,10 @@ impl Renderer {
 
     /// Uploads what changed in the mask: nothing, the dirty rectangle, or all of it.
     fn sync_mask(&mut self, mask: &BlendMask, mipmapped: bool) -> Result<(), GpuError> {
-        let bytes = match &mut self.mask {
-            Some(m) if m.revision == mask.revision() && m.texture.is_mipmapped() == mipmapped => return Ok(()),
-            Some(m) if m.texture.fits(mask, mipmapped) => {
-                let dirty = mask.changed_since(m.revision);
-                m.revision = mask.revision();
-                match dirty {
-                    Some(rect) => m.texture.write_region(&self.queue, mask, rect),
-                    None => m.texture.write(&self.queue, mask),
-                }
-            }
-            _ => {
-                let (texture, bytes) = MaskTexture::upload(&self.device, &self.queue, mask, mipmapped)?;
-                self.mask = Some(UploadedMask { texture, revision: mask.revision() });
+        let bytes = match mask_texture::sync(&mut self.mask, &self.device, &self.queue, mask, mipmapped)? {
+            Synced::Unchanged => return Ok(()),
+            Synced::Written(bytes) => bytes,
+            Synced::Created(bytes) => {
                 self.bind_group = None;
                 bytes
             }
@@ -299,11 +297,28 @@ impl Renderer {
         Ok(())
     }
 
-    fn sync_bind_group(&mut self, filter: MaskFilter) {
-        if self.bind_group.as_ref().is_some_and(|(_, f)| *f == filter) {
+    /// Uploads what changed in the paint layer (the stand-in while it is empty).
+    fn sync_paint(&mut self, layers: BlendLayers<'_>, mipmapped: bool) -> Result<(), GpuError> {
+        let done = self.paint.sync(&self.device, &self.queue, layers.painted(), mipmapped)?;
+        if done.rebind {
+            self.bind_group = None;
+        }
+        if done.bytes > 0 {
+            self.stats.paint_uploads += 1;
+            self.stats.paint_bytes_uploaded += done.bytes;
+        }
+        Ok(())
+    }
+
+    fn sync_bind_group(&mut self, filter: MaskFilter, addressing: Addressing) {
+        if self.bind_group.as_ref().is_some_and(|(_, f, a)| *f == filter && *a == addressing) {
             return;
         }
-        let Some(UploadedMask { texture: mask, .. }) = &self.mask else { return };
+        let paint_sampler = self.paint.sampler(&self.device, filter, addressing).clone();
+        let (Some(UploadedMask { texture: mask, .. }), Some((paint, coverage))) = (&self.mask, self.paint.views())
+        else {
+            return;
+        };
         let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("phongmix frame"),
             layout: &self.bind_group_layout,
@@ -314,9 +329,12 @@ impl Renderer {
                     binding: 2,
                     resource: wgpu::BindingResource::Sampler(&self.samplers[filter_index(filter)]),
                 },
+                wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::TextureView(paint) },
+                wgpu::BindGroupEntry { binding: 4, resource: wgpu::BindingResource::TextureView(coverage) },
+                wgpu::BindGroupEntry { binding: 5, resource: wgpu::BindingResource::Sampler(&paint_sampler) },
             ],
         });
-        self.bind_group = Some((group, filter));
+        self.bind_group = Some((group, filter, addressing));
     }
 
     /// Records the prepared frame into `target` (cleared first).
@@ -369,7 +387,7 @@ impl Renderer {
     /// Draws the prepared frame into `pass` with exactly the pipeline
     /// [`Renderer::prepare`] chose (nothing if it has not succeeded yet).
     pub fn draw(&mut self, frame: &PreparedFrame, pass: &mut wgpu::RenderPass<'_>) {
-        let (Some(mesh), Some((bind_group, _)), Some(pipeline)) =
+        let (Some(mesh), Some((bind_group, ..)), Some(pipeline)) =
             (&self.mesh, &self.bind_group, self.pipelines.get(&frame.key))
         else {
             return;

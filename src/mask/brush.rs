@@ -42,13 +42,13 @@ pub fn falloff(d: f32, hardness: f32) -> f32 {
 
 /// [`falloff`] with its per-brush constants computed once.
 #[derive(Clone, Copy)]
-struct Falloff {
+pub(super) struct Falloff {
     hardness: f32,
     inv_ramp: f32,
 }
 
 impl Falloff {
-    fn new(hardness: f32) -> Self {
+    pub(super) fn new(hardness: f32) -> Self {
         let hardness = hardness.clamp(0.0, 1.0);
         Self { hardness, inv_ramp: if hardness < 1.0 { 1.0 / (1.0 - hardness) } else { 0.0 } }
     }
@@ -65,7 +65,7 @@ impl Falloff {
 
     /// [`Falloff::at`] for a texel known to be inside the disc (d < 1).
     #[inline]
-    fn inside(self, d: f32) -> f32 {
+    pub(super) fn inside(self, d: f32) -> f32 {
         let t = ((d - self.hardness) * self.inv_ramp).clamp(0.0, 1.0);
         1.0 - t * t * (3.0 - 2.0 * t)
     }
@@ -73,11 +73,14 @@ impl Falloff {
 
 /// β moved toward `target` by `amount`, clamped to [0, 1] and rounded to a
 /// multiple of 1/65535 (so a 16-bit PNG and the undo history keep it exactly).
+#[inline]
 pub fn blend_toward(beta: f32, target: f32, amount: f32) -> f32 {
     let v = (beta + (target - beta) * amount.clamp(0.0, 1.0)).clamp(0.0, 1.0);
-    // v ≥ 0, so truncating v·65535 + 0.5 rounds; an integer cast is much
-    // cheaper than `f32::round` without SSE4.1.
-    f32::from((v * 65535.0 + 0.5) as u16) / 65535.0
+    // 0 ≤ v·65535 < 2²³: adding 2²³ leaves no fraction bits, so the sum is
+    // rounded to an integer (to nearest); subtracting it back is exact.
+    // Unlike `f32::round` without SSE4.1 or an integer cast, this vectorizes.
+    const SHIFT: f32 = 8_388_608.0;
+    ((v * 65535.0 + SHIFT) - SHIFT) / 65535.0
 }
 
 impl Brush {

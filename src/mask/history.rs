@@ -5,6 +5,12 @@
 //! Tiles are kept losslessly and compactly: one value if uniform, 16-bit if
 //! every value is on the 1/65535 grid (brush output always is, so are masks
 //! read from 8- or 16-bit PNGs), else f32. Whole-mask edits keep the old mask.
+//!
+//! One history serves every plane of a document — the pattern mask and the
+//! paint layer's two planes — so strokes on either are steps of one timeline
+//! under one memory budget. A plane is named by its index in the slice of
+//! masks the history is handed (`&mut [&mut BlendMask]`); a one-mask
+//! caller's mask is plane 0.
 
 use std::collections::VecDeque;
 
@@ -57,6 +63,7 @@ impl TileData {
 
 #[derive(Clone, Debug)]
 struct Tile {
+    plane: usize,
     rect: TexelRect,
     data: TileData,
 }
@@ -101,14 +108,21 @@ fn read_tile(values: &[f32], width: u32, rect: TexelRect) -> TileData {
 pub struct StrokeRecorder {
     width: u32,
     height: u32,
+    planes: Vec<usize>,
     touched: Vec<bool>,
-    saved: Vec<(TexelRect, Vec<f32>)>,
+    saved: Vec<(usize, TexelRect, Vec<f32>)>,
 }
 
 impl StrokeRecorder {
     /// Saves every tile under a stamp's footprint `(x0, y0, x1, y1)` (texels,
     /// unwrapped: the mask repeats) unless this stroke already did.
     pub fn before_stamp(&mut self, values: &[f32], footprint: (i64, i64, i64, i64)) {
+        self.before_stamp_planes(&[values], footprint);
+    }
+
+    /// [`StrokeRecorder::before_stamp`] for a stroke on several planes of one
+    /// size: `values[k]` is the content of the recorder's k-th plane.
+    pub fn before_stamp_planes(&mut self, values: &[&[f32]], footprint: (i64, i64, i64, i64)) {
         let (x0, y0, x1, y1) = footprint;
         let tiles_x = self.width.div_ceil(TILE);
         for (ys, yn) in wrapped_runs(y0, y1, self.height) {
@@ -119,7 +133,9 @@ impl StrokeRecorder {
                         if !self.touched[tile] {
                             self.touched[tile] = true;
                             let rect = tile_rect(tile as u32, self.width, self.height);
-                            self.saved.push((rect, read_raw(values, self.width, rect)));
+                            for (plane, values) in self.planes.iter().zip(values) {
+                                self.saved.push((*plane, rect, read_raw(values, self.width, rect)));
+                            }
                         }
                     }
                 }
@@ -136,39 +152,55 @@ impl StrokeRecorder {
 #[derive(Clone, Debug)]
 enum Change {
     Tiles(Vec<Tile>),
-    Replace(Box<BlendMask>),
+    Replace(Vec<(usize, BlendMask)>),
 }
 
 impl Change {
     fn bytes(&self) -> usize {
         match self {
             Self::Tiles(tiles) => tiles.iter().map(|t| t.data.bytes() + std::mem::size_of::<Tile>()).sum(),
-            Self::Replace(mask) => mask.values().len() * 4,
+            Self::Replace(masks) => masks.iter().map(|(_, mask)| mask.values().len() * 4).sum(),
         }
     }
 
-    /// Puts the stored content into `mask` and keeps what was there instead.
-    fn swap(&mut self, mask: &mut BlendMask) {
+    /// Puts the stored content into `planes` and keeps what was there instead.
+    fn swap(&mut self, planes: &mut [&mut BlendMask]) {
         match self {
-            Self::Replace(other) => std::mem::swap(mask, other),
-            Self::Tiles(tiles) => {
-                let (w, h) = (mask.width(), mask.height());
-                let union = tiles.iter().fold(TexelRect::default(), |r, t| r.union(t.rect));
-                let values = mask.values_mut_within(union.clamped(w, h));
-                for tile in tiles.iter_mut() {
-                    let current = read_tile(values, w, tile.rect);
-                    let mut k = 0;
-                    for y in tile.rect.y..tile.rect.y + tile.rect.height {
-                        let start = (y * w + tile.rect.x) as usize;
-                        for v in &mut values[start..start + tile.rect.width as usize] {
-                            *v = tile.data.value(k);
-                            k += 1;
-                        }
+            Self::Replace(others) => {
+                for (plane, other) in others.iter_mut() {
+                    if let Some(mask) = planes.get_mut(*plane) {
+                        std::mem::swap(&mut **mask, other);
                     }
-                    tile.data = current;
+                }
+            }
+            Self::Tiles(tiles) => {
+                for (plane, mask) in planes.iter_mut().enumerate() {
+                    swap_tiles(tiles, plane, mask);
                 }
             }
         }
+    }
+}
+
+/// Swaps the stored tiles of `plane` with `mask`'s.
+fn swap_tiles(tiles: &mut [Tile], plane: usize, mask: &mut BlendMask) {
+    let (w, h) = (mask.width(), mask.height());
+    let union = tiles.iter().filter(|t| t.plane == plane).fold(TexelRect::default(), |r, t| r.union(t.rect));
+    if union.is_empty() {
+        return;
+    }
+    let values = mask.values_mut_within(union.clamped(w, h));
+    for tile in tiles.iter_mut().filter(|t| t.plane == plane) {
+        let current = read_tile(values, w, tile.rect);
+        let mut k = 0;
+        for y in tile.rect.y..tile.rect.y + tile.rect.height {
+            let start = (y * w + tile.rect.x) as usize;
+            for v in &mut values[start..start + tile.rect.width as usize] {
+                *v = tile.data.value(k);
+                k += 1;
+            }
+        }
+        tile.data = current;
     }
 }
 
@@ -216,28 +248,40 @@ impl MaskHistory {
         self.undo.len()
     }
 
-    /// A recorder for a stroke on `mask`.
+    /// A recorder for a stroke on `mask` (plane 0).
     pub fn begin_stroke(&self, mask: &BlendMask) -> StrokeRecorder {
-        let tiles = mask.width().div_ceil(TILE) * mask.height().div_ceil(TILE);
+        self.begin_stroke_on(&[0], mask.width(), mask.height())
+    }
+
+    /// A recorder for a stroke on `planes` (indices), all `width × height`.
+    pub fn begin_stroke_on(&self, planes: &[usize], width: u32, height: u32) -> StrokeRecorder {
+        let tiles = width.div_ceil(TILE) * height.div_ceil(TILE);
         StrokeRecorder {
-            width: mask.width(),
-            height: mask.height(),
+            width,
+            height,
+            planes: planes.to_vec(),
             touched: vec![false; tiles as usize],
             saved: Vec::new(),
         }
     }
 
-    /// Ends a stroke on `mask`: one undo step holding the tiles it really
-    /// changed, if any. Returns the new state id.
+    /// Ends a stroke on `mask` (plane 0): one undo step holding the tiles it
+    /// really changed, if any. Returns the new state id.
     pub fn commit(&mut self, stroke: StrokeRecorder, mask: &BlendMask) -> u64 {
+        self.commit_planes(stroke, &[mask])
+    }
+
+    /// Ends a stroke on the planes `planes[k]` it recorded.
+    pub fn commit_planes(&mut self, stroke: StrokeRecorder, planes: &[&BlendMask]) -> u64 {
         let changed: Vec<Tile> = stroke
             .saved
             .into_iter()
-            .filter(|(rect, old)| {
+            .filter(|(plane, rect, old)| {
+                let Some(mask) = planes.get(*plane) else { return false };
                 let now = read_raw(mask.values(), mask.width(), *rect);
                 now.iter().zip(old).any(|(a, b)| a.to_bits() != b.to_bits())
             })
-            .map(|(rect, old)| Tile { rect, data: TileData::encode(old) })
+            .map(|(plane, rect, old)| Tile { plane, rect, data: TileData::encode(old) })
             .collect();
         if !changed.is_empty() {
             self.push(Change::Tiles(changed));
@@ -247,7 +291,12 @@ impl MaskHistory {
 
     /// Records a whole-mask edit (new, clear, invert, fill, import): `previous` is the mask before it.
     pub fn record_replace(&mut self, previous: BlendMask) -> u64 {
-        self.push(Change::Replace(Box::new(previous)));
+        self.record_replace_planes(vec![(0, previous)])
+    }
+
+    /// Records one step that replaced several planes: `(plane, previous content)`.
+    pub fn record_replace_planes(&mut self, previous: Vec<(usize, BlendMask)>) -> u64 {
+        self.push(Change::Replace(previous));
         self.current
     }
 
@@ -264,17 +313,25 @@ impl MaskHistory {
 
     /// Undoes the last step on `mask`; false if there is none.
     pub fn undo(&mut self, mask: &mut BlendMask) -> bool {
+        self.undo_planes(&mut [mask])
+    }
+
+    /// Redoes the last undone step on `mask`; false if there is none.
+    pub fn redo(&mut self, mask: &mut BlendMask) -> bool {
+        self.redo_planes(&mut [mask])
+    }
+
+    fn undo_planes(&mut self, planes: &mut [&mut BlendMask]) -> bool {
         let Some(mut entry) = self.undo.pop_back() else { return false };
-        entry.change.swap(mask);
+        entry.change.swap(planes);
         self.current = entry.before;
         self.redo.push(entry);
         true
     }
 
-    /// Redoes the last undone step on `mask`; false if there is none.
-    pub fn redo(&mut self, mask: &mut BlendMask) -> bool {
+    fn redo_planes(&mut self, planes: &mut [&mut BlendMask]) -> bool {
         let Some(mut entry) = self.redo.pop() else { return false };
-        entry.change.swap(mask);
+        entry.change.swap(planes);
         self.current = entry.after;
         self.undo.push_back(entry);
         true
@@ -283,10 +340,15 @@ impl MaskHistory {
     /// Undoes or redoes until the mask is in state `target`; false if that
     /// state is no longer reachable (older than the budget kept).
     pub fn seek(&mut self, mask: &mut BlendMask, target: u64) -> bool {
+        self.seek_planes(&mut [mask], target)
+    }
+
+    /// [`MaskHistory::seek`] on every plane the history's steps refer to.
+    pub fn seek_planes(&mut self, planes: &mut [&mut BlendMask], target: u64) -> bool {
         if self.undo.iter().any(|e| e.before == target) || self.current == target {
-            while self.current != target && self.undo(mask) {}
+            while self.current != target && self.undo_planes(planes) {}
         } else if self.redo.iter().any(|e| e.after == target) {
-            while self.current != target && self.redo(mask) {}
+            while self.current != target && self.redo_planes(planes) {}
         }
         self.current == target
     }
@@ -347,5 +409,29 @@ mod tests {
         let mut history = MaskHistory::default();
         stroke(&mut history, &mut mask, &Brush::default(), &[(5.0, 5.0)]);
         assert_eq!(history.undo_len(), 0);
+    }
+
+    #[test]
+    fn one_history_undoes_steps_on_several_planes_in_order() {
+        let mut pattern = BlendMask::filled(64, 64, 0.0);
+        let mut paint = BlendMask::filled(96, 40, 0.0);
+        let mut coverage = BlendMask::filled(96, 40, 0.0);
+        let mut history = MaskHistory::default();
+        let brush = Brush::default();
+        stroke(&mut history, &mut pattern, &brush, &[(5.0, 5.0)]);
+        let mut recorder = history.begin_stroke_on(&[1, 2], 96, 40);
+        recorder.before_stamp_planes(&[paint.values(), coverage.values()], (90, 0, 100, 10));
+        paint.values_mut()[95] = 0.5;
+        coverage.values_mut()[95] = 1.0;
+        let painted = history.commit_planes(recorder, &[&pattern, &paint, &coverage]);
+        let previous = [(1, paint.clone()), (2, coverage.clone())];
+        paint = BlendMask::filled(10, 10, 0.25);
+        coverage = BlendMask::filled(10, 10, 0.5);
+        history.record_replace_planes(previous.to_vec());
+        assert!(history.seek_planes(&mut [&mut pattern, &mut paint, &mut coverage], painted));
+        assert_eq!((paint.width(), paint.texel(95, 0), coverage.texel(95, 0)), (96, 0.5, 1.0));
+        assert!(history.seek_planes(&mut [&mut pattern, &mut paint, &mut coverage], 0));
+        assert_eq!(pattern, BlendMask::filled(64, 64, 0.0));
+        assert_eq!((paint.texel(95, 0), coverage.texel(95, 0)), (0.0, 0.0));
     }
 }

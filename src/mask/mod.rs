@@ -5,6 +5,8 @@ mod brush;
 mod figure;
 mod history;
 mod io;
+mod paint_brush;
+mod paint_layer;
 mod patterns;
 mod region;
 mod sample;
@@ -13,8 +15,11 @@ pub use brush::{Brush, RADIUS_RANGE, SPACING_FRACTION, Stroke, blend_toward, fal
 pub use figure::figure_mask;
 pub use history::{DEFAULT_BUDGET_BYTES, MaskHistory, StrokeRecorder, TILE};
 pub use io::{ImportChannel, MAX_MASK_SIDE, MaskError};
+pub use paint_brush::SurfaceAtlas;
+pub use paint_layer::{BlendLayers, DEFAULT_DENSITY, DENSITY_RANGE, PaintLayer, layer_bytes, layer_size, over_pattern};
 pub use patterns::MaskPattern;
 pub use region::TexelRect;
+pub use sample::{Addressing, REPEAT};
 
 use std::collections::VecDeque;
 use std::sync::OnceLock;

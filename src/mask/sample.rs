@@ -6,6 +6,14 @@ use glam::DVec2;
 use super::BlendMask;
 use crate::scene::MaskFilter;
 
+/// How a lookup outside [0, 1) on each axis (u, v) finds its texel: true
+/// repeats (the tiled pattern, the closed axes of a surface), false clamps
+/// to the edge texel (an open axis: the plane's edges, the sphere's poles).
+pub type Addressing = (bool, bool);
+
+/// Repeats in both directions: the tiled pattern.
+pub const REPEAT: Addressing = (true, true);
+
 impl BlendMask {
     /// β at texcoord `uv` with the given filter, repeating outside [0, 1).
     ///
@@ -13,32 +21,52 @@ impl BlendMask {
     /// lookup has no footprint, and the reference's supersampling does the
     /// area filtering those filters approximate.
     pub fn sample(&self, uv: DVec2, filter: MaskFilter) -> f64 {
+        self.sample_addressed(uv, filter, REPEAT)
+    }
+
+    /// [`BlendMask::sample`] with each axis repeating or clamped to the edge.
+    pub fn sample_addressed(&self, uv: DVec2, filter: MaskFilter, addressing: Addressing) -> f64 {
         match filter {
-            MaskFilter::Nearest => self.sample_nearest(uv),
-            MaskFilter::Bilinear | MaskFilter::Trilinear | MaskFilter::Anisotropic16 => self.sample_bilinear(uv),
+            MaskFilter::Nearest => self.sample_nearest_addressed(uv, addressing),
+            MaskFilter::Bilinear | MaskFilter::Trilinear | MaskFilter::Anisotropic16 => {
+                self.sample_bilinear_addressed(uv, addressing)
+            }
         }
     }
 
     /// The texel containing `uv`.
     pub fn sample_nearest(&self, uv: DVec2) -> f64 {
-        let x = wrap_index((uv.x * f64::from(self.width)).floor(), self.width);
-        let y = wrap_index((uv.y * f64::from(self.height)).floor(), self.height);
-        f64::from(self.texel(x, y))
+        self.sample_nearest_addressed(uv, REPEAT)
     }
 
     /// Bilinear interpolation between the four texel centers around `uv`.
     pub fn sample_bilinear(&self, uv: DVec2) -> f64 {
+        self.sample_bilinear_addressed(uv, REPEAT)
+    }
+
+    fn sample_nearest_addressed(&self, uv: DVec2, (wrap_u, wrap_v): Addressing) -> f64 {
+        let x = texel_index((uv.x * f64::from(self.width)).floor(), self.width, wrap_u);
+        let y = texel_index((uv.y * f64::from(self.height)).floor(), self.height, wrap_v);
+        f64::from(self.texel(x, y))
+    }
+
+    fn sample_bilinear_addressed(&self, uv: DVec2, (wrap_u, wrap_v): Addressing) -> f64 {
         let fx = uv.x * f64::from(self.width) - 0.5;
         let fy = uv.y * f64::from(self.height) - 0.5;
         let (x0, y0) = (fx.floor(), fy.floor());
         let (wx, wy) = (fx - x0, fy - y0);
-        let (xa, xb) = (wrap_index(x0, self.width), wrap_index(x0 + 1.0, self.width));
-        let (ya, yb) = (wrap_index(y0, self.height), wrap_index(y0 + 1.0, self.height));
+        let (xa, xb) = (texel_index(x0, self.width, wrap_u), texel_index(x0 + 1.0, self.width, wrap_u));
+        let (ya, yb) = (texel_index(y0, self.height, wrap_v), texel_index(y0 + 1.0, self.height, wrap_v));
         let t = |x, y| f64::from(self.texel(x, y));
         let top = t(xa, ya) * (1.0 - wx) + t(xb, ya) * wx;
         let bottom = t(xa, yb) * (1.0 - wx) + t(xb, yb) * wx;
         top * (1.0 - wy) + bottom * wy
     }
+}
+
+/// The texel of integer-valued `k` on an axis of `size` texels: wrapped, or clamped to the edge.
+fn texel_index(k: f64, size: u32, wrap: bool) -> u32 {
+    if wrap { wrap_index(k, size) } else { k.clamp(0.0, f64::from(size - 1)) as u32 }
 }
 
 /// `k mod size` for any finite (possibly huge or negative) integer-valued `k`.
@@ -71,5 +99,15 @@ mod tests {
         assert_eq!(m.sample_bilinear(DVec2::new(0.25, 0.5)), 0.5);
         // across the wrap: between texel 3 (1.0) and texel 0 (0.0)
         assert_eq!(m.sample_bilinear(DVec2::new(1.0, 0.5)), 0.5);
+    }
+
+    #[test]
+    fn clamped_axes_stop_at_the_edge_texel() {
+        let m = ramp();
+        let clamp = (false, false);
+        assert_eq!(m.sample_addressed(DVec2::new(1.0, 0.5), MaskFilter::Bilinear, clamp), 1.0, "no wrap to texel 0");
+        assert_eq!(m.sample_addressed(DVec2::new(-3.0, 9.0), MaskFilter::Nearest, clamp), 0.0);
+        assert_eq!(m.sample_addressed(DVec2::new(0.99, -1.0), MaskFilter::Nearest, (true, false)), 1.0);
+        assert_eq!(m.sample_addressed(DVec2::new(1.0, 0.5), MaskFilter::Bilinear, REPEAT), 0.5);
     }
 }

@@ -189,6 +189,18 @@ impl Shape {
         }
     }
 
+    /// Which texture axes (u, v) close on themselves: the tube in both (its
+    /// seams at u = 0/1 and v = 0/1 join), the sphere around its axis only,
+    /// the plane in neither. The paint layer wraps a periodic axis and clamps
+    /// the others, on the GPU and in the reference alike.
+    pub fn periodic(&self) -> (bool, bool) {
+        match self {
+            Shape::Tube(_) => (true, true),
+            Shape::Sphere(_) => (true, false),
+            Shape::Plane(_) => (false, false),
+        }
+    }
+
     /// The kind of this shape.
     pub fn kind(&self) -> ShapeKind {
         match self {

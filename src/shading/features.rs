@@ -5,7 +5,7 @@ use std::fmt;
 
 use glam::Vec3;
 
-use crate::mask::BlendMask;
+use crate::mask::BlendLayers;
 use crate::scene::{Lighting, MaskFilter, Material, Precision, Scene, ShadingMode};
 
 /// A shader switch: an effect a specialized pipeline can leave out. This is
@@ -22,11 +22,17 @@ pub enum Switch {
     Specular,
     /// The ambient term.
     Ambient,
+    /// β combined with the surface's paint layer (a second texture, sampled
+    /// at the untiled surface coordinate).
+    Paint,
 }
+
+/// How many switches there are (the length of every switch array).
+pub const SWITCH_COUNT: usize = Switch::ALL.len();
 
 impl Switch {
     /// Every switch, in the order keys and constants list them.
-    pub const ALL: [Switch; 4] = [Switch::Mask, Switch::Mix, Switch::Specular, Switch::Ambient];
+    pub const ALL: [Switch; 5] = [Switch::Mask, Switch::Mix, Switch::Specular, Switch::Ambient, Switch::Paint];
 
     /// The WGSL `override` constant that carries the switch.
     pub fn constant(self) -> &'static str {
@@ -35,6 +41,7 @@ impl Switch {
             Switch::Mix => "HAS_MIX",
             Switch::Specular => "HAS_SPECULAR",
             Switch::Ambient => "HAS_AMBIENT",
+            Switch::Paint => "HAS_PAINT",
         }
     }
 
@@ -45,6 +52,7 @@ impl Switch {
             Switch::Mix => "mix",
             Switch::Specular => "specular",
             Switch::Ambient => "ambient",
+            Switch::Paint => "paint",
         }
     }
 }
@@ -62,6 +70,8 @@ pub struct Features {
     pub specular: bool,
     /// The ambient term is added.
     pub ambient: bool,
+    /// β is combined with the paint layer (sampled only where anything is painted).
+    pub paint: bool,
     /// Mask filtering (irrelevant without `mask`).
     pub filter: MaskFilter,
     /// Samples per pixel.
@@ -87,28 +97,34 @@ fn lit(materials: &[Material], light: Vec3, term: impl Fn(&Material) -> Vec3) ->
 }
 
 impl Features {
-    /// What `scene` with `mask` calls for:
+    /// What `scene` with `layers` (the pattern mask, and the paint layer if
+    /// any) calls for:
     /// - mask sampling and material mixing, unless the mask is constant or
     ///   both materials are equal (mixing also only in two-material Phong);
+    /// - the paint layer, only while anything is painted on it (then β
+    ///   varies even over a constant pattern);
     /// - specular, unless the light color or every specular that can show is zero;
     /// - ambient, unless the ambient light or every ambient that can show is zero;
     /// - the shading mode, the mask filter and the MSAA count as set.
-    pub fn of(scene: &Scene, mask: &BlendMask) -> Self {
+    pub fn of<'a>(scene: &Scene, layers: impl Into<BlendLayers<'a>>) -> Self {
+        let layers = layers.into();
         let [m0, m1] = &scene.materials;
-        let constant_beta = mask.uniform_value();
-        let (mask_needed, mix, shown): (bool, bool, Vec<Material>) = match scene.shading {
+        let pattern_varies = layers.pattern.uniform_value().is_none();
+        let painted = layers.painted().is_some();
+        let (mask_needed, paint, mix, shown): (bool, bool, bool, Vec<Material>) = match scene.shading {
             ShadingMode::TwoMaterialPhong => {
-                let varies = m0 != m1 && constant_beta.is_none();
-                (varies, varies, vec![*m0, *m1])
+                let two = m0 != m1;
+                (two && pattern_varies, two && painted, two && (pattern_varies || painted), vec![*m0, *m1])
             }
-            ShadingMode::Modulated => (constant_beta.is_none(), false, vec![*m0]),
-            ShadingMode::BlendMask => (constant_beta.is_none(), false, Vec::new()),
+            ShadingMode::Modulated => (pattern_varies, painted, false, vec![*m0]),
+            ShadingMode::BlendMask => (pattern_varies, painted, false, Vec::new()),
         };
         let (lighting, precision) = lighting_of(scene);
         Self {
             shading: scene.shading,
             mask: mask_needed,
             mix,
+            paint,
             specular: lit(&shown, scene.light.color, |m| m.specular),
             ambient: lit(&shown, scene.ambient_light, |m| m.ambient),
             filter: scene.quality.mask_filter,
@@ -124,6 +140,7 @@ impl Features {
             shading: scene.shading,
             mask: true,
             mix: scene.shading == ShadingMode::TwoMaterialPhong,
+            paint: true,
             specular: scene.shading != ShadingMode::BlendMask,
             ambient: scene.shading != ShadingMode::BlendMask,
             filter: scene.quality.mask_filter,
@@ -140,11 +157,12 @@ impl Features {
             Switch::Mix => self.mix,
             Switch::Specular => self.specular,
             Switch::Ambient => self.ambient,
+            Switch::Paint => self.paint,
         }
     }
 
     /// Every switch's state, in [`Switch::ALL`] order.
-    pub fn switches(&self) -> [bool; 4] {
+    pub fn switches(&self) -> [bool; SWITCH_COUNT] {
         Switch::ALL.map(|s| self.switch(s))
     }
 
@@ -174,6 +192,8 @@ mod tests {
     use super::*;
     use crate::scene::ShadingMode;
 
+    use crate::mask::{BlendMask, PaintLayer};
+
     fn of(scene: &Scene) -> Features {
         Features::of(scene, &BlendMask::default())
     }
@@ -191,9 +211,25 @@ mod tests {
     #[test]
     fn the_seed_scene_needs_everything() {
         let f = of(&Scene::default());
-        assert!(f.mask && f.mix && f.specular && f.ambient);
+        assert!(f.mask && f.mix && f.specular && f.ambient && !f.paint);
         assert_eq!(f.key(), "mask·mix·specular·ambient");
-        assert_eq!(Features::full(&Scene::default()), f);
+        assert_eq!(Features { paint: false, ..Features::full(&Scene::default()) }, f, "full, less the layer it lacks");
+    }
+
+    #[test]
+    fn the_paint_layer_is_sampled_only_once_something_is_painted() {
+        let scene = Scene::default();
+        let pattern = BlendMask::filled(8, 8, 0.3);
+        let empty = PaintLayer::empty(16, 4);
+        let f = Features::of(&scene, BlendLayers::new(&pattern, &empty));
+        assert!(!f.paint && !f.mask && !f.mix, "an empty layer over a constant pattern: {f}");
+        let painted = PaintLayer::from_straight(2, 1, &[1.0, 0.0], &[1.0, 0.0]);
+        let f = Features::of(&scene, BlendLayers::new(&pattern, &painted));
+        assert!(f.paint && !f.mask && f.mix, "paint over a constant pattern varies β: {f}");
+        assert_eq!(f.key(), "mix·specular·ambient·paint");
+        let mut same = scene.clone();
+        same.materials[1] = same.materials[0];
+        assert!(!Features::of(&same, BlendLayers::new(&pattern, &painted)).paint, "nothing to blend");
     }
 
     #[test]

@@ -11,7 +11,7 @@ mod phong;
 mod raster;
 mod reference;
 
-pub use features::{Features, Switch};
+pub use features::{Features, SWITCH_COUNT, Switch};
 pub use phong::{
     BlendedMaterial, Lights, NORMALIZE_EPS_SQ, TangentSpaceDirs, blend, fragment_color, phong, safe_normalize,
     specular_term, vertex_stage,

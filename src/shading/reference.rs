@@ -9,7 +9,7 @@ use super::phong::{Lights, fragment_color, vertex_stage};
 use super::raster::{ClipVertex, SampleHit, rasterize};
 use crate::budget::{self, BudgetError};
 use crate::geometry::{self, grid_indices};
-use crate::mask::BlendMask;
+use crate::mask::BlendLayers;
 use crate::scene::{BACKGROUND, Lighting, Scene, SceneMatrices, ShadingMode};
 
 /// How the reference samples the image.
@@ -61,18 +61,20 @@ pub fn reference_bytes(width: u32, height: u32, supersample: u32, (n, m): (u32, 
     samples.saturating_mul(per_sample) + budget::product(&[u64::from(width), u64::from(height), 24]) + grid + indices
 }
 
-/// Renders `scene` with `mask` to a `width × height` f64 image, after asking
+/// Renders `scene` with `layers` (its pattern mask, and its paint layer if
+/// any) to a `width × height` f64 image, after asking
 /// the memory budget for its sample buffers. Two-material Phong with
 /// per-vertex lighting (`quality.lighting`) is rendered as the GPU's Gouraud
 /// path computes it, in f64 (see `gouraud`); everything else per sample on
 /// the exact surface.
-pub fn render_reference(
+pub fn render_reference<'a>(
     scene: &Scene,
-    mask: &BlendMask,
+    layers: impl Into<BlendLayers<'a>>,
     width: u32,
     height: u32,
     options: ReferenceOptions,
 ) -> Result<ReferenceImage, BudgetError> {
+    let layers = layers.into();
     let ss = options.supersample.max(1);
     let (n, m) = options.raster_grid.unwrap_or_else(|| scene.shape.resolution());
     let what = || format!("the f64 reference at {width}×{height} with {} samples per pixel on a {n}×{m} grid", ss * ss);
@@ -87,7 +89,7 @@ pub fn render_reference(
     let per_vertex = (scene.shading == ShadingMode::TwoMaterialPhong && scene.quality.lighting == Lighting::PerVertex)
         .then(|| VertexColors::new(scene, &matrices, &lights, scene.shape.resolution()));
     let shade = |uv: DVec2| {
-        let beta = mask.sample(matrices.texcoord(uv), scene.quality.mask_filter);
+        let beta = layers.beta(matrices.texcoord(uv), uv, scene.quality.mask_filter, scene.shape.periodic());
         if let Some(colors) = &per_vertex {
             let [c0, c1] = colors.at(uv);
             return c0.lerp(c1, beta.clamp(0.0, 1.0));

@@ -116,7 +116,7 @@ impl ViewportResources {
             }
         }
         let Some(target) = &self.target else { return };
-        match self.renderer.prepare_with(&frame.scene, &frame.mask, target, frame.mesh.clone()) {
+        match self.renderer.prepare_with(&frame.scene, frame.mask.as_ref(), target, frame.mesh.clone()) {
             Ok(prepared) => {
                 self.renderer.encode(encoder, target, &prepared);
                 self.error = prepared.stale_mesh.map(|e| format!("{e}; the last mesh that fits stays on screen"));

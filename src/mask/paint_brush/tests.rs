@@ -1,0 +1,150 @@
+use std::f64::consts::{PI, TAU};
+
+use glam::{DVec2, DVec3};
+
+use super::*;
+
+/// The unit sphere as phongmix parameterizes it: u = φ/2π, v = θ/π from the north pole.
+fn sphere(uv: DVec2) -> DVec3 {
+    let (phi, theta) = (TAU * uv.x, PI * uv.y);
+    DVec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos())
+}
+
+/// A torus (closed in u and v, like the tube): core radius 2, tube radius 0.5.
+fn torus(uv: DVec2) -> DVec3 {
+    let (s, t) = (TAU * uv.x, TAU * uv.y);
+    let r = 2.0 + 0.5 * t.cos();
+    DVec3::new(r * s.cos(), r * s.sin(), 0.5 * t.sin())
+}
+
+fn plane(uv: DVec2) -> DVec3 {
+    DVec3::new(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, 0.0)
+}
+
+fn hard(radius: f32) -> Brush {
+    Brush { radius, hardness: 1.0, strength: 1.0, value: 1.0, eraser: false }
+}
+
+fn stamp(layer: &mut PaintLayer, atlas: &SurfaceAtlas, brush: &Brush, centers: &[(f32, f32)]) {
+    layer.paint_on_surface(atlas, brush, centers, &mut |_, _| {});
+}
+
+/// How many texels are painted where they should not be or not where they
+/// should: within `radius` (model units) of `center` on the surface.
+fn misplaced(layer: &PaintLayer, atlas: &SurfaceAtlas, center: Vec3, radius: f32) -> (usize, usize) {
+    let inside = (0..atlas.xs.len()).map(|k| atlas.position(k).distance(center) < radius);
+    let painted = layer.coverage().values().iter().map(|c| *c > 0.0);
+    let wrong = inside.zip(painted).filter(|(i, p)| i != p).count();
+    (wrong, layer.coverage().values().iter().filter(|c| **c > 0.0).count())
+}
+
+#[test]
+fn a_stamp_is_round_on_the_sphere_not_in_texture_space() {
+    let (w, h) = (256, 128);
+    let atlas = SurfaceAtlas::new(w, h, (true, false), sphere);
+    // At 60° from the pole a row is sin 60° as long as the equator: the stamp is wider in texels there.
+    let width_at = |v: f32| {
+        let mut layer = PaintLayer::empty(w, h);
+        stamp(&mut layer, &atlas, &hard(6.0), &[(128.0, v * h as f32)]);
+        let row = (v * h as f32) as u32;
+        (0..w).filter(|x| layer.coverage().texel(*x, row) > 0.0).count() as f64
+    };
+    let (equator, north) = (width_at(0.5), width_at(1.0 / 6.0));
+    let expected = 1.0 / (PI / 6.0).sin();
+    assert!((north / equator - expected).abs() < 0.25, "{north} / {equator} texels, expected ×{expected:.2}");
+}
+
+#[test]
+fn a_stamp_at_the_pole_covers_whole_rows_and_only_the_disc() {
+    let (w, h) = (256, 128);
+    let atlas = SurfaceAtlas::new(w, h, (true, false), sphere);
+    let mut layer = PaintLayer::empty(w, h);
+    let brush = hard(5.0);
+    stamp(&mut layer, &atlas, &brush, &[(40.0, 0.0)]);
+    let center = atlas.position_at((40.0, 0.0));
+    let (wrong, painted) = misplaced(&layer, &atlas, center, brush.radius * atlas.texel_size());
+    assert_eq!(wrong, 0, "exactly the texels within the radius on the surface ({painted} painted)");
+    assert!((0..w).all(|x| layer.coverage().texel(x, 0) == 1.0), "the row at the pole all round");
+    let rows = (0..h).filter(|y| layer.coverage().texel(0, *y) > 0.0).count();
+    assert!((1..6).contains(&rows), "a few rows from the pole ({rows})");
+}
+
+#[test]
+fn a_stamp_across_the_seam_paints_both_sides_once() {
+    let (w, h) = (512, 64);
+    let atlas = SurfaceAtlas::new(w, h, (true, true), torus);
+    let mut layer = PaintLayer::empty(w, h);
+    let brush = Brush { strength: 0.5, ..hard(6.0) };
+    stamp(&mut layer, &atlas, &brush, &[(0.0, 0.0)]);
+    let c = |x, y| layer.coverage().texel(x, y);
+    assert_eq!(c(0, 0), c(w - 1, 0), "symmetric about u = 0");
+    assert_eq!(c(0, 0), c(0, h - 1), "symmetric about v = 0");
+    assert!((c(0, 0) - 0.5).abs() < 1e-4, "one stamp, not two: {}", c(0, 0));
+    let (wrong, painted) = misplaced(&layer, &atlas, atlas.position_at((0.0, 0.0)), brush.radius * atlas.texel_size());
+    assert_eq!(wrong, 0, "{painted} painted");
+}
+
+#[test]
+fn a_stroke_across_the_seam_leaves_no_gap() {
+    let (w, h) = (512, 64);
+    let atlas = SurfaceAtlas::new(w, h, (true, true), torus);
+    let mut layer = PaintLayer::empty(w, h);
+    let brush = hard(3.0);
+    let start = (w as f32 - 20.0, 32.0);
+    // The pointer's next pick is just past the seam, at u ≈ 0: unwrapped next to the start.
+    let next = atlas.unwrap_near((20.0, 32.0), start);
+    assert_eq!(next, (w as f32 + 20.0, 32.0));
+    let (mut stroke, mut centers) = crate::mask::Stroke::begin(start);
+    centers.extend(stroke.to(next, brush.spacing()));
+    stamp(&mut layer, &atlas, &brush, &centers);
+    for x in (w - 20..w).chain(0..20) {
+        assert_eq!(layer.coverage().texel(x, 32), 1.0, "texel {x} on the stroke");
+    }
+}
+
+#[test]
+fn an_open_edge_does_not_wrap() {
+    let (w, h) = (64, 64);
+    let atlas = SurfaceAtlas::new(w, h, (false, false), plane);
+    let mut layer = PaintLayer::empty(w, h);
+    stamp(&mut layer, &atlas, &hard(4.0), &[(0.0, 0.0)]);
+    assert_eq!(layer.coverage().texel(0, 0), 1.0);
+    assert_eq!(layer.coverage().texel(w - 1, 0), 0.0);
+    assert_eq!(layer.coverage().texel(0, h - 1), 0.0);
+}
+
+#[test]
+fn the_eraser_removes_coverage_and_the_value_stays_premultiplied() {
+    let (w, h) = (128, 64);
+    let atlas = SurfaceAtlas::new(w, h, (true, false), sphere);
+    let mut layer = PaintLayer::empty(w, h);
+    stamp(&mut layer, &atlas, &Brush { value: 0.4, ..hard(8.0) }, &[(64.0, 32.0)]);
+    assert!((layer.value(64, 32) - 0.4).abs() < 1e-4);
+    let soft = Brush { eraser: true, strength: 0.5, ..hard(8.0) };
+    stamp(&mut layer, &atlas, &soft, &[(64.0, 32.0)]);
+    assert!((layer.coverage().texel(64, 32) - 0.5).abs() < 1e-4);
+    assert!((layer.value(64, 32) - 0.4).abs() < 1e-3, "erasing keeps the value, lowers the coverage");
+    let planes = layer.paint().values().iter().zip(layer.coverage().values());
+    assert!(planes.clone().all(|(p, c)| p <= c), "value·coverage ≤ coverage");
+    stamp(&mut layer, &atlas, &Brush { eraser: true, ..hard(8.0) }, &[(64.0, 32.0)]);
+    assert!(layer.is_empty(), "erased back to nothing");
+}
+
+#[test]
+fn the_undo_footprint_covers_every_texel_a_stamp_changes() {
+    let (w, h) = (256, 128);
+    let atlas = SurfaceAtlas::new(w, h, (true, false), sphere);
+    for center in [(10.0, 1.0), (250.0, 64.0), (128.0, 127.0)] {
+        let mut layer = PaintLayer::empty(w, h);
+        let mut footprints = Vec::new();
+        layer.paint_on_surface(&atlas, &hard(9.0), &[center], &mut |_, f| footprints.push(f));
+        let (x0, y0, x1, y1) = footprints[0];
+        for (k, c) in layer.coverage().values().iter().enumerate() {
+            if *c > 0.0 {
+                let (x, y) = ((k % w as usize) as i64, (k / w as usize) as i64);
+                let in_x = (x0..x1).any(|u| u.rem_euclid(i64::from(w)) == x);
+                assert!(in_x && (y0..y1).contains(&y), "texel ({x}, {y}) outside {:?} for {center:?}", footprints[0]);
+            }
+        }
+    }
+}
