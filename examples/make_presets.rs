@@ -1,16 +1,45 @@
 //! Writes the shipped preset library into `presets/` (run once after a format
-//! change: `cargo run --release --example make_presets`). The files it writes
-//! are meant to be edited by hand afterwards; this is only their first draft.
+//! change: `cargo run --release --example make_presets`, or name the presets
+//! to write: `… -- scratched-tube`). The files it writes are meant to be
+//! edited by hand afterwards; this is only their first draft.
 
 use std::path::Path;
 
-use glam::{Vec2, Vec3};
-use phongmix::mask::MaskPattern;
+use glam::{DVec2, Vec2, Vec3};
+use phongmix::geometry::{self, Ray, paint_layer_size, surface_atlas};
+use phongmix::mask::{Brush, DEFAULT_DENSITY, MaskPattern, PaintLayer, Stroke};
 use phongmix::preset;
-use phongmix::scene::{Material, Scene, ShapeKind, TextureTransform, Tube};
+use phongmix::scene::{Material, Scene, SceneMatrices, ShapeKind, TextureTransform, Tube};
 
 fn material(ambient: [f32; 3], diffuse: [f32; 3], specular: [f32; 3], shininess: f32) -> Material {
     Material { ambient: ambient.into(), diffuse: diffuse.into(), specular: specular.into(), shininess }
+}
+
+/// A scratch across one loop of the default tube, on its paint layer: a
+/// wavy stroke along the tube around the point picked at the front of the
+/// big right-hand loop in the default view (4:3), as a user would paint it.
+fn scratch(scene: &Scene) -> PaintLayer {
+    let (w, h) = paint_layer_size(&scene.shape, DEFAULT_DENSITY);
+    let mut layer = PaintLayer::empty(w, h);
+    let atlas = surface_atlas(&scene.shape, &layer);
+    let mesh = geometry::build(&scene.shape);
+    let matrices = SceneMatrices::new(scene, 4.0 / 3.0);
+    let ray = Ray::through(matrices.model_view_projection, DVec2::new(0.68, -0.1));
+    let Some(hit) = ray.and_then(|ray| geometry::PickIndex::new(&mesh).pick(&mesh, &ray)) else {
+        return layer;
+    };
+    let (u0, v0) = ((hit.uv.x * f64::from(w)) as f32, (hit.uv.y * f64::from(h)) as f32);
+    let brush = Brush { radius: 6.0, hardness: 0.7, strength: 1.0, value: 1.0, eraser: false };
+    let points: Vec<(f32, f32)> = (0..=100)
+        .map(|k| k as f32 / 100.0)
+        .map(|t| (u0 + (t - 0.5) * 0.09 * w as f32, v0 + 0.1 * h as f32 * (t * 7.0).sin()))
+        .collect();
+    let (mut stroke, mut centers) = Stroke::begin(points[0]);
+    for p in &points[1..] {
+        centers.extend(stroke.to(*p, brush.spacing()));
+    }
+    layer.paint_on_surface(&atlas, &brush, &centers, &mut |_, _| {});
+    layer
 }
 
 fn library() -> Vec<(&'static str, Scene, MaskPattern, u32)> {
@@ -57,12 +86,20 @@ fn library() -> Vec<(&'static str, Scene, MaskPattern, u32)> {
 
 fn main() -> Result<(), preset::PresetError> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("presets");
-    for (name, scene, pattern, size) in library() {
-        // The shipped names (`NAME.mask.png`), which the built-in library includes.
+    let only: Vec<String> = std::env::args().skip(1).collect();
+    let mut presets = library();
+    presets.push(("scratched-tube", Scene::default(), MaskPattern::Figure, 256));
+    for (name, scene, pattern, size) in presets.into_iter().filter(|p| only.is_empty() || only.iter().any(|o| o == p.0))
+    {
+        // The shipped names (`NAME.mask.png`, `NAME.paint.png`), which the built-in library includes.
         let mask_name = format!("{name}.mask.png");
         pattern.generate(size).save(&dir.join(&mask_name)).map_err(preset::PresetError::MaskWrite)?;
-        let file =
-            preset::PresetFile { version: preset::FORMAT_VERSION, description: String::new(), mask: mask_name, scene };
+        let paint = (name == "scratched-tube").then(|| format!("{name}.paint.png"));
+        if let Some(paint_name) = &paint {
+            scratch(&scene).save(&dir.join(paint_name)).map_err(preset::PresetError::MaskWrite)?;
+        }
+        let description = String::new();
+        let file = preset::PresetFile { version: preset::FORMAT_VERSION, description, mask: mask_name, paint, scene };
         let text = preset::to_text(&file)
             .map_err(|e| preset::PresetError::Encode { path: dir.clone(), problem: e.to_string() })?;
         let path = dir.join(format!("{name}.ron"));

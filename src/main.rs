@@ -8,7 +8,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 use phongmix::fsio::{self, shown};
 use phongmix::gpu::{ImageKind, OffscreenRenderer};
-use phongmix::mask::{BlendMask, figure_mask};
+use phongmix::mask::{BlendLayers, BlendMask, PaintLayer, figure_mask};
 use phongmix::preset;
 use phongmix::scene::{Scene, ShadingMode, ShapeKind};
 use phongmix::shading::{ReferenceOptions, render_reference};
@@ -161,15 +161,16 @@ fn parse_budget(text: &str) -> Result<u64, String> {
     phongmix::budget::parse_bytes(text).ok_or_else(|| format!("`{text}` is not a size such as 6G, 512M or 1000000"))
 }
 
-/// The scene and mask `render` draws: the preset's, or a default scene of the chosen shape.
-fn scene_of(args: &RenderArgs) -> Result<(Scene, BlendMask)> {
-    let (mut scene, mask) = match &args.preset {
+/// What `render` draws: the preset's scene, mask and paint layer, or a
+/// default scene of the chosen shape.
+fn scene_of(args: &RenderArgs) -> Result<(Scene, BlendMask, Option<PaintLayer>)> {
+    let (mut scene, mask, paint) = match &args.preset {
         Some(path) => {
             let loaded = preset::load_file_or_built_in(path)?;
-            if let Some(problem) = &loaded.mask_problem {
+            for problem in loaded.mask_problem.iter().chain(&loaded.paint_problem) {
                 eprintln!("phongmix: warning: {}:{problem}", shown(path));
             }
-            (loaded.scene, loaded.mask)
+            (loaded.scene, loaded.mask, loaded.paint)
         }
         None => {
             let kind = match args.shape {
@@ -181,7 +182,7 @@ fn scene_of(args: &RenderArgs) -> Result<(Scene, BlendMask)> {
                 Some(path) => BlendMask::load(path)?,
                 None => BlendMask::default(),
             };
-            (Scene::with_shape(kind), mask)
+            (Scene::with_shape(kind), mask, None)
         }
     };
     if let Some(mode) = args.mode {
@@ -191,7 +192,7 @@ fn scene_of(args: &RenderArgs) -> Result<(Scene, BlendMask)> {
             ModeArg::Mask => ShadingMode::BlendMask,
         };
     }
-    Ok((scene, mask))
+    Ok((scene, mask, paint))
 }
 
 /// `phongmix check`: true when every file is a valid preset.
@@ -223,13 +224,14 @@ fn check(files: &[PathBuf]) -> bool {
 /// `phongmix bench`: the quality ladder with a progress bar; writes the three reports.
 fn bench(preset_path: Option<&Path>, size: (u32, u32), out: &Path) -> Result<()> {
     use phongmix::accuracy::{ladder, report};
-    let (scene, mask) = match preset_path {
+    let (scene, mask, paint) = match preset_path {
         Some(path) => {
             let loaded = preset::load_file_or_built_in(path)?;
-            (loaded.scene, loaded.mask)
+            (loaded.scene, loaded.mask, loaded.paint)
         }
-        None => (Scene::default(), BlendMask::default()),
+        None => (Scene::default(), BlendMask::default(), None),
     };
+    let layers = BlendLayers { pattern: &mask, paint: paint.as_ref() };
     std::fs::create_dir_all(out.join("flip")).with_context(|| format!("cannot create `{}`", shown(out)))?;
     for name in ["results.csv", "report.md", "accuracy.png"] {
         fsio::resolve_destination(&out.join(name))?;
@@ -244,7 +246,7 @@ fn bench(preset_path: Option<&Path>, size: (u32, u32), out: &Path) -> Result<()>
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    let results = ladder::run(&mut offscreen, &scene, &mask, size, &levels, &mut |done, _, name| {
+    let results = ladder::run(&mut offscreen, &scene, layers, size, &levels, &mut |done, _, name| {
         bar.set_position(done as u64);
         bar.set_message(name.to_owned());
         true
@@ -311,17 +313,18 @@ fn render(args: &RenderArgs) -> Result<()> {
     fsio::resolve_destination(&args.out)?;
     let kind = ImageKind::of(&args.out)
         .ok_or_else(|| anyhow::anyhow!("`{}`: the output must end in .png, .jpg or .jpeg", shown(&args.out)))?;
-    let (scene, mask) = scene_of(args)?;
+    let (scene, mask, paint) = scene_of(args)?;
+    let layers = BlendLayers { pattern: &mask, paint: paint.as_ref() };
     let (w, h) = args.size;
     let (image, renderer) = if args.reference {
         let supersample = args.supersample.unwrap_or(2);
         let options = ReferenceOptions { supersample, raster_grid: None };
         let spp = supersample * supersample;
-        (render_reference(&scene, &mask, w, h, options)?.to_rgba8(), format!("f64 reference, {spp} samples/pixel"))
+        (render_reference(&scene, layers, w, h, options)?.to_rgba8(), format!("f64 reference, {spp} samples/pixel"))
     } else {
         let supersample = args.supersample.unwrap_or(1);
         let mut offscreen = OffscreenRenderer::new()?;
-        let image = phongmix::gpu::render_image(&mut offscreen, &scene, &mask, (w, h), supersample)?;
+        let image = phongmix::gpu::render_image(&mut offscreen, &scene, layers, (w, h), supersample)?;
         let spp = supersample * supersample;
         (image, format!("{}, {spp} samples/pixel", offscreen.context.adapter_summary()))
     };

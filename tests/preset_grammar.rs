@@ -207,10 +207,13 @@ fn every_field_is_located_and_validated_exactly_by_its_documented_range() {
                 version: preset::FORMAT_VERSION,
                 description: String::new(),
                 mask: "m.png".into(),
+                paint: Some("m.paint.png".into()),
                 scene,
             };
             let text = preset::to_text(&file).unwrap();
             let base = preset::parse(path, &text).expect("the writer writes valid presets");
+            prop_assert_eq!(base.paint.as_deref(), Some("m.paint.png"), "the paint layer's file round trips");
+            prop_assert!(preset::locate(&text, "paint").is_some(), "`paint` is located");
             prop_assert_eq!(&base.scene, &file.scene, "round trip");
             count(0);
             for field in &fields {

@@ -32,11 +32,18 @@ fn every_shipped_preset_round_trips() {
     for path in library() {
         let loaded = preset::load(&path).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(loaded.mask_problem, None, "{} ships its mask", path.display());
+        assert_eq!(loaded.paint_problem, None, "{} ships its paint layer", path.display());
         let copy = dir.join(path.file_name().unwrap());
-        preset::save(&copy, &loaded.scene, &loaded.mask).unwrap();
+        preset::save(&copy, &loaded.scene, loaded.layers()).unwrap();
         let again = preset::load(&copy).unwrap();
         assert_eq!(again.scene, loaded.scene, "{}", path.display());
         assert_eq!(again.mask, loaded.mask, "{}", path.display());
+        assert_eq!(again.paint.is_some(), loaded.paint.is_some(), "{}", path.display());
+        assert_eq!(again.paint, loaded.paint, "{}: the paint layer bit for bit", path.display());
+        if loaded.paint.is_some() {
+            let name = again.paint_path.as_ref().unwrap().file_name().unwrap().to_string_lossy().into_owned();
+            assert!(name.contains(".paint-"), "{name}");
+        }
         assert_eq!(again.mask_path.parent(), copy.parent(), "the mask is saved beside the preset");
         let name = again.mask_path.file_name().unwrap().to_string_lossy().into_owned();
         let stem = copy.file_stem().unwrap().to_string_lossy().into_owned();
@@ -62,7 +69,7 @@ fn shipped_presets_match_their_golden_renders() {
     let mut offscreen = common::offscreen();
     for path in library() {
         let loaded = preset::load(&path).unwrap();
-        let image = offscreen.render_rgba8(&loaded.scene, &loaded.mask, (200, 150)).unwrap();
+        let image = offscreen.render_rgba8(&loaded.scene, loaded.layers(), (200, 150)).unwrap();
         let golden_path = golden_dir.join(format!("{}.png", path.file_stem().unwrap().to_string_lossy()));
         if bless {
             std::fs::create_dir_all(&golden_dir).unwrap();
@@ -91,8 +98,9 @@ fn shipped_presets_match_the_f64_reference() {
     let mut sensitive = 0;
     for path in library() {
         let loaded = preset::load(&path).unwrap();
-        let gpu = offscreen.render_rgba8(&loaded.scene, &loaded.mask, (200, 150)).unwrap();
-        let reference = render_reference(&loaded.scene, &loaded.mask, 200, 150, ReferenceOptions::default()).unwrap();
+        let gpu = offscreen.render_rgba8(&loaded.scene, loaded.layers(), (200, 150)).unwrap();
+        let reference =
+            render_reference(&loaded.scene, loaded.layers(), 200, 150, ReferenceOptions::default()).unwrap();
         let flip = phongmix::accuracy::image_error(&reference.to_rgba8(), &gpu).flip_mean;
         println!("{}: FLIP {flip:.4} against the reference", path.display());
         // Measured ≤ 0.0018 on lavapipe.
@@ -100,7 +108,7 @@ fn shipped_presets_match_the_f64_reference() {
         // The bound is tight enough to see a doubled shininess.
         let mut doubled = loaded.scene.clone();
         doubled.materials.iter_mut().for_each(|m| m.shininess *= 2.0);
-        let wrong = offscreen.render_rgba8(&doubled, &loaded.mask, (200, 150)).unwrap();
+        let wrong = offscreen.render_rgba8(&doubled, loaded.layers(), (200, 150)).unwrap();
         let visible = phongmix::accuracy::image_error(&gpu, &wrong).flip_mean > REFERENCE_BOUND;
         let wrong_flip = phongmix::accuracy::image_error(&reference.to_rgba8(), &wrong).flip_mean;
         println!("  doubled shininess: FLIP {wrong_flip:.4} (visible in this view: {visible})");
@@ -317,4 +325,47 @@ fn saving_into_a_missing_folder_says_why() {
     let path = temp_dir("missing").join("no/such/dir/x.ron");
     let err = preset::save(&path, &Scene::default(), &BlendMask::default()).unwrap_err();
     assert!(err.to_string().contains("x.ron") && err.to_string().contains("No such file"), "{err}");
+}
+
+/// A paint layer is saved beside the mask (16-bit grey + alpha) only while
+/// anything is painted; a missing or corrupt one is reported with its file
+/// and the `paint` field, and the preset opens without it.
+#[test]
+fn the_paint_layer_is_saved_only_when_painted_and_reported_when_broken() {
+    use phongmix::mask::{BlendLayers, PaintLayer};
+    let dir = temp_dir("paint");
+    let path = dir.join("doc.ron");
+    let mask = BlendMask::filled(4, 4, 0.0);
+    let empty = PaintLayer::empty(64, 8);
+    preset::save(&path, &Scene::default(), BlendLayers::new(&mask, &empty)).unwrap();
+    let names = || -> Vec<String> {
+        let mut n: Vec<String> =
+            std::fs::read_dir(&dir).unwrap().flatten().map(|e| e.file_name().to_string_lossy().into()).collect();
+        n.sort();
+        n
+    };
+    assert!(!names().iter().any(|n| n.contains(".paint")), "an empty layer writes no file: {:?}", names());
+    assert!(!std::fs::read_to_string(&path).unwrap().contains("paint"), "and the text names none");
+    let painted = PaintLayer::from_straight(2, 1, &[0.5, 0.0], &[1.0, 0.0]);
+    preset::save(&path, &Scene::default(), BlendLayers::new(&mask, &painted)).unwrap();
+    let loaded = preset::load(&path).unwrap();
+    assert_eq!(loaded.paint.as_ref(), Some(&painted));
+    let paint_file = loaded.paint_path.clone().unwrap();
+    std::fs::write(&paint_file, b"\x89PNG\r\n\x1a\nbroken").unwrap();
+    let broken = preset::load(&path).unwrap();
+    let problem = broken.paint_problem.expect("reported");
+    assert_eq!(problem.field, "paint");
+    assert!(problem.position.is_some(), "at its line:column");
+    let file_name = paint_file.file_name().unwrap().to_string_lossy().into_owned();
+    assert!(problem.problem.contains(&file_name) && problem.problem.contains("without the paint layer"), "{problem}");
+    assert!(broken.paint.is_none() && broken.mask_problem.is_none(), "the preset still opens, with its mask");
+    std::fs::remove_file(&paint_file).unwrap();
+    assert!(preset::load(&path).unwrap().paint_problem.unwrap().problem.contains(&file_name), "a missing file too");
+    let report = preset::check(&path).unwrap();
+    assert!(report.problems.iter().any(|p| p.field == "paint"), "check reports it: {report:?}");
+    // Dropping the paint layer removes its file after the commit.
+    preset::save(&path, &Scene::default(), BlendLayers::new(&mask, &painted)).unwrap();
+    assert!(names().iter().any(|n| n.contains(".paint-")));
+    preset::save(&path, &Scene::default(), &mask).unwrap();
+    assert!(!names().iter().any(|n| n.contains(".paint")), "{:?}", names());
 }

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use super::{geometric, image_error};
 use crate::geometry;
 use crate::gpu::{GpuError, OffscreenRenderer};
-use crate::mask::BlendMask;
+use crate::mask::BlendLayers;
 use crate::scene::{Lighting, MaskFilter, Precision, Quality, Scene, Shape};
 use crate::shading::{ReferenceOptions, render_reference};
 
@@ -150,7 +150,11 @@ fn median(mut values: Vec<f64>) -> f64 {
 
 /// The reference image of `scene` the ladder measures against: exact surface,
 /// f64, 4 × 4 samples per pixel, the mask's bilinear reconstruction.
-pub fn reference_image(scene: &Scene, mask: &BlendMask, size: (u32, u32)) -> Result<image::RgbaImage, GpuError> {
+pub fn reference_image<'a>(
+    scene: &Scene,
+    mask: impl Into<BlendLayers<'a>>,
+    size: (u32, u32),
+) -> Result<image::RgbaImage, GpuError> {
     let mut exact = scene.clone();
     exact.quality = Quality {
         mask_filter: MaskFilter::Bilinear,
@@ -166,7 +170,7 @@ pub fn reference_image(scene: &Scene, mask: &BlendMask, size: (u32, u32)) -> Res
 fn time_level(
     offscreen: &mut OffscreenRenderer,
     scene: &Scene,
-    mask: &BlendMask,
+    mask: BlendLayers<'_>,
     size: (u32, u32),
 ) -> Result<(f64, Clock), GpuError> {
     let mut times = Vec::with_capacity(TIMED_FRAMES);
@@ -195,14 +199,15 @@ fn mesh_build_ms(shape: &Shape) -> f64 {
     median(times)
 }
 
-/// Measures one level of `scene` against `reference`.
-pub fn measure(
+/// Measures one level of `scene` (with its mask and paint layer) against `reference`.
+pub fn measure<'a>(
     offscreen: &mut OffscreenRenderer,
     scene: &Scene,
-    mask: &BlendMask,
+    mask: impl Into<BlendLayers<'a>>,
     reference: &image::RgbaImage,
     level: &Level,
 ) -> Result<LevelResult, GpuError> {
+    let mask = mask.into();
     let size = reference.dimensions();
     let s = level.apply(scene);
     let image = offscreen.render_rgba8(&s, mask, size)?;
@@ -226,14 +231,15 @@ pub fn measure(
 
 /// Runs every level; `progress(done, total, name)` is called before each
 /// and may return false to cancel (the results so far are returned).
-pub fn run(
+pub fn run<'a>(
     offscreen: &mut OffscreenRenderer,
     scene: &Scene,
-    mask: &BlendMask,
+    mask: impl Into<BlendLayers<'a>>,
     size: (u32, u32),
     levels: &[Level],
     progress: &mut dyn FnMut(usize, usize, &str) -> bool,
 ) -> Result<Vec<LevelResult>, GpuError> {
+    let mask = mask.into();
     if !progress(0, levels.len() + 1, "f64 reference") {
         return Ok(Vec::new());
     }

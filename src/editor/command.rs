@@ -4,19 +4,41 @@ use std::sync::Arc;
 
 use thiserror::Error;
 
-use crate::mask::{BlendMask, MaskHistory};
+use crate::mask::{BlendLayers, BlendMask, MaskHistory, PaintLayer};
 use crate::scene::Scene;
 
 /// The content a document edits: the scene without its camera, the blend
-/// mask and the tile history its commands refer to.
+/// mask, the surface's paint layer and the tile history its commands refer to.
 #[derive(Clone, Debug)]
 pub struct Content {
     /// The scene; its `camera` is not content (always the default here).
     pub scene: Scene,
     /// The blend mask (shared with the renderer and the mask view).
     pub mask: Arc<BlendMask>,
-    /// Tile diffs of every stroke and whole-mask edit, within a memory budget.
+    /// The paint layer on the surface (empty: nothing painted).
+    pub paint: Arc<PaintLayer>,
+    /// Tile diffs of every stroke and whole-layer edit on the mask (plane 0)
+    /// and the paint layer (planes 1 and 2), within one memory budget.
     pub mask_history: MaskHistory,
+}
+
+/// The history's plane of the pattern mask.
+pub const PATTERN_PLANE: usize = 0;
+/// The history's planes of the paint layer: value, coverage.
+pub const PAINT_PLANES: [usize; 2] = [1, 2];
+
+impl Content {
+    /// The pattern and the paint layer, as the renderers take them.
+    pub fn layers(&self) -> BlendLayers<'_> {
+        BlendLayers::new(&self.mask, &self.paint)
+    }
+
+    /// Every plane the history's steps refer to, in plane order.
+    fn planes_mut(&mut self) -> [&mut BlendMask; 3] {
+        let mask = Arc::make_mut(&mut self.mask);
+        let [paint, coverage] = Arc::make_mut(&mut self.paint).planes_mut();
+        [mask, paint, coverage]
+    }
 }
 
 /// One step of the history.
@@ -29,8 +51,8 @@ pub enum Command {
         /// The content after.
         after: Box<Scene>,
     },
-    /// A mask edit: a stroke's tile diffs or a whole-mask replacement, kept
-    /// in the mask history as the step from `from` to `to`.
+    /// A mask or paint layer edit: a stroke's tile diffs or a whole-layer
+    /// replacement, kept in the mask history as the step from `from` to `to`.
     Mask {
         /// The mask history's step before the edit.
         from: u64,
@@ -64,8 +86,10 @@ impl Command {
             }
             Command::Mask { from, to } => {
                 let target = if forward { *to } else { *from };
-                let mask = Arc::make_mut(&mut content.mask);
-                if content.mask_history.seek(mask, target) { Ok(()) } else { Err(HistoryLost) }
+                let mut history = std::mem::take(&mut content.mask_history);
+                let reached = history.seek_planes(&mut content.planes_mut(), target);
+                content.mask_history = history;
+                if reached { Ok(()) } else { Err(HistoryLost) }
             }
         }
     }

@@ -3,9 +3,9 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use super::command::{Command, Content, HistoryLost};
+use super::command::{Command, Content, HistoryLost, PAINT_PLANES, PATTERN_PLANE};
 use super::history::History;
-use crate::mask::{BlendMask, StrokeRecorder};
+use crate::mask::{BlendLayers, BlendMask, DEFAULT_DENSITY, PaintLayer, StrokeRecorder};
 use crate::scene::{Camera, Scene};
 
 /// The content being edited, the one history of its changes and the file
@@ -28,15 +28,31 @@ fn content_of(scene: &Scene) -> Scene {
 impl Document {
     /// A document whose content counts as saved (at `path`, if any). The
     /// scene's camera is not content: the caller keeps it as view state.
+    /// Nothing is painted on its surface: the paint layer is empty, sized
+    /// for the shape at the default texel density.
     pub fn new(scene: &Scene, mask: BlendMask, path: Option<PathBuf>) -> Self {
-        let content = Content { scene: content_of(scene), mask: Arc::new(mask), mask_history: Default::default() };
+        Self::with_paint(scene, mask, None, path)
+    }
+
+    /// [`Document::new`] with a paint layer (None: an empty one).
+    pub fn with_paint(scene: &Scene, mask: BlendMask, paint: Option<PaintLayer>, path: Option<PathBuf>) -> Self {
+        let paint = paint.unwrap_or_else(|| {
+            let (w, h) = crate::geometry::paint_layer_size(&scene.shape, DEFAULT_DENSITY);
+            PaintLayer::empty(w, h)
+        });
+        let content = Content {
+            scene: content_of(scene),
+            mask: Arc::new(mask),
+            paint: Arc::new(paint),
+            mask_history: Default::default(),
+        };
         Self { content, history: History::new(), path, built_in: None }
     }
 
     /// An untitled document holding the built-in preset `name`: Save asks
     /// for a new file, so the shipped library is never written.
-    pub fn from_built_in(scene: &Scene, mask: BlendMask, name: &'static str) -> Self {
-        Self { built_in: Some(name), ..Self::new(scene, mask, None) }
+    pub fn from_built_in(scene: &Scene, mask: BlendMask, paint: Option<PaintLayer>, name: &'static str) -> Self {
+        Self { built_in: Some(name), ..Self::with_paint(scene, mask, paint, None) }
     }
 
     /// The built-in preset this document came from, until it is saved as a file.
@@ -57,6 +73,16 @@ impl Document {
     /// The blend mask.
     pub fn mask(&self) -> &Arc<BlendMask> {
         &self.content.mask
+    }
+
+    /// The surface's paint layer (empty: nothing painted).
+    pub fn paint(&self) -> &Arc<PaintLayer> {
+        &self.content.paint
+    }
+
+    /// The pattern and the paint layer, as the renderers and the save take them.
+    pub fn layers(&self) -> BlendLayers<'_> {
+        self.content.layers()
     }
 
     /// Bytes the mask's undo tiles take.
@@ -109,7 +135,7 @@ impl Document {
     pub fn replace_mask(&mut self, mask: BlendMask) {
         let from = self.content.mask_history.current();
         let previous = std::mem::replace(Arc::make_mut(&mut self.content.mask), mask);
-        let to = self.content.mask_history.record_replace(previous);
+        let to = self.content.mask_history.record_replace_planes(vec![(PATTERN_PLANE, previous)]);
         self.history.push(Command::Mask { from, to });
     }
 
@@ -117,7 +143,8 @@ impl Document {
     /// stamps change it; paint through [`Document::mask_for_stroke`].
     pub fn begin_stroke(&mut self) -> StrokeRecorder {
         self.history.break_merge();
-        self.content.mask_history.begin_stroke(&self.content.mask)
+        let mask = &self.content.mask;
+        self.content.mask_history.begin_stroke_on(&[PATTERN_PLANE], mask.width(), mask.height())
     }
 
     /// The mask, for the stamps of a stroke in progress.
@@ -125,13 +152,40 @@ impl Document {
         Arc::make_mut(&mut self.content.mask)
     }
 
-    /// Ends a stroke: its tile diffs become one command.
+    /// Ends a stroke on the mask or the paint layer: its tile diffs become one command.
     pub fn commit_stroke(&mut self, stroke: StrokeRecorder) {
         let from = self.content.mask_history.current();
-        let to = self.content.mask_history.commit(stroke, &self.content.mask);
+        let planes = [&*self.content.mask, self.content.paint.values(), self.content.paint.coverage()];
+        let to = self.content.mask_history.commit_planes(stroke, &planes);
         if to != from {
             self.history.push(Command::Mask { from, to });
         }
+    }
+
+    /// Starts recording a stroke on the paint layer; paint through
+    /// [`Document::paint_for_stroke`], end with [`Document::commit_stroke`].
+    pub fn begin_paint_stroke(&mut self) -> StrokeRecorder {
+        self.history.break_merge();
+        let paint = &self.content.paint;
+        self.content.mask_history.begin_stroke_on(&PAINT_PLANES, paint.width(), paint.height())
+    }
+
+    /// The paint layer, for the stamps of a stroke in progress.
+    pub fn paint_for_stroke(&mut self) -> &mut PaintLayer {
+        Arc::make_mut(&mut self.content.paint)
+    }
+
+    /// Replaces the whole paint layer as one command (clear, fill, invert,
+    /// import, a new density).
+    pub fn replace_paint(&mut self, paint: PaintLayer) {
+        let from = self.content.mask_history.current();
+        let previous = std::mem::replace(Arc::make_mut(&mut self.content.paint), paint);
+        let [old_paint, old_coverage] = [previous.values().clone(), previous.coverage().clone()];
+        let to = self
+            .content
+            .mask_history
+            .record_replace_planes(vec![(PAINT_PLANES[0], old_paint), (PAINT_PLANES[1], old_coverage)]);
+        self.history.push(Command::Mask { from, to });
     }
 
     /// True when there is a step to undo.
@@ -222,7 +276,7 @@ mod tests {
         assert_eq!(doc.title(doc.is_dirty()), "a.ron* — phongmix");
         doc.redo().unwrap();
         assert!(!doc.is_dirty(), "redone back to it");
-        let built_in = Document::from_built_in(&Scene::default(), BlendMask::filled(2, 2, 0.0), "seed-tube");
+        let built_in = Document::from_built_in(&Scene::default(), BlendMask::filled(2, 2, 0.0), None, "seed-tube");
         assert_eq!(built_in.title(false), "seed-tube (built-in, read-only) — phongmix");
         assert_eq!(built_in.path(), None, "a built-in preset has no file to save over");
         // An edit right after a save is a new step, not merged into the saved one.
@@ -257,5 +311,32 @@ mod tests {
         assert!(doc.undo().unwrap(), "the whole drag");
         assert_eq!(doc.scene().materials[0].shininess, Scene::default().materials[0].shininess);
         assert!(!doc.undo().unwrap());
+    }
+
+    #[test]
+    fn paint_strokes_and_layer_edits_are_steps_of_the_one_history() {
+        let mut doc = Document::new(&Scene::default(), BlendMask::filled(4, 4, 0.0), None);
+        let (w, h) = (doc.paint().width(), doc.paint().height());
+        assert!(doc.paint().is_empty() && w > h, "an empty layer sized for the tube: {w} × {h}");
+        painted(&mut doc, 3);
+        let mut stroke = doc.begin_paint_stroke();
+        let layer = doc.paint_for_stroke();
+        let [paint, coverage] = layer.planes_mut();
+        stroke.before_stamp_planes(&[paint.values(), coverage.values()], (0, 0, 2, 2));
+        paint.values_mut()[1] = 0.5;
+        coverage.values_mut()[1] = 1.0;
+        doc.commit_stroke(stroke);
+        doc.replace_paint(PaintLayer::empty(16, 8));
+        assert_eq!(doc.paint().width(), 16);
+        assert!(doc.undo().unwrap(), "the new layer");
+        assert_eq!((doc.paint().width(), doc.paint().value_at(1, 0)), (w, 0.5), "the painted layer is back");
+        assert!(doc.undo().unwrap(), "the paint stroke");
+        assert!(doc.paint().is_empty());
+        assert_eq!(doc.mask().values()[3], 1.0, "the mask stroke is still there");
+        assert!(doc.undo().unwrap(), "the mask stroke");
+        assert_eq!(doc.mask().values()[3], 0.0);
+        while doc.redo().unwrap() {}
+        assert_eq!((doc.paint().width(), doc.mask().values()[3]), (16, 1.0));
+        assert!(doc.layers().painted().is_none());
     }
 }

@@ -80,26 +80,13 @@ impl BlendMask {
     /// first) must be within [`MAX_MASK_SIDE`], the file no larger than that
     /// size can explain, and the decoded image within the memory budget.
     pub fn load_channel(path: &Path, channel: ImportChannel) -> Result<Self, MaskError> {
-        let (mut file, file_size) = fsio::open_regular(path).map_err(MaskError::File)?;
-        let mut bytes = fsio::read_capped((&mut file).take(HEADER_BYTES), path, "mask header", HEADER_BYTES)
-            .map_err(MaskError::File)?;
-        let (width, height) = declared_size(path, &bytes)?;
-        let cap = budget::product(&[u64::from(width), u64::from(height), MAX_FILE_BYTES_PER_TEXEL]) + HEADER_BYTES;
-        let what = format!("mask image of {width}×{height}");
-        if file_size > cap {
-            let e = FileError::TooLarge { path: path.to_owned(), size: file_size, limit: cap, what };
-            return Err(MaskError::File(e));
-        }
-        bytes.extend(fsio::read_capped(file, path, &what, cap - bytes.len() as u64).map_err(MaskError::File)?);
-        let image = decode(path, &bytes, width, height)?;
-        Ok(Self::from_channel(&image, channel))
+        Ok(Self::from_channel(&read_image(path)?, channel))
     }
 
     /// Decodes a mask from image bytes in memory (β = red), with the same
     /// size and memory checks as a file; `label` names it in messages.
     pub fn decode_png(label: &Path, bytes: &[u8]) -> Result<Self, MaskError> {
-        let (width, height) = declared_size(label, bytes)?;
-        Ok(Self::from_image(&decode(label, bytes, width, height)?))
+        Ok(Self::from_image(&decode_image(label, bytes)?))
     }
 
     /// β from the luminance of a decoded image, at the image's own bit depth.
@@ -160,6 +147,39 @@ impl BlendMask {
     pub fn save(&self, path: &Path) -> Result<(), MaskError> {
         fsio::Writer::default().write(path, &self.to_png()).map(drop).map_err(MaskError::File)
     }
+}
+
+/// Reads an image file through the guarded path: a regular file only; its
+/// declared size (read from the header first) must be within
+/// [`MAX_MASK_SIDE`], the file no larger than that size can explain, and the
+/// decoded image within the memory budget. Masks and paint layers both read
+/// through here.
+pub(super) fn read_image(path: &Path) -> Result<DynamicImage, MaskError> {
+    let (mut file, file_size) = fsio::open_regular(path).map_err(MaskError::File)?;
+    let mut bytes = fsio::read_capped((&mut file).take(HEADER_BYTES), path, "mask header", HEADER_BYTES)
+        .map_err(MaskError::File)?;
+    let (width, height) = declared_size(path, &bytes)?;
+    let cap = budget::product(&[u64::from(width), u64::from(height), MAX_FILE_BYTES_PER_TEXEL]) + HEADER_BYTES;
+    let what = format!("mask image of {width}×{height}");
+    if file_size > cap {
+        let e = FileError::TooLarge { path: path.to_owned(), size: file_size, limit: cap, what };
+        return Err(MaskError::File(e));
+    }
+    bytes.extend(fsio::read_capped(file, path, &what, cap - bytes.len() as u64).map_err(MaskError::File)?);
+    decode(path, &bytes, width, height)
+}
+
+/// Decodes image bytes in memory with the checks of [`read_image`].
+pub(super) fn decode_image(label: &Path, bytes: &[u8]) -> Result<DynamicImage, MaskError> {
+    let (width, height) = declared_size(label, bytes)?;
+    decode(label, bytes, width, height)
+}
+
+/// Encodes an in-memory image as PNG (cannot fail for a buffer of matching size).
+pub(super) fn png_bytes(image: &DynamicImage) -> Vec<u8> {
+    let mut out = Vec::new();
+    let _ = image.write_to(&mut Cursor::new(&mut out), ImageFormat::Png);
+    out
 }
 
 /// β per texel from interleaved channels: the first channel, or Rec. 709

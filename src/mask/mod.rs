@@ -6,6 +6,7 @@ mod figure;
 mod history;
 mod io;
 mod paint_brush;
+mod paint_io;
 mod paint_layer;
 mod patterns;
 mod region;

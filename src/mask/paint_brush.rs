@@ -190,7 +190,7 @@ impl PaintLayer {
     /// Paints stamps of `brush` at `centers` (texel coordinates, unwrapped)
     /// on the surface of `atlas`. The brush's radius is in texels of the
     /// longest row; the eraser removes coverage. `before_stamp` sees both
-    /// planes (paint, coverage) and each stamp's footprint before it is
+    /// planes (value, coverage) and each stamp's footprint before it is
     /// applied (the undo history saves the tiles under it).
     pub fn paint_on_surface(
         &mut self,
@@ -238,8 +238,8 @@ struct Stamp {
     inv_radius_sq: f32,
     falloff: Falloff,
     strength: f32,
-    paint_target: f32,
-    coverage_target: f32,
+    /// The value painted (None: the eraser, which keeps values and lowers coverage).
+    value: Option<f32>,
 }
 
 impl Stamp {
@@ -249,8 +249,7 @@ impl Stamp {
             inv_radius_sq: 1.0 / (radius * radius),
             falloff: Falloff::new(brush.hardness),
             strength: brush.strength.clamp(0.0, 1.0),
-            paint_target: brush.target(),
-            coverage_target: if brush.eraser { 0.0 } else { 1.0 },
+            value: (!brush.eraser).then(|| brush.target()),
         }
     }
 
@@ -313,7 +312,11 @@ impl Stamp {
     }
 
     /// Applies the stamp to the columns `a..b` (unwrapped) of `row`, all inside it.
-    fn apply(&self, atlas: &SurfaceAtlas, row: &Row, (a, b): (i64, i64), paint: &mut [f32], coverage: &mut [f32]) {
+    /// Paint goes over what is there ("over" compositing on straight
+    /// values): coverage c' = c + (1 − c)·a, value v' = (v·c·(1 − a) + w·a) / c'.
+    /// The eraser only lowers coverage, c' = c·(1 − a), keeping the value.
+    /// Both are rounded to the 16-bit grid the file stores.
+    fn apply(&self, atlas: &SurfaceAtlas, row: &Row, (a, b): (i64, i64), value: &mut [f32], coverage: &mut [f32]) {
         // a..b lies within one period: at most two runs, split at the seam.
         let (a, b) = (row.index(a) - row.start, row.index(b - 1) - row.start + 1);
         let runs = if a < b { [(a, b), (0, 0)] } else { [(a, row.width as usize), (0, b)] };
@@ -321,13 +324,27 @@ impl Stamp {
         for (start, end) in runs {
             let range = row.start + start..row.start + end;
             let (xs, ys, zs) = (&atlas.xs[range.clone()], &atlas.ys[range.clone()], &atlas.zs[range.clone()]);
-            let (paint, coverage) = (&mut paint[range.clone()], &mut coverage[range]);
-            for k in 0..xs.len().min(ys.len()).min(zs.len()).min(paint.len()).min(coverage.len()) {
+            let (value, coverage) = (&mut value[range.clone()], &mut coverage[range]);
+            let n = xs.len().min(ys.len()).min(zs.len()).min(value.len()).min(coverage.len());
+            let amount = |k: usize| {
                 let (dx, dy, dz) = (xs[k] - c.x, ys[k] - c.y, zs[k] - c.z);
                 let d = ((dx * dx + dy * dy + dz * dz) * self.inv_radius_sq).min(1.0).sqrt();
-                let amount = self.falloff.inside(d) * self.strength;
-                paint[k] = blend_toward(paint[k], self.paint_target, amount);
-                coverage[k] = blend_toward(coverage[k], self.coverage_target, amount);
+                self.falloff.inside(d) * self.strength
+            };
+            match self.value {
+                Some(w) => {
+                    for k in 0..n {
+                        let (a, v, c) = (amount(k), value[k], coverage[k]);
+                        let covered = c + (1.0 - c) * a;
+                        value[k] = blend_toward((v * c * (1.0 - a) + w * a) / covered.max(1e-30), 0.0, 0.0);
+                        coverage[k] = blend_toward(c, 1.0, a);
+                    }
+                }
+                None => {
+                    for k in 0..n {
+                        coverage[k] = blend_toward(coverage[k], 0.0, amount(k));
+                    }
+                }
             }
         }
     }

@@ -2,17 +2,18 @@
 //! surface's own untiled texture coordinates (u, v) ∈ [0, 1]², over the
 //! tiled pattern mask.
 //!
-//! Each texel holds a coverage c and the value painted there. The layer keeps
-//! them premultiplied — one plane of value·c, one of c — so that filtering
-//! between a painted and an unpainted texel fades the paint out instead of
-//! fading its value toward 0, and a brush stamp is the same move toward a
-//! target on both planes (`blend_toward`). The combination with the pattern
-//! is [`over_pattern`]: β = mix(pattern β, value, c) = pattern·(1 − c) + value·c,
-//! the same formula as `sample_beta` in `shaders/common.wgsl`.
+//! Each texel holds the value painted there and its coverage c, straight
+//! (as the file stores them, both on the 16-bit grid, so a save and a load
+//! give back the same layer bit for bit). Everything that samples the layer
+//! filters it premultiplied — value·c and c — so that between a painted and
+//! an unpainted texel the paint fades out instead of its value fading
+//! toward 0. The combination with the pattern is [`over_pattern`]:
+//! β = mix(pattern β, value, c) = pattern·(1 − c) + value·c, the same
+//! formula as `sample_beta` in `shaders/common.wgsl`.
 
 use glam::DVec2;
 
-use super::sample::Addressing;
+use super::sample::{Addressing, bilinear};
 use super::{BlendMask, MAX_MASK_SIDE};
 use crate::scene::MaskFilter;
 
@@ -21,10 +22,10 @@ pub const DEFAULT_DENSITY: f64 = 256.0;
 /// Smallest and largest texel density a user can pick.
 pub const DENSITY_RANGE: (f64, f64) = (8.0, 4096.0);
 
-/// β painted on the surface: premultiplied value and coverage planes of one size.
+/// β painted on the surface: value and coverage planes of one size.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PaintLayer {
-    paint: BlendMask,
+    value: BlendMask,
     coverage: BlendMask,
 }
 
@@ -37,24 +38,19 @@ pub fn over_pattern(pattern_beta: f64, paint: f64, coverage: f64) -> f64 {
 impl PaintLayer {
     /// A layer with nothing painted (coverage 0 everywhere).
     pub fn empty(width: u32, height: u32) -> Self {
-        Self { paint: BlendMask::filled(width, height, 0.0), coverage: BlendMask::filled(width, height, 0.0) }
+        Self { value: BlendMask::filled(width, height, 0.0), coverage: BlendMask::filled(width, height, 0.0) }
     }
 
-    /// A layer from straight (not premultiplied) row-major values and
-    /// coverages in [0, 1] (a file's grey and alpha); out-of-range numbers
-    /// are clamped, NaN becomes 0.
+    /// A layer from row-major values and coverages in [0, 1] (a file's grey
+    /// and alpha), rounded to the 16-bit grid; out-of-range numbers are
+    /// clamped, NaN becomes 0.
     ///
     /// # Panics
     /// If the lengths do not match `width · height` (a programming error).
     pub fn from_straight(width: u32, height: u32, values: &[f32], coverages: &[f32]) -> Self {
         assert_eq!(values.len(), coverages.len(), "paint layer planes differ in size");
-        let unit = |v: f32| if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
-        let coverage: Vec<f32> = coverages.iter().map(|c| on_grid(unit(*c))).collect();
-        let paint = values.iter().zip(&coverage).map(|(v, c)| on_grid(unit(*v) * c).min(*c)).collect();
-        Self {
-            paint: BlendMask::from_values(width, height, paint),
-            coverage: BlendMask::from_values(width, height, coverage),
-        }
+        let plane = |v: &[f32]| BlendMask::from_values(width, height, v.iter().map(|v| on_grid(*v)).collect());
+        Self { value: plane(values), coverage: plane(coverages) }
     }
 
     /// Width in texels (along u).
@@ -67,9 +63,9 @@ impl PaintLayer {
         self.coverage.height()
     }
 
-    /// The premultiplied value plane (value · coverage), as the GPU samples it.
-    pub fn paint(&self) -> &BlendMask {
-        &self.paint
+    /// The value plane (straight: what is painted where anything is).
+    pub fn values(&self) -> &BlendMask {
+        &self.value
     }
 
     /// The coverage plane.
@@ -77,9 +73,9 @@ impl PaintLayer {
         &self.coverage
     }
 
-    /// Both planes, for a stroke or the undo history (paint, then coverage).
+    /// Both planes, for a stroke or the undo history (value, then coverage).
     pub fn planes_mut(&mut self) -> [&mut BlendMask; 2] {
-        [&mut self.paint, &mut self.coverage]
+        [&mut self.value, &mut self.coverage]
     }
 
     /// True when nothing is painted: the pattern shows everywhere and the
@@ -88,48 +84,63 @@ impl PaintLayer {
         self.coverage.uniform_value().is_some_and(|c| c <= 0.0)
     }
 
-    /// The straight value painted at texel `(x, y)` (0 where nothing is).
-    pub fn value(&self, x: u32, y: u32) -> f32 {
-        let c = self.coverage.texel(x, y);
-        if c > 0.0 { (self.paint.texel(x, y) / c).min(1.0) } else { 0.0 }
+    /// The value painted at texel `(x, y)`.
+    pub fn value_at(&self, x: u32, y: u32) -> f32 {
+        self.value.texel(x, y)
     }
 
-    /// Straight values and coverages, row-major (what a file stores).
-    pub fn straight(&self) -> (Vec<f32>, Vec<f32>) {
-        let (w, h) = (self.width(), self.height());
-        let values = (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).map(|(x, y)| self.value(x, y)).collect();
-        (values, self.coverage.values().to_vec())
+    /// Value × coverage at texel `(x, y)`: what the renderers filter.
+    pub fn premultiplied_at(&self, x: u32, y: u32) -> f32 {
+        self.value.texel(x, y) * self.coverage.texel(x, y)
+    }
+
+    /// The filtered premultiplied value and coverage at surface coordinate
+    /// `uv`, as the GPU samples its two premultiplied planes.
+    pub fn sample(&self, uv: DVec2, filter: MaskFilter, addressing: Addressing) -> (f64, f64) {
+        let size = (self.width(), self.height());
+        let paint = bilinear_or_nearest(size, uv, filter, addressing, |x, y| f64::from(self.premultiplied_at(x, y)));
+        let coverage = self.coverage.sample_addressed(uv, filter, addressing);
+        (paint, coverage)
     }
 
     /// β at a fragment whose pattern β is `pattern_beta` and whose untiled
     /// surface coordinate is `uv`, sampled as the GPU samples the layer.
     pub fn over(&self, pattern_beta: f64, uv: DVec2, filter: MaskFilter, addressing: Addressing) -> f64 {
-        let paint = self.paint.sample_addressed(uv, filter, addressing);
-        let coverage = self.coverage.sample_addressed(uv, filter, addressing);
+        let (paint, coverage) = self.sample(uv, filter, addressing);
         over_pattern(pattern_beta, paint, coverage)
     }
 
-    /// The same painting at another size (bilinear on the premultiplied
-    /// planes, with the surface's addressing at the edges).
+    /// The same painting at another size: premultiplied value and coverage
+    /// resampled bilinearly (with the surface's addressing at the edges),
+    /// the value divided back out.
     pub fn resampled(&self, width: u32, height: u32, addressing: Addressing) -> Self {
-        let plane = |source: &BlendMask| {
-            let values = (0..height)
-                .flat_map(|y| (0..width).map(move |x| (x, y)))
-                .map(|(x, y)| {
-                    let uv =
-                        DVec2::new((f64::from(x) + 0.5) / f64::from(width), (f64::from(y) + 0.5) / f64::from(height));
-                    on_grid(source.sample_addressed(uv, MaskFilter::Bilinear, addressing) as f32)
-                })
-                .collect();
-            BlendMask::from_values(width, height, values)
-        };
-        Self { paint: plane(&self.paint), coverage: plane(&self.coverage) }
+        let texels = (width as usize) * (height as usize);
+        let (mut values, mut coverages) = (Vec::with_capacity(texels), Vec::with_capacity(texels));
+        for y in 0..height {
+            for x in 0..width {
+                let uv = DVec2::new((f64::from(x) + 0.5) / f64::from(width), (f64::from(y) + 0.5) / f64::from(height));
+                let (paint, coverage) = self.sample(uv, MaskFilter::Bilinear, addressing);
+                coverages.push(coverage as f32);
+                values.push(if coverage > 0.0 { (paint / coverage) as f32 } else { 0.0 });
+            }
+        }
+        Self::from_straight(width, height, &values, &coverages)
     }
 
     /// Bytes the two planes take on the CPU.
     pub fn bytes(&self) -> u64 {
         layer_bytes(self.width(), self.height())
     }
+}
+
+fn bilinear_or_nearest(
+    size: (u32, u32),
+    uv: DVec2,
+    filter: MaskFilter,
+    addressing: Addressing,
+    texel: impl Fn(u32, u32) -> f64,
+) -> f64 {
+    bilinear(size, uv, filter == MaskFilter::Nearest, addressing, texel)
 }
 
 /// CPU bytes of a `width × height` layer (two f32 planes); the GPU holds
@@ -149,8 +160,9 @@ pub fn layer_size(lengths: (f64, f64), density: f64) -> (u32, u32) {
     (side(lengths.0), side(lengths.1))
 }
 
+/// `v` in [0, 1] on the 16-bit grid (NaN: 0), as the brush rounds.
 fn on_grid(v: f32) -> f32 {
-    f32::from((v.clamp(0.0, 1.0) * 65535.0 + 0.5) as u16) / 65535.0
+    super::blend_toward(if v.is_nan() { 0.0 } else { v }, 0.0, 0.0)
 }
 
 /// What one fragment's β is made of: the tiled pattern and, where anything
@@ -206,14 +218,19 @@ mod tests {
     }
 
     #[test]
-    fn straight_values_round_trip_through_the_premultiplied_planes() {
+    fn straight_values_are_kept_and_filtered_premultiplied() {
         let values = [0.0, 0.25, 1.0, 0.6];
         let coverages = [0.0, 1.0, 0.5, f32::NAN];
         let layer = PaintLayer::from_straight(2, 2, &values, &coverages);
-        assert!((layer.value(1, 0) - 0.25).abs() < 1e-4, "16-bit grid");
-        assert!((layer.value(0, 1) - 1.0).abs() < 1e-4);
+        assert!((layer.value_at(1, 0) - 0.25).abs() < 1e-4, "16-bit grid");
+        assert_eq!(layer.value_at(0, 1), 1.0);
         assert_eq!(layer.coverage().texel(1, 1), 0.0, "NaN coverage is none");
-        assert_eq!(layer.value(0, 0), 0.0);
+        assert!((layer.premultiplied_at(0, 1) - 0.5).abs() < 1e-4);
+        // Half way between a painted texel (1 at coverage 1) and an unpainted one: half the paint, not a darker value.
+        let edge = PaintLayer::from_straight(2, 1, &[1.0, 0.0], &[1.0, 0.0]);
+        let (paint, coverage) = edge.sample(DVec2::new(0.5, 0.5), MaskFilter::Bilinear, (false, false));
+        assert_eq!((paint, coverage), (0.5, 0.5));
+        assert_eq!(over_pattern(1.0, paint, coverage), 1.0, "white paint over a white pattern stays white");
         assert!(!layer.is_empty());
         assert!(PaintLayer::empty(3, 2).is_empty());
     }
@@ -234,10 +251,11 @@ mod tests {
         assert_eq!(layer_size((17.0, 0.75), 256.0), (4352, 192));
         assert_eq!(layer_size((1e9, 0.0), 256.0), (MAX_MASK_SIDE, 1));
         assert_eq!(layer_size((f64::NAN, 1.0), 16.0), (1, 16));
-        let layer = PaintLayer::from_straight(2, 1, &[1.0, 1.0], &[1.0, 0.0]);
+        let layer = PaintLayer::from_straight(2, 1, &[0.8, 0.0], &[1.0, 0.0]);
         let wide = layer.resampled(8, 1, (false, false));
         assert_eq!(wide.coverage().texel(0, 0), 1.0);
         assert_eq!(wide.coverage().texel(7, 0), 0.0);
+        assert!((wide.value_at(4, 0) - 0.8).abs() < 1e-4, "the value, not darkened by the unpainted side");
         assert_eq!(layer_bytes(100, 10), 8000);
     }
 }

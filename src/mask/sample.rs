@@ -44,24 +44,41 @@ impl BlendMask {
         self.sample_bilinear_addressed(uv, REPEAT)
     }
 
-    fn sample_nearest_addressed(&self, uv: DVec2, (wrap_u, wrap_v): Addressing) -> f64 {
-        let x = texel_index((uv.x * f64::from(self.width)).floor(), self.width, wrap_u);
-        let y = texel_index((uv.y * f64::from(self.height)).floor(), self.height, wrap_v);
-        f64::from(self.texel(x, y))
+    fn sample_nearest_addressed(&self, uv: DVec2, addressing: Addressing) -> f64 {
+        bilinear((self.width, self.height), uv, true, addressing, |x, y| f64::from(self.texel(x, y)))
     }
 
-    fn sample_bilinear_addressed(&self, uv: DVec2, (wrap_u, wrap_v): Addressing) -> f64 {
-        let fx = uv.x * f64::from(self.width) - 0.5;
-        let fy = uv.y * f64::from(self.height) - 0.5;
-        let (x0, y0) = (fx.floor(), fy.floor());
-        let (wx, wy) = (fx - x0, fy - y0);
-        let (xa, xb) = (texel_index(x0, self.width, wrap_u), texel_index(x0 + 1.0, self.width, wrap_u));
-        let (ya, yb) = (texel_index(y0, self.height, wrap_v), texel_index(y0 + 1.0, self.height, wrap_v));
-        let t = |x, y| f64::from(self.texel(x, y));
-        let top = t(xa, ya) * (1.0 - wx) + t(xb, ya) * wx;
-        let bottom = t(xa, yb) * (1.0 - wx) + t(xb, yb) * wx;
-        top * (1.0 - wy) + bottom * wy
+    fn sample_bilinear_addressed(&self, uv: DVec2, addressing: Addressing) -> f64 {
+        bilinear((self.width, self.height), uv, false, addressing, |x, y| f64::from(self.texel(x, y)))
     }
+}
+
+/// A lookup of a `size` grid of texels (`texel(x, y)`) at `uv` with the GPU
+/// sampler's conventions: the texel containing `uv` when `nearest`, else
+/// the bilinear interpolation between the four texel centres around it;
+/// each axis repeating or clamped to the edge. Masks and paint layers (whose
+/// texels are premultiplied on the fly) sample through here.
+pub(super) fn bilinear(
+    (width, height): (u32, u32),
+    uv: DVec2,
+    nearest: bool,
+    (wrap_u, wrap_v): Addressing,
+    texel: impl Fn(u32, u32) -> f64,
+) -> f64 {
+    if nearest {
+        let x = texel_index((uv.x * f64::from(width)).floor(), width, wrap_u);
+        let y = texel_index((uv.y * f64::from(height)).floor(), height, wrap_v);
+        return texel(x, y);
+    }
+    let fx = uv.x * f64::from(width) - 0.5;
+    let fy = uv.y * f64::from(height) - 0.5;
+    let (x0, y0) = (fx.floor(), fy.floor());
+    let (wx, wy) = (fx - x0, fy - y0);
+    let (xa, xb) = (texel_index(x0, width, wrap_u), texel_index(x0 + 1.0, width, wrap_u));
+    let (ya, yb) = (texel_index(y0, height, wrap_v), texel_index(y0 + 1.0, height, wrap_v));
+    let top = texel(xa, ya) * (1.0 - wx) + texel(xb, ya) * wx;
+    let bottom = texel(xa, yb) * (1.0 - wx) + texel(xb, yb) * wx;
+    top * (1.0 - wy) + bottom * wy
 }
 
 /// The texel of integer-valued `k` on an axis of `size` texels: wrapped, or clamped to the edge.

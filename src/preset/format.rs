@@ -7,10 +7,12 @@
 //!   Migrates by filling those fields with their defaults.
 //! - 2: `shape.Tube.frame` may be left out (it defaults to `Auto`): files
 //!   written before the frame choice existed read unchanged.
-//! - 3: the current layout, [`PresetFile`]: adds the optional top-level
-//!   `description` and `scene.shape_memory` (each shape kind's parameters).
-//!   Version 2 files read as version 3 with an empty description and the
-//!   default parameters for the shapes not shown.
+//! - 3: adds the optional top-level `description` and `scene.shape_memory`
+//!   (each shape kind's parameters). Version 2 files read as version 3 with
+//!   an empty description and the default parameters for the shapes not shown.
+//! - 4: the current layout, [`PresetFile`]: adds the optional `paint`, the
+//!   file of the surface's paint layer (absent: nothing painted). Version 2
+//!   and 3 files read as version 4 without a paint layer.
 
 use std::path::Path;
 
@@ -22,7 +24,7 @@ use super::locate::{TextPosition, locate};
 use crate::scene::{Camera, Light, LightSpace, Material, Quality, Scene, ShadingMode, Shape, TextureTransform};
 
 /// The format version this build writes, and the newest it reads.
-pub const FORMAT_VERSION: u32 = 3;
+pub const FORMAT_VERSION: u32 = 4;
 
 /// The first line of every saved preset.
 const HEADER: &str =
@@ -39,6 +41,10 @@ pub struct PresetFile {
     pub description: String,
     /// The blend mask PNG, a relative path inside the preset's folder (see [`super::mask_location`]).
     pub mask: String,
+    /// The paint layer PNG (16-bit grey + alpha), under the same path
+    /// policy as `mask`; absent when nothing is painted on the surface.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub paint: Option<String>,
     /// Everything else the image depends on.
     pub scene: Scene,
 }
@@ -93,7 +99,7 @@ impl From<PresetFileV1> for PresetFile {
             quality: Quality::default(),
             description: String::new(),
         };
-        Self { version: FORMAT_VERSION, description: String::new(), mask: old.mask, scene }
+        Self { version: FORMAT_VERSION, description: String::new(), mask: old.mask, paint: None, scene }
     }
 }
 
@@ -185,7 +191,7 @@ fn deserialize<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T, Preset
 pub fn parse_unvalidated(path: &Path, text: &str) -> Result<PresetFile, PresetError> {
     let probe: VersionProbe = deserialize(path, text)?;
     let mut file: PresetFile = match probe.version {
-        2 | FORMAT_VERSION => deserialize::<PresetFile>(path, text)?,
+        2..=FORMAT_VERSION => deserialize::<PresetFile>(path, text)?,
         1 => deserialize::<PresetFileV1>(path, text)?.into(),
         v if v > FORMAT_VERSION => {
             return Err(PresetError::TooNew { path: path.to_owned(), version: v, supported: FORMAT_VERSION });

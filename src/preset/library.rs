@@ -8,7 +8,7 @@
 use std::path::{Path, PathBuf};
 
 use super::{LoadedPreset, PresetError, format};
-use crate::mask::BlendMask;
+use crate::mask::{BlendMask, PaintLayer};
 
 /// One built-in preset: its name, its RON text and its mask's PNG bytes.
 #[derive(Clone, Copy, Debug)]
@@ -19,16 +19,21 @@ pub struct LibraryPreset {
     pub text: &'static str,
     /// The mask it names, as in `presets/NAME.mask.png`.
     pub mask_png: &'static [u8],
+    /// The paint layer it names, as in `presets/NAME.paint.png`, if any.
+    pub paint_png: Option<&'static [u8]>,
 }
 
 macro_rules! shipped {
-    ($($name:literal),* $(,)?) => {
+    ($($name:literal $(+ $paint:ident)?),* $(,)?) => {
         &[$(LibraryPreset {
             name: $name,
             text: include_str!(concat!("../../presets/", $name, ".ron")),
             mask_png: include_bytes!(concat!("../../presets/", $name, ".mask.png")),
+            paint_png: shipped!(@paint $name $($paint)?),
         }),*]
     };
+    (@paint $name:literal) => { None };
+    (@paint $name:literal paint) => { Some(include_bytes!(concat!("../../presets/", $name, ".paint.png"))) };
 }
 
 /// Every built-in preset, sorted by name.
@@ -38,6 +43,7 @@ pub const LIBRARY: &[LibraryPreset] = shipped![
     "glossy-plane",
     "glossy-sphere",
     "high-tiling-checker",
+    "scratched-tube" + paint,
     "seed-tube",
     "single-material-copper",
 ];
@@ -79,7 +85,11 @@ impl LibraryPreset {
         let label = self.label();
         let file = format::parse(&label, self.text)?;
         let mask = BlendMask::decode_png(&label, self.mask_png).map_err(PresetError::Mask)?;
-        Ok(LoadedPreset { scene: file.scene, mask, mask_path: label, mask_problem: None })
+        let mut loaded = LoadedPreset::without_paint(file.scene, mask, label.clone());
+        if let Some(png) = self.paint_png {
+            loaded.paint = Some(PaintLayer::decode_png(&label, png).map_err(PresetError::Mask)?);
+        }
+        Ok(loaded)
     }
 }
 

@@ -1,7 +1,7 @@
 //! Managing the user's own presets: duplicate, rename and delete, each a
-//! preset text and its mask together. Every new file goes through the
-//! single-commit-point save; a delete removes the text first (the commit)
-//! and then the mask, if no other preset in the folder names it.
+//! preset text with its mask and paint layer. Every new file goes through
+//! the single-commit-point save; a delete removes the text first (the
+//! commit) and then its image files, those no other preset in the folder names.
 
 use std::path::{Path, PathBuf};
 
@@ -19,7 +19,7 @@ pub fn duplicate(path: &Path) -> Result<PathBuf, PresetError> {
         .map(|name| dir.join(name).with_extension(EXTENSION))
         .find(|candidate| !candidate.exists())
         .unwrap_or_else(|| dir.join(format!("{stem} copy.{EXTENSION}")));
-    save(&copy, &loaded.scene, &loaded.mask)?;
+    save(&copy, &loaded.scene, loaded.layers())?;
     Ok(copy)
 }
 
@@ -29,23 +29,24 @@ pub fn duplicate(path: &Path) -> Result<PathBuf, PresetError> {
 pub fn rename(path: &Path, new_name: &str) -> Result<PathBuf, PresetError> {
     let new_path = sibling(path, new_name)?;
     let loaded = load(path)?;
-    save(&new_path, &loaded.scene, &loaded.mask)?;
+    save(&new_path, &loaded.scene, loaded.layers())?;
     delete(path)?;
     Ok(new_path)
 }
 
-/// Deletes the preset at `path` and its mask (unless another preset in the
-/// folder names the same mask file).
+/// Deletes the preset at `path` and its mask and paint layer (unless
+/// another preset in the folder names the same file).
 pub fn delete(path: &Path) -> Result<(), PresetError> {
-    let mask = super::save::referenced_mask(path);
+    let files = super::save::referenced_files(path);
     Writer::default().remove(path).map_err(PresetError::Write)?;
-    if let Some(mask) = mask {
-        super::save::tidy_folder(path, &mask);
-        let name = mask.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        let named_elsewhere =
-            super::save::other_preset_texts(crate::fsio::folder(path), path).iter().any(|text| text.contains(&name));
-        if !named_elsewhere && super::save::is_saved_mask_name(&super::paths::stem(path), &name) {
-            let _ = Writer::default().remove(&mask);
+    let kept: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
+    super::save::tidy_folder(path, &kept);
+    let others = super::save::other_preset_texts(crate::fsio::folder(path), path);
+    for file in &files {
+        let name = file.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let named_elsewhere = others.iter().any(|text| text.contains(&name));
+        if !named_elsewhere && super::save::is_saved_file_name(&super::paths::stem(path), &name) {
+            let _ = Writer::default().remove(file);
         }
     }
     Ok(())

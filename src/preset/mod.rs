@@ -27,7 +27,7 @@ pub use save::{save, save_with, tidy_folder};
 use std::path::{Path, PathBuf};
 
 use crate::fsio::{self, MAX_PRESET_BYTES};
-use crate::mask::BlendMask;
+use crate::mask::{BlendLayers, BlendMask, PaintLayer};
 use crate::scene::Scene;
 
 /// File extension of presets.
@@ -44,6 +44,29 @@ pub struct LoadedPreset {
     pub mask_path: PathBuf,
     /// Why the file's mask was replaced by the built-in one, if it was.
     pub mask_problem: Option<LocatedProblem>,
+    /// The surface's paint layer, if the preset names one that could be read.
+    pub paint: Option<PaintLayer>,
+    /// Where the paint layer was read from, if the preset names one.
+    pub paint_path: Option<PathBuf>,
+    /// Why the paint layer the preset names was left out, if it was.
+    pub paint_problem: Option<LocatedProblem>,
+}
+
+impl LoadedPreset {
+    /// A preset with a mask and no paint layer.
+    pub fn without_paint(scene: Scene, mask: BlendMask, mask_path: PathBuf) -> Self {
+        Self { scene, mask, mask_path, mask_problem: None, paint: None, paint_path: None, paint_problem: None }
+    }
+
+    /// The pattern mask and the paint layer, as the renderers take them.
+    pub fn layers(&self) -> BlendLayers<'_> {
+        BlendLayers { pattern: &self.mask, paint: self.paint.as_ref() }
+    }
+
+    /// The files it was read from (mask, and paint layer if any), for tidying the folder.
+    pub fn files(&self) -> Vec<&Path> {
+        std::iter::once(self.mask_path.as_path()).chain(self.paint_path.as_deref()).collect()
+    }
 }
 
 /// Reads a preset's text: a regular file of at most [`MAX_PRESET_BYTES`],
@@ -65,7 +88,30 @@ pub fn load(path: &Path) -> Result<LoadedPreset, PresetError> {
     let text = read_text(path)?;
     let file = parse(path, &text)?;
     let (mask, mask_path, mask_problem) = load_mask(path, &text, &file.mask);
-    Ok(LoadedPreset { scene: file.scene, mask, mask_path, mask_problem })
+    let (paint, paint_path, paint_problem) = match &file.paint {
+        Some(named) => load_paint(path, &text, named),
+        None => (None, None, None),
+    };
+    Ok(LoadedPreset { scene: file.scene, mask, mask_path, mask_problem, paint, paint_path, paint_problem })
+}
+
+/// The paint layer a preset names, or none and the problem with its field
+/// (the preset still opens, with nothing painted).
+fn load_paint(path: &Path, text: &str, named: &str) -> (Option<PaintLayer>, Option<PathBuf>, Option<LocatedProblem>) {
+    let located = |problem: String| LocatedProblem {
+        field: "paint".to_owned(),
+        position: locate(text, "paint"),
+        problem: format!("{problem}; opening without the paint layer"),
+    };
+    let real = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned());
+    let paint_path = match mask_location(&real, named) {
+        Ok(p) => p,
+        Err(refused) => return (None, None, Some(located(refused))),
+    };
+    match PaintLayer::load(&paint_path) {
+        Ok(layer) => (Some(layer), Some(paint_path), None),
+        Err(e) => (None, Some(paint_path), Some(located(e.to_string().replacen("mask", "paint layer", 1)))),
+    }
 }
 
 /// The mask a preset names, or the built-in one and the problem with its field.
@@ -121,6 +167,9 @@ pub fn check(path: &Path) -> Result<CheckReport, PresetError> {
         Err(invalid) => report.problems = format::located(&text, invalid),
     }
     report.problems.extend(load_mask(path, &text, &file.mask).2);
+    if let Some(named) = &file.paint {
+        report.problems.extend(load_paint(path, &text, named).2);
+    }
     Ok(report)
 }
 

@@ -1,12 +1,14 @@
 //! Saving a preset with a single commit point.
 //!
-//! The mask is written first under a new name derived from its content
-//! (`NAME.mask-<hash>.png`) that only the new preset text references; then
-//! the preset text replaces the old one — that rename is the commit. A crash
-//! before it leaves the old preset naming its old, untouched mask; a crash
-//! after it leaves the new preset naming its complete new mask. Masks no
-//! preset names any more (the old one, leftovers of a killed save) are
-//! removed after the commit and on the next save or open.
+//! The mask and, where anything is painted, the paint layer are written
+//! first, each under a new name derived from its content
+//! (`NAME.mask-<hash>.png`, `NAME.paint-<hash>.png`) that only the new
+//! preset text references; then the preset text replaces the old one — that
+//! rename is the commit. A crash before it leaves the old preset naming its
+//! old, untouched files; a crash after it leaves the new preset naming its
+//! complete new ones. Files no preset names any more (the old ones,
+//! leftovers of a killed save) are removed after the commit and on the next
+//! save or open. An empty paint layer writes no file.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -15,70 +17,110 @@ use super::PresetError;
 use super::format::{FORMAT_VERSION, PresetFile, located, to_text};
 use super::paths::stem;
 use crate::fsio::{self, FileError, Writer};
-use crate::mask::{BlendMask, MaskError};
+use crate::mask::{BlendLayers, MaskError};
 use crate::scene::Scene;
 
 /// Longest file name most file systems allow, in bytes.
 const MAX_NAME_BYTES: usize = 255;
 
-/// Saves `scene` as `path` and `mask` beside it, with one commit point (see
-/// the module docs). On failure the previous preset and its mask are intact
-/// and the error says which file failed.
-pub fn save(path: &Path, scene: &Scene, mask: &BlendMask) -> Result<(), PresetError> {
-    save_with(&mut Writer::default(), path, scene, mask)
+/// Saves `scene` as `path` with `layers` beside it — its mask, and its paint
+/// layer if anything is painted — with one commit point (see the module
+/// docs). On failure the previous preset and its files are intact and the
+/// error says which file failed.
+pub fn save<'a>(path: &Path, scene: &Scene, layers: impl Into<BlendLayers<'a>>) -> Result<(), PresetError> {
+    save_with(&mut Writer::default(), path, scene, layers)
 }
 
 /// [`save`] through a given writer (tests observe and fail its steps).
-pub fn save_with(writer: &mut Writer, path: &Path, scene: &Scene, mask: &BlendMask) -> Result<(), PresetError> {
+pub fn save_with<'a>(
+    writer: &mut Writer,
+    path: &Path,
+    scene: &Scene,
+    layers: impl Into<BlendLayers<'a>>,
+) -> Result<(), PresetError> {
+    let layers = layers.into();
     if let Err(invalid) = scene.validate() {
         return Err(PresetError::Invalid { path: path.to_owned(), problems: located("", invalid) });
     }
     let dest = fsio::resolve_destination(path).map_err(PresetError::Write)?;
-    let old_mask = referenced_mask(&dest);
-    let png = mask.to_png();
-    let mask_path = fresh_mask_path(&dest, &png);
-    let mask_name = mask_path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let old = referenced_files(&dest);
+    let mask = Layer::new(&dest, MASK, layers.pattern.to_png());
+    let paint = layers.painted().map(|p| Layer::new(&dest, PAINT, p.to_png()));
     let description = scene.description.clone();
-    let file = PresetFile { version: FORMAT_VERSION, description, mask: mask_name, scene: scene.clone() };
+    let file = PresetFile {
+        version: FORMAT_VERSION,
+        description,
+        mask: mask.name(),
+        paint: paint.as_ref().map(Layer::name),
+        scene: scene.clone(),
+    };
     let text = to_text(&file).map_err(|e| PresetError::Encode { path: path.to_owned(), problem: e.to_string() })?;
-    if !same_content(&mask_path, &png) {
-        writer.write(&mask_path, &png).map_err(|e| PresetError::MaskWrite(MaskError::File(e)))?;
+    for layer in std::iter::once(&mask).chain(&paint) {
+        if !same_content(&layer.path, &layer.png) {
+            writer.write(&layer.path, &layer.png).map_err(|e| PresetError::MaskWrite(MaskError::File(e)))?;
+        }
     }
     writer.write(&dest, text.as_bytes()).map_err(PresetError::Write)?;
-    remove_unreferenced_masks(writer, &dest, &mask_path, old_mask.as_deref());
+    let keep: Vec<&Path> = std::iter::once(&mask).chain(&paint).map(|l| l.path.as_path()).collect();
+    remove_unreferenced(writer, &dest, &keep, &old);
     Ok(())
 }
 
-/// The mask file the preset now at `preset` names, if it is readable and valid.
-pub(super) fn referenced_mask(preset: &Path) -> Option<PathBuf> {
-    let text = super::read_text(preset).ok()?;
-    let file = super::parse_unvalidated(preset, &text).ok()?;
-    super::mask_location(preset, &file.mask).ok()
+/// What a saved file of a preset is: its name's tag (`STEM.TAG-<hash>.png`).
+const MASK: &str = "mask";
+const PAINT: &str = "paint";
+
+/// One image a save writes: where, and its bytes.
+struct Layer {
+    path: PathBuf,
+    png: Vec<u8>,
 }
 
-/// Tidies the folder of the preset at `preset`, whose mask `keep` loaded:
-/// removes what killed saves left (their temporary files, and masks under
-/// this preset's saved-mask names that no preset names). Errors are ignored
-/// (a read-only folder simply stays as it is).
-pub fn tidy_folder(preset: &Path, keep: &Path) {
-    remove_unreferenced_masks(&mut Writer::default(), preset, keep, None);
+impl Layer {
+    fn new(preset: &Path, tag: &str, png: Vec<u8>) -> Self {
+        Self { path: fresh_path(preset, tag, &png), png }
+    }
+
+    fn name(&self) -> String {
+        self.path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
+    }
 }
 
-/// Removes this preset's saved masks other than `keep` that no other preset
-/// in the folder names: every `STEM.mask-<hash>.png` (only saves write those),
-/// and the older `STEM.mask.png` only when it is `old` (what the replaced
-/// text named), so a file the user put there is never taken.
-fn remove_unreferenced_masks(writer: &mut Writer, preset: &Path, keep: &Path, old: Option<&Path>) {
+/// The mask and paint files the preset now at `preset` names, if it is readable and valid.
+pub(super) fn referenced_files(preset: &Path) -> Vec<PathBuf> {
+    let Ok(text) = super::read_text(preset) else { return Vec::new() };
+    let Ok(file) = super::parse_unvalidated(preset, &text) else { return Vec::new() };
+    std::iter::once(&file.mask)
+        .chain(&file.paint)
+        .filter_map(|named| super::mask_location(preset, named).ok())
+        .collect()
+}
+
+/// Tidies the folder of the preset at `preset`, whose files `keep` loaded:
+/// removes what killed saves left (their temporary files, and masks and
+/// paint layers under this preset's saved names that no preset names).
+/// Errors are ignored (a read-only folder simply stays as it is).
+pub fn tidy_folder(preset: &Path, keep: &[&Path]) {
+    remove_unreferenced(&mut Writer::default(), preset, keep, &[]);
+}
+
+/// Removes this preset's saved files other than `keep` that no other preset
+/// in the folder names: every `STEM.mask-<hash>.png` and
+/// `STEM.paint-<hash>.png` (only saves write those), and the older
+/// `STEM.mask.png` / `STEM.paint.png` only when `old` (what the replaced text
+/// named) has it, so a file the user put there is never taken.
+fn remove_unreferenced(writer: &mut Writer, preset: &Path, keep: &[&Path], old: &[PathBuf]) {
     let dir = fsio::folder(preset);
     fsio::remove_stale_temporaries(dir);
     let Ok(entries) = fs::read_dir(dir) else { return };
     let stem = stem(preset);
-    let keep = keep.file_name();
+    let kept = |name: &str| keep.iter().any(|k| k.file_name() == Some(std::ffi::OsStr::new(name)));
+    let plain = |name: &str| [MASK, PAINT].iter().any(|tag| name == format!("{stem}.{tag}.png"));
     let candidates: Vec<(PathBuf, String)> = entries
         .flatten()
         .map(|e| (e.path(), e.file_name().to_string_lossy().into_owned()))
-        .filter(|(_, name)| Some(std::ffi::OsStr::new(name)) != keep && is_saved_mask_name(&stem, name))
-        .filter(|(path, name)| *name != format!("{stem}.mask.png") || old.is_some_and(|o| same_file(o, path)))
+        .filter(|(_, name)| !kept(name) && is_saved_file_name(&stem, name))
+        .filter(|(path, name)| !plain(name) || old.iter().any(|o| same_file(o, path)))
         .collect();
     if candidates.is_empty() {
         return;
@@ -110,29 +152,35 @@ pub(super) fn other_preset_texts(dir: &Path, preset: &Path) -> Vec<String> {
         .collect()
 }
 
-/// `STEM.mask.png` (older saves) or `STEM.mask-<16 hex>[-N].png` (this writer's names).
-pub(super) fn is_saved_mask_name(stem: &str, name: &str) -> bool {
+/// `STEM.TAG.png` (older saves, shipped files) or `STEM.TAG-<16 hex>[-N].png`
+/// (this writer's names), for the tags `mask` and `paint`.
+pub(super) fn is_saved_file_name(stem: &str, name: &str) -> bool {
     let Some(rest) = name.strip_prefix(stem) else { return false };
-    if rest == ".mask.png" {
-        return true;
-    }
-    let Some(tag) = rest.strip_prefix(".mask-").and_then(|r| r.strip_suffix(".png")) else { return false };
-    let (hash, counter) = tag.split_once('-').unwrap_or((tag, "0"));
-    hash.len() == 16 && hash.chars().all(|c| c.is_ascii_hexdigit()) && counter.chars().all(|c| c.is_ascii_digit())
+    [MASK, PAINT].iter().any(|tag| {
+        if rest == format!(".{tag}.png") {
+            return true;
+        }
+        let Some(tag) = rest.strip_prefix(&format!(".{tag}-")).and_then(|r| r.strip_suffix(".png")) else {
+            return false;
+        };
+        let (hash, counter) = tag.split_once('-').unwrap_or((tag, "0"));
+        hash.len() == 16 && hash.chars().all(|c| c.is_ascii_hexdigit()) && counter.chars().all(|c| c.is_ascii_digit())
+    })
 }
 
-/// A mask name for these PNG bytes that no other file occupies: the content
-/// hash, with a counter when a different file (or a planted link) holds it.
-fn fresh_mask_path(preset: &Path, png: &[u8]) -> PathBuf {
+/// A name `STEM.TAG-<hash>.png` for these PNG bytes that no other file
+/// occupies: the content hash, with a counter when a different file (or a
+/// planted link) holds it.
+fn fresh_path(preset: &Path, tag: &str, png: &[u8]) -> PathBuf {
     let hash = format!("{:016x}", fnv1a(png));
     let mut stem = stem(preset);
-    let longest_suffix = ".mask-".len() + 16 + "-99".len() + ".png".len();
+    let longest_suffix = ".".len() + tag.len() + "-".len() + 16 + "-99".len() + ".png".len();
     while stem.len() + longest_suffix > MAX_NAME_BYTES {
         stem.pop();
     }
     let candidate = |k: usize| {
         let counter = if k == 0 { String::new() } else { format!("-{k}") };
-        preset.with_file_name(format!("{stem}.mask-{hash}{counter}.png"))
+        preset.with_file_name(format!("{stem}.{tag}-{hash}{counter}.png"))
     };
     (0..100).map(candidate).find(|p| same_content(p, png) || fs::symlink_metadata(p).is_err()).unwrap_or(candidate(99))
 }
@@ -159,12 +207,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn saved_mask_names_are_recognised_exactly() {
-        assert!(is_saved_mask_name("a", "a.mask.png"));
-        assert!(is_saved_mask_name("a", "a.mask-0123456789abcdef.png"));
-        assert!(is_saved_mask_name("a", "a.mask-0123456789abcdef-3.png"));
-        for other in ["a.mask.mask.png", "ab.mask.png", "a.mask-xyz.png", "a.png", "shared.png"] {
-            assert!(!is_saved_mask_name("a", other), "{other}");
+    fn saved_file_names_are_recognised_exactly() {
+        for saved in ["a.mask.png", "a.mask-0123456789abcdef.png", "a.mask-0123456789abcdef-3.png", "a.paint.png"] {
+            assert!(is_saved_file_name("a", saved), "{saved}");
+        }
+        assert!(is_saved_file_name("a", "a.paint-0123456789abcdef-12.png"));
+        for other in ["a.mask.mask.png", "ab.mask.png", "a.mask-xyz.png", "a.png", "shared.png", "a.paintx.png"] {
+            assert!(!is_saved_file_name("a", other), "{other}");
         }
     }
 }

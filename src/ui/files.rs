@@ -9,7 +9,7 @@ use eframe::egui;
 use super::EditorApp;
 use crate::editor::Document;
 use crate::fsio::shown;
-use crate::mask::BlendMask;
+use crate::mask::{BlendMask, PaintLayer};
 use crate::preset;
 use crate::scene::Scene;
 
@@ -116,12 +116,13 @@ impl EditorApp {
         self.apply_loaded(path, preset::load(path))
     }
 
-    /// Saves to `path` (scene and `NAME.mask.png`), atomically; on failure the
-    /// old files are intact and the banner says why.
+    /// Saves to `path` (scene, its mask and, if anything is painted, its
+    /// paint layer), with one commit point; on failure the old files are
+    /// intact and the banner says why.
     pub fn save_to(&mut self, path: &Path) -> bool {
         self.end_stroke();
         self.take_edits();
-        match preset::save(path, &self.scene, self.document.mask()) {
+        match preset::save(path, &self.scene, self.document.layers()) {
             Ok(()) => {
                 let path = &std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned());
                 self.document.mark_saved(path);
@@ -144,7 +145,7 @@ impl EditorApp {
         match built_in.load() {
             Ok(loaded) => {
                 self.end_stroke();
-                self.document = Document::from_built_in(&loaded.scene, loaded.mask, built_in.name);
+                self.document = Document::from_built_in(&loaded.scene, loaded.mask, loaded.paint, built_in.name);
                 self.scene = loaded.scene;
                 self.banner = None;
                 true
@@ -169,9 +170,15 @@ impl EditorApp {
         self.import_mask_channel(path, self.paint_tool.import_channel)
     }
 
-    pub(super) fn replace_document(&mut self, scene: Scene, mask: BlendMask, path: Option<PathBuf>) {
+    pub(super) fn replace_document(
+        &mut self,
+        scene: Scene,
+        mask: BlendMask,
+        paint: Option<PaintLayer>,
+        path: Option<PathBuf>,
+    ) {
         self.end_stroke();
-        self.document = Document::new(&scene, mask, path);
+        self.document = Document::with_paint(&scene, mask, paint, path);
         self.scene = scene;
     }
 
@@ -193,7 +200,7 @@ impl EditorApp {
     pub(super) fn perform(&mut self, ctx: &egui::Context, action: Pending) {
         match action {
             Pending::New => {
-                self.replace_document(Scene::default(), BlendMask::default(), None);
+                self.replace_document(Scene::default(), BlendMask::default(), None, None);
                 self.frame_pending = true;
             }
             Pending::Open(path) => self.start_open(ctx, &path),

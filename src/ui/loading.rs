@@ -88,14 +88,17 @@ impl EditorApp {
     pub(super) fn apply_loaded(&mut self, path: &Path, result: Result<LoadedPreset, PresetError>) -> bool {
         match result {
             Ok(loaded) => {
-                self.banner = loaded
+                let problems: Vec<String> = loaded
                     .mask_problem
-                    .as_ref()
-                    .map(|p| Banner { message: format!("{}:{p}", shown(path)), is_error: false });
-                if loaded.mask_problem.is_none() {
-                    preset::tidy_folder(path, &loaded.mask_path);
+                    .iter()
+                    .chain(&loaded.paint_problem)
+                    .map(|p| format!("{}:{p}", shown(path)))
+                    .collect();
+                self.banner = (!problems.is_empty()).then(|| Banner { message: problems.join("\n"), is_error: false });
+                if problems.is_empty() {
+                    preset::tidy_folder(path, &loaded.files());
                 }
-                self.replace_document(loaded.scene, loaded.mask, Some(path.to_owned()));
+                self.replace_document(loaded.scene, loaded.mask, loaded.paint, Some(path.to_owned()));
                 self.session.remember(path);
                 true
             }

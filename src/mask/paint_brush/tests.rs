@@ -114,18 +114,22 @@ fn an_open_edge_does_not_wrap() {
 }
 
 #[test]
-fn the_eraser_removes_coverage_and_the_value_stays_premultiplied() {
+fn the_eraser_removes_coverage_and_keeps_the_value() {
     let (w, h) = (128, 64);
     let atlas = SurfaceAtlas::new(w, h, (true, false), sphere);
     let mut layer = PaintLayer::empty(w, h);
     stamp(&mut layer, &atlas, &Brush { value: 0.4, ..hard(8.0) }, &[(64.0, 32.0)]);
-    assert!((layer.value(64, 32) - 0.4).abs() < 1e-4);
+    assert!((layer.value_at(64, 32) - 0.4).abs() < 1e-4);
     let soft = Brush { eraser: true, strength: 0.5, ..hard(8.0) };
     stamp(&mut layer, &atlas, &soft, &[(64.0, 32.0)]);
     assert!((layer.coverage().texel(64, 32) - 0.5).abs() < 1e-4);
-    assert!((layer.value(64, 32) - 0.4).abs() < 1e-3, "erasing keeps the value, lowers the coverage");
-    let planes = layer.paint().values().iter().zip(layer.coverage().values());
-    assert!(planes.clone().all(|(p, c)| p <= c), "value·coverage ≤ coverage");
+    assert!((layer.value_at(64, 32) - 0.4).abs() < 1e-4, "erasing keeps the value, lowers the coverage");
+    stamp(&mut layer, &atlas, &Brush { value: 1.0, strength: 0.5, ..hard(8.0) }, &[(64.0, 32.0)]);
+    let (v, c) = (layer.value_at(64, 32), layer.coverage().texel(64, 32));
+    assert!(
+        (c - 0.75).abs() < 1e-4 && (v - (0.4 * 0.5 * 0.5 + 0.5) / 0.75).abs() < 1e-4,
+        "paint over paint: {v} at {c}"
+    );
     stamp(&mut layer, &atlas, &Brush { eraser: true, ..hard(8.0) }, &[(64.0, 32.0)]);
     assert!(layer.is_empty(), "erased back to nothing");
 }
