@@ -92,11 +92,16 @@ fn tile_rect(index: u32, width: u32, height: u32) -> TexelRect {
 
 fn read_raw(values: &[f32], width: u32, rect: TexelRect) -> Vec<f32> {
     let mut out = Vec::with_capacity(rect.area() as usize);
+    read_raw_into(values, width, rect, &mut out);
+    out
+}
+
+/// Appends the values of `rect` (row by row) to `out`.
+fn read_raw_into(values: &[f32], width: u32, rect: TexelRect, out: &mut Vec<f32>) {
     for y in rect.y..rect.y + rect.height {
         let start = (y * width + rect.x) as usize;
         out.extend_from_slice(&values[start..start + rect.width as usize]);
     }
-    out
 }
 
 fn read_tile(values: &[f32], width: u32, rect: TexelRect) -> TileData {
@@ -110,7 +115,10 @@ pub struct StrokeRecorder {
     height: u32,
     planes: Vec<usize>,
     touched: Vec<bool>,
-    saved: Vec<(usize, TexelRect, Vec<f32>)>,
+    /// Each saved tile: its plane, its rectangle and where its values start in `data`.
+    saved: Vec<(usize, TexelRect, usize)>,
+    /// The saved tiles' values, one after the other (one growing buffer, not one allocation per tile).
+    data: Vec<f32>,
 }
 
 impl StrokeRecorder {
@@ -134,7 +142,8 @@ impl StrokeRecorder {
                             self.touched[tile] = true;
                             let rect = tile_rect(tile as u32, self.width, self.height);
                             for (plane, values) in self.planes.iter().zip(values) {
-                                self.saved.push((*plane, rect, read_raw(values, self.width, rect)));
+                                self.saved.push((*plane, rect, self.data.len()));
+                                read_raw_into(values, self.width, rect, &mut self.data);
                             }
                         }
                     }
@@ -262,6 +271,7 @@ impl MaskHistory {
             planes: planes.to_vec(),
             touched: vec![false; tiles as usize],
             saved: Vec::new(),
+            data: Vec::new(),
         }
     }
 
@@ -273,15 +283,17 @@ impl MaskHistory {
 
     /// Ends a stroke on the planes `planes[k]` it recorded.
     pub fn commit_planes(&mut self, stroke: StrokeRecorder, planes: &[&BlendMask]) -> u64 {
+        let data = &stroke.data;
+        let old = |rect: TexelRect, start: usize| &data[start..start + rect.area() as usize];
         let changed: Vec<Tile> = stroke
             .saved
-            .into_iter()
-            .filter(|(plane, rect, old)| {
+            .iter()
+            .filter(|(plane, rect, start)| {
                 let Some(mask) = planes.get(*plane) else { return false };
                 let now = read_raw(mask.values(), mask.width(), *rect);
-                now.iter().zip(old).any(|(a, b)| a.to_bits() != b.to_bits())
+                now.iter().zip(old(*rect, *start)).any(|(a, b)| a.to_bits() != b.to_bits())
             })
-            .map(|(plane, rect, old)| Tile { plane, rect, data: TileData::encode(old) })
+            .map(|&(plane, rect, start)| Tile { plane, rect, data: TileData::encode(old(rect, start).to_vec()) })
             .collect();
         if !changed.is_empty() {
             self.push(Change::Tiles(changed));

@@ -334,15 +334,16 @@ impl Stamp {
             match self.value {
                 Some(w) => {
                     for k in 0..n {
-                        let (a, v, c) = (amount(k), value[k], coverage[k]);
-                        let covered = c + (1.0 - c) * a;
-                        value[k] = blend_toward((v * c * (1.0 - a) + w * a) / covered.max(1e-30), 0.0, 0.0);
+                        // v' = (v·c·(1 − a) + w·a) / c' = v + (w − v)·a / c'.
+                        let (a, c) = (amount(k), coverage[k]);
+                        let toward = a / (c + (1.0 - c) * a).max(1e-30);
+                        value[k] = blend_toward(value[k], w, toward);
                         coverage[k] = blend_toward(c, 1.0, a);
                     }
                 }
                 None => {
-                    for k in 0..n {
-                        coverage[k] = blend_toward(coverage[k], 0.0, amount(k));
+                    for (k, c) in coverage[..n].iter_mut().enumerate() {
+                        *c = blend_toward(*c, 0.0, amount(k));
                     }
                 }
             }
