@@ -137,3 +137,31 @@ fn bench_writes_a_csv_a_report_and_a_plot() {
     assert!(plot.width() > 400);
     let _ = &mut offscreen;
 }
+
+/// The ladder measures a painted scene with its paint layer: a level's image
+/// is closer to the painted reference than to the one without the scratch,
+/// and nearest filtering still loses to bilinear.
+#[test]
+fn the_ladder_measures_painted_scenes_with_their_paint_layer() {
+    let loaded = preset::load_file_or_built_in(Path::new("scratched-tube")).unwrap();
+    assert!(loaded.paint.is_some(), "the shipped preset paints its surface");
+    let mut offscreen = common::offscreen();
+    let (levels, _) = ladder::levels(&loaded.scene, false);
+    let filters: Vec<_> = levels.into_iter().filter(|l| l.dimension == Dimension::Filtering).collect();
+    let results =
+        ladder::run(&mut offscreen, &loaded.scene, loaded.layers(), SIZE, &filters, &mut |_, _, _| true).unwrap();
+    let painted = ladder::reference_image(&loaded.scene, loaded.layers(), SIZE).unwrap();
+    let unpainted = ladder::reference_image(&loaded.scene, &loaded.mask, SIZE).unwrap();
+    let paint_shows = image_error(&painted, &unpainted).flip_mean;
+    assert!(paint_shows > 0.002, "the scratch shows in the reference ({paint_shows})");
+    let bilinear = filters.iter().find(|l| l.name == "mask bilinear").unwrap();
+    let against_unpainted =
+        ladder::measure(&mut offscreen, &loaded.scene, loaded.layers(), &unpainted, bilinear).unwrap();
+    let against_painted = flip_of(&results, "mask bilinear").flip_mean;
+    println!(
+        "bilinear: FLIP {against_painted:.4} against the painted reference, {:.4} without",
+        against_unpainted.flip_mean
+    );
+    assert!(against_painted < against_unpainted.flip_mean, "the level's image and the reference both have the paint");
+    assert!(flip_of(&results, "mask bilinear").flip_mean < flip_of(&results, "mask nearest").flip_mean);
+}

@@ -71,8 +71,17 @@ fn dropping_a_preset_loads_it_and_dropping_an_image_sets_the_mask() {
     assert_eq!(harness.state().mask(), &expected.mask);
     assert_eq!(harness.state().title(), "glossy-sphere.ron — phongmix");
 
+    // An image goes into the layer being painted: by default the surface's paint layer …
     drop_file(&mut harness, &library("high-tiling-checker.mask.png"));
     let checker = preset::load(&library("high-tiling-checker.ron")).unwrap().mask;
+    assert_eq!(harness.state().mask(), &expected.mask, "the pattern is untouched");
+    let paint = harness.state().paint_layer();
+    assert_eq!((paint.width(), paint.height()), (checker.width(), checker.height()));
+    assert_eq!(paint.values().values(), checker.values(), "grey becomes the painted value");
+    assert_eq!(paint.coverage().uniform_value(), Some(1.0), "no alpha: painted everywhere");
+    // … and with "Paint the pattern", the tiled mask.
+    harness.state_mut().set_paint_target(phongmix::ui::PaintTarget::Pattern);
+    drop_file(&mut harness, &library("high-tiling-checker.mask.png"));
     assert_eq!(harness.state().mask(), &checker);
     assert!(harness.state().is_dirty(), "a new mask is an unsaved change");
     assert_eq!(harness.state().scene(), &expected.scene, "the scene is untouched");

@@ -121,7 +121,8 @@ fn a_built_in_preset_is_read_only_and_saving_it_makes_a_copy_in_my_presets() {
     assert_eq!(harness.state().document().built_in(), Some("seed-tube"));
     assert_eq!(harness.state().document().path(), None);
     assert_eq!(harness.state().title(), "seed-tube (built-in, read-only) — phongmix");
-    assert_eq!(harness.state().scene(), &preset::LIBRARY[5].load().unwrap().scene);
+    let shipped_preset = preset::LIBRARY.iter().find(|p| p.name == "seed-tube").unwrap();
+    assert_eq!(harness.state().scene(), &shipped_preset.load().unwrap().scene);
 
     harness.get_by_label("Material 1 diffuse red").set_value_accesskit(0.2);
     settle(&mut harness);

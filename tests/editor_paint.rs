@@ -1,5 +1,7 @@
-//! Painting the mask in the editor through egui_kittest: on the 2D canvas
-//! and directly on the model; both show in the viewport in the same frame.
+//! Painting in the editor through egui_kittest: the pattern on the 2D
+//! canvas, and the surface's paint layer directly on the model; both show in
+//! the viewport in the same frame. A stroke on the paint layer shows once,
+//! where it was painted; the same stroke on the tiled pattern everywhere.
 
 mod common;
 
@@ -28,6 +30,8 @@ fn move_to(harness: &mut Editor, from: egui::Pos2, to: egui::Pos2) {
 fn dragging_on_the_canvas_paints_the_mask_and_the_viewport_in_that_frame() {
     let mut harness = editor();
     harness.get_by_label("Mask").click();
+    settle(&mut harness);
+    harness.get_by_label("Paint the pattern (repeats)").click();
     settle(&mut harness);
     harness.get_by_label("Brush value").set_value_accesskit(0.0);
     harness.get_by_label("Brush radius").set_value_accesskit(24.0);
@@ -110,6 +114,8 @@ fn dragging_on_the_model_paints_the_surface_there() {
     assert!(p[0] > 120 && p[2] < 120, "the surface under the stroke is now material 1 (red): {p:?}");
     assert_eq!(harness.state().scene().camera.yaw_deg, yaw, "painting does not orbit");
     assert!(harness.state().is_dirty(), "painting is an unsaved change");
+    assert!(!harness.state().paint_layer().is_empty(), "by default the brush paints the surface's paint layer");
+    assert_eq!(harness.state().mask(), &phongmix::mask::BlendMask::default(), "and leaves the tiled pattern alone");
     // The viewport and picking share one mesh: built once for this shape.
     assert_eq!(harness.state().mesh_builds(), 1, "one mesh build for the viewport and the picks");
     let uploads = harness.state().render_stats().unwrap().mesh_builds;
@@ -119,4 +125,69 @@ fn dragging_on_the_model_paints_the_surface_there() {
     settle(&mut harness);
     assert_eq!(harness.state().mesh_builds(), 2, "a shape change builds once more, painting included");
     assert_eq!(harness.state().render_stats().unwrap().mesh_builds, uploads + 1, "and uploads it once");
+}
+
+/// A blue (material 0) pixel near the middle of the view with blue around it.
+fn blue_spot(image: &RgbaImage) -> (u32, u32) {
+    let (w, h) = image.dimensions();
+    let blue = |x: u32, y: u32| {
+        let p = image.get_pixel(x, y).0;
+        p[2] > 150 && p[0] < 80
+    };
+    (0..h / 2)
+        .flat_map(|r| [(w / 2 + r, h / 2), (w / 2 - r, h / 2), (w / 2, h / 2 + r), (w / 2, h / 2 - r)])
+        .find(|&(x, y)| (3..8).all(|d| blue(x - d, y) && blue(x + d, y) && blue(x, y - d) && blue(x, y + d)))
+        .expect("some blue surface near the middle")
+}
+
+/// Changed pixels between two renders: all of them, and those farther than
+/// `near` pixels from `at`.
+fn changed(before: &RgbaImage, after: &RgbaImage, at: (u32, u32), near: f32) -> (usize, usize) {
+    let differs = |p: &image::Rgba<u8>, q: &image::Rgba<u8>| (0..3).any(|c| p.0[c].abs_diff(q.0[c]) > 8);
+    let mut all = 0;
+    let mut far = 0;
+    for (x, y, p) in after.enumerate_pixels() {
+        if differs(p, before.get_pixel(x, y)) {
+            all += 1;
+            if (x as f32 - at.0 as f32).hypot(y as f32 - at.1 as f32) > near {
+                far += 1;
+            }
+        }
+    }
+    (all, far)
+}
+
+/// The assignment's 38 × 2 tiling: a short stroke on the model changes the
+/// viewport only around the stroke (one blob on the paint layer), while the
+/// same stroke on the pattern changes it all along the tube (every tile).
+#[test]
+fn a_stroke_on_the_model_shows_once_on_the_paint_layer_and_in_every_tile_on_the_pattern() {
+    let mut far_changes = Vec::new();
+    for pattern in [false, true] {
+        let mut harness = editor();
+        harness.get_by_label("Mask").click();
+        settle(&mut harness);
+        if pattern {
+            harness.get_by_label("Paint the pattern (repeats)").click();
+            settle(&mut harness);
+        }
+        harness.get_by_label("Paint on the model").click();
+        harness.get_by_label("Brush radius").set_value_accesskit(if pattern { 60.0 } else { 6.0 });
+        harness.get_by_label("Brush value").set_value_accesskit(1.0);
+        settle(&mut harness);
+        assert_eq!(harness.state().scene().texture_transform.scale, glam::Vec2::new(38.0, 2.0));
+        let before = viewport_pixels(&mut harness);
+        let (px, py) = blue_spot(&before);
+        let rect = harness.get_by_label("3D viewport").rect();
+        let at = rect.min + egui::vec2(px as f32, py as f32) / harness.ctx.pixels_per_point();
+        drag(&mut harness, at, at + egui::vec2(3.0, 0.0));
+        settle(&mut harness);
+        let after = viewport_pixels(&mut harness);
+        let (all, far) = changed(&before, &after, (px, py), 60.0);
+        println!("pattern = {pattern}: {all} pixels changed, {far} of them far from the stroke");
+        assert!(all > 20, "the stroke shows ({all} pixels)");
+        far_changes.push(far);
+    }
+    assert_eq!(far_changes[0], 0, "on the paint layer: one blob where the stroke was");
+    assert!(far_changes[1] > 100, "on the pattern: the stroke repeats in other tiles ({})", far_changes[1]);
 }

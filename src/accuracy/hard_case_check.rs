@@ -102,7 +102,7 @@ pub fn check(case: &HardCase, offscreen: &mut OffscreenRenderer, size: (u32, u32
         passed: false,
         images: None,
     };
-    let gpu = match offscreen.render_rgba32f(&case.scene, &case.mask, size) {
+    let gpu = match offscreen.render_rgba32f(&case.scene, case.layers(), size) {
         Ok(image) => image,
         Err(e) => {
             result.passed = case.must_refuse && matches!(e, GpuError::MeshTooLarge { .. });
@@ -114,7 +114,7 @@ pub fn check(case: &HardCase, offscreen: &mut OffscreenRenderer, size: (u32, u32
     let (n, m) = case.scene.shape.resolution();
     let options =
         ReferenceOptions { supersample: 2, raster_grid: Some((n.min(REFERENCE_GRID.0), m.min(REFERENCE_GRID.1))) };
-    let reference = match render_reference(&case.scene, &case.mask, size.0, size.1, options) {
+    let reference = match render_reference(&case.scene, case.layers(), size.0, size.1, options) {
         Ok(reference) => reference,
         Err(e) => {
             result.refusal = Some(e.to_string());

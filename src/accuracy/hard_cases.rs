@@ -2,9 +2,10 @@
 //! vectors, vanishing curvature, poles, extreme scales and exponents), each
 //! with what phongmix does about it and the FLIP bound its render must meet.
 
-use glam::{Vec2, Vec3};
+use glam::{DVec2, Vec2, Vec3};
 
-use crate::mask::BlendMask;
+use crate::geometry;
+use crate::mask::{BlendLayers, BlendMask, Brush, DEFAULT_DENSITY, PaintLayer};
 use crate::scene::{Camera, LightSpace, Plane, Scene, Shape, ShapeKind, Sphere, TextureTransform, Tube, TubeFrame};
 
 /// One hard case.
@@ -18,6 +19,8 @@ pub struct HardCase {
     pub scene: Scene,
     /// The blend mask.
     pub mask: BlendMask,
+    /// The surface's paint layer, if the case paints one.
+    pub paint: Option<PaintLayer>,
     /// Largest mean FLIP against the f64 reference the GPU image may have.
     pub flip_bound: f32,
     /// True when the renderer must refuse the scene with an error instead of drawing it.
@@ -46,7 +49,15 @@ pub enum Drawn {
 
 fn case(name: &'static str, handling: &'static str, scene: Scene) -> HardCase {
     let drawn = Drawn::AtLeast(0.02);
-    HardCase { name, handling, scene, mask: BlendMask::default(), flip_bound: 0.05, must_refuse: false, drawn }
+    let mask = BlendMask::default();
+    HardCase { name, handling, scene, mask, paint: None, flip_bound: 0.05, must_refuse: false, drawn }
+}
+
+impl HardCase {
+    /// The pattern and the paint layer, as the renderers take them.
+    pub fn layers(&self) -> BlendLayers<'_> {
+        BlendLayers { pattern: &self.mask, paint: self.paint.as_ref() }
+    }
 }
 
 fn tube(tube: Tube) -> Scene {
@@ -252,11 +263,66 @@ fn scale_cases() -> Vec<HardCase> {
     ]
 }
 
+/// A paint layer on `shape` with one hard stamp at texel `at`, painted as the editor paints.
+fn stamped(shape: &Shape, at: (f32, f32), radius: f32) -> PaintLayer {
+    let (w, h) = geometry::paint_layer_size(shape, DEFAULT_DENSITY);
+    let mut layer = PaintLayer::empty(w, h);
+    let atlas = geometry::surface_atlas(shape, &layer);
+    let brush = Brush { radius, hardness: 0.8, strength: 1.0, value: 1.0, eraser: false };
+    layer.paint_on_surface(&atlas, &brush, &[at], &mut |_, _| {});
+    layer
+}
+
+/// The camera looking straight down the surface normal at `uv` from `distance`.
+fn facing(mut scene: Scene, uv: DVec2, distance: f32) -> Scene {
+    let point = geometry::eval(&scene.shape, uv);
+    let n = point.normal.as_vec3();
+    scene.camera = Camera {
+        target: point.position.as_vec3(),
+        distance,
+        yaw_deg: n.y.atan2(n.x).to_degrees(),
+        pitch_deg: n.z.clamp(-1.0, 1.0).asin().to_degrees().clamp(-89.0, 89.0),
+        ..scene.camera
+    };
+    scene
+}
+
+fn paint_cases() -> Vec<HardCase> {
+    let tube = facing(Scene::default(), DVec2::ZERO, 0.35);
+    let sphere = facing(Scene::with_shape(ShapeKind::Sphere), DVec2::ZERO, 2.5);
+    let painted = |case: HardCase, at: fn((u32, u32)) -> (f32, f32), radius: f32| {
+        let (w, h) = geometry::paint_layer_size(&case.scene.shape, DEFAULT_DENSITY);
+        let paint = Some(stamped(&case.scene.shape, at((w, h)), radius));
+        HardCase { paint, drawn: Drawn::Varied { at_least: 0.2, spread: 0.02 }, ..case }
+    };
+    vec![
+        painted(
+            case(
+                "paint stamp across both tube seams",
+                "the stamp's window wraps at u = 0/1 and v = 0/1, each texel once; sampled with repeat on both axes",
+                tube,
+            ),
+            |_| (0.0, 0.0),
+            24.0,
+        ),
+        painted(
+            case(
+                "paint stamp at the sphere's pole",
+                "a whole row of texels meets at the pole: stamps are round on the surface, the layer clamps in v",
+                sphere,
+            ),
+            |(w, _)| (w as f32 * 0.25, 0.0),
+            40.0,
+        ),
+    ]
+}
+
 /// Every hard case, in the order the report lists them.
 pub fn catalogue() -> Vec<HardCase> {
     let mut all = curve_cases();
     all.extend(shading_cases());
     all.extend(scale_cases());
+    all.extend(paint_cases());
     all
 }
 

@@ -13,7 +13,7 @@ use egui_plot::{HoverPosition, Line, Plot, PlotPoint, Points};
 use super::EditorApp;
 use crate::accuracy::ladder::{self, Level, LevelResult};
 use crate::gpu::OffscreenRenderer;
-use crate::mask::BlendMask;
+use crate::mask::{BlendLayers, BlendMask, PaintLayer};
 use crate::scene::Scene;
 
 /// Image width the editor measures at (the height follows the viewport's
@@ -55,12 +55,12 @@ pub struct AccuracyPanel {
     overlay: Option<usize>,
     overlay_texture: Option<(usize, egui::TextureHandle)>,
     size: (u32, u32),
-    /// The scene (camera included) and mask revision the results measured.
-    measured: Option<(Scene, u64)>,
+    /// The scene (camera included) and the mask and paint revisions the results measured.
+    measured: Option<(Scene, [u64; 3])>,
     legend: Option<egui::TextureHandle>,
 }
 
-fn spawn(ctx: egui::Context, scene: Scene, mask: BlendMask, size: (u32, u32)) -> Job {
+fn spawn(ctx: egui::Context, scene: Scene, (mask, paint): (BlendMask, PaintLayer), size: (u32, u32)) -> Job {
     let (tx, rx) = std::sync::mpsc::channel();
     let cancel = Arc::new(AtomicBool::new(false));
     let stop = Arc::clone(&cancel);
@@ -72,7 +72,8 @@ fn spawn(ctx: egui::Context, scene: Scene, mask: BlendMask, size: (u32, u32)) ->
                 ctx.request_repaint();
                 !stop.load(Ordering::Relaxed)
             };
-            let results = ladder::run(&mut offscreen, &scene, &mask, size, &levels, &mut progress);
+            let layers = BlendLayers::new(&mask, &paint);
+            let results = ladder::run(&mut offscreen, &scene, layers, size, &levels, &mut progress);
             (results.map_err(|e| e.to_string()), skipped)
         });
         let message = match result {
@@ -225,9 +226,8 @@ impl EditorApp {
         if self.accuracy.job.is_none() {
             let height = (MEASURE_WIDTH as f32 / self.viewport_aspect.max(0.1)).round().clamp(16.0, 1024.0) as u32;
             self.accuracy.size = (MEASURE_WIDTH, height);
-            self.accuracy.job =
-                Some(spawn(ctx.clone(), self.scene.clone(), (**self.document.mask()).clone(), self.accuracy.size));
-            self.accuracy.measured = Some((self.scene.clone(), self.document.mask().revision()));
+            self.accuracy.job = Some(spawn(ctx.clone(), self.scene.clone(), self.layer_copies(), self.accuracy.size));
+            self.accuracy.measured = Some((self.scene.clone(), self.layer_revisions()));
         }
     }
 
@@ -342,7 +342,7 @@ impl EditorApp {
 
     /// True when results exist for a scene, view or mask other than the current ones.
     fn accuracy_is_stale(&self) -> bool {
-        let current = (&self.scene, self.document.mask().revision());
+        let current = (&self.scene, self.layer_revisions());
         self.accuracy.measured.as_ref().is_some_and(|(scene, revision)| (scene, *revision) != current)
     }
 

@@ -102,7 +102,7 @@ fn render_one(
 ) -> Result<(image::RgbaImage, String), String> {
     let renderer = renderer.as_mut().map_err(|e| e.clone())?;
     let loaded = request.0.load().map_err(|e| e.to_string())?;
-    let image = renderer.render_rgba8(&loaded.scene, &loaded.mask, request.1).map_err(|e| e.to_string())?;
+    let image = renderer.render_rgba8(&loaded.scene, loaded.layers(), request.1).map_err(|e| e.to_string())?;
     Ok((image, loaded.scene.description))
 }
 

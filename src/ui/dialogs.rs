@@ -205,7 +205,7 @@ impl EditorApp {
             DialogKind::ImportMask => self.start_import_mask(ctx, &path, self.paint_tool.import_channel),
             DialogKind::ExportMask => {
                 let path = if path.extension().is_some() { path } else { path.with_extension("png") };
-                self.export_mask(&path);
+                self.export_layer(&path);
             }
             DialogKind::ExportImage => self.start_export(&path),
         }

@@ -11,7 +11,7 @@ use super::EditorApp;
 use super::files::DialogKind;
 use crate::fsio::{Writer, shown};
 use crate::gpu::{ImageKind, MAX_SUPERSAMPLE, OffscreenRenderer, render_image};
-use crate::mask::BlendMask;
+use crate::mask::BlendLayers;
 use crate::scene::Scene;
 
 /// What an export renders.
@@ -39,11 +39,11 @@ pub struct ImageExport {
 }
 
 /// Renders, encodes and writes one image; the message to show when done.
-fn export(scene: &Scene, mask: &BlendMask, path: &Path, settings: ExportSettings) -> Result<String, String> {
+fn export(scene: &Scene, layers: BlendLayers<'_>, path: &Path, settings: ExportSettings) -> Result<String, String> {
     let kind = ImageKind::of(path).ok_or_else(|| format!("`{}`: export as .png, .jpg or .jpeg", shown(path)))?;
     let mut offscreen = OffscreenRenderer::new().map_err(|e| e.to_string())?;
     let image =
-        render_image(&mut offscreen, scene, mask, settings.size, settings.supersample).map_err(|e| e.to_string())?;
+        render_image(&mut offscreen, scene, layers, settings.size, settings.supersample).map_err(|e| e.to_string())?;
     let bytes = kind.encode(&image).map_err(|e| format!("`{}`: {e}", shown(path)))?;
     Writer::default().write(path, &bytes).map_err(|e| e.to_string())?;
     let (w, h) = settings.size;
@@ -56,10 +56,10 @@ impl EditorApp {
     /// JPEG) on a worker thread; the status bar says when it is written.
     pub fn start_export(&mut self, path: &Path) {
         let path: PathBuf = if ImageKind::of(path).is_some() { path.to_owned() } else { path.with_extension("png") };
-        let (scene, mask, settings) = (self.scene.clone(), (**self.document.mask()).clone(), self.export.settings);
+        let (scene, (mask, paint), settings) = (self.scene.clone(), self.layer_copies(), self.export.settings);
         let (tx, rx) = std::sync::mpsc::channel();
         std::thread::spawn(move || {
-            let _ = tx.send(export(&scene, &mask, &path, settings));
+            let _ = tx.send(export(&scene, BlendLayers::new(&mask, &paint), &path, settings));
         });
         self.export.job = Some(rx);
     }

@@ -164,10 +164,10 @@ impl EditorApp {
         self.notice.as_ref().map(|(message, _)| message.as_str())
     }
 
-    /// Uses the image at `path` as the blend mask, β from the chosen channel
-    /// (an undoable edit: the document becomes dirty).
+    /// Uses the image at `path` as the target layer (the blend mask, β from
+    /// the chosen channel; or the paint layer), an undoable edit.
     pub fn import_mask(&mut self, path: &Path) -> bool {
-        self.import_mask_channel(path, self.paint_tool.import_channel)
+        self.import_into_layer(path, self.paint_tool.import_channel)
     }
 
     pub(super) fn replace_document(

@@ -10,14 +10,16 @@ use eframe::egui;
 
 use super::EditorApp;
 use super::files::Banner;
+use super::painting::PaintTarget;
 use crate::fsio::shown;
-use crate::mask::{BlendMask, ImportChannel, MaskError};
+use crate::mask::{BlendMask, ImportChannel, MaskError, PaintLayer};
 use crate::preset::{self, LoadedPreset, PresetError};
 
 /// What a worker read.
 enum Loaded {
     Preset(Box<Result<LoadedPreset, PresetError>>),
     Mask(Result<BlendMask, MaskError>),
+    Paint(Result<PaintLayer, MaskError>),
 }
 
 /// A file being read on a worker thread.
@@ -48,9 +50,16 @@ impl EditorApp {
         self.flow.loading = Some(Loading::spawn(ctx, &path, |p| Loaded::Preset(Box::new(preset::load(p)))));
     }
 
-    /// Starts reading the image at `path` as the new mask, β from `channel`.
+    /// Starts reading the image at `path` into the target layer: the new
+    /// mask (β from `channel`), or the new paint layer (grey and alpha).
     pub fn start_import_mask(&mut self, ctx: &egui::Context, path: &Path, channel: ImportChannel) {
-        self.flow.loading = Some(Loading::spawn(ctx, path, move |p| Loaded::Mask(BlendMask::load_channel(p, channel))));
+        let loading = match self.paint_tool.target {
+            PaintTarget::Pattern => {
+                Loading::spawn(ctx, path, move |p| Loaded::Mask(BlendMask::load_channel(p, channel)))
+            }
+            PaintTarget::Surface => Loading::spawn(ctx, path, |p| Loaded::Paint(PaintLayer::load(p))),
+        };
+        self.flow.loading = Some(loading);
     }
 
     /// True while a file is being read.
@@ -78,7 +87,8 @@ impl EditorApp {
                 self.apply_loaded(&path, *result);
             }
             Loaded::Mask(Ok(mask)) => self.replace_mask(mask),
-            Loaded::Mask(Err(e)) => {
+            Loaded::Paint(Ok(layer)) => self.replace_paint(layer),
+            Loaded::Mask(Err(e)) | Loaded::Paint(Err(e)) => {
                 self.report_error(e);
             }
         }

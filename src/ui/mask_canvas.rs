@@ -1,4 +1,6 @@
-//! The 2D mask canvas: the mask (repeating, as the surface sees it) with
+//! The 2D canvas of the layer being painted, as the surface sees it: the
+//! tiled pattern (repeating), or the paint layer unwrapped over the whole
+//! surface with the pattern faint beneath it. Texels are square on screen;
 //! zoom (scroll) and pan (right or middle drag); the left button paints.
 
 use eframe::egui;
@@ -8,72 +10,116 @@ use super::painting::StrokeEvent;
 /// Zoom and pan of the canvas.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CanvasView {
-    /// Canvas widths per mask width (1 = the whole mask fits).
+    /// Canvas widths per layer width (1 = the whole width fits).
     pub zoom: f32,
-    /// The mask point (in mask widths, 0..1 = one tile) at the canvas center.
+    /// The layer point (0..1 on each axis = the whole layer) at the canvas center.
     pub center: egui::Vec2,
+    /// False until the first frame fits the zoom to the layer (a long,
+    /// thin layer fills the canvas's height, not its width).
+    pub fitted: bool,
 }
 
 impl Default for CanvasView {
     fn default() -> Self {
-        Self { zoom: 1.0, center: egui::vec2(0.5, 0.5) }
+        Self { zoom: 1.0, center: egui::vec2(0.5, 0.5), fitted: false }
     }
+}
+
+/// One image the canvas shows, drawn in order: a texture repeated
+/// `repeats` times across the layer, tinted.
+pub struct CanvasImage<'a> {
+    /// The texture.
+    pub texture: &'a egui::TextureHandle,
+    /// How many copies of it span the layer along u and v.
+    pub repeats: egui::Vec2,
+    /// Multiplies its colours (a faint grey for the pattern beneath the paint layer).
+    pub tint: egui::Color32,
+}
+
+/// Canvas pixels per layer unit along each axis: the layer's width fills
+/// `rect` at zoom 1, and texels stay square (`aspect` = height / width in texels).
+fn scale(rect: egui::Rect, view: &CanvasView, aspect: f32) -> egui::Vec2 {
+    egui::vec2(rect.width() * view.zoom, rect.width() * view.zoom * aspect)
 }
 
 impl CanvasView {
-    /// The mask point (in tiles) at canvas position `pos` in `rect`.
-    fn to_mask(self, rect: egui::Rect, pos: egui::Pos2) -> egui::Vec2 {
-        self.center + (pos - rect.center()) / (rect.width() * self.zoom)
+    /// The layer point (0..1 = the whole layer, unwrapped) at canvas position `pos` in `rect`.
+    fn to_layer(self, rect: egui::Rect, pos: egui::Pos2, aspect: f32) -> egui::Vec2 {
+        self.center + (pos - rect.center()) / scale(rect, &self, aspect)
     }
 }
 
-/// Shows the canvas and returns the stroke events of this frame, in mask
-/// texels (unwrapped: a stroke past the edge continues in the next tile).
+/// Shows the canvas of a `layer_size` layer drawn as `images` and returns
+/// the stroke events of this frame, in layer texels (unwrapped: a stroke
+/// past the edge continues on the other side).
 pub fn show(
     ui: &mut egui::Ui,
     view: &mut CanvasView,
-    texture: &egui::TextureHandle,
-    mask_size: (u32, u32),
+    images: &[CanvasImage<'_>],
+    layer_size: (u32, u32),
     brush_radius: f32,
 ) -> Vec<StrokeEvent> {
-    // Square, as wide as the panel but never taller than most of the window.
-    let side = ui.available_width().min(ui.ctx().content_rect().height() * 0.6).max(64.0);
-    let (rect, response) = ui.allocate_exact_size(egui::vec2(side, side), egui::Sense::click_and_drag());
+    let aspect = layer_size.1 as f32 / layer_size.0.max(1) as f32;
+    // As wide as the panel; as tall as the layer's shape asks, within limits.
+    let width = ui.available_width().max(64.0);
+    let height = (width * aspect).clamp(96.0, width.min(ui.ctx().content_rect().height() * 0.6).max(96.0));
+    let (rect, response) = ui.allocate_exact_size(egui::vec2(width, height), egui::Sense::click_and_drag());
     let response = response.accessible_name("Mask canvas");
-    let half = egui::Vec2::splat(0.5 / view.zoom);
-    let uv = egui::Rect::from_min_max((view.center - half).to_pos2(), (view.center + half).to_pos2());
-    ui.painter().with_clip_rect(rect).image(texture.id(), rect, uv, egui::Color32::WHITE);
-    let tile = egui::Rect::from_min_max(
-        rect.center() - view.center * rect.width() * view.zoom,
-        rect.center() + (egui::Vec2::splat(1.0) - view.center) * rect.width() * view.zoom,
+    if !view.fitted {
+        view.zoom = (rect.height() / (rect.width() * aspect)).clamp(1.0, 256.0);
+        view.fitted = true;
+    }
+    let s = scale(rect, view, aspect);
+    let half = rect.size() / s * 0.5;
+    let shown = egui::Rect::from_min_max((view.center - half).to_pos2(), (view.center + half).to_pos2());
+    let painter = ui.painter().with_clip_rect(rect);
+    for image in images {
+        let uv = egui::Rect::from_min_max(
+            (shown.min.to_vec2() * image.repeats).to_pos2(),
+            (shown.max.to_vec2() * image.repeats).to_pos2(),
+        );
+        painter.image(image.texture.id(), rect, uv, image.tint);
+    }
+    let layer = egui::Rect::from_min_max(
+        rect.center() - view.center * s,
+        rect.center() + (egui::Vec2::splat(1.0) - view.center) * s,
     );
-    let outline = egui::Stroke::new(1.0, ui.visuals().selection.bg_fill);
-    ui.painter().with_clip_rect(rect).rect_stroke(tile, 0.0, outline, egui::StrokeKind::Outside);
+    painter.rect_stroke(layer, 0.0, egui::Stroke::new(1.0, ui.visuals().selection.bg_fill), egui::StrokeKind::Outside);
 
     if response.hovered() {
         let scroll = ui.input(|i| i.smooth_scroll_delta.y);
         if scroll != 0.0
             && let Some(pos) = response.hover_pos()
         {
-            let anchor = view.to_mask(rect, pos);
-            view.zoom = (view.zoom * (scroll * 0.003).exp()).clamp(0.25, 64.0);
-            view.center = anchor - (pos - rect.center()) / (rect.width() * view.zoom);
+            let anchor = view.to_layer(rect, pos, aspect);
+            view.zoom = (view.zoom * (scroll * 0.003).exp()).clamp(0.25, 256.0);
+            view.center = anchor - (pos - rect.center()) / scale(rect, view, aspect);
         }
     }
     if response.dragged_by(egui::PointerButton::Secondary) || response.dragged_by(egui::PointerButton::Middle) {
-        view.center -= response.drag_delta() / (rect.width() * view.zoom);
+        view.center -= response.drag_delta() / s;
     }
     let texel = |pos: egui::Pos2| {
-        let p = view.to_mask(rect, pos);
-        (p.x * mask_size.0 as f32, p.y * mask_size.1 as f32)
+        let p = view.to_layer(rect, pos, aspect);
+        (p.x * layer_size.0 as f32, p.y * layer_size.1 as f32)
     };
+    let events = stroke_events(&response, texel);
+    if let Some(pos) = response.hover_pos() {
+        let radius = brush_radius / layer_size.0.max(1) as f32 * s.x;
+        painter.circle_stroke(pos, radius.max(1.0), egui::Stroke::new(1.0, egui::Color32::YELLOW));
+    }
+    events
+}
+
+/// What the left button did this frame, at layer texels `texel(pos)`.
+fn stroke_events(response: &egui::Response, texel: impl Fn(egui::Pos2) -> (f32, f32)) -> Vec<StrokeEvent> {
     let mut events = Vec::new();
     let primary = |r: &egui::Response| r.interact_pointer_pos().filter(|_| r.dragged_by(egui::PointerButton::Primary));
     if response.drag_started_by(egui::PointerButton::Primary)
         && let Some(pos) = response.interact_pointer_pos()
     {
         events.push(StrokeEvent::Begin(texel(pos)));
-    } else if let Some(pos) = primary(&response) {
+    } else if let Some(pos) = primary(response) {
         events.push(StrokeEvent::Move(texel(pos)));
     }
     if response.clicked_by(egui::PointerButton::Primary)
@@ -84,14 +130,6 @@ pub fn show(
     }
     if response.drag_stopped_by(egui::PointerButton::Primary) {
         events.push(StrokeEvent::End);
-    }
-    if let Some(pos) = response.hover_pos() {
-        let radius = brush_radius / mask_size.0 as f32 * rect.width() * view.zoom;
-        ui.painter().with_clip_rect(rect).circle_stroke(
-            pos,
-            radius.max(1.0),
-            egui::Stroke::new(1.0, egui::Color32::YELLOW),
-        );
     }
     events
 }

@@ -1,23 +1,101 @@
-//! The Mask tab: mask operations, the brush, the canvas, and painting on
-//! the model in the 3D view.
+//! The Mask tab: the layer painted (the surface's paint layer or the tiled
+//! pattern), its operations, the brush, the canvas, and painting on the
+//! model in the 3D view.
 
 use eframe::egui;
 use glam::DVec2;
 
 use super::EditorApp;
 use super::files::DialogKind;
-use super::mask_canvas;
-use super::painting::{PaintTool, StrokeEvent};
+use super::mask_canvas::{self, CanvasImage};
+use super::painting::{PaintTarget, PaintTool, StrokeEvent};
 use super::view_controls::ViewTool;
-use crate::mask::{BlendMask, ImportChannel, RADIUS_RANGE};
+use crate::mask::{BlendMask, DENSITY_RANGE, ImportChannel, RADIUS_RANGE, layer_bytes};
 
 /// Sizes offered for a new mask.
 const NEW_SIZES: [u32; 5] = [256, 512, 1024, 2048, 4096];
 
 impl EditorApp {
+    fn layer_choice(&mut self, ui: &mut egui::Ui) {
+        let mut pattern = self.paint_tool.target == PaintTarget::Pattern;
+        let help = "Off (default): strokes go on the surface's own paint layer and show once, where painted. \
+                    On: strokes go on the tiled pattern mask and repeat in every tile. \
+                    The canvas and Clear / Fill / Invert / Import / Export act on the chosen layer.";
+        if ui.checkbox(&mut pattern, "Paint the pattern (repeats)").on_hover_text(help).changed() {
+            self.end_stroke();
+            self.paint_tool.target = if pattern { PaintTarget::Pattern } else { PaintTarget::Surface };
+        }
+    }
+
+    fn density_menu(&mut self, ui: &mut egui::Ui) {
+        let (pw, ph) = (self.document.paint().width(), self.document.paint().height());
+        let current = self.paint_tool.density(&self.scene.shape, pw);
+        ui.menu_button("Density…", |ui| {
+            let (lo, hi) = DENSITY_RANGE;
+            ui.add(egui::Slider::new(&mut self.paint_tool.density, lo..=hi).logarithmic(true).suffix(" texels/unit"))
+                .on_hover_text(
+                    "Texels per model unit along the surface's longest row; texels are square on the surface",
+                )
+                .accessible_name("Paint density");
+            let (w, h) = self.paint_tool.layer_size(&self.scene.shape, self.paint_tool.density);
+            let mib = (layer_bytes(w, h) as f64 * 5.0 / 3.0) / 1_048_576.0;
+            ui.label(format!("{w} × {h} texels · about {mib:.1} MB (CPU and GPU)"));
+            ui.weak(format!("now {pw} × {ph} at {current:.0} texels/unit"));
+            if ui.button("Apply").on_hover_text("Resample the paint layer to this density (one undo step)").clicked() {
+                let density = self.paint_tool.density;
+                self.set_paint_density(density);
+                ui.close();
+            }
+        });
+    }
+
     fn mask_operations(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
+        let surface = self.paint_tool.target == PaintTarget::Surface;
+        let layer = if surface { "paint layer" } else { "pattern" };
         ui.horizontal_wrapped(|ui| {
+            if surface {
+                self.density_menu(ui);
+            } else {
+                self.new_mask_menu(ui);
+            }
+            let clear = if surface {
+                "Nothing painted: the pattern shows everywhere"
+            } else {
+                "β = 0 everywhere (material 0)"
+            };
+            if ui.button("Clear").on_hover_text(clear).clicked() {
+                self.clear_layer();
+            }
+            if ui.button("Invert").on_hover_text(format!("β ↦ 1 − β on the {layer}")).clicked() {
+                self.invert_layer();
+            }
+            if ui.button("Fill").on_hover_text(format!("The whole {layer} to the brush value")).clicked() {
+                self.fill_layer(self.paint_tool.brush.target());
+            }
+            let import = if surface {
+                "An image becomes the paint layer (grey = β, alpha = coverage)"
+            } else {
+                "An image (PNG, JPEG) becomes the mask"
+            };
+            if ui.button("Import…").on_hover_text(import).clicked() {
+                self.spawn_dialog(&ctx, DialogKind::ImportMask);
+            }
+            if ui.button("Export…").on_hover_text(format!("Write the {layer} as a PNG")).clicked() {
+                self.spawn_dialog(&ctx, DialogKind::ExportMask);
+            }
+        });
+        if !surface {
+            ui.horizontal(|ui| {
+                ui.label("Import β from").on_hover_text("Which channel of an imported image becomes β");
+                ui.radio_value(&mut self.paint_tool.import_channel, ImportChannel::Red, "red");
+                ui.radio_value(&mut self.paint_tool.import_channel, ImportChannel::Luminance, "luminance");
+            });
+        }
+    }
+
+    fn new_mask_menu(&mut self, ui: &mut egui::Ui) {
+        {
             ui.menu_button("New…", |ui| {
                 egui::ComboBox::from_label("size")
                     .selected_text(format!("{0} × {0}", self.paint_tool.new_size))
@@ -34,34 +112,16 @@ impl EditorApp {
                     ui.close();
                 }
             });
-            if ui.button("Clear").on_hover_text("β = 0 everywhere (material 0)").clicked() {
-                self.fill_mask(0.0);
-            }
-            if ui.button("Invert").on_hover_text("β ↦ 1 − β").clicked() {
-                self.invert_mask();
-            }
-            if ui.button("Fill").on_hover_text("Everything to the brush value").clicked() {
-                self.fill_mask(self.paint_tool.brush.target());
-            }
-            if ui.button("Import…").on_hover_text("An image (PNG, JPEG) becomes the mask").clicked() {
-                self.spawn_dialog(&ctx, DialogKind::ImportMask);
-            }
-            if ui.button("Export…").on_hover_text("Write the mask as a PNG").clicked() {
-                self.spawn_dialog(&ctx, DialogKind::ExportMask);
-            }
-        });
-        ui.horizontal(|ui| {
-            ui.label("Import β from").on_hover_text("Which channel of an imported image becomes β");
-            ui.radio_value(&mut self.paint_tool.import_channel, ImportChannel::Red, "red");
-            ui.radio_value(&mut self.paint_tool.import_channel, ImportChannel::Luminance, "luminance");
-        });
+        }
     }
 
     fn brush_settings(&mut self, ui: &mut egui::Ui) {
         let b = &mut self.paint_tool.brush;
         egui::Grid::new("brush").num_columns(2).show(ui, |ui| {
             let (lo, hi) = RADIUS_RANGE;
-            let help = format!("The brush's radius in mask texels ({lo} to {hi}; default 16). [ and ] change it");
+            let help = format!(
+                "The brush's radius in texels of the layer painted ({lo} to {hi}; default 16). [ and ] change it"
+            );
             ui.label("Radius").on_hover_text(&help);
             ui.add(egui::Slider::new(&mut b.radius, lo..=hi).logarithmic(true).suffix(" texels"))
                 .on_hover_text(&help)
@@ -80,7 +140,7 @@ impl EditorApp {
             ui.add(egui::Slider::new(&mut b.value, 0.0..=1.0)).on_hover_text(help).accessible_name("Brush value");
             ui.end_row();
         });
-        ui.checkbox(&mut b.eraser, "Eraser (paints β toward 0)");
+        ui.checkbox(&mut b.eraser, "Eraser (the pattern: β toward 0; the paint layer: removes paint)");
         let mut on_model = self.paint_tool.tool == ViewTool::Paint;
         let response = ui
             .checkbox(&mut on_model, "Paint on the model")
@@ -93,13 +153,12 @@ impl EditorApp {
     /// The Mask tab's content.
     pub(super) fn mask_panel(&mut self, ui: &mut egui::Ui) {
         egui::ScrollArea::vertical().show(ui, |ui| {
+            self.layer_choice(ui);
             self.mask_operations(ui);
             ui.separator();
             self.brush_settings(ui);
             ui.separator();
-            let texture = self.mask_image.sync(ui.ctx(), self.document.mask());
-            let size = (self.document.mask().width(), self.document.mask().height());
-            let events = mask_canvas::show(ui, &mut self.canvas_view, &texture, size, self.paint_tool.brush.radius);
+            let events = self.canvas(ui);
             for event in events {
                 self.stroke(event);
             }
@@ -109,7 +168,15 @@ impl EditorApp {
             } else {
                 format!("{:.1} MB", bytes / 1_048_576.0)
             };
-            ui.weak(format!("{} × {} texels · undo history {history}", size.0, size.1));
+            let size = self.target_size();
+            let density = match self.paint_tool.target {
+                PaintTarget::Surface => {
+                    let per_unit = self.paint_tool.density(&self.scene.shape, size.0);
+                    format!(" · {per_unit:.0} texels/unit")
+                }
+                PaintTarget::Pattern => String::new(),
+            };
+            ui.weak(format!("{} × {} texels{density} · undo history {history}", size.0, size.1));
             ui.weak("Scroll: zoom · right drag: pan");
         });
     }
@@ -127,7 +194,8 @@ impl EditorApp {
         };
         let pick = |app: &mut Self, pos: egui::Pos2| {
             let mesh = app.meshes.request(&app.scene.shape).ok()?;
-            PaintTool::pick(&mesh, &app.scene, app.document.mask(), aspect, ndc(pos))
+            let target = (app.paint_tool.target, app.target_size());
+            PaintTool::pick(&mesh, &app.scene, target, aspect, ndc(pos))
         };
         let primary = egui::PointerButton::Primary;
         if let Some(pos) = response.interact_pointer_pos() {
@@ -146,10 +214,50 @@ impl EditorApp {
         if let Some(pos) = response.hover_pos()
             && let (Some(a), Some(b)) = (pick(self, pos), pick(self, pos + egui::vec2(1.0, 0.0)))
         {
-            // Texels per point on screen, from the neighbouring point's texel.
-            let per_point = (a.0 - b.0).hypot(a.1 - b.1).max(1e-6);
+            // Texels per point on screen, from the neighbouring point's texel
+            // (across the paint layer's seam: the nearer copy).
+            let width = self.target_size().0 as f32;
+            let dx = (a.0 - b.0).abs();
+            let dx = if self.paint_tool.target == PaintTarget::Surface { dx.min((width - dx).abs()) } else { dx };
+            let per_point = dx.hypot(a.1 - b.1).max(1e-6);
             let radius = (self.paint_tool.brush.radius / per_point).clamp(1.0, rect.width());
             ui.painter().with_clip_rect(rect).circle_stroke(pos, radius, egui::Stroke::new(1.0, egui::Color32::YELLOW));
+        }
+    }
+
+    /// The size in texels of the layer the tool paints.
+    fn target_size(&self) -> (u32, u32) {
+        match self.paint_tool.target {
+            PaintTarget::Pattern => (self.document.mask().width(), self.document.mask().height()),
+            PaintTarget::Surface => (self.document.paint().width(), self.document.paint().height()),
+        }
+    }
+
+    /// The canvas of the target layer: the pattern as a tile, or the paint
+    /// layer over the whole surface with the pattern faint beneath it.
+    fn canvas(&mut self, ui: &mut egui::Ui) -> Vec<StrokeEvent> {
+        let pattern = self.mask_image.sync(ui.ctx(), self.document.mask());
+        let radius = self.paint_tool.brush.radius;
+        let size = self.target_size();
+        match self.paint_tool.target {
+            PaintTarget::Pattern => {
+                let images =
+                    [CanvasImage { texture: &pattern, repeats: egui::Vec2::splat(1.0), tint: egui::Color32::WHITE }];
+                mask_canvas::show(ui, &mut self.paint_tool.canvas[1], &images, size, radius)
+            }
+            PaintTarget::Surface => {
+                let paint = self.paint_tool.paint_image.sync(ui.ctx(), self.document.paint());
+                let scale = self.scene.texture_transform.scale;
+                let images = [
+                    CanvasImage {
+                        texture: &pattern,
+                        repeats: egui::vec2(scale.x, scale.y),
+                        tint: egui::Color32::from_gray(70),
+                    },
+                    CanvasImage { texture: &paint, repeats: egui::Vec2::splat(1.0), tint: egui::Color32::WHITE },
+                ];
+                mask_canvas::show(ui, &mut self.paint_tool.canvas[0], &images, size, radius)
+            }
         }
     }
 }

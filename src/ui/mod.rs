@@ -12,6 +12,7 @@ mod export;
 mod file_dialog;
 mod files;
 mod interface_paint;
+mod layer_ops;
 mod light_gizmo;
 mod loading;
 mod mask_canvas;
@@ -30,7 +31,7 @@ pub use browser::{BrowserAction, PresetRef};
 pub use dialogs::{DialogSource, NativeDialogFn};
 pub use export::ExportSettings;
 pub use files::{Banner, DialogKind, Pending};
-pub use painting::{PaintTool, StrokeEvent};
+pub use painting::{PaintTarget, PaintTool, StrokeEvent};
 pub use session::Session;
 pub use start::{StartError, run};
 pub use view_controls::{NavigationResolution, ViewTool};
@@ -79,7 +80,6 @@ pub struct EditorApp {
     /// Frames it was on for but had to leave to egui-wgpu's pipeline.
     frames_left_to_egui: u64,
     mask_image: mask_view::MaskImage,
-    canvas_view: mask_canvas::CanvasView,
     paint_tool: PaintTool,
     frame_log: Option<std::fs::File>,
     session: Session,
@@ -160,7 +160,6 @@ impl EditorApp {
             frames_through_painter: 0,
             frames_left_to_egui: 0,
             mask_image: mask_view::MaskImage::default(),
-            canvas_view: mask_canvas::CanvasView::default(),
             paint_tool: PaintTool::default(),
             frame_log: std::env::var_os(FRAME_LOG_VAR).and_then(|p| std::fs::File::create(p).ok()),
             session: Session::default(),
@@ -361,7 +360,8 @@ impl eframe::App for EditorApp {
                 background: self.session.background,
                 moving_divisor: self.session.navigation.divisor(self.software_adapter),
             };
-            let response = viewport::show(ui, &mut self.scene, self.document.mask(), mesh, &view);
+            let layers = (self.document.mask(), self.document.paint());
+            let response = viewport::show(ui, &mut self.scene, layers, mesh, &view);
             self.viewport_aspect = response.rect.width() / response.rect.height().max(1.0);
             if std::mem::take(&mut self.frame_pending) {
                 self.scene.camera = self.scene.framed_camera(self.viewport_aspect);

@@ -1,8 +1,10 @@
-//! Painting the blend mask from the editor: strokes from the canvas or from
-//! the 3D view (picked through the drawn mesh and the texture matrix),
-//! whole-mask operations, and their place in the one undo timeline.
+//! Painting from the editor: strokes from the canvas or from the 3D view
+//! (picked through the drawn mesh) on the surface's paint layer (the
+//! default: a stroke shows once, where it was painted) or on the tiled
+//! pattern (through the texture matrix: it repeats), whole-layer
+//! operations, and their place in the one undo timeline.
 
-use std::path::Path;
+use std::sync::Arc;
 
 use eframe::egui;
 use glam::DVec2;
@@ -10,18 +12,32 @@ use glam::DVec2;
 use super::EditorApp;
 use super::view_controls::ViewTool;
 use crate::geometry::{Ray, ShapeMesh};
-use crate::mask::{BlendMask, Brush, ImportChannel, Stroke, StrokeRecorder};
-use crate::scene::{Scene, SceneMatrices};
+use crate::mask::{Brush, ImportChannel, Stroke, StrokeRecorder, SurfaceAtlas};
+use crate::scene::{Scene, SceneMatrices, Shape};
 
 /// A move longer than this many brush radii starts a new run of stamps
 /// instead of joining the points (the pointer jumped to another strand).
 const JUMP_RADII: f32 = 8.0;
+
+/// Which layer the brush, the canvas and the layer operations act on.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PaintTarget {
+    /// The surface's paint layer, in its own untiled coordinates: a stroke shows once.
+    #[default]
+    Surface,
+    /// The tiled pattern mask, through the texture matrix: a stroke repeats in every tile.
+    Pattern,
+}
 
 /// The painting tool's state: brush, new-mask settings, the stroke in
 /// progress (its tiles go to the document's history when it ends).
 pub struct PaintTool {
     /// Brush settings.
     pub brush: Brush,
+    /// The layer painted on.
+    pub target: PaintTarget,
+    /// The paint layer's texel density (texels per model unit) the Mask tab offers.
+    pub density: f64,
     /// What a left drag in the 3D view does: orbit or paint.
     pub tool: ViewTool,
     /// How imported images become β.
@@ -31,17 +47,34 @@ pub struct PaintTool {
     /// β of a new mask.
     pub new_fill: f32,
     stroke: Option<(Stroke, StrokeRecorder, (f32, f32))>,
+    /// The layer the stroke in progress paints.
+    stroke_target: PaintTarget,
+    /// The canvas's zoom and pan, per layer (paint layer, pattern).
+    pub(super) canvas: [super::mask_canvas::CanvasView; 2],
+    /// The paint layer as the canvas shows it.
+    pub(super) paint_image: super::mask_view::PaintImage,
+    /// The surface's positions at the paint layer's texels, for the shape and size it was made for.
+    atlas: Option<(Shape, (u32, u32), Arc<SurfaceAtlas>)>,
+    /// The surface's longest row and column (model units), for the shape they were measured on.
+    lengths: Option<(Shape, (f64, f64))>,
 }
 
 impl Default for PaintTool {
     fn default() -> Self {
         Self {
             brush: Brush::default(),
+            target: PaintTarget::Surface,
+            density: crate::mask::DEFAULT_DENSITY,
             tool: ViewTool::Orbit,
             import_channel: ImportChannel::Red,
             new_size: 1024,
             new_fill: 0.0,
             stroke: None,
+            stroke_target: PaintTarget::Surface,
+            canvas: Default::default(),
+            paint_image: Default::default(),
+            atlas: None,
+            lengths: None,
         }
     }
 }
@@ -49,24 +82,71 @@ impl Default for PaintTool {
 /// What a pointer does to the stroke.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum StrokeEvent {
-    /// Press at a mask point (texels, unwrapped).
+    /// Press at a point of the target layer (texels, unwrapped).
     Begin((f32, f32)),
-    /// Drag to a mask point.
+    /// Drag to a point of the target layer.
     Move((f32, f32)),
     /// Release.
     End,
 }
 
 impl PaintTool {
-    /// The mask point (texels, unwrapped) of `mesh` (the shape's shared
-    /// mesh, the one the viewport draws) under normalized device coordinates
-    /// `ndc` of a view with aspect `aspect`, or None off the surface.
-    pub fn pick(mesh: &ShapeMesh, scene: &Scene, mask: &BlendMask, aspect: f64, ndc: DVec2) -> Option<(f32, f32)> {
+    /// The point of the `target` layer, `size` texels (texels, unwrapped),
+    /// of `mesh` (the shape's shared mesh, the one the viewport draws) under
+    /// normalized device coordinates `ndc` of a view with aspect `aspect`,
+    /// or None off the surface: the pattern through the texture matrix, the
+    /// paint layer at the surface's own coordinate.
+    pub fn pick(
+        mesh: &ShapeMesh,
+        scene: &Scene,
+        (target, size): (PaintTarget, (u32, u32)),
+        aspect: f64,
+        ndc: DVec2,
+    ) -> Option<(f32, f32)> {
         let matrices = SceneMatrices::new(scene, aspect);
         let ray = Ray::through(matrices.model_view_projection, ndc)?;
         let hit = mesh.pick_index().pick(&mesh.mesh, &ray)?;
-        let st = matrices.texcoord(hit.uv);
-        Some(((st.x * f64::from(mask.width())) as f32, (st.y * f64::from(mask.height())) as f32))
+        let st = match target {
+            PaintTarget::Pattern => matrices.texcoord(hit.uv),
+            PaintTarget::Surface => hit.uv,
+        };
+        Some(((st.x * f64::from(size.0)) as f32, (st.y * f64::from(size.1)) as f32))
+    }
+
+    /// The texel density (texels per model unit) of a paint layer `width`
+    /// texels wide on `shape` (its lengths measured once per shape).
+    pub(super) fn density(&mut self, shape: &Shape, width: u32) -> f64 {
+        let (row, _) = self.lengths(shape);
+        if row > 0.0 { f64::from(width) / row } else { 0.0 }
+    }
+
+    /// The paint layer's size on `shape` at `density` texels per model unit.
+    pub(super) fn layer_size(&mut self, shape: &Shape, density: f64) -> (u32, u32) {
+        crate::mask::layer_size(self.lengths(shape), density)
+    }
+
+    fn lengths(&mut self, shape: &Shape) -> (f64, f64) {
+        match &self.lengths {
+            Some((s, lengths)) if s == shape => *lengths,
+            _ => {
+                let lengths = crate::geometry::surface_lengths(shape);
+                self.lengths = Some((*shape, lengths));
+                lengths
+            }
+        }
+    }
+
+    /// The surface atlas of `shape` at the paint layer's `size`, built once per shape and size.
+    pub(super) fn atlas(&mut self, shape: &Shape, layer: &crate::mask::PaintLayer) -> Arc<SurfaceAtlas> {
+        let size = (layer.width(), layer.height());
+        match &self.atlas {
+            Some((s, z, atlas)) if s == shape && *z == size => Arc::clone(atlas),
+            _ => {
+                let atlas = Arc::new(crate::geometry::surface_atlas(shape, layer));
+                self.atlas = Some((*shape, size, Arc::clone(&atlas)));
+                atlas
+            }
+        }
     }
 
     /// True while a stroke is in progress.
@@ -76,8 +156,31 @@ impl PaintTool {
 }
 
 impl EditorApp {
-    /// Applies a stroke event to the mask; a stroke is one undo step.
+    /// Chooses the layer the brush, the canvas and the layer operations act on.
+    pub fn set_paint_target(&mut self, target: PaintTarget) {
+        self.end_stroke();
+        self.paint_tool.target = target;
+    }
+
+    /// The surface's paint layer being edited.
+    pub fn paint_layer(&self) -> &crate::mask::PaintLayer {
+        self.document.paint()
+    }
+
+    /// Applies a stroke event to the target layer; a stroke is one undo step.
     pub fn stroke(&mut self, event: StrokeEvent) {
+        // A stroke stays on the layer it began on.
+        let target = match event {
+            StrokeEvent::Begin(_) => self.paint_tool.target,
+            _ => self.paint_tool.stroke_target,
+        };
+        match target {
+            PaintTarget::Surface => self.surface_stroke(event),
+            PaintTarget::Pattern => self.pattern_stroke(event),
+        }
+    }
+
+    fn pattern_stroke(&mut self, event: StrokeEvent) {
         let brush = self.paint_tool.brush;
         match event {
             StrokeEvent::Begin(p) => {
@@ -87,6 +190,7 @@ impl EditorApp {
                 let mut recorder = self.document.begin_stroke();
                 self.document.mask_for_stroke().paint(&brush, &centers, &mut |v, f| recorder.before_stamp(v, f));
                 self.paint_tool.stroke = Some((stroke, recorder, p));
+                self.paint_tool.stroke_target = PaintTarget::Pattern;
             }
             StrokeEvent::Move(p) => {
                 let Some((stroke, recorder, last)) = &mut self.paint_tool.stroke else { return };
@@ -112,42 +216,38 @@ impl EditorApp {
         }
     }
 
-    /// Replaces the whole mask as one undo step (new, clear, invert, fill, import).
-    pub fn replace_mask(&mut self, mask: BlendMask) {
-        self.end_stroke();
-        self.take_edits();
-        self.document.replace_mask(mask);
-    }
-
-    /// Every texel set to `beta`.
-    pub fn fill_mask(&mut self, beta: f32) {
-        let mask = self.document.mask();
-        self.replace_mask(BlendMask::filled(mask.width(), mask.height(), beta));
-    }
-
-    /// β ↦ 1 − β everywhere.
-    pub fn invert_mask(&mut self) {
-        let mask = self.document.mask();
-        let values = mask.values().iter().map(|v| 1.0 - v.clamp(0.0, 1.0)).collect();
-        self.replace_mask(BlendMask::from_values(mask.width(), mask.height(), values));
-    }
-
-    /// Uses the image at `path` as the mask, β from `channel`; errors go to the banner.
-    pub fn import_mask_channel(&mut self, path: &Path, channel: ImportChannel) -> bool {
-        match BlendMask::load_channel(path, channel) {
-            Ok(mask) => {
-                self.replace_mask(mask);
-                true
+    /// A stroke on the surface's paint layer: points unwrapped across the
+    /// closed seams, stamps round on the surface.
+    fn surface_stroke(&mut self, event: StrokeEvent) {
+        let brush = self.paint_tool.brush;
+        let atlas = self.paint_tool.atlas(&self.scene.shape, self.document.paint());
+        match event {
+            StrokeEvent::Begin(p) => {
+                self.end_stroke();
+                self.take_edits();
+                let (stroke, centers) = Stroke::begin(p);
+                let mut recorder = self.document.begin_paint_stroke();
+                let layer = self.document.paint_for_stroke();
+                layer.paint_on_surface(&atlas, &brush, &centers, &mut |v, f| recorder.before_stamp_planes(&v, f));
+                self.paint_tool.stroke = Some((stroke, recorder, p));
+                self.paint_tool.stroke_target = PaintTarget::Surface;
             }
-            Err(e) => self.report_error(e),
-        }
-    }
-
-    /// Writes the mask as a PNG (atomically); errors go to the banner.
-    pub fn export_mask(&mut self, path: &Path) -> bool {
-        match self.document.mask().save(path) {
-            Ok(()) => true,
-            Err(e) => self.report_error(e),
+            StrokeEvent::Move(p) => {
+                let Some((stroke, recorder, last)) = &mut self.paint_tool.stroke else { return };
+                let p = atlas.unwrap_near(p, *last);
+                let jump = (p.0 - last.0).hypot(p.1 - last.1) > JUMP_RADII * brush.radius.max(1.0);
+                let centers = if jump {
+                    let (fresh, centers) = Stroke::begin(p);
+                    *stroke = fresh;
+                    centers
+                } else {
+                    stroke.to(p, brush.spacing())
+                };
+                *last = p;
+                let layer = self.document.paint_for_stroke();
+                layer.paint_on_surface(&atlas, &brush, &centers, &mut |v, f| recorder.before_stamp_planes(&v, f));
+            }
+            StrokeEvent::End => self.end_stroke(),
         }
     }
 

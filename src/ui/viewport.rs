@@ -12,7 +12,7 @@ use super::view_controls::{self, ViewTool};
 use crate::geometry::ShapeMesh;
 use crate::gpu::{COLOR_FORMAT, RenderStats, RenderTarget, Renderer, Specialization};
 use crate::gpu::{Composite, ViewBackground};
-use crate::mask::BlendMask;
+use crate::mask::{BlendLayers, BlendMask, PaintLayer};
 use crate::scene::{Scene, Shape};
 use crate::shading::Features;
 
@@ -21,6 +21,8 @@ use crate::shading::Features;
 struct Drawn {
     scene: Scene,
     mask_revision: u64,
+    /// The paint layer's (value, coverage) revisions.
+    paint_revisions: (u64, u64),
     size: (u32, u32),
     /// The shape of the mesh drawn (the previous one while a new one builds).
     mesh_shape: Option<Shape>,
@@ -95,6 +97,7 @@ impl ViewportResources {
         let drawn = Drawn {
             scene: frame.scene.clone(),
             mask_revision: frame.mask.revision(),
+            paint_revisions: (frame.paint.values().revision(), frame.paint.coverage().revision()),
             size: frame.size,
             mesh_shape: frame.mesh.as_ref().map(|m| m.shape),
         };
@@ -116,7 +119,8 @@ impl ViewportResources {
             }
         }
         let Some(target) = &self.target else { return };
-        match self.renderer.prepare_with(&frame.scene, frame.mask.as_ref(), target, frame.mesh.clone()) {
+        let layers = BlendLayers::new(&frame.mask, &frame.paint);
+        match self.renderer.prepare_with(&frame.scene, layers, target, frame.mesh.clone()) {
             Ok(prepared) => {
                 self.renderer.encode(encoder, target, &prepared);
                 self.error = prepared.stale_mesh.map(|e| format!("{e}; the last mesh that fits stays on screen"));
@@ -127,11 +131,12 @@ impl ViewportResources {
     }
 }
 
-/// One frame's request: the scene to show, its mask, the shape's shared
-/// mesh (None: the renderer builds its own) and the size in pixels.
+/// One frame's request: the scene to show, its mask and paint layer, the
+/// shape's shared mesh (None: the renderer builds its own) and the size in pixels.
 pub struct ViewportCallback {
     scene: Scene,
     mask: Arc<BlendMask>,
+    paint: Arc<PaintLayer>,
     mesh: Option<Arc<ShapeMesh>>,
     size: (u32, u32),
     background: ViewBackground,
@@ -180,7 +185,7 @@ pub struct ViewSettings {
 pub fn show(
     ui: &mut egui::Ui,
     scene: &mut Scene,
-    mask: &Arc<BlendMask>,
+    (mask, paint): (&Arc<BlendMask>, &Arc<PaintLayer>),
     mesh: Option<Arc<ShapeMesh>>,
     view: &ViewSettings,
 ) -> egui::Response {
@@ -197,7 +202,8 @@ pub fn show(
     let pixels = ui.ctx().pixels_per_point() / if moving { view.moving_divisor.max(1) as f32 } else { 1.0 };
     let size = ((rect.width() * pixels).round().max(1.0) as u32, (rect.height() * pixels).round().max(1.0) as u32);
     let background = view.background;
-    let callback = ViewportCallback { scene: scene.clone(), mask: Arc::clone(mask), mesh, size, background };
+    let (mask, paint) = (Arc::clone(mask), Arc::clone(paint));
+    let callback = ViewportCallback { scene: scene.clone(), mask, paint, mesh, size, background };
     ui.painter().set(slot, egui_wgpu::Callback::new_paint_callback(rect, callback));
     response
 }
