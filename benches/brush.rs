@@ -44,7 +44,7 @@ fn paint_layer(c: &mut Criterion) {
     let tube = Shape::default_of(ShapeKind::Tube);
     let (w, h) = paint_layer_size(&tube, 4096.0 / surface_lengths(&tube).0);
     let mut layer = PaintLayer::empty(w, h);
-    let atlas = surface_atlas(&tube, &layer);
+    let atlas = surface_atlas(&tube, &layer).expect("within the memory budget");
     let history = MaskHistory::default();
     let brush = Brush { radius: 32.0, hardness: 0.5, strength: 0.5, value: 1.0, eraser: false };
     let mut group = c.benchmark_group(format!("paint layer {w}×{h} on the tube"));
@@ -73,7 +73,9 @@ fn paint_layer(c: &mut Criterion) {
         })
     });
     group.sample_size(10);
-    group.bench_function("surface atlas", |b| b.iter(|| surface_atlas(&tube, &layer).texel_size()));
+    group.bench_function("surface atlas", |b| {
+        b.iter(|| surface_atlas(&tube, &layer).expect("within the memory budget").texel_size())
+    });
     group.finish();
 }
 

@@ -21,7 +21,7 @@ fn material(ambient: [f32; 3], diffuse: [f32; 3], specular: [f32; 3], shininess:
 fn scratch(scene: &Scene) -> PaintLayer {
     let (w, h) = paint_layer_size(&scene.shape, DEFAULT_DENSITY);
     let mut layer = PaintLayer::empty(w, h);
-    let atlas = surface_atlas(&scene.shape, &layer);
+    let atlas = surface_atlas(&scene.shape, &layer).expect("within the memory budget");
     let mesh = geometry::build(&scene.shape);
     let matrices = SceneMatrices::new(scene, 4.0 / 3.0);
     let ray = Ray::through(matrices.model_view_projection, DVec2::new(0.68, -0.1));

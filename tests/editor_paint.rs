@@ -191,3 +191,32 @@ fn a_stroke_on_the_model_shows_once_on_the_paint_layer_and_in_every_tile_on_the_
     assert_eq!(far_changes[0], 0, "on the paint layer: one blob where the stroke was");
     assert!(far_changes[1] > 100, "on the pattern: the stroke repeats in other tiles ({})", far_changes[1]);
 }
+
+/// Density… resamples the paint layer to the chosen texel density as one
+/// undo step, with its size and memory shown before it is applied.
+#[test]
+fn a_new_paint_density_resamples_the_layer_as_one_undo_step() {
+    let mut harness = editor();
+    harness.get_by_label("Mask").click();
+    settle(&mut harness);
+    let before = harness.state().paint_layer().clone();
+    harness.get_by_label("Density…").click();
+    settle(&mut harness);
+    harness.get_by_label("Paint density").set_value_accesskit(128.0);
+    settle(&mut harness);
+    let shown = harness.query_all_by_label_contains("MB (CPU and GPU)").count();
+    assert_eq!(shown, 1, "the size and memory estimate are shown");
+    harness.get_by_label("Apply").click();
+    settle(&mut harness);
+    let after = harness.state().paint_layer().clone();
+    assert!(
+        (after.width() as f32 - before.width() as f32 / 2.0).abs() <= 1.0,
+        "half the density, half the texels: {} → {}",
+        before.width(),
+        after.width()
+    );
+    assert!(harness.state().is_dirty());
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    settle(&mut harness);
+    assert_eq!(harness.state().paint_layer(), &before, "one undo step back to the layer as it was");
+}

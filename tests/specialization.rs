@@ -221,7 +221,7 @@ fn the_paint_layer_uploads_only_what_a_stroke_changed() {
         (0, Some(false)),
         "empty: no layer"
     );
-    let atlas = surface_atlas(&scene.shape, &paint);
+    let atlas = surface_atlas(&scene.shape, &paint).expect("within the memory budget");
     let brush = Brush { radius: 6.0, hardness: 1.0, strength: 1.0, value: 1.0, eraser: false };
     paint.paint_on_surface(&atlas, &brush, &[(500.0, 24.0)], &mut |_, _| {});
     offscreen.render_rgba8(&scene, BlendLayers::new(&mask, &paint), SIZE).unwrap();

@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use super::command::{Command, Content, HistoryLost, PAINT_PLANES, PATTERN_PLANE};
 use super::history::History;
-use crate::mask::{BlendLayers, BlendMask, DEFAULT_DENSITY, PaintLayer, StrokeRecorder};
+use crate::mask::{BlendLayers, BlendMask, PaintLayer, StrokeRecorder};
 use crate::scene::{Camera, Scene};
 
 /// The content being edited, the one history of its changes and the file
@@ -29,7 +29,7 @@ impl Document {
     /// A document whose content counts as saved (at `path`, if any). The
     /// scene's camera is not content: the caller keeps it as view state.
     /// Nothing is painted on its surface: the paint layer is empty, sized
-    /// for the shape at the default texel density.
+    /// for the shape at the default texel density (less on a huge surface).
     pub fn new(scene: &Scene, mask: BlendMask, path: Option<PathBuf>) -> Self {
         Self::with_paint(scene, mask, None, path)
     }
@@ -37,7 +37,7 @@ impl Document {
     /// [`Document::new`] with a paint layer (None: an empty one).
     pub fn with_paint(scene: &Scene, mask: BlendMask, paint: Option<PaintLayer>, path: Option<PathBuf>) -> Self {
         let paint = paint.unwrap_or_else(|| {
-            let (w, h) = crate::geometry::paint_layer_size(&scene.shape, DEFAULT_DENSITY);
+            let (w, h) = crate::geometry::default_paint_layer_size(&scene.shape);
             PaintLayer::empty(w, h)
         });
         let content = Content {

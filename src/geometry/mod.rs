@@ -20,7 +20,9 @@ pub use curve::ToroidalSpiral;
 pub use frame::{Frame, any_perpendicular, frenet_frame};
 pub use mesh::{Mesh, grid_indices};
 pub use mesh_cache::{BACKGROUND_BUILD_VERTICES, MeshCache, ShapeMesh};
-pub use paint_space::{paint_density, paint_layer_size, surface_atlas, surface_lengths};
+pub use paint_space::{
+    MAX_DEFAULT_TEXELS, default_paint_layer_size, paint_density, paint_layer_size, surface_atlas, surface_lengths,
+};
 pub use pick::{PickHit, PickIndex, Ray, pick};
 pub use rmf::{CurveFrames, angle_between, frenet_degenerates, rotation_minimizing_normals};
 pub use view_clip::{clip_to_view, needs_view_clip};

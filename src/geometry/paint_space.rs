@@ -5,7 +5,8 @@
 use glam::DVec2;
 
 use super::Surface;
-use crate::mask::{PaintLayer, SurfaceAtlas, layer_size};
+use crate::budget::BudgetError;
+use crate::mask::{DEFAULT_DENSITY, PaintLayer, SurfaceAtlas, layer_size};
 use crate::scene::Shape;
 
 /// Samples per row and rows measured by [`surface_lengths`].
@@ -43,10 +44,30 @@ pub fn paint_density(shape: &Shape, width: u32) -> f64 {
     if row > 0.0 { f64::from(width) / row } else { 0.0 }
 }
 
-/// The positions of `shape` at the texel centres of `layer` (model space).
-pub fn surface_atlas(shape: &Shape, layer: &PaintLayer) -> SurfaceAtlas {
+/// Most texels a new document's empty paint layer gets: its density is
+/// lowered below the default on a surface so large that the default would
+/// need more (the user can raise it, within the memory budget).
+pub const MAX_DEFAULT_TEXELS: u64 = 1 << 22;
+
+/// The size of a new document's (empty) paint layer on `shape`: the default
+/// density, or less where that would exceed [`MAX_DEFAULT_TEXELS`].
+pub fn default_paint_layer_size(shape: &Shape) -> (u32, u32) {
+    let lengths = surface_lengths(shape);
+    let area = lengths.0 * lengths.1 * DEFAULT_DENSITY * DEFAULT_DENSITY;
+    let shrink = if area > MAX_DEFAULT_TEXELS as f64 { (MAX_DEFAULT_TEXELS as f64 / area).sqrt() } else { 1.0 };
+    layer_size(lengths, DEFAULT_DENSITY * shrink)
+}
+
+/// The positions of `shape` at the texel centres of `layer` (model space),
+/// after asking the memory budget for them (12 bytes per texel).
+pub fn surface_atlas(shape: &Shape, layer: &PaintLayer) -> Result<SurfaceAtlas, BudgetError> {
+    let (w, h) = (layer.width(), layer.height());
+    crate::budget::check(
+        || format!("the surface's positions at a {w}×{h} paint layer"),
+        u64::from(w) * u64::from(h) * 12,
+    )?;
     let surface = Surface::new(shape);
-    SurfaceAtlas::new(layer.width(), layer.height(), shape.periodic(), |uv| surface.eval(uv).position)
+    Ok(SurfaceAtlas::new(w, h, shape.periodic(), |uv| surface.eval(uv).position))
 }
 
 #[cfg(test)]
@@ -64,5 +85,10 @@ mod tests {
         let (w, h) = paint_layer_size(&tube, 256.0);
         assert!(w > 10 * h, "the tube's layer is long and thin: {w} × {h}");
         assert!((paint_density(&tube, w) - 256.0).abs() < 0.5);
+        assert_eq!(default_paint_layer_size(&tube), (w, h), "the default density where it fits");
+        let huge = Shape::Sphere(Sphere { radius: 500.0, ..Sphere::default() });
+        let (w, h) = default_paint_layer_size(&huge);
+        assert!(u64::from(w) * u64::from(h) <= MAX_DEFAULT_TEXELS + 4096, "a huge sphere gets fewer texels: {w} × {h}");
+        assert!(w > 1000 && (f64::from(w) / f64::from(h) - 2.0).abs() < 0.01, "still square texels: {w} × {h}");
     }
 }

@@ -137,14 +137,19 @@ impl PaintTool {
     }
 
     /// The surface atlas of `shape` at the paint layer's `size`, built once per shape and size.
-    pub(super) fn atlas(&mut self, shape: &Shape, layer: &crate::mask::PaintLayer) -> Arc<SurfaceAtlas> {
+    pub(super) fn atlas(
+        &mut self,
+        shape: &Shape,
+        layer: &crate::mask::PaintLayer,
+    ) -> Result<Arc<SurfaceAtlas>, crate::budget::BudgetError> {
         let size = (layer.width(), layer.height());
         match &self.atlas {
-            Some((s, z, atlas)) if s == shape && *z == size => Arc::clone(atlas),
+            Some((s, z, atlas)) if s == shape && *z == size => Ok(Arc::clone(atlas)),
             _ => {
-                let atlas = Arc::new(crate::geometry::surface_atlas(shape, layer));
+                self.atlas = None;
+                let atlas = Arc::new(crate::geometry::surface_atlas(shape, layer)?);
                 self.atlas = Some((*shape, size, Arc::clone(&atlas)));
-                atlas
+                Ok(atlas)
             }
         }
     }
@@ -220,7 +225,14 @@ impl EditorApp {
     /// closed seams, stamps round on the surface.
     fn surface_stroke(&mut self, event: StrokeEvent) {
         let brush = self.paint_tool.brush;
-        let atlas = self.paint_tool.atlas(&self.scene.shape, self.document.paint());
+        let atlas = match self.paint_tool.atlas(&self.scene.shape, self.document.paint()) {
+            Ok(atlas) => atlas,
+            Err(e) => {
+                self.end_stroke();
+                self.report_error(e);
+                return;
+            }
+        };
         match event {
             StrokeEvent::Begin(p) => {
                 self.end_stroke();

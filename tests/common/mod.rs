@@ -28,7 +28,7 @@ pub fn painted_layer(shape: &phongmix::scene::Shape) -> phongmix::mask::PaintLay
     use phongmix::mask::{Brush, PaintLayer, Stroke};
     let (w, h) = paint_layer_size(shape, 256.0 / surface_lengths(shape).0);
     let mut layer = PaintLayer::empty(w, h);
-    let atlas = surface_atlas(shape, &layer);
+    let atlas = surface_atlas(shape, &layer).expect("within the memory budget");
     let (wf, hf) = (w as f32, h as f32);
     let hard = Brush { radius: 0.03 * wf, hardness: 0.8, strength: 1.0, value: 0.9, eraser: false };
     let (mut stroke, mut centers) = Stroke::begin((wf - 0.06 * wf, 0.55 * hf));
