@@ -9,8 +9,9 @@ use crate::budget::BudgetError;
 use crate::mask::{DEFAULT_DENSITY, PaintLayer, SurfaceAtlas, layer_size};
 use crate::scene::Shape;
 
-/// Samples per row and rows measured by [`surface_lengths`].
-const LENGTH_SAMPLES: (u32, u32) = (512, 64);
+/// Samples per line and lines measured by [`surface_lengths`] (a new
+/// document measures its surface once: about 3 ms for the tube).
+const LENGTH_SAMPLES: (u32, u32) = (256, 16);
 
 /// The longest line of constant v (a row of the paint layer, along u) and
 /// the longest line of constant u (a column, along v) on `shape`, in model
