@@ -27,7 +27,7 @@ pub use save::{save, save_with, tidy_folder};
 use std::path::{Path, PathBuf};
 
 use crate::fsio::{self, MAX_PRESET_BYTES};
-use crate::mask::{BlendLayers, BlendMask, PaintLayer};
+use crate::mask::{BlendLayers, BlendMask, MaskError, PaintLayer};
 use crate::scene::Scene;
 
 /// File extension of presets.
@@ -98,39 +98,51 @@ pub fn load(path: &Path) -> Result<LoadedPreset, PresetError> {
 /// The paint layer a preset names, or none and the problem with its field
 /// (the preset still opens, with nothing painted).
 fn load_paint(path: &Path, text: &str, named: &str) -> (Option<PaintLayer>, Option<PathBuf>, Option<LocatedProblem>) {
-    let located = |problem: String| LocatedProblem {
-        field: "paint".to_owned(),
-        position: locate(text, "paint"),
-        problem: format!("{problem}; opening without the paint layer"),
-    };
-    let real = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned());
-    let paint_path = match mask_location(&real, named) {
-        Ok(p) => p,
-        Err(refused) => return (None, None, Some(located(refused))),
-    };
-    match PaintLayer::load(&paint_path) {
-        Ok(layer) => (Some(layer), Some(paint_path), None),
-        Err(e) => (None, Some(paint_path), Some(located(e.to_string().replacen("mask", "paint layer", 1)))),
+    let (read, at) = read_named(path, text, ("paint", "opening without the paint layer"), named, PaintLayer::load);
+    match read {
+        Ok(layer) => (Some(layer), at, None),
+        Err(problem) => (None, at, Some(problem)),
     }
 }
 
 /// The mask a preset names, or the built-in one and the problem with its field.
 fn load_mask(path: &Path, text: &str, named: &str) -> (BlendMask, PathBuf, Option<LocatedProblem>) {
-    let located = |problem: String| LocatedProblem {
-        field: "mask".to_owned(),
-        position: locate(text, "mask"),
-        problem: format!("{problem}; using the built-in figure mask instead"),
-    };
+    let (read, at) = read_named(path, text, ("mask", "using the built-in figure mask instead"), named, BlendMask::load);
     // Through a link, the mask is beside the file the link names.
-    let real = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned());
-    let mask_path = match mask_location(&real, named) {
-        Ok(p) => p,
-        Err(refused) => return (BlendMask::default(), fsio::folder(&real).to_owned(), Some(located(refused))),
-    };
-    match BlendMask::load(&mask_path) {
-        Ok(mask) => (mask, mask_path, None),
-        Err(e) => (BlendMask::default(), mask_path, Some(located(e.to_string()))),
+    let at =
+        at.unwrap_or_else(|| fsio::folder(&std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned())).to_owned());
+    match read {
+        Ok(mask) => (mask, at, None),
+        Err(problem) => (BlendMask::default(), at, Some(problem)),
     }
+}
+
+/// Reads the image a preset's `field` names with `read`, under the path
+/// policy (beside the file a link names). A problem says which field and,
+/// with `instead`, what the preset does without it; the path is None when
+/// the policy refused the name.
+fn read_named<T>(
+    path: &Path,
+    text: &str,
+    (field, instead): (&str, &str),
+    named: &str,
+    read: impl FnOnce(&Path) -> Result<T, MaskError>,
+) -> (Result<T, LocatedProblem>, Option<PathBuf>) {
+    let located = |problem: String| LocatedProblem {
+        field: field.to_owned(),
+        position: locate(text, field),
+        problem: format!("{problem}; {instead}"),
+    };
+    let real = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned());
+    let at = match mask_location(&real, named) {
+        Ok(p) => p,
+        Err(refused) => return (Err(located(refused)), None),
+    };
+    let result = read(&at).map_err(|e| {
+        let message = e.to_string();
+        located(if field == "mask" { message } else { message.replacen("mask", field, 1) })
+    });
+    (result, Some(at))
 }
 
 /// What [`check`] found in one preset.

@@ -160,6 +160,20 @@ impl PaintTool {
     }
 }
 
+/// The stamp centres of a stroke moving from `last` to `p` (a jump longer
+/// than [`JUMP_RADII`] radii starts a new run there); `last` becomes `p`.
+fn stroke_to(stroke: &mut Stroke, last: &mut (f32, f32), p: (f32, f32), brush: &Brush) -> Vec<(f32, f32)> {
+    let jump = (p.0 - last.0).hypot(p.1 - last.1) > JUMP_RADII * brush.radius.max(1.0);
+    *last = p;
+    if jump {
+        let (fresh, centers) = Stroke::begin(p);
+        *stroke = fresh;
+        centers
+    } else {
+        stroke.to(p, brush.spacing())
+    }
+}
+
 impl EditorApp {
     /// Chooses the layer the brush, the canvas and the layer operations act on.
     pub fn set_paint_target(&mut self, target: PaintTarget) {
@@ -199,15 +213,7 @@ impl EditorApp {
             }
             StrokeEvent::Move(p) => {
                 let Some((stroke, recorder, last)) = &mut self.paint_tool.stroke else { return };
-                let jump = (p.0 - last.0).hypot(p.1 - last.1) > JUMP_RADII * brush.radius.max(1.0);
-                let centers = if jump {
-                    let (fresh, centers) = Stroke::begin(p);
-                    *stroke = fresh;
-                    centers
-                } else {
-                    stroke.to(p, brush.spacing())
-                };
-                *last = p;
+                let centers = stroke_to(stroke, last, p, &brush);
                 self.document.mask_for_stroke().paint(&brush, &centers, &mut |v, f| recorder.before_stamp(v, f));
             }
             StrokeEvent::End => self.end_stroke(),
@@ -246,16 +252,7 @@ impl EditorApp {
             }
             StrokeEvent::Move(p) => {
                 let Some((stroke, recorder, last)) = &mut self.paint_tool.stroke else { return };
-                let p = atlas.unwrap_near(p, *last);
-                let jump = (p.0 - last.0).hypot(p.1 - last.1) > JUMP_RADII * brush.radius.max(1.0);
-                let centers = if jump {
-                    let (fresh, centers) = Stroke::begin(p);
-                    *stroke = fresh;
-                    centers
-                } else {
-                    stroke.to(p, brush.spacing())
-                };
-                *last = p;
+                let centers = stroke_to(stroke, last, atlas.unwrap_near(p, *last), &brush);
                 let layer = self.document.paint_for_stroke();
                 layer.paint_on_surface(&atlas, &brush, &centers, &mut |v, f| recorder.before_stamp_planes(&v, f));
             }
