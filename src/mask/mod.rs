@@ -11,16 +11,17 @@ mod paint_layer;
 mod patterns;
 mod region;
 mod sample;
+mod surface_atlas;
 
 pub use brush::{Brush, RADIUS_RANGE, SPACING_FRACTION, Stroke, blend_toward, falloff};
 pub use figure::figure_mask;
 pub use history::{DEFAULT_BUDGET_BYTES, MaskHistory, StrokeRecorder, TILE};
 pub use io::{ImportChannel, MAX_MASK_SIDE, MaskError};
-pub use paint_brush::SurfaceAtlas;
 pub use paint_layer::{BlendLayers, DEFAULT_DENSITY, DENSITY_RANGE, PaintLayer, layer_bytes, layer_size, over_pattern};
 pub use patterns::MaskPattern;
 pub use region::TexelRect;
 pub use sample::{Addressing, REPEAT};
+pub use surface_atlas::SurfaceAtlas;
 
 use std::collections::VecDeque;
 use std::sync::OnceLock;

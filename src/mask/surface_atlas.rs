@@ -1,0 +1,143 @@
+//! The surface as the paint brush sees it: its model-space position at every
+//! texel centre of a paint layer, and how far apart neighbouring texel
+//! centres are — what makes stamps round on the surface (see `paint_brush`).
+
+use glam::{DVec2, DVec3, Vec3};
+
+use super::paint_layer::PaintLayer;
+use super::sample::Addressing;
+
+/// Positions of a surface at the texel centres of a paint layer's size.
+#[derive(Clone, Debug)]
+pub struct SurfaceAtlas {
+    pub(super) width: u32,
+    pub(super) height: u32,
+    pub(super) addressing: Addressing,
+    /// Positions, one plane per coordinate (the stamp loop vectorizes over them).
+    pub(super) xs: Vec<f32>,
+    pub(super) ys: Vec<f32>,
+    pub(super) zs: Vec<f32>,
+    /// Per row, the smallest distance between texel centres next to each other along u.
+    pub(super) row_step: Vec<f32>,
+    /// The smallest distance between texel centres next to each other along v.
+    pub(super) column_step: f32,
+    /// Model units per texel: the longest row's length over the width.
+    pub(super) texel_size: f32,
+}
+
+impl SurfaceAtlas {
+    /// Evaluates `position(uv)` (model space) at the texel centres of a
+    /// `width × height` layer on a surface with `addressing` (its closed axes).
+    pub fn new(width: u32, height: u32, addressing: Addressing, position: impl Fn(DVec2) -> DVec3 + Sync) -> Self {
+        let (w, h) = (width as usize, height as usize);
+        let mut positions = vec![Vec3::ZERO; w * h];
+        let rows_per_part = h.div_ceil(2).max(1);
+        std::thread::scope(|scope| {
+            for (part, chunk) in positions.chunks_mut(rows_per_part * w).enumerate() {
+                let position = &position;
+                scope.spawn(move || {
+                    for (k, p) in chunk.iter_mut().enumerate() {
+                        let (x, y) = (k % w, part * rows_per_part + k / w);
+                        let uv = DVec2::new((x as f64 + 0.5) / w as f64, (y as f64 + 0.5) / h as f64);
+                        let q = position(uv);
+                        *p = if q.is_finite() { q.as_vec3() } else { Vec3::ZERO };
+                    }
+                });
+            }
+        });
+        let at = |x: usize, y: usize| positions[y * w + x];
+        let row_step: Vec<f32> =
+            (0..h).map(|y| (1..w).map(|x| at(x, y).distance(at(x - 1, y))).fold(f32::INFINITY, f32::min)).collect();
+        let column_step = (1..h)
+            .flat_map(|y| (0..w).step_by(w.div_ceil(64)).map(move |x| (x, y)))
+            .map(|(x, y)| at(x, y).distance(at(x, y - 1)))
+            .fold(f32::INFINITY, f32::min);
+        let longest_row =
+            (0..h).map(|y| (1..w).map(|x| at(x, y).distance(at(x - 1, y))).sum::<f32>()).fold(0.0, f32::max);
+        let texel_size = if w > 1 { longest_row / (w - 1) as f32 } else { 0.0 };
+        let xs = positions.iter().map(|p| p.x).collect();
+        let ys = positions.iter().map(|p| p.y).collect();
+        let zs = positions.iter().map(|p| p.z).collect();
+        Self { width, height, addressing, xs, ys, zs, row_step, column_step, texel_size }
+    }
+
+    /// The surface point at texel index `k` (row-major).
+    pub fn position(&self, k: usize) -> Vec3 {
+        Vec3::new(self.xs[k], self.ys[k], self.zs[k])
+    }
+
+    /// Whether this atlas was made for a `width × height` layer.
+    pub fn fits(&self, layer: &PaintLayer) -> bool {
+        self.width == layer.width() && self.height == layer.height()
+    }
+
+    /// Model units per texel along the longest row (a brush radius in
+    /// texels times this is its radius on the surface).
+    pub fn texel_size(&self) -> f32 {
+        self.texel_size
+    }
+
+    /// The surface point at texel coordinates `p` (unwrapped; bilinear between texel centres).
+    pub fn position_at(&self, p: (f32, f32)) -> Vec3 {
+        let (w, h) = (self.width as i64, self.height as i64);
+        let (fx, fy) = (p.0 - 0.5, p.1 - 0.5);
+        let (x0, y0) = (fx.floor(), fy.floor());
+        let (tx, ty) = (fx - x0, fy - y0);
+        let index = |k: i64, size: i64, wrap: bool| if wrap { k.rem_euclid(size) } else { k.clamp(0, size - 1) };
+        let at = |x: i64, y: i64| {
+            let (x, y) = (index(x, w, self.addressing.0), index(y, h, self.addressing.1));
+            self.position((y * w + x) as usize)
+        };
+        let (x0, y0) = (x0 as i64, y0 as i64);
+        let top = at(x0, y0).lerp(at(x0 + 1, y0), tx);
+        let bottom = at(x0, y0 + 1).lerp(at(x0 + 1, y0 + 1), tx);
+        top.lerp(bottom, ty)
+    }
+
+    /// The point nearest `last` that is the same texel position as `p` on
+    /// the closed axes (a stroke crossing a seam continues across it).
+    pub fn unwrap_near(&self, p: (f32, f32), last: (f32, f32)) -> (f32, f32) {
+        let near = |v: f32, last: f32, size: u32, wrap: bool| {
+            let size = size as f32;
+            if wrap { v + ((last - v) / size).round() * size } else { v }
+        };
+        (near(p.0, last.0, self.width, self.addressing.0), near(p.1, last.1, self.height, self.addressing.1))
+    }
+
+    /// `p` moved by whole periods along the closed axes into `0..size`.
+    pub(super) fn within_one_period(&self, p: (f32, f32)) -> (f32, f32) {
+        let wrap = |v: f32, size: u32, closed: bool| if closed { v.rem_euclid(size as f32) } else { v };
+        (wrap(p.0, self.width, self.addressing.0), wrap(p.1, self.height, self.addressing.1))
+    }
+
+    /// The rows (unwrapped) that can hold texels within `radius` (model
+    /// units) of a stamp at row `center` (π/2: an arc over its chord).
+    pub(super) fn row_window(&self, center: f32, radius: f32) -> (i64, i64) {
+        let reach = std::f32::consts::FRAC_PI_2 * radius / self.column_step.max(1e-12);
+        span(center, reach, self.height, self.addressing.1)
+    }
+
+    /// The columns (unwrapped) of row `y` that can be within `radius` of a
+    /// stamp at column `center`. The stamp's centre need not be on the row:
+    /// a texel within the radius is at most 2·radius from the row's point
+    /// nearest the centre, and a chord of a row's arc is at least 2/π of
+    /// the arc — hence π·radius over the row's texel spacing.
+    pub(super) fn row_span(&self, center: f32, y: i64, radius: f32) -> (i64, i64) {
+        let step = self.row_step[y.rem_euclid(i64::from(self.height)) as usize];
+        span(center, std::f32::consts::PI * radius / step.max(1e-12), self.width, self.addressing.0)
+    }
+}
+
+/// Texels `lo..hi` (unwrapped) within `reach` texels of `center` on an axis
+/// of `size`: at most one period centred on `center` on a closed axis,
+/// inside `0..size` on an open one.
+fn span(center: f32, reach: f32, size: u32, wrap: bool) -> (i64, i64) {
+    let reach = if wrap { (reach + 1.0).min(size as f32 * 0.5) } else { reach.min(size as f32) + 1.0 };
+    let (lo, hi) = ((center - reach).floor() as i64, (center + reach).ceil() as i64);
+    if wrap {
+        let hi = hi.min(lo + i64::from(size));
+        (lo, hi)
+    } else {
+        (lo.clamp(0, i64::from(size)), hi.clamp(0, i64::from(size)))
+    }
+}
