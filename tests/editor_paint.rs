@@ -220,3 +220,31 @@ fn a_new_paint_density_resamples_the_layer_as_one_undo_step() {
     settle(&mut harness);
     assert_eq!(harness.state().paint_layer(), &before, "one undo step back to the layer as it was");
 }
+
+/// An empty paint layer made for the tube is refitted to the sphere by the
+/// first stroke after a shape change (2 : 1 texels for its equator and
+/// meridian), in the same undo step as the stroke.
+#[test]
+fn the_first_stroke_after_a_shape_change_refits_an_empty_paint_layer() {
+    let mut harness = editor();
+    harness.get_by_label("Mask").click();
+    settle(&mut harness);
+    harness.get_by_label("Paint on the model").click();
+    settle(&mut harness);
+    let tube_layer = harness.state().paint_layer().clone();
+    assert!(tube_layer.width() > 20 * tube_layer.height(), "made for the tube");
+    harness.state_mut().scene_mut().shape = phongmix::scene::Shape::default_of(phongmix::scene::ShapeKind::Sphere);
+    settle(&mut harness);
+    let before = viewport_pixels(&mut harness);
+    let (px, py) = blue_spot(&before);
+    let rect = harness.get_by_label("3D viewport").rect();
+    let at = rect.min + egui::vec2(px as f32, py as f32) / harness.ctx.pixels_per_point();
+    drag(&mut harness, at, at + egui::vec2(3.0, 0.0));
+    settle(&mut harness);
+    let layer = harness.state().paint_layer().clone();
+    assert_eq!(layer.width(), 2 * layer.height(), "refitted to the sphere: {} × {}", layer.width(), layer.height());
+    assert!(!layer.is_empty(), "and painted");
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    settle(&mut harness);
+    assert_eq!(harness.state().paint_layer(), &tube_layer, "one undo step takes back the stroke and the refit");
+}

@@ -18,6 +18,9 @@ pub struct Document {
     /// The built-in preset this untitled document was opened from, if any
     /// (read-only: saving it asks where, in the user's own folder).
     built_in: Option<&'static str>,
+    /// Where the mask history stood before an empty paint layer was refitted
+    /// for the stroke in progress (the refit and the stroke are one step).
+    stroke_from: Option<u64>,
 }
 
 /// The scene as content: everything but the camera.
@@ -46,7 +49,7 @@ impl Document {
             paint: Arc::new(paint),
             mask_history: Default::default(),
         };
-        Self { content, history: History::new(), path, built_in: None }
+        Self { content, history: History::new(), path, built_in: None, stroke_from: None }
     }
 
     /// An untitled document holding the built-in preset `name`: Save asks
@@ -154,7 +157,7 @@ impl Document {
 
     /// Ends a stroke on the mask or the paint layer: its tile diffs become one command.
     pub fn commit_stroke(&mut self, stroke: StrokeRecorder) {
-        let from = self.content.mask_history.current();
+        let from = self.stroke_from.take().unwrap_or(self.content.mask_history.current());
         let planes = [&*self.content.mask, self.content.paint.values(), self.content.paint.coverage()];
         let to = self.content.mask_history.commit_planes(stroke, &planes);
         if to != from {
@@ -164,8 +167,19 @@ impl Document {
 
     /// Starts recording a stroke on the paint layer; paint through
     /// [`Document::paint_for_stroke`], end with [`Document::commit_stroke`].
-    pub fn begin_paint_stroke(&mut self) -> StrokeRecorder {
+    /// An empty layer of another size than `fit` (the size that suits the
+    /// current shape: a shape change since it was made) is first replaced by
+    /// an empty one of that size, in the same undo step as the stroke.
+    pub fn begin_paint_stroke(&mut self, fit: (u32, u32)) -> StrokeRecorder {
         self.history.break_merge();
+        let paint = &self.content.paint;
+        if paint.is_empty() && (paint.width(), paint.height()) != fit {
+            self.stroke_from = Some(self.content.mask_history.current());
+            let previous = std::mem::replace(Arc::make_mut(&mut self.content.paint), PaintLayer::empty(fit.0, fit.1));
+            let old =
+                vec![(PAINT_PLANES[0], previous.values().clone()), (PAINT_PLANES[1], previous.coverage().clone())];
+            self.content.mask_history.record_replace_planes(old);
+        }
         let paint = &self.content.paint;
         self.content.mask_history.begin_stroke_on(&PAINT_PLANES, paint.width(), paint.height())
     }
@@ -319,7 +333,8 @@ mod tests {
         let (w, h) = (doc.paint().width(), doc.paint().height());
         assert!(doc.paint().is_empty() && w > h, "an empty layer sized for the tube: {w} × {h}");
         painted(&mut doc, 3);
-        let mut stroke = doc.begin_paint_stroke();
+        let (w, h) = (doc.paint().width(), doc.paint().height());
+        let mut stroke = doc.begin_paint_stroke((w, h));
         let layer = doc.paint_for_stroke();
         let [paint, coverage] = layer.planes_mut();
         stroke.before_stamp_planes(&[paint.values(), coverage.values()], (0, 0, 2, 2));
@@ -338,5 +353,23 @@ mod tests {
         while doc.redo().unwrap() {}
         assert_eq!((doc.paint().width(), doc.mask().values()[3]), (16, 1.0));
         assert!(doc.layers().painted().is_none());
+    }
+
+    #[test]
+    fn an_empty_paint_layer_is_refitted_in_the_same_step_as_the_first_stroke() {
+        let mut doc = Document::new(&Scene::default(), BlendMask::filled(4, 4, 0.0), None);
+        let tube_size = (doc.paint().width(), doc.paint().height());
+        let mut stroke = doc.begin_paint_stroke((64, 32));
+        let [value, coverage] = doc.paint_for_stroke().planes_mut();
+        stroke.before_stamp_planes(&[value.values(), coverage.values()], (0, 0, 2, 2));
+        value.values_mut()[0] = 1.0;
+        coverage.values_mut()[0] = 1.0;
+        doc.commit_stroke(stroke);
+        assert_eq!((doc.paint().width(), doc.paint().height()), (64, 32), "fitted to the new shape");
+        assert!(doc.undo().unwrap(), "one step");
+        assert_eq!((doc.paint().width(), doc.paint().height()), tube_size, "the stroke and the refit undone together");
+        assert!(!doc.undo().unwrap());
+        assert!(doc.redo().unwrap());
+        assert_eq!(doc.paint().value_at(0, 0), 1.0);
     }
 }

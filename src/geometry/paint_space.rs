@@ -53,10 +53,16 @@ pub const MAX_DEFAULT_TEXELS: u64 = 1 << 22;
 /// The size of a new document's (empty) paint layer on `shape`: the default
 /// density, or less where that would exceed [`MAX_DEFAULT_TEXELS`].
 pub fn default_paint_layer_size(shape: &Shape) -> (u32, u32) {
-    let lengths = surface_lengths(shape);
-    let area = lengths.0 * lengths.1 * DEFAULT_DENSITY * DEFAULT_DENSITY;
+    capped_layer_size(surface_lengths(shape), DEFAULT_DENSITY)
+}
+
+/// [`layer_size`] at `density`, or at the lower density that keeps it
+/// within [`MAX_DEFAULT_TEXELS`] (texels stay square): the size an empty
+/// layer is given without the user asking for one.
+pub fn capped_layer_size(lengths: (f64, f64), density: f64) -> (u32, u32) {
+    let area = lengths.0 * lengths.1 * density * density;
     let shrink = if area > MAX_DEFAULT_TEXELS as f64 { (MAX_DEFAULT_TEXELS as f64 / area).sqrt() } else { 1.0 };
-    layer_size(lengths, DEFAULT_DENSITY * shrink)
+    layer_size(lengths, density * shrink)
 }
 
 /// The positions of `shape` at the texel centres of `layer` (model space),

@@ -147,6 +147,7 @@ impl EditorApp {
                 self.end_stroke();
                 self.document = Document::from_built_in(&loaded.scene, loaded.mask, loaded.paint, built_in.name);
                 self.scene = loaded.scene;
+                self.adopt_paint_density();
                 self.banner = None;
                 true
             }
@@ -180,6 +181,7 @@ impl EditorApp {
         self.end_stroke();
         self.document = Document::with_paint(&scene, mask, paint, path);
         self.scene = scene;
+        self.adopt_paint_density();
     }
 
     /// True once closing the window has been confirmed (nothing unsaved is lost).

@@ -125,7 +125,7 @@ impl PaintTool {
         crate::mask::layer_size(self.lengths(shape), density)
     }
 
-    fn lengths(&mut self, shape: &Shape) -> (f64, f64) {
+    pub(super) fn lengths(&mut self, shape: &Shape) -> (f64, f64) {
         match &self.lengths {
             Some((s, lengths)) if s == shape => *lengths,
             _ => {
@@ -175,6 +175,13 @@ fn stroke_to(stroke: &mut Stroke, last: &mut (f32, f32), p: (f32, f32), brush: &
 }
 
 impl EditorApp {
+    /// Takes the new document's paint density (texels per unit along its
+    /// surface's longest row) as the one Density… shows and refits use.
+    pub(super) fn adopt_paint_density(&mut self) {
+        let width = self.document.paint().width();
+        self.paint_tool.density = self.paint_tool.density(&self.scene.shape, width);
+    }
+
     /// Chooses the layer the brush, the canvas and the layer operations act on.
     pub fn set_paint_target(&mut self, target: PaintTarget) {
         self.end_stroke();
@@ -231,20 +238,33 @@ impl EditorApp {
     /// closed seams, stamps round on the surface.
     fn surface_stroke(&mut self, event: StrokeEvent) {
         let brush = self.paint_tool.brush;
+        let recorder = match event {
+            StrokeEvent::Begin(_) => {
+                self.end_stroke();
+                self.take_edits();
+                // An empty layer made for another shape is refitted to this one
+                // first, at the document's density (as opened or last applied).
+                let lengths = self.paint_tool.lengths(&self.scene.shape);
+                let fit = crate::geometry::capped_layer_size(lengths, self.paint_tool.density);
+                Some(self.document.begin_paint_stroke(fit))
+            }
+            _ => None,
+        };
         let atlas = match self.paint_tool.atlas(&self.scene.shape, self.document.paint()) {
             Ok(atlas) => atlas,
             Err(e) => {
                 self.end_stroke();
+                if let Some(recorder) = recorder {
+                    self.document.commit_stroke(recorder);
+                }
                 self.report_error(e);
                 return;
             }
         };
         match event {
             StrokeEvent::Begin(p) => {
-                self.end_stroke();
-                self.take_edits();
+                let Some(mut recorder) = recorder else { return };
                 let (stroke, centers) = Stroke::begin(p);
-                let mut recorder = self.document.begin_paint_stroke();
                 let layer = self.document.paint_for_stroke();
                 layer.paint_on_surface(&atlas, &brush, &centers, &mut |v, f| recorder.before_stamp_planes(&v, f));
                 self.paint_tool.stroke = Some((stroke, recorder, p));
