@@ -67,4 +67,17 @@ mod tests {
         assert_eq!(imported.coverage().uniform_value(), Some(1.0), "no alpha: covers everywhere");
         assert!(PaintLayer::decode_png(Path::new("x.png"), b"not a png").is_err());
     }
+
+    #[test]
+    fn save_writes_a_file_that_loads_back() {
+        let dir = std::env::temp_dir().join(format!("phongmix-paint-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("layer.png");
+        let layer = PaintLayer::from_straight(3, 1, &[0.2, 0.9, 0.0], &[1.0, 0.5, 0.0]);
+        layer.save(&path).unwrap();
+        assert_eq!(PaintLayer::load(&path).unwrap(), layer);
+        assert!(PaintLayer::load(&dir.join("missing.png")).is_err());
+        assert!(layer.save(&dir.join("no-such-folder/layer.png")).is_err(), "a failed write is reported");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

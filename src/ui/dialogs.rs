@@ -14,6 +14,7 @@ use eframe::egui;
 use super::EditorApp;
 use super::file_dialog::{DialogOutcome, FileDialog};
 use super::files::DialogKind;
+use super::painting::PaintTarget;
 use crate::preset;
 
 /// A native dialog that answers "cancelled" sooner than this never opened.
@@ -102,6 +103,7 @@ impl EditorApp {
             .unwrap_or_else(|| "untitled".to_owned());
         let name = match kind {
             DialogKind::SaveAs => format!("{stem}.{}", preset::EXTENSION),
+            DialogKind::ExportMask if self.paint_tool.target == PaintTarget::Surface => format!("{stem}-paint.png"),
             DialogKind::ExportMask => format!("{stem}-mask.png"),
             DialogKind::ExportImage => format!("{stem}.png"),
             DialogKind::Open | DialogKind::ImportMask => String::new(),

@@ -49,8 +49,8 @@ impl DialogKind {
         match self {
             Self::Open => "Open preset",
             Self::SaveAs => "Save preset as",
-            Self::ImportMask => "Import mask image",
-            Self::ExportMask => "Export mask as PNG",
+            Self::ImportMask => "Import image into the layer",
+            Self::ExportMask => "Export the layer as PNG",
             Self::ExportImage => "Export image",
         }
     }

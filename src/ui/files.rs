@@ -327,7 +327,8 @@ impl EditorApp {
                 self.spawn_dialog(&ctx, DialogKind::SaveAs);
             }
             ui.separator();
-            if ui.button("Import mask…").clicked() {
+            let into = "An image into the layer the Mask tab paints: the paint layer, or the pattern when \"Paint the pattern\" is ticked";
+            if ui.button("Import image…").on_hover_text(into).clicked() {
                 self.spawn_dialog(&ctx, DialogKind::ImportMask);
             }
             if ui.button("Export image…").on_hover_text("Render the view to a PNG or JPEG file").clicked() {
