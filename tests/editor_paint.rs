@@ -248,3 +248,29 @@ fn the_first_stroke_after_a_shape_change_refits_an_empty_paint_layer() {
     settle(&mut harness);
     assert_eq!(harness.state().paint_layer(), &tube_layer, "one undo step takes back the stroke and the refit");
 }
+
+/// By default the canvas shows and paints the paint layer: a drag on it
+/// paints there (unwrapped over the whole surface), not on the pattern.
+#[test]
+fn dragging_on_the_canvas_paints_the_paint_layer_by_default() {
+    let mut harness = editor();
+    harness.get_by_label("Mask").click();
+    settle(&mut harness);
+    let pattern = harness.state().mask().clone();
+    let canvas = harness.get_by_label("Mask canvas").rect();
+    let (from, to) = (canvas.center() - egui::vec2(20.0, 0.0), canvas.center() + egui::vec2(20.0, 0.0));
+    harness.hover_at(from);
+    harness.drag_at(from);
+    harness.step();
+    move_to(&mut harness, from, to);
+    settle(&mut harness);
+    let layer = harness.state().paint_layer();
+    assert!(!layer.is_empty(), "the stroke is on the paint layer");
+    assert_eq!(harness.state().mask(), &pattern, "the pattern is untouched");
+    let w = layer.width() as usize;
+    let columns: Vec<usize> =
+        layer.coverage().values().iter().enumerate().filter(|(_, c)| **c > 0.0).map(|(k, _)| k % w).collect();
+    assert!(columns.len() * 100 < layer.coverage().values().len(), "one short stroke: {} texels", columns.len());
+    let mean = columns.iter().sum::<usize>() as f32 / columns.len() as f32;
+    assert!((mean / w as f32 - 0.5).abs() < 0.05, "where the canvas shows (its middle): column {mean} of {w}");
+}
