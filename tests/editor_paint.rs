@@ -93,23 +93,7 @@ fn dragging_on_the_model_paints_the_surface_there() {
     harness.get_by_label("Brush radius").set_value_accesskit(40.0);
     settle(&mut harness);
     let yaw = harness.state().scene().camera.yaw_deg;
-    let before = viewport_pixels(&mut harness);
-    let rect = harness.get_by_label("3D viewport").rect();
-    let ppp = harness.ctx.pixels_per_point();
-    // A blue (material 0) surface pixel near the middle of the view.
-    let (w, h) = before.dimensions();
-    let blue = |x: u32, y: u32| {
-        let p = before.get_pixel(x, y).0;
-        p[2] > 150 && p[0] < 80
-    };
-    let (px, py) = (0..h / 2)
-        .flat_map(|r| [(w / 2 + r, h / 2), (w / 2 - r, h / 2), (w / 2, h / 2 + r), (w / 2, h / 2 - r)])
-        .find(|&(x, y)| (3..8).all(|d| blue(x - d, y) && blue(x + d, y) && blue(x, y - d) && blue(x, y + d)))
-        .expect("some blue surface near the middle");
-    let at = rect.min + egui::vec2(px as f32, py as f32) / ppp;
-    drag(&mut harness, at, at + egui::vec2(2.0, 0.0));
-    settle(&mut harness);
-    let after = viewport_pixels(&mut harness);
+    let (_, after, (px, py), at) = stroke_on_blue(&mut harness, 2.0);
     let p = after.get_pixel(px, py).0;
     assert!(p[0] > 120 && p[2] < 120, "the surface under the stroke is now material 1 (red): {p:?}");
     assert_eq!(harness.state().scene().camera.yaw_deg, yaw, "painting does not orbit");
@@ -138,6 +122,19 @@ fn blue_spot(image: &RgbaImage) -> (u32, u32) {
         .flat_map(|r| [(w / 2 + r, h / 2), (w / 2 - r, h / 2), (w / 2, h / 2 + r), (w / 2, h / 2 - r)])
         .find(|&(x, y)| (3..8).all(|d| blue(x - d, y) && blue(x + d, y) && blue(x, y - d) && blue(x, y + d)))
         .expect("some blue surface near the middle")
+}
+
+/// Drags `dx` points on the model from a blue spot near the middle of the
+/// view (the viewport paints): the view before and after, the spot in
+/// pixels and where the drag began in points.
+fn stroke_on_blue(harness: &mut Editor, dx: f32) -> (RgbaImage, RgbaImage, (u32, u32), egui::Pos2) {
+    let before = viewport_pixels(harness);
+    let (px, py) = blue_spot(&before);
+    let rect = harness.get_by_label("3D viewport").rect();
+    let at = rect.min + egui::vec2(px as f32, py as f32) / harness.ctx.pixels_per_point();
+    drag(harness, at, at + egui::vec2(dx, 0.0));
+    settle(harness);
+    (before, viewport_pixels(harness), (px, py), at)
 }
 
 /// Changed pixels between two renders: all of them, and those farther than
@@ -176,13 +173,7 @@ fn a_stroke_on_the_model_shows_once_on_the_paint_layer_and_in_every_tile_on_the_
         harness.get_by_label("Brush value").set_value_accesskit(1.0);
         settle(&mut harness);
         assert_eq!(harness.state().scene().texture_transform.scale, glam::Vec2::new(38.0, 2.0));
-        let before = viewport_pixels(&mut harness);
-        let (px, py) = blue_spot(&before);
-        let rect = harness.get_by_label("3D viewport").rect();
-        let at = rect.min + egui::vec2(px as f32, py as f32) / harness.ctx.pixels_per_point();
-        drag(&mut harness, at, at + egui::vec2(3.0, 0.0));
-        settle(&mut harness);
-        let after = viewport_pixels(&mut harness);
+        let (before, after, (px, py), _) = stroke_on_blue(&mut harness, 3.0);
         let (all, far) = changed(&before, &after, (px, py), 60.0);
         println!("pattern = {pattern}: {all} pixels changed, {far} of them far from the stroke");
         assert!(all > 20, "the stroke shows ({all} pixels)");
@@ -235,12 +226,7 @@ fn the_first_stroke_after_a_shape_change_refits_an_empty_paint_layer() {
     assert!(tube_layer.width() > 20 * tube_layer.height(), "made for the tube");
     harness.state_mut().scene_mut().shape = phongmix::scene::Shape::default_of(phongmix::scene::ShapeKind::Sphere);
     settle(&mut harness);
-    let before = viewport_pixels(&mut harness);
-    let (px, py) = blue_spot(&before);
-    let rect = harness.get_by_label("3D viewport").rect();
-    let at = rect.min + egui::vec2(px as f32, py as f32) / harness.ctx.pixels_per_point();
-    drag(&mut harness, at, at + egui::vec2(3.0, 0.0));
-    settle(&mut harness);
+    stroke_on_blue(&mut harness, 3.0);
     let layer = harness.state().paint_layer().clone();
     assert_eq!(layer.width(), 2 * layer.height(), "refitted to the sphere: {} × {}", layer.width(), layer.height());
     assert!(!layer.is_empty(), "and painted");

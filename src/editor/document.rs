@@ -175,10 +175,7 @@ impl Document {
         let paint = &self.content.paint;
         if paint.is_empty() && (paint.width(), paint.height()) != fit {
             self.stroke_from = Some(self.content.mask_history.current());
-            let previous = std::mem::replace(Arc::make_mut(&mut self.content.paint), PaintLayer::empty(fit.0, fit.1));
-            let old =
-                vec![(PAINT_PLANES[0], previous.values().clone()), (PAINT_PLANES[1], previous.coverage().clone())];
-            self.content.mask_history.record_replace_planes(old);
+            self.swap_in_paint(PaintLayer::empty(fit.0, fit.1));
         }
         let paint = &self.content.paint;
         self.content.mask_history.begin_stroke_on(&PAINT_PLANES, paint.width(), paint.height())
@@ -193,13 +190,16 @@ impl Document {
     /// import, a new density).
     pub fn replace_paint(&mut self, paint: PaintLayer) {
         let from = self.content.mask_history.current();
-        let previous = std::mem::replace(Arc::make_mut(&mut self.content.paint), paint);
-        let [old_paint, old_coverage] = [previous.values().clone(), previous.coverage().clone()];
-        let to = self
-            .content
-            .mask_history
-            .record_replace_planes(vec![(PAINT_PLANES[0], old_paint), (PAINT_PLANES[1], old_coverage)]);
+        let to = self.swap_in_paint(paint);
         self.history.push(Command::Mask { from, to });
+    }
+
+    /// Puts `paint` in place of the paint layer and records the old planes
+    /// as one step of the mask history (not yet a command); its new state id.
+    fn swap_in_paint(&mut self, paint: PaintLayer) -> u64 {
+        let previous = std::mem::replace(Arc::make_mut(&mut self.content.paint), paint);
+        let [value, coverage] = previous.into_planes();
+        self.content.mask_history.record_replace_planes(vec![(PAINT_PLANES[0], value), (PAINT_PLANES[1], coverage)])
     }
 
     /// True when there is a step to undo.

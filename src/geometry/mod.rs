@@ -21,8 +21,7 @@ pub use frame::{Frame, any_perpendicular, frenet_frame};
 pub use mesh::{Mesh, grid_indices};
 pub use mesh_cache::{BACKGROUND_BUILD_VERTICES, MeshCache, ShapeMesh};
 pub use paint_space::{
-    MAX_DEFAULT_TEXELS, capped_layer_size, default_paint_layer_size, paint_density, paint_layer_size, surface_atlas,
-    surface_lengths,
+    MAX_DEFAULT_TEXELS, capped_layer_size, default_paint_layer_size, paint_layer_size, surface_atlas, surface_lengths,
 };
 pub use pick::{PickHit, PickIndex, Ray, pick};
 pub use rmf::{CurveFrames, angle_between, frenet_degenerates, rotation_minimizing_normals};

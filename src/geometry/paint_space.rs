@@ -38,13 +38,6 @@ pub fn paint_layer_size(shape: &Shape, density: f64) -> (u32, u32) {
     layer_size(surface_lengths(shape), density)
 }
 
-/// The texel density (texels per model unit along the longest row) a
-/// layer of `width` texels has on `shape`.
-pub fn paint_density(shape: &Shape, width: u32) -> f64 {
-    let (row, _) = surface_lengths(shape);
-    if row > 0.0 { f64::from(width) / row } else { 0.0 }
-}
-
 /// Most texels a new document's empty paint layer gets: its density is
 /// lowered below the default on a surface so large that the default would
 /// need more (the user can raise it, within the memory budget).
@@ -91,7 +84,7 @@ mod tests {
         let tube = Shape::default_of(crate::scene::ShapeKind::Tube);
         let (w, h) = paint_layer_size(&tube, 256.0);
         assert!(w > 10 * h, "the tube's layer is long and thin: {w} × {h}");
-        assert!((paint_density(&tube, w) - 256.0).abs() < 0.5);
+        assert!((crate::mask::layer_density(surface_lengths(&tube), w) - 256.0).abs() < 0.5);
         assert_eq!(default_paint_layer_size(&tube), (w, h), "the default density where it fits");
         let huge = Shape::Sphere(Sphere { radius: 500.0, ..Sphere::default() });
         let (w, h) = default_paint_layer_size(&huge);

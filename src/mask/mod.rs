@@ -17,7 +17,9 @@ pub use brush::{Brush, RADIUS_RANGE, SPACING_FRACTION, Stroke, blend_toward, fal
 pub use figure::figure_mask;
 pub use history::{DEFAULT_BUDGET_BYTES, MaskHistory, StrokeRecorder, TILE};
 pub use io::{ImportChannel, MAX_MASK_SIDE, MaskError};
-pub use paint_layer::{BlendLayers, DEFAULT_DENSITY, DENSITY_RANGE, PaintLayer, layer_bytes, layer_size, over_pattern};
+pub use paint_layer::{
+    BlendLayers, DEFAULT_DENSITY, DENSITY_RANGE, PaintLayer, layer_bytes, layer_density, layer_size, over_pattern,
+};
 pub use patterns::MaskPattern;
 pub use region::TexelRect;
 pub use sample::{Addressing, REPEAT};

@@ -127,9 +127,9 @@ impl PaintLayer {
         Self::from_straight(width, height, &values, &coverages)
     }
 
-    /// Bytes the two planes take on the CPU.
-    pub fn bytes(&self) -> u64 {
-        layer_bytes(self.width(), self.height())
+    /// The two planes, taken out (value, then coverage): what an undo step keeps.
+    pub fn into_planes(self) -> [BlendMask; 2] {
+        [self.value, self.coverage]
     }
 }
 
@@ -147,6 +147,13 @@ fn bilinear_or_nearest(
 /// two f16 planes with mip chains, about 2/3 of that again.
 pub fn layer_bytes(width: u32, height: u32) -> u64 {
     u64::from(width) * u64::from(height) * 8
+}
+
+/// The texel density (texels per model unit along the longest row) of a
+/// layer `width` texels wide on a surface whose longest row and column
+/// measure `lengths`.
+pub fn layer_density(lengths: (f64, f64), width: u32) -> f64 {
+    if lengths.0 > 0.0 { f64::from(width) / lengths.0 } else { 0.0 }
 }
 
 /// The layer size for a surface whose longest row along u and longest

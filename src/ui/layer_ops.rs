@@ -40,14 +40,6 @@ impl EditorApp {
         }
     }
 
-    /// Writes the mask as a PNG (atomically); errors go to the banner.
-    pub fn export_mask(&mut self, path: &Path) -> bool {
-        match self.document.mask().save(path) {
-            Ok(()) => true,
-            Err(e) => self.report_error(e),
-        }
-    }
-
     /// Copies of the mask and the paint layer, for a worker (export, accuracy).
     pub(super) fn layer_copies(&self) -> (BlendMask, PaintLayer) {
         ((**self.document.mask()).clone(), (**self.document.paint()).clone())
@@ -136,7 +128,7 @@ impl EditorApp {
     /// The paint layer resampled to `density` texels per model unit on the
     /// current shape (one undo step); refused beyond the memory budget.
     pub fn set_paint_density(&mut self, density: f64) -> bool {
-        let (w, h) = crate::geometry::paint_layer_size(&self.scene.shape, density);
+        let (w, h) = self.paint_tool.layer_size(&self.scene.shape, density);
         let bytes = crate::mask::layer_bytes(w, h).saturating_mul(2);
         if let Err(e) = crate::budget::check(|| format!("a {w}×{h} paint layer"), bytes) {
             return self.report_error(e);

@@ -116,8 +116,7 @@ impl PaintTool {
     /// The texel density (texels per model unit) of a paint layer `width`
     /// texels wide on `shape` (its lengths measured once per shape).
     pub(super) fn density(&mut self, shape: &Shape, width: u32) -> f64 {
-        let (row, _) = self.lengths(shape);
-        if row > 0.0 { f64::from(width) / row } else { 0.0 }
+        crate::mask::layer_density(self.lengths(shape), width)
     }
 
     /// The paint layer's size on `shape` at `density` texels per model unit.
