@@ -1,7 +1,7 @@
 //! phongmix: a live editor for spatially varying two-material Phong shading.
 //!
-//! Layers (see docs/ARCHITECTURE.md): [`scene`], [`geometry`], [`shading`] and [`mask`]
-//! are pure; [`gpu`] holds all wgpu code and the one [`gpu::Renderer`] that
+//! Layers (see docs/ARCHITECTURE.md): [`scene`], [`geometry`], [`shading`], [`mask`]
+//! and [`model`] are pure; [`gpu`] holds all wgpu code and the one [`gpu::Renderer`] that
 //! the editor, the CLI and the tests share.
 
 pub mod accuracy;
@@ -12,6 +12,7 @@ pub mod fsio;
 pub mod geometry;
 pub mod gpu;
 pub mod mask;
+pub mod model;
 pub mod preset;
 pub mod scene;
 pub mod shading;

@@ -10,7 +10,7 @@ use phongmix::fsio::{self, shown};
 use phongmix::gpu::{ImageKind, OffscreenRenderer};
 use phongmix::mask::{BlendLayers, BlendMask, PaintLayer, figure_mask};
 use phongmix::preset;
-use phongmix::scene::{Scene, ShadingMode, ShapeKind};
+use phongmix::scene::{ModelShape, Scene, ShadingMode, Shape, ShapeKind};
 use phongmix::shading::{ReferenceOptions, render_reference};
 
 /// Largest image side `render` accepts.
@@ -118,6 +118,10 @@ struct RenderArgs {
     /// Blend mask image (red channel = β); default: the built-in figure.
     #[arg(long)]
     mask: Option<PathBuf>,
+    /// Render this model (.obj, .gltf, .glb) with the preset's or the default
+    /// materials, framed to fit.
+    #[arg(long, conflicts_with = "shape")]
+    mesh: Option<PathBuf>,
     /// Render with the CPU f64 reference instead of the GPU.
     #[arg(long)]
     reference: bool,
@@ -185,6 +189,24 @@ fn scene_of(args: &RenderArgs) -> Result<(Scene, BlendMask, Option<PaintLayer>)>
             (Scene::with_shape(kind), mask, None)
         }
     };
+    if let Some(path) = &args.mesh {
+        let model = phongmix::model::store::insert(phongmix::model::load(path)?);
+        let report = &model.data.report;
+        if report.skipped_vertices + report.skipped_triangles > 0 {
+            eprintln!(
+                "phongmix: {}: skipped {} non-finite vertices and {} degenerate triangles",
+                shown(path),
+                report.skipped_vertices,
+                report.skipped_triangles
+            );
+        }
+        for note in &report.notes {
+            eprintln!("phongmix: {}: {note}", shown(path));
+        }
+        scene.shape = Shape::Model(ModelShape::of(&model));
+        let (w, h) = args.size;
+        scene.camera = scene.framed_camera(w as f32 / h as f32);
+    }
     if let Some(mode) = args.mode {
         scene.shading = match mode {
             ModeArg::Phong => ShadingMode::TwoMaterialPhong,

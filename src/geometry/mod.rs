@@ -8,6 +8,7 @@ mod curve;
 mod frame;
 mod mesh;
 mod mesh_cache;
+mod model_mesh;
 mod paint_space;
 mod pick;
 mod plane;
@@ -20,6 +21,7 @@ pub use curve::ToroidalSpiral;
 pub use frame::{Frame, any_perpendicular, frenet_frame};
 pub use mesh::{Mesh, grid_indices};
 pub use mesh_cache::{BACKGROUND_BUILD_VERTICES, MeshCache, ShapeMesh};
+pub use model_mesh::{DEFAULT_CREASE_DEG, mikk_tangents, model_mesh};
 pub use paint_space::{
     MAX_DEFAULT_TEXELS, capped_layer_size, default_paint_layer_size, paint_layer_size, surface_atlas, surface_lengths,
 };
@@ -46,6 +48,12 @@ pub struct SurfacePoint {
 /// position, normal, tangent and texture coordinate, and 6NM indices. The
 /// GPU holds a copy of the same size.
 pub fn mesh_bytes(shape: &Shape) -> u64 {
+    if let Shape::Model(model) = shape {
+        // Derived normals and the box projection split vertices: at most one per corner.
+        let (vertices, triangles) = crate::model::store::get(model.key)
+            .map_or((0, 0), |m| (m.data.indices.len() as u64, m.data.triangle_count() as u64));
+        return vertices * crate::model::VERTEX_BYTES + triangles * 12;
+    }
     let (n, m) = shape.resolution();
     let (n, m) = (u64::from(n), u64::from(m));
     let vertex = (3 * 12 + 8) as u64;
@@ -55,7 +63,11 @@ pub fn mesh_bytes(shape: &Shape) -> u64 {
 /// Asks the memory budget for the mesh of `shape`: its CPU copy and the GPU's.
 pub fn check_mesh_budget(shape: &Shape) -> Result<(), crate::budget::BudgetError> {
     let (n, m) = shape.resolution();
-    crate::budget::check(|| format!("a {n}×{m} mesh"), mesh_bytes(shape).saturating_mul(2))
+    let what = || match shape {
+        Shape::Model(_) => "the imported model's mesh".to_owned(),
+        _ => format!("a {n}×{m} mesh"),
+    };
+    crate::budget::check(what, mesh_bytes(shape).saturating_mul(2))
 }
 
 /// Builds the mesh of `shape` at its own resolution.
@@ -72,6 +84,10 @@ pub fn build_reusing(shape: &Shape, spare: Option<Mesh>) -> Mesh {
         Shape::Tube(t) => tube::mesh(t, spare),
         Shape::Sphere(s) => sphere::mesh(s, spare),
         Shape::Plane(p) => plane::mesh(p, spare),
+        // A key the store no longer has (or never had) draws nothing.
+        Shape::Model(m) => {
+            crate::model::store::get(m.key).map(|model| model_mesh(&model.data, m.crease_angle_deg)).unwrap_or_default()
+        }
     }
 }
 
@@ -96,13 +112,16 @@ impl Surface {
     /// The exact surface at texcoord `uv` ∈ [0, 1]².
     ///
     /// `uv` is the same `(i/N, j/M)` parameter the mesh vertices carry, so a point
-    /// interpolated on a mesh triangle maps back onto the true surface.
+    /// interpolated on a mesh triangle maps back onto the true surface. An
+    /// imported model has no parametric surface: its point is the origin,
+    /// facing +Z (callers shade models from their triangles instead).
     pub fn eval(&self, uv: DVec2) -> SurfacePoint {
         match (&self.shape, &self.frames) {
             (Shape::Tube(t), Some(frames)) => tube::eval(t, frames, uv),
             (Shape::Tube(t), None) => tube::eval(t, &CurveFrames::new(t), uv),
             (Shape::Sphere(s), _) => sphere::eval(s, uv),
             (Shape::Plane(p), _) => plane::eval(p, uv),
+            (Shape::Model(_), _) => SurfacePoint { position: DVec3::ZERO, normal: DVec3::Z, tangent: DVec3::X },
         }
     }
 }

@@ -60,6 +60,8 @@ pub(super) fn upload(
             && m.index_count as usize == mesh.indices.len()
             && m.shape.kind() == shape.kind()
             && m.shape.resolution() == shape.resolution()
+            // Models share the kind and the (0, 0) grid, not their triangles.
+            && (shape.is_parametric() || m.shape == shape)
     };
     match slot {
         Some(gpu) if fits(gpu) => {

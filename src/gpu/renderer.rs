@@ -265,12 +265,16 @@ impl Renderer {
         if self.mesh.as_ref().is_some_and(|m| m.shape == shape && m.view == view) {
             return Ok(());
         }
-        let (n, m) = shape.resolution();
-        check_mesh_size(&self.device, (n as usize + 1) * (m as usize + 1), n as usize * m as usize * 6)?;
+        if shape.is_parametric() {
+            let (n, m) = shape.resolution();
+            check_mesh_size(&self.device, (n as usize + 1) * (m as usize + 1), n as usize * m as usize * 6)?;
+        }
         let shared = match given {
             Some(mesh) => mesh,
             None => self.meshes.get(&shape)?,
         };
+        // An imported model's size is known once it is built.
+        check_mesh_size(&self.device, shared.mesh.vertex_count(), shared.mesh.indices.len())?;
         let clipped = view.map(|_| {
             let matrices = SceneMatrices::new(scene, aspect);
             geometry::clip_to_view(&shared.mesh, &matrices.model_view_projection, scene.camera.near())

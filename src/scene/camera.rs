@@ -49,7 +49,7 @@ impl Camera {
     pub fn framing(kind: ShapeKind) -> Self {
         let (yaw_deg, pitch_deg, distance) = match kind {
             ShapeKind::Tube => (-60.0, 42.0, 4.4),
-            ShapeKind::Sphere => (-60.0, 20.0, 4.0),
+            ShapeKind::Sphere | ShapeKind::Model => (-60.0, 20.0, 4.0),
             ShapeKind::Plane => (-75.0, 50.0, 3.2),
         };
         Self { target: Vec3::ZERO, yaw_deg, pitch_deg, distance, fov_y_deg: 40.0 }

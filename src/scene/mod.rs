@@ -10,7 +10,7 @@ mod validate;
 
 pub use camera::Camera;
 pub use matrices::{SceneMatrices, normal_matrix, texture_matrix};
-pub use shape::{Plane, Shape, ShapeKind, ShapeMemory, Sphere, Tube, TubeFrame};
+pub use shape::{ModelShape, Plane, Shape, ShapeKind, ShapeMemory, Sphere, Tube, TubeFrame};
 pub use validate::{FieldProblem, InvalidScene};
 
 use glam::{Vec2, Vec3};
@@ -257,7 +257,7 @@ impl Scene {
         let texture_transform = match kind {
             ShapeKind::Tube => TextureTransform::default(),
             ShapeKind::Sphere => TextureTransform::tiled(6.0, 3.0),
-            ShapeKind::Plane => TextureTransform::tiled(3.0, 3.0),
+            ShapeKind::Plane | ShapeKind::Model => TextureTransform::tiled(3.0, 3.0),
         };
         Self { shape: Shape::default_of(kind), texture_transform, camera: Camera::framing(kind), ..Self::default() }
     }

@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::model::ModelKey;
+
 /// The seed's tube: a disc of `radius` swept along a toroidal spiral.
 ///
 /// Center curve `C(t) = ((a + b cos qt) cos pt, (a + b cos qt) sin pt, b sin qt)`, t ∈ [0, 2π).
@@ -90,6 +92,36 @@ impl Default for Plane {
     }
 }
 
+/// An imported triangle mesh (OBJ or glTF), named by its key in
+/// [`crate::model::store`]; the preset stores the file's path beside the scene.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelShape {
+    /// Where the file has no normals, faces meeting at more than this angle
+    /// (degrees) get separate normals: 0 shades every face flat, 180 smooths all.
+    pub crease_angle_deg: f32,
+    /// The model's content hash in the store (set when the file is loaded).
+    #[serde(skip)]
+    pub key: ModelKey,
+    /// Radius of a sphere around the origin that holds the model (it is
+    /// centred on import).
+    #[serde(skip)]
+    pub radius: f32,
+}
+
+impl ModelShape {
+    /// The shape of a model in the store, with the default crease angle.
+    pub fn of(model: &crate::model::StoredModel) -> Self {
+        Self { key: model.key, radius: model.radius, ..Self::default() }
+    }
+}
+
+impl Default for ModelShape {
+    fn default() -> Self {
+        Self { crease_angle_deg: crate::geometry::DEFAULT_CREASE_DEG, key: ModelKey::default(), radius: 1.0 }
+    }
+}
+
 /// The surface of a scene.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Shape {
@@ -99,6 +131,8 @@ pub enum Shape {
     Sphere(Sphere),
     /// A flat square.
     Plane(Plane),
+    /// The user's own model.
+    Model(ModelShape),
 }
 
 /// The parameters each shape kind returns to when the user switches back to
@@ -112,6 +146,10 @@ pub struct ShapeMemory {
     pub sphere: Sphere,
     /// The plane's parameters.
     pub plane: Plane,
+    /// The model imported last, while the document has one (not saved
+    /// here: a preset names its model file at its top level).
+    #[serde(skip)]
+    pub model: Option<ModelShape>,
 }
 
 impl ShapeMemory {
@@ -121,6 +159,7 @@ impl ShapeMemory {
             Shape::Tube(t) => self.tube = t,
             Shape::Sphere(s) => self.sphere = s,
             Shape::Plane(p) => self.plane = p,
+            Shape::Model(m) => self.model = Some(m),
         }
     }
 
@@ -130,6 +169,7 @@ impl ShapeMemory {
             ShapeKind::Tube => Shape::Tube(self.tube),
             ShapeKind::Sphere => Shape::Sphere(self.sphere),
             ShapeKind::Plane => Shape::Plane(self.plane),
+            ShapeKind::Model => Shape::Model(self.model.unwrap_or_default()),
         }
     }
 }
@@ -143,10 +183,12 @@ pub enum ShapeKind {
     Sphere,
     /// See [`Plane`].
     Plane,
+    /// See [`ModelShape`].
+    Model,
 }
 
 impl ShapeKind {
-    /// All kinds, in menu order.
+    /// The parametric kinds (a scene can start from any of them), in menu order.
     pub const ALL: [ShapeKind; 3] = [ShapeKind::Tube, ShapeKind::Sphere, ShapeKind::Plane];
 
     /// Capitalized name, for menus and panels.
@@ -155,6 +197,7 @@ impl ShapeKind {
             ShapeKind::Tube => "Tube",
             ShapeKind::Sphere => "Sphere",
             ShapeKind::Plane => "Plane",
+            ShapeKind::Model => "Model",
         }
     }
 
@@ -164,6 +207,7 @@ impl ShapeKind {
             ShapeKind::Tube => "tube",
             ShapeKind::Sphere => "sphere",
             ShapeKind::Plane => "plane",
+            ShapeKind::Model => "model",
         }
     }
 }
@@ -175,6 +219,7 @@ impl Shape {
             ShapeKind::Tube => Shape::Tube(Tube::default()),
             ShapeKind::Sphere => Shape::Sphere(Sphere::default()),
             ShapeKind::Plane => Shape::Plane(Plane::default()),
+            ShapeKind::Model => Shape::Model(ModelShape::default()),
         }
     }
 
@@ -186,18 +231,19 @@ impl Shape {
             Shape::Tube(t) => t.a + t.b + t.radius,
             Shape::Sphere(s) => s.radius,
             Shape::Plane(p) => p.size * std::f32::consts::FRAC_1_SQRT_2,
+            Shape::Model(m) => m.radius,
         }
     }
 
     /// Which texture axes (u, v) close on themselves: the tube in both (its
     /// seams at u = 0/1 and v = 0/1 join), the sphere around its axis only,
-    /// the plane in neither. The paint layer wraps a periodic axis and clamps
+    /// the plane and an imported model in neither. The paint layer wraps a periodic axis and clamps
     /// the others, on the GPU and in the reference alike.
     pub fn periodic(&self) -> (bool, bool) {
         match self {
             Shape::Tube(_) => (true, true),
             Shape::Sphere(_) => (true, false),
-            Shape::Plane(_) => (false, false),
+            Shape::Plane(_) | Shape::Model(_) => (false, false),
         }
     }
 
@@ -207,19 +253,28 @@ impl Shape {
             Shape::Tube(_) => ShapeKind::Tube,
             Shape::Sphere(_) => ShapeKind::Sphere,
             Shape::Plane(_) => ShapeKind::Plane,
+            Shape::Model(_) => ShapeKind::Model,
         }
     }
 
     /// Grid resolution `(N, M)`: the mesh has (N + 1) × (M + 1) vertices.
+    /// An imported model has no grid: (0, 0).
     pub fn resolution(&self) -> (u32, u32) {
         match self {
             Shape::Tube(t) => (t.segments_along, t.segments_around),
             Shape::Sphere(s) => (s.segments_around, s.segments_pole_to_pole),
             Shape::Plane(p) => (p.segments, p.segments),
+            Shape::Model(_) => (0, 0),
         }
     }
 
-    /// The same shape with another grid resolution `(N, M)` (a plane takes `N`).
+    /// True for a shape with an exact parametric surface and a grid (not an imported model).
+    pub fn is_parametric(&self) -> bool {
+        !matches!(self, Shape::Model(_))
+    }
+
+    /// The same shape with another grid resolution `(N, M)` (a plane takes
+    /// `N`; an imported model keeps its triangles).
     pub fn with_resolution(mut self, n: u32, m: u32) -> Self {
         match &mut self {
             Shape::Tube(t) => {
@@ -231,6 +286,7 @@ impl Shape {
                 s.segments_pole_to_pole = m;
             }
             Shape::Plane(p) => p.segments = n,
+            Shape::Model(_) => {}
         }
         self
     }

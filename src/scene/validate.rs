@@ -98,6 +98,7 @@ impl Checker {
             Shape::Tube(t) => self.tube("shape.Tube", t),
             Shape::Sphere(s) => self.sphere("shape.Sphere", s),
             Shape::Plane(p) => self.plane("shape.Plane", p),
+            Shape::Model(m) => self.range("shape.Model.crease_angle_deg", m.crease_angle_deg, 0.0, 180.0),
         }
     }
 

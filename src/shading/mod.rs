@@ -7,6 +7,7 @@
 
 mod features;
 mod gouraud;
+mod model_reference;
 mod phong;
 mod raster;
 mod reference;

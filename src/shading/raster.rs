@@ -19,6 +19,8 @@ pub struct SampleHit {
     pub inv_w: f64,
     /// Perspective-correct surface parameter.
     pub uv: DVec2,
+    /// Which triangle of the list (its position in `triangles` / 3).
+    pub triangle: u32,
 }
 
 /// Rasterizes `triangles` into a `width × height` grid of samples placed at
@@ -33,11 +35,11 @@ pub fn rasterize(
     near: f64,
 ) -> Vec<Option<SampleHit>> {
     let mut hits = vec![None; width as usize * height as usize];
-    for tri in triangles.chunks_exact(3) {
+    for (triangle, tri) in triangles.chunks_exact(3).enumerate() {
         let corners = [0, 1, 2].map(|k| vertices[tri[k] as usize]);
         let polygon = clip_near(&corners, near);
         for k in 1..polygon.len().saturating_sub(1) {
-            draw([polygon[0], polygon[k], polygon[k + 1]], width, height, &mut hits);
+            draw([polygon[0], polygon[k], polygon[k + 1]], triangle as u32, (width, height), &mut hits);
         }
     }
     hits
@@ -86,7 +88,7 @@ fn edge(a: &ScreenVertex, b: &ScreenVertex, x: f64, y: f64) -> f64 {
     (b.x - a.x) * (y - a.y) - (b.y - a.y) * (x - a.x)
 }
 
-fn draw(tri: [ClipVertex; 3], width: u32, height: u32, hits: &mut [Option<SampleHit>]) {
+fn draw(tri: [ClipVertex; 3], triangle: u32, (width, height): (u32, u32), hits: &mut [Option<SampleHit>]) {
     let [a, b, c] = tri.map(|v| project(&v, width, height));
     let area = edge(&a, &b, c.x, c.y);
     if area == 0.0 || !area.is_finite() {
@@ -111,7 +113,7 @@ fn draw(tri: [ClipVertex; 3], width: u32, height: u32, hits: &mut [Option<Sample
                 continue;
             }
             let uv = (a.uv_over_w * la + b.uv_over_w * lb + c.uv_over_w * lc) / inv_w;
-            *slot = Some(SampleHit { inv_w, uv });
+            *slot = Some(SampleHit { inv_w, uv, triangle });
         }
     }
 }

@@ -10,7 +10,7 @@ use super::raster::{ClipVertex, SampleHit, rasterize};
 use crate::budget::{self, BudgetError};
 use crate::geometry::{self, grid_indices};
 use crate::mask::BlendLayers;
-use crate::scene::{BACKGROUND, Lighting, Scene, SceneMatrices, ShadingMode};
+use crate::scene::{BACKGROUND, Lighting, Scene, SceneMatrices, ShadingMode, Shape};
 
 /// How the reference samples the image.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -66,7 +66,8 @@ pub fn reference_bytes(width: u32, height: u32, supersample: u32, (n, m): (u32, 
 /// the memory budget for its sample buffers. Two-material Phong with
 /// per-vertex lighting (`quality.lighting`) is rendered as the GPU's Gouraud
 /// path computes it, in f64 (see `gouraud`); everything else per sample on
-/// the exact surface.
+/// the exact surface. An imported model has no exact surface: its triangles
+/// are shaded with their attributes interpolated in f64 (`model_reference`).
 pub fn render_reference<'a>(
     scene: &Scene,
     layers: impl Into<BlendLayers<'a>>,
@@ -75,6 +76,9 @@ pub fn render_reference<'a>(
     options: ReferenceOptions,
 ) -> Result<ReferenceImage, BudgetError> {
     let layers = layers.into();
+    if let Shape::Model(_) = scene.shape {
+        return super::model_reference::render(scene, &layers, width, height, options.supersample.max(1));
+    }
     let ss = options.supersample.max(1);
     let (n, m) = options.raster_grid.unwrap_or_else(|| scene.shape.resolution());
     let what = || format!("the f64 reference at {width}×{height} with {} samples per pixel on a {n}×{m} grid", ss * ss);
@@ -99,6 +103,12 @@ pub fn render_reference<'a>(
         fragment_color(scene, &lights, &dirs, beta)
     };
     let samples: Vec<DVec3> = hits.iter().map(|h| h.map_or(background, |h| shade(h.uv))).collect();
+    Ok(resolve(&samples, width, height, ss))
+}
+
+/// The `width × height` image whose pixels average their `ss × ss` samples.
+pub(super) fn resolve(samples: &[DVec3], width: u32, height: u32, ss: u32) -> ReferenceImage {
+    let sw = width * ss;
     let pixels = (0..height)
         .flat_map(|y| (0..width).map(move |x| (x, y)))
         .map(|(x, y)| {
@@ -112,7 +122,7 @@ pub fn render_reference<'a>(
             sum / f64::from(ss * ss)
         })
         .collect();
-    Ok(ReferenceImage { width, height, pixels })
+    ReferenceImage { width, height, pixels }
 }
 
 /// Clip-space corners of the (N + 1) × (M + 1) parameter grid on the exact surface.

@@ -3,7 +3,8 @@
 use eframe::egui;
 
 use crate::geometry::CurveFrames;
-use crate::scene::{Plane, Scene, Shape, ShapeKind, Sphere, Tube, TubeFrame};
+use crate::model::store;
+use crate::scene::{ModelShape, Plane, Scene, Shape, ShapeKind, Sphere, Tube, TubeFrame};
 use crate::ui::widgets::{Field, count_row, drag_row, grid};
 
 /// Largest segment count the panel offers along a direction.
@@ -13,16 +14,19 @@ const MAX_PANEL_SEGMENTS: u32 = 8192;
 /// of the mesh on screen.
 pub fn show(ui: &mut egui::Ui, scene: &mut Scene, drawn: Option<(usize, usize)>) {
     ui.horizontal(|ui| {
-        for kind in ShapeKind::ALL {
+        let has_model = scene.shape_memory.model.is_some() || scene.shape.kind() == ShapeKind::Model;
+        for kind in ShapeKind::ALL.into_iter().chain(has_model.then_some(ShapeKind::Model)) {
             if ui.radio(scene.shape.kind() == kind, kind.label()).clicked() {
                 scene.switch_shape(kind);
             }
         }
     });
+    let model_scale = scene.model_scale;
     grid(ui, "geometry", |ui| match &mut scene.shape {
         Shape::Tube(t) => tube(ui, t),
         Shape::Sphere(s) => sphere(ui, s),
         Shape::Plane(p) => plane(ui, p),
+        Shape::Model(m) => model(ui, m, model_scale),
     });
     match drawn {
         Some((vertices, triangles)) => {
@@ -75,6 +79,71 @@ fn plane(ui: &mut egui::Ui, p: &mut Plane) {
     );
     let segments = Field::new("Plane segments", "Segments", "Mesh resolution along each edge");
     count_row(ui, segments, &mut p.segments, d.segments, 3..=MAX_PANEL_SEGMENTS, true);
+}
+
+/// An imported model: what the file gave and what phongmix derived, its
+/// size in the file's units, and the crease angle for derived normals.
+fn model(ui: &mut egui::Ui, shape: &mut ModelShape, model_scale: glam::Vec3) {
+    let Some(model) = store::get(shape.key) else {
+        ui.label("Model");
+        ui.weak("No model loaded: File → Import model…");
+        ui.end_row();
+        return;
+    };
+    let data = &model.data;
+    ui.label("File");
+    ui.label(&data.name);
+    ui.end_row();
+    let (lo, hi) = data.bounds();
+    let size = hi - lo;
+    ui.label("Size").on_hover_text("The bounding box in the file's own units (phongmix centres the model)");
+    ui.label(format!(
+        "{:.3} × {:.3} × {:.3} units, scaled {:.3} × {:.3} × {:.3}",
+        size.x, size.y, size.z, model_scale.x, model_scale.y, model_scale.z
+    ));
+    ui.end_row();
+    ui.label("From the file");
+    let given = |present: bool, name: &str| if present { name.to_owned() } else { format!("no {name}") };
+    ui.label(format!(
+        "{}; {}; {}",
+        given(data.normals.is_some(), "normals"),
+        given(data.uvs.is_some(), "texture coordinates"),
+        given(data.tangents.is_some(), "tangents")
+    ));
+    ui.end_row();
+    if data.normals.is_none() {
+        let d = ModelShape::default();
+        let crease = Field::new(
+            "Crease angle",
+            "Crease angle (°)",
+            "The file has no normals: faces that meet at more than this angle are shaded apart (0 flat, 180 smooth)",
+        );
+        drag_row(ui, crease, &mut shape.crease_angle_deg, d.crease_angle_deg, 0.0..=180.0, 0.5);
+    }
+    if data.uvs.is_none() {
+        ui.label("Texture coordinates");
+        ui.weak("None in the file: a box projection, one atlas cell per axis direction");
+        ui.end_row();
+    }
+    let report = &data.report;
+    if report.skipped_vertices + report.skipped_triangles > 0 || !report.notes.is_empty() {
+        ui.label("Import");
+        ui.vertical(|ui| {
+            if report.skipped_vertices + report.skipped_triangles > 0 {
+                ui.weak(format!(
+                    "skipped {} non-finite vertices and {} degenerate triangles",
+                    report.skipped_vertices, report.skipped_triangles
+                ));
+            }
+            for note in &report.notes {
+                ui.weak(note);
+            }
+        });
+        ui.end_row();
+    }
+    ui.label("Tessellation");
+    ui.weak("Drawn as the file gives it (the accuracy ladder's tessellation levels do not apply)");
+    ui.end_row();
 }
 
 /// The tube's frame choice; Auto says which frame it picked.

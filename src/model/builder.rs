@@ -1,0 +1,205 @@
+//! Merges primitives into one triangle list, checking every index and
+//! skipping (and counting) non-finite vertices and degenerate triangles.
+
+use std::path::{Path, PathBuf};
+
+use glam::{Vec2, Vec3};
+
+use super::{ImportReport, MAX_TRIANGLES, ModelData, ModelError, VERTEX_BYTES};
+use crate::budget;
+
+/// One primitive as a file gives it, before checking.
+#[derive(Clone, Debug, Default)]
+pub struct Primitive {
+    /// Where it is in the file, for messages ("meshes[0].primitives[1]", "object `knot`").
+    pub element: String,
+    /// Vertex positions (already in model space).
+    pub positions: Vec<Vec3>,
+    /// Vertex normals, one per position, if the file has them.
+    pub normals: Option<Vec<Vec3>>,
+    /// Vertex tangents, one per position, if the file has them.
+    pub tangents: Option<Vec<Vec3>>,
+    /// Texture coordinates, one per position, if the file has them.
+    pub uvs: Option<Vec<Vec2>>,
+    /// Triangle list into `positions`.
+    pub indices: Vec<u32>,
+}
+
+/// Accumulates checked primitives into one [`ModelData`].
+#[derive(Debug)]
+pub struct MeshBuilder {
+    path: PathBuf,
+    data: ModelData,
+    /// How many primitives had each attribute: (normals, tangents, uvs).
+    had: [u32; 3],
+}
+
+impl MeshBuilder {
+    /// An empty surface for the model at `path`.
+    pub fn new(path: &Path) -> Self {
+        let data = ModelData {
+            name: super::file_name(path),
+            positions: Vec::new(),
+            normals: Some(Vec::new()),
+            tangents: Some(Vec::new()),
+            uvs: Some(Vec::new()),
+            indices: Vec::new(),
+            report: ImportReport::default(),
+        };
+        Self { path: path.to_owned(), data, had: [0; 3] }
+    }
+
+    /// Counts a primitive that is not a surface (points, lines).
+    pub fn skip_primitive(&mut self) {
+        self.data.report.skipped_primitives += 1;
+    }
+
+    /// Checks `primitive` (attribute counts, indices in range, the triangle
+    /// limit and the memory budget) and appends what of it is drawable.
+    pub fn add(&mut self, primitive: Primitive) -> Result<(), ModelError> {
+        let count = primitive.positions.len();
+        self.check_counts(&primitive, count)?;
+        let triangles = (self.data.indices.len() + primitive.indices.len()) as u64 / 3;
+        if triangles > MAX_TRIANGLES {
+            let problem = format!("the model has more than {MAX_TRIANGLES} triangles, the most phongmix imports");
+            return Err(ModelError::malformed(&self.path, &primitive.element, problem));
+        }
+        let vertices = (self.data.positions.len() + count) as u64;
+        budget::check(|| format!("a model of {vertices} vertices and {triangles} triangles"), {
+            budget::product(&[vertices, VERTEX_BYTES * 3]).saturating_add(triangles * 12 * 3)
+        })
+        .map_err(|cause| ModelError::Budget { path: self.path.clone(), cause })?;
+        if let Some(bad) = primitive.indices.iter().position(|&i| i as usize >= count) {
+            let problem =
+                format!("index {} (entry {bad}) is past the last of its {count} vertices", primitive.indices[bad]);
+            return Err(ModelError::malformed(&self.path, format!("{}.indices", primitive.element), problem));
+        }
+        self.data.report.primitives += 1;
+        self.merge_attributes(&primitive);
+        self.append(&primitive);
+        Ok(())
+    }
+
+    fn check_counts(&self, primitive: &Primitive, count: usize) -> Result<(), ModelError> {
+        let lengths = [
+            ("NORMAL", primitive.normals.as_ref().map(Vec::len)),
+            ("TANGENT", primitive.tangents.as_ref().map(Vec::len)),
+            ("TEXCOORD_0", primitive.uvs.as_ref().map(Vec::len)),
+        ];
+        for (name, len) in lengths {
+            if let Some(len) = len.filter(|&len| len != count) {
+                let problem = format!("has {len} values for {count} positions");
+                return Err(ModelError::malformed(&self.path, format!("{}.{name}", primitive.element), problem));
+            }
+        }
+        if !primitive.indices.len().is_multiple_of(3) {
+            let problem = format!("{} indices is not a whole number of triangles", primitive.indices.len());
+            return Err(ModelError::malformed(&self.path, format!("{}.indices", primitive.element), problem));
+        }
+        Ok(())
+    }
+
+    /// An attribute survives only if every primitive has it.
+    fn merge_attributes(&mut self, primitive: &Primitive) {
+        let present = [primitive.normals.is_some(), primitive.tangents.is_some(), primitive.uvs.is_some()];
+        for (had, present) in self.had.iter_mut().zip(present) {
+            *had += u32::from(present);
+        }
+        if !present[0] {
+            self.data.normals = None;
+        }
+        if !present[1] {
+            self.data.tangents = None;
+        }
+        if !present[2] {
+            self.data.uvs = None;
+        }
+    }
+
+    fn finite(primitive: &Primitive, i: usize) -> bool {
+        primitive.positions[i].is_finite()
+            && primitive.normals.as_ref().is_none_or(|n| n[i].is_finite())
+            && primitive.tangents.as_ref().is_none_or(|t| t[i].is_finite())
+            && primitive.uvs.as_ref().is_none_or(|t| t[i].is_finite())
+    }
+
+    /// Appends the vertices kept triangles use (in first-use order) and those triangles.
+    fn append(&mut self, primitive: &Primitive) {
+        let finite: Vec<bool> = (0..primitive.positions.len()).map(|i| Self::finite(primitive, i)).collect();
+        self.data.report.skipped_vertices += finite.iter().filter(|f| !**f).count() as u64;
+        let mut new_index = vec![u32::MAX; primitive.positions.len()];
+        for corners in primitive.indices.chunks_exact(3) {
+            let [a, b, c] = [0, 1, 2].map(|k| corners[k] as usize);
+            if !(finite[a] && finite[b] && finite[c]) || degenerate(primitive, [a, b, c]) {
+                self.data.report.skipped_triangles += 1;
+                continue;
+            }
+            for i in [a, b, c] {
+                if new_index[i] == u32::MAX {
+                    new_index[i] = self.data.positions.len() as u32;
+                    self.push_vertex(primitive, i);
+                }
+                self.data.indices.push(new_index[i]);
+            }
+        }
+    }
+
+    fn push_vertex(&mut self, primitive: &Primitive, i: usize) {
+        self.data.positions.push(primitive.positions[i]);
+        if let (Some(out), Some(normals)) = (&mut self.data.normals, &primitive.normals) {
+            out.push(unit(normals[i]));
+        }
+        if let (Some(out), Some(tangents)) = (&mut self.data.tangents, &primitive.tangents) {
+            out.push(unit(tangents[i]));
+        }
+        if let (Some(out), Some(uvs)) = (&mut self.data.uvs, &primitive.uvs) {
+            out.push(uvs[i]);
+        }
+    }
+
+    /// The merged surface, with notes on attributes only some primitives had.
+    pub fn finish(mut self) -> ModelData {
+        let primitives = self.data.report.primitives;
+        for (had, name) in self.had.into_iter().zip(["normals", "tangents", "texture coordinates"]) {
+            if had > 0 && had < primitives {
+                self.data.report.notes.push(format!(
+                    "{had} of {primitives} primitives have {name}; phongmix derives them for the whole model"
+                ));
+            }
+        }
+        let (lo, hi) = self.data.bounds();
+        let center = (lo + hi) * 0.5;
+        if center != Vec3::ZERO {
+            for p in &mut self.data.positions {
+                *p -= center;
+            }
+            self.data
+                .report
+                .notes
+                .push(format!("centred on the origin (moved by {:.4}, {:.4}, {:.4})", -center.x, -center.y, -center.z));
+        }
+        if self.data.report.skipped_primitives > 0 {
+            let skipped = self.data.report.skipped_primitives;
+            self.data
+                .report
+                .notes
+                .push(format!("{skipped} point or line primitives are not surfaces and were ignored"));
+        }
+        self.data
+    }
+}
+
+/// `v` normalized, or as the file gives it when it already is unit length
+/// (so a model read back is bit for bit the one written).
+fn unit(v: Vec3) -> Vec3 {
+    if (v.length_squared() - 1.0).abs() <= 1e-6 { v } else { v.normalize_or_zero() }
+}
+
+/// A triangle with a repeated corner or zero area (in f64) shades nothing.
+fn degenerate(primitive: &Primitive, [a, b, c]: [usize; 3]) -> bool {
+    if a == b || b == c || a == c {
+        return true;
+    }
+    let [pa, pb, pc] = [a, b, c].map(|i| primitive.positions[i].as_dvec3());
+    (pb - pa).cross(pc - pa).length_squared() == 0.0
+}

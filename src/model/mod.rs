@@ -1,0 +1,168 @@
+//! Imported models: Wavefront OBJ and glTF 2.0 (`.gltf`, `.glb`) read into
+//! one triangle list that both phongmix materials shade. Pure data: no GPU,
+//! no UI.
+//!
+//! Every file is read through [`crate::fsio`] (regular files only, capped);
+//! a glTF's external buffers follow the same path policy as a preset's mask
+//! (a relative path inside the model's folder). Every primitive of every
+//! mesh the file's scene places is merged, with its node transform applied.
+//! Non-finite vertices and degenerate triangles are skipped and counted in
+//! the [`ImportReport`]; what the file lacks (normals, tangents, texture
+//! coordinates) is left `None` for [`crate::geometry::model_mesh`] to derive.
+
+mod builder;
+mod error;
+pub mod export;
+mod gltf_file;
+mod obj_file;
+pub mod samples;
+pub mod store;
+
+use std::path::Path;
+
+use glam::{Vec2, Vec3};
+
+pub use builder::{MeshBuilder, Primitive};
+pub use error::ModelError;
+pub use store::{ModelKey, StoredModel};
+
+use crate::budget;
+use crate::fsio;
+
+/// Largest model file read, in bytes: a 1 M-triangle OBJ is about 80 MB of text.
+pub const MAX_MODEL_BYTES: u64 = 1 << 30;
+
+/// Largest number of triangles a model may have (after triangulation).
+pub const MAX_TRIANGLES: u64 = 32 << 20;
+
+/// Bytes one vertex takes once imported: position, normal, tangent, uv.
+pub const VERTEX_BYTES: u64 = 3 * 12 + 8;
+
+/// The file formats phongmix imports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModelFormat {
+    /// Wavefront OBJ (text; polygons are triangulated, materials ignored).
+    Obj,
+    /// glTF 2.0 as JSON with its buffers embedded or beside it.
+    Gltf,
+    /// glTF 2.0 binary (one file).
+    Glb,
+}
+
+impl ModelFormat {
+    /// The format a file name's extension says, if phongmix reads it.
+    pub fn of(path: &Path) -> Option<Self> {
+        let extension = path.extension()?.to_str()?.to_ascii_lowercase();
+        match extension.as_str() {
+            "obj" => Some(Self::Obj),
+            "gltf" => Some(Self::Gltf),
+            "glb" => Some(Self::Glb),
+            _ => None,
+        }
+    }
+
+    /// Its name, for messages and the UI.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Obj => "Wavefront OBJ",
+            Self::Gltf => "glTF",
+            Self::Glb => "binary glTF",
+        }
+    }
+}
+
+/// What an import found and did: shown to the user beside the model.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ImportReport {
+    /// Primitives (glTF) or objects (OBJ) merged into the one surface.
+    pub primitives: u32,
+    /// Vertices dropped because a coordinate was NaN or infinite.
+    pub skipped_vertices: u64,
+    /// Triangles dropped: zero area, a repeated corner, or a dropped vertex.
+    pub skipped_triangles: u64,
+    /// Primitives that are points or lines (not surfaces), ignored.
+    pub skipped_primitives: u32,
+    /// Things the user should know (attributes only some primitives had, …).
+    pub notes: Vec<String>,
+}
+
+/// One imported surface: every primitive merged, in the file's units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelData {
+    /// The file's name (no folder), for the UI.
+    pub name: String,
+    /// Vertex positions, model space.
+    pub positions: Vec<Vec3>,
+    /// Unit vertex normals, if every primitive had them.
+    pub normals: Option<Vec<Vec3>>,
+    /// Unit vertex tangents, if every primitive had them.
+    pub tangents: Option<Vec<Vec3>>,
+    /// Texture coordinates (set 0), if every primitive had them.
+    pub uvs: Option<Vec<Vec2>>,
+    /// Triangle list.
+    pub indices: Vec<u32>,
+    /// What the import skipped and why.
+    pub report: ImportReport,
+}
+
+impl ModelData {
+    /// Number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+
+    /// The axis-aligned bounds `(min, max)` of the positions; zero for no vertices.
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        let mut lo = Vec3::splat(f32::INFINITY);
+        let mut hi = Vec3::splat(f32::NEG_INFINITY);
+        for &p in &self.positions {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+        if self.positions.is_empty() { (Vec3::ZERO, Vec3::ZERO) } else { (lo, hi) }
+    }
+}
+
+/// Reads the model at `path` (its format from the extension), after asking
+/// the memory budget for what the file's size implies.
+pub fn load(path: &Path) -> Result<ModelData, ModelError> {
+    let format = ModelFormat::of(path).ok_or_else(|| ModelError::UnknownFormat { path: path.to_owned() })?;
+    let (file, size) = fsio::open_regular(path)?;
+    if size > MAX_MODEL_BYTES {
+        return Err(fsio::FileError::TooLarge {
+            path: path.to_owned(),
+            size,
+            limit: MAX_MODEL_BYTES,
+            what: "model file".to_owned(),
+        }
+        .into());
+    }
+    // The file itself, and at most about as much again once decoded
+    // (a binary glTF decodes to roughly its size; OBJ text to less).
+    budget::check(|| format!("importing `{}`", fsio::shown(path)), size.saturating_mul(3))
+        .map_err(|e| ModelError::Budget { path: path.to_owned(), cause: e })?;
+    let bytes = fsio::read_capped(file, path, "model file", MAX_MODEL_BYTES)?;
+    parse(&bytes, format, path)
+}
+
+/// Parses `bytes` of `format` read from `path` (a glTF's external buffers
+/// are read beside it). A panic inside a parser is reported as a malformed
+/// file, never passed on.
+pub fn parse(bytes: &[u8], format: ModelFormat, path: &Path) -> Result<ModelData, ModelError> {
+    let run = || match format {
+        ModelFormat::Obj => obj_file::parse(bytes, path),
+        ModelFormat::Gltf | ModelFormat::Glb => gltf_file::parse(bytes, path),
+    };
+    let data = std::panic::catch_unwind(std::panic::AssertUnwindSafe(run)).unwrap_or_else(|_| {
+        Err(ModelError::malformed(path, "file", "the parser failed on this file (it is malformed)"))
+    })?;
+    if data.indices.is_empty() {
+        return Err(ModelError::malformed(path, "file", "has no triangles to shade"));
+    }
+    Ok(data)
+}
+
+/// The file name of `path`, for [`ModelData::name`].
+fn file_name(path: &Path) -> String {
+    path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
+}

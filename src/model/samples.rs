@@ -1,0 +1,78 @@
+//! The sample models phongmix ships (written by `examples/make_models.rs`)
+//! and the tests import: a rounded box with texture coordinates per face,
+//! and a (2, 3) torus knot, the seed's tube with coprime windings.
+
+use glam::{Vec2, Vec3};
+
+use super::{ImportReport, ModelData};
+use crate::geometry;
+use crate::scene::{Shape, Tube};
+
+/// A box of edge `size` with edges rounded at `radius`, `segments` quads
+/// along each face edge; each face maps its own cell of a 3 × 2 atlas.
+pub fn rounded_box(size: f32, radius: f32, segments: u32) -> ModelData {
+    let half = size / 2.0;
+    let inner = (half - radius).max(0.0);
+    let mut data = empty("rounded-box");
+    let (positions, normals, uvs) = (&mut Vec::new(), &mut Vec::new(), &mut Vec::new());
+    let axes = [(Vec3::X, Vec3::Y, Vec3::Z), (Vec3::NEG_X, Vec3::NEG_Y, Vec3::Z), (Vec3::Y, Vec3::NEG_X, Vec3::Z)];
+    let faces = axes.into_iter().chain([
+        (Vec3::NEG_Y, Vec3::X, Vec3::Z),
+        (Vec3::Z, Vec3::X, Vec3::Y),
+        (Vec3::NEG_Z, Vec3::X, Vec3::NEG_Y),
+    ]);
+    for (face, (normal, u_axis, v_axis)) in faces.enumerate() {
+        let base = positions.len() as u32;
+        for i in 0..=segments {
+            for j in 0..=segments {
+                let (s, t) = (i as f32 / segments as f32, j as f32 / segments as f32);
+                let on_cube = (normal + u_axis * (2.0 * s - 1.0) + v_axis * (2.0 * t - 1.0)) * half;
+                let core = on_cube.clamp(Vec3::splat(-inner), Vec3::splat(inner));
+                let out = (on_cube - core).normalize_or(normal);
+                positions.push(core + out * radius);
+                normals.push(out);
+                let cell = Vec2::new((face % 3) as f32, (face / 3) as f32);
+                uvs.push((cell + Vec2::new(s, t) * 0.96 + 0.02) / Vec2::new(3.0, 2.0));
+            }
+        }
+        for i in 0..segments {
+            for j in 0..segments {
+                let v = base + i * (segments + 1) + j;
+                let right = v + segments + 1;
+                data.indices.extend_from_slice(&[v, right, v + 1, v + 1, right, right + 1]);
+            }
+        }
+    }
+    data.positions = std::mem::take(positions);
+    data.normals = Some(std::mem::take(normals));
+    data.uvs = Some(std::mem::take(uvs));
+    data
+}
+
+/// A (2, 3) torus knot: the seed's tube with p = 2, q = 3, built by the
+/// same code as the parametric tube, with its normals, tangents and uvs.
+pub fn torus_knot(segments_along: u32, segments_around: u32) -> ModelData {
+    let tube = Tube { p: 2, q: 3, a: 0.8, b: 0.35, radius: 0.16, segments_along, segments_around, ..Tube::default() };
+    let mesh = geometry::build(&Shape::Tube(tube));
+    ModelData {
+        name: "torus-knot".to_owned(),
+        positions: mesh.positions,
+        normals: Some(mesh.normals),
+        tangents: Some(mesh.tangents),
+        uvs: Some(mesh.uvs),
+        indices: mesh.indices,
+        report: ImportReport::default(),
+    }
+}
+
+fn empty(name: &str) -> ModelData {
+    ModelData {
+        name: name.to_owned(),
+        positions: Vec::new(),
+        normals: None,
+        tangents: None,
+        uvs: None,
+        indices: Vec::new(),
+        report: ImportReport::default(),
+    }
+}
