@@ -190,7 +190,7 @@ fn scene_of(args: &RenderArgs) -> Result<(Scene, BlendMask, Option<PaintLayer>)>
         }
     };
     if let Some(path) = &args.mesh {
-        let model = phongmix::model::store::insert(phongmix::model::load(path)?);
+        let model = phongmix::geometry::import_model(path)?;
         let report = &model.data.report;
         if report.skipped_vertices + report.skipped_triangles > 0 {
             eprintln!(
@@ -200,7 +200,7 @@ fn scene_of(args: &RenderArgs) -> Result<(Scene, BlendMask, Option<PaintLayer>)>
                 report.skipped_triangles
             );
         }
-        for note in &report.notes {
+        for note in report.warnings.iter().chain(&report.notes) {
             eprintln!("phongmix: {}: {note}", shown(path));
         }
         scene.shape = Shape::Model(ModelShape::of(&model));

@@ -6,6 +6,7 @@ use std::sync::Arc;
 use super::command::{Command, Content, HistoryLost, PAINT_PLANES, PATTERN_PLANE};
 use super::history::History;
 use crate::mask::{BlendLayers, BlendMask, PaintLayer, StrokeRecorder};
+use crate::model::StoredModel;
 use crate::scene::{Camera, Scene};
 
 /// The content being edited, the one history of its changes and the file
@@ -21,6 +22,9 @@ pub struct Document {
     /// Where the mask history stood before an empty paint layer was refitted
     /// for the stroke in progress (the refit and the stroke are one step).
     stroke_from: Option<u64>,
+    /// Every imported model this document's history names, kept alive so
+    /// an undo back to one finds it in the model store.
+    models: Vec<Arc<StoredModel>>,
 }
 
 /// The scene as content: everything but the camera.
@@ -49,7 +53,7 @@ impl Document {
             paint: Arc::new(paint),
             mask_history: Default::default(),
         };
-        Self { content, history: History::new(), path, built_in: None, stroke_from: None }
+        Self { content, history: History::new(), path, built_in: None, stroke_from: None, models: Vec::new() }
     }
 
     /// An untitled document holding the built-in preset `name`: Save asks
@@ -132,6 +136,22 @@ impl Document {
         let before = std::mem::replace(&mut self.content.scene, after.clone());
         self.history.push_edit(before, after, now);
         true
+    }
+
+    /// Takes `scene` as the new content in a step of its own (never merged
+    /// with the edits before or after it): importing a model.
+    pub fn edit_apart(&mut self, scene: &Scene, now: f64) -> bool {
+        self.history.break_merge();
+        let changed = self.edit(scene, now);
+        self.history.break_merge();
+        changed
+    }
+
+    /// Keeps `model` alive for as long as this document (its history may name it).
+    pub fn keep_model(&mut self, model: Arc<StoredModel>) {
+        if !self.models.iter().any(|m| Arc::ptr_eq(m, &model)) {
+            self.models.push(model);
+        }
     }
 
     /// Replaces the whole mask as one command (new, clear, invert, fill, import).

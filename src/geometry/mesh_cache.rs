@@ -73,8 +73,7 @@ impl MeshCache {
         if let Some(current) = self.current.as_ref().filter(|m| m.shape == *shape) {
             return Ok(Arc::clone(current));
         }
-        let (n, m) = shape.resolution();
-        let large = (u64::from(n) + 1) * (u64::from(m) + 1) > BACKGROUND_BUILD_VERTICES;
+        let large = super::vertex_estimate(shape) > BACKGROUND_BUILD_VERTICES;
         let Some(previous) = self.current.clone().filter(|_| large) else { return self.get(shape) };
         check_mesh_budget(shape)?;
         // One worker at a time: while it runs, the previous mesh stays; a

@@ -8,9 +8,11 @@ mod curve;
 mod frame;
 mod mesh;
 mod mesh_cache;
+mod model_atlas;
 mod model_mesh;
 mod paint_space;
 mod pick;
+mod pick_bvh;
 mod plane;
 mod rmf;
 mod sphere;
@@ -21,11 +23,13 @@ pub use curve::ToroidalSpiral;
 pub use frame::{Frame, any_perpendicular, frenet_frame};
 pub use mesh::{Mesh, grid_indices};
 pub use mesh_cache::{BACKGROUND_BUILD_VERTICES, MeshCache, ShapeMesh};
-pub use model_mesh::{DEFAULT_CREASE_DEG, mikk_tangents, model_mesh};
+pub use model_atlas::{UvCoverage, import_model, model_atlas, rasterize_uvs};
+pub use model_mesh::{DEFAULT_CREASE_DEG, mikk_tangents, model_mesh, prepared_model_mesh};
 pub use paint_space::{
     MAX_DEFAULT_TEXELS, capped_layer_size, default_paint_layer_size, paint_layer_size, surface_atlas, surface_lengths,
 };
 pub use pick::{PickHit, PickIndex, Ray, pick};
+pub use pick_bvh::TriangleBvh;
 pub use rmf::{CurveFrames, angle_between, frenet_degenerates, rotation_minimizing_normals};
 pub use view_clip::{clip_to_view, needs_view_clip};
 
@@ -58,6 +62,18 @@ pub fn mesh_bytes(shape: &Shape) -> u64 {
     let (n, m) = (u64::from(n), u64::from(m));
     let vertex = (3 * 12 + 8) as u64;
     ((n + 1) * (m + 1)).saturating_mul(vertex).saturating_add((n * m).saturating_mul(6 * 4))
+}
+
+/// Vertices the mesh of `shape` has: (N + 1)(M + 1) on a grid; for a model
+/// its corners (the most derived normals and the box projection can split to).
+pub fn vertex_estimate(shape: &Shape) -> u64 {
+    match shape {
+        Shape::Model(model) => crate::model::store::get(model.key).map_or(0, |m| m.data.indices.len() as u64),
+        _ => {
+            let (n, m) = shape.resolution();
+            (u64::from(n) + 1) * (u64::from(m) + 1)
+        }
+    }
 }
 
 /// Asks the memory budget for the mesh of `shape`: its CPU copy and the GPU's.

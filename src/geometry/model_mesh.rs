@@ -15,7 +15,9 @@ use std::collections::HashMap;
 use glam::{DVec3, Vec2, Vec3};
 
 use super::{Mesh, any_perpendicular};
-use crate::model::ModelData;
+use std::sync::Arc;
+
+use crate::model::{ModelData, StoredModel};
 
 /// The crease angle a new import uses, degrees (Blender's auto-smooth default).
 pub const DEFAULT_CREASE_DEG: f32 = 30.0;
@@ -49,6 +51,20 @@ pub fn model_mesh(data: &ModelData, crease_deg: f32) -> Mesh {
     let uvs = w.uvs.take().unwrap_or_default();
     let tangents = w.tangents.take().unwrap_or_else(|| mikk_tangents(&w.positions, &normals, &uvs, &w.indices));
     Mesh { positions: w.positions, normals, tangents, uvs, indices: w.indices, resolution: (0, 0) }
+}
+
+/// The drawn mesh of a stored model at `crease_deg`, prepared once and
+/// shared (the renderer's copy, picking and the paint atlas all start here).
+pub fn prepared_model_mesh(model: &StoredModel, crease_deg: f32) -> Arc<Mesh> {
+    let mut slot = model.prepared.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    if let Some((bits, mesh)) = slot.as_ref()
+        && *bits == crease_deg.to_bits()
+    {
+        return Arc::clone(mesh);
+    }
+    let mesh = Arc::new(model_mesh(&model.data, crease_deg));
+    *slot = Some((crease_deg.to_bits(), Arc::clone(&mesh)));
+    mesh
 }
 
 /// Gives each corner the vertex of (its old vertex, `class[corner]`),

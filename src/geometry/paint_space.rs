@@ -18,6 +18,9 @@ const LENGTH_SAMPLES: (u32, u32) = (256, 16);
 /// units: for the tube its outer length along the curve and its
 /// circumference, for the sphere its equator and a meridian.
 pub fn surface_lengths(shape: &Shape) -> (f64, f64) {
+    if let Shape::Model(model) = shape {
+        return crate::model::store::get(model.key).map_or((1.0, 1.0), |m| model_lengths(&m.data));
+    }
     let surface = Surface::new(shape);
     let (n, m) = LENGTH_SAMPLES;
     let line = |along_u: bool, at: f64| -> f64 {
@@ -31,6 +34,27 @@ pub fn surface_lengths(shape: &Shape) -> (f64, f64) {
         (0..=m).map(|k| line(along_u, f64::from(k) / f64::from(m))).filter(|l| l.is_finite()).fold(0.0, f64::max)
     };
     (longest(true), longest(false))
+}
+
+/// An imported model's stand-in for [`surface_lengths`]: the side of the
+/// square the unit texture square stands for on the surface, √(surface
+/// area / texture area), along both axes. Without texture coordinates, the
+/// box atlas's: each cell (a third by a half) spans the largest extent.
+fn model_lengths(data: &crate::model::ModelData) -> (f64, f64) {
+    let Some(uvs) = &data.uvs else {
+        let (lo, hi) = data.bounds();
+        let extent = f64::from((hi - lo).max_element());
+        return (3.0 * extent, 2.0 * extent);
+    };
+    let (mut surface, mut texture) = (0.0, 0.0);
+    for t in data.indices.chunks_exact(3) {
+        let [a, b, c] = [t[0], t[1], t[2]].map(|i| data.positions[i as usize].as_dvec3());
+        surface += (b - a).cross(c - a).length() / 2.0;
+        let [p, q, r] = [t[0], t[1], t[2]].map(|i| uvs[i as usize].as_dvec2());
+        texture += (q - p).perp_dot(r - p).abs() / 2.0;
+    }
+    let side = if texture > 0.0 { (surface / texture).sqrt() } else { 1.0 };
+    (side, side)
 }
 
 /// The size of a paint layer on `shape` at `density` texels per model unit.
@@ -66,6 +90,13 @@ pub fn surface_atlas(shape: &Shape, layer: &PaintLayer) -> Result<SurfaceAtlas, 
         || format!("the surface's positions at a {w}×{h} paint layer"),
         u64::from(w) * u64::from(h) * 12,
     )?;
+    if let Shape::Model(model) = shape {
+        let Some(stored) = crate::model::store::get(model.key) else {
+            return Ok(SurfaceAtlas::from_texels(w, h, &vec![None; w as usize * h as usize]));
+        };
+        let mesh = super::prepared_model_mesh(&stored, model.crease_angle_deg);
+        return super::model_atlas(&mesh, w, h).map(|(atlas, _)| atlas);
+    }
     let surface = Surface::new(shape);
     Ok(SurfaceAtlas::new(w, h, shape.periodic(), |uv| surface.eval(uv).position))
 }

@@ -5,6 +5,7 @@
 use glam::{DMat4, DVec2, DVec3, DVec4};
 
 use super::Mesh;
+use super::pick_bvh::TriangleBvh;
 
 /// A ray in model space.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -46,7 +47,7 @@ impl Ray {
 }
 
 /// Möller–Trumbore: (t, u, v) of the hit of `ray` with triangle (a, b, c).
-fn intersect(ray: &Ray, a: DVec3, b: DVec3, c: DVec3) -> Option<(f64, f64, f64)> {
+pub(super) fn intersect(ray: &Ray, a: DVec3, b: DVec3, c: DVec3) -> Option<(f64, f64, f64)> {
     let (e1, e2) = (b - a, c - a);
     let p = ray.direction.cross(e2);
     let det = e1.dot(p);
@@ -68,7 +69,8 @@ fn intersect(ray: &Ray, a: DVec3, b: DVec3, c: DVec3) -> Option<(f64, f64, f64)>
     (t >= 0.0).then_some((t, u, v))
 }
 
-type Best = Option<(f64, [u32; 3], f64, f64)>;
+/// The nearest hit so far: (t, the triangle's corners, u, v).
+pub(super) type Best = Option<(f64, [u32; 3], f64, f64)>;
 
 fn test_triangles(mesh: &Mesh, ray: &Ray, indices: &[u32], best: &mut Best) {
     for tri in indices.chunks_exact(3) {
@@ -89,16 +91,25 @@ pub fn pick(mesh: &Mesh, ray: &Ray) -> Option<PickHit> {
     hit(mesh, ray, best)
 }
 
-/// A bounding sphere per row of grid cells, so a pick tests only the rows
-/// the ray passes near (a few of a dense tube's thousands).
-#[derive(Clone, Debug)]
-pub struct PickIndex {
-    rows: Vec<(DVec3, f64)>,
+/// What makes a pick fast: a bounding sphere per row of a grid mesh's cells
+/// (a ray passes near a few of a dense tube's thousands of rows), or a BVH
+/// over an imported model's triangles.
+#[derive(Debug)]
+pub enum PickIndex {
+    /// The grid's rows of `M` cells along the first grid direction.
+    Rows(Vec<(DVec3, f64)>),
+    /// A BVH, for a mesh without a grid.
+    Triangles(Box<TriangleBvh>),
 }
 
 impl PickIndex {
-    /// The index of a grid mesh (rows of `M` cells along the first grid direction).
+    /// The index of `mesh`: rows for a grid mesh, a BVH for a model's.
     pub fn new(mesh: &Mesh) -> Self {
+        if mesh.resolution == (0, 0) { Self::Triangles(Box::new(TriangleBvh::new(mesh))) } else { Self::rows(mesh) }
+    }
+
+    /// The row index of a grid mesh (also for comparing the two in benchmarks).
+    pub fn rows(mesh: &Mesh) -> Self {
         let (n, m) = mesh.resolution;
         let ring = m as usize + 1;
         let rows = (0..n as usize)
@@ -112,28 +123,37 @@ impl PickIndex {
                 (center, radius * (1.0 + 1e-9) + 1e-12)
             })
             .collect();
-        Self { rows }
+        Self::Rows(rows)
     }
 
-    /// [`pick`], testing only the rows whose sphere the ray meets nearer than the best hit so far.
+    /// [`pick`], testing only the triangles the index says the ray may meet.
     pub fn pick(&self, mesh: &Mesh, ray: &Ray) -> Option<PickHit> {
-        let per_row = mesh.resolution.1 as usize * 6;
-        let d = ray.direction.normalize();
-        let scale = ray.direction.length();
-        let mut best = None;
-        for (i, &(center, radius)) in self.rows.iter().enumerate() {
-            let to_center = center - ray.origin;
-            let along = to_center.dot(d);
-            if to_center.length_squared() - along * along > radius * radius || along + radius < 0.0 {
-                continue;
-            }
-            if best.is_some_and(|(t, ..): (f64, [u32; 3], f64, f64)| (along - radius) / scale > t) {
-                continue;
-            }
-            test_triangles(mesh, ray, &mesh.indices[i * per_row..(i + 1) * per_row], &mut best);
-        }
+        let best = match self {
+            Self::Rows(rows) => pick_rows(rows, mesh, ray),
+            Self::Triangles(bvh) => bvh.nearest(mesh, ray),
+        };
         hit(mesh, ray, best)
     }
+}
+
+/// The rows whose sphere the ray meets nearer than the best hit so far.
+fn pick_rows(rows: &[(DVec3, f64)], mesh: &Mesh, ray: &Ray) -> Best {
+    let per_row = mesh.resolution.1 as usize * 6;
+    let d = ray.direction.normalize();
+    let scale = ray.direction.length();
+    let mut best = None;
+    for (i, &(center, radius)) in rows.iter().enumerate() {
+        let to_center = center - ray.origin;
+        let along = to_center.dot(d);
+        if to_center.length_squared() - along * along > radius * radius || along + radius < 0.0 {
+            continue;
+        }
+        if best.is_some_and(|(t, ..): (f64, [u32; 3], f64, f64)| (along - radius) / scale > t) {
+            continue;
+        }
+        test_triangles(mesh, ray, &mesh.indices[i * per_row..(i + 1) * per_row], &mut best);
+    }
+    best
 }
 
 fn hit(mesh: &Mesh, ray: &Ray, best: Best) -> Option<PickHit> {
@@ -176,6 +196,24 @@ mod tests {
             hits += usize::from(a.is_some());
         }
         assert!(hits > 40, "{hits} rays hit the tube");
+    }
+
+    #[test]
+    fn the_bvh_finds_what_the_row_index_finds() {
+        use crate::scene::{Shape, Tube};
+        let mesh =
+            crate::geometry::build(&Shape::Tube(Tube { segments_along: 300, segments_around: 16, ..Tube::default() }));
+        let (rows, bvh) = (PickIndex::rows(&mesh), PickIndex::Triangles(Box::new(TriangleBvh::new(&mesh))));
+        let mut hits = 0;
+        for k in 0..900 {
+            let (x, y) = ((k % 30) as f64 / 15.0 - 1.0, (k / 30) as f64 / 15.0 - 1.0);
+            let ray =
+                Ray { origin: DVec3::new(x * 1.5, y * 1.5, 3.0), direction: DVec3::new(0.02 * y, -0.01 * x, -1.0) };
+            let (a, b) = (rows.pick(&mesh, &ray), bvh.pick(&mesh, &ray));
+            assert_eq!(a, b, "ray {k}");
+            hits += usize::from(a.is_some());
+        }
+        assert!(hits > 100, "{hits} rays hit the tube");
     }
 
     #[test]

@@ -7,6 +7,10 @@ use glam::{DVec2, DVec3, Vec3};
 use super::paint_layer::PaintLayer;
 use super::sample::Addressing;
 
+/// Where a texel no surface covers is placed: squared distances from it
+/// overflow to infinity (never NaN), so no stamp reaches it.
+const UNREACHABLE: f32 = 1e30;
+
 /// Positions of a surface at the texel centres of a paint layer's size.
 #[derive(Clone, Debug)]
 pub struct SurfaceAtlas {
@@ -55,6 +59,49 @@ impl SurfaceAtlas {
         let longest_row =
             (0..h).map(|y| (1..w).map(|x| at(x, y).distance(at(x - 1, y))).sum::<f32>()).fold(0.0, f32::max);
         let texel_size = if w > 1 { longest_row / (w - 1) as f32 } else { 0.0 };
+        Self::from_parts(width, height, addressing, &positions, (row_step, column_step, texel_size))
+    }
+
+    /// The atlas of a surface known only at some texels (an imported model,
+    /// rasterized in texture space): `None` where no triangle covers a texel,
+    /// which no stamp ever reaches. Steps and the texel size come from
+    /// neighbours that are both covered; texture space is open on both axes.
+    pub fn from_texels(width: u32, height: u32, texels: &[Option<Vec3>]) -> Self {
+        let (w, h) = (width as usize, height as usize);
+        let pair = |a: usize, b: usize| match (texels[a], texels[b]) {
+            (Some(p), Some(q)) => Some(p.distance(q)),
+            _ => None,
+        };
+        let row_step: Vec<f32> = (0..h)
+            .map(|y| (1..w).filter_map(|x| pair(y * w + x, y * w + x - 1)).fold(f32::INFINITY, f32::min))
+            .collect();
+        let column_step =
+            (1..h).flat_map(|y| (0..w).map(move |x| (x, y))).filter_map(|(x, y)| pair(y * w + x, (y - 1) * w + x));
+        let (mut sum, mut count, mut smallest) = (0.0f64, 0u64, f32::INFINITY);
+        for step in column_step {
+            smallest = smallest.min(step);
+            sum += f64::from(step);
+            count += 1;
+        }
+        let row_pairs =
+            (0..h).flat_map(|y| (1..w).map(move |x| (x, y))).filter_map(|(x, y)| pair(y * w + x, y * w + x - 1));
+        for step in row_pairs {
+            sum += f64::from(step);
+            count += 1;
+        }
+        let texel_size = if count > 0 { (sum / count as f64) as f32 } else { 0.0 };
+        // Far from everything: a stamp's distance test never passes there.
+        let positions: Vec<Vec3> = texels.iter().map(|t| t.unwrap_or(Vec3::splat(UNREACHABLE))).collect();
+        Self::from_parts(width, height, (false, false), &positions, (row_step, smallest, texel_size))
+    }
+
+    fn from_parts(
+        width: u32,
+        height: u32,
+        addressing: Addressing,
+        positions: &[Vec3],
+        (row_step, column_step, texel_size): (Vec<f32>, f32, f32),
+    ) -> Self {
         let xs = positions.iter().map(|p| p.x).collect();
         let ys = positions.iter().map(|p| p.y).collect();
         let zs = positions.iter().map(|p| p.z).collect();
@@ -89,9 +136,23 @@ impl SurfaceAtlas {
             self.position((y * w + x) as usize)
         };
         let (x0, y0) = (x0 as i64, y0 as i64);
-        let top = at(x0, y0).lerp(at(x0 + 1, y0), tx);
-        let bottom = at(x0, y0 + 1).lerp(at(x0 + 1, y0 + 1), tx);
-        top.lerp(bottom, ty)
+        // Bilinear over the corners a surface covers (all four but at the
+        // edge of a model's texture-space island), weights renormalized.
+        let corners = [
+            (x0, y0, (1.0 - tx) * (1.0 - ty)),
+            (x0 + 1, y0, tx * (1.0 - ty)),
+            (x0, y0 + 1, (1.0 - tx) * ty),
+            (x0 + 1, y0 + 1, tx * ty),
+        ];
+        let (mut sum, mut weight) = (Vec3::ZERO, 0.0);
+        for (x, y, w) in corners {
+            let p = at(x, y);
+            if p.x < UNREACHABLE * 0.5 {
+                sum += p * w;
+                weight += w;
+            }
+        }
+        if weight > 0.0 { sum / weight } else { Vec3::splat(UNREACHABLE) }
     }
 
     /// The point nearest `last` that is the same texel position as `p` on

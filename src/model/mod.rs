@@ -84,6 +84,22 @@ pub struct ImportReport {
     pub skipped_primitives: u32,
     /// Things the user should know (attributes only some primitives had, …).
     pub notes: Vec<String>,
+    /// Things that will look wrong (overlapping texture coordinates, …): shown in a banner.
+    pub warnings: Vec<String>,
+}
+
+impl ImportReport {
+    /// What the editor's banner says after an import, if anything needs saying.
+    pub fn banner(&self) -> Option<String> {
+        let mut lines = self.warnings.clone();
+        if self.skipped_vertices + self.skipped_triangles > 0 {
+            lines.push(format!(
+                "skipped {} non-finite vertices and {} degenerate triangles",
+                self.skipped_vertices, self.skipped_triangles
+            ));
+        }
+        (!lines.is_empty()).then(|| lines.join("\n"))
+    }
 }
 
 /// One imported surface: every primitive merged, in the file's units.

@@ -4,12 +4,13 @@
 //! parametric shapes): it names its model by a [`ModelKey`], the hash of the
 //! model's content, and everything that needs the triangles (the mesh
 //! build, the reference, picking) looks the key up here. The same content
-//! imported twice gets the same key. The store keeps the models used most
-//! recently up to a quarter of the memory budget (the latest always), so an
-//! undo back to a model imported earlier still finds it.
+//! imported twice gets the same key. A model stays findable while anything
+//! holds it (a document keeps every model its history names), and the store
+//! itself keeps the ones used most recently up to a quarter of the memory
+//! budget (the latest always).
 
 use std::hash::{DefaultHasher, Hash, Hasher};
-use std::sync::{Arc, Mutex, MutexGuard};
+use std::sync::{Arc, Mutex, MutexGuard, Weak};
 
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
@@ -32,6 +33,9 @@ pub struct StoredModel {
     pub center: Vec3,
     /// Radius of the sphere around `center` through the box's corners.
     pub radius: f32,
+    /// The drawn mesh last prepared from it, with the crease angle's bits
+    /// (see `geometry::prepared_model_mesh`).
+    pub prepared: Mutex<Option<(u32, Arc<crate::geometry::Mesh>)>>,
 }
 
 impl StoredModel {
@@ -41,9 +45,16 @@ impl StoredModel {
     }
 }
 
-static STORE: Mutex<Vec<Arc<StoredModel>>> = Mutex::new(Vec::new());
+/// Every model still held somewhere, and the recent ones the store holds itself.
+#[derive(Default)]
+struct Store {
+    known: Vec<Weak<StoredModel>>,
+    recent: Vec<Arc<StoredModel>>,
+}
 
-fn store() -> MutexGuard<'static, Vec<Arc<StoredModel>>> {
+static STORE: Mutex<Store> = Mutex::new(Store { known: Vec::new(), recent: Vec::new() });
+
+fn store() -> MutexGuard<'static, Store> {
     STORE.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
@@ -67,26 +78,34 @@ pub fn insert(data: ModelData) -> Arc<StoredModel> {
     let (lo, hi) = data.bounds();
     let center = (lo + hi) * 0.5;
     let radius = ((hi - lo) * 0.5).length();
-    let model = Arc::new(StoredModel { key, data, center, radius });
-    let mut models = store();
-    models.push(Arc::clone(&model));
-    evict(&mut models);
+    let model = Arc::new(StoredModel { key, data, center, radius, prepared: Mutex::new(None) });
+    let mut store = store();
+    store.known.retain(|m| m.strong_count() > 0);
+    store.known.push(Arc::downgrade(&model));
+    store.touch(&model);
     model
 }
 
-/// The model of `key`, if the store has it (it becomes the most recent).
+/// The model of `key`, if anything still holds it (it becomes the most recent).
 pub fn get(key: ModelKey) -> Option<Arc<StoredModel>> {
-    let mut models = store();
-    let at = models.iter().position(|m| m.key == key)?;
-    let model = models.remove(at);
-    models.push(Arc::clone(&model));
+    let mut store = store();
+    let model = store.known.iter().filter_map(Weak::upgrade).find(|m| m.key == key)?;
+    store.touch(&model);
     Some(model)
 }
 
-/// Drops the least recent models until the rest fit a quarter of the budget.
-fn evict(models: &mut Vec<Arc<StoredModel>>) {
-    let allowance = budget::limit() / 4;
-    while models.len() > 1 && models.iter().map(|m| m.bytes()).sum::<u64>() > allowance {
-        models.remove(0);
+impl Store {
+    /// Makes `model` the most recent, then drops the least recent until the
+    /// rest fit a quarter of the budget.
+    fn touch(&mut self, model: &Arc<StoredModel>) {
+        if self.recent.last().is_some_and(|m| Arc::ptr_eq(m, model)) {
+            return;
+        }
+        self.recent.retain(|m| !Arc::ptr_eq(m, model));
+        self.recent.push(Arc::clone(model));
+        let allowance = budget::limit() / 4;
+        while self.recent.len() > 1 && self.recent.iter().map(|m| m.bytes()).sum::<u64>() > allowance {
+            self.recent.remove(0);
+        }
     }
 }

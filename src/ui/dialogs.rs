@@ -106,7 +106,7 @@ impl EditorApp {
             DialogKind::ExportMask if self.paint_tool.target == PaintTarget::Surface => format!("{stem}-paint.png"),
             DialogKind::ExportMask => format!("{stem}-mask.png"),
             DialogKind::ExportImage => format!("{stem}.png"),
-            DialogKind::Open | DialogKind::ImportMask => String::new(),
+            DialogKind::Open | DialogKind::ImportMask | DialogKind::ImportModel => String::new(),
         };
         (dir, name)
     }
@@ -210,6 +210,7 @@ impl EditorApp {
                 self.export_layer(&path);
             }
             DialogKind::ExportImage => self.start_export(&path),
+            DialogKind::ImportModel => self.start_import_model(ctx, &path),
         }
     }
 }

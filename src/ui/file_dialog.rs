@@ -52,6 +52,7 @@ impl DialogKind {
             Self::ImportMask => "Import image into the layer",
             Self::ExportMask => "Export the layer as PNG",
             Self::ExportImage => "Export image",
+            Self::ImportModel => "Import model",
         }
     }
 
@@ -62,6 +63,7 @@ impl DialogKind {
             Self::ImportMask => &["png", "jpg", "jpeg"],
             Self::ExportMask => &["png"],
             Self::ExportImage => &["png", "jpg", "jpeg"],
+            Self::ImportModel => &["obj", "gltf", "glb"],
         }
     }
 
@@ -76,6 +78,7 @@ impl DialogKind {
             Self::ImportMask => "images (*.png, *.jpg, *.jpeg)",
             Self::ExportMask => "PNG images (*.png)",
             Self::ExportImage => "images (*.png, *.jpg, *.jpeg)",
+            Self::ImportModel => "models (*.obj, *.gltf, *.glb)",
         }
     }
 }

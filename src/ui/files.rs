@@ -93,6 +93,8 @@ pub enum DialogKind {
     ExportMask,
     /// Choose where to write the rendered image (PNG or JPEG).
     ExportImage,
+    /// Pick a model (OBJ, glTF) to shade.
+    ImportModel,
 }
 
 fn is_image(path: &Path) -> bool {
@@ -228,7 +230,8 @@ impl EditorApp {
         }
     }
 
-    /// Files dropped on the window: a `.ron` opens (asking first if dirty), an image becomes the mask.
+    /// Files dropped on the window: a `.ron` opens (asking first if dirty),
+    /// an image goes into the layer the Mask tab paints, a model is shaded.
     pub(super) fn handle_drops(&mut self, ctx: &egui::Context) {
         let dropped: Vec<PathBuf> = ctx.input(|i| i.raw.dropped_files.iter().map(|f| f.path().to_owned()).collect());
         for path in dropped {
@@ -236,8 +239,13 @@ impl EditorApp {
                 self.request(ctx, Pending::Open(path));
             } else if is_image(&path) {
                 self.start_import_mask(ctx, &path, self.paint_tool.import_channel);
+            } else if crate::model::ModelFormat::of(&path).is_some() {
+                self.start_import_model(ctx, &path);
             } else {
-                self.report_error(format!("`{}`: drop a preset (.ron) or a mask image (.png, .jpg)", shown(&path)));
+                self.report_error(format!(
+                    "`{}`: drop a preset (.ron), a mask image (.png, .jpg) or a model (.obj, .gltf, .glb)",
+                    shown(&path)
+                ));
             }
         }
     }
@@ -330,6 +338,10 @@ impl EditorApp {
             let into = "An image into the layer the Mask tab paints: the paint layer, or the pattern when \"Paint the pattern\" is ticked";
             if ui.button("Import image…").on_hover_text(into).clicked() {
                 self.spawn_dialog(&ctx, DialogKind::ImportMask);
+            }
+            let model = "Shade your own model (Wavefront OBJ, glTF 2.0) with both materials";
+            if ui.button("Import model…").on_hover_text(model).clicked() {
+                self.spawn_dialog(&ctx, DialogKind::ImportModel);
             }
             if ui.button("Export image…").on_hover_text("Render the view to a PNG or JPEG file").clicked() {
                 self.open_export();

@@ -4,6 +4,7 @@
 //! guarded read refuses FIFOs and devices and caps sizes anyway).
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::sync::mpsc::{Receiver, TryRecvError};
 
 use eframe::egui;
@@ -13,6 +14,7 @@ use super::files::Banner;
 use super::painting::PaintTarget;
 use crate::fsio::shown;
 use crate::mask::{BlendMask, ImportChannel, MaskError, PaintLayer};
+use crate::model::{ModelError, StoredModel};
 use crate::preset::{self, LoadedPreset, PresetError};
 
 /// What a worker read.
@@ -20,6 +22,7 @@ enum Loaded {
     Preset(Box<Result<LoadedPreset, PresetError>>),
     Mask(Result<BlendMask, MaskError>),
     Paint(Result<PaintLayer, MaskError>),
+    Model(Result<Arc<StoredModel>, ModelError>),
 }
 
 /// A file being read on a worker thread.
@@ -62,6 +65,13 @@ impl EditorApp {
         self.flow.loading = Some(loading);
     }
 
+    /// Starts importing the model at `path` in the background (reading,
+    /// checking, deriving what it lacks); the current scene stays until the
+    /// model is ready, then the model replaces the shape as one undo step.
+    pub fn start_import_model(&mut self, ctx: &egui::Context, path: &Path) {
+        self.flow.loading = Some(Loading::spawn(ctx, path, |p| Loaded::Model(crate::geometry::import_model(p))));
+    }
+
     /// True while a file is being read.
     pub fn loading_pending(&self) -> bool {
         self.flow.loading.is_some()
@@ -87,10 +97,33 @@ impl EditorApp {
                 self.apply_loaded(&path, *result);
             }
             Loaded::Mask(Ok(mask)) => self.replace_mask(mask),
+            Loaded::Model(Ok(model)) => self.use_model(model),
+            Loaded::Model(Err(e)) => {
+                self.report_error(e);
+            }
             Loaded::Paint(Ok(layer)) => self.replace_paint(layer),
             Loaded::Mask(Err(e)) | Loaded::Paint(Err(e)) => {
                 self.report_error(e);
             }
+        }
+    }
+
+    /// Shades `model`: the shape becomes the model (the previous shape's
+    /// parameters kept for switching back), framed, as one undo step.
+    pub fn use_model(&mut self, model: Arc<StoredModel>) {
+        self.end_stroke();
+        self.take_edits();
+        let shape = crate::scene::ModelShape::of(&model);
+        self.scene.shape_memory.keep(&self.scene.shape);
+        self.scene.shape = crate::scene::Shape::Model(shape);
+        self.scene.shape_memory.model = Some(shape);
+        self.scene.camera = self.scene.framed_camera(self.viewport_aspect);
+        self.document.keep_model(Arc::clone(&model));
+        self.document.edit_apart(&self.scene, self.now);
+        let data = &model.data;
+        self.notify(format!("Imported {}: {} triangles", data.name, data.triangle_count()));
+        if let Some(message) = data.report.banner() {
+            self.banner = Some(Banner { message: format!("{}: {message}", data.name), is_error: false });
         }
     }
 
@@ -127,7 +160,11 @@ impl EditorApp {
             .show(ctx, |ui| {
                 ui.horizontal(|ui| {
                     ui.spinner();
-                    ui.label(format!("Reading {}…", shown(&loading.path)));
+                    let what = match crate::model::ModelFormat::of(&loading.path) {
+                        Some(_) => "Importing (reading, checking, deriving normals and tangents)",
+                        None => "Reading",
+                    };
+                    ui.label(format!("{what} {}…", shown(&loading.path)));
                 });
                 cancel = ui.button("Cancel").clicked();
             });

@@ -226,10 +226,10 @@ impl EditorApp {
     }
 
     /// The size in texels of the layer the tool paints.
-    fn target_size(&self) -> (u32, u32) {
+    fn target_size(&mut self) -> (u32, u32) {
         match self.paint_tool.target {
             PaintTarget::Pattern => (self.document.mask().width(), self.document.mask().height()),
-            PaintTarget::Surface => (self.document.paint().width(), self.document.paint().height()),
+            PaintTarget::Surface => self.paint_size_for_stroke(),
         }
     }
 

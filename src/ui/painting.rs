@@ -233,6 +233,20 @@ impl EditorApp {
         }
     }
 
+    /// The paint layer's size once a stroke begins, the size a stroke's
+    /// points are measured in: an empty layer made for another shape is
+    /// refitted to this one first, at the document's density (as opened or
+    /// last applied); a painted one keeps its size.
+    pub(super) fn paint_size_for_stroke(&mut self) -> (u32, u32) {
+        let paint = self.document.paint();
+        let size = (paint.width(), paint.height());
+        if !paint.is_empty() {
+            return size;
+        }
+        let lengths = self.paint_tool.lengths(&self.scene.shape);
+        crate::geometry::capped_layer_size(lengths, self.paint_tool.density)
+    }
+
     /// A stroke on the surface's paint layer: points unwrapped across the
     /// closed seams, stamps round on the surface.
     fn surface_stroke(&mut self, event: StrokeEvent) {
@@ -241,10 +255,7 @@ impl EditorApp {
             StrokeEvent::Begin(_) => {
                 self.end_stroke();
                 self.take_edits();
-                // An empty layer made for another shape is refitted to this one
-                // first, at the document's density (as opened or last applied).
-                let lengths = self.paint_tool.lengths(&self.scene.shape);
-                let fit = crate::geometry::capped_layer_size(lengths, self.paint_tool.density);
+                let fit = self.paint_size_for_stroke();
                 Some(self.document.begin_paint_stroke(fit))
             }
             _ => None,

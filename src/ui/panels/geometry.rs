@@ -91,7 +91,7 @@ fn model(ui: &mut egui::Ui, shape: &mut ModelShape, model_scale: glam::Vec3) {
         return;
     };
     let data = &model.data;
-    ui.label("File");
+    ui.label("Model file");
     ui.label(&data.name);
     ui.end_row();
     let (lo, hi) = data.bounds();
@@ -126,7 +126,8 @@ fn model(ui: &mut egui::Ui, shape: &mut ModelShape, model_scale: glam::Vec3) {
         ui.end_row();
     }
     let report = &data.report;
-    if report.skipped_vertices + report.skipped_triangles > 0 || !report.notes.is_empty() {
+    if report.skipped_vertices + report.skipped_triangles > 0 || !report.notes.is_empty() || !report.warnings.is_empty()
+    {
         ui.label("Import");
         ui.vertical(|ui| {
             if report.skipped_vertices + report.skipped_triangles > 0 {
@@ -134,6 +135,9 @@ fn model(ui: &mut egui::Ui, shape: &mut ModelShape, model_scale: glam::Vec3) {
                     "skipped {} non-finite vertices and {} degenerate triangles",
                     report.skipped_vertices, report.skipped_triangles
                 ));
+            }
+            for warning in &report.warnings {
+                ui.colored_label(ui.visuals().warn_fg_color, warning);
             }
             for note in &report.notes {
                 ui.weak(note);

@@ -1,0 +1,144 @@
+//! An imported model as the paint brush sees it: its position at every
+//! texel centre its texture coordinates cover, found by rasterizing each
+//! triangle in texture space, and what the brush would get wrong there —
+//! texels that two triangles share (overlapping texture coordinates: a
+//! stroke shows in both places) and coordinates outside 0–1 (clamped).
+
+use glam::{DVec2, Vec3};
+
+use super::Mesh;
+use crate::budget::{self, BudgetError};
+use crate::mask::SurfaceAtlas;
+
+/// Texels a stamp may paint beyond a texture-space island's edge (so
+/// filtering at the edge on the GPU sees paint, not the unpainted gutter).
+const GUTTER_TEXELS: u32 = 2;
+
+/// What rasterizing a model's texture coordinates found.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct UvCoverage {
+    /// Texel centres inside some triangle.
+    pub covered: u64,
+    /// Texel centres strictly inside more than one triangle.
+    pub overlapping: u64,
+    /// Triangles with a texture coordinate outside 0–1.
+    pub outside: u64,
+}
+
+impl UvCoverage {
+    /// A sentence for the user when painting would go wrong, else None.
+    pub fn warning(&self) -> Option<String> {
+        let mut parts = Vec::new();
+        if self.overlapping > 0 {
+            let share = 100.0 * self.overlapping as f64 / self.covered.max(1) as f64;
+            parts.push(format!(
+                "texture coordinates overlap on {} texels ({share:.1} %): a stroke there also shows elsewhere",
+                self.overlapping
+            ));
+        }
+        if self.outside > 0 {
+            parts.push(format!(
+                "{} triangles reach outside texture space 0–1 (the paint layer is clamped there)",
+                self.outside
+            ));
+        }
+        (!parts.is_empty()).then(|| parts.join("; "))
+    }
+}
+
+/// The paint atlas of `mesh` at a `width × height` layer, after asking the
+/// memory budget, with what its texture coordinates cover.
+pub fn model_atlas(mesh: &Mesh, width: u32, height: u32) -> Result<(SurfaceAtlas, UvCoverage), BudgetError> {
+    let texels = u64::from(width) * u64::from(height);
+    budget::check(|| format!("the model's positions at a {width}×{height} paint layer"), texels * 20)?;
+    let (texels, coverage) = rasterize_uvs(&mesh.positions, &mesh.uvs, &mesh.indices, (width, height));
+    Ok((SurfaceAtlas::from_texels(width, height, &texels), coverage))
+}
+
+/// Each texel centre's position on the triangle covering it (the first
+/// one), the gutter filled from its neighbours, and the coverage counts.
+pub fn rasterize_uvs(
+    positions: &[Vec3],
+    uvs: &[glam::Vec2],
+    indices: &[u32],
+    (width, height): (u32, u32),
+) -> (Vec<Option<Vec3>>, UvCoverage) {
+    let (w, h) = (width as usize, height as usize);
+    let mut texels: Vec<Option<Vec3>> = vec![None; w * h];
+    let mut strict = vec![false; w * h];
+    let mut coverage = UvCoverage::default();
+    let size = DVec2::new(f64::from(width), f64::from(height));
+    for t in indices.chunks_exact(3) {
+        let uv = [t[0], t[1], t[2]].map(|i| uvs[i as usize].as_dvec2());
+        if uv.iter().any(|c| c.x < 0.0 || c.y < 0.0 || c.x > 1.0 || c.y > 1.0) {
+            coverage.outside += 1;
+        }
+        let p = uv.map(|c| c.clamp(DVec2::ZERO, DVec2::ONE) * size);
+        let area = (p[1] - p[0]).perp_dot(p[2] - p[0]);
+        if area.abs() < 1e-12 {
+            continue;
+        }
+        let lo = p[0].min(p[1]).min(p[2]).floor().max(DVec2::ZERO);
+        let hi = p[0].max(p[1]).max(p[2]).ceil().min(size);
+        for y in lo.y as usize..hi.y as usize {
+            for x in lo.x as usize..hi.x as usize {
+                let c = DVec2::new(x as f64 + 0.5, y as f64 + 0.5);
+                let b1 = (c - p[0]).perp_dot(p[2] - p[0]) / area;
+                let b2 = (p[1] - p[0]).perp_dot(c - p[0]) / area;
+                let b0 = 1.0 - b1 - b2;
+                if b0 < -1e-9 || b1 < -1e-9 || b2 < -1e-9 {
+                    continue;
+                }
+                let k = y * w + x;
+                let inside = b0 > 1e-6 && b1 > 1e-6 && b2 > 1e-6;
+                if texels[k].is_none() {
+                    let [a, b, cc] = [t[0], t[1], t[2]].map(|i| positions[i as usize].as_dvec3());
+                    texels[k] = Some((a * b0 + b * b1 + cc * b2).as_vec3());
+                    coverage.covered += 1;
+                } else if inside && strict[k] {
+                    coverage.overlapping += 1;
+                }
+                strict[k] |= inside;
+            }
+        }
+    }
+    for _ in 0..GUTTER_TEXELS {
+        grow(&mut texels, w, h);
+    }
+    (texels, coverage)
+}
+
+/// Uncovered texels next to covered ones take a neighbour's position.
+fn grow(texels: &mut [Option<Vec3>], w: usize, h: usize) {
+    let before = texels.to_vec();
+    for y in 0..h {
+        for x in 0..w {
+            if before[y * w + x].is_some() {
+                continue;
+            }
+            let neighbours = [(x.wrapping_sub(1), y), (x + 1, y), (x, y.wrapping_sub(1)), (x, y + 1)];
+            texels[y * w + x] =
+                neighbours.into_iter().filter(|&(nx, ny)| nx < w && ny < h).find_map(|(nx, ny)| before[ny * w + nx]);
+        }
+    }
+}
+
+/// Side of the layer the import checks texture coordinates at.
+const CHECK_SIDE: u32 = 512;
+
+/// Reads the model at `path`, checks its texture coordinates (overlaps and
+/// coordinates outside 0–1 become notes in its report), puts it in the
+/// model store and prepares its drawn mesh at the default crease angle —
+/// all the slow work, for a worker thread.
+pub fn import_model(
+    path: &std::path::Path,
+) -> Result<std::sync::Arc<crate::model::StoredModel>, crate::model::ModelError> {
+    let mut data = crate::model::load(path)?;
+    if let Some(uvs) = &data.uvs {
+        let (_, coverage) = rasterize_uvs(&data.positions, uvs, &data.indices, (CHECK_SIDE, CHECK_SIDE));
+        data.report.warnings.extend(coverage.warning());
+    }
+    let stored = crate::model::store::insert(data);
+    super::prepared_model_mesh(&stored, super::DEFAULT_CREASE_DEG);
+    Ok(stored)
+}

@@ -1,0 +1,78 @@
+//! Picking on an arbitrary triangle mesh (an imported model): a compressed
+//! wide BVH (`obvhs`: PLOC build, 8-wide nodes) finds the triangles a ray
+//! may hit; each is then tested in f64 as the grid index tests its rows, so
+//! both indices answer the same hit for the same triangle.
+
+use obvhs::cwbvh::CwBvh;
+use obvhs::ray::{Ray as BvhRay, RayHit};
+use obvhs::triangle::Triangle;
+
+use super::Mesh;
+use super::pick::{Best, Ray, intersect};
+
+/// A BVH over a mesh's triangles.
+pub struct TriangleBvh {
+    bvh: CwBvh,
+}
+
+impl std::fmt::Debug for TriangleBvh {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "TriangleBvh({} nodes)", self.bvh.nodes.len())
+    }
+}
+
+fn vec3a(v: glam::Vec3) -> obvhs_glam::Vec3A {
+    obvhs_glam::Vec3A::new(v.x, v.y, v.z)
+}
+
+impl TriangleBvh {
+    /// Builds the BVH of `mesh`'s triangles.
+    pub fn new(mesh: &Mesh) -> Self {
+        let triangles: Vec<Triangle> = mesh
+            .indices
+            .chunks_exact(3)
+            .map(|t| {
+                let [v0, v1, v2] = [t[0], t[1], t[2]].map(|i| vec3a(mesh.positions[i as usize]));
+                Triangle { v0, v1, v2 }
+            })
+            .collect();
+        let mut took = std::time::Duration::ZERO;
+        let bvh = if triangles.is_empty() {
+            CwBvh::default()
+        } else {
+            obvhs::cwbvh::builder::build_cwbvh_from_tris(&triangles, obvhs::BvhBuildParams::fast_build(), &mut took)
+        };
+        Self { bvh }
+    }
+
+    /// The nearest triangle `ray` hits: (t, corners, u, v) as [`intersect`] gives them.
+    pub(super) fn nearest(&self, mesh: &Mesh, ray: &Ray) -> Best {
+        if self.bvh.nodes.is_empty() {
+            return None;
+        }
+        // A unit direction (obvhs clamps components near zero, so their
+        // scale matters), with −0 made +0 (its sign must agree with the
+        // inverse obvhs computes); its t is ours times the direction's length.
+        let scale = ray.direction.length();
+        let d = (ray.direction / scale).as_vec3() + glam::Vec3::ZERO;
+        let bvh_ray = BvhRay::new_inf(vec3a(ray.origin.as_vec3()), vec3a(d));
+        let mut best: Best = None;
+        let mut hit = RayHit::none();
+        self.bvh.ray_traverse(bvh_ray, &mut hit, |_, id| {
+            let triangle = self.bvh.primitive_indices[id] as usize;
+            let corners = [0, 1, 2].map(|k| mesh.indices[triangle * 3 + k]);
+            let [a, b, c] = corners.map(|i| mesh.positions[i as usize].as_dvec3());
+            match intersect(ray, a, b, c) {
+                Some((t, u, v)) => {
+                    if best.is_none_or(|(bt, ..)| t < bt) {
+                        best = Some((t, corners, u, v));
+                    }
+                    // Widened a hair so f32 rounding never prunes the f64 hit's own box.
+                    (t * scale * (1.0 + 1e-6)) as f32
+                }
+                None => f32::INFINITY,
+            }
+        });
+        best
+    }
+}
