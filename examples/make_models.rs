@@ -10,7 +10,7 @@ use phongmix::model::{export, samples};
 fn main() -> std::io::Result<()> {
     let folder = std::env::args().nth(1).map_or_else(|| PathBuf::from("presets/models"), PathBuf::from);
     std::fs::create_dir_all(&folder)?;
-    for model in [samples::rounded_box(1.6, 0.25, 12), samples::torus_knot(720, 24)] {
+    for model in [samples::rounded_box(1.6, 0.25, 24), samples::torus_knot(480, 24)] {
         let obj = folder.join(format!("{}.obj", model.name));
         let glb = folder.join(format!("{}.glb", model.name));
         std::fs::write(&obj, export::to_obj(&model))?;

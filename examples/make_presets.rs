@@ -9,7 +9,7 @@ use glam::{DVec2, Vec2, Vec3};
 use phongmix::geometry::{self, Ray, paint_layer_size, surface_atlas};
 use phongmix::mask::{Brush, DEFAULT_DENSITY, MaskPattern, PaintLayer, Stroke};
 use phongmix::preset;
-use phongmix::scene::{Material, Scene, SceneMatrices, ShapeKind, TextureTransform, Tube};
+use phongmix::scene::{Material, ModelShape, Scene, SceneMatrices, Shape, ShapeKind, TextureTransform, Tube};
 
 fn material(ambient: [f32; 3], diffuse: [f32; 3], specular: [f32; 3], shininess: f32) -> Material {
     Material { ambient: ambient.into(), diffuse: diffuse.into(), specular: specular.into(), shininess }
@@ -40,6 +40,73 @@ fn scratch(scene: &Scene) -> PaintLayer {
     }
     layer.paint_on_surface(&atlas, &brush, &centers, &mut |_, _| {});
     layer
+}
+
+/// The shipped models' scenes: the rounded box (its OBJ, texture
+/// coordinates per face) and the torus knot (its glTF).
+fn model_scene(file: &str) -> Scene {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("presets").join(file);
+    let model = geometry::import_model(&path).unwrap_or_else(|e| panic!("{e} (run the make_models example first)"));
+    let mut scene = Scene::with_shape(ShapeKind::Model);
+    scene.shape = Shape::Model(ModelShape::of(&model));
+    scene.shape_memory.model = Some(ModelShape::of(&model));
+    scene.camera = scene.framed_camera(4.0 / 3.0);
+    scene
+}
+
+/// A wavy band painted across the box's front faces through the pick, as a user would.
+fn band(scene: &Scene) -> PaintLayer {
+    let (w, h) = geometry::default_paint_layer_size(&scene.shape);
+    let mut layer = PaintLayer::empty(w, h);
+    let atlas = surface_atlas(&scene.shape, &layer).expect("within the memory budget");
+    let mesh = geometry::build(&scene.shape);
+    let index = geometry::PickIndex::new(&mesh);
+    let matrices = SceneMatrices::new(scene, 4.0 / 3.0);
+    let brush = Brush { radius: 10.0, hardness: 0.6, strength: 1.0, value: 1.0, eraser: false };
+    let points: Vec<(f32, f32)> = (0..=160)
+        .map(|k| f64::from(k) / 160.0)
+        .filter_map(|t| {
+            let ndc = DVec2::new(-0.5 + t, 0.25 * (t * 9.0).sin());
+            let ray = Ray::through(matrices.model_view_projection, ndc)?;
+            let hit = index.pick(&mesh, &ray)?;
+            Some(((hit.uv.x * f64::from(w)) as f32, (hit.uv.y * f64::from(h)) as f32))
+        })
+        .collect();
+    let mut last = points[0];
+    let (mut stroke, mut centers) = Stroke::begin(last);
+    for &p in &points[1..] {
+        let jump = (p.0 - last.0).hypot(p.1 - last.1) > 4.0 * brush.radius;
+        if jump {
+            let (fresh, first) = Stroke::begin(p);
+            stroke = fresh;
+            centers.extend(first);
+        } else {
+            centers.extend(stroke.to(p, brush.spacing()));
+        }
+        last = p;
+    }
+    layer.paint_on_surface(&atlas, &brush, &centers, &mut |_, _| {});
+    layer
+}
+
+/// The presets on the shipped models: name, scene, mask, its size, the model file.
+fn model_presets() -> Vec<(&'static str, Scene, MaskPattern, u32, &'static str)> {
+    let mut painted_box = model_scene("models/rounded-box.obj");
+    painted_box.materials = [
+        material([0.22, 0.21, 0.19], [0.82, 0.80, 0.74], [0.5, 0.5, 0.5], 40.0),
+        material([0.02, 0.05, 0.16], [0.05, 0.15, 0.55], [0.9, 0.9, 0.95], 120.0),
+    ];
+    painted_box.texture_transform = TextureTransform::tiled(9.0, 6.0);
+    let mut knot = model_scene("models/torus-knot.glb");
+    knot.materials = [
+        material([0.25, 0.18, 0.05], [0.75, 0.55, 0.15], [0.95, 0.85, 0.6], 80.0),
+        material([0.03, 0.03, 0.03], [0.08, 0.08, 0.09], [0.2, 0.2, 0.2], 8.0),
+    ];
+    knot.texture_transform = TextureTransform::tiled(40.0, 2.0);
+    vec![
+        ("painted-box", painted_box, MaskPattern::Dots, 128, "models/rounded-box.obj"),
+        ("torus-knot", knot, MaskPattern::Stripes, 128, "models/torus-knot.glb"),
+    ]
 }
 
 fn library() -> Vec<(&'static str, Scene, MaskPattern, u32)> {
@@ -87,19 +154,24 @@ fn library() -> Vec<(&'static str, Scene, MaskPattern, u32)> {
 fn main() -> Result<(), preset::PresetError> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("presets");
     let only: Vec<String> = std::env::args().skip(1).collect();
-    let mut presets = library();
-    presets.push(("scratched-tube", Scene::default(), MaskPattern::Figure, 256));
-    for (name, scene, pattern, size) in presets.into_iter().filter(|p| only.is_empty() || only.iter().any(|o| o == p.0))
+    let mut presets: Vec<_> = library().into_iter().map(|(n, s, p, z)| (n, s, p, z, None)).collect();
+    presets.push(("scratched-tube", Scene::default(), MaskPattern::Figure, 256, None));
+    presets.extend(model_presets().into_iter().map(|(n, s, p, z, m)| (n, s, p, z, Some(m))));
+    for (name, scene, pattern, size, model) in
+        presets.into_iter().filter(|p| only.is_empty() || only.iter().any(|o| o == p.0))
     {
         // The shipped names (`NAME.mask.png`, `NAME.paint.png`), which the built-in library includes.
         let mask_name = format!("{name}.mask.png");
         pattern.generate(size).save(&dir.join(&mask_name)).map_err(preset::PresetError::MaskWrite)?;
-        let paint = (name == "scratched-tube").then(|| format!("{name}.paint.png"));
+        let paint = matches!(name, "scratched-tube" | "painted-box").then(|| format!("{name}.paint.png"));
         if let Some(paint_name) = &paint {
-            scratch(&scene).save(&dir.join(paint_name)).map_err(preset::PresetError::MaskWrite)?;
+            let layer = if name == "painted-box" { band(&scene) } else { scratch(&scene) };
+            layer.save(&dir.join(paint_name)).map_err(preset::PresetError::MaskWrite)?;
         }
         let description = String::new();
-        let file = preset::PresetFile { version: preset::FORMAT_VERSION, description, mask: mask_name, paint, scene };
+        let model = model.map(str::to_owned);
+        let file =
+            preset::PresetFile { version: preset::FORMAT_VERSION, description, mask: mask_name, paint, model, scene };
         let text = preset::to_text(&file)
             .map_err(|e| preset::PresetError::Encode { path: dir.clone(), problem: e.to_string() })?;
         let path = dir.join(format!("{name}.ron"));

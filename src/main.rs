@@ -171,7 +171,7 @@ fn scene_of(args: &RenderArgs) -> Result<(Scene, BlendMask, Option<PaintLayer>)>
     let (mut scene, mask, paint) = match &args.preset {
         Some(path) => {
             let loaded = preset::load_file_or_built_in(path)?;
-            for problem in loaded.mask_problem.iter().chain(&loaded.paint_problem) {
+            for problem in loaded.problems() {
                 eprintln!("phongmix: warning: {}:{problem}", shown(path));
             }
             (loaded.scene, loaded.mask, loaded.paint)

@@ -222,7 +222,7 @@ fn allocations_past_the_memory_budget_are_refused_with_numbers() {
     let cases: [(&[&str], &str); 3] = [
         (&["render", "--reference", "--size", "4096x4096", "--supersample", "4", "--out", out], "the f64 reference"),
         (&["render", "--size", "8192x8192", "--out", out], "render target"),
-        (&["render", "--reference", "--size", "16384x16384", "--supersample", "8", "--out", out], "GiB"),
+        (&["render", "--reference", "--size", "16384x16384", "--supersample", "8", "--out", out], "TiB of memory"),
     ];
     for (args, what) in cases {
         let result = phongmix(args, &small);

@@ -54,7 +54,12 @@ fn obj_glb_and_embedded_gltf_import_the_same_model_bit_for_bit() {
             first.map(|k| (got[k], want[k]))
         );
     }
-    assert_eq!(store::key_of(&obj), store::key_of(&glb), "the same content has the same key");
+    // glTF keeps the file's vertex order, so a model phongmix wrote reads back
+    // as the same arrays (the same store key); OBJ's one index per corner
+    // comes in first-use order.
+    assert_eq!(glb.positions, original.positions);
+    assert_eq!(store::key_of(&glb), store::key_of(&original), "the same content has the same key");
+    assert_eq!(store::key_of(&gltf), store::key_of(&external));
 }
 
 #[test]
@@ -248,4 +253,22 @@ fn a_model_is_centred_and_its_shape_frames_it() {
     assert!((shape.radius - 3f32.sqrt()).abs() < 1e-4, "{}", shape.radius);
     let mesh = geometry::build(&Shape::Model(shape));
     assert_eq!(mesh.triangle_count(), stored.data.triangle_count());
+}
+
+#[test]
+fn gltf_node_transforms_place_the_mesh() {
+    let dir = tempfile::tempdir().unwrap();
+    let original = samples::rounded_box(1.0, 0.2, 3);
+    let json = export::to_gltf(&original).replace(
+        r#""nodes":[{"mesh":0}]"#,
+        r#""nodes":[{"children":[1],"scale":[2,1,1]},{"mesh":0,"rotation":[0,0,0.7071068,0.7071068]}]"#,
+    );
+    let data = model::load(&write(dir.path(), "placed.gltf", json)).unwrap();
+    let (lo, hi) = data.bounds();
+    let size = hi - lo;
+    // Rotated 90° about Z, then stretched 2× along X: the unit box is 2 × 1 × 1.
+    assert!((size - Vec3::new(2.0, 1.0, 1.0)).abs().max_element() < 1e-4, "{size}");
+    for n in data.normals.as_ref().unwrap() {
+        assert!((n.length() - 1.0).abs() < 1e-5, "normals stay unit: {n}");
+    }
 }

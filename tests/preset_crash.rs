@@ -1,8 +1,9 @@
 //! Crash safety: a child process saves a large preset in a loop and is killed
 //! with SIGKILL at random moments; after every kill the files on disk are
 //! complete and hold either the old or the new document — its scene, its
-//! mask and its paint layer (one document has none) from the same save. The durable order of every step is checked
-//! through the writer's hook, not left to chance.
+//! mask, its paint layer and its imported model (one document has neither)
+//! from the same save. The durable order of every step is checked through
+//! the writer's hook, not left to chance.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -11,7 +12,7 @@ use std::time::{Duration, SystemTime, UNIX_EPOCH};
 use phongmix::fsio::{Op, Writer};
 use phongmix::mask::{BlendLayers, BlendMask, PaintLayer};
 use phongmix::preset;
-use phongmix::scene::Scene;
+use phongmix::scene::{ModelShape, Scene, Shape};
 
 const CHILD_DIR: &str = "PHONGMIX_CRASH_CHILD_DIR";
 const KILLS: usize = 50;
@@ -25,7 +26,8 @@ fn layers(doc: &Doc) -> BlendLayers<'_> {
 
 /// The two documents the child alternates between: large 16-bit masks so a
 /// save takes long enough to be interrupted in the middle; the second also
-/// has a paint layer, the first none (its save removes the other's file).
+/// has a paint layer and shades an imported model, the first neither (its
+/// save removes the other's files).
 fn documents() -> [Doc; 2] {
     let side = 768u32;
     let mask = |phase: f32| {
@@ -35,6 +37,9 @@ fn documents() -> [Doc; 2] {
         BlendMask::from_image(&image::load_from_memory(&png).expect("own PNG decodes"))
     };
     let mut b = Scene::default();
+    let model = ModelShape::of(&phongmix::geometry::adopt_model(phongmix::model::samples::rounded_box(1.6, 0.25, 24)));
+    b.shape = Shape::Model(model);
+    b.shape_memory.model = Some(model);
     b.materials[0].shininess = 12.5;
     b.texture_transform.scale.x = 77.0;
     let (w, h) = (1024u32, 64u32);
@@ -71,6 +76,7 @@ fn which(path: &Path, docs: &[Doc; 2]) -> (usize, usize, usize) {
     let loaded = preset::load(path).unwrap_or_else(|e| panic!("the preset parses after a kill: {e}"));
     assert_eq!(loaded.mask_problem, None, "the mask is complete after a kill");
     assert_eq!(loaded.paint_problem, None, "the paint layer is complete after a kill");
+    assert_eq!(loaded.model_problem, None, "the model is complete after a kill");
     let scene = docs.iter().position(|d| d.0 == loaded.scene).expect("the scene is the old or the new one");
     let mask = docs.iter().position(|d| d.1 == loaded.mask).expect("the mask is the old or the new one");
     let paint = docs.iter().position(|d| d.2 == loaded.paint).expect("the paint layer is the old or the new one");
@@ -141,8 +147,9 @@ fn check_durable_order(path: &Path, doc: &Doc) {
     let is_preset = |p: &Path| p == path;
     let commit = position(&|op| matches!(op, Op::Rename { dest } if is_preset(dest)));
     let images = log.iter().enumerate().filter(|(_, op)| matches!(op, Op::Rename { dest } if !is_preset(dest)));
-    let expected = 1 + usize::from(doc.2.is_some());
-    assert_eq!(images.clone().count(), expected, "mask and paint layer written: {names:#?}");
+    let has_model = matches!(doc.0.shape, Shape::Model(_));
+    let expected = 1 + usize::from(doc.2.is_some()) + usize::from(has_model);
+    assert_eq!(images.clone().count(), expected, "mask, paint layer and model written: {names:#?}");
     assert!(images.clone().all(|(k, _)| k < commit), "the images are in place before the commit: {names:#?}");
     for (k, op) in log.iter().enumerate() {
         match op {

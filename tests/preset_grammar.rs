@@ -14,7 +14,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 
 use phongmix::preset::{self, PresetError};
-use phongmix::scene::{Plane, Scene, Shape, Sphere, Tube};
+use phongmix::scene::{ModelShape, Plane, Scene, Shape, Sphere, Tube};
 
 /// A number field's documented range, and where it lives in a `Scene`.
 struct Field {
@@ -81,6 +81,9 @@ fn fields() -> Vec<Field> {
             if let Shape::Sphere(t) = &mut s.shape { Some(&mut t.segments_pole_to_pole) } else { None }
         }),
         positive("shape.Plane.size", |s| if let Shape::Plane(t) = &mut s.shape { Some(&mut t.size) } else { None }),
+        float("shape.Model.crease_angle_deg", 0.0, 180.0, |s| {
+            if let Shape::Model(m) = &mut s.shape { Some(&mut m.crease_angle_deg) } else { None }
+        }),
         integer("shape.Plane.segments", 3.0, 65536.0, |s| {
             if let Shape::Plane(t) = &mut s.shape { Some(&mut t.segments) } else { None }
         }),
@@ -175,6 +178,8 @@ fn scene_strategy() -> impl Strategy<Value = Scene> {
             segments_pole_to_pole: m
         })),
         (0.1f32..1.0e4, 3u32..300).prop_map(|(size, segments)| Shape::Plane(Plane { size, segments })),
+        (0.0f32..180.0)
+            .prop_map(|crease_angle_deg| Shape::Model(ModelShape { crease_angle_deg, ..ModelShape::default() })),
     ];
     (shape, color(), color(), 0.0f32..500.0, -80.0f32..80.0, 0.1f32..50.0, prop::bool::ANY).prop_map(
         |(shape, ambient, diffuse, shininess, pitch, distance, msaa4)| {
@@ -208,12 +213,15 @@ fn every_field_is_located_and_validated_exactly_by_its_documented_range() {
                 description: String::new(),
                 mask: "m.png".into(),
                 paint: Some("m.paint.png".into()),
+                model: matches!(scene.shape, Shape::Model(_)).then(|| "m.glb".into()),
                 scene,
             };
             let text = preset::to_text(&file).unwrap();
             let base = preset::parse(path, &text).expect("the writer writes valid presets");
             prop_assert_eq!(base.paint.as_deref(), Some("m.paint.png"), "the paint layer's file round trips");
             prop_assert!(preset::locate(&text, "paint").is_some(), "`paint` is located");
+            prop_assert_eq!(&base.model, &file.model, "the model's file round trips");
+            prop_assert_eq!(preset::locate(&text, "model").is_some(), file.model.is_some(), "`model` is located");
             prop_assert_eq!(&base.scene, &file.scene, "round trip");
             count(0);
             for field in &fields {

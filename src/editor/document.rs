@@ -53,7 +53,22 @@ impl Document {
             paint: Arc::new(paint),
             mask_history: Default::default(),
         };
-        Self { content, history: History::new(), path, built_in: None, stroke_from: None, models: Vec::new() }
+        let mut document =
+            Self { content, history: History::new(), path, built_in: None, stroke_from: None, models: Vec::new() };
+        document.keep_models_of(scene);
+        document
+    }
+
+    /// Keeps the models `scene` names (its shape's, the one its shape memory holds).
+    fn keep_models_of(&mut self, scene: &Scene) {
+        let shapes = [Some(scene.shape), scene.shape_memory.model.map(crate::scene::Shape::Model)];
+        for shape in shapes.into_iter().flatten() {
+            if let crate::scene::Shape::Model(model) = shape
+                && let Some(stored) = crate::model::store::get(model.key)
+            {
+                self.keep_model(stored);
+            }
+        }
     }
 
     /// An untitled document holding the built-in preset `name`: Save asks
@@ -132,6 +147,9 @@ impl Document {
         let after = content_of(scene);
         if after == self.content.scene {
             return false;
+        }
+        if after.shape != self.content.scene.shape {
+            self.keep_models_of(&after);
         }
         let before = std::mem::replace(&mut self.content.scene, after.clone());
         self.history.push_edit(before, after, now);

@@ -9,6 +9,7 @@ mod frame;
 mod mesh;
 mod mesh_cache;
 mod model_atlas;
+mod model_import;
 mod model_mesh;
 mod paint_space;
 mod pick;
@@ -23,7 +24,8 @@ pub use curve::ToroidalSpiral;
 pub use frame::{Frame, any_perpendicular, frenet_frame};
 pub use mesh::{Mesh, grid_indices};
 pub use mesh_cache::{BACKGROUND_BUILD_VERTICES, MeshCache, ShapeMesh};
-pub use model_atlas::{UvCoverage, import_model, model_atlas, rasterize_uvs};
+pub use model_atlas::{UvCoverage, model_atlas, rasterize_uvs};
+pub use model_import::{adopt_model, import_model};
 pub use model_mesh::{DEFAULT_CREASE_DEG, mikk_tangents, model_mesh, prepared_model_mesh};
 pub use paint_space::{
     MAX_DEFAULT_TEXELS, capped_layer_size, default_paint_layer_size, paint_layer_size, surface_atlas, surface_lengths,

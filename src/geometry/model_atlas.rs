@@ -122,23 +122,3 @@ fn grow(texels: &mut [Option<Vec3>], w: usize, h: usize) {
         }
     }
 }
-
-/// Side of the layer the import checks texture coordinates at.
-const CHECK_SIDE: u32 = 512;
-
-/// Reads the model at `path`, checks its texture coordinates (overlaps and
-/// coordinates outside 0–1 become notes in its report), puts it in the
-/// model store and prepares its drawn mesh at the default crease angle —
-/// all the slow work, for a worker thread.
-pub fn import_model(
-    path: &std::path::Path,
-) -> Result<std::sync::Arc<crate::model::StoredModel>, crate::model::ModelError> {
-    let mut data = crate::model::load(path)?;
-    if let Some(uvs) = &data.uvs {
-        let (_, coverage) = rasterize_uvs(&data.positions, uvs, &data.indices, (CHECK_SIDE, CHECK_SIDE));
-        data.report.warnings.extend(coverage.warning());
-    }
-    let stored = crate::model::store::insert(data);
-    super::prepared_model_mesh(&stored, super::DEFAULT_CREASE_DEG);
-    Ok(stored)
-}

@@ -123,25 +123,26 @@ impl MeshBuilder {
             && primitive.uvs.as_ref().is_none_or(|t| t[i].is_finite())
     }
 
-    /// Appends the vertices kept triangles use (in first-use order) and those triangles.
+    /// Appends the vertices kept triangles use, in the file's order (so a
+    /// model with nothing to skip reads back exactly as written), and those triangles.
     fn append(&mut self, primitive: &Primitive) {
         let finite: Vec<bool> = (0..primitive.positions.len()).map(|i| Self::finite(primitive, i)).collect();
         self.data.report.skipped_vertices += finite.iter().filter(|f| !**f).count() as u64;
+        let kept: Vec<[usize; 3]> = primitive
+            .indices
+            .chunks_exact(3)
+            .map(|c| [0, 1, 2].map(|k| c[k] as usize))
+            .filter(|&[a, b, c]| finite[a] && finite[b] && finite[c] && !degenerate(primitive, [a, b, c]))
+            .collect();
+        self.data.report.skipped_triangles += (primitive.indices.len() / 3 - kept.len()) as u64;
+        let mut used = vec![false; primitive.positions.len()];
+        kept.iter().flatten().for_each(|&i| used[i] = true);
         let mut new_index = vec![u32::MAX; primitive.positions.len()];
-        for corners in primitive.indices.chunks_exact(3) {
-            let [a, b, c] = [0, 1, 2].map(|k| corners[k] as usize);
-            if !(finite[a] && finite[b] && finite[c]) || degenerate(primitive, [a, b, c]) {
-                self.data.report.skipped_triangles += 1;
-                continue;
-            }
-            for i in [a, b, c] {
-                if new_index[i] == u32::MAX {
-                    new_index[i] = self.data.positions.len() as u32;
-                    self.push_vertex(primitive, i);
-                }
-                self.data.indices.push(new_index[i]);
-            }
+        for i in (0..primitive.positions.len()).filter(|&i| used[i]) {
+            new_index[i] = self.data.positions.len() as u32;
+            self.push_vertex(primitive, i);
         }
+        self.data.indices.extend(kept.iter().flatten().map(|&i| new_index[i]));
     }
 
     fn push_vertex(&mut self, primitive: &Primitive, i: usize) {
@@ -167,17 +168,7 @@ impl MeshBuilder {
                 ));
             }
         }
-        let (lo, hi) = self.data.bounds();
-        let center = (lo + hi) * 0.5;
-        if center != Vec3::ZERO {
-            for p in &mut self.data.positions {
-                *p -= center;
-            }
-            self.data
-                .report
-                .notes
-                .push(format!("centred on the origin (moved by {:.4}, {:.4}, {:.4})", -center.x, -center.y, -center.z));
-        }
+        self.data.centre();
         if self.data.report.skipped_primitives > 0 {
             let skipped = self.data.report.skipped_primitives;
             self.data

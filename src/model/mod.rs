@@ -127,6 +127,24 @@ impl ModelData {
         self.indices.len() / 3
     }
 
+    /// Moves the model so its bounding box is centred on the origin (where
+    /// the camera orbits and the model scale pivots), with a note saying by
+    /// how much. Already centred (within rounding), it is left exactly as it
+    /// is, so a model phongmix saved reads back bit for bit.
+    pub fn centre(&mut self) {
+        let (lo, hi) = self.bounds();
+        let center = (lo + hi) * 0.5;
+        if center.length() <= 1e-6 * (hi - lo).max_element().max(f32::MIN_POSITIVE) {
+            return;
+        }
+        for p in &mut self.positions {
+            *p -= center;
+        }
+        self.report
+            .notes
+            .push(format!("centred on the origin (moved by {:.4}, {:.4}, {:.4})", -center.x, -center.y, -center.z));
+    }
+
     /// The axis-aligned bounds `(min, max)` of the positions; zero for no vertices.
     pub fn bounds(&self) -> (Vec3, Vec3) {
         let mut lo = Vec3::splat(f32::INFINITY);

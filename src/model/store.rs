@@ -58,13 +58,20 @@ fn store() -> MutexGuard<'static, Store> {
     STORE.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
-/// The key of `data`: a hash of its triangles and attributes (never 0).
+/// The key of `data`: a hash of its triangles and attributes (never 0),
+/// with −0 counted as +0 (a node transform turns one into the other).
 pub fn key_of(data: &ModelData) -> ModelKey {
     let mut hasher = DefaultHasher::new();
-    bytemuck::cast_slice::<Vec3, u8>(&data.positions).hash(&mut hasher);
-    data.normals.as_deref().map(bytemuck::cast_slice::<Vec3, u8>).hash(&mut hasher);
-    data.tangents.as_deref().map(bytemuck::cast_slice::<Vec3, u8>).hash(&mut hasher);
-    data.uvs.as_deref().map(bytemuck::cast_slice::<glam::Vec2, u8>).hash(&mut hasher);
+    let mut floats = |values: &[f32]| {
+        values.len().hash(&mut hasher);
+        for v in values {
+            (v + 0.0).to_bits().hash(&mut hasher);
+        }
+    };
+    floats(bytemuck::cast_slice::<Vec3, f32>(&data.positions));
+    floats(data.normals.as_deref().map_or(&[], bytemuck::cast_slice::<Vec3, f32>));
+    floats(data.tangents.as_deref().map_or(&[], bytemuck::cast_slice::<Vec3, f32>));
+    floats(data.uvs.as_deref().map_or(&[], bytemuck::cast_slice::<glam::Vec2, f32>));
     data.indices.hash(&mut hasher);
     ModelKey(hasher.finish().max(1))
 }

@@ -10,9 +10,12 @@
 //! - 3: adds the optional top-level `description` and `scene.shape_memory`
 //!   (each shape kind's parameters). Version 2 files read as version 3 with
 //!   an empty description and the default parameters for the shapes not shown.
-//! - 4: the current layout, [`PresetFile`]: adds the optional `paint`, the
-//!   file of the surface's paint layer (absent: nothing painted). Version 2
-//!   and 3 files read as version 4 without a paint layer.
+//! - 4: adds the optional `paint`, the file of the surface's paint layer
+//!   (absent: nothing painted). Version 2 and 3 files read as version 4
+//!   without a paint layer.
+//! - 5: the current layout, [`PresetFile`]: adds the optional `model`, the
+//!   OBJ or glTF file of the user's own model (under the same path policy),
+//!   which `scene.shape: Model(…)` shades. Older files read unchanged.
 
 use std::path::Path;
 
@@ -24,7 +27,7 @@ use super::locate::{TextPosition, locate};
 use crate::scene::{Camera, Light, LightSpace, Material, Quality, Scene, ShadingMode, Shape, TextureTransform};
 
 /// The format version this build writes, and the newest it reads.
-pub const FORMAT_VERSION: u32 = 4;
+pub const FORMAT_VERSION: u32 = 5;
 
 /// The first line of every saved preset.
 const HEADER: &str =
@@ -45,6 +48,10 @@ pub struct PresetFile {
     /// policy as `mask`; absent when nothing is painted on the surface.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub paint: Option<String>,
+    /// The model file (.obj, .gltf, .glb) under the same path policy, when
+    /// the scene's shape (or the shape it remembers) is an imported model.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<String>,
     /// Everything else the image depends on.
     pub scene: Scene,
 }
@@ -99,7 +106,7 @@ impl From<PresetFileV1> for PresetFile {
             quality: Quality::default(),
             description: String::new(),
         };
-        Self { version: FORMAT_VERSION, description: String::new(), mask: old.mask, paint: None, scene }
+        Self { version: FORMAT_VERSION, description: String::new(), mask: old.mask, paint: None, model: None, scene }
     }
 }
 

@@ -21,19 +21,24 @@ pub struct LibraryPreset {
     pub mask_png: &'static [u8],
     /// The paint layer it names, as in `presets/NAME.paint.png`, if any.
     pub paint_png: Option<&'static [u8]>,
+    /// The model it names (its `model` field, relative to `presets/`) and the file's bytes, if any.
+    pub model: Option<(&'static str, &'static [u8])>,
 }
 
 macro_rules! shipped {
-    ($($name:literal $(+ $paint:ident)?),* $(,)?) => {
+    ($($name:literal $(+ $paint:ident)? $(@ $model:literal)?),* $(,)?) => {
         &[$(LibraryPreset {
             name: $name,
             text: include_str!(concat!("../../presets/", $name, ".ron")),
             mask_png: include_bytes!(concat!("../../presets/", $name, ".mask.png")),
             paint_png: shipped!(@paint $name $($paint)?),
+            model: shipped!(@model $($model)?),
         }),*]
     };
     (@paint $name:literal) => { None };
     (@paint $name:literal paint) => { Some(include_bytes!(concat!("../../presets/", $name, ".paint.png"))) };
+    (@model) => { None };
+    (@model $model:literal) => { Some(($model, include_bytes!(concat!("../../presets/", $model)))) };
 }
 
 /// Every built-in preset, sorted by name.
@@ -43,9 +48,11 @@ pub const LIBRARY: &[LibraryPreset] = shipped![
     "glossy-plane",
     "glossy-sphere",
     "high-tiling-checker",
+    "painted-box" + paint @ "models/rounded-box.obj",
     "scratched-tube" + paint,
     "seed-tube",
     "single-material-copper",
+    "torus-knot" @ "models/torus-knot.glb",
 ];
 
 /// The built-in preset called `name` (its file stem, `.ron` optional).
@@ -89,6 +96,17 @@ impl LibraryPreset {
         if let Some(png) = self.paint_png {
             loaded.paint = Some(PaintLayer::decode_png(&label, png).map_err(PresetError::Mask)?);
         }
+        let (model, _, problem) =
+            super::models::attach_with(self.text, file.model.as_deref(), &mut loaded.scene, |named| {
+                let (shipped, bytes) = self.model.filter(|(name, _)| *name == named).ok_or("not a shipped model")?;
+                let format = crate::model::ModelFormat::of(Path::new(shipped)).ok_or("not a model file")?;
+                let data = crate::model::parse(bytes, format, Path::new(shipped)).map_err(|e| e.to_string())?;
+                Ok((crate::geometry::adopt_model(data), label.join(shipped)))
+            });
+        if let Some(problem) = problem {
+            return Err(PresetError::Invalid { path: label, problems: vec![problem] });
+        }
+        loaded.model = model;
         Ok(loaded)
     }
 }

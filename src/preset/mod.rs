@@ -13,6 +13,7 @@ mod format;
 mod library;
 mod locate;
 mod manage;
+mod models;
 mod paths;
 mod save;
 
@@ -25,9 +26,11 @@ pub use paths::mask_location;
 pub use save::{save, save_with, tidy_folder};
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use crate::fsio::{self, MAX_PRESET_BYTES};
 use crate::mask::{BlendLayers, BlendMask, MaskError, PaintLayer};
+use crate::model::StoredModel;
 use crate::scene::Scene;
 
 /// File extension of presets.
@@ -50,12 +53,29 @@ pub struct LoadedPreset {
     pub paint_path: Option<PathBuf>,
     /// Why the paint layer the preset names was left out, if it was.
     pub paint_problem: Option<LocatedProblem>,
+    /// The imported model the scene shades (in the model store), if the preset names one.
+    pub model: Option<Arc<StoredModel>>,
+    /// Where the model was read from, if the preset names one.
+    pub model_path: Option<PathBuf>,
+    /// Why the model was left out (the scene then shows the tube), if it was.
+    pub model_problem: Option<LocatedProblem>,
 }
 
 impl LoadedPreset {
     /// A preset with a mask and no paint layer.
     pub fn without_paint(scene: Scene, mask: BlendMask, mask_path: PathBuf) -> Self {
-        Self { scene, mask, mask_path, mask_problem: None, paint: None, paint_path: None, paint_problem: None }
+        Self {
+            scene,
+            mask,
+            mask_path,
+            mask_problem: None,
+            paint: None,
+            paint_path: None,
+            paint_problem: None,
+            model: None,
+            model_path: None,
+            model_problem: None,
+        }
     }
 
     /// The pattern mask and the paint layer, as the renderers take them.
@@ -63,9 +83,17 @@ impl LoadedPreset {
         BlendLayers { pattern: &self.mask, paint: self.paint.as_ref() }
     }
 
-    /// The files it was read from (mask, and paint layer if any), for tidying the folder.
+    /// The files it was read from (mask, paint layer and model if any), for tidying the folder.
     pub fn files(&self) -> Vec<&Path> {
-        std::iter::once(self.mask_path.as_path()).chain(self.paint_path.as_deref()).collect()
+        std::iter::once(self.mask_path.as_path())
+            .chain(self.paint_path.as_deref())
+            .chain(self.model_path.as_deref())
+            .collect()
+    }
+
+    /// Every problem with a file it names (the preset opened without it).
+    pub fn problems(&self) -> impl Iterator<Item = &LocatedProblem> {
+        self.mask_problem.iter().chain(&self.paint_problem).chain(&self.model_problem)
     }
 }
 
@@ -92,7 +120,20 @@ pub fn load(path: &Path) -> Result<LoadedPreset, PresetError> {
         Some(named) => load_paint(path, &text, named),
         None => (None, None, None),
     };
-    Ok(LoadedPreset { scene: file.scene, mask, mask_path, mask_problem, paint, paint_path, paint_problem })
+    let mut scene = file.scene;
+    let (model, model_path, model_problem) = models::attach(path, &text, file.model.as_deref(), &mut scene);
+    Ok(LoadedPreset {
+        scene,
+        mask,
+        mask_path,
+        mask_problem,
+        paint,
+        paint_path,
+        paint_problem,
+        model,
+        model_path,
+        model_problem,
+    })
 }
 
 /// The paint layer a preset names, or none and the problem with its field
@@ -182,6 +223,8 @@ pub fn check(path: &Path) -> Result<CheckReport, PresetError> {
     if let Some(named) = &file.paint {
         report.problems.extend(load_paint(path, &text, named).2);
     }
+    let mut scene = file.scene;
+    report.problems.extend(models::attach(path, &text, file.model.as_deref(), &mut scene).2);
     Ok(report)
 }
 

@@ -1,8 +1,9 @@
 //! Saving a preset with a single commit point.
 //!
-//! The mask and, where anything is painted, the paint layer are written
-//! first, each under a new name derived from its content
-//! (`NAME.mask-<hash>.png`, `NAME.paint-<hash>.png`) that only the new
+//! The mask, where anything is painted the paint layer, and where the scene
+//! shades an imported model that model (as binary glTF) are written first,
+//! each under a new name derived from its content (`NAME.mask-<hash>.png`,
+//! `NAME.paint-<hash>.png`, `NAME.model-<hash>.glb`) that only the new
 //! preset text references; then the preset text replaces the old one — that
 //! rename is the commit. A crash before it leaves the old preset naming its
 //! old, untouched files; a crash after it leaves the new preset naming its
@@ -46,39 +47,62 @@ pub fn save_with<'a>(
     let old = referenced_files(&dest);
     let mask = Layer::new(&dest, MASK, layers.pattern.to_png());
     let paint = layers.painted().map(|p| Layer::new(&dest, PAINT, p.to_png()));
+    let model = model_file(path, scene)?.map(|glb| Layer::new(&dest, MODEL, glb));
     let description = scene.description.clone();
     let file = PresetFile {
         version: FORMAT_VERSION,
         description,
         mask: mask.name(),
         paint: paint.as_ref().map(Layer::name),
+        model: model.as_ref().map(Layer::name),
         scene: scene.clone(),
     };
     let text = to_text(&file).map_err(|e| PresetError::Encode { path: path.to_owned(), problem: e.to_string() })?;
-    for layer in std::iter::once(&mask).chain(&paint) {
-        if !same_content(&layer.path, &layer.png) {
-            writer.write(&layer.path, &layer.png).map_err(|e| PresetError::MaskWrite(MaskError::File(e)))?;
+    let files: Vec<&Layer> = std::iter::once(&mask).chain(&paint).chain(&model).collect();
+    for layer in &files {
+        if !same_content(&layer.path, &layer.bytes) {
+            writer.write(&layer.path, &layer.bytes).map_err(|e| PresetError::MaskWrite(MaskError::File(e)))?;
         }
     }
     writer.write(&dest, text.as_bytes()).map_err(PresetError::Write)?;
-    let keep: Vec<&Path> = std::iter::once(&mask).chain(&paint).map(|l| l.path.as_path()).collect();
+    let keep: Vec<&Path> = files.iter().map(|l| l.path.as_path()).collect();
     remove_unreferenced(writer, &dest, &keep, &old);
     Ok(())
 }
 
-/// What a saved file of a preset is: its name's tag (`STEM.TAG-<hash>.png`).
-const MASK: &str = "mask";
-const PAINT: &str = "paint";
+/// What a saved file of a preset is: its name's tag and extension (`STEM.TAG-<hash>.EXT`).
+const MASK: (&str, &str) = ("mask", "png");
+const PAINT: (&str, &str) = ("paint", "png");
+const MODEL: (&str, &str) = ("model", "glb");
+const TAGS: [(&str, &str); 3] = [MASK, PAINT, MODEL];
 
-/// One image a save writes: where, and its bytes.
+/// The imported model `scene` names (its shape's, or the one its shape
+/// memory holds), as the binary glTF a save writes beside the preset: the
+/// preset keeps its own exact copy, wherever the model was imported from.
+fn model_file(path: &Path, scene: &Scene) -> Result<Option<Vec<u8>>, PresetError> {
+    let model = match scene.shape {
+        crate::scene::Shape::Model(m) => Some(m),
+        _ => scene.shape_memory.model,
+    };
+    let Some(model) = model else { return Ok(None) };
+    match crate::model::store::get(model.key) {
+        Some(stored) => Ok(Some(crate::model::export::to_glb(&stored.data))),
+        None => Err(PresetError::Encode {
+            path: path.to_owned(),
+            problem: "the scene's model is no longer loaded (import it again)".to_owned(),
+        }),
+    }
+}
+
+/// One file a save writes beside the preset: where, and its bytes.
 struct Layer {
     path: PathBuf,
-    png: Vec<u8>,
+    bytes: Vec<u8>,
 }
 
 impl Layer {
-    fn new(preset: &Path, tag: &str, png: Vec<u8>) -> Self {
-        Self { path: fresh_path(preset, tag, &png), png }
+    fn new(preset: &Path, tag: (&str, &str), bytes: Vec<u8>) -> Self {
+        Self { path: fresh_path(preset, tag, &bytes), bytes }
     }
 
     fn name(&self) -> String {
@@ -92,6 +116,7 @@ pub(super) fn referenced_files(preset: &Path) -> Vec<PathBuf> {
     let Ok(file) = super::parse_unvalidated(preset, &text) else { return Vec::new() };
     std::iter::once(&file.mask)
         .chain(&file.paint)
+        .chain(&file.model)
         .filter_map(|named| super::mask_location(preset, named).ok())
         .collect()
 }
@@ -115,7 +140,7 @@ fn remove_unreferenced(writer: &mut Writer, preset: &Path, keep: &[&Path], old: 
     let Ok(entries) = fs::read_dir(dir) else { return };
     let stem = stem(preset);
     let kept = |name: &str| keep.iter().any(|k| k.file_name() == Some(std::ffi::OsStr::new(name)));
-    let plain = |name: &str| [MASK, PAINT].iter().any(|tag| name == format!("{stem}.{tag}.png"));
+    let plain = |name: &str| TAGS.iter().any(|(tag, ext)| name == format!("{stem}.{tag}.{ext}"));
     let candidates: Vec<(PathBuf, String)> = entries
         .flatten()
         .map(|e| (e.path(), e.file_name().to_string_lossy().into_owned()))
@@ -152,15 +177,15 @@ pub(super) fn other_preset_texts(dir: &Path, preset: &Path) -> Vec<String> {
         .collect()
 }
 
-/// `STEM.TAG.png` (older saves, shipped files) or `STEM.TAG-<16 hex>[-N].png`
-/// (this writer's names), for the tags `mask` and `paint`.
+/// `STEM.TAG.EXT` (older saves, shipped files) or `STEM.TAG-<16 hex>[-N].EXT`
+/// (this writer's names), for `mask.png`, `paint.png` and `model.glb`.
 pub(super) fn is_saved_file_name(stem: &str, name: &str) -> bool {
     let Some(rest) = name.strip_prefix(stem) else { return false };
-    [MASK, PAINT].iter().any(|tag| {
-        if rest == format!(".{tag}.png") {
+    TAGS.iter().any(|(tag, ext)| {
+        if rest == format!(".{tag}.{ext}") {
             return true;
         }
-        let Some(tag) = rest.strip_prefix(&format!(".{tag}-")).and_then(|r| r.strip_suffix(".png")) else {
+        let Some(tag) = rest.strip_prefix(&format!(".{tag}-")).and_then(|r| r.strip_suffix(&format!(".{ext}"))) else {
             return false;
         };
         let (hash, counter) = tag.split_once('-').unwrap_or((tag, "0"));
@@ -168,27 +193,30 @@ pub(super) fn is_saved_file_name(stem: &str, name: &str) -> bool {
     })
 }
 
-/// A name `STEM.TAG-<hash>.png` for these PNG bytes that no other file
+/// A name `STEM.TAG-<hash>.EXT` for these bytes that no other file
 /// occupies: the content hash, with a counter when a different file (or a
 /// planted link) holds it.
-fn fresh_path(preset: &Path, tag: &str, png: &[u8]) -> PathBuf {
-    let hash = format!("{:016x}", fnv1a(png));
+fn fresh_path(preset: &Path, (tag, ext): (&str, &str), bytes: &[u8]) -> PathBuf {
+    let hash = format!("{:016x}", fnv1a(bytes));
     let mut stem = stem(preset);
-    let longest_suffix = ".".len() + tag.len() + "-".len() + 16 + "-99".len() + ".png".len();
+    let longest_suffix = ".".len() + tag.len() + "-".len() + 16 + "-99".len() + ".".len() + ext.len();
     while stem.len() + longest_suffix > MAX_NAME_BYTES {
         stem.pop();
     }
     let candidate = |k: usize| {
         let counter = if k == 0 { String::new() } else { format!("-{k}") };
-        preset.with_file_name(format!("{stem}.{tag}-{hash}{counter}.png"))
+        preset.with_file_name(format!("{stem}.{tag}-{hash}{counter}.{ext}"))
     };
-    (0..100).map(candidate).find(|p| same_content(p, png) || fs::symlink_metadata(p).is_err()).unwrap_or(candidate(99))
+    (0..100)
+        .map(candidate)
+        .find(|p| same_content(p, bytes) || fs::symlink_metadata(p).is_err())
+        .unwrap_or(candidate(99))
 }
 
 /// True when `path` is a regular file (not a link) holding exactly `bytes`.
 fn same_content(path: &Path, bytes: &[u8]) -> bool {
     let regular = fs::symlink_metadata(path).is_ok_and(|m| m.is_file() && m.len() == bytes.len() as u64);
-    regular && fsio::read_regular(path, "mask image", bytes.len() as u64).is_ok_and(|old| old == bytes)
+    regular && fsio::read_regular(path, "saved file", bytes.len() as u64).is_ok_and(|old| old == bytes)
 }
 
 /// 64-bit FNV-1a: a content tag for mask file names (not a security hash).
@@ -212,6 +240,8 @@ mod tests {
             assert!(is_saved_file_name("a", saved), "{saved}");
         }
         assert!(is_saved_file_name("a", "a.paint-0123456789abcdef-12.png"));
+        assert!(is_saved_file_name("a", "a.model-0123456789abcdef.glb"));
+        assert!(!is_saved_file_name("a", "a.model-0123456789abcdef.png"), "a model is a .glb");
         for other in ["a.mask.mask.png", "ab.mask.png", "a.mask-xyz.png", "a.png", "shared.png", "a.paintx.png"] {
             assert!(!is_saved_file_name("a", other), "{other}");
         }

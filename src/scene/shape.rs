@@ -104,9 +104,13 @@ pub struct ModelShape {
     #[serde(skip)]
     pub key: ModelKey,
     /// Radius of a sphere around the origin that holds the model (it is
-    /// centred on import).
-    #[serde(skip)]
+    /// centred on import); 1 until the file is loaded.
+    #[serde(skip, default = "unit_radius")]
     pub radius: f32,
+}
+
+fn unit_radius() -> f32 {
+    1.0
 }
 
 impl ModelShape {

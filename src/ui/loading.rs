@@ -131,12 +131,7 @@ impl EditorApp {
     pub(super) fn apply_loaded(&mut self, path: &Path, result: Result<LoadedPreset, PresetError>) -> bool {
         match result {
             Ok(loaded) => {
-                let problems: Vec<String> = loaded
-                    .mask_problem
-                    .iter()
-                    .chain(&loaded.paint_problem)
-                    .map(|p| format!("{}:{p}", shown(path)))
-                    .collect();
+                let problems: Vec<String> = loaded.problems().map(|p| format!("{}:{p}", shown(path))).collect();
                 self.banner = (!problems.is_empty()).then(|| Banner { message: problems.join("\n"), is_error: false });
                 if problems.is_empty() {
                     preset::tidy_folder(path, &loaded.files());
