@@ -69,7 +69,8 @@ fn per_fragment_lighting_beats_per_vertex_on_the_default_scene() {
     let (scene, mask) = (Scene::default(), BlendMask::default());
     let mut offscreen = common::offscreen();
     let (levels, _) = ladder::levels(&scene, false);
-    let shading: Vec<_> = levels.into_iter().filter(|l| l.dimension == Dimension::Shading).collect();
+    let shading: Vec<_> =
+        levels.into_iter().filter(|l| matches!(l.dimension, Dimension::Shading | Dimension::Msaa)).collect();
     let results = ladder::run(&mut offscreen, &scene, &mask, (320, 240), &shading, &mut |_, _, _| true).unwrap();
     let (fragment, vertex) = (flip_of(&results, "per-fragment lighting"), flip_of(&results, "per-vertex lighting"));
     assert!(
@@ -164,4 +165,28 @@ fn the_ladder_measures_painted_scenes_with_their_paint_layer() {
     );
     assert!(against_painted < against_unpainted.flip_mean, "the level's image and the reference both have the paint");
     assert!(flip_of(&results, "mask bilinear").flip_mean < flip_of(&results, "mask nearest").flip_mean);
+}
+
+/// The ladder on an imported model: no tessellation levels (the UI says
+/// why), every other level measured against the reference that shades the
+/// model's own triangles (4 × 4 samples per pixel): per-fragment lighting
+/// beats per-vertex, and 4× MSAA beats none (most of what is left is the
+/// minified stripes' aliasing, which MSAA does not sample).
+#[test]
+fn the_ladder_runs_on_an_imported_model_without_tessellation_levels() {
+    let loaded = preset::load_file_or_built_in(Path::new("torus-knot")).unwrap();
+    let mut offscreen = common::offscreen();
+    let (levels, skipped) = ladder::levels(&loaded.scene, false);
+    assert!(levels.iter().all(|l| l.dimension != Dimension::Tessellation));
+    assert!(skipped.iter().any(|s| s.contains("imported model")), "{skipped:?}");
+    let shading: Vec<_> =
+        levels.into_iter().filter(|l| matches!(l.dimension, Dimension::Shading | Dimension::Msaa)).collect();
+    let results =
+        ladder::run(&mut offscreen, &loaded.scene, loaded.layers(), SIZE, &shading, &mut |_, _, _| true).unwrap();
+    let (vertex, fragment) = (flip_of(&results, "per-vertex lighting"), flip_of(&results, "per-fragment lighting"));
+    println!("torus knot: per-vertex FLIP {:.4}, per-fragment {:.4}", vertex.flip_mean, fragment.flip_mean);
+    assert!(fragment.flip_mean < vertex.flip_mean);
+    let (none, four) = (flip_of(&results, "MSAA 1×"), flip_of(&results, "MSAA 4×"));
+    println!("torus knot: MSAA 1× FLIP {:.4}, 4× {:.4}", none.flip_mean, four.flip_mean);
+    assert!(four.flip_mean < none.flip_mean, "antialiased silhouettes are closer to the reference");
 }

@@ -99,6 +99,11 @@ pub fn levels(scene: &Scene, supports_f16: bool) -> (Vec<Level>, Vec<String>) {
         out.push(level(format!("MSAA {msaa}×"), Dimension::Msaa, Quality { msaa, ..base }, None));
     }
     let mut skipped = Vec::new();
+    if !scene.shape.is_parametric() {
+        skipped.push(
+            "tessellation: an imported model is drawn as its file gives it (no exact surface to tessellate)".to_owned(),
+        );
+    }
     let f32_level =
         level("f32 lighting".into(), Dimension::Precision, Quality { precision: Precision::F32, ..base }, None);
     if supports_f16 {
@@ -150,8 +155,9 @@ fn median(mut values: Vec<f64>) -> f64 {
     values[values.len() / 2]
 }
 
-/// The reference image of `scene` the ladder measures against: exact surface,
-/// f64, 4 × 4 samples per pixel, the mask's bilinear reconstruction.
+/// The reference image of `scene` the ladder measures against: exact surface
+/// (an imported model's own triangles), f64, 4 × 4 samples per pixel, the
+/// mask's bilinear reconstruction.
 pub fn reference_image<'a>(
     scene: &Scene,
     mask: impl Into<BlendLayers<'a>>,
