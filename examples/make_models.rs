@@ -5,7 +5,8 @@
 
 use std::path::PathBuf;
 
-use phongmix::model::{export, samples};
+use phongmix::geometry::model_samples as samples;
+use phongmix::model::export;
 
 fn main() -> std::io::Result<()> {
     let folder = std::env::args().nth(1).map_or_else(|| PathBuf::from("presets/models"), PathBuf::from);

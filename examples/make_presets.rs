@@ -9,7 +9,7 @@ use glam::{DVec2, Vec2, Vec3};
 use phongmix::geometry::{self, Ray, paint_layer_size, surface_atlas};
 use phongmix::mask::{Brush, DEFAULT_DENSITY, MaskPattern, PaintLayer, Stroke};
 use phongmix::preset;
-use phongmix::scene::{Material, ModelShape, Scene, SceneMatrices, Shape, ShapeKind, TextureTransform, Tube};
+use phongmix::scene::{Material, Scene, SceneMatrices, Shape, ShapeKind, TextureTransform, Tube};
 
 fn material(ambient: [f32; 3], diffuse: [f32; 3], specular: [f32; 3], shininess: f32) -> Material {
     Material { ambient: ambient.into(), diffuse: diffuse.into(), specular: specular.into(), shininess }
@@ -48,8 +48,8 @@ fn model_scene(file: &str) -> Scene {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("presets").join(file);
     let model = geometry::import_model(&path).unwrap_or_else(|e| panic!("{e} (run the make_models example first)"));
     let mut scene = Scene::with_shape(ShapeKind::Model);
-    scene.shape = Shape::Model(ModelShape::of(&model));
-    scene.shape_memory.model = Some(ModelShape::of(&model));
+    scene.shape = Shape::Model(model.shape());
+    scene.shape_memory.model = Some(model.shape());
     scene.camera = scene.framed_camera(4.0 / 3.0);
     scene
 }

@@ -10,7 +10,7 @@ use phongmix::fsio::{self, shown};
 use phongmix::gpu::{ImageKind, OffscreenRenderer};
 use phongmix::mask::{BlendLayers, BlendMask, PaintLayer, figure_mask};
 use phongmix::preset;
-use phongmix::scene::{ModelShape, Scene, ShadingMode, Shape, ShapeKind};
+use phongmix::scene::{Scene, ShadingMode, Shape, ShapeKind};
 use phongmix::shading::{ReferenceOptions, render_reference};
 
 /// Largest image side `render` accepts.
@@ -178,6 +178,7 @@ fn scene_of(args: &RenderArgs) -> Result<(Scene, BlendMask, Option<PaintLayer>)>
         }
         None => {
             let kind = match args.shape {
+                _ if args.mesh.is_some() => ShapeKind::Model,
                 ShapeArg::Tube => ShapeKind::Tube,
                 ShapeArg::Sphere => ShapeKind::Sphere,
                 ShapeArg::Plane => ShapeKind::Plane,
@@ -203,7 +204,7 @@ fn scene_of(args: &RenderArgs) -> Result<(Scene, BlendMask, Option<PaintLayer>)>
         for note in report.warnings.iter().chain(&report.notes) {
             eprintln!("phongmix: {}: {note}", shown(path));
         }
-        scene.shape = Shape::Model(ModelShape::of(&model));
+        scene.shape = Shape::Model(model.shape());
         let (w, h) = args.size;
         scene.camera = scene.framed_camera(w as f32 / h as f32);
     }

@@ -175,3 +175,35 @@ fn the_program_runs_with_its_allocator_tunables_unless_the_user_set_some() {
     assert!(theirs.contains("GLIBC_TUNABLES=glibc.malloc.arena_max=2"), "the user's own tunables are kept: {theirs}");
     std::fs::remove_file(&out).ok();
 }
+
+/// `render --mesh` shades a model file (the shipped OBJ and GLB draw the
+/// same image) and names a broken one with its element.
+#[test]
+fn render_mesh_shades_a_model_file_and_names_a_broken_one() {
+    let models = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("presets/models");
+    let mut images = Vec::new();
+    for file in ["rounded-box.obj", "rounded-box.glb"] {
+        let out = temp_png(file);
+        let result = phongmix()
+            .args(["render", "--size", "120x90", "--mesh"])
+            .arg(models.join(file))
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .expect("run phongmix");
+        assert!(result.status.success(), "{file}: {}", String::from_utf8_lossy(&result.stderr));
+        images.push(image::open(&out).expect("a PNG").to_rgba8());
+        std::fs::remove_file(&out).ok();
+    }
+    let error = phongmix::accuracy::image_error(&images[0], &images[1]);
+    assert!(error.flip_mean <= 0.01, "OBJ and GLB render the same: {}", error.flip_mean);
+    let background = *images[0].get_pixel(0, 0);
+    assert!(images[0].pixels().filter(|p| **p != background).count() > 1500, "the box is drawn");
+    let broken = std::env::temp_dir().join(format!("phongmix-cli-{}-broken.obj", std::process::id()));
+    std::fs::write(&broken, "v 0 0 0\nf 1 2 3\n").unwrap();
+    let result =
+        phongmix().args(["render", "--mesh"]).arg(&broken).args(["--out"]).arg(temp_png("broken")).output().unwrap();
+    let text = String::from_utf8_lossy(&result.stderr);
+    assert!(!result.status.success() && text.contains("broken.obj") && text.contains("line 2"), "{text}");
+    std::fs::remove_file(&broken).ok();
+}

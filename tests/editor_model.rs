@@ -9,7 +9,8 @@ mod common;
 use common::editor::{drag, drop_file, editor, settle, viewport_pixels};
 use eframe::egui;
 use egui_kittest::kittest::Queryable;
-use phongmix::model::{export, samples};
+use phongmix::geometry::model_samples as samples;
+use phongmix::model::export;
 use phongmix::scene::{Shape, ShapeKind};
 
 fn changed_pixels(a: &image::RgbaImage, b: &image::RgbaImage) -> usize {
@@ -88,7 +89,7 @@ fn a_stroke_on_the_model_paints_through_its_texture_coordinates() {
     // lands nowhere else): the stroke shows once, where it was painted.
     let (w, h) = (layer.width(), layer.height());
     let Shape::Model(model) = harness.state().scene().shape else { panic!("a model") };
-    let stored = phongmix::model::store::get(model.key).expect("the document keeps its model");
+    let stored = phongmix::geometry::models::get(model.key).expect("the document keeps its model");
     let mesh = phongmix::geometry::prepared_model_mesh(&stored, model.crease_angle_deg);
     let (texels, _) = phongmix::geometry::rasterize_uvs(&mesh.positions, &mesh.uvs, &mesh.indices, (w, h));
     let painted: Vec<glam::Vec3> = (0..h)

@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 
 use glam::{DVec2, Vec3};
 use phongmix::geometry::{self, model_mesh};
-use phongmix::model::{self, ModelData, ModelError, export, samples, store};
+use phongmix::geometry::{model_samples as samples, models as store};
+use phongmix::model::{self, ModelData, ModelError, export};
 use phongmix::scene::{Shape, Sphere};
 
 fn write(dir: &Path, name: &str, bytes: impl AsRef<[u8]>) -> PathBuf {
@@ -249,7 +250,7 @@ fn a_model_is_centred_and_its_shape_frames_it() {
     assert!(((lo + hi) * 0.5).length() < 1e-5, "centred: {lo} {hi}");
     assert!(loaded.report.notes.iter().any(|n| n.contains("centred")), "{:?}", loaded.report.notes);
     let stored = store::insert(loaded);
-    let shape = phongmix::scene::ModelShape::of(&stored);
+    let shape = stored.shape();
     assert!((shape.radius - 3f32.sqrt()).abs() < 1e-4, "{}", shape.radius);
     let mesh = geometry::build(&Shape::Model(shape));
     assert_eq!(mesh.triangle_count(), stored.data.triangle_count());

@@ -7,13 +7,13 @@
 use std::path::Path;
 
 use phongmix::geometry::adopt_model;
+use phongmix::geometry::model_samples as samples;
 use phongmix::mask::BlendMask;
-use phongmix::model::samples;
 use phongmix::preset;
 use phongmix::scene::{ModelShape, Scene, Shape, ShapeKind};
 
 fn model_scene() -> Scene {
-    let model = ModelShape::of(&adopt_model(samples::rounded_box(1.2, 0.2, 6)));
+    let model = (adopt_model(samples::rounded_box(1.2, 0.2, 6))).shape();
     let mut scene = Scene::with_shape(ShapeKind::Model);
     scene.shape = Shape::Model(ModelShape { crease_angle_deg: 45.0, ..model });
     scene.shape_memory.model = Some(ModelShape { crease_angle_deg: 45.0, ..model });
@@ -43,7 +43,7 @@ fn a_saved_model_reads_back_as_the_same_scene_and_is_replaced_in_one_commit() {
     // Saving again writes nothing new; another model replaces the file after the commit.
     preset::save(&path, &scene, &mask).unwrap();
     assert_eq!(names(dir.path()), files);
-    let other = ModelShape::of(&adopt_model(samples::torus_knot(64, 8)));
+    let other = (adopt_model(samples::torus_knot(64, 8))).shape();
     let knot = Scene { shape: Shape::Model(other), ..scene.clone() };
     let knot = Scene { shape_memory: phongmix::scene::ShapeMemory { model: Some(other), ..knot.shape_memory }, ..knot };
     preset::save(&path, &knot, &mask).unwrap();
@@ -107,7 +107,7 @@ fn the_shipped_model_presets_load_from_the_library_and_from_their_files() {
         assert!(file.problems().next().is_none(), "{name}");
         assert_eq!(built_in.scene.shape, file.scene.shape, "{name}: the same model either way");
         let Shape::Model(m) = file.scene.shape else { panic!("{name} shades its model") };
-        let stored = phongmix::model::store::get(m.key).expect("loaded");
+        let stored = phongmix::geometry::models::get(m.key).expect("loaded");
         assert!(stored.data.triangle_count() > 1000, "{name}");
     }
     assert!(

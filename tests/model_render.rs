@@ -8,8 +8,9 @@ mod common;
 use std::path::Path;
 
 use phongmix::accuracy::image_error;
+use phongmix::geometry::{model_samples as samples, models as store};
 use phongmix::mask::BlendMask;
-use phongmix::model::{self, ModelData, export, samples, store};
+use phongmix::model::{self, ModelData, export};
 use phongmix::scene::{Lighting, ModelShape, Scene, ShadingMode, Shape, ShapeKind};
 use phongmix::shading::{ReferenceOptions, render_reference};
 
@@ -18,7 +19,7 @@ const SIZE: (u32, u32) = (256, 192);
 fn scene_of(data: ModelData) -> Scene {
     let stored = store::insert(data);
     let mut scene = Scene::with_shape(ShapeKind::Model);
-    scene.shape = Shape::Model(ModelShape::of(&stored));
+    scene.shape = Shape::Model(stored.shape());
     scene.camera = scene.framed_camera(SIZE.0 as f32 / SIZE.1 as f32);
     scene
 }

@@ -12,7 +12,7 @@ use std::time::{Duration, SystemTime, UNIX_EPOCH};
 use phongmix::fsio::{Op, Writer};
 use phongmix::mask::{BlendLayers, BlendMask, PaintLayer};
 use phongmix::preset;
-use phongmix::scene::{ModelShape, Scene, Shape};
+use phongmix::scene::{Scene, Shape};
 
 const CHILD_DIR: &str = "PHONGMIX_CRASH_CHILD_DIR";
 const KILLS: usize = 50;
@@ -37,7 +37,8 @@ fn documents() -> [Doc; 2] {
         BlendMask::from_image(&image::load_from_memory(&png).expect("own PNG decodes"))
     };
     let mut b = Scene::default();
-    let model = ModelShape::of(&phongmix::geometry::adopt_model(phongmix::model::samples::rounded_box(1.6, 0.25, 24)));
+    let model =
+        (phongmix::geometry::adopt_model(phongmix::geometry::model_samples::rounded_box(1.6, 0.25, 24))).shape();
     b.shape = Shape::Model(model);
     b.shape_memory.model = Some(model);
     b.materials[0].shininess = 12.5;

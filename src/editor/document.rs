@@ -5,8 +5,8 @@ use std::sync::Arc;
 
 use super::command::{Command, Content, HistoryLost, PAINT_PLANES, PATTERN_PLANE};
 use super::history::History;
+use crate::geometry::StoredModel;
 use crate::mask::{BlendLayers, BlendMask, PaintLayer, StrokeRecorder};
-use crate::model::StoredModel;
 use crate::scene::{Camera, Scene};
 
 /// The content being edited, the one history of its changes and the file
@@ -64,7 +64,7 @@ impl Document {
         let shapes = [Some(scene.shape), scene.shape_memory.model.map(crate::scene::Shape::Model)];
         for shape in shapes.into_iter().flatten() {
             if let crate::scene::Shape::Model(model) = shape
-                && let Some(stored) = crate::model::store::get(model.key)
+                && let Some(stored) = crate::geometry::models::get(model.key)
             {
                 self.keep_model(stored);
             }

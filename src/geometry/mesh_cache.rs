@@ -102,6 +102,15 @@ impl MeshCache {
 
     fn install(&mut self, entry: ShapeMesh, took: Duration) -> Arc<ShapeMesh> {
         let entry = Arc::new(entry);
+        // A model's BVH takes long to build (0.65 s for 1 M triangles):
+        // start it now on a worker, so the first pick finds it (or waits
+        // for it) instead of building it then.
+        if !entry.shape.is_parametric() && entry.mesh.triangle_count() > 0 {
+            let warm = Arc::clone(&entry);
+            std::thread::spawn(move || {
+                warm.pick_index();
+            });
+        }
         self.last_build = took;
         self.builds += 1;
         if let Some(previous) = self.current.replace(Arc::clone(&entry)) {

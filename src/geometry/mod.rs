@@ -11,6 +11,8 @@ mod mesh_cache;
 mod model_atlas;
 mod model_import;
 mod model_mesh;
+pub mod model_samples;
+pub mod models;
 mod paint_space;
 mod pick;
 mod pick_bvh;
@@ -20,13 +22,15 @@ mod sphere;
 mod tube;
 mod view_clip;
 
+pub use crate::scene::DEFAULT_CREASE_DEG;
 pub use curve::ToroidalSpiral;
 pub use frame::{Frame, any_perpendicular, frenet_frame};
 pub use mesh::{Mesh, grid_indices};
 pub use mesh_cache::{BACKGROUND_BUILD_VERTICES, MeshCache, ShapeMesh};
 pub use model_atlas::{UvCoverage, model_atlas, rasterize_uvs};
 pub use model_import::{adopt_model, import_model};
-pub use model_mesh::{DEFAULT_CREASE_DEG, mikk_tangents, model_mesh, prepared_model_mesh};
+pub use model_mesh::{mikk_tangents, model_mesh, prepared_model_mesh};
+pub use models::StoredModel;
 pub use paint_space::{
     MAX_DEFAULT_TEXELS, capped_layer_size, default_paint_layer_size, paint_layer_size, surface_atlas, surface_lengths,
 };
@@ -56,8 +60,8 @@ pub struct SurfacePoint {
 pub fn mesh_bytes(shape: &Shape) -> u64 {
     if let Shape::Model(model) = shape {
         // Derived normals and the box projection split vertices: at most one per corner.
-        let (vertices, triangles) = crate::model::store::get(model.key)
-            .map_or((0, 0), |m| (m.data.indices.len() as u64, m.data.triangle_count() as u64));
+        let (vertices, triangles) =
+            models::get(model.key).map_or((0, 0), |m| (m.data.indices.len() as u64, m.data.triangle_count() as u64));
         return vertices * crate::model::VERTEX_BYTES + triangles * 12;
     }
     let (n, m) = shape.resolution();
@@ -70,7 +74,7 @@ pub fn mesh_bytes(shape: &Shape) -> u64 {
 /// its corners (the most derived normals and the box projection can split to).
 pub fn vertex_estimate(shape: &Shape) -> u64 {
     match shape {
-        Shape::Model(model) => crate::model::store::get(model.key).map_or(0, |m| m.data.indices.len() as u64),
+        Shape::Model(model) => models::get(model.key).map_or(0, |m| m.data.indices.len() as u64),
         _ => {
             let (n, m) = shape.resolution();
             (u64::from(n) + 1) * (u64::from(m) + 1)
@@ -104,7 +108,7 @@ pub fn build_reusing(shape: &Shape, spare: Option<Mesh>) -> Mesh {
         Shape::Plane(p) => plane::mesh(p, spare),
         // A key the store no longer has (or never had) draws nothing.
         Shape::Model(m) => {
-            crate::model::store::get(m.key).map(|model| model_mesh(&model.data, m.crease_angle_deg)).unwrap_or_default()
+            models::get(m.key).map(|model| model_mesh(&model.data, m.crease_angle_deg)).unwrap_or_default()
         }
     }
 }

@@ -6,7 +6,8 @@ use std::path::Path;
 use std::sync::Arc;
 
 use super::{DEFAULT_CREASE_DEG, prepared_model_mesh, rasterize_uvs};
-use crate::model::{ModelData, ModelError, StoredModel, store};
+use crate::geometry::{StoredModel, models as store};
+use crate::model::{ModelData, ModelError};
 
 /// Side of the layer the import checks texture coordinates at.
 const CHECK_SIDE: u32 = 512;

@@ -17,10 +17,8 @@ use glam::{DVec3, Vec2, Vec3};
 use super::{Mesh, any_perpendicular};
 use std::sync::Arc;
 
-use crate::model::{ModelData, StoredModel};
-
-/// The crease angle a new import uses, degrees (Blender's auto-smooth default).
-pub const DEFAULT_CREASE_DEG: f32 = 30.0;
+use super::StoredModel;
+use crate::model::ModelData;
 
 /// A mesh in the making: attributes present so far, and the triangles.
 struct Working {

@@ -19,7 +19,7 @@ const LENGTH_SAMPLES: (u32, u32) = (256, 16);
 /// circumference, for the sphere its equator and a meridian.
 pub fn surface_lengths(shape: &Shape) -> (f64, f64) {
     if let Shape::Model(model) = shape {
-        return crate::model::store::get(model.key).map_or((1.0, 1.0), |m| model_lengths(&m.data));
+        return crate::geometry::models::get(model.key).map_or((1.0, 1.0), |m| model_lengths(&m.data));
     }
     let surface = Surface::new(shape);
     let (n, m) = LENGTH_SAMPLES;
@@ -91,7 +91,7 @@ pub fn surface_atlas(shape: &Shape, layer: &PaintLayer) -> Result<SurfaceAtlas, 
         u64::from(w) * u64::from(h) * 12,
     )?;
     if let Shape::Model(model) = shape {
-        let Some(stored) = crate::model::store::get(model.key) else {
+        let Some(stored) = crate::geometry::models::get(model.key) else {
             return Ok(SurfaceAtlas::from_texels(w, h, &vec![None; w as usize * h as usize]));
         };
         let mesh = super::prepared_model_mesh(&stored, model.crease_angle_deg);

@@ -15,8 +15,6 @@ mod error;
 pub mod export;
 mod gltf_file;
 mod obj_file;
-pub mod samples;
-pub mod store;
 
 use std::path::Path;
 
@@ -24,7 +22,6 @@ use glam::{Vec2, Vec3};
 
 pub use builder::{MeshBuilder, Primitive};
 pub use error::ModelError;
-pub use store::{ModelKey, StoredModel};
 
 use crate::budget;
 use crate::fsio;
@@ -173,7 +170,7 @@ pub fn load(path: &Path) -> Result<ModelData, ModelError> {
     }
     // The file itself, and at most about as much again once decoded
     // (a binary glTF decodes to roughly its size; OBJ text to less).
-    budget::check(|| format!("importing `{}`", fsio::shown(path)), size.saturating_mul(3))
+    budget::check(|| "importing it".to_owned(), size.saturating_mul(3))
         .map_err(|e| ModelError::Budget { path: path.to_owned(), cause: e })?;
     let bytes = fsio::read_capped(file, path, "model file", MAX_MODEL_BYTES)?;
     parse(&bytes, format, path)

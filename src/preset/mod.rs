@@ -29,8 +29,8 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use crate::fsio::{self, MAX_PRESET_BYTES};
+use crate::geometry::StoredModel;
 use crate::mask::{BlendLayers, BlendMask, MaskError, PaintLayer};
-use crate::model::StoredModel;
 use crate::scene::Scene;
 
 /// File extension of presets.

@@ -9,7 +9,7 @@ use std::sync::Arc;
 use super::error::LocatedProblem;
 use super::locate::locate;
 use super::mask_location;
-use crate::model::StoredModel;
+use crate::geometry::StoredModel;
 use crate::scene::{ModelShape, Scene, Shape, ShapeKind};
 
 /// What [`attach`] read: the model, where from, and what went wrong.
@@ -52,7 +52,7 @@ pub(super) fn attach_with(
                 Shape::Model(m) => m.crease_angle_deg,
                 _ => scene.shape_memory.model.map_or(ModelShape::default().crease_angle_deg, |m| m.crease_angle_deg),
             };
-            let shape = ModelShape { crease_angle_deg: crease, ..ModelShape::of(&model) };
+            let shape = ModelShape { crease_angle_deg: crease, ..model.shape() };
             if let Shape::Model(_) = scene.shape {
                 scene.shape = Shape::Model(shape);
             }

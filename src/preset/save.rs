@@ -85,7 +85,7 @@ fn model_file(path: &Path, scene: &Scene) -> Result<Option<Vec<u8>>, PresetError
         _ => scene.shape_memory.model,
     };
     let Some(model) = model else { return Ok(None) };
-    match crate::model::store::get(model.key) {
+    match crate::geometry::models::get(model.key) {
         Some(stored) => Ok(Some(crate::model::export::to_glb(&stored.data))),
         None => Err(PresetError::Encode {
             path: path.to_owned(),

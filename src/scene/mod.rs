@@ -10,7 +10,9 @@ mod validate;
 
 pub use camera::Camera;
 pub use matrices::{SceneMatrices, normal_matrix, texture_matrix};
-pub use shape::{ModelShape, Plane, Shape, ShapeKind, ShapeMemory, Sphere, Tube, TubeFrame};
+pub use shape::{
+    DEFAULT_CREASE_DEG, ModelKey, ModelShape, Plane, Shape, ShapeKind, ShapeMemory, Sphere, Tube, TubeFrame,
+};
 pub use validate::{FieldProblem, InvalidScene};
 
 use glam::{Vec2, Vec3};

@@ -2,8 +2,6 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::ModelKey;
-
 /// The seed's tube: a disc of `radius` swept along a toroidal spiral.
 ///
 /// Center curve `C(t) = ((a + b cos qt) cos pt, (a + b cos qt) sin pt, b sin qt)`, t ∈ [0, 2π).
@@ -92,8 +90,13 @@ impl Default for Plane {
     }
 }
 
+/// The content hash a scene names its imported model by (see
+/// `geometry::models`); 0 names none.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct ModelKey(pub u64);
+
 /// An imported triangle mesh (OBJ or glTF), named by its key in
-/// [`crate::model::store`]; the preset stores the file's path beside the scene.
+/// `geometry::models`; the preset stores the file's path beside the scene.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelShape {
@@ -109,20 +112,16 @@ pub struct ModelShape {
     pub radius: f32,
 }
 
+/// The crease angle a new import uses, degrees (Blender's auto-smooth default).
+pub const DEFAULT_CREASE_DEG: f32 = 30.0;
+
 fn unit_radius() -> f32 {
     1.0
 }
 
-impl ModelShape {
-    /// The shape of a model in the store, with the default crease angle.
-    pub fn of(model: &crate::model::StoredModel) -> Self {
-        Self { key: model.key, radius: model.radius, ..Self::default() }
-    }
-}
-
 impl Default for ModelShape {
     fn default() -> Self {
-        Self { crease_angle_deg: crate::geometry::DEFAULT_CREASE_DEG, key: ModelKey::default(), radius: 1.0 }
+        Self { crease_angle_deg: DEFAULT_CREASE_DEG, key: ModelKey::default(), radius: 1.0 }
     }
 }
 

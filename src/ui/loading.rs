@@ -13,8 +13,9 @@ use super::EditorApp;
 use super::files::Banner;
 use super::painting::PaintTarget;
 use crate::fsio::shown;
+use crate::geometry::StoredModel;
 use crate::mask::{BlendMask, ImportChannel, MaskError, PaintLayer};
-use crate::model::{ModelError, StoredModel};
+use crate::model::ModelError;
 use crate::preset::{self, LoadedPreset, PresetError};
 
 /// What a worker read.
@@ -113,7 +114,7 @@ impl EditorApp {
     pub fn use_model(&mut self, model: Arc<StoredModel>) {
         self.end_stroke();
         self.take_edits();
-        let shape = crate::scene::ModelShape::of(&model);
+        let shape = model.shape();
         self.scene.shape_memory.keep(&self.scene.shape);
         self.scene.shape = crate::scene::Shape::Model(shape);
         self.scene.shape_memory.model = Some(shape);

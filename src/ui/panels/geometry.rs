@@ -3,7 +3,7 @@
 use eframe::egui;
 
 use crate::geometry::CurveFrames;
-use crate::model::store;
+use crate::geometry::models as store;
 use crate::scene::{ModelShape, Plane, Scene, Shape, ShapeKind, Sphere, Tube, TubeFrame};
 use crate::ui::widgets::{Field, count_row, drag_row, grid};
 

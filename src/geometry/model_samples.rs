@@ -4,8 +4,8 @@
 
 use glam::{Vec2, Vec3};
 
-use super::{ImportReport, ModelData};
 use crate::geometry;
+use crate::model::{ImportReport, ModelData};
 use crate::scene::{Shape, Tube};
 
 /// A box of edge `size` with edges rounded at `radius`, `segments` quads

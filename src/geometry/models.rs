@@ -1,4 +1,4 @@
-//! Where imported models live while scenes refer to them.
+//! Where imported models live while scenes refer to them (`geometry::models`).
 //!
 //! A [`crate::scene::Shape::Model`] stays a small `Copy` value (like the
 //! parametric shapes): it names its model by a [`ModelKey`], the hash of the
@@ -13,14 +13,10 @@ use std::hash::{DefaultHasher, Hash, Hasher};
 use std::sync::{Arc, Mutex, MutexGuard, Weak};
 
 use glam::Vec3;
-use serde::{Deserialize, Serialize};
 
-use super::{ModelData, VERTEX_BYTES};
 use crate::budget;
-
-/// The content hash a scene names its model by; 0 names none.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub struct ModelKey(pub u64);
+use crate::model::{ModelData, VERTEX_BYTES};
+use crate::scene::{ModelKey, ModelShape};
 
 /// A model in the store, with what scenes need of it without the triangles.
 #[derive(Debug)]
@@ -35,10 +31,15 @@ pub struct StoredModel {
     pub radius: f32,
     /// The drawn mesh last prepared from it, with the crease angle's bits
     /// (see `geometry::prepared_model_mesh`).
-    pub prepared: Mutex<Option<(u32, Arc<crate::geometry::Mesh>)>>,
+    pub prepared: Mutex<Option<(u32, Arc<super::Mesh>)>>,
 }
 
 impl StoredModel {
+    /// The shape that shades it, with the default crease angle.
+    pub fn shape(&self) -> ModelShape {
+        ModelShape { key: self.key, radius: self.radius, ..ModelShape::default() }
+    }
+
     /// Bytes it holds.
     pub fn bytes(&self) -> u64 {
         self.data.positions.len() as u64 * VERTEX_BYTES + self.data.indices.len() as u64 * 4

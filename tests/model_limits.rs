@@ -1,0 +1,51 @@
+//! Huge models: a 1 M-triangle glTF imports within the default memory
+//! budget, and is refused with the numbers (and the file's name) under a
+//! small one — by the command line as by the library.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use phongmix::geometry::model_samples as samples;
+use phongmix::model::{self, export};
+
+fn big_model() -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("model-limits");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("million.glb");
+    static WRITE: std::sync::Once = std::sync::Once::new();
+    WRITE.call_once(|| {
+        let knot = samples::torus_knot(4096, 128);
+        assert_eq!(knot.triangle_count(), 1 << 20);
+        std::fs::write(&path, export::to_glb(&knot)).unwrap();
+    });
+    path
+}
+
+#[test]
+fn a_million_triangles_import_within_the_budget() {
+    let path = big_model();
+    let started = std::time::Instant::now();
+    let data = model::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    println!("1 M triangles imported in {:.0} ms", started.elapsed().as_secs_f64() * 1e3);
+    assert_eq!(data.triangle_count(), 1 << 20);
+    assert_eq!(data.report.skipped_triangles, 0);
+}
+
+#[test]
+fn a_model_over_the_budget_is_refused_with_the_numbers() {
+    let path = big_model();
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("model-limits/out.png");
+    let result = Command::new(env!("CARGO_BIN_EXE_phongmix"))
+        .args(["render", "--size", "32x32", "--mesh"])
+        .arg(&path)
+        .arg("--out")
+        .arg(&out)
+        .env("PHONGMIX_MEMORY_BUDGET", "64M")
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&result.stderr);
+    println!("{text}");
+    assert!(!result.status.success());
+    assert!(text.contains("million.glb") && text.contains("MiB") && text.contains("budget of 64.0 MiB"), "{text}");
+    assert!(!out.exists(), "nothing written");
+}
