@@ -273,3 +273,12 @@ fn gltf_node_transforms_place_the_mesh() {
         assert!((n.length() - 1.0).abs() < 1e-5, "normals stay unit: {n}");
     }
 }
+
+#[test]
+fn a_model_without_texture_coordinates_says_how_it_is_mapped() {
+    let mut data = samples::rounded_box(1.0, 0.2, 3);
+    data.uvs = None;
+    let stored = phongmix::geometry::adopt_model(data);
+    assert!(stored.data.report.warnings.iter().any(|w| w.contains("box projection")), "{:?}", stored.data.report);
+    assert!(stored.data.report.banner().is_some(), "the editor shows it in a banner");
+}

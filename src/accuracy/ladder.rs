@@ -58,15 +58,10 @@ impl Level {
     }
 }
 
-/// Resolutions the tessellation rungs use for each shape, coarse to fine.
+/// Resolutions the tessellation rungs use for `shape`, coarse to fine
+/// (none for an imported model: see `SurfaceKind::tessellation_levels`).
 fn resolutions(shape: &Shape) -> Vec<(u32, u32)> {
-    match shape {
-        Shape::Tube(_) => vec![(64, 8), (128, 12), (256, 16), (600, 32), (1024, 32), (2048, 48), (4096, 64)],
-        Shape::Sphere(_) => vec![(12, 6), (24, 12), (48, 24), (96, 48), (192, 96), (384, 192)],
-        Shape::Plane(_) => vec![(1, 1), (4, 4), (16, 16), (64, 64)],
-        // An imported mesh is drawn as the file gives it: no tessellation levels.
-        Shape::Model(_) => Vec::new(),
-    }
+    geometry::surface_of(shape).tessellation_levels()
 }
 
 /// The ladder for `scene`: each level changes one dimension of the scene's

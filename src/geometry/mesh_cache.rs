@@ -25,7 +25,7 @@ pub struct ShapeMesh {
 impl ShapeMesh {
     /// The index picking uses, built from this mesh the first time it is asked for.
     pub fn pick_index(&self) -> &PickIndex {
-        self.pick.get_or_init(|| PickIndex::new(&self.mesh))
+        self.pick.get_or_init(|| super::surface_of(&self.shape).pick_index(&self.mesh))
     }
 }
 

@@ -19,6 +19,7 @@ mod pick_bvh;
 mod plane;
 mod rmf;
 mod sphere;
+mod surface_kind;
 mod tube;
 mod view_clip;
 
@@ -37,6 +38,7 @@ pub use paint_space::{
 pub use pick::{PickHit, PickIndex, Ray, pick};
 pub use pick_bvh::TriangleBvh;
 pub use rmf::{CurveFrames, angle_between, frenet_degenerates, rotation_minimizing_normals};
+pub use surface_kind::{SurfaceKind, surface_of};
 pub use view_clip::{clip_to_view, needs_view_clip};
 
 use glam::{DVec2, DVec3};
@@ -55,41 +57,22 @@ pub struct SurfacePoint {
 }
 
 /// Bytes the mesh of `shape` takes on the CPU: (N+1)(M+1) vertices of
-/// position, normal, tangent and texture coordinate, and 6NM indices. The
-/// GPU holds a copy of the same size.
+/// position, normal, tangent and texture coordinate, and 6NM indices (a
+/// model: its own counts). The GPU holds a copy of the same size.
 pub fn mesh_bytes(shape: &Shape) -> u64 {
-    if let Shape::Model(model) = shape {
-        // Derived normals and the box projection split vertices: at most one per corner.
-        let (vertices, triangles) =
-            models::get(model.key).map_or((0, 0), |m| (m.data.indices.len() as u64, m.data.triangle_count() as u64));
-        return vertices * crate::model::VERTEX_BYTES + triangles * 12;
-    }
-    let (n, m) = shape.resolution();
-    let (n, m) = (u64::from(n), u64::from(m));
-    let vertex = (3 * 12 + 8) as u64;
-    ((n + 1) * (m + 1)).saturating_mul(vertex).saturating_add((n * m).saturating_mul(6 * 4))
+    surface_of(shape).mesh_bytes()
 }
 
 /// Vertices the mesh of `shape` has: (N + 1)(M + 1) on a grid; for a model
 /// its corners (the most derived normals and the box projection can split to).
 pub fn vertex_estimate(shape: &Shape) -> u64 {
-    match shape {
-        Shape::Model(model) => models::get(model.key).map_or(0, |m| m.data.indices.len() as u64),
-        _ => {
-            let (n, m) = shape.resolution();
-            (u64::from(n) + 1) * (u64::from(m) + 1)
-        }
-    }
+    surface_of(shape).vertex_count()
 }
 
 /// Asks the memory budget for the mesh of `shape`: its CPU copy and the GPU's.
 pub fn check_mesh_budget(shape: &Shape) -> Result<(), crate::budget::BudgetError> {
-    let (n, m) = shape.resolution();
-    let what = || match shape {
-        Shape::Model(_) => "the imported model's mesh".to_owned(),
-        _ => format!("a {n}×{m} mesh"),
-    };
-    crate::budget::check(what, mesh_bytes(shape).saturating_mul(2))
+    let surface = surface_of(shape);
+    crate::budget::check(|| surface.mesh_name(), surface.mesh_bytes().saturating_mul(2))
 }
 
 /// Builds the mesh of `shape` at its own resolution.
@@ -102,15 +85,7 @@ pub fn build(shape: &Shape) -> Mesh {
 /// (fresh arrays of a 16384 × 128 tube cost ~47k faults), and a spare of
 /// the same grid keeps its index list, which depends on the grid alone.
 pub fn build_reusing(shape: &Shape, spare: Option<Mesh>) -> Mesh {
-    match shape {
-        Shape::Tube(t) => tube::mesh(t, spare),
-        Shape::Sphere(s) => sphere::mesh(s, spare),
-        Shape::Plane(p) => plane::mesh(p, spare),
-        // A key the store no longer has (or never had) draws nothing.
-        Shape::Model(m) => {
-            models::get(m.key).map(|model| model_mesh(&model.data, m.crease_angle_deg)).unwrap_or_default()
-        }
-    }
+    surface_of(shape).mesh(spare)
 }
 
 /// The exact surface of a shape, with what evaluating it needs precomputed

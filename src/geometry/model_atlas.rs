@@ -122,3 +122,40 @@ fn grow(texels: &mut [Option<Vec3>], w: usize, h: usize) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec2;
+
+    /// Two triangles side by side in space; `second` gives the texture coordinates of the second.
+    fn two_triangles(second: [Vec2; 3]) -> (Vec<Vec3>, Vec<Vec2>, Vec<u32>) {
+        let positions = vec![
+            Vec3::ZERO,
+            Vec3::X,
+            Vec3::Y,
+            Vec3::new(2.0, 0.0, 0.0),
+            Vec3::new(3.0, 0.0, 0.0),
+            Vec3::new(2.0, 1.0, 0.0),
+        ];
+        let first = [Vec2::new(0.0, 0.0), Vec2::new(0.5, 0.0), Vec2::new(0.0, 0.5)];
+        (positions, first.into_iter().chain(second).collect(), vec![0, 1, 2, 3, 4, 5])
+    }
+
+    #[test]
+    fn overlapping_texture_coordinates_are_counted_and_reported() {
+        let (p, uv, i) = two_triangles([Vec2::new(0.0, 0.0), Vec2::new(0.5, 0.0), Vec2::new(0.0, 0.5)]);
+        let (texels, coverage) = rasterize_uvs(&p, &uv, &i, (64, 64));
+        assert!(coverage.overlapping > 400, "{coverage:?}");
+        assert!(coverage.warning().is_some_and(|w| w.contains("overlap")));
+        // The first triangle owns the shared texels.
+        assert!(texels[5 * 64 + 5].is_some_and(|q| q.x < 1.0));
+        let (p, uv, i) = two_triangles([Vec2::new(0.5, 0.5), Vec2::new(1.0, 0.5), Vec2::new(0.5, 1.0)]);
+        let (texels, coverage) = rasterize_uvs(&p, &uv, &i, (64, 64));
+        assert_eq!(coverage.overlapping, 0, "apart in texture space");
+        assert!(coverage.warning().is_none());
+        assert!(texels[40 * 64 + 40].is_some_and(|q| q.x > 1.9), "the second triangle's texels hold its positions");
+        let (p, uv, i) = two_triangles([Vec2::new(0.5, 0.5), Vec2::new(1.5, 0.5), Vec2::new(0.5, 1.0)]);
+        assert_eq!(rasterize_uvs(&p, &uv, &i, (64, 64)).1.outside, 1);
+    }
+}

@@ -23,9 +23,15 @@ pub fn import_model(path: &Path) -> Result<Arc<StoredModel>, ModelError> {
 /// and prepares its drawn mesh at the default crease angle.
 pub fn adopt_model(mut data: ModelData) -> Arc<StoredModel> {
     data.centre();
-    if let Some(uvs) = &data.uvs {
-        let (_, coverage) = rasterize_uvs(&data.positions, uvs, &data.indices, (CHECK_SIDE, CHECK_SIDE));
-        data.report.warnings.extend(coverage.warning());
+    match &data.uvs {
+        Some(uvs) => {
+            let (_, coverage) = rasterize_uvs(&data.positions, uvs, &data.indices, (CHECK_SIDE, CHECK_SIDE));
+            data.report.warnings.extend(coverage.warning());
+        }
+        None => data.report.warnings.push(
+            "the file has no texture coordinates: phongmix maps it with a box projection (one atlas cell per axis direction)"
+                .to_owned(),
+        ),
     }
     let stored = store::insert(data);
     prepared_model_mesh(&stored, DEFAULT_CREASE_DEG);

@@ -18,10 +18,11 @@ const LENGTH_SAMPLES: (u32, u32) = (256, 16);
 /// units: for the tube its outer length along the curve and its
 /// circumference, for the sphere its equator and a meridian.
 pub fn surface_lengths(shape: &Shape) -> (f64, f64) {
-    if let Shape::Model(model) = shape {
-        return crate::geometry::models::get(model.key).map_or((1.0, 1.0), |m| model_lengths(&m.data));
-    }
-    let surface = Surface::new(shape);
+    super::surface_of(shape).paint_lengths()
+}
+
+/// [`surface_lengths`] of a parametric surface, measured along its lines.
+pub(super) fn grid_lengths(surface: &Surface) -> (f64, f64) {
     let (n, m) = LENGTH_SAMPLES;
     let line = |along_u: bool, at: f64| -> f64 {
         let point = |k: u32| {
@@ -40,7 +41,7 @@ pub fn surface_lengths(shape: &Shape) -> (f64, f64) {
 /// square the unit texture square stands for on the surface, √(surface
 /// area / texture area), along both axes. Without texture coordinates, the
 /// box atlas's: each cell (a third by a half) spans the largest extent.
-fn model_lengths(data: &crate::model::ModelData) -> (f64, f64) {
+pub(super) fn model_lengths(data: &crate::model::ModelData) -> (f64, f64) {
     let Some(uvs) = &data.uvs else {
         let (lo, hi) = data.bounds();
         let extent = f64::from((hi - lo).max_element());
@@ -90,15 +91,7 @@ pub fn surface_atlas(shape: &Shape, layer: &PaintLayer) -> Result<SurfaceAtlas, 
         || format!("the surface's positions at a {w}×{h} paint layer"),
         u64::from(w) * u64::from(h) * 12,
     )?;
-    if let Shape::Model(model) = shape {
-        let Some(stored) = crate::geometry::models::get(model.key) else {
-            return Ok(SurfaceAtlas::from_texels(w, h, &vec![None; w as usize * h as usize]));
-        };
-        let mesh = super::prepared_model_mesh(&stored, model.crease_angle_deg);
-        return super::model_atlas(&mesh, w, h).map(|(atlas, _)| atlas);
-    }
-    let surface = Surface::new(shape);
-    Ok(SurfaceAtlas::new(w, h, shape.periodic(), |uv| surface.eval(uv).position))
+    super::surface_of(shape).paint_atlas(w, h)
 }
 
 #[cfg(test)]

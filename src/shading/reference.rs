@@ -10,7 +10,7 @@ use super::raster::{ClipVertex, SampleHit, rasterize};
 use crate::budget::{self, BudgetError};
 use crate::geometry::{self, grid_indices};
 use crate::mask::BlendLayers;
-use crate::scene::{BACKGROUND, Lighting, Scene, SceneMatrices, ShadingMode, Shape};
+use crate::scene::{BACKGROUND, Lighting, Scene, SceneMatrices, ShadingMode};
 
 /// How the reference samples the image.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -76,7 +76,8 @@ pub fn render_reference<'a>(
     options: ReferenceOptions,
 ) -> Result<ReferenceImage, BudgetError> {
     let layers = layers.into();
-    if let Shape::Model(_) = scene.shape {
+    // A triangle mesh is its own surface: its triangles are shaded.
+    if geometry::surface_of(&scene.shape).exact().is_none() {
         return super::model_reference::render(scene, &layers, width, height, options.supersample.max(1));
     }
     let ss = options.supersample.max(1);

@@ -1,0 +1,190 @@
+//! The one interface every surface phongmix shades provides — the
+//! parametric grid shapes (tube, sphere, plane) and an imported triangle
+//! mesh alike — covering what the renderer, picking, the f64 reference, the
+//! paint layer and the quality ladder need of it (after pbrt-v4's `Shape`:
+//! the callers ask the surface, not its kind). [`surface_of`] hands out the
+//! one a [`Shape`] holds; the free functions of `geometry` delegate to it.
+
+use super::{Mesh, PickIndex, Surface, models, plane, prepared_model_mesh, sphere, tube};
+use crate::budget::BudgetError;
+use crate::mask::SurfaceAtlas;
+use crate::scene::{ModelShape, Shape};
+
+/// What a surface provides.
+pub trait SurfaceKind {
+    /// The mesh the GPU draws and picking tests, written into `spare`'s
+    /// arrays when given (see `geometry::build_reusing`).
+    fn mesh(&self, spare: Option<Mesh>) -> Mesh;
+    /// Vertices that mesh has (for a model: at most, before it is built).
+    fn vertex_count(&self) -> u64;
+    /// Bytes that mesh takes on the CPU (the GPU holds a copy of the same size).
+    fn mesh_bytes(&self) -> u64;
+    /// What the memory budget's message calls the mesh.
+    fn mesh_name(&self) -> String;
+    /// The exact surface behind the mesh, which the reference shades and the
+    /// geometric error measures against; None for a triangle mesh, which is
+    /// its own surface (the reference shades its triangles).
+    fn exact(&self) -> Option<Surface>;
+    /// The longest row and column of the texture square on the surface
+    /// (model units): what a paint layer with square texels is sized by.
+    fn paint_lengths(&self) -> (f64, f64);
+    /// Positions at the texel centres of a `width × height` paint layer.
+    fn paint_atlas(&self, width: u32, height: u32) -> Result<SurfaceAtlas, BudgetError>;
+    /// The grids the quality ladder's tessellation levels try, coarse to
+    /// fine; empty where tessellation does not apply.
+    fn tessellation_levels(&self) -> Vec<(u32, u32)>;
+    /// The index that makes picking on `mesh` fast.
+    fn pick_index(&self, mesh: &Mesh) -> PickIndex;
+}
+
+/// The surface `shape` holds.
+pub fn surface_of(shape: &Shape) -> Box<dyn SurfaceKind> {
+    match shape {
+        Shape::Model(model) => Box::new(TriangleSurface(*model)),
+        _ => Box::new(GridSurface(*shape)),
+    }
+}
+
+/// A parametric shape: an exact surface and its (N + 1) × (M + 1) grid.
+struct GridSurface(Shape);
+
+impl SurfaceKind for GridSurface {
+    fn mesh(&self, spare: Option<Mesh>) -> Mesh {
+        match &self.0 {
+            Shape::Tube(t) => tube::mesh(t, spare),
+            Shape::Sphere(s) => sphere::mesh(s, spare),
+            Shape::Plane(p) => plane::mesh(p, spare),
+            Shape::Model(m) => TriangleSurface(*m).mesh(spare),
+        }
+    }
+
+    fn vertex_count(&self) -> u64 {
+        let (n, m) = self.0.resolution();
+        (u64::from(n) + 1) * (u64::from(m) + 1)
+    }
+
+    fn mesh_bytes(&self) -> u64 {
+        let (n, m) = self.0.resolution();
+        let cells = u64::from(n) * u64::from(m);
+        self.vertex_count().saturating_mul(crate::model::VERTEX_BYTES).saturating_add(cells.saturating_mul(6 * 4))
+    }
+
+    fn mesh_name(&self) -> String {
+        let (n, m) = self.0.resolution();
+        format!("a {n}×{m} mesh")
+    }
+
+    fn exact(&self) -> Option<Surface> {
+        Some(Surface::new(&self.0))
+    }
+
+    fn paint_lengths(&self) -> (f64, f64) {
+        super::paint_space::grid_lengths(&Surface::new(&self.0))
+    }
+
+    fn paint_atlas(&self, width: u32, height: u32) -> Result<SurfaceAtlas, BudgetError> {
+        let surface = Surface::new(&self.0);
+        Ok(SurfaceAtlas::new(width, height, self.0.periodic(), |uv| surface.eval(uv).position))
+    }
+
+    fn tessellation_levels(&self) -> Vec<(u32, u32)> {
+        match self.0 {
+            Shape::Tube(_) => vec![(64, 8), (128, 12), (256, 16), (600, 32), (1024, 32), (2048, 48), (4096, 64)],
+            Shape::Sphere(_) => vec![(12, 6), (24, 12), (48, 24), (96, 48), (192, 96), (384, 192)],
+            Shape::Plane(_) => vec![(1, 1), (4, 4), (16, 16), (64, 64)],
+            Shape::Model(_) => Vec::new(),
+        }
+    }
+
+    fn pick_index(&self, mesh: &Mesh) -> PickIndex {
+        PickIndex::rows(mesh)
+    }
+}
+
+/// An imported model: its triangles are the surface.
+struct TriangleSurface(ModelShape);
+
+impl TriangleSurface {
+    fn stored(&self) -> Option<std::sync::Arc<models::StoredModel>> {
+        models::get(self.0.key)
+    }
+}
+
+impl SurfaceKind for TriangleSurface {
+    fn mesh(&self, _spare: Option<Mesh>) -> Mesh {
+        // A key the store no longer has (or never had) draws nothing.
+        self.stored().map(|m| (*prepared_model_mesh(&m, self.0.crease_angle_deg)).clone()).unwrap_or_default()
+    }
+
+    fn vertex_count(&self) -> u64 {
+        // Derived normals and the box projection split vertices: at most one per corner.
+        self.stored().map_or(0, |m| m.data.indices.len() as u64)
+    }
+
+    fn mesh_bytes(&self) -> u64 {
+        let triangles = self.stored().map_or(0, |m| m.data.triangle_count() as u64);
+        self.vertex_count() * crate::model::VERTEX_BYTES + triangles * 12
+    }
+
+    fn mesh_name(&self) -> String {
+        "the imported model's mesh".to_owned()
+    }
+
+    fn exact(&self) -> Option<Surface> {
+        None
+    }
+
+    fn paint_lengths(&self) -> (f64, f64) {
+        self.stored().map_or((1.0, 1.0), |m| super::paint_space::model_lengths(&m.data))
+    }
+
+    fn paint_atlas(&self, width: u32, height: u32) -> Result<SurfaceAtlas, BudgetError> {
+        let Some(stored) = self.stored() else {
+            return Ok(SurfaceAtlas::from_texels(width, height, &vec![None; width as usize * height as usize]));
+        };
+        let mesh = prepared_model_mesh(&stored, self.0.crease_angle_deg);
+        super::model_atlas(&mesh, width, height).map(|(atlas, _)| atlas)
+    }
+
+    fn tessellation_levels(&self) -> Vec<(u32, u32)> {
+        Vec::new()
+    }
+
+    fn pick_index(&self, mesh: &Mesh) -> PickIndex {
+        PickIndex::Triangles(Box::new(super::TriangleBvh::new(mesh)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::ShapeKind;
+
+    #[test]
+    fn grids_and_a_triangle_mesh_answer_the_same_interface() {
+        let model = crate::geometry::adopt_model(crate::geometry::model_samples::rounded_box(1.0, 0.2, 4));
+        let shapes = ShapeKind::ALL.map(Shape::default_of).into_iter().chain([Shape::Model(model.shape())]);
+        for shape in shapes {
+            let surface = surface_of(&shape);
+            let mesh = surface.mesh(None);
+            let parametric = shape.is_parametric();
+            assert!(mesh.triangle_count() > 0, "{shape:?}");
+            if parametric {
+                assert_eq!(mesh.vertex_count() as u64, surface.vertex_count(), "{shape:?}");
+            } else {
+                assert!(mesh.vertex_count() as u64 <= surface.vertex_count(), "an upper bound: {shape:?}");
+            }
+            assert_eq!(surface.exact().is_some(), parametric, "only a grid shape has an exact surface");
+            assert_eq!(!surface.tessellation_levels().is_empty(), parametric, "tessellation applies to grids");
+            assert_eq!(
+                matches!(surface.pick_index(&mesh), PickIndex::Rows(_)),
+                parametric,
+                "rows for grids, a BVH else"
+            );
+            let (row, column) = surface.paint_lengths();
+            assert!(row > 0.0 && column > 0.0 && row.is_finite() && column.is_finite(), "{shape:?}");
+            let atlas = surface.paint_atlas(64, 32).unwrap();
+            assert!(atlas.texel_size() > 0.0, "{shape:?}");
+        }
+    }
+}
