@@ -282,3 +282,69 @@ fn a_model_without_texture_coordinates_says_how_it_is_mapped() {
     assert!(stored.data.report.warnings.iter().any(|w| w.contains("box projection")), "{:?}", stored.data.report);
     assert!(stored.data.report.banner().is_some(), "the editor shows it in a banner");
 }
+
+#[test]
+fn every_node_placing_a_mesh_adds_its_primitives_to_the_one_surface() {
+    let dir = tempfile::tempdir().unwrap();
+    let original = samples::rounded_box(1.0, 0.2, 3);
+    let nodes = r#""scene":0,"scenes":[{"nodes":[0,1]}],"nodes":[{"mesh":0},{"mesh":0,"translation":[3,0,0]}]"#;
+    let json = export::to_gltf(&original).replace(r#""scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}]"#, nodes);
+    let data = model::load(&write(dir.path(), "two.gltf", json)).unwrap();
+    assert_eq!(data.report.primitives, 2);
+    assert_eq!(data.triangle_count(), 2 * original.triangle_count());
+    let (lo, hi) = data.bounds();
+    assert!(((hi - lo).x - 4.0).abs() < 1e-4, "two boxes 3 apart, merged and centred: {lo} {hi}");
+}
+
+/// Mutated OBJ, GLB and glTF bytes: every result is a model or a message
+/// naming the file, and no parser panics (a panic would be reported as
+/// "the parser failed", which this counts).
+#[test]
+fn mutated_model_files_never_panic() {
+    let small = samples::rounded_box(1.0, 0.2, 2);
+    let inputs = [
+        ("m.obj", model::ModelFormat::Obj, export::to_obj(&small).into_bytes()),
+        ("m.glb", model::ModelFormat::Glb, export::to_glb(&small)),
+        ("m.gltf", model::ModelFormat::Gltf, export::to_gltf(&small).into_bytes()),
+    ];
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut next = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    let (mut parsed, mut refused, mut panicked) = (0, 0, 0);
+    for (name, format, bytes) in &inputs {
+        for _ in 0..700 {
+            let mut mutated = bytes.clone();
+            for _ in 0..1 + next() % 4 {
+                let at = (next() % mutated.len() as u64) as usize;
+                match next() % 3 {
+                    0 => mutated[at] = next() as u8,
+                    1 => mutated.truncate(at.max(1)),
+                    _ => mutated.insert(at, b"0123456789-.e/ \n"[(next() % 16) as usize]),
+                }
+            }
+            match model::parse(&mutated, *format, std::path::Path::new(name)) {
+                Ok(data) => {
+                    parsed += 1;
+                    assert!(data.positions.iter().all(|p| p.is_finite()), "{name}: only finite vertices are kept");
+                    assert!(
+                        data.indices.iter().all(|&i| (i as usize) < data.positions.len()),
+                        "{name}: indices in range"
+                    );
+                }
+                Err(e) => {
+                    let text = e.to_string();
+                    assert!(text.contains(name), "{name}: {text}");
+                    refused += 1;
+                    panicked += usize::from(text.contains("the parser failed"));
+                }
+            }
+        }
+    }
+    println!("{parsed} mutated files parsed, {refused} refused with a message, {panicked} of them by a caught panic");
+    assert_eq!(panicked, 0, "no parser panicked");
+    assert!(parsed > 100 && refused > 100);
+}
