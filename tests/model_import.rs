@@ -109,24 +109,11 @@ fn missing_normals_are_derived_and_split_at_the_crease_angle() {
 
 #[test]
 fn mikktspace_tangents_of_a_uv_sphere_follow_the_analytic_ones() {
-    let shape = Shape::Sphere(Sphere { segments_around: 128, segments_pole_to_pole: 64, ..Sphere::default() });
-    let analytic = geometry::build(&shape);
-    let data = ModelData {
-        name: "sphere".into(),
-        positions: analytic.positions.clone(),
-        normals: Some(analytic.normals.clone()),
-        tangents: None,
-        uvs: Some(analytic.uvs.clone()),
-        indices: analytic.indices.clone(),
-        report: Default::default(),
-    };
-    let derived = model_mesh(&data, 30.0);
     let coarse = worst_tangent_error(32);
     let fine = worst_tangent_error(64);
     println!("MikkTSpace vs analytic tangents: worst {coarse:.5} rad at 64×32, {fine:.5} at 128×64");
     assert!(fine < 0.03, "worst angle {fine} rad");
     assert!(fine < 0.6 * coarse, "first-order convergence: {coarse} → {fine}");
-    let _ = derived;
 }
 
 /// The largest angle between MikkTSpace's and the sphere's own tangents at

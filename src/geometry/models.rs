@@ -25,8 +25,10 @@ pub struct StoredModel {
     pub key: ModelKey,
     /// The imported surface.
     pub data: ModelData,
-    /// Centre of its bounding box.
+    /// Centre of its bounding box (the origin once imported: models are centred).
     pub center: Vec3,
+    /// Edge lengths of its bounding box, in the file's units.
+    pub size: Vec3,
     /// Radius of the sphere around `center` through the box's corners.
     pub radius: f32,
     /// The drawn mesh last prepared from it, with the crease angle's bits
@@ -86,7 +88,8 @@ pub fn insert(data: ModelData) -> Arc<StoredModel> {
     let (lo, hi) = data.bounds();
     let center = (lo + hi) * 0.5;
     let radius = ((hi - lo) * 0.5).length();
-    let model = Arc::new(StoredModel { key, data, center, radius, prepared: Mutex::new(None) });
+    let size = hi - lo;
+    let model = Arc::new(StoredModel { key, data, center, size, radius, prepared: Mutex::new(None) });
     let mut store = store();
     store.known.retain(|m| m.strong_count() > 0);
     store.known.push(Arc::downgrade(&model));

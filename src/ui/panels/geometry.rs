@@ -94,8 +94,7 @@ fn model(ui: &mut egui::Ui, shape: &mut ModelShape, model_scale: glam::Vec3) {
     ui.label("Model file");
     ui.label(&data.name);
     ui.end_row();
-    let (lo, hi) = data.bounds();
-    let size = hi - lo;
+    let size = model.size;
     ui.label("Size").on_hover_text("The bounding box in the file's own units (phongmix centres the model)");
     ui.label(format!(
         "{:.3} × {:.3} × {:.3} units, scaled {:.3} × {:.3} × {:.3}",
