@@ -193,13 +193,8 @@ fn scene_of(args: &RenderArgs) -> Result<(Scene, BlendMask, Option<PaintLayer>)>
     if let Some(path) = &args.mesh {
         let model = phongmix::geometry::import_model(path)?;
         let report = &model.data.report;
-        if report.skipped_vertices + report.skipped_triangles > 0 {
-            eprintln!(
-                "phongmix: {}: skipped {} non-finite vertices and {} degenerate triangles",
-                shown(path),
-                report.skipped_vertices,
-                report.skipped_triangles
-            );
+        if let Some(skipped) = report.skipped() {
+            eprintln!("phongmix: {}: {skipped}", shown(path));
         }
         for note in report.warnings.iter().chain(&report.notes) {
             eprintln!("phongmix: {}: {note}", shown(path));

@@ -335,3 +335,20 @@ fn mutated_model_files_never_panic() {
     assert_eq!(panicked, 0, "no parser panicked");
     assert!(parsed > 100 && refused > 100);
 }
+
+#[test]
+fn point_and_line_primitives_are_counted_and_left_out() {
+    let dir = tempfile::tempdir().unwrap();
+    let original = samples::rounded_box(1.0, 0.2, 2);
+    let json = export::to_gltf(&original);
+    let start = json.find(r#""primitives":["#).unwrap() + r#""primitives":["#.len();
+    let end = start + json[start..].find("}]").unwrap() + 1;
+    let triangles = &json[start..end];
+    let points = triangles.replacen('{', r#"{"mode":0,"#, 1);
+    let lines = triangles.replacen('{', r#"{"mode":3,"#, 1);
+    let json = format!("{}{triangles},{points},{lines}{}", &json[..start], &json[end..]);
+    let data = model::load(&write(dir.path(), "mixed.gltf", json)).unwrap();
+    assert_eq!((data.report.primitives, data.report.skipped_primitives), (1, 2), "{:?}", data.report);
+    assert_eq!(data.triangle_count(), original.triangle_count());
+    assert!(data.report.notes.iter().any(|n| n.contains("2 point or line primitives")), "{:?}", data.report.notes);
+}

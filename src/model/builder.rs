@@ -32,6 +32,8 @@ pub struct MeshBuilder {
     data: ModelData,
     /// How many primitives had each attribute: (normals, tangents, uvs).
     had: [u32; 3],
+    /// Most triangles the merged surface may have ([`MAX_TRIANGLES`]).
+    max_triangles: u64,
 }
 
 impl MeshBuilder {
@@ -46,7 +48,7 @@ impl MeshBuilder {
             indices: Vec::new(),
             report: ImportReport::default(),
         };
-        Self { path: path.to_owned(), data, had: [0; 3] }
+        Self { path: path.to_owned(), data, had: [0; 3], max_triangles: MAX_TRIANGLES }
     }
 
     /// Counts a primitive that is not a surface (points, lines).
@@ -60,14 +62,16 @@ impl MeshBuilder {
         let count = primitive.positions.len();
         self.check_counts(&primitive, count)?;
         let triangles = (self.data.indices.len() + primitive.indices.len()) as u64 / 3;
-        if triangles > MAX_TRIANGLES {
-            let problem = format!("the model has more than {MAX_TRIANGLES} triangles, the most phongmix imports");
+        if triangles > self.max_triangles {
+            let limit = self.max_triangles;
+            let problem = format!("the model has more than {limit} triangles, the most phongmix imports");
             return Err(ModelError::malformed(&self.path, &primitive.element, problem));
         }
         let vertices = (self.data.positions.len() + count) as u64;
-        budget::check(|| format!("a model of {vertices} vertices and {triangles} triangles"), {
-            budget::product(&[vertices, VERTEX_BYTES * 3]).saturating_add(triangles * 12 * 3)
-        })
+        budget::check(
+            || format!("a model of {vertices} vertices and {triangles} triangles"),
+            merged_bytes(vertices, triangles),
+        )
         .map_err(|cause| ModelError::Budget { path: self.path.clone(), cause })?;
         if let Some(bad) = primitive.indices.iter().position(|&i| i as usize >= count) {
             let problem =
@@ -180,6 +184,14 @@ impl MeshBuilder {
     }
 }
 
+/// Bytes a merged surface of `vertices` and `triangles` needs while it is
+/// imported and drawn: the imported arrays, the drawn mesh prepared from
+/// them and the renderer's copy — three of each (the mesh budget asks
+/// again for the drawn mesh's split vertices when it is built).
+fn merged_bytes(vertices: u64, triangles: u64) -> u64 {
+    budget::product(&[vertices, VERTEX_BYTES, 3]).saturating_add(budget::product(&[triangles, 12, 3]))
+}
+
 /// `v` normalized, or as the file gives it when it already is unit length
 /// (so a model read back is bit for bit the one written).
 fn unit(v: Vec3) -> Vec3 {
@@ -193,4 +205,62 @@ fn degenerate(primitive: &Primitive, [a, b, c]: [usize; 3]) -> bool {
     }
     let [pa, pb, pc] = [a, b, c].map(|i| primitive.positions[i].as_dvec3());
     (pb - pa).cross(pc - pa).length_squared() == 0.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn triangles(n: u32) -> Primitive {
+        let positions = (0..n * 3).map(|k| Vec3::new(k as f32, (k % 3) as f32, (k % 2) as f32)).collect();
+        Primitive { element: format!("p{n}"), positions, indices: (0..n * 3).collect(), ..Primitive::default() }
+    }
+
+    #[test]
+    fn attribute_and_index_counts_are_checked_per_primitive() {
+        let mut short = triangles(2);
+        short.normals = Some(vec![Vec3::Z; 5]);
+        let e = MeshBuilder::new(Path::new("m.gltf")).add(short).unwrap_err().to_string();
+        assert!(e.contains("p2.NORMAL") && e.contains("5 values for 6 positions"), "{e}");
+        let mut ragged = triangles(2);
+        ragged.indices.pop();
+        let e = MeshBuilder::new(Path::new("m.gltf")).add(ragged).unwrap_err().to_string();
+        assert!(e.contains("p2.indices") && e.contains("5 indices"), "{e}");
+    }
+
+    #[test]
+    fn an_attribute_only_some_primitives_have_is_derived_for_all_and_noted() {
+        let mut builder = MeshBuilder::new(Path::new("m.gltf"));
+        let mut with_normals = triangles(1);
+        with_normals.normals = Some(vec![Vec3::Z; 3]);
+        builder.add(with_normals).unwrap();
+        builder.add(triangles(2)).unwrap();
+        builder.skip_primitive();
+        let data = builder.finish();
+        assert!(data.normals.is_none(), "derived for the whole model");
+        assert_eq!((data.report.primitives, data.report.skipped_primitives), (2, 1));
+        assert!(
+            data.report.notes.iter().any(|n| n.contains("1 of 2 primitives have normals")),
+            "{:?}",
+            data.report.notes
+        );
+        assert!(!data.report.notes.iter().any(|n| n.contains("tangents")), "no primitive had tangents: nothing to say");
+    }
+
+    #[test]
+    fn the_memory_asked_for_is_three_copies_of_vertices_and_triangles() {
+        assert_eq!(merged_bytes(10, 4), 10 * 44 * 3 + 4 * 36);
+        assert_eq!(merged_bytes(u64::MAX, 1), u64::MAX, "saturates instead of wrapping");
+    }
+
+    #[test]
+    fn the_triangle_limit_counts_every_primitive_merged_so_far() {
+        let mut builder = MeshBuilder::new(Path::new("m.obj"));
+        builder.max_triangles = 5;
+        builder.add(triangles(2)).unwrap();
+        builder.add(triangles(3)).expect("5 triangles in all is the limit, not past it");
+        let e = builder.add(triangles(1)).unwrap_err().to_string();
+        assert!(e.contains("m.obj") && e.contains("p1") && e.contains("more than 5 triangles"), "{e}");
+        assert_eq!(builder.finish().triangle_count(), 5);
+    }
 }

@@ -88,14 +88,18 @@ pub struct ImportReport {
 impl ImportReport {
     /// What the editor's banner says after an import, if anything needs saying.
     pub fn banner(&self) -> Option<String> {
-        let mut lines = self.warnings.clone();
-        if self.skipped_vertices + self.skipped_triangles > 0 {
-            lines.push(format!(
+        let lines: Vec<String> = self.warnings.iter().cloned().chain(self.skipped()).collect();
+        (!lines.is_empty()).then(|| lines.join("\n"))
+    }
+
+    /// What was skipped, if anything: "skipped N non-finite vertices and M degenerate triangles".
+    pub fn skipped(&self) -> Option<String> {
+        (self.skipped_vertices + self.skipped_triangles > 0).then(|| {
+            format!(
                 "skipped {} non-finite vertices and {} degenerate triangles",
                 self.skipped_vertices, self.skipped_triangles
-            ));
-        }
-        (!lines.is_empty()).then(|| lines.join("\n"))
+            )
+        })
     }
 }
 

@@ -125,15 +125,11 @@ fn model(ui: &mut egui::Ui, shape: &mut ModelShape, model_scale: glam::Vec3) {
         ui.end_row();
     }
     let report = &data.report;
-    if report.skipped_vertices + report.skipped_triangles > 0 || !report.notes.is_empty() || !report.warnings.is_empty()
-    {
+    if report.skipped().is_some() || !report.notes.is_empty() || !report.warnings.is_empty() {
         ui.label("Import");
         ui.vertical(|ui| {
-            if report.skipped_vertices + report.skipped_triangles > 0 {
-                ui.weak(format!(
-                    "skipped {} non-finite vertices and {} degenerate triangles",
-                    report.skipped_vertices, report.skipped_triangles
-                ));
+            if let Some(skipped) = report.skipped() {
+                ui.weak(skipped);
             }
             for warning in &report.warnings {
                 ui.colored_label(ui.visuals().warn_fg_color, warning);
