@@ -11,7 +11,7 @@ use crate::budget;
 /// One primitive as a file gives it, before checking.
 #[derive(Clone, Debug, Default)]
 pub struct Primitive {
-    /// Where it is in the file, for messages ("meshes[0].primitives[1]", "object `knot`").
+    /// Where it is in the file, for messages (`meshes[0].primitives[1]`, ``object `knot` ``).
     pub element: String,
     /// Vertex positions (already in model space).
     pub positions: Vec<Vec3>,

@@ -25,7 +25,7 @@ pub enum ModelError {
     Malformed {
         /// The model file.
         path: PathBuf,
-        /// Where in the file ("line 12", "meshes[0].primitives[1].indices", "buffers[0]").
+        /// Where in the file (`line 12`, `meshes[0].primitives[1].indices`, `buffers[0]`).
         element: String,
         /// What is wrong there.
         problem: String,
