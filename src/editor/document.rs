@@ -157,7 +157,8 @@ impl Document {
     }
 
     /// Takes `scene` as the new content in a step of its own (never merged
-    /// with the edits before or after it): importing a model.
+    /// with the edits before or after it): importing a model. Like every
+    /// edit that changes the shape, it keeps the models the scene names.
     pub fn edit_apart(&mut self, scene: &Scene, now: f64) -> bool {
         self.history.break_merge();
         let changed = self.edit(scene, now);
@@ -166,7 +167,7 @@ impl Document {
     }
 
     /// Keeps `model` alive for as long as this document (its history may name it).
-    pub fn keep_model(&mut self, model: Arc<StoredModel>) {
+    fn keep_model(&mut self, model: Arc<StoredModel>) {
         if !self.models.iter().any(|m| Arc::ptr_eq(m, &model)) {
             self.models.push(model);
         }

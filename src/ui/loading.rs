@@ -119,7 +119,6 @@ impl EditorApp {
         self.scene.shape = crate::scene::Shape::Model(shape);
         self.scene.shape_memory.model = Some(shape);
         self.scene.camera = self.scene.framed_camera(self.viewport_aspect);
-        self.document.keep_model(Arc::clone(&model));
         self.document.edit_apart(&self.scene, self.now);
         let data = &model.data;
         self.notify(format!("Imported {}: {} triangles", data.name, data.triangle_count()));
