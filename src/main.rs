@@ -334,6 +334,10 @@ fn render(args: &RenderArgs) -> Result<()> {
     let (scene, mask, paint) = scene_of(args)?;
     let layers = BlendLayers { pattern: &mask, paint: paint.as_ref() };
     let (w, h) = args.size;
+    if phongmix::geometry::auto::has_auto(&scene) {
+        let textures = phongmix::geometry::auto::Textures::of(layers);
+        println!("auto: {}", phongmix::geometry::auto::plan_once(&scene, (w, h), textures));
+    }
     let (image, renderer) = if args.reference {
         let supersample = args.supersample.unwrap_or(2);
         let options = ReferenceOptions { supersample, raster_grid: None };

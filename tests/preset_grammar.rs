@@ -14,7 +14,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 
 use phongmix::preset::{self, PresetError};
-use phongmix::scene::{ModelShape, Plane, Scene, Shape, Sphere, Tube};
+use phongmix::scene::{MaskFilter, ModelShape, Plane, Scene, Shape, Sphere, Tessellation, Tube};
 
 /// A number field's documented range, and where it lives in a `Scene`.
 struct Field {
@@ -99,6 +99,10 @@ fn fields() -> Vec<Field> {
         positive("camera.distance", |s| Some(&mut s.camera.distance)),
         float("camera.fov_y_deg", 1.0, 170.0, |s| Some(&mut s.camera.fov_y_deg)),
         integer("quality.msaa", 1.0, 4.0, |s| Some(&mut s.quality.msaa)),
+        float("quality.tessellation.Auto.target_px", 0.05, 50.0, |s| match &mut s.quality.tessellation {
+            Tessellation::Auto { target_px } => Some(target_px),
+            Tessellation::Fixed => None,
+        }),
     ];
     vec3(&mut f, "materials[0].ambient", 0.0, COLOR, |s| &mut s.materials[0].ambient);
     vec3(&mut f, "materials[0].diffuse", 0.0, COLOR, |s| &mut s.materials[0].diffuse);
@@ -181,8 +185,9 @@ fn scene_strategy() -> impl Strategy<Value = Scene> {
         (0.0f32..180.0)
             .prop_map(|crease_angle_deg| Shape::Model(ModelShape { crease_angle_deg, ..ModelShape::default() })),
     ];
-    (shape, color(), color(), 0.0f32..500.0, -80.0f32..80.0, 0.1f32..50.0, prop::bool::ANY).prop_map(
-        |(shape, ambient, diffuse, shininess, pitch, distance, msaa4)| {
+    let auto = prop::option::of(0.05f32..50.0);
+    (shape, color(), color(), 0.0f32..500.0, -80.0f32..80.0, 0.1f32..50.0, prop::bool::ANY, auto).prop_map(
+        |(shape, ambient, diffuse, shininess, pitch, distance, msaa4, auto)| {
             let mut scene = Scene { shape, ..Scene::default() };
             scene.materials[0].ambient = ambient;
             scene.materials[1].diffuse = diffuse;
@@ -190,6 +195,10 @@ fn scene_strategy() -> impl Strategy<Value = Scene> {
             scene.camera.pitch_deg = pitch;
             scene.camera.distance = distance;
             scene.quality.msaa = if msaa4 { 4 } else { 1 };
+            if let Some(target_px) = auto {
+                scene.quality.tessellation = Tessellation::Auto { target_px };
+                scene.quality.mask_filter = MaskFilter::Auto;
+            }
             scene
         },
     )

@@ -11,22 +11,10 @@
 
 use glam::{DVec2, DVec3};
 
+use crate::geometry::auto::ScreenView;
+use crate::geometry::auto::samples::second_derivatives;
 use crate::geometry::{Mesh, Surface};
 use crate::scene::Shape;
-
-/// Parameter step of the finite-difference second derivatives.
-const DIFF_STEP: f64 = 1e-4;
-
-/// Second derivatives (P_ss, P_st, P_tt) of the exact surface at `uv`.
-fn second_derivatives(surface: &Surface, uv: DVec2) -> (DVec3, DVec3, DVec3) {
-    let p = |du: f64, dv: f64| surface.eval(uv + DVec2::new(du, dv)).position;
-    let d = DIFF_STEP;
-    let center = p(0.0, 0.0);
-    let ss = (p(d, 0.0) - 2.0 * center + p(-d, 0.0)) / (d * d);
-    let tt = (p(0.0, d) - 2.0 * center + p(0.0, -d)) / (d * d);
-    let st = (p(d, d) - p(d, -d) - p(-d, d) + p(-d, -d)) / (4.0 * d * d);
-    (ss, st, tt)
-}
 
 /// The analytic geometric error of `shape`'s mesh at its own resolution, in model units.
 pub fn analytic_error(shape: &Shape) -> f64 {
@@ -91,6 +79,18 @@ fn point_triangle_distance(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> f64 {
 /// The measured geometric error: the largest distance from `samples`² exact
 /// surface points per cell to that cell's two mesh triangles.
 pub fn measured_error(shape: &Shape, mesh: &Mesh, samples: u32) -> f64 {
+    measured_weighted(shape, mesh, samples, |_| Some(1.0))
+}
+
+/// The measured geometric error on screen, pixels: [`measured_error`] with
+/// each surface point's distance times the pixels a model unit covers there
+/// in `view` (points off screen or behind the eye left out) — the brute
+/// force the Auto tessellation's prediction is checked against.
+pub fn measured_screen_error(shape: &Shape, mesh: &Mesh, view: &ScreenView, samples: u32) -> f64 {
+    measured_weighted(shape, mesh, samples, |p| view.pixels_per_unit(p))
+}
+
+fn measured_weighted(shape: &Shape, mesh: &Mesh, samples: u32, weight: impl Fn(DVec3) -> Option<f64>) -> f64 {
     let surface = Surface::new(shape);
     let (n, m) = mesh.resolution;
     let row = m + 1;
@@ -104,8 +104,9 @@ pub fn measured_error(shape: &Shape, mesh: &Mesh, samples: u32) -> f64 {
                     let f = |x: u32, c: u32| f64::from(c) + f64::from(x) / f64::from(samples);
                     let uv = DVec2::new(f(a, i) / f64::from(n), f(b, j) / f64::from(m));
                     let p = surface.eval(uv).position;
+                    let Some(w) = weight(p) else { continue };
                     let d = point_triangle_distance(p, v00, v10, v01).min(point_triangle_distance(p, v01, v10, v11));
-                    worst = worst.max(d);
+                    worst = worst.max(d * w);
                 }
             }
         }

@@ -4,6 +4,7 @@
 //!
 //! The curve, frame and grid formulas are specified in `docs/ARCHITECTURE.md` §3.
 
+pub mod auto;
 mod curve;
 mod frame;
 mod mesh;

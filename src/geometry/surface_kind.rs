@@ -5,6 +5,7 @@
 //! the callers ask the surface, not its kind). [`surface_of`] hands out the
 //! one a [`Shape`] holds; the free functions of `geometry` delegate to it.
 
+use super::auto::ViewSample;
 use super::{Mesh, PickIndex, Surface, models, plane, prepared_model_mesh, sphere, tube};
 use crate::budget::BudgetError;
 use crate::mask::SurfaceAtlas;
@@ -35,6 +36,9 @@ pub trait SurfaceKind {
     fn tessellation_levels(&self) -> Vec<(u32, u32)>;
     /// The index that makes picking on `mesh` fast.
     fn pick_index(&self, mesh: &Mesh) -> PickIndex;
+    /// Points of the surface the Auto planner projects (see `geometry::auto`):
+    /// a grid over texture space on an exact surface, the triangles of a mesh.
+    fn view_samples(&self) -> Vec<ViewSample>;
 }
 
 /// The surface `shape` holds.
@@ -99,6 +103,17 @@ impl SurfaceKind for GridSurface {
     fn pick_index(&self, mesh: &Mesh) -> PickIndex {
         PickIndex::rows(mesh)
     }
+
+    fn view_samples(&self) -> Vec<ViewSample> {
+        // Dense enough along the tube's curve to follow its curvature's
+        // lobes, and on the sphere to reach near the poles.
+        let (columns, rows) = match self.0 {
+            Shape::Tube(_) => (512, 16),
+            Shape::Sphere(_) => (128, 64),
+            _ => (8, 8),
+        };
+        super::auto::samples::surface_samples(&Surface::new(&self.0), columns, rows)
+    }
 }
 
 /// An imported model: its triangles are the surface.
@@ -152,6 +167,12 @@ impl SurfaceKind for TriangleSurface {
 
     fn pick_index(&self, mesh: &Mesh) -> PickIndex {
         PickIndex::Triangles(Box::new(super::TriangleBvh::new(mesh)))
+    }
+
+    fn view_samples(&self) -> Vec<ViewSample> {
+        self.stored().map_or_else(Vec::new, |stored| {
+            super::auto::samples::triangle_samples(&prepared_model_mesh(&stored, self.0.crease_angle_deg))
+        })
     }
 }
 

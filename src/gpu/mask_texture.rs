@@ -196,12 +196,17 @@ pub fn mask_sampler(device: &wgpu::Device, filter: MaskFilter) -> wgpu::Sampler 
 /// marks and clamps to the edge along the others (the paint layer follows
 /// the surface's closed axes).
 pub fn sampler(device: &wgpu::Device, filter: MaskFilter, addressing: Addressing) -> wgpu::Sampler {
+    // Auto is resolved before a frame is drawn; should one reach here it
+    // gets the filter that is right where the mask is minified.
     let (mode, mipmap, anisotropy) = match filter {
         MaskFilter::Nearest => (wgpu::FilterMode::Nearest, wgpu::MipmapFilterMode::Nearest, 1),
         MaskFilter::Bilinear => (wgpu::FilterMode::Linear, wgpu::MipmapFilterMode::Nearest, 1),
-        MaskFilter::Trilinear => (wgpu::FilterMode::Linear, wgpu::MipmapFilterMode::Linear, 1),
+        MaskFilter::Trilinear | MaskFilter::Auto => (wgpu::FilterMode::Linear, wgpu::MipmapFilterMode::Linear, 1),
         MaskFilter::Anisotropic16 => (wgpu::FilterMode::Linear, wgpu::MipmapFilterMode::Linear, 16),
     };
+    // Nearest and bilinear read the full-size level even from a texture
+    // that has a mip chain.
+    let lod_max_clamp = if filter.uses_mipmaps() { 32.0 } else { 0.0 };
     device.create_sampler(&wgpu::SamplerDescriptor {
         label: Some("phongmix mask sampler"),
         address_mode_u: address_mode(addressing.0),
@@ -210,6 +215,7 @@ pub fn sampler(device: &wgpu::Device, filter: MaskFilter, addressing: Addressing
         min_filter: mode,
         mipmap_filter: mipmap,
         anisotropy_clamp: anisotropy,
+        lod_max_clamp,
         ..Default::default()
     })
 }

@@ -217,6 +217,16 @@ impl Renderer {
         mesh: Option<Arc<ShapeMesh>>,
         keep_last_mesh: bool,
     ) -> Result<PreparedFrame, GpuError> {
+        // Auto settings the caller has not planned are planned for this one
+        // frame (the editor plans with hysteresis and passes the result).
+        let resolved;
+        let scene = if geometry::auto::has_auto(scene) {
+            let plan = geometry::auto::plan_once(scene, target.size, geometry::auto::Textures::of(layers));
+            resolved = geometry::auto::resolve(scene, &plan);
+            &resolved
+        } else {
+            scene
+        };
         let stale_mesh = match self.sync_mesh(scene, target.aspect(), mesh) {
             Ok(()) => None,
             Err(e) if keep_last_mesh && self.mesh.is_some() => Some(e.to_string()),

@@ -28,7 +28,7 @@ impl BlendMask {
     pub fn sample_addressed(&self, uv: DVec2, filter: MaskFilter, addressing: Addressing) -> f64 {
         match filter {
             MaskFilter::Nearest => self.sample_nearest_addressed(uv, addressing),
-            MaskFilter::Bilinear | MaskFilter::Trilinear | MaskFilter::Anisotropic16 => {
+            MaskFilter::Bilinear | MaskFilter::Trilinear | MaskFilter::Anisotropic16 | MaskFilter::Auto => {
                 self.sample_bilinear_addressed(uv, addressing)
             }
         }

@@ -13,9 +13,13 @@
 //! - 4: adds the optional `paint`, the file of the surface's paint layer
 //!   (absent: nothing painted). Version 2 and 3 files read as version 4
 //!   without a paint layer.
-//! - 5: the current layout, [`PresetFile`]: adds the optional `model`, the
-//!   OBJ or glTF file of the user's own model (under the same path policy),
-//!   which `scene.shape: Model(…)` shades. Older files read unchanged.
+//! - 5: adds the optional `model`, the OBJ or glTF file of the user's own
+//!   model (under the same path policy), which `scene.shape: Model(…)`
+//!   shades. Older files read unchanged.
+//! - 6: the current layout, [`PresetFile`]: `scene.quality` adds the
+//!   optional `tessellation` (`Fixed`, or `Auto(target_px: …)` from the
+//!   screen-space error) and `mask_filter` may be `Auto`. Older files read
+//!   unchanged (Fixed).
 
 use std::path::Path;
 
@@ -27,7 +31,7 @@ use super::locate::{TextPosition, locate};
 use crate::scene::{Camera, Light, LightSpace, Material, Quality, Scene, ShadingMode, Shape, TextureTransform};
 
 /// The format version this build writes, and the newest it reads.
-pub const FORMAT_VERSION: u32 = 5;
+pub const FORMAT_VERSION: u32 = 6;
 
 /// The first line of every saved preset.
 const HEADER: &str =

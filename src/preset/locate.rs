@@ -177,9 +177,13 @@ fn step(tokens: &[Token], value: usize, segment: &str) -> Option<usize> {
         let open = opening(tokens, value)?;
         return elements(tokens, open).get(index.parse::<usize>().ok()?).copied();
     }
-    // An enum variant: `Name(inner)`.
+    // An enum variant: `Name(inner)`, or a struct variant `Name(field: …)`
+    // whose fields sit directly inside its parentheses.
     if tokens.get(value)?.kind == Kind::Ident(segment.to_owned()) && tokens.get(value + 1)?.kind == Kind::Open {
-        return elements(tokens, value + 1).first().copied();
+        let first = elements(tokens, value + 1).first().copied()?;
+        let struct_variant = matches!(tokens[first].kind, Kind::Ident(_))
+            && tokens.get(first + 1).is_some_and(|t| t.kind == Kind::Colon);
+        return Some(if struct_variant { value + 1 } else { first });
     }
     let open = opening(tokens, value)?;
     let children = elements(tokens, open);
@@ -240,6 +244,9 @@ mod tests {
         assert_eq!(at("scene.shape.Tube.a"), Some((5, 31)));
         assert_eq!(at("scene.materials[1].shininess"), Some((8, 25)));
         assert_eq!(at("scene.light.position.z"), Some((10, 38)));
+        let text = "(quality: (tessellation: Auto(target_px: 0.5), msaa: 1))";
+        assert_eq!(locate(text, "quality.tessellation.Auto.target_px").map(|p| p.col), Some(42));
+        assert_eq!(locate(text, "quality.msaa").map(|p| p.col), Some(54));
     }
 
     #[test]

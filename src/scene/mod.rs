@@ -13,7 +13,7 @@ pub use matrices::{SceneMatrices, normal_matrix, texture_matrix};
 pub use shape::{
     DEFAULT_CREASE_DEG, ModelKey, ModelShape, Plane, Shape, ShapeKind, ShapeMemory, Sphere, Tube, TubeFrame,
 };
-pub use validate::{FieldProblem, InvalidScene};
+pub use validate::{FieldProblem, InvalidScene, MAX_SEGMENTS, MAX_TARGET_PX, MIN_TARGET_PX};
 
 use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};
@@ -137,16 +137,21 @@ pub enum MaskFilter {
     Trilinear,
     /// Trilinear with up to 16× anisotropic filtering.
     Anisotropic16,
+    /// Chosen per view from the mask texels per pixel on screen (see
+    /// `geometry::auto`): bilinear where the mask is magnified, trilinear or
+    /// anisotropic where it is minified. Never reaches a sampler: the
+    /// renderer resolves it to one of [`MaskFilter::ALL`] first.
+    Auto,
 }
 
 impl MaskFilter {
-    /// All filters, cheapest first.
+    /// All fixed filters, cheapest first ([`MaskFilter::Auto`] picks one of them).
     pub const ALL: [MaskFilter; 4] =
         [MaskFilter::Nearest, MaskFilter::Bilinear, MaskFilter::Trilinear, MaskFilter::Anisotropic16];
 
-    /// Whether the mask needs a mip chain for this filter.
+    /// Whether the mask needs a mip chain for this filter (Auto may pick one that does).
     pub fn uses_mipmaps(self) -> bool {
-        matches!(self, MaskFilter::Trilinear | MaskFilter::Anisotropic16)
+        matches!(self, MaskFilter::Trilinear | MaskFilter::Anisotropic16 | MaskFilter::Auto)
     }
 
     /// Short name, for panels and reports.
@@ -156,6 +161,7 @@ impl MaskFilter {
             MaskFilter::Bilinear => "bilinear",
             MaskFilter::Trilinear => "trilinear",
             MaskFilter::Anisotropic16 => "anisotropic 16×",
+            MaskFilter::Auto => "auto",
         }
     }
 }
@@ -181,8 +187,40 @@ pub enum Precision {
     F16,
 }
 
+/// How the grid shapes' resolution N × M is chosen.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub enum Tessellation {
+    /// The shape's own segment counts, as set.
+    #[default]
+    Fixed,
+    /// Per view: the coarsest grid whose geometric error, projected to the
+    /// screen, stays under `target_px` pixels (see `geometry::auto`).
+    Auto {
+        /// The largest allowed deviation of mesh from surface, in pixels.
+        target_px: f32,
+    },
+}
+
+impl Tessellation {
+    /// The default Auto target: half a pixel.
+    pub const DEFAULT_TARGET_PX: f32 = 0.5;
+
+    /// Auto with the default target.
+    pub fn auto() -> Self {
+        Tessellation::Auto { target_px: Self::DEFAULT_TARGET_PX }
+    }
+
+    /// The Auto target in pixels, None for Fixed.
+    pub fn target_px(self) -> Option<f32> {
+        match self {
+            Tessellation::Fixed => None,
+            Tessellation::Auto { target_px } => Some(target_px),
+        }
+    }
+}
+
 /// Quality choices that trade accuracy for time.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Quality {
     /// Mask filtering.
@@ -195,11 +233,20 @@ pub struct Quality {
     /// f32 or f16 fragment lighting (per-fragment two-material Phong only).
     #[serde(default)]
     pub precision: Precision,
+    /// The grid resolution as set, or chosen per view (format 6; absent: Fixed).
+    #[serde(default)]
+    pub tessellation: Tessellation,
 }
 
 impl Default for Quality {
     fn default() -> Self {
-        Self { mask_filter: MaskFilter::Bilinear, msaa: 1, lighting: Lighting::PerFragment, precision: Precision::F32 }
+        Self {
+            mask_filter: MaskFilter::Bilinear,
+            msaa: 1,
+            lighting: Lighting::PerFragment,
+            precision: Precision::F32,
+            tessellation: Tessellation::Fixed,
+        }
     }
 }
 

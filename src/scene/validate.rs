@@ -15,6 +15,10 @@ pub const MAX_SHININESS: f32 = 1.0e4;
 pub const MAX_COLOR: f32 = 1.0e3;
 /// Largest magnitude of a length, position or tiling factor.
 pub const MAX_MAGNITUDE: f32 = 1.0e6;
+/// Smallest Auto tessellation target, pixels (finer asks for more than any mesh limit gives).
+pub const MIN_TARGET_PX: f32 = 0.05;
+/// Largest Auto tessellation target, pixels.
+pub const MAX_TARGET_PX: f32 = 50.0;
 
 /// One invalid value: where it is and what is wrong with it.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -153,6 +157,9 @@ impl Scene {
         c.range("camera.fov_y_deg", self.camera.fov_y_deg, 1.0, 170.0);
         if ![1, 4].contains(&self.quality.msaa) {
             c.fail("quality.msaa", format!("must be 1 or 4 (got {})", self.quality.msaa));
+        }
+        if let Some(target) = self.quality.tessellation.target_px() {
+            c.range("quality.tessellation.Auto.target_px", target, MIN_TARGET_PX, MAX_TARGET_PX);
         }
         if c.problems.is_empty() { Ok(()) } else { Err(InvalidScene { problems: c.problems }) }
     }

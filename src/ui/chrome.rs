@@ -118,6 +118,10 @@ impl EditorApp {
             if let Some(features) = status.features {
                 ui.label(features.key()).on_hover_text(format!("simulated effects: {features}"));
                 ui.separator();
+                if let Some((note, hover)) = self.auto_view.filter_note().filter(|_| features.mask) {
+                    ui.label(note).on_hover_text(hover);
+                    ui.separator();
+                }
             }
             let stats = status.stats;
             ui.label(format!(
@@ -170,8 +174,11 @@ impl EditorApp {
     /// The mesh to draw: the current shape's, or while it cannot be built
     /// (over the memory budget) the last one that could, with the reason in
     /// the banner.
-    pub(super) fn scene_mesh(&mut self) -> Option<std::sync::Arc<crate::geometry::ShapeMesh>> {
-        match self.meshes.request(&self.scene.shape) {
+    pub(super) fn scene_mesh(
+        &mut self,
+        shape: &crate::scene::Shape,
+    ) -> Option<std::sync::Arc<crate::geometry::ShapeMesh>> {
+        match self.meshes.request(shape) {
             Ok(mesh) => {
                 self.mesh_problem = None;
                 Some(mesh)

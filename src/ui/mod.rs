@@ -4,6 +4,7 @@
 //! `docs/ARCHITECTURE.md` §2 follows one edit from a widget to the screen.
 
 mod accuracy_panel;
+mod auto_view;
 mod browser;
 mod chrome;
 mod debug;
@@ -44,7 +45,7 @@ use eframe::{egui, egui_wgpu};
 use crate::editor::Document;
 use crate::geometry::MeshCache;
 use crate::gpu::RenderStats;
-use crate::mask::BlendMask;
+use crate::mask::{BlendLayers, BlendMask};
 use crate::scene::Scene;
 use chrome::panel_sizes;
 
@@ -89,6 +90,8 @@ pub struct EditorApp {
     title: String,
     full_shader: bool,
     accuracy: accuracy_panel::AccuracyPanel,
+    /// What Auto tessellation and filtering chose for the view.
+    auto_view: auto_view::AutoView,
     viewport_aspect: f32,
     /// The user's own presets ("My presets"; Save As starts here).
     presets_dir: PathBuf,
@@ -169,6 +172,7 @@ impl EditorApp {
             title: String::new(),
             full_shader: false,
             accuracy: accuracy_panel::AccuracyPanel::default(),
+            auto_view: auto_view::AutoView::default(),
             viewport_aspect: 1.5,
             presets_dir: default_presets_dir(),
             notice: None,
@@ -345,13 +349,16 @@ impl eframe::App for EditorApp {
             .show_collapsible(ui, &mut show_controls, |ui| {
                 egui::ScrollArea::both().show(ui, |ui| {
                     let drawn = self.drawn_mesh();
-                    panels::show(ui, &mut self.scene, &panels::PanelInfo { mask_thumbnail: Some(&thumbnail), drawn });
+                    let info = panels::PanelInfo { mask_thumbnail: Some(&thumbnail), drawn, plan: self.auto_view.plan };
+                    panels::show(ui, &mut self.scene, &info);
                 });
             });
         self.session.show_controls = show_controls;
         egui::CentralPanel::no_frame().show(ui, |ui| {
             self.show_banner(ui);
-            let mesh = self.scene_mesh();
+            let drawn =
+                self.auto_view.drawn_scene(&self.scene, BlendLayers::new(self.document.mask(), self.document.paint()));
+            let mesh = self.scene_mesh(&drawn.shape);
             if self.meshes.is_building() {
                 ui.ctx().request_repaint_after(std::time::Duration::from_millis(30));
             }
@@ -359,10 +366,12 @@ impl eframe::App for EditorApp {
                 tool: self.paint_tool.tool,
                 background: self.session.background,
                 moving_divisor: self.session.navigation.divisor(self.software_adapter),
+                plan: self.auto_view.plan,
             };
             let layers = (self.document.mask(), self.document.paint());
             let response = viewport::show(ui, &mut self.scene, layers, mesh, &view);
             self.viewport_aspect = response.rect.width() / response.rect.height().max(1.0);
+            self.auto_view.set_viewport(response.rect, ui.ctx().pixels_per_point());
             if std::mem::take(&mut self.frame_pending) {
                 self.scene.camera = self.scene.framed_camera(self.viewport_aspect);
             }

@@ -178,6 +178,8 @@ pub struct ViewSettings {
     pub background: ViewBackground,
     /// 1: full resolution while moving; 2: half (upscaled by the composite).
     pub moving_divisor: u32,
+    /// What Auto chose for the view (applied to the scene drawn).
+    pub plan: crate::geometry::auto::ViewPlan,
 }
 
 /// Shows the scene in the remaining space with the camera controls of
@@ -203,7 +205,12 @@ pub fn show(
     let size = ((rect.width() * pixels).round().max(1.0) as u32, (rect.height() * pixels).round().max(1.0) as u32);
     let background = view.background;
     let (mask, paint) = (Arc::clone(mask), Arc::clone(paint));
-    let callback = ViewportCallback { scene: scene.clone(), mask, paint, mesh, size, background };
+    let drawn = if crate::geometry::auto::has_auto(scene) {
+        crate::geometry::auto::resolve(scene, &view.plan)
+    } else {
+        scene.clone()
+    };
+    let callback = ViewportCallback { scene: drawn, mask, paint, mesh, size, background };
     ui.painter().set(slot, egui_wgpu::Callback::new_paint_callback(rect, callback));
     response
 }

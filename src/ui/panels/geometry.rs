@@ -3,8 +3,11 @@
 use eframe::egui;
 
 use crate::geometry::CurveFrames;
+use crate::geometry::auto::{MAX_AUTO_CELLS, TessellationPlan};
 use crate::geometry::models as store;
-use crate::scene::{ModelShape, Plane, Scene, Shape, ShapeKind, Sphere, Tube, TubeFrame};
+use crate::scene::{
+    MAX_TARGET_PX, MIN_TARGET_PX, ModelShape, Plane, Scene, Shape, ShapeKind, Sphere, Tessellation, Tube, TubeFrame,
+};
 use crate::ui::widgets::{Field, count_row, drag_row, grid};
 
 /// Largest segment count the panel offers along a direction.
@@ -12,7 +15,7 @@ const MAX_PANEL_SEGMENTS: u32 = 8192;
 
 /// Shape choice (each kind keeps its parameters), parameters, and the counts
 /// of the mesh on screen.
-pub fn show(ui: &mut egui::Ui, scene: &mut Scene, drawn: Option<(usize, usize)>) {
+pub fn show(ui: &mut egui::Ui, scene: &mut Scene, info: &super::PanelInfo<'_>) {
     ui.horizontal(|ui| {
         let has_model = scene.shape_memory.model.is_some() || scene.shape.kind() == ShapeKind::Model;
         for kind in ShapeKind::ALL.into_iter().chain(has_model.then_some(ShapeKind::Model)) {
@@ -22,13 +25,19 @@ pub fn show(ui: &mut egui::Ui, scene: &mut Scene, drawn: Option<(usize, usize)>)
         }
     });
     let model_scale = scene.model_scale;
-    grid(ui, "geometry", |ui| match &mut scene.shape {
-        Shape::Tube(t) => tube(ui, t),
-        Shape::Sphere(s) => sphere(ui, s),
-        Shape::Plane(p) => plane(ui, p),
-        Shape::Model(m) => model(ui, m, model_scale),
+    let fixed = scene.quality.tessellation == Tessellation::Fixed;
+    grid(ui, "geometry", |ui| {
+        match &mut scene.shape {
+            Shape::Tube(t) => tube(ui, t, fixed),
+            Shape::Sphere(s) => sphere(ui, s, fixed),
+            Shape::Plane(p) => plane(ui, p, fixed),
+            Shape::Model(m) => model(ui, m, model_scale),
+        }
+        if scene.shape.is_parametric() {
+            resolution_mode(ui, &mut scene.quality.tessellation, info.plan.tessellation);
+        }
     });
-    match drawn {
+    match info.drawn {
         Some((vertices, triangles)) => {
             ui.label(format!("On screen: {vertices} vertices, {triangles} triangles"));
         }
@@ -38,7 +47,7 @@ pub fn show(ui: &mut egui::Ui, scene: &mut Scene, drawn: Option<(usize, usize)>)
     }
 }
 
-fn tube(ui: &mut egui::Ui, t: &mut Tube) {
+fn tube(ui: &mut egui::Ui, t: &mut Tube, fixed: bool) {
     let d = Tube::default();
     let turns = Field::new("Tube p", "Turns (p)", "How many times the curve goes around the torus's axis");
     count_row(ui, turns, &mut t.p, d.p, 0..=64, false);
@@ -50,24 +59,29 @@ fn tube(ui: &mut egui::Ui, t: &mut Tube) {
     drag_row(ui, spiral, &mut t.b, d.b, 0.0..=100.0, 0.01);
     let radius = Field::new("Tube radius", "Radius", "Radius of the disc swept along the curve");
     drag_row(ui, radius, &mut t.radius, d.radius, 0.001..=100.0, 0.005);
-    let along = Field::new("Segments along", "Segments along (N)", "Mesh resolution along the curve");
-    count_row(ui, along, &mut t.segments_along, d.segments_along, 3..=MAX_PANEL_SEGMENTS, true);
-    let around = Field::new("Segments around", "Segments around (M)", "Mesh resolution around the tube");
-    count_row(ui, around, &mut t.segments_around, d.segments_around, 3..=MAX_PANEL_SEGMENTS, true);
+    if fixed {
+        let along = Field::new("Segments along", "Segments along (N)", "Mesh resolution along the curve");
+        count_row(ui, along, &mut t.segments_along, d.segments_along, 3..=MAX_PANEL_SEGMENTS, true);
+        let around = Field::new("Segments around", "Segments around (M)", "Mesh resolution around the tube");
+        count_row(ui, around, &mut t.segments_around, d.segments_around, 3..=MAX_PANEL_SEGMENTS, true);
+    }
     frame_row(ui, t);
 }
 
-fn sphere(ui: &mut egui::Ui, s: &mut Sphere) {
+fn sphere(ui: &mut egui::Ui, s: &mut Sphere, fixed: bool) {
     let d = Sphere::default();
     let radius = Field::new("Sphere radius", "Radius", "The sphere's radius");
     drag_row(ui, radius, &mut s.radius, d.radius, 0.001..=100.0, 0.01);
+    if !fixed {
+        return;
+    }
     let around = Field::new("Segments around", "Segments around (N)", "Mesh resolution around the axis");
     count_row(ui, around, &mut s.segments_around, d.segments_around, 3..=MAX_PANEL_SEGMENTS, true);
     let poles = Field::new("Segments pole to pole", "Segments pole to pole (M)", "Mesh resolution from pole to pole");
     count_row(ui, poles, &mut s.segments_pole_to_pole, d.segments_pole_to_pole, 3..=MAX_PANEL_SEGMENTS, true);
 }
 
-fn plane(ui: &mut egui::Ui, p: &mut Plane) {
+fn plane(ui: &mut egui::Ui, p: &mut Plane, fixed: bool) {
     let d = Plane::default();
     drag_row(
         ui,
@@ -77,8 +91,50 @@ fn plane(ui: &mut egui::Ui, p: &mut Plane) {
         0.001..=100.0,
         0.01,
     );
-    let segments = Field::new("Plane segments", "Segments", "Mesh resolution along each edge");
-    count_row(ui, segments, &mut p.segments, d.segments, 3..=MAX_PANEL_SEGMENTS, true);
+    if fixed {
+        let segments = Field::new("Plane segments", "Segments", "Mesh resolution along each edge");
+        count_row(ui, segments, &mut p.segments, d.segments, 3..=MAX_PANEL_SEGMENTS, true);
+    }
+}
+
+/// Fixed segment counts or Auto from the screen-space error, with the
+/// grid Auto chose and the error it predicts.
+fn resolution_mode(ui: &mut egui::Ui, mode: &mut Tessellation, plan: Option<TessellationPlan>) {
+    ui.label("Resolution").on_hover_text("How the mesh's segment counts are chosen");
+    ui.vertical(|ui| {
+        ui.horizontal(|ui| {
+            let auto = mode.target_px().is_some();
+            if ui.radio(!auto, "Fixed").on_hover_text("The segment counts above").clicked() {
+                *mode = Tessellation::Fixed;
+            }
+            let help = "The coarsest mesh whose deviation from the exact surface stays under the target on \
+                        screen, re-planned when the view changes enough";
+            if ui.radio(auto, "Auto").on_hover_text(help).clicked() && !auto {
+                *mode = Tessellation::auto();
+            }
+        });
+        let Tessellation::Auto { target_px } = mode else { return };
+        ui.add(egui::Slider::new(target_px, MIN_TARGET_PX..=MAX_TARGET_PX).logarithmic(true).suffix(" px"))
+            .on_hover_text("The largest deviation between mesh and exact surface Auto allows, in pixels (default 0.5)")
+            .accessible_name("Auto tessellation target");
+        match plan {
+            Some(p) => {
+                let (n, m) = p.resolution;
+                ui.label(format!("Auto: {n} × {m}"));
+                ui.weak(format!("predicted error {:.2} px", p.predicted_px));
+                if !p.reachable {
+                    ui.colored_label(
+                        ui.visuals().warn_fg_color,
+                        format!("the finest mesh Auto builds ({MAX_AUTO_CELLS} cells at most) misses the target"),
+                    );
+                }
+            }
+            None => {
+                ui.weak("Auto plans at the next frame");
+            }
+        }
+    });
+    ui.end_row();
 }
 
 /// An imported model: what the file gave and what phongmix derived, its

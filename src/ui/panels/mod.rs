@@ -15,6 +15,8 @@ pub struct PanelInfo<'a> {
     /// Vertices and triangles of the mesh on screen (the last one that
     /// could be built), if any.
     pub drawn: Option<(usize, usize)>,
+    /// What Auto tessellation and filtering chose for the view.
+    pub plan: crate::geometry::auto::ViewPlan,
 }
 
 /// All sections, top to bottom.
@@ -22,7 +24,7 @@ pub fn show(ui: &mut egui::Ui, scene: &mut Scene, info: &PanelInfo<'_>) {
     material::show(ui, scene);
     section(ui, "Texture", |ui| texture(ui, scene, info));
     section(ui, "Light", |ui| light(ui, scene));
-    section(ui, "Geometry", |ui| geometry::show(ui, scene, info.drawn));
+    section(ui, "Geometry", |ui| geometry::show(ui, scene, info));
     section(ui, "Camera and model", |ui| view(ui, scene));
     section(ui, "Shading", |ui| shading(ui, scene));
     egui::CollapsingHeader::new("Description").default_open(false).show(ui, |ui| {
@@ -65,7 +67,7 @@ fn texture(ui: &mut egui::Ui, scene: &mut Scene, info: &PanelInfo<'_>) {
         ui.label("Filter").on_hover_text("How the mask is sampled between and across texels");
         ui.horizontal_wrapped(|ui| {
             let filter = &mut scene.quality.mask_filter;
-            for f in MaskFilter::ALL {
+            for f in MaskFilter::ALL.into_iter().chain([MaskFilter::Auto]) {
                 let help = match f {
                     MaskFilter::Nearest => "The nearest mask texel: blocky when magnified, shimmers when minified",
                     MaskFilter::Bilinear => "Blends the four nearest texels: smooth when magnified (default)",
@@ -73,6 +75,10 @@ fn texture(ui: &mut egui::Ui, scene: &mut Scene, info: &PanelInfo<'_>) {
                         "Blends between mipmap levels too: no shimmer when the mask is small on screen"
                     }
                     MaskFilter::Anisotropic16 => "Trilinear, stretched along the footprint: sharp at grazing angles",
+                    MaskFilter::Auto => {
+                        "Chosen for the view from the mask texels per pixel: bilinear where the mask is \
+                         magnified, trilinear or anisotropic where it is minified (the status bar shows the choice)"
+                    }
                 };
                 ui.radio_value(filter, f, f.label()).on_hover_text(help);
             }
