@@ -6,12 +6,15 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 
+use phongmix::accuracy::search::Goal;
 use phongmix::fsio::{self, shown};
 use phongmix::gpu::{ImageKind, OffscreenRenderer};
 use phongmix::mask::{BlendLayers, BlendMask, PaintLayer, figure_mask};
 use phongmix::preset;
 use phongmix::scene::{Scene, ShadingMode, Shape, ShapeKind};
 use phongmix::shading::{ReferenceOptions, render_reference};
+
+mod cli_bench;
 
 /// Largest image side `render` accepts.
 const MAX_SIDE: u32 = 16384;
@@ -53,9 +56,16 @@ enum Command {
         /// Image size as WIDTHxHEIGHT.
         #[arg(long, default_value = "480x360", value_parser = parse_size)]
         size: (u32, u32),
-        /// Folder for results.csv, report.md, accuracy.png and the FLIP maps.
+        /// Folder for results.csv, report.md, accuracy.png and the FLIP maps
+        /// (and quality.ron, the chosen configuration, with a goal).
         #[arg(long, default_value = "bench")]
         out: PathBuf,
+        /// Search whole configurations for the cheapest with a FLIP mean at most this.
+        #[arg(long, conflicts_with = "budget_ms", value_parser = parse_flip)]
+        target_flip: Option<f32>,
+        /// Search whole configurations for the most accurate within this frame time (ms).
+        #[arg(long, value_parser = parse_ms)]
+        budget_ms: Option<f64>,
     },
     /// Render every hard case on the GPU (float target) and with the f64 reference; print a table; exit 1 if any fails.
     CheckHardCases {
@@ -130,6 +140,20 @@ struct RenderArgs {
     /// samples per pixel along each axis (default 2).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=8))]
     supersample: Option<u32>,
+    /// Apply a quality configuration (a quality.ron written by `bench
+    /// --target-flip` or `--budget-ms`) to the scene.
+    #[arg(long)]
+    quality: Option<PathBuf>,
+}
+
+fn parse_flip(text: &str) -> Result<f32, String> {
+    let v: f32 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
+    if v > 0.0 && v <= 1.0 { Ok(v) } else { Err(format!("{v} is outside (0, 1]: FLIP errors lie in [0, 1]")) }
+}
+
+fn parse_ms(text: &str) -> Result<f64, String> {
+    let v: f64 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
+    if v > 0.0 && v <= 1e5 { Ok(v) } else { Err(format!("{v} ms is outside (0, 100000]")) }
 }
 
 fn parse_size(text: &str) -> Result<(u32, u32), String> {
@@ -239,63 +263,6 @@ fn check(files: &[PathBuf]) -> bool {
     all_ok
 }
 
-/// `phongmix bench`: the quality ladder with a progress bar; writes the three reports.
-fn bench(preset_path: Option<&Path>, size: (u32, u32), out: &Path) -> Result<()> {
-    use phongmix::accuracy::{ladder, report};
-    let (scene, mask, paint) = match preset_path {
-        Some(path) => {
-            let loaded = preset::load_file_or_built_in(path)?;
-            (loaded.scene, loaded.mask, loaded.paint)
-        }
-        None => (Scene::default(), BlendMask::default(), None),
-    };
-    let layers = BlendLayers { pattern: &mask, paint: paint.as_ref() };
-    std::fs::create_dir_all(out.join("flip")).with_context(|| format!("cannot create `{}`", shown(out)))?;
-    for name in ["results.csv", "report.md", "accuracy.png"] {
-        fsio::resolve_destination(&out.join(name))?;
-    }
-    let mut offscreen = OffscreenRenderer::new()?;
-    let (levels, skipped) = ladder::levels(&scene, offscreen.renderer.supports_f16());
-    for reason in &skipped {
-        eprintln!("skipped: {reason}");
-    }
-    let bar = indicatif::ProgressBar::new(levels.len() as u64 + 1);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    let results = ladder::run(&mut offscreen, &scene, layers, size, &levels, &mut |done, _, name| {
-        bar.set_position(done as u64);
-        bar.set_message(name.to_owned());
-        true
-    })?;
-    bar.finish_with_message("done");
-    let scene_name = preset_path.map_or("the default scene (seed tube)".to_owned(), shown);
-    let context =
-        format!("Quality ladder of {scene_name} at {}×{} on {}.", size.0, size.1, offscreen.context.adapter_summary());
-    let mut md = report::markdown(&results, &context);
-    for reason in &skipped {
-        md.push_str(&format!("\nSkipped: {reason}.\n"));
-    }
-    let mut files: Vec<(PathBuf, Vec<u8>)> = vec![
-        (out.join("results.csv"), report::csv(&results).into_bytes()),
-        (out.join("report.md"), md.clone().into_bytes()),
-        (
-            out.join("accuracy.png"),
-            report::plot_png(&results, "phongmix quality ladder").map_err(|e| anyhow::anyhow!(e))?,
-        ),
-    ];
-    for (k, r) in results.iter().enumerate() {
-        let name = format!("flip/{:02}-{}.png", k + 1, r.level.name.replace([' ', '×', '/'], "_"));
-        let mut png = Vec::new();
-        r.flip_map.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)?;
-        files.push((out.join(name), png));
-    }
-    write_set(&files)?;
-    println!("{md}\nwrote {}/results.csv, report.md, accuracy.png and flip/", shown(out));
-    Ok(())
-}
-
 /// `phongmix check-hard-cases`: true when every case passes.
 fn check_hard_cases(size: (u32, u32), out: Option<&Path>, images: Option<&Path>) -> Result<bool> {
     use phongmix::accuracy::{hard_case_check, hard_cases};
@@ -331,7 +298,12 @@ fn render(args: &RenderArgs) -> Result<()> {
     fsio::resolve_destination(&args.out)?;
     let kind = ImageKind::of(&args.out)
         .ok_or_else(|| anyhow::anyhow!("`{}`: the output must end in .png, .jpg or .jpeg", shown(&args.out)))?;
-    let (scene, mask, paint) = scene_of(args)?;
+    let (mut scene, mask, paint) = scene_of(args)?;
+    if let Some(path) = &args.quality {
+        let quality = preset::load_quality(path)?;
+        scene = quality.apply(&scene);
+        println!("quality from {}: {}", shown(path), quality.chosen_for);
+    }
     let layers = BlendLayers { pattern: &mask, paint: paint.as_ref() };
     let (w, h) = args.size;
     if phongmix::geometry::auto::has_auto(&scene) {
@@ -385,7 +357,14 @@ fn run(cli: Cli) -> Result<ExitCode> {
     match cli.command {
         Some(Command::Render(args)) => render(&args).map(|()| ExitCode::SUCCESS),
         Some(Command::Check { files }) => Ok(if check(&files) { ExitCode::SUCCESS } else { ExitCode::FAILURE }),
-        Some(Command::Bench { preset, size, out }) => bench(preset.as_deref(), size, &out).map(|()| ExitCode::SUCCESS),
+        Some(Command::Bench { preset, size, out, target_flip, budget_ms }) => {
+            let goal = match (target_flip, budget_ms) {
+                (Some(e), _) => Some(Goal::TargetFlip(e)),
+                (None, Some(t)) => Some(Goal::BudgetMs(t)),
+                (None, None) => None,
+            };
+            cli_bench::bench(preset.as_deref(), size, &out, goal).map(|()| ExitCode::SUCCESS)
+        }
         Some(Command::CheckHardCases { size, out, images }) => {
             let passed = check_hard_cases(size, out.as_deref(), images.as_deref())?;
             Ok(if passed { ExitCode::SUCCESS } else { ExitCode::FAILURE })

@@ -17,6 +17,8 @@ pub const TIMED_FRAMES: usize = 20;
 pub const WARM_UP_FRAMES: usize = 3;
 /// Samples per pixel side of the reference.
 pub const REFERENCE_SUPERSAMPLE: u32 = 4;
+/// Samples per pixel side of the finer reference its own error is measured against.
+pub const FLOOR_SUPERSAMPLE: u32 = 8;
 
 /// Which quality dimension a level varies.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -31,6 +33,8 @@ pub enum Dimension {
     Msaa,
     /// f32 or f16 fragment lighting.
     Precision,
+    /// Several settings at once (the quality search's configurations).
+    Combined,
 }
 
 /// One rung: the scene's quality and (optionally) resolution to use.
@@ -47,12 +51,32 @@ pub struct Level {
 }
 
 impl Level {
+    /// A whole configuration (several settings at once), named by its settings.
+    pub fn combined(quality: Quality, resolution: Option<(u32, u32)>) -> Self {
+        let mut parts = vec![match quality.lighting {
+            Lighting::PerFragment => "per fragment".to_owned(),
+            Lighting::PerVertex => "per vertex".to_owned(),
+        }];
+        if let Some((n, m)) = resolution {
+            parts.push(format!("{n}×{m}"));
+        }
+        parts.push(quality.mask_filter.label().to_owned());
+        parts.push(format!("MSAA {}×", quality.msaa));
+        if quality.lighting == Lighting::PerFragment {
+            parts.push(if quality.precision == Precision::F16 { "f16" } else { "f32" }.to_owned());
+        }
+        Self { name: parts.join(" · "), dimension: Dimension::Combined, quality, resolution }
+    }
+}
+
+impl Level {
     /// `scene` at this level.
     pub fn apply(&self, scene: &Scene) -> Scene {
         let mut s = scene.clone();
         s.quality = self.quality;
         if let Some((n, m)) = self.resolution {
             s.shape = s.shape.with_resolution(n, m);
+            s.quality.tessellation = crate::scene::Tessellation::Fixed;
         }
         s
     }
@@ -158,6 +182,28 @@ pub fn reference_image<'a>(
     mask: impl Into<BlendLayers<'a>>,
     size: (u32, u32),
 ) -> Result<image::RgbaImage, GpuError> {
+    reference_at(scene, mask.into(), size, REFERENCE_SUPERSAMPLE)
+}
+
+/// The reference's own error: the [`reference_image`] (4 × 4 samples per
+/// pixel) against the same reference with [`FLOOR_SUPERSAMPLE`]² samples —
+/// how far it is from converged, the floor below which no measured error
+/// means anything.
+pub fn reference_floor<'a>(
+    scene: &Scene,
+    mask: impl Into<BlendLayers<'a>>,
+    reference: &image::RgbaImage,
+) -> Result<super::ImageError, GpuError> {
+    let finer = reference_at(scene, mask.into(), reference.dimensions(), FLOOR_SUPERSAMPLE)?;
+    Ok(image_error(&finer, reference))
+}
+
+fn reference_at(
+    scene: &Scene,
+    mask: BlendLayers<'_>,
+    size: (u32, u32),
+    supersample: u32,
+) -> Result<image::RgbaImage, GpuError> {
     let mut exact = scene.clone();
     exact.quality = Quality {
         mask_filter: MaskFilter::Bilinear,
@@ -166,7 +212,7 @@ pub fn reference_image<'a>(
         ..exact.quality
     };
     let (n, m) = resolutions(&scene.shape).last().copied().unwrap_or(scene.shape.resolution());
-    let options = ReferenceOptions { supersample: REFERENCE_SUPERSAMPLE, raster_grid: Some((n, m)) };
+    let options = ReferenceOptions { supersample, raster_grid: Some((n, m)) };
     Ok(render_reference(&exact, mask, size.0, size.1, options)?.to_rgba8())
 }
 
@@ -219,7 +265,7 @@ pub fn measure<'a>(
     let flip_map = image::RgbImage::from_raw(size.0, size.1, map.apply_color_lut(&nv_flip::magma_lut()).to_vec())
         .unwrap_or_else(|| image::RgbImage::new(size.0, size.1));
     let (time_ms, clock) = time_level(offscreen, &s, mask, size)?;
-    let tessellation = level.dimension == Dimension::Tessellation;
+    let tessellation = level.resolution.is_some();
     Ok(LevelResult {
         level: level.clone(),
         flip_mean: error.flip_mean,

@@ -5,6 +5,7 @@ pub mod hard_case_check;
 pub mod hard_cases;
 pub mod ladder;
 pub mod report;
+pub mod search;
 
 use image::RgbaImage;
 

@@ -53,8 +53,9 @@ pub fn markdown(results: &[LevelResult], context: &str) -> String {
         Clock::GpuTimestamps => "GPU timestamp queries around the render pass",
         Clock::WallClock => "CPU wall time of submit-and-wait",
     });
+    let context = if context.is_empty() { String::new() } else { format!("{context}\n\n") };
     let mut out = format!(
-        "{context}\n\nTime: median of 20 frames after 3 warm-up frames, {clock}. \
+        "{context}Time: median of 20 frames after 3 warm-up frames, {clock}. \
          Error: against the f64 reference (exact surface, 4×4 samples per pixel). \
          ★ = on the Pareto front (no level is both faster and more accurate).\n\n\
          | level | FLIP mean | RMSE | geometric error | time (ms) | cost × cheapest | mesh build (ms) |\n\
@@ -135,4 +136,49 @@ pub fn plot_png(results: &[LevelResult], title: &str) -> Result<Vec<u8>, String>
     let mut png = Vec::new();
     image.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png).map_err(|e| e.to_string())?;
     Ok(png)
+}
+
+/// The line that says how far the reference itself is from converged.
+pub fn floor_line(floor: &super::ImageError) -> String {
+    format!(
+        "Reference floor: FLIP {:.4}, RMSE {:.4} (the 4×4 reference against 8×8 samples per pixel): no setting \
+         can be measured as better than this, and errors near it are within the reference's own noise.",
+        floor.flip_mean, floor.rmse
+    )
+}
+
+/// The search's report: the goal, the choice against the scene's own
+/// settings, then every configuration measured (as [`markdown`]).
+pub fn search_markdown(search: &super::search::SearchResult, scene: &crate::scene::Scene, context: &str) -> String {
+    let mut out = format!("{context}\n\nGoal: {}. {}\n\n", search.goal, floor_line(&search.floor));
+    let own = search.results.iter().find(|r| r.level.apply(scene) == *scene);
+    match search.chosen.map(|k| &search.results[k]) {
+        Some(c) => {
+            let verdict = if search.met { "meets the goal" } else { "does not meet the goal: the closest measured" };
+            let _ = writeln!(
+                out,
+                "Chosen ({verdict}): **{}** — FLIP {:.4}, {:.2} ms.",
+                c.level.name, c.flip_mean, c.time_ms
+            );
+            if let Some(o) = own {
+                let _ = writeln!(
+                    out,
+                    "The scene's own settings: FLIP {:.4}, {:.2} ms; time saved {:.0} %.",
+                    o.flip_mean,
+                    o.time_ms,
+                    100.0 * (1.0 - c.time_ms / o.time_ms.max(1e-9))
+                );
+            }
+        }
+        None => out.push_str("Nothing was measured.\n"),
+    }
+    let _ = writeln!(
+        out,
+        "\n{} configurations measured: the ladder's {} single-setting levels, then coordinate descent from the \
+         cheapest configuration.\n",
+        search.results.len(),
+        search.single_levels
+    );
+    out.push_str(&markdown(&search.results, ""));
+    out
 }

@@ -184,7 +184,7 @@ fn push_name(out: &mut String, name: &str) {
 }
 
 /// Deserializes `text` as `T`, reporting the first problem with its position and field path.
-fn deserialize<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T, PresetError> {
+pub(super) fn deserialize<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T, PresetError> {
     let syntax = |problem| PresetError::Syntax { path: path.to_owned(), problem };
     let options = ron::Options::default().with_recursion_limit(MAX_NESTING);
     let mut de = ron::Deserializer::from_str_with_options(text, &options)
@@ -248,6 +248,11 @@ pub(super) fn located(text: &str, invalid: crate::scene::InvalidScene) -> Vec<Lo
 
 /// The pretty-printed RON text of a preset, fields in declaration order.
 pub fn to_text(file: &PresetFile) -> Result<String, ron::Error> {
+    Ok(format!("{HEADER}{}\n", to_ron(file)?))
+}
+
+/// `value` as pretty RON, in the presets' style.
+pub(super) fn to_ron<T: Serialize>(value: &T) -> Result<String, ron::Error> {
     let config = ron::ser::PrettyConfig::new().struct_names(false).separate_tuple_members(false).compact_arrays(true);
-    Ok(format!("{HEADER}{}\n", ron::ser::to_string_pretty(file, config)?))
+    ron::ser::to_string_pretty(value, config)
 }

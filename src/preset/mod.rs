@@ -15,6 +15,7 @@ mod locate;
 mod manage;
 mod models;
 mod paths;
+mod quality_file;
 mod save;
 
 pub use error::{LocatedProblem, PresetError};
@@ -23,6 +24,7 @@ pub use library::{LIBRARY, LibraryPreset, load_file_or_built_in};
 pub use locate::{TextPosition, locate};
 pub use manage::{delete, duplicate, rename};
 pub use paths::mask_location;
+pub use quality_file::{QUALITY_FILE_VERSION, QualityFile, load_quality};
 pub use save::{save, save_with, tidy_folder};
 
 use std::path::{Path, PathBuf};

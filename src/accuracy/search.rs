@@ -1,0 +1,239 @@
+//! The quality search: whole configurations (lighting, tessellation, mask
+//! filter, MSAA, precision together), measured against the f64 reference
+//! like the ladder's levels, to meet a goal — the cheapest configuration
+//! under an error target, or the most accurate one within a frame-time
+//! budget.
+//!
+//! The search measures the ladder's single-setting levels, then walks by
+//! coordinate descent from the cheapest configuration: each step measures
+//! the next setting up along every axis and takes the one that buys the most
+//! error per millisecond (for a budget: among those that fit it). Every
+//! configuration measured is a candidate, so the choice is never worse than
+//! the best single-setting level for the same goal; all of them make up the
+//! Pareto front the report shows.
+
+use super::ladder::{self, Level, LevelResult};
+use super::{ImageError, image_error};
+use crate::geometry;
+use crate::gpu::{GpuError, OffscreenRenderer};
+use crate::mask::BlendLayers;
+use crate::scene::{Lighting, MaskFilter, Precision, Quality, Scene};
+
+/// Most descent steps one search takes.
+const MAX_STEPS: usize = 16;
+/// Smallest time difference a step's cost is counted with, ms (timer noise).
+const MIN_COST_MS: f64 = 0.05;
+
+/// What the search is asked for.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Goal {
+    /// The cheapest configuration whose FLIP mean is at most this.
+    TargetFlip(f32),
+    /// The most accurate configuration whose frame time is at most this, ms.
+    BudgetMs(f64),
+}
+
+impl std::fmt::Display for Goal {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Goal::TargetFlip(e) => write!(f, "FLIP ≤ {e}"),
+            Goal::BudgetMs(t) => write!(f, "frame time ≤ {t} ms"),
+        }
+    }
+}
+
+/// The search's outcome.
+#[derive(Clone, Debug)]
+pub struct SearchResult {
+    /// Every configuration measured (the ladder's levels first).
+    pub results: Vec<LevelResult>,
+    /// How many of `results` are the ladder's single-setting levels.
+    pub single_levels: usize,
+    /// The configuration chosen, an index into `results`.
+    pub chosen: Option<usize>,
+    /// Whether the chosen one meets the goal (else it is the closest).
+    pub met: bool,
+    /// The reference's own error (4 × 4 against 8 × 8 samples per pixel).
+    pub floor: ImageError,
+    /// The goal searched for.
+    pub goal: Goal,
+}
+
+/// The settings each axis offers, cheapest first.
+struct Axes {
+    lighting: Vec<Lighting>,
+    resolution: Vec<Option<(u32, u32)>>,
+    filter: Vec<MaskFilter>,
+    msaa: Vec<u32>,
+    precision: Vec<Precision>,
+}
+
+impl Axes {
+    fn of(scene: &Scene, supports_f16: bool) -> Self {
+        let levels = geometry::surface_of(&scene.shape).tessellation_levels();
+        let resolution = if levels.is_empty() { vec![None] } else { levels.into_iter().map(Some).collect() };
+        let precision = if supports_f16 { vec![Precision::F16, Precision::F32] } else { vec![Precision::F32] };
+        Self {
+            lighting: vec![Lighting::PerVertex, Lighting::PerFragment],
+            resolution,
+            filter: MaskFilter::ALL.to_vec(),
+            msaa: vec![1, 4],
+            precision,
+        }
+    }
+
+    fn lengths(&self) -> [usize; 5] {
+        [self.lighting.len(), self.resolution.len(), self.filter.len(), self.msaa.len(), self.precision.len()]
+    }
+
+    fn level(&self, at: [usize; 5]) -> Level {
+        let lighting = self.lighting[at[0]];
+        // Precision applies to per-fragment lighting only: per vertex, both
+        // precisions are one configuration.
+        let precision = if lighting == Lighting::PerVertex { Precision::F32 } else { self.precision[at[4]] };
+        let quality = Quality {
+            lighting,
+            mask_filter: self.filter[at[2]],
+            msaa: self.msaa[at[3]],
+            precision,
+            tessellation: crate::scene::Tessellation::Fixed,
+        };
+        Level::combined(quality, self.resolution[at[1]])
+    }
+}
+
+/// Measures configurations once each (the same configuration reached twice
+/// is not timed again).
+struct Measurer<'s, 'a, 'p> {
+    offscreen: &'s mut OffscreenRenderer,
+    scene: &'s Scene,
+    mask: BlendLayers<'a>,
+    reference: &'s image::RgbaImage,
+    results: Vec<LevelResult>,
+    progress: &'p mut dyn FnMut(usize, &str) -> bool,
+}
+
+impl Measurer<'_, '_, '_> {
+    /// The index of `level`'s result, measuring it if no configuration
+    /// that draws the same has been; None when cancelled.
+    fn measure(&mut self, level: &Level) -> Result<Option<usize>, GpuError> {
+        let drawn = level.apply(self.scene);
+        if let Some(k) = self.results.iter().position(|r| r.level.apply(self.scene) == drawn) {
+            return Ok(Some(k));
+        }
+        if !(self.progress)(self.results.len(), &level.name) {
+            return Ok(None);
+        }
+        let result = ladder::measure(self.offscreen, self.scene, self.mask, self.reference, level)?;
+        self.results.push(result);
+        Ok(Some(self.results.len() - 1))
+    }
+}
+
+/// The index of the configuration that best meets `goal` among `results`,
+/// and whether it meets it.
+pub fn choose(results: &[LevelResult], goal: Goal) -> Option<(usize, bool)> {
+    let by = |key: fn(&LevelResult) -> f64, filter: &dyn Fn(&LevelResult) -> bool| {
+        results.iter().enumerate().filter(|(_, r)| filter(r)).min_by(|a, b| key(a.1).total_cmp(&key(b.1))).map(|x| x.0)
+    };
+    let time = |r: &LevelResult| r.time_ms;
+    let flip = |r: &LevelResult| f64::from(r.flip_mean);
+    match goal {
+        Goal::TargetFlip(e) => {
+            by(time, &|r| r.flip_mean <= e).map(|k| (k, true)).or_else(|| by(flip, &|_| true).map(|k| (k, false)))
+        }
+        Goal::BudgetMs(t) => {
+            by(flip, &|r| r.time_ms <= t).map(|k| (k, true)).or_else(|| by(time, &|_| true).map(|k| (k, false)))
+        }
+    }
+}
+
+/// The step from `current` that buys the most error per millisecond among
+/// `candidates` (for a budget, only those within it); None when no step
+/// lowers the error.
+fn best_step(results: &[LevelResult], current: usize, candidates: &[usize], goal: Goal) -> Option<usize> {
+    let now = &results[current];
+    candidates
+        .iter()
+        .copied()
+        .filter(|&k| results[k].flip_mean < now.flip_mean)
+        .filter(|&k| !matches!(goal, Goal::BudgetMs(t) if results[k].time_ms > t))
+        .map(|k| {
+            let gain = f64::from(now.flip_mean - results[k].flip_mean);
+            (k, gain / (results[k].time_ms - now.time_ms).max(MIN_COST_MS))
+        })
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|x| x.0)
+}
+
+/// Searches configurations of `scene` for `goal` at `size`; `progress(done,
+/// name)` is called before each measurement and may return false to stop
+/// (the choice is then made among what was measured).
+pub fn search<'a>(
+    offscreen: &mut OffscreenRenderer,
+    scene: &Scene,
+    mask: impl Into<BlendLayers<'a>>,
+    size: (u32, u32),
+    goal: Goal,
+    progress: &mut dyn FnMut(usize, &str) -> bool,
+) -> Result<SearchResult, GpuError> {
+    let mask = mask.into();
+    let supports_f16 = offscreen.renderer.supports_f16();
+    let reference = ladder::reference_image(scene, mask, size)?;
+    let floor = ladder::reference_floor(scene, mask, &reference)?;
+    let (levels, _) = ladder::levels(scene, supports_f16);
+    let mut m = Measurer { offscreen, scene, mask, reference: &reference, results: Vec::new(), progress };
+    let mut single_levels = 0;
+    for level in &levels {
+        if m.measure(level)?.is_none() {
+            break;
+        }
+        single_levels = m.results.len();
+    }
+    let axes = Axes::of(scene, supports_f16);
+    let mut at = [0usize; 5];
+    let mut current = m.measure(&axes.level(at))?;
+    for _ in 0..MAX_STEPS {
+        let Some(now) = current else { break };
+        if matches!(goal, Goal::TargetFlip(e) if m.results[now].flip_mean <= e) {
+            break;
+        }
+        let mut steps = Vec::new();
+        for (axis, len) in axes.lengths().into_iter().enumerate() {
+            if at[axis] + 1 < len {
+                let mut next = at;
+                next[axis] += 1;
+                match m.measure(&axes.level(next))? {
+                    Some(k) => steps.push((k, next)),
+                    None => break,
+                }
+            }
+        }
+        let indices: Vec<usize> = steps.iter().map(|s| s.0).collect();
+        let Some(k) = best_step(&m.results, now, &indices, goal) else { break };
+        at = steps.iter().find(|s| s.0 == k).map_or(at, |s| s.1);
+        current = Some(k);
+    }
+    let results = m.results;
+    let choice = choose(&results, goal);
+    Ok(SearchResult {
+        chosen: choice.map(|c| c.0),
+        met: choice.is_some_and(|c| c.1),
+        results,
+        single_levels,
+        floor,
+        goal,
+    })
+}
+
+/// The FLIP error of the GPU image of `level` against `reference` (no timing).
+pub fn error_of<'a>(
+    offscreen: &mut OffscreenRenderer,
+    scene: &Scene,
+    mask: impl Into<BlendLayers<'a>>,
+    reference: &image::RgbaImage,
+    level: &Level,
+) -> Result<ImageError, GpuError> {
+    let image = offscreen.render_rgba8(&level.apply(scene), mask, reference.dimensions())?;
+    Ok(image_error(reference, &image))
+}

@@ -1,0 +1,77 @@
+//! A quality configuration on its own (`phongmix bench --target-flip` or
+//! `--budget-ms` writes one, `phongmix render --quality FILE` applies it):
+//! the scene's `quality` and, for grid shapes, the resolution N × M, with
+//! what it was chosen for. RON, like presets, read through the same guarded
+//! path (size cap, UTF-8, located syntax and range problems).
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::error::{LocatedProblem, PresetError};
+use super::format::{deserialize, to_ron};
+use super::locate::locate;
+use crate::scene::{MAX_SEGMENTS, Quality, Scene};
+
+/// The version of the quality file this build writes and reads.
+pub const QUALITY_FILE_VERSION: u32 = 1;
+
+/// A quality configuration.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct QualityFile {
+    /// [`QUALITY_FILE_VERSION`].
+    pub version: u32,
+    /// What it was chosen for and what it measured, in words.
+    #[serde(default)]
+    pub chosen_for: String,
+    /// The quality settings.
+    pub quality: Quality,
+    /// The grid resolution (N, M) for a grid shape, None: the scene's own.
+    #[serde(default)]
+    pub resolution: Option<(u32, u32)>,
+}
+
+impl QualityFile {
+    /// `scene` with this configuration (an imported model keeps its triangles).
+    pub fn apply(&self, scene: &Scene) -> Scene {
+        let mut s = scene.clone();
+        s.quality = self.quality;
+        if let Some((n, m)) = self.resolution {
+            s.shape = s.shape.with_resolution(n, m);
+        }
+        s
+    }
+
+    /// The file's text.
+    pub fn to_text(&self) -> Result<String, ron::Error> {
+        Ok(format!("{}\n", to_ron(self)?))
+    }
+}
+
+/// Reads and checks a quality file: every value out of range is reported
+/// with its line:column and field, naming the file.
+pub fn load_quality(path: &Path) -> Result<QualityFile, PresetError> {
+    let text = super::read_text(path)?;
+    let file: QualityFile = deserialize(path, &text)?;
+    let mut problems = Vec::new();
+    let mut fail = |field: &str, problem: String| {
+        problems.push(LocatedProblem { field: field.to_owned(), position: locate(&text, field), problem });
+    };
+    if file.version != QUALITY_FILE_VERSION {
+        fail("version", format!("must be {QUALITY_FILE_VERSION} (got {})", file.version));
+    }
+    if let Some((n, m)) = file.resolution
+        && !((3..=MAX_SEGMENTS).contains(&n) && (3..=MAX_SEGMENTS).contains(&m))
+    {
+        fail("resolution", format!("each count must be in [3, {MAX_SEGMENTS}] (got {n} × {m})"));
+    }
+    // The quality's own ranges are the scene's: check them on a default scene.
+    let probe = Scene { quality: file.quality, ..Scene::default() };
+    if let Err(invalid) = probe.validate() {
+        for p in invalid.problems {
+            fail(&p.field, p.problem);
+        }
+    }
+    if problems.is_empty() { Ok(file) } else { Err(PresetError::Invalid { path: path.to_owned(), problems }) }
+}
