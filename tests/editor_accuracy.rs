@@ -87,3 +87,44 @@ fn a_run_can_be_cancelled() {
     let (levels, _) = ladder::levels(&Scene::default(), true);
     assert!(harness.state().accuracy().results().len() < levels.len(), "stopped early");
 }
+
+#[test]
+fn auto_quality_applies_its_choice_as_one_undo_step_and_says_when_it_is_stale() {
+    let mut harness = editor();
+    open_window(&mut harness);
+    let before = harness.state().scene().clone();
+    harness.get_by_label("Find and apply").click();
+    harness.step();
+    assert!(harness.state().accuracy().is_running(), "the search runs in the background");
+    let start = Instant::now();
+    while harness.state().accuracy().is_running() {
+        assert!(start.elapsed() < Duration::from_secs(300), "the search finishes");
+        harness.step();
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    settle(&mut harness);
+    let choice = harness.state().auto_choice().expect("a choice").clone();
+    println!("chose {} (FLIP {:.4}, {:.2} ms)", choice.name, choice.flip_mean, choice.time_ms);
+    assert!(choice.met && choice.flip_mean <= 0.02, "{choice:?}");
+    let applied = harness.state().scene().clone();
+    let chosen = harness.state().accuracy().results().iter().find(|r| r.level.name == choice.name).unwrap();
+    assert_eq!(applied, chosen.level.apply(&before), "the scene has the chosen configuration");
+    assert_ne!(applied, before, "the default settings are not the cheapest that meet 0.02");
+    harness.get_by_label_contains("Applied, meets");
+    assert!(!harness.state().auto_choice_is_stale(), "nothing changed since the search");
+    harness.state_mut().undo();
+    settle(&mut harness);
+    assert_eq!(harness.state().scene().quality, before.quality, "one undo step takes the choice back");
+    assert_eq!(harness.state().scene().shape, before.shape);
+    harness.state_mut().redo();
+    settle(&mut harness);
+    assert_eq!(harness.state().scene().quality, applied.quality);
+    // Moving the view a little keeps the choice; a new material makes it stale.
+    harness.state_mut().scene_mut().camera.yaw_deg += 3.0;
+    settle(&mut harness);
+    assert!(!harness.state().auto_choice_is_stale());
+    harness.state_mut().scene_mut().materials[0].shininess = 5.0;
+    settle(&mut harness);
+    assert!(harness.state().auto_choice_is_stale());
+    harness.get_by_label_contains("changed enough since");
+}

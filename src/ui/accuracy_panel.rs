@@ -11,7 +11,9 @@ use eframe::egui;
 use egui_plot::{HoverPosition, Line, Plot, PlotPoint, Points};
 
 use super::EditorApp;
+use crate::accuracy::ImageError;
 use crate::accuracy::ladder::{self, Level, LevelResult};
+use crate::accuracy::search::{self, Goal};
 use crate::gpu::OffscreenRenderer;
 use crate::mask::{BlendLayers, BlendMask, PaintLayer};
 use crate::scene::Scene;
@@ -22,7 +24,38 @@ const MEASURE_WIDTH: u32 = 256;
 
 enum Message {
     Progress(usize, usize, String),
-    Done(Result<Vec<LevelResult>, String>, Vec<String>),
+    Done(Result<Outcome, String>),
+}
+
+/// What a finished run measured.
+struct Outcome {
+    results: Vec<LevelResult>,
+    skipped: Vec<String>,
+    floor: ImageError,
+    /// The goal and the choice, for an Auto quality search.
+    search: Option<(Goal, Option<usize>, bool)>,
+}
+
+/// The ladder (no goal) or the quality search for `goal`, on `offscreen`.
+fn measure(
+    offscreen: &mut OffscreenRenderer,
+    scene: &Scene,
+    layers: BlendLayers<'_>,
+    size: (u32, u32),
+    goal: Option<Goal>,
+    progress: &mut dyn FnMut(usize, usize, &str) -> bool,
+) -> Result<Outcome, crate::gpu::GpuError> {
+    if let Some(goal) = goal {
+        let found = search::search(offscreen, scene, layers, size, goal, &mut |done, name| progress(done, 0, name))?;
+        let search = Some((goal, found.chosen, found.met));
+        return Ok(Outcome { results: found.results, skipped: Vec::new(), floor: found.floor, search });
+    }
+    let (levels, skipped) = ladder::levels(scene, offscreen.renderer.supports_f16());
+    let results = ladder::run(offscreen, scene, layers, size, &levels, progress)?;
+    progress(levels.len() + 1, levels.len() + 2, "the reference's own error (8×8 samples per pixel)");
+    let reference = ladder::reference_image(scene, layers, size)?;
+    let floor = ladder::reference_floor(scene, layers, &reference)?;
+    Ok(Outcome { results, skipped, floor, search: None })
 }
 
 /// A ladder run in progress.
@@ -58,29 +91,33 @@ pub struct AccuracyPanel {
     /// The scene (camera included) and the mask and paint revisions the results measured.
     measured: Option<(Scene, [u64; 3])>,
     legend: Option<egui::TextureHandle>,
+    /// The reference's own error in the last run.
+    floor: Option<ImageError>,
+    /// Auto quality: the goal, the search's last choice and what it applied.
+    pub(super) auto: super::auto_quality::AutoQuality,
 }
 
-fn spawn(ctx: egui::Context, scene: Scene, (mask, paint): (BlendMask, PaintLayer), size: (u32, u32)) -> Job {
+fn spawn(
+    ctx: egui::Context,
+    scene: Scene,
+    (mask, paint): (BlendMask, PaintLayer),
+    size: (u32, u32),
+    goal: Option<Goal>,
+) -> Job {
     let (tx, rx) = std::sync::mpsc::channel();
     let cancel = Arc::new(AtomicBool::new(false));
     let stop = Arc::clone(&cancel);
     let thread = std::thread::spawn(move || {
-        let result = OffscreenRenderer::new().map_err(|e| e.to_string()).map(|mut offscreen| {
-            let (levels, skipped) = ladder::levels(&scene, offscreen.renderer.supports_f16());
+        let result = OffscreenRenderer::new().map_err(|e| e.to_string()).and_then(|mut offscreen| {
             let mut progress = |done: usize, total: usize, name: &str| {
                 let _ = tx.send(Message::Progress(done, total, name.to_owned()));
                 ctx.request_repaint();
                 !stop.load(Ordering::Relaxed)
             };
             let layers = BlendLayers::new(&mask, &paint);
-            let results = ladder::run(&mut offscreen, &scene, layers, size, &levels, &mut progress);
-            (results.map_err(|e| e.to_string()), skipped)
+            measure(&mut offscreen, &scene, layers, size, goal, &mut progress).map_err(|e| e.to_string())
         });
-        let message = match result {
-            Ok((results, skipped)) => Message::Done(results, skipped),
-            Err(e) => Message::Done(Err(e), Vec::new()),
-        };
-        let _ = tx.send(message);
+        let _ = tx.send(Message::Done(result));
         ctx.request_repaint();
     });
     Job { messages: rx, cancel, progress: (0, 1, "starting".into()), thread: Some(thread) }
@@ -102,12 +139,15 @@ impl AccuracyPanel {
         loop {
             match job.messages.try_recv() {
                 Ok(Message::Progress(done, total, name)) => job.progress = (done, total, name),
-                Ok(Message::Done(result, skipped)) => {
+                Ok(Message::Done(result)) => {
                     match result {
-                        Ok(results) => (self.results, self.error) = (results, None),
+                        Ok(outcome) => {
+                            (self.results, self.error) = (outcome.results, None);
+                            (self.skipped, self.floor) = (outcome.skipped, Some(outcome.floor));
+                            self.auto.finished(outcome.search, &self.results);
+                        }
                         Err(e) => self.error = Some(e),
                     }
-                    self.skipped = skipped;
                     self.job = None;
                     self.overlay_texture = None;
                     return;
@@ -223,10 +263,17 @@ impl EditorApp {
 
     /// Starts measuring the ladder on the current scene (unless a run is on).
     pub fn run_accuracy(&mut self, ctx: &egui::Context) {
+        self.start_measuring(ctx, None);
+    }
+
+    /// Starts the ladder (no goal) or the quality search for `goal` on the
+    /// current scene, unless a run is on.
+    pub(super) fn start_measuring(&mut self, ctx: &egui::Context, goal: Option<Goal>) {
         if self.accuracy.job.is_none() {
             let height = (MEASURE_WIDTH as f32 / self.viewport_aspect.max(0.1)).round().clamp(16.0, 1024.0) as u32;
             self.accuracy.size = (MEASURE_WIDTH, height);
-            self.accuracy.job = Some(spawn(ctx.clone(), self.scene.clone(), self.layer_copies(), self.accuracy.size));
+            let (scene, layers, size) = (self.scene.clone(), self.layer_copies(), self.accuracy.size);
+            self.accuracy.job = Some(spawn(ctx.clone(), scene, layers, size, goal));
             self.accuracy.measured = Some((self.scene.clone(), self.layer_revisions()));
         }
     }
@@ -246,7 +293,8 @@ impl EditorApp {
         window.default_pos(egui::pos2(320.0, 28.0)).auto_sized().show(ctx, |ui| {
             ui.set_max_width(760.0);
             ui.label(format!(
-                "Each level changes one quality setting of this scene. Error: how visible the difference from an \
+                "Each ladder level changes one quality setting of this scene; Auto quality also measures whole \
+                 configurations. Error: how visible the difference from an \
                  exact render is (FLIP; the exact render shades the true surface in double precision with 4×4 \
                  samples per pixel), measured at {} pixels wide with the viewport's camera.",
                 MEASURE_WIDTH
@@ -274,8 +322,17 @@ impl EditorApp {
             for reason in &self.accuracy.skipped {
                 ui.weak(format!("skipped: {reason}"));
             }
+            ui.separator();
+            self.auto_quality_section(ui, ctx);
             if self.accuracy.results.is_empty() {
                 return;
+            }
+            if let Some(floor) = self.accuracy.floor {
+                ui.label(format!(
+                    "Reference floor: FLIP {:.4} (the exact render against one with 8×8 samples per pixel): \
+                     no setting can measure better than this.",
+                    floor.flip_mean
+                ));
             }
             ui.horizontal_top(|ui| {
                 ui.vertical(|ui| {
@@ -290,6 +347,7 @@ impl EditorApp {
         if let Some(level) = apply.and_then(|k| self.accuracy.results.get(k)).map(|r| r.level.clone()) {
             self.apply_level(&level);
         }
+        self.apply_auto_choice();
     }
 
     /// Below the plot: how time was measured, staleness, the overlay switch and its colour scale.
@@ -332,7 +390,8 @@ impl EditorApp {
                 }
                 ui.radio_value(&mut self.accuracy.overlay, Some(k), "map");
                 ui.label(&r.level.name);
-                ui.label(format!("FLIP {:.4}", r.flip_mean));
+                let floor = self.accuracy.floor.map_or(String::new(), |f| format!(" (floor {:.4})", f.flip_mean));
+                ui.label(format!("FLIP {:.4}{floor}", r.flip_mean));
                 ui.label(format!("{:.2} ms", r.time_ms));
                 ui.end_row();
             }
@@ -340,10 +399,14 @@ impl EditorApp {
         apply
     }
 
-    /// True when results exist for a scene, view or mask other than the current ones.
+    /// True when results exist for a scene, view or mask other than the current
+    /// ones (quality settings aside).
     fn accuracy_is_stale(&self) -> bool {
-        let current = (&self.scene, self.layer_revisions());
-        self.accuracy.measured.as_ref().is_some_and(|(scene, revision)| (scene, *revision) != current)
+        // Applying a level or a choice changes only the quality: the results still describe the scene.
+        let (now, revisions) = (&self.scene, self.layer_revisions());
+        self.accuracy.measured.as_ref().is_some_and(|(then, measured)| {
+            !super::auto_quality::same_content(then, now) || then.camera != now.camera || *measured != revisions
+        })
     }
 
     /// Draws the chosen FLIP map over the viewport, half transparent; a map
