@@ -65,7 +65,11 @@ fn the_ladder_runs_in_the_background_and_a_level_applies() {
     let after = common::editor::viewport_pixels(&mut harness);
     let changed = before.pixels().zip(after.pixels()).filter(|(a, b)| a != b).count();
     assert!(changed > (after.width() * after.height() / 4) as usize, "the map covers the viewport ({changed} px)");
-    // Applying levels changed the scene: the results say they are of an earlier one.
+    // Applying levels changes only the quality: the results still describe the scene.
+    assert!(harness.query_by_label("The scene or the view changed since this run.").is_none());
+    // Turning the view makes them an earlier view's.
+    harness.state_mut().scene_mut().camera.yaw_deg += 10.0;
+    settle(&mut harness);
     harness.get_by_label("The scene or the view changed since this run.");
     harness.get_by_label("Measure again");
 }

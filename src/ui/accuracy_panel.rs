@@ -293,10 +293,9 @@ impl EditorApp {
         window.default_pos(egui::pos2(320.0, 28.0)).auto_sized().show(ctx, |ui| {
             ui.set_max_width(760.0);
             ui.label(format!(
-                "Each ladder level changes one quality setting of this scene; Auto quality also measures whole \
-                 configurations. Error: how visible the difference from an \
-                 exact render is (FLIP; the exact render shades the true surface in double precision with 4×4 \
-                 samples per pixel), measured at {} pixels wide with the viewport's camera.",
+                "Each ladder level changes one quality setting; Auto quality measures whole configurations. Error: \
+                 FLIP against the exact render (the true surface in double precision, 4×4 samples per pixel) at {} \
+                 pixels wide, with the viewport's camera.",
                 MEASURE_WIDTH
             ));
             match &self.accuracy.job {
@@ -327,13 +326,6 @@ impl EditorApp {
             if self.accuracy.results.is_empty() {
                 return;
             }
-            if let Some(floor) = self.accuracy.floor {
-                ui.label(format!(
-                    "Reference floor: FLIP {:.4} (the exact render against one with 8×8 samples per pixel): \
-                     no setting can measure better than this.",
-                    floor.flip_mean
-                ));
-            }
             ui.horizontal_top(|ui| {
                 ui.vertical(|ui| {
                     ui.set_width(360.0);
@@ -360,6 +352,12 @@ impl EditorApp {
             "Time: median of {} frames, {clock}. Red: the Pareto front. Click a point to apply it.",
             ladder::TIMED_FRAMES
         ));
+        if let Some(floor) = self.accuracy.floor {
+            ui.label(format!("Reference floor: FLIP {:.4}, below which no error means anything.", floor.flip_mean))
+                .on_hover_text(
+                    "The exact render (4×4 samples per pixel) against one with 8×8: how far it is from converged",
+                );
+        }
         if stale {
             ui.horizontal(|ui| {
                 ui.colored_label(ui.visuals().warn_fg_color, "The scene or the view changed since this run.");
@@ -390,8 +388,7 @@ impl EditorApp {
                 }
                 ui.radio_value(&mut self.accuracy.overlay, Some(k), "map");
                 ui.label(&r.level.name);
-                let floor = self.accuracy.floor.map_or(String::new(), |f| format!(" (floor {:.4})", f.flip_mean));
-                ui.label(format!("FLIP {:.4}{floor}", r.flip_mean));
+                ui.label(format!("FLIP {:.4}", r.flip_mean));
                 ui.label(format!("{:.2} ms", r.time_ms));
                 ui.end_row();
             }
