@@ -35,40 +35,57 @@ pub struct ViewSample {
     pub curvature: Option<[f64; 3]>,
 }
 
+/// First and second derivatives of the exact surface at `uv` (central
+/// differences of step [`DIFF_STEP`], from the 3 × 3 stencil around it).
+struct Derivatives {
+    center: crate::geometry::SurfacePoint,
+    s: DVec3,
+    t: DVec3,
+    ss: DVec3,
+    st: DVec3,
+    tt: DVec3,
+}
+
+fn derivatives(surface: &Surface, uv: DVec2) -> Derivatives {
+    let p = |du: f64, dv: f64| surface.eval(uv + DVec2::new(du, dv)).position;
+    let d = DIFF_STEP;
+    let center = surface.eval(uv);
+    let c = center.position;
+    let (east, west, north, south) = (p(d, 0.0), p(-d, 0.0), p(0.0, d), p(0.0, -d));
+    Derivatives {
+        center,
+        s: (east - west) / (2.0 * d),
+        t: (north - south) / (2.0 * d),
+        ss: (east - 2.0 * c + west) / (d * d),
+        tt: (north - 2.0 * c + south) / (d * d),
+        st: (p(d, d) - p(d, -d) - p(-d, d) + p(-d, -d)) / (4.0 * d * d),
+    }
+}
+
 /// Second derivatives (P_ss, P_st, P_tt) of the exact surface at `uv`
 /// (central differences of step [`DIFF_STEP`]).
 pub fn second_derivatives(surface: &Surface, uv: DVec2) -> (DVec3, DVec3, DVec3) {
-    let p = |du: f64, dv: f64| surface.eval(uv + DVec2::new(du, dv)).position;
-    let d = DIFF_STEP;
-    let center = p(0.0, 0.0);
-    let ss = (p(d, 0.0) - 2.0 * center + p(-d, 0.0)) / (d * d);
-    let tt = (p(0.0, d) - 2.0 * center + p(0.0, -d)) / (d * d);
-    let st = (p(d, d) - p(d, -d) - p(-d, d) + p(-d, -d)) / (4.0 * d * d);
-    (ss, st, tt)
+    let d = derivatives(surface, uv);
+    (d.ss, d.st, d.tt)
 }
 
 /// Samples of an exact surface at the centres of a `columns × rows` grid
 /// over texture space (cell centres: never exactly on a sphere's pole).
 pub fn surface_samples(surface: &Surface, columns: u32, rows: u32) -> Vec<ViewSample> {
     let area = 1.0 / (f64::from(columns) * f64::from(rows));
-    let d = DIFF_STEP;
     let mut out = Vec::with_capacity(columns as usize * rows as usize);
     for i in 0..columns {
         for j in 0..rows {
             let uv = DVec2::new((f64::from(i) + 0.5) / f64::from(columns), (f64::from(j) + 0.5) / f64::from(rows));
-            let point = surface.eval(uv);
-            let p = |du: f64, dv: f64| surface.eval(uv + DVec2::new(du, dv)).position;
-            let d_ds = (p(d, 0.0) - p(-d, 0.0)) / (2.0 * d);
-            let d_dt = (p(0.0, d) - p(0.0, -d)) / (2.0 * d);
-            let (ss, st, tt) = second_derivatives(surface, uv);
-            let n = point.normal;
+            let k = derivatives(surface, uv);
+            let n = k.center.normal;
             out.push(ViewSample {
-                position: point.position,
+                position: k.center.position,
                 normal: n,
-                d_ds,
-                d_dt,
+                d_ds: k.s,
+                d_dt: k.t,
                 area,
-                curvature: Some([ss.dot(n), st.dot(n), tt.dot(n)]),
+                curvature: Some([k.ss.dot(n), k.st.dot(n), k.tt.dot(n)]),
             });
         }
     }
