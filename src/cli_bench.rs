@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 
+use phongmix::accuracy::ImageError;
 use phongmix::accuracy::ladder::{self, LevelResult};
 use phongmix::accuracy::report;
 use phongmix::accuracy::search::{self, Goal};
@@ -41,14 +42,11 @@ pub fn bench(preset_path: Option<&Path>, size: (u32, u32), out: &Path, goal: Opt
     let scene_name = preset_path.map_or("the default scene (seed tube)".to_owned(), shown);
     let context =
         format!("Quality {{}} of {scene_name} at {}×{} on {}.", size.0, size.1, offscreen.context.adapter_summary());
-    let (results, md, quality) = match goal {
-        None => {
-            let (results, md) = ladder_report(&mut offscreen, &scene, layers, size, &context.replace("{}", "ladder"))?;
-            (results, md, None)
-        }
+    let Measured { results, md, floor, quality } = match goal {
+        None => ladder_report(&mut offscreen, &scene, layers, size, &context.replace("{}", "ladder"))?,
         Some(goal) => search_report(&mut offscreen, &scene, layers, size, goal, &context.replace("{}", "search"))?,
     };
-    let mut files = reports(&results, &md)?;
+    let mut files = reports(&results, &floor, &md)?;
     if let Some(q) = &quality {
         files.push(("quality.ron".to_owned(), q.to_text()?.into_bytes()));
     }
@@ -59,13 +57,22 @@ pub fn bench(preset_path: Option<&Path>, size: (u32, u32), out: &Path, goal: Opt
     Ok(())
 }
 
+/// What a bench run measured and reports.
+struct Measured {
+    results: Vec<LevelResult>,
+    md: String,
+    floor: ImageError,
+    /// The chosen configuration (a search only).
+    quality: Option<QualityFile>,
+}
+
 fn ladder_report(
     offscreen: &mut OffscreenRenderer,
     scene: &Scene,
     layers: BlendLayers<'_>,
     size: (u32, u32),
     context: &str,
-) -> Result<(Vec<LevelResult>, String)> {
+) -> Result<Measured> {
     let (levels, skipped) = ladder::levels(scene, offscreen.renderer.supports_f16());
     for reason in &skipped {
         eprintln!("skipped: {reason}");
@@ -80,11 +87,11 @@ fn ladder_report(
     let reference = ladder::reference_image(scene, layers, size)?;
     let floor = ladder::reference_floor(scene, layers, &reference)?;
     bar.finish_with_message("done");
-    let mut md = report::markdown(&results, &format!("{context}\n\n{}", report::floor_line(&floor)));
+    let mut md = report::markdown(&results, &floor, &format!("{context}\n\n{}", report::floor_line(&floor)));
     for reason in &skipped {
         md.push_str(&format!("\nSkipped: {reason}.\n"));
     }
-    Ok((results, md))
+    Ok(Measured { results, md, floor, quality: None })
 }
 
 fn search_report(
@@ -94,7 +101,7 @@ fn search_report(
     size: (u32, u32),
     goal: Goal,
     context: &str,
-) -> Result<(Vec<LevelResult>, String, Option<QualityFile>)> {
+) -> Result<Measured> {
     let bar = progress_bar(0);
     bar.set_message("f64 reference (4×4 and 8×8 samples per pixel)");
     let found = search::search(offscreen, scene, layers, size, goal, &mut |done, name| {
@@ -118,14 +125,14 @@ fn search_report(
             resolution: c.level.resolution,
         }
     });
-    Ok((found.results, md, quality))
+    Ok(Measured { results: found.results, md, floor: found.floor, quality })
 }
 
 /// results.csv, report.md, accuracy.png and one FLIP map per result, by file name.
-fn reports(results: &[LevelResult], md: &str) -> Result<Vec<(String, Vec<u8>)>> {
+fn reports(results: &[LevelResult], floor: &ImageError, md: &str) -> Result<Vec<(String, Vec<u8>)>> {
     let plot = report::plot_png(results, "phongmix quality").map_err(|e| anyhow::anyhow!(e))?;
     let mut files = vec![
-        ("results.csv".to_owned(), report::csv(results).into_bytes()),
+        ("results.csv".to_owned(), report::csv(results, floor).into_bytes()),
         ("report.md".to_owned(), md.as_bytes().to_vec()),
         ("accuracy.png".to_owned(), plot),
     ];

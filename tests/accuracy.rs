@@ -126,14 +126,20 @@ fn bench_writes_a_csv_a_report_and_a_plot() {
     let mut offscreen = common::offscreen();
     let (levels, _) = ladder::levels(&Scene::default(), offscreen.renderer.supports_f16());
     assert_eq!(rows.len(), levels.len(), "one row per level");
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no {name} column"));
+    let (flip_at, floor_at, time_at) = (column("flip_mean"), column("reference_floor_flip"), column("time_ms"));
+    let floor: f64 = rows[0][floor_at].parse().unwrap();
+    assert!(floor > 0.0 && floor < 0.05, "the reference's own error: {floor}");
     for (row, level) in rows.iter().zip(&levels) {
         assert_eq!(row.len(), header.len());
         assert_eq!(row[0], level.name);
-        let flip: f64 = row[2].parse().unwrap();
-        let time: f64 = row[5].parse().unwrap();
+        let flip: f64 = row[flip_at].parse().unwrap();
+        let time: f64 = row[time_at].parse().unwrap();
         assert!(flip > 0.0 && time > 0.0, "{row:?}");
+        assert_eq!(row[floor_at].parse::<f64>().unwrap(), floor, "the floor beside every error");
     }
-    assert!(std::fs::read_to_string(out.join("report.md")).unwrap().contains("| level | FLIP mean |"));
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("| level | FLIP mean | reference floor |") && md.contains("Reference floor: FLIP"), "{md}");
     let plot = image::open(out.join("accuracy.png")).expect("a PNG plot");
     assert!(plot.width() > 400);
     let _ = &mut offscreen;

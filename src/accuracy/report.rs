@@ -21,20 +21,22 @@ fn cheapest(results: &[LevelResult]) -> f64 {
     results.iter().map(|r| r.time_ms).fold(f64::INFINITY, f64::min).max(1e-9)
 }
 
-/// One CSV row per level (header first).
-pub fn csv(results: &[LevelResult]) -> String {
+/// One CSV row per level (header first), each with the reference's own
+/// error (`reference_floor_flip`) beside its own.
+pub fn csv(results: &[LevelResult], floor: &super::ImageError) -> String {
     let mut out = String::from(
-        "level,dimension,flip_mean,rmse,geometric_error,time_ms,clock,mesh_build_ms,relative_cost,pareto\n",
+        "level,dimension,flip_mean,reference_floor_flip,rmse,geometric_error,time_ms,clock,mesh_build_ms,relative_cost,pareto\n",
     );
     let (base, front) = (cheapest(results), pareto_front(results));
     for (r, on_front) in results.iter().zip(front) {
         let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6e}"));
         let _ = writeln!(
             out,
-            "{},{:?},{:.6},{:.6},{},{:.4},{},{},{:.3},{}",
+            "{},{:?},{:.6},{:.6},{:.6},{},{:.4},{},{},{:.3},{}",
             r.level.name,
             r.level.dimension,
             r.flip_mean,
+            floor.flip_mean,
             r.rmse,
             opt(r.geometric_error),
             r.time_ms,
@@ -47,8 +49,9 @@ pub fn csv(results: &[LevelResult]) -> String {
     out
 }
 
-/// The markdown table: level, FLIP, RMSE, geometric error, time, cost relative to the cheapest.
-pub fn markdown(results: &[LevelResult], context: &str) -> String {
+/// The markdown table: level, FLIP (with the reference floor beside it),
+/// RMSE, geometric error, time, cost relative to the cheapest.
+pub fn markdown(results: &[LevelResult], floor: &super::ImageError, context: &str) -> String {
     let clock = results.first().map_or("no levels", |r| match r.clock {
         Clock::GpuTimestamps => "GPU timestamp queries around the render pass",
         Clock::WallClock => "CPU wall time of submit-and-wait",
@@ -58,8 +61,8 @@ pub fn markdown(results: &[LevelResult], context: &str) -> String {
         "{context}Time: median of 20 frames after 3 warm-up frames, {clock}. \
          Error: against the f64 reference (exact surface, 4×4 samples per pixel). \
          ★ = on the Pareto front (no level is both faster and more accurate).\n\n\
-         | level | FLIP mean | RMSE | geometric error | time (ms) | cost × cheapest | mesh build (ms) |\n\
-         | --- | --- | --- | --- | --- | --- | --- |\n"
+         | level | FLIP mean | reference floor | RMSE | geometric error | time (ms) | cost × cheapest | mesh build (ms) |\n\
+         | --- | --- | --- | --- | --- | --- | --- | --- |\n"
     );
     let (base, front) = (cheapest(results), pareto_front(results));
     for (r, on_front) in results.iter().zip(front) {
@@ -68,9 +71,10 @@ pub fn markdown(results: &[LevelResult], context: &str) -> String {
         let build = r.mesh_build_ms.map_or("–".to_owned(), |b| format!("{b:.2}"));
         let _ = writeln!(
             out,
-            "| {}{star} | {:.4} | {:.4} | {geo} | {:.2} | {:.2} | {build} |",
+            "| {}{star} | {:.4} | {:.4} | {:.4} | {geo} | {:.2} | {:.2} | {build} |",
             r.level.name,
             r.flip_mean,
+            floor.flip_mean,
             r.rmse,
             r.time_ms,
             r.time_ms / base
@@ -179,6 +183,6 @@ pub fn search_markdown(search: &super::search::SearchResult, scene: &crate::scen
         search.results.len(),
         search.single_levels
     );
-    out.push_str(&markdown(&search.results, ""));
+    out.push_str(&markdown(&search.results, &search.floor, ""));
     out
 }
