@@ -180,3 +180,29 @@ fn auto_settings_round_trip_through_a_preset_and_a_bad_target_is_named() {
         assert!(err.contains("quality.tessellation.Auto.target_px") && err.contains("auto.ron"), "{bad}: {err}");
     }
 }
+
+#[test]
+fn an_unreachable_target_keeps_the_finest_grid_over_an_orbit_and_stays_finite() {
+    // Close to the tube where the curve starts (C(0) = (a + b, 0, 0)).
+    let mut scene = auto_scene(ShapeKind::Tube, 0.15);
+    scene.camera.target = glam::Vec3::new(1.38, 0.0, 0.0);
+    scene.quality.tessellation = Tessellation::Auto { target_px: 0.05 };
+    let mut planner = ViewPlanner::default();
+    let first = planner.plan(&scene, VIEW, TEXTURES).tessellation.unwrap();
+    assert!(!first.reachable && first.predicted_px.is_finite() && first.predicted_px > 0.05, "{first:?}");
+    let cells = u64::from(first.resolution.0) * u64::from(first.resolution.1);
+    assert!(cells <= auto::MAX_AUTO_CELLS, "{first:?}");
+    for _ in 0..12 {
+        scene.camera.yaw_deg += 3.0;
+        scene.camera.pitch_deg -= 2.0;
+        let plan = planner.plan(&scene, VIEW, TEXTURES).tessellation.unwrap();
+        assert_eq!(plan.resolution, first.resolution, "the finest grid is not rebuilt every frame");
+        assert!(plan.predicted_px.is_finite());
+    }
+    // The eye inside the tube: whatever is planned is finite and within the limits.
+    let mut inside = auto_scene(ShapeKind::Tube, 4.4);
+    inside.camera.target = glam::Vec3::new(1.38, 0.0, 0.0);
+    inside.camera.distance = 0.01;
+    let plan = auto::plan_once(&inside, VIEW, TEXTURES).tessellation.unwrap();
+    assert!(plan.predicted_px.is_finite() && plan.resolution.0 >= 3 && plan.resolution.1 >= 3, "{plan:?}");
+}

@@ -209,6 +209,12 @@ pub struct ViewPlanner {
 /// The camera and viewport size a plan was made for.
 type ViewKey = (Camera, (u32, u32));
 
+/// True when two grids differ by under a fifth in both counts.
+fn close(a: (u32, u32), b: (u32, u32)) -> bool {
+    let near = |x: u32, y: u32| f64::from(x.abs_diff(y)) < 0.2 * f64::from(x.max(y));
+    near(a.0, b.0) && near(a.1, b.1)
+}
+
 /// The shape with its grid taken out: what the samples depend on.
 fn surface_key(shape: &Shape) -> Shape {
     shape.with_resolution(0, 0)
@@ -296,6 +302,16 @@ impl ViewPlanner {
         let mut plan = tessellation::plan(&field, HEADROOM * target, GridLimits::of(&scene.shape));
         plan.target_px = target;
         plan.reachable = plan.predicted_px <= target;
+        // Out of reach before and after: the finest grid moves a little
+        // with the view; keep the one built rather than rebuild each frame.
+        if let Some(mut kept) = last
+            && !plan.reachable
+            && !kept.reachable
+            && close(kept.resolution, plan.resolution)
+        {
+            kept.predicted_px = field.error_px(kept.resolution.0, kept.resolution.1);
+            return Some(kept);
+        }
         Some(plan)
     }
 }

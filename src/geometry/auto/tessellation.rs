@@ -49,10 +49,16 @@ pub struct GridLimits {
 }
 
 impl GridLimits {
-    /// The limits of `shape`'s grid.
+    /// The limits of `shape`'s grid: also no more cells than the memory
+    /// budget holds twice over (the CPU's copy and the GPU's, as
+    /// `geometry::check_mesh_budget` asks).
     pub fn of(shape: &Shape) -> Self {
         let max = MAX_SEGMENTS;
-        Self { min: (3, 3), max: (max, max), max_cells: MAX_AUTO_CELLS, square: matches!(shape, Shape::Plane(_)) }
+        // A cell costs a vertex and two triangles' indices.
+        let cell_bytes = crate::model::VERTEX_BYTES + 6 * 4;
+        let budget_cells = crate::budget::limit() / (2 * cell_bytes);
+        let max_cells = MAX_AUTO_CELLS.min(budget_cells).max(9);
+        Self { min: (3, 3), max: (max, max), max_cells, square: matches!(shape, Shape::Plane(_)) }
     }
 }
 
