@@ -206,3 +206,26 @@ fn an_unreachable_target_keeps_the_finest_grid_over_an_orbit_and_stays_finite() 
     let plan = auto::plan_once(&inside, VIEW, TEXTURES).tessellation.unwrap();
     assert!(plan.predicted_px.is_finite() && plan.resolution.0 >= 3 && plan.resolution.1 >= 3, "{plan:?}");
 }
+
+#[test]
+fn what_the_view_does_not_show_asks_for_nothing() {
+    // The camera looks past the tube: it lies in front of the eye but
+    // outside the view, so no sample counts.
+    let mut scene = auto_scene(ShapeKind::Tube, 4.4);
+    scene.quality.mask_filter = MaskFilter::Auto;
+    scene.camera.target = glam::Vec3::new(0.0, 0.0, 30.0);
+    scene.camera.distance = 40.0;
+    scene.camera.fov_y_deg = 10.0;
+    let view = ScreenView::new(&scene, VIEW);
+    let samples = geometry::surface_of(&scene.shape).view_samples();
+    let in_front = samples.iter().filter(|s| {
+        let eye = scene.camera.eye();
+        (s.position - eye).dot(scene.camera.target.as_dvec3() - eye) > 0.0
+    });
+    assert!(in_front.count() > samples.len() / 2, "the tube is in front of the eye");
+    assert!(samples.iter().all(|s| view.pixels_per_unit(s.position).is_none()), "and off screen");
+    let plan = auto::plan_once(&scene, VIEW, TEXTURES);
+    assert_eq!(plan.tessellation.unwrap().resolution, (3, 3), "{plan:?}");
+    let filter = plan.filter.unwrap();
+    assert_eq!((filter.filter, filter.minified_share), (MaskFilter::Bilinear, 0.0), "{filter:?}");
+}
