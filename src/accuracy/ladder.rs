@@ -169,7 +169,7 @@ pub struct LevelResult {
     pub flip_map: image::RgbImage,
 }
 
-fn median(mut values: Vec<f64>) -> f64 {
+pub(crate) fn median(mut values: Vec<f64>) -> f64 {
     values.sort_by(f64::total_cmp);
     values[values.len() / 2]
 }
@@ -216,7 +216,8 @@ fn reference_at(
     Ok(render_reference(&exact, mask, size.0, size.1, options)?.to_rgba8())
 }
 
-fn time_level(
+/// The median frame time of `scene` at `size` (ms) and the clock that measured it.
+pub(crate) fn time_level(
     offscreen: &mut OffscreenRenderer,
     scene: &Scene,
     mask: BlendLayers<'_>,

@@ -10,7 +10,9 @@
 //! error per millisecond (for a budget: among those that fit it). Every
 //! configuration measured is a candidate, so the choice is never worse than
 //! the best single-setting level for the same goal; all of them make up the
-//! Pareto front the report shows.
+//! Pareto front the report shows. Frame times on a busy or software
+//! adapter vary: the few candidates closest to the choice are timed again
+//! in interleaved rounds, and the medians decide.
 
 use super::ladder::{self, Level, LevelResult};
 use super::{ImageError, image_error};
@@ -21,6 +23,10 @@ use crate::scene::{Lighting, MaskFilter, Precision, Quality, Scene};
 
 /// Most descent steps one search takes.
 const MAX_STEPS: usize = 16;
+/// How many of the best candidates are timed again before the choice.
+const RETIMED: usize = 4;
+/// Rounds of re-timing, the candidates interleaved in each.
+const RETIME_ROUNDS: usize = 3;
 /// Smallest time difference a step's cost is counted with, ms (timer noise).
 const MIN_COST_MS: f64 = 0.05;
 
@@ -130,6 +136,46 @@ impl Measurer<'_, '_, '_> {
     }
 }
 
+/// The candidates a noisy frame time could swap: the cheapest few that meet
+/// an error target, or the most accurate few near a budget.
+fn contenders(results: &[LevelResult], goal: Goal) -> Vec<usize> {
+    let mut ranked: Vec<usize> = (0..results.len()).collect();
+    match goal {
+        Goal::TargetFlip(e) => {
+            ranked.retain(|&k| results[k].flip_mean <= e);
+            ranked.sort_by(|&a, &b| results[a].time_ms.total_cmp(&results[b].time_ms));
+        }
+        Goal::BudgetMs(t) => {
+            ranked.retain(|&k| results[k].time_ms <= 1.5 * t);
+            ranked.sort_by(|&a, &b| results[a].flip_mean.total_cmp(&results[b].flip_mean));
+        }
+    }
+    ranked.truncate(RETIMED);
+    ranked
+}
+
+impl Measurer<'_, '_, '_> {
+    /// Times the contenders again in interleaved rounds and keeps the median
+    /// of all their timings, so one noisy measurement does not decide.
+    fn retime(&mut self, goal: Goal) -> Result<(), GpuError> {
+        let contenders = contenders(&self.results, goal);
+        let mut times: Vec<Vec<f64>> = contenders.iter().map(|&k| vec![self.results[k].time_ms]).collect();
+        for _ in 0..RETIME_ROUNDS {
+            for (slot, &k) in contenders.iter().enumerate() {
+                if !(self.progress)(self.results.len(), &format!("timing again: {}", self.results[k].level.name)) {
+                    return Ok(());
+                }
+                let scene = self.results[k].level.apply(self.scene);
+                times[slot].push(ladder::time_level(self.offscreen, &scene, self.mask, self.reference.dimensions())?.0);
+            }
+        }
+        for (slot, &k) in contenders.iter().enumerate() {
+            self.results[k].time_ms = ladder::median(std::mem::take(&mut times[slot]));
+        }
+        Ok(())
+    }
+}
+
 /// The index of the configuration that best meets `goal` among `results`,
 /// and whether it meets it.
 pub fn choose(results: &[LevelResult], goal: Goal) -> Option<(usize, bool)> {
@@ -214,6 +260,7 @@ pub fn search<'a>(
         at = steps.iter().find(|s| s.0 == k).map_or(at, |s| s.1);
         current = Some(k);
     }
+    m.retime(goal)?;
     let results = m.results;
     let choice = choose(&results, goal);
     Ok(SearchResult {
