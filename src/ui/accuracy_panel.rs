@@ -332,7 +332,13 @@ impl EditorApp {
                     apply = plot(ui, &self.accuracy.results);
                     self.results_notes(ui, ctx, stale);
                 });
-                ui.vertical(|ui| apply = self.level_table(ui).or(apply));
+                // A search's many configurations scroll; the ladder's levels fit.
+                let height = (ctx.content_rect().height() * 0.62).max(200.0);
+                ui.vertical(|ui| {
+                    egui::ScrollArea::vertical().max_height(height).show(ui, |ui| {
+                        apply = self.level_table(ui).or(apply);
+                    });
+                });
             });
         });
         self.session.show_accuracy = open;
