@@ -315,3 +315,83 @@ impl ViewPlanner {
         Some(plan)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A point's pixel position in `view`, from its clip coordinates.
+    fn pixel(view: &ScreenView, p: DVec3) -> glam::DVec2 {
+        let c = view.clip(p);
+        glam::DVec2::new((c.x / c.w + 1.0) * view.size.0 / 2.0, (1.0 - c.y / c.w) * view.size.1 / 2.0)
+    }
+
+    /// Unit directions spread over the sphere (a Fibonacci lattice).
+    fn directions(count: usize) -> Vec<DVec3> {
+        let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+        (0..count)
+            .map(|i| {
+                let z = 1.0 - 2.0 * (i as f64 + 0.5) / count as f64;
+                let r = (1.0 - z * z).sqrt();
+                DVec3::new(r * (golden * i as f64).cos(), r * (golden * i as f64).sin(), z)
+            })
+            .collect()
+    }
+
+    fn views() -> Vec<(ScreenView, Vec<DVec3>)> {
+        let mut scaled = Scene::default();
+        scaled.model_scale = glam::Vec3::new(1.5, 1.0, 0.5);
+        let points =
+            vec![DVec3::ZERO, DVec3::new(0.8, 0.2, 0.1), DVec3::new(-0.5, 0.7, 0.3), DVec3::new(0.3, -0.8, -0.2)];
+        vec![
+            (ScreenView::new(&Scene::default(), (640, 480)), points.clone()),
+            (ScreenView::new(&scaled, (500, 300)), points),
+        ]
+    }
+
+    #[test]
+    fn pixels_per_unit_is_the_largest_stretch_of_a_small_displacement() {
+        let h = 1e-6;
+        let mut checked = 0;
+        for (view, points) in views() {
+            for p in points {
+                let Some(ppu) = view.pixels_per_unit(p) else { continue };
+                checked += 1;
+                let most = directions(4000)
+                    .into_iter()
+                    .map(|d| (pixel(&view, p + d * h) - pixel(&view, p)).length() / h)
+                    .fold(0.0, f64::max);
+                // The model scale is bounded by its largest axis: an upper bound, tight for a uniform scale.
+                assert!(ppu >= most * 0.999, "{ppu} under the measured {most} at {p}");
+                let tight = if view.model_scale == 1.0 { 1.01 } else { 3.01 };
+                assert!(ppu <= most * tight, "{ppu} far over the measured {most} at {p}");
+            }
+        }
+        assert_eq!(checked, 8, "every point is on screen");
+    }
+
+    #[test]
+    fn the_texture_jacobian_is_the_pixel_motion_per_texture_coordinate() {
+        let h = 1e-6;
+        for (view, points) in views() {
+            for p in points {
+                let sample = ViewSample {
+                    position: p,
+                    normal: (view.eye - p).normalize(),
+                    d_ds: DVec3::new(0.7, -0.2, 0.4),
+                    d_dt: DVec3::new(-0.1, 0.5, 0.9),
+                    area: 1.0,
+                    curvature: None,
+                };
+                let j = view.texture_jacobian(&sample, false).expect("on screen, facing the eye");
+                let ds = (pixel(&view, p + sample.d_ds * h) - pixel(&view, p)) / h;
+                let dt = (pixel(&view, p + sample.d_dt * h) - pixel(&view, p)) / h;
+                assert!((j.x_axis - ds).length() < 1e-3 * ds.length().max(1.0), "{:?} vs {ds:?}", j.x_axis);
+                assert!((j.y_axis - dt).length() < 1e-3 * dt.length().max(1.0), "{:?} vs {dt:?}", j.y_axis);
+                let away = ViewSample { normal: -sample.normal, ..sample };
+                assert_eq!(view.texture_jacobian(&away, false), None, "a back face does not count");
+                assert!(view.texture_jacobian(&away, true).is_some(), "unless the surface is open");
+            }
+        }
+    }
+}
