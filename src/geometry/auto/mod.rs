@@ -339,8 +339,7 @@ mod tests {
     }
 
     fn views() -> Vec<(ScreenView, Vec<DVec3>)> {
-        let mut scaled = Scene::default();
-        scaled.model_scale = glam::Vec3::new(1.5, 1.0, 0.5);
+        let scaled = Scene { model_scale: glam::Vec3::new(1.5, 1.0, 0.5), ..Scene::default() };
         let points =
             vec![DVec3::ZERO, DVec3::new(0.8, 0.2, 0.1), DVec3::new(-0.5, 0.7, 0.3), DVec3::new(0.3, -0.8, -0.2)];
         vec![
