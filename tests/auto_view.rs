@@ -79,7 +79,9 @@ fn the_planner_keeps_its_grid_while_orbiting_and_replans_on_zoom() {
         assert!(plan.predicted_px <= 0.5, "step {step}: {plan:?}");
         grids.insert(plan.resolution);
     }
-    assert!(grids.len() <= 3, "an orbit of 36° rebuilt the mesh {} times: {grids:?}", grids.len());
+    // Planned 20 % under the target, the error stays in the band over
+    // this orbit: the mesh is never rebuilt.
+    assert_eq!(grids.into_iter().collect::<Vec<_>>(), [first.resolution], "an orbit of 36° rebuilt the mesh");
     scene.camera.distance = 1.6;
     let near = planner.plan(&scene, VIEW, TEXTURES).tessellation.unwrap();
     assert!(near.resolution.0 > first.resolution.0 && near.predicted_px <= 0.5, "zooming in refines: {near:?}");
