@@ -231,3 +231,31 @@ fn what_the_view_does_not_show_asks_for_nothing() {
     let filter = plan.filter.unwrap();
     assert_eq!((filter.filter, filter.minified_share), (MaskFilter::Bilinear, 0.0), "{filter:?}");
 }
+
+#[test]
+fn the_finest_auto_grid_fits_a_small_memory_budget() {
+    // Next to the tube with a tiny target, Auto asks for the finest grid it
+    // builds; under a 16 MiB budget that grid must still fit (CPU and GPU copy).
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("close.ron");
+    let mut scene = auto_scene(ShapeKind::Tube, 0.15);
+    scene.camera.target = glam::Vec3::new(1.38, 0.0, 0.0);
+    scene.quality.tessellation = Tessellation::Auto { target_px: 0.05 };
+    preset::save(&path, &scene, &phongmix::mask::BlendMask::default()).unwrap();
+    let out = dir.path().join("close.png");
+    let result = std::process::Command::new(env!("CARGO_BIN_EXE_phongmix"))
+        .args(["render", "--memory-budget", "16M", "--size", "640x480", "--preset"])
+        .arg(&path)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let (stdout, stderr) = (String::from_utf8_lossy(&result.stdout), String::from_utf8_lossy(&result.stderr));
+    assert!(result.status.success(), "{stdout}{stderr}");
+    assert!(stdout.contains("not reachable"), "the target is out of reach: {stdout}");
+    let grid = stdout.split("tessellation ").nth(1).and_then(|t| t.split(' ').next()).unwrap();
+    let (n, m) = grid.split_once('×').map(|(n, m)| (n.parse::<u64>().unwrap(), m.parse::<u64>().unwrap())).unwrap();
+    let bytes = (n + 1) * (m + 1) * 44 + n * m * 24;
+    assert!(2 * bytes <= 16 << 20, "{n}×{m} ({bytes} bytes) over the budget");
+    assert!(out.exists());
+}

@@ -142,6 +142,55 @@ mod tests {
         assert!((a - 5.0).abs() < 1e-9 && (b - 0.5).abs() < 1e-9, "{a} {b}");
     }
 
+    /// A plane of samples facing the default camera, each moving `speed`
+    /// model units per texture coordinate along s and t.
+    fn facing_samples(speed: (f64, f64)) -> (ScreenView, Vec<ViewSample>) {
+        use glam::DVec3;
+        let scene = crate::scene::Scene::default();
+        let view = ScreenView::new(&scene, (400, 300));
+        let eye = scene.camera.eye();
+        let normal = eye.normalize();
+        let right = normal.cross(DVec3::Z).normalize();
+        let up = right.cross(normal);
+        let sample = |k: f64| ViewSample {
+            position: right * 0.1 * k,
+            normal,
+            d_ds: right * speed.0,
+            d_dt: up * speed.1,
+            area: 0.01,
+            curvature: None,
+        };
+        (view, (0..5).map(|k| sample(f64::from(k))).collect())
+    }
+
+    #[test]
+    fn the_footprint_decides_bilinear_trilinear_or_anisotropic() {
+        let map = [DMat2::from_diagonal(DVec2::splat(256.0))];
+        // Footprint along s against along t: magnified both ways, minified
+        // evenly, minified and stretched 3 : 1, minified 5 : 3 (not stretched).
+        let (view, slow) = facing_samples((4.0, 4.0));
+        let p = plan(&slow, &view, &map, None, false);
+        assert_eq!((p.filter, p.minified_share, p.stretched_share), (MaskFilter::Bilinear, 0.0, 0.0), "{p:?}");
+        let (view, even) = facing_samples((0.1, 0.1));
+        let p = plan(&even, &view, &map, None, false);
+        assert_eq!((p.filter, p.minified_share, p.stretched_share), (MaskFilter::Trilinear, 1.0, 0.0), "{p:?}");
+        let (view, stretched) = facing_samples((0.1, 0.3));
+        let p = plan(&stretched, &view, &map, None, false);
+        assert_eq!((p.filter, p.minified_share, p.stretched_share), (MaskFilter::Anisotropic16, 1.0, 1.0), "{p:?}");
+        assert!((p.anisotropy - 3.0).abs() < 0.05, "{p:?}");
+        let (view, mild) = facing_samples((0.06, 0.1));
+        let p = plan(&mild, &view, &map, None, false);
+        assert!((p.anisotropy - 10.0 / 6.0).abs() < 0.05 && p.filter == MaskFilter::Trilinear, "{p:?}");
+        // A sample whose texture coordinates do not move counts for nothing.
+        let (view, mut with_flat) = facing_samples((0.1, 0.1));
+        with_flat.push(ViewSample { d_ds: glam::DVec3::ZERO, ..with_flat[0] });
+        assert_eq!(plan(&with_flat, &view, &map, None, false), plan(&even, &view, &map, None, false));
+        // Facing away: nothing counts unless the surface is open.
+        let away: Vec<ViewSample> = even.iter().map(|s| ViewSample { normal: -s.normal, ..*s }).collect();
+        assert_eq!(plan(&away, &view, &map, None, false).filter, MaskFilter::Bilinear);
+        assert_eq!(plan(&away, &view, &map, None, true).filter, MaskFilter::Trilinear);
+    }
+
     #[test]
     fn the_percentile_follows_the_weight() {
         let mut v = vec![(100.0, 0.001), (1.0, 0.5), (2.0, 0.499)];

@@ -51,12 +51,13 @@ pub struct GridLimits {
 impl GridLimits {
     /// The limits of `shape`'s grid: also no more cells than the memory
     /// budget holds twice over (the CPU's copy and the GPU's, as
-    /// `geometry::check_mesh_budget` asks).
+    /// `geometry::check_mesh_budget` asks), with a fifth to spare.
     pub fn of(shape: &Shape) -> Self {
         let max = MAX_SEGMENTS;
-        // A cell costs a vertex and two triangles' indices.
+        // A cell costs a vertex and two triangles' indices; the grid's extra
+        // row and column of vertices and the headroom take a fifth more.
         let cell_bytes = crate::model::VERTEX_BYTES + 6 * 4;
-        let budget_cells = crate::budget::limit() / (2 * cell_bytes);
+        let budget_cells = crate::budget::limit() / (2 * cell_bytes) * 4 / 5;
         let max_cells = MAX_AUTO_CELLS.min(budget_cells).max(9);
         Self { min: (3, 3), max: (max, max), max_cells, square: matches!(shape, Shape::Plane(_)) }
     }
