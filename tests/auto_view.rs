@@ -82,6 +82,11 @@ fn the_planner_keeps_its_grid_while_orbiting_and_replans_on_zoom() {
     // Planned 20 % under the target, the error stays in the band over
     // this orbit: the mesh is never rebuilt.
     assert_eq!(grids.into_iter().collect::<Vec<_>>(), [first.resolution], "an orbit of 36° rebuilt the mesh");
+    // A small zoom out stays in the band too: the same grid, a smaller error.
+    scene.camera.distance = 4.4 * 1.3;
+    let out = planner.plan(&scene, VIEW, TEXTURES).tessellation.unwrap();
+    assert_eq!(out.resolution, first.resolution, "a 30 % zoom out keeps the grid");
+    assert!(out.predicted_px < first.predicted_px, "{out:?}");
     scene.camera.distance = 1.6;
     let near = planner.plan(&scene, VIEW, TEXTURES).tessellation.unwrap();
     assert!(near.resolution.0 > first.resolution.0 && near.predicted_px <= 0.5, "zooming in refines: {near:?}");

@@ -181,9 +181,10 @@ mod tests {
         let (view, mild) = facing_samples((0.06, 0.1));
         let p = plan(&mild, &view, &map, None, false);
         assert!((p.anisotropy - 10.0 / 6.0).abs() < 0.05 && p.filter == MaskFilter::Trilinear, "{p:?}");
-        // A sample whose texture coordinates do not move counts for nothing.
+        // A sample whose texture coordinates do not move, or move by NaN, counts for nothing.
         let (view, mut with_flat) = facing_samples((0.1, 0.1));
         with_flat.push(ViewSample { d_ds: glam::DVec3::ZERO, ..with_flat[0] });
+        with_flat.push(ViewSample { d_dt: glam::DVec3::NAN, ..with_flat[0] });
         assert_eq!(plan(&with_flat, &view, &map, None, false), plan(&even, &view, &map, None, false));
         // Facing away: nothing counts unless the surface is open.
         let away: Vec<ViewSample> = even.iter().map(|s| ViewSample { normal: -s.normal, ..*s }).collect();
