@@ -72,13 +72,7 @@ impl Level {
 impl Level {
     /// `scene` at this level.
     pub fn apply(&self, scene: &Scene) -> Scene {
-        let mut s = scene.clone();
-        s.quality = self.quality;
-        if let Some((n, m)) = self.resolution {
-            s.shape = s.shape.with_resolution(n, m);
-            s.quality.tessellation = crate::scene::Tessellation::Fixed;
-        }
-        s
+        scene.with_quality(self.quality, self.resolution)
     }
 }
 

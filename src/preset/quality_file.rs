@@ -35,12 +35,7 @@ pub struct QualityFile {
 impl QualityFile {
     /// `scene` with this configuration (an imported model keeps its triangles).
     pub fn apply(&self, scene: &Scene) -> Scene {
-        let mut s = scene.clone();
-        s.quality = self.quality;
-        if let Some((n, m)) = self.resolution {
-            s.shape = s.shape.with_resolution(n, m);
-        }
-        s
+        scene.with_quality(self.quality, self.resolution)
     }
 
     /// The file's text.

@@ -322,6 +322,20 @@ impl Scene {
         Camera::framed(self.shape.kind(), self.bounding_radius(), aspect)
     }
 
+    /// This scene with `quality` and, for a grid shape, the resolution
+    /// `(N, M)` (a given resolution makes the tessellation Fixed; an
+    /// imported model keeps its triangles): a ladder level or a saved
+    /// quality configuration applied.
+    pub fn with_quality(&self, quality: Quality, resolution: Option<(u32, u32)>) -> Scene {
+        let mut s = self.clone();
+        s.quality = quality;
+        if let Some((n, m)) = resolution {
+            s.shape = s.shape.with_resolution(n, m);
+            s.quality.tessellation = Tessellation::Fixed;
+        }
+        s
+    }
+
     /// Switches the surface to `kind`, keeping the current shape's parameters
     /// and restoring the ones `kind` had (a no-op for the current kind).
     pub fn switch_shape(&mut self, kind: ShapeKind) {
