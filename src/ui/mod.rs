@@ -4,6 +4,7 @@
 //! `docs/ARCHITECTURE.md` §2 follows one edit from a widget to the screen.
 
 mod accuracy_panel;
+mod accuracy_plot;
 mod auto_quality;
 mod auto_view;
 mod browser;
