@@ -17,7 +17,8 @@ use std::sync::Arc;
 
 use glam::{DMat2, DMat4, DVec3, DVec4};
 
-pub use filter::{FilterPlan, MINIFIED_SHARE, STRETCH, STRETCHED_SHARE, singular_values, texel_map};
+pub use filter::FilterPlan;
+use filter::texel_map;
 pub use samples::ViewSample;
 pub use tessellation::{ErrorField, GridLimits, MAX_AUTO_CELLS, TessellationPlan};
 

@@ -85,16 +85,6 @@ impl ErrorField {
         Self { coefficients }
     }
 
-    /// Visible samples.
-    pub fn len(&self) -> usize {
-        self.coefficients.len()
-    }
-
-    /// True when nothing with curvature is on screen.
-    pub fn is_empty(&self) -> bool {
-        self.coefficients.is_empty()
-    }
-
     /// The predicted screen error of an N × M grid, pixels.
     pub fn error_px(&self, n: u32, m: u32) -> f64 {
         let (h, k) = (1.0 / f64::from(n.max(1)), 1.0 / f64::from(m.max(1)));
