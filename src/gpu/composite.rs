@@ -149,7 +149,7 @@ impl Composite {
     }
 
     /// Records the copy; egui has set the viewport to the callback's rectangle.
-    pub fn draw(&self, pass: &mut wgpu::RenderPass<'static>) {
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
         let pipeline = self.pipelines[self.background.index()].as_ref();
         if let (Some(bind_group), Some(pipeline)) = (&self.bind_group, pipeline) {
             pass.set_pipeline(pipeline);

@@ -7,6 +7,7 @@
 mod composite;
 mod context;
 mod export;
+mod frame_cache;
 pub mod layout;
 mod mask_texture;
 mod mesh_buffers;
@@ -21,6 +22,7 @@ mod uniforms;
 pub use composite::{Composite, ViewBackground};
 pub use context::GpuContext;
 pub use export::{ImageKind, MAX_SUPERSAMPLE, render_image};
+pub use frame_cache::{FrameCache, PixelRect, intersect};
 pub use offscreen::{FrameTime, OffscreenRenderer};
 pub use pipelines::PipelineKey;
 pub use renderer::{PreparedFrame, RenderStats, Renderer, Specialization};

@@ -8,6 +8,7 @@ use std::ops::Range;
 
 use eframe::wgpu;
 
+use super::frame_cache::{PixelRect, intersect};
 use super::layout;
 
 /// Bytes per vertex in egui's layout: position (2 × f32), texture
@@ -19,6 +20,9 @@ pub const UI_VERTEX_SIZE: usize = 20;
 pub struct UiDraw {
     /// The clip rectangle in egui points: min x, min y, max x, max y.
     pub clip: [f32; 4],
+    /// The bounding box of its triangles in egui points (as `clip`): a
+    /// redraw of part of the window skips the draws outside it.
+    pub bounds: [f32; 4],
     /// egui-wgpu's bind group of the texture (texture, sampler, flags).
     pub texture: wgpu::BindGroup,
     /// The indices drawn, in the frame's index list.
@@ -183,14 +187,16 @@ impl UiPainter {
     }
 
     /// Records `frame.draws[draws]` into `pass` (a target of `target_px`
-    /// pixels at `pixels_per_point`), each clipped to its rectangle.
+    /// pixels at `pixels_per_point`), each clipped to its rectangle and,
+    /// given `within`, to that area of the target (draws outside it are
+    /// skipped).
     pub fn draw(
         &self,
-        pass: &mut wgpu::RenderPass<'static>,
+        pass: &mut wgpu::RenderPass<'_>,
         frame: &UiFrame,
         draws: Range<usize>,
-        target_px: [u32; 2],
-        pixels_per_point: f32,
+        (target_px, pixels_per_point): ([u32; 2], f32),
+        within: Option<PixelRect>,
     ) {
         pass.set_viewport(0.0, 0.0, target_px[0] as f32, target_px[1] as f32, 0.0, 1.0);
         pass.set_bind_group(0, &self.screen_group, &[]);
@@ -198,7 +204,20 @@ impl UiPainter {
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
         let mut shading = None;
         for draw in frame.draws.get(draws).unwrap_or_default() {
-            let Some([x, y, width, height]) = scissor(draw.clip, pixels_per_point, target_px) else { continue };
+            let Some(clip) = scissor(draw.clip, pixels_per_point, target_px) else { continue };
+            let clip = match within {
+                None => clip,
+                Some(area) => {
+                    let touches = pixel_bounds(draw.bounds, pixels_per_point, target_px)
+                        .and_then(|bounds| intersect(bounds, area))
+                        .is_some();
+                    match intersect(clip, area) {
+                        Some(clip) if touches => clip,
+                        _ => continue,
+                    }
+                }
+            };
+            let [x, y, width, height] = clip;
             if shading != Some(draw.shading) {
                 pass.set_pipeline(match draw.shading {
                     UiShading::Textured => &self.textured,
@@ -220,6 +239,17 @@ pub fn scissor(clip: [f32; 4], pixels_per_point: f32, target_px: [u32; 2]) -> Op
     let pixel = |points: f32, limit: u32| ((points * pixels_per_point).round().max(0.0) as u32).min(limit);
     let (x0, y0) = (pixel(clip[0], target_px[0]), pixel(clip[1], target_px[1]));
     let (x1, y1) = (pixel(clip[2], target_px[0]).max(x0), pixel(clip[3], target_px[1]).max(y0));
+    (x1 > x0 && y1 > y0).then_some([x0, y0, x1 - x0, y1 - y0])
+}
+
+/// The pixels `bounds` (egui points) touches, one pixel wider on each side
+/// for anti-aliasing feathers and rounding.
+fn pixel_bounds(bounds: [f32; 4], pixels_per_point: f32, target_px: [u32; 2]) -> Option<PixelRect> {
+    let widened = [bounds[0] - 1.0, bounds[1] - 1.0, bounds[2] + 1.0, bounds[3] + 1.0].map(|p| p * pixels_per_point);
+    let low = |p: f32, limit: u32| (p.floor().max(0.0) as u32).min(limit);
+    let high = |p: f32, limit: u32| (p.ceil().max(0.0) as u32).min(limit);
+    let (x0, y0) = (low(widened[0], target_px[0]), low(widened[1], target_px[1]));
+    let (x1, y1) = (high(widened[2], target_px[0]), high(widened[3], target_px[1]));
     (x1 > x0 && y1 > y0).then_some([x0, y0, x1 - x0, y1 - y0])
 }
 

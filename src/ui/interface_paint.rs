@@ -14,6 +14,11 @@
 //! never drawn with and llvmpipe never compiles it (a third of the cold
 //! start). A layer with a transform, or a frame with a callback nested in
 //! a shape, stays with egui.
+//!
+//! With the frame cache (`ui::interface_frame`, on unless
+//! `PHONGMIX_FRAME_CACHE=off`) the whole frame, the viewport's composite
+//! included, becomes one callback that redraws only the areas the frame
+//! changed into the kept window and copies that to the screen.
 
 use std::ops::Range;
 use std::sync::Arc;
@@ -23,20 +28,45 @@ use eframe::egui::{self, epaint};
 use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor};
 use eframe::wgpu;
 
-use crate::gpu::{UiDraw, UiFrame, UiPainter, UiShading};
+use super::frame_damage::{DamageTracker, FrameTraces};
+use super::interface_frame::{CachedFrame, FrameCacheState, FrameCacheStats, FrameItem, FramePlan};
+use crate::gpu::{UiFrame, UiPainter};
+
+/// Environment variable: `off` paints every frame whole (no frame cache;
+/// for comparisons).
+pub const FRAME_CACHE_VAR: &str = "PHONGMIX_FRAME_CACHE";
 
 /// The painter, kept in egui-wgpu's callback resources, and which frame's
 /// geometry it holds.
 pub struct InterfacePaintResources {
-    painter: UiPainter,
-    uploaded: u64,
+    pub(super) painter: UiPainter,
+    /// The serial of the frame plan whose geometry was last uploaded (the
+    /// last frame painted).
+    pub(super) uploaded: u64,
+    /// The kept window (None: switched off).
+    pub(super) cache: Option<FrameCacheState>,
 }
 
 impl InterfacePaintResources {
-    /// Creates the painter for egui's target format and registers it.
-    pub fn install(render_state: &egui_wgpu::RenderState) {
+    /// Creates the painter for egui's target format and registers it (and
+    /// the frame cache's watch on texture uploads with `ctx`).
+    pub fn install(render_state: &egui_wgpu::RenderState, ctx: &egui::Context) {
         let painter = UiPainter::new(&render_state.device, render_state.target_format);
-        render_state.renderer.write().callback_resources.insert(Self { painter, uploaded: 0 });
+        let cache = std::env::var_os(FRAME_CACHE_VAR)
+            .is_none_or(|v| v != "off")
+            .then(|| FrameCacheState::install(render_state, ctx));
+        render_state.renderer.write().callback_resources.insert(Self { painter, uploaded: 0, cache });
+    }
+
+    /// What the frame cache has redrawn (None: it is off).
+    pub fn frame_cache_stats(&self) -> Option<FrameCacheStats> {
+        self.cache.as_ref().map(|cache| cache.stats)
+    }
+
+    /// Whether the frame cache draws the viewport's composite in frame
+    /// `frame_nr` (the viewport's own callback then paints nothing).
+    pub fn composites_viewport(&self, frame_nr: u64) -> bool {
+        self.cache.as_ref().is_some_and(|cache| cache.drawing_frame == Some(frame_nr))
     }
 }
 
@@ -75,7 +105,8 @@ impl CallbackTrait for InterfaceRun {
         resources: &CallbackResources,
     ) {
         if let Some(paint) = resources.get::<InterfacePaintResources>() {
-            paint.painter.draw(pass, &self.frame, self.draws.clone(), info.screen_size_px, info.pixels_per_point);
+            let screen = (info.screen_size_px, info.pixels_per_point);
+            paint.painter.draw(pass, &self.frame, self.draws.clone(), screen, None);
         }
     }
 }
@@ -89,7 +120,8 @@ struct PlannedRun {
 
 /// Moves this frame's painting onto [`UiPainter`]; call last in the frame.
 /// Returns false (and changes nothing) when egui must paint the frame itself.
-pub fn route(ctx: &egui::Context, render_state: &egui_wgpu::RenderState) -> bool {
+/// `damage` remembers the frames the cache drew, to redraw only changes.
+pub fn route(ctx: &egui::Context, render_state: &egui_wgpu::RenderState, damage: &mut DamageTracker) -> bool {
     let renderer = render_state.renderer.read();
     let Some(paint) = renderer.callback_resources.get::<InterfacePaintResources>() else { return false };
     let font = egui::TextureId::default();
@@ -101,158 +133,162 @@ pub fn route(ctx: &egui::Context, render_state: &egui_wgpu::RenderState) -> bool
         }),
         missing: false,
     };
-    let mut frame = UiFrame::default();
-    let mut runs = Vec::new();
+    let viewport = super::viewport::slot_rect(ctx);
+    let mut plan = Plan { cacheable: paint.cache.is_some(), ..Plan::default() };
     let layers: Vec<egui::LayerId> = ctx.memory(|m| m.layer_ids().collect());
     for layer in layers {
         if ctx.layer_transform_to_global(layer).is_some_and(|t| t != egui::emath::TSTransform::IDENTITY) {
+            plan.cacheable = false;
             continue;
         }
         let mut shapes: Vec<epaint::ClippedShape> =
             ctx.graphics(|g| g.get(layer).map(|list| list.all_entries().cloned().collect()).unwrap_or_default());
-        for range in runs_between_callbacks(&shapes) {
+        plan.traces.add(&shapes);
+        for segment in segments(&shapes) {
+            let range = match segment {
+                Segment::Callback(i) => {
+                    plan.add_callback(&shapes[i], viewport);
+                    continue;
+                }
+                Segment::Run(range) => range,
+            };
             // Moved out of the copy (each shape is tessellated once).
             let run = shapes[range.clone()].iter_mut().map(|s| std::mem::replace(s, noop_shape())).collect();
             let primitives = ctx.tessellate(run, ctx.pixels_per_point());
-            let first = frame.draws.len();
-            if !add_meshes(&mut frame, primitives, ctx, &renderer, &mut textures) {
+            let first = plan.frame.draws.len();
+            if !super::interface_meshes::add_meshes(&mut plan, primitives, ctx, &renderer, &mut textures) {
+                damage.reset();
                 return false;
             }
-            runs.push(PlannedRun { layer, shapes: range, draws: first..frame.draws.len() });
+            plan.items.push(FrameItem::Draws(first..plan.frame.draws.len()));
+            plan.runs.push(PlannedRun { layer, shapes: range, draws: first..plan.frame.draws.len() });
         }
     }
+    let painted = paint.uploaded;
     drop(renderer);
     if textures.missing {
         ctx.request_repaint();
     }
-    replace_runs(ctx, runs, frame);
+    if plan.cacheable {
+        cache_frame(ctx, plan, damage, painted);
+        if textures.missing {
+            // What was held back is not in the kept window: all again next time.
+            damage.reset();
+        }
+    } else {
+        damage.reset();
+        replace_runs(ctx, plan.runs, plan.frame);
+    }
     true
+}
+
+/// What a frame becomes: its geometry, its runs (for one callback each)
+/// and, for the frame cache, its items in painting order.
+#[derive(Default)]
+pub(super) struct Plan {
+    pub(super) frame: UiFrame,
+    /// The egui texture of each of `frame.draws`.
+    pub(super) draw_textures: Vec<egui::TextureId>,
+    runs: Vec<PlannedRun>,
+    items: Vec<FrameItem>,
+    traces: FrameTraces,
+    cacheable: bool,
+}
+
+impl Plan {
+    /// A paint callback in the frame: the viewport's is composited by the
+    /// cache; any other leaves the frame to one callback per run.
+    fn add_callback(&mut self, shape: &epaint::ClippedShape, viewport: Option<egui::Rect>) {
+        let epaint::Shape::Callback(callback) = &shape.shape else { return };
+        if viewport == Some(callback.rect) {
+            self.items.push(FrameItem::Viewport { rect: callback.rect, clip: shape.clip_rect });
+        } else {
+            self.cacheable = false;
+        }
+    }
+}
+
+/// Hands the whole frame to one [`CachedFrame`] callback in place of the
+/// first run's first shape (the viewport's callback stays for its prepare,
+/// which renders the scene; its paint then draws nothing).
+fn cache_frame(ctx: &egui::Context, plan: Plan, damage: &mut DamageTracker, painted: u64) {
+    let serial = next_serial();
+    let Some(first) = plan.runs.first().map(|run| (run.layer, run.shapes.start)) else {
+        damage.reset();
+        return;
+    };
+    let changes = damage.next(plan.traces, serial, painted);
+    let frame_plan = FramePlan {
+        frame: Arc::new(plan.frame),
+        draw_textures: plan.draw_textures,
+        items: plan.items,
+        damage: changes,
+        serial,
+        frame_nr: ctx.cumulative_frame_nr(),
+    };
+    let screen = ctx.viewport_rect();
+    ctx.graphics_mut(|graphics| {
+        for run in &plan.runs {
+            let Some(list) = graphics.get_mut(run.layer) else { continue };
+            for i in run.shapes.clone() {
+                list.reset_shape(egui::layers::ShapeIdx(i));
+            }
+        }
+        if let Some(list) = graphics.get_mut(first.0) {
+            let callback = CachedFrame { plan: Arc::new(frame_plan) };
+            let shape = egui::Shape::Callback(egui_wgpu::Callback::new_paint_callback(screen, callback));
+            list.set(egui::layers::ShapeIdx(first.1), screen, shape);
+        }
+    });
+}
+
+/// A number for each frame plan (the painter records the last it drew).
+fn next_serial() -> u64 {
+    static SERIAL: AtomicU64 = AtomicU64::new(1);
+    SERIAL.fetch_add(1, Ordering::Relaxed)
 }
 
 /// This frame's texture situation: phongmix's own copy of egui's font
 /// atlas when egui-wgpu's is not current, and whether a mesh was held back.
-struct FrameTextures {
-    own_font: Option<wgpu::BindGroup>,
-    missing: bool,
+pub(super) struct FrameTextures {
+    pub(super) own_font: Option<wgpu::BindGroup>,
+    pub(super) missing: bool,
 }
 
 fn noop_shape() -> epaint::ClippedShape {
     epaint::ClippedShape::new(egui::Rect::NOTHING, epaint::Shape::Noop)
 }
 
-/// The index ranges of the shapes between paint callbacks (callbacks stay
-/// with egui, which runs them in order).
-fn runs_between_callbacks(shapes: &[epaint::ClippedShape]) -> Vec<Range<usize>> {
-    let mut runs = Vec::new();
+/// A layer's shapes as runs between paint callbacks, and the callbacks.
+#[derive(Debug, PartialEq)]
+enum Segment {
+    Run(Range<usize>),
+    Callback(usize),
+}
+
+/// The runs of shapes between paint callbacks (which egui, or the frame
+/// cache, runs in order) and the callbacks, in order.
+fn segments(shapes: &[epaint::ClippedShape]) -> Vec<Segment> {
+    let mut segments = Vec::new();
     let mut start = 0;
     for (i, clipped) in shapes.iter().enumerate() {
         if matches!(clipped.shape, epaint::Shape::Callback(_)) {
             if i > start {
-                runs.push(start..i);
+                segments.push(Segment::Run(start..i));
             }
+            segments.push(Segment::Callback(i));
             start = i + 1;
         }
     }
     if shapes.len() > start {
-        runs.push(start..shapes.len());
+        segments.push(Segment::Run(start..shapes.len()));
     }
-    runs
-}
-
-/// Appends the meshes of `primitives` to `frame`, holding back those whose
-/// texture is not on the GPU yet; false for a primitive egui must draw (a
-/// callback inside a shape).
-fn add_meshes(
-    frame: &mut UiFrame,
-    primitives: Vec<epaint::ClippedPrimitive>,
-    ctx: &egui::Context,
-    renderer: &egui_wgpu::Renderer,
-    textures: &mut FrameTextures,
-) -> bool {
-    for epaint::ClippedPrimitive { clip_rect, primitive } in primitives {
-        let epaint::Primitive::Mesh(mesh) = primitive else { return false };
-        if mesh.indices.is_empty() {
-            continue;
-        }
-        let own = (mesh.texture_id == egui::TextureId::default()).then(|| textures.own_font.clone()).flatten();
-        let Some(texture) = own.or_else(|| current_texture(ctx, renderer, mesh.texture_id)) else {
-            textures.missing = true;
-            continue;
-        };
-        let base_vertex = (frame.vertices.len() / crate::gpu::UI_VERTEX_SIZE) as i32;
-        let first = frame.indices.len() as u32;
-        frame.vertices.extend_from_slice(bytemuck::cast_slice(&mesh.vertices));
-        frame.indices.extend_from_slice(&mesh.indices);
-        for (indices, shading) in shading_runs(&mesh) {
-            frame.draws.push(UiDraw {
-                clip: [clip_rect.min.x, clip_rect.min.y, clip_rect.max.x, clip_rect.max.y],
-                texture: texture.clone(),
-                indices: first + indices.start as u32..first + indices.end as u32,
-                base_vertex,
-                shading,
-            });
-        }
-    }
-    true
-}
-
-/// Fills smaller than this (square points) stay in the textured draw
-/// around them: a draw call costs more than it saves below about a tile.
-const MIN_FILL_AREA: f32 = 64.0 * 64.0;
-
-/// How one triangle can be shaded: with the texture, or (only egui's
-/// white texel sampled) as a fill, opaque when every corner is.
-fn triangle_shading(corners: &[&epaint::Vertex; 3]) -> UiShading {
-    if corners.iter().any(|v| v.uv != epaint::WHITE_UV) {
-        UiShading::Textured
-    } else if corners.iter().all(|v| v.color.a() == 255) {
-        UiShading::OpaqueFill
-    } else {
-        UiShading::Fill
-    }
-}
-
-/// The mesh's indices as consecutive runs (in painting order) with the
-/// pipeline each is drawn with: large runs of fill triangles skip the
-/// texture fetch (and, when opaque, the blend); small ones stay textured.
-fn shading_runs(mesh: &epaint::Mesh) -> Vec<(Range<usize>, UiShading)> {
-    let mut raw: Vec<(Range<usize>, UiShading, f32)> = Vec::new();
-    for (t, triangle) in mesh.indices.chunks_exact(3).enumerate() {
-        let corner = |k: usize| mesh.vertices.get(triangle[k] as usize);
-        let (shading, corners) = match (corner(0), corner(1), corner(2)) {
-            (Some(a), Some(b), Some(c)) => (triangle_shading(&[a, b, c]), Some([a, b, c])),
-            _ => (UiShading::Textured, None),
-        };
-        let area = match (shading, corners) {
-            (UiShading::Fill | UiShading::OpaqueFill, Some([a, b, c])) => triangle_area(a.pos, b.pos, c.pos),
-            _ => 0.0,
-        };
-        match raw.last_mut() {
-            Some((range, run, run_area)) if *run == shading => {
-                range.end = 3 * t + 3;
-                *run_area += area;
-            }
-            _ => raw.push((3 * t..3 * t + 3, shading, area)),
-        }
-    }
-    let mut runs: Vec<(Range<usize>, UiShading)> = Vec::new();
-    for (range, shading, area) in raw {
-        let shading = if area >= MIN_FILL_AREA { shading } else { UiShading::Textured };
-        match runs.last_mut() {
-            Some((last, run)) if *run == shading => last.end = range.end,
-            _ => runs.push((range, shading)),
-        }
-    }
-    runs
-}
-
-fn triangle_area(a: egui::Pos2, b: egui::Pos2, c: egui::Pos2) -> f32 {
-    0.5 * ((b - a).x * (c - a).y - (b - a).y * (c - a).x).abs()
+    segments
 }
 
 /// egui-wgpu's bind group for `id`, if it is uploaded and will not be
 /// re-made at another size before this frame is drawn.
-fn current_texture(
+pub(super) fn current_texture(
     ctx: &egui::Context,
     renderer: &egui_wgpu::Renderer,
     id: egui::TextureId,
@@ -271,8 +307,7 @@ fn current_texture(
 /// Puts one callback in place of each planned run's first shape and
 /// empties the rest of the run.
 fn replace_runs(ctx: &egui::Context, runs: Vec<PlannedRun>, frame: UiFrame) {
-    static SERIAL: AtomicU64 = AtomicU64::new(1);
-    let serial = SERIAL.fetch_add(1, Ordering::Relaxed);
+    let serial = next_serial();
     let frame = Arc::new(frame);
     let screen = ctx.viewport_rect();
     ctx.graphics_mut(|graphics| {
@@ -294,6 +329,7 @@ mod tests {
 
     #[test]
     fn runs_stop_at_callbacks() {
+        use super::Segment::{Callback, Run};
         let rect = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(10.0, 10.0));
         let plain = || epaint::ClippedShape::new(rect, epaint::Shape::rect_filled(rect, 0.0, egui::Color32::RED));
         let callback = || {
@@ -301,31 +337,8 @@ mod tests {
             epaint::ClippedShape::new(rect, epaint::Shape::Callback(callback))
         };
         let shapes = [plain(), plain(), callback(), plain(), callback(), callback()];
-        assert_eq!(super::runs_between_callbacks(&shapes), vec![0..2, 3..4]);
-        assert_eq!(super::runs_between_callbacks(&[callback()]), Vec::<std::ops::Range<usize>>::new());
-        assert_eq!(super::runs_between_callbacks(&[plain()]), vec![0..1]);
-    }
-
-    #[test]
-    fn large_fills_skip_the_texture_and_opaque_ones_the_blend() {
-        use crate::gpu::UiShading;
-        let rect = |size: f32| egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(size, size));
-        let runs = |build: &dyn Fn(&mut epaint::Mesh)| {
-            let mut mesh = epaint::Mesh::default();
-            build(&mut mesh);
-            super::shading_runs(&mesh).into_iter().map(|(_, s)| s).collect::<Vec<_>>()
-        };
-        assert_eq!(runs(&|m| m.add_colored_rect(rect(200.0), egui::Color32::RED)), vec![UiShading::OpaqueFill]);
-        let translucent = egui::Color32::from_rgba_premultiplied(100, 0, 0, 100);
-        assert_eq!(runs(&|m| m.add_colored_rect(rect(200.0), translucent)), vec![UiShading::Fill]);
-        assert_eq!(runs(&|m| m.add_colored_rect(rect(10.0), egui::Color32::RED)), vec![UiShading::Textured]);
-        // A glyph-like textured quad between two panels keeps the order.
-        let order = runs(&|m| {
-            m.add_colored_rect(rect(200.0), egui::Color32::RED);
-            let uv = egui::Rect::from_min_max(egui::pos2(0.1, 0.1), egui::pos2(0.2, 0.2));
-            m.add_rect_with_uv(rect(8.0), uv, egui::Color32::WHITE);
-            m.add_colored_rect(rect(300.0), egui::Color32::BLUE);
-        });
-        assert_eq!(order, vec![UiShading::OpaqueFill, UiShading::Textured, UiShading::OpaqueFill]);
+        assert_eq!(super::segments(&shapes), vec![Run(0..2), Callback(2), Run(3..4), Callback(4), Callback(5)]);
+        assert_eq!(super::segments(&[callback()]), vec![Callback(0)]);
+        assert_eq!(super::segments(&[plain()]), vec![Run(0..1)]);
     }
 }

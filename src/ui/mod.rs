@@ -14,6 +14,9 @@ mod dialogs;
 mod export;
 mod file_dialog;
 mod files;
+mod frame_damage;
+mod interface_frame;
+mod interface_meshes;
 mod interface_paint;
 mod layer_ops;
 mod light_gizmo;
@@ -82,6 +85,10 @@ pub struct EditorApp {
     frames_through_painter: u64,
     /// Frames it was on for but had to leave to egui-wgpu's pipeline.
     frames_left_to_egui: u64,
+    /// What the frame cache last painted (to redraw only what changed).
+    frame_damage: frame_damage::DamageTracker,
+    /// False: the frame cache redraws every frame whole (for comparisons).
+    partial_redraws: bool,
     mask_image: mask_view::MaskImage,
     paint_tool: PaintTool,
     frame_log: Option<std::fs::File>,
@@ -149,7 +156,7 @@ impl EditorApp {
     pub fn with_scene(cc: &eframe::CreationContext<'_>, scene: Scene, mask: BlendMask) -> Self {
         if let Some(render_state) = &cc.wgpu_render_state {
             ViewportResources::install(render_state);
-            interface_paint::InterfacePaintResources::install(render_state);
+            interface_paint::InterfacePaintResources::install(render_state, &cc.egui_ctx);
         }
         Self {
             document: Document::new(&scene, mask, None),
@@ -164,6 +171,8 @@ impl EditorApp {
             interface_painter: std::env::var_os(UI_PAINTER_VAR).is_none_or(|v| v != "egui"),
             frames_through_painter: 0,
             frames_left_to_egui: 0,
+            frame_damage: frame_damage::DamageTracker::default(),
+            partial_redraws: true,
             mask_image: mask_view::MaskImage::default(),
             paint_tool: PaintTool::default(),
             frame_log: std::env::var_os(FRAME_LOG_VAR).and_then(|p| std::fs::File::create(p).ok()),
@@ -285,23 +294,6 @@ impl EditorApp {
         self.with_viewport(ViewportResources::stats)
     }
 
-    /// Paints the panels with [`crate::gpu::UiPainter`] (true, the default)
-    /// or leaves them to egui-wgpu's pipeline (for comparisons).
-    pub fn set_interface_painter(&mut self, on: bool) {
-        self.interface_painter = on;
-    }
-
-    /// How many frames [`crate::gpu::UiPainter`] painted the panels of.
-    pub fn frames_through_painter(&self) -> u64 {
-        self.frames_through_painter
-    }
-
-    /// How many frames, with the painter on, egui-wgpu's own pipeline had
-    /// to paint (0 keeps that pipeline from ever being compiled).
-    pub fn frames_left_to_egui(&self) -> u64 {
-        self.frames_left_to_egui
-    }
-
     fn with_viewport<T>(&self, f: impl FnOnce(&ViewportResources) -> T) -> Option<T> {
         let state = self.render_state.as_ref()?;
         let renderer = state.renderer.read();
@@ -397,7 +389,10 @@ impl eframe::App for EditorApp {
         if let Some(render_state) = &self.render_state
             && self.interface_painter
         {
-            match interface_paint::route(&ctx, render_state) {
+            if !self.partial_redraws {
+                self.frame_damage.reset();
+            }
+            match interface_paint::route(&ctx, render_state, &mut self.frame_damage) {
                 true => self.frames_through_painter += 1,
                 false => self.frames_left_to_egui += 1,
             }

@@ -7,11 +7,12 @@ use std::sync::Arc;
 use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor};
 use eframe::{egui, wgpu};
 
+use super::interface_paint::InterfacePaintResources;
 use super::view_controls::{self, ViewTool};
 
 use crate::geometry::ShapeMesh;
 use crate::gpu::{COLOR_FORMAT, RenderStats, RenderTarget, Renderer, Specialization};
-use crate::gpu::{Composite, ViewBackground};
+use crate::gpu::{Composite, PixelRect, ViewBackground};
 use crate::mask::{BlendLayers, BlendMask, PaintLayer};
 use crate::scene::{Scene, Shape};
 use crate::shading::Features;
@@ -47,6 +48,10 @@ pub struct ViewportResources {
     composite: Composite,
     drawn: Option<Drawn>,
     error: Option<String>,
+    /// Changes whenever what the composite shows may have changed (a new
+    /// image, target or background): the frame cache redraws the viewport then.
+    image_revision: u64,
+    background: ViewBackground,
 }
 
 impl ViewportResources {
@@ -61,6 +66,8 @@ impl ViewportResources {
             composite: Composite::new(&render_state.device, render_state.target_format),
             drawn: None,
             error: None,
+            image_revision: 0,
+            background: ViewBackground::Dark,
         };
         render_state.renderer.write().callback_resources.insert(resources);
     }
@@ -69,6 +76,20 @@ impl ViewportResources {
     /// (smaller than the viewport while the camera moves on a software GPU).
     pub fn target_size(&self) -> Option<(u32, u32)> {
         self.drawn.as_ref().map(|d| d.size)
+    }
+
+    /// Changes whenever what the composite shows may have changed.
+    pub fn image_revision(&self) -> u64 {
+        self.image_revision
+    }
+
+    /// Draws the scene's image into `pass` (not egui's: the frame cache's)
+    /// at `viewport_px` (x, y, width, height), within `scissor`.
+    pub fn composite_into(&self, pass: &mut wgpu::RenderPass<'_>, viewport_px: [f32; 4], scissor: PixelRect) {
+        let [x, y, width, height] = viewport_px;
+        pass.set_viewport(x, y, width, height, 0.0, 1.0);
+        pass.set_scissor_rect(scissor[0], scissor[1], scissor[2], scissor[3]);
+        self.composite.draw(pass);
     }
 
     /// The renderer's work counters.
@@ -94,6 +115,10 @@ impl ViewportResources {
 
     fn draw(&mut self, device: &wgpu::Device, encoder: &mut wgpu::CommandEncoder, frame: &ViewportCallback) {
         self.composite.set_background(device, frame.background);
+        if self.background != frame.background {
+            self.background = frame.background;
+            self.image_revision += 1;
+        }
         let drawn = Drawn {
             scene: frame.scene.clone(),
             mask_revision: frame.mask.revision(),
@@ -110,6 +135,7 @@ impl ViewportResources {
             match RenderTarget::new(device, frame.size, COLOR_FORMAT, samples) {
                 Ok(target) => {
                     self.composite.set_source(device, &target.color_view);
+                    self.image_revision += 1;
                     self.target = Some(target);
                 }
                 Err(e) => {
@@ -123,6 +149,7 @@ impl ViewportResources {
         match self.renderer.prepare_with(&frame.scene, layers, target, frame.mesh.clone()) {
             Ok(prepared) => {
                 self.renderer.encode(encoder, target, &prepared);
+                self.image_revision += 1;
                 self.error = prepared.stale_mesh.map(|e| format!("{e}; the last mesh that fits stays on screen"));
                 self.drawn = Some(drawn);
             }
@@ -140,6 +167,8 @@ pub struct ViewportCallback {
     mesh: Option<Arc<ShapeMesh>>,
     size: (u32, u32),
     background: ViewBackground,
+    /// egui's frame number: the frame cache composites this frame itself.
+    frame_nr: u64,
 }
 
 impl CallbackTrait for ViewportCallback {
@@ -163,7 +192,10 @@ impl CallbackTrait for ViewportCallback {
         pass: &mut wgpu::RenderPass<'static>,
         resources: &CallbackResources,
     ) {
-        if let Some(viewport) = resources.get::<ViewportResources>() {
+        let cached = resources.get::<InterfacePaintResources>().is_some_and(|p| p.composites_viewport(self.frame_nr));
+        if let Some(viewport) = resources.get::<ViewportResources>()
+            && !cached
+        {
             viewport.composite.draw(pass);
         }
     }
@@ -210,7 +242,21 @@ pub fn show(
     } else {
         scene.clone()
     };
-    let callback = ViewportCallback { scene: drawn, mask, paint, mesh, size, background };
+    let frame_nr = ui.ctx().cumulative_frame_nr();
+    let callback = ViewportCallback { scene: drawn, mask, paint, mesh, size, background, frame_nr };
+    ui.ctx().data_mut(|data| data.insert_temp(slot_id(), (frame_nr, rect)));
     ui.painter().set(slot, egui_wgpu::Callback::new_paint_callback(rect, callback));
     response
+}
+
+fn slot_id() -> egui::Id {
+    egui::Id::unique("phongmix viewport slot")
+}
+
+/// The rectangle of this frame's viewport callback, if the viewport was
+/// shown (the frame cache composites that callback itself).
+pub fn slot_rect(ctx: &egui::Context) -> Option<egui::Rect> {
+    let frame_nr = ctx.cumulative_frame_nr();
+    ctx.data(|data| data.get_temp::<(u64, egui::Rect)>(slot_id()))
+        .and_then(|(nr, rect)| (nr == frame_nr).then_some(rect))
 }

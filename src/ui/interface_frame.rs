@@ -1,0 +1,349 @@
+//! The frame cache's side of painting: one paint callback per frame that
+//! redraws the areas the frame changed into the kept window
+//! ([`crate::gpu::FrameCache`]) — egui's meshes and the viewport's
+//! composite, in egui's order — and copies the window to the screen.
+//!
+//! What changed comes from three places: the shapes egui painted
+//! (`ui::frame_damage`, diffed when the frame is planned), the textures
+//! egui uploaded for the frame (watched by a plugin; the draws that use
+//! them), and the viewport's image (its revision). The first frame, a new
+//! window size, and a frame after one that was planned but not painted
+//! are drawn whole.
+
+use std::collections::HashSet;
+use std::ops::Range;
+use std::sync::{Arc, Mutex};
+
+use eframe::egui::{self, FullOutput};
+use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor};
+use eframe::wgpu;
+
+use super::frame_damage;
+use super::interface_paint::InterfacePaintResources;
+use super::viewport::ViewportResources;
+use crate::gpu::{FrameCache, PixelRect, UiFrame, intersect};
+
+/// Above this share of the window a redraw covers the whole window (one
+/// area costs less than many overlapping ones).
+const WHOLE_WINDOW_SHARE: f32 = 0.6;
+
+/// The kept window and what the painter knows about what it holds.
+pub struct FrameCacheState {
+    cache: FrameCache,
+    /// The textures egui uploaded since the last frame drawn.
+    uploads: Arc<Mutex<HashSet<egui::TextureId>>>,
+    /// The viewport image's revision the kept window shows.
+    viewport_revision: Option<u64>,
+    /// The screen of the frame being painted (from `prepare`).
+    screen: ([u32; 2], f32),
+    /// egui's frame number of the frame being painted through the cache.
+    pub(super) drawing_frame: Option<u64>,
+    /// What the redraws cost so far.
+    pub(super) stats: FrameCacheStats,
+}
+
+/// How much of the window the frame cache has redrawn.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FrameCacheStats {
+    /// Frames drawn into the kept window.
+    pub frames: u64,
+    /// Of those, the frames redrawn whole.
+    pub whole: u64,
+    /// The share of the window the last frame redrew (0 to 1).
+    pub last_share: f32,
+}
+
+impl FrameCacheStats {
+    fn record(&mut self, areas: &[PixelRect], size: [u32; 2]) {
+        let window = (size[0] as f32 * size[1] as f32).max(1.0);
+        let redrawn: f32 = areas.iter().map(|a| a[2] as f32 * a[3] as f32).sum();
+        self.frames += 1;
+        self.whole += u64::from(areas == [[0, 0, size[0], size[1]]]);
+        self.last_share = redrawn / window;
+    }
+}
+
+impl FrameCacheState {
+    /// The cache for egui's target format; watches `ctx`'s texture uploads.
+    pub fn install(render_state: &egui_wgpu::RenderState, ctx: &egui::Context) -> Self {
+        let uploads = Arc::new(Mutex::new(HashSet::new()));
+        ctx.add_plugin(TextureWatch { uploads: Arc::clone(&uploads) });
+        Self {
+            cache: FrameCache::new(&render_state.device, render_state.target_format, window_clear_color()),
+            uploads,
+            viewport_revision: None,
+            screen: ([0, 0], 1.0),
+            drawing_frame: None,
+            stats: FrameCacheStats::default(),
+        }
+    }
+}
+
+/// eframe's default clear colour (the editor keeps it): what the kept
+/// window holds where egui paints nothing.
+pub fn window_clear_color() -> [f32; 4] {
+    egui::Color32::from_rgba_unmultiplied(12, 12, 12, 180).to_normalized_gamma_f32()
+}
+
+/// Records which textures each frame uploads (a texture changed in place
+/// keeps its id, so the shapes that show it look unchanged).
+struct TextureWatch {
+    uploads: Arc<Mutex<HashSet<egui::TextureId>>>,
+}
+
+impl egui::Plugin for TextureWatch {
+    fn debug_name(&self) -> &'static str {
+        "phongmix frame cache: texture uploads"
+    }
+
+    fn output_hook(&mut self, _ctx: &egui::Context, output: &mut FullOutput) {
+        if let Ok(mut uploads) = self.uploads.lock() {
+            uploads.extend(output.textures_delta.set.keys().copied());
+        }
+    }
+}
+
+/// One frame as the cache paints it.
+pub struct FramePlan {
+    /// egui's meshes, as draws.
+    pub frame: Arc<UiFrame>,
+    /// The egui texture of each draw.
+    pub draw_textures: Vec<egui::TextureId>,
+    /// What is painted, in order.
+    pub items: Vec<FrameItem>,
+    /// Where the shapes changed since the previous plan (points); None: everywhere.
+    pub damage: Option<Vec<egui::Rect>>,
+    /// The plan's number (the painter records the last it drew).
+    pub serial: u64,
+    /// egui's frame number.
+    pub frame_nr: u64,
+}
+
+/// A step of painting a frame.
+pub enum FrameItem {
+    /// Some of the frame's draws.
+    Draws(Range<usize>),
+    /// The viewport's composite at `rect` (points), clipped to `clip`.
+    Viewport { rect: egui::Rect, clip: egui::Rect },
+}
+
+/// The frame's one paint callback.
+pub struct CachedFrame {
+    /// What to paint.
+    pub plan: Arc<FramePlan>,
+}
+
+impl CallbackTrait for CachedFrame {
+    fn prepare(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        screen: &ScreenDescriptor,
+        _encoder: &mut wgpu::CommandEncoder,
+        resources: &mut CallbackResources,
+    ) -> Vec<wgpu::CommandBuffer> {
+        let Some(paint) = resources.get_mut::<InterfacePaintResources>() else { return Vec::new() };
+        let ppp = screen.pixels_per_point;
+        if paint.uploaded != self.plan.serial {
+            let size = screen.size_in_pixels;
+            paint.painter.upload(device, queue, &self.plan.frame, [size[0] as f32 / ppp, size[1] as f32 / ppp]);
+            paint.uploaded = self.plan.serial;
+        }
+        if let Some(cache) = &mut paint.cache {
+            cache.screen = (screen.size_in_pixels, ppp);
+            cache.drawing_frame = Some(self.plan.frame_nr);
+        }
+        Vec::new()
+    }
+
+    fn finish_prepare(
+        &self,
+        device: &wgpu::Device,
+        _queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        resources: &mut CallbackResources,
+    ) -> Vec<wgpu::CommandBuffer> {
+        // Taken out for the moment: the viewport's resources are read beside it.
+        let Some(mut paint) = resources.remove::<InterfacePaintResources>() else { return Vec::new() };
+        redraw(&self.plan, &mut paint, resources.get::<ViewportResources>(), device, encoder);
+        resources.insert(paint);
+        Vec::new()
+    }
+
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        pass: &mut wgpu::RenderPass<'static>,
+        resources: &CallbackResources,
+    ) {
+        if let Some(cache) = resources.get::<InterfacePaintResources>().and_then(|p| p.cache.as_ref()) {
+            cache.cache.copy_to(pass);
+        }
+    }
+}
+
+/// Draws the plan's changed areas into the kept window.
+fn redraw(
+    plan: &FramePlan,
+    paint: &mut InterfacePaintResources,
+    viewport: Option<&ViewportResources>,
+    device: &wgpu::Device,
+    encoder: &mut wgpu::CommandEncoder,
+) {
+    let Some(state) = &mut paint.cache else { return };
+    let (size, ppp) = state.screen;
+    let remade = state.cache.ensure_size(device, size);
+    let uploads = state.uploads.lock().map(|mut u| std::mem::take(&mut *u)).unwrap_or_default();
+    let revision = viewport.map(ViewportResources::image_revision);
+    let viewport_changed = revision != state.viewport_revision;
+    state.viewport_revision = revision;
+    let areas = if remade || plan.damage.is_none() {
+        vec![[0, 0, size[0], size[1]]]
+    } else {
+        changed_pixels(plan, &uploads, viewport_changed, (size, ppp))
+    };
+    state.stats.record(&areas, size);
+    let Some(mut pass) = state.cache.begin_pass(encoder) else { return };
+    for area in areas {
+        state.cache.clear_area(&mut pass, area);
+        for item in &plan.items {
+            match item {
+                FrameItem::Draws(draws) => {
+                    paint.painter.draw(&mut pass, &plan.frame, draws.clone(), (size, ppp), Some(area));
+                }
+                FrameItem::Viewport { rect, clip } => {
+                    let info = egui::PaintCallbackInfo {
+                        viewport: *rect,
+                        clip_rect: *clip,
+                        pixels_per_point: ppp,
+                        screen_size_px: size,
+                    };
+                    let (view, clip) = (info.viewport_in_pixels(), info.clip_rect_in_pixels());
+                    let clip = [clip.left_px, clip.top_px, clip.width_px, clip.height_px].map(|v| v.max(0) as u32);
+                    if let (Some(viewport), Some(scissor)) = (viewport, intersect(clip, area)) {
+                        let view = [view.left_px, view.top_px, view.width_px, view.height_px].map(|v| v as f32);
+                        viewport.composite_into(&mut pass, view, scissor);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The pixel areas to redraw: the plan's changed shapes, the draws of
+/// textures uploaded since the last frame and, when its image changed,
+/// the viewport — merged, or the whole window when they cover most of it.
+fn changed_pixels(
+    plan: &FramePlan,
+    uploads: &HashSet<egui::TextureId>,
+    viewport_changed: bool,
+    (size, ppp): ([u32; 2], f32),
+) -> Vec<PixelRect> {
+    let mut areas: Vec<egui::Rect> = plan.damage.clone().unwrap_or_default();
+    let draws = plan.frame.draws.iter().map(|draw| (draw.bounds, draw.clip));
+    areas.extend(uploaded_areas(draws.zip(&plan.draw_textures), uploads));
+    if viewport_changed {
+        for item in &plan.items {
+            if let FrameItem::Viewport { rect, clip } = item {
+                areas.push(rect.intersect(*clip));
+            }
+        }
+    }
+    let window = [0, 0, size[0], size[1]];
+    let pixels: Vec<egui::Rect> = areas
+        .into_iter()
+        .filter(|a| a.is_positive())
+        .filter_map(|a| intersect(to_pixels(a, ppp), window))
+        .map(|[x, y, w, h]| egui::Rect::from_min_size(egui::pos2(x as f32, y as f32), egui::vec2(w as f32, h as f32)))
+        .collect();
+    let merged = frame_damage::merged(pixels);
+    let covered: f32 = merged.iter().map(|a| a.area()).sum();
+    if covered > WHOLE_WINDOW_SHARE * (size[0] * size[1]) as f32 {
+        return vec![window];
+    }
+    merged.iter().map(|a| [a.min.x, a.min.y, a.width(), a.height()].map(|v| v as u32)).collect()
+}
+
+/// Where the draws whose texture egui uploaded since the last frame drawn
+/// paint: each draw's (bounds, clip) in points, with its texture.
+fn uploaded_areas<'t>(
+    draws: impl Iterator<Item = (([f32; 4], [f32; 4]), &'t egui::TextureId)>,
+    uploads: &HashSet<egui::TextureId>,
+) -> Vec<egui::Rect> {
+    let rect = |[x0, y0, x1, y1]: [f32; 4]| egui::Rect::from_min_max(egui::pos2(x0, y0), egui::pos2(x1, y1));
+    draws
+        .filter(|(_, texture)| uploads.contains(texture))
+        .map(|((bounds, clip), _)| rect(bounds).intersect(rect(clip)))
+        .collect()
+}
+
+/// The whole pixels an area of points touches, one more on each side
+/// (anti-aliasing feathers reach half a pixel past a shape's bounds).
+fn to_pixels(area: egui::Rect, ppp: f32) -> PixelRect {
+    let x0 = ((area.min.x * ppp).floor() - 1.0).max(0.0);
+    let y0 = ((area.min.y * ppp).floor() - 1.0).max(0.0);
+    let x1 = ((area.max.x * ppp).ceil() + 1.0).max(x0);
+    let y1 = ((area.max.y * ppp).ceil() + 1.0).max(y0);
+    [x0 as u32, y0 as u32, (x1 - x0) as u32, (y1 - y0) as u32]
+}
+
+impl super::EditorApp {
+    /// Paints the panels with [`crate::gpu::UiPainter`] (true, the default)
+    /// or leaves them to egui-wgpu's pipeline (for comparisons).
+    pub fn set_interface_painter(&mut self, on: bool) {
+        self.interface_painter = on;
+    }
+
+    /// How many frames [`crate::gpu::UiPainter`] painted the panels of.
+    pub fn frames_through_painter(&self) -> u64 {
+        self.frames_through_painter
+    }
+
+    /// How many frames, with the painter on, egui-wgpu's own pipeline had
+    /// to paint (0 keeps that pipeline from ever being compiled).
+    pub fn frames_left_to_egui(&self) -> u64 {
+        self.frames_left_to_egui
+    }
+
+    /// Switches the frame cache's partial redraws (true, the default) or
+    /// has it redraw every frame whole (for comparisons).
+    pub fn set_partial_redraws(&mut self, on: bool) {
+        self.partial_redraws = on;
+    }
+
+    /// What the frame cache has redrawn (None: it is off or not installed).
+    pub fn frame_cache_stats(&self) -> Option<FrameCacheStats> {
+        let state = self.render_state.as_ref()?;
+        let renderer = state.renderer.read();
+        renderer.callback_resources.get::<InterfacePaintResources>()?.frame_cache_stats()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::collections::HashSet;
+
+    use eframe::egui;
+
+    #[test]
+    fn the_draws_of_uploaded_textures_are_redrawn_within_their_clip() {
+        let (font, image) = (egui::TextureId::Managed(0), egui::TextureId::Managed(7));
+        let draws = [
+            (([0.0, 0.0, 50.0, 10.0], [0.0, 0.0, 100.0, 100.0]), &font),
+            (([10.0, 20.0, 90.0, 120.0], [0.0, 0.0, 100.0, 100.0]), &image),
+        ];
+        let uploads = HashSet::from([image]);
+        let areas = super::uploaded_areas(draws.into_iter(), &uploads);
+        let expected = egui::Rect::from_min_max(egui::pos2(10.0, 20.0), egui::pos2(90.0, 100.0));
+        assert_eq!(areas, vec![expected]);
+        assert!(super::uploaded_areas(draws.into_iter(), &HashSet::new()).is_empty());
+    }
+
+    #[test]
+    fn areas_become_whole_pixels_with_a_margin() {
+        let area = egui::Rect::from_min_max(egui::pos2(10.2, 5.0), egui::pos2(20.5, 6.0));
+        assert_eq!(super::to_pixels(area, 2.0), [19, 9, 23, 4]);
+        let corner = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+        assert_eq!(super::to_pixels(corner, 1.0), [0, 0, 2, 2]);
+    }
+}
