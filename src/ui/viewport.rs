@@ -243,6 +243,14 @@ pub fn show(
         scene.clone()
     };
     let frame_nr = ui.ctx().cumulative_frame_nr();
+    if frame_nr == 0 {
+        // The window's first frame shows the panels at once; the scene's
+        // shaders (a software GPU compiles them on first use, 0.1 s and
+        // more) are first used by the next frame.
+        ui.painter().set(slot, egui::Shape::rect_filled(rect, 0.0, first_frame_fill(background)));
+        ui.ctx().request_repaint();
+        return response;
+    }
     let callback = ViewportCallback { scene: drawn, mask, paint, mesh, size, background, frame_nr };
     ui.ctx().data_mut(|data| data.insert_temp(slot_id(), (frame_nr, rect)));
     ui.painter().set(slot, egui_wgpu::Callback::new_paint_callback(rect, callback));
@@ -259,4 +267,17 @@ pub fn slot_rect(ctx: &egui::Context) -> Option<egui::Rect> {
     let frame_nr = ctx.cumulative_frame_nr();
     ctx.data(|data| data.get_temp::<(u64, egui::Rect)>(slot_id()))
         .and_then(|(nr, rect)| (nr == frame_nr).then_some(rect))
+}
+
+/// What the viewport shows before its first image: the background's tone.
+fn first_frame_fill(background: ViewBackground) -> egui::Color32 {
+    let grey = |v: f32| (v * 255.0).round() as u8;
+    match background {
+        ViewBackground::Dark => {
+            let [r, g, b] = [crate::scene::BACKGROUND.x, crate::scene::BACKGROUND.y, crate::scene::BACKGROUND.z];
+            egui::Color32::from_rgb(grey(r), grey(g), grey(b))
+        }
+        ViewBackground::Light => egui::Color32::from_rgb(209, 212, 217),
+        ViewBackground::Checker => egui::Color32::from_gray(133),
+    }
 }
