@@ -134,7 +134,10 @@ pub fn route(ctx: &egui::Context, render_state: &egui_wgpu::RenderState, damage:
         missing: false,
     };
     let viewport = super::viewport::slot_rect(ctx);
-    let mut plan = Plan { cacheable: paint.cache.is_some(), ..Plan::default() };
+    // The window's first frame goes without the cache: its two pipelines
+    // are compiled (on a software GPU) while the next frames are made.
+    let first_frame = ctx.cumulative_frame_nr() == 0;
+    let mut plan = Plan { cacheable: paint.cache.is_some() && !first_frame, ..Plan::default() };
     let layers: Vec<egui::LayerId> = ctx.memory(|m| m.layer_ids().collect());
     for layer in layers {
         if ctx.layer_transform_to_global(layer).is_some_and(|t| t != egui::emath::TSTransform::IDENTITY) {

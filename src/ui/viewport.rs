@@ -243,7 +243,7 @@ pub fn show(
         scene.clone()
     };
     let frame_nr = ui.ctx().cumulative_frame_nr();
-    if frame_nr == 0 {
+    if frame_nr < SCENE_FIRST_FRAME {
         // The window's first frame shows the panels at once; the scene's
         // shaders (a software GPU compiles them on first use, 0.1 s and
         // more) are first used by the next frame.
@@ -268,6 +268,10 @@ pub fn slot_rect(ctx: &egui::Context) -> Option<egui::Rect> {
     ctx.data(|data| data.get_temp::<(u64, egui::Rect)>(slot_id()))
         .and_then(|(nr, rect)| (nr == frame_nr).then_some(rect))
 }
+
+/// egui's number of the first frame that draws the scene (the one before
+/// shows the panels only, so the window is up sooner).
+pub(super) const SCENE_FIRST_FRAME: u64 = 1;
 
 /// What the viewport shows before its first image: the background's tone.
 fn first_frame_fill(background: ViewBackground) -> egui::Color32 {
