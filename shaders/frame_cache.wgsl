@@ -5,8 +5,8 @@
 // The copy is written for Mesa's llvmpipe (lavapipe), the "GPU" of many VMs
 // and remote desktops: a six-vertex rectangle whose fragment shader only
 // samples a B8G8R8A8 texture qualifies for its linear rasterizer, which
-// copies rows with memcpy — measured 1.5–1.9 ms of CPU for 1280 × 800
-// against 4.7–5.2 ms for the same copy through the general path. The
+// copies rows with memcpy — 1.5 ms of CPU for 1280 × 800 against 4.6 ms
+// for the same copy through the general path (examples/copy_cost.rs). The
 // texture coordinate travels in a vec4: a vec2 varying used directly does
 // not pass llvmpipe's shader analysis, a swizzle of a wider one does.
 
