@@ -32,27 +32,40 @@ impl ToroidalSpiral {
 
     /// `C(t)`.
     pub fn position(&self, t: f64) -> DVec3 {
-        let (sp, cp) = (self.p * t).sin_cos();
-        let (sq, cq) = (self.q * t).sin_cos();
-        let r = self.a + self.b * cq;
-        DVec3::new(r * cp, r * sp, self.b * sq)
+        self.position_at(Angles::of(self, t))
     }
 
     /// `C′(t)`.
     pub fn first_derivative(&self, t: f64) -> DVec3 {
+        self.first_derivative_at(Angles::of(self, t))
+    }
+
+    /// `C″(t)`.
+    pub fn second_derivative(&self, t: f64) -> DVec3 {
+        self.second_derivative_at(Angles::of(self, t))
+    }
+
+    /// `[C(t), C′(t), C″(t)]` from one evaluation of the sines and cosines
+    /// (what a tube's ring needs: its centre and its frame).
+    pub fn jet(&self, t: f64) -> [DVec3; 3] {
+        let angles = Angles::of(self, t);
+        [self.position_at(angles), self.first_derivative_at(angles), self.second_derivative_at(angles)]
+    }
+
+    fn position_at(&self, Angles { sp, cp, sq, cq }: Angles) -> DVec3 {
+        let r = self.a + self.b * cq;
+        DVec3::new(r * cp, r * sp, self.b * sq)
+    }
+
+    fn first_derivative_at(&self, Angles { sp, cp, sq, cq }: Angles) -> DVec3 {
         let (p, q, b) = (self.p, self.q, self.b);
-        let (sp, cp) = (p * t).sin_cos();
-        let (sq, cq) = (q * t).sin_cos();
         let r = self.a + b * cq;
         let dr = -b * q * sq;
         DVec3::new(dr * cp - r * p * sp, dr * sp + r * p * cp, b * q * cq)
     }
 
-    /// `C″(t)`.
-    pub fn second_derivative(&self, t: f64) -> DVec3 {
+    fn second_derivative_at(&self, Angles { sp, cp, sq, cq }: Angles) -> DVec3 {
         let (p, q, b) = (self.p, self.q, self.b);
-        let (sp, cp) = (p * t).sin_cos();
-        let (sq, cq) = (q * t).sin_cos();
         let r = self.a + b * cq;
         let dr = -b * q * sq;
         let ddr = -b * q * q * cq;
@@ -64,9 +77,35 @@ impl ToroidalSpiral {
     }
 }
 
+/// sin and cos of `p t` and `q t`.
+#[derive(Clone, Copy)]
+struct Angles {
+    sp: f64,
+    cp: f64,
+    sq: f64,
+    cq: f64,
+}
+
+impl Angles {
+    fn of(curve: &ToroidalSpiral, t: f64) -> Self {
+        let (sp, cp) = (curve.p * t).sin_cos();
+        let (sq, cq) = (curve.q * t).sin_cos();
+        Self { sp, cp, sq, cq }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_jet_is_the_position_and_derivatives_bit_for_bit() {
+        let c = spiral();
+        for k in 0..20 {
+            let t = f64::from(k) * 0.37;
+            assert_eq!(c.jet(t), [c.position(t), c.first_derivative(t), c.second_derivative(t)]);
+        }
+    }
 
     fn spiral() -> ToroidalSpiral {
         ToroidalSpiral { p: 2.0, q: 5.0, a: 1.0, b: 0.4 }

@@ -96,12 +96,12 @@ fn grid_indices_into(n: u32, m: u32, indices: &mut Vec<u32>) {
     let row = m + 1;
     indices.clear();
     indices.reserve(n as usize * m as usize * 6);
+    // The first row of quads, then each further row as it shifted by whole
+    // rows of vertices (a map over a slice: sized once, vectorized).
+    let first: Vec<u32> = (0..m).flat_map(|j| [j, j + row, j + 1, j + 1, j + row, j + row + 1]).collect();
     for i in 0..n {
-        for j in 0..m {
-            let v00 = i * row + j;
-            let v10 = v00 + row;
-            indices.extend_from_slice(&[v00, v10, v00 + 1, v00 + 1, v10, v10 + 1]);
-        }
+        let offset = i * row;
+        indices.extend(first.iter().map(|v| v + offset));
     }
 }
 

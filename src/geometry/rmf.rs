@@ -4,6 +4,7 @@
 //! choice between them.
 
 use std::f64::consts::TAU;
+use std::sync::{Arc, Mutex};
 
 use glam::{DQuat, DVec3};
 
@@ -23,6 +24,12 @@ const FLAT_EPS: f64 = 1e-9;
 /// Extra turn of the Frenet normal between neighbouring samples, beyond the
 /// tangent's own turn, that counts as a flip.
 const FLIP_EXCESS_RAD: f64 = 0.5;
+
+/// How many curves' frames [`CurveFrames::shared`] keeps.
+const RECENT_CURVES: usize = 4;
+
+/// What decides a tube's frames: the curve's parameters (as bits) and the frame choice.
+type CurveKey = ([u64; 4], TubeFrame);
 
 /// The frames of one tube's curve, ready to evaluate at any parameter.
 #[derive(Clone, Debug)]
@@ -134,6 +141,29 @@ impl CurveFrames {
         Self { curve, normals }
     }
 
+    /// [`Self::new`], shared with the last few tubes of the same curve and
+    /// frame choice: a tube rebuilt at another resolution or radius (a
+    /// slider drag) keeps its curve, and the frame table and the Frenet
+    /// check (~0.25 ms for the default tube) are made once.
+    pub fn shared(tube: &Tube) -> Arc<Self> {
+        static RECENT: Mutex<Vec<(CurveKey, Arc<CurveFrames>)>> = Mutex::new(Vec::new());
+        let curve = ToroidalSpiral::of(tube);
+        let key = ([curve.p, curve.q, curve.a, curve.b].map(f64::to_bits), tube.frame);
+        let mut recent = RECENT.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some(at) = recent.iter().position(|(k, _)| *k == key) {
+            let entry = recent.remove(at);
+            let frames = Arc::clone(&entry.1);
+            recent.push(entry);
+            return frames;
+        }
+        let frames = Arc::new(Self::new(tube));
+        if recent.len() >= RECENT_CURVES {
+            recent.remove(0);
+        }
+        recent.push((key, Arc::clone(&frames)));
+        frames
+    }
+
     /// True when the rotation-minimizing frame is in use.
     pub fn is_rotation_minimizing(&self) -> bool {
         !self.normals.is_empty()
@@ -146,7 +176,17 @@ impl CurveFrames {
 
     /// The orthonormal frame at curve parameter `t` ∈ [0, 2π].
     pub fn at(&self, t: f64) -> Frame {
-        let (d1, d2) = (self.curve.first_derivative(t), self.curve.second_derivative(t));
+        self.ring(t).0
+    }
+
+    /// The frame at `t` and the curve's point there (one evaluation of the
+    /// curve's sines and cosines for both).
+    pub fn ring(&self, t: f64) -> (Frame, DVec3) {
+        let [center, d1, d2] = self.curve.jet(t);
+        (self.frame_from(t, d1, d2), center)
+    }
+
+    fn frame_from(&self, t: f64, d1: DVec3, d2: DVec3) -> Frame {
         if self.normals.is_empty() {
             return frenet_frame(d1, d2);
         }
@@ -164,6 +204,21 @@ impl CurveFrames {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn shared_frames_are_made_once_per_curve_and_frame_choice() {
+        let tube = Tube { p: 3, q: 7, ..Tube::default() };
+        let finer = Tube { segments_along: tube.segments_along * 2, radius: tube.radius * 0.5, ..tube };
+        assert!(Arc::ptr_eq(&CurveFrames::shared(&tube), &CurveFrames::shared(&finer)), "same curve, same frames");
+        let other_curve = Tube { q: 6, ..tube };
+        let other_frame = Tube { frame: TubeFrame::RotationMinimizing, ..tube };
+        for other in [other_curve, other_frame] {
+            assert!(!Arc::ptr_eq(&CurveFrames::shared(&tube), &CurveFrames::shared(&other)), "{other:?}");
+            let (shared, fresh) = (CurveFrames::shared(&other), CurveFrames::new(&other));
+            assert_eq!(shared.normals, fresh.normals);
+            assert_eq!(shared.at(1.0), fresh.at(1.0));
+        }
+    }
 
     #[test]
     fn rotation_minimizing_frame_of_a_circle_is_the_frenet_frame_up_to_sign() {
