@@ -52,6 +52,32 @@ impl ToroidalSpiral {
         [self.position_at(angles), self.first_derivative_at(angles), self.second_derivative_at(angles)]
     }
 
+    /// `(t, jet(t))` at `t = 2π i / count` for i in 0..count, the sines and
+    /// cosines stepped by a rotation from one sample to the next and taken
+    /// afresh every [`RESYNC_STEPS`] (so rounding cannot build up: within
+    /// 1e-13 of [`Self::jet`], relative): a tube's rings, without two
+    /// sin/cos evaluations each.
+    pub fn jets_around(&self, count: u32) -> impl Iterator<Item = (f64, [DVec3; 3])> + '_ {
+        let step = |k: f64| (k * TAU / f64::from(count.max(1))).sin_cos();
+        let ((sdp, cdp), (sdq, cdq)) = (step(self.p), step(self.q));
+        let mut angles = Angles::of(self, 0.0);
+        (0..count).map(move |i| {
+            let t = TAU * f64::from(i) / f64::from(count);
+            if i % RESYNC_STEPS == 0 {
+                angles = Angles::of(self, t);
+            } else {
+                let Angles { sp, cp, sq, cq } = angles;
+                angles = Angles {
+                    sp: sp * cdp + cp * sdp,
+                    cp: cp * cdp - sp * sdp,
+                    sq: sq * cdq + cq * sdq,
+                    cq: cq * cdq - sq * sdq,
+                };
+            }
+            (t, [self.position_at(angles), self.first_derivative_at(angles), self.second_derivative_at(angles)])
+        })
+    }
+
     fn position_at(&self, Angles { sp, cp, sq, cq }: Angles) -> DVec3 {
         let r = self.a + self.b * cq;
         DVec3::new(r * cp, r * sp, self.b * sq)
@@ -77,6 +103,9 @@ impl ToroidalSpiral {
     }
 }
 
+/// Samples between fresh sin/cos evaluations in [`ToroidalSpiral::jets_around`].
+const RESYNC_STEPS: u32 = 32;
+
 /// sin and cos of `p t` and `q t`.
 #[derive(Clone, Copy)]
 struct Angles {
@@ -97,6 +126,22 @@ impl Angles {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn stepped_jets_stay_within_rounding_of_the_direct_ones() {
+        let c = ToroidalSpiral { p: 7.0, q: 13.0, a: 1.0, b: 0.45 };
+        let mut count = 0;
+        for (k, (t, jet)) in c.jets_around(1000).enumerate() {
+            assert_eq!(t, TAU * k as f64 / 1000.0);
+            for (stepped, direct) in jet.iter().zip(c.jet(t)) {
+                let error = (*stepped - direct).length() / direct.length().max(1.0);
+                assert!(error < 1e-13, "sample {k}: {stepped} vs {direct} ({error:e} relative)");
+            }
+            count += 1;
+        }
+        assert_eq!(count, 1000);
+        assert_eq!(c.jets_around(1000).next().map(|(_, jet)| jet), Some(c.jet(0.0)), "the first is exact");
+    }
 
     #[test]
     fn the_jet_is_the_position_and_derivatives_bit_for_bit() {

@@ -186,6 +186,12 @@ impl CurveFrames {
         (self.frame_from(t, d1, d2), center)
     }
 
+    /// `(frame, centre)` at `t = 2π i / count` for i in 0..count (see
+    /// [`ToroidalSpiral::jets_around`]): a tube's rings.
+    pub fn rings(&self, count: u32) -> impl Iterator<Item = (Frame, DVec3)> + '_ {
+        self.curve.jets_around(count).map(|(t, [center, d1, d2])| (self.frame_from(t, d1, d2), center))
+    }
+
     fn frame_from(&self, t: f64, d1: DVec3, d2: DVec3) -> Frame {
         if self.normals.is_empty() {
             return frenet_frame(d1, d2);

@@ -35,9 +35,10 @@ pub(super) fn mesh(tube: &Tube, spare: Option<Mesh>) -> Mesh {
         .collect();
     let v_of_column: Vec<f32> = (0..=m).map(|j| grid_uv(0, j, n, m).y).collect();
     Mesh::grid(n, m, spare, |mesh| {
-        for i in 0..=n {
-            let t = TAU * f64::from(i % n) / f64::from(n);
-            let (frame, center) = frames.ring(t);
+        // Ring n is ring 0 again (t = 2π ≡ 0): the seam is bit-identical.
+        let rings = frames.rings(n);
+        let first = frames.rings(1).next();
+        for (i, (frame, center)) in (0..=n).zip(rings.chain(first)) {
             let center = center.as_vec3();
             let (frame_n, frame_b, tangent) =
                 (frame.normal.as_vec3(), frame.binormal.as_vec3(), frame.tangent.as_vec3());
