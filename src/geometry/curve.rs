@@ -54,7 +54,7 @@ impl ToroidalSpiral {
 
     /// `(t, jet(t))` at `t = 2π i / count` for i in 0..count, the sines and
     /// cosines stepped by a rotation from one sample to the next and taken
-    /// afresh every [`RESYNC_STEPS`] (so rounding cannot build up: within
+    /// afresh every 32 samples (so rounding cannot build up: within
     /// 1e-13 of [`Self::jet`], relative): a tube's rings, without two
     /// sin/cos evaluations each.
     pub fn jets_around(&self, count: u32) -> impl Iterator<Item = (f64, [DVec3; 3])> + '_ {

@@ -37,6 +37,7 @@ pub use browser::{BrowserAction, PresetRef};
 pub use dialogs::{DialogSource, NativeDialogFn};
 pub use export::ExportSettings;
 pub use files::{Banner, DialogKind, Pending};
+pub use interface_frame::FrameCacheStats;
 pub use painting::{PaintTarget, PaintTool, StrokeEvent};
 pub use session::Session;
 pub use start::{StartError, run};
