@@ -111,29 +111,16 @@ impl Composite {
             ("clear_g", f64::from(BACKGROUND.y)),
             ("clear_b", f64::from(BACKGROUND.z)),
         ];
-        let options =
-            wgpu::PipelineCompilationOptions { constants: &constants, zero_initialize_workgroup_memory: true };
-        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("phongmix composite"),
-            layout: Some(&self.pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &self.shader,
-                entry_point: Some("vs_main"),
-                compilation_options: options.clone(),
-                buffers: &[],
-            },
-            primitive: Default::default(),
-            depth_stencil: None,
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &self.shader,
-                entry_point: Some("fs_main"),
-                compilation_options: options,
-                targets: &[Some(self.surface_format.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
-        })
+        layout::ScreenPipeline {
+            label: "phongmix composite",
+            layout: &self.pipeline_layout,
+            shader: &self.shader,
+            entry_points: ("vs_main", "fs_main"),
+            buffers: &[],
+            target: self.surface_format.into(),
+            constants: &constants,
+        }
+        .create(device)
     }
 
     /// Points the copy at a new color target.

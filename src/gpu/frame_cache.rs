@@ -146,26 +146,16 @@ fn create_pipeline(
     fragment: &str,
     constants: &[(&str, f64)],
 ) -> wgpu::RenderPipeline {
-    let options = wgpu::PipelineCompilationOptions { constants, zero_initialize_workgroup_memory: true };
-    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("phongmix frame cache"),
-        layout: Some(layout),
-        vertex: wgpu::VertexState {
-            module: shader,
-            entry_point: Some("vs_quad"),
-            compilation_options: Default::default(),
-            buffers: &[],
-        },
-        primitive: Default::default(),
-        depth_stencil: None,
-        multisample: Default::default(),
-        fragment: Some(wgpu::FragmentState {
-            module: shader,
-            entry_point: Some(fragment),
-            compilation_options: options,
-            targets: &[Some(format.into())],
-        }),
-        multiview_mask: None,
-        cache: None,
-    })
+    let entry_points = ("vs_quad", fragment);
+    let target = format.into();
+    layout::ScreenPipeline {
+        label: "phongmix frame cache",
+        layout,
+        shader,
+        entry_points,
+        buffers: &[],
+        target,
+        constants,
+    }
+    .create(device)
 }
