@@ -146,7 +146,9 @@ pub fn route(ctx: &egui::Context, render_state: &egui_wgpu::RenderState, damage:
         }
         let mut shapes: Vec<epaint::ClippedShape> =
             ctx.graphics(|g| g.get(layer).map(|list| list.all_entries().cloned().collect()).unwrap_or_default());
-        plan.traces.add(&shapes);
+        if plan.cacheable {
+            plan.traces.add(&shapes);
+        }
         for segment in segments(&shapes) {
             let range = match segment {
                 Segment::Callback(i) => {
