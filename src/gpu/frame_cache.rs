@@ -17,6 +17,17 @@ pub fn intersect(a: PixelRect, b: PixelRect) -> Option<PixelRect> {
     (x1 > x0 && y1 > y0).then_some([x0, y0, x1 - x0, y1 - y0])
 }
 
+/// The whole pixels of a `target_px` target that an area of points (min x,
+/// min y, max x, max y) touches, one more on each side: anti-aliasing
+/// feathers reach half a pixel past a shape's bounds. None: none of them.
+pub fn outward_pixels(area: [f32; 4], pixels_per_point: f32, target_px: [u32; 2]) -> Option<PixelRect> {
+    let [x0, y0, x1, y1] = area.map(|p| p * pixels_per_point);
+    let pixel = |p: f32, limit: u32| (p.max(0.0) as u32).min(limit);
+    let (left, top) = (pixel(x0.floor() - 1.0, target_px[0]), pixel(y0.floor() - 1.0, target_px[1]));
+    let (right, bottom) = (pixel(x1.ceil() + 1.0, target_px[0]), pixel(y1.ceil() + 1.0, target_px[1]));
+    (right > left && bottom > top).then_some([left, top, right - left, bottom - top])
+}
+
 /// The kept window and the two pipelines that use it.
 pub struct FrameCache {
     format: wgpu::TextureFormat,

@@ -22,7 +22,7 @@ mod uniforms;
 pub use composite::{Composite, ViewBackground};
 pub use context::GpuContext;
 pub use export::{ImageKind, MAX_SUPERSAMPLE, render_image};
-pub use frame_cache::{FrameCache, PixelRect, intersect};
+pub use frame_cache::{FrameCache, PixelRect, intersect, outward_pixels};
 pub use offscreen::{FrameTime, OffscreenRenderer};
 pub use pipelines::PipelineKey;
 pub use renderer::{PreparedFrame, RenderStats, Renderer, Specialization};

@@ -8,7 +8,7 @@ use std::ops::Range;
 
 use eframe::wgpu;
 
-use super::frame_cache::{PixelRect, intersect};
+use super::frame_cache::{PixelRect, intersect, outward_pixels};
 use super::layout;
 
 /// Bytes per vertex in egui's layout: position (2 × f32), texture
@@ -208,7 +208,7 @@ impl UiPainter {
             let clip = match within {
                 None => clip,
                 Some(area) => {
-                    let touches = pixel_bounds(draw.bounds, pixels_per_point, target_px)
+                    let touches = outward_pixels(draw.bounds, pixels_per_point, target_px)
                         .and_then(|bounds| intersect(bounds, area))
                         .is_some();
                     match intersect(clip, area) {
@@ -239,17 +239,6 @@ pub fn scissor(clip: [f32; 4], pixels_per_point: f32, target_px: [u32; 2]) -> Op
     let pixel = |points: f32, limit: u32| ((points * pixels_per_point).round().max(0.0) as u32).min(limit);
     let (x0, y0) = (pixel(clip[0], target_px[0]), pixel(clip[1], target_px[1]));
     let (x1, y1) = (pixel(clip[2], target_px[0]).max(x0), pixel(clip[3], target_px[1]).max(y0));
-    (x1 > x0 && y1 > y0).then_some([x0, y0, x1 - x0, y1 - y0])
-}
-
-/// The pixels `bounds` (egui points) touches, one pixel wider on each side
-/// for anti-aliasing feathers and rounding.
-fn pixel_bounds(bounds: [f32; 4], pixels_per_point: f32, target_px: [u32; 2]) -> Option<PixelRect> {
-    let widened = [bounds[0] - 1.0, bounds[1] - 1.0, bounds[2] + 1.0, bounds[3] + 1.0].map(|p| p * pixels_per_point);
-    let low = |p: f32, limit: u32| (p.floor().max(0.0) as u32).min(limit);
-    let high = |p: f32, limit: u32| (p.ceil().max(0.0) as u32).min(limit);
-    let (x0, y0) = (low(widened[0], target_px[0]), low(widened[1], target_px[1]));
-    let (x1, y1) = (high(widened[2], target_px[0]), high(widened[3], target_px[1]));
     (x1 > x0 && y1 > y0).then_some([x0, y0, x1 - x0, y1 - y0])
 }
 

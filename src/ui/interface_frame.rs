@@ -21,7 +21,7 @@ use eframe::wgpu;
 use super::frame_damage;
 use super::interface_paint::InterfacePaintResources;
 use super::viewport::ViewportResources;
-use crate::gpu::{FrameCache, PixelRect, UiFrame, intersect};
+use crate::gpu::{FrameCache, PixelRect, UiFrame, intersect, outward_pixels};
 
 /// Above this share of the window a redraw covers the whole window (one
 /// area costs less than many overlapping ones).
@@ -277,14 +277,9 @@ fn uploaded_areas<'t>(
         .collect()
 }
 
-/// The whole pixels an area of points touches, one more on each side
-/// (anti-aliasing feathers reach half a pixel past a shape's bounds).
+/// The whole pixels an area of points touches, one more on each side.
 fn to_pixels(area: egui::Rect, ppp: f32) -> PixelRect {
-    let x0 = ((area.min.x * ppp).floor() - 1.0).max(0.0);
-    let y0 = ((area.min.y * ppp).floor() - 1.0).max(0.0);
-    let x1 = ((area.max.x * ppp).ceil() + 1.0).max(x0);
-    let y1 = ((area.max.y * ppp).ceil() + 1.0).max(y0);
-    [x0 as u32, y0 as u32, (x1 - x0) as u32, (y1 - y0) as u32]
+    outward_pixels([area.min.x, area.min.y, area.max.x, area.max.y], ppp, [u32::MAX; 2]).unwrap_or_default()
 }
 
 impl super::EditorApp {
