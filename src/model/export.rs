@@ -125,3 +125,38 @@ pub fn to_glb(data: &ModelData) -> Vec<u8> {
     out.extend_from_slice(&bin);
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use glam::{Vec2, Vec3};
+
+    use super::*;
+    use crate::model::ImportReport;
+
+    fn word(bytes: &[u8], at: usize) -> usize {
+        u32::from_le_bytes([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]]) as usize
+    }
+
+    #[test]
+    fn a_glb_declares_its_whole_length_and_two_aligned_chunks() {
+        let model = ModelData {
+            name: "t.glb".to_owned(),
+            positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
+            normals: Some(vec![Vec3::Z; 3]),
+            tangents: None,
+            uvs: Some(vec![Vec2::ZERO, Vec2::X, Vec2::Y]),
+            indices: vec![0, 1, 2],
+            report: ImportReport::default(),
+        };
+        let glb = to_glb(&model);
+        assert_eq!(&glb[..4], b"glTF");
+        assert_eq!(word(&glb, 4), 2, "version");
+        assert_eq!(word(&glb, 8), glb.len(), "the header's length is the file's");
+        let json_len = word(&glb, 12);
+        assert_eq!(&glb[16..20], b"JSON");
+        assert_eq!(json_len % 4, 0, "chunks stay 4-byte aligned");
+        let bin_at = 20 + json_len;
+        assert_eq!(&glb[bin_at + 4..bin_at + 8], b"BIN\0");
+        assert_eq!(bin_at + 8 + word(&glb, bin_at), glb.len(), "the binary chunk ends the file");
+    }
+}

@@ -201,3 +201,46 @@ pub fn parse(bytes: &[u8], format: ModelFormat, path: &Path) -> Result<ModelData
 fn file_name(path: &Path) -> String {
     path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn triangle_at(offset: Vec3) -> ModelData {
+        ModelData {
+            name: "t.obj".to_owned(),
+            positions: vec![offset, offset + Vec3::new(2.0, 0.0, 0.0), offset + Vec3::new(0.0, 4.0, 6.0)],
+            normals: None,
+            tangents: None,
+            uvs: None,
+            indices: vec![0, 1, 2],
+            report: ImportReport::default(),
+        }
+    }
+
+    #[test]
+    fn centring_puts_the_bounding_box_around_the_origin_and_says_by_how_much() {
+        let mut model = triangle_at(Vec3::new(10.0, -3.0, 1.0));
+        model.centre();
+        let (lo, hi) = model.bounds();
+        assert_eq!((lo, hi), (Vec3::new(-1.0, -2.0, -3.0), Vec3::new(1.0, 2.0, 3.0)));
+        assert_eq!(model.report.notes, ["centred on the origin (moved by -11.0000, 1.0000, -4.0000)"]);
+        let centred = model.clone();
+        model.centre();
+        assert_eq!(model, centred, "an already centred model is left exactly as it is");
+    }
+
+    #[test]
+    fn only_a_report_with_something_skipped_says_so() {
+        let mut report = ImportReport::default();
+        assert_eq!(report.skipped(), None);
+        assert_eq!(report.banner(), None, "a clean import needs no banner");
+        report.skipped_triangles = 2;
+        assert_eq!(report.skipped().as_deref(), Some("skipped 0 non-finite vertices and 2 degenerate triangles"));
+        report.warnings.push("texture coordinates overlap".to_owned());
+        assert_eq!(
+            report.banner().as_deref(),
+            Some("texture coordinates overlap\nskipped 0 non-finite vertices and 2 degenerate triangles")
+        );
+    }
+}
