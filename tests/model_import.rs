@@ -352,3 +352,19 @@ fn point_and_line_primitives_are_counted_and_left_out() {
     assert_eq!(data.triangle_count(), original.triangle_count());
     assert!(data.report.notes.iter().any(|n| n.contains("2 point or line primitives")), "{:?}", data.report.notes);
 }
+
+#[test]
+fn a_node_hierarchy_deeper_than_64_levels_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let gltf = export::to_gltf(&samples::rounded_box(1.0, 0.2, 2));
+    // `levels` nodes, each the only child of the one before; the last places the mesh.
+    let chain = |levels: usize| {
+        let mut nodes: Vec<String> = (1..levels).map(|child| format!(r#"{{"children":[{child}]}}"#)).collect();
+        nodes.push(r#"{"mesh":0}"#.to_owned());
+        gltf.replace(r#""nodes":[{"mesh":0}]"#, &format!(r#""nodes":[{}]"#, nodes.join(",")))
+    };
+    let deepest = model::load(&write(dir.path(), "deep.gltf", chain(65))).unwrap();
+    assert_eq!(deepest.triangle_count(), samples::rounded_box(1.0, 0.2, 2).triangle_count());
+    let text = message(model::load(&write(dir.path(), "deeper.gltf", chain(66))));
+    assert!(text.contains("deeper.gltf") && text.contains("nodes[65]") && text.contains("too deep"), "{text}");
+}

@@ -228,6 +228,14 @@ mod tests {
         let centred = model.clone();
         model.centre();
         assert_eq!(model, centred, "an already centred model is left exactly as it is");
+
+        // Off centre by rounding only (a millionth of its size): left bit for bit.
+        let mut large = triangle_at(Vec3::ZERO);
+        large.positions =
+            vec![Vec3::new(-999.9995, -1.0, 0.0), Vec3::new(1000.0005, -1.0, 0.0), Vec3::new(0.0, 1.0, 0.0)];
+        let before = large.clone();
+        large.centre();
+        assert_eq!(large, before, "within a millionth of its extent counts as centred");
     }
 
     #[test]
