@@ -368,3 +368,17 @@ fn a_node_hierarchy_deeper_than_64_levels_is_refused() {
     let text = message(model::load(&write(dir.path(), "deeper.gltf", chain(66))));
     assert!(text.contains("deeper.gltf") && text.contains("nodes[65]") && text.contains("too deep"), "{text}");
 }
+
+#[test]
+fn an_accessor_needing_more_bytes_than_its_buffer_view_holds_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let original = samples::rounded_box(1.0, 0.2, 2);
+    let n = original.positions.len();
+    let gltf = export::to_gltf(&original);
+    let position = format!(r#""bufferView":0,"componentType":5126,"count":{n},"#);
+    assert!(gltf.contains(&position), "the writer's position accessor");
+    let one_more = gltf.replace(&position, &format!(r#""bufferView":0,"componentType":5126,"count":{},"#, n + 1));
+    let text = message(model::load(&write(dir.path(), "overrun.gltf", one_more)));
+    let needed = format!("{} values need {} bytes of buffer view 0, which has {}", n + 1, 12 * (n + 1), 12 * n);
+    assert!(text.contains("overrun.gltf") && text.contains(&needed), "{text}");
+}

@@ -213,3 +213,24 @@ fn triangle_mode(mode: Mode) -> Option<Triangulate> {
         Mode::Points | Mode::Lines | Mode::LineLoop | Mode::LineStrip => None,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn triangulated(mode: Mode, count: u32) -> Vec<u32> {
+        let list: Vec<u32> = (0..count).collect();
+        triangle_mode(mode).expect("a surface mode")(&list)
+    }
+
+    #[test]
+    fn strips_and_fans_become_triangle_lists_with_the_same_winding() {
+        // A strip flips every other triangle so all face the same way.
+        let strip = [0, 1, 2, 2, 1, 3, 2, 3, 4, 4, 3, 5, 4, 5, 6];
+        assert_eq!(triangulated(Mode::TriangleStrip, 7), strip);
+        assert_eq!(triangulated(Mode::TriangleFan, 6), [0, 1, 2, 0, 2, 3, 0, 3, 4, 0, 4, 5]);
+        assert_eq!(triangulated(Mode::Triangles, 8), [0, 1, 2, 3, 4, 5], "a partial triangle is dropped");
+        assert!(triangulated(Mode::TriangleStrip, 2).is_empty());
+        assert!(triangle_mode(Mode::LineStrip).is_none() && triangle_mode(Mode::Points).is_none());
+    }
+}

@@ -153,25 +153,23 @@ fn user_terms(message: &str) -> String {
 }
 
 /// The field path of a deserialization error in the file's own terms
-/// (`scene.shape.Tube.radius`): an enum's variant is named, not indexed, and
-/// a path deeper than the format is shortened.
+/// (`scene.shape.Tube.radius`, `scene.materials[1].shininess`): an enum's
+/// variant is named (the format has no tuple variants, so no index follows
+/// one), and a path deeper than the format is shortened.
 fn field_path(path: &serde_path_to_error::Path) -> String {
     use serde_path_to_error::Segment;
     let mut out = String::new();
-    let mut variant = false;
     for (depth, segment) in path.iter().enumerate() {
         if depth >= 12 {
             out.push_str(".…");
             break;
         }
         match segment {
-            Segment::Seq { index } if !variant => out.push_str(&format!("[{index}]")),
-            Segment::Seq { .. } => {}
+            Segment::Seq { index } => out.push_str(&format!("[{index}]")),
             Segment::Map { key } => push_name(&mut out, key),
-            Segment::Enum { variant: name } => push_name(&mut out, name),
+            Segment::Enum { variant } => push_name(&mut out, variant),
             Segment::Unknown => {}
         }
-        variant = matches!(segment, Segment::Enum { .. });
     }
     out
 }
@@ -255,4 +253,34 @@ pub fn to_text(file: &PresetFile) -> Result<String, ron::Error> {
 pub(super) fn to_ron<T: Serialize>(value: &T) -> Result<String, ron::Error> {
     let config = ron::ser::PrettyConfig::new().struct_names(false).separate_tuple_members(false).compact_arrays(true);
     ron::ser::to_string_pretty(value, config)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The shipped candy-stripes preset with its text from `from` up to the
+    /// first `until` after it replaced by `with`.
+    fn candy_with(from: &str, until: &str, with: &str) -> String {
+        let text = include_str!("../../presets/candy-stripes.ron");
+        let at = text.find(from).expect("the field is in the preset");
+        let end = at + text[at..].find(until).expect("the value ends") + until.len();
+        format!("{}{with}{}", &text[..at], &text[end..])
+    }
+
+    #[test]
+    fn a_mistyped_field_is_named_by_its_path_with_variants_by_name() {
+        for (from, until, with, expected) in [
+            ("radius: ", ",", "radius: \"thin\",", "scene.shape.Tube.radius"),
+            ("frame: ", ",", "frame: Twisted,", "scene.shape.Tube.frame"),
+            ("shape: Tube((", ")),", "shape: Tube(5),", "scene.shape.Tube"),
+            ("shape: Tube((", ")),", "shape: Model((key: 1)),", "scene.shape.Model.key"),
+            ("shininess: ", ",", "shininess: high,", "scene.materials[0].shininess"),
+        ] {
+            match parse(Path::new("candy.ron"), &candy_with(from, until, with)) {
+                Err(PresetError::Syntax { problem, .. }) => assert_eq!(problem.field, expected, "{with}: {problem}"),
+                other => panic!("{with} is a syntax error, not {other:?}"),
+            }
+        }
+    }
 }
