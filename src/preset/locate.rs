@@ -247,6 +247,9 @@ mod tests {
         let text = "(quality: (tessellation: Auto(target_px: 0.5), msaa: 1))";
         assert_eq!(locate(text, "quality.tessellation.Auto.target_px").map(|p| p.col), Some(42));
         assert_eq!(locate(text, "quality.msaa").map(|p| p.col), Some(54));
+        // RON lets a struct carry its name: `Scene(…)` opens like `(…)`.
+        let named = "(scene: Scene(light: Light(position: (1.0, 2.0, 3.0))))";
+        assert_eq!(locate(named, "scene.light.position.y").map(|p| p.col), Some(44));
     }
 
     #[test]
