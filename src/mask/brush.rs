@@ -247,6 +247,28 @@ mod tests {
     }
 
     #[test]
+    fn a_stamp_weights_every_texel_by_the_falloff_of_its_own_distance() {
+        // Soft, partial strength, off-centre, and across the right edge.
+        let brush = Brush { radius: 6.3, hardness: 0.3, strength: 0.8, value: 0.9, eraser: false };
+        let (w, h) = (24u32, 20u32);
+        for center in [(10.3, 12.7), (22.6, 4.2)] {
+            let mut values = vec![0.2; (w * h) as usize];
+            brush.stamp(&mut values, w, h, center);
+            for y in 0..h {
+                for x in 0..w {
+                    // The nearest copy of the centre in the tiled mask.
+                    let dx = (x as f32 + 0.5 - center.0 + w as f32 / 2.0).rem_euclid(w as f32) - w as f32 / 2.0;
+                    let dy = (y as f32 + 0.5 - center.1 + h as f32 / 2.0).rem_euclid(h as f32) - h as f32 / 2.0;
+                    let weight = falloff((dx * dx + dy * dy).sqrt() / brush.radius, brush.hardness);
+                    let expected = blend_toward(0.2, 0.9, weight * brush.strength);
+                    let got = values[(y * w + x) as usize];
+                    assert!((got - expected).abs() <= 1.0 / 65535.0, "{center:?} ({x}, {y}): {got} vs {expected}");
+                }
+            }
+        }
+    }
+
+    #[test]
     fn stamps_wrap_around_the_edges() {
         let brush = Brush { radius: 4.0, hardness: 1.0, ..Brush::default() };
         let mut mask = BlendMask::filled(32, 32, 0.0);
