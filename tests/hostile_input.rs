@@ -254,6 +254,14 @@ fn allocations_past_the_memory_budget_are_refused_with_numbers() {
         phongmix(&["render", "--mask", mask.to_str().unwrap(), "--size", "8x8", "--out", out], &[(small[0].0, "1M")]);
     let text = stderr_and_stdout(&result);
     assert!(text.contains("decoding this 512×512 image needs"), "{text}");
+    // An 8-bit grey mask decodes to 1 byte a texel, and β takes 4 more:
+    // 1.25 MiB at 512², over 1 MiB only because β is counted.
+    let grey = dir.join("grey8.png");
+    image::GrayImage::new(512, 512).save(&grey).unwrap();
+    let result =
+        phongmix(&["render", "--mask", grey.to_str().unwrap(), "--size", "8x8", "--out", out], &[(small[0].0, "1M")]);
+    let text = stderr_and_stdout(&result);
+    assert!(text.contains("grey8.png") && text.contains("decoding this 512×512 image needs 1.2"), "{text}");
 }
 
 #[test]
