@@ -85,6 +85,25 @@ fn a_stamp_across_the_seam_paints_both_sides_once() {
 }
 
 #[test]
+fn a_stamp_on_twisting_rows_is_still_exactly_the_disc() {
+    // The torus with each row's texels turned one period over the rows (as
+    // the tube's frame twists its rows): a row's nearest texel to the stamp
+    // moves 8 columns a row, right going down and left going up.
+    let (w, h) = (512, 64);
+    let twisted = |uv: DVec2| torus(DVec2::new(uv.x + uv.y, uv.y));
+    let atlas = SurfaceAtlas::new(w, h, (true, true), twisted);
+    let brush = hard(7.0);
+    for center in [(100.0, 20.0), (3.0, 62.0)] {
+        let mut layer = PaintLayer::empty(w, h);
+        stamp(&mut layer, &atlas, &brush, &[center]);
+        let (wrong, painted) = misplaced(&layer, &atlas, atlas.position_at(center), brush.radius * atlas.texel_size());
+        assert_eq!(wrong, 0, "{center:?}: {painted} painted");
+        let rows = (0..h).filter(|&y| (0..w).any(|x| layer.coverage().texel(x, y) > 0.0)).count();
+        assert!(rows >= 5, "{center:?}: the disc spans several twisted rows ({rows})");
+    }
+}
+
+#[test]
 fn a_stroke_across_the_seam_leaves_no_gap() {
     let (w, h) = (512, 64);
     let atlas = SurfaceAtlas::new(w, h, (true, true), torus);
