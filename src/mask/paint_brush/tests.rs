@@ -104,6 +104,28 @@ fn a_stamp_on_twisting_rows_is_still_exactly_the_disc() {
 }
 
 #[test]
+fn a_soft_stamp_covers_each_texel_by_the_falloff_of_its_distance_on_the_surface() {
+    let (w, h) = (256, 128);
+    let atlas = SurfaceAtlas::new(w, h, (true, false), sphere);
+    let brush = Brush { radius: 9.0, hardness: 0.2, strength: 0.7, value: 1.0, eraser: false };
+    // Off the equator and off the seam: every coordinate of the centre is non-zero.
+    let center_uv = (37.0, 29.0);
+    let mut layer = PaintLayer::empty(w, h);
+    stamp(&mut layer, &atlas, &brush, &[center_uv]);
+    let center = atlas.position_at(center_uv);
+    assert!(center.abs().min_element() > 0.1, "{center}");
+    let radius = brush.radius * atlas.texel_size();
+    let mut covered = 0;
+    for (k, &got) in layer.coverage().values().iter().enumerate() {
+        let weight = crate::mask::falloff(atlas.position(k).distance(center) / radius, brush.hardness);
+        let expected = crate::mask::blend_toward(0.0, 1.0, weight * brush.strength);
+        assert!((got - expected).abs() < 1e-4, "texel {k}: {got} vs {expected}");
+        covered += usize::from(got > 0.0);
+    }
+    assert!(covered > 100, "{covered} texels covered");
+}
+
+#[test]
 fn a_stroke_across_the_seam_leaves_no_gap() {
     let (w, h) = (512, 64);
     let atlas = SurfaceAtlas::new(w, h, (true, true), torus);
