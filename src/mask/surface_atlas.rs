@@ -202,3 +202,39 @@ fn span(center: f32, reach: f32, size: u32, wrap: bool) -> (i64, i64) {
         (lo.clamp(0, i64::from(size)), hi.clamp(0, i64::from(size)))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn steps_of_a_model_atlas_come_from_covered_neighbours_of_each_row() {
+        // Row y's texels are y + 1 apart along u and 1 apart along v; (3, 1) is uncovered.
+        let (w, h) = (4u32, 3u32);
+        let texels: Vec<Option<Vec3>> = (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .map(|(x, y)| ((x, y) != (3, 1)).then(|| Vec3::new((x * (y + 1)) as f32, y as f32, 0.0)))
+            .collect();
+        let atlas = SurfaceAtlas::from_texels(w, h, &texels);
+        assert_eq!(atlas.row_step, [1.0, 2.0, 3.0]);
+        assert_eq!(atlas.column_step, 1.0);
+        // Mean step: 8 covered row pairs (3·1 + 2·2 + 3·3) and 6 column
+        // pairs, √(x² + 1) apart for x = 0, 1, 2 between rows 0–1 and 1–2.
+        let columns = 2.0 * (1.0 + 2f64.sqrt() + 5f64.sqrt());
+        assert!((f64::from(atlas.texel_size) - (16.0 + columns) / 14.0).abs() < 1e-6, "{}", atlas.texel_size);
+        assert_eq!(atlas.position((w + 3) as usize).x, UNREACHABLE, "an uncovered texel is out of every stamp's reach");
+    }
+
+    #[test]
+    fn a_position_between_texel_centres_is_their_bilinear_mix() {
+        let plane = |uv: DVec2| DVec3::new(uv.x * 8.0, uv.y * uv.y * 4.0, 1.0);
+        let (w, h) = (8u32, 4u32);
+        let atlas = SurfaceAtlas::new(w, h, (false, false), plane);
+        let texel = |x: u32, y: u32| atlas.position((y * w + x) as usize);
+        assert_eq!(atlas.position_at((2.5, 1.5)), texel(2, 1), "a texel centre is that texel");
+        let corner = (texel(2, 1) + texel(3, 1) + texel(2, 2) + texel(3, 2)) / 4.0;
+        assert!((atlas.position_at((3.0, 2.0)) - corner).length() < 1e-6, "midway between four centres");
+        let along = texel(2, 1) * 0.75 + texel(3, 1) * 0.25;
+        assert!((atlas.position_at((2.75, 1.5)) - along).length() < 1e-6, "a quarter along a row");
+    }
+}

@@ -126,6 +126,23 @@ fn a_soft_stamp_covers_each_texel_by_the_falloff_of_its_distance_on_the_surface(
 }
 
 #[test]
+fn small_stamps_on_a_closed_surface_cover_exactly_their_disc() {
+    // Radii of a texel or two, where the row and column windows' one-texel
+    // margins decide whether a row or a column is searched at all.
+    let (w, h) = (256, 64);
+    let atlas = SurfaceAtlas::new(w, h, (true, true), torus);
+    for radius in [0.5, 0.9, 1.4, 2.2] {
+        for k in 0..25 {
+            let center = (100.0 + (k % 5) as f32 * 0.2, 30.0 + (k / 5) as f32 * 0.2);
+            let mut layer = PaintLayer::empty(w, h);
+            stamp(&mut layer, &atlas, &hard(radius), &[center]);
+            let (wrong, painted) = misplaced(&layer, &atlas, atlas.position_at(center), radius * atlas.texel_size());
+            assert_eq!(wrong, 0, "radius {radius} at {center:?}: {painted} painted");
+        }
+    }
+}
+
+#[test]
 fn a_stroke_across_the_seam_leaves_no_gap() {
     let (w, h) = (512, 64);
     let atlas = SurfaceAtlas::new(w, h, (true, true), torus);
