@@ -57,13 +57,6 @@ pub struct SurfacePoint {
     pub tangent: DVec3,
 }
 
-/// Bytes the mesh of `shape` takes on the CPU: (N+1)(M+1) vertices of
-/// position, normal, tangent and texture coordinate, and 6NM indices (a
-/// model: its own counts). The GPU holds a copy of the same size.
-pub fn mesh_bytes(shape: &Shape) -> u64 {
-    surface_of(shape).mesh_bytes()
-}
-
 /// Vertices the mesh of `shape` has: (N + 1)(M + 1) on a grid; for a model
 /// its corners (the most derived normals and the box projection can split to).
 pub fn vertex_estimate(shape: &Shape) -> u64 {
