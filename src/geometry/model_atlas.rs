@@ -143,6 +143,41 @@ mod tests {
     }
 
     #[test]
+    fn a_triangle_covers_exactly_the_texel_centres_inside_it() {
+        // Every edge slanted; no texel centre within 4e-4 texels of an edge.
+        let corners = [Vec2::new(6.31, 5.13), Vec2::new(57.77, 12.91), Vec2::new(19.23, 58.47)];
+        let uv: Vec<Vec2> = corners.iter().map(|c| *c / 64.0).collect();
+        let positions = vec![Vec3::ZERO, Vec3::X, Vec3::Y];
+        let (texels, coverage) = rasterize_uvs(&positions, &uv, &[0, 1, 2], (64, 64));
+        let side = |a: Vec2, b: Vec2, c: Vec2| (b - a).perp_dot(c - a);
+        let mut inside = 0u64;
+        for k in 0..64 * 64 {
+            let c = Vec2::new((k % 64) as f32 + 0.5, (k / 64) as f32 + 0.5);
+            let edges = [(0, 1), (1, 2), (2, 0)].map(|(i, j)| side(corners[i], corners[j], c));
+            if edges.iter().all(|e| *e > 0.0) {
+                inside += 1;
+                // Its position is the triangle's point there (barycentric interpolation).
+                let expected = (c - corners[0]).to_array();
+                let q = texels[k].expect("covered");
+                let local = glam::Mat2::from_cols(corners[1] - corners[0], corners[2] - corners[0]).inverse()
+                    * Vec2::from_array(expected);
+                assert!((q.truncate() - local).length() < 1e-4, "texel {k}: {q} vs {local}");
+            }
+        }
+        assert!(inside > 1000, "{inside}");
+        assert_eq!(coverage.covered, inside, "{coverage:?}");
+    }
+
+    #[test]
+    fn the_sample_models_texture_coordinates_stay_in_their_own_cells() {
+        let model = crate::geometry::model_samples::rounded_box(1.0, 0.25, 6);
+        let uvs = model.uvs.as_ref().expect("the sample has texture coordinates");
+        let (_, coverage) = rasterize_uvs(&model.positions, uvs, &model.indices, (256, 256));
+        assert_eq!((coverage.overlapping, coverage.outside), (0, 0), "{coverage:?}");
+        assert!(coverage.covered > 256 * 256 / 2, "the six cells fill most of the atlas: {coverage:?}");
+    }
+
+    #[test]
     fn overlapping_texture_coordinates_are_counted_and_reported() {
         let (p, uv, i) = two_triangles([Vec2::new(0.0, 0.0), Vec2::new(0.5, 0.0), Vec2::new(0.0, 0.5)]);
         let (texels, coverage) = rasterize_uvs(&p, &uv, &i, (64, 64));

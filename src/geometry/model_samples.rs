@@ -76,3 +76,22 @@ fn empty(name: &str) -> ModelData {
         report: ImportReport::default(),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_rounded_box_spans_its_size_on_every_axis_around_the_origin() {
+        let model = rounded_box(1.6, 0.25, 8);
+        let (lo, hi) = model.bounds();
+        assert!((lo + Vec3::splat(0.8)).abs().max_element() < 1e-6, "{lo}");
+        assert!((hi - Vec3::splat(0.8)).abs().max_element() < 1e-6, "{hi}");
+        // Every vertex is on the surface: the radius from the inner box, along its normal.
+        let normals = model.normals.as_ref().expect("the sample has normals");
+        for (p, n) in model.positions.iter().zip(normals) {
+            let core = p.clamp(Vec3::splat(-0.55), Vec3::splat(0.55));
+            assert!(((*p - core).length() - 0.25).abs() < 1e-5 && (*p - core).normalize().dot(*n) > 0.9999, "{p}");
+        }
+    }
+}
