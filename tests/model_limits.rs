@@ -49,3 +49,26 @@ fn a_model_over_the_budget_is_refused_with_the_numbers() {
     assert!(text.contains("million.glb") && text.contains("MiB") && text.contains("budget of 64.0 MiB"), "{text}");
     assert!(!out.exists(), "nothing written");
 }
+
+#[test]
+fn a_model_reference_over_the_budget_is_refused_with_the_numbers() {
+    // A small model: the samples (4096² × 4² of them), not the mesh, are what the budget refuses.
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("model-limits");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("box.glb");
+    std::fs::write(&path, export::to_glb(&samples::rounded_box(1.0, 0.2, 4))).unwrap();
+    let out = dir.join("reference.png");
+    let result = Command::new(env!("CARGO_BIN_EXE_phongmix"))
+        .args(["render", "--reference", "--size", "4096x4096", "--supersample", "4", "--mesh"])
+        .arg(&path)
+        .arg("--out")
+        .arg(&out)
+        .env("PHONGMIX_MEMORY_BUDGET", "256M")
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&result.stderr);
+    println!("{text}");
+    assert!(!result.status.success());
+    assert!(text.contains("f64 reference of a") && text.contains("budget of 256.0 MiB"), "{text}");
+    assert!(!out.exists(), "nothing written");
+}
