@@ -58,6 +58,7 @@ fn a_model_reference_over_the_budget_is_refused_with_the_numbers() {
     let path = dir.join("box.glb");
     std::fs::write(&path, export::to_glb(&samples::rounded_box(1.0, 0.2, 4))).unwrap();
     let out = dir.join("reference.png");
+    let _ = std::fs::remove_file(&out);
     let result = Command::new(env!("CARGO_BIN_EXE_phongmix"))
         .args(["render", "--reference", "--size", "4096x4096", "--supersample", "4", "--mesh"])
         .arg(&path)
