@@ -151,14 +151,14 @@ mod tests {
         let (texels, coverage) = rasterize_uvs(&positions, &uv, &[0, 1, 2], (64, 64));
         let side = |a: Vec2, b: Vec2, c: Vec2| (b - a).perp_dot(c - a);
         let mut inside = 0u64;
-        for k in 0..64 * 64 {
+        for (k, texel) in texels.iter().enumerate() {
             let c = Vec2::new((k % 64) as f32 + 0.5, (k / 64) as f32 + 0.5);
             let edges = [(0, 1), (1, 2), (2, 0)].map(|(i, j)| side(corners[i], corners[j], c));
             if edges.iter().all(|e| *e > 0.0) {
                 inside += 1;
                 // Its position is the triangle's point there (barycentric interpolation).
                 let expected = (c - corners[0]).to_array();
-                let q = texels[k].expect("covered");
+                let q = texel.expect("covered");
                 let local = glam::Mat2::from_cols(corners[1] - corners[0], corners[2] - corners[0]).inverse()
                     * Vec2::from_array(expected);
                 assert!((q.truncate() - local).length() < 1e-4, "texel {k}: {q} vs {local}");
