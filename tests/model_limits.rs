@@ -31,23 +31,32 @@ fn a_million_triangles_import_within_the_budget() {
     assert_eq!(data.report.skipped_triangles, 0);
 }
 
-#[test]
-fn a_model_over_the_budget_is_refused_with_the_numbers() {
-    let path = big_model();
-    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("model-limits/out.png");
+/// Runs `phongmix render ARGS --mesh MODEL --out OUT` under `budget`, expecting a
+/// refusal that writes nothing; returns what it said.
+fn refused_render(args: &[&str], model: &std::path::Path, out: &str, budget: &str) -> String {
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("model-limits").join(out);
+    let _ = std::fs::remove_file(&out);
     let result = Command::new(env!("CARGO_BIN_EXE_phongmix"))
-        .args(["render", "--size", "32x32", "--mesh"])
-        .arg(&path)
+        .arg("render")
+        .args(args)
+        .arg("--mesh")
+        .arg(model)
         .arg("--out")
         .arg(&out)
-        .env("PHONGMIX_MEMORY_BUDGET", "64M")
+        .env("PHONGMIX_MEMORY_BUDGET", budget)
         .output()
         .unwrap();
-    let text = String::from_utf8_lossy(&result.stderr);
+    let text = String::from_utf8_lossy(&result.stderr).into_owned();
     println!("{text}");
-    assert!(!result.status.success());
-    assert!(text.contains("million.glb") && text.contains("MiB") && text.contains("budget of 64.0 MiB"), "{text}");
+    assert!(!result.status.success(), "{text}");
     assert!(!out.exists(), "nothing written");
+    text
+}
+
+#[test]
+fn a_model_over_the_budget_is_refused_with_the_numbers() {
+    let text = refused_render(&["--size", "32x32"], &big_model(), "out.png", "64M");
+    assert!(text.contains("million.glb") && text.contains("MiB") && text.contains("budget of 64.0 MiB"), "{text}");
 }
 
 #[test]
@@ -57,19 +66,7 @@ fn a_model_reference_over_the_budget_is_refused_with_the_numbers() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("box.glb");
     std::fs::write(&path, export::to_glb(&samples::rounded_box(1.0, 0.2, 4))).unwrap();
-    let out = dir.join("reference.png");
-    let _ = std::fs::remove_file(&out);
-    let result = Command::new(env!("CARGO_BIN_EXE_phongmix"))
-        .args(["render", "--reference", "--size", "4096x4096", "--supersample", "4", "--mesh"])
-        .arg(&path)
-        .arg("--out")
-        .arg(&out)
-        .env("PHONGMIX_MEMORY_BUDGET", "256M")
-        .output()
-        .unwrap();
-    let text = String::from_utf8_lossy(&result.stderr);
-    println!("{text}");
-    assert!(!result.status.success());
+    let args = ["--reference", "--size", "4096x4096", "--supersample", "4"];
+    let text = refused_render(&args, &path, "reference.png", "256M");
     assert!(text.contains("f64 reference of a") && text.contains("budget of 256.0 MiB"), "{text}");
-    assert!(!out.exists(), "nothing written");
 }
