@@ -131,7 +131,7 @@ mod tests {
     use glam::{Vec2, Vec3};
 
     use super::*;
-    use crate::model::ImportReport;
+    use crate::model::tests::triangle_at;
 
     fn word(bytes: &[u8], at: usize) -> usize {
         u32::from_le_bytes([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]]) as usize
@@ -139,15 +139,9 @@ mod tests {
 
     #[test]
     fn a_glb_declares_its_whole_length_and_two_aligned_chunks() {
-        let model = ModelData {
-            name: "t.glb".to_owned(),
-            positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
-            normals: Some(vec![Vec3::Z; 3]),
-            tangents: None,
-            uvs: Some(vec![Vec2::ZERO, Vec2::X, Vec2::Y]),
-            indices: vec![0, 1, 2],
-            report: ImportReport::default(),
-        };
+        let mut model = triangle_at(Vec3::ZERO);
+        model.normals = Some(vec![Vec3::new(0.0, -3.0, 2.0).normalize(); 3]);
+        model.uvs = Some(vec![Vec2::ZERO, Vec2::X, Vec2::Y]);
         let glb = to_glb(&model);
         assert_eq!(&glb[..4], b"glTF");
         assert_eq!(word(&glb, 4), 2, "version");

@@ -203,10 +203,11 @@ fn file_name(path: &Path) -> String {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
 
-    fn triangle_at(offset: Vec3) -> ModelData {
+    /// One triangle with `offset` as its first corner and no optional attributes.
+    pub(in crate::model) fn triangle_at(offset: Vec3) -> ModelData {
         ModelData {
             name: "t.obj".to_owned(),
             positions: vec![offset, offset + Vec3::new(2.0, 0.0, 0.0), offset + Vec3::new(0.0, 4.0, 6.0)],
