@@ -12,7 +12,7 @@ use phongmix::mask::BlendMask;
 use phongmix::preset;
 
 const SEED: &str = include_str!("../presets/seed-tube.ron");
-include!("../tests/common/fuzz_tokens.rs");
+include!("../tests/support/fuzz_tokens.rs");
 
 /// xorshift64*: reproducible streams without a dependency.
 struct Rng(u64);

@@ -1,0 +1,132 @@
+//! The Accuracy window: the ladder runs in the background while the editor
+//! keeps drawing frames, can be cancelled, and a level applies with a click.
+
+use std::time::{Duration, Instant};
+
+use crate::support::editor::{editor, settle};
+use egui_kittest::kittest::Queryable;
+use phongmix::accuracy::ladder;
+use phongmix::scene::Scene;
+
+fn open_window(harness: &mut egui_kittest::Harness<'static, phongmix::ui::EditorApp>) {
+    harness.get_by_label("View").click();
+    harness.run();
+    harness.get_by_label("Accuracy ladder").click();
+    settle(harness);
+}
+
+#[test]
+fn the_ladder_runs_in_the_background_and_a_level_applies() {
+    let mut harness = editor();
+    open_window(&mut harness);
+    harness.get_by_label("Measure the quality ladder").click();
+    harness.step();
+    assert!(harness.state().accuracy().is_running());
+    let start = Instant::now();
+    let mut frames = 0;
+    while harness.state().accuracy().is_running() {
+        assert!(start.elapsed() < Duration::from_secs(300), "the ladder finishes");
+        let frame = Instant::now();
+        harness.step();
+        assert!(frame.elapsed() < Duration::from_secs(2), "the UI keeps drawing while it measures");
+        frames += 1;
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    settle(&mut harness);
+    assert!(frames > 5, "frames were drawn during the run ({frames})");
+    let supports_f16 = crate::support::offscreen().renderer.supports_f16();
+    let (levels, skipped) = ladder::levels(&Scene::default(), supports_f16);
+    for reason in &skipped {
+        println!("level skipped: {reason}");
+    }
+    let results = harness.state().accuracy().results().to_vec();
+    assert_eq!(results.len(), levels.len(), "every level of this adapter was measured");
+    let shot = harness.render().expect("render");
+    shot.save(crate::support::artifact_dir().join("accuracy-window.png")).expect("save");
+    // Every level's row is on screen without scrolling, and a point names its level on hover.
+    let screen = harness.ctx.content_rect();
+    for r in &results {
+        let row = harness.get_by_label(&format!("Apply {}", r.level.name)).rect();
+        assert!(screen.contains_rect(row), "{} is visible: {row:?} in {screen:?}", r.level.name);
+    }
+    harness.get_by_label("Apply tessellation 256×16").click_accesskit();
+    settle(&mut harness);
+    assert_eq!(harness.state().scene().shape.resolution(), (256, 16));
+    harness.get_by_label("Apply mask anisotropic 16×").click_accesskit();
+    settle(&mut harness);
+    assert_eq!(harness.state().scene().quality.mask_filter, phongmix::scene::MaskFilter::Anisotropic16);
+    let before = crate::support::editor::viewport_pixels(&mut harness);
+    harness.get_by_label("Show the error map over the viewport").click();
+    settle(&mut harness);
+    assert_eq!(harness.state().accuracy().overlay_level(), Some(0), "the first level's map is shown");
+    harness.get_by_label("FLIP 0"); // with its colour scale
+    let after = crate::support::editor::viewport_pixels(&mut harness);
+    let changed = before.pixels().zip(after.pixels()).filter(|(a, b)| a != b).count();
+    assert!(changed > (after.width() * after.height() / 4) as usize, "the map covers the viewport ({changed} px)");
+    // Applying levels changes only the quality: the results still describe the scene.
+    assert!(harness.query_by_label("The scene or the view changed since this run.").is_none());
+    // Turning the view makes them an earlier view's.
+    harness.state_mut().scene_mut().camera.yaw_deg += 10.0;
+    settle(&mut harness);
+    harness.get_by_label("The scene or the view changed since this run.");
+    harness.get_by_label("Measure again");
+}
+
+#[test]
+fn a_run_can_be_cancelled() {
+    let mut harness = editor();
+    open_window(&mut harness);
+    harness.get_by_label("Measure the quality ladder").click();
+    harness.step();
+    harness.step();
+    harness.get_by_label("Cancel").click();
+    let start = Instant::now();
+    while harness.state().accuracy().is_running() {
+        assert!(start.elapsed() < Duration::from_secs(60), "cancel stops the run");
+        harness.step();
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let (levels, _) = ladder::levels(&Scene::default(), true);
+    assert!(harness.state().accuracy().results().len() < levels.len(), "stopped early");
+}
+
+#[test]
+fn auto_quality_applies_its_choice_as_one_undo_step_and_says_when_it_is_stale() {
+    let mut harness = editor();
+    open_window(&mut harness);
+    let before = harness.state().scene().clone();
+    harness.get_by_label("Find and apply").click();
+    harness.step();
+    assert!(harness.state().accuracy().is_running(), "the search runs in the background");
+    let start = Instant::now();
+    while harness.state().accuracy().is_running() {
+        assert!(start.elapsed() < Duration::from_secs(300), "the search finishes");
+        harness.step();
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    settle(&mut harness);
+    let choice = harness.state().auto_choice().expect("a choice").clone();
+    println!("chose {} (FLIP {:.4}, {:.2} ms)", choice.name, choice.flip_mean, choice.time_ms);
+    assert!(choice.met && choice.flip_mean <= 0.02, "{choice:?}");
+    let applied = harness.state().scene().clone();
+    let chosen = harness.state().accuracy().results().iter().find(|r| r.level.name == choice.name).unwrap();
+    assert_eq!(applied, chosen.level.apply(&before), "the scene has the chosen configuration");
+    assert_ne!(applied, before, "the default settings are not the cheapest that meet 0.02");
+    harness.get_by_label_contains("Applied, meets");
+    assert!(!harness.state().auto_choice_is_stale(), "nothing changed since the search");
+    harness.state_mut().undo();
+    settle(&mut harness);
+    assert_eq!(harness.state().scene().quality, before.quality, "one undo step takes the choice back");
+    assert_eq!(harness.state().scene().shape, before.shape);
+    harness.state_mut().redo();
+    settle(&mut harness);
+    assert_eq!(harness.state().scene().quality, applied.quality);
+    // Moving the view a little keeps the choice; a new material makes it stale.
+    harness.state_mut().scene_mut().camera.yaw_deg += 3.0;
+    settle(&mut harness);
+    assert!(!harness.state().auto_choice_is_stale());
+    harness.state_mut().scene_mut().materials[0].shininess = 5.0;
+    settle(&mut harness);
+    assert!(harness.state().auto_choice_is_stale());
+    harness.get_by_label_contains("changed enough since");
+}

@@ -1,0 +1,20 @@
+//! The editor driven through AccessKit with egui_kittest and rendered with
+//! wgpu on lavapipe: panels, files, the library, painting, the view, the
+//! accuracy window and the frame cache. One test binary (see
+//! docs/testing.md, "Where a test goes").
+
+#[path = "../support/mod.rs"]
+mod support;
+
+mod accuracy;
+mod auto;
+mod export;
+mod fields;
+mod files;
+mod frame_cache;
+mod library;
+mod limits;
+mod model;
+mod paint;
+mod view;
+mod window;

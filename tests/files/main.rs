@@ -1,0 +1,19 @@
+//! What goes in and out of files and the command line: presets, their
+//! grammar and fuzzing, crash-safe saves, hostile input, model import and
+//! its limits, mask assets, and the `phongmix` CLI. One test binary (see
+//! docs/testing.md, "Where a test goes").
+
+#[path = "../support/mod.rs"]
+mod support;
+
+mod cli;
+mod hostile_input;
+mod mask_asset;
+mod model_import;
+mod model_limits;
+mod model_nodes;
+mod model_presets;
+mod preset_crash;
+mod preset_fuzz;
+mod preset_grammar;
+mod presets;

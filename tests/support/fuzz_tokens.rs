@@ -1,0 +1,36 @@
+// Fragments likely to reach deep into the preset parser, the validator and
+// the path policy; shared (by include!) by tests/files/preset_fuzz.rs and
+// examples/fuzz_inputs.rs.
+#[allow(dead_code)]
+const TOKENS: &[&str] = &[
+    "(",
+    ")",
+    "[",
+    "]",
+    ",",
+    ":",
+    "\"",
+    "NaN",
+    "inf",
+    "-inf",
+    "-1.0",
+    "1e39",
+    "0",
+    "4294967296",
+    "Tube",
+    "Sphere",
+    "Plane",
+    "//",
+    "/*",
+    "*/",
+    "r#\"",
+    "\"#",
+    "\u{feff}",
+    "x",
+    " ",
+    "\n",
+    "../",
+    "/etc/passwd",
+    "mask",
+    "version: 1",
+];

@@ -1,0 +1,118 @@
+//! Helpers shared by the test binaries (each takes `#[path = "../support/mod.rs"] mod support;`).
+#![allow(dead_code)]
+
+pub mod editor;
+
+use std::path::PathBuf;
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use phongmix::gpu::OffscreenRenderer;
+
+/// The headless renderer. CI installs Mesa's lavapipe, so a missing adapter
+/// is a failure, not a skip.
+pub fn offscreen() -> OffscreenRenderer {
+    OffscreenRenderer::new().unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A folder under target/ for images a failing test leaves to look at.
+pub fn artifact_dir() -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("artifacts");
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+    dir
+}
+
+/// A paint layer on `shape` with a hard full stroke across the u seam, a
+/// soft half-covering stamp at the v = 0 edge (the sphere's north pole) and
+/// one in the middle, painted with the real brush on the real surface.
+pub fn painted_layer(shape: &phongmix::scene::Shape) -> phongmix::mask::PaintLayer {
+    use phongmix::geometry::{paint_layer_size, surface_atlas, surface_lengths};
+    use phongmix::mask::{Brush, PaintLayer, Stroke};
+    let (w, h) = paint_layer_size(shape, 256.0 / surface_lengths(shape).0);
+    let mut layer = PaintLayer::empty(w, h);
+    let atlas = surface_atlas(shape, &layer).expect("within the memory budget");
+    let (wf, hf) = (w as f32, h as f32);
+    let hard = Brush { radius: 0.03 * wf, hardness: 0.8, strength: 1.0, value: 0.9, eraser: false };
+    let (mut stroke, mut centers) = Stroke::begin((wf - 0.06 * wf, 0.55 * hf));
+    centers.extend(stroke.to((wf + 0.06 * wf, 0.6 * hf), hard.spacing()));
+    layer.paint_on_surface(&atlas, &hard, &centers, &mut |_, _| {});
+    let soft = Brush { radius: 0.04 * wf, hardness: 0.2, strength: 0.5, value: 0.2, eraser: false };
+    layer.paint_on_surface(&atlas, &soft, &[(0.3 * wf, 0.0), (0.55 * wf, 0.45 * hf)], &mut |_, _| {});
+    assert!(!layer.is_empty());
+    layer
+}
+
+/// An empty folder `target/tmp/NAME` (emptied if a run left one), kept after
+/// the test so its files can be looked at. Names carry their test file's
+/// prefix (`hostile-fifo`), so tests of one binary never share one.
+pub fn temp_dir(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+    dir
+}
+
+/// The `phongmix` binary of this build, as a command to run.
+pub fn phongmix() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_phongmix"))
+}
+
+/// Runs phongmix with `args` and `env`, capturing its output; a run that has
+/// not ended after 60 s is killed and fails the test instead of hanging CI.
+pub fn run_phongmix(args: &[&str], env: &[(&str, &str)]) -> Output {
+    let mut command = phongmix();
+    command.args(args).stdout(Stdio::piped()).stderr(Stdio::piped());
+    for (k, v) in env {
+        command.env(k, v);
+    }
+    let mut child = command.spawn().expect("run phongmix");
+    let start = Instant::now();
+    while child.try_wait().expect("wait for phongmix").is_none() {
+        if start.elapsed() > Duration::from_secs(60) {
+            child.kill().expect("kill phongmix");
+            panic!("phongmix {args:?} hung");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.wait_with_output().expect("phongmix's output")
+}
+
+/// What a run printed, its standard error first.
+pub fn stderr_and_stdout(out: &Output) -> String {
+    format!("{}{}", String::from_utf8_lossy(&out.stderr), String::from_utf8_lossy(&out.stdout))
+}
+
+/// The environment variable that marks a test binary started by [`in_own_process`].
+const OWN_PROCESS: &str = "PHONGMIX_TEST_OWN_PROCESS";
+
+/// Runs `body` in a process of its own: for a test that changes what is
+/// process-wide (the memory budget), so the other tests of its binary,
+/// running beside it, never see the change. `test` is the test's path as
+/// the harness names it (`limits::a_mesh_over_the_budget…`); the test
+/// binary runs itself with `--exact test` and fails when the child fails or
+/// did not run exactly that test.
+pub fn in_own_process(test: &str, body: impl FnOnce()) {
+    if std::env::var(OWN_PROCESS).as_deref() == Ok(test) {
+        body();
+        return;
+    }
+    let exe = std::env::current_exe().expect("the test binary's path");
+    let out = Command::new(exe)
+        .args([test, "--exact", "--nocapture", "--test-threads=1"])
+        .env(OWN_PROCESS, test)
+        .output()
+        .expect("run the test in its own process");
+    let text = stderr_and_stdout(&out);
+    assert!(out.status.success(), "{test} in its own process failed:\n{text}");
+    assert!(text.contains("1 passed"), "{test} did not run in its own process:\n{text}");
+}
+
+/// A test's path as the harness names it, from its module's path
+/// (`module_path!()`, which starts with the binary's name): in
+/// `editor::limits`, `NAME` is `limits::NAME`.
+pub fn test_path(module: &str, name: &str) -> String {
+    match module.split_once("::") {
+        Some((_, inner)) => format!("{inner}::{name}"),
+        None => name.to_string(),
+    }
+}
