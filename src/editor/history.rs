@@ -1,10 +1,12 @@
 //! One timeline of commands with a save point.
 
+use super::changes::{changed_fields, same_control};
 use super::command::{Command, Content, HistoryLost};
 use crate::scene::Scene;
 
-/// Scene edits closer together than this merge into one step (a drag on a
-/// slider is one undo step, not one per frame).
+/// Scene edits of the same field closer together than this merge into one
+/// step (a drag on a slider is one undo step, not one per frame); a pause
+/// this long, or an edit of another field, starts a new step.
 pub const MERGE_SECONDS: f64 = 0.3;
 
 /// The commands done (oldest first) and undone (next to redo last), and
@@ -49,9 +51,17 @@ impl History {
     }
 
     /// Records a scene edit made at time `now` (seconds): merged into the
-    /// previous edit while edits keep coming within [`MERGE_SECONDS`].
+    /// previous edit while edits of the same fields keep coming, each within
+    /// [`MERGE_SECONDS`] of the last.
     pub fn push_edit(&mut self, before: Scene, after: Scene, now: f64) {
-        let merging = self.merge_until.is_some_and(|until| now <= until) && self.undone.is_empty();
+        let in_time = self.merge_until.is_some_and(|until| now <= until) && self.undone.is_empty();
+        let merging = in_time
+            && match self.done.last() {
+                Some(Command::Edit { before: first, after: last }) => {
+                    same_control(&changed_fields(first, last), &changed_fields(last, &after))
+                }
+                _ => false,
+            };
         match self.done.last_mut() {
             Some(Command::Edit { before: first, after: last }) if merging => {
                 if **first == after {

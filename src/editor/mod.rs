@@ -8,6 +8,7 @@
 //!
 //! `docs/ARCHITECTURE.md` §2 follows one edit through this model.
 
+mod changes;
 mod command;
 mod document;
 mod history;
