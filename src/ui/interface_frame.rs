@@ -38,6 +38,8 @@ pub struct FrameCacheState {
     screen: ([u32; 2], f32),
     /// egui's frame number of the frame being painted through the cache.
     pub(super) drawing_frame: Option<u64>,
+    /// Above this share of the window a redraw covers all of it.
+    pub(super) whole_window_share: f32,
     /// What the redraws cost so far.
     pub(super) stats: FrameCacheStats,
 }
@@ -74,6 +76,7 @@ impl FrameCacheState {
             viewport_revision: None,
             screen: ([0, 0], 1.0),
             drawing_frame: None,
+            whole_window_share: WHOLE_WINDOW_SHARE,
             stats: FrameCacheStats::default(),
         }
     }
@@ -200,7 +203,7 @@ fn redraw(
     let areas = if remade || plan.damage.is_none() {
         vec![[0, 0, size[0], size[1]]]
     } else {
-        changed_pixels(plan, &uploads, viewport_changed, (size, ppp))
+        changed_pixels(plan, &uploads, viewport_changed, (size, ppp), state.whole_window_share)
     };
     state.stats.record(&areas, size);
     let Some(mut pass) = state.cache.begin_pass(encoder) else { return };
@@ -238,6 +241,7 @@ fn changed_pixels(
     uploads: &HashSet<egui::TextureId>,
     viewport_changed: bool,
     (size, ppp): ([u32; 2], f32),
+    whole_window_share: f32,
 ) -> Vec<PixelRect> {
     let mut areas: Vec<egui::Rect> = plan.damage.clone().unwrap_or_default();
     let draws = plan.frame.draws.iter().map(|draw| (draw.bounds, draw.clip));
@@ -258,7 +262,7 @@ fn changed_pixels(
         .collect();
     let merged = frame_damage::merged(pixels);
     let covered: f32 = merged.iter().map(|a| a.area()).sum();
-    if covered > WHOLE_WINDOW_SHARE * (size[0] * size[1]) as f32 {
+    if covered > whole_window_share * (size[0] * size[1]) as f32 {
         return vec![window];
     }
     merged.iter().map(|a| [a.min.x, a.min.y, a.width(), a.height()].map(|v| v as u32)).collect()
@@ -304,6 +308,18 @@ impl super::EditorApp {
     /// has it redraw every frame whole (for comparisons).
     pub fn set_partial_redraws(&mut self, on: bool) {
         self.partial_redraws = on;
+    }
+
+    /// Sets the share of the window above which the frame cache redraws all
+    /// of it (0.6; 1.0 or more: never, so a test sees every frame's areas
+    /// redrawn in part, with nothing to hide a missing one).
+    pub fn set_whole_window_share(&mut self, share: f32) {
+        let Some(state) = self.render_state.as_ref() else { return };
+        let mut renderer = state.renderer.write();
+        let paint = renderer.callback_resources.get_mut::<InterfacePaintResources>();
+        if let Some(cache) = paint.and_then(|p| p.cache.as_mut()) {
+            cache.whole_window_share = share;
+        }
     }
 
     /// What the frame cache has redrawn (None: it is off or not installed).

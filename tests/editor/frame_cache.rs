@@ -10,9 +10,13 @@ use egui_kittest::kittest::Queryable;
 use image::RgbaImage;
 use phongmix::ui::EditorApp;
 
-/// The same editor twice: redrawn in part (the default) and whole.
+/// The same editor twice: redrawn in part (the default) and whole. The
+/// first never falls back to a whole redraw when a frame's areas cover most
+/// of the window, so a missing area (a texture re-uploaded in place beside
+/// a changed viewport) shows as stale pixels instead of being painted over.
 fn pair() -> [Harness<'static, EditorApp>; 2] {
-    let partial = editor();
+    let mut partial = editor();
+    partial.state_mut().set_whole_window_share(2.0);
     let mut whole = editor();
     whole.state_mut().set_partial_redraws(false);
     [partial, whole]
@@ -71,7 +75,8 @@ fn frames_redrawn_in_part_equal_frames_drawn_whole() {
         h.get_by_label("Mask").click();
         h.run();
     });
-    // The mask's images are re-uploaded in place (their ids stay).
+    // The mask's images are re-uploaded in place (their ids stay, so their
+    // shapes look unchanged: only the upload says their pixels changed).
     same_pixels(&mut pair, "mask inverted", |h| {
         h.get_by_label("Paint the pattern (repeats)").click();
         h.run();
