@@ -4,33 +4,36 @@
 
 use eframe::egui;
 
+use super::actions::{ACTIONS, Action, GESTURES};
 use super::browser::{BrowserAction, PresetRef};
-use super::files::{Banner, Pending};
+use super::files::{Banner, DialogKind, Pending};
 use super::session::RightTab;
 use super::view_controls;
 use super::{EditorApp, ViewportResources};
-
-/// The keys and gestures Help → Keyboard shortcuts lists.
-pub(super) const SHORTCUTS: &[(&str, &str)] = &[
-    ("Ctrl+N / Ctrl+O", "New / Open…"),
-    ("Ctrl+S / Ctrl+Shift+S", "Save / Save As…"),
-    ("Ctrl+Z / Ctrl+Shift+Z", "Undo / Redo"),
-    ("Left drag", "Orbit (Orbit tool) or paint (Paint tool)"),
-    ("Right drag", "Orbit while the Paint tool is on"),
-    ("Middle drag, Shift+drag", "Pan"),
-    ("Scroll", "Zoom"),
-    ("Double-click", "Reset the view (default direction, framed)"),
-    ("F", "Frame the whole shape"),
-    ("1 / 3 / 7", "Front / side / top view"),
-    ("P", "Switch between the Orbit and Paint tools"),
-    ("[ / ]", "Brush radius smaller / larger (×1.25)"),
-    ("Shift+drag a slider", "Shininess: ten times finer"),
-    ("Right-click a field", "Reset it to its default"),
-    ("Click a colour swatch", "Picker, hex entry and reset"),
-    ("Enter / Esc", "Confirm / cancel a dialog"),
-];
+use crate::scene::camera::StandardView;
 
 impl EditorApp {
+    /// Runs `action`: the one place every key and menu command lands.
+    pub(super) fn run_action(&mut self, ctx: &egui::Context, action: Action) {
+        match action {
+            Action::New => self.request(ctx, Pending::New),
+            Action::Open => self.request(ctx, Pending::OpenDialog),
+            Action::Save => {
+                self.save(ctx);
+            }
+            Action::SaveAs => self.spawn_dialog(ctx, DialogKind::SaveAs),
+            Action::Undo => self.undo(),
+            Action::Redo => self.redo(),
+            Action::FrameShape => view_controls::frame(&mut self.scene, self.viewport_aspect),
+            Action::FrontView => self.scene.camera.look_from(StandardView::Front),
+            Action::SideView => self.scene.camera.look_from(StandardView::Side),
+            Action::TopView => self.scene.camera.look_from(StandardView::Top),
+            Action::ToggleTool => self.toggle_tool(),
+            Action::BrushSmaller => self.step_brush(-1),
+            Action::BrushLarger => self.step_brush(1),
+        }
+    }
+
     pub(super) fn menu(&mut self, ui: &mut egui::Ui) {
         egui::MenuBar::new().ui(ui, |ui| {
             self.file_menu(ui);
@@ -39,8 +42,8 @@ impl EditorApp {
                 if ui.button("Reset view  (double-click)").clicked() {
                     self.scene.camera = self.scene.framed_camera(self.viewport_aspect);
                 }
-                if ui.button("Frame the shape  (F)").clicked() {
-                    view_controls::frame(&mut self.scene, self.viewport_aspect);
+                if Action::FrameShape.menu_button(ui, true) {
+                    self.run_action(ui.ctx(), Action::FrameShape);
                 }
                 ui.checkbox(&mut self.session.show_controls, "Controls panel (left)");
                 ui.checkbox(&mut self.session.show_browser, "Side panel (Mask, Presets)");
@@ -69,8 +72,13 @@ impl EditorApp {
         let mut open = self.show_shortcuts;
         egui::Window::new("Keyboard shortcuts").open(&mut open).collapsible(false).show(ctx, |ui| {
             egui::Grid::new("shortcuts").num_columns(2).striped(true).show(ui, |ui| {
-                for (keys, what) in SHORTCUTS {
-                    ui.label(egui::RichText::new(*keys).strong());
+                for spec in ACTIONS {
+                    ui.label(egui::RichText::new(spec.action.keys_text(ctx)).strong());
+                    ui.label(spec.label);
+                    ui.end_row();
+                }
+                for (gesture, what) in GESTURES {
+                    ui.label(egui::RichText::new(*gesture).strong());
                     ui.label(*what);
                     ui.end_row();
                 }

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use eframe::egui;
 
 use super::EditorApp;
+use super::actions::Action;
 use crate::editor::Document;
 use crate::fsio::shown;
 use crate::mask::{BlendMask, PaintLayer};
@@ -311,11 +312,10 @@ impl EditorApp {
     pub(super) fn file_menu(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
         ui.menu_button("File", |ui| {
-            if ui.button("New  (Ctrl+N)").clicked() {
-                self.request(&ctx, Pending::New);
-            }
-            if ui.button("Open…  (Ctrl+O)").clicked() {
-                self.request(&ctx, Pending::OpenDialog);
+            for action in [Action::New, Action::Open] {
+                if action.menu_button(ui, true) {
+                    self.run_action(&ctx, action);
+                }
             }
             ui.menu_button("Open Recent", |ui| {
                 if self.session.recent.is_empty() {
@@ -328,11 +328,10 @@ impl EditorApp {
                 }
             });
             ui.separator();
-            if ui.button("Save  (Ctrl+S)").clicked() {
-                self.save(&ctx);
-            }
-            if ui.button("Save As…  (Ctrl+Shift+S)").clicked() {
-                self.spawn_dialog(&ctx, DialogKind::SaveAs);
+            for action in [Action::Save, Action::SaveAs] {
+                if action.menu_button(ui, true) {
+                    self.run_action(&ctx, action);
+                }
             }
             ui.separator();
             let into = "An image into the layer the Mask tab paints: the paint layer, or the pattern when \"Paint the pattern\" is ticked";
@@ -351,22 +350,5 @@ impl EditorApp {
                 ctx.send_viewport_cmd(egui::ViewportCommand::Close);
             }
         });
-    }
-
-    /// Ctrl+N, Ctrl+O, Ctrl+S, Ctrl+Shift+S.
-    pub(super) fn file_shortcuts(&mut self, ctx: &egui::Context) {
-        use egui::{Key, KeyboardShortcut, Modifiers};
-        let shortcut = |m, k| ctx.input_mut(|i| i.consume_shortcut(&KeyboardShortcut::new(m, k)));
-        if shortcut(Modifiers::COMMAND | Modifiers::SHIFT, Key::S) {
-            self.spawn_dialog(ctx, DialogKind::SaveAs);
-        } else if shortcut(Modifiers::COMMAND, Key::S) {
-            self.save(ctx);
-        }
-        if shortcut(Modifiers::COMMAND, Key::O) {
-            self.request(ctx, Pending::OpenDialog);
-        }
-        if shortcut(Modifiers::COMMAND, Key::N) {
-            self.request(ctx, Pending::New);
-        }
     }
 }

@@ -5,6 +5,7 @@
 
 mod accuracy_panel;
 mod accuracy_plot;
+mod actions;
 mod auto_quality;
 mod auto_view;
 mod browser;
@@ -310,9 +311,9 @@ impl eframe::App for EditorApp {
             use std::io::Write;
             let _ = writeln!(log, "{:.3}", cpu * 1000.0);
         }
-        self.undo_shortcuts(&ctx);
-        self.file_shortcuts(&ctx);
-        self.brush_keys(&ctx);
+        for action in actions::pressed(&ctx) {
+            self.run_action(&ctx, action);
+        }
         self.poll_dialog(&ctx);
         self.poll_loading();
         self.handle_drops(&ctx);
@@ -370,7 +371,6 @@ impl eframe::App for EditorApp {
             if std::mem::take(&mut self.frame_pending) {
                 self.scene.camera = self.scene.framed_camera(self.viewport_aspect);
             }
-            view_controls::view_keys(ui.ctx(), &mut self.scene, self.viewport_aspect);
             view_controls::toolbar(ui, response.rect, &mut self.paint_tool.tool, &mut self.scene, self.viewport_aspect);
             self.accuracy_overlay(ui, response.rect);
             if self.paint_tool.tool == ViewTool::Paint {

@@ -6,7 +6,6 @@
 
 use std::sync::Arc;
 
-use eframe::egui;
 use glam::DVec2;
 
 use super::EditorApp;
@@ -290,21 +289,16 @@ impl EditorApp {
         }
     }
 
-    /// `[` and `]` shrink and grow the brush (unless a text field has the keyboard).
-    pub(super) fn brush_keys(&mut self, ctx: &egui::Context) {
-        if ctx.egui_wants_keyboard_input() {
-            return;
-        }
-        if ctx.input(|i| i.key_pressed(egui::Key::P) && i.modifiers.is_none()) {
-            let tool = &mut self.paint_tool.tool;
-            *tool = if *tool == ViewTool::Paint { ViewTool::Orbit } else { ViewTool::Paint };
-        }
-        // Every press counts, also several within one frame.
-        let (smaller, larger) =
-            ctx.input(|i| (i.num_presses(egui::Key::OpenBracket), i.num_presses(egui::Key::CloseBracket)));
+    /// Switches between the Orbit and Paint tools (P).
+    pub(super) fn toggle_tool(&mut self) {
+        let tool = &mut self.paint_tool.tool;
+        *tool = if *tool == ViewTool::Paint { ViewTool::Orbit } else { ViewTool::Paint };
+    }
+
+    /// Grows the brush by 1.25× per step (`]`), shrinks it for negative steps (`[`).
+    pub(super) fn step_brush(&mut self, steps: i32) {
         let (lo, hi) = crate::mask::RADIUS_RANGE;
         let r = &mut self.paint_tool.brush.radius;
-        let steps = larger as i32 - smaller as i32;
         *r = (*r * 1.25_f32.powi(steps)).clamp(lo, hi);
     }
 }

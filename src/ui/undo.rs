@@ -4,6 +4,7 @@
 use eframe::egui;
 
 use super::EditorApp;
+use super::actions::Action;
 use super::files::Banner;
 
 impl EditorApp {
@@ -42,26 +43,14 @@ impl EditorApp {
         self.show_document();
     }
 
-    /// Ctrl+Z and Ctrl+Shift+Z.
-    pub(super) fn undo_shortcuts(&mut self, ctx: &egui::Context) {
-        use egui::{Key, KeyboardShortcut, Modifiers};
-        let redo = KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
-        let undo = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
-        if ctx.input_mut(|i| i.consume_shortcut(&redo)) {
-            self.redo();
-        } else if ctx.input_mut(|i| i.consume_shortcut(&undo)) {
-            self.undo();
-        }
-    }
-
     /// The Edit menu.
     pub(super) fn edit_menu(&mut self, ui: &mut egui::Ui) {
         ui.menu_button("Edit", |ui| {
             let pending = self.document.differs(&self.scene);
-            if ui.add_enabled(self.document.has_undo() || pending, egui::Button::new("Undo  (Ctrl+Z)")).clicked() {
+            if Action::Undo.menu_button(ui, self.document.has_undo() || pending) {
                 self.undo();
             }
-            if ui.add_enabled(self.document.has_redo(), egui::Button::new("Redo  (Ctrl+Shift+Z)")).clicked() {
+            if Action::Redo.menu_button(ui, self.document.has_redo()) {
                 self.redo();
             }
         });

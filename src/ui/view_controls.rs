@@ -4,6 +4,7 @@
 //! on Blender's numpad) and a toolbar across the viewport's top that shows
 //! the active tool where it acts.
 
+use super::actions::Action;
 use eframe::egui;
 
 use crate::scene::Scene;
@@ -106,27 +107,6 @@ pub fn frame(scene: &mut Scene, aspect: f32) {
     scene.camera.frame(radius, aspect);
 }
 
-/// The keys that move the view: F frames the shape, 1 / 3 / 7 give the
-/// front, side and top views. Ignored while a text field has the keyboard.
-pub fn view_keys(ctx: &egui::Context, scene: &mut Scene, aspect: f32) {
-    if ctx.egui_wants_keyboard_input() {
-        return;
-    }
-    let pressed = |key| ctx.input(|i| i.key_pressed(key) && i.modifiers.is_none());
-    if pressed(egui::Key::F) {
-        frame(scene, aspect);
-    }
-    for (key, view) in [
-        (egui::Key::Num1, StandardView::Front),
-        (egui::Key::Num3, StandardView::Side),
-        (egui::Key::Num7, StandardView::Top),
-    ] {
-        if pressed(key) {
-            scene.camera.look_from(view);
-        }
-    }
-}
-
 /// The toolbar across the viewport's top: the tool (Orbit / Paint), Frame
 /// and the standard views.
 pub fn toolbar(ui: &mut egui::Ui, rect: egui::Rect, tool: &mut ViewTool, scene: &mut Scene, aspect: f32) {
@@ -142,16 +122,19 @@ pub fn toolbar(ui: &mut egui::Ui, rect: egui::Rect, tool: &mut ViewTool, scene: 
                 ui.selectable_value(tool, ViewTool::Paint, "Paint")
                     .on_hover_text("Left drag paints the mask on the model; right drag turns the view (P)");
                 ui.separator();
-                if ui.button("Frame").on_hover_text("Show the whole shape (F; double-click resets the view)").clicked()
-                {
+                let ctx = ui.ctx().clone();
+                let keys = |action: Action| action.keys_text(&ctx);
+                let hover =
+                    format!("Show the whole shape ({}; double-click resets the view)", keys(Action::FrameShape));
+                if ui.button("Frame").on_hover_text(hover).clicked() {
                     frame(scene, aspect);
                 }
-                for (label, view, key) in [
-                    ("Front", StandardView::Front, "1"),
-                    ("Side", StandardView::Side, "3"),
-                    ("Top", StandardView::Top, "7"),
+                for (label, view, action) in [
+                    ("Front", StandardView::Front, Action::FrontView),
+                    ("Side", StandardView::Side, Action::SideView),
+                    ("Top", StandardView::Top, Action::TopView),
                 ] {
-                    if ui.small_button(label).on_hover_text(format!("{label} view ({key})")).clicked() {
+                    if ui.small_button(label).on_hover_text(format!("{label} view ({})", keys(action))).clicked() {
                         scene.camera.look_from(view);
                     }
                 }

@@ -12,6 +12,7 @@ mod export;
 mod fields;
 mod files;
 mod frame_cache;
+mod keys;
 mod library;
 mod limits;
 mod model;
