@@ -74,7 +74,9 @@ fn help_lists_the_shortcuts_and_the_view_section_edits_fov_and_scale() {
     harness.run();
     harness.get_by_label("Keyboard shortcuts").click();
     settle(&mut harness);
-    harness.get_by_label("Frame the whole shape");
+    harness.get_by_label("Frame the shape");
+    harness.get_by_label("Ctrl+Shift+Z or Ctrl+Y"); // both redo keys, from the action table
+    harness.get_by_label("Reset it to its default"); // and the gestures after the keys
     harness.get_by_label("Field of view").set_value_accesskit(60.0);
     harness.get_by_label("Model scale z").set_value_accesskit(2.0);
     settle(&mut harness);
