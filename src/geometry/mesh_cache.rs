@@ -39,6 +39,9 @@ pub const BACKGROUND_BUILD_VERTICES: u64 = 1 << 18;
 pub struct MeshCache {
     current: Option<Arc<ShapeMesh>>,
     pending: Option<(Shape, JoinHandle<(ShapeMesh, Duration)>)>,
+    /// The shape last asked for by [`MeshCache::request`]: a worker building
+    /// another one (the user has moved on) is no longer "building".
+    wanted: Option<Shape>,
     /// The arrays of the mesh replaced last, when nothing else held it:
     /// the next build writes into them.
     spare: Option<Mesh>,
@@ -70,24 +73,21 @@ impl MeshCache {
     /// so the view keeps showing it; ask again each frame while
     /// [`MeshCache::is_building`].
     pub fn request(&mut self, shape: &Shape) -> Result<Arc<ShapeMesh>, BudgetError> {
+        self.wanted = Some(*shape);
+        // A finished worker is collected whatever is asked now: its mesh is
+        // installed if it is this shape's, dropped if the user has left it.
+        if let Some(built) = self.collect_finished(shape) {
+            return Ok(built);
+        }
         if let Some(current) = self.current.as_ref().filter(|m| m.shape == *shape) {
             return Ok(Arc::clone(current));
         }
         let large = super::vertex_estimate(shape) > BACKGROUND_BUILD_VERTICES;
         let Some(previous) = self.current.clone().filter(|_| large) else { return self.get(shape) };
         check_mesh_budget(shape)?;
-        // One worker at a time: while it runs, the previous mesh stays; a
-        // result for a shape the user has since left is dropped.
-        if let Some((_, worker)) = &self.pending
-            && !worker.is_finished()
-        {
+        // One worker at a time: while it runs, the previous mesh stays.
+        if self.pending.is_some() {
             return Ok(previous);
-        }
-        if let Some((built_for, worker)) = self.pending.take()
-            && let Ok((entry, took)) = worker.join()
-            && built_for == *shape
-        {
-            return Ok(self.install(entry, took));
         }
         let owned = *shape;
         let spare = self.spare.take();
@@ -95,9 +95,19 @@ impl MeshCache {
         Ok(previous)
     }
 
-    /// True while a background build is under way.
+    /// True while a background build of the shape last asked for is under
+    /// way (not while a worker finishes a shape the user has since left).
     pub fn is_building(&self) -> bool {
-        self.pending.is_some()
+        self.pending.as_ref().is_some_and(|(shape, _)| Some(*shape) == self.wanted)
+    }
+
+    /// Takes a finished worker's mesh: installed (and returned) when it was
+    /// built for `shape`, dropped otherwise; None while it runs or when none does.
+    fn collect_finished(&mut self, shape: &Shape) -> Option<Arc<ShapeMesh>> {
+        let finished = self.pending.as_ref().is_some_and(|(_, worker)| worker.is_finished());
+        let (built_for, worker) = self.pending.take_if(|_| finished)?;
+        let (entry, took) = worker.join().ok()?;
+        (built_for == *shape).then(|| self.install(entry, took))
     }
 
     fn install(&mut self, entry: ShapeMesh, took: Duration) -> Arc<ShapeMesh> {
@@ -212,5 +222,26 @@ mod tests {
         assert!(!cache.is_building());
         assert_eq!(done.mesh.vertex_count(), 8193 * 65);
         assert_eq!(cache.builds(), 2, "built once, not once per request");
+    }
+
+    #[test]
+    fn a_background_build_the_user_left_is_not_building_and_is_collected() {
+        let mut cache = MeshCache::default();
+        let small = Shape::Tube(Tube::default());
+        let large = Shape::Tube(Tube { segments_along: 8192, segments_around: 64, ..Tube::default() });
+        cache.request(&small).unwrap();
+        cache.request(&large).unwrap();
+        assert!(cache.is_building());
+        // The user goes back to a small shape before the large one is done.
+        let sphere = Shape::Sphere(Sphere::default());
+        assert_eq!(cache.request(&sphere).unwrap().shape, sphere, "a small shape is built at once");
+        assert!(!cache.is_building(), "the worker for the shape left behind is no busy state");
+        let start = Instant::now();
+        while cache.pending.is_some() {
+            assert!(start.elapsed() < Duration::from_secs(30), "the finished worker is collected");
+            std::thread::sleep(Duration::from_millis(2));
+            assert_eq!(cache.request(&sphere).unwrap().shape, sphere, "its mesh is dropped, not shown");
+        }
+        assert!(!cache.is_building());
     }
 }
