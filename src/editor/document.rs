@@ -128,16 +128,18 @@ impl Document {
         content_of(scene) != self.content.scene
     }
 
-    /// The window title: file name (or "untitled"), `*` when `dirty`.
+    /// What the document is called wherever the editor names it (the title,
+    /// the "save changes?" question): its file's name, a built-in preset's
+    /// name marked read-only, or None while it is untitled.
+    pub fn name(&self) -> Option<String> {
+        let file = self.path.as_ref().and_then(|p| p.file_name()).map(|n| n.to_string_lossy().into_owned());
+        file.or_else(|| self.built_in.map(|name| format!("{name} (built-in, read-only)")))
+    }
+
+    /// The window title: [`Document::name`] (or "untitled"), `*` when `dirty`.
     pub fn title(&self, dirty: bool) -> String {
-        let name = self.path.as_ref().and_then(|p| p.file_name()).map(|n| n.to_string_lossy().into_owned());
         let star = if dirty { "*" } else { "" };
-        let name = match (name, self.built_in) {
-            (Some(name), _) => name,
-            (None, Some(built_in)) => format!("{built_in} (built-in, read-only)"),
-            (None, None) => "untitled".to_owned(),
-        };
-        format!("{name}{star} — phongmix")
+        format!("{}{star} — phongmix", self.name().as_deref().unwrap_or("untitled"))
     }
 
     /// Takes `scene` (a working copy the panels edited at time `now`, in

@@ -221,16 +221,28 @@ impl EditorApp {
         self.shown_problem = problem;
     }
 
-    pub(super) fn show_banner(&mut self, ui: &mut egui::Ui) {
+    /// The banner, over the bottom of the viewport `rect`: a message never
+    /// takes layout space, so it never shrinks the view or moves it under
+    /// the user.
+    pub(super) fn show_banner(&mut self, ui: &egui::Ui, rect: egui::Rect) {
         let Some(banner) = &self.banner else { return };
         let color = if banner.is_error { ui.visuals().error_fg_color } else { ui.visuals().warn_fg_color };
         let mut close = false;
-        egui::Frame::new().fill(ui.visuals().extreme_bg_color).inner_margin(6.0).show(ui, |ui| {
-            ui.horizontal(|ui| {
-                close = ui.button("Dismiss").clicked();
-                ui.add(egui::Label::new(egui::RichText::new(&banner.message).color(color)).wrap());
+        let width = (rect.width() - 16.0).max(80.0);
+        egui::Area::new(egui::Id::unique("banner"))
+            .pivot(egui::Align2::LEFT_BOTTOM)
+            .fixed_pos(rect.left_bottom() + egui::vec2(8.0, -8.0))
+            .order(egui::Order::Middle)
+            .show(ui.ctx(), |ui| {
+                ui.set_max_width(width);
+                egui::Frame::popup(ui.style()).fill(ui.visuals().extreme_bg_color).inner_margin(6.0).show(ui, |ui| {
+                    ui.set_max_width(width - 12.0);
+                    ui.horizontal(|ui| {
+                        close = ui.button("Dismiss").clicked();
+                        ui.add(egui::Label::new(egui::RichText::new(&banner.message).color(color)).wrap());
+                    });
+                });
             });
-        });
         if close {
             self.banner = None;
         }
@@ -241,7 +253,9 @@ impl EditorApp {
 /// a window `width` points wide: the viewport keeps about half the window
 /// from 800 points up, and stays usable at 640.
 pub(super) fn panel_sizes(width: f32) -> ((f32, f32, f32), (f32, f32, f32)) {
-    let left = ((0.27 * width).clamp(180.0, 340.0), 160.0, (0.4 * width).max(170.0));
+    // Wide enough for a row of three numbers (label, swatch, 3 × 46 points)
+    // from 800 points up; the viewport keeps more than half the window.
+    let left = ((0.27 * width).clamp(330.0, 360.0).min(0.45 * width), 160.0, (0.45 * width).max(170.0));
     let right = ((0.2 * width).clamp(150.0, 260.0), 140.0, (0.35 * width).max(150.0));
     (left, right)
 }

@@ -163,6 +163,11 @@ impl EditorApp {
         self.notice = Some((message, self.now + NOTICE_SECONDS));
     }
 
+    /// The status bar's confirmation and the banner: what the editor says now.
+    pub(super) fn said(&self) -> (Option<String>, Option<Banner>) {
+        (self.notice().map(str::to_owned), self.banner.clone())
+    }
+
     /// The status bar's confirmation, while it shows.
     pub fn notice(&self) -> Option<&str> {
         self.notice.as_ref().map(|(message, _)| message.as_str())
@@ -262,7 +267,7 @@ impl EditorApp {
     /// The "save changes?" modal while an action waits for an answer.
     pub(super) fn confirm_modal(&mut self, ctx: &egui::Context) {
         let Some(action) = self.flow.pending.clone() else { return };
-        let name = self.document.path().and_then(Path::file_name).map(|n| n.to_string_lossy().into_owned());
+        let name = self.document.name();
         let mut answer = ctx.input(|i| {
             if i.key_pressed(egui::Key::Enter) {
                 Some(Answer::Save)

@@ -116,6 +116,8 @@ pub struct EditorApp {
     frame_pending: bool,
     /// Whether the window was narrower than [`NARROW_WINDOW`] last frame.
     was_narrow: bool,
+    /// The right panel was folded because the window became narrow.
+    browser_folded_for_width: bool,
     /// Why the current shape's mesh could not be built, if it could not.
     mesh_problem: Option<String>,
     /// The drawing problem the banner shows (to clear it when it is gone).
@@ -193,6 +195,7 @@ impl EditorApp {
             export: export::ImageExport::default(),
             frame_pending: true,
             was_narrow: false,
+            browser_folded_for_width: false,
             mesh_problem: None,
             shown_problem: None,
         }
@@ -311,6 +314,7 @@ impl eframe::App for EditorApp {
             use std::io::Write;
             let _ = writeln!(log, "{:.3}", cpu * 1000.0);
         }
+        let said = self.said();
         for action in actions::pressed(&ctx) {
             self.run_action(&ctx, action);
         }
@@ -323,14 +327,21 @@ impl eframe::App for EditorApp {
         let width = ctx.content_rect().width();
         let (left, right) = panel_sizes(width);
         // Entering a narrow window folds the right panel away (the user can
-        // open it again); the viewport keeps about half the width.
+        // open it again); the viewport keeps about half the width. Leaving it
+        // unfolds what it folded, and each panel keeps a width of its own in
+        // narrow and in wide windows, so a window shrunk and widened again
+        // gets back the panels it had.
         let narrow = width < NARROW_WINDOW;
-        if narrow && !self.was_narrow {
+        if narrow && !self.was_narrow && self.session.show_browser {
             self.session.show_browser = false;
+            self.browser_folded_for_width = true;
+        } else if !narrow && self.was_narrow && std::mem::take(&mut self.browser_folded_for_width) {
+            self.session.show_browser = true;
         }
         self.was_narrow = narrow;
+        let panel_id = |name: &str| if narrow { format!("{name} (narrow window)") } else { name.to_owned() };
         let mut show_browser = self.session.show_browser;
-        egui::Panel::right("side")
+        egui::Panel::right(panel_id("side"))
             .resizable(true)
             .default_size(right.0)
             .size_range(right.1..=right.2)
@@ -338,7 +349,7 @@ impl eframe::App for EditorApp {
         self.session.show_browser = show_browser;
         let thumbnail = self.mask_image.sync(&ctx, self.document.mask());
         let mut show_controls = self.session.show_controls;
-        egui::Panel::left("controls")
+        egui::Panel::left(panel_id("controls"))
             .resizable(true)
             .default_size(left.0)
             .size_range(left.1..=left.2)
@@ -351,7 +362,6 @@ impl eframe::App for EditorApp {
             });
         self.session.show_controls = show_controls;
         egui::CentralPanel::no_frame().show(ui, |ui| {
-            self.show_banner(ui);
             let drawn =
                 self.auto_view.drawn_scene(&self.scene, BlendLayers::new(self.document.mask(), self.document.paint()));
             let mesh = self.scene_mesh(&drawn.shape);
@@ -366,6 +376,7 @@ impl eframe::App for EditorApp {
             };
             let layers = (self.document.mask(), self.document.paint());
             let response = viewport::show(ui, &mut self.scene, layers, mesh, &view);
+            self.show_banner(ui, response.rect);
             self.viewport_aspect = response.rect.width() / response.rect.height().max(1.0);
             self.auto_view.set_viewport(response.rect, ui.ctx().pixels_per_point());
             if std::mem::take(&mut self.frame_pending) {
@@ -387,6 +398,12 @@ impl eframe::App for EditorApp {
         self.loading_window(&ctx);
         self.take_edits();
         self.update_title(&ctx);
+        // A message set after the status bar and the banner were drawn (a
+        // worker's result: an export written, a file read) is shown by the
+        // next frame, not whenever the pointer next moves.
+        if self.said() != said {
+            ctx.request_repaint();
+        }
         if let Some(render_state) = &self.render_state
             && self.interface_painter
         {

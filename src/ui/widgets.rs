@@ -79,10 +79,12 @@ pub fn color_row(ui: &mut egui::Ui, field: Field<'_>, color: &mut Vec3, default:
     ui.horizontal(|ui| {
         let swatch = swatch(ui, *color).on_hover_text(&help).accessible_name(format!("{} color", field.name));
         changed |= swatch_popup(&swatch, field.name, color, default);
+        let size = third_of_the_row(ui);
         let mut reset = false;
         for (channel, value) in ["red", "green", "blue"].iter().zip(color.as_mut()) {
             let drag = egui::DragValue::new(value).range(0.0..=10.0).speed(0.005).max_decimals(3);
-            let response = ui.add(drag).on_hover_text(&help).accessible_name(format!("{} {channel}", field.name));
+            let response =
+                ui.add_sized(size, drag).on_hover_text(&help).accessible_name(format!("{} {channel}", field.name));
             changed |= response.changed();
             reset |= reset_menu(&response, &hex_of(default));
         }
@@ -94,6 +96,20 @@ pub fn color_row(ui: &mut egui::Ui, field: Field<'_>, color: &mut Vec3, default:
     ui.end_row();
     changed
 }
+
+/// The size of each of three number fields sharing what is left of the
+/// row up to the panel's visible edge (its clip rectangle: inside a scroll
+/// area the available width is unbounded), so the third is never cut off —
+/// down to a width that still shows "0.550" (the panel is at least that wide).
+fn third_of_the_row(ui: &egui::Ui) -> egui::Vec2 {
+    let spacing = ui.spacing().item_spacing.x;
+    let room = ui.clip_rect().max.x - ui.cursor().min.x - spacing;
+    let width = ((room - 2.0 * spacing) / 3.0).clamp(MIN_NUMBER_WIDTH, 72.0);
+    egui::vec2(width, ui.spacing().interact_size.y)
+}
+
+/// The narrowest a number field gets: "0.550" and "x 2.00" still show whole.
+pub const MIN_NUMBER_WIDTH: f32 = 46.0;
 
 /// A button filled with the colour's swatch bytes.
 fn swatch(ui: &mut egui::Ui, color: Vec3) -> egui::Response {
@@ -217,10 +233,12 @@ pub fn vec3_row(ui: &mut egui::Ui, field: Field<'_>, value: &mut Vec3, default: 
     ui.label(field.label).on_hover_text(&help);
     let mut changed = false;
     ui.horizontal(|ui| {
+        let size = third_of_the_row(ui);
         let mut reset = false;
         for (axis, v) in ["x", "y", "z"].iter().zip(value.as_mut()) {
             let drag = egui::DragValue::new(v).range(-1e4..=1e4).speed(speed).prefix(format!("{axis} "));
-            let response = ui.add(drag).on_hover_text(&help).accessible_name(format!("{} {axis}", field.name));
+            let response =
+                ui.add_sized(size, drag).on_hover_text(&help).accessible_name(format!("{} {axis}", field.name));
             changed |= response.changed();
             reset |= reset_menu(&response, &shown);
         }

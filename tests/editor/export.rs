@@ -48,6 +48,7 @@ fn export_image_writes_the_file_the_cli_would() {
         harness.step();
     }
     settle(&mut harness);
+    harness.get_by_label_contains("Exported"); // said in the status bar, not only kept in the state
     let exported = dir.join("from-editor.png");
     assert!(harness.state().notice().is_some_and(|n| n.contains("Exported")), "{:?}", harness.state().banner());
     let from_editor = image::open(&exported).expect("a PNG").to_rgba8();

@@ -141,3 +141,17 @@ fn three_quick_bracket_presses_are_three_steps() {
     let after = harness.state().paint_tool().brush.radius;
     assert!((after / before - 1.25_f32.powi(3)).abs() < 1e-4, "{before} → {after}");
 }
+
+/// The panel's rows of three numbers (colours, positions) fit the left
+/// panel at every window size: the third column is never cut off.
+#[test]
+fn rows_of_three_numbers_fit_the_left_panel_at_every_window_size() {
+    for (w, h) in [(800.0, 600.0), (1100.0, 720.0), (1280.0, 800.0), (1920.0, 1080.0)] {
+        let harness = crate::support::editor::editor_sized(w, h);
+        let edge = harness.get_by_label("3D viewport").rect().min.x;
+        for label in ["Material 0 ambient blue", "Material 1 specular blue", "Light blue", "Light position z"] {
+            let right = harness.get_by_label(label).rect().max.x;
+            assert!(right <= edge, "{w}×{h}: {label} ends at {right}, past the panel's edge at {edge}");
+        }
+    }
+}

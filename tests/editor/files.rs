@@ -98,6 +98,7 @@ fn bad_presets_keep_the_scene_and_name_the_field() {
     harness.get_by_label("Material 0 diffuse green").set_value_accesskit(0.9);
     settle(&mut harness);
     let before: Scene = harness.state().scene().clone();
+    let view = harness.get_by_label("3D viewport").rect();
     for (name, text, field) in cases {
         let path = dir.join(format!("{name}.ron"));
         std::fs::write(&path, text).unwrap();
@@ -109,6 +110,8 @@ fn bad_presets_keep_the_scene_and_name_the_field() {
         assert_eq!(harness.state().scene(), &before, "{name}: the scene is untouched");
         assert_eq!(harness.state().document().path(), None, "{name}: still the untitled document");
         harness.get_by_label(&banner.message).rect(); // the message is on screen
+        // Over the view, not above it: the view keeps its place and size (and so its framing).
+        assert_eq!(harness.get_by_label("3D viewport").rect(), view, "{name}: the banner moved the view");
     }
 }
 

@@ -26,7 +26,7 @@ fn over_the_budget() {
     assert!(banner.is_error, "{banner:?}");
     assert!(banner.message.contains("8.5 GiB") && banner.message.contains("stays on screen"), "{}", banner.message);
     harness.get_by_label(&banner.message); // shown whole, not cut into the status bar
-    // (The banner takes a strip of the central panel; the view is a little shorter.)
+    // (The banner lies over the bottom of the view; the view keeps its size.)
     let after = blue(&viewport_pixels(&mut harness));
     assert!(after * 10 > before * 8, "the last good mesh is still drawn: {before} → {after} blue pixels");
     harness.get_by_label_contains("On screen: 19833 vertices"); // the counts of what is drawn

@@ -139,6 +139,20 @@ fn small_windows_keep_a_usable_viewport_and_panels_collapse() {
 }
 
 #[test]
+fn a_window_shrunk_and_widened_again_gets_its_panels_back() {
+    let mut harness = editor_sized(1280.0, 800.0);
+    let (view, browser) = (harness.get_by_label("3D viewport").rect(), harness.state().session().show_browser);
+    assert!(browser, "the right panel is open at 1280 points");
+    harness.set_size(egui::vec2(640.0, 400.0));
+    settle(&mut harness);
+    assert!(!harness.state().session().show_browser, "folded in the narrow window");
+    harness.set_size(egui::vec2(1280.0, 800.0));
+    settle(&mut harness);
+    assert!(harness.state().session().show_browser, "unfolded again when the window is wide again");
+    assert_eq!(harness.get_by_label("3D viewport").rect(), view, "the panels have their widths back");
+}
+
+#[test]
 fn the_background_choice_changes_only_where_nothing_is_drawn() {
     let mut harness = editor();
     let dark = viewport_pixels(&mut harness);

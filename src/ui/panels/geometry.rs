@@ -137,6 +137,12 @@ fn resolution_mode(ui: &mut egui::Ui, mode: &mut Tessellation, plan: Option<Tess
     ui.end_row();
 }
 
+/// A grid cell of information: wrapped at the panel's edge, never cut off,
+/// and whole in its tooltip.
+fn info(ui: &mut egui::Ui, text: String) {
+    ui.add(egui::Label::new(&text).wrap()).on_hover_text(text);
+}
+
 /// An imported model: what the file gave and what phongmix derived, its
 /// size in the file's units, and the crease angle for derived normals.
 fn model(ui: &mut egui::Ui, shape: &mut ModelShape, model_scale: glam::Vec3) {
@@ -148,23 +154,29 @@ fn model(ui: &mut egui::Ui, shape: &mut ModelShape, model_scale: glam::Vec3) {
     };
     let data = &model.data;
     ui.label("Model file");
-    ui.label(&data.name);
+    info(ui, data.name.clone());
     ui.end_row();
     let size = model.size;
     ui.label("Size").on_hover_text("The bounding box in the file's own units (phongmix centres the model)");
-    ui.label(format!(
-        "{:.3} × {:.3} × {:.3} units, scaled {:.3} × {:.3} × {:.3}",
-        size.x, size.y, size.z, model_scale.x, model_scale.y, model_scale.z
-    ));
+    info(
+        ui,
+        format!(
+            "{:.3} × {:.3} × {:.3} units, scaled {:.3} × {:.3} × {:.3}",
+            size.x, size.y, size.z, model_scale.x, model_scale.y, model_scale.z
+        ),
+    );
     ui.end_row();
     ui.label("From the file");
     let given = |present: bool, name: &str| if present { name.to_owned() } else { format!("no {name}") };
-    ui.label(format!(
-        "{}; {}; {}",
-        given(data.normals.is_some(), "normals"),
-        given(data.uvs.is_some(), "texture coordinates"),
-        given(data.tangents.is_some(), "tangents")
-    ));
+    info(
+        ui,
+        format!(
+            "{}; {}; {}",
+            given(data.normals.is_some(), "normals"),
+            given(data.uvs.is_some(), "texture coordinates"),
+            given(data.tangents.is_some(), "tangents")
+        ),
+    );
     ui.end_row();
     if data.normals.is_none() {
         let d = ModelShape::default();
