@@ -149,6 +149,21 @@ fn closing_with_unsaved_changes_asks_first() {
     assert_eq!(harness.state().scene().materials[0].diffuse.x, 0.9, "cancel keeps the edit");
 }
 
+/// The quit question names the document as the title does: a built-in
+/// preset by its name, not as "the untitled preset".
+#[test]
+fn the_save_question_names_the_document_as_the_title_does() {
+    let mut harness = editor();
+    assert!(harness.state_mut().open_built_in_preset("seed-tube"));
+    settle(&mut harness);
+    harness.get_by_label("Material 0 diffuse red").set_value_accesskit(0.9);
+    settle(&mut harness);
+    assert_eq!(harness.state().document().title(true), "seed-tube (built-in, read-only)* — phongmix");
+    harness.input_mut().viewports.entry(egui::ViewportId::ROOT).or_default().events.push(egui::ViewportEvent::Close);
+    settle(&mut harness);
+    harness.get_by_label("Save the changes to seed-tube (built-in, read-only) first?");
+}
+
 #[test]
 fn a_fifo_or_a_device_dropped_on_the_window_cannot_freeze_it() {
     let dir = temp_dir("fifo");
