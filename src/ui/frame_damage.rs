@@ -5,7 +5,6 @@
 //! drawn again. Texture uploads and the 3D viewport's own image are added
 //! where they are known (`ui::interface_frame`).
 
-use std::fmt::Write as _;
 use std::hash::{Hash, Hasher};
 use std::sync::Arc;
 
@@ -122,47 +121,127 @@ fn trace(clipped: &epaint::ClippedShape, kept_alive: &mut Vec<KeptAlive>) -> Sha
 }
 
 fn hash_shape(hasher: &mut impl Hasher, shape: &epaint::Shape, kept_alive: &mut Vec<KeptAlive>) {
+    use epaint::Shape;
     std::mem::discriminant(shape).hash(hasher);
+    let mut feed = Feed(hasher);
     match shape {
-        epaint::Shape::Vec(shapes) => shapes.iter().for_each(|s| hash_shape(hasher, s, kept_alive)),
-        epaint::Shape::Text(text) => {
-            (Arc::as_ptr(&text.galley) as usize).hash(hasher);
+        Shape::Noop => {}
+        Shape::Vec(shapes) => shapes.iter().for_each(|s| hash_shape(feed.0, s, kept_alive)),
+        Shape::Text(text) => {
+            (Arc::as_ptr(&text.galley) as usize).hash(feed.0);
             kept_alive.push(Arc::clone(&text.galley) as KeptAlive);
-            [text.pos.x, text.pos.y, text.opacity_factor, text.angle].map(|v| v.to_bits()).hash(hasher);
-            let _ = write!(
-                HashWriter(hasher),
-                "{:?}{:?}{:?}",
-                text.underline,
-                text.fallback_color,
-                text.override_text_color
-            );
+            feed.floats(&[text.pos.x, text.pos.y, text.opacity_factor, text.angle]);
+            feed.stroke(text.underline);
+            feed.color(text.fallback_color);
+            text.override_text_color.map(|c| c.to_array()).hash(feed.0);
         }
         // Often made anew each frame (scroll fades): by content.
-        epaint::Shape::Mesh(mesh) => {
-            let _ = write!(HashWriter(hasher), "{:?}", mesh.texture_id);
-            hasher.write(bytemuck::cast_slice(&mesh.vertices));
-            hasher.write(bytemuck::cast_slice(&mesh.indices));
+        Shape::Mesh(mesh) => {
+            mesh.texture_id.hash(feed.0);
+            feed.0.write(bytemuck::cast_slice(&mesh.vertices));
+            feed.0.write(bytemuck::cast_slice(&mesh.indices));
         }
         // The viewport's image is tracked by its own revision.
-        epaint::Shape::Callback(callback) => hash_rect(hasher, callback.rect),
-        other => {
-            let _ = write!(HashWriter(hasher), "{other:?}");
+        Shape::Callback(callback) => feed.rect(callback.rect),
+        Shape::Circle(c) => {
+            feed.floats(&[c.center.x, c.center.y, c.radius]);
+            feed.color(c.fill);
+            feed.stroke(c.stroke);
+        }
+        Shape::Ellipse(e) => {
+            feed.floats(&[e.center.x, e.center.y, e.radius.x, e.radius.y, e.angle]);
+            feed.color(e.fill);
+            feed.stroke(e.stroke);
+        }
+        Shape::LineSegment { points, stroke } => {
+            feed.points(points);
+            feed.stroke(*stroke);
+        }
+        Shape::Path(p) => {
+            feed.points(&p.points);
+            p.closed.hash(feed.0);
+            feed.color(p.fill);
+            feed.path_stroke(&p.stroke, kept_alive);
+        }
+        Shape::Band(b) => {
+            for point in &b.points {
+                feed.floats(&[point.x, point.y.min, point.y.max]);
+            }
+            feed.color(b.fill);
+            feed.stroke(b.stroke);
+            std::mem::discriminant(&b.stroke_kind).hash(feed.0);
+            feed.floats(&[b.angle]);
+        }
+        Shape::Rect(r) => {
+            feed.rect(r.rect);
+            r.corner_radius.hash(feed.0);
+            feed.color(r.fill);
+            feed.stroke(r.stroke);
+            std::mem::discriminant(&r.stroke_kind).hash(feed.0);
+            r.round_to_pixels.hash(feed.0);
+            feed.floats(&[r.blur_width, r.angle]);
+            if let Some(brush) = &r.brush {
+                brush.fill_texture_id.hash(feed.0);
+                feed.rect(brush.uv);
+            }
+        }
+        Shape::QuadraticBezier(q) => {
+            feed.points(&q.points);
+            q.closed.hash(feed.0);
+            feed.color(q.fill);
+            feed.path_stroke(&q.stroke, kept_alive);
+        }
+        Shape::CubicBezier(c) => {
+            feed.points(&c.points);
+            c.closed.hash(feed.0);
+            feed.color(c.fill);
+            feed.path_stroke(&c.stroke, kept_alive);
         }
     }
 }
 
 fn hash_rect(hasher: &mut impl Hasher, rect: egui::Rect) {
-    [rect.min.x, rect.min.y, rect.max.x, rect.max.y].map(f32::to_bits).hash(hasher);
+    Feed(hasher).rect(rect);
 }
 
-/// Feeds formatted text to a hasher (the small shapes' `Debug` output
-/// holds every field that decides their pixels).
-struct HashWriter<'h, H: Hasher>(&'h mut H);
+/// Feeds a shape's fields to a hasher, field by field (never through their
+/// `Debug` text): floats by their bits, colours by their bytes.
+struct Feed<'h, H: Hasher>(&'h mut H);
 
-impl<H: Hasher> std::fmt::Write for HashWriter<'_, H> {
-    fn write_str(&mut self, s: &str) -> std::fmt::Result {
-        self.0.write(s.as_bytes());
-        Ok(())
+impl<H: Hasher> Feed<'_, H> {
+    fn floats(&mut self, values: &[f32]) {
+        values.iter().for_each(|v| v.to_bits().hash(self.0));
+    }
+
+    fn points(&mut self, points: &[egui::Pos2]) {
+        points.len().hash(self.0);
+        points.iter().for_each(|p| self.floats(&[p.x, p.y]));
+    }
+
+    fn rect(&mut self, rect: egui::Rect) {
+        self.floats(&[rect.min.x, rect.min.y, rect.max.x, rect.max.y]);
+    }
+
+    fn color(&mut self, color: egui::Color32) {
+        color.to_array().hash(self.0);
+    }
+
+    fn stroke(&mut self, stroke: egui::Stroke) {
+        self.floats(&[stroke.width]);
+        self.color(stroke.color);
+    }
+
+    /// A path's stroke; a colour callback by its address (kept alive like a galley).
+    fn path_stroke(&mut self, stroke: &epaint::PathStroke, kept_alive: &mut Vec<KeptAlive>) {
+        self.floats(&[stroke.width]);
+        std::mem::discriminant(&stroke.kind).hash(self.0);
+        match &stroke.color {
+            epaint::ColorMode::Solid(color) => self.color(*color),
+            epaint::ColorMode::UV(callback) => {
+                (Arc::as_ptr(callback) as *const () as usize).hash(self.0);
+                kept_alive.push(Arc::new(Arc::clone(callback)) as KeptAlive);
+            }
+        }
     }
 }
 
@@ -192,6 +271,33 @@ mod tests {
         let mut tracker = DamageTracker::default();
         assert_eq!(tracker.next(traces(before), 1, 0), None, "the first frame is drawn whole");
         tracker.next(traces(after), 2, 1).unwrap_or_else(|| panic!("the previous frame was painted"))
+    }
+
+    #[test]
+    fn every_field_that_decides_a_shapes_pixels_changes_its_fingerprint() {
+        let print = |shape: epaint::Shape| {
+            let screen = rect(0.0, 0.0, 100.0, 100.0);
+            super::trace(&epaint::ClippedShape::new(screen, shape), &mut Vec::new()).fingerprint
+        };
+        let base = || epaint::RectShape::filled(rect(1.0, 2.0, 30.0, 40.0), 2.0, egui::Color32::RED);
+        let reference = print(base().into());
+        assert_eq!(print(base().into()), reference, "the same shape, the same fingerprint");
+        let variants: [epaint::RectShape; 5] = [
+            epaint::RectShape { blur_width: 1.0, ..base() },
+            epaint::RectShape { corner_radius: 3.into(), ..base() },
+            epaint::RectShape { stroke: egui::Stroke::new(1.0, egui::Color32::BLUE), ..base() },
+            epaint::RectShape { angle: 0.1, ..base() },
+            epaint::RectShape { rect: rect(1.0, 2.0, 30.0, 40.5), ..base() },
+        ];
+        for variant in variants {
+            assert_ne!(print(variant.clone().into()), reference, "{variant:?}");
+        }
+        let circle = |radius| print(epaint::Shape::circle_filled(egui::pos2(5.0, 5.0), radius, egui::Color32::RED));
+        assert_ne!(circle(3.0), circle(3.5));
+        let line = |y| {
+            print(epaint::Shape::line_segment([egui::pos2(0.0, 0.0), egui::pos2(9.0, y)], (1.0, egui::Color32::RED)))
+        };
+        assert_ne!(line(1.0), line(2.0));
     }
 
     #[test]
