@@ -70,6 +70,45 @@ fn painted_scenes_match_the_reference() {
     }
 }
 
+/// The paint layer clamps at open edges (the plane's four sides) on the GPU
+/// as in the reference: paint along the first column and row does not wrap
+/// round into the last ones. With a repeating sampler, the far edges pick up
+/// half a texel of paint from the opposite side (β up to 0.6 instead of 0.25).
+#[test]
+fn paint_at_an_open_edge_is_clamped_not_wrapped_on_the_gpu_as_in_the_reference() {
+    let scene = Scene { shading: ShadingMode::BlendMask, ..Scene::with_shape(ShapeKind::Plane) };
+    let side = 16u32;
+    let edge = |k: u32| k.is_multiple_of(side) || k / side == 0; // column 0 and row 0
+    let values: Vec<f32> = (0..side * side).map(|k| if edge(k) { 1.0 } else { 0.0 }).collect();
+    let coverages = values.clone();
+    let paint = phongmix::mask::PaintLayer::from_straight(side, side, &values, &coverages);
+    let mask = BlendMask::filled(4, 4, 0.25);
+    let layers = BlendLayers::new(&mask, &paint);
+    let gpu = crate::support::offscreen().render_rgba8(&scene, layers, (SIZE, SIZE)).unwrap_or_else(|e| panic!("{e}"));
+    let reference = render_reference(&scene, layers, SIZE, SIZE, ReferenceOptions::default()).unwrap().to_rgba8();
+    // Inside the surface (β ≥ 0.25 there, grey ≥ 64), one pixel away from its silhouette.
+    let surface = |x: u32, y: u32| reference.get_pixel(x, y).0[0] >= 40 && gpu.get_pixel(x, y).0[0] >= 40;
+    let inside = |x: u32, y: u32| (x - 1..=x + 1).all(|i| (y - 1..=y + 1).all(|j| surface(i, j)));
+    let mut compared = 0;
+    let mut differing = 0;
+    for y in 1..SIZE - 1 {
+        for x in (1..SIZE - 1).filter(|&x| inside(x, y)) {
+            compared += 1;
+            let (g, r) = (gpu.get_pixel(x, y).0[0], reference.get_pixel(x, y).0[0]);
+            differing += usize::from(g.abs_diff(r) > 48);
+        }
+    }
+    assert!(compared > (SIZE * SIZE / 8) as usize, "the plane covers the image: {compared} pixels");
+    if differing > 8 {
+        let _ = gpu.save(crate::support::artifact_dir().join("edge-paint-gpu.png"));
+        let _ = reference.save(crate::support::artifact_dir().join("edge-paint-reference.png"));
+    }
+    assert!(
+        differing <= 8,
+        "{differing} of {compared} pixels differ by more than 48/255: paint wrapped at an open edge?"
+    );
+}
+
 #[test]
 fn tube_phong_matches_reference() {
     check(ShapeKind::Tube, ShadingMode::TwoMaterialPhong, 0.01);
