@@ -75,12 +75,21 @@ fn frames_redrawn_in_part_equal_frames_drawn_whole() {
         h.get_by_label("Mask").click();
         h.run();
     });
-    // The mask's images are re-uploaded in place (their ids stay, so their
-    // shapes look unchanged: only the upload says their pixels changed).
+    // Inverting replaces the mask: its images are made anew (new ids).
     same_pixels(&mut pair, "mask inverted", |h| {
         h.get_by_label("Paint the pattern (repeats)").click();
         h.run();
         h.get_by_label("Invert").click();
+        h.run();
+    });
+    // A stroke re-uploads the stroke's rectangle of the mask's images in
+    // place (their ids stay): on the canvas the brush outline's own damage
+    // covers it, but the left panel's thumbnail changes only by the upload.
+    same_pixels(&mut pair, "stroke on the canvas", |h| {
+        let canvas = h.get_by_label("Mask canvas").rect();
+        let (from, to) = (canvas.center() - egui::vec2(40.0, 10.0), canvas.center() + egui::vec2(40.0, 10.0));
+        crate::support::editor::drag(h, from, to);
+        h.hover_at(canvas.right_bottom() + egui::vec2(30.0, 30.0));
         h.run();
     });
     same_pixels(&mut pair, "orbit", |h| {
