@@ -157,12 +157,7 @@ fn hash_shape(hasher: &mut impl Hasher, shape: &epaint::Shape, kept_alive: &mut 
             feed.points(points);
             feed.stroke(*stroke);
         }
-        Shape::Path(p) => {
-            feed.points(&p.points);
-            p.closed.hash(feed.0);
-            feed.color(p.fill);
-            feed.path_stroke(&p.stroke, kept_alive);
-        }
+        Shape::Path(p) => feed.outline(&p.points, p.closed, p.fill, &p.stroke, kept_alive),
         Shape::Band(b) => {
             for point in &b.points {
                 feed.floats(&[point.x, point.y.min, point.y.max]);
@@ -185,18 +180,8 @@ fn hash_shape(hasher: &mut impl Hasher, shape: &epaint::Shape, kept_alive: &mut 
                 feed.rect(brush.uv);
             }
         }
-        Shape::QuadraticBezier(q) => {
-            feed.points(&q.points);
-            q.closed.hash(feed.0);
-            feed.color(q.fill);
-            feed.path_stroke(&q.stroke, kept_alive);
-        }
-        Shape::CubicBezier(c) => {
-            feed.points(&c.points);
-            c.closed.hash(feed.0);
-            feed.color(c.fill);
-            feed.path_stroke(&c.stroke, kept_alive);
-        }
+        Shape::QuadraticBezier(q) => feed.outline(&q.points, q.closed, q.fill, &q.stroke, kept_alive),
+        Shape::CubicBezier(c) => feed.outline(&c.points, c.closed, c.fill, &c.stroke, kept_alive),
     }
 }
 
@@ -229,6 +214,21 @@ impl<H: Hasher> Feed<'_, H> {
     fn stroke(&mut self, stroke: egui::Stroke) {
         self.floats(&[stroke.width]);
         self.color(stroke.color);
+    }
+
+    /// A path or curve: its points, whether it is closed, its fill and stroke.
+    fn outline(
+        &mut self,
+        points: &[egui::Pos2],
+        closed: bool,
+        fill: egui::Color32,
+        stroke: &epaint::PathStroke,
+        kept_alive: &mut Vec<KeptAlive>,
+    ) {
+        self.points(points);
+        closed.hash(self.0);
+        self.color(fill);
+        self.path_stroke(stroke, kept_alive);
     }
 
     /// A path's stroke; a colour callback by its address (kept alive like a galley).
