@@ -25,7 +25,6 @@ const MAX_SIDE: u32 = 16384;
     version,
     about = "Two-material Phong shading on a toroidal-spiral tube, a sphere or a plane"
 )]
-#[command(args_conflicts_with_subcommands = true)]
 struct Cli {
     /// A preset (.ron) to open in the editor.
     #[arg(value_parser = parse_preset_arg)]
@@ -351,6 +350,11 @@ fn error_text(error: &anyhow::Error) -> String {
 }
 
 fn run(cli: Cli) -> Result<ExitCode> {
+    // Options such as --memory-budget go before or after the subcommand; a
+    // preset to open goes only without one.
+    if let (Some(preset), Some(_)) = (&cli.preset, &cli.command) {
+        anyhow::bail!("`{}`: a preset opens the editor and cannot go with a subcommand", shown(preset));
+    }
     if let Some(bytes) = cli.memory_budget {
         phongmix::budget::set_limit(bytes);
     }

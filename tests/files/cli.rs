@@ -203,3 +203,25 @@ fn render_mesh_shades_a_model_file_and_names_a_broken_one() {
     assert!(!result.status.success() && text.contains("broken.obj") && text.contains("line 2"), "{text}");
     std::fs::remove_file(&broken).ok();
 }
+
+/// Global options (`--memory-budget`) go before or after the subcommand;
+/// a preset to open goes only without one.
+#[test]
+fn the_memory_budget_goes_before_or_after_the_subcommand() {
+    let out = std::env::temp_dir().join(format!("phongmix-cli-{}-budget.png", std::process::id()));
+    let out = out.to_str().expect("a UTF-8 temp path");
+    for args in [
+        ["--memory-budget", "1M", "render", "--size", "64x64", "--out", out],
+        ["render", "--memory-budget", "1M", "--size", "64x64", "--out", out],
+    ] {
+        let result = crate::support::run_phongmix(&args, &[]);
+        let text = crate::support::stderr_and_stdout(&result);
+        assert_eq!(result.status.code(), Some(1), "{args:?}: {text}");
+        assert!(text.contains("budget of 1.0 MiB"), "{args:?}: the budget applies: {text}");
+    }
+    let seed = library("seed-tube.ron");
+    let result = crate::support::run_phongmix(&[seed.to_str().unwrap(), "check", seed.to_str().unwrap()], &[]);
+    let text = crate::support::stderr_and_stdout(&result);
+    assert_eq!(result.status.code(), Some(1), "{text}");
+    assert!(text.contains("cannot go with a subcommand"), "{text}");
+}
