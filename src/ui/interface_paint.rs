@@ -33,8 +33,21 @@ use super::interface_frame::{CachedFrame, FrameCacheState, FrameCacheStats, Fram
 use crate::gpu::{UiFrame, UiPainter};
 
 /// Environment variable: `off` paints every frame whole (no frame cache;
-/// for comparisons).
+/// for comparisons), `on` keeps the window between frames on any adapter.
 pub const FRAME_CACHE_VAR: &str = "PHONGMIX_FRAME_CACHE";
+
+/// Whether the frame cache runs: by default only on a software adapter
+/// (lavapipe, llvmpipe), where redrawing the window costs most of a frame's
+/// CPU (measured: orbit 25 → 14 ms, panel hover 16.5 → 5.9 ms); on a
+/// hardware GPU a whole redraw is cheap and the cache's bookkeeping has not
+/// been measured to pay, so it stays off there unless asked for.
+pub fn frame_cache_wanted(setting: Option<&std::ffi::OsStr>, software_adapter: bool) -> bool {
+    match setting.and_then(|v| v.to_str()) {
+        Some("off") => false,
+        Some("on") => true,
+        _ => software_adapter,
+    }
+}
 
 /// The painter, kept in egui-wgpu's callback resources, and which frame's
 /// geometry it holds.
@@ -52,8 +65,8 @@ impl InterfacePaintResources {
     /// the frame cache's watch on texture uploads with `ctx`).
     pub fn install(render_state: &egui_wgpu::RenderState, ctx: &egui::Context) {
         let painter = UiPainter::new(&render_state.device, render_state.target_format);
-        let cache = std::env::var_os(FRAME_CACHE_VAR)
-            .is_none_or(|v| v != "off")
+        let software = render_state.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
+        let cache = frame_cache_wanted(std::env::var_os(FRAME_CACHE_VAR).as_deref(), software)
             .then(|| FrameCacheState::install(render_state, ctx));
         render_state.renderer.write().callback_resources.insert(Self { painter, uploaded: 0, cache });
     }
@@ -331,6 +344,16 @@ fn replace_runs(ctx: &egui::Context, runs: Vec<PlannedRun>, frame: UiFrame) {
 #[cfg(test)]
 mod tests {
     use eframe::egui::{self, epaint};
+
+    #[test]
+    fn the_frame_cache_runs_on_software_adapters_unless_told_otherwise() {
+        use super::frame_cache_wanted as wanted;
+        use std::ffi::OsStr;
+        assert!(wanted(None, true) && !wanted(None, false), "by default: software adapters only");
+        assert!(!wanted(Some(OsStr::new("off")), true));
+        assert!(wanted(Some(OsStr::new("on")), false));
+        assert!(wanted(Some(OsStr::new("maybe")), true) && !wanted(Some(OsStr::new("maybe")), false));
+    }
 
     #[test]
     fn runs_stop_at_callbacks() {
