@@ -11,14 +11,62 @@ use super::{ModelData, ModelError};
 /// Parses OBJ text read from `path`.
 pub(super) fn parse(bytes: &[u8], path: &Path) -> Result<ModelData, ModelError> {
     let options = tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
-    let mut reader = std::io::Cursor::new(bytes);
+    let prepared = prepare(bytes);
+    let text = prepared.text.as_deref().map_or(bytes, str::as_bytes);
+    let mut reader = std::io::Cursor::new(text);
     let (objects, _) = tobj::load_obj_buf(&mut reader, &options, |_| Err(tobj::LoadError::OpenFileFailed))
-        .map_err(|e| located(e, bytes, path))?;
+        .map_err(|e| located(e, text, path))?;
     let mut builder = MeshBuilder::new(path);
+    for _ in 0..prepared.left_out {
+        builder.skip_primitive();
+    }
     for (k, object) in objects.iter().enumerate() {
         builder.add(primitive(k, object))?;
     }
     Ok(builder.finish())
+}
+
+/// The text tobj is given: point (`p`) and line (`l`) elements left out and
+/// counted (they are not surfaces; tobj would read a polyline of three or
+/// more points as a face), and a one-component texture coordinate (`vt u`,
+/// valid OBJ) given its v = 0. Lines keep their numbers, so messages still
+/// name the file's own line.
+struct Prepared {
+    /// The rewritten text; None when the file needed no change.
+    text: Option<String>,
+    /// Point and line elements left out.
+    left_out: u32,
+}
+
+fn prepare(bytes: &[u8]) -> Prepared {
+    let needs = |line: &str| {
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("l" | "p") => true,
+            Some("vt") => words.count() == 1,
+            _ => false,
+        }
+    };
+    let source = String::from_utf8_lossy(bytes);
+    if !source.lines().any(needs) {
+        return Prepared { text: None, left_out: 0 };
+    }
+    let mut text = String::with_capacity(source.len() + 64);
+    let mut left_out = 0;
+    for line in source.lines() {
+        if needs(line) {
+            if line.trim_start().starts_with("vt") {
+                text.push_str(line);
+                text.push_str(" 0");
+            } else {
+                left_out += 1;
+            }
+        } else {
+            text.push_str(line);
+        }
+        text.push('\n');
+    }
+    Prepared { text: Some(text), left_out }
 }
 
 fn primitive(k: usize, object: &tobj::Model) -> Primitive {
@@ -109,4 +157,29 @@ fn first_unparsable(text: &str, keyword: &str) -> Option<(usize, String)> {
             (number + 1, format!("`{}` has a value that is not a number", shown.escape_debug()))
         })
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    #[test]
+    fn polylines_and_points_are_left_out_and_counted_not_read_as_faces() {
+        let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nl 1 2 3 4\np 1\nf 1 2 3\n";
+        let data = super::parse(text.as_bytes(), Path::new("lines.obj")).expect("a model");
+        assert_eq!(data.triangle_count(), 1, "only the face is a surface");
+        assert_eq!(data.report.skipped_primitives, 2);
+        assert!(data.report.notes.iter().any(|n| n.contains("2 point or line")), "{:?}", data.report.notes);
+    }
+
+    #[test]
+    fn a_one_component_texture_coordinate_is_read_with_v_0() {
+        let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0.25\nvt 0.5\nvt 0.75\nf 1/1 2/2 3/3\n";
+        let data = super::parse(text.as_bytes(), Path::new("u.obj")).expect("a model");
+        let uvs = data.uvs.expect("texture coordinates from the file");
+        let mut us: Vec<f32> = uvs.iter().map(|uv| uv.x).collect();
+        us.sort_by(f32::total_cmp);
+        assert_eq!(us, [0.25, 0.5, 0.75]);
+        assert!(uvs.iter().all(|uv| uv.y == 0.0), "v = 0: {uvs:?}");
+    }
 }
