@@ -201,6 +201,15 @@ mod tests {
         assert_eq!(cache.builds(), 3);
     }
 
+    /// Polls `done` every 2 ms until it is true; fails after 30 s.
+    fn within_30_s(what: &str, mut done: impl FnMut() -> bool) {
+        let start = Instant::now();
+        while !done() {
+            assert!(start.elapsed() < Duration::from_secs(30), "{what}");
+            std::thread::sleep(Duration::from_millis(2));
+        }
+    }
+
     #[test]
     fn a_large_mesh_builds_in_the_background_while_the_previous_one_stays() {
         let mut cache = MeshCache::default();
@@ -210,15 +219,14 @@ mod tests {
         let first = cache.request(&large).unwrap();
         assert_eq!(first.shape, small, "the previous mesh until the new one is ready");
         assert!(cache.is_building());
-        let start = Instant::now();
-        let done = loop {
+        let mut done = None;
+        within_30_s("the build finishes", || {
             let mesh = cache.request(&large).unwrap();
-            if mesh.shape == large {
-                break mesh;
-            }
-            assert!(start.elapsed() < Duration::from_secs(30), "the build finishes");
-            std::thread::sleep(Duration::from_millis(2));
-        };
+            let ready = mesh.shape == large;
+            done = ready.then_some(mesh);
+            ready
+        });
+        let done = done.expect("the large mesh");
         assert!(!cache.is_building());
         assert_eq!(done.mesh.vertex_count(), 8193 * 65);
         assert_eq!(cache.builds(), 2, "built once, not once per request");
@@ -236,12 +244,10 @@ mod tests {
         let sphere = Shape::Sphere(Sphere::default());
         assert_eq!(cache.request(&sphere).unwrap().shape, sphere, "a small shape is built at once");
         assert!(!cache.is_building(), "the worker for the shape left behind is no busy state");
-        let start = Instant::now();
-        while cache.pending.is_some() {
-            assert!(start.elapsed() < Duration::from_secs(30), "the finished worker is collected");
-            std::thread::sleep(Duration::from_millis(2));
+        within_30_s("the finished worker is collected", || {
             assert_eq!(cache.request(&sphere).unwrap().shape, sphere, "its mesh is dropped, not shown");
-        }
+            cache.pending.is_none()
+        });
         assert!(!cache.is_building());
     }
 }

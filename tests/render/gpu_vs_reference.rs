@@ -17,6 +17,13 @@ use phongmix::shading::{ReferenceOptions, render_reference};
 
 const SIZE: u32 = 256;
 
+/// Leaves a failing comparison's two images in the artifact folder.
+fn keep_for_a_look(name: &str, gpu: &image::RgbaImage, reference: &image::RgbaImage) {
+    let dir = crate::support::artifact_dir();
+    let _ = gpu.save(dir.join(format!("{name}-gpu.png")));
+    let _ = reference.save(dir.join(format!("{name}-reference.png")));
+}
+
 fn check(kind: ShapeKind, shading: ShadingMode, bound: f32) {
     let mut scene = Scene::with_shape(kind);
     scene.shading = shading;
@@ -27,9 +34,7 @@ fn check(kind: ShapeKind, shading: ShadingMode, bound: f32) {
     let name = format!("{}-{shading:?}", kind.name());
     println!("{name}: FLIP mean {:.4}, RMSE {:.4}", error.flip_mean, error.rmse);
     if error.flip_mean > bound {
-        let dir = crate::support::artifact_dir();
-        let _ = gpu.save(dir.join(format!("{name}-gpu.png")));
-        let _ = reference.save(dir.join(format!("{name}-reference.png")));
+        keep_for_a_look(&name, &gpu, &reference);
     }
     assert!(error.flip_mean <= bound, "{name}: FLIP mean {} > {bound}", error.flip_mean);
     let covered = gpu.pixels().filter(|p| p.0[2] > 40 || p.0[0] > 40).count();
@@ -61,8 +66,7 @@ fn painted_scenes_match_the_reference() {
                 error.flip_mean, paint_shows.flip_mean
             );
             if error.flip_mean > 0.01 {
-                let _ = gpu.save(crate::support::artifact_dir().join(format!("{name}-gpu.png")));
-                let _ = reference.save(crate::support::artifact_dir().join(format!("{name}-reference.png")));
+                keep_for_a_look(&name, &gpu, &reference);
             }
             assert!(error.flip_mean <= 0.01, "{name}: FLIP mean {}", error.flip_mean);
             assert!(paint_shows.flip_mean > 2.0 * error.flip_mean.max(0.002), "{name}: the paint is visible");
@@ -100,8 +104,7 @@ fn paint_at_an_open_edge_is_clamped_not_wrapped_on_the_gpu_as_in_the_reference()
     }
     assert!(compared > (SIZE * SIZE / 8) as usize, "the plane covers the image: {compared} pixels");
     if differing > 8 {
-        let _ = gpu.save(crate::support::artifact_dir().join("edge-paint-gpu.png"));
-        let _ = reference.save(crate::support::artifact_dir().join("edge-paint-reference.png"));
+        keep_for_a_look("edge-paint", &gpu, &reference);
     }
     assert!(
         differing <= 8,
