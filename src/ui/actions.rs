@@ -153,6 +153,35 @@ fn action_for(key: Key, modifiers: Modifiers) -> Option<Action> {
 mod tests {
     use super::*;
 
+    /// Every action has its own row (the match fails to compile when a new
+    /// action is added here but not listed, so `spec` never falls back).
+    #[test]
+    fn every_action_has_a_row_of_its_own() {
+        use Action::*;
+        let all = [
+            New,
+            Open,
+            Save,
+            SaveAs,
+            Undo,
+            Redo,
+            FrameShape,
+            FrontView,
+            SideView,
+            TopView,
+            ToggleTool,
+            BrushSmaller,
+            BrushLarger,
+        ];
+        for action in all {
+            match action {
+                New | Open | Save | SaveAs | Undo | Redo | FrameShape | FrontView | SideView | TopView | ToggleTool
+                | BrushSmaller | BrushLarger => assert_eq!(action.spec().action, action),
+            }
+        }
+        assert_eq!(ACTIONS.len(), all.len(), "one row per action");
+    }
+
     #[test]
     fn each_key_runs_one_action_and_redo_has_both_desktop_keys() {
         let ctrl_shift = Modifiers { shift: true, ..Modifiers::COMMAND };
