@@ -4,16 +4,20 @@
 //! Conventions (matrices, camera, texture transform): `docs/ARCHITECTURE.md` §3.
 
 pub mod camera;
+pub mod field_docs;
+pub mod field_table;
+pub mod fields;
 mod matrices;
 mod shape;
 mod validate;
 
 pub use camera::Camera;
+pub use field_table::{MAX_SEGMENTS, MAX_TARGET_PX, MIN_TARGET_PX};
 pub use matrices::{SceneMatrices, normal_matrix, texture_matrix};
 pub use shape::{
     DEFAULT_CREASE_DEG, ModelKey, ModelShape, Plane, Shape, ShapeKind, ShapeMemory, Sphere, Tube, TubeFrame,
 };
-pub use validate::{FieldProblem, InvalidScene, MAX_SEGMENTS, MAX_TARGET_PX, MIN_TARGET_PX};
+pub use validate::{FieldProblem, InvalidScene};
 
 use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};

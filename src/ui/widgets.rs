@@ -7,28 +7,8 @@
 //! renderer's output is display-referred, as in the seed), so a swatch shows
 //! the number × 255 as its sRGB byte, and the picker edits in those terms.
 
-use std::ops::RangeInclusive;
-
 use eframe::egui;
 use glam::Vec3;
-
-/// What a row edits: its accessible name, its visible label and what it does.
-#[derive(Clone, Copy, Debug)]
-pub struct Field<'a> {
-    /// The accessible name (unique in the window).
-    pub name: &'a str,
-    /// The visible label (plain language).
-    pub label: &'a str,
-    /// What it does, for the tooltip (range and default are added).
-    pub help: &'a str,
-}
-
-impl<'a> Field<'a> {
-    /// A field whose label is also its name.
-    pub fn new(name: &'a str, label: &'a str, help: &'a str) -> Self {
-        Self { name, label, help }
-    }
-}
 
 /// The swatch colour of a scene colour: each number × 255 as an sRGB byte,
 /// exactly what the renderer writes for it.
@@ -54,12 +34,8 @@ pub fn parse_hex(text: &str) -> Option<Vec3> {
     Some(Vec3::new(color.r() as f32, color.g() as f32, color.b() as f32) / 255.0)
 }
 
-fn tooltip(field: Field<'_>, range: &str, default: &str) -> String {
-    format!("{}\nRange {range}; default {default}. Right-click to reset.", field.help)
-}
-
 /// Adds "Reset to default" to `response`'s right-click menu; true when chosen.
-fn reset_menu(response: &egui::Response, default: &str) -> bool {
+pub(crate) fn reset_menu(response: &egui::Response, default: &str) -> bool {
     let mut reset = false;
     response.context_menu(|ui| {
         if ui.button(format!("Reset to default ({default})")).clicked() {
@@ -70,38 +46,11 @@ fn reset_menu(response: &egui::Response, default: &str) -> bool {
     reset
 }
 
-/// A grid row: label, swatch (click: picker, hex entry and reset), then R,
-/// G, B drag values (right-click: reset). Returns whether it changed.
-pub fn color_row(ui: &mut egui::Ui, field: Field<'_>, color: &mut Vec3, default: Vec3) -> bool {
-    let help = tooltip(field, "0 to 10 per channel (the swatch shows up to 1)", &hex_of(default));
-    ui.label(field.label).on_hover_text(&help);
-    let mut changed = false;
-    ui.horizontal(|ui| {
-        let swatch = swatch(ui, *color).on_hover_text(&help).accessible_name(format!("{} color", field.name));
-        changed |= swatch_popup(&swatch, field.name, color, default);
-        let size = third_of_the_row(ui);
-        let mut reset = false;
-        for (channel, value) in ["red", "green", "blue"].iter().zip(color.as_mut()) {
-            let drag = egui::DragValue::new(value).range(0.0..=10.0).speed(0.005).max_decimals(3);
-            let response =
-                ui.add_sized(size, drag).on_hover_text(&help).accessible_name(format!("{} {channel}", field.name));
-            changed |= response.changed();
-            reset |= reset_menu(&response, &hex_of(default));
-        }
-        if reset {
-            *color = default;
-            changed = true;
-        }
-    });
-    ui.end_row();
-    changed
-}
-
 /// The size of each of three number fields sharing what is left of the
 /// row up to the panel's visible edge (its clip rectangle: inside a scroll
 /// area the available width is unbounded), so the third is never cut off —
 /// down to a width that still shows "0.550" (the panel is at least that wide).
-fn third_of_the_row(ui: &egui::Ui) -> egui::Vec2 {
+pub(crate) fn third_of_the_row(ui: &egui::Ui) -> egui::Vec2 {
     let spacing = ui.spacing().item_spacing.x;
     let room = ui.clip_rect().max.x - ui.cursor().min.x - spacing;
     let width = ((room - 2.0 * spacing) / 3.0).clamp(MIN_NUMBER_WIDTH, 72.0);
@@ -112,7 +61,7 @@ fn third_of_the_row(ui: &egui::Ui) -> egui::Vec2 {
 pub const MIN_NUMBER_WIDTH: f32 = 46.0;
 
 /// A button filled with the colour's swatch bytes.
-fn swatch(ui: &mut egui::Ui, color: Vec3) -> egui::Response {
+pub(crate) fn swatch(ui: &mut egui::Ui, color: Vec3) -> egui::Response {
     let (rect, response) = ui.allocate_exact_size(ui.spacing().interact_size, egui::Sense::click());
     let visuals = ui.style().interact(&response);
     ui.painter().rect_filled(rect, visuals.corner_radius, swatch_color(color));
@@ -124,7 +73,7 @@ fn swatch(ui: &mut egui::Ui, color: Vec3) -> egui::Response {
 /// applies as soon as it is complete, `#rgb` on Enter) and reset. The picker
 /// edits linear values and shows them as sRGB: it is handed the numbers
 /// decoded from sRGB, so it shows (and returns) the numbers themselves.
-fn swatch_popup(swatch: &egui::Response, name: &str, color: &mut Vec3, default: Vec3) -> bool {
+pub(crate) fn swatch_popup(swatch: &egui::Response, name: &str, color: &mut Vec3, default: Vec3) -> bool {
     let mut changed = false;
     egui::Popup::menu(swatch).close_behavior(egui::PopupCloseBehavior::CloseOnClickOutside).show(|ui| {
         let linear = color.to_array().map(|c| egui::ecolor::linear_from_gamma(c.clamp(0.0, 1.0)));
@@ -174,80 +123,6 @@ fn hex_field(ui: &mut egui::Ui, name: &str, color: &mut Vec3) -> bool {
             ui.colored_label(ui.visuals().error_fg_color, "#rrggbb or #rgb");
         }
     });
-    changed
-}
-
-/// A grid row: label and one f32 drag value.
-pub fn drag_row(
-    ui: &mut egui::Ui,
-    field: Field<'_>,
-    value: &mut f32,
-    default: f32,
-    range: RangeInclusive<f32>,
-    speed: f64,
-) -> bool {
-    number_row(ui, field, value, default, range, |drag| drag.speed(speed).max_decimals(4))
-}
-
-/// A grid row: label and one whole-number drag value. An `expensive` count
-/// (a mesh resolution) applies a typed number on Enter or when the field
-/// loses focus, not at every keystroke; dragging stays live.
-pub fn count_row(
-    ui: &mut egui::Ui,
-    field: Field<'_>,
-    value: &mut u32,
-    default: u32,
-    range: RangeInclusive<u32>,
-    expensive: bool,
-) -> bool {
-    number_row(ui, field, value, default, range, |drag| drag.speed(1.0).update_while_editing(!expensive))
-}
-
-/// The row both number rows share: label, the drag value `configure` sets
-/// up, tooltip with range and default, and the reset menu.
-fn number_row<N: egui::emath::Numeric + std::fmt::Display>(
-    ui: &mut egui::Ui,
-    field: Field<'_>,
-    value: &mut N,
-    default: N,
-    range: RangeInclusive<N>,
-    configure: impl FnOnce(egui::DragValue<'_>) -> egui::DragValue<'_>,
-) -> bool {
-    let help = tooltip(field, &format!("{} to {}", range.start(), range.end()), &default.to_string());
-    ui.label(field.label).on_hover_text(&help);
-    let response = ui.add(configure(egui::DragValue::new(value).range(range))).on_hover_text(&help);
-    let response = response.accessible_name(field.name);
-    let mut changed = response.changed();
-    if reset_menu(&response, &default.to_string()) {
-        *value = default;
-        changed = true;
-    }
-    ui.end_row();
-    changed
-}
-
-/// A grid row: label and x, y, z drag values.
-pub fn vec3_row(ui: &mut egui::Ui, field: Field<'_>, value: &mut Vec3, default: Vec3, speed: f64) -> bool {
-    let shown = format!("({}, {}, {})", default.x, default.y, default.z);
-    let help = tooltip(field, "−10000 to 10000", &shown);
-    ui.label(field.label).on_hover_text(&help);
-    let mut changed = false;
-    ui.horizontal(|ui| {
-        let size = third_of_the_row(ui);
-        let mut reset = false;
-        for (axis, v) in ["x", "y", "z"].iter().zip(value.as_mut()) {
-            let drag = egui::DragValue::new(v).range(-1e4..=1e4).speed(speed).prefix(format!("{axis} "));
-            let response =
-                ui.add_sized(size, drag).on_hover_text(&help).accessible_name(format!("{} {axis}", field.name));
-            changed |= response.changed();
-            reset |= reset_menu(&response, &shown);
-        }
-        if reset {
-            *value = default;
-            changed = true;
-        }
-    });
-    ui.end_row();
     changed
 }
 

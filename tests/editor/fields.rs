@@ -155,3 +155,27 @@ fn rows_of_three_numbers_fit_the_left_panel_at_every_window_size() {
         }
     }
 }
+
+#[test]
+fn a_typed_value_beyond_the_panel_range_is_clamped_and_the_row_says_so() {
+    let mut harness = editor();
+    harness.get_by_label("Segments along").focus();
+    harness.run();
+    for key in ["1", "0", "0", "0", "0", "0"] {
+        harness.input_mut().events.push(egui::Event::Text(key.to_owned()));
+        harness.run();
+    }
+    harness.key_press(egui::Key::Enter);
+    harness.run();
+    harness.run();
+    let Shape::Tube(tube) = harness.state().scene().shape else { panic!("a tube") };
+    assert_eq!(tube.segments_along, 8192, "100000 stops at the most the panel offers");
+    // The note under the row says what happened and what a file may hold.
+    harness.get_by_label_contains("100000 is outside 3 to 8192; set to 8192 (a preset file may hold 3 to 65536)");
+    // A colour channel typed past the panel's 10 stops there, with its own note.
+    harness.get_by_label("Material 1 diffuse red").set_value_accesskit(50.0);
+    harness.run();
+    harness.run();
+    assert_eq!(harness.state().scene().materials[1].diffuse.x, 10.0);
+    harness.get_by_label_contains("50 is outside 0 to 10; set to 10");
+}

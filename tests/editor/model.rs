@@ -42,7 +42,9 @@ fn a_dropped_model_replaces_the_shape_as_one_undo_step() {
     harness.state_mut().redo();
     settle(&mut harness);
     assert_eq!(harness.state().scene().shape.kind(), ShapeKind::Model, "redo brings the model back");
-    assert!(changed_pixels(&knot, &viewport_pixels(&mut harness)) < 200, "and it draws as before");
+    let after = viewport_pixels(&mut harness);
+    let changed = changed_pixels(&knot, &after);
+    assert!(changed < 200, "and it draws as before ({changed} pixels changed)");
 }
 
 #[test]

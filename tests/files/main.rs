@@ -7,6 +7,7 @@
 mod support;
 
 mod cli;
+mod field_table;
 mod hostile_input;
 mod mask_asset;
 mod model_import;

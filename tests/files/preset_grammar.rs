@@ -14,9 +14,11 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 
 use phongmix::preset::{self, PresetError};
+use phongmix::scene::fields::{self, Number};
 use phongmix::scene::{MaskFilter, ModelShape, Plane, Scene, Shape, Sphere, Tessellation, Tube};
 
-/// A number field's documented range, and where it lives in a `Scene`.
+/// A number field's documented range (the field table's, which the
+/// README's table prints), and its path in a `Scene`.
 struct Field {
     path: String,
     lo: f64,
@@ -24,104 +26,45 @@ struct Field {
     /// Must be greater than `lo` (0), not equal to it.
     open_low: bool,
     integer: bool,
-    get: Accessor,
+    /// The only valid whole numbers, if listed.
+    choices: &'static [u32],
 }
 
-/// Reaches one number field of a scene (None: the field of another shape).
-type Accessor = Box<dyn Fn(&mut Scene) -> Option<Number<'_>>>;
-
-enum Number<'a> {
-    F(&'a mut f32),
-    U(&'a mut u32),
+/// Every number `scene` holds, from the field table.
+fn fields(scene: &Scene) -> Vec<Field> {
+    let mut out = Vec::new();
+    fields::each_number_mut(&mut scene.clone(), &mut |path, info, number| {
+        out.push(Field {
+            path: path.to_owned(),
+            lo: f64::from(info.min),
+            hi: f64::from(info.max),
+            open_low: info.above_min,
+            integer: matches!(number, Number::Whole(_)),
+            choices: info.choices,
+        })
+    });
+    out
 }
 
-const MAG: f64 = 1.0e6;
-const COLOR: f64 = 1.0e3;
-
-fn float(path: &str, lo: f64, hi: f64, get: impl Fn(&mut Scene) -> Option<&mut f32> + 'static) -> Field {
-    Field { path: path.into(), lo, hi, open_low: false, integer: false, get: Box::new(move |s| get(s).map(Number::F)) }
-}
-
-fn positive(path: &str, get: impl Fn(&mut Scene) -> Option<&mut f32> + 'static) -> Field {
-    Field { open_low: true, ..float(path, 0.0, MAG, get) }
-}
-
-fn integer(path: &str, lo: f64, hi: f64, get: impl Fn(&mut Scene) -> Option<&mut u32> + 'static) -> Field {
-    Field { path: path.into(), lo, hi, open_low: false, integer: true, get: Box::new(move |s| get(s).map(Number::U)) }
-}
-
-fn vec3(out: &mut Vec<Field>, path: &str, lo: f64, hi: f64, get: fn(&mut Scene) -> &mut Vec3) {
-    out.push(float(&format!("{path}.x"), lo, hi, move |s| Some(&mut get(s).x)));
-    out.push(float(&format!("{path}.y"), lo, hi, move |s| Some(&mut get(s).y)));
-    out.push(float(&format!("{path}.z"), lo, hi, move |s| Some(&mut get(s).z)));
-}
-
-/// The documented ranges of every number in a preset (README "Presets").
-fn fields() -> Vec<Field> {
-    let mut f = vec![
-        integer("shape.Tube.p", 0.0, 64.0, |s| if let Shape::Tube(t) = &mut s.shape { Some(&mut t.p) } else { None }),
-        integer("shape.Tube.q", 0.0, 64.0, |s| if let Shape::Tube(t) = &mut s.shape { Some(&mut t.q) } else { None }),
-        float("shape.Tube.a", 0.0, MAG, |s| if let Shape::Tube(t) = &mut s.shape { Some(&mut t.a) } else { None }),
-        float("shape.Tube.b", 0.0, MAG, |s| if let Shape::Tube(t) = &mut s.shape { Some(&mut t.b) } else { None }),
-        positive("shape.Tube.radius", |s| if let Shape::Tube(t) = &mut s.shape { Some(&mut t.radius) } else { None }),
-        integer("shape.Tube.segments_along", 3.0, 65536.0, |s| {
-            if let Shape::Tube(t) = &mut s.shape { Some(&mut t.segments_along) } else { None }
-        }),
-        integer("shape.Tube.segments_around", 3.0, 65536.0, |s| {
-            if let Shape::Tube(t) = &mut s.shape { Some(&mut t.segments_around) } else { None }
-        }),
-        positive(
-            "shape.Sphere.radius",
-            |s| if let Shape::Sphere(t) = &mut s.shape { Some(&mut t.radius) } else { None },
-        ),
-        integer("shape.Sphere.segments_around", 3.0, 65536.0, |s| {
-            if let Shape::Sphere(t) = &mut s.shape { Some(&mut t.segments_around) } else { None }
-        }),
-        integer("shape.Sphere.segments_pole_to_pole", 3.0, 65536.0, |s| {
-            if let Shape::Sphere(t) = &mut s.shape { Some(&mut t.segments_pole_to_pole) } else { None }
-        }),
-        positive("shape.Plane.size", |s| if let Shape::Plane(t) = &mut s.shape { Some(&mut t.size) } else { None }),
-        float("shape.Model.crease_angle_deg", 0.0, 180.0, |s| {
-            if let Shape::Model(m) = &mut s.shape { Some(&mut m.crease_angle_deg) } else { None }
-        }),
-        integer("shape.Plane.segments", 3.0, 65536.0, |s| {
-            if let Shape::Plane(t) = &mut s.shape { Some(&mut t.segments) } else { None }
-        }),
-        float("materials[0].shininess", 0.0, 1.0e4, |s| Some(&mut s.materials[0].shininess)),
-        float("materials[1].shininess", 0.0, 1.0e4, |s| Some(&mut s.materials[1].shininess)),
-        float("texture_transform.scale.x", -MAG, MAG, |s| Some(&mut s.texture_transform.scale.x)),
-        float("texture_transform.scale.y", -MAG, MAG, |s| Some(&mut s.texture_transform.scale.y)),
-        float("texture_transform.offset.x", -MAG, MAG, |s| Some(&mut s.texture_transform.offset.x)),
-        float("texture_transform.offset.y", -MAG, MAG, |s| Some(&mut s.texture_transform.offset.y)),
-        float("texture_transform.rotation_deg", -MAG, MAG, |s| Some(&mut s.texture_transform.rotation_deg)),
-        float("camera.yaw_deg", -MAG, MAG, |s| Some(&mut s.camera.yaw_deg)),
-        float("camera.pitch_deg", -89.0, 89.0, |s| Some(&mut s.camera.pitch_deg)),
-        positive("camera.distance", |s| Some(&mut s.camera.distance)),
-        float("camera.fov_y_deg", 1.0, 170.0, |s| Some(&mut s.camera.fov_y_deg)),
-        integer("quality.msaa", 1.0, 4.0, |s| Some(&mut s.quality.msaa)),
-        float("quality.tessellation.Auto.target_px", 0.05, 50.0, |s| match &mut s.quality.tessellation {
-            Tessellation::Auto { target_px } => Some(target_px),
-            Tessellation::Fixed => None,
-        }),
-    ];
-    vec3(&mut f, "materials[0].ambient", 0.0, COLOR, |s| &mut s.materials[0].ambient);
-    vec3(&mut f, "materials[0].diffuse", 0.0, COLOR, |s| &mut s.materials[0].diffuse);
-    vec3(&mut f, "materials[0].specular", 0.0, COLOR, |s| &mut s.materials[0].specular);
-    vec3(&mut f, "materials[1].ambient", 0.0, COLOR, |s| &mut s.materials[1].ambient);
-    vec3(&mut f, "materials[1].diffuse", 0.0, COLOR, |s| &mut s.materials[1].diffuse);
-    vec3(&mut f, "materials[1].specular", 0.0, COLOR, |s| &mut s.materials[1].specular);
-    vec3(&mut f, "light.position", -MAG, MAG, |s| &mut s.light.position);
-    vec3(&mut f, "light.color", 0.0, COLOR, |s| &mut s.light.color);
-    vec3(&mut f, "ambient_light", 0.0, COLOR, |s| &mut s.ambient_light);
-    vec3(&mut f, "model_scale", -MAG, MAG, |s| &mut s.model_scale);
-    vec3(&mut f, "camera.target", -MAG, MAG, |s| &mut s.camera.target);
-    f
+/// `scene` with the number at `path` set to `value`.
+fn set(scene: &mut Scene, path: &str, value: f64) {
+    let mut found = false;
+    fields::each_number_mut(scene, &mut |at, _, number| {
+        if at == path {
+            found = true;
+            match number {
+                Number::Real(v) => *v = value as f32,
+                Number::Whole(v) => *v = value as u32,
+            }
+        }
+    });
+    assert!(found, "{path} is a field");
 }
 
 /// Whether the documented range allows `value` for `field`.
 fn allowed(field: &Field, value: f64) -> bool {
-    if field.path == "quality.msaa" {
-        return value == 1.0 || value == 4.0;
+    if !field.choices.is_empty() {
+        return field.choices.iter().any(|&c| f64::from(c) == value);
     }
     value.is_finite() && value >= field.lo && value <= field.hi && !(field.open_low && value <= field.lo)
 }
@@ -207,7 +150,6 @@ fn scene_strategy() -> impl Strategy<Value = Scene> {
 #[test]
 fn every_field_is_located_and_validated_exactly_by_its_documented_range() {
     let path = Path::new("grammar.ron");
-    let fields = fields();
     let counts = std::cell::Cell::new([0usize; 5]);
     let count = |k: usize| {
         let mut c = counts.get();
@@ -233,22 +175,14 @@ fn every_field_is_located_and_validated_exactly_by_its_documented_range() {
             prop_assert_eq!(preset::locate(&text, "model").is_some(), file.model.is_some(), "`model` is located");
             prop_assert_eq!(&base.scene, &file.scene, "round trip");
             count(0);
-            for field in &fields {
-                let mut probe_scene = base.scene.clone();
-                if (field.get)(&mut probe_scene).is_none() {
-                    continue; // a field of another shape
-                }
+            for field in fields(&base.scene) {
                 let full = format!("scene.{}", field.path);
                 let at = preset::locate(&text, &full).unwrap_or_else(|| panic!("{full} is located"));
-                for (literal, value) in probes(field) {
+                for (literal, value) in probes(&field) {
                     count(1);
                     let edited = replace_at(&text, at.line, at.col, &literal);
                     let mut expected = base.scene.clone();
-                    match (field.get)(&mut expected) {
-                        Some(Number::F(v)) => *v = value as f32,
-                        Some(Number::U(v)) => *v = value as u32,
-                        None => unreachable!(),
-                    }
+                    set(&mut expected, &field.path, value);
                     // The parser puts the new value into exactly this field: `locate` was right.
                     let read =
                         preset::parse_unvalidated(path, &edited).unwrap_or_else(|e| panic!("{full}={literal}: {e}"));
@@ -259,7 +193,7 @@ fn every_field_is_located_and_validated_exactly_by_its_documented_range() {
                         Ok(_) => {
                             count(3);
                             prop_assert!(
-                                allowed(field, value),
+                                allowed(&field, value),
                                 "{} = {} is accepted but outside its range",
                                 full,
                                 literal
@@ -267,7 +201,7 @@ fn every_field_is_located_and_validated_exactly_by_its_documented_range() {
                         }
                         Err(PresetError::Invalid { problems, .. }) => {
                             count(4);
-                            prop_assert!(!allowed(field, value), "{} = {} is in range but rejected", full, literal);
+                            prop_assert!(!allowed(&field, value), "{} = {} is in range but rejected", full, literal);
                             prop_assert_eq!(problems.len(), 1);
                             prop_assert_eq!(&problems[0].field, &full);
                             prop_assert_eq!(problems[0].position, Some(at));

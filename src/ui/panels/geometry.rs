@@ -2,16 +2,14 @@
 
 use eframe::egui;
 
+use super::rows::{field_row, field_widget};
 use crate::geometry::CurveFrames;
 use crate::geometry::auto::{MAX_AUTO_CELLS, TessellationPlan};
 use crate::geometry::models as store;
-use crate::scene::{
-    MAX_TARGET_PX, MIN_TARGET_PX, ModelShape, Plane, Scene, Shape, ShapeKind, Sphere, Tessellation, Tube, TubeFrame,
-};
-use crate::ui::widgets::{Field, count_row, drag_row, grid};
-
-/// Largest segment count the panel offers along a direction.
-const MAX_PANEL_SEGMENTS: u32 = 8192;
+use crate::scene::field_table::{AUTO_TARGET, MODEL, PLANE, SPHERE, TUBE};
+use crate::scene::fields::{FieldSpec, Widget};
+use crate::scene::{ModelShape, Scene, Shape, ShapeKind, Tessellation, Tube, TubeFrame};
+use crate::ui::widgets::grid;
 
 /// Shape choice (each kind keeps its parameters), parameters, and the counts
 /// of the mesh on screen.
@@ -28,9 +26,12 @@ pub fn show(ui: &mut egui::Ui, scene: &mut Scene, info: &super::PanelInfo<'_>) {
     let fixed = scene.quality.tessellation == Tessellation::Fixed;
     grid(ui, "geometry", |ui| {
         match &mut scene.shape {
-            Shape::Tube(t) => tube(ui, t, fixed),
-            Shape::Sphere(s) => sphere(ui, s, fixed),
-            Shape::Plane(p) => plane(ui, p, fixed),
+            Shape::Tube(t) => {
+                shape_rows(ui, TUBE, t, fixed);
+                frame_row(ui, t);
+            }
+            Shape::Sphere(s) => shape_rows(ui, SPHERE, s, fixed),
+            Shape::Plane(p) => shape_rows(ui, PLANE, p, fixed),
             Shape::Model(m) => model(ui, m, model_scale),
         }
         if scene.shape.is_parametric() {
@@ -47,53 +48,11 @@ pub fn show(ui: &mut egui::Ui, scene: &mut Scene, info: &super::PanelInfo<'_>) {
     }
 }
 
-fn tube(ui: &mut egui::Ui, t: &mut Tube, fixed: bool) {
-    let d = Tube::default();
-    let turns = Field::new("Tube p", "Turns (p)", "How many times the curve goes around the torus's axis");
-    count_row(ui, turns, &mut t.p, d.p, 0..=64, false);
-    let windings = Field::new("Tube q", "Windings (q)", "How many times the curve winds around the torus's core");
-    count_row(ui, windings, &mut t.q, d.q, 0..=64, false);
-    let core = Field::new("Tube a", "Core radius (a)", "Distance from the centre to the torus's core circle");
-    drag_row(ui, core, &mut t.a, d.a, 0.0..=100.0, 0.01);
-    let spiral = Field::new("Tube b", "Spiral radius (b)", "Distance of the curve from the core circle");
-    drag_row(ui, spiral, &mut t.b, d.b, 0.0..=100.0, 0.01);
-    let radius = Field::new("Tube radius", "Radius", "Radius of the disc swept along the curve");
-    drag_row(ui, radius, &mut t.radius, d.radius, 0.001..=100.0, 0.005);
-    if fixed {
-        let along = Field::new("Segments along", "Segments along (N)", "Mesh resolution along the curve");
-        count_row(ui, along, &mut t.segments_along, d.segments_along, 3..=MAX_PANEL_SEGMENTS, true);
-        let around = Field::new("Segments around", "Segments around (M)", "Mesh resolution around the tube");
-        count_row(ui, around, &mut t.segments_around, d.segments_around, 3..=MAX_PANEL_SEGMENTS, true);
-    }
-    frame_row(ui, t);
-}
-
-fn sphere(ui: &mut egui::Ui, s: &mut Sphere, fixed: bool) {
-    let d = Sphere::default();
-    let radius = Field::new("Sphere radius", "Radius", "The sphere's radius");
-    drag_row(ui, radius, &mut s.radius, d.radius, 0.001..=100.0, 0.01);
-    if !fixed {
-        return;
-    }
-    let around = Field::new("Segments around", "Segments around (N)", "Mesh resolution around the axis");
-    count_row(ui, around, &mut s.segments_around, d.segments_around, 3..=MAX_PANEL_SEGMENTS, true);
-    let poles = Field::new("Segments pole to pole", "Segments pole to pole (M)", "Mesh resolution from pole to pole");
-    count_row(ui, poles, &mut s.segments_pole_to_pole, d.segments_pole_to_pole, 3..=MAX_PANEL_SEGMENTS, true);
-}
-
-fn plane(ui: &mut egui::Ui, p: &mut Plane, fixed: bool) {
-    let d = Plane::default();
-    drag_row(
-        ui,
-        Field::new("Plane size", "Size", "Edge length of the square"),
-        &mut p.size,
-        d.size,
-        0.001..=100.0,
-        0.01,
-    );
-    if fixed {
-        let segments = Field::new("Plane segments", "Segments", "Mesh resolution along each edge");
-        count_row(ui, segments, &mut p.segments, d.segments, 3..=MAX_PANEL_SEGMENTS, true);
+/// The rows of a shape's table; resolutions only with fixed tessellation.
+fn shape_rows<T: Clone + Default>(ui: &mut egui::Ui, table: &[FieldSpec<T>], shape: &mut T, fixed: bool) {
+    let defaults = T::default();
+    for spec in table.iter().filter(|s| fixed || s.info.widget != Widget::Resolution) {
+        field_row(ui, spec, None, shape, &defaults);
     }
 }
 
@@ -114,9 +73,7 @@ fn resolution_mode(ui: &mut egui::Ui, mode: &mut Tessellation, plan: Option<Tess
             }
         });
         let Tessellation::Auto { target_px } = mode else { return };
-        ui.add(egui::Slider::new(target_px, MIN_TARGET_PX..=MAX_TARGET_PX).logarithmic(true).suffix(" px"))
-            .on_hover_text("The largest deviation between mesh and exact surface Auto allows, in pixels (default 0.5)")
-            .accessible_name("Auto tessellation target");
+        field_widget(ui, &AUTO_TARGET, AUTO_TARGET.info.name, target_px, &Tessellation::DEFAULT_TARGET_PX);
         match plan {
             Some(p) => {
                 let (n, m) = p.resolution;
@@ -179,13 +136,7 @@ fn model(ui: &mut egui::Ui, shape: &mut ModelShape, model_scale: glam::Vec3) {
     );
     ui.end_row();
     if data.normals.is_none() {
-        let d = ModelShape::default();
-        let crease = Field::new(
-            "Crease angle",
-            "Crease angle (°)",
-            "The file has no normals: faces that meet at more than this angle are shaded apart (0 flat, 180 smooth)",
-        );
-        drag_row(ui, crease, &mut shape.crease_angle_deg, d.crease_angle_deg, 0.0..=180.0, 0.5);
+        shape_rows(ui, MODEL, shape, true);
     }
     if data.uvs.is_none() {
         ui.label("Texture coordinates");

@@ -2,11 +2,17 @@
 
 mod geometry;
 mod material;
+mod rows;
 
 use eframe::egui;
 
-use super::widgets::{Field, color_row, drag_row, grid, vec3_row};
-use crate::scene::{Light, LightSpace, Lighting, MaskFilter, Precision, Scene, ShadingMode};
+use super::widgets::grid;
+use crate::scene::field_table::{
+    AMBIENT_LIGHT, FIELD_OF_VIEW, LIGHT_COLOR, LIGHT_POSITION, MODEL_SCALE, MSAA, OFFSET_S, OFFSET_T, ROTATION,
+    TILING_S, TILING_T,
+};
+use crate::scene::{LightSpace, Lighting, MaskFilter, Precision, Scene, ShadingMode};
+use rows::field_row;
 
 /// What the panels show besides the scene itself.
 pub struct PanelInfo<'a> {
@@ -41,29 +47,11 @@ pub(super) fn section(ui: &mut egui::Ui, title: &str, add: impl FnOnce(&mut egui
 }
 
 fn texture(ui: &mut egui::Ui, scene: &mut Scene, info: &PanelInfo<'_>) {
-    let d = Scene::with_shape(scene.shape.kind()).texture_transform;
-    let t = &mut scene.texture_transform;
+    let defaults = Scene::with_shape(scene.shape.kind());
     grid(ui, "texture", |ui| {
-        let help = "How many times the mask repeats along the surface (the texture matrix's s scale)";
-        drag_row(ui, Field::new("Tiling s", "Repeats along (s)", help), &mut t.scale.x, d.scale.x, -1e5..=1e5, 0.1);
-        let help = "How many times the mask repeats around the surface (t scale)";
-        drag_row(ui, Field::new("Tiling t", "Repeats around (t)", help), &mut t.scale.y, d.scale.y, -1e5..=1e5, 0.05);
-        let help = "Shifts the mask along the surface, in repeats";
-        drag_row(ui, Field::new("Offset s", "Shift along (s)", help), &mut t.offset.x, d.offset.x, -1e5..=1e5, 0.01);
-        let help = "Shifts the mask around the surface, in repeats";
-        drag_row(ui, Field::new("Offset t", "Shift around (t)", help), &mut t.offset.y, d.offset.y, -1e5..=1e5, 0.01);
-        ui.label("Rotation");
-        let rotation = ui
-            .add(egui::Slider::new(&mut t.rotation_deg, -180.0..=180.0).suffix("°"))
-            .on_hover_text("Turns the mask on the surface. Range −180° to 180°; default 0°. Right-click to reset.")
-            .accessible_name("Rotation");
-        rotation.context_menu(|ui| {
-            if ui.button(format!("Reset to default ({}°)", d.rotation_deg)).clicked() {
-                t.rotation_deg = d.rotation_deg;
-                ui.close();
-            }
-        });
-        ui.end_row();
+        for spec in [TILING_S, TILING_T, OFFSET_S, OFFSET_T, ROTATION] {
+            field_row(ui, &spec, None, scene, &defaults);
+        }
         ui.label("Filter").on_hover_text("How the mask is sampled between and across texels");
         ui.horizontal_wrapped(|ui| {
             let filter = &mut scene.quality.mask_filter;
@@ -92,10 +80,9 @@ fn texture(ui: &mut egui::Ui, scene: &mut Scene, info: &PanelInfo<'_>) {
 }
 
 fn light(ui: &mut egui::Ui, scene: &mut Scene) {
-    let d = Light::default();
+    let defaults = Scene::with_shape(scene.shape.kind());
     grid(ui, "light", |ui| {
-        let help = "Where the point light is (light0Position), in the frame chosen below";
-        vec3_row(ui, Field::new("Light position", "Position", help), &mut scene.light.position, d.position, 0.05);
+        field_row(ui, &LIGHT_POSITION, None, scene, &defaults);
         ui.label("Moves with").on_hover_text("Whether the light follows the camera or stays put in the world");
         ui.horizontal(|ui| {
             ui.radio_value(&mut scene.light.space, LightSpace::View, "Camera")
@@ -104,22 +91,17 @@ fn light(ui: &mut egui::Ui, scene: &mut Scene) {
                 .on_hover_text("Fixed in the world: it stays put while the camera orbits");
         });
         ui.end_row();
-        let help = "Colour of the point light (light0Color)";
-        color_row(ui, Field::new("Light", "Colour", help), &mut scene.light.color, d.color);
-        let help = "Colour of the light that reaches everywhere (ambientLight)";
-        let default_ambient = Scene::default().ambient_light;
-        color_row(ui, Field::new("Ambient light", "Ambient", help), &mut scene.ambient_light, default_ambient);
+        field_row(ui, &LIGHT_COLOR, None, scene, &defaults);
+        field_row(ui, &AMBIENT_LIGHT, None, scene, &defaults);
     });
 }
 
 /// Field of view and model scale.
 fn view(ui: &mut egui::Ui, scene: &mut Scene) {
+    let defaults = Scene::with_shape(scene.shape.kind());
     grid(ui, "view", |ui| {
-        let help = "Vertical angle the camera sees: small is a telephoto, large a wide angle";
-        let fov = Field::new("Field of view", "Field of view (°)", help);
-        drag_row(ui, fov, &mut scene.camera.fov_y_deg, 40.0, 5.0..=120.0, 0.2);
-        let help = "Stretches the model along x, y, z (the model matrix; 1 = as built, units of the scene)";
-        vec3_row(ui, Field::new("Model scale", "Model scale", help), &mut scene.model_scale, glam::Vec3::ONE, 0.01);
+        field_row(ui, &FIELD_OF_VIEW, None, scene, &defaults);
+        field_row(ui, &MODEL_SCALE, None, scene, &defaults);
     });
 }
 
@@ -131,9 +113,10 @@ fn shading(ui: &mut egui::Ui, scene: &mut Scene) {
     ui.radio_value(&mut scene.shading, ShadingMode::BlendMask, "Show the mask only")
         .on_hover_text("The blend mask β as grey: black = material 0, white = material 1");
     ui.horizontal(|ui| {
-        ui.label("Antialiasing").on_hover_text("Multisampling: 4× smooths edges at some cost");
-        ui.radio_value(&mut scene.quality.msaa, 1, "1×");
-        ui.radio_value(&mut scene.quality.msaa, 4, "4×");
+        ui.label(MSAA.info.label).on_hover_text(MSAA.info.help);
+        for &samples in MSAA.info.choices {
+            ui.radio_value(&mut scene.quality.msaa, samples, format!("{samples}×"));
+        }
     });
     ui.horizontal(|ui| {
         ui.label("Lighting").on_hover_text("Per pixel (exact Phong) or per vertex (Gouraud, cheaper)");
