@@ -9,6 +9,7 @@
 //! used, so opening a downloaded preset never reads a file elsewhere.
 
 mod error;
+pub mod files;
 mod format;
 mod library;
 mod locate;
@@ -141,7 +142,7 @@ pub fn load(path: &Path) -> Result<LoadedPreset, PresetError> {
 /// The paint layer a preset names, or none and the problem with its field
 /// (the preset still opens, with nothing painted).
 fn load_paint(path: &Path, text: &str, named: &str) -> (Option<PaintLayer>, Option<PathBuf>, Option<LocatedProblem>) {
-    let (read, at) = read_named(path, text, ("paint", "opening without the paint layer"), named, PaintLayer::load);
+    let (read, at) = read_named(path, text, (files::PAINT, "opening without the paint layer"), named, PaintLayer::load);
     match read {
         Ok(layer) => (Some(layer), at, None),
         Err(problem) => (None, at, Some(problem)),
@@ -150,7 +151,8 @@ fn load_paint(path: &Path, text: &str, named: &str) -> (Option<PaintLayer>, Opti
 
 /// The mask a preset names, or the built-in one and the problem with its field.
 fn load_mask(path: &Path, text: &str, named: &str) -> (BlendMask, PathBuf, Option<LocatedProblem>) {
-    let (read, at) = read_named(path, text, ("mask", "using the built-in figure mask instead"), named, BlendMask::load);
+    let instead = "using the built-in figure mask instead";
+    let (read, at) = read_named(path, text, (files::MASK, instead), named, BlendMask::load);
     // Through a link, the mask is beside the file the link names.
     let at =
         at.unwrap_or_else(|| fsio::folder(&std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned())).to_owned());
@@ -167,13 +169,13 @@ fn load_mask(path: &Path, text: &str, named: &str) -> (BlendMask, PathBuf, Optio
 fn read_named<T>(
     path: &Path,
     text: &str,
-    (field, instead): (&str, &str),
+    (slot, instead): (files::FileSlot, &str),
     named: &str,
     read: impl FnOnce(&Path) -> Result<T, MaskError>,
 ) -> (Result<T, LocatedProblem>, Option<PathBuf>) {
     let located = |problem: String| LocatedProblem {
-        field: field.to_owned(),
-        position: locate(text, field),
+        field: slot.field.to_owned(),
+        position: locate(text, slot.field),
         problem: format!("{problem}; {instead}"),
     };
     let real = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned());
@@ -183,7 +185,7 @@ fn read_named<T>(
     };
     let result = read(&at).map_err(|e| {
         let message = e.to_string();
-        located(if field == "mask" { message } else { message.replacen("mask", field, 1) })
+        located(if slot == files::MASK { message } else { message.replacen("mask", slot.what, 1) })
     });
     (result, Some(at))
 }

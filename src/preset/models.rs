@@ -63,7 +63,7 @@ pub(super) fn attach_with(
             if let Shape::Model(_) = scene.shape {
                 scene.shape = scene.shape_memory.recall(ShapeKind::Tube);
             }
-            (None, None, Some(problem("model", why)))
+            (None, None, Some(problem(super::files::MODEL.field, why)))
         }
     }
 }

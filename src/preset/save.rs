@@ -15,6 +15,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use super::PresetError;
+use super::files::{FileSlot, MASK, MODEL, PAINT, SLOTS};
 use super::format::{FORMAT_VERSION, PresetFile, located, to_text};
 use super::paths::stem;
 use crate::fsio::{self, FileError, Writer};
@@ -70,12 +71,6 @@ pub fn save_with<'a>(
     Ok(())
 }
 
-/// What a saved file of a preset is: its name's tag and extension (`STEM.TAG-<hash>.EXT`).
-const MASK: (&str, &str) = ("mask", "png");
-const PAINT: (&str, &str) = ("paint", "png");
-const MODEL: (&str, &str) = ("model", "glb");
-const TAGS: [(&str, &str); 3] = [MASK, PAINT, MODEL];
-
 /// The imported model `scene` names (its shape's, or the one its shape
 /// memory holds), as the binary glTF a save writes beside the preset: the
 /// preset keeps its own exact copy, wherever the model was imported from.
@@ -101,8 +96,8 @@ struct Layer {
 }
 
 impl Layer {
-    fn new(preset: &Path, tag: (&str, &str), bytes: Vec<u8>) -> Self {
-        Self { path: fresh_path(preset, tag, &bytes), bytes }
+    fn new(preset: &Path, slot: FileSlot, bytes: Vec<u8>) -> Self {
+        Self { path: fresh_path(preset, slot, &bytes), bytes }
     }
 
     fn name(&self) -> String {
@@ -114,11 +109,7 @@ impl Layer {
 pub(super) fn referenced_files(preset: &Path) -> Vec<PathBuf> {
     let Ok(text) = super::read_text(preset) else { return Vec::new() };
     let Ok(file) = super::parse_unvalidated(preset, &text) else { return Vec::new() };
-    std::iter::once(&file.mask)
-        .chain(&file.paint)
-        .chain(&file.model)
-        .filter_map(|named| super::mask_location(preset, named).ok())
-        .collect()
+    file.named_files().into_iter().filter_map(|(_, named)| super::mask_location(preset, named).ok()).collect()
 }
 
 /// Tidies the folder of the preset at `preset`, whose files `keep` loaded:
@@ -140,7 +131,7 @@ fn remove_unreferenced(writer: &mut Writer, preset: &Path, keep: &[&Path], old: 
     let Ok(entries) = fs::read_dir(dir) else { return };
     let stem = stem(preset);
     let kept = |name: &str| keep.iter().any(|k| k.file_name() == Some(std::ffi::OsStr::new(name)));
-    let plain = |name: &str| TAGS.iter().any(|(tag, ext)| name == format!("{stem}.{tag}.{ext}"));
+    let plain = |name: &str| SLOTS.iter().any(|s| name == format!("{stem}.{}.{}", s.tag, s.ext));
     let candidates: Vec<(PathBuf, String)> = entries
         .flatten()
         .map(|e| (e.path(), e.file_name().to_string_lossy().into_owned()))
@@ -181,7 +172,7 @@ pub(super) fn other_preset_texts(dir: &Path, preset: &Path) -> Vec<String> {
 /// (this writer's names), for `mask.png`, `paint.png` and `model.glb`.
 pub(super) fn is_saved_file_name(stem: &str, name: &str) -> bool {
     let Some(rest) = name.strip_prefix(stem) else { return false };
-    TAGS.iter().any(|(tag, ext)| {
+    SLOTS.iter().any(|&FileSlot { tag, ext, .. }| {
         if rest == format!(".{tag}.{ext}") {
             return true;
         }
@@ -196,7 +187,7 @@ pub(super) fn is_saved_file_name(stem: &str, name: &str) -> bool {
 /// A name `STEM.TAG-<hash>.EXT` for these bytes that no other file
 /// occupies: the content hash, with a counter when a different file (or a
 /// planted link) holds it.
-fn fresh_path(preset: &Path, (tag, ext): (&str, &str), bytes: &[u8]) -> PathBuf {
+fn fresh_path(preset: &Path, FileSlot { tag, ext, .. }: FileSlot, bytes: &[u8]) -> PathBuf {
     let hash = format!("{:016x}", fnv1a(bytes));
     let mut stem = stem(preset);
     let longest_suffix = ".".len() + tag.len() + "-".len() + 16 + "-99".len() + ".".len() + ext.len();

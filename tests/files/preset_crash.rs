@@ -188,6 +188,14 @@ fn check_durable_order(path: &Path, doc: &Doc) {
     let has_model = matches!(doc.0.shape, Shape::Model(_));
     let expected = 1 + usize::from(doc.2.is_some()) + usize::from(has_model);
     assert_eq!(images.clone().count(), expected, "mask, paint layer and model written: {names:#?}");
+    // Each file the saved text names (the preset's one list of its files) is one of them.
+    let text = std::fs::read_to_string(path).unwrap();
+    let saved = preset::parse(path, &text).unwrap();
+    assert_eq!(saved.named_files().len(), expected, "{names:#?}");
+    for (slot, name) in saved.named_files() {
+        let renamed = images.clone().any(|(_, op)| matches!(op, Op::Rename { dest } if dest.ends_with(name)));
+        assert!(renamed, "the {} `{name}` is written before the commit: {names:#?}", slot.what);
+    }
     assert!(images.clone().all(|(k, _)| k < commit), "the images are in place before the commit: {names:#?}");
     for (k, op) in log.iter().enumerate() {
         match op {
