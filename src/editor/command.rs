@@ -1,10 +1,8 @@
 //! What one undo step changes, and how to apply and undo it.
 
-use std::sync::Arc;
-
 use thiserror::Error;
 
-use crate::mask::{BlendLayers, BlendMask, MaskHistory, PaintLayer};
+use crate::mask::{BlendMask, MaskHistory, SceneTextures};
 use crate::scene::Scene;
 
 /// The content a document edits: the scene without its camera, the blend
@@ -13,10 +11,9 @@ use crate::scene::Scene;
 pub struct Content {
     /// The scene; its `camera` is not content (always the default here).
     pub scene: Scene,
-    /// The blend mask (shared with the renderer and the mask view).
-    pub mask: Arc<BlendMask>,
-    /// The paint layer on the surface (empty: nothing painted).
-    pub paint: Arc<PaintLayer>,
+    /// The pattern mask and the paint layer on the surface (empty: nothing
+    /// painted), shared with the renderer, the mask view and workers.
+    pub textures: SceneTextures,
     /// Tile diffs of every stroke and whole-layer edit on the mask (plane 0)
     /// and the paint layer (planes 1 and 2), within one memory budget.
     pub mask_history: MaskHistory,
@@ -28,16 +25,9 @@ pub const PATTERN_PLANE: usize = 0;
 pub const PAINT_PLANES: [usize; 2] = [1, 2];
 
 impl Content {
-    /// The pattern and the paint layer, as the renderers take them.
-    pub fn layers(&self) -> BlendLayers<'_> {
-        BlendLayers::new(&self.mask, &self.paint)
-    }
-
     /// Every plane the history's steps refer to, in plane order.
     fn planes_mut(&mut self) -> [&mut BlendMask; 3] {
-        let mask = Arc::make_mut(&mut self.mask);
-        let [paint, coverage] = Arc::make_mut(&mut self.paint).planes_mut();
-        [mask, paint, coverage]
+        self.textures.planes_mut()
     }
 }
 

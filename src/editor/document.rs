@@ -6,7 +6,7 @@ use std::sync::Arc;
 use super::command::{Command, Content, HistoryLost, PAINT_PLANES, PATTERN_PLANE};
 use super::history::History;
 use crate::geometry::StoredModel;
-use crate::mask::{BlendLayers, BlendMask, PaintLayer, StrokeRecorder};
+use crate::mask::{BlendLayers, BlendMask, PaintLayer, SceneTextures, StrokeRecorder};
 use crate::scene::{Camera, Scene};
 
 /// The content being edited, the one history of its changes and the file
@@ -49,8 +49,7 @@ impl Document {
         });
         let content = Content {
             scene: content_of(scene),
-            mask: Arc::new(mask),
-            paint: Arc::new(paint),
+            textures: SceneTextures::new(mask, paint),
             mask_history: Default::default(),
         };
         let mut document =
@@ -94,17 +93,23 @@ impl Document {
 
     /// The blend mask.
     pub fn mask(&self) -> &Arc<BlendMask> {
-        &self.content.mask
+        self.content.textures.pattern()
     }
 
     /// The surface's paint layer (empty: nothing painted).
     pub fn paint(&self) -> &Arc<PaintLayer> {
-        &self.content.paint
+        self.content.textures.paint()
+    }
+
+    /// The scene's images (pattern and paint layer), shared: a worker or
+    /// the viewport clones the bundle, not the pixels.
+    pub fn textures(&self) -> &SceneTextures {
+        &self.content.textures
     }
 
     /// The pattern and the paint layer, as the renderers and the save take them.
     pub fn layers(&self) -> BlendLayers<'_> {
-        self.content.layers()
+        self.content.textures.layers()
     }
 
     /// Bytes the mask's undo tiles take.
@@ -178,7 +183,7 @@ impl Document {
     /// Replaces the whole mask as one command (new, clear, invert, fill, import).
     pub fn replace_mask(&mut self, mask: BlendMask) {
         let from = self.content.mask_history.current();
-        let previous = std::mem::replace(Arc::make_mut(&mut self.content.mask), mask);
+        let previous = std::mem::replace(self.content.textures.pattern_mut(), mask);
         let to = self.content.mask_history.record_replace_planes(vec![(PATTERN_PLANE, previous)]);
         self.history.push(Command::Mask { from, to });
     }
@@ -187,19 +192,19 @@ impl Document {
     /// stamps change it; paint through [`Document::mask_for_stroke`].
     pub fn begin_stroke(&mut self) -> StrokeRecorder {
         self.history.break_merge();
-        let mask = &self.content.mask;
+        let mask = self.content.textures.pattern();
         self.content.mask_history.begin_stroke_on(&[PATTERN_PLANE], mask.width(), mask.height())
     }
 
     /// The mask, for the stamps of a stroke in progress.
     pub fn mask_for_stroke(&mut self) -> &mut BlendMask {
-        Arc::make_mut(&mut self.content.mask)
+        self.content.textures.pattern_mut()
     }
 
     /// Ends a stroke on the mask or the paint layer: its tile diffs become one command.
     pub fn commit_stroke(&mut self, stroke: StrokeRecorder) {
         let from = self.stroke_from.take().unwrap_or(self.content.mask_history.current());
-        let planes = [&*self.content.mask, self.content.paint.values(), self.content.paint.coverage()];
+        let planes = self.content.textures.planes();
         let to = self.content.mask_history.commit_planes(stroke, &planes);
         if to != from {
             self.history.push(Command::Mask { from, to });
@@ -213,18 +218,18 @@ impl Document {
     /// an empty one of that size, in the same undo step as the stroke.
     pub fn begin_paint_stroke(&mut self, fit: (u32, u32)) -> StrokeRecorder {
         self.history.break_merge();
-        let paint = &self.content.paint;
+        let paint = self.content.textures.paint();
         if paint.is_empty() && (paint.width(), paint.height()) != fit {
             self.stroke_from = Some(self.content.mask_history.current());
             self.swap_in_paint(PaintLayer::empty(fit.0, fit.1));
         }
-        let paint = &self.content.paint;
+        let paint = self.content.textures.paint();
         self.content.mask_history.begin_stroke_on(&PAINT_PLANES, paint.width(), paint.height())
     }
 
     /// The paint layer, for the stamps of a stroke in progress.
     pub fn paint_for_stroke(&mut self) -> &mut PaintLayer {
-        Arc::make_mut(&mut self.content.paint)
+        self.content.textures.paint_mut()
     }
 
     /// Replaces the whole paint layer as one command (clear, fill, invert,
@@ -238,7 +243,7 @@ impl Document {
     /// Puts `paint` in place of the paint layer and records the old planes
     /// as one step of the mask history (not yet a command); its new state id.
     fn swap_in_paint(&mut self, paint: PaintLayer) -> u64 {
-        let previous = std::mem::replace(Arc::make_mut(&mut self.content.paint), paint);
+        let previous = std::mem::replace(self.content.textures.paint_mut(), paint);
         let [value, coverage] = previous.into_planes();
         self.content.mask_history.record_replace_planes(vec![(PAINT_PLANES[0], value), (PAINT_PLANES[1], coverage)])
     }

@@ -12,6 +12,7 @@ mod patterns;
 mod region;
 mod sample;
 mod surface_atlas;
+mod textures;
 
 pub use brush::{Brush, RADIUS_RANGE, SPACING_FRACTION, Stroke, blend_toward, falloff};
 pub use figure::figure_mask;
@@ -24,6 +25,7 @@ pub use patterns::MaskPattern;
 pub use region::TexelRect;
 pub use sample::{Addressing, REPEAT};
 pub use surface_atlas::SurfaceAtlas;
+pub use textures::{SceneTextures, TexturesRevision};
 
 use std::collections::VecDeque;
 use std::sync::OnceLock;

@@ -15,7 +15,7 @@ use crate::accuracy::ImageError;
 use crate::accuracy::ladder::{self, Level, LevelResult};
 use crate::accuracy::search::{self, Goal};
 use crate::gpu::OffscreenRenderer;
-use crate::mask::{BlendLayers, BlendMask, PaintLayer};
+use crate::mask::{BlendLayers, SceneTextures, TexturesRevision};
 use crate::scene::Scene;
 
 /// Image width the editor measures at (the height follows the viewport's
@@ -89,7 +89,7 @@ pub struct AccuracyPanel {
     overlay_texture: Option<(usize, egui::TextureHandle)>,
     size: (u32, u32),
     /// The scene (camera included) and the mask and paint revisions the results measured.
-    measured: Option<(Scene, [u64; 3])>,
+    measured: Option<(Scene, TexturesRevision)>,
     legend: Option<egui::TextureHandle>,
     /// The reference's own error in the last run.
     floor: Option<ImageError>,
@@ -97,13 +97,7 @@ pub struct AccuracyPanel {
     pub(super) auto: super::auto_quality::AutoQuality,
 }
 
-fn spawn(
-    ctx: egui::Context,
-    scene: Scene,
-    (mask, paint): (BlendMask, PaintLayer),
-    size: (u32, u32),
-    goal: Option<Goal>,
-) -> Job {
+fn spawn(ctx: egui::Context, scene: Scene, textures: SceneTextures, size: (u32, u32), goal: Option<Goal>) -> Job {
     let (tx, rx) = std::sync::mpsc::channel();
     let cancel = Arc::new(AtomicBool::new(false));
     let stop = Arc::clone(&cancel);
@@ -114,8 +108,7 @@ fn spawn(
                 ctx.request_repaint();
                 !stop.load(Ordering::Relaxed)
             };
-            let layers = BlendLayers::new(&mask, &paint);
-            measure(&mut offscreen, &scene, layers, size, goal, &mut progress).map_err(|e| e.to_string())
+            measure(&mut offscreen, &scene, textures.layers(), size, goal, &mut progress).map_err(|e| e.to_string())
         });
         let _ = tx.send(Message::Done(result));
         ctx.request_repaint();
@@ -196,8 +189,8 @@ impl EditorApp {
         if self.accuracy.job.is_none() {
             let height = (MEASURE_WIDTH as f32 / self.viewport_aspect.max(0.1)).round().clamp(16.0, 1024.0) as u32;
             self.accuracy.size = (MEASURE_WIDTH, height);
-            let (scene, layers, size) = (self.scene.clone(), self.layer_copies(), self.accuracy.size);
-            self.accuracy.job = Some(spawn(ctx.clone(), scene, layers, size, goal));
+            let (scene, textures, size) = (self.scene.clone(), self.document.textures().clone(), self.accuracy.size);
+            self.accuracy.job = Some(spawn(ctx.clone(), scene, textures, size, goal));
             self.accuracy.measured = Some((self.scene.clone(), self.layer_revisions()));
         }
     }

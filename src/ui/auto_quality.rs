@@ -9,6 +9,7 @@ use eframe::egui;
 use super::EditorApp;
 use crate::accuracy::ladder::{Level, LevelResult};
 use crate::accuracy::search::Goal;
+use crate::mask::TexturesRevision;
 use crate::scene::{Camera, Quality, Scene};
 
 /// How far the camera may move before a choice counts as stale: the
@@ -52,7 +53,7 @@ pub struct AutoQuality {
     /// The last choice.
     pub last: Option<Choice>,
     /// The scene and layer revisions the last search measured.
-    measured: Option<(Scene, [u64; 3])>,
+    measured: Option<(Scene, TexturesRevision)>,
 }
 
 impl Default for AutoQuality {

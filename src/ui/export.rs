@@ -56,10 +56,11 @@ impl EditorApp {
     /// JPEG) on a worker thread; the status bar says when it is written.
     pub fn start_export(&mut self, path: &Path) {
         let path: PathBuf = if ImageKind::of(path).is_some() { path.to_owned() } else { path.with_extension("png") };
-        let (scene, (mask, paint), settings) = (self.scene.clone(), self.layer_copies(), self.export.settings);
+        // The bundle, not its pixels: a stroke meanwhile copies the layer it paints.
+        let (scene, textures, settings) = (self.scene.clone(), self.document.textures().clone(), self.export.settings);
         let (tx, rx) = std::sync::mpsc::channel();
         std::thread::spawn(move || {
-            let _ = tx.send(export(&scene, BlendLayers::new(&mask, &paint), &path, settings));
+            let _ = tx.send(export(&scene, textures.layers(), &path, settings));
         });
         self.export.job = Some(rx);
     }

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use super::EditorApp;
 use super::painting::PaintTarget;
-use crate::mask::{BlendMask, ImportChannel, MaskError, PaintLayer};
+use crate::mask::{BlendMask, ImportChannel, MaskError, PaintLayer, TexturesRevision};
 
 impl EditorApp {
     /// Replaces the whole mask as one undo step (new, clear, invert, fill, import).
@@ -40,15 +40,9 @@ impl EditorApp {
         }
     }
 
-    /// Copies of the mask and the paint layer, for a worker (export, accuracy).
-    pub(super) fn layer_copies(&self) -> (BlendMask, PaintLayer) {
-        ((**self.document.mask()).clone(), (**self.document.paint()).clone())
-    }
-
-    /// The revisions of the mask and the paint layer's planes: what a measurement of them is stale against.
-    pub(super) fn layer_revisions(&self) -> [u64; 3] {
-        let paint = self.document.paint();
-        [self.document.mask().revision(), paint.values().revision(), paint.coverage().revision()]
+    /// The revision of the scene's images: what a measurement of them is stale against.
+    pub(super) fn layer_revisions(&self) -> TexturesRevision {
+        self.document.textures().revision()
     }
 
     /// Replaces the whole paint layer as one undo step.

@@ -52,7 +52,7 @@ use eframe::{egui, egui_wgpu};
 use crate::editor::Document;
 use crate::geometry::MeshCache;
 use crate::gpu::RenderStats;
-use crate::mask::{BlendLayers, BlendMask};
+use crate::mask::BlendMask;
 use crate::scene::Scene;
 use chrome::panel_sizes;
 
@@ -362,8 +362,7 @@ impl eframe::App for EditorApp {
             });
         self.session.show_controls = show_controls;
         egui::CentralPanel::no_frame().show(ui, |ui| {
-            let drawn =
-                self.auto_view.drawn_scene(&self.scene, BlendLayers::new(self.document.mask(), self.document.paint()));
+            let drawn = self.auto_view.drawn_scene(&self.scene, self.document.layers());
             let mesh = self.scene_mesh(&drawn.shape);
             if self.meshes.is_building() {
                 ui.ctx().request_repaint_after(std::time::Duration::from_millis(30));
@@ -374,8 +373,7 @@ impl eframe::App for EditorApp {
                 moving_divisor: self.session.navigation.divisor(self.software_adapter),
                 plan: self.auto_view.plan,
             };
-            let layers = (self.document.mask(), self.document.paint());
-            let response = viewport::show(ui, &mut self.scene, layers, mesh, &view);
+            let response = viewport::show(ui, &mut self.scene, self.document.textures(), mesh, &view);
             self.show_banner(ui, response.rect);
             self.viewport_aspect = response.rect.width() / response.rect.height().max(1.0);
             self.auto_view.set_viewport(response.rect, ui.ctx().pixels_per_point());

@@ -13,7 +13,7 @@ use super::view_controls::{self, ViewTool};
 use crate::geometry::ShapeMesh;
 use crate::gpu::{COLOR_FORMAT, RenderStats, RenderTarget, Renderer, Specialization};
 use crate::gpu::{Composite, PixelRect, ViewBackground};
-use crate::mask::{BlendLayers, BlendMask, PaintLayer};
+use crate::mask::{SceneTextures, TexturesRevision};
 use crate::scene::{Scene, Shape};
 use crate::shading::Features;
 
@@ -21,9 +21,8 @@ use crate::shading::Features;
 #[derive(Clone, PartialEq)]
 struct Drawn {
     scene: Scene,
-    mask_revision: u64,
-    /// The paint layer's (value, coverage) revisions.
-    paint_revisions: (u64, u64),
+    /// The revision of the images drawn.
+    textures: TexturesRevision,
     size: (u32, u32),
     /// The shape of the mesh drawn (the previous one while a new one builds).
     mesh_shape: Option<Shape>,
@@ -121,8 +120,7 @@ impl ViewportResources {
         }
         let drawn = Drawn {
             scene: frame.scene.clone(),
-            mask_revision: frame.mask.revision(),
-            paint_revisions: (frame.paint.values().revision(), frame.paint.coverage().revision()),
+            textures: frame.textures.revision(),
             size: frame.size,
             mesh_shape: frame.mesh.as_ref().map(|m| m.shape),
         };
@@ -145,8 +143,7 @@ impl ViewportResources {
             }
         }
         let Some(target) = &self.target else { return };
-        let layers = BlendLayers::new(&frame.mask, &frame.paint);
-        match self.renderer.prepare_with(&frame.scene, layers, target, frame.mesh.clone()) {
+        match self.renderer.prepare_with(&frame.scene, frame.textures.layers(), target, frame.mesh.clone()) {
             Ok(prepared) => {
                 self.renderer.encode(encoder, target, &prepared);
                 self.image_revision += 1;
@@ -158,12 +155,11 @@ impl ViewportResources {
     }
 }
 
-/// One frame's request: the scene to show, its mask and paint layer, the
-/// shape's shared mesh (None: the renderer builds its own) and the size in pixels.
+/// One frame's request: the scene to show, its images, the shape's shared
+/// mesh (None: the renderer builds its own) and the size in pixels.
 pub struct ViewportCallback {
     scene: Scene,
-    mask: Arc<BlendMask>,
-    paint: Arc<PaintLayer>,
+    textures: SceneTextures,
     mesh: Option<Arc<ShapeMesh>>,
     size: (u32, u32),
     background: ViewBackground,
@@ -219,7 +215,7 @@ pub struct ViewSettings {
 pub fn show(
     ui: &mut egui::Ui,
     scene: &mut Scene,
-    (mask, paint): (&Arc<BlendMask>, &Arc<PaintLayer>),
+    textures: &SceneTextures,
     mesh: Option<Arc<ShapeMesh>>,
     view: &ViewSettings,
 ) -> egui::Response {
@@ -236,7 +232,7 @@ pub fn show(
     let pixels = ui.ctx().pixels_per_point() / if moving { view.moving_divisor.max(1) as f32 } else { 1.0 };
     let size = ((rect.width() * pixels).round().max(1.0) as u32, (rect.height() * pixels).round().max(1.0) as u32);
     let background = view.background;
-    let (mask, paint) = (Arc::clone(mask), Arc::clone(paint));
+    let textures = textures.clone();
     let drawn = if crate::geometry::auto::has_auto(scene) {
         crate::geometry::auto::resolve(scene, &view.plan)
     } else {
@@ -251,7 +247,7 @@ pub fn show(
         ui.ctx().request_repaint();
         return response;
     }
-    let callback = ViewportCallback { scene: drawn, mask, paint, mesh, size, background, frame_nr };
+    let callback = ViewportCallback { scene: drawn, textures, mesh, size, background, frame_nr };
     ui.ctx().data_mut(|data| data.insert_temp(slot_id(), (frame_nr, rect)));
     ui.painter().set(slot, egui_wgpu::Callback::new_paint_callback(rect, callback));
     response
