@@ -1,9 +1,12 @@
 //! The renderer window: what the viewport simulates (the feature key) and
-//! the work counters, with a switch to the full shader for comparison.
+//! the work counters, with a switch to the full shader for comparison; and
+//! the renderer's and frame cache's switches and counters for tests and
+//! comparisons.
 
 use eframe::egui;
 
 use super::EditorApp;
+use super::frame_cache::{FrameCacheStats, InterfacePaintResources};
 use super::viewport::{ViewportResources, ViewportStatus};
 use crate::gpu::Specialization;
 
@@ -56,5 +59,46 @@ impl EditorApp {
                 viewport.set_specialization(specialization);
             }
         }
+    }
+
+    /// Paints the panels with [`crate::gpu::UiPainter`] (true, the default)
+    /// or leaves them to egui-wgpu's pipeline (for comparisons).
+    pub fn set_interface_painter(&mut self, on: bool) {
+        self.interface_painter = on;
+    }
+
+    /// How many frames [`crate::gpu::UiPainter`] painted the panels of.
+    pub fn frames_through_painter(&self) -> u64 {
+        self.frames_through_painter
+    }
+
+    /// How many frames, with the painter on, egui-wgpu's own pipeline had
+    /// to paint (0 keeps that pipeline from ever being compiled).
+    pub fn frames_left_to_egui(&self) -> u64 {
+        self.frames_left_to_egui
+    }
+
+    /// Switches the frame cache's partial redraws (true, the default) or
+    /// has it redraw every frame whole (for comparisons).
+    pub fn set_partial_redraws(&mut self, on: bool) {
+        self.partial_redraws = on;
+    }
+
+    /// Sets the share of the window above which the frame cache redraws all
+    /// of it (0.6; 1.0 or more: never, so a test sees every frame's areas
+    /// redrawn in part, with nothing to hide a missing one).
+    pub fn set_whole_window_share(&mut self, share: f32) {
+        let Some(state) = self.render_state.as_ref() else { return };
+        let mut renderer = state.renderer.write();
+        if let Some(paint) = renderer.callback_resources.get_mut::<InterfacePaintResources>() {
+            paint.set_whole_window_share(share);
+        }
+    }
+
+    /// What the frame cache has redrawn (None: it is off or not installed).
+    pub fn frame_cache_stats(&self) -> Option<FrameCacheStats> {
+        let state = self.render_state.as_ref()?;
+        let renderer = state.renderer.read();
+        renderer.callback_resources.get::<InterfacePaintResources>()?.frame_cache_stats()
     }
 }

@@ -15,10 +15,7 @@ mod dialogs;
 mod export;
 mod file_dialog;
 mod files;
-mod frame_damage;
-mod interface_frame;
-mod interface_meshes;
-mod interface_paint;
+mod frame_cache;
 mod layer_ops;
 mod light_gizmo;
 mod loading;
@@ -38,7 +35,7 @@ pub use browser::{BrowserAction, PresetRef};
 pub use dialogs::{DialogSource, NativeDialogFn};
 pub use export::ExportSettings;
 pub use files::{Banner, DialogKind, Pending};
-pub use interface_frame::FrameCacheStats;
+pub use frame_cache::FrameCacheStats;
 pub use painting::{PaintTarget, PaintTool, StrokeEvent};
 pub use session::Session;
 pub use start::{StartError, run};
@@ -88,7 +85,7 @@ pub struct EditorApp {
     /// Frames it was on for but had to leave to egui-wgpu's pipeline.
     frames_left_to_egui: u64,
     /// What the frame cache last painted (to redraw only what changed).
-    frame_damage: frame_damage::DamageTracker,
+    frame_damage: frame_cache::DamageTracker,
     /// False: the frame cache redraws every frame whole (for comparisons).
     partial_redraws: bool,
     mask_image: mask_view::MaskImage,
@@ -160,7 +157,7 @@ impl EditorApp {
     pub fn with_scene(cc: &eframe::CreationContext<'_>, scene: Scene, mask: BlendMask) -> Self {
         if let Some(render_state) = &cc.wgpu_render_state {
             ViewportResources::install(render_state);
-            interface_paint::InterfacePaintResources::install(render_state, &cc.egui_ctx);
+            frame_cache::InterfacePaintResources::install(render_state, &cc.egui_ctx, viewport::composited_region);
         }
         Self {
             document: Document::new(&scene, mask, None),
@@ -175,7 +172,7 @@ impl EditorApp {
             interface_painter: std::env::var_os(UI_PAINTER_VAR).is_none_or(|v| v != "egui"),
             frames_through_painter: 0,
             frames_left_to_egui: 0,
-            frame_damage: frame_damage::DamageTracker::default(),
+            frame_damage: frame_cache::DamageTracker::default(),
             partial_redraws: true,
             mask_image: mask_view::MaskImage::default(),
             paint_tool: PaintTool::default(),
@@ -408,7 +405,7 @@ impl eframe::App for EditorApp {
             if !self.partial_redraws {
                 self.frame_damage.reset();
             }
-            match interface_paint::route(&ctx, render_state, &mut self.frame_damage) {
+            match frame_cache::route(&ctx, render_state, &mut self.frame_damage) {
                 true => self.frames_through_painter += 1,
                 false => self.frames_left_to_egui += 1,
             }

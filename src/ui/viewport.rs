@@ -7,7 +7,7 @@ use std::sync::Arc;
 use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor};
 use eframe::{egui, wgpu};
 
-use super::interface_paint::InterfacePaintResources;
+use super::frame_cache::{self, CompositedRegion};
 use super::view_controls::{self, ViewTool};
 
 use crate::geometry::ShapeMesh;
@@ -77,20 +77,6 @@ impl ViewportResources {
         self.drawn.as_ref().map(|d| d.size)
     }
 
-    /// Changes whenever what the composite shows may have changed.
-    pub fn image_revision(&self) -> u64 {
-        self.image_revision
-    }
-
-    /// Draws the scene's image into `pass` (not egui's: the frame cache's)
-    /// at `viewport_px` (x, y, width, height), within `scissor`.
-    pub fn composite_into(&self, pass: &mut wgpu::RenderPass<'_>, viewport_px: [f32; 4], scissor: PixelRect) {
-        let [x, y, width, height] = viewport_px;
-        pass.set_viewport(x, y, width, height, 0.0, 1.0);
-        pass.set_scissor_rect(scissor[0], scissor[1], scissor[2], scissor[3]);
-        self.composite.draw(pass);
-    }
-
     /// The renderer's work counters.
     pub fn stats(&self) -> RenderStats {
         self.renderer.stats()
@@ -155,6 +141,27 @@ impl ViewportResources {
     }
 }
 
+impl CompositedRegion for ViewportResources {
+    /// Changes whenever what the composite shows may have changed.
+    fn revision(&self) -> u64 {
+        self.image_revision
+    }
+
+    /// Draws the scene's image into `pass` (not egui's: the frame cache's)
+    /// at `viewport_px` (x, y, width, height), within `scissor`.
+    fn composite_into(&self, pass: &mut wgpu::RenderPass<'_>, viewport_px: [f32; 4], scissor: PixelRect) {
+        let [x, y, width, height] = viewport_px;
+        pass.set_viewport(x, y, width, height, 0.0, 1.0);
+        pass.set_scissor_rect(scissor[0], scissor[1], scissor[2], scissor[3]);
+        self.composite.draw(pass);
+    }
+}
+
+/// Where the frame cache finds the viewport's state (its composited region).
+pub fn composited_region(resources: &egui_wgpu::CallbackResources) -> Option<&dyn CompositedRegion> {
+    resources.get::<ViewportResources>().map(|v| v as &dyn CompositedRegion)
+}
+
 /// One frame's request: the scene to show, its images, the shape's shared
 /// mesh (None: the renderer builds its own) and the size in pixels.
 pub struct ViewportCallback {
@@ -188,7 +195,7 @@ impl CallbackTrait for ViewportCallback {
         pass: &mut wgpu::RenderPass<'static>,
         resources: &CallbackResources,
     ) {
-        let cached = resources.get::<InterfacePaintResources>().is_some_and(|p| p.composites_viewport(self.frame_nr));
+        let cached = frame_cache::composites_region(resources, self.frame_nr);
         if let Some(viewport) = resources.get::<ViewportResources>()
             && !cached
         {
@@ -248,21 +255,9 @@ pub fn show(
         return response;
     }
     let callback = ViewportCallback { scene: drawn, textures, mesh, size, background, frame_nr };
-    ui.ctx().data_mut(|data| data.insert_temp(slot_id(), (frame_nr, rect)));
+    frame_cache::register_region(ui.ctx(), rect);
     ui.painter().set(slot, egui_wgpu::Callback::new_paint_callback(rect, callback));
     response
-}
-
-fn slot_id() -> egui::Id {
-    egui::Id::unique("phongmix viewport slot")
-}
-
-/// The rectangle of this frame's viewport callback, if the viewport was
-/// shown (the frame cache composites that callback itself).
-pub fn slot_rect(ctx: &egui::Context) -> Option<egui::Rect> {
-    let frame_nr = ctx.cumulative_frame_nr();
-    ctx.data(|data| data.get_temp::<(u64, egui::Rect)>(slot_id()))
-        .and_then(|(nr, rect)| (nr == frame_nr).then_some(rect))
 }
 
 /// egui's number of the first frame that draws the scene (the one before

@@ -4,7 +4,7 @@
 //! composite, in egui's order — and copies the window to the screen.
 //!
 //! What changed comes from three places: the shapes egui painted
-//! (`ui::frame_damage`, diffed when the frame is planned), the textures
+//! (`ui::frame_cache::damage`, diffed when the frame is planned), the textures
 //! egui uploaded for the frame (watched by a plugin; the draws that use
 //! them), and the viewport's image (its revision). The first frame, a new
 //! window size, and a frame after one that was planned but not painted
@@ -18,9 +18,9 @@ use eframe::egui::{self, FullOutput};
 use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor};
 use eframe::wgpu;
 
-use super::frame_damage;
-use super::interface_paint::InterfacePaintResources;
-use super::viewport::ViewportResources;
+use super::CompositedRegion;
+use super::damage;
+use super::paint::InterfacePaintResources;
 use crate::gpu::{FrameCache, PixelRect, UiFrame, intersect, outward_pixels};
 
 /// Above this share of the window a redraw covers the whole window (one
@@ -32,8 +32,8 @@ pub struct FrameCacheState {
     cache: FrameCache,
     /// The textures egui uploaded since the last frame drawn.
     uploads: Arc<Mutex<HashSet<egui::TextureId>>>,
-    /// The viewport image's revision the kept window shows.
-    viewport_revision: Option<u64>,
+    /// The composited region's revision the kept window shows.
+    region_revision: Option<u64>,
     /// The screen of the frame being painted (from `prepare`).
     screen: ([u32; 2], f32),
     /// egui's frame number of the frame being painted through the cache.
@@ -73,7 +73,7 @@ impl FrameCacheState {
         Self {
             cache: FrameCache::new(&render_state.device, render_state.target_format, window_clear_color()),
             uploads,
-            viewport_revision: None,
+            region_revision: None,
             screen: ([0, 0], 1.0),
             drawing_frame: None,
             whole_window_share: WHOLE_WINDOW_SHARE,
@@ -126,8 +126,8 @@ pub struct FramePlan {
 pub enum FrameItem {
     /// Some of the frame's draws.
     Draws(Range<usize>),
-    /// The viewport's composite at `rect` (points), clipped to `clip`.
-    Viewport { rect: egui::Rect, clip: egui::Rect },
+    /// The composited region at `rect` (points), clipped to `clip`.
+    Region { rect: egui::Rect, clip: egui::Rect },
 }
 
 /// The frame's one paint callback.
@@ -166,9 +166,10 @@ impl CallbackTrait for CachedFrame {
         encoder: &mut wgpu::CommandEncoder,
         resources: &mut CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
-        // Taken out for the moment: the viewport's resources are read beside it.
+        // Taken out for the moment: the region's resources are read beside it.
         let Some(mut paint) = resources.remove::<InterfacePaintResources>() else { return Vec::new() };
-        redraw(&self.plan, &mut paint, resources.get::<ViewportResources>(), device, encoder);
+        let region = (paint.region)(resources);
+        redraw(&self.plan, &mut paint, region, device, encoder);
         resources.insert(paint);
         Vec::new()
     }
@@ -189,7 +190,7 @@ impl CallbackTrait for CachedFrame {
 fn redraw(
     plan: &FramePlan,
     paint: &mut InterfacePaintResources,
-    viewport: Option<&ViewportResources>,
+    region: Option<&dyn CompositedRegion>,
     device: &wgpu::Device,
     encoder: &mut wgpu::CommandEncoder,
 ) {
@@ -197,13 +198,13 @@ fn redraw(
     let (size, ppp) = state.screen;
     let remade = state.cache.ensure_size(device, size);
     let uploads = state.uploads.lock().map(|mut u| std::mem::take(&mut *u)).unwrap_or_default();
-    let revision = viewport.map(ViewportResources::image_revision);
-    let viewport_changed = revision != state.viewport_revision;
-    state.viewport_revision = revision;
+    let revision = region.map(CompositedRegion::revision);
+    let region_changed = revision != state.region_revision;
+    state.region_revision = revision;
     let areas = if remade || plan.damage.is_none() {
         vec![[0, 0, size[0], size[1]]]
     } else {
-        changed_pixels(plan, &uploads, viewport_changed, (size, ppp), state.whole_window_share)
+        changed_pixels(plan, &uploads, region_changed, (size, ppp), state.whole_window_share)
     };
     state.stats.record(&areas, size);
     let Some(mut pass) = state.cache.begin_pass(encoder) else { return };
@@ -214,7 +215,7 @@ fn redraw(
                 FrameItem::Draws(draws) => {
                     paint.painter.draw(&mut pass, &plan.frame, draws.clone(), (size, ppp), Some(area));
                 }
-                FrameItem::Viewport { rect, clip } => {
+                FrameItem::Region { rect, clip } => {
                     let info = egui::PaintCallbackInfo {
                         viewport: *rect,
                         clip_rect: *clip,
@@ -223,9 +224,9 @@ fn redraw(
                     };
                     let (view, clip) = (info.viewport_in_pixels(), info.clip_rect_in_pixels());
                     let clip = [clip.left_px, clip.top_px, clip.width_px, clip.height_px].map(|v| v.max(0) as u32);
-                    if let (Some(viewport), Some(scissor)) = (viewport, intersect(clip, area)) {
+                    if let (Some(region), Some(scissor)) = (region, intersect(clip, area)) {
                         let view = [view.left_px, view.top_px, view.width_px, view.height_px].map(|v| v as f32);
-                        viewport.composite_into(&mut pass, view, scissor);
+                        region.composite_into(&mut pass, view, scissor);
                     }
                 }
             }
@@ -239,16 +240,16 @@ fn redraw(
 fn changed_pixels(
     plan: &FramePlan,
     uploads: &HashSet<egui::TextureId>,
-    viewport_changed: bool,
+    region_changed: bool,
     (size, ppp): ([u32; 2], f32),
     whole_window_share: f32,
 ) -> Vec<PixelRect> {
     let mut areas: Vec<egui::Rect> = plan.damage.clone().unwrap_or_default();
     let draws = plan.frame.draws.iter().map(|draw| (draw.bounds, draw.clip));
     areas.extend(uploaded_areas(draws.zip(&plan.draw_textures), uploads));
-    if viewport_changed {
+    if region_changed {
         for item in &plan.items {
-            if let FrameItem::Viewport { rect, clip } = item {
+            if let FrameItem::Region { rect, clip } = item {
                 areas.push(rect.intersect(*clip));
             }
         }
@@ -260,7 +261,7 @@ fn changed_pixels(
         .filter_map(|a| intersect(to_pixels(a, ppp), window))
         .map(|[x, y, w, h]| egui::Rect::from_min_size(egui::pos2(x as f32, y as f32), egui::vec2(w as f32, h as f32)))
         .collect();
-    let merged = frame_damage::merged(pixels);
+    let merged = damage::merged(pixels);
     let covered: f32 = merged.iter().map(|a| a.area()).sum();
     if covered > whole_window_share * (size[0] * size[1]) as f32 {
         return vec![window];
@@ -284,50 +285,6 @@ fn uploaded_areas<'t>(
 /// The whole pixels an area of points touches, one more on each side.
 fn to_pixels(area: egui::Rect, ppp: f32) -> PixelRect {
     outward_pixels([area.min.x, area.min.y, area.max.x, area.max.y], ppp, [u32::MAX; 2]).unwrap_or_default()
-}
-
-impl super::EditorApp {
-    /// Paints the panels with [`crate::gpu::UiPainter`] (true, the default)
-    /// or leaves them to egui-wgpu's pipeline (for comparisons).
-    pub fn set_interface_painter(&mut self, on: bool) {
-        self.interface_painter = on;
-    }
-
-    /// How many frames [`crate::gpu::UiPainter`] painted the panels of.
-    pub fn frames_through_painter(&self) -> u64 {
-        self.frames_through_painter
-    }
-
-    /// How many frames, with the painter on, egui-wgpu's own pipeline had
-    /// to paint (0 keeps that pipeline from ever being compiled).
-    pub fn frames_left_to_egui(&self) -> u64 {
-        self.frames_left_to_egui
-    }
-
-    /// Switches the frame cache's partial redraws (true, the default) or
-    /// has it redraw every frame whole (for comparisons).
-    pub fn set_partial_redraws(&mut self, on: bool) {
-        self.partial_redraws = on;
-    }
-
-    /// Sets the share of the window above which the frame cache redraws all
-    /// of it (0.6; 1.0 or more: never, so a test sees every frame's areas
-    /// redrawn in part, with nothing to hide a missing one).
-    pub fn set_whole_window_share(&mut self, share: f32) {
-        let Some(state) = self.render_state.as_ref() else { return };
-        let mut renderer = state.renderer.write();
-        let paint = renderer.callback_resources.get_mut::<InterfacePaintResources>();
-        if let Some(cache) = paint.and_then(|p| p.cache.as_mut()) {
-            cache.whole_window_share = share;
-        }
-    }
-
-    /// What the frame cache has redrawn (None: it is off or not installed).
-    pub fn frame_cache_stats(&self) -> Option<FrameCacheStats> {
-        let state = self.render_state.as_ref()?;
-        let renderer = state.renderer.read();
-        renderer.callback_resources.get::<InterfacePaintResources>()?.frame_cache_stats()
-    }
 }
 
 #[cfg(test)]

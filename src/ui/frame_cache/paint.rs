@@ -15,7 +15,7 @@
 //! start). A layer with a transform, or a frame with a callback nested in
 //! a shape, stays with egui.
 //!
-//! With the frame cache (`ui::interface_frame`, on unless
+//! With the frame cache (`ui::frame_cache`, on unless
 //! `PHONGMIX_FRAME_CACHE=off`) the whole frame, the viewport's composite
 //! included, becomes one callback that redraws only the areas the frame
 //! changed into the kept window and copies that to the screen.
@@ -28,8 +28,8 @@ use eframe::egui::{self, epaint};
 use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor};
 use eframe::wgpu;
 
-use super::frame_damage::{DamageTracker, FrameTraces};
-use super::interface_frame::{CachedFrame, FrameCacheState, FrameCacheStats, FrameItem, FramePlan};
+use super::damage::{DamageTracker, FrameTraces};
+use super::frame::{CachedFrame, FrameCacheState, FrameCacheStats, FrameItem, FramePlan};
 use crate::gpu::{UiFrame, UiPainter};
 
 /// Environment variable: `off` paints every frame whole (no frame cache;
@@ -58,17 +58,26 @@ pub struct InterfacePaintResources {
     pub(super) uploaded: u64,
     /// The kept window (None: switched off).
     pub(super) cache: Option<FrameCacheState>,
+    /// Where the composited region's state is.
+    pub(super) region: super::RegionSource,
 }
 
 impl InterfacePaintResources {
     /// Creates the painter for egui's target format and registers it (and
     /// the frame cache's watch on texture uploads with `ctx`).
-    pub fn install(render_state: &egui_wgpu::RenderState, ctx: &egui::Context) {
+    pub fn install(render_state: &egui_wgpu::RenderState, ctx: &egui::Context, region: super::RegionSource) {
         let painter = UiPainter::new(&render_state.device, render_state.target_format);
         let software = render_state.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
         let cache = frame_cache_wanted(std::env::var_os(FRAME_CACHE_VAR).as_deref(), software)
             .then(|| FrameCacheState::install(render_state, ctx));
-        render_state.renderer.write().callback_resources.insert(Self { painter, uploaded: 0, cache });
+        render_state.renderer.write().callback_resources.insert(Self { painter, uploaded: 0, cache, region });
+    }
+
+    /// Sets the share of the window above which the cache redraws all of it.
+    pub fn set_whole_window_share(&mut self, share: f32) {
+        if let Some(cache) = &mut self.cache {
+            cache.whole_window_share = share;
+        }
     }
 
     /// What the frame cache has redrawn (None: it is off).
@@ -76,9 +85,9 @@ impl InterfacePaintResources {
         self.cache.as_ref().map(|cache| cache.stats)
     }
 
-    /// Whether the frame cache draws the viewport's composite in frame
-    /// `frame_nr` (the viewport's own callback then paints nothing).
-    pub fn composites_viewport(&self, frame_nr: u64) -> bool {
+    /// Whether the frame cache draws the composited region in frame
+    /// `frame_nr` (the region's own callback then paints nothing).
+    pub fn composites_region(&self, frame_nr: u64) -> bool {
         self.cache.as_ref().is_some_and(|cache| cache.drawing_frame == Some(frame_nr))
     }
 }
@@ -146,7 +155,7 @@ pub fn route(ctx: &egui::Context, render_state: &egui_wgpu::RenderState, damage:
         }),
         missing: false,
     };
-    let viewport = super::viewport::slot_rect(ctx);
+    let region = super::region_rect(ctx);
     // The window's first frame goes without the cache: its two pipelines
     // are compiled (on a software GPU) while the next frames are made.
     let first_frame = ctx.cumulative_frame_nr() == 0;
@@ -165,7 +174,7 @@ pub fn route(ctx: &egui::Context, render_state: &egui_wgpu::RenderState, damage:
         for segment in segments(&shapes) {
             let range = match segment {
                 Segment::Callback(i) => {
-                    plan.add_callback(&shapes[i], viewport);
+                    plan.add_callback(&shapes[i], region);
                     continue;
                 }
                 Segment::Run(range) => range,
@@ -174,7 +183,7 @@ pub fn route(ctx: &egui::Context, render_state: &egui_wgpu::RenderState, damage:
             let run = shapes[range.clone()].iter_mut().map(|s| std::mem::replace(s, noop_shape())).collect();
             let primitives = ctx.tessellate(run, ctx.pixels_per_point());
             let first = plan.frame.draws.len();
-            if !super::interface_meshes::add_meshes(&mut plan, primitives, ctx, &renderer, &mut textures) {
+            if !super::meshes::add_meshes(&mut plan, primitives, ctx, &renderer, &mut textures) {
                 damage.reset();
                 return false;
             }
@@ -216,10 +225,10 @@ pub(super) struct Plan {
 impl Plan {
     /// A paint callback in the frame: the viewport's is composited by the
     /// cache; any other leaves the frame to one callback per run.
-    fn add_callback(&mut self, shape: &epaint::ClippedShape, viewport: Option<egui::Rect>) {
+    fn add_callback(&mut self, shape: &epaint::ClippedShape, region: Option<egui::Rect>) {
         let epaint::Shape::Callback(callback) = &shape.shape else { return };
-        if viewport == Some(callback.rect) {
-            self.items.push(FrameItem::Viewport { rect: callback.rect, clip: shape.clip_rect });
+        if region == Some(callback.rect) {
+            self.items.push(FrameItem::Region { rect: callback.rect, clip: shape.clip_rect });
         } else {
             self.cacheable = false;
         }

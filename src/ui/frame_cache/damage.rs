@@ -3,7 +3,7 @@
 //! area it can touch) and the frame's sequence is diffed with the last
 //! painted one; the areas of the shapes that do not match are what must be
 //! drawn again. Texture uploads and the 3D viewport's own image are added
-//! where they are known (`ui::interface_frame`).
+//! where they are known (`ui::frame_cache`).
 
 use std::hash::{Hash, Hasher};
 use std::sync::Arc;
