@@ -80,6 +80,8 @@ pub enum PresetError {
         version: u32,
         /// The newest version this build reads.
         supported: u32,
+        /// Where the file writes its version.
+        position: Option<TextPosition>,
     },
     /// The preset could not be written; the previous preset and its mask are untouched.
     #[error("preset: {0} (the previous preset is unchanged)")]
@@ -117,12 +119,22 @@ pub enum PresetError {
 }
 
 impl PresetError {
-    /// Every located problem this error carries (empty for I/O errors).
+    /// Every located problem this error carries (at least one: an error
+    /// without a place in the text is one problem without a position).
     pub fn problems(&self) -> Vec<LocatedProblem> {
         match self {
             Self::Syntax { problem, .. } => vec![problem.clone()],
             Self::Invalid { problems, .. } => problems.clone(),
-            _ => Vec::new(),
+            Self::TooNew { version, supported, position, .. } => vec![LocatedProblem {
+                field: "version".to_owned(),
+                position: *position,
+                problem: format!(
+                    "format {version} was written by a newer phongmix; this one reads formats 1 to {supported}"
+                ),
+            }],
+            // Never none: a caller listing an error's problems must not
+            // take it for a file without any.
+            other => vec![LocatedProblem { field: String::new(), position: None, problem: other.to_string() }],
         }
     }
 }

@@ -27,7 +27,8 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 use super::error::{LocatedProblem, PresetError};
-use super::locate::{TextPosition, locate};
+use super::locate::locate;
+use super::messages;
 use crate::scene::{Camera, Light, LightSpace, Material, Quality, Scene, ShadingMode, Shape, TextureTransform};
 
 /// The format version this build writes, and the newest it reads.
@@ -115,83 +116,19 @@ impl From<PresetFileV1> for PresetFile {
 }
 
 /// Deepest nesting a preset may have (the real format needs 6 levels).
-const MAX_NESTING: usize = 64;
-
-fn position(p: ron::error::Position) -> TextPosition {
-    TextPosition { line: p.line.max(1), col: p.col.max(1) }
-}
-
-/// Where the value at `at` begins: the parser's span may start at the
-/// white space (or comment-free gap) before it.
-fn value_start(text: &str, at: TextPosition) -> TextPosition {
-    let Some(line) = text.lines().nth(at.line - 1) else { return at };
-    let skipped = line.chars().skip(at.col - 1).take_while(|c| c.is_whitespace()).count();
-    if at.col - 1 + skipped < line.chars().count() { TextPosition { line: at.line, col: at.col + skipped } } else { at }
-}
-
-/// A syntax or type problem at `span`, in the file's own terms.
-fn syntax_problem(text: &str, field: String, error: &ron::error::SpannedError) -> LocatedProblem {
-    let problem = match &error.code {
-        ron::Error::ExceededRecursionLimit => format!("nested more than {MAX_NESTING} levels deep"),
-        code => user_terms(&code.to_string()),
-    };
-    LocatedProblem { field, position: Some(value_start(text, position(error.span.start))), problem }
-}
-
-/// Replaces the program's internal type names in a parser message by what
-/// the file calls those values.
-fn user_terms(message: &str) -> String {
-    const TERMS: [(&str, &str); 6] = [
-        ("VersionProbe", "preset"),
-        ("PresetFileV1", "preset"),
-        ("PresetFile", "preset"),
-        ("SceneV1", "scene"),
-        ("LightV1", "light"),
-        ("`Scene`", "`scene`"),
-    ];
-    TERMS.iter().fold(message.to_owned(), |m, (internal, term)| m.replace(internal, term))
-}
-
-/// The field path of a deserialization error in the file's own terms
-/// (`scene.shape.Tube.radius`, `scene.materials[1].shininess`): an enum's
-/// variant is named (the format has no tuple variants, so no index follows
-/// one), and a path deeper than the format is shortened.
-fn field_path(path: &serde_path_to_error::Path) -> String {
-    use serde_path_to_error::Segment;
-    let mut out = String::new();
-    for (depth, segment) in path.iter().enumerate() {
-        if depth >= 12 {
-            out.push_str(".…");
-            break;
-        }
-        match segment {
-            Segment::Seq { index } => out.push_str(&format!("[{index}]")),
-            Segment::Map { key } => push_name(&mut out, key),
-            Segment::Enum { variant } => push_name(&mut out, variant),
-            Segment::Unknown => {}
-        }
-    }
-    out
-}
-
-fn push_name(out: &mut String, name: &str) {
-    if !out.is_empty() {
-        out.push('.');
-    }
-    out.push_str(name);
-}
+pub(super) const MAX_NESTING: usize = 64;
 
 /// Deserializes `text` as `T`, reporting the first problem with its position and field path.
 pub(super) fn deserialize<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T, PresetError> {
     let syntax = |problem| PresetError::Syntax { path: path.to_owned(), problem };
     let options = ron::Options::default().with_recursion_limit(MAX_NESTING);
     let mut de = ron::Deserializer::from_str_with_options(text, &options)
-        .map_err(|e| syntax(syntax_problem(text, String::new(), &e)))?;
+        .map_err(|e| syntax(messages::syntax_problem(text, String::new(), &e)))?;
     let value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-        let field = field_path(e.path());
-        syntax(syntax_problem(text, field, &de.span_error(e.into_inner())))
+        let field = messages::field_path(e.path());
+        syntax(messages::syntax_problem(text, field, &de.span_error(e.into_inner())))
     })?;
-    de.end().map_err(|e| syntax(syntax_problem(text, String::new(), &de.span_error(e))))?;
+    de.end().map_err(|e| syntax(messages::syntax_problem(text, String::new(), &de.span_error(e))))?;
     Ok(value)
 }
 
@@ -203,7 +140,8 @@ pub fn parse_unvalidated(path: &Path, text: &str) -> Result<PresetFile, PresetEr
         2..=FORMAT_VERSION => deserialize::<PresetFile>(path, text)?,
         1 => deserialize::<PresetFileV1>(path, text)?.into(),
         v if v > FORMAT_VERSION => {
-            return Err(PresetError::TooNew { path: path.to_owned(), version: v, supported: FORMAT_VERSION });
+            let position = locate(text, "version");
+            return Err(PresetError::TooNew { path: path.to_owned(), version: v, supported: FORMAT_VERSION, position });
         }
         v => {
             return Err(PresetError::Syntax {

@@ -14,6 +14,7 @@ mod format;
 mod library;
 mod locate;
 mod manage;
+mod messages;
 mod models;
 mod paths;
 mod quality_file;

@@ -171,6 +171,28 @@ pub enum Slot<'a> {
     Vec3(&'a mut Vec3),
 }
 
+/// Which kind of value a field holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// One real number.
+    Number,
+    /// One whole number.
+    Count,
+    /// Three real numbers.
+    Vec3,
+}
+
+impl Slot<'_> {
+    /// The kind of value it holds.
+    pub fn kind(&self) -> Kind {
+        match self {
+            Slot::Number(_) => Kind::Number,
+            Slot::Count(_) => Kind::Count,
+            Slot::Vec3(_) => Kind::Vec3,
+        }
+    }
+}
+
 /// One number of a field (a vector field has three).
 pub enum Number<'a> {
     /// A real number.
@@ -246,6 +268,28 @@ pub fn each_number_mut(scene: &mut Scene, visit: &mut dyn FnMut(&str, &FieldInfo
             visit(&format!("{path}{suffix}"), info, number);
         }
     });
+}
+
+/// The field at a scene path (`shape.Tube.p`, `light.position`,
+/// `quality.tessellation.Auto.target_px`) in any scene that can hold it,
+/// and the kind of value it holds.
+pub fn lookup(path: &str) -> Option<(FieldInfo, Kind)> {
+    use super::{ModelShape, ShapeKind};
+    let mut found = None;
+    for kind in ShapeKind::ALL.into_iter().chain([ShapeKind::Model]) {
+        let mut scene = Scene::with_shape(kind);
+        scene.quality.tessellation = Tessellation::auto();
+        scene.shape_memory.model = Some(ModelShape::default());
+        each_mut(&mut scene, &mut |at, info, slot| {
+            if at == path {
+                found = Some((*info, slot.kind()));
+            }
+        });
+        if found.is_some() {
+            break;
+        }
+    }
+    found
 }
 
 /// The problem of each invalid number of the scene: (path, problem), in field order.

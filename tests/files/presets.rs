@@ -177,6 +177,12 @@ fn a_newer_version_is_refused_with_the_supported_one() {
     let err = load_text(&dir, "future", &text).map(|_| ()).unwrap_err();
     assert!(matches!(err, PresetError::TooNew { version: 9, supported: FORMAT_VERSION, .. }), "{err}");
     assert!(err.to_string().contains("future.ron") && err.to_string().contains("newer"), "{err}");
+    // `check` says so too, at the version's line: a file it cannot read is never "ok".
+    let report = phongmix::preset::check(&dir.join("future.ron")).unwrap();
+    assert_eq!(report.problems.len(), 1, "{report:?}");
+    assert_eq!(report.problems[0].field, "version");
+    assert_eq!(report.problems[0].position.map(|p| p.line), Some(3), "{report:?}");
+    assert!(report.problems[0].problem.contains("format 9 was written by a newer phongmix"), "{report:?}");
 }
 
 #[test]
