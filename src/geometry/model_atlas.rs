@@ -81,7 +81,10 @@ pub fn rasterize_uvs(
         let lo = p[0].min(p[1]).min(p[2]).floor().max(DVec2::ZERO);
         let hi = p[0].max(p[1]).max(p[2]).ceil().min(size);
         for y in lo.y as usize..hi.y as usize {
-            for x in lo.x as usize..hi.x as usize {
+            // Only the row's span inside the triangle (a long thin triangle
+            // costs its rows and texels, not its bounding box).
+            let Some((x0, x1)) = row_span(&p, y as f64 + 0.5, lo.x, hi.x) else { continue };
+            for x in x0..x1 {
                 let c = DVec2::new(x as f64 + 0.5, y as f64 + 0.5);
                 let b1 = (c - p[0]).perp_dot(p[2] - p[0]) / area;
                 let b2 = (p[1] - p[0]).perp_dot(c - p[0]) / area;
@@ -106,6 +109,27 @@ pub fn rasterize_uvs(
         grow(&mut texels, w, h);
     }
     (texels, coverage)
+}
+
+/// The texel columns `x0..x1` of the row at height `yc` that the triangle
+/// `p` may cover (one texel of margin each side; the barycentric test
+/// decides), within `lo..hi`.
+fn row_span(p: &[DVec2; 3], yc: f64, lo: f64, hi: f64) -> Option<(usize, usize)> {
+    let mut range = (f64::INFINITY, f64::NEG_INFINITY);
+    for k in 0..3 {
+        let (a, b) = (p[k], p[(k + 1) % 3]);
+        if (a.y - yc) * (b.y - yc) > 0.0 {
+            continue; // the edge is wholly above or below the row's centre
+        }
+        let x = if (b.y - a.y).abs() < 1e-12 { [a.x, b.x] } else { [a.x + (yc - a.y) / (b.y - a.y) * (b.x - a.x); 2] };
+        range = (range.0.min(x[0].min(x[1])), range.1.max(x[0].max(x[1])));
+    }
+    if range.0 > range.1 {
+        return None;
+    }
+    let x0 = (range.0 - 1.0).floor().max(lo);
+    let x1 = (range.1 + 1.0).ceil().min(hi);
+    (x0 < x1).then_some((x0 as usize, x1 as usize))
 }
 
 /// Uncovered texels next to covered ones take a neighbour's position.

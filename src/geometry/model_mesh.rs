@@ -177,9 +177,78 @@ fn box_project(w: &mut Working) {
     w.uvs = Some(uvs);
 }
 
-/// MikkTSpace tangents per vertex; a vertex MikkTSpace leaves without one
-/// (its faces have no texture-space area) gets any perpendicular of its normal.
+/// MikkTSpace's work grows with the square of the corners that share one
+/// vertex (its sub-groups compare every face around a vertex with every
+/// other); above this many times the corner count it would take, the
+/// tangents come from [`face_average_tangents`] instead (linear).
+const MIKK_WORK_PER_CORNER: u64 = 64;
+
+/// Tangents per vertex: MikkTSpace's (the basis every baker and engine
+/// agrees on), unless the topology would make it quadratic (a vertex
+/// shared by thousands of faces, a fan), then face averages — O(n log n)
+/// either way. A vertex left without one (its faces have no texture-space
+/// area) gets any perpendicular of its normal.
 pub fn mikk_tangents(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], indices: &[u32]) -> Vec<Vec3> {
+    if !uses_mikktspace(positions, normals, uvs, indices) {
+        return face_average_tangents(positions, normals, uvs, indices);
+    }
+    mikktspace_tangents(positions, normals, uvs, indices)
+}
+
+/// Whether [`mikk_tangents`] runs MikkTSpace on this mesh (its work stays
+/// within [`MIKK_WORK_PER_CORNER`] per corner) or face averages.
+pub fn uses_mikktspace(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], indices: &[u32]) -> bool {
+    mikk_work(positions, normals, uvs, indices) <= MIKK_WORK_PER_CORNER * indices.len() as u64
+}
+
+/// Σ k² over MikkTSpace's vertices (corners welded by position, normal and
+/// texture coordinate, as it welds them), k the corners sharing each.
+fn mikk_work(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], indices: &[u32]) -> u64 {
+    let key = |i: u32| {
+        let (p, n, t) = (positions[i as usize], normals[i as usize], uvs[i as usize]);
+        [p.x, p.y, p.z, n.x, n.y, n.z, t.x, t.y].map(f32::to_bits)
+    };
+    let mut keys: Vec<[u32; 8]> = indices.iter().map(|&i| key(i)).collect();
+    keys.sort_unstable();
+    keys.chunk_by(|a, b| a == b).map(|run| (run.len() as u64).pow(2)).sum()
+}
+
+/// Tangents from each face's texture-space derivative (∂P/∂u), weighted by
+/// its corner angle and summed per vertex, then made perpendicular to the
+/// normal: linear in the triangles, for topologies MikkTSpace is slow on.
+pub fn face_average_tangents(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], indices: &[u32]) -> Vec<Vec3> {
+    let mut sums = vec![DVec3::ZERO; positions.len()];
+    for t in indices.chunks_exact(3) {
+        let [a, b, c] = [0, 1, 2].map(|k| t[k] as usize);
+        let (p0, p1, p2) = (positions[a].as_dvec3(), positions[b].as_dvec3(), positions[c].as_dvec3());
+        let (e1, e2) = (p1 - p0, p2 - p0);
+        let (d1, d2) = (uvs[b].as_dvec2() - uvs[a].as_dvec2(), uvs[c].as_dvec2() - uvs[a].as_dvec2());
+        let det = d1.x * d2.y - d2.x * d1.y;
+        if det.abs() < 1e-20 {
+            continue;
+        }
+        let tangent = (e1 * d2.y - e2 * d1.y) / det;
+        if !tangent.is_finite() {
+            continue;
+        }
+        for (k, &v) in [a, b, c].iter().enumerate() {
+            let p = [p0, p1, p2];
+            let angle = (p[(k + 1) % 3] - p[k]).angle_between(p[(k + 2) % 3] - p[k]);
+            sums[v] += tangent.normalize_or_zero() * if angle.is_finite() { angle } else { 0.0 };
+        }
+    }
+    sums.iter()
+        .zip(normals)
+        .map(|(t, n)| {
+            let n = n.as_dvec3();
+            let t = (*t - n * n.dot(*t)).normalize_or_zero();
+            if t == DVec3::ZERO { any_perpendicular(n).as_vec3() } else { t.as_vec3() }
+        })
+        .collect()
+}
+
+/// MikkTSpace tangents per vertex (see [`mikk_tangents`]).
+fn mikktspace_tangents(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], indices: &[u32]) -> Vec<Vec3> {
     struct Geometry<'a> {
         positions: &'a [Vec3],
         normals: &'a [Vec3],

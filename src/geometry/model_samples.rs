@@ -1,6 +1,7 @@
 //! The sample models phongmix ships (written by `examples/make_models.rs`)
 //! and the tests import: a rounded box with texture coordinates per face,
-//! and a (2, 3) torus knot, the seed's tube with coprime windings.
+//! and a (2, 3) torus knot, the seed's tube with coprime windings; and two
+//! hostile ones for the import's work bounds (a one-vertex fan, a face bomb).
 
 use glam::{Vec2, Vec3};
 
@@ -63,6 +64,36 @@ pub fn torus_knot(segments_along: u32, segments_around: u32) -> ModelData {
         indices: mesh.indices,
         report: ImportReport::default(),
     }
+}
+
+/// A hostile model: one hub vertex shared by `triangles` thin triangles
+/// (a fan around a disc, with texture coordinates from the disc): the
+/// topology that makes MikkTSpace's per-vertex sub-grouping quadratic.
+pub fn one_vertex_fan(triangles: u32) -> ModelData {
+    let mut data = empty("one-vertex-fan");
+    let rim = |k: u32| {
+        let angle = std::f32::consts::TAU * k as f32 / triangles as f32;
+        Vec2::new(angle.cos(), angle.sin())
+    };
+    let mut uvs = vec![Vec2::splat(0.5)];
+    data.positions.push(Vec3::ZERO);
+    for k in 0..=triangles {
+        let p = rim(k);
+        data.positions.push(Vec3::new(p.x, p.y, 0.0));
+        uvs.push(p * 0.5 + 0.5);
+    }
+    data.indices = (0..triangles).flat_map(|k| [0, k + 1, k + 2]).collect();
+    data.uvs = Some(uvs);
+    data
+}
+
+/// A hostile OBJ text: three vertices and the same face `faces` times.
+pub fn face_bomb_obj(faces: u32) -> String {
+    let mut text = String::from("v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+    for _ in 0..faces {
+        text.push_str("f 1 2 3\n");
+    }
+    text
 }
 
 fn empty(name: &str) -> ModelData {

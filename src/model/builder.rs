@@ -162,6 +162,38 @@ impl MeshBuilder {
         }
     }
 
+    /// Drops (and counts) each triangle whose three corner positions, in the
+    /// same winding, an earlier triangle has: O(n log n) by sorting keys.
+    fn drop_duplicate_triangles(&mut self) {
+        let positions = &self.data.positions;
+        let key = |t: &[u32]| {
+            let corners = [0, 1, 2].map(|k| positions[t[k] as usize].to_array().map(f32::to_bits));
+            // The same triangle starting at another corner: the smallest rotation.
+            (0..3).map(|r| [corners[r], corners[(r + 1) % 3], corners[(r + 2) % 3]]).min().unwrap_or(corners)
+        };
+        let keys: Vec<[[u32; 3]; 3]> = self.data.indices.chunks_exact(3).map(key).collect();
+        let mut order: Vec<usize> = (0..keys.len()).collect();
+        order.sort_unstable_by(|&a, &b| keys[a].cmp(&keys[b]).then(a.cmp(&b)));
+        let mut duplicate = vec![false; keys.len()];
+        for pair in order.windows(2) {
+            duplicate[pair[1]] = keys[pair[0]] == keys[pair[1]];
+        }
+        let dropped = duplicate.iter().filter(|d| **d).count();
+        if dropped == 0 {
+            return;
+        }
+        let kept: Vec<u32> = self
+            .data
+            .indices
+            .chunks_exact(3)
+            .zip(&duplicate)
+            .filter(|(_, d)| !**d)
+            .flat_map(|(t, _)| t.iter().copied())
+            .collect();
+        self.data.indices = kept;
+        self.data.report.skipped_duplicates += dropped as u64;
+    }
+
     /// The merged surface, with notes on attributes only some primitives had.
     pub fn finish(mut self) -> ModelData {
         let primitives = self.data.report.primitives;
@@ -172,6 +204,7 @@ impl MeshBuilder {
                 ));
             }
         }
+        self.drop_duplicate_triangles();
         self.data.centre();
         if self.data.report.skipped_primitives > 0 {
             let skipped = self.data.report.skipped_primitives;
@@ -261,6 +294,9 @@ mod tests {
         builder.add(triangles(3)).expect("5 triangles in all is the limit, not past it");
         let e = builder.add(triangles(1)).unwrap_err().to_string();
         assert!(e.contains("m.obj") && e.contains("p1") && e.contains("more than 5 triangles"), "{e}");
-        assert_eq!(builder.finish().triangle_count(), 5);
+        assert_eq!(builder.data.triangle_count(), 5, "merged before the duplicate pass");
+        // The two primitives share their first two triangles: the copies go.
+        let data = builder.finish();
+        assert_eq!((data.triangle_count(), data.report.skipped_duplicates), (3, 2));
     }
 }

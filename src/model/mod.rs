@@ -77,6 +77,9 @@ pub struct ImportReport {
     pub skipped_vertices: u64,
     /// Triangles dropped: zero area, a repeated corner, or a dropped vertex.
     pub skipped_triangles: u64,
+    /// Triangles dropped because an earlier one has the same three corners
+    /// in the same winding (a face listed twice shades nothing more).
+    pub skipped_duplicates: u64,
     /// Primitives that are points or lines (not surfaces), ignored.
     pub skipped_primitives: u32,
     /// Things the user should know (attributes only some primitives had, …).
@@ -92,13 +95,15 @@ impl ImportReport {
         (!lines.is_empty()).then(|| lines.join("\n"))
     }
 
-    /// What was skipped, if anything: "skipped N non-finite vertices and M degenerate triangles".
+    /// What was skipped, if anything: "skipped N non-finite vertices and M
+    /// degenerate triangles" (and K duplicate triangles, when there are any).
     pub fn skipped(&self) -> Option<String> {
-        (self.skipped_vertices + self.skipped_triangles > 0).then(|| {
-            format!(
-                "skipped {} non-finite vertices and {} degenerate triangles",
-                self.skipped_vertices, self.skipped_triangles
-            )
+        (self.skipped_vertices + self.skipped_triangles + self.skipped_duplicates > 0).then(|| {
+            let (v, t, d) = (self.skipped_vertices, self.skipped_triangles, self.skipped_duplicates);
+            match d {
+                0 => format!("skipped {v} non-finite vertices and {t} degenerate triangles"),
+                _ => format!("skipped {v} non-finite vertices, {t} degenerate triangles and {d} duplicate triangles"),
+            }
         })
     }
 }
@@ -192,7 +197,11 @@ pub fn parse(bytes: &[u8], format: ModelFormat, path: &Path) -> Result<ModelData
         Err(ModelError::malformed(path, "file", "the parser failed on this file (it is malformed)"))
     })?;
     if data.indices.is_empty() {
-        return Err(ModelError::malformed(path, "file", "has no triangles to shade"));
+        let why = match data.report.skipped() {
+            Some(skipped) => format!("{skipped}; nothing left to shade"),
+            None => "has no triangles to shade".to_owned(),
+        };
+        return Err(ModelError::malformed(path, "file", &why));
     }
     Ok(data)
 }

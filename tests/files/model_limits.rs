@@ -70,3 +70,44 @@ fn a_model_reference_over_the_budget_is_refused_with_the_numbers() {
     let text = refused_render(&args, &path, "reference.png", "256M");
     assert!(text.contains("f64 reference of a") && text.contains("budget of 256.0 MiB"), "{text}");
 }
+
+/// Hostile topologies: the import's work stays bounded by the input (no
+/// stage is quadratic), duplicates are dropped and counted, and what is
+/// left shades with tangents perpendicular to its normals.
+#[test]
+fn a_face_bomb_and_a_one_vertex_fan_import_without_quadratic_work() {
+    let path = std::path::Path::new("bomb.obj");
+    let bomb = model::parse(samples::face_bomb_obj(200_000).as_bytes(), model::ModelFormat::Obj, path).unwrap();
+    assert_eq!(bomb.triangle_count(), 1, "200 000 copies of one face are one face");
+    assert_eq!(bomb.report.skipped_duplicates, 199_999);
+    let said = bomb.report.skipped().unwrap_or_default();
+    assert!(said.contains("199999 duplicate triangles"), "{said}");
+    let fan = samples::one_vertex_fan(50_000);
+    let normals = vec![glam::Vec3::Z; fan.positions.len()];
+    let uvs = fan.uvs.clone().unwrap();
+    assert!(
+        !phongmix::geometry::uses_mikktspace(&fan.positions, &normals, &uvs, &fan.indices),
+        "one vertex shared by 50 000 faces takes the linear tangent pass"
+    );
+    let knot = samples::torus_knot(64, 16);
+    let knot_uvs = knot.uvs.clone().unwrap();
+    let knot_normals = knot.normals.clone().unwrap();
+    assert!(phongmix::geometry::uses_mikktspace(&knot.positions, &knot_normals, &knot_uvs, &knot.indices));
+    let mesh = phongmix::geometry::model_mesh(&fan, 30.0);
+    for (t, n) in mesh.tangents.iter().zip(&mesh.normals) {
+        assert!(t.is_finite() && (t.length() - 1.0).abs() < 1e-3 && t.dot(*n).abs() < 1e-3, "{t} at {n}");
+    }
+    // The rim's tangent follows ∂P/∂u: on this disc u grows with x.
+    assert!(mesh.tangents[1].x > 0.99, "{}", mesh.tangents[1]);
+}
+
+/// Every triangle of a model whose faces all collapse to points or lines
+/// is dropped, and the message says how many were.
+#[test]
+fn a_model_with_nothing_left_to_shade_says_what_was_skipped() {
+    let text = "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 2 3\nf 2 3 1\n";
+    let error = model::parse(text.as_bytes(), model::ModelFormat::Obj, std::path::Path::new("flat.obj")).unwrap_err();
+    let message = error.to_string();
+    assert!(message.contains("flat.obj") && message.contains("3 degenerate triangles"), "{message}");
+    assert!(message.contains("nothing left to shade"), "{message}");
+}
