@@ -8,9 +8,11 @@ use std::path::{Path, PathBuf};
 
 use base64::Engine;
 use glam::{Mat3, Mat4, Vec2, Vec3};
+use gltf::Semantic;
 use gltf::mesh::Mode;
 
 use super::builder::{MeshBuilder, Primitive};
+use super::gltf_check::{Use, check_accessor};
 use super::{MAX_MODEL_BYTES, ModelData, ModelError};
 use crate::fsio;
 
@@ -25,7 +27,8 @@ pub(super) fn parse(bytes: &[u8], path: &Path) -> Result<ModelData, ModelError> 
         .map_err(|e| ModelError::malformed(path, "file", format!("not a valid glTF (truncated or malformed?): {e}")))?;
     let buffers = read_buffers(&gltf, path)?;
     let mut builder = MeshBuilder::new(path);
-    let mut add = |mesh: gltf::Mesh, transform: Mat4| add_mesh(&mut builder, &buffers, path, mesh, transform);
+    let root = gltf.document.as_json();
+    let mut add = |mesh: gltf::Mesh, transform: Mat4| add_mesh(&mut builder, root, &buffers, path, mesh, transform);
     match gltf.document.default_scene().or_else(|| gltf.document.scenes().next()) {
         Some(scene) => {
             let mut stack: Vec<(gltf::Node, Mat4, usize)> =
@@ -121,6 +124,7 @@ fn percent_decoded(uri: &str) -> String {
 
 fn add_mesh(
     builder: &mut MeshBuilder,
+    root: &gltf::json::Root,
     buffers: &[Vec<u8>],
     path: &Path,
     mesh: gltf::Mesh,
@@ -134,11 +138,21 @@ fn add_mesh(
             builder.skip_primitive();
             continue;
         };
-        for (semantic, accessor) in primitive.attributes() {
-            check_accessor(&accessor, buffers, path, &format!("{element}.attributes[{semantic:?}]"))?;
+        // Each accessor read is checked before the crate's readers see it.
+        let read = [
+            (Semantic::Positions, Use::Position),
+            (Semantic::Normals, Use::Normal),
+            (Semantic::Tangents, Use::Tangent),
+            (Semantic::TexCoords(0), Use::TexCoord),
+        ];
+        for (semantic, use_) in read {
+            if let Some(accessor) = primitive.get(&semantic) {
+                let at = format!("{element}.attributes[{semantic:?}]");
+                check_accessor(root, accessor.index(), use_, buffers, path, &at)?;
+            }
         }
         if let Some(indices) = primitive.indices() {
-            check_accessor(&indices, buffers, path, &format!("{element}.indices"))?;
+            check_accessor(root, indices.index(), Use::Indices, buffers, path, &format!("{element}.indices"))?;
         }
         let reader = primitive.reader(|buffer| buffers.get(buffer.index()).map(Vec::as_slice));
         let positions: Vec<Vec3> = reader
@@ -155,42 +169,6 @@ fn add_mesh(
         };
         let indices = triangles(&listed);
         builder.add(Primitive { element, positions, normals, tangents, uvs, indices })?;
-    }
-    Ok(())
-}
-
-/// An accessor's bytes must lie inside its buffer view, and the view inside its buffer.
-fn check_accessor(
-    accessor: &gltf::Accessor,
-    buffers: &[Vec<u8>],
-    path: &Path,
-    element: &str,
-) -> Result<(), ModelError> {
-    let Some(view) = accessor.view() else { return Ok(()) };
-    let size = accessor.size();
-    let stride = view.stride().unwrap_or(size);
-    let needed = match accessor.count() {
-        0 => 0,
-        count => accessor.offset() + stride * (count - 1) + size,
-    };
-    let available = buffers.get(view.buffer().index()).map_or(0, Vec::len);
-    if view.offset() + view.length() > available {
-        let problem = format!(
-            "its buffer view {} ends at byte {}, past the {available} bytes of buffer {}",
-            view.index(),
-            view.offset() + view.length(),
-            view.buffer().index()
-        );
-        return Err(ModelError::malformed(path, element, problem));
-    }
-    if needed > view.length() {
-        let problem = format!(
-            "{} values need {needed} bytes of buffer view {}, which has {}",
-            accessor.count(),
-            view.index(),
-            view.length()
-        );
-        return Err(ModelError::malformed(path, element, problem));
     }
     Ok(())
 }

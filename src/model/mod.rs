@@ -13,6 +13,7 @@
 mod builder;
 mod error;
 pub mod export;
+mod gltf_check;
 mod gltf_file;
 mod obj_file;
 

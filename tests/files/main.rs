@@ -8,6 +8,7 @@ mod support;
 
 mod cli;
 mod field_table;
+mod gltf_accessors;
 mod hostile_input;
 mod mask_asset;
 mod model_import;
