@@ -115,7 +115,7 @@ pub(super) fn check_accessor(
     }
     let (unit, size) = (component_size(ct), component_size(ct) * components(ty));
     let offset = accessor.byte_offset.map_or(0, |o| o.0);
-    if offset % unit != 0 {
+    if !offset.is_multiple_of(unit) {
         return Err(at.fail(format!("its byteOffset {offset} is not a multiple of its {unit}-byte component")));
     }
     if let Some(view) = accessor.buffer_view {
@@ -125,7 +125,7 @@ pub(super) fn check_accessor(
             return Err(at.fail(format!("its {size}-byte values do not fit the view's byteStride {stride}")));
         }
         let view_offset = root.buffer_views[view.value()].byte_offset.map_or(0, |o| o.0);
-        if (view_offset + offset) % unit != 0 {
+        if !(view_offset + offset).is_multiple_of(unit) {
             return Err(at.fail(format!("its data starts at byte {}, not a multiple of {unit}", view_offset + offset)));
         }
         let needed =
@@ -178,7 +178,7 @@ fn check_view(
         (Use::Indices, Some(_)) => {
             Err(at.fail(format!("buffer view {index} of indices has a byteStride (glTF forbids it)")))
         }
-        (_, Some(s)) if !(4..=252).contains(&s) || s % 4 != 0 => {
+        (_, Some(s)) if !(4..=252).contains(&s) || !s.is_multiple_of(4) => {
             Err(at.fail(format!("buffer view {index} has byteStride {s}; glTF requires a multiple of 4 from 4 to 252")))
         }
         _ => Ok(stride),
