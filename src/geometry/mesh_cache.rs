@@ -47,6 +47,9 @@ pub struct MeshCache {
     spare: Option<Mesh>,
     builds: u64,
     last_build: Duration,
+    /// A shape whose background build failed (a bug): reported once and
+    /// not built again on every frame.
+    failed: Option<Shape>,
 }
 
 fn build_entry(shape: &Shape, spare: Option<Mesh>) -> (ShapeMesh, Duration) {
@@ -85,8 +88,9 @@ impl MeshCache {
         let large = super::vertex_estimate(shape) > BACKGROUND_BUILD_VERTICES;
         let Some(previous) = self.current.clone().filter(|_| large) else { return self.get(shape) };
         check_mesh_budget(shape)?;
-        // One worker at a time: while it runs, the previous mesh stays.
-        if self.pending.is_some() {
+        // One worker at a time: while it runs, the previous mesh stays; a
+        // shape whose build failed keeps the previous mesh too.
+        if self.pending.is_some() || self.failed == Some(*shape) {
             return Ok(previous);
         }
         let owned = *shape;
@@ -106,7 +110,14 @@ impl MeshCache {
     fn collect_finished(&mut self, shape: &Shape) -> Option<Arc<ShapeMesh>> {
         let finished = self.pending.as_ref().is_some_and(|(_, worker)| worker.is_finished());
         let (built_for, worker) = self.pending.take_if(|_| finished)?;
-        let (entry, took) = worker.join().ok()?;
+        let Ok((entry, took)) = worker.join() else {
+            eprintln!(
+                "phongmix: building the mesh of a {} failed (a bug); the previous mesh stays",
+                built_for.kind().label()
+            );
+            self.failed = Some(built_for);
+            return None;
+        };
         (built_for == *shape).then(|| self.install(entry, took))
     }
 

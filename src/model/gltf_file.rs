@@ -167,7 +167,12 @@ fn add_mesh(
             Some(indices) => indices.into_u32().collect(),
             None => (0..positions.len() as u32).collect(),
         };
-        let indices = triangles(&listed);
+        let mut indices = triangles(&listed);
+        if linear.determinant() < 0.0 {
+            // A mirroring node turns the faces inside out: the spec has the
+            // winding flipped so front faces (and derived normals) stay outside.
+            indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
+        }
         builder.add(Primitive { element, positions, normals, tangents, uvs, indices })?;
     }
     Ok(())

@@ -139,17 +139,29 @@ impl ModelData {
     /// how much. Already centred (within rounding), it is left exactly as it
     /// is, so a model phongmix saved reads back bit for bit.
     pub fn centre(&mut self) {
-        let (lo, hi) = self.bounds();
+        // In f64: near f32's largest numbers, lo + hi and hi − lo overflow.
+        let (lo, hi) = self.bounds_f64();
         let center = (lo + hi) * 0.5;
-        if center.length() <= 1e-6 * (hi - lo).max_element().max(f32::MIN_POSITIVE) {
+        if center.length() <= 1e-6 * (hi - lo).max_element().max(f64::from(f32::MIN_POSITIVE)) {
             return;
         }
         for p in &mut self.positions {
-            *p -= center;
+            *p = (p.as_dvec3() - center).as_vec3();
         }
         self.report
             .notes
             .push(format!("centred on the origin (moved by {:.4}, {:.4}, {:.4})", -center.x, -center.y, -center.z));
+    }
+
+    /// [`ModelData::bounds`] in f64 (finite for any finite positions).
+    pub fn bounds_f64(&self) -> (glam::DVec3, glam::DVec3) {
+        let (lo, hi) = self
+            .positions
+            .iter()
+            .fold((glam::DVec3::splat(f64::INFINITY), glam::DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), p| {
+                (lo.min(p.as_dvec3()), hi.max(p.as_dvec3()))
+            });
+        if self.positions.is_empty() { (glam::DVec3::ZERO, glam::DVec3::ZERO) } else { (lo, hi) }
     }
 
     /// The axis-aligned bounds `(min, max)` of the positions; zero for no vertices.
@@ -204,8 +216,21 @@ pub fn parse(bytes: &[u8], format: ModelFormat, path: &Path) -> Result<ModelData
         };
         return Err(ModelError::malformed(path, "file", &why));
     }
+    let (lo, hi) = data.bounds_f64();
+    let extent = (hi - lo).max_element();
+    if !(extent <= MAX_MODEL_EXTENT) {
+        let problem = format!(
+            "the model spans {extent:.3e} units; phongmix shades models up to {MAX_MODEL_EXTENT:.0e} units \
+             across (its lighting squares distances in f32): scale it down in the modelling tool"
+        );
+        return Err(ModelError::malformed(path, "positions", problem));
+    }
     Ok(data)
 }
+
+/// The widest model phongmix shades, in its units: squared distances stay
+/// finite in f32 (whose largest number is 3.4e38) with room for the view.
+pub const MAX_MODEL_EXTENT: f64 = 1.0e18;
 
 /// The file name of `path`, for [`ModelData::name`].
 fn file_name(path: &Path) -> String {

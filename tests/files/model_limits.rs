@@ -111,3 +111,19 @@ fn a_model_with_nothing_left_to_shade_says_what_was_skipped() {
     assert!(message.contains("flat.obj") && message.contains("3 degenerate triangles"), "{message}");
     assert!(message.contains("nothing left to shade"), "{message}");
 }
+
+/// Coordinates near f32's largest number: bounds and centring in f64 (no
+/// −inf shift), and a model wider than phongmix can shade is refused with
+/// the file and its size instead of drawing nothing or panicking a worker.
+#[test]
+fn a_model_too_wide_for_f32_lighting_is_refused_by_name() {
+    let text = "v -3.3e38 0 0\nv 3.3e38 0 0\nv 0 3.3e38 0\nf 1 2 3\n";
+    let error = model::parse(text.as_bytes(), model::ModelFormat::Obj, std::path::Path::new("huge.obj")).unwrap_err();
+    let message = error.to_string();
+    assert!(message.contains("huge.obj") && message.contains("6.600e38 units"), "{message}");
+    // Far from the origin but small: centred exactly in f64.
+    let text = "v 3.0e38 0 0\nv 3.0e38 1 0\nv 3.0e38 0 1\nf 1 2 3\n";
+    let data = model::parse(text.as_bytes(), model::ModelFormat::Obj, std::path::Path::new("far.obj")).unwrap();
+    let (lo, hi) = data.bounds();
+    assert!(lo.is_finite() && hi.is_finite() && (hi - lo).max_element() <= 1.0, "{lo} {hi}");
+}

@@ -102,3 +102,32 @@ fn a_node_hierarchy_deeper_than_64_levels_is_refused() {
     let text = message(model::load(&write(dir.path(), "deeper.gltf", chain(66))));
     assert!(text.contains("deeper.gltf") && text.contains("nodes[65]") && text.contains("too deep"), "{text}");
 }
+
+/// A mirroring node (negative determinant) flips the winding, as the glTF
+/// spec requires: with file normals and with derived ones, every face's
+/// winding normal and its shading normal point out of the mirrored box.
+#[test]
+fn a_mirroring_node_keeps_faces_and_normals_outside() {
+    let dir = tempfile::tempdir().unwrap();
+    let mirrored = r#""nodes":[{"mesh":0,"scale":[-1,1,1]}]"#;
+    for with_normals in [true, false] {
+        let mut original = samples::rounded_box(1.0, 0.2, 3);
+        if !with_normals {
+            original.normals = None;
+        }
+        let json = export::to_gltf(&original).replace(r#""nodes":[{"mesh":0}]"#, mirrored);
+        let data = model::load(&write(dir.path(), "mirrored.gltf", json)).unwrap();
+        let mesh = phongmix::geometry::model_mesh(&data, 30.0);
+        let mut outward = 0;
+        for t in mesh.indices.chunks_exact(3) {
+            let [a, b, c] = [t[0], t[1], t[2]].map(|i| mesh.positions[i as usize]);
+            let centroid = (a + b + c) / 3.0;
+            let winding = (b - a).cross(c - a);
+            let shading = mesh.normals[t[0] as usize];
+            assert!(winding.dot(centroid) > 0.0, "normals {with_normals}: a face wound inward at {centroid}");
+            assert!(shading.dot(centroid) > 0.0, "normals {with_normals}: a normal pointing in at {centroid}");
+            outward += 1;
+        }
+        assert!(outward > 100);
+    }
+}
