@@ -218,7 +218,7 @@ pub fn parse(bytes: &[u8], format: ModelFormat, path: &Path) -> Result<ModelData
     }
     let (lo, hi) = data.bounds_f64();
     let extent = (hi - lo).max_element();
-    if !(extent <= MAX_MODEL_EXTENT) {
+    if extent.is_nan() || extent > MAX_MODEL_EXTENT {
         let problem = format!(
             "the model spans {extent:.3e} units; phongmix shades models up to {MAX_MODEL_EXTENT:.0e} units \
              across (its lighting squares distances in f32): scale it down in the modelling tool"
