@@ -3,7 +3,8 @@
 //! a scene or file too large for this machine is refused with numbers instead
 //! of aborting the process.
 //!
-//! The limit is a quarter of physical memory unless `PHONGMIX_MEMORY_BUDGET`
+//! The limit is a quarter of physical memory, less where `ulimit -v` or a
+//! cgroup's `memory.max` leaves less (see [`default_limit`]), unless `PHONGMIX_MEMORY_BUDGET`
 //! (bytes, or with a K/M/G suffix: `6G`) or the command line's
 //! `--memory-budget` says otherwise.
 
@@ -53,9 +54,59 @@ pub fn set_limit(bytes: u64) {
     LIMIT.store(bytes.max(1), Ordering::Relaxed);
 }
 
-/// A quarter of physical memory (`MemTotal` of `/proc/meminfo`).
+/// The machine's real limit: a quarter of physical memory (`MemTotal` of
+/// `/proc/meminfo`), and no more than half of what is left under the
+/// process's address-space limit (`ulimit -v`: RLIMIT_AS less `VmSize`)
+/// or under its cgroup's `memory.max` (less `memory.current`, for the
+/// cgroup and each one above it).
 pub fn default_limit() -> u64 {
-    limit_from_meminfo(std::fs::read_to_string("/proc/meminfo").ok().as_deref())
+    let read = |path: &str| std::fs::read_to_string(path).ok();
+    let physical = limit_from_meminfo(read("/proc/meminfo").as_deref());
+    let address_space =
+        address_space_headroom(read("/proc/self/limits").as_deref(), read("/proc/self/status").as_deref());
+    let cgroup = cgroup_headroom(read("/proc/self/cgroup").as_deref(), |file| read(&format!("/sys/fs/cgroup{file}")));
+    [Some(physical), address_space.map(|h| h / 2), cgroup.map(|h| h / 2)]
+        .into_iter()
+        .flatten()
+        .min()
+        .unwrap_or(physical)
+        .max(1)
+}
+
+/// What is left of the address-space limit (`Max address space` of
+/// `/proc/self/limits`) above the process's `VmSize`; None when unlimited.
+fn address_space_headroom(limits: Option<&str>, status: Option<&str>) -> Option<u64> {
+    let line = limits?.lines().find(|l| l.starts_with("Max address space"))?;
+    let soft: u64 = line.trim_start_matches("Max address space").split_whitespace().next()?.parse().ok()?;
+    let used_kib: u64 = status?
+        .lines()
+        .find(|l| l.starts_with("VmSize:"))
+        .and_then(|l| l.split_whitespace().nth(1))
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0);
+    Some(soft.saturating_sub(used_kib * 1024))
+}
+
+/// The least headroom (`memory.max` − `memory.current`) of the process's
+/// cgroup v2 (from `/proc/self/cgroup`'s `0::PATH`) and its ancestors;
+/// None when no level has a limit. `read` reads a file under the cgroup root.
+fn cgroup_headroom(cgroup: Option<&str>, read: impl Fn(&str) -> Option<String>) -> Option<u64> {
+    let path = cgroup?.lines().find_map(|l| l.strip_prefix("0::"))?.trim_end_matches('/').to_owned();
+    let mut level = path.as_str();
+    let mut least: Option<u64> = None;
+    loop {
+        let max = read(&format!("{level}/memory.max")).and_then(|t| t.trim().parse::<u64>().ok());
+        if let Some(max) = max {
+            let current = read(&format!("{level}/memory.current")).and_then(|t| t.trim().parse::<u64>().ok());
+            let headroom = max.saturating_sub(current.unwrap_or(0));
+            least = Some(least.map_or(headroom, |l| l.min(headroom)));
+        }
+        match level.rfind('/') {
+            Some(cut) if !level.is_empty() => level = &level[..cut],
+            _ => break,
+        }
+    }
+    least
 }
 
 /// A quarter of `MemTotal` in a `/proc/meminfo` text; 4 GiB where there is none.
@@ -112,6 +163,30 @@ mod tests {
         assert_eq!(limit_from_meminfo(Some("MemTotal:       25165824 kB\nMemFree: 1 kB\n")), 6 << 30);
         assert_eq!(limit_from_meminfo(None), 4 << 30);
         assert_eq!(limit_from_meminfo(Some("no such line")), 4 << 30);
+    }
+
+    #[test]
+    fn an_address_space_limit_leaves_its_headroom() {
+        let limits = "Limit                     Soft Limit           Hard Limit           Units\n\
+                      Max address space         4294967296           unlimited            bytes\n";
+        let status = "Name:\tphongmix\nVmSize:\t 1048576 kB\n";
+        assert_eq!(address_space_headroom(Some(limits), Some(status)), Some(3 << 30));
+        let unlimited = "Max address space         unlimited            unlimited            bytes\n";
+        assert_eq!(address_space_headroom(Some(unlimited), Some(status)), None);
+        assert_eq!(address_space_headroom(None, None), None);
+    }
+
+    #[test]
+    fn the_tightest_cgroup_level_decides() {
+        let files = |file: &str| match file {
+            "/user.slice/app/memory.max" => Some("max\n".to_owned()),
+            "/user.slice/memory.max" => Some("2147483648\n".to_owned()),
+            "/user.slice/memory.current" => Some("536870912\n".to_owned()),
+            _ => None,
+        };
+        assert_eq!(cgroup_headroom(Some("0::/user.slice/app\n"), files), Some(3 << 29));
+        assert_eq!(cgroup_headroom(Some("0::/\n"), |_| Some("max".to_owned())), None);
+        assert_eq!(cgroup_headroom(None, files), None);
     }
 
     #[test]
