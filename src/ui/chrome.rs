@@ -5,12 +5,12 @@
 use eframe::egui;
 
 use super::actions::{ACTIONS, Action, GESTURES};
-use super::browser::{BrowserAction, PresetRef};
-use super::files::{Banner, DialogKind, Pending};
 use super::session::RightTab;
-use super::view_controls;
 use super::{EditorApp, ViewportResources};
 use crate::scene::camera::StandardView;
+use crate::ui::files::browser::{BrowserAction, PresetRef};
+use crate::ui::files::{Banner, DialogKind, Pending};
+use crate::ui::viewport::view_controls;
 
 impl EditorApp {
     /// Runs `action`: the one place every key and menu command lands.

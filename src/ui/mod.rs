@@ -3,44 +3,29 @@
 //!
 //! `docs/ARCHITECTURE.md` §2 follows one edit from a widget to the screen.
 
-mod accuracy_panel;
-mod accuracy_plot;
 mod actions;
-mod auto_quality;
-mod auto_view;
-mod browser;
 mod chrome;
-mod debug;
-mod dialogs;
-mod export;
-mod file_dialog;
 mod files;
 mod frame_cache;
-mod layer_ops;
-mod light_gizmo;
-mod loading;
-mod mask_canvas;
-mod mask_panel;
-mod mask_view;
 mod painting;
 mod panels;
 mod session;
 mod start;
 mod undo;
-mod view_controls;
 mod viewport;
 mod widgets;
+mod windows;
 
-pub use browser::{BrowserAction, PresetRef};
-pub use dialogs::{DialogSource, NativeDialogFn};
-pub use export::ExportSettings;
+pub use files::browser::{BrowserAction, PresetRef};
+pub use files::dialogs::{DialogSource, NativeDialogFn};
 pub use files::{Banner, DialogKind, Pending};
 pub use frame_cache::FrameCacheStats;
 pub use painting::{PaintTarget, PaintTool, StrokeEvent};
 pub use session::Session;
 pub use start::{StartError, run};
-pub use view_controls::{NavigationResolution, ViewTool};
+pub use viewport::view_controls::{NavigationResolution, ViewTool};
 pub use viewport::{ViewportResources, ViewportStatus};
+pub use windows::export::ExportSettings;
 
 use std::path::{Path, PathBuf};
 
@@ -88,18 +73,18 @@ pub struct EditorApp {
     frame_damage: frame_cache::DamageTracker,
     /// False: the frame cache redraws every frame whole (for comparisons).
     partial_redraws: bool,
-    mask_image: mask_view::MaskImage,
+    mask_image: painting::mask_view::MaskImage,
     paint_tool: PaintTool,
     frame_log: Option<std::fs::File>,
     session: Session,
     banner: Option<Banner>,
     flow: files::FileFlow,
-    thumbnails: browser::Thumbnails,
+    thumbnails: files::browser::Thumbnails,
     title: String,
     full_shader: bool,
-    accuracy: accuracy_panel::AccuracyPanel,
+    accuracy: windows::accuracy_panel::AccuracyPanel,
     /// What Auto tessellation and filtering chose for the view.
-    auto_view: auto_view::AutoView,
+    auto_view: viewport::auto_view::AutoView,
     viewport_aspect: f32,
     /// The user's own presets ("My presets"; Save As starts here).
     presets_dir: PathBuf,
@@ -108,7 +93,7 @@ pub struct EditorApp {
     /// Whether Help → Keyboard shortcuts is open.
     show_shortcuts: bool,
     /// File → Export image…: its settings and the export in progress.
-    export: export::ImageExport,
+    export: windows::export::ImageExport,
     /// Frame the shape once the viewport's size is known (a new document).
     frame_pending: bool,
     /// Whether the window was narrower than [`NARROW_WINDOW`] last frame.
@@ -140,7 +125,7 @@ impl EditorApp {
         let session: Session = cc.storage.and_then(|s| eframe::get_value(s, SESSION_KEY)).unwrap_or_default();
         let mut app = Self::with_scene(cc, Scene::default(), BlendMask::default());
         app.session = session;
-        if let Some(why) = dialogs::native_unavailable() {
+        if let Some(why) = files::dialogs::native_unavailable() {
             app.use_built_in_dialogs(&why);
         }
         match preset.or_else(|| app.session.document.clone()) {
@@ -174,22 +159,22 @@ impl EditorApp {
             frames_left_to_egui: 0,
             frame_damage: frame_cache::DamageTracker::default(),
             partial_redraws: true,
-            mask_image: mask_view::MaskImage::default(),
+            mask_image: painting::mask_view::MaskImage::default(),
             paint_tool: PaintTool::default(),
             frame_log: std::env::var_os(FRAME_LOG_VAR).and_then(|p| std::fs::File::create(p).ok()),
             session: Session::default(),
             banner: None,
             flow: files::FileFlow::default(),
-            thumbnails: browser::Thumbnails::default(),
+            thumbnails: files::browser::Thumbnails::default(),
             title: String::new(),
             full_shader: false,
-            accuracy: accuracy_panel::AccuracyPanel::default(),
-            auto_view: auto_view::AutoView::default(),
+            accuracy: windows::accuracy_panel::AccuracyPanel::default(),
+            auto_view: viewport::auto_view::AutoView::default(),
             viewport_aspect: 1.5,
             presets_dir: default_presets_dir(),
             notice: None,
             show_shortcuts: false,
-            export: export::ImageExport::default(),
+            export: windows::export::ImageExport::default(),
             frame_pending: true,
             was_narrow: false,
             browser_folded_for_width: false,
@@ -377,7 +362,13 @@ impl eframe::App for EditorApp {
             if std::mem::take(&mut self.frame_pending) {
                 self.scene.camera = self.scene.framed_camera(self.viewport_aspect);
             }
-            view_controls::toolbar(ui, response.rect, &mut self.paint_tool.tool, &mut self.scene, self.viewport_aspect);
+            viewport::view_controls::toolbar(
+                ui,
+                response.rect,
+                &mut self.paint_tool.tool,
+                &mut self.scene,
+                self.viewport_aspect,
+            );
             self.accuracy_overlay(ui, response.rect);
             if self.paint_tool.tool == ViewTool::Paint {
                 self.paint_on_model(ui, &response);

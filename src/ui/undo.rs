@@ -5,7 +5,7 @@ use eframe::egui;
 
 use super::EditorApp;
 use super::actions::Action;
-use super::files::Banner;
+use crate::ui::files::Banner;
 
 impl EditorApp {
     /// Hands the panels' edits of this frame to the document, where a change

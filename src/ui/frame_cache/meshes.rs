@@ -8,7 +8,7 @@ use std::ops::Range;
 use eframe::egui::{self, epaint};
 use eframe::egui_wgpu;
 
-use super::paint::{FrameTextures, Plan, current_texture};
+use super::plan::{FrameTextures, Plan, current_texture};
 use crate::gpu::{UiDraw, UiShading};
 
 /// Appends the meshes of `primitives` to the plan's frame, holding back

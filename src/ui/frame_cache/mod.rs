@@ -14,10 +14,14 @@ mod damage;
 mod frame;
 mod meshes;
 mod paint;
+mod plan;
+mod resources;
+mod state;
 
 pub use damage::DamageTracker;
-pub use frame::FrameCacheStats;
-pub use paint::{InterfacePaintResources, route};
+pub use paint::route;
+pub use resources::InterfacePaintResources;
+pub use state::FrameCacheStats;
 
 use eframe::egui;
 use eframe::egui_wgpu::CallbackResources;

@@ -28,69 +28,11 @@ use eframe::egui::{self, epaint};
 use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor};
 use eframe::wgpu;
 
-use super::damage::{DamageTracker, FrameTraces};
-use super::frame::{CachedFrame, FrameCacheState, FrameCacheStats, FrameItem, FramePlan};
-use crate::gpu::{UiFrame, UiPainter};
-
-/// Environment variable: `off` paints every frame whole (no frame cache;
-/// for comparisons), `on` keeps the window between frames on any adapter.
-pub const FRAME_CACHE_VAR: &str = "PHONGMIX_FRAME_CACHE";
-
-/// Whether the frame cache runs: by default only on a software adapter
-/// (lavapipe, llvmpipe), where redrawing the window costs most of a frame's
-/// CPU (measured: orbit 25 → 14 ms, panel hover 16.5 → 5.9 ms); on a
-/// hardware GPU a whole redraw is cheap and the cache's bookkeeping has not
-/// been measured to pay, so it stays off there unless asked for.
-pub fn frame_cache_wanted(setting: Option<&std::ffi::OsStr>, software_adapter: bool) -> bool {
-    match setting.and_then(|v| v.to_str()) {
-        Some("off") => false,
-        Some("on") => true,
-        _ => software_adapter,
-    }
-}
-
-/// The painter, kept in egui-wgpu's callback resources, and which frame's
-/// geometry it holds.
-pub struct InterfacePaintResources {
-    pub(super) painter: UiPainter,
-    /// The serial of the frame plan whose geometry was last uploaded (the
-    /// last frame painted).
-    pub(super) uploaded: u64,
-    /// The kept window (None: switched off).
-    pub(super) cache: Option<FrameCacheState>,
-    /// Where the composited region's state is.
-    pub(super) region: super::RegionSource,
-}
-
-impl InterfacePaintResources {
-    /// Creates the painter for egui's target format and registers it (and
-    /// the frame cache's watch on texture uploads with `ctx`).
-    pub fn install(render_state: &egui_wgpu::RenderState, ctx: &egui::Context, region: super::RegionSource) {
-        let painter = UiPainter::new(&render_state.device, render_state.target_format);
-        let software = render_state.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
-        let cache = frame_cache_wanted(std::env::var_os(FRAME_CACHE_VAR).as_deref(), software)
-            .then(|| FrameCacheState::install(render_state, ctx));
-        render_state.renderer.write().callback_resources.insert(Self { painter, uploaded: 0, cache, region });
-    }
-
-    /// Sets the share of the window above which the cache redraws all of it.
-    pub fn set_whole_window_share(&mut self, share: f32) {
-        if let Some(cache) = &mut self.cache {
-            cache.whole_window_share = share;
-        }
-    }
-
-    /// What the frame cache has redrawn (None: it is off).
-    pub fn frame_cache_stats(&self) -> Option<FrameCacheStats> {
-        self.cache.as_ref().map(|cache| cache.stats)
-    }
-
-    /// Whether the frame cache draws the composited region in frame
-    /// `frame_nr` (the region's own callback then paints nothing).
-    pub fn composites_region(&self, frame_nr: u64) -> bool {
-        self.cache.as_ref().is_some_and(|cache| cache.drawing_frame == Some(frame_nr))
-    }
-}
+use super::damage::DamageTracker;
+use super::frame::{CachedFrame, FrameItem, FramePlan};
+use super::plan::{FrameTextures, Plan, PlannedRun, current_texture};
+use super::resources::InterfacePaintResources;
+use crate::gpu::UiFrame;
 
 /// One run of a frame's meshes, drawn where egui would have drawn them.
 struct InterfaceRun {
@@ -131,13 +73,6 @@ impl CallbackTrait for InterfaceRun {
             paint.painter.draw(pass, &self.frame, self.draws.clone(), screen, None);
         }
     }
-}
-
-/// A run of one layer's shapes (by index) and the draws it became.
-struct PlannedRun {
-    layer: egui::LayerId,
-    shapes: Range<usize>,
-    draws: Range<usize>,
 }
 
 /// Moves this frame's painting onto [`UiPainter`]; call last in the frame.
@@ -209,32 +144,6 @@ pub fn route(ctx: &egui::Context, render_state: &egui_wgpu::RenderState, damage:
     true
 }
 
-/// What a frame becomes: its geometry, its runs (for one callback each)
-/// and, for the frame cache, its items in painting order.
-#[derive(Default)]
-pub(super) struct Plan {
-    pub(super) frame: UiFrame,
-    /// The egui texture of each of `frame.draws`.
-    pub(super) draw_textures: Vec<egui::TextureId>,
-    runs: Vec<PlannedRun>,
-    items: Vec<FrameItem>,
-    traces: FrameTraces,
-    cacheable: bool,
-}
-
-impl Plan {
-    /// A paint callback in the frame: the viewport's is composited by the
-    /// cache; any other leaves the frame to one callback per run.
-    fn add_callback(&mut self, shape: &epaint::ClippedShape, region: Option<egui::Rect>) {
-        let epaint::Shape::Callback(callback) = &shape.shape else { return };
-        if region == Some(callback.rect) {
-            self.items.push(FrameItem::Region { rect: callback.rect, clip: shape.clip_rect });
-        } else {
-            self.cacheable = false;
-        }
-    }
-}
-
 /// Hands the whole frame to one [`CachedFrame`] callback in place of the
 /// first run's first shape (the viewport's callback stays for its prepare,
 /// which renders the scene; its paint then draws nothing).
@@ -275,13 +184,6 @@ fn next_serial() -> u64 {
     SERIAL.fetch_add(1, Ordering::Relaxed)
 }
 
-/// This frame's texture situation: phongmix's own copy of egui's font
-/// atlas when egui-wgpu's is not current, and whether a mesh was held back.
-pub(super) struct FrameTextures {
-    pub(super) own_font: Option<wgpu::BindGroup>,
-    pub(super) missing: bool,
-}
-
 fn noop_shape() -> epaint::ClippedShape {
     epaint::ClippedShape::new(egui::Rect::NOTHING, epaint::Shape::Noop)
 }
@@ -313,24 +215,6 @@ fn segments(shapes: &[epaint::ClippedShape]) -> Vec<Segment> {
     segments
 }
 
-/// egui-wgpu's bind group for `id`, if it is uploaded and will not be
-/// re-made at another size before this frame is drawn.
-pub(super) fn current_texture(
-    ctx: &egui::Context,
-    renderer: &egui_wgpu::Renderer,
-    id: egui::TextureId,
-) -> Option<wgpu::BindGroup> {
-    let uploaded = renderer.texture(&id)?;
-    if let egui::TextureId::Managed(_) = id {
-        let size = ctx.tex_manager().read().meta(id).map(|meta| meta.size)?;
-        let texture = uploaded.texture.as_ref()?;
-        if [texture.width() as usize, texture.height() as usize] != size {
-            return None;
-        }
-    }
-    Some(uploaded.bind_group.clone())
-}
-
 /// Puts one callback in place of each planned run's first shape and
 /// empties the rest of the run.
 fn replace_runs(ctx: &egui::Context, runs: Vec<PlannedRun>, frame: UiFrame) {
@@ -353,16 +237,6 @@ fn replace_runs(ctx: &egui::Context, runs: Vec<PlannedRun>, frame: UiFrame) {
 #[cfg(test)]
 mod tests {
     use eframe::egui::{self, epaint};
-
-    #[test]
-    fn the_frame_cache_runs_on_software_adapters_unless_told_otherwise() {
-        use super::frame_cache_wanted as wanted;
-        use std::ffi::OsStr;
-        assert!(wanted(None, true) && !wanted(None, false), "by default: software adapters only");
-        assert!(!wanted(Some(OsStr::new("off")), true));
-        assert!(wanted(Some(OsStr::new("on")), false));
-        assert!(wanted(Some(OsStr::new("maybe")), true) && !wanted(Some(OsStr::new("maybe")), false));
-    }
 
     #[test]
     fn runs_stop_at_callbacks() {

@@ -8,8 +8,8 @@ use std::path::{Path, PathBuf};
 
 use eframe::egui;
 
-use super::files::DialogKind;
 use crate::fsio::shown;
+use crate::ui::files::kinds::DialogKind;
 
 /// What the dialog ended with.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -9,14 +9,14 @@ use std::sync::mpsc::{Receiver, TryRecvError};
 
 use eframe::egui;
 
-use super::EditorApp;
-use super::accuracy_plot::{legend, plot};
 use crate::accuracy::ImageError;
 use crate::accuracy::ladder::{self, Level, LevelResult};
 use crate::accuracy::search::{self, Goal};
 use crate::gpu::OffscreenRenderer;
 use crate::mask::{BlendLayers, SceneTextures, TexturesRevision};
 use crate::scene::Scene;
+use crate::ui::EditorApp;
+use crate::ui::windows::accuracy_plot::{legend, plot};
 
 /// Image width the editor measures at (the height follows the viewport's
 /// aspect, so the FLIP map overlays it; the CLI's `bench` takes any size).
@@ -94,7 +94,7 @@ pub struct AccuracyPanel {
     /// The reference's own error in the last run.
     floor: Option<ImageError>,
     /// Auto quality: the goal, the search's last choice and what it applied.
-    pub(super) auto: super::auto_quality::AutoQuality,
+    pub(in crate::ui) auto: crate::ui::windows::auto_quality::AutoQuality,
 }
 
 fn spawn(ctx: egui::Context, scene: Scene, textures: SceneTextures, size: (u32, u32), goal: Option<Goal>) -> Job {
@@ -185,7 +185,7 @@ impl EditorApp {
 
     /// Starts the ladder (no goal) or the quality search for `goal` on the
     /// current scene, unless a run is on.
-    pub(super) fn start_measuring(&mut self, ctx: &egui::Context, goal: Option<Goal>) {
+    pub(in crate::ui) fn start_measuring(&mut self, ctx: &egui::Context, goal: Option<Goal>) {
         if self.accuracy.job.is_none() {
             let height = (MEASURE_WIDTH as f32 / self.viewport_aspect.max(0.1)).round().clamp(16.0, 1024.0) as u32;
             self.accuracy.size = (MEASURE_WIDTH, height);
@@ -201,7 +201,7 @@ impl EditorApp {
     }
 
     /// The Accuracy window (View → Accuracy ladder).
-    pub(super) fn accuracy_window(&mut self, ctx: &egui::Context) {
+    pub(in crate::ui) fn accuracy_window(&mut self, ctx: &egui::Context) {
         self.accuracy.poll();
         let mut open = self.session.show_accuracy;
         let mut apply = None;
@@ -325,13 +325,15 @@ impl EditorApp {
         // Applying a level or a choice changes only the quality: the results still describe the scene.
         let (now, revisions) = (&self.scene, self.layer_revisions());
         self.accuracy.measured.as_ref().is_some_and(|(then, measured)| {
-            !super::auto_quality::same_content(then, now) || then.camera != now.camera || *measured != revisions
+            !crate::ui::windows::auto_quality::same_content(then, now)
+                || then.camera != now.camera
+                || *measured != revisions
         })
     }
 
     /// Draws the chosen FLIP map over the viewport, half transparent; a map
     /// of an older view is dimmed and labelled as such.
-    pub(super) fn accuracy_overlay(&mut self, ui: &egui::Ui, rect: egui::Rect) {
+    pub(in crate::ui) fn accuracy_overlay(&mut self, ui: &egui::Ui, rect: egui::Rect) {
         let stale = self.accuracy_is_stale();
         if let Some(texture) = self.accuracy.overlay(ui.ctx()) {
             let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));

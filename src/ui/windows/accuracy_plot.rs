@@ -26,7 +26,7 @@ fn ms_label(log: f64) -> String {
 /// The scatter plot (time on a logarithmic axis labelled in ms, FLIP up);
 /// hovering a point names its level, FLIP and time. Returns the level the
 /// user clicked.
-pub(super) fn plot(ui: &mut egui::Ui, results: &[LevelResult]) -> Option<usize> {
+pub(in crate::ui) fn plot(ui: &mut egui::Ui, results: &[LevelResult]) -> Option<usize> {
     let front = ladder::pareto_front(results);
     let point = |r: &LevelResult| [log_ms(r.time_ms), f64::from(r.flip_mean)];
     let mut front_points: Vec<[f64; 2]> =
@@ -67,7 +67,7 @@ pub(super) fn plot(ui: &mut egui::Ui, results: &[LevelResult]) -> Option<usize> 
 }
 
 /// The FLIP map's colour scale (magma, 0 to 1) as a strip with its ends labelled.
-pub(super) fn legend(ui: &mut egui::Ui, texture: &mut Option<egui::TextureHandle>) {
+pub(in crate::ui) fn legend(ui: &mut egui::Ui, texture: &mut Option<egui::TextureHandle>) {
     let strip = texture.get_or_insert_with(|| {
         let lut = nv_flip::magma_lut();
         let bytes = lut.to_vec();

@@ -4,7 +4,7 @@
 //! on Blender's numpad) and a toolbar across the viewport's top that shows
 //! the active tool where it acts.
 
-use super::actions::Action;
+use crate::ui::actions::Action;
 use eframe::egui;
 
 use crate::scene::Scene;

@@ -5,12 +5,12 @@
 use eframe::egui;
 use glam::DVec2;
 
-use super::EditorApp;
-use super::files::DialogKind;
-use super::mask_canvas::{self, CanvasImage};
-use super::painting::{PaintTarget, PaintTool, StrokeEvent};
-use super::view_controls::ViewTool;
 use crate::mask::{BlendMask, DENSITY_RANGE, ImportChannel, RADIUS_RANGE, layer_bytes};
+use crate::ui::EditorApp;
+use crate::ui::files::DialogKind;
+use crate::ui::painting::mask_canvas::{self, CanvasImage};
+use crate::ui::painting::{PaintTarget, PaintTool, StrokeEvent};
+use crate::ui::viewport::view_controls::ViewTool;
 
 /// Sizes offered for a new mask.
 const NEW_SIZES: [u32; 5] = [256, 512, 1024, 2048, 4096];
@@ -151,7 +151,7 @@ impl EditorApp {
     }
 
     /// The Mask tab's content.
-    pub(super) fn mask_panel(&mut self, ui: &mut egui::Ui) {
+    pub(in crate::ui) fn mask_panel(&mut self, ui: &mut egui::Ui) {
         egui::ScrollArea::vertical().show(ui, |ui| {
             self.layer_choice(ui);
             self.mask_operations(ui);
@@ -183,7 +183,7 @@ impl EditorApp {
 
     /// Painting in the 3D view: left drag paints where the surface is under
     /// the pointer; the brush outline follows the pointer.
-    pub(super) fn paint_on_model(&mut self, ui: &egui::Ui, response: &egui::Response) {
+    pub(in crate::ui) fn paint_on_model(&mut self, ui: &egui::Ui, response: &egui::Response) {
         let rect = response.rect;
         let aspect = f64::from(rect.width() / rect.height().max(1.0));
         let ndc = |pos: egui::Pos2| {

@@ -1,30 +1,27 @@
 //! File operations of the editor: New, Open, Save, Save As, Open Recent,
 //! importing a mask, drag & drop and the "unsaved changes" confirmation
-//! (the dialogs themselves: [`super::dialogs`]).
+//! (the dialogs themselves: [`crate::ui::files::dialogs`]).
 
+pub(in crate::ui) mod browser;
+pub(in crate::ui) mod dialogs;
+pub(in crate::ui) mod file_dialog;
+pub(in crate::ui) mod kinds;
+pub(in crate::ui) mod loading;
+pub use kinds::{Banner, DialogKind};
 use std::path::{Path, PathBuf};
 
 use eframe::egui;
 
-use super::EditorApp;
-use super::actions::Action;
 use crate::editor::Document;
 use crate::fsio::shown;
 use crate::mask::{BlendMask, PaintLayer};
 use crate::preset;
 use crate::scene::Scene;
+use crate::ui::EditorApp;
+use crate::ui::actions::Action;
 
 /// How long a confirmation such as "Saved FILE" shows.
 const NOTICE_SECONDS: f64 = 4.0;
-
-/// A message across the top of the viewport.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Banner {
-    /// What happened, naming the file and field.
-    pub message: String,
-    /// Errors are red; warnings (e.g. a replaced mask) are yellow.
-    pub is_error: bool,
-}
 
 /// Something that would discard unsaved changes, waiting for the user's answer.
 #[derive(Clone, Debug, PartialEq)]
@@ -45,14 +42,14 @@ pub enum Pending {
 /// read, an action waiting for the "unsaved changes" answer (and one to run
 /// after the save it asked for), and whether closing is confirmed.
 pub struct FileFlow {
-    pub(super) loading: Option<super::loading::Loading>,
-    pub(super) pending: Option<Pending>,
-    pub(super) after_save: Option<Pending>,
-    pub(super) dialog: Option<super::dialogs::NativeDialog>,
-    pub(super) built_in_dialog: Option<super::file_dialog::FileDialog>,
-    pub(super) dialog_source: super::dialogs::DialogSource,
-    pub(super) native_dialog: super::dialogs::NativeDialogFn,
-    pub(super) allow_close: bool,
+    pub(in crate::ui) loading: Option<crate::ui::files::loading::Loading>,
+    pub(in crate::ui) pending: Option<Pending>,
+    pub(in crate::ui) after_save: Option<Pending>,
+    pub(in crate::ui) dialog: Option<crate::ui::files::dialogs::NativeDialog>,
+    pub(in crate::ui) built_in_dialog: Option<crate::ui::files::file_dialog::FileDialog>,
+    pub(in crate::ui) dialog_source: crate::ui::files::dialogs::DialogSource,
+    pub(in crate::ui) native_dialog: crate::ui::files::dialogs::NativeDialogFn,
+    pub(in crate::ui) allow_close: bool,
 }
 
 impl Default for FileFlow {
@@ -63,8 +60,8 @@ impl Default for FileFlow {
             after_save: None,
             dialog: None,
             built_in_dialog: None,
-            dialog_source: super::dialogs::DialogSource::default(),
-            native_dialog: super::dialogs::rfd_dialog,
+            dialog_source: crate::ui::files::dialogs::DialogSource::default(),
+            native_dialog: crate::ui::files::dialogs::rfd_dialog,
             allow_close: false,
         }
     }
@@ -81,23 +78,6 @@ enum Answer {
     Cancel,
 }
 
-/// Which file dialog is open.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum DialogKind {
-    /// Pick a preset to open.
-    Open,
-    /// Choose where to save the preset.
-    SaveAs,
-    /// Pick an image to use as the blend mask.
-    ImportMask,
-    /// Choose where to write the mask as PNG.
-    ExportMask,
-    /// Choose where to write the rendered image (PNG or JPEG).
-    ExportImage,
-    /// Pick a model (OBJ, glTF) to shade.
-    ImportModel,
-}
-
 fn is_image(path: &Path) -> bool {
     let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase());
     matches!(ext.as_deref(), Some("png" | "jpg" | "jpeg"))
@@ -105,7 +85,7 @@ fn is_image(path: &Path) -> bool {
 
 impl EditorApp {
     /// Shows `error` in the banner (the scene stays as it is); returns false, for `… => self.report_error(e)`.
-    pub(super) fn report_error(&mut self, error: impl std::fmt::Display) -> bool {
+    pub(in crate::ui) fn report_error(&mut self, error: impl std::fmt::Display) -> bool {
         self.banner = Some(Banner { message: error.to_string(), is_error: true });
         false
     }
@@ -159,12 +139,12 @@ impl EditorApp {
     }
 
     /// A short confirmation in the status bar ("Saved FILE"), for a few seconds.
-    pub(super) fn notify(&mut self, message: String) {
+    pub(in crate::ui) fn notify(&mut self, message: String) {
         self.notice = Some((message, self.now + NOTICE_SECONDS));
     }
 
     /// The status bar's confirmation and the banner: what the editor says now.
-    pub(super) fn said(&self) -> (Option<String>, Option<Banner>) {
+    pub(in crate::ui) fn said(&self) -> (Option<String>, Option<Banner>) {
         (self.notice().map(str::to_owned), self.banner.clone())
     }
 
@@ -179,7 +159,7 @@ impl EditorApp {
         self.import_into_layer(path, self.paint_tool.import_channel)
     }
 
-    pub(super) fn replace_document(
+    pub(in crate::ui) fn replace_document(
         &mut self,
         scene: Scene,
         mask: BlendMask,
@@ -203,11 +183,11 @@ impl EditorApp {
     }
 
     /// Runs `action` now, or asks first when it would discard unsaved changes.
-    pub(super) fn request(&mut self, ctx: &egui::Context, action: Pending) {
+    pub(in crate::ui) fn request(&mut self, ctx: &egui::Context, action: Pending) {
         if self.is_dirty() { self.flow.pending = Some(action) } else { self.perform(ctx, action) }
     }
 
-    pub(super) fn perform(&mut self, ctx: &egui::Context, action: Pending) {
+    pub(in crate::ui) fn perform(&mut self, ctx: &egui::Context, action: Pending) {
         match action {
             Pending::New => {
                 self.replace_document(Scene::default(), BlendMask::default(), None, None);
@@ -226,7 +206,7 @@ impl EditorApp {
     }
 
     /// File → Save: to the document's file, or through Save As for an untitled one.
-    pub(super) fn save(&mut self, ctx: &egui::Context) -> bool {
+    pub(in crate::ui) fn save(&mut self, ctx: &egui::Context) -> bool {
         match self.document.path().map(Path::to_owned) {
             Some(path) => self.save_to(&path),
             None => {
@@ -238,7 +218,7 @@ impl EditorApp {
 
     /// Files dropped on the window: a `.ron` opens (asking first if dirty),
     /// an image goes into the layer the Mask tab paints, a model is shaded.
-    pub(super) fn handle_drops(&mut self, ctx: &egui::Context) {
+    pub(in crate::ui) fn handle_drops(&mut self, ctx: &egui::Context) {
         let dropped: Vec<PathBuf> = ctx.input(|i| i.raw.dropped_files.iter().map(|f| f.path().to_owned()).collect());
         for path in dropped {
             if path.extension().is_some_and(|e| e == preset::EXTENSION) {
@@ -257,7 +237,7 @@ impl EditorApp {
     }
 
     /// Turns a window close into a question while there are unsaved changes.
-    pub(super) fn guard_close(&mut self, ctx: &egui::Context) {
+    pub(in crate::ui) fn guard_close(&mut self, ctx: &egui::Context) {
         if ctx.input(|i| i.viewport().close_requested()) && !self.flow.allow_close && self.is_dirty() {
             ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
             self.flow.pending = Some(Pending::Quit);
@@ -265,7 +245,7 @@ impl EditorApp {
     }
 
     /// The "save changes?" modal while an action waits for an answer.
-    pub(super) fn confirm_modal(&mut self, ctx: &egui::Context) {
+    pub(in crate::ui) fn confirm_modal(&mut self, ctx: &egui::Context) {
         let Some(action) = self.flow.pending.clone() else { return };
         let name = self.document.name();
         let mut answer = ctx.input(|i| {
@@ -314,7 +294,7 @@ impl EditorApp {
     }
 
     /// The File menu.
-    pub(super) fn file_menu(&mut self, ui: &mut egui::Ui) {
+    pub(in crate::ui) fn file_menu(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
         ui.menu_button("File", |ui| {
             for action in [Action::New, Action::Open] {

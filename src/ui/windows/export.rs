@@ -7,12 +7,12 @@ use std::sync::mpsc::{Receiver, TryRecvError};
 
 use eframe::egui;
 
-use super::EditorApp;
-use super::files::DialogKind;
 use crate::fsio::{Writer, shown};
 use crate::gpu::{ImageKind, MAX_SUPERSAMPLE, OffscreenRenderer, render_image};
 use crate::mask::BlendLayers;
 use crate::scene::Scene;
+use crate::ui::EditorApp;
+use crate::ui::files::DialogKind;
 
 /// What an export renders.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -76,14 +76,14 @@ impl EditorApp {
     }
 
     /// Opens the Export image window, 1920 pixels wide at the viewport's aspect.
-    pub(super) fn open_export(&mut self) {
+    pub(in crate::ui) fn open_export(&mut self) {
         let height = (1920.0 / self.viewport_aspect.max(0.05)).round().clamp(16.0, 8192.0) as u32;
         self.export.settings.size = (1920, height);
         self.export.open = true;
     }
 
     /// The Export image window, and the result of an export once it is in.
-    pub(super) fn export_window(&mut self, ctx: &egui::Context) {
+    pub(in crate::ui) fn export_window(&mut self, ctx: &egui::Context) {
         self.poll_export(ctx);
         if !self.export.open {
             return;

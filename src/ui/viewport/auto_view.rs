@@ -52,7 +52,7 @@ impl AutoView {
     }
 }
 
-impl super::EditorApp {
+impl crate::ui::EditorApp {
     /// What Auto tessellation and filtering chose for the current view.
     pub fn view_plan(&self) -> ViewPlan {
         self.auto_view.plan

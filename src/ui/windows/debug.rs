@@ -5,10 +5,10 @@
 
 use eframe::egui;
 
-use super::EditorApp;
-use super::frame_cache::{FrameCacheStats, InterfacePaintResources};
-use super::viewport::{ViewportResources, ViewportStatus};
 use crate::gpu::Specialization;
+use crate::ui::EditorApp;
+use crate::ui::frame_cache::{FrameCacheStats, InterfacePaintResources};
+use crate::ui::viewport::{ViewportResources, ViewportStatus};
 
 fn counters(ui: &mut egui::Ui, status: &ViewportStatus) {
     let s = status.stats;
@@ -30,7 +30,7 @@ fn counters(ui: &mut egui::Ui, status: &ViewportStatus) {
 
 impl EditorApp {
     /// The "Renderer" window (View → Renderer statistics).
-    pub(super) fn debug_window(&mut self, ctx: &egui::Context) {
+    pub(in crate::ui) fn debug_window(&mut self, ctx: &egui::Context) {
         let mut open = self.session.show_debug;
         let Some(status) = self.with_viewport(ViewportResources::status) else { return };
         let window = egui::Window::new("Renderer").open(&mut open).resizable(false);

@@ -9,14 +9,14 @@ use std::sync::mpsc::{Receiver, TryRecvError};
 
 use eframe::egui;
 
-use super::EditorApp;
-use super::files::Banner;
-use super::painting::PaintTarget;
 use crate::fsio::shown;
 use crate::geometry::StoredModel;
 use crate::mask::{BlendMask, ImportChannel, MaskError, PaintLayer};
 use crate::model::ModelError;
 use crate::preset::{self, LoadedPreset, PresetError};
+use crate::ui::EditorApp;
+use crate::ui::files::kinds::Banner;
+use crate::ui::painting::PaintTarget;
 
 /// What a worker read.
 enum Loaded {
@@ -79,7 +79,7 @@ impl EditorApp {
     }
 
     /// Applies what a worker read, once it has.
-    pub(super) fn poll_loading(&mut self) {
+    pub(in crate::ui) fn poll_loading(&mut self) {
         let Some(loading) = &self.flow.loading else { return };
         let loaded = match loading.answer.try_recv() {
             Ok(loaded) => loaded,
@@ -128,7 +128,7 @@ impl EditorApp {
     }
 
     /// Makes a loaded preset the document, or reports why it could not load.
-    pub(super) fn apply_loaded(&mut self, path: &Path, result: Result<LoadedPreset, PresetError>) -> bool {
+    pub(in crate::ui) fn apply_loaded(&mut self, path: &Path, result: Result<LoadedPreset, PresetError>) -> bool {
         match result {
             Ok(loaded) => {
                 let problems: Vec<String> = loaded.problems().map(|p| format!("{}:{p}", shown(path))).collect();
@@ -145,7 +145,7 @@ impl EditorApp {
     }
 
     /// The "Loading…" window with a spinner and Cancel while a file is read.
-    pub(super) fn loading_window(&mut self, ctx: &egui::Context) {
+    pub(in crate::ui) fn loading_window(&mut self, ctx: &egui::Context) {
         let Some(loading) = &self.flow.loading else { return };
         let mut cancel = false;
         egui::Window::new("Loading")

@@ -5,7 +5,7 @@
 
 use eframe::egui;
 
-use super::painting::StrokeEvent;
+use crate::ui::painting::StrokeEvent;
 
 /// Zoom and pan of the canvas.
 #[derive(Clone, Copy, Debug, PartialEq)]

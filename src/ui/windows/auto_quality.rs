@@ -6,11 +6,11 @@
 
 use eframe::egui;
 
-use super::EditorApp;
 use crate::accuracy::ladder::{Level, LevelResult};
 use crate::accuracy::search::Goal;
 use crate::mask::TexturesRevision;
 use crate::scene::{Camera, Quality, Scene};
+use crate::ui::EditorApp;
 
 /// How far the camera may move before a choice counts as stale: the
 /// distance by this factor, the angles by [`STALE_ANGLE_DEG`].
@@ -71,7 +71,7 @@ impl AutoQuality {
     }
 
     /// Takes a finished run's outcome: a search's choice is kept to apply.
-    pub(super) fn finished(&mut self, search: Option<(Goal, Option<usize>, bool)>, results: &[LevelResult]) {
+    pub(in crate::ui) fn finished(&mut self, search: Option<(Goal, Option<usize>, bool)>, results: &[LevelResult]) {
         let Some((goal, chosen, met)) = search else { return };
         let Some(r) = chosen.and_then(|k| results.get(k)) else { return };
         self.pending = Some(r.level.clone());
@@ -92,7 +92,7 @@ fn content(scene: &Scene) -> Scene {
 }
 
 /// True when `a` and `b` differ at most in what a quality choice sets and in the view.
-pub(super) fn same_content(a: &Scene, b: &Scene) -> bool {
+pub(in crate::ui) fn same_content(a: &Scene, b: &Scene) -> bool {
     content(a) == content(b)
 }
 
@@ -109,7 +109,7 @@ fn moved_enough(then: &Camera, now: &Camera) -> bool {
 
 impl EditorApp {
     /// The Auto quality row: the goal, Find and apply, and the last choice.
-    pub(super) fn auto_quality_section(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
+    pub(in crate::ui) fn auto_quality_section(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
         let running = self.accuracy.is_running();
         let auto = &mut self.accuracy.auto;
         let mut start = false;
@@ -158,7 +158,7 @@ impl EditorApp {
     }
 
     /// Applies a finished search's choice as one undo step of its own.
-    pub(super) fn apply_auto_choice(&mut self) {
+    pub(in crate::ui) fn apply_auto_choice(&mut self) {
         let Some(level) = self.accuracy.auto.pending.take() else { return };
         self.take_edits();
         self.apply_level(&level);

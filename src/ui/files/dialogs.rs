@@ -11,11 +11,11 @@ use std::time::{Duration, Instant};
 
 use eframe::egui;
 
-use super::EditorApp;
-use super::file_dialog::{DialogOutcome, FileDialog};
-use super::files::DialogKind;
-use super::painting::PaintTarget;
 use crate::preset;
+use crate::ui::EditorApp;
+use crate::ui::files::file_dialog::{DialogOutcome, FileDialog};
+use crate::ui::files::kinds::DialogKind;
+use crate::ui::painting::PaintTarget;
 
 /// A native dialog that answers "cancelled" sooner than this never opened.
 const NATIVE_FAILS_WITHIN: Duration = Duration::from_millis(400);
@@ -67,7 +67,7 @@ pub fn native_unavailable() -> Option<String> {
 
 impl EditorApp {
     /// Opens the file dialog of `kind` (unless one is open already).
-    pub(super) fn spawn_dialog(&mut self, ctx: &egui::Context, kind: DialogKind) {
+    pub(in crate::ui) fn spawn_dialog(&mut self, ctx: &egui::Context, kind: DialogKind) {
         if self.flow.dialog.is_some() || self.flow.built_in_dialog.is_some() {
             return;
         }
@@ -152,7 +152,7 @@ impl EditorApp {
 
     /// Acts on a native dialog's answer once its thread has one; opens the
     /// built-in dialog when the native one could not open.
-    pub(super) fn poll_dialog(&mut self, ctx: &egui::Context) {
+    pub(in crate::ui) fn poll_dialog(&mut self, ctx: &egui::Context) {
         let Some(dialog) = &self.flow.dialog else { return };
         let picked = match dialog.answer.try_recv() {
             Ok(picked) => picked,
@@ -173,7 +173,7 @@ impl EditorApp {
     }
 
     /// Draws the built-in dialog while it is open and acts on its answer.
-    pub(super) fn built_in_dialog_window(&mut self, ctx: &egui::Context) {
+    pub(in crate::ui) fn built_in_dialog_window(&mut self, ctx: &egui::Context) {
         let Some(dialog) = &mut self.flow.built_in_dialog else { return };
         let kind = dialog.kind();
         match dialog.show(ctx) {

@@ -185,7 +185,7 @@ impl Thumbnails {
         // The worker starts its own device and compiles its pipelines: not
         // while the window's first frames (the panels, then the scene's
         // first image) are being made (2 cores share both).
-        if self.worker.is_none() && ui.ctx().cumulative_frame_nr() <= super::viewport::SCENE_FIRST_FRAME {
+        if self.worker.is_none() && ui.ctx().cumulative_frame_nr() <= crate::ui::viewport::SCENE_FIRST_FRAME {
             self.deferred = true;
             ui.ctx().request_repaint();
         } else if !self.thumbs.contains_key(preset) {

@@ -2,13 +2,16 @@
 //! the shared `Renderer` into its own color + depth target in `prepare`, then
 //! copies it into egui's pass in `paint`. Also the orbit-camera input.
 
+pub(in crate::ui) mod auto_view;
+pub(in crate::ui) mod light_gizmo;
+pub(in crate::ui) mod view_controls;
 use std::sync::Arc;
 
 use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor};
 use eframe::{egui, wgpu};
 
-use super::frame_cache::{self, CompositedRegion};
-use super::view_controls::{self, ViewTool};
+use crate::ui::frame_cache::{self, CompositedRegion};
+use crate::ui::viewport::view_controls::ViewTool;
 
 use crate::geometry::ShapeMesh;
 use crate::gpu::{COLOR_FORMAT, RenderStats, RenderTarget, Renderer, Specialization};
@@ -218,7 +221,7 @@ pub struct ViewSettings {
 }
 
 /// Shows the scene in the remaining space with the camera controls of
-/// [`super::view_controls`]. Returns the viewport's response.
+/// [`crate::ui::viewport::view_controls`]. Returns the viewport's response.
 pub fn show(
     ui: &mut egui::Ui,
     scene: &mut Scene,
@@ -232,7 +235,7 @@ pub fn show(
     // The scene is painted first (the slot is filled below, once the camera
     // has moved), the light's handle on top; its drag is not an orbit.
     let slot = ui.painter().add(egui::Shape::Noop);
-    super::light_gizmo::show(ui, rect, scene);
+    crate::ui::viewport::light_gizmo::show(ui, rect, scene);
     let moving = view_controls::camera_input(ui, &response, scene, view.tool, aspect);
     // While the camera moves the target may be smaller; the composite
     // scales it up, and the first still frame is full size again.
@@ -262,7 +265,7 @@ pub fn show(
 
 /// egui's number of the first frame that draws the scene (the one before
 /// shows the panels only, so the window is up sooner).
-pub(super) const SCENE_FIRST_FRAME: u64 = 1;
+pub(in crate::ui) const SCENE_FIRST_FRAME: u64 = 1;
 
 /// What the viewport shows before its first image: the background's tone.
 fn first_frame_fill(background: ViewBackground) -> egui::Color32 {

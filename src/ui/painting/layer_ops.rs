@@ -4,9 +4,9 @@
 
 use std::path::Path;
 
-use super::EditorApp;
-use super::painting::PaintTarget;
 use crate::mask::{BlendMask, ImportChannel, MaskError, PaintLayer, TexturesRevision};
+use crate::ui::EditorApp;
+use crate::ui::painting::PaintTarget;
 
 impl EditorApp {
     /// Replaces the whole mask as one undo step (new, clear, invert, fill, import).
@@ -41,7 +41,7 @@ impl EditorApp {
     }
 
     /// The revision of the scene's images: what a measurement of them is stale against.
-    pub(super) fn layer_revisions(&self) -> TexturesRevision {
+    pub(in crate::ui) fn layer_revisions(&self) -> TexturesRevision {
         self.document.textures().revision()
     }
 

@@ -4,15 +4,19 @@
 //! pattern (through the texture matrix: it repeats), whole-layer
 //! operations, and their place in the one undo timeline.
 
+pub(in crate::ui) mod layer_ops;
+pub(in crate::ui) mod mask_canvas;
+pub(in crate::ui) mod mask_panel;
+pub(in crate::ui) mod mask_view;
 use std::sync::Arc;
 
 use glam::DVec2;
 
-use super::EditorApp;
-use super::view_controls::ViewTool;
 use crate::geometry::{Ray, ShapeMesh};
 use crate::mask::{Brush, ImportChannel, Stroke, StrokeRecorder, SurfaceAtlas};
 use crate::scene::{Scene, SceneMatrices, Shape};
+use crate::ui::EditorApp;
+use crate::ui::viewport::view_controls::ViewTool;
 
 /// A move longer than this many brush radii starts a new run of stamps
 /// instead of joining the points (the pointer jumped to another strand).
@@ -49,9 +53,9 @@ pub struct PaintTool {
     /// The layer the stroke in progress paints.
     stroke_target: PaintTarget,
     /// The canvas's zoom and pan, per layer (paint layer, pattern).
-    pub(super) canvas: [super::mask_canvas::CanvasView; 2],
+    pub(in crate::ui) canvas: [crate::ui::painting::mask_canvas::CanvasView; 2],
     /// The paint layer as the canvas shows it.
-    pub(super) paint_image: super::mask_view::PaintImage,
+    pub(in crate::ui) paint_image: crate::ui::painting::mask_view::PaintImage,
     /// The surface's positions at the paint layer's texels, for the shape and size it was made for.
     atlas: Option<(Shape, (u32, u32), Arc<SurfaceAtlas>)>,
     /// The surface's longest row and column (model units), for the shape they were measured on.
@@ -114,16 +118,16 @@ impl PaintTool {
 
     /// The texel density (texels per model unit) of a paint layer `width`
     /// texels wide on `shape` (its lengths measured once per shape).
-    pub(super) fn density(&mut self, shape: &Shape, width: u32) -> f64 {
+    pub(in crate::ui) fn density(&mut self, shape: &Shape, width: u32) -> f64 {
         crate::mask::layer_density(self.lengths(shape), width)
     }
 
     /// The paint layer's size on `shape` at `density` texels per model unit.
-    pub(super) fn layer_size(&mut self, shape: &Shape, density: f64) -> (u32, u32) {
+    pub(in crate::ui) fn layer_size(&mut self, shape: &Shape, density: f64) -> (u32, u32) {
         crate::mask::layer_size(self.lengths(shape), density)
     }
 
-    pub(super) fn lengths(&mut self, shape: &Shape) -> (f64, f64) {
+    pub(in crate::ui) fn lengths(&mut self, shape: &Shape) -> (f64, f64) {
         match &self.lengths {
             Some((s, lengths)) if s == shape => *lengths,
             _ => {
@@ -135,7 +139,7 @@ impl PaintTool {
     }
 
     /// The surface atlas of `shape` at the paint layer's `size`, built once per shape and size.
-    pub(super) fn atlas(
+    pub(in crate::ui) fn atlas(
         &mut self,
         shape: &Shape,
         layer: &crate::mask::PaintLayer,
@@ -175,7 +179,7 @@ fn stroke_to(stroke: &mut Stroke, last: &mut (f32, f32), p: (f32, f32), brush: &
 impl EditorApp {
     /// Takes the new document's paint density (texels per unit along its
     /// surface's longest row) as the one Density… shows and refits use.
-    pub(super) fn adopt_paint_density(&mut self) {
+    pub(in crate::ui) fn adopt_paint_density(&mut self) {
         let width = self.document.paint().width();
         self.paint_tool.density = self.paint_tool.density(&self.scene.shape, width);
     }
@@ -226,7 +230,7 @@ impl EditorApp {
     }
 
     /// Commits the stroke in progress, if any, as one undo step.
-    pub(super) fn end_stroke(&mut self) {
+    pub(in crate::ui) fn end_stroke(&mut self) {
         if let Some((_, recorder, _)) = self.paint_tool.stroke.take() {
             self.document.commit_stroke(recorder);
         }
@@ -236,7 +240,7 @@ impl EditorApp {
     /// points are measured in: an empty layer made for another shape is
     /// refitted to this one first, at the document's density (as opened or
     /// last applied); a painted one keeps its size.
-    pub(super) fn paint_size_for_stroke(&mut self) -> (u32, u32) {
+    pub(in crate::ui) fn paint_size_for_stroke(&mut self) -> (u32, u32) {
         let paint = self.document.paint();
         let size = (paint.width(), paint.height());
         if !paint.is_empty() {
@@ -290,13 +294,13 @@ impl EditorApp {
     }
 
     /// Switches between the Orbit and Paint tools (P).
-    pub(super) fn toggle_tool(&mut self) {
+    pub(in crate::ui) fn toggle_tool(&mut self) {
         let tool = &mut self.paint_tool.tool;
         *tool = if *tool == ViewTool::Paint { ViewTool::Orbit } else { ViewTool::Paint };
     }
 
     /// Grows the brush by 1.25× per step (`]`), shrinks it for negative steps (`[`).
-    pub(super) fn step_brush(&mut self, steps: i32) {
+    pub(in crate::ui) fn step_brush(&mut self, steps: i32) {
         let (lo, hi) = crate::mask::RADIUS_RANGE;
         let r = &mut self.paint_tool.brush.radius;
         *r = (*r * 1.25_f32.powi(steps)).clamp(lo, hi);
