@@ -48,8 +48,8 @@ fn model_scene(file: &str) -> Scene {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("presets").join(file);
     let model = geometry::import_model(&path).unwrap_or_else(|e| panic!("{e} (run the make_models example first)"));
     let mut scene = Scene::with_shape(ShapeKind::Model);
-    scene.shape = Shape::Model(model.shape());
-    scene.shape_memory.model = Some(model.shape());
+    scene.shape = Shape::Model(phongmix::scene::ModelShape::of(&model));
+    scene.shape_memory.model = Some(phongmix::scene::ModelShape::of(&model));
     scene.camera = scene.framed_camera(4.0 / 3.0);
     scene
 }

@@ -12,6 +12,7 @@ pub mod fsio;
 pub mod geometry;
 pub mod gpu;
 pub mod mask;
+pub mod mesh;
 pub mod model;
 pub mod preset;
 pub mod scene;

@@ -222,7 +222,7 @@ fn scene_of(args: &RenderArgs) -> Result<(Scene, BlendMask, Option<PaintLayer>)>
         for note in report.warnings.iter().chain(&report.notes) {
             eprintln!("phongmix: {}: {note}", shown(path));
         }
-        scene.shape = Shape::Model(model.shape());
+        scene.shape = Shape::Model(phongmix::scene::ModelShape::of(&model));
         let (w, h) = args.size;
         scene.camera = scene.framed_camera(w as f32 / h as f32);
     }

@@ -5,7 +5,6 @@ use std::sync::Arc;
 
 use super::command::{Command, Content, HistoryLost, PAINT_PLANES, PATTERN_PLANE};
 use super::history::History;
-use crate::geometry::StoredModel;
 use crate::mask::{BlendLayers, BlendMask, PaintLayer, SceneTextures, StrokeRecorder};
 use crate::scene::{Camera, Scene};
 
@@ -22,9 +21,6 @@ pub struct Document {
     /// Where the mask history stood before an empty paint layer was refitted
     /// for the stroke in progress (the refit and the stroke are one step).
     stroke_from: Option<u64>,
-    /// Every imported model this document's history names, kept alive so
-    /// an undo back to one finds it in the model store.
-    models: Vec<Arc<StoredModel>>,
 }
 
 /// The scene as content: everything but the camera.
@@ -52,22 +48,7 @@ impl Document {
             textures: SceneTextures::new(mask, paint),
             mask_history: Default::default(),
         };
-        let mut document =
-            Self { content, history: History::new(), path, built_in: None, stroke_from: None, models: Vec::new() };
-        document.keep_models_of(scene);
-        document
-    }
-
-    /// Keeps the models `scene` names (its shape's, the one its shape memory holds).
-    fn keep_models_of(&mut self, scene: &Scene) {
-        let shapes = [Some(scene.shape), scene.shape_memory.model.map(crate::scene::Shape::Model)];
-        for shape in shapes.into_iter().flatten() {
-            if let crate::scene::Shape::Model(model) = shape
-                && let Some(stored) = crate::geometry::models::get(model.key)
-            {
-                self.keep_model(stored);
-            }
-        }
+        Self { content, history: History::new(), path, built_in: None, stroke_from: None }
     }
 
     /// An untitled document holding the built-in preset `name`: Save asks
@@ -155,29 +136,19 @@ impl Document {
         if after == self.content.scene {
             return false;
         }
-        if after.shape != self.content.scene.shape {
-            self.keep_models_of(&after);
-        }
         let before = std::mem::replace(&mut self.content.scene, after.clone());
         self.history.push_edit(before, after, now);
         true
     }
 
     /// Takes `scene` as the new content in a step of its own (never merged
-    /// with the edits before or after it): importing a model. Like every
-    /// edit that changes the shape, it keeps the models the scene names.
+    /// with the edits before or after it): importing a model (the scenes
+    /// of the history hold their models themselves).
     pub fn edit_apart(&mut self, scene: &Scene, now: f64) -> bool {
         self.history.break_merge();
         let changed = self.edit(scene, now);
         self.history.break_merge();
         changed
-    }
-
-    /// Keeps `model` alive for as long as this document (its history may name it).
-    fn keep_model(&mut self, model: Arc<StoredModel>) {
-        if !self.models.iter().any(|m| Arc::ptr_eq(m, &model)) {
-            self.models.push(model);
-        }
     }
 
     /// Replaces the whole mask as one command (new, clear, invert, fill, import).

@@ -2,25 +2,10 @@
 
 use glam::{Vec2, Vec3};
 
+pub use crate::mesh::Mesh;
+
 /// Grids with fewer vertices build on one thread (a thread costs more than it saves).
 const PARALLEL_MIN_VERTICES: usize = 50_000;
-
-/// Vertex attributes in separate streams (one GPU buffer each), plus u32 indices.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Mesh {
-    /// `vertexPosition`, model space.
-    pub positions: Vec<Vec3>,
-    /// `vertexNormal`, unit.
-    pub normals: Vec<Vec3>,
-    /// `vertexTangent`, unit, perpendicular to the normal.
-    pub tangents: Vec<Vec3>,
-    /// `vertexTexCoord`: exactly `(i/N, j/M)`.
-    pub uvs: Vec<Vec2>,
-    /// Triangle list over the grid cells (drawn without face culling).
-    pub indices: Vec<u32>,
-    /// Grid resolution `(N, M)` the mesh was built at.
-    pub resolution: (u32, u32),
-}
 
 impl Mesh {
     /// The (N + 1) × (M + 1) grid mesh whose vertices `fill` pushes, in

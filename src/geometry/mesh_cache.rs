@@ -54,7 +54,7 @@ pub struct MeshCache {
 
 fn build_entry(shape: &Shape, spare: Option<Mesh>) -> (ShapeMesh, Duration) {
     let start = Instant::now();
-    let mesh = ShapeMesh { shape: *shape, mesh: build_reusing(shape, spare), pick: OnceLock::new() };
+    let mesh = ShapeMesh { shape: shape.clone(), mesh: build_reusing(shape, spare), pick: OnceLock::new() };
     (mesh, start.elapsed())
 }
 
@@ -76,7 +76,7 @@ impl MeshCache {
     /// so the view keeps showing it; ask again each frame while
     /// [`MeshCache::is_building`].
     pub fn request(&mut self, shape: &Shape) -> Result<Arc<ShapeMesh>, BudgetError> {
-        self.wanted = Some(*shape);
+        self.wanted = Some(shape.clone());
         // A finished worker is collected whatever is asked now: its mesh is
         // installed if it is this shape's, dropped if the user has left it.
         if let Some(built) = self.collect_finished(shape) {
@@ -90,19 +90,19 @@ impl MeshCache {
         check_mesh_budget(shape)?;
         // One worker at a time: while it runs, the previous mesh stays; a
         // shape whose build failed keeps the previous mesh too.
-        if self.pending.is_some() || self.failed == Some(*shape) {
+        if self.pending.is_some() || self.failed.as_ref() == Some(shape) {
             return Ok(previous);
         }
-        let owned = *shape;
+        let owned = shape.clone();
         let spare = self.spare.take();
-        self.pending = Some((*shape, std::thread::spawn(move || build_entry(&owned, spare))));
+        self.pending = Some((shape.clone(), std::thread::spawn(move || build_entry(&owned, spare))));
         Ok(previous)
     }
 
     /// True while a background build of the shape last asked for is under
     /// way (not while a worker finishes a shape the user has since left).
     pub fn is_building(&self) -> bool {
-        self.pending.as_ref().is_some_and(|(shape, _)| Some(*shape) == self.wanted)
+        self.pending.as_ref().is_some_and(|(shape, _)| self.wanted.as_ref() == Some(shape))
     }
 
     /// Takes a finished worker's mesh: installed (and returned) when it was

@@ -13,7 +13,6 @@ mod model_atlas;
 mod model_import;
 mod model_mesh;
 pub mod model_samples;
-pub mod models;
 mod paint_space;
 mod pick;
 mod pick_bvh;
@@ -24,6 +23,7 @@ mod surface_kind;
 mod tube;
 mod view_clip;
 
+pub use crate::model::StoredModel;
 pub use crate::scene::DEFAULT_CREASE_DEG;
 pub use curve::ToroidalSpiral;
 pub use frame::{Frame, any_perpendicular, frenet_frame};
@@ -32,7 +32,6 @@ pub use mesh_cache::{BACKGROUND_BUILD_VERTICES, MeshCache, ShapeMesh};
 pub use model_atlas::{UvCoverage, model_atlas, rasterize_uvs};
 pub use model_import::{adopt_model, import_model};
 pub use model_mesh::{face_average_tangents, mikk_tangents, model_mesh, prepared_model_mesh, uses_mikktspace};
-pub use models::StoredModel;
 pub use paint_space::{
     MAX_DEFAULT_TEXELS, capped_layer_size, default_paint_layer_size, paint_layer_size, surface_atlas, surface_lengths,
 };
@@ -97,7 +96,7 @@ impl Surface {
             Shape::Tube(t) => Some(CurveFrames::new(t)),
             _ => None,
         };
-        Self { shape: *shape, frames }
+        Self { shape: shape.clone(), frames }
     }
 
     /// The exact surface at texcoord `uv` ∈ [0, 1]².

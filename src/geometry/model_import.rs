@@ -1,12 +1,12 @@
 //! Importing a model, all the slow work in one place (for a worker
-//! thread): reading, checking its texture coordinates, the model store,
+//! thread): reading, checking its texture coordinates, the model itself,
 //! and its drawn mesh at the default crease angle.
 
 use std::path::Path;
 use std::sync::Arc;
 
 use super::{DEFAULT_CREASE_DEG, prepared_model_mesh, rasterize_uvs};
-use crate::geometry::{StoredModel, models as store};
+use crate::geometry::StoredModel;
 use crate::model::{ModelData, ModelError};
 
 /// Side of the layer the import checks texture coordinates at.
@@ -19,8 +19,8 @@ pub fn import_model(path: &Path) -> Result<Arc<StoredModel>, ModelError> {
 
 /// Checks a model already read (overlapping texture coordinates and ones
 /// outside 0–1 become warnings in its report), centres it (as every import
-/// is), puts it in the model store
-/// and prepares its drawn mesh at the default crease angle.
+/// is), makes it a [`StoredModel`] (its key and bounds) and prepares its
+/// drawn mesh at the default crease angle.
 pub fn adopt_model(mut data: ModelData) -> Arc<StoredModel> {
     data.centre();
     match &data.uvs {
@@ -33,7 +33,7 @@ pub fn adopt_model(mut data: ModelData) -> Arc<StoredModel> {
                 .to_owned(),
         ),
     }
-    let stored = store::insert(data);
+    let stored = Arc::new(StoredModel::new(data));
     prepared_model_mesh(&stored, DEFAULT_CREASE_DEG);
     stored
 }

@@ -6,7 +6,7 @@
 //! one a [`Shape`] holds; the free functions of `geometry` delegate to it.
 
 use super::auto::ViewSample;
-use super::{Mesh, PickIndex, Surface, models, plane, prepared_model_mesh, sphere, tube};
+use super::{Mesh, PickIndex, Surface, plane, prepared_model_mesh, sphere, tube};
 use crate::budget::BudgetError;
 use crate::mask::SurfaceAtlas;
 use crate::scene::{ModelShape, Shape};
@@ -44,8 +44,8 @@ pub trait SurfaceKind {
 /// The surface `shape` holds.
 pub fn surface_of(shape: &Shape) -> Box<dyn SurfaceKind> {
     match shape {
-        Shape::Model(model) => Box::new(TriangleSurface(*model)),
-        _ => Box::new(GridSurface(*shape)),
+        Shape::Model(model) => Box::new(TriangleSurface(model.clone())),
+        _ => Box::new(GridSurface(shape.clone())),
     }
 }
 
@@ -58,7 +58,7 @@ impl SurfaceKind for GridSurface {
             Shape::Tube(t) => tube::mesh(t, spare),
             Shape::Sphere(s) => sphere::mesh(s, spare),
             Shape::Plane(p) => plane::mesh(p, spare),
-            Shape::Model(m) => TriangleSurface(*m).mesh(spare),
+            Shape::Model(m) => TriangleSurface(m.clone()).mesh(spare),
         }
     }
 
@@ -120,14 +120,14 @@ impl SurfaceKind for GridSurface {
 struct TriangleSurface(ModelShape);
 
 impl TriangleSurface {
-    fn stored(&self) -> Option<std::sync::Arc<models::StoredModel>> {
-        models::get(self.0.key)
+    fn stored(&self) -> Option<std::sync::Arc<crate::model::StoredModel>> {
+        self.0.model.get().cloned()
     }
 }
 
 impl SurfaceKind for TriangleSurface {
     fn mesh(&self, _spare: Option<Mesh>) -> Mesh {
-        // A key the store no longer has (or never had) draws nothing.
+        // A shape without its model (no file loaded) draws nothing.
         self.stored().map(|m| (*prepared_model_mesh(&m, self.0.crease_angle_deg)).clone()).unwrap_or_default()
     }
 
@@ -184,7 +184,10 @@ mod tests {
     #[test]
     fn grids_and_a_triangle_mesh_answer_the_same_interface() {
         let model = crate::geometry::adopt_model(crate::geometry::model_samples::rounded_box(1.0, 0.2, 4));
-        let shapes = ShapeKind::ALL.map(Shape::default_of).into_iter().chain([Shape::Model(model.shape())]);
+        let shapes = ShapeKind::ALL
+            .map(Shape::default_of)
+            .into_iter()
+            .chain([Shape::Model(crate::scene::ModelShape::of(&model))]);
         for shape in shapes {
             let surface = surface_of(&shape);
             let mesh = surface.mesh(None);

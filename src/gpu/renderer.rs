@@ -268,7 +268,7 @@ impl Renderer {
     /// distance are clipped in f64 first (see `geometry::clip_to_view`);
     /// such a mesh follows the camera.
     fn sync_mesh(&mut self, scene: &Scene, aspect: f64, given: Option<Arc<ShapeMesh>>) -> Result<(), GpuError> {
-        let shape = given.as_ref().map_or(scene.shape, |g| g.shape);
+        let shape = given.as_ref().map_or_else(|| scene.shape.clone(), |g| g.shape.clone());
         // A previous shape's mesh (shown while a new one builds) is drawn unclipped.
         let clip = shape == scene.shape && geometry::needs_view_clip(scene);
         let view = clip.then_some((scene.camera, aspect.to_bits()));

@@ -16,8 +16,10 @@ pub mod export;
 mod gltf_check;
 mod gltf_file;
 mod obj_file;
+mod stored;
 
 use std::path::Path;
+pub use stored::{StoredModel, key_of};
 
 use glam::{Vec2, Vec3};
 

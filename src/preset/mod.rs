@@ -57,7 +57,7 @@ pub struct LoadedPreset {
     pub paint_path: Option<PathBuf>,
     /// Why the paint layer the preset names was left out, if it was.
     pub paint_problem: Option<LocatedProblem>,
-    /// The imported model the scene shades (in the model store), if the preset names one.
+    /// The imported model the scene shades (its shape holds it too), if the preset names one.
     pub model: Option<Arc<StoredModel>>,
     /// Where the model was read from, if the preset names one.
     pub model_path: Option<PathBuf>,

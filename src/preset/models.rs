@@ -48,13 +48,17 @@ pub(super) fn attach_with(
     };
     match read(named) {
         Ok((model, at)) => {
-            let crease = match scene.shape {
+            let crease = match &scene.shape {
                 Shape::Model(m) => m.crease_angle_deg,
-                _ => scene.shape_memory.model.map_or(ModelShape::default().crease_angle_deg, |m| m.crease_angle_deg),
+                _ => scene
+                    .shape_memory
+                    .model
+                    .as_ref()
+                    .map_or(ModelShape::default().crease_angle_deg, |m| m.crease_angle_deg),
             };
-            let shape = ModelShape { crease_angle_deg: crease, ..model.shape() };
+            let shape = ModelShape { crease_angle_deg: crease, ..ModelShape::of(&model) };
             if let Shape::Model(_) = scene.shape {
-                scene.shape = Shape::Model(shape);
+                scene.shape = Shape::Model(shape.clone());
             }
             scene.shape_memory.model = Some(shape);
             (Some(model), Some(at), None)

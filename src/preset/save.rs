@@ -75,16 +75,16 @@ pub fn save_with<'a>(
 /// memory holds), as the binary glTF a save writes beside the preset: the
 /// preset keeps its own exact copy, wherever the model was imported from.
 fn model_file(path: &Path, scene: &Scene) -> Result<Option<Vec<u8>>, PresetError> {
-    let model = match scene.shape {
+    let model = match &scene.shape {
         crate::scene::Shape::Model(m) => Some(m),
-        _ => scene.shape_memory.model,
+        _ => scene.shape_memory.model.as_ref(),
     };
     let Some(model) = model else { return Ok(None) };
-    match crate::geometry::models::get(model.key) {
+    match model.model.get() {
         Some(stored) => Ok(Some(crate::model::export::to_glb(&stored.data))),
         None => Err(PresetError::Encode {
             path: path.to_owned(),
-            problem: "the scene's model is no longer loaded (import it again)".to_owned(),
+            problem: "the scene names a model but holds none (import it again)".to_owned(),
         }),
     }
 }

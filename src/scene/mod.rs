@@ -15,7 +15,7 @@ pub use camera::Camera;
 pub use field_table::{MAX_SEGMENTS, MAX_TARGET_PX, MIN_TARGET_PX};
 pub use matrices::{SceneMatrices, normal_matrix, texture_matrix};
 pub use shape::{
-    DEFAULT_CREASE_DEG, ModelKey, ModelShape, Plane, Shape, ShapeKind, ShapeMemory, Sphere, Tube, TubeFrame,
+    DEFAULT_CREASE_DEG, ModelKey, ModelRef, ModelShape, Plane, Shape, ShapeKind, ShapeMemory, Sphere, Tube, TubeFrame,
 };
 pub use validate::{FieldProblem, InvalidScene};
 

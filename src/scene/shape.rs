@@ -1,6 +1,10 @@
 //! The surfaces phongmix shades, with their parameters and tessellation.
 
+use std::sync::Arc;
+
 use serde::{Deserialize, Serialize};
+
+use crate::model::StoredModel;
 
 /// The seed's tube: a disc of `radius` swept along a toroidal spiral.
 ///
@@ -90,26 +94,65 @@ impl Default for Plane {
     }
 }
 
-/// The content hash a scene names its imported model by (see
-/// `geometry::models`); 0 names none.
+/// The content hash of an imported model (see `model::key_of`); 0 names none.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct ModelKey(pub u64);
 
-/// An imported triangle mesh (OBJ or glTF), named by its key in
-/// `geometry::models`; the preset stores the file's path beside the scene.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// The imported model a shape shows, held by the shape itself (shared, not
+/// copied): none until a file is loaded. Two are equal when they hold the
+/// same content (the same key).
+#[derive(Clone, Default)]
+pub struct ModelRef(Option<Arc<StoredModel>>);
+
+impl ModelRef {
+    /// The model, if one is loaded.
+    pub fn get(&self) -> Option<&Arc<StoredModel>> {
+        self.0.as_ref()
+    }
+
+    /// The content hash of the model held (0 for none).
+    pub fn key(&self) -> ModelKey {
+        self.0.as_ref().map_or(ModelKey(0), |m| m.key)
+    }
+}
+
+impl PartialEq for ModelRef {
+    fn eq(&self, other: &Self) -> bool {
+        self.key() == other.key()
+    }
+}
+
+impl std::fmt::Debug for ModelRef {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.0 {
+            Some(model) => write!(f, "ModelRef({}, {:016x})", model.data.name, model.key.0),
+            None => f.write_str("ModelRef(none)"),
+        }
+    }
+}
+
+/// An imported triangle mesh (OBJ or glTF), held by the shape; the preset
+/// stores the file's path beside the scene.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelShape {
     /// Where the file has no normals, faces meeting at more than this angle
     /// (degrees) get separate normals: 0 shades every face flat, 180 smooths all.
     pub crease_angle_deg: f32,
-    /// The model's content hash in the store (set when the file is loaded).
+    /// The model (set when the file is loaded).
     #[serde(skip)]
-    pub key: ModelKey,
+    pub model: ModelRef,
     /// Radius of a sphere around the origin that holds the model (it is
     /// centred on import); 1 until the file is loaded.
     #[serde(skip, default = "unit_radius")]
     pub radius: f32,
+}
+
+impl ModelShape {
+    /// The shape that shades `model`, with the default crease angle.
+    pub fn of(model: &Arc<StoredModel>) -> Self {
+        Self { model: ModelRef(Some(Arc::clone(model))), radius: model.radius, ..Self::default() }
+    }
 }
 
 /// The crease angle a new import uses, degrees (Blender's auto-smooth default).
@@ -121,12 +164,12 @@ fn unit_radius() -> f32 {
 
 impl Default for ModelShape {
     fn default() -> Self {
-        Self { crease_angle_deg: DEFAULT_CREASE_DEG, key: ModelKey::default(), radius: 1.0 }
+        Self { crease_angle_deg: DEFAULT_CREASE_DEG, model: ModelRef::default(), radius: 1.0 }
     }
 }
 
 /// The surface of a scene.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Shape {
     /// The seed's toroidal-spiral tube.
     Tube(Tube),
@@ -140,7 +183,7 @@ pub enum Shape {
 
 /// The parameters each shape kind returns to when the user switches back to
 /// it: switching tube → sphere → tube keeps p, q, N and M.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ShapeMemory {
     /// The tube's parameters.
@@ -158,11 +201,11 @@ pub struct ShapeMemory {
 impl ShapeMemory {
     /// Remembers `shape`'s parameters for its kind.
     pub fn keep(&mut self, shape: &Shape) {
-        match *shape {
-            Shape::Tube(t) => self.tube = t,
-            Shape::Sphere(s) => self.sphere = s,
-            Shape::Plane(p) => self.plane = p,
-            Shape::Model(m) => self.model = Some(m),
+        match shape {
+            Shape::Tube(t) => self.tube = *t,
+            Shape::Sphere(s) => self.sphere = *s,
+            Shape::Plane(p) => self.plane = *p,
+            Shape::Model(m) => self.model = Some(m.clone()),
         }
     }
 
@@ -172,7 +215,7 @@ impl ShapeMemory {
             ShapeKind::Tube => Shape::Tube(self.tube),
             ShapeKind::Sphere => Shape::Sphere(self.sphere),
             ShapeKind::Plane => Shape::Plane(self.plane),
-            ShapeKind::Model => Shape::Model(self.model.unwrap_or_default()),
+            ShapeKind::Model => Shape::Model(self.model.clone().unwrap_or_default()),
         }
     }
 }

@@ -20,7 +20,7 @@ pub struct VertexColors {
 impl VertexColors {
     /// Lights both materials of `scene` at every vertex of its `n × m` grid.
     pub fn new(scene: &Scene, matrices: &SceneMatrices, lights: &Lights, (n, m): (u32, u32)) -> Self {
-        let surface = Surface::new(&scene.shape.with_resolution(n, m));
+        let surface = Surface::new(&scene.shape.clone().with_resolution(n, m));
         let materials: [BlendedMaterial; 2] = [(&scene.materials[0]).into(), (&scene.materials[1]).into()];
         let colors = (0..=n)
             .flat_map(|i| (0..=m).map(move |j| DVec2::new(f64::from(i) / f64::from(n), f64::from(j) / f64::from(m))))

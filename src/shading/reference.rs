@@ -128,7 +128,7 @@ pub(super) fn resolve(samples: &[DVec3], width: u32, height: u32, ss: u32) -> Re
 
 /// Clip-space corners of the (N + 1) × (M + 1) parameter grid on the exact surface.
 fn grid_vertices(scene: &Scene, matrices: &SceneMatrices, n: u32, m: u32) -> Vec<ClipVertex> {
-    let surface = geometry::Surface::new(&scene.shape.with_resolution(n, m));
+    let surface = geometry::Surface::new(&scene.shape.clone().with_resolution(n, m));
     (0..=n)
         .flat_map(|i| (0..=m).map(move |j| DVec2::new(f64::from(i) / f64::from(n), f64::from(j) / f64::from(m))))
         .map(|uv| ClipVertex { clip: matrices.clip(surface.eval(uv).position), uv })

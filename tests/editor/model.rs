@@ -23,7 +23,7 @@ fn a_dropped_model_replaces_the_shape_as_one_undo_step() {
     let mut harness = editor();
     let tube = viewport_pixels(&mut harness);
     drop_file(&mut harness, &path);
-    let Shape::Model(model) = harness.state().scene().shape else { panic!("the shape is the model") };
+    let Shape::Model(model) = harness.state().scene().shape.clone() else { panic!("the shape is the model") };
     assert!(model.radius > 0.5, "its bounds are known: {}", model.radius);
     let knot = viewport_pixels(&mut harness);
     assert!(changed_pixels(&tube, &knot) > 5000, "the view shows the model");
@@ -88,9 +88,9 @@ fn a_stroke_on_the_model_paints_through_its_texture_coordinates() {
     // cross from one face's cell of the texture atlas into the next, but
     // lands nowhere else): the stroke shows once, where it was painted.
     let (w, h) = (layer.width(), layer.height());
-    let Shape::Model(model) = harness.state().scene().shape else { panic!("a model") };
-    let stored = phongmix::geometry::models::get(model.key).expect("the document keeps its model");
-    let mesh = phongmix::geometry::prepared_model_mesh(&stored, model.crease_angle_deg);
+    let Shape::Model(model) = harness.state().scene().shape.clone() else { panic!("a model") };
+    let stored = model.model.get().expect("the scene holds its model");
+    let mesh = phongmix::geometry::prepared_model_mesh(stored, model.crease_angle_deg);
     let (texels, _) = phongmix::geometry::rasterize_uvs(&mesh.positions, &mesh.uvs, &mesh.indices, (w, h));
     let painted: Vec<glam::Vec3> = (0..h)
         .flat_map(|y| (0..w).map(move |x| (x, y)))

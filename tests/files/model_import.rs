@@ -6,8 +6,9 @@
 use std::path::{Path, PathBuf};
 
 use glam::{DVec2, Vec3};
+use phongmix::geometry::model_samples as samples;
 use phongmix::geometry::{self, model_mesh};
-use phongmix::geometry::{model_samples as samples, models as store};
+use phongmix::model as store;
 use phongmix::model::{self, ModelData, ModelError, export};
 use phongmix::scene::{Shape, Sphere};
 
@@ -236,8 +237,8 @@ fn a_model_is_centred_and_its_shape_frames_it() {
     let (lo, hi) = loaded.bounds();
     assert!(((lo + hi) * 0.5).length() < 1e-5, "centred: {lo} {hi}");
     assert!(loaded.report.notes.iter().any(|n| n.contains("centred")), "{:?}", loaded.report.notes);
-    let stored = store::insert(loaded);
-    let shape = stored.shape();
+    let stored = std::sync::Arc::new(store::StoredModel::new(loaded));
+    let shape = phongmix::scene::ModelShape::of(&stored);
     assert!((shape.radius - 3f32.sqrt()).abs() < 1e-4, "{}", shape.radius);
     let mesh = geometry::build(&Shape::Model(shape));
     assert_eq!(mesh.triangle_count(), stored.data.triangle_count());

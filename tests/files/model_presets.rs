@@ -13,9 +13,9 @@ use phongmix::preset;
 use phongmix::scene::{ModelShape, Scene, Shape, ShapeKind};
 
 fn model_scene() -> Scene {
-    let model = (adopt_model(samples::rounded_box(1.2, 0.2, 6))).shape();
+    let model = ModelShape::of(&adopt_model(samples::rounded_box(1.2, 0.2, 6)));
     let mut scene = Scene::with_shape(ShapeKind::Model);
-    scene.shape = Shape::Model(ModelShape { crease_angle_deg: 45.0, ..model });
+    scene.shape = Shape::Model(ModelShape { crease_angle_deg: 45.0, ..model.clone() });
     scene.shape_memory.model = Some(ModelShape { crease_angle_deg: 45.0, ..model });
     scene
 }
@@ -43,9 +43,12 @@ fn a_saved_model_reads_back_as_the_same_scene_and_is_replaced_in_one_commit() {
     // Saving again writes nothing new; another model replaces the file after the commit.
     preset::save(&path, &scene, &mask).unwrap();
     assert_eq!(names(dir.path()), files);
-    let other = (adopt_model(samples::torus_knot(64, 8))).shape();
-    let knot = Scene { shape: Shape::Model(other), ..scene.clone() };
-    let knot = Scene { shape_memory: phongmix::scene::ShapeMemory { model: Some(other), ..knot.shape_memory }, ..knot };
+    let other = ModelShape::of(&adopt_model(samples::torus_knot(64, 8)));
+    let knot = Scene { shape: Shape::Model(other.clone()), ..scene.clone() };
+    let knot = Scene {
+        shape_memory: phongmix::scene::ShapeMemory { model: Some(other.clone()), ..knot.shape_memory },
+        ..knot
+    };
     preset::save(&path, &knot, &mask).unwrap();
     let after = names(dir.path());
     assert_eq!(after.len(), 3, "the old model file is gone: {after:?}");
@@ -107,7 +110,7 @@ fn the_shipped_model_presets_load_from_the_library_and_from_their_files() {
         assert!(file.problems().next().is_none(), "{name}");
         assert_eq!(built_in.scene.shape, file.scene.shape, "{name}: the same model either way");
         let Shape::Model(m) = file.scene.shape else { panic!("{name} shades its model") };
-        let stored = phongmix::geometry::models::get(m.key).expect("loaded");
+        let stored = m.model.get().expect("loaded");
         assert!(stored.data.triangle_count() > 1000, "{name}");
     }
     assert!(

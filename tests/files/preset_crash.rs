@@ -39,9 +39,10 @@ fn documents() -> [Doc; 2] {
         BlendMask::from_image(&image::load_from_memory(&png).expect("own PNG decodes"))
     };
     let mut b = Scene::default();
-    let model =
-        (phongmix::geometry::adopt_model(phongmix::geometry::model_samples::rounded_box(1.6, 0.25, 24))).shape();
-    b.shape = Shape::Model(model);
+    let model = phongmix::scene::ModelShape::of(&phongmix::geometry::adopt_model(
+        phongmix::geometry::model_samples::rounded_box(1.6, 0.25, 24),
+    ));
+    b.shape = Shape::Model(model.clone());
     b.shape_memory.model = Some(model);
     b.materials[0].shininess = 12.5;
     b.texture_transform.scale.x = 77.0;

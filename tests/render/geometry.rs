@@ -60,7 +60,7 @@ fn normals_are_unit_and_perpendicular_to_tangents() {
 
 #[test]
 fn tube_seam_row_and_column_repeat_the_first_exactly() {
-    let shape = shapes()[0];
+    let shape = shapes()[0].clone();
     let mesh = geometry::build(&shape);
     let (n, m) = mesh.resolution;
     let same = |a: usize, b: usize| {
@@ -78,7 +78,7 @@ fn tube_seam_row_and_column_repeat_the_first_exactly() {
 
 #[test]
 fn sphere_seam_matches_and_poles_have_finite_tangents() {
-    let shape = shapes()[1];
+    let shape = shapes()[1].clone();
     let mesh = geometry::build(&shape);
     let (n, m) = mesh.resolution;
     for j in 0..=m {

@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use phongmix::accuracy::image_error;
-use phongmix::geometry::{model_samples as samples, models as store};
+use phongmix::geometry::model_samples as samples;
 use phongmix::mask::BlendMask;
 use phongmix::model::{self, ModelData, export};
 use phongmix::scene::{Lighting, ModelShape, Scene, ShadingMode, Shape, ShapeKind};
@@ -15,9 +15,9 @@ use phongmix::shading::{ReferenceOptions, render_reference};
 const SIZE: (u32, u32) = (256, 192);
 
 fn scene_of(data: ModelData) -> Scene {
-    let stored = store::insert(data);
+    let stored = std::sync::Arc::new(phongmix::model::StoredModel::new(data));
     let mut scene = Scene::with_shape(ShapeKind::Model);
-    scene.shape = Shape::Model(stored.shape());
+    scene.shape = Shape::Model(ModelShape::of(&stored));
     scene.camera = scene.framed_camera(SIZE.0 as f32 / SIZE.1 as f32);
     scene
 }

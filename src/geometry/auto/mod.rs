@@ -218,7 +218,7 @@ fn close(a: (u32, u32), b: (u32, u32)) -> bool {
 
 /// The shape with its grid taken out: what the samples depend on.
 fn surface_key(shape: &Shape) -> Shape {
-    shape.with_resolution(0, 0)
+    shape.clone().with_resolution(0, 0)
 }
 
 impl ViewPlanner {

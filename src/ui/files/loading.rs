@@ -114,9 +114,9 @@ impl EditorApp {
     pub fn use_model(&mut self, model: Arc<StoredModel>) {
         self.end_stroke();
         self.take_edits();
-        let shape = model.shape();
+        let shape = crate::scene::ModelShape::of(&model);
         self.scene.shape_memory.keep(&self.scene.shape);
-        self.scene.shape = crate::scene::Shape::Model(shape);
+        self.scene.shape = crate::scene::Shape::Model(shape.clone());
         self.scene.shape_memory.model = Some(shape);
         self.scene.camera = self.scene.framed_camera(self.viewport_aspect);
         self.document.edit_apart(&self.scene, self.now);

@@ -132,7 +132,7 @@ impl PaintTool {
             Some((s, lengths)) if s == shape => *lengths,
             _ => {
                 let lengths = crate::geometry::surface_lengths(shape);
-                self.lengths = Some((*shape, lengths));
+                self.lengths = Some((shape.clone(), lengths));
                 lengths
             }
         }
@@ -150,7 +150,7 @@ impl PaintTool {
             _ => {
                 self.atlas = None;
                 let atlas = Arc::new(crate::geometry::surface_atlas(shape, layer)?);
-                self.atlas = Some((*shape, size, Arc::clone(&atlas)));
+                self.atlas = Some((shape.clone(), size, Arc::clone(&atlas)));
                 Ok(atlas)
             }
         }

@@ -5,7 +5,6 @@ use eframe::egui;
 use super::rows::{field_row, field_widget};
 use crate::geometry::CurveFrames;
 use crate::geometry::auto::{MAX_AUTO_CELLS, TessellationPlan};
-use crate::geometry::models as store;
 use crate::scene::field_table::{AUTO_TARGET, MODEL, PLANE, SPHERE, TUBE};
 use crate::scene::fields::{FieldSpec, Widget};
 use crate::scene::{ModelShape, Scene, Shape, ShapeKind, Tessellation, Tube, TubeFrame};
@@ -103,7 +102,7 @@ fn info(ui: &mut egui::Ui, text: String) {
 /// An imported model: what the file gave and what phongmix derived, its
 /// size in the file's units, and the crease angle for derived normals.
 fn model(ui: &mut egui::Ui, shape: &mut ModelShape, model_scale: glam::Vec3) {
-    let Some(model) = store::get(shape.key) else {
+    let Some(model) = shape.model.get().cloned() else {
         ui.label("Model");
         ui.weak("No model loaded: File → Import model…");
         ui.end_row();

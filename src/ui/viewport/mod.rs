@@ -111,7 +111,7 @@ impl ViewportResources {
             scene: frame.scene.clone(),
             textures: frame.textures.revision(),
             size: frame.size,
-            mesh_shape: frame.mesh.as_ref().map(|m| m.shape),
+            mesh_shape: frame.mesh.as_ref().map(|m| m.shape.clone()),
         };
         if self.drawn.as_ref() == Some(&drawn) {
             return;

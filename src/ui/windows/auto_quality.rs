@@ -84,7 +84,7 @@ impl AutoQuality {
 fn content(scene: &Scene) -> Scene {
     Scene {
         quality: Quality::default(),
-        shape: scene.shape.with_resolution(0, 0),
+        shape: scene.shape.clone().with_resolution(0, 0),
         camera: Camera::default(),
         description: String::new(),
         ..scene.clone()
