@@ -29,8 +29,10 @@ pub enum MaskError {
     #[error("mask: {0}")]
     File(FileError),
     /// The file is not a decodable image.
-    #[error("mask `{}`: not a valid image: {source}", shown(path))]
+    #[error("{what} `{}`: not a valid image: {source}", shown(path))]
     Decode {
+        /// What the image is for ("mask", "paint layer").
+        what: &'static str,
         /// The file.
         path: PathBuf,
         /// The decoder's error.
@@ -38,10 +40,12 @@ pub enum MaskError {
     },
     /// The image is larger than [`MAX_MASK_SIDE`] or empty.
     #[error(
-        "mask `{}`: {width}×{height} is outside the supported size (1 to {MAX_MASK_SIDE} texels per side)",
+        "{what} `{}`: {width}×{height} is outside the supported size (1 to {MAX_MASK_SIDE} texels per side)",
         shown(path)
     )]
     Size {
+        /// What the image is for ("mask", "paint layer").
+        what: &'static str,
         /// The file.
         path: PathBuf,
         /// Image width.
@@ -50,8 +54,10 @@ pub enum MaskError {
         height: u32,
     },
     /// Decoding would need more memory than the budget allows.
-    #[error("mask `{}`: {error}", shown(path))]
+    #[error("{what} `{}`: {error}", shown(path))]
     Budget {
+        /// What the image is for ("mask", "paint layer").
+        what: &'static str,
         /// The file.
         path: PathBuf,
         /// The budget's refusal.
@@ -80,13 +86,13 @@ impl BlendMask {
     /// first) must be within [`MAX_MASK_SIDE`], the file no larger than that
     /// size can explain, and the decoded image within the memory budget.
     pub fn load_channel(path: &Path, channel: ImportChannel) -> Result<Self, MaskError> {
-        Ok(Self::from_channel(&read_image(path)?, channel))
+        Ok(Self::from_channel(&read_image(path, ImageRole::Mask)?, channel))
     }
 
     /// Decodes a mask from image bytes in memory (β = red), with the same
     /// size and memory checks as a file; `label` names it in messages.
     pub fn decode_png(label: &Path, bytes: &[u8]) -> Result<Self, MaskError> {
-        Ok(Self::from_image(&decode_image(label, bytes)?))
+        Ok(Self::from_image(&decode_image(label, bytes, ImageRole::Mask)?))
     }
 
     /// β from the luminance of a decoded image, at the image's own bit depth.
@@ -154,25 +160,53 @@ impl BlendMask {
 /// [`MAX_MASK_SIDE`], the file no larger than that size can explain, and the
 /// decoded image within the memory budget. Masks and paint layers both read
 /// through here.
-pub(super) fn read_image(path: &Path) -> Result<DynamicImage, MaskError> {
+pub(super) fn read_image(path: &Path, role: ImageRole) -> Result<DynamicImage, MaskError> {
     let (mut file, file_size) = fsio::open_regular(path).map_err(MaskError::File)?;
     let mut bytes = fsio::read_capped((&mut file).take(HEADER_BYTES), path, "mask header", HEADER_BYTES)
         .map_err(MaskError::File)?;
-    let (width, height) = declared_size(path, &bytes)?;
+    let (width, height) = declared_size(path, &bytes, role)?;
     let cap = budget::product(&[u64::from(width), u64::from(height), MAX_FILE_BYTES_PER_TEXEL]) + HEADER_BYTES;
-    let what = format!("mask image of {width}×{height}");
+    let what = format!("{} image of {width}×{height}", role.label());
     if file_size > cap {
         let e = FileError::TooLarge { path: path.to_owned(), size: file_size, limit: cap, what };
         return Err(MaskError::File(e));
     }
     bytes.extend(fsio::read_capped(file, path, &what, cap - bytes.len() as u64).map_err(MaskError::File)?);
-    decode(path, &bytes, width, height)
+    decode(path, &bytes, (width, height), role)
 }
 
 /// Decodes image bytes in memory with the checks of [`read_image`].
-pub(super) fn decode_image(label: &Path, bytes: &[u8]) -> Result<DynamicImage, MaskError> {
-    let (width, height) = declared_size(label, bytes)?;
-    decode(label, bytes, width, height)
+pub(super) fn decode_image(label: &Path, bytes: &[u8], role: ImageRole) -> Result<DynamicImage, MaskError> {
+    let (width, height) = declared_size(label, bytes, role)?;
+    decode(label, bytes, (width, height), role)
+}
+
+/// What an image is read as: its name in messages, and the bytes per
+/// texel its conversion after decoding needs (asked with the decode).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum ImageRole {
+    /// A blend mask: β, one f32 per texel.
+    Mask,
+    /// A paint layer: an RGBA float copy of any other format (16 bytes),
+    /// value and coverage as f32 (8) and the layer's planes with their
+    /// intermediates (16) — the most `PaintLayer::from_image` makes.
+    PaintLayer,
+}
+
+impl ImageRole {
+    fn label(self) -> &'static str {
+        match self {
+            ImageRole::Mask => "mask",
+            ImageRole::PaintLayer => "paint layer",
+        }
+    }
+
+    fn converted_bytes_per_texel(self) -> u64 {
+        match self {
+            ImageRole::Mask => 4,
+            ImageRole::PaintLayer => 40,
+        }
+    }
 }
 
 /// Encodes an in-memory image as PNG (cannot fail for a buffer of matching size).
@@ -194,30 +228,36 @@ fn beta<T: Copy + Into<f32>>(raw: &[T], channels: usize, full: f32, luminance: b
 /// Decodes `bytes` (declared `width`×`height`) within the image crate's
 /// limits, after asking the memory budget for the decoded image and β.
 /// The width and height an image's header declares, within [`MAX_MASK_SIDE`].
-fn declared_size(path: &Path, header: &[u8]) -> Result<(u32, u32), MaskError> {
-    let decode_err = |source| MaskError::Decode { path: path.to_owned(), source };
+fn declared_size(path: &Path, header: &[u8], role: ImageRole) -> Result<(u32, u32), MaskError> {
+    let what = role.label();
+    let decode_err = |source| MaskError::Decode { what, path: path.to_owned(), source };
     let (width, height) = ImageReader::new(Cursor::new(header))
         .with_guessed_format()
         .map_err(|e| decode_err(e.into()))?
         .into_dimensions()
         .map_err(decode_err)?;
     if !(1..=MAX_MASK_SIDE).contains(&width) || !(1..=MAX_MASK_SIDE).contains(&height) {
-        return Err(MaskError::Size { path: path.to_owned(), width, height });
+        return Err(MaskError::Size { what, path: path.to_owned(), width, height });
     }
     Ok((width, height))
 }
 
-fn decode(path: &Path, bytes: &[u8], width: u32, height: u32) -> Result<DynamicImage, MaskError> {
-    let decode_err = |source| MaskError::Decode { path: path.to_owned(), source };
+fn decode(path: &Path, bytes: &[u8], (width, height): (u32, u32), role: ImageRole) -> Result<DynamicImage, MaskError> {
+    let what = role.label();
+    let decode_err = |source| MaskError::Decode { what, path: path.to_owned(), source };
     let mut decoder = ImageReader::new(Cursor::new(bytes))
         .with_guessed_format()
         .map_err(|e| decode_err(e.into()))?
         .into_decoder()
         .map_err(decode_err)?;
     let texels = u64::from(width) * u64::from(height);
-    let needed = decoder.total_bytes().saturating_add(texels * 4);
-    budget::check(|| format!("decoding this {width}×{height} image"), needed)
-        .map_err(|error| MaskError::Budget { path: path.to_owned(), error })?;
+    // The decoded image and everything the conversion after it makes.
+    let needed = decoder.total_bytes().saturating_add(texels.saturating_mul(role.converted_bytes_per_texel()));
+    budget::check(|| format!("decoding this {width}×{height} image"), needed).map_err(|error| MaskError::Budget {
+        what,
+        path: path.to_owned(),
+        error,
+    })?;
     let mut limits = Limits::default();
     limits.max_image_width = Some(MAX_MASK_SIDE);
     limits.max_image_height = Some(MAX_MASK_SIDE);

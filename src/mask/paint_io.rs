@@ -7,7 +7,7 @@ use std::path::Path;
 
 use image::{DynamicImage, ImageBuffer};
 
-use super::io::{decode_image, png_bytes, read_image};
+use super::io::{ImageRole, decode_image, png_bytes, read_image};
 use super::{MaskError, PaintLayer};
 use crate::fsio;
 
@@ -28,20 +28,28 @@ impl PaintLayer {
     /// everywhere (importing a grey picture paints it over the whole surface).
     pub fn from_image(image: &DynamicImage) -> Self {
         let has_alpha = image.color().has_alpha();
-        let rgba = image.to_rgba32f();
-        let values: Vec<f32> = rgba.pixels().map(|p| p.0[0]).collect();
-        let coverages: Vec<f32> = rgba.pixels().map(|p| if has_alpha { p.0[3] } else { 1.0 }).collect();
+        let (values, coverages): (Vec<f32>, Vec<f32>) = match image {
+            // The layer's own format, read without an RGBA float copy.
+            DynamicImage::ImageLumaA16(layer) => {
+                let unit = |v: u16| f32::from(v) / 65535.0;
+                layer.pixels().map(|p| (unit(p.0[0]), unit(p.0[1]))).unzip()
+            }
+            _ => {
+                let rgba = image.to_rgba32f();
+                rgba.pixels().map(|p| (p.0[0], if has_alpha { p.0[3] } else { 1.0 })).unzip()
+            }
+        };
         Self::from_straight(image.width(), image.height(), &values, &coverages)
     }
 
     /// Reads a paint layer PNG through the guarded path (see `BlendMask::load`).
     pub fn load(path: &Path) -> Result<Self, MaskError> {
-        Ok(Self::from_image(&read_image(path)?))
+        Ok(Self::from_image(&read_image(path, ImageRole::PaintLayer)?))
     }
 
     /// Decodes a paint layer from PNG bytes in memory; `label` names it in messages.
     pub fn decode_png(label: &Path, bytes: &[u8]) -> Result<Self, MaskError> {
-        Ok(Self::from_image(&decode_image(label, bytes)?))
+        Ok(Self::from_image(&decode_image(label, bytes, ImageRole::PaintLayer)?))
     }
 
     /// Saves the layer as PNG, atomically.

@@ -186,7 +186,12 @@ fn read_named<T>(
     };
     let result = read(&at).map_err(|e| {
         let message = e.to_string();
-        located(if slot == files::MASK { message } else { message.replacen("mask", slot.what, 1) })
+        // Image problems name their role already; a file problem says "mask:".
+        let message = match message.strip_prefix("mask: ") {
+            Some(rest) if slot != files::MASK => format!("{}: {rest}", slot.what),
+            _ => message,
+        };
+        located(message)
     });
     (result, Some(at))
 }
