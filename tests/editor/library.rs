@@ -178,3 +178,31 @@ fn thumbnails_are_rendered_at_the_screens_pixels() {
     assert!(description.contains("toroidal-spiral"), "the browser shows the description: {description}");
     harness.get_by_label(description);
 }
+
+/// A folder of thousands of presets lists off the UI thread and shows at
+/// most 2 000 rows, saying how many there are; typing part of a name
+/// narrows them.
+#[test]
+fn a_huge_folder_is_listed_in_part_and_narrowed_by_the_name() {
+    let mut harness = editor();
+    harness.state_mut().use_built_in_dialogs("test");
+    let mine = harness.state().presets_dir().to_owned();
+    std::fs::create_dir_all(&mine).unwrap();
+    for k in 0..2500 {
+        std::fs::write(mine.join(format!("preset-{k:04}.ron")), "").unwrap();
+    }
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::O);
+    assert_eq!(wait_for_built_in_dialog(&mut harness), DialogKind::Open);
+    let start = Instant::now();
+    while harness.state().built_in_dialog_listing().is_none_or(|(_, listed)| listed.len() < 2500) {
+        assert!(start.elapsed() < Duration::from_secs(20), "the folder is listed");
+        harness.step();
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    harness.run();
+    harness.get_by_label_contains("showing 2000 of 2500 entries");
+    harness.get_by_label("File name").set_text_value_accesskit("preset-2499");
+    harness.run();
+    harness.get_by_label("preset-2499.ron");
+    assert!(harness.query_by_label("preset-0000.ron").is_none(), "the typed name narrows the rows");
+}

@@ -9,7 +9,11 @@ use std::path::{Path, PathBuf};
 use eframe::egui;
 
 use crate::fsio::shown;
+use crate::ui::files::folder_listing::{Entry, FolderListing, Listed};
 use crate::ui::files::kinds::DialogKind;
+
+/// The most rows the listing shows; past it, typing part of a name narrows them.
+const MAX_SHOWN: usize = 2000;
 
 /// What the dialog ended with.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -18,13 +22,6 @@ pub enum DialogOutcome {
     Picked(PathBuf),
     /// The user closed the dialog without choosing.
     Cancelled,
-}
-
-/// One row of the folder listing.
-#[derive(Clone, Debug, PartialEq, Eq)]
-struct Entry {
-    name: String,
-    is_dir: bool,
 }
 
 /// The built-in dialog's state while it is open.
@@ -38,6 +35,8 @@ pub struct FileDialog {
     error: Option<String>,
     confirm_overwrite: Option<PathBuf>,
     recent_dirs: Vec<PathBuf>,
+    /// A folder still being listed on a worker (a large or slow one).
+    pending: Option<FolderListing>,
     /// True until the first frame is drawn: the key that opened the dialog
     /// (Enter in the "unsaved changes" question) must not also confirm it.
     fresh: bool,
@@ -83,28 +82,6 @@ impl DialogKind {
     }
 }
 
-fn matches_filter(name: &str, extensions: &[&str]) -> bool {
-    let ext = Path::new(name).extension().map(|e| e.to_string_lossy().to_lowercase());
-    ext.is_some_and(|ext| extensions.contains(&ext.as_str()))
-}
-
-/// The folders and (filtered) files of `dir`, folders first, each sorted;
-/// hidden entries left out.
-fn list_folder(dir: &Path, extensions: &[&str], all_files: bool) -> Result<Vec<Entry>, String> {
-    let read = std::fs::read_dir(dir).map_err(|e| format!("cannot list `{}`: {e}", shown(dir)))?;
-    let mut entries: Vec<Entry> = read
-        .flatten()
-        .filter_map(|e| {
-            let name = e.file_name().to_string_lossy().into_owned();
-            let is_dir = e.path().is_dir();
-            let shown = !name.starts_with('.') && (is_dir || all_files || matches_filter(&name, extensions));
-            shown.then_some(Entry { name, is_dir })
-        })
-        .collect();
-    entries.sort_by(|a, b| b.is_dir.cmp(&a.is_dir).then_with(|| a.name.to_lowercase().cmp(&b.name.to_lowercase())));
-    Ok(entries)
-}
-
 impl FileDialog {
     /// A dialog of `kind` showing `dir`, with `file_name` filled in (saving)
     /// and `recent_dirs` offered.
@@ -119,6 +96,7 @@ impl FileDialog {
             error: None,
             confirm_overwrite: None,
             recent_dirs,
+            pending: None,
             fresh: true,
         };
         dialog.go_to(dir);
@@ -140,10 +118,22 @@ impl FileDialog {
         self.entries.iter().map(|e| if e.is_dir { format!("{}/", e.name) } else { e.name.clone() }).collect()
     }
 
-    /// Shows `dir` (or says why it cannot).
+    /// Shows `dir` (or says why it cannot): at once when it lists quickly,
+    /// else once its worker is done (the dialog shows the progress).
     fn go_to(&mut self, dir: &Path) {
         let dir = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_owned());
-        match list_folder(&dir, self.kind.extensions(), self.all_files) {
+        match FolderListing::start(&dir, self.kind.extensions(), self.all_files) {
+            Ok(listed) => self.take_listing(dir, listed),
+            Err(pending) => {
+                self.dir_text = dir.display().to_string();
+                self.pending = Some(pending);
+            }
+        }
+    }
+
+    fn take_listing(&mut self, dir: PathBuf, listed: Listed) {
+        self.pending = None;
+        match listed {
             Ok(entries) => {
                 self.entries = entries;
                 self.dir_text = dir.display().to_string();
@@ -151,6 +141,18 @@ impl FileDialog {
                 self.error = None;
             }
             Err(e) => self.error = Some(e),
+        }
+    }
+
+    /// Takes a worker's finished listing; asks for frames while it runs.
+    fn poll_listing(&mut self, ctx: &egui::Context) {
+        let Some(pending) = &self.pending else { return };
+        match pending.poll() {
+            Some(listed) => {
+                let dir = pending.dir.clone();
+                self.take_listing(dir, listed);
+            }
+            None => ctx.request_repaint_after(std::time::Duration::from_millis(50)),
         }
     }
 
@@ -192,6 +194,7 @@ impl FileDialog {
 
     /// Draws the dialog; returns how it ended once it has.
     pub fn show(&mut self, ctx: &egui::Context) -> Option<DialogOutcome> {
+        self.poll_listing(ctx);
         let keys = ctx.input(|i| (i.key_pressed(egui::Key::Enter), i.key_pressed(egui::Key::Escape)));
         let first_frame = std::mem::take(&mut self.fresh);
         let (enter, escape) = if first_frame { (false, false) } else { keys };
@@ -299,12 +302,29 @@ impl FileDialog {
     fn listing(&mut self, ui: &mut egui::Ui, outcome: &mut Option<DialogOutcome>) {
         let mut enter = None;
         egui::Frame::group(ui.style()).show(ui, |ui| {
-            egui::ScrollArea::vertical().max_height(260.0).auto_shrink([false, true]).show(ui, |ui| {
+            if let Some(pending) = &self.pending {
+                ui.horizontal(|ui| {
+                    ui.spinner();
+                    ui.label(format!("Listing `{}`… {} entries read", shown(&pending.dir), pending.seen()));
+                });
+                return;
+            }
+            let shown_entries = self.shown_entries();
+            if shown_entries.len() < self.entries.len() {
+                ui.weak(format!(
+                    "showing {} of {} entries: type part of a name below to narrow them",
+                    shown_entries.len(),
+                    self.entries.len()
+                ));
+            }
+            let row_height = ui.spacing().interact_size.y;
+            let scroll = egui::ScrollArea::vertical().max_height(260.0).auto_shrink([false, true]);
+            scroll.show_rows(ui, row_height, shown_entries.len().max(1), |ui, rows| {
                 if self.entries.is_empty() {
                     ui.weak("(no matching files here)");
                 }
                 let mut select = None;
-                for entry in &self.entries {
+                for entry in rows.filter_map(|k| shown_entries.get(k)) {
                     let label = if entry.is_dir { format!("{}/", entry.name) } else { entry.name.clone() };
                     let selected = !entry.is_dir && self.name == entry.name;
                     let row = ui.selectable_label(selected, label);
@@ -330,6 +350,16 @@ impl FileDialog {
             }
             None => {}
         }
+    }
+
+    /// The entries the listing shows: all of them, or, past [`MAX_SHOWN`],
+    /// the first that contain what the name field holds.
+    fn shown_entries(&self) -> Vec<Entry> {
+        if self.entries.len() <= MAX_SHOWN {
+            return self.entries.clone();
+        }
+        let typed = self.name.trim().to_lowercase();
+        self.entries.iter().filter(|e| e.name.to_lowercase().contains(&typed)).take(MAX_SHOWN).cloned().collect()
     }
 
     /// The file name field; when saving it has the keyboard from the start,

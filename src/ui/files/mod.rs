@@ -5,6 +5,7 @@
 pub(in crate::ui) mod browser;
 pub(in crate::ui) mod dialogs;
 pub(in crate::ui) mod file_dialog;
+pub(in crate::ui) mod folder_listing;
 pub(in crate::ui) mod kinds;
 pub(in crate::ui) mod loading;
 pub use kinds::{Banner, DialogKind};
