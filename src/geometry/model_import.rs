@@ -5,7 +5,10 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use super::{DEFAULT_CREASE_DEG, prepared_model_mesh, rasterize_uvs};
+use super::{DEFAULT_CREASE_DEG, inward_share, prepared_model_mesh, rasterize_uvs};
+
+/// Above this share of inward-facing normals an import warns.
+const INWARD_WARNING_SHARE: f64 = 0.6;
 use crate::geometry::StoredModel;
 use crate::model::{ModelData, ModelError};
 
@@ -32,6 +35,13 @@ pub fn adopt_model(mut data: ModelData) -> Arc<StoredModel> {
             "the file has no texture coordinates: phongmix maps it with a box projection (one atlas cell per axis direction)"
                 .to_owned(),
         ),
+    }
+    if inward_share(&data) > INWARD_WARNING_SHARE {
+        data.report.warnings.push(
+            "most of the model's normals face inward (it shades black from outside): \
+             Geometry → Flip normals shades the other side"
+                .to_owned(),
+        );
     }
     let stored = Arc::new(StoredModel::new(data));
     prepared_model_mesh(&stored, DEFAULT_CREASE_DEG);

@@ -54,15 +54,55 @@ pub fn model_mesh(data: &ModelData, crease_deg: f32) -> Mesh {
 /// The drawn mesh of a stored model at `crease_deg`, prepared once and
 /// shared (the renderer's copy, picking and the paint atlas all start here).
 pub fn prepared_model_mesh(model: &StoredModel, crease_deg: f32) -> Arc<Mesh> {
+    prepared_model_mesh_facing(model, crease_deg, false)
+}
+
+/// [`prepared_model_mesh`], with its normals and winding reversed when
+/// `flip` (the Geometry panel's "Flip normals").
+pub fn prepared_model_mesh_facing(model: &StoredModel, crease_deg: f32, flip: bool) -> Arc<Mesh> {
+    let key = (crease_deg.to_bits(), flip);
     let mut slot = model.prepared.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-    if let Some((bits, mesh)) = slot.as_ref()
-        && *bits == crease_deg.to_bits()
+    if let Some((made, mesh)) = slot.as_ref()
+        && *made == key
     {
         return Arc::clone(mesh);
     }
-    let mesh = Arc::new(model_mesh(&model.data, crease_deg));
-    *slot = Some((crease_deg.to_bits(), Arc::clone(&mesh)));
+    let mut mesh = model_mesh(&model.data, crease_deg);
+    if flip {
+        flip_facing(&mut mesh);
+    }
+    let mesh = Arc::new(mesh);
+    *slot = Some((key, Arc::clone(&mesh)));
     mesh
+}
+
+/// The other side of the surface: normals reversed and each triangle's
+/// winding with them (tangents stay perpendicular).
+pub fn flip_facing(mesh: &mut Mesh) {
+    mesh.normals.iter_mut().for_each(|n| *n = -*n);
+    mesh.indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
+}
+
+/// The share of vertex normals (the file's, or the winding's where it has
+/// none) that face the model's centre rather than away from it: near 1 for a
+/// closed model whose normals point inward (it shades black from outside).
+pub fn inward_share(data: &ModelData) -> f64 {
+    let (lo, hi) = data.bounds_f64();
+    let centre = (lo + hi) * 0.5;
+    let mut facing = [0u64; 2];
+    for t in data.indices.chunks_exact(3) {
+        let p = [0, 1, 2].map(|k| data.positions[t[k] as usize].as_dvec3());
+        let winding = (p[1] - p[0]).cross(p[2] - p[0]);
+        let normal = match &data.normals {
+            Some(normals) => [0, 1, 2].map(|k| normals[t[k] as usize].as_dvec3()).iter().sum::<DVec3>(),
+            None => winding,
+        };
+        let out = (p[0] + p[1] + p[2]) / 3.0 - centre;
+        if normal.length_squared() > 0.0 && out.length_squared() > 0.0 {
+            facing[usize::from(normal.dot(out) < 0.0)] += 1;
+        }
+    }
+    facing[1] as f64 / (facing[0] + facing[1]).max(1) as f64
 }
 
 /// Gives each corner the vertex of (its old vertex, `class[corner]`),

@@ -6,7 +6,7 @@
 //! one a [`Shape`] holds; the free functions of `geometry` delegate to it.
 
 use super::auto::ViewSample;
-use super::{Mesh, PickIndex, Surface, plane, prepared_model_mesh, sphere, tube};
+use super::{Mesh, PickIndex, Surface, plane, prepared_model_mesh_facing, sphere, tube};
 use crate::budget::BudgetError;
 use crate::mask::SurfaceAtlas;
 use crate::scene::{ModelShape, Shape};
@@ -128,7 +128,9 @@ impl TriangleSurface {
 impl SurfaceKind for TriangleSurface {
     fn mesh(&self, _spare: Option<Mesh>) -> Mesh {
         // A shape without its model (no file loaded) draws nothing.
-        self.stored().map(|m| (*prepared_model_mesh(&m, self.0.crease_angle_deg)).clone()).unwrap_or_default()
+        self.stored()
+            .map(|m| (*prepared_model_mesh_facing(&m, self.0.crease_angle_deg, self.0.flip_normals)).clone())
+            .unwrap_or_default()
     }
 
     fn vertex_count(&self) -> u64 {
@@ -157,7 +159,7 @@ impl SurfaceKind for TriangleSurface {
         let Some(stored) = self.stored() else {
             return Ok(SurfaceAtlas::from_texels(width, height, &vec![None; width as usize * height as usize]));
         };
-        let mesh = prepared_model_mesh(&stored, self.0.crease_angle_deg);
+        let mesh = prepared_model_mesh_facing(&stored, self.0.crease_angle_deg, self.0.flip_normals);
         super::model_atlas(&mesh, width, height).map(|(atlas, _)| atlas)
     }
 
@@ -171,7 +173,11 @@ impl SurfaceKind for TriangleSurface {
 
     fn view_samples(&self) -> Vec<ViewSample> {
         self.stored().map_or_else(Vec::new, |stored| {
-            super::auto::samples::triangle_samples(&prepared_model_mesh(&stored, self.0.crease_angle_deg))
+            super::auto::samples::triangle_samples(&prepared_model_mesh_facing(
+                &stored,
+                self.0.crease_angle_deg,
+                self.0.flip_normals,
+            ))
         })
     }
 }

@@ -27,8 +27,8 @@ pub struct StoredModel {
     /// Radius of the sphere around `center` through the box's corners.
     pub radius: f32,
     /// The drawn mesh last prepared from it, with the crease angle's bits
-    /// (see `geometry::prepared_model_mesh`).
-    pub prepared: Mutex<Option<(u32, Arc<crate::mesh::Mesh>)>>,
+    /// and whether its normals are flipped (see `geometry::prepared_model_mesh`).
+    pub prepared: Mutex<Option<((u32, bool), Arc<crate::mesh::Mesh>)>>,
 }
 
 impl StoredModel {

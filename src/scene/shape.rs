@@ -139,6 +139,10 @@ pub struct ModelShape {
     /// Where the file has no normals, faces meeting at more than this angle
     /// (degrees) get separate normals: 0 shades every face flat, 180 smooths all.
     pub crease_angle_deg: f32,
+    /// Shade the other side: normals reversed (and the winding with them),
+    /// for a model whose file has them facing inward.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub flip_normals: bool,
     /// The model (set when the file is loaded).
     #[serde(skip)]
     pub model: ModelRef,
@@ -162,9 +166,13 @@ fn unit_radius() -> f32 {
     1.0
 }
 
+fn is_false(value: &bool) -> bool {
+    !*value
+}
+
 impl Default for ModelShape {
     fn default() -> Self {
-        Self { crease_angle_deg: DEFAULT_CREASE_DEG, model: ModelRef::default(), radius: 1.0 }
+        Self { crease_angle_deg: DEFAULT_CREASE_DEG, flip_normals: false, model: ModelRef::default(), radius: 1.0 }
     }
 }
 

@@ -127,3 +127,29 @@ fn a_model_too_wide_for_f32_lighting_is_refused_by_name() {
     let (lo, hi) = data.bounds();
     assert!(lo.is_finite() && hi.is_finite() && (hi - lo).max_element() <= 1.0, "{lo} {hi}");
 }
+
+/// A model wound and normalled inside out is named at import (most normals
+/// face its centre) and "Flip normals" shades its outside.
+#[test]
+fn an_inward_model_is_named_and_flip_normals_turns_it_outward() {
+    let mut inside_out = samples::rounded_box(1.0, 0.2, 3);
+    inside_out.indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
+    if let Some(normals) = &mut inside_out.normals {
+        normals.iter_mut().for_each(|n| *n = -*n);
+    }
+    assert!(phongmix::geometry::inward_share(&inside_out) > 0.95);
+    assert!(phongmix::geometry::inward_share(&samples::rounded_box(1.0, 0.2, 3)) < 0.05);
+    let stored = phongmix::geometry::adopt_model(inside_out);
+    assert!(stored.data.report.warnings.iter().any(|w| w.contains("normals face inward")), "{:?}", stored.data.report);
+    let outward = |flip: bool| {
+        let mesh = phongmix::geometry::prepared_model_mesh_facing(&stored, 30.0, flip);
+        let facing_out = mesh.normals.iter().zip(&mesh.positions).filter(|(n, p)| n.dot(**p) > 0.0).count();
+        facing_out as f64 / mesh.normals.len() as f64
+    };
+    assert!(outward(false) < 0.05, "as the file has it: inward");
+    assert!(outward(true) > 0.95, "flipped: outward");
+    let shape = phongmix::scene::ModelShape { flip_normals: true, ..phongmix::scene::ModelShape::of(&stored) };
+    let mesh = phongmix::geometry::build(&phongmix::scene::Shape::Model(shape));
+    let [a, b, c] = [0, 1, 2].map(|k| mesh.positions[mesh.indices[k] as usize]);
+    assert!((b - a).cross(c - a).dot(mesh.normals[mesh.indices[0] as usize]) > 0.0, "winding follows the normals");
+}

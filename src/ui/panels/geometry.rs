@@ -137,6 +137,11 @@ fn model(ui: &mut egui::Ui, shape: &mut ModelShape, model_scale: glam::Vec3) {
     if data.normals.is_none() {
         shape_rows(ui, MODEL, shape, true);
     }
+    ui.label("Facing").on_hover_text("Which side of the surface is shaded as its outside");
+    ui.checkbox(&mut shape.flip_normals, "Flip normals").on_hover_text(
+        "Reverse the normals and the winding: for a model whose file has them facing inward (it shades black)",
+    );
+    ui.end_row();
     if data.uvs.is_none() {
         ui.label("Texture coordinates");
         ui.weak("None in the file: a box projection, one atlas cell per axis direction");
