@@ -11,6 +11,10 @@ use glam::Vec3;
 use super::{ModelData, VERTEX_BYTES};
 use crate::scene::ModelKey;
 
+/// A drawn mesh prepared from a model: (crease angle's bits, normals
+/// flipped) and the mesh.
+pub type PreparedMesh = ((u32, bool), Arc<crate::mesh::Mesh>);
+
 /// An imported model as scenes hold it (shared: every scene of a
 /// document's history that shows it holds the same one), with what they
 /// need of it without the triangles.
@@ -28,7 +32,7 @@ pub struct StoredModel {
     pub radius: f32,
     /// The drawn mesh last prepared from it, with the crease angle's bits
     /// and whether its normals are flipped (see `geometry::prepared_model_mesh`).
-    pub prepared: Mutex<Option<((u32, bool), Arc<crate::mesh::Mesh>)>>,
+    pub prepared: Mutex<Option<PreparedMesh>>,
 }
 
 impl StoredModel {
