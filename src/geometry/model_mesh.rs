@@ -236,7 +236,7 @@ pub fn mikk_tangents(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], indices
 }
 
 /// Whether [`mikk_tangents`] runs MikkTSpace on this mesh (its work stays
-/// within [`MIKK_WORK_PER_CORNER`] per corner) or face averages.
+/// within 64 per corner, Σ k² over vertices shared by k corners) or face averages.
 pub fn uses_mikktspace(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], indices: &[u32]) -> bool {
     mikk_work(positions, normals, uvs, indices) <= MIKK_WORK_PER_CORNER * indices.len() as u64
 }
