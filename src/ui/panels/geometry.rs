@@ -172,7 +172,7 @@ fn model(ui: &mut egui::Ui, shape: &mut ModelShape, model_scale: glam::Vec3) {
 fn frame_row(ui: &mut egui::Ui, tube: &mut Tube) {
     ui.label("Frame").on_hover_text("How the disc is oriented as it sweeps along the curve");
     ui.vertical(|ui| {
-        ui.horizontal(|ui| frame_choice(ui, tube));
+        ui.horizontal_wrapped(|ui| frame_choice(ui, tube));
         if tube.frame == TubeFrame::Auto {
             // Cached per curve: deciding samples the whole curve.
             let id = egui::Id::unique(("auto frame", tube.p, tube.q, tube.a.to_bits(), tube.b.to_bits()));
