@@ -8,7 +8,7 @@ use std::sync::{Arc, OnceLock};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use super::{Mesh, PickIndex, build_reusing, check_mesh_budget};
+use super::{Mesh, PickIndex, build_shared, check_mesh_budget};
 use crate::budget::BudgetError;
 use crate::scene::Shape;
 
@@ -17,8 +17,8 @@ use crate::scene::Shape;
 pub struct ShapeMesh {
     /// The shape it was built from.
     pub shape: Shape,
-    /// The mesh.
-    pub mesh: Mesh,
+    /// The mesh (a model's is shared with its prepared mesh, not copied).
+    pub mesh: Arc<Mesh>,
     pick: OnceLock<PickIndex>,
 }
 
@@ -54,7 +54,7 @@ pub struct MeshCache {
 
 fn build_entry(shape: &Shape, spare: Option<Mesh>) -> (ShapeMesh, Duration) {
     let start = Instant::now();
-    let mesh = ShapeMesh { shape: shape.clone(), mesh: build_reusing(shape, spare), pick: OnceLock::new() };
+    let mesh = ShapeMesh { shape: shape.clone(), mesh: build_shared(shape, spare), pick: OnceLock::new() };
     (mesh, start.elapsed())
 }
 
@@ -143,8 +143,12 @@ impl MeshCache {
     /// Keeps the replaced mesh's arrays for the next build when nothing
     /// else (a frame in flight, a pick) still holds the mesh.
     fn keep_spare(&mut self, previous: Arc<ShapeMesh>) {
-        if let Ok(previous) = Arc::try_unwrap(previous) {
-            self.spare = Some(previous.mesh);
+        // A grid's arrays, when nothing else holds them (a model's mesh
+        // stays with its model).
+        if let Ok(previous) = Arc::try_unwrap(previous)
+            && let Ok(mesh) = Arc::try_unwrap(previous.mesh)
+        {
+            self.spare = Some(mesh);
         }
     }
 
@@ -175,6 +179,16 @@ mod tests {
     use crate::scene::{Sphere, Tube};
 
     #[test]
+    fn a_models_mesh_is_the_one_its_model_prepared_not_a_copy() {
+        let stored = crate::geometry::adopt_model(crate::geometry::model_samples::rounded_box(1.0, 0.2, 2));
+        let shape = Shape::Model(crate::scene::ModelShape::of(&stored));
+        let mut cache = MeshCache::default();
+        let entry = cache.get(&shape).unwrap();
+        let prepared = crate::geometry::prepared_model_mesh(&stored, crate::scene::DEFAULT_CREASE_DEG);
+        assert!(Arc::ptr_eq(&entry.mesh, &prepared), "one drawn mesh on the CPU, shared");
+    }
+
+    #[test]
     fn a_rebuild_into_a_replaced_mesh_equals_a_fresh_build() {
         let mut cache = MeshCache::default();
         let shapes = [
@@ -189,13 +203,13 @@ mod tests {
         for shape in &shapes[1..] {
             assert!(cache.has_spare() || cache.builds() == 1, "the replaced mesh is kept for the next build");
             let reused = cache.get(shape).unwrap();
-            assert_eq!(reused.mesh, crate::geometry::build(shape), "{shape:?}");
+            assert_eq!(*reused.mesh, crate::geometry::build(shape), "{shape:?}");
         }
         assert!(cache.has_spare());
         // A mesh still held elsewhere is not reused.
         let held = cache.get(&shapes[0]).unwrap();
         let _ = cache.get(&shapes[1]).unwrap();
-        assert_eq!(held.mesh, crate::geometry::build(&shapes[0]));
+        assert_eq!(*held.mesh, crate::geometry::build(&shapes[0]));
     }
 
     #[test]

@@ -84,6 +84,13 @@ pub fn build_reusing(shape: &Shape, spare: Option<Mesh>) -> Mesh {
     surface_of(shape).mesh(spare)
 }
 
+/// [`build_reusing`], shared: an imported model's drawn mesh is the one its
+/// model prepared (one copy on the CPU for the renderer, picking and the
+/// paint atlas), a grid's is built.
+pub fn build_shared(shape: &Shape, spare: Option<Mesh>) -> std::sync::Arc<Mesh> {
+    surface_of(shape).shared_mesh(spare)
+}
+
 /// The exact surface of a shape, with what evaluating it needs precomputed
 /// (the tube's frame table), for evaluating many points.
 #[derive(Clone, Debug)]

@@ -16,6 +16,11 @@ pub trait SurfaceKind {
     /// The mesh the GPU draws and picking tests, written into `spare`'s
     /// arrays when given (see `geometry::build_reusing`).
     fn mesh(&self, spare: Option<Mesh>) -> Mesh;
+    /// The same mesh, shared: a model's is the one prepared once from it
+    /// (not a copy), a grid's a fresh one.
+    fn shared_mesh(&self, spare: Option<Mesh>) -> std::sync::Arc<Mesh> {
+        std::sync::Arc::new(self.mesh(spare))
+    }
     /// Vertices that mesh has (for a model: at most, before it is built).
     fn vertex_count(&self) -> u64;
     /// Bytes that mesh takes on the CPU (the GPU holds a copy of the same size).
@@ -126,6 +131,13 @@ impl TriangleSurface {
 }
 
 impl SurfaceKind for TriangleSurface {
+    fn shared_mesh(&self, _spare: Option<Mesh>) -> std::sync::Arc<Mesh> {
+        let prepared = |m: std::sync::Arc<crate::model::StoredModel>| {
+            prepared_model_mesh_facing(&m, self.0.crease_angle_deg, self.0.flip_normals)
+        };
+        self.stored().map_or_else(|| std::sync::Arc::new(Mesh::default()), prepared)
+    }
+
     fn mesh(&self, _spare: Option<Mesh>) -> Mesh {
         // A shape without its model (no file loaded) draws nothing.
         self.stored()
