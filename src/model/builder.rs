@@ -163,20 +163,36 @@ impl MeshBuilder {
     }
 
     /// Drops (and counts) each triangle whose three corner positions, in the
-    /// same winding, an earlier triangle has: O(n log n) by sorting keys.
+    /// same winding, an earlier triangle has: O(n log n), sorting a hash
+    /// per triangle and comparing the corners only where hashes are equal.
     fn drop_duplicate_triangles(&mut self) {
+        use std::hash::{DefaultHasher, Hash, Hasher};
         let positions = &self.data.positions;
         let key = |t: &[u32]| {
             let corners = [0, 1, 2].map(|k| positions[t[k] as usize].to_array().map(f32::to_bits));
             // The same triangle starting at another corner: the smallest rotation.
             (0..3).map(|r| [corners[r], corners[(r + 1) % 3], corners[(r + 2) % 3]]).min().unwrap_or(corners)
         };
-        let keys: Vec<[[u32; 3]; 3]> = self.data.indices.chunks_exact(3).map(key).collect();
-        let mut order: Vec<usize> = (0..keys.len()).collect();
-        order.sort_unstable_by(|&a, &b| keys[a].cmp(&keys[b]).then(a.cmp(&b)));
-        let mut duplicate = vec![false; keys.len()];
-        for pair in order.windows(2) {
-            duplicate[pair[1]] = keys[pair[0]] == keys[pair[1]];
+        let triangles: Vec<&[u32]> = self.data.indices.chunks_exact(3).collect();
+        let mut hashed: Vec<(u64, usize)> = triangles
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                let mut hasher = DefaultHasher::new();
+                key(t).hash(&mut hasher);
+                (hasher.finish(), i)
+            })
+            .collect();
+        hashed.sort_unstable();
+        let mut duplicate = vec![false; triangles.len()];
+        for run in hashed.chunk_by(|a, b| a.0 == b.0).filter(|run| run.len() > 1) {
+            // Equal hashes: sorted by key (then index), the earliest of each
+            // distinct key stays — O(k log k) however many share a hash.
+            let mut members: Vec<([[u32; 3]; 3], usize)> = run.iter().map(|&(_, i)| (key(triangles[i]), i)).collect();
+            members.sort_unstable();
+            for pair in members.windows(2) {
+                duplicate[pair[1].1] = pair[0].0 == pair[1].0;
+            }
         }
         let dropped = duplicate.iter().filter(|d| **d).count();
         if dropped == 0 {

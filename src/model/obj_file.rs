@@ -16,6 +16,16 @@ pub(super) fn parse(bytes: &[u8], path: &Path) -> Result<ModelData, ModelError> 
     let mut reader = std::io::Cursor::new(text);
     let (objects, _) = tobj::load_obj_buf(&mut reader, &options, |_| Err(tobj::LoadError::OpenFileFailed))
         .map_err(|e| located(e, text, path))?;
+    // tobj drops a texture coordinate or normal index past those defined
+    // (none at all) without a word: where an attribute came out missing
+    // and the faces name some, the corners are checked by line.
+    let lacking = objects.iter().any(|o| o.mesh.texcoords.is_empty() || o.mesh.normals.is_empty());
+    if lacking
+        && text.contains(&b'/')
+        && let Some((line, problem)) = first_bad_face(&String::from_utf8_lossy(text))
+    {
+        return Err(ModelError::malformed(path, format!("line {line}"), problem));
+    }
     let mut builder = MeshBuilder::new(path);
     for _ in 0..prepared.left_out {
         builder.skip_primitive();
@@ -99,12 +109,11 @@ fn located(error: tobj::LoadError, bytes: &[u8], path: &Path) -> ModelError {
     use tobj::LoadError as E;
     let text = String::from_utf8_lossy(bytes);
     let found = match error {
-        E::FaceVertexOutOfBounds => first_bad_face(&text, 0),
-        E::FaceTexCoordOutOfBounds => first_bad_face(&text, 1),
-        E::FaceNormalOutOfBounds => first_bad_face(&text, 2),
+        E::FaceVertexOutOfBounds | E::FaceTexCoordOutOfBounds | E::FaceNormalOutOfBounds => first_bad_face(&text),
         E::PositionParseError => first_unparsable(&text, "v"),
         E::NormalParseError => first_unparsable(&text, "vn"),
         E::TexcoordParseError => first_unparsable(&text, "vt"),
+        E::FaceParseError => first_unreadable_corner(&text),
         _ => None,
     };
     match found {
@@ -113,9 +122,9 @@ fn located(error: tobj::LoadError, bytes: &[u8], path: &Path) -> ModelError {
     }
 }
 
-/// The first face corner whose `slot` (0 vertex, 1 texture coordinate, 2
-/// normal) refers past the entries defined before it: (line, problem).
-fn first_bad_face(text: &str, slot: usize) -> Option<(usize, String)> {
+/// The first face corner that refers past the vertices, texture
+/// coordinates or normals defined before it: (line, problem). One pass.
+fn first_bad_face(text: &str) -> Option<(usize, String)> {
     let kinds = ["v", "vt", "vn"];
     let names = ["vertex", "texture coordinate", "normal"];
     let mut defined = [0i64; 3];
@@ -130,22 +139,49 @@ fn first_bad_face(text: &str, slot: usize) -> Option<(usize, String)> {
             continue;
         }
         for corner in words {
-            let Some(Ok(index)) = corner.split('/').nth(slot).filter(|s| !s.is_empty()).map(str::parse::<i64>) else {
-                continue;
-            };
-            let resolved = if index < 0 { defined[slot] + index + 1 } else { index };
-            if resolved < 1 || resolved > defined[slot] {
-                let problem = format!(
-                    "face corner `{}` refers to {} {index}, but only {} are defined before it",
-                    corner.escape_debug(),
-                    names[slot],
-                    defined[slot]
-                );
-                return Some((number + 1, problem));
+            for (slot, part) in corner.split('/').enumerate().take(3) {
+                let Ok(index) = part.parse::<i64>() else { continue };
+                let resolved = if index < 0 { defined[slot] + index + 1 } else { index };
+                if resolved < 1 || resolved > defined[slot] {
+                    let problem = format!(
+                        "face corner `{}` refers to {} {index}, but only {} are defined before it",
+                        corner.escape_debug(),
+                        names[slot],
+                        defined[slot]
+                    );
+                    return Some((number + 1, problem));
+                }
             }
         }
     }
     None
+}
+
+/// The first face corner that is not `v`, `v/vt`, `v//vn` or `v/vt/vn`
+/// with non-zero whole numbers: (line, problem).
+fn first_unreadable_corner(text: &str) -> Option<(usize, String)> {
+    let readable = |corner: &str| {
+        let parts: Vec<&str> = corner.split('/').collect();
+        let index = |s: &str| s.parse::<i64>().is_ok_and(|i| i != 0);
+        match parts.as_slice() {
+            [v] => index(v),
+            [v, t] => index(v) && index(t),
+            [v, t, n] => index(v) && (t.is_empty() || index(t)) && index(n),
+            _ => false,
+        }
+    };
+    text.lines().enumerate().find_map(|(number, line)| {
+        let mut words = line.split_whitespace();
+        if words.next() != Some("f") {
+            return None;
+        }
+        let bad = words.find(|corner| !readable(corner))?;
+        let problem = format!(
+            "face corner `{}` is not a corner: OBJ writes v, v/vt, v//vn or v/vt/vn with whole numbers",
+            bad.escape_debug()
+        );
+        Some((number + 1, problem))
+    })
 }
 
 /// The first `keyword` line whose numbers do not parse: (line, problem).
@@ -170,6 +206,18 @@ mod tests {
         assert_eq!(data.triangle_count(), 1, "only the face is a surface");
         assert_eq!(data.report.skipped_primitives, 2);
         assert!(data.report.notes.iter().any(|n| n.contains("2 point or line")), "{:?}", data.report.notes);
+    }
+
+    #[test]
+    fn a_corner_that_is_no_corner_or_refers_past_its_lists_names_its_line() {
+        for (text, expected) in [
+            ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n", "line 4: face corner `x` is not a corner"),
+            ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/5 2 3\n", "line 4: face corner `1/5` refers to texture coordinate 5"),
+            ("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//2 2//1 3//1\n", "refers to normal 2"),
+        ] {
+            let message = super::parse(text.as_bytes(), Path::new("c.obj")).unwrap_err().to_string();
+            assert!(message.contains("c.obj") && message.contains(expected), "{message}");
+        }
     }
 
     #[test]
