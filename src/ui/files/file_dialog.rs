@@ -324,7 +324,7 @@ impl FileDialog {
                     ui.weak("(no matching files here)");
                 }
                 let mut select = None;
-                for entry in rows.filter_map(|k| shown_entries.get(k)) {
+                for entry in rows.filter_map(|k| shown_entries.get(k)).map(|&k| &self.entries[k]) {
                     let label = if entry.is_dir { format!("{}/", entry.name) } else { entry.name.clone() };
                     let selected = !entry.is_dir && self.name == entry.name;
                     let row = ui.selectable_label(selected, label);
@@ -354,12 +354,13 @@ impl FileDialog {
 
     /// The entries the listing shows: all of them, or, past [`MAX_SHOWN`],
     /// the first that contain what the name field holds.
-    fn shown_entries(&self) -> Vec<Entry> {
+    fn shown_entries(&self) -> Vec<usize> {
         if self.entries.len() <= MAX_SHOWN {
-            return self.entries.clone();
+            return (0..self.entries.len()).collect();
         }
         let typed = self.name.trim().to_lowercase();
-        self.entries.iter().filter(|e| e.name.to_lowercase().contains(&typed)).take(MAX_SHOWN).cloned().collect()
+        let matching = |k: &usize| self.entries[*k].name.to_lowercase().contains(&typed);
+        (0..self.entries.len()).filter(matching).take(MAX_SHOWN).collect()
     }
 
     /// The file name field; when saving it has the keyboard from the start,

@@ -16,6 +16,24 @@ use crate::ui::widgets::{hex_of, reset_menu, swatch, swatch_popup, third_of_the_
 /// How long the note about a clamped value stays, seconds.
 const NOTE_SECONDS: f64 = 6.0;
 
+/// A field's default, read once per row (the owner is cloned once).
+#[derive(Clone, Copy)]
+enum DefaultValue {
+    Number(f32),
+    Count(u32),
+    Vec3(Vec3),
+}
+
+impl DefaultValue {
+    fn of<T: Clone>(spec: &FieldSpec<T>, default: &T) -> Self {
+        match (spec.slot)(&mut default.clone()) {
+            Slot::Number(d) => Self::Number(*d),
+            Slot::Count(d) => Self::Count(*d),
+            Slot::Vec3(d) => Self::Vec3(*d),
+        }
+    }
+}
+
 /// A grid row (label, then the widget the field's table entry asks for)
 /// editing `spec`'s value in `owner`; `group` prefixes the accessible name
 /// ("Material 1" + "diffuse"). A clamp note takes a row of its own under
@@ -28,8 +46,10 @@ pub fn field_row<T: Clone>(
     default: &T,
 ) -> bool {
     let name = group.map_or_else(|| spec.info.name.to_owned(), |g| format!("{g} {}", spec.info.name));
-    ui.label(spec.info.label).on_hover_text(row_tooltip(spec, default));
-    let changed = edit(ui, spec, &name, owner, default);
+    let default = DefaultValue::of(spec, default);
+    let help = row_tooltip(&spec.info, default);
+    ui.label(spec.info.label).on_hover_text(&help);
+    let changed = edit(ui, spec, &name, owner, default, &help);
     ui.end_row();
     if let Some(note) = note(ui, &name) {
         ui.label("");
@@ -42,7 +62,9 @@ pub fn field_row<T: Clone>(
 /// Only the widget of `spec` (no label), with its clamp note under it, for
 /// a vertical layout.
 pub fn field_widget<T: Clone>(ui: &mut egui::Ui, spec: &FieldSpec<T>, name: &str, owner: &mut T, default: &T) -> bool {
-    let changed = edit(ui, spec, name, owner, default);
+    let default = DefaultValue::of(spec, default);
+    let help = row_tooltip(&spec.info, default);
+    let changed = edit(ui, spec, name, owner, default, &help);
     if let Some(note) = note(ui, name) {
         ui.add(note);
     }
@@ -50,15 +72,20 @@ pub fn field_widget<T: Clone>(ui: &mut egui::Ui, spec: &FieldSpec<T>, name: &str
 }
 
 /// The widget of `spec`; a clamp it makes is kept as the field's note.
-fn edit<T: Clone>(ui: &mut egui::Ui, spec: &FieldSpec<T>, name: &str, owner: &mut T, default: &T) -> bool {
+fn edit<T>(
+    ui: &mut egui::Ui,
+    spec: &FieldSpec<T>,
+    name: &str,
+    owner: &mut T,
+    default: DefaultValue,
+    help: &str,
+) -> bool {
     let info = &spec.info;
-    let help = row_tooltip(spec, default);
-    let mut default_owner = default.clone();
     let mut clamped = None;
-    let changed = match ((spec.slot)(owner), (spec.slot)(&mut default_owner)) {
-        (Slot::Number(v), Slot::Number(d)) => real(ui, name, info, &help, v, *d, &mut clamped),
-        (Slot::Count(v), Slot::Count(d)) => count(ui, name, info, &help, v, *d, &mut clamped),
-        (Slot::Vec3(v), Slot::Vec3(d)) => vector(ui, name, info, &help, v, *d, &mut clamped),
+    let changed = match ((spec.slot)(owner), default) {
+        (Slot::Number(v), DefaultValue::Number(d)) => real(ui, name, info, help, v, d, &mut clamped),
+        (Slot::Count(v), DefaultValue::Count(d)) => count(ui, name, info, help, v, d, &mut clamped),
+        (Slot::Vec3(v), DefaultValue::Vec3(d)) => vector(ui, name, info, help, v, d, &mut clamped),
         _ => false, // one slot function gives one kind
     };
     if let Some(text) = clamped {
@@ -68,20 +95,18 @@ fn edit<T: Clone>(ui: &mut egui::Ui, spec: &FieldSpec<T>, name: &str, owner: &mu
     changed
 }
 
-fn row_tooltip<T: Clone>(spec: &FieldSpec<T>, default: &T) -> String {
-    let info = &spec.info;
+fn row_tooltip(info: &FieldInfo, default: DefaultValue) -> String {
     let (lo, hi) = info.offered_range();
     let u = info.unit;
     let range = match info.widget {
         Widget::Color => format!("{lo} to {hi} per channel (the swatch shows up to 1)"),
         _ => format!("{lo}{u} to {hi}{u}"),
     };
-    let mut default = default.clone();
-    let shown = match (spec.slot)(&mut default) {
-        Slot::Number(d) => format!("{d}{u}"),
-        Slot::Count(d) => d.to_string(),
-        Slot::Vec3(d) if info.widget == Widget::Color => hex_of(*d),
-        Slot::Vec3(d) => format!("({}, {}, {})", d.x, d.y, d.z),
+    let shown = match default {
+        DefaultValue::Number(d) => format!("{d}{u}"),
+        DefaultValue::Count(d) => d.to_string(),
+        DefaultValue::Vec3(d) if info.widget == Widget::Color => hex_of(d),
+        DefaultValue::Vec3(d) => format!("({}, {}, {})", d.x, d.y, d.z),
     };
     let fine = if info.widget == Widget::LogSlider { " Shift+drag: fine." } else { "" };
     format!("{}\nRange {range}; default {shown}.{fine} Right-click to reset.", info.help)
