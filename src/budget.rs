@@ -21,13 +21,11 @@ const FALLBACK_BYTES: u64 = 4 << 30;
 /// 0: not decided yet.
 static LIMIT: AtomicU64 = AtomicU64::new(0);
 
-/// A refused allocation: what, how much it needs, and the limit.
+/// A refused allocation: what, how much it needs, and the limit — the
+/// budget's, or the system's when the budget allowed it and the allocator
+/// still refused (an address-space limit, a full machine).
 #[derive(Clone, Debug, PartialEq, Eq, Error)]
-#[error(
-    "{what} needs {} of memory, over phongmix's budget of {} (set {ENV_VAR}, e.g. {ENV_VAR}=16G, or --memory-budget to change it)",
-    bytes_text(*needed),
-    bytes_text(*limit)
-)]
+#[error("{}", self.describe())]
 pub struct BudgetError {
     /// What asked (e.g. "the f64 reference at 4096×4096, 64 samples per pixel").
     pub what: String,
@@ -35,6 +33,27 @@ pub struct BudgetError {
     pub needed: u64,
     /// The budget in force.
     pub limit: u64,
+    /// True when the budget allowed it and the system's allocator refused.
+    pub refused_by_system: bool,
+}
+
+impl BudgetError {
+    fn describe(&self) -> String {
+        let (needed, limit) = (bytes_text(self.needed), bytes_text(self.limit));
+        if self.refused_by_system {
+            format!(
+                "{} needs {needed} of memory, within phongmix's budget of {limit} but more than the system would give \
+                 (close other programs, or lower the budget with {ENV_VAR} or --memory-budget so phongmix asks less)",
+                self.what
+            )
+        } else {
+            format!(
+                "{} needs {needed} of memory, over phongmix's budget of {limit} (set {ENV_VAR}, e.g. {ENV_VAR}=16G, \
+                 or --memory-budget to change it)",
+                self.what
+            )
+        }
+    }
 }
 
 /// The budget in bytes now in force.
@@ -119,10 +138,68 @@ fn limit_from_meminfo(meminfo: Option<&str>) -> u64 {
     total.map_or(FALLBACK_BYTES, |t| t / 4)
 }
 
-/// Asks whether `needed` bytes for `what` fit the budget.
+/// Asks whether `needed` bytes for `what` fit the budget and, for a large
+/// ask, whether the allocator can give them now: the bytes are reserved
+/// fallibly and given back at once (no page is touched), so an address
+/// space limit the budget did not see, or a budget set beyond the machine,
+/// is a refusal with the numbers instead of an abort a moment later.
 pub fn check(what: impl FnOnce() -> String, needed: u64) -> Result<(), BudgetError> {
     let limit = limit();
-    if needed <= limit { Ok(()) } else { Err(BudgetError { what: what(), needed, limit }) }
+    let refused = |refused_by_system| BudgetError { what: what(), needed, limit, refused_by_system };
+    if needed > limit {
+        return Err(refused(false));
+    }
+    if needed >= PROBE_BYTES && !allocator_gives(needed) {
+        return Err(refused(true));
+    }
+    Ok(())
+}
+
+/// Asks below this are not tried on the allocator (a failure there would
+/// be the machine's last megabytes, not phongmix's ask).
+const PROBE_BYTES: u64 = 64 << 20;
+
+/// Whether the allocator gives `bytes` now (reserved and given back).
+fn allocator_gives(bytes: u64) -> bool {
+    usize::try_from(bytes).is_ok_and(|bytes| Vec::<u8>::new().try_reserve_exact(bytes).is_ok())
+}
+
+/// An empty vector with room for `count` items, asked of the budget and
+/// then reserved fallibly: every large array phongmix makes starts here,
+/// so neither a budget too generous for the machine nor an address-space
+/// limit can abort the process — either is an error with the numbers.
+pub fn try_vec<T>(what: impl FnOnce() -> String, count: usize) -> Result<Vec<T>, BudgetError> {
+    reserve_within(limit(), what, count)
+}
+
+/// [`try_vec`] under `limit`.
+fn reserve_within<T>(limit: u64, what: impl FnOnce() -> String, count: usize) -> Result<Vec<T>, BudgetError> {
+    let needed = product(&[count as u64, std::mem::size_of::<T>() as u64]);
+    let refused = |refused_by_system| BudgetError { what: what(), needed, limit, refused_by_system };
+    if needed > limit {
+        return Err(refused(false));
+    }
+    let mut items = Vec::new();
+    match items.try_reserve_exact(count) {
+        Ok(()) => Ok(items),
+        Err(_) => Err(refused(true)),
+    }
+}
+
+/// `count` copies of `value` in a vector made by [`try_vec`].
+pub fn try_filled<T: Clone>(what: impl FnOnce() -> String, count: usize, value: T) -> Result<Vec<T>, BudgetError> {
+    let mut items = try_vec(what, count)?;
+    items.resize(count, value);
+    Ok(items)
+}
+
+/// The items of `source`, collected into a vector made by [`try_vec`] with
+/// room for as many as it says it has (its size hint's lower bound: exact
+/// for slices, chunks, maps and the glTF readers).
+pub fn try_collect<T>(what: impl FnOnce() -> String, source: impl Iterator<Item = T>) -> Result<Vec<T>, BudgetError> {
+    let mut items = try_vec(what, source.size_hint().0)?;
+    items.extend(source);
+    Ok(items)
 }
 
 /// `a × b × …` in bytes, saturating (a product too large for u64 is refused, not wrapped).
@@ -206,10 +283,30 @@ mod tests {
 
     #[test]
     fn a_refusal_says_what_how_much_and_the_limit() {
-        let err = BudgetError { what: "a mesh".into(), needed: 9 << 30, limit: 6 << 30 };
+        let err = BudgetError { what: "a mesh".into(), needed: 9 << 30, limit: 6 << 30, refused_by_system: false };
         let text = err.to_string();
         assert!(text.contains("a mesh needs 9.0 GiB") && text.contains("budget of 6.0 GiB"), "{text}");
         assert!(text.contains(ENV_VAR), "{text}");
         assert_eq!(product(&[u64::MAX, 2]), u64::MAX);
+    }
+
+    #[test]
+    fn an_array_the_allocator_refuses_is_an_error_not_an_abort() {
+        // A budget far beyond this machine (as a wrong --memory-budget
+        // gives): 1 EiB (more than any address space maps, whatever the
+        // overcommit policy) passes it, and the allocator's refusal comes
+        // back as an error with the numbers.
+        let err = reserve_within::<u64>(u64::MAX, || "a huge array".to_owned(), 1 << 57).unwrap_err();
+        assert!(err.refused_by_system, "{err:?}");
+        let text = err.to_string();
+        assert!(
+            text.starts_with("a huge array needs 1048576.0 TiB") && text.contains("more than the system would give"),
+            "{text}"
+        );
+        assert!(!allocator_gives(1 << 60) && allocator_gives(PROBE_BYTES), "the probe asks the allocator");
+        let over = reserve_within::<u64>(1 << 20, || "a large array".to_owned(), 1 << 20).unwrap_err();
+        assert_eq!((over.needed, over.refused_by_system), (8 << 20, false));
+        assert_eq!(try_filled(|| "a small array".to_owned(), 5, 1.5f32).unwrap(), [1.5; 5]);
+        assert_eq!(try_collect(String::new, 0..4u8).unwrap(), [0, 1, 2, 3]);
     }
 }

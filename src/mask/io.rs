@@ -10,6 +10,7 @@ use image::{DynamicImage, ImageDecoder, ImageFormat, ImageReader, Limits};
 use thiserror::Error;
 
 use super::BlendMask;
+use super::decode::{self, ChannelRead, DecodeFailure};
 use crate::budget::{self, BudgetError};
 use crate::fsio::{self, FileError, shown};
 
@@ -86,46 +87,41 @@ impl BlendMask {
     /// first) must be within [`MAX_MASK_SIDE`], the file no larger than that
     /// size can explain, and the decoded image within the memory budget.
     pub fn load_channel(path: &Path, channel: ImportChannel) -> Result<Self, MaskError> {
-        Ok(Self::from_channel(&read_image(path, ImageRole::Mask)?, channel))
+        let image = read_image(path, ImageRole::Mask)?;
+        Self::from_channel(&image, channel).map_err(|error| MaskError::Budget {
+            what: "mask",
+            path: path.to_owned(),
+            error,
+        })
     }
 
     /// Decodes a mask from image bytes in memory (β = red), with the same
     /// size and memory checks as a file; `label` names it in messages.
     pub fn decode_png(label: &Path, bytes: &[u8]) -> Result<Self, MaskError> {
-        Ok(Self::from_image(&decode_image(label, bytes, ImageRole::Mask)?))
+        let image = decode_image(label, bytes, ImageRole::Mask)?;
+        Self::from_image(&image).map_err(|error| MaskError::Budget { what: "mask", path: label.to_owned(), error })
     }
 
     /// β from the luminance of a decoded image, at the image's own bit depth.
-    pub fn from_image_luminance(image: &DynamicImage) -> Self {
+    pub fn from_image_luminance(image: &DynamicImage) -> Result<Self, BudgetError> {
         Self::from_channel(image, ImportChannel::Luminance)
     }
 
     /// β from the red channel of any decoded image (grey images: their grey value),
     /// as `k / 255` for 8-bit and `k / 65535` for 16-bit channels.
-    pub fn from_image(image: &DynamicImage) -> Self {
+    pub fn from_image(image: &DynamicImage) -> Result<Self, BudgetError> {
         Self::from_channel(image, ImportChannel::Red)
     }
 
     /// β from `channel` at the image's own bit depth (exact `k / 255`,
-    /// `k / 65535`), read straight from the decoded buffer without a
-    /// converted copy of the whole image.
-    fn from_channel(image: &DynamicImage, channel: ImportChannel) -> Self {
-        use DynamicImage as D;
-        let luma = channel == ImportChannel::Luminance;
-        let values = match image {
-            D::ImageLuma8(b) => beta(b.as_raw(), 1, 255.0, false),
-            D::ImageLumaA8(b) => beta(b.as_raw(), 2, 255.0, false),
-            D::ImageRgb8(b) => beta(b.as_raw(), 3, 255.0, luma),
-            D::ImageRgba8(b) => beta(b.as_raw(), 4, 255.0, luma),
-            D::ImageLuma16(b) => beta(b.as_raw(), 1, 65535.0, false),
-            D::ImageLumaA16(b) => beta(b.as_raw(), 2, 65535.0, false),
-            D::ImageRgb16(b) => beta(b.as_raw(), 3, 65535.0, luma),
-            D::ImageRgba16(b) => beta(b.as_raw(), 4, 65535.0, luma),
-            D::ImageRgb32F(b) => beta(b.as_raw(), 3, 1.0, luma),
-            D::ImageRgba32F(b) => beta(b.as_raw(), 4, 1.0, luma),
-            other => beta(other.to_rgba32f().as_raw(), 4, 1.0, luma),
+    /// `k / 65535`), read straight from the decoded buffer into an array
+    /// reserved fallibly (see [`decode::plane`]).
+    fn from_channel(image: &DynamicImage, channel: ImportChannel) -> Result<Self, BudgetError> {
+        let read = match channel {
+            ImportChannel::Red => ChannelRead::First,
+            ImportChannel::Luminance => ChannelRead::Luminance,
         };
-        Self::from_values(image.width(), image.height(), values)
+        Ok(Self::from_values(image.width(), image.height(), decode::plane(image, read)?))
     }
 
     /// Encodes the mask as a grey PNG: 8-bit when every value is a multiple of
@@ -187,9 +183,8 @@ pub(super) fn decode_image(label: &Path, bytes: &[u8], role: ImageRole) -> Resul
 pub(super) enum ImageRole {
     /// A blend mask: β, one f32 per texel.
     Mask,
-    /// A paint layer: an RGBA float copy of any other format (16 bytes),
-    /// value and coverage as f32 (8) and the layer's planes with their
-    /// intermediates (16) — the most `PaintLayer::from_image` makes.
+    /// A paint layer: value and coverage as f32 (8 bytes), which become
+    /// the layer's planes in place (`PaintLayer::from_image`).
     PaintLayer,
 }
 
@@ -204,7 +199,7 @@ impl ImageRole {
     fn converted_bytes_per_texel(self) -> u64 {
         match self {
             ImageRole::Mask => 4,
-            ImageRole::PaintLayer => 40,
+            ImageRole::PaintLayer => 8,
         }
     }
 }
@@ -214,15 +209,6 @@ pub(super) fn png_bytes(image: &DynamicImage) -> Vec<u8> {
     let mut out = Vec::new();
     let _ = image.write_to(&mut Cursor::new(&mut out), ImageFormat::Png);
     out
-}
-
-/// β per texel from interleaved channels: the first channel, or Rec. 709
-/// luminance of the first three, each divided by `full`.
-fn beta<T: Copy + Into<f32>>(raw: &[T], channels: usize, full: f32, luminance: bool) -> Vec<f32> {
-    let texel = |t: &[T]| {
-        if luminance { 0.2126 * t[0].into() + 0.7152 * t[1].into() + 0.0722 * t[2].into() } else { t[0].into() }
-    };
-    raw.chunks_exact(channels).map(|t| texel(t) / full).collect()
 }
 
 /// Decodes `bytes` (declared `width`×`height`) within the image crate's
@@ -263,7 +249,10 @@ fn decode(path: &Path, bytes: &[u8], (width, height): (u32, u32), role: ImageRol
     limits.max_image_height = Some(MAX_MASK_SIDE);
     limits.max_alloc = Some(budget::limit());
     decoder.set_limits(limits).map_err(decode_err)?;
-    DynamicImage::from_decoder(decoder).map_err(decode_err)
+    decode::decode_reserved(decoder).map_err(|failure| match failure {
+        DecodeFailure::Memory(error) => MaskError::Budget { what, path: path.to_owned(), error },
+        DecodeFailure::Image(source) => decode_err(source),
+    })
 }
 
 #[cfg(test)]
@@ -287,7 +276,7 @@ mod tests {
         let mask = BlendMask::from_values(2, 1, vec![0.1234, 0.9876]);
         let image = image::load_from_memory(&mask.to_png()).unwrap();
         assert!(matches!(image, DynamicImage::ImageLuma16(_)));
-        let back = BlendMask::from_image(&image);
+        let back = BlendMask::from_image(&image).unwrap();
         for (a, b) in back.values().iter().zip(mask.values()) {
             assert!((a - b).abs() < 1.0 / 65535.0);
         }
@@ -296,11 +285,11 @@ mod tests {
     #[test]
     fn rgb_imports_as_red_or_luminance() {
         let rgb = DynamicImage::ImageRgb8(image::RgbImage::from_pixel(2, 2, image::Rgb([255, 0, 0])));
-        assert_eq!(BlendMask::from_image(&rgb).texel(0, 0), 1.0);
-        let luma = BlendMask::from_image_luminance(&rgb).texel(0, 0);
+        assert_eq!(BlendMask::from_image(&rgb).unwrap().texel(0, 0), 1.0);
+        let luma = BlendMask::from_image_luminance(&rgb).unwrap().texel(0, 0);
         assert!((luma - 0.2126).abs() < 0.01, "{luma}");
         let grey16 = DynamicImage::ImageLuma16(image::ImageBuffer::from_pixel(1, 1, image::Luma([32768u16])));
-        assert_eq!(BlendMask::from_image_luminance(&grey16).texel(0, 0), 32768.0 / 65535.0);
+        assert_eq!(BlendMask::from_image_luminance(&grey16).unwrap().texel(0, 0), 32768.0 / 65535.0);
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //! its PNG input/output and the built-in figure pattern.
 
 mod brush;
+mod decode;
 mod figure;
 mod history;
 mod io;

@@ -7,9 +7,16 @@ use std::path::Path;
 
 use image::{DynamicImage, ImageBuffer};
 
+use super::decode::{ChannelRead, plane};
 use super::io::{ImageRole, decode_image, png_bytes, read_image};
 use super::{MaskError, PaintLayer};
+use crate::budget::BudgetError;
 use crate::fsio;
+
+/// A refused plane, as the paint layer file's error.
+fn budget_error(path: &Path, error: BudgetError) -> MaskError {
+    MaskError::Budget { what: "paint layer", path: path.to_owned(), error }
+}
 
 impl PaintLayer {
     /// The layer as a 16-bit grey + alpha PNG.
@@ -25,31 +32,24 @@ impl PaintLayer {
 
     /// A layer from a decoded image: the value from its grey (or red)
     /// channel, coverage from its alpha; an image without alpha covers
-    /// everywhere (importing a grey picture paints it over the whole surface).
-    pub fn from_image(image: &DynamicImage) -> Self {
-        let has_alpha = image.color().has_alpha();
-        let (values, coverages): (Vec<f32>, Vec<f32>) = match image {
-            // The layer's own format, read without an RGBA float copy.
-            DynamicImage::ImageLumaA16(layer) => {
-                let unit = |v: u16| f32::from(v) / 65535.0;
-                layer.pixels().map(|p| (unit(p.0[0]), unit(p.0[1]))).unzip()
-            }
-            _ => {
-                let rgba = image.to_rgba32f();
-                rgba.pixels().map(|p| (p.0[0], if has_alpha { p.0[3] } else { 1.0 })).unzip()
-            }
-        };
-        Self::from_straight(image.width(), image.height(), &values, &coverages)
+    /// everywhere (importing a grey picture paints it over the whole
+    /// surface). Both planes are read straight from the decoded buffer
+    /// into arrays reserved fallibly.
+    pub fn from_image(image: &DynamicImage) -> Result<Self, BudgetError> {
+        let values = plane(image, ChannelRead::First)?;
+        let coverages = plane(image, ChannelRead::Alpha)?;
+        Ok(Self::from_straight_planes(image.width(), image.height(), values, coverages))
     }
 
     /// Reads a paint layer PNG through the guarded path (see `BlendMask::load`).
     pub fn load(path: &Path) -> Result<Self, MaskError> {
-        Ok(Self::from_image(&read_image(path, ImageRole::PaintLayer)?))
+        Self::from_image(&read_image(path, ImageRole::PaintLayer)?).map_err(|error| budget_error(path, error))
     }
 
     /// Decodes a paint layer from PNG bytes in memory; `label` names it in messages.
     pub fn decode_png(label: &Path, bytes: &[u8]) -> Result<Self, MaskError> {
-        Ok(Self::from_image(&decode_image(label, bytes, ImageRole::PaintLayer)?))
+        Self::from_image(&decode_image(label, bytes, ImageRole::PaintLayer)?)
+            .map_err(|error| budget_error(label, error))
     }
 
     /// Saves the layer as PNG, atomically.
@@ -71,7 +71,7 @@ mod tests {
         assert_eq!((back.width(), back.height()), (4, 3));
         assert_eq!(back, layer, "value and coverage exactly");
         let grey = DynamicImage::ImageLuma8(image::GrayImage::from_pixel(2, 2, image::Luma([128])));
-        let imported = PaintLayer::from_image(&grey);
+        let imported = PaintLayer::from_image(&grey).unwrap();
         assert_eq!(imported.coverage().uniform_value(), Some(1.0), "no alpha: covers everywhere");
         assert!(PaintLayer::decode_png(Path::new("x.png"), b"not a png").is_err());
     }

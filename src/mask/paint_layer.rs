@@ -48,9 +48,18 @@ impl PaintLayer {
     /// # Panics
     /// If the lengths do not match `width · height` (a programming error).
     pub fn from_straight(width: u32, height: u32, values: &[f32], coverages: &[f32]) -> Self {
+        Self::from_straight_planes(width, height, values.to_vec(), coverages.to_vec())
+    }
+
+    /// [`PaintLayer::from_straight`], rounding the planes in place (an
+    /// import's planes become the layer's without another copy).
+    pub fn from_straight_planes(width: u32, height: u32, mut values: Vec<f32>, mut coverages: Vec<f32>) -> Self {
         assert_eq!(values.len(), coverages.len(), "paint layer planes differ in size");
-        let plane = |v: &[f32]| BlendMask::from_values(width, height, v.iter().map(|v| on_grid(*v)).collect());
-        Self { value: plane(values), coverage: plane(coverages) }
+        let plane = |v: &mut Vec<f32>| {
+            v.iter_mut().for_each(|v| *v = on_grid(*v));
+            BlendMask::from_values(width, height, std::mem::take(v))
+        };
+        Self { value: plane(&mut values), coverage: plane(&mut coverages) }
     }
 
     /// Width in texels (along u).

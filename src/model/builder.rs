@@ -80,7 +80,31 @@ impl MeshBuilder {
         }
         self.data.report.primitives += 1;
         self.merge_attributes(&primitive);
+        self.reserve(count, primitive.indices.len())
+            .map_err(|cause| ModelError::Budget { path: self.path.clone(), cause })?;
         self.append(&primitive);
+        Ok(())
+    }
+
+    /// Room for `vertices` more vertices (every attribute kept) and
+    /// `indices` more indices, reserved fallibly before anything is
+    /// appended: the allocator's refusal is an error, never an abort.
+    fn reserve(&mut self, vertices: usize, indices: usize) -> Result<(), budget::BudgetError> {
+        let refused = |bytes: usize| budget::BudgetError {
+            what: format!("the model's arrays ({vertices} more vertices, {} more triangles)", indices / 3),
+            needed: bytes as u64,
+            limit: budget::limit(),
+            refused_by_system: true,
+        };
+        let d = &mut self.data;
+        d.positions.try_reserve_exact(vertices).map_err(|_| refused(vertices * 12))?;
+        d.indices.try_reserve_exact(indices).map_err(|_| refused(indices * 4))?;
+        for list in [&mut d.normals, &mut d.tangents].into_iter().flatten() {
+            list.try_reserve_exact(vertices).map_err(|_| refused(vertices * 12))?;
+        }
+        if let Some(uvs) = &mut d.uvs {
+            uvs.try_reserve_exact(vertices).map_err(|_| refused(vertices * 8))?;
+        }
         Ok(())
     }
 

@@ -14,7 +14,7 @@ use gltf::mesh::Mode;
 use super::builder::{MeshBuilder, Primitive};
 use super::gltf_check::{Use, check_accessor};
 use super::{MAX_MODEL_BYTES, ModelData, ModelError};
-use crate::fsio;
+use crate::{budget, fsio};
 
 /// Deepest node hierarchy followed, and most node visits (a hierarchy that
 /// places one mesh many times cannot multiply without bound).
@@ -155,18 +155,37 @@ fn add_mesh(
             check_accessor(root, indices.index(), Use::Indices, buffers, path, &format!("{element}.indices"))?;
         }
         let reader = primitive.reader(|buffer| buffers.get(buffer.index()).map(Vec::as_slice));
-        let positions: Vec<Vec3> = reader
-            .read_positions()
-            .ok_or_else(|| ModelError::malformed(path, &element, "has no POSITION attribute"))?
-            .map(|p| transform.transform_point3(Vec3::from(p)))
-            .collect();
-        let normals = reader.read_normals().map(|it| it.map(|n| normal_matrix * Vec3::from(n)).collect());
-        let tangents = reader.read_tangents().map(|it| it.map(|t| linear * Vec3::new(t[0], t[1], t[2])).collect());
-        let uvs = reader.read_tex_coords(0).map(|it| it.into_f32().map(Vec2::from).collect());
-        let listed: Vec<u32> = match reader.read_indices() {
-            Some(indices) => indices.into_u32().collect(),
-            None => (0..positions.len() as u32).collect(),
+        // Every array is reserved fallibly (the budget was asked for each).
+        let array = |name: &'static str| {
+            let element = element.clone();
+            move |e: budget::BudgetError| ModelError::Budget {
+                path: path.to_owned(),
+                cause: with_what(e, &element, name),
+            }
         };
+        let what = String::new;
+        let positions: Vec<Vec3> = budget::try_collect(
+            what,
+            reader
+                .read_positions()
+                .ok_or_else(|| ModelError::malformed(path, &element, "has no POSITION attribute"))?
+                .map(|p| transform.transform_point3(Vec3::from(p))),
+        )
+        .map_err(array("POSITION"))?;
+        let normals =
+            reader.read_normals().map(|it| budget::try_collect(what, it.map(|n| normal_matrix * Vec3::from(n))));
+        let normals = normals.transpose().map_err(array("NORMAL"))?;
+        let tangents = reader
+            .read_tangents()
+            .map(|it| budget::try_collect(what, it.map(|t| linear * Vec3::new(t[0], t[1], t[2]))));
+        let tangents = tangents.transpose().map_err(array("TANGENT"))?;
+        let uvs = reader.read_tex_coords(0).map(|it| budget::try_collect(what, it.into_f32().map(Vec2::from)));
+        let uvs = uvs.transpose().map_err(array("TEXCOORD_0"))?;
+        let listed: Vec<u32> = match reader.read_indices() {
+            Some(indices) => budget::try_collect(what, indices.into_u32()),
+            None => budget::try_collect(what, 0..positions.len() as u32),
+        }
+        .map_err(array("indices"))?;
         let mut indices = triangles(&listed);
         if linear.determinant() < 0.0 {
             // A mirroring node turns the faces inside out: the spec has the
@@ -176,6 +195,12 @@ fn add_mesh(
         builder.add(Primitive { element, positions, normals, tangents, uvs, indices })?;
     }
     Ok(())
+}
+
+/// A refused array's error, saying which primitive's which array it was.
+fn with_what(mut e: budget::BudgetError, element: &str, array: &str) -> budget::BudgetError {
+    e.what = format!("{element}'s {array} array");
+    e
 }
 
 /// Turns a primitive's index list into a triangle list.

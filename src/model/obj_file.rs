@@ -7,6 +7,7 @@ use glam::{Vec2, Vec3};
 
 use super::builder::{MeshBuilder, Primitive};
 use super::{ModelData, ModelError};
+use crate::budget;
 
 /// Parses OBJ text read from `path`.
 pub(super) fn parse(bytes: &[u8], path: &Path) -> Result<ModelData, ModelError> {
@@ -30,8 +31,9 @@ pub(super) fn parse(bytes: &[u8], path: &Path) -> Result<ModelData, ModelError> 
     for _ in 0..prepared.left_out {
         builder.skip_primitive();
     }
-    for (k, object) in objects.iter().enumerate() {
-        builder.add(primitive(k, object))?;
+    for (k, object) in objects.into_iter().enumerate() {
+        let primitive = primitive(k, object).map_err(|cause| ModelError::Budget { path: path.to_owned(), cause })?;
+        builder.add(primitive)?;
     }
     Ok(builder.finish())
 }
@@ -79,29 +81,28 @@ fn prepare(bytes: &[u8]) -> Prepared {
     Prepared { text: Some(text), left_out }
 }
 
-fn primitive(k: usize, object: &tobj::Model) -> Primitive {
-    let mesh = &object.mesh;
+/// One object as a primitive; its arrays reserved fallibly.
+fn primitive(k: usize, object: tobj::Model) -> Result<Primitive, budget::BudgetError> {
+    let mesh = object.mesh;
     let element = if object.name.is_empty() || object.name == "unnamed_object" {
         format!("object {k}")
     } else {
         format!("object `{}`", object.name.escape_debug())
     };
-    let positions: Vec<Vec3> = mesh.positions.chunks_exact(3).map(Vec3::from_slice).collect();
+    let what = |array: &str| format!("{element}'s {array}");
+    let positions: Vec<Vec3> =
+        budget::try_collect(|| what("positions"), mesh.positions.chunks_exact(3).map(Vec3::from_slice))?;
     let count = positions.len();
     // tobj gives an attribute only some faces had as a short list: treat it as absent.
-    let vec3s = |values: &[f32]| {
-        let list: Vec<Vec3> = values.chunks_exact(3).map(Vec3::from_slice).collect();
-        (list.len() == count).then_some(list)
-    };
-    let uvs: Vec<Vec2> = mesh.texcoords.chunks_exact(2).map(Vec2::from_slice).collect();
-    Primitive {
-        element,
-        normals: vec3s(&mesh.normals),
-        tangents: None,
-        uvs: (uvs.len() == count).then_some(uvs),
-        positions,
-        indices: mesh.indices.clone(),
-    }
+    let normals = (mesh.normals.len() == count * 3)
+        .then(|| budget::try_collect(|| what("normals"), mesh.normals.chunks_exact(3).map(Vec3::from_slice)))
+        .transpose()?;
+    let uvs = (mesh.texcoords.len() == count * 2)
+        .then(|| {
+            budget::try_collect(|| what("texture coordinates"), mesh.texcoords.chunks_exact(2).map(Vec2::from_slice))
+        })
+        .transpose()?;
+    Ok(Primitive { element, normals, tangents: None, uvs, positions, indices: mesh.indices })
 }
 
 /// tobj's error with the line it concerns, found by a second look at the text.

@@ -239,6 +239,35 @@ fn allocations_past_the_memory_budget_are_refused_with_numbers() {
 }
 
 #[test]
+fn a_budget_beyond_the_address_space_limit_is_refused_by_the_allocator_not_an_abort() {
+    // `ulimit -v` of 2 GB and a budget set far above it by hand: the budget
+    // allows a 3 GB mesh, the allocator cannot give it; `check` says so
+    // with the numbers (and exits 0: the preset itself is valid) instead
+    // of the process aborting when the mesh is made.
+    let dir = temp_dir("address-space");
+    let mut scene = Scene::default();
+    if let phongmix::scene::Shape::Tube(tube) = &mut scene.shape {
+        (tube.segments_along, tube.segments_around) = (8192, 4096);
+    }
+    let big = dir.join("big.ron");
+    preset::save(&big, &scene, &BlendMask::filled(4, 4, 0.5)).unwrap();
+    let result = Command::new("sh")
+        .args(["-c", "ulimit -v 2000000 && exec \"$0\" \"$@\""])
+        .arg(env!("CARGO_BIN_EXE_phongmix"))
+        .args(["check", big.to_str().unwrap()])
+        .env("PHONGMIX_MEMORY_BUDGET", "1T")
+        .output()
+        .expect("run phongmix under ulimit -v");
+    let text = stderr_and_stdout(&result);
+    assert!(result.status.success(), "{text}");
+    assert!(
+        text.contains("8192×4096 mesh")
+            && text.contains("within phongmix's budget of 1.0 TiB but more than the system would give"),
+        "{text}"
+    );
+}
+
+#[test]
 fn messages_say_each_thing_once_and_name_no_internals() {
     let dir = temp_dir("messages");
     let missing = dir.join("missing.ron");

@@ -36,7 +36,7 @@ fn documents() -> [Doc; 2] {
         let values = (0..side * side).map(|i| (i as f32 * 0.618_034 + phase).sin() * 0.5 + 0.5).collect();
         // As it reads back from its 16-bit PNG.
         let png = BlendMask::from_values(side, side, values).to_png();
-        BlendMask::from_image(&image::load_from_memory(&png).expect("own PNG decodes"))
+        BlendMask::from_image(&image::load_from_memory(&png).expect("own PNG decodes")).expect("fits")
     };
     let mut b = Scene::default();
     let model = phongmix::scene::ModelShape::of(&phongmix::geometry::adopt_model(
