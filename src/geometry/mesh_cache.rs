@@ -23,9 +23,21 @@ pub struct ShapeMesh {
 }
 
 impl ShapeMesh {
-    /// The index picking uses, built from this mesh the first time it is asked for.
+    /// The index picking uses, built from this mesh the first time it is
+    /// asked for (on the warm-up worker or the first pick). A build that
+    /// panics (a bug) is reported once and leaves an empty index: picks
+    /// miss, nothing retries it each frame, no thread dies of it.
     pub fn pick_index(&self) -> &PickIndex {
-        self.pick.get_or_init(|| super::surface_of(&self.shape).pick_index(&self.mesh))
+        self.pick.get_or_init(|| {
+            let build = || super::surface_of(&self.shape).pick_index(&self.mesh);
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(build)).unwrap_or_else(|_| {
+                eprintln!(
+                    "phongmix: building the picking index of a {} failed (a bug); painting and picking on it are off",
+                    self.shape.kind().label()
+                );
+                PickIndex::Rows(Vec::new())
+            })
+        })
     }
 }
 
@@ -177,6 +189,19 @@ impl MeshCache {
 mod tests {
     use super::*;
     use crate::scene::{Sphere, Tube};
+
+    #[test]
+    fn a_pick_index_that_panics_is_an_empty_index_built_once() {
+        // A grid mesh whose arrays do not match its resolution: the row
+        // index would slice past them (the kind of bug the guard is for).
+        let broken = Mesh { resolution: (4, 4), ..Mesh::default() };
+        let entry = ShapeMesh { shape: Shape::Tube(Tube::default()), mesh: Arc::new(broken), pick: OnceLock::new() };
+        let index = entry.pick_index();
+        assert!(matches!(index, PickIndex::Rows(rows) if rows.is_empty()), "{index:?}");
+        assert!(std::ptr::eq(index, entry.pick_index()), "kept, not rebuilt on the next pick");
+        let ray = super::super::Ray { origin: glam::DVec3::Z, direction: -glam::DVec3::Z };
+        assert_eq!(index.pick(&entry.mesh, &ray), None, "picks miss");
+    }
 
     #[test]
     fn a_models_mesh_is_the_one_its_model_prepared_not_a_copy() {
