@@ -7,12 +7,14 @@
 pub mod auto;
 mod curve;
 mod frame;
+mod grouping;
 mod mesh;
 mod mesh_cache;
 mod model_atlas;
 mod model_import;
 mod model_mesh;
 pub mod model_samples;
+mod model_tangents;
 mod paint_space;
 mod pick;
 mod pick_bvh;
@@ -31,10 +33,8 @@ pub use mesh::{Mesh, grid_indices};
 pub use mesh_cache::{BACKGROUND_BUILD_VERTICES, MeshCache, ShapeMesh};
 pub use model_atlas::{UvCoverage, model_atlas, rasterize_uvs};
 pub use model_import::{adopt_model, import_model};
-pub use model_mesh::{
-    face_average_tangents, flip_facing, inward_share, mikk_tangents, model_mesh, prepared_model_mesh,
-    prepared_model_mesh_facing, uses_mikktspace,
-};
+pub use model_mesh::{flip_facing, inward_share, model_mesh, prepared_model_mesh, prepared_model_mesh_facing};
+pub use model_tangents::{face_average_tangents, mikk_tangents, uses_mikktspace};
 pub use paint_space::{
     MAX_DEFAULT_TEXELS, capped_layer_size, default_paint_layer_size, paint_layer_size, surface_atlas, surface_lengths,
 };

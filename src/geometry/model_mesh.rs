@@ -10,11 +10,13 @@
 //! - Tangents: MikkTSpace (`bevy_mikktspace`), the tangent basis every
 //!   baker and engine agrees on.
 
-use std::collections::HashMap;
+use rayon::prelude::*;
+use rustc_hash::FxHashMap;
 
 use glam::{DVec3, Vec2, Vec3};
 
-use super::{Mesh, any_perpendicular};
+use super::grouping::{Buckets, unique_ids};
+use super::{Mesh, mikk_tangents};
 use std::sync::Arc;
 
 use super::StoredModel;
@@ -42,8 +44,12 @@ pub fn model_mesh(data: &ModelData, crease_deg: f32) -> Mesh {
     if w.normals.is_none() {
         derive_normals(&mut w, crease_deg);
     }
-    if w.uvs.is_none() {
+    if w.uvs.is_none() && !crate::cancel::requested() {
         box_project(&mut w);
+    }
+    if crate::cancel::requested() {
+        // A cancelled import drops its model whole: no mesh is needed.
+        return Mesh::default();
     }
     let normals = w.normals.take().unwrap_or_default();
     let uvs = w.uvs.take().unwrap_or_default();
@@ -108,7 +114,8 @@ pub fn inward_share(data: &ModelData) -> f64 {
 /// Gives each corner the vertex of (its old vertex, `class[corner]`),
 /// creating one per distinct pair, and returns each new vertex's pair.
 fn split(w: &mut Working, class: &[u32]) -> Vec<(u32, u32)> {
-    let mut made: HashMap<(u32, u32), u32> = HashMap::with_capacity(w.positions.len());
+    let mut made: FxHashMap<(u32, u32), u32> =
+        FxHashMap::with_capacity_and_hasher(w.positions.len(), Default::default());
     let mut origin = Vec::with_capacity(w.positions.len());
     for (corner, index) in w.indices.iter_mut().enumerate() {
         let pair = (*index, class[corner]);
@@ -129,10 +136,10 @@ fn gather<T: Copy>(list: &[T], origin: &[(u32, u32)]) -> Vec<T> {
     origin.iter().map(|&(o, _)| list[o as usize]).collect()
 }
 
-/// Unit normal and the three corner angles of each triangle, in f64.
+/// Unit normal and the three corner angles of each triangle, in f64 (on all cores).
 fn face_geometry(positions: &[Vec3], indices: &[u32]) -> Vec<(DVec3, [f64; 3])> {
     indices
-        .chunks_exact(3)
+        .par_chunks_exact(3)
         .map(|t| {
             let p = [0, 1, 2].map(|k| positions[t[k] as usize].as_dvec3());
             let normal = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
@@ -142,24 +149,31 @@ fn face_geometry(positions: &[Vec3], indices: &[u32]) -> Vec<(DVec3, [f64; 3])> 
         .collect()
 }
 
+/// The most normal clusters at one position a corner is compared with.
+const MAX_SEEDS: usize = 64;
+
 fn derive_normals(w: &mut Working, crease_deg: f32) {
     let faces = face_geometry(&w.positions, &w.indices);
     let cos_crease = f64::from(crease_deg.clamp(0.0, 180.0)).to_radians().cos();
     // Corners grouped by position (so seams in the texture coordinates do
-    // not crease the shading), then clustered by face normal.
-    let key = |p: Vec3| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()];
-    let mut corners: Vec<u32> = (0..w.indices.len() as u32).collect();
-    corners.sort_unstable_by_key(|&c| key(w.positions[w.indices[c as usize] as usize]));
+    // not crease the shading), in face order within a position, then
+    // clustered by face normal around each group's first face.
+    let keys: Vec<[u32; 3]> = w.positions.par_iter().map(|p| [p.x, p.y, p.z].map(f32::to_bits)).collect();
+    let (position_ids, groups) = unique_ids(&keys);
+    let buckets = Buckets::of(w.indices.len(), groups, |c| position_ids[w.indices[c] as usize]);
     let mut class = vec![0u32; w.indices.len()];
     let mut sums: Vec<DVec3> = Vec::new();
-    for group in corners.chunk_by(|&a, &b| {
-        key(w.positions[w.indices[a as usize] as usize]) == key(w.positions[w.indices[b as usize] as usize])
-    }) {
+    let mut seeds: Vec<DVec3> = Vec::new();
+    for group in buckets.iter() {
         let first_cluster = sums.len();
-        let mut seeds: Vec<DVec3> = Vec::new();
+        seeds.clear();
         for &corner in group {
             let (normal, angles) = faces[corner as usize / 3];
-            let found = seeds.iter().position(|seed| seed.dot(normal) >= cos_crease);
+            // Among the newest MAX_SEEDS seeds only: at most 64 clusters meet
+            // at one position unless the crease angle is under ~15°, and a
+            // fan of a million distinct normals stays linear.
+            let from = seeds.len().saturating_sub(MAX_SEEDS);
+            let found = seeds[from..].iter().position(|seed| seed.dot(normal) >= cos_crease).map(|k| from + k);
             let cluster = found.unwrap_or_else(|| {
                 seeds.push(normal);
                 sums.push(DVec3::ZERO);
@@ -215,123 +229,4 @@ fn box_project(w: &mut Working) {
         })
         .collect();
     w.uvs = Some(uvs);
-}
-
-/// MikkTSpace's work grows with the square of the corners that share one
-/// vertex (its sub-groups compare every face around a vertex with every
-/// other); above this many times the corner count it would take, the
-/// tangents come from [`face_average_tangents`] instead (linear).
-const MIKK_WORK_PER_CORNER: u64 = 64;
-
-/// Tangents per vertex: MikkTSpace's (the basis every baker and engine
-/// agrees on), unless the topology would make it quadratic (a vertex
-/// shared by thousands of faces, a fan), then face averages — O(n log n)
-/// either way. A vertex left without one (its faces have no texture-space
-/// area) gets any perpendicular of its normal.
-pub fn mikk_tangents(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], indices: &[u32]) -> Vec<Vec3> {
-    if !uses_mikktspace(positions, normals, uvs, indices) {
-        return face_average_tangents(positions, normals, uvs, indices);
-    }
-    mikktspace_tangents(positions, normals, uvs, indices)
-}
-
-/// Whether [`mikk_tangents`] runs MikkTSpace on this mesh (its work stays
-/// within 64 per corner, Σ k² over vertices shared by k corners) or face averages.
-pub fn uses_mikktspace(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], indices: &[u32]) -> bool {
-    mikk_work(positions, normals, uvs, indices) <= MIKK_WORK_PER_CORNER * indices.len() as u64
-}
-
-/// Σ k² over MikkTSpace's vertices (corners welded by position, normal and
-/// texture coordinate, as it welds them), k the corners sharing each.
-fn mikk_work(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], indices: &[u32]) -> u64 {
-    let key = |i: u32| {
-        let (p, n, t) = (positions[i as usize], normals[i as usize], uvs[i as usize]);
-        [p.x, p.y, p.z, n.x, n.y, n.z, t.x, t.y].map(f32::to_bits)
-    };
-    let mut keys: Vec<[u32; 8]> = indices.iter().map(|&i| key(i)).collect();
-    keys.sort_unstable();
-    keys.chunk_by(|a, b| a == b).map(|run| (run.len() as u64).pow(2)).sum()
-}
-
-/// Tangents from each face's texture-space derivative (∂P/∂u), weighted by
-/// its corner angle and summed per vertex, then made perpendicular to the
-/// normal: linear in the triangles, for topologies MikkTSpace is slow on.
-pub fn face_average_tangents(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], indices: &[u32]) -> Vec<Vec3> {
-    let mut sums = vec![DVec3::ZERO; positions.len()];
-    for t in indices.chunks_exact(3) {
-        let [a, b, c] = [0, 1, 2].map(|k| t[k] as usize);
-        let (p0, p1, p2) = (positions[a].as_dvec3(), positions[b].as_dvec3(), positions[c].as_dvec3());
-        let (e1, e2) = (p1 - p0, p2 - p0);
-        let (d1, d2) = (uvs[b].as_dvec2() - uvs[a].as_dvec2(), uvs[c].as_dvec2() - uvs[a].as_dvec2());
-        let det = d1.x * d2.y - d2.x * d1.y;
-        if det.abs() < 1e-20 {
-            continue;
-        }
-        let tangent = (e1 * d2.y - e2 * d1.y) / det;
-        if !tangent.is_finite() {
-            continue;
-        }
-        for (k, &v) in [a, b, c].iter().enumerate() {
-            let p = [p0, p1, p2];
-            let angle = (p[(k + 1) % 3] - p[k]).angle_between(p[(k + 2) % 3] - p[k]);
-            sums[v] += tangent.normalize_or_zero() * if angle.is_finite() { angle } else { 0.0 };
-        }
-    }
-    sums.iter()
-        .zip(normals)
-        .map(|(t, n)| {
-            let n = n.as_dvec3();
-            let t = (*t - n * n.dot(*t)).normalize_or_zero();
-            if t == DVec3::ZERO { any_perpendicular(n).as_vec3() } else { t.as_vec3() }
-        })
-        .collect()
-}
-
-/// MikkTSpace tangents per vertex (see [`mikk_tangents`]).
-fn mikktspace_tangents(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], indices: &[u32]) -> Vec<Vec3> {
-    struct Geometry<'a> {
-        positions: &'a [Vec3],
-        normals: &'a [Vec3],
-        uvs: &'a [Vec2],
-        indices: &'a [u32],
-        tangents: Vec<Vec3>,
-    }
-    impl Geometry<'_> {
-        fn vertex(&self, face: usize, vert: usize) -> usize {
-            self.indices[face * 3 + vert] as usize
-        }
-    }
-    impl bevy_mikktspace::Geometry for Geometry<'_> {
-        fn num_faces(&self) -> usize {
-            self.indices.len() / 3
-        }
-        fn num_vertices_of_face(&self, _face: usize) -> usize {
-            3
-        }
-        fn position(&self, face: usize, vert: usize) -> [f32; 3] {
-            self.positions[self.vertex(face, vert)].to_array()
-        }
-        fn normal(&self, face: usize, vert: usize) -> [f32; 3] {
-            self.normals[self.vertex(face, vert)].to_array()
-        }
-        fn tex_coord(&self, face: usize, vert: usize) -> [f32; 2] {
-            self.uvs[self.vertex(face, vert)].to_array()
-        }
-        fn set_tangent(&mut self, space: Option<bevy_mikktspace::TangentSpace>, face: usize, vert: usize) {
-            if let Some(space) = space {
-                let v = self.vertex(face, vert);
-                self.tangents[v] = Vec3::from_array(space.tangent());
-            }
-        }
-    }
-    let mut geometry = Geometry { positions, normals, uvs, indices, tangents: vec![Vec3::ZERO; positions.len()] };
-    // An error means no face has texture-space area: every vertex falls back below.
-    let _ = bevy_mikktspace::generate_tangents(&mut geometry);
-    let mut tangents = geometry.tangents;
-    for (t, n) in tangents.iter_mut().zip(normals) {
-        if !(t.is_finite() && t.length_squared() > 1e-12) {
-            *t = any_perpendicular(n.as_dvec3()).as_vec3();
-        }
-    }
-    tangents
 }

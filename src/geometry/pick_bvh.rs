@@ -1,9 +1,10 @@
-//! Picking on an arbitrary triangle mesh (an imported model): a compressed
-//! wide BVH (`obvhs`: PLOC build, 8-wide nodes) finds the triangles a ray
-//! may hit; each is then tested in f64 as the grid index tests its rows, so
-//! both indices answer the same hit for the same triangle.
+//! Picking on an arbitrary triangle mesh (an imported model): a binary BVH
+//! (`obvhs`: PLOC build at its fastest settings, on all cores) finds the
+//! triangles a ray may hit; each is then tested in f64 as the grid index
+//! tests its rows, so both indices answer the same hit for the same triangle.
 
-use obvhs::cwbvh::CwBvh;
+use obvhs::bvh2::Bvh2;
+use obvhs::ploc::{PlocBuilder, PlocSearchDistance, SortPrecision};
 use obvhs::ray::{Ray as BvhRay, RayHit};
 use obvhs::triangle::Triangle;
 
@@ -12,7 +13,7 @@ use super::pick::{Best, Ray, intersect};
 
 /// A BVH over a mesh's triangles.
 pub struct TriangleBvh {
-    bvh: CwBvh,
+    bvh: Bvh2,
 }
 
 impl std::fmt::Debug for TriangleBvh {
@@ -28,19 +29,29 @@ fn vec3a(v: glam::Vec3) -> obvhs_glam::Vec3A {
 impl TriangleBvh {
     /// Builds the BVH of `mesh`'s triangles.
     pub fn new(mesh: &Mesh) -> Self {
+        use rayon::prelude::*;
         let triangles: Vec<Triangle> = mesh
             .indices
-            .chunks_exact(3)
+            .par_chunks_exact(3)
             .map(|t| {
                 let [v0, v1, v2] = [t[0], t[1], t[2]].map(|i| vec3a(mesh.positions[i as usize]));
                 Triangle { v0, v1, v2 }
             })
             .collect();
-        let mut took = std::time::Duration::ZERO;
+        // A binary BVH straight from PLOC: picking traces a few rays per
+        // stroke, so the wide BVH's conversion (most of its build time) and
+        // the reinsertion pass would cost more than they save.
         let bvh = if triangles.is_empty() {
-            CwBvh::default()
+            Bvh2::default()
         } else {
-            obvhs::cwbvh::builder::build_cwbvh_from_tris(&triangles, obvhs::BvhBuildParams::fast_build(), &mut took)
+            let indices = (0..triangles.len() as u32).collect();
+            PlocBuilder::with_capacity(triangles.len()).build(
+                PlocSearchDistance::Minimum,
+                &triangles,
+                indices,
+                SortPrecision::U64,
+                0,
+            )
         };
         Self { bvh }
     }
