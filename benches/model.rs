@@ -1,12 +1,14 @@
 //! Importing and picking your own model: parsing a 1 M-triangle binary glTF
 //! and OBJ, deriving normals and MikkTSpace tangents for it, building its
-//! BVH; and one pick through the BVH against the grid-row index on the
-//! same 4096 × 64 tube (both test the same triangles in f64).
+//! BVH; one pick through the BVH against the grid-row index on the same
+//! 4096 × 64 tube (both test the same triangles in f64); and how soon a
+//! cancelled import stops.
 
 use std::path::Path;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
 use glam::DVec2;
+use phongmix::cancel::Cancel;
 use phongmix::geometry::model_samples as samples;
 use phongmix::geometry::{self, PickIndex, Ray, TriangleBvh, model_mesh};
 use phongmix::model::{self, ModelFormat, export};
@@ -84,5 +86,54 @@ fn pick(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, import, pick);
+/// How long an import takes to stop once cancelled (the editor's Cancel),
+/// at moments spread over a whole 1 M-triangle OBJ import: parsing,
+/// checking texture coordinates, deriving normals, MikkTSpace. Goal: the
+/// worst within 100 ms (printed after the group).
+fn cancel(c: &mut Criterion) {
+    use std::time::{Duration, Instant};
+    let dir = std::env::temp_dir().join(format!("phongmix-bench-cancel-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary folder");
+    let mut knot = samples::torus_knot(4096, 128);
+    knot.normals = None;
+    knot.tangents = None;
+    let path = dir.join("million.obj");
+    std::fs::write(&path, export::to_obj(&knot)).expect("the model written");
+    let started = Instant::now();
+    geometry::import_model(&path).expect("the model imports");
+    let whole = started.elapsed();
+    let mut group = c.benchmark_group("cancel a 1 M-triangle OBJ import");
+    group.sample_size(10).sampling_mode(SamplingMode::Flat).warm_up_time(Duration::from_millis(1));
+    let mut worst = Duration::ZERO;
+    for percent in [5u32, 30, 55, 80, 95] {
+        let delay = whole * percent / 100;
+        let name = format!("cancelled {percent} % into its {:.2} s", whole.as_secs_f64());
+        group.bench_function(name, |b| {
+            b.iter_custom(|iterations| {
+                let mut waited = Duration::ZERO;
+                for _ in 0..iterations {
+                    let cancel = Cancel::new();
+                    let (request, owned) = (cancel.clone(), path.clone());
+                    let worker = std::thread::spawn(move || {
+                        phongmix::cancel::scope(&request, || geometry::import_model(&owned).is_ok())
+                    });
+                    std::thread::sleep(delay);
+                    let asked = Instant::now();
+                    cancel.cancel();
+                    let imported = worker.join().expect("the import worker does not panic");
+                    let took = asked.elapsed();
+                    assert!(!imported, "cancelled at {percent} %, the import still finished");
+                    worst = worst.max(took);
+                    waited += took;
+                }
+                waited
+            })
+        });
+    }
+    group.finish();
+    println!("cancel: the slowest stop took {:.1} ms", worst.as_secs_f64() * 1e3);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+criterion_group!(benches, import, pick, cancel);
 criterion_main!(benches);

@@ -7,6 +7,7 @@
 pub mod accuracy;
 pub mod allocator;
 pub mod budget;
+pub mod cancel;
 pub mod editor;
 pub mod fsio;
 pub mod geometry;

@@ -68,7 +68,11 @@ pub fn rasterize_uvs(
     let mut strict = vec![false; w * h];
     let mut coverage = UvCoverage::default();
     let size = DVec2::new(f64::from(width), f64::from(height));
-    for t in indices.chunks_exact(3) {
+    for (k, t) in indices.chunks_exact(3).enumerate() {
+        // An import cancelled meanwhile stops here (its model is dropped).
+        if k % 4096 == 0 && crate::cancel::requested() {
+            break;
+        }
         let uv = [t[0], t[1], t[2]].map(|i| uvs[i as usize].as_dvec2());
         if uv.iter().any(|c| c.x < 0.0 || c.y < 0.0 || c.x > 1.0 || c.y > 1.0) {
             coverage.outside += 1;

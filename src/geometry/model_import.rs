@@ -15,9 +15,16 @@ use crate::model::{ModelData, ModelError};
 /// Side of the layer the import checks texture coordinates at.
 const CHECK_SIDE: u32 = 512;
 
-/// Reads the model at `path` and adopts it ([`adopt_model`]).
+/// Reads the model at `path` and adopts it ([`adopt_model`]). Inside
+/// [`crate::cancel::scope`] (the editor's import worker) every stage polls
+/// the request and a cancelled import ends with [`ModelError::Cancelled`]
+/// within one step's time (a parser's buffer, a primitive, a MikkTSpace range).
 pub fn import_model(path: &Path) -> Result<Arc<StoredModel>, ModelError> {
-    Ok(adopt_model(crate::model::load(path)?))
+    let data = crate::model::load(path)?;
+    ModelError::stop_if_cancelled(path)?;
+    let model = adopt_model(data);
+    ModelError::stop_if_cancelled(path)?;
+    Ok(model)
 }
 
 /// Checks a model already read (overlapping texture coordinates and ones
@@ -44,6 +51,9 @@ pub fn adopt_model(mut data: ModelData) -> Arc<StoredModel> {
         );
     }
     let stored = Arc::new(StoredModel::new(data));
-    prepared_model_mesh(&stored, DEFAULT_CREASE_DEG);
+    // A cancelled import is dropped whole: nothing to prepare for it.
+    if !crate::cancel::requested() {
+        prepared_model_mesh(&stored, DEFAULT_CREASE_DEG);
+    }
     stored
 }

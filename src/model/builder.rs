@@ -59,6 +59,7 @@ impl MeshBuilder {
     /// Checks `primitive` (attribute counts, indices in range, the triangle
     /// limit and the memory budget) and appends what of it is drawable.
     pub fn add(&mut self, primitive: Primitive) -> Result<(), ModelError> {
+        ModelError::stop_if_cancelled(&self.path)?;
         let count = primitive.positions.len();
         self.check_counts(&primitive, count)?;
         let triangles = (self.data.indices.len() + primitive.indices.len()) as u64 / 3;

@@ -38,11 +38,23 @@ pub enum ModelError {
         /// The refused allocation.
         cause: BudgetError,
     },
+    /// The user cancelled the import.
+    #[error("importing `{}` was cancelled", shown(path))]
+    Cancelled {
+        /// The model file.
+        path: PathBuf,
+    },
 }
 
 impl ModelError {
     /// A malformed-file error at `element` of `path`.
     pub fn malformed(path: &Path, element: impl Into<String>, problem: impl Into<String>) -> Self {
         Self::Malformed { path: path.to_owned(), element: element.into(), problem: problem.into() }
+    }
+
+    /// [`ModelError::Cancelled`] when the import on this thread was asked
+    /// to stop ([`crate::cancel::requested`]): a stage's `?` after its work.
+    pub fn stop_if_cancelled(path: &Path) -> Result<(), Self> {
+        if crate::cancel::requested() { Err(Self::Cancelled { path: path.to_owned() }) } else { Ok(()) }
     }
 }

@@ -172,6 +172,7 @@ fn add_mesh(
                 .map(|p| transform.transform_point3(Vec3::from(p))),
         )
         .map_err(array("POSITION"))?;
+        ModelError::stop_if_cancelled(path)?;
         let normals =
             reader.read_normals().map(|it| budget::try_collect(what, it.map(|n| normal_matrix * Vec3::from(n))));
         let normals = normals.transpose().map_err(array("NORMAL"))?;
@@ -181,6 +182,7 @@ fn add_mesh(
         let tangents = tangents.transpose().map_err(array("TANGENT"))?;
         let uvs = reader.read_tex_coords(0).map(|it| budget::try_collect(what, it.into_f32().map(Vec2::from)));
         let uvs = uvs.transpose().map_err(array("TEXCOORD_0"))?;
+        ModelError::stop_if_cancelled(path)?;
         let listed: Vec<u32> = match reader.read_indices() {
             Some(indices) => budget::try_collect(what, indices.into_u32()),
             None => budget::try_collect(what, 0..positions.len() as u32),

@@ -202,7 +202,8 @@ pub fn load(path: &Path) -> Result<ModelData, ModelError> {
 
 /// Parses `bytes` of `format` read from `path` (a glTF's external buffers
 /// are read beside it). A panic inside a parser is reported as a malformed
-/// file, never passed on.
+/// file, never passed on. Inside [`crate::cancel::scope`] it stops early
+/// (with [`ModelError::Cancelled`]) once cancelled.
 pub fn parse(bytes: &[u8], format: ModelFormat, path: &Path) -> Result<ModelData, ModelError> {
     let run = || match format {
         ModelFormat::Obj => obj_file::parse(bytes, path),
@@ -210,7 +211,9 @@ pub fn parse(bytes: &[u8], format: ModelFormat, path: &Path) -> Result<ModelData
     };
     let data = std::panic::catch_unwind(std::panic::AssertUnwindSafe(run)).unwrap_or_else(|_| {
         Err(ModelError::malformed(path, "file", "the parser failed on this file (it is malformed)"))
-    })?;
+    });
+    ModelError::stop_if_cancelled(path)?;
+    let data = data?;
     if data.indices.is_empty() {
         let why = match data.report.skipped() {
             Some(skipped) => format!("{skipped}; nothing left to shade"),

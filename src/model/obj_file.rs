@@ -14,9 +14,10 @@ pub(super) fn parse(bytes: &[u8], path: &Path) -> Result<ModelData, ModelError> 
     let options = tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
     let prepared = prepare(bytes);
     let text = prepared.text.as_deref().map_or(bytes, str::as_bytes);
-    let mut reader = std::io::Cursor::new(text);
-    let (objects, _) = tobj::load_obj_buf(&mut reader, &options, |_| Err(tobj::LoadError::OpenFileFailed))
-        .map_err(|e| located(e, text, path))?;
+    let mut reader = Polled(std::io::Cursor::new(text));
+    let parsed = tobj::load_obj_buf(&mut reader, &options, |_| Err(tobj::LoadError::OpenFileFailed));
+    ModelError::stop_if_cancelled(path)?;
+    let (objects, _) = parsed.map_err(|e| located(e, text, path))?;
     // tobj drops a texture coordinate or normal index past those defined
     // (none at all) without a word: where an attribute came out missing
     // and the faces name some, the corners are checked by line.
@@ -32,10 +33,34 @@ pub(super) fn parse(bytes: &[u8], path: &Path) -> Result<ModelData, ModelError> 
         builder.skip_primitive();
     }
     for (k, object) in objects.into_iter().enumerate() {
+        ModelError::stop_if_cancelled(path)?;
         let primitive = primitive(k, object).map_err(|cause| ModelError::Budget { path: path.to_owned(), cause })?;
         builder.add(primitive)?;
     }
     Ok(builder.finish())
+}
+
+/// The text for tobj, read through a check of the import's cancel request:
+/// once cancelled, the next read fails and tobj stops.
+struct Polled<R>(R);
+
+impl<R: std::io::Read> std::io::Read for Polled<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        self.0.read(buf)
+    }
+}
+
+impl<R: std::io::BufRead> std::io::BufRead for Polled<R> {
+    fn fill_buf(&mut self) -> std::io::Result<&[u8]> {
+        if crate::cancel::requested() {
+            return Err(std::io::Error::other("cancelled"));
+        }
+        self.0.fill_buf()
+    }
+
+    fn consume(&mut self, amount: usize) {
+        self.0.consume(amount);
+    }
 }
 
 /// The text tobj is given: point (`p`) and line (`l`) elements left out and

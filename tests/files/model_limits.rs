@@ -153,3 +153,36 @@ fn an_inward_model_is_named_and_flip_normals_turns_it_outward() {
     let [a, b, c] = [0, 1, 2].map(|k| mesh.positions[mesh.indices[k] as usize]);
     assert!((b - a).cross(c - a).dot(mesh.normals[mesh.indices[0] as usize]) > 0.0, "winding follows the normals");
 }
+
+#[test]
+fn a_cancelled_import_ends_as_cancelled_whatever_its_stage() {
+    // Asked before it starts, and a moment into the parse, of a 1/4 M
+    // triangle model in each format (each takes over 100 ms to import
+    // here): the import ends with Cancelled, not a model.
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("model-cancel");
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut knot = samples::torus_knot(1024, 128);
+    knot.normals = None;
+    knot.tangents = None;
+    let files = [("quarter.obj", export::to_obj(&knot).into_bytes()), ("quarter.glb", export::to_glb(&knot))];
+    for (name, bytes) in files {
+        let path = dir.join(name);
+        std::fs::write(&path, bytes).unwrap();
+        for delay_ms in [0, 1, 30] {
+            let cancel = phongmix::cancel::Cancel::new();
+            let (request, owned) = (cancel.clone(), path.clone());
+            let worker = std::thread::spawn(move || {
+                phongmix::cancel::scope(&request, || phongmix::geometry::import_model(&owned))
+            });
+            std::thread::sleep(std::time::Duration::from_millis(delay_ms));
+            cancel.cancel();
+            match worker.join().expect("the import worker does not panic") {
+                Err(model::ModelError::Cancelled { path: named }) => assert_eq!(named, path),
+                Err(other) => panic!("{name} after {delay_ms} ms: {other}"),
+                Ok(_) => panic!("{name} after {delay_ms} ms: imported although cancelled"),
+            }
+        }
+        // Never cancelled, the same file imports.
+        assert!(phongmix::geometry::import_model(&path).is_ok(), "{name}");
+    }
+}

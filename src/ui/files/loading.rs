@@ -9,6 +9,7 @@ use std::sync::mpsc::{Receiver, TryRecvError};
 
 use eframe::egui;
 
+use crate::cancel::Cancel;
 use crate::fsio::shown;
 use crate::geometry::StoredModel;
 use crate::mask::{BlendMask, ImportChannel, MaskError, PaintLayer};
@@ -26,22 +27,34 @@ enum Loaded {
     Model(Result<Arc<StoredModel>, ModelError>),
 }
 
-/// A file being read on a worker thread.
+/// A file being read on a worker thread. Dropping it (Cancel, another
+/// file opened instead, the editor closing) asks the worker to stop: an
+/// import stops within a fraction of a second instead of finishing
+/// minutes of work nobody waits for.
 pub struct Loading {
     path: PathBuf,
     answer: Receiver<Loaded>,
+    cancel: Cancel,
 }
 
 impl Loading {
     fn spawn(ctx: &egui::Context, path: &Path, read: impl FnOnce(&Path) -> Loaded + Send + 'static) -> Self {
         let (tx, rx) = std::sync::mpsc::channel();
-        let (ctx, owned) = (ctx.clone(), path.to_owned());
+        let (ctx, owned, cancel) = (ctx.clone(), path.to_owned(), Cancel::new());
+        let request = cancel.clone();
         std::thread::spawn(move || {
+            let loaded = crate::cancel::scope(&request, || read(&owned));
             // The receiver is gone when the user cancelled: nothing to do.
-            let _ = tx.send(read(&owned));
+            let _ = tx.send(loaded);
             ctx.request_repaint();
         });
-        Self { path: path.to_owned(), answer: rx }
+        Self { path: path.to_owned(), answer: rx, cancel }
+    }
+}
+
+impl Drop for Loading {
+    fn drop(&mut self) {
+        self.cancel.cancel();
     }
 }
 
