@@ -17,6 +17,64 @@ use json::validation::Checked;
 use super::ModelError;
 use crate::budget;
 
+/// Checks a binary glTF's framing before the `gltf` crate splits it (it
+/// subtracts the header from the declared length unchecked): the 12-byte
+/// header, version 2, a declared length within the file and able to hold
+/// the JSON chunk, and every chunk inside that length.
+pub(super) fn check_glb_framing(bytes: &[u8], path: &Path) -> Result<(), ModelError> {
+    let word = |at: usize| bytes.get(at..at + 4).map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]]) as usize);
+    let bad = |element: &str, problem: String| Err(ModelError::malformed(path, element, problem));
+    let (Some(version), Some(length)) = (word(4), word(8)) else {
+        return bad("header", format!("is {} bytes; a binary glTF's header is 12", bytes.len()));
+    };
+    if version != 2 {
+        return bad("header", format!("says version {version}; phongmix reads binary glTF 2"));
+    }
+    if !(20..=bytes.len()).contains(&length) {
+        return bad("header", format!("declares {length} bytes, but the file has {} (a GLB holds at least 20)", bytes.len()));
+    }
+    let mut at = 12;
+    let mut chunk = 0;
+    while at < length {
+        let Some(size) = word(at).filter(|_| at + 8 <= length) else {
+            return bad(&format!("chunk {chunk}"), "is cut off in its header".to_owned());
+        };
+        if size > length - at - 8 {
+            let room = length - at - 8;
+            return bad(&format!("chunk {chunk}"), format!("declares {size} bytes, but only {room} remain"));
+        }
+        at += 8 + size;
+        chunk += 1;
+    }
+    Ok(())
+}
+
+/// Checks that every accessor a mesh primitive names exists, before the
+/// `gltf` crate validates the document: its validation indexes the
+/// accessor a primitive's POSITION names without a bounds check (a panic
+/// on a file naming accessor 7 of 2).
+pub(super) fn check_primitive_accessors(root: &json::Root, path: &Path) -> Result<(), ModelError> {
+    let count = root.accessors.len();
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            let element = |what: String| format!("meshes[{m}].primitives[{p}].{what}");
+            let named = primitive.attributes.iter().map(|(semantic, index)| {
+                let name = match semantic {
+                    Checked::Valid(semantic) => semantic.to_string(),
+                    Checked::Invalid => "(an unknown attribute)".to_owned(),
+                };
+                (element(format!("attributes[{name}]")), index.value())
+            });
+            let indices = primitive.indices.iter().map(|index| (element("indices".to_owned()), index.value()));
+            if let Some((at, index)) = named.chain(indices).find(|&(_, index)| index >= count) {
+                let problem = format!("names accessor {index}, but the file has {count}");
+                return Err(ModelError::malformed(path, at, problem));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// What phongmix reads an accessor as.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Use {

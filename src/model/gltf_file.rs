@@ -12,7 +12,7 @@ use gltf::Semantic;
 use gltf::mesh::Mode;
 
 use super::builder::{MeshBuilder, Primitive};
-use super::gltf_check::{Use, check_accessor};
+use super::gltf_check::{Use, check_accessor, check_glb_framing, check_primitive_accessors};
 use super::{MAX_MODEL_BYTES, ModelData, ModelError};
 use crate::{budget, fsio};
 
@@ -23,8 +23,18 @@ const MAX_NODE_VISITS: usize = 1 << 16;
 
 /// Parses a glTF or GLB read from `path`.
 pub(super) fn parse(bytes: &[u8], path: &Path) -> Result<ModelData, ModelError> {
-    let gltf = gltf::Gltf::from_slice(bytes)
-        .map_err(|e| ModelError::malformed(path, "file", format!("not a valid glTF (truncated or malformed?): {e}")))?;
+    let invalid = |e: gltf::Error| {
+        ModelError::malformed(path, "file", format!("not a valid glTF (truncated or malformed?): {e}"))
+    };
+    // Framed, read without the crate's validation, checked where that
+    // validation would panic, then validated.
+    if bytes.starts_with(b"glTF") {
+        check_glb_framing(bytes, path)?;
+    }
+    let unchecked = gltf::Gltf::from_slice_without_validation(bytes).map_err(invalid)?;
+    check_primitive_accessors(unchecked.document.as_json(), path)?;
+    let document = gltf::Document::from_json(unchecked.document.into_json()).map_err(invalid)?;
+    let gltf = gltf::Gltf { document, blob: unchecked.blob };
     let buffers = read_buffers(&gltf, path)?;
     let mut builder = MeshBuilder::new(path);
     let root = gltf.document.as_json();

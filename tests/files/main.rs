@@ -8,6 +8,7 @@ mod support;
 
 mod cli;
 mod field_table;
+mod fuzz_crashers;
 mod gltf_accessors;
 mod hostile_input;
 mod mask_asset;
