@@ -31,7 +31,10 @@ pub(super) fn check_glb_framing(bytes: &[u8], path: &Path) -> Result<(), ModelEr
         return bad("header", format!("says version {version}; phongmix reads binary glTF 2"));
     }
     if !(20..=bytes.len()).contains(&length) {
-        return bad("header", format!("declares {length} bytes, but the file has {} (a GLB holds at least 20)", bytes.len()));
+        return bad(
+            "header",
+            format!("declares {length} bytes, but the file has {} (a GLB holds at least 20)", bytes.len()),
+        );
     }
     let mut at = 12;
     let mut chunk = 0;

@@ -141,72 +141,90 @@ fn add_mesh(
     transform: Mat4,
 ) -> Result<(), ModelError> {
     let linear = Mat3::from_mat4(transform);
-    let normal_matrix = if linear.determinant().abs() > 1e-30 { linear.inverse().transpose() } else { linear };
     for primitive in mesh.primitives() {
         let element = format!("meshes[{}].primitives[{}]", mesh.index(), primitive.index());
         let Some(triangles) = triangle_mode(primitive.mode()) else {
             builder.skip_primitive();
             continue;
         };
-        // Each accessor read is checked before the crate's readers see it.
-        let read = [
-            (Semantic::Positions, Use::Position),
-            (Semantic::Normals, Use::Normal),
-            (Semantic::Tangents, Use::Tangent),
-            (Semantic::TexCoords(0), Use::TexCoord),
-        ];
-        for (semantic, use_) in read {
-            if let Some(accessor) = primitive.get(&semantic) {
-                let at = format!("{element}.attributes[{semantic:?}]");
-                check_accessor(root, accessor.index(), use_, buffers, path, &at)?;
-            }
-        }
-        if let Some(indices) = primitive.indices() {
-            check_accessor(root, indices.index(), Use::Indices, buffers, path, &format!("{element}.indices"))?;
-        }
-        let reader = primitive.reader(|buffer| buffers.get(buffer.index()).map(Vec::as_slice));
-        // Every array is reserved fallibly (the budget was asked for each).
-        let array = |name: &'static str| {
-            let element = element.clone();
-            move |e: budget::BudgetError| ModelError::Budget {
-                path: path.to_owned(),
-                cause: with_what(e, &element, name),
-            }
-        };
-        let what = String::new;
-        let positions: Vec<Vec3> = budget::try_collect(
-            what,
-            reader
-                .read_positions()
-                .ok_or_else(|| ModelError::malformed(path, &element, "has no POSITION attribute"))?
-                .map(|p| transform.transform_point3(Vec3::from(p))),
-        )
-        .map_err(array("POSITION"))?;
-        ModelError::stop_if_cancelled(path)?;
-        let normals =
-            reader.read_normals().map(|it| budget::try_collect(what, it.map(|n| normal_matrix * Vec3::from(n))));
-        let normals = normals.transpose().map_err(array("NORMAL"))?;
-        let tangents = reader
-            .read_tangents()
-            .map(|it| budget::try_collect(what, it.map(|t| linear * Vec3::new(t[0], t[1], t[2]))));
-        let tangents = tangents.transpose().map_err(array("TANGENT"))?;
-        let uvs = reader.read_tex_coords(0).map(|it| budget::try_collect(what, it.into_f32().map(Vec2::from)));
-        let uvs = uvs.transpose().map_err(array("TEXCOORD_0"))?;
-        ModelError::stop_if_cancelled(path)?;
-        let listed: Vec<u32> = match reader.read_indices() {
-            Some(indices) => budget::try_collect(what, indices.into_u32()),
-            None => budget::try_collect(what, 0..positions.len() as u32),
-        }
-        .map_err(array("indices"))?;
-        let mut indices = triangles(&listed);
+        check_primitive(root, &primitive, buffers, path, &element)?;
+        let mut read = read_primitive(&primitive, buffers, transform, path, element)?;
+        read.indices = triangles(&read.indices);
         if linear.determinant() < 0.0 {
             // A mirroring node turns the faces inside out: the spec has the
             // winding flipped so front faces (and derived normals) stay outside.
-            indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
+            read.indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
         }
-        builder.add(Primitive { element, positions, normals, tangents, uvs, indices })?;
+        builder.add(read)?;
     }
     Ok(())
+}
+
+/// Checks each accessor `primitive` reads before the crate's readers see it.
+fn check_primitive(
+    root: &gltf::json::Root,
+    primitive: &gltf::Primitive,
+    buffers: &[Vec<u8>],
+    path: &Path,
+    element: &str,
+) -> Result<(), ModelError> {
+    let read = [
+        (Semantic::Positions, Use::Position),
+        (Semantic::Normals, Use::Normal),
+        (Semantic::Tangents, Use::Tangent),
+        (Semantic::TexCoords(0), Use::TexCoord),
+    ];
+    for (semantic, use_) in read {
+        if let Some(accessor) = primitive.get(&semantic) {
+            let at = format!("{element}.attributes[{semantic:?}]");
+            check_accessor(root, accessor.index(), use_, buffers, path, &at)?;
+        }
+    }
+    if let Some(indices) = primitive.indices() {
+        check_accessor(root, indices.index(), Use::Indices, buffers, path, &format!("{element}.indices"))?;
+    }
+    Ok(())
+}
+
+/// A checked primitive's arrays, placed by `transform` (normals by its
+/// inverse transpose), each reserved fallibly (the budget was asked for
+/// each); its indices as the file lists them (all vertices in order when
+/// it lists none).
+fn read_primitive(
+    primitive: &gltf::Primitive,
+    buffers: &[Vec<u8>],
+    transform: Mat4,
+    path: &Path,
+    element: String,
+) -> Result<Primitive, ModelError> {
+    let linear = Mat3::from_mat4(transform);
+    let normal_matrix = if linear.determinant().abs() > 1e-30 { linear.inverse().transpose() } else { linear };
+    let reader = primitive.reader(|buffer| buffers.get(buffer.index()).map(Vec::as_slice));
+    let array = |name: &'static str| {
+        let element = element.clone();
+        move |e: budget::BudgetError| ModelError::Budget { path: path.to_owned(), cause: with_what(e, &element, name) }
+    };
+    let what = String::new;
+    let positions = reader
+        .read_positions()
+        .ok_or_else(|| ModelError::malformed(path, &element, "has no POSITION attribute"))?
+        .map(|p| transform.transform_point3(Vec3::from(p)));
+    let positions: Vec<Vec3> = budget::try_collect(what, positions).map_err(array("POSITION"))?;
+    ModelError::stop_if_cancelled(path)?;
+    let normals = reader.read_normals().map(|it| budget::try_collect(what, it.map(|n| normal_matrix * Vec3::from(n))));
+    let normals = normals.transpose().map_err(array("NORMAL"))?;
+    let tangents =
+        reader.read_tangents().map(|it| budget::try_collect(what, it.map(|t| linear * Vec3::new(t[0], t[1], t[2]))));
+    let tangents = tangents.transpose().map_err(array("TANGENT"))?;
+    let uvs = reader.read_tex_coords(0).map(|it| budget::try_collect(what, it.into_f32().map(Vec2::from)));
+    let uvs = uvs.transpose().map_err(array("TEXCOORD_0"))?;
+    ModelError::stop_if_cancelled(path)?;
+    let indices = match reader.read_indices() {
+        Some(indices) => budget::try_collect(what, indices.into_u32()),
+        None => budget::try_collect(what, 0..positions.len() as u32),
+    }
+    .map_err(array("indices"))?;
+    Ok(Primitive { element, positions, normals, tangents, uvs, indices })
 }
 
 /// A refused array's error, saying which primitive's which array it was.
