@@ -14,6 +14,15 @@ pub(super) fn parse(bytes: &[u8], path: &Path) -> Result<ModelData, ModelError> 
     let options = tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
     let prepared = prepare(bytes);
     let text = prepared.text.as_deref().map_or(bytes, str::as_bytes);
+    // tobj resolves a relative (negative) index and bounds-checks an
+    // index by arithmetic that wraps (an index below the first, or past
+    // usize::MAX / 3, slips through to a panic): where a face has either,
+    // the corners are checked by line before tobj sees them.
+    if risky_indices(text)
+        && let Some((line, problem)) = first_bad_face(&String::from_utf8_lossy(text))
+    {
+        return Err(ModelError::malformed(path, format!("line {line}"), problem));
+    }
     let mut reader = Polled(std::io::Cursor::new(text));
     let parsed = tobj::load_obj_buf(&mut reader, &options, |_| Err(tobj::LoadError::OpenFileFailed));
     ModelError::stop_if_cancelled(path)?;
@@ -146,6 +155,18 @@ fn located(error: tobj::LoadError, bytes: &[u8], path: &Path) -> ModelError {
         Some((line, problem)) => ModelError::malformed(path, format!("line {line}"), problem),
         None => ModelError::malformed(path, "file", error.to_string()),
     }
+}
+
+/// Whether a face line has a relative (negative) index or one of ten or
+/// more digits: a byte scan of the `f` lines, cheap beside tobj's parse.
+fn risky_indices(text: &[u8]) -> bool {
+    text.split(|&b| b == b'\n').any(|line| {
+        let line = line.trim_ascii_start();
+        line.len() > 1
+            && line[0] == b'f'
+            && line[1].is_ascii_whitespace()
+            && (line.contains(&b'-') || line.split(|b| !b.is_ascii_digit()).any(|digits| digits.len() >= 10))
+    })
 }
 
 /// The first face corner that refers past the vertices, texture
