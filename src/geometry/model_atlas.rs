@@ -23,7 +23,17 @@ pub struct UvCoverage {
     pub overlapping: u64,
     /// Triangles with a texture coordinate outside 0–1.
     pub outside: u64,
+    /// True when the rasterization stopped at [`MAX_VISITS_PER_TEXEL`]
+    /// visits a texel (triangles piled on the same texels): the counts
+    /// are of the triangles before that point.
+    pub stopped: bool,
 }
+
+/// The most texel visits rasterizing costs, as a multiple of the layer's
+/// texels: texture coordinates that do not overlap visit each texel about
+/// once; a file piling thousands of triangles onto the same texels would
+/// otherwise cost their count times the layer (a 30 KB file, seconds).
+pub const MAX_VISITS_PER_TEXEL: u64 = 8;
 
 impl UvCoverage {
     /// A sentence for the user when painting would go wrong, else None.
@@ -34,6 +44,12 @@ impl UvCoverage {
             parts.push(format!(
                 "texture coordinates overlap on {} texels ({share:.1} %): a stroke there also shows elsewhere",
                 self.overlapping
+            ));
+        }
+        if self.stopped {
+            parts.push(format!(
+                "so many triangles share texels that the check stopped after {MAX_VISITS_PER_TEXEL} visits a texel \
+                 (painting reaches only the first triangles there)"
             ));
         }
         if self.outside > 0 {
@@ -68,9 +84,14 @@ pub fn rasterize_uvs(
     let mut strict = vec![false; w * h];
     let mut coverage = UvCoverage::default();
     let size = DVec2::new(f64::from(width), f64::from(height));
+    let mut visits_left = (w * h) as u64 * MAX_VISITS_PER_TEXEL;
     for (k, t) in indices.chunks_exact(3).enumerate() {
         // An import cancelled meanwhile stops here (its model is dropped).
         if k % 4096 == 0 && crate::cancel::requested() {
+            break;
+        }
+        if visits_left == 0 {
+            coverage.stopped = true;
             break;
         }
         let uv = [t[0], t[1], t[2]].map(|i| uvs[i as usize].as_dvec2());
@@ -88,6 +109,7 @@ pub fn rasterize_uvs(
             // Only the row's span inside the triangle (a long thin triangle
             // costs its rows and texels, not its bounding box).
             let Some((x0, x1)) = row_span(&p, y as f64 + 0.5, lo.x, hi.x) else { continue };
+            visits_left = visits_left.saturating_sub((x1 - x0) as u64);
             for x in x0..x1 {
                 let c = DVec2::new(x as f64 + 0.5, y as f64 + 0.5);
                 let b1 = (c - p[0]).perp_dot(p[2] - p[0]) / area;
@@ -203,6 +225,23 @@ mod tests {
         let (_, coverage) = rasterize_uvs(&model.positions, uvs, &model.indices, (256, 256));
         assert_eq!((coverage.overlapping, coverage.outside), (0, 0), "{coverage:?}");
         assert!(coverage.covered > 256 * 256 / 2, "the six cells fill most of the atlas: {coverage:?}");
+    }
+
+    #[test]
+    fn triangles_piled_on_the_same_texels_stop_the_raster_at_its_work_bound() {
+        // 3000 copies of one triangle covering half the layer: without the
+        // bound, 3000 × the triangle's texels; with it, at most 8 visits a
+        // texel (the first ~16 copies), then the check stops and says so.
+        let positions = vec![Vec3::ZERO, Vec3::X, Vec3::Y];
+        let uvs = vec![Vec2::ZERO, Vec2::X, Vec2::Y];
+        let indices: Vec<u32> = (0..3000).flat_map(|_| [0, 1, 2]).collect();
+        let (texels, coverage) = rasterize_uvs(&positions, &uvs, &indices, (64, 64));
+        assert!(coverage.stopped, "{coverage:?}");
+        assert!(coverage.covered > 1900 && coverage.overlapping > 0, "{coverage:?}");
+        assert!(texels.iter().any(Option::is_some));
+        assert!(coverage.warning().is_some_and(|w| w.contains("stopped after 8 visits")), "{:?}", coverage.warning());
+        let (_, single) = rasterize_uvs(&positions, &uvs, &indices[..3], (64, 64));
+        assert!(!single.stopped && single.covered == coverage.covered, "{single:?}");
     }
 
     #[test]
