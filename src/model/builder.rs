@@ -6,6 +6,8 @@ use std::path::{Path, PathBuf};
 use glam::{Vec2, Vec3};
 
 use super::{ImportReport, MAX_TRIANGLES, ModelData, ModelError, VERTEX_BYTES};
+use rayon::prelude::*;
+
 use crate::budget;
 
 /// One primitive as a file gives it, before checking.
@@ -84,7 +86,7 @@ impl MeshBuilder {
         self.reserve(count, primitive.indices.len())
             .map_err(|cause| ModelError::Budget { path: self.path.clone(), cause })?;
         self.append(&primitive);
-        Ok(())
+        ModelError::stop_if_cancelled(&self.path)
     }
 
     /// Room for `vertices` more vertices (every attribute kept) and
@@ -164,6 +166,9 @@ impl MeshBuilder {
             .filter(|&[a, b, c]| finite[a] && finite[b] && finite[c] && !degenerate(primitive, [a, b, c]))
             .collect();
         self.data.report.skipped_triangles += (primitive.indices.len() / 3 - kept.len()) as u64;
+        if crate::cancel::requested() {
+            return; // `add` says so
+        }
         let mut used = vec![false; primitive.positions.len()];
         kept.iter().flatten().for_each(|&i| used[i] = true);
         let mut new_index = vec![u32::MAX; primitive.positions.len()];
@@ -189,7 +194,8 @@ impl MeshBuilder {
 
     /// Drops (and counts) each triangle whose three corner positions, in the
     /// same winding, an earlier triangle has: O(n log n), sorting a hash
-    /// per triangle and comparing the corners only where hashes are equal.
+    /// per triangle (on all cores) and comparing the corners only where
+    /// hashes are equal.
     fn drop_duplicate_triangles(&mut self) {
         use std::hash::{DefaultHasher, Hash, Hasher};
         let positions = &self.data.positions;
@@ -200,7 +206,7 @@ impl MeshBuilder {
         };
         let triangles: Vec<&[u32]> = self.data.indices.chunks_exact(3).collect();
         let mut hashed: Vec<(u64, usize)> = triangles
-            .iter()
+            .par_iter()
             .enumerate()
             .map(|(i, t)| {
                 let mut hasher = DefaultHasher::new();
@@ -208,7 +214,7 @@ impl MeshBuilder {
                 (hasher.finish(), i)
             })
             .collect();
-        hashed.sort_unstable();
+        hashed.par_sort_unstable();
         let mut duplicate = vec![false; triangles.len()];
         for run in hashed.chunk_by(|a, b| a.0 == b.0).filter(|run| run.len() > 1) {
             // Equal hashes: sorted by key (then index), the earliest of each

@@ -94,7 +94,9 @@ fn prepare(bytes: &[u8]) -> Prepared {
         }
     };
     let source = String::from_utf8_lossy(bytes);
-    if !source.lines().any(needs) {
+    // A cancelled import stops scanning (tobj's first read then stops it).
+    let scanning = |(k, _): &(usize, &str)| k % 65536 != 0 || !crate::cancel::requested();
+    if !source.lines().enumerate().take_while(scanning).any(|(_, line)| needs(line)) {
         return Prepared { text: None, left_out: 0 };
     }
     let mut text = String::with_capacity(source.len() + 64);
@@ -160,7 +162,8 @@ fn located(error: tobj::LoadError, bytes: &[u8], path: &Path) -> ModelError {
 /// Whether a face line has a relative (negative) index or one of ten or
 /// more digits: a byte scan of the `f` lines, cheap beside tobj's parse.
 fn risky_indices(text: &[u8]) -> bool {
-    text.split(|&b| b == b'\n').any(|line| {
+    let scanning = |(k, _): &(usize, &[u8])| k % 65536 != 0 || !crate::cancel::requested();
+    text.split(|&b| b == b'\n').enumerate().take_while(scanning).any(|(_, line)| {
         let line = line.trim_ascii_start();
         line.len() > 1
             && line[0] == b'f'
