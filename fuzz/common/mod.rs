@@ -13,8 +13,11 @@ use phongmix::model::{self, ModelFormat};
 pub const FUZZ_BUDGET: u64 = 64 << 20;
 
 /// The slowest a reader may be: 1 s per MB of input, plus a floor for
-/// the fixed cost of one input (a file written and read, the sanitizer).
-pub const SLOW_FLOOR_MS: f64 = 200.0;
+/// the fixed cost of one input under the sanitizer and coverage
+/// instrumentation (about 10× release: an import's fixed 512² texture
+/// coordinate check alone takes ~180 ms here for a cube whose faces each
+/// span the whole texture, ~15 ms in release).
+pub const SLOW_FLOOR_MS: f64 = 500.0;
 
 /// Runs one input through `read`; an input slower than [`SLOW_FLOOR_MS`]
 /// plus 1 s per MB is a failure (libFuzzer keeps it as a crasher), so a
