@@ -23,7 +23,7 @@ pub struct UvCoverage {
     pub overlapping: u64,
     /// Triangles with a texture coordinate outside 0–1.
     pub outside: u64,
-    /// True when the rasterization stopped at [`MAX_VISITS_PER_TEXEL`]
+    /// True when the rasterization stopped at `MAX_VISITS_PER_TEXEL`
     /// visits a texel (triangles piled on the same texels): the counts
     /// are of the triangles before that point.
     pub stopped: bool,
