@@ -200,37 +200,31 @@ fn read_primitive(
     let linear = Mat3::from_mat4(transform);
     let normal_matrix = if linear.determinant().abs() > 1e-30 { linear.inverse().transpose() } else { linear };
     let reader = primitive.reader(|buffer| buffers.get(buffer.index()).map(Vec::as_slice));
-    let array = |name: &'static str| {
+    // Each array's refusal names its primitive and attribute.
+    let what = |array: &'static str| {
         let element = element.clone();
-        move |e: budget::BudgetError| ModelError::Budget { path: path.to_owned(), cause: with_what(e, &element, name) }
+        move || format!("{element}'s {array} array")
     };
-    let what = String::new;
+    let refused = |cause| ModelError::Budget { path: path.to_owned(), cause };
     let positions = reader
         .read_positions()
         .ok_or_else(|| ModelError::malformed(path, &element, "has no POSITION attribute"))?
         .map(|p| transform.transform_point3(Vec3::from(p)));
-    let positions: Vec<Vec3> = budget::try_collect(what, positions).map_err(array("POSITION"))?;
+    let positions: Vec<Vec3> = budget::try_collect(what("POSITION"), positions).map_err(refused)?;
     ModelError::stop_if_cancelled(path)?;
-    let normals = reader.read_normals().map(|it| budget::try_collect(what, it.map(|n| normal_matrix * Vec3::from(n))));
-    let normals = normals.transpose().map_err(array("NORMAL"))?;
-    let tangents =
-        reader.read_tangents().map(|it| budget::try_collect(what, it.map(|t| linear * Vec3::new(t[0], t[1], t[2]))));
-    let tangents = tangents.transpose().map_err(array("TANGENT"))?;
-    let uvs = reader.read_tex_coords(0).map(|it| budget::try_collect(what, it.into_f32().map(Vec2::from)));
-    let uvs = uvs.transpose().map_err(array("TEXCOORD_0"))?;
+    let normals = reader.read_normals().map(|it| it.map(|n| normal_matrix * Vec3::from(n)));
+    let normals = normals.map(|it| budget::try_collect(what("NORMAL"), it)).transpose().map_err(refused)?;
+    let tangents = reader.read_tangents().map(|it| it.map(|t| linear * Vec3::new(t[0], t[1], t[2])));
+    let tangents = tangents.map(|it| budget::try_collect(what("TANGENT"), it)).transpose().map_err(refused)?;
+    let uvs = reader.read_tex_coords(0).map(|it| it.into_f32().map(Vec2::from));
+    let uvs = uvs.map(|it| budget::try_collect(what("TEXCOORD_0"), it)).transpose().map_err(refused)?;
     ModelError::stop_if_cancelled(path)?;
     let indices = match reader.read_indices() {
-        Some(indices) => budget::try_collect(what, indices.into_u32()),
-        None => budget::try_collect(what, 0..positions.len() as u32),
+        Some(indices) => budget::try_collect(what("indices"), indices.into_u32()),
+        None => budget::try_collect(what("indices"), 0..positions.len() as u32),
     }
-    .map_err(array("indices"))?;
+    .map_err(refused)?;
     Ok(Primitive { element, positions, normals, tangents, uvs, indices })
-}
-
-/// A refused array's error, saying which primitive's which array it was.
-fn with_what(mut e: budget::BudgetError, element: &str, array: &str) -> budget::BudgetError {
-    e.what = format!("{element}'s {array} array");
-    e
 }
 
 /// Turns a primitive's index list into a triangle list.
