@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 use eframe::egui;
 
 use crate::preset;
-use crate::ui::EditorApp;
+use crate::ui::files::FileDesk;
 use crate::ui::files::file_dialog::{DialogOutcome, FileDialog};
 use crate::ui::files::kinds::DialogKind;
 use crate::ui::painting::PaintTarget;
@@ -65,7 +65,7 @@ pub fn native_unavailable() -> Option<String> {
     (!bus_named && !bus_socket).then(|| "no D-Bus session bus, so no desktop portal".to_owned())
 }
 
-impl EditorApp {
+impl FileDesk<'_> {
     /// Opens the file dialog of `kind` (unless one is open already).
     pub(in crate::ui) fn spawn_dialog(&mut self, ctx: &egui::Context, kind: DialogKind) {
         if self.flow.dialog.is_some() || self.flow.built_in_dialog.is_some() {
@@ -87,23 +87,24 @@ impl EditorApp {
 
     /// Where a dialog of `kind` starts and the file name it suggests.
     fn dialog_start(&self, kind: DialogKind) -> (PathBuf, String) {
-        let dir = match self.document.path().and_then(Path::parent) {
+        let dir = match self.work.document.path().and_then(Path::parent) {
             Some(dir) => dir.to_owned(),
             None => {
-                let _ = std::fs::create_dir_all(&self.presets_dir);
-                self.presets_dir.clone()
+                let _ = std::fs::create_dir_all(&self.flow.presets_dir);
+                self.flow.presets_dir.clone()
             }
         };
         let stem = self
+            .work
             .document
             .path()
             .and_then(Path::file_stem)
             .map(|s| s.to_string_lossy().into_owned())
-            .or_else(|| self.document.built_in().map(str::to_owned))
+            .or_else(|| self.work.document.built_in().map(str::to_owned))
             .unwrap_or_else(|| "untitled".to_owned());
         let name = match kind {
             DialogKind::SaveAs => format!("{stem}.{}", preset::EXTENSION),
-            DialogKind::ExportMask if self.paint_tool.target == PaintTarget::Surface => format!("{stem}-paint.png"),
+            DialogKind::ExportMask if self.tool.target == PaintTarget::Surface => format!("{stem}-paint.png"),
             DialogKind::ExportMask => format!("{stem}-mask.png"),
             DialogKind::ExportImage => format!("{stem}.png"),
             DialogKind::Open | DialogKind::ImportMask | DialogKind::ImportModel => String::new(),
@@ -112,42 +113,10 @@ impl EditorApp {
     }
 
     fn open_built_in(&mut self, kind: DialogKind, dir: &Path, name: &str) {
-        let mut recent = vec![self.presets_dir.clone()];
+        let mut recent = vec![self.flow.presets_dir.clone()];
         recent.extend(self.session.recent_folders.iter().cloned());
         recent.dedup();
         self.flow.built_in_dialog = Some(FileDialog::new(kind, dir, name, recent));
-    }
-
-    /// Chooses the built-in dialogs for the rest of the session, saying why.
-    pub fn use_built_in_dialogs(&mut self, why: &str) {
-        eprintln!("phongmix: using the built-in file dialog ({why})");
-        self.flow.dialog_source = DialogSource::BuiltIn(why.to_owned());
-    }
-
-    /// Replaces the native dialog (tests: one that cannot open, to see the fallback).
-    pub fn set_native_dialog(&mut self, native: NativeDialogFn) {
-        self.flow.native_dialog = native;
-    }
-
-    /// Chooses which dialogs the editor uses (tests: the native one first, to see the fallback).
-    pub fn set_dialog_source(&mut self, source: DialogSource) {
-        self.flow.dialog_source = source;
-    }
-
-    /// Which dialogs the editor uses now.
-    pub fn dialog_source(&self) -> &DialogSource {
-        &self.flow.dialog_source
-    }
-
-    /// The folder the built-in dialog shows and the names it lists (folders
-    /// end in `/`), while it is open.
-    pub fn built_in_dialog_listing(&self) -> Option<(PathBuf, Vec<String>)> {
-        self.flow.built_in_dialog.as_ref().map(|d| (d.folder().to_owned(), d.listed()))
-    }
-
-    /// The built-in dialog's kind while it is open.
-    pub fn built_in_dialog(&self) -> Option<DialogKind> {
-        self.flow.built_in_dialog.as_ref().map(FileDialog::kind)
     }
 
     /// Acts on a native dialog's answer once its thread has one; opens the
@@ -164,7 +133,7 @@ impl EditorApp {
         match picked {
             Some(path) => self.on_picked(ctx, kind, path),
             None if quick => {
-                self.use_built_in_dialogs("the native file dialog did not open");
+                self.flow.use_built_in_dialogs("the native file dialog did not open");
                 let (dir, name) = self.dialog_start(kind);
                 self.open_built_in(kind, &dir, &name);
             }
@@ -204,13 +173,32 @@ impl EditorApp {
                     self.perform(ctx, next);
                 }
             }
-            DialogKind::ImportMask => self.start_import_mask(ctx, &path, self.paint_tool.import_channel),
+            DialogKind::ImportMask => self.start_import_mask(ctx, &path, self.tool.import_channel),
             DialogKind::ExportMask => {
                 let path = if path.extension().is_some() { path } else { path.with_extension("png") };
-                self.export_layer(&path);
+                self.painting().export_layer(&path);
             }
-            DialogKind::ExportImage => self.start_export(&path),
+            DialogKind::ExportImage => self.export.start(&path, self.work),
             DialogKind::ImportModel => self.start_import_model(ctx, &path),
         }
+    }
+}
+
+impl crate::ui::files::FileFlow {
+    /// Chooses the built-in dialogs for the rest of the session, saying why.
+    pub(in crate::ui) fn use_built_in_dialogs(&mut self, why: &str) {
+        eprintln!("phongmix: using the built-in file dialog ({why})");
+        self.dialog_source = DialogSource::BuiltIn(why.to_owned());
+    }
+
+    /// The folder the built-in dialog shows and the names it lists (folders
+    /// end in `/`), while it is open.
+    pub(in crate::ui) fn built_in_dialog_listing(&self) -> Option<(PathBuf, Vec<String>)> {
+        self.built_in_dialog.as_ref().map(|d| (d.folder().to_owned(), d.listed()))
+    }
+
+    /// The built-in dialog's kind while it is open.
+    pub(in crate::ui) fn built_in_dialog(&self) -> Option<DialogKind> {
+        self.built_in_dialog.as_ref().map(FileDialog::kind)
     }
 }

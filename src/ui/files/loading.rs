@@ -15,7 +15,7 @@ use crate::geometry::StoredModel;
 use crate::mask::{BlendMask, ImportChannel, MaskError, PaintLayer};
 use crate::model::ModelError;
 use crate::preset::{self, LoadedPreset, PresetError};
-use crate::ui::EditorApp;
+use crate::ui::files::FileDesk;
 use crate::ui::files::kinds::Banner;
 use crate::ui::painting::PaintTarget;
 
@@ -58,7 +58,7 @@ impl Drop for Loading {
     }
 }
 
-impl EditorApp {
+impl FileDesk<'_> {
     /// Starts reading the preset at `path` in the background; it replaces the
     /// document when it has loaded (the current one stays until then, and if
     /// loading fails).
@@ -70,7 +70,7 @@ impl EditorApp {
     /// Starts reading the image at `path` into the target layer: the new
     /// mask (β from `channel`), or the new paint layer (grey and alpha).
     pub fn start_import_mask(&mut self, ctx: &egui::Context, path: &Path, channel: ImportChannel) {
-        let loading = match self.paint_tool.target {
+        let loading = match self.tool.target {
             PaintTarget::Pattern => {
                 Loading::spawn(ctx, path, move |p| Loaded::Mask(BlendMask::load_channel(p, channel)))
             }
@@ -86,11 +86,6 @@ impl EditorApp {
         self.flow.loading = Some(Loading::spawn(ctx, path, |p| Loaded::Model(crate::geometry::import_model(p))));
     }
 
-    /// True while a file is being read.
-    pub fn loading_pending(&self) -> bool {
-        self.flow.loading.is_some()
-    }
-
     /// Applies what a worker read, once it has.
     pub(in crate::ui) fn poll_loading(&mut self) {
         let Some(loading) = &self.flow.loading else { return };
@@ -100,7 +95,7 @@ impl EditorApp {
             Err(TryRecvError::Disconnected) => {
                 let message = format!("reading `{}` stopped unexpectedly", shown(&loading.path));
                 self.flow.loading = None;
-                self.report_error(message);
+                self.say.error(message);
                 return;
             }
         };
@@ -110,14 +105,14 @@ impl EditorApp {
             Loaded::Preset(result) => {
                 self.apply_loaded(&path, *result);
             }
-            Loaded::Mask(Ok(mask)) => self.replace_mask(mask),
+            Loaded::Mask(Ok(mask)) => self.painting().replace_mask(mask),
             Loaded::Model(Ok(model)) => self.use_model(model),
             Loaded::Model(Err(e)) => {
-                self.report_error(e);
+                self.say.error(e);
             }
-            Loaded::Paint(Ok(layer)) => self.replace_paint(layer),
+            Loaded::Paint(Ok(layer)) => self.painting().replace_paint(layer),
             Loaded::Mask(Err(e)) | Loaded::Paint(Err(e)) => {
-                self.report_error(e);
+                self.say.error(e);
             }
         }
     }
@@ -125,18 +120,17 @@ impl EditorApp {
     /// Shades `model`: the shape becomes the model (the previous shape's
     /// parameters kept for switching back), framed, as one undo step.
     pub fn use_model(&mut self, model: Arc<StoredModel>) {
-        self.end_stroke();
-        self.take_edits();
+        self.work.settle();
         let shape = crate::scene::ModelShape::of(&model);
-        self.scene.shape_memory.keep(&self.scene.shape);
-        self.scene.shape = crate::scene::Shape::Model(shape.clone());
-        self.scene.shape_memory.model = Some(shape);
-        self.scene.camera = self.scene.framed_camera(self.viewport_aspect);
-        self.document.edit_apart(&self.scene, self.now);
+        self.work.scene.shape_memory.keep(&self.work.scene.shape);
+        self.work.scene.shape = crate::scene::Shape::Model(shape.clone());
+        self.work.scene.shape_memory.model = Some(shape);
+        self.work.frame_shape();
+        self.work.document.edit_apart(&self.work.scene, self.work.now);
         let data = &model.data;
-        self.notify(format!("Imported {}: {} triangles", data.name, data.triangle_count()));
+        self.say.notify(self.work.now, format!("Imported {}: {} triangles", data.name, data.triangle_count()));
         if let Some(message) = data.report.banner() {
-            self.banner = Some(Banner { message: format!("{}: {message}", data.name), is_error: false });
+            self.say.warn(format!("{}: {message}", data.name));
         }
     }
 
@@ -145,7 +139,8 @@ impl EditorApp {
         match result {
             Ok(loaded) => {
                 let problems: Vec<String> = loaded.problems().map(|p| format!("{}:{p}", shown(path))).collect();
-                self.banner = (!problems.is_empty()).then(|| Banner { message: problems.join("\n"), is_error: false });
+                self.say.banner =
+                    (!problems.is_empty()).then(|| Banner { message: problems.join("\n"), is_error: false });
                 if problems.is_empty() {
                     preset::tidy_folder(path, &loaded.files());
                 }
@@ -153,7 +148,7 @@ impl EditorApp {
                 self.session.remember(path);
                 true
             }
-            Err(e) => self.report_error(e),
+            Err(e) => self.say.error(e),
         }
     }
 

@@ -18,11 +18,12 @@ use crate::fsio::shown;
 use crate::mask::{BlendMask, PaintLayer};
 use crate::preset;
 use crate::scene::Scene;
-use crate::ui::EditorApp;
 use crate::ui::actions::Action;
-
-/// How long a confirmation such as "Saved FILE" shows.
-const NOTICE_SECONDS: f64 = 4.0;
+use crate::ui::messages::Messages;
+use crate::ui::painting::{PaintTool, Painting};
+use crate::ui::session::Session;
+use crate::ui::windows::export::ImageExport;
+use crate::ui::work::Work;
 
 /// Something that would discard unsaved changes, waiting for the user's answer.
 #[derive(Clone, Debug, PartialEq)]
@@ -39,10 +40,14 @@ pub enum Pending {
     Quit,
 }
 
-/// What the file operations have in flight: a native dialog, a file being
-/// read, an action waiting for the "unsaved changes" answer (and one to run
-/// after the save it asked for), and whether closing is confirmed.
+/// The files room: what the file operations have in flight (a native
+/// dialog, a file being read, an action waiting for the "unsaved changes"
+/// answer and one to run after the save it asked for, whether closing is
+/// confirmed), the user's presets folder and the preset browser.
 pub struct FileFlow {
+    /// The user's presets folder ("My presets"; Save As starts here).
+    pub(in crate::ui) presets_dir: PathBuf,
+    pub(in crate::ui) thumbnails: crate::ui::files::browser::Thumbnails,
     pub(in crate::ui) loading: Option<crate::ui::files::loading::Loading>,
     pub(in crate::ui) pending: Option<Pending>,
     pub(in crate::ui) after_save: Option<Pending>,
@@ -56,6 +61,8 @@ pub struct FileFlow {
 impl Default for FileFlow {
     fn default() -> Self {
         Self {
+            presets_dir: crate::ui::default_presets_dir(),
+            thumbnails: crate::ui::files::browser::Thumbnails::default(),
             loading: None,
             pending: None,
             after_save: None,
@@ -84,11 +91,34 @@ fn is_image(path: &Path) -> bool {
     matches!(ext.as_deref(), Some("png" | "jpg" | "jpeg"))
 }
 
-impl EditorApp {
-    /// Shows `error` in the banner (the scene stays as it is); returns false, for `… => self.report_error(e)`.
-    pub(in crate::ui) fn report_error(&mut self, error: impl std::fmt::Display) -> bool {
-        self.banner = Some(Banner { message: error.to_string(), is_error: true });
-        false
+/// What the file operations work on: the files room, the session (recent
+/// files), the document room they open into and save from, the painting
+/// tool (imports go to its target layer), the image export and where they report.
+pub(in crate::ui) struct FileDesk<'a> {
+    pub(in crate::ui) flow: &'a mut FileFlow,
+    pub(in crate::ui) session: &'a mut Session,
+    pub(in crate::ui) work: &'a mut Work,
+    pub(in crate::ui) tool: &'a mut PaintTool,
+    pub(in crate::ui) say: &'a mut Messages,
+    pub(in crate::ui) export: &'a mut ImageExport,
+}
+
+impl FileDesk<'_> {
+    /// The painting room over the same document (layer imports and exports).
+    pub(in crate::ui) fn painting(&mut self) -> Painting<'_> {
+        Painting { tool: &mut *self.tool, work: &mut *self.work, say: &mut *self.say }
+    }
+
+    /// Runs a file action (New, Open, Save, Save As).
+    pub(in crate::ui) fn run(&mut self, ctx: &egui::Context, action: Action) {
+        match action {
+            Action::New => self.request(ctx, Pending::New),
+            Action::Open => self.request(ctx, Pending::OpenDialog),
+            Action::SaveAs => self.spawn_dialog(ctx, DialogKind::SaveAs),
+            _ => {
+                self.save(ctx);
+            }
+        }
     }
 
     /// Opens the preset at `path` now, on this thread (tests; the editor's
@@ -104,19 +134,18 @@ impl EditorApp {
     /// paint layer), with one commit point; on failure the old files are
     /// intact and the banner says why.
     pub fn save_to(&mut self, path: &Path) -> bool {
-        self.end_stroke();
-        self.take_edits();
-        match preset::save(path, &self.scene, self.document.layers()) {
+        self.work.settle();
+        match preset::save(path, &self.work.scene, self.work.document.layers()) {
             Ok(()) => {
                 let path = &std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned());
-                self.document.mark_saved(path);
+                self.work.document.mark_saved(path);
                 self.session.remember(path);
-                self.banner = None;
-                self.thumbnails.invalidate(path);
-                self.notify(format!("Saved {}", shown(path)));
+                self.say.banner = None;
+                self.flow.thumbnails.invalidate(path);
+                self.say.notify(self.work.now, format!("Saved {}", shown(path)));
                 true
             }
-            Err(e) => self.report_error(e),
+            Err(e) => self.say.error(e),
         }
     }
 
@@ -124,40 +153,26 @@ impl EditorApp {
     /// (Save asks where to put the copy); false if there is no such preset.
     pub fn open_built_in_preset(&mut self, name: &str) -> bool {
         let Some(built_in) = preset::LIBRARY.iter().find(|p| p.name == name) else {
-            return self.report_error(format!("no built-in preset is called `{name}`"));
+            return self.say.error(format!("no built-in preset is called `{name}`"));
         };
         match built_in.load() {
             Ok(loaded) => {
-                self.end_stroke();
-                self.document = Document::from_built_in(&loaded.scene, loaded.mask, loaded.paint, built_in.name);
-                self.scene = loaded.scene;
-                self.adopt_paint_density();
-                self.banner = None;
+                self.work.end_stroke();
+                self.work.document = Document::from_built_in(&loaded.scene, loaded.mask, loaded.paint, built_in.name);
+                self.work.scene = loaded.scene;
+                self.tool.adopt_density(self.work);
+                self.say.banner = None;
                 true
             }
-            Err(e) => self.report_error(e),
+            Err(e) => self.say.error(e),
         }
-    }
-
-    /// A short confirmation in the status bar ("Saved FILE"), for a few seconds.
-    pub(in crate::ui) fn notify(&mut self, message: String) {
-        self.notice = Some((message, self.now + NOTICE_SECONDS));
-    }
-
-    /// The status bar's confirmation and the banner: what the editor says now.
-    pub(in crate::ui) fn said(&self) -> (Option<String>, Option<Banner>) {
-        (self.notice().map(str::to_owned), self.banner.clone())
-    }
-
-    /// The status bar's confirmation, while it shows.
-    pub fn notice(&self) -> Option<&str> {
-        self.notice.as_ref().map(|(message, _)| message.as_str())
     }
 
     /// Uses the image at `path` as the target layer (the blend mask, β from
     /// the chosen channel; or the paint layer), an undoable edit.
     pub fn import_mask(&mut self, path: &Path) -> bool {
-        self.import_into_layer(path, self.paint_tool.import_channel)
+        let channel = self.tool.import_channel;
+        self.painting().import_into_layer(path, channel)
     }
 
     pub(in crate::ui) fn replace_document(
@@ -167,32 +182,22 @@ impl EditorApp {
         paint: Option<PaintLayer>,
         path: Option<PathBuf>,
     ) {
-        self.end_stroke();
-        self.document = Document::with_paint(&scene, mask, paint, path);
-        self.scene = scene;
-        self.adopt_paint_density();
-    }
-
-    /// True once closing the window has been confirmed (nothing unsaved is lost).
-    pub fn quit_confirmed(&self) -> bool {
-        self.flow.allow_close
-    }
-
-    /// True when there are unsaved changes.
-    pub fn is_dirty(&self) -> bool {
-        self.document.is_dirty() || self.document.differs(&self.scene)
+        self.work.end_stroke();
+        self.work.document = Document::with_paint(&scene, mask, paint, path);
+        self.work.scene = scene;
+        self.tool.adopt_density(self.work);
     }
 
     /// Runs `action` now, or asks first when it would discard unsaved changes.
     pub(in crate::ui) fn request(&mut self, ctx: &egui::Context, action: Pending) {
-        if self.is_dirty() { self.flow.pending = Some(action) } else { self.perform(ctx, action) }
+        if self.work.is_dirty() { self.flow.pending = Some(action) } else { self.perform(ctx, action) }
     }
 
     pub(in crate::ui) fn perform(&mut self, ctx: &egui::Context, action: Pending) {
         match action {
             Pending::New => {
                 self.replace_document(Scene::default(), BlendMask::default(), None, None);
-                self.frame_pending = true;
+                self.work.frame_pending = true;
             }
             Pending::Open(path) => self.start_open(ctx, &path),
             Pending::OpenBuiltIn(name) => {
@@ -208,7 +213,7 @@ impl EditorApp {
 
     /// File → Save: to the document's file, or through Save As for an untitled one.
     pub(in crate::ui) fn save(&mut self, ctx: &egui::Context) -> bool {
-        match self.document.path().map(Path::to_owned) {
+        match self.work.document.path().map(Path::to_owned) {
             Some(path) => self.save_to(&path),
             None => {
                 self.spawn_dialog(ctx, DialogKind::SaveAs);
@@ -225,11 +230,11 @@ impl EditorApp {
             if path.extension().is_some_and(|e| e == preset::EXTENSION) {
                 self.request(ctx, Pending::Open(path));
             } else if is_image(&path) {
-                self.start_import_mask(ctx, &path, self.paint_tool.import_channel);
+                self.start_import_mask(ctx, &path, self.tool.import_channel);
             } else if crate::model::ModelFormat::of(&path).is_some() {
                 self.start_import_model(ctx, &path);
             } else {
-                self.report_error(format!(
+                self.say.error(format!(
                     "`{}`: drop a preset (.ron), a mask image (.png, .jpg) or a model (.obj, .gltf, .glb)",
                     shown(&path)
                 ));
@@ -237,9 +242,31 @@ impl EditorApp {
         }
     }
 
+    /// Does what the preset browser asked for: open (asking first if dirty),
+    /// report, or follow a rename of the open preset.
+    pub(in crate::ui) fn browser_action(&mut self, ctx: &egui::Context, action: Option<browser::BrowserAction>) {
+        use browser::{BrowserAction, PresetRef};
+        match action {
+            None => {}
+            Some(BrowserAction::Open(PresetRef::BuiltIn(name))) => self.request(ctx, Pending::OpenBuiltIn(name)),
+            Some(BrowserAction::Open(PresetRef::File(path))) => self.request(ctx, Pending::Open(path)),
+            Some(BrowserAction::Said(message, true)) => {
+                self.say.error(message);
+            }
+            Some(BrowserAction::Said(message, false)) => self.say.notify(self.work.now, message),
+            Some(BrowserAction::Renamed(from, to)) => {
+                self.session.recent.retain(|p| *p != from);
+                if self.work.document.path() == Some(from.as_path()) {
+                    self.work.document.moved_to(&to);
+                }
+                self.say.notify(self.work.now, format!("Renamed to {}", shown(&to)));
+            }
+        }
+    }
+
     /// Turns a window close into a question while there are unsaved changes.
     pub(in crate::ui) fn guard_close(&mut self, ctx: &egui::Context) {
-        if ctx.input(|i| i.viewport().close_requested()) && !self.flow.allow_close && self.is_dirty() {
+        if ctx.input(|i| i.viewport().close_requested()) && !self.flow.allow_close && self.work.is_dirty() {
             ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
             self.flow.pending = Some(Pending::Quit);
         }
@@ -248,7 +275,7 @@ impl EditorApp {
     /// The "save changes?" modal while an action waits for an answer.
     pub(in crate::ui) fn confirm_modal(&mut self, ctx: &egui::Context) {
         let Some(action) = self.flow.pending.clone() else { return };
-        let name = self.document.name();
+        let name = self.work.document.name();
         let mut answer = ctx.input(|i| {
             if i.key_pressed(egui::Key::Enter) {
                 Some(Answer::Save)
@@ -276,7 +303,7 @@ impl EditorApp {
         match answer {
             Some(Answer::Save) => {
                 self.flow.pending = None;
-                if self.document.path().is_some() {
+                if self.work.document.path().is_some() {
                     if self.save(ctx) {
                         self.perform(ctx, action);
                     }
@@ -300,7 +327,7 @@ impl EditorApp {
         ui.menu_button("File", |ui| {
             for action in [Action::New, Action::Open] {
                 if action.menu_button(ui, true) {
-                    self.run_action(&ctx, action);
+                    self.run(&ctx, action);
                 }
             }
             ui.menu_button("Open Recent", |ui| {
@@ -316,7 +343,7 @@ impl EditorApp {
             ui.separator();
             for action in [Action::Save, Action::SaveAs] {
                 if action.menu_button(ui, true) {
-                    self.run_action(&ctx, action);
+                    self.run(&ctx, action);
                 }
             }
             ui.separator();
@@ -329,7 +356,7 @@ impl EditorApp {
                 self.spawn_dialog(&ctx, DialogKind::ImportModel);
             }
             if ui.button("Export image…").on_hover_text("Render the view to a PNG or JPEG file").clicked() {
-                self.open_export();
+                self.export.open_for(self.work.viewport_aspect);
             }
             ui.separator();
             if ui.button("Quit").clicked() {

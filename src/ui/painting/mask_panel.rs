@@ -6,52 +6,52 @@ use eframe::egui;
 use glam::DVec2;
 
 use crate::mask::{BlendMask, DENSITY_RANGE, ImportChannel, RADIUS_RANGE, layer_bytes};
-use crate::ui::EditorApp;
 use crate::ui::files::DialogKind;
 use crate::ui::painting::mask_canvas::{self, CanvasImage};
-use crate::ui::painting::{PaintTarget, PaintTool, StrokeEvent};
+use crate::ui::painting::{PaintTarget, PaintTool, Painting, StrokeEvent};
 use crate::ui::viewport::view_controls::ViewTool;
 
 /// Sizes offered for a new mask.
 const NEW_SIZES: [u32; 5] = [256, 512, 1024, 2048, 4096];
 
-impl EditorApp {
+impl Painting<'_> {
     fn layer_choice(&mut self, ui: &mut egui::Ui) {
-        let mut pattern = self.paint_tool.target == PaintTarget::Pattern;
+        let mut pattern = self.tool.target == PaintTarget::Pattern;
         let help = "Off (default): strokes go on the surface's own paint layer and show once, where painted. \
                     On: strokes go on the tiled pattern mask and repeat in every tile. \
                     The canvas and Clear / Fill / Invert / Import / Export act on the chosen layer.";
         if ui.checkbox(&mut pattern, "Paint the pattern (repeats)").on_hover_text(help).changed() {
-            self.end_stroke();
-            self.paint_tool.target = if pattern { PaintTarget::Pattern } else { PaintTarget::Surface };
+            self.work.end_stroke();
+            self.tool.target = if pattern { PaintTarget::Pattern } else { PaintTarget::Surface };
         }
     }
 
     fn density_menu(&mut self, ui: &mut egui::Ui) {
-        let (pw, ph) = (self.document.paint().width(), self.document.paint().height());
-        let current = self.paint_tool.density(&self.scene.shape, pw);
+        let (pw, ph) = (self.work.document.paint().width(), self.work.document.paint().height());
+        let current = self.tool.density(&self.work.scene.shape, pw);
         ui.menu_button("Density…", |ui| {
             let (lo, hi) = DENSITY_RANGE;
-            ui.add(egui::Slider::new(&mut self.paint_tool.density, lo..=hi).logarithmic(true).suffix(" texels/unit"))
+            ui.add(egui::Slider::new(&mut self.tool.density, lo..=hi).logarithmic(true).suffix(" texels/unit"))
                 .on_hover_text(
                     "Texels per model unit along the surface's longest row; texels are square on the surface",
                 )
                 .accessible_name("Paint density");
-            let (w, h) = self.paint_tool.layer_size(&self.scene.shape, self.paint_tool.density);
+            let (w, h) = self.tool.layer_size(&self.work.scene.shape, self.tool.density);
             let mib = (layer_bytes(w, h) as f64 * 5.0 / 3.0) / 1_048_576.0;
             ui.label(format!("{w} × {h} texels · about {mib:.1} MB (CPU and GPU)"));
             ui.weak(format!("now {pw} × {ph} at {current:.0} texels/unit"));
             if ui.button("Apply").on_hover_text("Resample the paint layer to this density (one undo step)").clicked() {
-                let density = self.paint_tool.density;
+                let density = self.tool.density;
                 self.set_paint_density(density);
                 ui.close();
             }
         });
     }
 
-    fn mask_operations(&mut self, ui: &mut egui::Ui) {
-        let ctx = ui.ctx().clone();
-        let surface = self.paint_tool.target == PaintTarget::Surface;
+    /// Clear, Invert, Fill and the layer's menus; returns the file dialog asked for.
+    fn mask_operations(&mut self, ui: &mut egui::Ui) -> Option<DialogKind> {
+        let mut dialog = None;
+        let surface = self.tool.target == PaintTarget::Surface;
         let layer = if surface { "paint layer" } else { "pattern" };
         ui.horizontal_wrapped(|ui| {
             if surface {
@@ -71,7 +71,7 @@ impl EditorApp {
                 self.invert_layer();
             }
             if ui.button("Fill").on_hover_text(format!("The whole {layer} to the brush value")).clicked() {
-                self.fill_layer(self.paint_tool.brush.target());
+                self.fill_layer(self.tool.brush.target());
             }
             let import = if surface {
                 "An image becomes the paint layer (grey = β, alpha = coverage)"
@@ -79,36 +79,38 @@ impl EditorApp {
                 "An image (PNG, JPEG) becomes the mask"
             };
             if ui.button("Import…").on_hover_text(import).clicked() {
-                self.spawn_dialog(&ctx, DialogKind::ImportMask);
+                dialog = Some(DialogKind::ImportMask);
             }
             if ui.button("Export…").on_hover_text(format!("Write the {layer} as a PNG")).clicked() {
-                self.spawn_dialog(&ctx, DialogKind::ExportMask);
+                dialog = Some(DialogKind::ExportMask);
             }
         });
         if !surface {
             ui.horizontal(|ui| {
                 ui.label("Import β from").on_hover_text("Which channel of an imported image becomes β");
-                ui.radio_value(&mut self.paint_tool.import_channel, ImportChannel::Red, "red");
-                ui.radio_value(&mut self.paint_tool.import_channel, ImportChannel::Luminance, "luminance");
+                ui.radio_value(&mut self.tool.import_channel, ImportChannel::Red, "red");
+                ui.radio_value(&mut self.tool.import_channel, ImportChannel::Luminance, "luminance");
             });
         }
+        dialog
     }
 
     fn new_mask_menu(&mut self, ui: &mut egui::Ui) {
         {
             ui.menu_button("New…", |ui| {
-                egui::ComboBox::from_label("size")
-                    .selected_text(format!("{0} × {0}", self.paint_tool.new_size))
-                    .show_ui(ui, |ui| {
+                egui::ComboBox::from_label("size").selected_text(format!("{0} × {0}", self.tool.new_size)).show_ui(
+                    ui,
+                    |ui| {
                         for size in NEW_SIZES {
-                            ui.selectable_value(&mut self.paint_tool.new_size, size, format!("{size} × {size}"));
+                            ui.selectable_value(&mut self.tool.new_size, size, format!("{size} × {size}"));
                         }
-                    });
-                ui.add(egui::Slider::new(&mut self.paint_tool.new_fill, 0.0..=1.0).text("fill β"))
+                    },
+                );
+                ui.add(egui::Slider::new(&mut self.tool.new_fill, 0.0..=1.0).text("fill β"))
                     .on_hover_text("β of every texel of the new mask (0 = material 0)");
                 if ui.button("Create").clicked() {
-                    let size = self.paint_tool.new_size;
-                    self.replace_mask(BlendMask::filled(size, size, self.paint_tool.new_fill));
+                    let size = self.tool.new_size;
+                    self.replace_mask(BlendMask::filled(size, size, self.tool.new_fill));
                     ui.close();
                 }
             });
@@ -116,7 +118,7 @@ impl EditorApp {
     }
 
     fn brush_settings(&mut self, ui: &mut egui::Ui) {
-        let b = &mut self.paint_tool.brush;
+        let b = &mut self.tool.brush;
         egui::Grid::new("brush").num_columns(2).show(ui, |ui| {
             let (lo, hi) = RADIUS_RANGE;
             let help = format!(
@@ -141,44 +143,47 @@ impl EditorApp {
             ui.end_row();
         });
         ui.checkbox(&mut b.eraser, "Eraser (the pattern: β toward 0; the paint layer: removes paint)");
-        let mut on_model = self.paint_tool.tool == ViewTool::Paint;
+        let mut on_model = self.tool.tool == ViewTool::Paint;
         let response = ui
             .checkbox(&mut on_model, "Paint on the model")
             .on_hover_text("Left drag in the 3D view paints; right drag orbits (also the viewport's Paint button, P)");
         if response.changed() {
-            self.paint_tool.tool = if on_model { ViewTool::Paint } else { ViewTool::Orbit };
+            self.tool.tool = if on_model { ViewTool::Paint } else { ViewTool::Orbit };
         }
     }
 
-    /// The Mask tab's content.
-    pub(in crate::ui) fn mask_panel(&mut self, ui: &mut egui::Ui) {
-        egui::ScrollArea::vertical().show(ui, |ui| {
-            self.layer_choice(ui);
-            self.mask_operations(ui);
-            ui.separator();
-            self.brush_settings(ui);
-            ui.separator();
-            let events = self.canvas(ui);
-            for event in events {
-                self.stroke(event);
-            }
-            let bytes = self.document.mask_history_bytes() as f64;
-            let history = if bytes < 1_048_576.0 {
-                format!("{:.0} KB", bytes / 1024.0)
-            } else {
-                format!("{:.1} MB", bytes / 1_048_576.0)
-            };
-            let size = self.target_size();
-            let density = match self.paint_tool.target {
-                PaintTarget::Surface => {
-                    let per_unit = self.paint_tool.density(&self.scene.shape, size.0);
-                    format!(" · {per_unit:.0} texels/unit")
+    /// The Mask tab's content; returns the file dialog it asks for (Import…, Export…).
+    pub(in crate::ui) fn mask_panel(&mut self, ui: &mut egui::Ui) -> Option<DialogKind> {
+        egui::ScrollArea::vertical()
+            .show(ui, |ui| {
+                self.layer_choice(ui);
+                let dialog = self.mask_operations(ui);
+                ui.separator();
+                self.brush_settings(ui);
+                ui.separator();
+                let events = self.canvas(ui);
+                for event in events {
+                    self.stroke(event);
                 }
-                PaintTarget::Pattern => String::new(),
-            };
-            ui.weak(format!("{} × {} texels{density} · undo history {history}", size.0, size.1));
-            ui.weak("Scroll: zoom · right drag: pan");
-        });
+                let bytes = self.work.document.mask_history_bytes() as f64;
+                let history = if bytes < 1_048_576.0 {
+                    format!("{:.0} KB", bytes / 1024.0)
+                } else {
+                    format!("{:.1} MB", bytes / 1_048_576.0)
+                };
+                let size = self.target_size();
+                let density = match self.tool.target {
+                    PaintTarget::Surface => {
+                        let per_unit = self.tool.density(&self.work.scene.shape, size.0);
+                        format!(" · {per_unit:.0} texels/unit")
+                    }
+                    PaintTarget::Pattern => String::new(),
+                };
+                ui.weak(format!("{} × {} texels{density} · undo history {history}", size.0, size.1));
+                ui.weak("Scroll: zoom · right drag: pan");
+                dialog
+            })
+            .inner
     }
 
     /// Painting in the 3D view: left drag paints where the surface is under
@@ -193,9 +198,9 @@ impl EditorApp {
             )
         };
         let pick = |app: &mut Self, pos: egui::Pos2| {
-            let mesh = app.meshes.request(&app.scene.shape).ok()?;
-            let target = (app.paint_tool.target, app.target_size());
-            PaintTool::pick(&mesh, &app.scene, target, aspect, ndc(pos))
+            let mesh = app.work.meshes.request(&app.work.scene.shape).ok()?;
+            let target = (app.tool.target, app.target_size());
+            PaintTool::pick(&mesh, &app.work.scene, target, aspect, ndc(pos))
         };
         let primary = egui::PointerButton::Primary;
         if let Some(pos) = response.interact_pointer_pos() {
@@ -204,7 +209,7 @@ impl EditorApp {
                 && let Some(point) = pick(self, pos)
             {
                 let event =
-                    if self.paint_tool.is_stroking() { StrokeEvent::Move(point) } else { StrokeEvent::Begin(point) };
+                    if self.work.stroke.is_some() { StrokeEvent::Move(point) } else { StrokeEvent::Begin(point) };
                 self.stroke(event);
             }
         }
@@ -218,17 +223,17 @@ impl EditorApp {
             // (across the paint layer's seam: the nearer copy).
             let width = self.target_size().0 as f32;
             let dx = (a.0 - b.0).abs();
-            let dx = if self.paint_tool.target == PaintTarget::Surface { dx.min((width - dx).abs()) } else { dx };
+            let dx = if self.tool.target == PaintTarget::Surface { dx.min((width - dx).abs()) } else { dx };
             let per_point = dx.hypot(a.1 - b.1).max(1e-6);
-            let radius = (self.paint_tool.brush.radius / per_point).clamp(1.0, rect.width());
+            let radius = (self.tool.brush.radius / per_point).clamp(1.0, rect.width());
             ui.painter().with_clip_rect(rect).circle_stroke(pos, radius, egui::Stroke::new(1.0, egui::Color32::YELLOW));
         }
     }
 
     /// The size in texels of the layer the tool paints.
     fn target_size(&mut self) -> (u32, u32) {
-        match self.paint_tool.target {
-            PaintTarget::Pattern => (self.document.mask().width(), self.document.mask().height()),
+        match self.tool.target {
+            PaintTarget::Pattern => (self.work.document.mask().width(), self.work.document.mask().height()),
             PaintTarget::Surface => self.paint_size_for_stroke(),
         }
     }
@@ -236,18 +241,18 @@ impl EditorApp {
     /// The canvas of the target layer: the pattern as a tile, or the paint
     /// layer over the whole surface with the pattern faint beneath it.
     fn canvas(&mut self, ui: &mut egui::Ui) -> Vec<StrokeEvent> {
-        let pattern = self.mask_image.sync(ui.ctx(), self.document.mask());
-        let radius = self.paint_tool.brush.radius;
+        let pattern = self.tool.mask_image.sync(ui.ctx(), self.work.document.mask());
+        let radius = self.tool.brush.radius;
         let size = self.target_size();
-        match self.paint_tool.target {
+        match self.tool.target {
             PaintTarget::Pattern => {
                 let images =
                     [CanvasImage { texture: &pattern, repeats: egui::Vec2::splat(1.0), tint: egui::Color32::WHITE }];
-                mask_canvas::show(ui, &mut self.paint_tool.canvas[1], &images, size, radius)
+                mask_canvas::show(ui, &mut self.tool.canvas[1], &images, size, radius)
             }
             PaintTarget::Surface => {
-                let paint = self.paint_tool.paint_image.sync(ui.ctx(), self.document.paint());
-                let scale = self.scene.texture_transform.scale;
+                let paint = self.tool.paint_image.sync(ui.ctx(), self.work.document.paint());
+                let scale = self.work.scene.texture_transform.scale;
                 let images = [
                     CanvasImage {
                         texture: &pattern,
@@ -256,7 +261,7 @@ impl EditorApp {
                     },
                     CanvasImage { texture: &paint, repeats: egui::Vec2::splat(1.0), tint: egui::Color32::WHITE },
                 ];
-                mask_canvas::show(ui, &mut self.paint_tool.canvas[0], &images, size, radius)
+                mask_canvas::show(ui, &mut self.tool.canvas[0], &images, size, radius)
             }
         }
     }

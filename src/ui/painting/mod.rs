@@ -13,10 +13,11 @@ use std::sync::Arc;
 use glam::DVec2;
 
 use crate::geometry::{Ray, ShapeMesh};
-use crate::mask::{Brush, ImportChannel, Stroke, StrokeRecorder, SurfaceAtlas};
+use crate::mask::{Brush, ImportChannel, Stroke, SurfaceAtlas};
 use crate::scene::{Scene, SceneMatrices, Shape};
-use crate::ui::EditorApp;
+use crate::ui::messages::Messages;
 use crate::ui::viewport::view_controls::ViewTool;
+use crate::ui::work::{StrokeInProgress, Work};
 
 /// A move longer than this many brush radii starts a new run of stamps
 /// instead of joining the points (the pointer jumped to another strand).
@@ -32,8 +33,9 @@ pub enum PaintTarget {
     Pattern,
 }
 
-/// The painting tool's state: brush, new-mask settings, the stroke in
-/// progress (its tiles go to the document's history when it ends).
+/// The painting room: the tool's settings (brush, target layer, new-mask
+/// settings), the canvas's views and what it measured on the surface. The
+/// stroke in progress belongs to the document room ([`Work`]).
 pub struct PaintTool {
     /// Brush settings.
     pub brush: Brush,
@@ -49,13 +51,12 @@ pub struct PaintTool {
     pub new_size: u32,
     /// β of a new mask.
     pub new_fill: f32,
-    stroke: Option<(Stroke, StrokeRecorder, (f32, f32))>,
-    /// The layer the stroke in progress paints.
-    stroke_target: PaintTarget,
     /// The canvas's zoom and pan, per layer (paint layer, pattern).
     pub(in crate::ui) canvas: [crate::ui::painting::mask_canvas::CanvasView; 2],
     /// The paint layer as the canvas shows it.
     pub(in crate::ui) paint_image: crate::ui::painting::mask_view::PaintImage,
+    /// The pattern as the canvas and the left panel's thumbnail show it.
+    pub(in crate::ui) mask_image: crate::ui::painting::mask_view::MaskImage,
     /// The surface's positions at the paint layer's texels, for the shape and size it was made for.
     atlas: Option<(Shape, (u32, u32), Arc<SurfaceAtlas>)>,
     /// The surface's longest row and column (model units), for the shape they were measured on.
@@ -72,10 +73,9 @@ impl Default for PaintTool {
             import_channel: ImportChannel::Red,
             new_size: 1024,
             new_fill: 0.0,
-            stroke: None,
-            stroke_target: PaintTarget::Surface,
             canvas: Default::default(),
             paint_image: Default::default(),
+            mask_image: Default::default(),
             atlas: None,
             lengths: None,
         }
@@ -155,11 +155,6 @@ impl PaintTool {
             }
         }
     }
-
-    /// True while a stroke is in progress.
-    pub fn is_stroking(&self) -> bool {
-        self.stroke.is_some()
-    }
 }
 
 /// The stamp centres of a stroke moving from `last` to `p` (a jump longer
@@ -176,31 +171,47 @@ fn stroke_to(stroke: &mut Stroke, last: &mut (f32, f32), p: (f32, f32), brush: &
     }
 }
 
-impl EditorApp {
+/// What painting works on: the tool, the document room its strokes and
+/// layer operations edit, and where it reports.
+pub(in crate::ui) struct Painting<'a> {
+    pub(in crate::ui) tool: &'a mut PaintTool,
+    pub(in crate::ui) work: &'a mut Work,
+    pub(in crate::ui) say: &'a mut Messages,
+}
+
+impl PaintTool {
     /// Takes the new document's paint density (texels per unit along its
     /// surface's longest row) as the one Density… shows and refits use.
-    pub(in crate::ui) fn adopt_paint_density(&mut self) {
-        let width = self.document.paint().width();
-        self.paint_tool.density = self.paint_tool.density(&self.scene.shape, width);
+    pub(in crate::ui) fn adopt_density(&mut self, work: &Work) {
+        self.density = self.density(&work.scene.shape, work.document.paint().width());
     }
 
+    /// Switches between the Orbit and Paint tools (P).
+    pub(in crate::ui) fn toggle_tool(&mut self) {
+        self.tool = if self.tool == ViewTool::Paint { ViewTool::Orbit } else { ViewTool::Paint };
+    }
+
+    /// Grows the brush by 1.25× per step (`]`), shrinks it for negative steps (`[`).
+    pub(in crate::ui) fn step_brush(&mut self, steps: i32) {
+        let (lo, hi) = crate::mask::RADIUS_RANGE;
+        let r = &mut self.brush.radius;
+        *r = (*r * 1.25_f32.powi(steps)).clamp(lo, hi);
+    }
+}
+
+impl Painting<'_> {
     /// Chooses the layer the brush, the canvas and the layer operations act on.
     pub fn set_paint_target(&mut self, target: PaintTarget) {
-        self.end_stroke();
-        self.paint_tool.target = target;
-    }
-
-    /// The surface's paint layer being edited.
-    pub fn paint_layer(&self) -> &crate::mask::PaintLayer {
-        self.document.paint()
+        self.work.end_stroke();
+        self.tool.target = target;
     }
 
     /// Applies a stroke event to the target layer; a stroke is one undo step.
     pub fn stroke(&mut self, event: StrokeEvent) {
         // A stroke stays on the layer it began on.
         let target = match event {
-            StrokeEvent::Begin(_) => self.paint_tool.target,
-            _ => self.paint_tool.stroke_target,
+            StrokeEvent::Begin(_) => self.tool.target,
+            _ => self.work.stroke.as_ref().map_or(self.tool.target, |s| s.target),
         };
         match target {
             PaintTarget::Surface => self.surface_stroke(event),
@@ -209,30 +220,22 @@ impl EditorApp {
     }
 
     fn pattern_stroke(&mut self, event: StrokeEvent) {
-        let brush = self.paint_tool.brush;
+        let brush = self.tool.brush;
         match event {
             StrokeEvent::Begin(p) => {
-                self.end_stroke();
-                self.take_edits();
+                self.work.end_stroke();
+                self.work.take_edits();
                 let (stroke, centers) = Stroke::begin(p);
-                let mut recorder = self.document.begin_stroke();
-                self.document.mask_for_stroke().paint(&brush, &centers, &mut |v, f| recorder.before_stamp(v, f));
-                self.paint_tool.stroke = Some((stroke, recorder, p));
-                self.paint_tool.stroke_target = PaintTarget::Pattern;
+                let mut recorder = self.work.document.begin_stroke();
+                self.work.document.mask_for_stroke().paint(&brush, &centers, &mut |v, f| recorder.before_stamp(v, f));
+                self.work.stroke = Some(StrokeInProgress { stroke, recorder, last: p, target: PaintTarget::Pattern });
             }
             StrokeEvent::Move(p) => {
-                let Some((stroke, recorder, last)) = &mut self.paint_tool.stroke else { return };
+                let Some(StrokeInProgress { stroke, recorder, last, .. }) = &mut self.work.stroke else { return };
                 let centers = stroke_to(stroke, last, p, &brush);
-                self.document.mask_for_stroke().paint(&brush, &centers, &mut |v, f| recorder.before_stamp(v, f));
+                self.work.document.mask_for_stroke().paint(&brush, &centers, &mut |v, f| recorder.before_stamp(v, f));
             }
-            StrokeEvent::End => self.end_stroke(),
-        }
-    }
-
-    /// Commits the stroke in progress, if any, as one undo step.
-    pub(in crate::ui) fn end_stroke(&mut self) {
-        if let Some((_, recorder, _)) = self.paint_tool.stroke.take() {
-            self.document.commit_stroke(recorder);
+            StrokeEvent::End => self.work.end_stroke(),
         }
     }
 
@@ -241,36 +244,36 @@ impl EditorApp {
     /// refitted to this one first, at the document's density (as opened or
     /// last applied); a painted one keeps its size.
     pub(in crate::ui) fn paint_size_for_stroke(&mut self) -> (u32, u32) {
-        let paint = self.document.paint();
+        let paint = self.work.document.paint();
         let size = (paint.width(), paint.height());
         if !paint.is_empty() {
             return size;
         }
-        let lengths = self.paint_tool.lengths(&self.scene.shape);
-        crate::geometry::capped_layer_size(lengths, self.paint_tool.density)
+        let lengths = self.tool.lengths(&self.work.scene.shape);
+        crate::geometry::capped_layer_size(lengths, self.tool.density)
     }
 
     /// A stroke on the surface's paint layer: points unwrapped across the
     /// closed seams, stamps round on the surface.
     fn surface_stroke(&mut self, event: StrokeEvent) {
-        let brush = self.paint_tool.brush;
+        let brush = self.tool.brush;
         let recorder = match event {
             StrokeEvent::Begin(_) => {
-                self.end_stroke();
-                self.take_edits();
+                self.work.end_stroke();
+                self.work.take_edits();
                 let fit = self.paint_size_for_stroke();
-                Some(self.document.begin_paint_stroke(fit))
+                Some(self.work.document.begin_paint_stroke(fit))
             }
             _ => None,
         };
-        let atlas = match self.paint_tool.atlas(&self.scene.shape, self.document.paint()) {
+        let atlas = match self.tool.atlas(&self.work.scene.shape, self.work.document.paint()) {
             Ok(atlas) => atlas,
             Err(e) => {
-                self.end_stroke();
+                self.work.end_stroke();
                 if let Some(recorder) = recorder {
-                    self.document.commit_stroke(recorder);
+                    self.work.document.commit_stroke(recorder);
                 }
-                self.report_error(e);
+                self.say.error(e);
                 return;
             }
         };
@@ -278,31 +281,17 @@ impl EditorApp {
             StrokeEvent::Begin(p) => {
                 let Some(mut recorder) = recorder else { return };
                 let (stroke, centers) = Stroke::begin(p);
-                let layer = self.document.paint_for_stroke();
+                let layer = self.work.document.paint_for_stroke();
                 layer.paint_on_surface(&atlas, &brush, &centers, &mut |v, f| recorder.before_stamp_planes(&v, f));
-                self.paint_tool.stroke = Some((stroke, recorder, p));
-                self.paint_tool.stroke_target = PaintTarget::Surface;
+                self.work.stroke = Some(StrokeInProgress { stroke, recorder, last: p, target: PaintTarget::Surface });
             }
             StrokeEvent::Move(p) => {
-                let Some((stroke, recorder, last)) = &mut self.paint_tool.stroke else { return };
+                let Some(StrokeInProgress { stroke, recorder, last, .. }) = &mut self.work.stroke else { return };
                 let centers = stroke_to(stroke, last, atlas.unwrap_near(p, *last), &brush);
-                let layer = self.document.paint_for_stroke();
+                let layer = self.work.document.paint_for_stroke();
                 layer.paint_on_surface(&atlas, &brush, &centers, &mut |v, f| recorder.before_stamp_planes(&v, f));
             }
-            StrokeEvent::End => self.end_stroke(),
+            StrokeEvent::End => self.work.end_stroke(),
         }
-    }
-
-    /// Switches between the Orbit and Paint tools (P).
-    pub(in crate::ui) fn toggle_tool(&mut self) {
-        let tool = &mut self.paint_tool.tool;
-        *tool = if *tool == ViewTool::Paint { ViewTool::Orbit } else { ViewTool::Paint };
-    }
-
-    /// Grows the brush by 1.25× per step (`]`), shrinks it for negative steps (`[`).
-    pub(in crate::ui) fn step_brush(&mut self, steps: i32) {
-        let (lo, hi) = crate::mask::RADIUS_RANGE;
-        let r = &mut self.paint_tool.brush.radius;
-        *r = (*r * 1.25_f32.powi(steps)).clamp(lo, hi);
     }
 }

@@ -51,15 +51,3 @@ impl AutoView {
         Some((format!("filter: auto, {}", f.filter.label()), hover))
     }
 }
-
-impl crate::ui::EditorApp {
-    /// What Auto tessellation and filtering chose for the current view.
-    pub fn view_plan(&self) -> ViewPlan {
-        self.auto_view.plan
-    }
-
-    /// Vertices and triangles of the mesh on screen, if any.
-    pub fn mesh_on_screen(&self) -> Option<(usize, usize)> {
-        self.drawn_mesh()
-    }
-}

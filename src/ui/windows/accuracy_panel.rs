@@ -15,8 +15,8 @@ use crate::accuracy::search::{self, Goal};
 use crate::gpu::OffscreenRenderer;
 use crate::mask::{BlendLayers, SceneTextures, TexturesRevision};
 use crate::scene::Scene;
-use crate::ui::EditorApp;
 use crate::ui::windows::accuracy_plot::{legend, plot};
+use crate::ui::work::Work;
 
 /// Image width the editor measures at (the height follows the viewport's
 /// aspect, so the FLIP map overlays it; the CLI's `bench` takes any size).
@@ -172,10 +172,17 @@ impl AccuracyPanel {
     }
 }
 
-impl EditorApp {
+/// What the Accuracy window works on: its panel and the document room it
+/// measures and applies levels to.
+pub(in crate::ui) struct AccuracyDesk<'a> {
+    pub(in crate::ui) accuracy: &'a mut AccuracyPanel,
+    pub(in crate::ui) work: &'a mut Work,
+}
+
+impl AccuracyDesk<'_> {
     /// Applies a ladder level's quality (and resolution) to the scene.
     pub fn apply_level(&mut self, level: &Level) {
-        self.scene = Scene { camera: self.scene.camera, ..level.apply(&self.scene) };
+        self.work.scene = Scene { camera: self.work.scene.camera, ..level.apply(&self.work.scene) };
     }
 
     /// Starts measuring the ladder on the current scene (unless a run is on).
@@ -187,26 +194,21 @@ impl EditorApp {
     /// current scene, unless a run is on.
     pub(in crate::ui) fn start_measuring(&mut self, ctx: &egui::Context, goal: Option<Goal>) {
         if self.accuracy.job.is_none() {
-            let height = (MEASURE_WIDTH as f32 / self.viewport_aspect.max(0.1)).round().clamp(16.0, 1024.0) as u32;
+            let height = (MEASURE_WIDTH as f32 / self.work.viewport_aspect.max(0.1)).round().clamp(16.0, 1024.0) as u32;
             self.accuracy.size = (MEASURE_WIDTH, height);
-            let (scene, textures, size) = (self.scene.clone(), self.document.textures().clone(), self.accuracy.size);
+            let (scene, textures, size) =
+                (self.work.scene.clone(), self.work.document.textures().clone(), self.accuracy.size);
             self.accuracy.job = Some(spawn(ctx.clone(), scene, textures, size, goal));
-            self.accuracy.measured = Some((self.scene.clone(), self.layer_revisions()));
+            self.accuracy.measured = Some((self.work.scene.clone(), self.work.textures_revision()));
         }
     }
 
-    /// The accuracy panel (for tests: results and whether it runs).
-    pub fn accuracy(&self) -> &AccuracyPanel {
-        &self.accuracy
-    }
-
     /// The Accuracy window (View → Accuracy ladder).
-    pub(in crate::ui) fn accuracy_window(&mut self, ctx: &egui::Context) {
+    pub(in crate::ui) fn window(&mut self, ctx: &egui::Context, open: &mut bool) {
         self.accuracy.poll();
-        let mut open = self.session.show_accuracy;
         let mut apply = None;
         let stale = self.accuracy_is_stale();
-        let window = egui::Window::new("Accuracy").open(&mut open).default_width(760.0);
+        let window = egui::Window::new("Accuracy").open(open).default_width(760.0);
         window.default_pos(egui::pos2(320.0, 28.0)).auto_sized().show(ctx, |ui| {
             ui.set_max_width(760.0);
             ui.label(format!(
@@ -258,7 +260,6 @@ impl EditorApp {
                 });
             });
         });
-        self.session.show_accuracy = open;
         if let Some(level) = apply.and_then(|k| self.accuracy.results.get(k)).map(|r| r.level.clone()) {
             self.apply_level(&level);
         }
@@ -323,7 +324,7 @@ impl EditorApp {
     /// ones (quality settings aside).
     fn accuracy_is_stale(&self) -> bool {
         // Applying a level or a choice changes only the quality: the results still describe the scene.
-        let (now, revisions) = (&self.scene, self.layer_revisions());
+        let (now, revisions) = (&self.work.scene, self.work.textures_revision());
         self.accuracy.measured.as_ref().is_some_and(|(then, measured)| {
             !crate::ui::windows::auto_quality::same_content(then, now)
                 || then.camera != now.camera
@@ -333,7 +334,7 @@ impl EditorApp {
 
     /// Draws the chosen FLIP map over the viewport, half transparent; a map
     /// of an older view is dimmed and labelled as such.
-    pub(in crate::ui) fn accuracy_overlay(&mut self, ui: &egui::Ui, rect: egui::Rect) {
+    pub(in crate::ui) fn overlay(&mut self, ui: &egui::Ui, rect: egui::Rect) {
         let stale = self.accuracy_is_stale();
         if let Some(texture) = self.accuracy.overlay(ui.ctx()) {
             let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));

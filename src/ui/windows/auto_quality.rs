@@ -10,7 +10,8 @@ use crate::accuracy::ladder::{Level, LevelResult};
 use crate::accuracy::search::Goal;
 use crate::mask::TexturesRevision;
 use crate::scene::{Camera, Quality, Scene};
-use crate::ui::EditorApp;
+use crate::ui::windows::accuracy_panel::{AccuracyDesk, AccuracyPanel};
+use crate::ui::work::Work;
 
 /// How far the camera may move before a choice counts as stale: the
 /// distance by this factor, the angles by [`STALE_ANGLE_DEG`].
@@ -107,7 +108,7 @@ fn moved_enough(then: &Camera, now: &Camera) -> bool {
         || (now.target - then.target).length() > 0.1 * then.distance
 }
 
-impl EditorApp {
+impl AccuracyDesk<'_> {
     /// The Auto quality row: the goal, Find and apply, and the last choice.
     pub(in crate::ui) fn auto_quality_section(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
         let running = self.accuracy.is_running();
@@ -132,7 +133,7 @@ impl EditorApp {
         });
         if start {
             let goal = self.accuracy.auto.goal();
-            self.accuracy.auto.measured = Some((self.scene.clone(), self.layer_revisions()));
+            self.accuracy.auto.measured = Some((self.work.scene.clone(), self.work.textures_revision()));
             self.start_measuring(ctx, Some(goal));
         }
         let Some(choice) = self.accuracy.auto.last.clone() else { return };
@@ -160,33 +161,33 @@ impl EditorApp {
     /// Applies a finished search's choice as one undo step of its own.
     pub(in crate::ui) fn apply_auto_choice(&mut self) {
         let Some(level) = self.accuracy.auto.pending.take() else { return };
-        self.take_edits();
+        self.work.take_edits();
         self.apply_level(&level);
-        self.document.edit_apart(&self.scene, self.now);
+        self.work.document.edit_apart(&self.work.scene, self.work.now);
     }
 
-    /// True when the scene (other than what the choice set), its mask or
-    /// paint layer, or the view has changed enough since the search measured.
+    /// True when the last choice may no longer fit (see [`choice_is_stale`]).
     pub fn auto_choice_is_stale(&self) -> bool {
-        let Some((scene, revisions)) = &self.accuracy.auto.measured else { return false };
-        self.accuracy.auto.last.is_some()
-            && (!same_content(scene, &self.scene)
-                || *revisions != self.layer_revisions()
-                || moved_enough(&scene.camera, &self.scene.camera))
-    }
-
-    /// The last Auto quality choice, if any (for tests).
-    pub fn auto_choice(&self) -> Option<&Choice> {
-        self.accuracy.auto.last.as_ref()
+        choice_is_stale(self.accuracy, self.work)
     }
 
     /// Starts an Auto quality search for a FLIP target (for tests and scripts).
     pub fn find_quality_for_flip(&mut self, ctx: &egui::Context, target: f32) {
         self.accuracy.auto.kind = GoalKind::Error;
         self.accuracy.auto.target_flip = target;
-        self.accuracy.auto.measured = Some((self.scene.clone(), self.layer_revisions()));
+        self.accuracy.auto.measured = Some((self.work.scene.clone(), self.work.textures_revision()));
         self.start_measuring(ctx, Some(Goal::TargetFlip(target)));
     }
+}
+
+/// True when the scene (other than what the choice set), its mask or
+/// paint layer, or the view has changed enough since the search measured.
+pub(in crate::ui) fn choice_is_stale(accuracy: &AccuracyPanel, work: &Work) -> bool {
+    let Some((scene, revisions)) = &accuracy.auto.measured else { return false };
+    accuracy.auto.last.is_some()
+        && (!same_content(scene, &work.scene)
+            || *revisions != work.textures_revision()
+            || moved_enough(&scene.camera, &work.scene.camera))
 }
 
 #[cfg(test)]

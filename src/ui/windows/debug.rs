@@ -6,8 +6,8 @@
 use eframe::egui;
 
 use crate::gpu::Specialization;
-use crate::ui::EditorApp;
 use crate::ui::frame_cache::{FrameCacheStats, InterfacePaintResources};
+use crate::ui::screen::Screen;
 use crate::ui::viewport::{ViewportResources, ViewportStatus};
 
 fn counters(ui: &mut egui::Ui, status: &ViewportStatus) {
@@ -28,12 +28,11 @@ fn counters(ui: &mut egui::Ui, status: &ViewportStatus) {
     });
 }
 
-impl EditorApp {
+impl Screen {
     /// The "Renderer" window (View → Renderer statistics).
-    pub(in crate::ui) fn debug_window(&mut self, ctx: &egui::Context) {
-        let mut open = self.session.show_debug;
+    pub(in crate::ui) fn debug_window(&mut self, ctx: &egui::Context, open: &mut bool) {
         let Some(status) = self.with_viewport(ViewportResources::status) else { return };
-        let window = egui::Window::new("Renderer").open(&mut open).resizable(false);
+        let window = egui::Window::new("Renderer").open(open).resizable(false);
         window.default_pos(egui::pos2(330.0, 40.0)).show(ctx, |ui| {
             let key = status.features.map_or_else(|| "nothing drawn yet".to_owned(), |f| f.to_string());
             ui.label(egui::RichText::new(key).monospace()).on_hover_text(
@@ -46,7 +45,6 @@ impl EditorApp {
             ui.separator();
             counters(ui, &status);
         });
-        self.session.show_debug = open;
     }
 
     /// Draws the viewport with the unspecialized shader (true) or the scene's features (false).
@@ -59,29 +57,6 @@ impl EditorApp {
                 viewport.set_specialization(specialization);
             }
         }
-    }
-
-    /// Paints the panels with [`crate::gpu::UiPainter`] (true, the default)
-    /// or leaves them to egui-wgpu's pipeline (for comparisons).
-    pub fn set_interface_painter(&mut self, on: bool) {
-        self.interface_painter = on;
-    }
-
-    /// How many frames [`crate::gpu::UiPainter`] painted the panels of.
-    pub fn frames_through_painter(&self) -> u64 {
-        self.frames_through_painter
-    }
-
-    /// How many frames, with the painter on, egui-wgpu's own pipeline had
-    /// to paint (0 keeps that pipeline from ever being compiled).
-    pub fn frames_left_to_egui(&self) -> u64 {
-        self.frames_left_to_egui
-    }
-
-    /// Switches the frame cache's partial redraws (true, the default) or
-    /// has it redraw every frame whole (for comparisons).
-    pub fn set_partial_redraws(&mut self, on: bool) {
-        self.partial_redraws = on;
     }
 
     /// Sets the share of the window above which the frame cache redraws all

@@ -11,8 +11,8 @@ use crate::fsio::{Writer, shown};
 use crate::gpu::{ImageKind, MAX_SUPERSAMPLE, OffscreenRenderer, render_image};
 use crate::mask::BlendLayers;
 use crate::scene::Scene;
-use crate::ui::EditorApp;
-use crate::ui::files::DialogKind;
+use crate::ui::messages::Messages;
+use crate::ui::work::Work;
 
 /// What an export renders.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -51,47 +51,43 @@ fn export(scene: &Scene, layers: BlendLayers<'_>, path: &Path, settings: ExportS
     Ok(format!("Exported {} ({w}×{h}, {spp} samples per pixel)", shown(path)))
 }
 
-impl EditorApp {
-    /// Starts exporting the current view to `path` (PNG unless the name says
-    /// JPEG) on a worker thread; the status bar says when it is written.
-    pub fn start_export(&mut self, path: &Path) {
+impl ImageExport {
+    /// Starts exporting the view of `work` to `path` (PNG unless the name
+    /// says JPEG) on a worker thread; the status bar says when it is written.
+    pub(in crate::ui) fn start(&mut self, path: &Path, work: &Work) {
         let path: PathBuf = if ImageKind::of(path).is_some() { path.to_owned() } else { path.with_extension("png") };
         // The bundle, not its pixels: a stroke meanwhile copies the layer it paints.
-        let (scene, textures, settings) = (self.scene.clone(), self.document.textures().clone(), self.export.settings);
+        let (scene, textures, settings) = (work.scene.clone(), work.document.textures().clone(), self.settings);
         let (tx, rx) = std::sync::mpsc::channel();
         std::thread::spawn(move || {
             let _ = tx.send(export(&scene, textures.layers(), &path, settings));
         });
-        self.export.job = Some(rx);
-    }
-
-    /// The settings of the next image export (tests set them directly).
-    pub fn export_settings_mut(&mut self) -> &mut ExportSettings {
-        &mut self.export.settings
+        self.job = Some(rx);
     }
 
     /// True while an image export is in progress.
-    pub fn export_pending(&self) -> bool {
-        self.export.job.is_some()
+    pub(in crate::ui) fn is_pending(&self) -> bool {
+        self.job.is_some()
     }
 
-    /// Opens the Export image window, 1920 pixels wide at the viewport's aspect.
-    pub(in crate::ui) fn open_export(&mut self) {
-        let height = (1920.0 / self.viewport_aspect.max(0.05)).round().clamp(16.0, 8192.0) as u32;
-        self.export.settings.size = (1920, height);
-        self.export.open = true;
+    /// Opens the Export image window, 1920 pixels wide at the viewport's `aspect`.
+    pub(in crate::ui) fn open_for(&mut self, aspect: f32) {
+        let height = (1920.0 / aspect.max(0.05)).round().clamp(16.0, 8192.0) as u32;
+        self.settings.size = (1920, height);
+        self.open = true;
     }
 
-    /// The Export image window, and the result of an export once it is in.
-    pub(in crate::ui) fn export_window(&mut self, ctx: &egui::Context) {
-        self.poll_export(ctx);
-        if !self.export.open {
-            return;
+    /// The Export image window, and the result of an export once it is in
+    /// (said at `now`); true when the user asked for the file to export to.
+    pub(in crate::ui) fn window(&mut self, ctx: &egui::Context, say: &mut Messages, now: f64) -> bool {
+        self.poll(ctx, say, now);
+        if !self.open {
+            return false;
         }
         let mut open = true;
         let mut start = false;
         egui::Window::new("Export image").open(&mut open).collapsible(false).resizable(false).show(ctx, |ui| {
-            let s = &mut self.export.settings;
+            let s = &mut self.settings;
             ui.label("The view as the viewport shows it, rendered like `phongmix render`.");
             egui::Grid::new("export settings").num_columns(2).show(ui, |ui| {
                 ui.label("Width");
@@ -111,7 +107,7 @@ impl EditorApp {
                 });
                 ui.end_row();
             });
-            if self.export.job.is_some() {
+            if self.job.is_some() {
                 ui.horizontal(|ui| {
                     ui.spinner();
                     ui.label("Exporting…");
@@ -120,14 +116,12 @@ impl EditorApp {
                 start = ui.button("Export…").clicked();
             }
         });
-        self.export.open = open;
-        if start {
-            self.spawn_dialog(ctx, DialogKind::ExportImage);
-        }
+        self.open = open;
+        start
     }
 
-    fn poll_export(&mut self, ctx: &egui::Context) {
-        let Some(job) = &self.export.job else { return };
+    fn poll(&mut self, ctx: &egui::Context, say: &mut Messages, now: f64) {
+        let Some(job) = &self.job else { return };
         let result = match job.try_recv() {
             Ok(result) => result,
             Err(TryRecvError::Empty) => {
@@ -136,11 +130,11 @@ impl EditorApp {
             }
             Err(TryRecvError::Disconnected) => Err("the export stopped unexpectedly".to_owned()),
         };
-        self.export.job = None;
+        self.job = None;
         match result {
-            Ok(message) => self.notify(message),
+            Ok(message) => say.notify(now, message),
             Err(e) => {
-                self.report_error(e);
+                say.error(e);
             }
         }
     }

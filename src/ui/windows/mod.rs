@@ -6,3 +6,12 @@ pub(in crate::ui) mod accuracy_plot;
 pub(in crate::ui) mod auto_quality;
 pub(in crate::ui) mod debug;
 pub(in crate::ui) mod export;
+
+/// The windows room: the Accuracy window's panel, the image export and
+/// whether Help → Keyboard shortcuts is open.
+#[derive(Default)]
+pub(in crate::ui) struct Windows {
+    pub(in crate::ui) accuracy: accuracy_panel::AccuracyPanel,
+    pub(in crate::ui) export: export::ImageExport,
+    pub(in crate::ui) show_shortcuts: bool,
+}
