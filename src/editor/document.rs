@@ -245,6 +245,20 @@ impl Document {
         self.path = Some(path.to_owned());
     }
 
+    /// The document's file is gone (deleted, or moved where it cannot be
+    /// followed): the document becomes untitled and unsaved, so Save asks
+    /// where instead of writing the old name again.
+    pub fn lose_file(&mut self) {
+        self.path = None;
+        self.history.forget_saved();
+    }
+
+    /// Marks the content unsaved whatever the history says (a recovered copy:
+    /// it differs from its file until saved).
+    pub fn mark_unsaved(&mut self) {
+        self.history.forget_saved();
+    }
+
     /// The content was written to `path`: that file, and the current state saved.
     pub fn mark_saved(&mut self, path: &Path) {
         self.path = Some(path.to_owned());

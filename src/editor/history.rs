@@ -34,6 +34,11 @@ impl History {
         self.saved_at != Some(self.done.len())
     }
 
+    /// Makes no state the saved one: whatever the content is, it is unsaved.
+    pub fn forget_saved(&mut self) {
+        self.saved_at = None;
+    }
+
     /// Makes the current state the saved one.
     pub fn mark_saved(&mut self) {
         self.saved_at = Some(self.done.len());

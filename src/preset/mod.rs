@@ -18,6 +18,7 @@ mod messages;
 mod models;
 mod paths;
 mod quality_file;
+pub mod recovery;
 mod save;
 
 pub use error::{LocatedProblem, PresetError};

@@ -10,7 +10,7 @@ use super::windows::accuracy_panel::AccuracyPanel;
 use super::windows::auto_quality::Choice;
 use super::{
     Banner, DialogKind, DialogSource, EditorApp, ExportSettings, FrameCacheStats, NativeDialogFn, PaintTarget,
-    PaintTool, Pending, PresetRef, Session, StrokeEvent, ViewportResources,
+    PaintTool, Pending, PresetRef, RecoveryChoice, Session, StrokeEvent, ViewportResources,
 };
 use crate::accuracy::ladder::Level;
 use crate::editor::Document;
@@ -18,6 +18,7 @@ use crate::geometry::StoredModel;
 use crate::geometry::auto::ViewPlan;
 use crate::gpu::RenderStats;
 use crate::mask::{BlendMask, ImportChannel, PaintLayer};
+use crate::preset::recovery::RecoveryMeta;
 use crate::scene::Scene;
 
 /// Reading the rooms.
@@ -200,6 +201,45 @@ impl EditorApp {
     /// What the frame cache has redrawn (None: it is off or not installed).
     pub fn frame_cache_stats(&self) -> Option<FrameCacheStats> {
         self.screen.frame_cache_stats()
+    }
+}
+
+/// Recovery copies and the document's file.
+impl EditorApp {
+    /// The folder recovery copies are kept under.
+    pub fn recovery_root(&self) -> &Path {
+        self.recovery.root()
+    }
+
+    /// This editor's own recovery folder (None while a copy is being
+    /// written, or when copies are not kept).
+    pub fn recovery_folder(&self) -> Option<&Path> {
+        self.recovery.folder().map(crate::preset::recovery::RecoveryFolder::dir)
+    }
+
+    /// True while a recovery copy is being written.
+    pub fn recovery_writing(&self) -> bool {
+        self.recovery.writing()
+    }
+
+    /// The copies offered back on start: what each is of, or why it is broken.
+    pub fn offered_recovery_copies(&self) -> Vec<Result<RecoveryMeta, String>> {
+        self.recovery.offered.iter().map(|o| o.meta.as_ref().map(Clone::clone).map_err(ToString::to_string)).collect()
+    }
+
+    /// Answers an offered copy as its window's buttons do.
+    pub fn answer_recovery_copy(&mut self, ctx: &egui::Context, choice: RecoveryChoice) {
+        self.answer_recovery(ctx, choice);
+    }
+
+    /// Shortens the idle time and the bound of autosave (tests), in seconds.
+    pub fn set_autosave_timing(&mut self, idle: f64, bound: f64) {
+        self.recovery.timing = (idle, bound);
+    }
+
+    /// Looks at the document's file again, as the editor does when the window gains focus.
+    pub fn check_document_file(&mut self) {
+        self.files().check_file();
     }
 }
 

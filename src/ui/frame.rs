@@ -8,6 +8,7 @@ use eframe::egui;
 
 use super::actions::{self, Action};
 use super::chrome::{panel_sizes, shortcuts_window, status_bar};
+use super::recovery::RecoveryChoice;
 use super::session::RightTab;
 use super::{EditorApp, SESSION_KEY, panels, viewport};
 use crate::scene::camera::StandardView;
@@ -22,7 +23,11 @@ impl eframe::App for EditorApp {
         for action in actions::pressed(&ctx) {
             self.run_action(&ctx, action);
         }
+        let focused = ctx.input(|i| i.events.iter().any(|e| matches!(e, egui::Event::WindowFocused(true))));
         let mut files = self.files();
+        if focused {
+            files.check_file();
+        }
         files.poll_dialog(&ctx);
         files.poll_loading();
         files.handle_drops(&ctx);
@@ -35,6 +40,8 @@ impl eframe::App for EditorApp {
         self.say.show_problem(problem);
         self.windows(&ctx);
         self.work.take_edits();
+        self.recovery.enabled &= self.session.autosave;
+        self.recovery.tick(&ctx, &self.work, &mut self.say);
         self.screen.set_title(&ctx, self.work.document.title(self.work.is_dirty()));
         // A message set after the status bar and the banner were drawn (a
         // worker's result: an export written, a file read) is shown by the
@@ -43,6 +50,10 @@ impl eframe::App for EditorApp {
             ctx.request_repaint();
         }
         self.screen.route_interface(&ctx);
+    }
+
+    fn on_exit(&mut self) {
+        self.recovery.quit();
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
@@ -66,6 +77,33 @@ impl EditorApp {
             Action::ToggleTool => self.tool.toggle_tool(),
             Action::BrushSmaller => self.tool.step_brush(-1),
             Action::BrushLarger => self.tool.step_brush(1),
+        }
+    }
+
+    /// Restores, restores and saves elsewhere, or discards an offered recovery copy.
+    pub(super) fn answer_recovery(&mut self, ctx: &egui::Context, choice: RecoveryChoice) {
+        let (RecoveryChoice::Restore(k) | RecoveryChoice::SaveAs(k) | RecoveryChoice::Discard(k)) = choice;
+        if k >= self.recovery.offered.len() {
+            return;
+        }
+        let orphan = self.recovery.offered.remove(k);
+        if let RecoveryChoice::Discard(_) = choice {
+            orphan.discard();
+            return;
+        }
+        let loaded = orphan.load().map_err(|e| e.to_string());
+        match (loaded, orphan.meta.as_ref().map_err(ToString::to_string)) {
+            (Ok(loaded), Ok(meta)) => {
+                self.files().restore(loaded, meta.clone());
+                self.recovery.keep_until_copied(orphan);
+                if let RecoveryChoice::SaveAs(_) = choice {
+                    self.files().spawn_dialog(ctx, crate::ui::DialogKind::SaveAs);
+                }
+            }
+            (Err(e), _) | (_, Err(e)) => {
+                self.say.error(format!("{e} (the copy is still offered: Discard removes it)"));
+                self.recovery.offered.insert(k, orphan);
+            }
         }
     }
 
@@ -112,6 +150,8 @@ impl EditorApp {
         ui.checkbox(&mut session.show_browser, "Side panel (Mask, Presets)");
         ui.checkbox(&mut session.show_debug, "Renderer statistics");
         ui.checkbox(&mut session.show_accuracy, "Accuracy ladder");
+        ui.checkbox(&mut session.autosave, "Recovery copies of unsaved work")
+            .on_hover_text("Copies unsaved changes every few seconds so a crash loses almost nothing (takes effect next start when turned on)");
         ui.separator();
         for background in crate::gpu::ViewBackground::ALL {
             ui.radio_value(&mut session.background, background, background.label());
@@ -209,12 +249,16 @@ impl EditorApp {
         self.accuracy_desk().window(ctx, &mut show_accuracy);
         self.session.show_accuracy = show_accuracy;
         let mut files = self.files();
+        files.changed_on_disk_modal(ctx);
         files.confirm_modal(ctx);
         files.built_in_dialog_window(ctx);
         if self.windows.export.window(ctx, &mut self.say, self.work.now) {
             self.files().spawn_dialog(ctx, crate::ui::DialogKind::ExportImage);
         }
         shortcuts_window(ctx, &mut self.windows.show_shortcuts);
+        if let Some(choice) = self.recovery.window(ctx, &mut self.flow.thumbnails) {
+            self.answer_recovery(ctx, choice);
+        }
         self.files().loading_window(ctx);
     }
 }

@@ -23,6 +23,7 @@ mod frame_cache;
 mod messages;
 mod painting;
 mod panels;
+mod recovery;
 mod screen;
 mod session;
 mod start;
@@ -36,6 +37,7 @@ pub use files::dialogs::{DialogSource, NativeDialogFn};
 pub use files::{Banner, DialogKind, Pending};
 pub use frame_cache::FrameCacheStats;
 pub use painting::{PaintTarget, PaintTool, StrokeEvent};
+pub use recovery::{AUTOSAVE_VAR, BOUND_SECONDS, IDLE_SECONDS, RECOVERY_DIR_VAR, RecoveryChoice};
 pub use session::Session;
 pub use start::{StartError, run};
 pub use viewport::view_controls::{NavigationResolution, ViewTool};
@@ -49,6 +51,7 @@ use crate::scene::Scene;
 use files::{FileDesk, FileFlow};
 use messages::Messages;
 use painting::Painting;
+use recovery::Recovery;
 use screen::Screen;
 use windows::Windows;
 use windows::accuracy_panel::AccuracyDesk;
@@ -81,6 +84,8 @@ pub struct EditorApp {
     say: Messages,
     /// What the next start restores.
     session: Session,
+    /// Autosave for recovery, and the copies left by editors that stopped.
+    recovery: Recovery,
 }
 
 /// The user's presets folder: `PHONGMIX_PRESETS_DIR`, else `presets/` in
@@ -96,9 +101,20 @@ impl EditorApp {
     /// The editor as the `phongmix` binary starts it: `preset` if given, else
     /// the file open in the last session (restored from eframe storage), else the default scene.
     pub fn new(cc: &eframe::CreationContext<'_>, preset: Option<PathBuf>) -> Self {
+        Self::with_recovery_root(cc, preset, recovery::default_root())
+    }
+
+    /// [`EditorApp::new`] keeping its recovery copies under `root` (tests: a
+    /// temporary folder, never the user's own).
+    pub fn with_recovery_root(cc: &eframe::CreationContext<'_>, preset: Option<PathBuf>, root: PathBuf) -> Self {
         let session: Session = cc.storage.and_then(|s| eframe::get_value(s, SESSION_KEY)).unwrap_or_default();
         let mut app = Self::with_scene(cc, Scene::default(), BlendMask::default());
         app.session = session;
+        let (recovery, problem) = Recovery::new(root, app.session.autosave && recovery::enabled_by_environment());
+        app.recovery = recovery;
+        if let Some(problem) = problem {
+            app.say.error(problem);
+        }
         if let Some(why) = files::dialogs::native_unavailable() {
             app.flow.use_built_in_dialogs(&why);
         }
@@ -122,6 +138,7 @@ impl EditorApp {
             windows: Windows::default(),
             say: Messages::default(),
             session: Session::default(),
+            recovery: Recovery::disabled(),
         }
     }
 

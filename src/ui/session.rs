@@ -32,6 +32,8 @@ pub struct Session {
     pub background: crate::gpu::ViewBackground,
     /// How finely the viewport renders while the camera moves.
     pub navigation: super::NavigationResolution,
+    /// Whether unsaved work is copied for recovery after a crash.
+    pub autosave: bool,
 }
 
 /// The tabs of the right panel.
@@ -57,6 +59,7 @@ impl Default for Session {
             recent_folders: Vec::new(),
             background: crate::gpu::ViewBackground::Dark,
             navigation: super::NavigationResolution::Auto,
+            autosave: true,
         }
     }
 }

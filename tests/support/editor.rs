@@ -23,10 +23,17 @@ pub fn editor_sized(width: f32, height: f32) -> Harness<'static, EditorApp> {
         .with_max_steps(24)
         .with_render_every_step(true)
         .wgpu()
-        .build_eframe(|cc| EditorApp::new(cc, None));
+        .build_eframe(|cc| EditorApp::with_recovery_root(cc, None, recovery_root()));
     harness.state_mut().set_presets_dir(presets_dir());
     settle(&mut harness);
     harness
+}
+
+/// A fresh recovery folder for one editor of this test process (never the user's own).
+pub fn recovery_root() -> PathBuf {
+    static COUNTER: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
+    let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("recovery-{}-{n}", std::process::id()))
 }
 
 /// A fresh "My presets" folder for this test process (never the user's own).

@@ -44,6 +44,8 @@ pub enum BrowserAction {
     Open(PresetRef),
     /// A file operation finished: say so (false) or report an error (true).
     Said(String, bool),
+    /// A preset of the user's was deleted.
+    Deleted(PathBuf),
     /// A preset file was renamed (the open document may follow it).
     Renamed(PathBuf, PathBuf),
 }
@@ -181,7 +183,8 @@ impl Thumbnails {
         }
     }
 
-    fn thumbnail(&mut self, ui: &mut egui::Ui, preset: &PresetRef) {
+    /// The thumbnail of `preset` (rendered on the worker; a spinner until then).
+    pub(in crate::ui) fn thumbnail(&mut self, ui: &mut egui::Ui, preset: &PresetRef) {
         // The worker starts its own device and compiles its pipelines: not
         // while the window's first frames (the panels, then the scene's
         // first image) are being made (2 cores share both).
@@ -340,9 +343,7 @@ impl Thumbnails {
                 self.thumbs.remove(&PresetRef::File(path.clone()));
                 BrowserAction::Renamed(path, new)
             }),
-            Managing::Delete(path) => {
-                preset::delete(&path).map(|()| BrowserAction::Said(format!("Deleted {}", file_name(&path)), false))
-            }
+            Managing::Delete(path) => preset::delete(&path).map(|()| BrowserAction::Deleted(path)),
         };
         Some(result.unwrap_or_else(|e| BrowserAction::Said(e.to_string(), true)))
     }

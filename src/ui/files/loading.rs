@@ -152,6 +152,13 @@ impl FileDesk<'_> {
         }
     }
 
+    /// Makes a recovery copy the document: unsaved, titled after the file it is a copy of.
+    pub(in crate::ui) fn restore(&mut self, loaded: LoadedPreset, meta: crate::preset::recovery::RecoveryMeta) {
+        self.replace_document(loaded.scene, loaded.mask, loaded.paint, meta.document);
+        self.work.document.mark_unsaved();
+        self.say.notify(self.work.now, format!("Restored {} from its recovery copy (not saved yet)", meta.title));
+    }
+
     /// The "Loading…" window with a spinner and Cancel while a file is read.
     pub(in crate::ui) fn loading_window(&mut self, ctx: &egui::Context) {
         let Some(loading) = &self.flow.loading else { return };

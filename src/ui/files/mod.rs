@@ -8,6 +8,7 @@ pub(in crate::ui) mod file_dialog;
 pub(in crate::ui) mod folder_listing;
 pub(in crate::ui) mod kinds;
 pub(in crate::ui) mod loading;
+pub(in crate::ui) mod watch;
 pub use kinds::{Banner, DialogKind};
 use std::path::{Path, PathBuf};
 
@@ -48,6 +49,10 @@ pub struct FileFlow {
     /// The user's presets folder ("My presets"; Save As starts here).
     pub(in crate::ui) presets_dir: PathBuf,
     pub(in crate::ui) thumbnails: crate::ui::files::browser::Thumbnails,
+    /// The document's file as it was last read or written here.
+    pub(in crate::ui) stamp: Option<watch::FileStamp>,
+    /// The document's file was changed by another program: the question is open.
+    pub(in crate::ui) changed_on_disk: Option<PathBuf>,
     pub(in crate::ui) loading: Option<crate::ui::files::loading::Loading>,
     pub(in crate::ui) pending: Option<Pending>,
     pub(in crate::ui) after_save: Option<Pending>,
@@ -63,6 +68,8 @@ impl Default for FileFlow {
         Self {
             presets_dir: crate::ui::default_presets_dir(),
             thumbnails: crate::ui::files::browser::Thumbnails::default(),
+            stamp: None,
+            changed_on_disk: None,
             loading: None,
             pending: None,
             after_save: None,
@@ -139,6 +146,7 @@ impl FileDesk<'_> {
             Ok(()) => {
                 let path = &std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned());
                 self.work.document.mark_saved(path);
+                self.stamp_file();
                 self.session.remember(path);
                 self.say.banner = None;
                 self.flow.thumbnails.invalidate(path);
@@ -159,6 +167,7 @@ impl FileDesk<'_> {
             Ok(loaded) => {
                 self.work.end_stroke();
                 self.work.document = Document::from_built_in(&loaded.scene, loaded.mask, loaded.paint, built_in.name);
+                self.flow.stamp = None;
                 self.work.scene = loaded.scene;
                 self.tool.adopt_density(self.work);
                 self.say.banner = None;
@@ -186,6 +195,7 @@ impl FileDesk<'_> {
         self.work.document = Document::with_paint(&scene, mask, paint, path);
         self.work.scene = scene;
         self.tool.adopt_density(self.work);
+        self.stamp_file();
     }
 
     /// Runs `action` now, or asks first when it would discard unsaved changes.
@@ -254,10 +264,21 @@ impl FileDesk<'_> {
                 self.say.error(message);
             }
             Some(BrowserAction::Said(message, false)) => self.say.notify(self.work.now, message),
+            Some(BrowserAction::Deleted(path)) => {
+                self.session.recent.retain(|p| *p != path);
+                let name = path.file_name().map_or_else(|| shown(&path), |n| n.to_string_lossy().into_owned());
+                if self.work.document.path() == Some(path.as_path()) {
+                    self.work.document.lose_file();
+                    self.say.warn(format!("Deleted {name}: the open document is unsaved now (Save asks where)"));
+                } else {
+                    self.say.notify(self.work.now, format!("Deleted {name}"));
+                }
+            }
             Some(BrowserAction::Renamed(from, to)) => {
                 self.session.recent.retain(|p| *p != from);
                 if self.work.document.path() == Some(from.as_path()) {
                     self.work.document.moved_to(&to);
+                    self.stamp_file();
                 }
                 self.say.notify(self.work.now, format!("Renamed to {}", shown(&to)));
             }
@@ -331,6 +352,7 @@ impl FileDesk<'_> {
                 }
             }
             ui.menu_button("Open Recent", |ui| {
+                self.session.recent.retain(|p| p.exists());
                 if self.session.recent.is_empty() {
                     ui.label("(none yet)");
                 }
