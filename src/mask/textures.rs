@@ -46,6 +46,14 @@ impl SceneTextures {
         Arc::make_mut(&mut self.paint)
     }
 
+    /// A bundle of its own with the same pixels: the document's planes are
+    /// let go, so an edit of them no longer copies a whole plane first.
+    /// (A worker calls it at once on a bundle it was handed: the copy is
+    /// made there, not on the thread that edits.)
+    pub fn detached(&self) -> Self {
+        Self { pattern: Arc::new(BlendMask::clone(&self.pattern)), paint: Arc::new(PaintLayer::clone(&self.paint)) }
+    }
+
     /// The borrowed view the renderers and the f64 reference sample.
     pub fn layers(&self) -> BlendLayers<'_> {
         BlendLayers::new(&self.pattern, &self.paint)

@@ -95,6 +95,12 @@ impl Snapshot {
         let saved_unix_ms = SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| d.as_millis() as u64);
         Self { scene, textures, meta: RecoveryMeta { document, title, saved_unix_ms } }
     }
+
+    /// The snapshot with pixels of its own (see [`SceneTextures::detached`]):
+    /// a worker calls it first, so the editor's next stroke copies nothing.
+    pub fn detached(self) -> Self {
+        Self { textures: self.textures.detached(), ..self }
+    }
 }
 
 /// This editor's own recovery folder, locked while it runs.

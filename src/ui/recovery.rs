@@ -183,6 +183,9 @@ impl Recovery {
         let (tx, rx) = std::sync::mpsc::channel();
         let ctx = ctx.clone();
         std::thread::spawn(move || {
+            // The pixels are copied here, not on the UI thread, and the
+            // document's planes let go at once: a stroke meanwhile copies nothing.
+            let snapshot = snapshot.detached();
             let result = folder.write(&snapshot).map_err(|e| e.to_string());
             let _ = tx.send((folder, result));
             ctx.request_repaint();

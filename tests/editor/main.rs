@@ -17,5 +17,7 @@ mod library;
 mod limits;
 mod model;
 mod paint;
+mod recovery;
+mod recovery_crash;
 mod view;
 mod window;

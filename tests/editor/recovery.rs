@@ -1,0 +1,247 @@
+//! Never losing work: recovery copies written while the document has
+//! unsaved changes, offered back after the editor stopped (restore, save
+//! as, discard, broken copies), an unwritable recovery folder, two editors
+//! at once, and the document following its file on disk.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use eframe::egui;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use phongmix::preset;
+use phongmix::preset::recovery::{RecoveryFolder, Snapshot};
+use phongmix::ui::{EditorApp, RecoveryChoice};
+
+use crate::support::editor::{presets_dir, settle};
+
+fn temp_dir(name: &str) -> PathBuf {
+    crate::support::temp_dir(&format!("editor-recovery-{name}"))
+}
+
+/// An editor keeping its copies under `root`, with a short idle time.
+fn editor_on(root: &Path) -> Harness<'static, EditorApp> {
+    let root = root.to_owned();
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1100.0, 720.0))
+        .with_step_dt(0.05)
+        .with_max_steps(24)
+        .build_eframe(move |cc| EditorApp::with_recovery_root(cc, None, root));
+    harness.state_mut().set_presets_dir(presets_dir());
+    harness.state_mut().set_autosave_timing(0.1, 5.0);
+    settle(&mut harness);
+    harness
+}
+
+/// A preset of the user's to open: the shipped glossy sphere, saved in `dir`.
+fn user_preset(dir: &Path) -> PathBuf {
+    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("presets/glossy-sphere.ron");
+    let loaded = preset::load(&shipped).unwrap();
+    let path = dir.join("look.ron");
+    preset::save(&path, &loaded.scene, loaded.layers()).unwrap();
+    path
+}
+
+/// The preset of the editor's own newest copy, once it is written (steps meanwhile).
+fn wait_for_copy(harness: &mut Harness<'static, EditorApp>) -> PathBuf {
+    let start = Instant::now();
+    loop {
+        std::thread::sleep(Duration::from_millis(20));
+        harness.step();
+        if let Some(dir) = harness.state().recovery_folder()
+            && let Ok(generation) = std::fs::read_to_string(dir.join("current"))
+        {
+            return dir.join(generation).join("document.ron");
+        }
+        assert!(start.elapsed() < Duration::from_secs(30), "no recovery copy was written");
+    }
+}
+
+/// Steps until no copy is being written.
+fn wait_idle(harness: &mut Harness<'static, EditorApp>) {
+    let start = Instant::now();
+    while harness.state().recovery_writing() {
+        assert!(start.elapsed() < Duration::from_secs(30), "the copy never finished");
+        std::thread::sleep(Duration::from_millis(10));
+        harness.step();
+    }
+    harness.step();
+}
+
+#[test]
+fn an_unsaved_edit_is_copied_after_a_pause_and_saving_removes_the_copy() {
+    let (dir, root) = (temp_dir("copy"), temp_dir("copy-root"));
+    let path = user_preset(&dir);
+    let mut harness = editor_on(&root);
+    assert!(harness.state_mut().open_path(&path));
+    settle(&mut harness);
+    assert!(harness.state().recovery_folder().is_some_and(|f| !f.join("current").exists()), "nothing unsaved yet");
+    harness.state_mut().scene_mut().materials[0].shininess = 33.0;
+    let copy = wait_for_copy(&mut harness);
+    let copied = preset::load(&copy).unwrap();
+    assert_eq!(copied.scene.materials[0].shininess, 33.0);
+    let meta = std::fs::read_to_string(copy.with_file_name("meta.ron")).unwrap();
+    assert!(meta.contains("look.ron"), "the copy names its document: {meta}");
+    assert!(!copy.starts_with(&dir), "copies are never beside the user's files");
+
+    assert!(harness.state_mut().save_to(&path));
+    wait_idle(&mut harness);
+    let folder = harness.state().recovery_folder().unwrap().to_owned();
+    assert!(!folder.join("current").exists(), "Save removes the copy");
+    assert_eq!(std::fs::read_dir(&folder).unwrap().count(), 1, "only the lock is left: {folder:?}");
+}
+
+/// Leaves a copy of an edited `look.ron` under `root`, as an editor that was killed would.
+fn killed_editor_copy(root: &Path, dir: &Path) -> (PathBuf, phongmix::scene::Scene) {
+    let path = user_preset(dir);
+    let mut harness = editor_on(root);
+    assert!(harness.state_mut().open_path(&path));
+    settle(&mut harness);
+    harness.state_mut().scene_mut().materials[1].shininess = 44.0;
+    harness.state_mut().fill_layer(0.7);
+    wait_for_copy(&mut harness);
+    wait_idle(&mut harness);
+    let scene = harness.state().scene().clone();
+    // Dropped without a clean quit: its lock goes as a killed process's does.
+    drop(harness);
+    (path, scene)
+}
+
+#[test]
+fn a_stopped_editors_copy_is_offered_restored_unsaved_and_gone_once_saved() {
+    let (dir, root) = (temp_dir("restore"), temp_dir("restore-root"));
+    let (path, edited) = killed_editor_copy(&root, &dir);
+    let saved_before = std::fs::read(&path).unwrap();
+    let mut harness = editor_on(&root);
+    let offered = harness.state().offered_recovery_copies();
+    assert_eq!(offered.len(), 1);
+    assert_eq!(offered[0].as_ref().unwrap().document.as_deref(), Some(path.as_path()));
+    harness.get_by_label("Recover unsaved work");
+    harness.get_by_label("Restore").click();
+    settle(&mut harness);
+    assert!(harness.state().offered_recovery_copies().is_empty());
+    assert_eq!(harness.state().scene().materials[1].shininess, edited.materials[1].shininess);
+    assert!(harness.state().paint_layer().coverage().values().iter().all(|c| *c > 0.99), "the painted layer is back");
+    assert!(harness.state().is_dirty(), "a restored copy is unsaved");
+    assert_eq!(harness.state().title(), "look.ron* — phongmix", "titled after its file");
+    assert_eq!(std::fs::read(&path).unwrap(), saved_before, "restoring never writes the user's file");
+
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::S);
+    settle(&mut harness);
+    wait_idle(&mut harness);
+    assert_eq!(preset::load(&path).unwrap().scene.materials[1].shininess, 44.0, "Save writes the restored work");
+    let folders: Vec<_> = std::fs::read_dir(&root).unwrap().flatten().map(|e| e.path()).collect();
+    assert_eq!(folders, [harness.state().recovery_folder().unwrap().to_owned()], "the old copy is gone after the save");
+}
+
+#[test]
+fn discard_removes_an_offered_copy_and_save_as_asks_where() {
+    let (dir, root) = (temp_dir("discard"), temp_dir("discard-root"));
+    killed_editor_copy(&root, &dir);
+    killed_editor_copy(&root, &temp_dir("discard-2"));
+    let mut harness = editor_on(&root);
+    assert_eq!(harness.state().offered_recovery_copies().len(), 2);
+    harness.get_all_by_label("Discard").next().unwrap().click();
+    settle(&mut harness);
+    assert_eq!(harness.state().offered_recovery_copies().len(), 1);
+    let ctx = harness.ctx.clone();
+    harness.state_mut().use_built_in_dialogs("test");
+    harness.state_mut().answer_recovery_copy(&ctx, RecoveryChoice::SaveAs(0));
+    settle(&mut harness);
+    assert_eq!(harness.state().built_in_dialog(), Some(phongmix::ui::DialogKind::SaveAs));
+    assert!(harness.state().is_dirty());
+    let own_copy = harness.state().recovery_folder().is_some_and(|f| f.join("current").exists());
+    let folders = std::fs::read_dir(&root).unwrap().count();
+    assert!(own_copy || folders == 2, "the restored work is held: by its old copy until this editor's own is written");
+}
+
+#[test]
+fn a_corrupt_copy_is_offered_as_broken_and_the_editor_starts() {
+    let root = temp_dir("corrupt-root");
+    let mut folder = RecoveryFolder::claim(&root).unwrap();
+    let textures = phongmix::mask::SceneTextures::new(Default::default(), phongmix::mask::PaintLayer::empty(4, 4));
+    let snapshot = Snapshot::new(Default::default(), textures, None, "untitled".into());
+    folder.write(&snapshot).unwrap();
+    let generation = std::fs::read_to_string(folder.dir().join("current")).unwrap();
+    std::fs::write(folder.dir().join(&generation).join("document.ron"), b"PresetFile(version: 8, garbage").unwrap();
+    drop(folder);
+    let mut harness = editor_on(&root);
+    assert_eq!(harness.state().offered_recovery_copies().len(), 1, "a copy whose meta reads is offered");
+    harness.get_by_label("Restore").click();
+    settle(&mut harness);
+    let banner = harness.state().banner().map(|b| b.message.clone()).unwrap_or_default();
+    assert!(banner.contains("document.ron") && banner.contains("Discard"), "{banner}");
+    assert!(!harness.state().is_dirty(), "the document is untouched");
+    harness.get_by_label("Discard").click();
+    settle(&mut harness);
+    assert!(harness.state().offered_recovery_copies().is_empty());
+}
+
+#[test]
+fn an_unwritable_recovery_folder_says_so_and_the_session_goes_on() {
+    let file = temp_dir("unwritable").join("not-a-folder");
+    std::fs::write(&file, b"").unwrap();
+    let mut harness = editor_on(&file.join("recovery"));
+    let banner = harness.state().banner().map(|b| b.message.clone()).unwrap_or_default();
+    assert!(banner.contains("recovery folder") && banner.contains("not copied"), "{banner}");
+    harness.state_mut().scene_mut().materials[0].shininess = 12.0;
+    settle(&mut harness);
+    harness.state_mut().undo();
+    settle(&mut harness);
+    assert_ne!(harness.state().scene().materials[0].shininess, 12.0, "editing and undo go on");
+}
+
+#[test]
+fn two_editors_at_once_never_offer_each_others_copy() {
+    let root = temp_dir("two-root");
+    let mut a = editor_on(&root);
+    a.state_mut().scene_mut().materials[0].shininess = 5.0;
+    wait_for_copy(&mut a);
+    let b = editor_on(&root);
+    assert!(b.state().offered_recovery_copies().is_empty(), "a's copy is a's while it runs");
+    assert_ne!(a.state().recovery_folder(), b.state().recovery_folder());
+    drop(a);
+    let c = editor_on(&root);
+    assert_eq!(c.state().offered_recovery_copies().len(), 1, "once a stopped, its copy is offered");
+    assert!(b.state().offered_recovery_copies().is_empty());
+}
+
+#[test]
+fn the_document_follows_its_file_renamed_deleted_or_changed_on_disk() {
+    let (dir, root) = (temp_dir("follow"), temp_dir("follow-root"));
+    let path = user_preset(&dir);
+    let mut harness = editor_on(&root);
+    assert!(harness.state_mut().open_path(&path));
+    settle(&mut harness);
+    let renamed = dir.join("renamed.ron");
+    std::fs::rename(&path, &renamed).unwrap();
+    harness.state_mut().check_document_file();
+    settle(&mut harness);
+    assert_eq!(harness.state().document().path(), Some(renamed.as_path()));
+    assert_eq!(harness.state().title(), "renamed.ron — phongmix", "the title follows a rename");
+
+    let mut other = preset::load(&renamed).unwrap();
+    other.scene.materials[0].shininess = 77.0;
+    std::thread::sleep(Duration::from_millis(20));
+    preset::save(&renamed, &other.scene, other.layers()).unwrap();
+    harness.event(egui::Event::WindowFocused(true));
+    settle(&mut harness);
+    harness.get_by_label("Changed on disk");
+    harness.get_by_label("Reload it").click();
+    settle(&mut harness);
+    assert_eq!(harness.state().scene().materials[0].shininess, 77.0, "reloaded");
+
+    std::fs::remove_file(&renamed).unwrap();
+    harness.state_mut().check_document_file();
+    settle(&mut harness);
+    assert_eq!(harness.state().document().path(), None, "Save will ask where, not write the old name");
+    assert!(harness.state().is_dirty(), "a document whose file is gone is unsaved");
+    let banner = harness.state().banner().map(|b| b.message.clone()).unwrap_or_default();
+    assert!(banner.contains("renamed.ron") && banner.contains("unsaved"), "{banner}");
+
+    harness.get_by_label("File").click();
+    harness.run();
+    harness.get_by_label("Open Recent").hover();
+    harness.run();
+    assert!(!harness.state().session().recent.iter().any(|p| !p.exists()), "Open Recent drops files that are gone");
+}

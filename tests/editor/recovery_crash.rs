@@ -1,0 +1,208 @@
+//! Crash recovery under SIGKILL: a child editor (egui_kittest, no GPU)
+//! opens a preset of the user's and keeps editing it — shininess, strokes
+//! on the paint layer, a colour — with recovery copies written as often as
+//! they can be; the parent kills it at random moments. After each kill the
+//! copy the next start would offer is a document the child actually had
+//! (scene, mask and paint layer of one and the same state, never a mix), at
+//! least as new as the last copy the child saw finish, and the user's own
+//! files are byte for byte what they were.
+
+use std::io::{BufRead, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, SystemTime, UNIX_EPOCH};
+
+use eframe::egui;
+use egui_kittest::Harness;
+use phongmix::editor::Document;
+use phongmix::mask::{BlendMask, PaintLayer};
+use phongmix::preset;
+use phongmix::scene::Scene;
+use phongmix::ui::{EditorApp, StrokeEvent};
+
+const CHILD_DIR: &str = "PHONGMIX_RECOVERY_CRASH_CHILD";
+const KILLS: usize = 32;
+const PROGRESS: &str = "recovery-child:";
+
+/// FNV-1a over everything a state is made of.
+fn fnv(hash: &mut u64, bytes: &[u8]) {
+    for b in bytes {
+        *hash = (*hash ^ u64::from(*b)).wrapping_mul(0x100_0000_01b3);
+    }
+}
+
+/// One document state, as its files hold it: the content's text and the
+/// mask and paint layer as their 16-bit PNGs decode.
+fn digest(content: &Scene, mask: &BlendMask, paint: &PaintLayer) -> u64 {
+    let mut hash = 0xcbf2_9ce4_8422_2325;
+    fnv(&mut hash, ron::to_string(content).expect("a scene writes as RON").as_bytes());
+    let mask = BlendMask::decode_png(Path::new("mask"), &mask.to_png()).expect("own PNG");
+    mask.values().iter().for_each(|v| fnv(&mut hash, &v.to_bits().to_le_bytes()));
+    if paint.is_empty() {
+        fnv(&mut hash, b"nothing painted");
+    } else {
+        let paint = PaintLayer::decode_png(Path::new("paint"), &paint.to_png()).expect("own PNG");
+        paint.values().values().iter().for_each(|v| fnv(&mut hash, &v.to_bits().to_le_bytes()));
+        paint.coverage().values().iter().for_each(|v| fnv(&mut hash, &v.to_bits().to_le_bytes()));
+    }
+    hash
+}
+
+fn state_of(app: &EditorApp) -> u64 {
+    digest(app.document().scene(), app.mask(), app.paint_layer())
+}
+
+/// Edit number `i`: a shininess, a stroke across the paint layer, or a colour.
+fn edit(harness: &mut Harness<'static, EditorApp>, i: usize) {
+    let app = harness.state_mut();
+    match i % 3 {
+        0 => app.scene_mut().materials[0].shininess = 2.0 + i as f32,
+        1 => {
+            let (w, h) = (app.paint_layer().width() as f32, app.paint_layer().height() as f32);
+            let y = h * (0.2 + 0.6 * ((i * 7) % 10) as f32 / 10.0);
+            app.stroke(StrokeEvent::Begin((0.2 * w, y)));
+            app.stroke(StrokeEvent::Move((0.35 * w, y + 0.05 * h)));
+            app.stroke(StrokeEvent::End);
+        }
+        _ => app.scene_mut().materials[1].diffuse.y = (i % 17) as f32 / 17.0,
+    }
+}
+
+/// Runs only inside the child: edits until killed, saying after each edit
+/// which state the document is in, and when a recovery copy begins (of the
+/// state just said) and when it has finished.
+#[test]
+fn child_editor() {
+    let Some(dir) = std::env::var_os(CHILD_DIR).map(PathBuf::from) else { return };
+    let root = dir.join("recovery");
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(900.0, 600.0))
+        .with_step_dt(0.05)
+        .build_eframe(move |cc| EditorApp::with_recovery_root(cc, None, root));
+    harness.state_mut().set_autosave_timing(0.0, 0.0);
+    assert!(harness.state_mut().open_path(&dir.join("mine").join("look.ron")));
+    harness.step();
+    let mut out = std::io::stdout().lock();
+    let mut writing = false;
+    for i in 0.. {
+        edit(&mut harness, i);
+        harness.step();
+        writeln!(out, "{PROGRESS} state {}", state_of(harness.state())).expect("report");
+        for _ in 0..4 {
+            let now = harness.state().recovery_writing();
+            if now && !writing {
+                writeln!(out, "{PROGRESS} copy-begin {}", state_of(harness.state())).expect("report");
+            } else if !now && writing {
+                writeln!(out, "{PROGRESS} copy-done").expect("report");
+            }
+            writing = now;
+            out.flush().expect("report");
+            std::thread::sleep(Duration::from_millis(4));
+            harness.step();
+        }
+    }
+}
+
+/// What the child said before it was killed: its states in order, and the
+/// state of the last copy it saw finish.
+#[derive(Default)]
+struct Heard {
+    states: Vec<u64>,
+    copying: Option<u64>,
+    last_copied: Option<u64>,
+}
+
+impl Heard {
+    fn hear(&mut self, line: &str) {
+        let mut words = line.split_whitespace();
+        match (words.next(), words.next().and_then(|w| w.parse().ok())) {
+            (Some("state"), Some(state)) => self.states.push(state),
+            (Some("copy-begin"), Some(state)) => self.copying = Some(state),
+            (Some("copy-done"), _) => self.last_copied = self.copying.take(),
+            _ => {}
+        }
+    }
+}
+
+fn next(state: &mut u64) -> u64 {
+    *state ^= *state << 13;
+    *state ^= *state >> 7;
+    *state ^= *state << 17;
+    *state
+}
+
+/// Runs a child in `dir` and kills it after `edits` edits and `pause` more.
+fn kill_child(dir: &Path, edits: usize, pause: Duration) -> Heard {
+    let test = crate::support::test_path(module_path!(), "child_editor");
+    let mut child = Command::new(std::env::current_exe().expect("the test binary"))
+        .args([test.as_str(), "--exact", "--nocapture", "--test-threads=1"])
+        .env(CHILD_DIR, dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("spawn the editing child");
+    let mut lines = std::io::BufReader::new(child.stdout.take().expect("piped")).lines();
+    let mut heard = Heard::default();
+    while heard.states.len() < edits {
+        let Some(Ok(line)) = lines.next() else { panic!("the child stopped: {:?}", child.wait()) };
+        if let Some(rest) = line.strip_prefix(PROGRESS) {
+            heard.hear(rest);
+        }
+    }
+    std::thread::sleep(pause);
+    child.kill().expect("SIGKILL");
+    child.wait().expect("reap the child");
+    // What it said before the kill that is still in the pipe.
+    for line in lines.map_while(Result::ok) {
+        if let Some(rest) = line.strip_prefix(PROGRESS) {
+            heard.hear(rest);
+        }
+    }
+    heard
+}
+
+fn files_of(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut files: Vec<_> = std::fs::read_dir(dir).unwrap().flatten().map(|e| e.path()).collect();
+    files.sort();
+    files.into_iter().map(|p| (p.clone(), std::fs::read(&p).unwrap())).collect()
+}
+
+#[test]
+fn a_killed_editor_leaves_a_copy_of_a_state_it_had_never_older_than_its_last_copy() {
+    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("presets/glossy-sphere.ron");
+    let loaded = preset::load(&shipped).unwrap();
+    let mut rng = SystemTime::now().duration_since(UNIX_EPOCH).map_or(99, |d| d.as_nanos() as u64) | 1;
+    let mut recovered_after_a_copy = 0;
+    for run in 0..KILLS {
+        let dir = crate::support::temp_dir(&format!("recovery-crash-{run}"));
+        let mine = dir.join("mine");
+        std::fs::create_dir_all(&mine).unwrap();
+        preset::save(&mine.join("look.ron"), &loaded.scene, loaded.layers()).unwrap();
+        let before = files_of(&mine);
+        let edits = 2 + (next(&mut rng) % 14) as usize;
+        let pause = Duration::from_millis(next(&mut rng) % 60);
+        let heard = kill_child(&dir, edits, pause);
+        assert_eq!(files_of(&mine), before, "run {run}: the user's own files are untouched");
+        let offered = phongmix::preset::recovery::orphans(&dir.join("recovery"));
+        assert!(offered.len() <= 1, "run {run}: one editor, one copy");
+        let Some(orphan) = offered.first() else {
+            assert!(heard.last_copied.is_none(), "run {run}: a finished copy was lost");
+            continue;
+        };
+        let copy = orphan.load().unwrap_or_else(|e| panic!("run {run}: the copy reads whole: {e}"));
+        assert_eq!(copy.problems().count(), 0, "run {run}: every file of the copy is whole");
+        let document = Document::with_paint(&copy.scene, copy.mask, copy.paint, None);
+        let state = digest(document.scene(), document.mask(), document.paint());
+        let at = heard.states.iter().rposition(|s| *s == state);
+        let at = at.unwrap_or_else(|| panic!("run {run}: the copy is a state the editor had (never a mix)"));
+        if let Some(copied) = heard.last_copied {
+            let copied_at = heard.states.iter().rposition(|s| *s == copied).expect("a copied state was said");
+            assert!(
+                at >= copied_at,
+                "run {run}: the copy is state {at}, older than the last finished copy {copied_at}"
+            );
+            recovered_after_a_copy += 1;
+        }
+    }
+    assert!(recovered_after_a_copy >= KILLS / 2, "most kills came after a finished copy: {recovered_after_a_copy}");
+}
