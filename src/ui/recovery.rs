@@ -25,7 +25,8 @@ use crate::ui::work::Work;
 pub const IDLE_SECONDS: f64 = 2.0;
 /// Longest time an unsaved change goes uncopied, however busy the user is.
 pub const BOUND_SECONDS: f64 = 30.0;
-/// Environment variable: `off` keeps no recovery copies.
+/// Environment variable: `off` keeps no recovery copies; `IDLE,BOUND`
+/// (seconds, e.g. `0.5,10`) sets the idle time and the bound.
 pub const AUTOSAVE_VAR: &str = "PHONGMIX_AUTOSAVE";
 /// Environment variable naming the recovery folder (default: `recovery/` in
 /// the platform's data folder, `~/.local/share/phongmix/recovery` on Linux).
@@ -112,7 +113,7 @@ impl Recovery {
             failing: false,
             offered,
             restored: Vec::new(),
-            timing: (IDLE_SECONDS, BOUND_SECONDS),
+            timing: timing_from_environment().unwrap_or((IDLE_SECONDS, BOUND_SECONDS)),
         };
         (recovery, problem)
     }
@@ -183,6 +184,7 @@ impl Recovery {
         let (tx, rx) = std::sync::mpsc::channel();
         let ctx = ctx.clone();
         std::thread::spawn(move || {
+            lowest_priority();
             // The pixels are copied here, not on the UI thread, and the
             // document's planes let go at once: a stroke meanwhile copies nothing.
             let snapshot = snapshot.detached();
@@ -295,6 +297,14 @@ impl Recovery {
     }
 }
 
+/// Puts the calling thread last in the scheduler's queue (nice 19 on
+/// Linux): a copy waits for the frames the user sees, never the other way.
+fn lowest_priority() {
+    // On Linux a thread id names the thread alone; failing leaves the priority as it was.
+    #[cfg(target_os = "linux")]
+    let _ = rustix::process::setpriority_process(Some(rustix::thread::gettid()), 19);
+}
+
 /// "12 s ago", "5 min ago", "3 h ago", "2 days ago" for a Unix time in ms.
 fn age(unix_ms: u64) -> String {
     let now = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_millis() as u64);
@@ -313,6 +323,14 @@ pub(in crate::ui) fn default_root() -> PathBuf {
         return PathBuf::from(dir);
     }
     eframe::storage_dir("phongmix").map_or_else(|| PathBuf::from("phongmix-recovery"), |d| d.join("recovery"))
+}
+
+/// The idle time and bound [`AUTOSAVE_VAR`] sets (`IDLE,BOUND` in seconds), if it does.
+fn timing_from_environment() -> Option<(f64, f64)> {
+    let value = std::env::var(AUTOSAVE_VAR).ok()?;
+    let (idle, bound) = value.split_once(',')?;
+    let seconds = |s: &str| s.trim().parse::<f64>().ok().filter(|v| v.is_finite() && *v >= 0.0);
+    Some((seconds(idle)?, seconds(bound)?))
 }
 
 /// False when [`AUTOSAVE_VAR`] is `off`.
