@@ -239,9 +239,68 @@ fn the_document_follows_its_file_renamed_deleted_or_changed_on_disk() {
     let banner = harness.state().banner().map(|b| b.message.clone()).unwrap_or_default();
     assert!(banner.contains("renamed.ron") && banner.contains("unsaved"), "{banner}");
 
+    let gone = dir.join("gone.ron");
+    harness.state_mut().session_mut().recent.insert(0, gone.clone());
     harness.get_by_label("File").click();
     harness.run();
     harness.get_by_label("Open Recent").hover();
     harness.run();
-    assert!(!harness.state().session().recent.iter().any(|p| !p.exists()), "Open Recent drops files that are gone");
+    assert!(!harness.state().session().recent.contains(&gone), "Open Recent drops files that are gone");
+}
+
+#[test]
+fn deleting_the_open_preset_in_my_presets_makes_the_document_unsaved() {
+    let root = temp_dir("browser-delete-root");
+    let mut harness = editor_on(&root);
+    let mine = harness.state().presets_dir().to_owned();
+    let path = user_preset(&mine);
+    harness.state_mut().set_presets_dir(mine.clone());
+    assert!(harness.state_mut().open_path(&path));
+    settle(&mut harness);
+    harness.get_by_label("More: look").scroll_to_me();
+    harness.run();
+    harness.get_by_label("More: look").click();
+    harness.run();
+    harness.get_by_label("Delete…").click();
+    harness.run();
+    harness.get_by_label("Delete").click();
+    settle(&mut harness);
+    assert!(!path.exists());
+    assert_eq!(harness.state().document().path(), None, "Save asks where instead of writing the old name");
+    assert!(harness.state().is_dirty());
+    assert!(harness.state().banner().is_some_and(|b| b.message.contains("look.ron")));
+}
+
+#[test]
+fn a_copy_that_fails_mid_session_says_so_and_the_session_goes_on() {
+    let root = temp_dir("fail-root");
+    let mut harness = editor_on(&root);
+    let folder = harness.state().recovery_folder().unwrap().to_owned();
+    std::fs::remove_dir_all(&folder).unwrap();
+    std::fs::write(&folder, b"a file where the editor's folder was").unwrap();
+    harness.state_mut().scene_mut().materials[0].shininess = 3.0;
+    let start = Instant::now();
+    while harness.state().banner().is_none() {
+        assert!(start.elapsed() < Duration::from_secs(30), "the failure is reported");
+        std::thread::sleep(Duration::from_millis(20));
+        harness.step();
+    }
+    let banner = harness.state().banner().unwrap().message.clone();
+    assert!(banner.contains("recovery") && banner.contains("session goes on"), "{banner}");
+    harness.state_mut().scene_mut().materials[0].shininess = 4.0;
+    settle(&mut harness);
+    assert_eq!(harness.state().scene().materials[0].shininess, 4.0, "editing goes on");
+}
+
+#[test]
+fn a_clean_quit_removes_the_copy() {
+    let root = temp_dir("quit-root");
+    let mut harness = editor_on(&root);
+    harness.state_mut().scene_mut().materials[0].shininess = 8.0;
+    wait_for_copy(&mut harness);
+    let folder = harness.state().recovery_folder().map(Path::to_owned);
+    eframe::App::on_exit(harness.state_mut());
+    assert!(folder.is_some_and(|f| !f.exists()), "nothing is left to recover after a clean quit");
+    drop(harness);
+    assert!(editor_on(&root).state().offered_recovery_copies().is_empty());
 }
