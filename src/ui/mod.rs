@@ -2,14 +2,14 @@
 //! The only egui code in phongmix.
 //!
 //! The editor is in rooms, each a state of its own that the panels and
-//! windows take only what they need of: the document room ([`work`]: the
+//! windows take only what they need of: the document room (`work`: the
 //! working copy, the document, the stroke in progress, the mesh), the view
-//! room ([`screen`]: the adapter, the viewport's and the frame cache's GPU
-//! side, Auto's plan, the layout), the files room ([`files`]), the painting
-//! room ([`painting`]), the windows ([`windows`]), the messages
-//! ([`messages`]) and the [`Session`]. `EditorApp` is implemented in three
-//! files only: here (the rooms and how they are lent out), [`frame`] (one
-//! frame: the panels, the menus, the actions) and [`api`] (what tests and
+//! room (`screen`: the adapter, the viewport's and the frame cache's GPU
+//! side, Auto's plan, the layout), the files room (`files`), the painting
+//! room (`painting`), the windows (`windows`), the messages
+//! (`messages`) and the [`Session`], and the recovery copies (`recovery`). `EditorApp` is implemented in three
+//! files only: here (the rooms and how they are lent out), `frame` (one
+//! frame: the panels, the menus, the actions) and `api` (what tests and
 //! scripts call).
 //!
 //! `docs/ARCHITECTURE.md` §2 follows one edit from a widget to the screen.

@@ -35,7 +35,7 @@ pub enum PaintTarget {
 
 /// The painting room: the tool's settings (brush, target layer, new-mask
 /// settings), the canvas's views and what it measured on the surface. The
-/// stroke in progress belongs to the document room ([`Work`]).
+/// stroke in progress belongs to the document room (`ui::work::Work`).
 pub struct PaintTool {
     /// Brush settings.
     pub brush: Brush,
