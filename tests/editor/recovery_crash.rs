@@ -4,8 +4,9 @@
 //! they can be; the parent kills it at random moments. After each kill the
 //! copy the next start would offer is a document the child actually had
 //! (scene, mask and paint layer of one and the same state, never a mix), at
-//! least as new as the last copy the child saw finish, and the user's own
-//! files are byte for byte what they were.
+//! least as new as the last copy the child saw committed (its folder's
+//! `current` naming it), and the user's own files are byte for byte what
+//! they were.
 
 use std::io::{BufRead, Write};
 use std::path::{Path, PathBuf};
@@ -68,9 +69,16 @@ fn edit(harness: &mut Harness<'static, EditorApp>, i: usize) {
     }
 }
 
+/// The digest of the copy a recovery folder's `current` names, read from its files.
+fn copy_digest(preset: &Path) -> u64 {
+    let copy = preset::load(preset).expect("a committed copy reads whole");
+    let document = Document::with_paint(&copy.scene, copy.mask, copy.paint, None);
+    digest(document.scene(), document.mask(), document.paint())
+}
+
 /// Runs only inside the child: edits until killed, saying after each edit
-/// which state the document is in, and when a recovery copy begins (of the
-/// state just said) and when it has finished.
+/// which state the document is in, and whenever its recovery folder names a
+/// new copy, which state that copy holds (read back from its files).
 #[test]
 fn child_editor() {
     let Some(dir) = std::env::var_os(CHILD_DIR).map(PathBuf::from) else { return };
@@ -82,20 +90,20 @@ fn child_editor() {
     harness.state_mut().set_autosave_timing(0.0, 0.0);
     assert!(harness.state_mut().open_path(&dir.join("mine").join("look.ron")));
     harness.step();
+    let folder = harness.state().recovery_folder().expect("a recovery folder").to_owned();
     let mut out = std::io::stdout().lock();
-    let mut writing = false;
+    let mut named = String::new();
     for i in 0.. {
         edit(&mut harness, i);
         harness.step();
         writeln!(out, "{PROGRESS} state {}", state_of(harness.state())).expect("report");
         for _ in 0..4 {
-            let now = harness.state().recovery_writing();
-            if now && !writing {
-                writeln!(out, "{PROGRESS} copy-begin {}", state_of(harness.state())).expect("report");
-            } else if !now && writing {
-                writeln!(out, "{PROGRESS} copy-done").expect("report");
+            let current = std::fs::read_to_string(folder.join("current")).unwrap_or_default();
+            if !current.is_empty() && current != named {
+                let held = copy_digest(&folder.join(&current).join("document.ron"));
+                writeln!(out, "{PROGRESS} copied {held}").expect("report");
+                named = current;
             }
-            writing = now;
             out.flush().expect("report");
             std::thread::sleep(Duration::from_millis(4));
             harness.step();
@@ -104,11 +112,10 @@ fn child_editor() {
 }
 
 /// What the child said before it was killed: its states in order, and the
-/// state of the last copy it saw finish.
+/// state of the last copy it saw committed.
 #[derive(Default)]
 struct Heard {
     states: Vec<u64>,
-    copying: Option<u64>,
     last_copied: Option<u64>,
 }
 
@@ -117,8 +124,7 @@ impl Heard {
         let mut words = line.split_whitespace();
         match (words.next(), words.next().and_then(|w| w.parse().ok())) {
             (Some("state"), Some(state)) => self.states.push(state),
-            (Some("copy-begin"), Some(state)) => self.copying = Some(state),
-            (Some("copy-done"), _) => self.last_copied = self.copying.take(),
+            (Some("copied"), Some(state)) => self.last_copied = Some(state),
             _ => {}
         }
     }
@@ -191,12 +197,12 @@ fn a_killed_editor_leaves_a_copy_of_a_state_it_had_never_older_than_its_last_cop
         };
         let copy = orphan.load().unwrap_or_else(|e| panic!("run {run}: the copy reads whole: {e}"));
         assert_eq!(copy.problems().count(), 0, "run {run}: every file of the copy is whole");
-        let document = Document::with_paint(&copy.scene, copy.mask, copy.paint, None);
-        let state = digest(document.scene(), document.mask(), document.paint());
+        let state = copy_digest(&orphan.document_path().expect("a committed copy"));
         let at = heard.states.iter().rposition(|s| *s == state);
         let at = at.unwrap_or_else(|| panic!("run {run}: the copy is a state the editor had (never a mix)"));
         if let Some(copied) = heard.last_copied {
-            let copied_at = heard.states.iter().rposition(|s| *s == copied).expect("a copied state was said");
+            let copied_at = heard.states.iter().rposition(|s| *s == copied);
+            let copied_at = copied_at.unwrap_or_else(|| panic!("run {run}: the copy it saw was of a state it had"));
             assert!(
                 at >= copied_at,
                 "run {run}: the copy is state {at}, older than the last finished copy {copied_at}"
