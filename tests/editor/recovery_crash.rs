@@ -49,8 +49,13 @@ fn digest(content: &Scene, mask: &BlendMask, paint: &PaintLayer) -> u64 {
     hash
 }
 
+/// The state the document is in once the next frame has taken the panels'
+/// edits: the working copy's content (its camera is view state), the mask
+/// and the paint layer (strokes reach the document as they are painted).
+/// Said before that frame, so no copy can be of a state not yet said.
 fn state_of(app: &EditorApp) -> u64 {
-    digest(app.document().scene(), app.mask(), app.paint_layer())
+    let content = Scene { camera: Default::default(), ..app.scene().clone() };
+    digest(&content, app.mask(), app.paint_layer())
 }
 
 /// Edit number `i`: a shininess, a stroke across the paint layer, or a colour.
@@ -69,11 +74,22 @@ fn edit(harness: &mut Harness<'static, EditorApp>, i: usize) {
     }
 }
 
-/// The digest of the copy a recovery folder's `current` names, read from its files.
-fn copy_digest(preset: &Path) -> u64 {
-    let copy = preset::load(preset).expect("a committed copy reads whole");
+/// What a state is, in words (for a failure's message).
+fn summary(materials: &[phongmix::scene::Material; 2], paint: &PaintLayer) -> String {
+    let covered: f32 = paint.coverage().values().iter().sum();
+    format!("shininess={} diffuse.y={} covered={covered:.1}", materials[0].shininess, materials[1].diffuse.y)
+}
+
+/// The digest of the copy at `preset`, read from its files; None when a
+/// file of it is gone (a newer copy was committed and this one removed
+/// while it was being read).
+fn copy_digest(preset: &Path) -> Option<u64> {
+    let copy = preset::load(preset).ok()?;
+    if copy.problems().count() > 0 {
+        return None;
+    }
     let document = Document::with_paint(&copy.scene, copy.mask, copy.paint, None);
-    digest(document.scene(), document.mask(), document.paint())
+    Some(digest(document.scene(), document.mask(), document.paint()))
 }
 
 /// Runs only inside the child: edits until killed, saying after each edit
@@ -95,12 +111,17 @@ fn child_editor() {
     let mut named = String::new();
     for i in 0.. {
         edit(&mut harness, i);
+        let app = harness.state();
+        let summary = summary(&app.scene().materials, app.paint_layer());
+        writeln!(out, "{PROGRESS} state {} {summary}", state_of(app)).expect("report");
+        out.flush().expect("report");
         harness.step();
-        writeln!(out, "{PROGRESS} state {}", state_of(harness.state())).expect("report");
         for _ in 0..4 {
             let current = std::fs::read_to_string(folder.join("current")).unwrap_or_default();
-            if !current.is_empty() && current != named {
-                let held = copy_digest(&folder.join(&current).join("document.ron"));
+            if !current.is_empty()
+                && current != named
+                && let Some(held) = copy_digest(&folder.join(&current).join("document.ron"))
+            {
                 writeln!(out, "{PROGRESS} copied {held}").expect("report");
                 named = current;
             }
@@ -116,6 +137,7 @@ fn child_editor() {
 #[derive(Default)]
 struct Heard {
     states: Vec<u64>,
+    said: Vec<String>,
     last_copied: Option<u64>,
 }
 
@@ -123,7 +145,10 @@ impl Heard {
     fn hear(&mut self, line: &str) {
         let mut words = line.split_whitespace();
         match (words.next(), words.next().and_then(|w| w.parse().ok())) {
-            (Some("state"), Some(state)) => self.states.push(state),
+            (Some("state"), Some(state)) => {
+                self.states.push(state);
+                self.said.push(line.to_owned());
+            }
             (Some("copied"), Some(state)) => self.last_copied = Some(state),
             _ => {}
         }
@@ -138,6 +163,8 @@ fn next(state: &mut u64) -> u64 {
 }
 
 /// Runs a child in `dir` and kills it after `edits` edits and `pause` more.
+/// (A line is heard from where its marker starts: the test harness writes
+/// its own `test … ` before the child's first line, on the same line.)
 fn kill_child(dir: &Path, edits: usize, pause: Duration) -> Heard {
     let test = crate::support::test_path(module_path!(), "child_editor");
     let mut child = Command::new(std::env::current_exe().expect("the test binary"))
@@ -151,7 +178,7 @@ fn kill_child(dir: &Path, edits: usize, pause: Duration) -> Heard {
     let mut heard = Heard::default();
     while heard.states.len() < edits {
         let Some(Ok(line)) = lines.next() else { panic!("the child stopped: {:?}", child.wait()) };
-        if let Some(rest) = line.strip_prefix(PROGRESS) {
+        if let Some((_, rest)) = line.split_once(PROGRESS) {
             heard.hear(rest);
         }
     }
@@ -160,7 +187,7 @@ fn kill_child(dir: &Path, edits: usize, pause: Duration) -> Heard {
     child.wait().expect("reap the child");
     // What it said before the kill that is still in the pipe.
     for line in lines.map_while(Result::ok) {
-        if let Some(rest) = line.strip_prefix(PROGRESS) {
+        if let Some((_, rest)) = line.split_once(PROGRESS) {
             heard.hear(rest);
         }
     }
@@ -197,9 +224,12 @@ fn a_killed_editor_leaves_a_copy_of_a_state_it_had_never_older_than_its_last_cop
         };
         let copy = orphan.load().unwrap_or_else(|e| panic!("run {run}: the copy reads whole: {e}"));
         assert_eq!(copy.problems().count(), 0, "run {run}: every file of the copy is whole");
-        let state = copy_digest(&orphan.document_path().expect("a committed copy"));
+        let state = copy_digest(&orphan.document_path().expect("a committed copy")).expect("the copy reads whole");
         let at = heard.states.iter().rposition(|s| *s == state);
-        let at = at.unwrap_or_else(|| panic!("run {run}: the copy is a state the editor had (never a mix)"));
+        let copied = summary(&copy.scene.materials, copy.paint.as_ref().unwrap_or(&PaintLayer::empty(1, 1)));
+        let at = at.unwrap_or_else(|| {
+            panic!("run {run}: the copy ({state} {copied}) is a state the editor had (never a mix): {:#?}", heard.said)
+        });
         if let Some(copied) = heard.last_copied {
             let copied_at = heard.states.iter().rposition(|s| *s == copied);
             let copied_at = copied_at.unwrap_or_else(|| panic!("run {run}: the copy it saw was of a state it had"));
