@@ -104,9 +104,9 @@ fn search_report(
 ) -> Result<Measured> {
     let bar = progress_bar(0);
     bar.set_message("f64 reference (4×4 and 8×8 samples per pixel)");
-    let found = search::search(offscreen, scene, layers, size, goal, &mut |done, name| {
+    let found = search::search(offscreen, scene, layers, size, goal, &mut |done, most, name| {
         bar.set_position(done as u64);
-        bar.set_length(done as u64 + 1);
+        bar.set_length(most as u64);
         bar.set_message(name.to_owned());
         true
     })?;

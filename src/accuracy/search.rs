@@ -116,7 +116,10 @@ struct Measurer<'s, 'a, 'p> {
     mask: BlendLayers<'a>,
     reference: &'s image::RgbaImage,
     results: Vec<LevelResult>,
-    progress: &'p mut dyn FnMut(usize, &str) -> bool,
+    /// Renders done so far (measurements and re-timings), and at most how many the search makes.
+    done: usize,
+    most: usize,
+    progress: &'p mut dyn FnMut(usize, usize, &str) -> bool,
 }
 
 impl Measurer<'_, '_, '_> {
@@ -127,9 +130,10 @@ impl Measurer<'_, '_, '_> {
         if let Some(k) = self.results.iter().position(|r| r.level.apply(self.scene) == drawn) {
             return Ok(Some(k));
         }
-        if !(self.progress)(self.results.len(), &level.name) {
+        if !(self.progress)(self.done, self.most, &level.name) {
             return Ok(None);
         }
+        self.done += 1;
         let result = ladder::measure(self.offscreen, self.scene, self.mask, self.reference, level)?;
         self.results.push(result);
         Ok(Some(self.results.len() - 1))
@@ -162,9 +166,11 @@ impl Measurer<'_, '_, '_> {
         let mut times: Vec<Vec<f64>> = contenders.iter().map(|&k| vec![self.results[k].time_ms]).collect();
         for _ in 0..RETIME_ROUNDS {
             for (slot, &k) in contenders.iter().enumerate() {
-                if !(self.progress)(self.results.len(), &format!("timing again: {}", self.results[k].level.name)) {
+                let name = format!("timing again: {}", self.results[k].level.name);
+                if !(self.progress)(self.done, self.most, &name) {
                     return Ok(());
                 }
+                self.done += 1;
                 let scene = self.results[k].level.apply(self.scene);
                 times[slot].push(ladder::time_level(self.offscreen, &scene, self.mask, self.reference.dimensions())?.0);
             }
@@ -213,7 +219,8 @@ fn best_step(results: &[LevelResult], current: usize, candidates: &[usize], goal
 }
 
 /// Searches configurations of `scene` for `goal` at `size`; `progress(done,
-/// name)` is called before each measurement and may return false to stop
+/// most, name)` (renders done, at most how many there will be) is called
+/// before each measurement and may return false to stop
 /// (the choice is then made among what was measured).
 pub fn search<'a>(
     offscreen: &mut OffscreenRenderer,
@@ -221,14 +228,17 @@ pub fn search<'a>(
     mask: impl Into<BlendLayers<'a>>,
     size: (u32, u32),
     goal: Goal,
-    progress: &mut dyn FnMut(usize, &str) -> bool,
+    progress: &mut dyn FnMut(usize, usize, &str) -> bool,
 ) -> Result<SearchResult, GpuError> {
     let mask = mask.into();
     let supports_f16 = offscreen.renderer.supports_f16();
     let reference = ladder::reference_image(scene, mask, size)?;
     let floor = ladder::reference_floor(scene, mask, &reference)?;
     let (levels, _) = ladder::levels(scene, supports_f16);
-    let mut m = Measurer { offscreen, scene, mask, reference: &reference, results: Vec::new(), progress };
+    let axes = Axes::of(scene, supports_f16);
+    let most = most_renders(levels.len(), &axes);
+    let mut m =
+        Measurer { offscreen, scene, mask, reference: &reference, results: Vec::new(), done: 0, most, progress };
     let mut single_levels = 0;
     for level in &levels {
         if m.measure(level)?.is_none() {
@@ -236,7 +246,6 @@ pub fn search<'a>(
         }
         single_levels = m.results.len();
     }
-    let axes = Axes::of(scene, supports_f16);
     let mut at = [0usize; 5];
     let mut current = m.measure(&axes.level(at))?;
     for _ in 0..MAX_STEPS {
@@ -271,6 +280,17 @@ pub fn search<'a>(
         floor,
         goal,
     })
+}
+
+/// At most how many renders a search makes: the single-setting levels, the
+/// cheapest configuration, each coordinate step's neighbours (a step moves
+/// one axis up one setting, so there are at most as many steps as settings
+/// above the cheapest), and the contenders' re-timing rounds. Configurations
+/// that draw the same are measured once, so a search usually makes fewer.
+fn most_renders(single_levels: usize, axes: &Axes) -> usize {
+    let lengths = axes.lengths();
+    let steps = lengths.iter().map(|len| len.saturating_sub(1)).sum::<usize>().min(MAX_STEPS);
+    single_levels + 1 + steps * lengths.len() + RETIMED * RETIME_ROUNDS
 }
 
 /// The FLIP error of the GPU image of `level` against `reference` (no timing).

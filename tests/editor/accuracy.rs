@@ -65,11 +65,21 @@ fn the_ladder_runs_in_the_background_and_a_level_applies() {
     assert!(changed > (after.width() * after.height() / 4) as usize, "the map covers the viewport ({changed} px)");
     // Applying levels changes only the quality: the results still describe the scene.
     assert!(harness.query_by_label("The scene or the view changed since this run.").is_none());
-    // Turning the view makes them an earlier view's.
+    // Turning the view makes them an earlier view's: the map goes with it.
     harness.state_mut().scene_mut().camera.yaw_deg += 10.0;
     settle(&mut harness);
     harness.get_by_label("The scene or the view changed since this run.");
     harness.get_by_label("Measure again");
+    assert_eq!(harness.state().accuracy().overlay_level(), None, "a map of an earlier view is not left on the view");
+    // Back to the measured view, the map can be shown again; closing the window takes it away.
+    harness.state_mut().scene_mut().camera.yaw_deg -= 10.0;
+    settle(&mut harness);
+    harness.get_by_label("Show the error map over the viewport").click();
+    settle(&mut harness);
+    assert_eq!(harness.state().accuracy().overlay_level(), Some(0));
+    harness.state_mut().session_mut().show_accuracy = false;
+    settle(&mut harness);
+    assert_eq!(harness.state().accuracy().overlay_level(), None, "the map goes with the window");
 }
 
 #[test]
@@ -129,4 +139,31 @@ fn auto_quality_applies_its_choice_as_one_undo_step_and_says_when_it_is_stale() 
     settle(&mut harness);
     assert!(harness.state().auto_choice_is_stale());
     harness.get_by_label_contains("changed enough since");
+}
+
+#[test]
+fn an_unreachable_target_offers_the_closest_and_leaves_the_scene_as_it_was() {
+    let mut harness = editor();
+    open_window(&mut harness);
+    let before = harness.state().scene().clone();
+    let ctx = harness.ctx.clone();
+    harness.state_mut().find_quality_for_flip(&ctx, 1e-6);
+    let start = Instant::now();
+    let mut counted = false;
+    while harness.state().accuracy().is_running() {
+        assert!(start.elapsed() < Duration::from_secs(300), "the search finishes");
+        harness.step();
+        counted |= harness.query_by_label_contains("of at most").is_some();
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    settle(&mut harness);
+    assert!(counted, "progress counts the renders against at most how many there will be");
+    let choice = harness.state().auto_choice().expect("the closest is named").clone();
+    assert!(!choice.met);
+    assert_eq!(harness.state().scene(), &before, "a configuration that misses the goal is never applied unasked");
+    harness.get_by_label_contains("not applied");
+    harness.get_by_label("Apply it anyway").click();
+    settle(&mut harness);
+    assert_ne!(harness.state().scene(), &before, "applied when asked");
+    harness.get_by_label_contains("applied as you asked");
 }

@@ -17,7 +17,7 @@ const SIZE: (u32, u32) = (160, 120);
 fn run(goal: Goal) -> (SearchResult, Scene, BlendMask) {
     let mut offscreen = crate::support::offscreen();
     let (scene, mask) = (Scene::default(), BlendMask::default());
-    let found = search::search(&mut offscreen, &scene, &mask, SIZE, goal, &mut |_, _| true).unwrap();
+    let found = search::search(&mut offscreen, &scene, &mask, SIZE, goal, &mut |_, _, _| true).unwrap();
     (found, scene, mask)
 }
 

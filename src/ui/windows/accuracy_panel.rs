@@ -46,7 +46,7 @@ fn measure(
     progress: &mut dyn FnMut(usize, usize, &str) -> bool,
 ) -> Result<Outcome, crate::gpu::GpuError> {
     if let Some(goal) = goal {
-        let found = search::search(offscreen, scene, layers, size, goal, &mut |done, name| progress(done, 0, name))?;
+        let found = search::search(offscreen, scene, layers, size, goal, progress)?;
         let search = Some((goal, found.chosen, found.met));
         return Ok(Outcome { results: found.results, skipped: Vec::new(), floor: found.floor, search });
     }
@@ -63,6 +63,8 @@ struct Job {
     messages: Receiver<Message>,
     cancel: Arc<AtomicBool>,
     progress: (usize, usize, String),
+    /// The search's goal (None: the ladder).
+    goal: Option<Goal>,
     thread: Option<std::thread::JoinHandle<()>>,
 }
 
@@ -113,7 +115,7 @@ fn spawn(ctx: egui::Context, scene: Scene, textures: SceneTextures, size: (u32, 
         let _ = tx.send(Message::Done(result));
         ctx.request_repaint();
     });
-    Job { messages: rx, cancel, progress: (0, 1, "starting".into()), thread: Some(thread) }
+    Job { messages: rx, cancel, progress: (0, 1, "starting".into()), goal, thread: Some(thread) }
 }
 
 impl AccuracyPanel {
@@ -220,9 +222,13 @@ impl AccuracyDesk<'_> {
             match &self.accuracy.job {
                 Some(job) => {
                     let (done, total, name) = &job.progress;
+                    let counted = match job.goal {
+                        Some(_) => format!("{done} of at most {total}"),
+                        None => format!("{done}/{total}"),
+                    };
                     ui.add(
                         egui::ProgressBar::new(*done as f32 / (*total).max(1) as f32)
-                            .text(format!("{name} ({done}/{total})")),
+                            .text(format!("{name} ({counted})")),
                     );
                     if ui.button("Cancel").clicked() {
                         job.cancel.store(true, Ordering::Relaxed);
@@ -263,6 +269,10 @@ impl AccuracyDesk<'_> {
         if let Some(level) = apply.and_then(|k| self.accuracy.results.get(k)).map(|r| r.level.clone()) {
             self.apply_level(&level);
         }
+        if !*open {
+            // The map goes with the window.
+            self.accuracy.overlay = None;
+        }
         self.apply_auto_choice();
     }
 
@@ -291,8 +301,14 @@ impl AccuracyDesk<'_> {
             });
         }
         let mut overlay_on = self.accuracy.overlay.is_some();
-        ui.checkbox(&mut overlay_on, "Show the error map over the viewport")
-            .on_hover_text("Where the chosen level differs from the reference, as the run measured it");
+        let hover = if stale {
+            "The map is of an earlier scene or view: measure again to see this one's"
+        } else {
+            "Where the chosen level differs from the reference, as the run measured it"
+        };
+        ui.add_enabled(!stale, egui::Checkbox::new(&mut overlay_on, "Show the error map over the viewport"))
+            .on_hover_text(hover)
+            .on_disabled_hover_text(hover);
         legend(ui, &mut self.accuracy.legend);
         if !overlay_on {
             self.accuracy.overlay = None;
@@ -304,13 +320,17 @@ impl AccuracyDesk<'_> {
     /// One row per level: Apply, its error map, name, FLIP and time; returns the level to apply.
     fn level_table(&mut self, ui: &mut egui::Ui) -> Option<usize> {
         let mut apply = None;
+        let stale = self.accuracy_is_stale();
         egui::Grid::new("levels").striped(true).spacing([6.0, 2.0]).show(ui, |ui| {
             for (k, r) in self.accuracy.results.iter().enumerate() {
                 let button = ui.small_button("Apply").accessible_name(format!("Apply {}", r.level.name));
                 if button.clicked() {
                     apply = Some(k);
                 }
-                ui.radio_value(&mut self.accuracy.overlay, Some(k), "map");
+                let map = ui.add_enabled(!stale, egui::RadioButton::new(self.accuracy.overlay == Some(k), "map"));
+                if map.clicked() {
+                    self.accuracy.overlay = Some(k);
+                }
                 ui.label(&r.level.name);
                 ui.label(format!("FLIP {:.4}", r.flip_mean));
                 ui.label(format!("{:.2} ms", r.time_ms));
@@ -332,21 +352,17 @@ impl AccuracyDesk<'_> {
         })
     }
 
-    /// Draws the chosen FLIP map over the viewport, half transparent; a map
-    /// of an older view is dimmed and labelled as such.
+    /// Draws the chosen FLIP map over the viewport, half transparent. The
+    /// map goes once it no longer describes what is on screen (the scene,
+    /// the view or the images changed since the run), and with the window.
     pub(in crate::ui) fn overlay(&mut self, ui: &egui::Ui, rect: egui::Rect) {
-        let stale = self.accuracy_is_stale();
+        if self.accuracy.overlay.is_some() && self.accuracy_is_stale() {
+            self.accuracy.overlay = None;
+        }
         if let Some(texture) = self.accuracy.overlay(ui.ctx()) {
             let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-            let alpha = if stale { 70 } else { 170 };
             let painter = ui.painter().with_clip_rect(rect);
-            painter.image(texture.id(), rect, uv, egui::Color32::from_white_alpha(alpha));
-            if stale {
-                let text = "error map of an earlier view: measure again in the Accuracy window";
-                let at = rect.left_bottom() + egui::vec2(8.0, -8.0);
-                let font = egui::FontId::proportional(14.0);
-                painter.text(at, egui::Align2::LEFT_BOTTOM, text, font, ui.visuals().warn_fg_color);
-            }
+            painter.image(texture.id(), rect, uv, egui::Color32::from_white_alpha(170));
         }
     }
 }

@@ -2,7 +2,7 @@
 //! axis, the Pareto front in red) and the FLIP map's colour scale.
 
 use eframe::egui;
-use egui_plot::{HoverPosition, Line, Plot, PlotPoint, Points};
+use egui_plot::{GridInput, GridMark, HoverPosition, Line, Plot, PlotPoint, Points};
 
 use crate::accuracy::ladder::{self, LevelResult};
 
@@ -23,6 +23,31 @@ fn ms_label(log: f64) -> String {
     }
 }
 
+/// How many labelled marks the FLIP axis aims for.
+const FLIP_MARKS: f64 = 5.0;
+
+/// The FLIP axis's marks: a 1, 2 or 5 × 10ⁿ step giving about
+/// [`FLIP_MARKS`] labelled marks over the visible range, with fifths of it
+/// between (the default spacer's powers of ten left a narrow range of
+/// errors, 0.016 to 0.020, with one label).
+fn flip_marks(input: GridInput) -> Vec<GridMark> {
+    let (lo, hi) = input.bounds;
+    let span = (hi - lo).abs().max(1e-9);
+    let raw = span / FLIP_MARKS;
+    let magnitude = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0].into_iter().map(|m| m * magnitude).find(|s| *s >= raw).unwrap_or(raw);
+    let fine = step / 5.0;
+    let first = (lo / fine).ceil() as i64;
+    let last = (hi / fine).floor() as i64;
+    (first..=last)
+        .map(|k| {
+            let value = k as f64 * fine;
+            let major = k.rem_euclid(5) == 0;
+            GridMark { value, step_size: if major { step } else { fine } }
+        })
+        .collect()
+}
+
 /// The scatter plot (time on a logarithmic axis labelled in ms, FLIP up);
 /// hovering a point names its level, FLIP and time. Returns the level the
 /// user clicked.
@@ -37,6 +62,8 @@ pub(in crate::ui) fn plot(ui: &mut egui::Ui, results: &[LevelResult]) -> Option<
         .x_axis_label("frame time (logarithmic)")
         .y_axis_label("FLIP mean")
         .x_axis_formatter(|mark, _| ms_label(mark.value))
+        .y_grid_spacer(flip_marks)
+        .y_axis_formatter(|mark, _| format!("{:.3}", mark.value))
         .label_formatter(|hover| match hover {
             HoverPosition::NearDataPoint { plot_name, position, .. } => {
                 Some(format!("{plot_name}\nFLIP {:.4}\n{}", position.y, ms_label(position.x)))
@@ -84,6 +111,15 @@ pub(in crate::ui) fn legend(ui: &mut egui::Ui, texture: &mut Option<egui::Textur
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn the_flip_axis_has_several_labelled_marks_over_a_narrow_range() {
+        let input = super::GridInput { bounds: (0.0158, 0.0342), base_step_size: 1e-4 };
+        let marks = super::flip_marks(input);
+        let major: Vec<f64> = marks.iter().filter(|m| m.step_size > 0.004).map(|m| m.value).collect();
+        assert!((3..=10).contains(&major.len()), "{major:?}");
+        assert!(marks.iter().all(|m| (0.0158..=0.0342).contains(&m.value)));
+    }
+
     #[test]
     fn the_time_axis_is_labelled_in_milliseconds() {
         assert_eq!(super::ms_label(super::log_ms(12.3)), "12 ms");

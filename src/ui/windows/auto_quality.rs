@@ -51,6 +51,9 @@ pub struct AutoQuality {
     budget_ms: f64,
     /// A finished search's choice, applied at the end of the frame.
     pending: Option<Level>,
+    /// The closest configuration a search found when none met its goal:
+    /// offered, never applied unasked.
+    closest: Option<Level>,
     /// The last choice.
     pub last: Option<Choice>,
     /// The scene and layer revisions the last search measured.
@@ -59,7 +62,15 @@ pub struct AutoQuality {
 
 impl Default for AutoQuality {
     fn default() -> Self {
-        Self { kind: GoalKind::Error, target_flip: 0.02, budget_ms: 16.0, pending: None, last: None, measured: None }
+        Self {
+            kind: GoalKind::Error,
+            target_flip: 0.02,
+            budget_ms: 16.0,
+            pending: None,
+            closest: None,
+            last: None,
+            measured: None,
+        }
     }
 }
 
@@ -71,11 +82,16 @@ impl AutoQuality {
         }
     }
 
-    /// Takes a finished run's outcome: a search's choice is kept to apply.
+    /// Takes a finished run's outcome: a search's choice that meets its goal
+    /// is kept to apply; when none does, the closest is only offered.
     pub(in crate::ui) fn finished(&mut self, search: Option<(Goal, Option<usize>, bool)>, results: &[LevelResult]) {
         let Some((goal, chosen, met)) = search else { return };
         let Some(r) = chosen.and_then(|k| results.get(k)) else { return };
-        self.pending = Some(r.level.clone());
+        if met {
+            (self.pending, self.closest) = (Some(r.level.clone()), None);
+        } else {
+            (self.pending, self.closest) = (None, Some(r.level.clone()));
+        }
         self.last = Some(Choice { name: r.level.name.clone(), flip_mean: r.flip_mean, time_ms: r.time_ms, met, goal });
     }
 }
@@ -137,18 +153,28 @@ impl AccuracyDesk<'_> {
             self.start_measuring(ctx, Some(goal));
         }
         let Some(choice) = self.accuracy.auto.last.clone() else { return };
-        let text = format!(
-            "{} {}: {} — FLIP {:.4}, {:.2} ms",
-            if choice.met { "Applied, meets" } else { "Applied the closest to" },
-            choice.goal,
-            choice.name,
-            choice.flip_mean,
-            choice.time_ms
-        );
         if choice.met {
-            ui.label(text);
+            ui.label(format!(
+                "Applied, meets {}: {} — FLIP {:.4}, {:.2} ms",
+                choice.goal, choice.name, choice.flip_mean, choice.time_ms
+            ));
         } else {
-            ui.colored_label(ui.visuals().warn_fg_color, text);
+            ui.horizontal_wrapped(|ui| {
+                ui.colored_label(
+                    ui.visuals().warn_fg_color,
+                    format!(
+                        "Nothing measured meets {}; the closest is {} — FLIP {:.4}, {:.2} ms ({})",
+                        choice.goal,
+                        choice.name,
+                        choice.flip_mean,
+                        choice.time_ms,
+                        if self.accuracy.auto.closest.is_some() { "not applied" } else { "applied as you asked" }
+                    ),
+                );
+                if self.accuracy.auto.closest.is_some() && ui.button("Apply it anyway").clicked() {
+                    self.accuracy.auto.pending = self.accuracy.auto.closest.take();
+                }
+            });
         }
         if self.auto_choice_is_stale() {
             ui.colored_label(
