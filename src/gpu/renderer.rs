@@ -14,7 +14,7 @@ use super::target::RenderTarget;
 use super::uniforms::FrameUniforms;
 use super::{GpuError, PHONG_F16_WGSL, PHONG_WGSL, layout};
 use crate::geometry::{self, MeshCache, ShapeMesh};
-use crate::mask::{Addressing, BlendLayers};
+use crate::mask::{Addressing, BlendLayers, TexturesRevision};
 use crate::scene::{BACKGROUND, MaskFilter, Precision, Scene, SceneMatrices};
 use crate::shading::Features;
 
@@ -70,6 +70,9 @@ pub struct Renderer {
     paint: PaintTextures,
     samplers: [wgpu::Sampler; 4],
     bind_group: Option<(wgpu::BindGroup, MaskFilter, Addressing)>,
+    /// The images' revision (and whether mipmapped) the textures hold: a
+    /// frame with the same has no texture to look at.
+    synced: Option<(TexturesRevision, bool)>,
     stats: RenderStats,
     meshes: MeshCache,
     specialization: Specialization,
@@ -143,6 +146,7 @@ impl Renderer {
             mask: None,
             paint: PaintTextures::default(),
             bind_group: None,
+            synced: None,
             stats: RenderStats::default(),
             meshes: MeshCache::default(),
             specialization: Specialization::ByScene,
@@ -233,8 +237,13 @@ impl Renderer {
             Err(e) => return Err(e),
         };
         let mipmapped = scene.quality.mask_filter.uses_mipmaps();
-        self.sync_mask(layers.pattern, mipmapped)?;
-        self.sync_paint(layers, mipmapped)?;
+        let images = (layers.revision(), mipmapped);
+        if self.synced != Some(images) {
+            self.synced = None;
+            self.sync_mask(layers.pattern, mipmapped)?;
+            self.sync_paint(layers, mipmapped)?;
+            self.synced = Some(images);
+        }
         self.sync_bind_group(scene.quality.mask_filter, scene.shape.periodic());
         let mut features = match self.specialization {
             Specialization::ByScene => Features::of(scene, layers),

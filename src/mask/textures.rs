@@ -20,6 +20,16 @@ pub struct SceneTextures {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub struct TexturesRevision([u64; 3]);
 
+impl BlendLayers<'_> {
+    /// The revision of every plane the view shows (0 for a paint layer it
+    /// has none of): equal revisions, the same pixels, so a renderer that
+    /// uploaded these revisions has nothing to upload.
+    pub fn revision(&self) -> TexturesRevision {
+        let paint = |plane: fn(&PaintLayer) -> &BlendMask| self.paint.map_or(0, |p| plane(p).revision());
+        TexturesRevision([self.pattern.revision(), paint(PaintLayer::values), paint(PaintLayer::coverage)])
+    }
+}
+
 impl SceneTextures {
     /// A bundle of a pattern and a paint layer (empty: nothing painted).
     pub fn new(pattern: BlendMask, paint: PaintLayer) -> Self {
@@ -61,7 +71,7 @@ impl SceneTextures {
 
     /// The revision of every image plane.
     pub fn revision(&self) -> TexturesRevision {
-        TexturesRevision([self.pattern.revision(), self.paint.values().revision(), self.paint.coverage().revision()])
+        self.layers().revision()
     }
 
     /// Every plane, to edit, in the undo history's plane order (each image
