@@ -2,6 +2,7 @@
 //! its PNG input/output and the built-in figure pattern.
 
 mod brush;
+mod brush_fields;
 mod decode;
 mod figure;
 mod history;
@@ -16,6 +17,7 @@ mod surface_atlas;
 mod textures;
 
 pub use brush::{Brush, RADIUS_RANGE, SPACING_FRACTION, Stroke, blend_toward, falloff};
+pub use brush_fields::BRUSH_FIELDS;
 pub use figure::figure_mask;
 pub use history::{DEFAULT_BUDGET_BYTES, MaskHistory, StrokeRecorder, TILE};
 pub use io::{ImportChannel, MAX_MASK_SIDE, MaskError};

@@ -112,6 +112,8 @@ impl EditorApp {
         if let Err(lost) = self.work.step_history(forward) {
             self.say.warn(lost.to_string());
         }
+        // Density… shows the density of the layer as it is now, not an undone one.
+        self.tool.adopt_density(&self.work);
     }
 
     fn menu(&mut self, ui: &mut egui::Ui) {

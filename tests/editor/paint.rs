@@ -208,6 +208,33 @@ fn a_new_paint_density_resamples_the_layer_as_one_undo_step() {
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     settle(&mut harness);
     assert_eq!(harness.state().paint_layer(), &before, "one undo step back to the layer as it was");
+    let density = harness.state().paint_tool().density;
+    assert!((density - 256.0).abs() < 2.0, "Density… shows the layer's density again after undo, not 128: {density}");
+}
+
+#[test]
+fn brush_rows_reset_on_right_click_and_the_panel_stays_put_while_the_brush_changes() {
+    let mut harness = editor();
+    harness.get_by_label("Mask").click();
+    settle(&mut harness);
+    let rows = |h: &Editor| {
+        ["Brush radius", "Brush hardness", "Brush value", "Paint on the model"].map(|l| h.get_by_label(l).rect())
+    };
+    let before = rows(&harness);
+    for _ in 0..30 {
+        harness.key_press(egui::Key::CloseBracket);
+    }
+    settle(&mut harness);
+    assert_eq!(harness.state().paint_tool().brush.radius, phongmix::mask::RADIUS_RANGE.1, "] grows the brush");
+    assert_eq!(rows(&harness), before, "a long radius moves nothing in the panel");
+    harness.get_by_label("Paint the pattern (repeats)").click();
+    settle(&mut harness);
+    assert_eq!(rows(&harness), before, "ticking the pattern moves no row under the pointer");
+    harness.get_by_label("Brush radius").click_secondary();
+    settle(&mut harness);
+    harness.get_by_label("Reset to default (16 texels)").click();
+    settle(&mut harness);
+    assert_eq!(harness.state().paint_tool().brush.radius, 16.0, "right-click resets the radius to its default");
 }
 
 /// An empty paint layer made for the tube is refitted to the sphere by the

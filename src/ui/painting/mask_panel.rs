@@ -5,10 +5,11 @@
 use eframe::egui;
 use glam::DVec2;
 
-use crate::mask::{BlendMask, DENSITY_RANGE, ImportChannel, RADIUS_RANGE, layer_bytes};
+use crate::mask::{BlendMask, DENSITY_RANGE, ImportChannel, layer_bytes};
 use crate::ui::files::DialogKind;
 use crate::ui::painting::mask_canvas::{self, CanvasImage};
 use crate::ui::painting::{PaintTarget, PaintTool, Painting, StrokeEvent};
+use crate::ui::panels::rows::field_row;
 use crate::ui::viewport::view_controls::ViewTool;
 
 /// Sizes offered for a new mask.
@@ -53,12 +54,16 @@ impl Painting<'_> {
         let mut dialog = None;
         let surface = self.tool.target == PaintTarget::Surface;
         let layer = if surface { "paint layer" } else { "pattern" };
-        ui.horizontal_wrapped(|ui| {
+        // The layer's own menu on a row of its own: the buttons below wrap
+        // the same way for both layers, so switching moves no row.
+        ui.horizontal(|ui| {
             if surface {
                 self.density_menu(ui);
             } else {
                 self.new_mask_menu(ui);
             }
+        });
+        ui.horizontal_wrapped(|ui| {
             let clear = if surface {
                 "Nothing painted: the pattern shows everywhere"
             } else {
@@ -85,13 +90,20 @@ impl Painting<'_> {
                 dialog = Some(DialogKind::ExportMask);
             }
         });
-        if !surface {
+        // Always there (disabled for the paint layer), so ticking "Paint the
+        // pattern" never moves the rows below under the pointer.
+        ui.add_enabled_ui(!surface, |ui| {
             ui.horizontal(|ui| {
-                ui.label("Import β from").on_hover_text("Which channel of an imported image becomes β");
+                let help = if surface {
+                    "For the pattern: an image imported into the paint layer gives grey and alpha"
+                } else {
+                    "Which channel of an imported image becomes β"
+                };
+                ui.label("Import β from").on_hover_text(help).on_disabled_hover_text(help);
                 ui.radio_value(&mut self.tool.import_channel, ImportChannel::Red, "red");
                 ui.radio_value(&mut self.tool.import_channel, ImportChannel::Luminance, "luminance");
             });
-        }
+        });
         dialog
     }
 
@@ -118,30 +130,13 @@ impl Painting<'_> {
     }
 
     fn brush_settings(&mut self, ui: &mut egui::Ui) {
-        let b = &mut self.tool.brush;
+        let defaults = crate::mask::Brush::default();
         egui::Grid::new("brush").num_columns(2).show(ui, |ui| {
-            let (lo, hi) = RADIUS_RANGE;
-            let help = format!(
-                "The brush's radius in texels of the layer painted ({lo} to {hi}; default 16). [ and ] change it"
-            );
-            ui.label("Radius").on_hover_text(&help);
-            ui.add(egui::Slider::new(&mut b.radius, lo..=hi).logarithmic(true).suffix(" texels"))
-                .on_hover_text(&help)
-                .accessible_name("Brush radius");
-            ui.end_row();
-            let help = "Fraction of the radius painted at full strength; the edge fades to 0 (0 to 1; default 0.6)";
-            ui.label("Hardness").on_hover_text(help);
-            ui.add(egui::Slider::new(&mut b.hardness, 0.0..=1.0)).on_hover_text(help).accessible_name("Brush hardness");
-            ui.end_row();
-            let help = "How far one stamp moves β toward the value (0 to 1; default 1)";
-            ui.label("Strength").on_hover_text(help);
-            ui.add(egui::Slider::new(&mut b.strength, 0.0..=1.0)).on_hover_text(help).accessible_name("Brush strength");
-            ui.end_row();
-            let help = "The β the brush paints: 0 = material 0, 1 = material 1 (default 1)";
-            ui.label("Value β").on_hover_text(help);
-            ui.add(egui::Slider::new(&mut b.value, 0.0..=1.0)).on_hover_text(help).accessible_name("Brush value");
-            ui.end_row();
+            for spec in crate::mask::BRUSH_FIELDS {
+                field_row(ui, spec, None, &mut self.tool.brush, &defaults);
+            }
         });
+        let b = &mut self.tool.brush;
         ui.checkbox(&mut b.eraser, "Eraser (the pattern: β toward 0; the paint layer: removes paint)");
         let mut on_model = self.tool.tool == ViewTool::Paint;
         let response = ui

@@ -2,7 +2,7 @@
 
 mod geometry;
 mod material;
-mod rows;
+pub(in crate::ui) mod rows;
 
 use eframe::egui;
 

@@ -125,13 +125,25 @@ fn real(
     let before = *value;
     let response = match info.widget {
         Widget::Slider | Widget::LogSlider => {
-            ui.spacing_mut().slider_width = (ui.available_width() - 70.0).clamp(120.0, 260.0);
-            let slider = egui::Slider::new(value, lo..=hi)
-                .logarithmic(info.widget == Widget::LogSlider)
-                .smallest_positive(0.1_f64.min(f64::from(hi)))
-                .suffix(info.unit)
-                .clamping(egui::SliderClamping::Never);
-            ui.add(slider)
+            // The number box is as wide as the offered range's widest value,
+            // so a value growing from 16 to 1024 moves nothing beside it.
+            let widest = [lo, hi].map(|v| format!("{v:.2}{}", info.unit));
+            let font = egui::TextStyle::Button.resolve(ui.style());
+            let text = |t: &String| ui.painter().layout_no_wrap(t.clone(), font.clone(), egui::Color32::WHITE).size().x;
+            let number = widest.iter().map(text).fold(0.0, f32::max) + 2.0 * ui.spacing().button_padding.x + 4.0;
+            ui.scope(|ui| {
+                let slider_width = (ui.available_width() - number - 10.0).clamp(120.0, 260.0);
+                let spacing = ui.spacing_mut();
+                spacing.interact_size.x = spacing.interact_size.x.max(number);
+                spacing.slider_width = slider_width;
+                let slider = egui::Slider::new(value, lo..=hi)
+                    .logarithmic(info.widget == Widget::LogSlider)
+                    .smallest_positive(0.1_f64.min(f64::from(hi)))
+                    .suffix(info.unit)
+                    .clamping(egui::SliderClamping::Never);
+                ui.add(slider)
+            })
+            .inner
         }
         _ => ui.add(egui::DragValue::new(value).speed(info.step).max_decimals(4).suffix(info.unit)),
     };
