@@ -304,3 +304,39 @@ fn a_clean_quit_removes_the_copy() {
     drop(harness);
     assert!(editor_on(&root).state().offered_recovery_copies().is_empty());
 }
+
+#[test]
+fn a_copy_waits_for_a_pause_but_never_longer_than_the_bound() {
+    let root = temp_dir("policy-root");
+    let mut harness = editor_on(&root);
+    harness.state_mut().set_autosave_timing(phongmix::ui::IDLE_SECONDS, phongmix::ui::BOUND_SECONDS);
+    let folder = harness.state().recovery_folder().unwrap().to_owned();
+    let copied = |h: &Harness<'static, EditorApp>| h.state().recovery_writing() || folder.join("current").exists();
+    // A user who never stops: the pointer moves and a value changes every frame (50 ms of the editor's time).
+    let frames_to_bound = (phongmix::ui::BOUND_SECONDS / 0.05) as usize;
+    let mut first_copy = None;
+    for frame in 0..frames_to_bound + 40 {
+        harness.hover_at(egui::pos2(600.0 + (frame % 50) as f32, 400.0));
+        harness.state_mut().scene_mut().materials[0].shininess = 10.0 + frame as f32 * 0.01;
+        harness.step();
+        if copied(&harness) {
+            first_copy = Some(frame);
+            break;
+        }
+    }
+    let first = first_copy.expect("a copy within the bound however busy the user is");
+    let at = first as f64 * 0.05;
+    assert!(at > phongmix::ui::BOUND_SECONDS - 1.0, "no copy while the user keeps going, before the bound ({at} s)");
+    wait_idle(&mut harness);
+    // One more change, then the user stops: the copy comes once the pause is long enough.
+    harness.state_mut().scene_mut().materials[0].shininess = 99.0;
+    harness.step();
+    let mut frames = 0;
+    while !harness.state().recovery_writing() {
+        harness.step();
+        frames += 1;
+        assert!(frames < 200, "the pause's copy came");
+    }
+    let waited = frames as f64 * 0.05;
+    assert!((phongmix::ui::IDLE_SECONDS - 0.2..phongmix::ui::IDLE_SECONDS + 0.3).contains(&waited), "{waited} s");
+}

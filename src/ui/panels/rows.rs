@@ -127,12 +127,14 @@ fn real(
         Widget::Slider | Widget::LogSlider => {
             // The number box is as wide as the offered range's widest value,
             // so a value growing from 16 to 1024 moves nothing beside it.
-            let widest = [lo, hi].map(|v| format!("{v:.2}{}", info.unit));
+            let widest = [lo, hi].map(|v| format!("{v:.1}{}", info.unit));
             let font = egui::TextStyle::Button.resolve(ui.style());
             let text = |t: &String| ui.painter().layout_no_wrap(t.clone(), font.clone(), egui::Color32::WHITE).size().x;
             let number = widest.iter().map(text).fold(0.0, f32::max) + 2.0 * ui.spacing().button_padding.x + 4.0;
             ui.scope(|ui| {
-                let slider_width = (ui.available_width() - number - 10.0).clamp(120.0, 260.0);
+                // The slider takes what the row has left, so the row never grows past it.
+                let gap = ui.spacing().item_spacing.x + 2.0;
+                let slider_width = (ui.available_width() - number - gap).clamp(60.0, 260.0);
                 let spacing = ui.spacing_mut();
                 spacing.interact_size.x = spacing.interact_size.x.max(number);
                 spacing.slider_width = slider_width;
