@@ -33,7 +33,6 @@ pub const AUTOSAVE_VAR: &str = "PHONGMIX_AUTOSAVE";
 pub const RECOVERY_DIR_VAR: &str = "PHONGMIX_RECOVERY_DIR";
 
 /// What a copy holds: the document's content and its images' revision.
-#[derive(Clone, PartialEq)]
 struct Copied {
     content: Scene,
     textures: TexturesRevision,
@@ -48,6 +47,15 @@ impl Copied {
             textures: document.textures().revision(),
             path: document.path().map(ToOwned::to_owned),
         }
+    }
+
+    /// True when the copy holds what `work`'s document holds now (compared
+    /// in place: this runs every frame the document is dirty).
+    fn holds(&self, work: &Work) -> bool {
+        let document = &work.document;
+        self.textures == document.textures().revision()
+            && self.path.as_deref() == document.path()
+            && self.content == *document.scene()
     }
 }
 
@@ -155,8 +163,7 @@ impl Recovery {
             self.restored.drain(..).for_each(Orphan::discard);
             return;
         }
-        let now = Copied::of(work);
-        if self.copied.as_ref() == Some(&now) {
+        if self.copied.as_ref().is_some_and(|copy| copy.holds(work)) {
             self.dirty_since = None;
             return;
         }
@@ -164,7 +171,7 @@ impl Recovery {
         let (idle, bound) = self.timing;
         let quiet = work.now - self.last_activity;
         if work.stroke.is_none() && (quiet >= idle || work.now - since >= bound) {
-            self.start(ctx, work, now);
+            self.start(ctx, work, Copied::of(work));
         } else {
             let wait = (idle - quiet).min(bound - (work.now - since)).max(0.01);
             ctx.request_repaint_after(std::time::Duration::from_secs_f64(wait));

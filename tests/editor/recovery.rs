@@ -57,6 +57,11 @@ fn wait_for_copy(harness: &mut Harness<'static, EditorApp>) -> PathBuf {
     }
 }
 
+/// The banner's message ("" without one).
+fn banner_text(harness: &Harness<'static, EditorApp>) -> String {
+    harness.state().banner().map(|b| b.message.clone()).unwrap_or_default()
+}
+
 /// Steps until no copy is being written.
 fn wait_idle(harness: &mut Harness<'static, EditorApp>) {
     let start = Instant::now();
@@ -169,7 +174,7 @@ fn a_corrupt_copy_is_offered_as_broken_and_the_editor_starts() {
     assert_eq!(harness.state().offered_recovery_copies().len(), 1, "a copy whose meta reads is offered");
     harness.get_by_label("Restore").click();
     settle(&mut harness);
-    let banner = harness.state().banner().map(|b| b.message.clone()).unwrap_or_default();
+    let banner = banner_text(&harness);
     assert!(banner.contains("document.ron") && banner.contains("Discard"), "{banner}");
     assert!(!harness.state().is_dirty(), "the document is untouched");
     harness.get_by_label("Discard").click();
@@ -182,7 +187,7 @@ fn an_unwritable_recovery_folder_says_so_and_the_session_goes_on() {
     let file = temp_dir("unwritable").join("not-a-folder");
     std::fs::write(&file, b"").unwrap();
     let mut harness = editor_on(&file.join("recovery"));
-    let banner = harness.state().banner().map(|b| b.message.clone()).unwrap_or_default();
+    let banner = banner_text(&harness);
     assert!(banner.contains("recovery folder") && banner.contains("not copied"), "{banner}");
     harness.state_mut().scene_mut().materials[0].shininess = 12.0;
     settle(&mut harness);
@@ -236,7 +241,7 @@ fn the_document_follows_its_file_renamed_deleted_or_changed_on_disk() {
     settle(&mut harness);
     assert_eq!(harness.state().document().path(), None, "Save will ask where, not write the old name");
     assert!(harness.state().is_dirty(), "a document whose file is gone is unsaved");
-    let banner = harness.state().banner().map(|b| b.message.clone()).unwrap_or_default();
+    let banner = banner_text(&harness);
     assert!(banner.contains("renamed.ron") && banner.contains("unsaved"), "{banner}");
 
     let gone = dir.join("gone.ron");
@@ -285,7 +290,7 @@ fn a_copy_that_fails_mid_session_says_so_and_the_session_goes_on() {
         std::thread::sleep(Duration::from_millis(20));
         harness.step();
     }
-    let banner = harness.state().banner().unwrap().message.clone();
+    let banner = banner_text(&harness);
     assert!(banner.contains("recovery") && banner.contains("session goes on"), "{banner}");
     harness.state_mut().scene_mut().materials[0].shininess = 4.0;
     settle(&mut harness);
