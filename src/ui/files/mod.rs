@@ -122,9 +122,10 @@ impl FileDesk<'_> {
             Action::New => self.request(ctx, Pending::New),
             Action::Open => self.request(ctx, Pending::OpenDialog),
             Action::SaveAs => self.spawn_dialog(ctx, DialogKind::SaveAs),
-            _ => {
+            Action::Save => {
                 self.save(ctx);
             }
+            _ => {}
         }
     }
 
