@@ -236,6 +236,21 @@ fn the_document_follows_its_file_renamed_deleted_or_changed_on_disk() {
     settle(&mut harness);
     assert_eq!(harness.state().scene().materials[0].shininess, 77.0, "reloaded");
 
+    // Changed again elsewhere, and this time the user keeps theirs: unsaved, and asked no more for that change.
+    harness.state_mut().scene_mut().materials[0].shininess = 5.0;
+    other.scene.materials[0].shininess = 66.0;
+    std::thread::sleep(Duration::from_millis(20));
+    preset::save(&renamed, &other.scene, other.layers()).unwrap();
+    harness.event(egui::Event::WindowFocused(true));
+    settle(&mut harness);
+    harness.get_by_label("Keep mine").click();
+    settle(&mut harness);
+    assert_eq!(harness.state().scene().materials[0].shininess, 5.0, "kept");
+    assert!(harness.state().is_dirty(), "the file differs from the document: unsaved");
+    harness.event(egui::Event::WindowFocused(true));
+    settle(&mut harness);
+    assert!(harness.query_by_label("Changed on disk").is_none(), "the same change is not asked about twice");
+
     std::fs::remove_file(&renamed).unwrap();
     harness.state_mut().check_document_file();
     settle(&mut harness);
