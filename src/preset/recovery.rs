@@ -195,6 +195,9 @@ impl RecoveryFolder {
 pub struct Orphan {
     dir: PathBuf,
     _lock: File,
+    /// The copy's document preset, read from `current` once when found (the
+    /// folder is locked meanwhile, so it cannot change).
+    document: Result<PathBuf, RecoveryError>,
     /// What the copy is of, or why it cannot be read.
     pub meta: Result<RecoveryMeta, RecoveryError>,
 }
@@ -206,13 +209,14 @@ impl Orphan {
     }
 
     /// The copy's document preset, if the folder names a whole generation.
-    pub fn document_path(&self) -> Result<PathBuf, RecoveryError> {
-        current_document(&self.dir)
+    pub fn document_path(&self) -> Result<&Path, &RecoveryError> {
+        self.document.as_deref()
     }
 
     /// Reads the copy's document, fully checked like any preset.
     pub fn load(&self) -> Result<LoadedPreset, RecoveryError> {
-        Ok(super::load(&self.document_path()?)?)
+        let broken = |e: &RecoveryError| RecoveryError::Broken { path: self.dir.join(CURRENT), problem: e.to_string() };
+        Ok(super::load(self.document_path().map_err(broken)?)?)
     }
 
     /// Removes the copy (the user discarded it, or it is restored and saved).
@@ -256,8 +260,12 @@ pub fn orphans(root: &Path) -> Vec<Orphan> {
                 let _ = fs::remove_dir_all(&dir);
                 return None;
             }
-            let meta = current_document(&dir).and_then(|doc| read_meta(&dir, &doc));
-            Some(Orphan { dir, _lock: lock, meta })
+            let document = current_document(&dir);
+            let meta = match &document {
+                Ok(doc) => read_meta(&dir, doc),
+                Err(e) => Err(RecoveryError::Broken { path: dir.join(CURRENT), problem: e.to_string() }),
+            };
+            Some(Orphan { dir, _lock: lock, document, meta })
         })
         .collect();
     found.sort_by_key(|o| std::cmp::Reverse(o.meta.as_ref().map_or(0, |m| m.saved_unix_ms)));

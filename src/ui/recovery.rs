@@ -269,7 +269,7 @@ impl Recovery {
                         orphan.document_path().map_err(|e| e.to_string()),
                     ) {
                         (Ok(meta), Ok(document)) => {
-                            thumbnails.thumbnail(ui, &PresetRef::File(document));
+                            thumbnails.thumbnail(ui, &PresetRef::File(document.to_owned()));
                             ui.vertical(|ui| {
                                 ui.strong(&meta.title);
                                 let file = meta.document.as_deref().map_or("untitled".to_owned(), crate::fsio::shown);
