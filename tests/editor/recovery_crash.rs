@@ -224,7 +224,7 @@ fn a_killed_editor_leaves_a_copy_of_a_state_it_had_never_older_than_its_last_cop
         };
         let copy = orphan.load().unwrap_or_else(|e| panic!("run {run}: the copy reads whole: {e}"));
         assert_eq!(copy.problems().count(), 0, "run {run}: every file of the copy is whole");
-        let state = copy_digest(&orphan.document_path().expect("a committed copy")).expect("the copy reads whole");
+        let state = copy_digest(orphan.document_path().expect("a committed copy")).expect("the copy reads whole");
         let at = heard.states.iter().rposition(|s| *s == state);
         let copied = summary(&copy.scene.materials, copy.paint.as_ref().unwrap_or(&PaintLayer::empty(1, 1)));
         let at = at.unwrap_or_else(|| {
