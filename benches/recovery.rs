@@ -20,6 +20,9 @@ fn painted_tube() -> (Scene, SceneTextures) {
     (scene, SceneTextures::new(BlendMask::default(), paint))
 }
 
+/// What the worker holds of the document's images while a copy runs.
+type HeldByWorker = fn(&SceneTextures) -> SceneTextures;
+
 fn recovery(c: &mut Criterion) {
     let (scene, textures) = painted_tube();
     let (w, h) = (textures.paint().width(), textures.paint().height());
@@ -27,32 +30,27 @@ fn recovery(c: &mut Criterion) {
     group.bench_function("UI thread: the snapshot a copy starts from", |b| {
         b.iter(|| Snapshot::new(scene.clone(), textures.clone(), None, "untitled".to_owned()))
     });
-    group.bench_function("UI thread: a stroke's first edit while a copy shares the layer", |b| {
-        b.iter_batched(
-            || {
-                let document = textures.detached();
-                (document.clone(), document)
-            },
-            |(held, mut document)| {
-                document.planes_mut()[1].values_mut()[0] = 0.5;
-                (held, document)
-            },
-            BatchSize::LargeInput,
-        )
-    });
-    group.bench_function("UI thread: a stroke's first edit once the worker let go", |b| {
-        b.iter_batched(
-            || {
-                let document = textures.detached();
-                (document.detached(), document)
-            },
-            |(held, mut document)| {
-                document.planes_mut()[1].values_mut()[0] = 0.5;
-                (held, document)
-            },
-            BatchSize::LargeInput,
-        )
-    });
+    // What the worker holds while the stroke's first stamp edits the layer:
+    // the document's own planes (shared), or a copy of its own (let go).
+    let cases: [(&str, HeldByWorker); 2] = [
+        ("UI thread: a stroke's first edit while a copy shares the layer", SceneTextures::clone),
+        ("UI thread: a stroke's first edit once the worker let go", SceneTextures::detached),
+    ];
+    for (name, held_by_worker) in cases {
+        group.bench_function(name, |b| {
+            b.iter_batched(
+                || {
+                    let document = textures.detached();
+                    (held_by_worker(&document), document)
+                },
+                |(held, mut document)| {
+                    document.planes_mut()[1].values_mut()[0] = 0.5;
+                    (held, document)
+                },
+                BatchSize::LargeInput,
+            )
+        });
+    }
     let root = std::env::temp_dir().join(format!("phongmix-bench-recovery-{}", std::process::id()));
     let mut folder = RecoveryFolder::claim(&root).expect("a recovery folder");
     group.sample_size(10);
