@@ -129,7 +129,7 @@ fn library() -> Vec<(&'static str, Scene, MaskPattern, u32)> {
         TextureTransform { scale: Vec2::splat(48.0), offset: Vec2::ZERO, rotation_deg: 15.0 };
     high_tiling.camera.pitch_deg = 18.0;
     high_tiling.camera.distance = 2.6;
-    high_tiling.light.position = Vec3::new(0.0, 2.0, 1.0);
+    high_tiling.lights[0].position = Vec3::new(0.0, 2.0, 1.0);
 
     let candy = Scene {
         materials: [

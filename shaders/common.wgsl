@@ -26,6 +26,11 @@ override HAS_SPECULAR: bool = true;
 override HAS_AMBIENT: bool = true;
 // Combine beta with the surface's paint layer (sampled at the untiled uv).
 override HAS_PAINT: bool = true;
+// How many lights shine (shading::Features::lights): the light loop's length.
+override LIGHT_COUNT: u32 = 8u;
+
+// The length of the light array (scene::MAX_LIGHTS).
+const MAX_LIGHTS: u32 = 8u;
 
 struct Material {
     ambient: vec4f,
@@ -34,18 +39,29 @@ struct Material {
     specular: vec4f,
 }
 
+struct LightUniform {
+    // view space: a position (w = 1) or the direction toward the light (w = 0)
+    position: vec4f,
+    // rgb = colour * intensity
+    radiance: vec4f,
+}
+
 struct Frame {
     model_view_projection: mat4x4f,
     model_view: mat4x4f,
     normal_matrix: mat3x3f,
     // uv -> (texture_matrix * vec3(uv, 1)).xy
     texture_matrix: mat3x3f,
-    // view space
-    light_position: vec4f,
-    light_color: vec4f,
     // w = beta where the mask is constant (HAS_MASK off)
     ambient_light: vec4f,
     materials: array<Material, 2>,
+    // the shining lights, in scene order; the first LIGHT_COUNT are set
+    lights: array<LightUniform, MAX_LIGHTS>,
+}
+
+// The light loop's length.
+fn light_count() -> u32 {
+    return min(LIGHT_COUNT, MAX_LIGHTS);
 }
 
 @group(0) @binding(0) var<uniform> frame: Frame;
@@ -83,20 +99,27 @@ fn any_perpendicular(n: vec3f) -> vec3f {
 }
 
 struct TangentSpace {
-    light_dir: vec3f,
+    light_dirs: array<vec3f, MAX_LIGHTS>,
     view_dir: vec3f,
 }
 
-// Appendix A: the TBN frame in view space; light and view directions projected onto it.
+// Appendix A: the TBN frame in view space; each light's direction and the
+// view direction projected onto it. A point light shines from its position,
+// a directional one from its direction; a zero vector comes along the normal.
 fn tangent_space(v: VertexInput) -> TangentSpace {
     let p = (frame.model_view * vec4f(v.position, 1.0)).xyz;
     let n = safe_normalize(frame.normal_matrix * v.normal, vec3f(0.0, 0.0, 1.0));
     let t0 = safe_normalize((frame.model_view * vec4f(v.tangent, 0.0)).xyz, any_perpendicular(n));
     let b = safe_normalize(cross(n, t0), any_perpendicular(n));
     let t = cross(b, n);
-    let l = safe_normalize(frame.light_position.xyz - p, n);
+    var dirs: array<vec3f, MAX_LIGHTS>;
+    for (var i = 0u; i < light_count(); i++) {
+        let light = frame.lights[i].position;
+        let l = safe_normalize(select(light.xyz, light.xyz - p, light.w > 0.0), n);
+        dirs[i] = vec3f(dot(l, t), dot(l, b), dot(l, n));
+    }
     let e = safe_normalize(-p, n);
-    return TangentSpace(vec3f(dot(l, t), dot(l, b), dot(l, n)), vec3f(dot(e, t), dot(e, b), dot(e, n)));
+    return TangentSpace(dirs, vec3f(dot(e, t), dot(e, b), dot(e, n)));
 }
 
 // xy: the tiled pattern's texcoord (the texture matrix applied); zw: the
@@ -133,10 +156,28 @@ fn material_at(beta: f32) -> Material {
     return frame.materials[0];
 }
 
-// The per-fragment Phong stages' interface (tangent-space light and view directions).
+// The per-fragment Phong stages' interface: the tangent-space view direction
+// and one light direction per light (stage IO cannot be an array; only the
+// first LIGHT_COUNT are written and read).
 struct PhongVarying {
     @builtin(position) clip: vec4f,
     @location(0) tex_coord: vec4f,
-    @location(1) light_dir: vec3f,
-    @location(2) view_dir: vec3f,
+    @location(1) view_dir: vec3f,
+    @location(2) light_dir0: vec3f,
+    @location(3) light_dir1: vec3f,
+    @location(4) light_dir2: vec3f,
+    @location(5) light_dir3: vec3f,
+    @location(6) light_dir4: vec3f,
+    @location(7) light_dir5: vec3f,
+    @location(8) light_dir6: vec3f,
+    @location(9) light_dir7: vec3f,
+}
+
+fn phong_varying(clip: vec4f, tex_coord: vec4f, ts: TangentSpace) -> PhongVarying {
+    let l = ts.light_dirs;
+    return PhongVarying(clip, tex_coord, ts.view_dir, l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7]);
+}
+
+fn light_dirs(f: PhongVarying) -> array<vec3f, MAX_LIGHTS> {
+    return array(f.light_dir0, f.light_dir1, f.light_dir2, f.light_dir3, f.light_dir4, f.light_dir5, f.light_dir6, f.light_dir7);
 }

@@ -27,18 +27,28 @@ fn specular_term(r_dot_v: real, shininess: real) -> real {
     return pow(r_dot_v, shininess);
 }
 
-// Appendix B for one blended material.
-fn phong(m: Material, light_dir: vec3f, view_dir: vec3f) -> real3 {
+// One light's diffuse and specular terms (appendix B) for one blended material.
+fn light_terms(m: Material, light_dir: vec3f, v: real3, radiance: vec4f) -> real3 {
     let l = safe_normalize_real(real3(light_dir), real3(0.0, 0.0, 1.0));
-    let v = safe_normalize_real(real3(view_dir), real3(0.0, 0.0, 1.0));
     let r = real3(-l.x, -l.y, l.z);
-    let light = real3(frame.light_color.rgb);
+    let light = real3(radiance.rgb);
     var color = real3(m.diffuse.rgb) * light * max(l.z, 0.0);
-    if HAS_AMBIENT {
-        color += real3(m.ambient.rgb) * real3(frame.ambient_light.rgb);
-    }
     if HAS_SPECULAR && l.z > 0.0 {
         color += real3(m.specular.rgb) * light * specular_term(dot(v, r), real(m.specular.w));
+    }
+    return color;
+}
+
+// Appendix B for one blended material: the ambient term, then each light's.
+fn phong(m: Material, light_dirs: array<vec3f, MAX_LIGHTS>, view_dir: vec3f) -> real3 {
+    let v = safe_normalize_real(real3(view_dir), real3(0.0, 0.0, 1.0));
+    var color = real3(0.0);
+    if HAS_AMBIENT {
+        color = real3(m.ambient.rgb) * real3(frame.ambient_light.rgb);
+    }
+    var dirs = light_dirs;
+    for (var i = 0u; i < light_count(); i++) {
+        color += light_terms(m, dirs[i], v, frame.lights[i].radiance);
     }
     return color;
 }

@@ -74,7 +74,9 @@ fn scaled_tube(k: f32) -> Scene {
     let t = Tube::default();
     let mut scene = tube(Tube { a: t.a * k, b: t.b * k, radius: t.radius * k, ..t });
     scene.camera.distance *= k;
-    scene.light.position *= k;
+    for light in &mut scene.lights {
+        light.position *= k;
+    }
     scene
 }
 
@@ -137,13 +139,34 @@ fn curve_cases() -> Vec<HardCase> {
     ]
 }
 
+/// The sphere `base` (its one light on the surface) under all eight lights:
+/// the seed's, a directional light of zero direction, world and view
+/// directional lights, coloured point lights and a bright one.
+fn eight_lights(base: &Scene) -> Scene {
+    use crate::scene::{Light, LightKind};
+    let mut scene = base.clone();
+    let directional =
+        |position: Vec3, space| Light { kind: LightKind::Directional, position, space, ..Light::default() };
+    let point = |position: Vec3, color: Vec3, intensity| Light { position, color, intensity, ..Light::default() };
+    scene.lights.extend([
+        Light::default(),
+        directional(Vec3::ZERO, LightSpace::View),
+        directional(Vec3::new(-1.0, 0.5, -2.0), LightSpace::World),
+        directional(Vec3::new(0.0, -1.0, 0.2), LightSpace::View),
+        point(Vec3::new(-3.0, 1.0, 0.5), Vec3::new(1.0, 0.4, 0.1), 0.7),
+        point(Vec3::new(0.0, -4.0, -1.0), Vec3::new(0.1, 0.4, 1.0), 0.5),
+        point(Vec3::new(1.0, 1.0, 8.0), Vec3::ONE, 900.0),
+    ]);
+    scene
+}
+
 fn shading_cases() -> Vec<HardCase> {
     let mut pole = Scene::with_shape(ShapeKind::Sphere);
     pole.shape = Shape::Sphere(Sphere { segments_around: 4096, segments_pole_to_pole: 2048, ..Sphere::default() });
     pole.camera.pitch_deg = 80.0;
     let mut light_on_surface = Scene::with_shape(ShapeKind::Sphere);
-    light_on_surface.light.position = light_on_surface.camera.eye().as_vec3().normalize();
-    light_on_surface.light.space = LightSpace::World;
+    light_on_surface.lights[0].position = light_on_surface.camera.eye().as_vec3().normalize();
+    light_on_surface.lights[0].space = LightSpace::World;
     let eye_on_surface = looking_at(Scene::with_shape(ShapeKind::Sphere), Vec3::ZERO, 1.0);
     // Inside the tube on its centre line, looking along it: the inner wall
     // recedes over many tiles of the mask, so both materials show.
@@ -153,6 +176,7 @@ fn shading_cases() -> Vec<HardCase> {
     let mut eye_inside = looking_at(Scene::default(), ahead.as_vec3(), (eye - ahead).length() as f32);
     eye_inside.camera.yaw_deg = back.y.atan2(back.x).to_degrees() as f32;
     eye_inside.camera.pitch_deg = back.z.asin().to_degrees() as f32;
+    let eight_lights = eight_lights(&light_on_surface);
     let mut shininess_zero = Scene::default();
     shininess_zero.materials.iter_mut().for_each(|m| m.shininess = 0.0);
     let mut shininess_max = Scene::default();
@@ -183,6 +207,14 @@ fn shading_cases() -> Vec<HardCase> {
                 "eye inside the tube, looking along it",
                 "back faces drawn (no culling), V finite everywhere; the inner wall (lit from outside: ambient only) fills the view with both materials",
                 eye_inside,
+            )
+        },
+        HardCase {
+            flip_bound: 0.1,
+            ..case(
+                "eight lights, one with no direction",
+                "the light loop's full length: a directional light of zero direction comes along N, a point light on the surface falls back to N, HDR intensities sum without overflow",
+                eight_lights,
             )
         },
         HardCase {

@@ -85,9 +85,9 @@ mod tests {
         let a = Scene::default();
         let mut b = a.clone();
         b.materials[1].shininess += 1.0;
-        b.light.position.y = 9.0;
+        b.lights[0].position.y = 9.0;
         let changed: Vec<String> = changed_fields(&a, &b).into_iter().collect();
-        assert_eq!(changed, ["light.position[1]", "materials[1].shininess"]);
+        assert_eq!(changed, ["lights[0].position[1]", "materials[1].shininess"]);
         assert!(changed_fields(&a, &a).is_empty());
         let mut c = a.clone();
         c.shape = Shape::Sphere(Sphere::default());
@@ -98,7 +98,10 @@ mod tests {
     fn a_vectors_components_are_one_control_and_other_fields_are_not() {
         let set = |paths: &[&str]| paths.iter().map(|p| p.to_string()).collect::<BTreeSet<_>>();
         assert!(same_control(&set(&["materials[1].diffuse[0]"]), &set(&["materials[1].diffuse[2]"])));
-        assert!(same_control(&set(&["light.position[0]", "light.position[1]"]), &set(&["light.position[2]"])));
+        assert!(same_control(
+            &set(&["lights[0].position[0]", "lights[0].position[1]"]),
+            &set(&["lights[0].position[2]"])
+        ));
         assert!(!same_control(&set(&["materials[1].diffuse[0]"]), &set(&["materials[0].diffuse[0]"])));
         assert!(!same_control(&set(&["materials[0].shininess"]), &set(&["materials[0].specular[0]"])));
         assert!(!same_control(&set(&["shape.segments_along"]), &set(&["shape.segments_around"])));

@@ -117,17 +117,17 @@ fn edits_of_different_fields_close_together_are_separate_undo_steps() {
     let mut scene = Scene::default();
     scene.materials[0].shininess = 7.0;
     doc.edit(&scene, 1.0);
-    scene.light.position.x = -4.0;
+    scene.lights[0].position.x = -4.0;
     doc.edit(&scene, 1.05);
     scene.texture_transform.scale.y = 5.0;
     doc.edit(&scene, 1.1);
     assert!(doc.undo().unwrap());
     assert_eq!(doc.scene().texture_transform.scale.y, Scene::default().texture_transform.scale.y);
-    assert_eq!(doc.scene().light.position.x, -4.0, "the light edit is a step of its own");
+    assert_eq!(doc.scene().lights[0].position.x, -4.0, "the light edit is a step of its own");
     assert!(doc.undo().unwrap());
     assert_eq!(
-        (doc.scene().light.position.x, doc.scene().materials[0].shininess),
-        (Scene::default().light.position.x, 7.0)
+        (doc.scene().lights[0].position.x, doc.scene().materials[0].shininess),
+        (Scene::default().lights[0].position.x, 7.0)
     );
     assert_eq!(steps(doc), 1);
 }

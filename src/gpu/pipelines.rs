@@ -5,7 +5,7 @@ use eframe::wgpu;
 
 use super::target::DEPTH_FORMAT;
 use crate::scene::{Lighting, Precision, ShadingMode};
-use crate::shading::{Features, SWITCH_COUNT, Switch};
+use crate::shading::{Features, LIGHT_COUNT, SWITCH_COUNT, Switch};
 
 /// What distinguishes one pipeline from another; pipelines are cached by it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -14,6 +14,8 @@ pub struct PipelineKey {
     pub shading: ShadingMode,
     /// The `override` switches, in [`Switch::ALL`] order.
     pub switches: [bool; SWITCH_COUNT],
+    /// Length of the light loop.
+    pub lights: u32,
     /// Per-fragment or per-vertex lighting.
     pub lighting: Lighting,
     /// f32 or f16 fragment lighting.
@@ -30,6 +32,7 @@ impl PipelineKey {
         Self {
             shading: features.shading,
             switches: features.switches(),
+            lights: features.lights,
             lighting: features.lighting,
             precision: features.precision,
             format,
@@ -37,9 +40,12 @@ impl PipelineKey {
         }
     }
 
-    /// The WGSL `override` constants of the switches.
-    fn constants(&self) -> [(&'static str, f64); SWITCH_COUNT] {
-        std::array::from_fn(|k| (Switch::ALL[k].constant(), f64::from(u8::from(self.switches[k]))))
+    /// The WGSL `override` constants: the switches, then the light count.
+    fn constants(&self) -> [(&'static str, f64); SWITCH_COUNT + 1] {
+        std::array::from_fn(|k| match Switch::ALL.get(k) {
+            Some(switch) => (switch.constant(), f64::from(u8::from(self.switches[k]))),
+            None => (LIGHT_COUNT, f64::from(self.lights)),
+        })
     }
 }
 

@@ -3,7 +3,7 @@
 use bytemuck::{Pod, Zeroable};
 use glam::{DMat3, DMat4, Vec3};
 
-use crate::scene::{Material, Scene, SceneMatrices, ShadingMode};
+use crate::scene::{MAX_LIGHTS, Material, Scene, SceneMatrices, ShadingMode};
 use crate::shading::{BlendedMaterial, Features, blend};
 
 /// One material as the WGSL `Material` struct (`specular.w` = shininess).
@@ -15,7 +15,17 @@ pub struct MaterialUniform {
     specular: [f32; 4],
 }
 
-/// The WGSL `Frame` uniform block: matrices, light and both materials.
+/// One light as the WGSL `LightUniform` struct.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct LightUniform {
+    /// View space: a position with w = 1, or a direction toward the light with w = 0.
+    position: [f32; 4],
+    /// rgb = colour × intensity.
+    radiance: [f32; 4],
+}
+
+/// The WGSL `Frame` uniform block: matrices, both materials and the lights.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct FrameUniforms {
@@ -23,10 +33,9 @@ pub struct FrameUniforms {
     model_view: [[f32; 4]; 4],
     normal_matrix: [[f32; 4]; 3],
     texture_matrix: [[f32; 4]; 3],
-    light_position: [f32; 4],
-    light_color: [f32; 4],
     ambient_light: [f32; 4],
     materials: [MaterialUniform; 2],
+    lights: [LightUniform; MAX_LIGHTS],
 }
 
 fn vec4(v: Vec3, w: f32) -> [f32; 4] {
@@ -60,6 +69,15 @@ impl From<&BlendedMaterial> for MaterialUniform {
     }
 }
 
+/// The shining lights in scene order (the shaders read the first `LIGHT_COUNT`).
+fn lights(scene: &Scene, m: &SceneMatrices) -> [LightUniform; MAX_LIGHTS] {
+    let mut out = [LightUniform::zeroed(); MAX_LIGHTS];
+    for ((slot, view), light) in out.iter_mut().zip(m.lights()).zip(scene.shining_lights()) {
+        *slot = LightUniform { position: view.as_vec4().to_array(), radiance: vec4(light.radiance(), 0.0) };
+    }
+    out
+}
+
 impl FrameUniforms {
     /// The uniforms of `scene` for a target of aspect ratio `aspect`, as the
     /// shader specialized to `features` reads them: where the mask is constant
@@ -76,10 +94,9 @@ impl FrameUniforms {
             model_view: mat4(m.model_view),
             normal_matrix: mat3(m.normal),
             texture_matrix: mat3(m.texture),
-            light_position: vec4(m.light_position_view.as_vec3(), 1.0),
-            light_color: vec4(scene.light.color, 0.0),
             ambient_light: vec4(scene.ambient_light, beta),
             materials: [first, m1.into()],
+            lights: lights(scene, &m),
         }
     }
 }
@@ -90,7 +107,7 @@ mod tests {
 
     #[test]
     fn block_size_matches_the_wgsl_layout() {
-        // 2 mat4 + 2 mat3 (48 bytes each) + 3 vec4 + 2 × 3 vec4.
-        assert_eq!(std::mem::size_of::<FrameUniforms>(), 128 + 96 + 48 + 96);
+        // 2 mat4 + 2 mat3 (48 bytes each) + 1 vec4 + 2 × 3 vec4 + 8 × 2 vec4.
+        assert_eq!(std::mem::size_of::<FrameUniforms>(), 128 + 96 + 16 + 96 + 256);
     }
 }

@@ -16,10 +16,15 @@
 //! - 5: adds the optional `model`, the OBJ or glTF file of the user's own
 //!   model (under the same path policy), which `scene.shape: Model(…)`
 //!   shades. Older files read unchanged.
-//! - 6: the current layout, [`PresetFile`]: `scene.quality` adds the
+//! - 6: `scene.quality` adds the
 //!   optional `tessellation` (`Fixed`, or `Auto(target_px: …)` from the
 //!   screen-space error) and `mask_filter` may be `Auto`. Older files read
 //!   unchanged (Fixed).
+//! - 7: `shape.Model` adds `flip_normals`. Older files read unchanged.
+//! - 8: the current layout, [`PresetFile`]: `scene.lights`, a list of 1 to 8
+//!   lights (each point or directional, with an `intensity`, and `muted` or
+//!   `solo` where set), replaces the one `scene.light`. Versions 2 to 7 read
+//!   as one point light of intensity 1 ([`super::migrate`]).
 
 use std::path::Path;
 
@@ -29,10 +34,11 @@ use serde::{Deserialize, Serialize};
 use super::error::{LocatedProblem, PresetError};
 use super::locate::locate;
 use super::messages;
-use crate::scene::{Camera, Light, LightSpace, Material, Quality, Scene, ShadingMode, Shape, TextureTransform};
+use super::migrate::{PresetFileV1, PresetFileV7};
+use crate::scene::Scene;
 
 /// The format version this build writes, and the newest it reads.
-pub const FORMAT_VERSION: u32 = 7;
+pub const FORMAT_VERSION: u32 = 8;
 
 /// The first line of every saved preset.
 const HEADER: &str =
@@ -66,55 +72,6 @@ struct VersionProbe {
     version: u32,
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct LightV1 {
-    position: glam::Vec3,
-    color: glam::Vec3,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SceneV1 {
-    shape: Shape,
-    materials: [Material; 2],
-    light: LightV1,
-    ambient_light: glam::Vec3,
-    texture_transform: TextureTransform,
-    camera: Camera,
-    shading: ShadingMode,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct PresetFileV1 {
-    #[allow(dead_code)]
-    version: u32,
-    mask: String,
-    scene: SceneV1,
-}
-
-impl From<PresetFileV1> for PresetFile {
-    fn from(old: PresetFileV1) -> Self {
-        let s = old.scene;
-        let light = Light { position: s.light.position, color: s.light.color, space: LightSpace::View };
-        let scene = Scene {
-            shape: s.shape,
-            shape_memory: Default::default(),
-            materials: s.materials,
-            light,
-            ambient_light: s.ambient_light,
-            texture_transform: s.texture_transform,
-            model_scale: glam::Vec3::ONE,
-            camera: s.camera,
-            shading: s.shading,
-            quality: Quality::default(),
-            description: String::new(),
-        };
-        Self { version: FORMAT_VERSION, description: String::new(), mask: old.mask, paint: None, model: None, scene }
-    }
-}
-
 /// Deepest nesting a preset may have (the real format needs 6 levels).
 pub(super) const MAX_NESTING: usize = 64;
 
@@ -137,7 +94,8 @@ pub(super) fn deserialize<T: DeserializeOwned>(path: &Path, text: &str) -> Resul
 pub fn parse_unvalidated(path: &Path, text: &str) -> Result<PresetFile, PresetError> {
     let probe: VersionProbe = deserialize(path, text)?;
     let mut file: PresetFile = match probe.version {
-        2..=FORMAT_VERSION => deserialize::<PresetFile>(path, text)?,
+        FORMAT_VERSION => deserialize::<PresetFile>(path, text)?,
+        2..super::migrate::ONE_LIGHT_UNTIL => deserialize::<PresetFileV7>(path, text)?.into(),
         1 => deserialize::<PresetFileV1>(path, text)?.into(),
         v if v > FORMAT_VERSION => {
             let position = locate(text, "version");
@@ -177,7 +135,14 @@ pub(super) fn located(text: &str, invalid: crate::scene::InvalidScene) -> Vec<Lo
         .into_iter()
         .map(|p| {
             let field = format!("scene.{}", p.field);
-            LocatedProblem { position: locate(text, &field), field, problem: p.problem }
+            // A file of an older layout names the field as it spells it.
+            let older = super::migrate::older_path(&field).and_then(|old| Some((locate(text, &old)?, old)));
+            match (locate(text, &field), older) {
+                (None, Some((position, old))) => {
+                    LocatedProblem { position: Some(position), field: old, problem: p.problem }
+                }
+                (position, _) => LocatedProblem { position, field, problem: p.problem },
+            }
         })
         .collect()
 }

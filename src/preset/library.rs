@@ -52,6 +52,7 @@ pub const LIBRARY: &[LibraryPreset] = shipped![
     "scratched-tube" + paint,
     "seed-tube",
     "single-material-copper",
+    "studio-lights" @ "models/torus-knot.glb",
     "torus-knot" @ "models/torus-knot.glb",
 ];
 

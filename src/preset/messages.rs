@@ -48,12 +48,18 @@ fn newtype_shape(text: &str, path: &str) -> String {
 fn axes(path: &str) -> String {
     for (index, axis) in ["x", "y", "z"].iter().enumerate() {
         if let Some(base) = path.strip_suffix(&format!("[{index}]"))
-            && fields::lookup(base.trim_start_matches("scene.")).is_some_and(|(_, k)| k == Kind::Vec3)
+            && lookup(base.trim_start_matches("scene.")).is_some_and(|(_, k)| k == Kind::Vec3)
         {
             return format!("{base}.{axis}");
         }
     }
     path.to_owned()
+}
+
+/// The field at a scene path of any format's layout (`light.color` of
+/// formats 1 to 7 is `lights[0].color`).
+fn lookup(path: &str) -> Option<(FieldInfo, Kind)> {
+    fields::lookup(path).or_else(|| fields::lookup(&super::migrate::current_path(path)?))
 }
 
 /// Whether the error is what a malformed or out-of-range number gives.
@@ -171,9 +177,7 @@ fn field_of(path: &str, token: &Token) -> String {
             _ => path.to_owned(),
         };
     match token.element {
-        Some(index)
-            if index < 3 && fields::lookup(path.trim_start_matches("scene.")).is_some_and(|(_, k)| k == Kind::Vec3) =>
-        {
+        Some(index) if index < 3 && lookup(path.trim_start_matches("scene.")).is_some_and(|(_, k)| k == Kind::Vec3) => {
             format!("{path}.{}", ["x", "y", "z"][index])
         }
         _ => path,
@@ -205,11 +209,11 @@ fn number_problem(path: &str, token: &Token) -> Option<String> {
 /// The field at a scene path and whether it is a whole number; a vector's
 /// component (`light.position.y`) is its vector's field.
 fn field_kind(path: &str) -> Option<(FieldInfo, bool)> {
-    if let Some((info, kind)) = fields::lookup(path) {
+    if let Some((info, kind)) = lookup(path) {
         return Some((info, kind == Kind::Count));
     }
     let base = ["x", "y", "z"].iter().find_map(|axis| path.strip_suffix(&format!(".{axis}")))?;
-    fields::lookup(base).filter(|(_, kind)| *kind == Kind::Vec3).map(|(info, _)| (info, false))
+    lookup(base).filter(|(_, kind)| *kind == Kind::Vec3).map(|(info, _)| (info, false))
 }
 
 fn range_words(info: &FieldInfo) -> String {

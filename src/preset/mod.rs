@@ -15,6 +15,7 @@ mod library;
 mod locate;
 mod manage;
 mod messages;
+mod migrate;
 mod models;
 mod paths;
 mod quality_file;

@@ -3,7 +3,7 @@
 
 use super::camera::MAX_PITCH_DEG;
 use super::fields::{FieldInfo as F, FieldSpec, Slot, Widget};
-use super::{Material, ModelShape, Plane, Scene, Sphere, Tube};
+use super::{Light, Material, ModelShape, Plane, Scene, Sphere, Tube};
 
 /// Largest segment count along any grid direction.
 pub const MAX_SEGMENTS: u32 = 1 << 16;
@@ -112,12 +112,18 @@ pub const AUTO_TARGET: FieldSpec<f32> = FieldSpec {
 /// The fields under `quality.tessellation.Auto`.
 pub const AUTO: &[FieldSpec<f32>] = &[AUTO_TARGET];
 
-/// Where the point light is.
-pub const LIGHT_POSITION: FieldSpec<Scene> = field!(Scene, Vec3, light.position => F::new("light.position", "Light position", "Position",
-        "Where the point light is (light0Position), in the frame chosen below").offered(-1.0e4, 1.0e4).step(0.05));
-/// The point light's colour.
-pub const LIGHT_COLOR: FieldSpec<Scene> = field!(Scene, Vec3, light.color => color("light.color", "Light", "Colour",
-        "Colour of the point light (light0Color)"));
+/// Where a light is (or, for a directional light, where it comes from).
+pub const LIGHT_POSITION: FieldSpec<Light> = field!(Light, Vec3, position => F::new("position", "position", "Position",
+        "Where the point light is (light0Position), or the direction a directional light comes from, in the frame chosen below")
+        .offered(-1.0e4, 1.0e4).step(0.05));
+/// A light's colour.
+pub const LIGHT_COLOR: FieldSpec<Light> = field!(Light, Vec3, color => color("color", "colour", "Colour",
+        "Colour of the light (light0Color)"));
+/// A light's intensity.
+pub const LIGHT_INTENSITY: FieldSpec<Light> = field!(Light, Number, intensity => F::new("intensity", "intensity", "Intensity",
+        "Factor on the colour: 0 is dark, 1 the colour as it is").range(0.0, MAX_COLOR).offered(0.0, 10.0).step(0.01));
+/// A light's fields (accessible names follow "Light N").
+pub const LIGHT: &[FieldSpec<Light>] = &[LIGHT_POSITION, LIGHT_COLOR, LIGHT_INTENSITY];
 /// The ambient light's colour.
 pub const AMBIENT_LIGHT: FieldSpec<Scene> = field!(Scene, Vec3, ambient_light => color("ambient_light", "Ambient light", "Ambient",
         "Colour of the light that reaches everywhere (ambientLight)"));
@@ -161,10 +167,8 @@ pub const FIELD_OF_VIEW: FieldSpec<Scene> = field!(Scene, Number, camera.fov_y_d
 pub const MSAA: FieldSpec<Scene> = field!(Scene, Count, quality.msaa => F::new("quality.msaa", "Antialiasing", "Antialiasing",
         "Multisampling: 4× smooths edges at some cost").range(1.0, 4.0).choices(&[1, 4]).step(1.0));
 
-/// The scene's own fields: light, texture matrix, model matrix, camera, quality.
+/// The scene's own fields: ambient light, texture matrix, model matrix, camera, quality.
 pub const SCENE: &[FieldSpec<Scene>] = &[
-    LIGHT_POSITION,
-    LIGHT_COLOR,
     AMBIENT_LIGHT,
     TILING_S,
     TILING_T,

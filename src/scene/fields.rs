@@ -6,7 +6,7 @@
 use glam::Vec3;
 
 use super::{Scene, Shape, Tessellation};
-use crate::scene::field_table::{AUTO, MATERIAL, MODEL, PLANE, SCENE, SPHERE, TUBE};
+use crate::scene::field_table::{AUTO, LIGHT, MATERIAL, MODEL, PLANE, SCENE, SPHERE, TUBE};
 
 /// Largest magnitude of a length, position or tiling factor.
 pub const MAX_MAGNITUDE: f32 = 1.0e6;
@@ -235,7 +235,7 @@ fn walk<T>(prefix: &str, table: &[FieldSpec<T>], owner: &mut T, visit: &mut Visi
 }
 
 /// Visits every field the scene holds now (the shown shape's, every
-/// remembered shape's, both materials', the scene's own, the Auto target
+/// remembered shape's, both materials', each light's, the scene's own, the Auto target
 /// when Auto is on), in the order validation reports them.
 pub fn each_mut(scene: &mut Scene, visit: &mut Visit<'_>) {
     match &mut scene.shape {
@@ -254,6 +254,9 @@ pub fn each_mut(scene: &mut Scene, visit: &mut Visit<'_>) {
     for (index, material) in scene.materials.iter_mut().enumerate() {
         walk(&format!("materials[{index}]"), MATERIAL, material, visit);
     }
+    for (index, light) in scene.lights.iter_mut().enumerate() {
+        walk(&format!("lights[{index}]"), LIGHT, light, visit);
+    }
     walk("", SCENE, scene, visit);
     if let Tessellation::Auto { target_px } = &mut scene.quality.tessellation {
         walk("quality.tessellation.Auto", AUTO, target_px, visit);
@@ -270,7 +273,7 @@ pub fn each_number_mut(scene: &mut Scene, visit: &mut dyn FnMut(&str, &FieldInfo
     });
 }
 
-/// The field at a scene path (`shape.Tube.p`, `light.position`,
+/// The field at a scene path (`shape.Tube.p`, `lights[2].position`,
 /// `quality.tessellation.Auto.target_px`) in any scene that can hold it,
 /// and the kind of value it holds.
 pub fn lookup(path: &str) -> Option<(FieldInfo, Kind)> {
@@ -280,6 +283,7 @@ pub fn lookup(path: &str) -> Option<(FieldInfo, Kind)> {
         let mut scene = Scene::with_shape(kind);
         scene.quality.tessellation = Tessellation::auto();
         scene.shape_memory.model = Some(ModelShape::default());
+        scene.lights = vec![super::Light::default(); super::MAX_LIGHTS];
         each_mut(&mut scene, &mut |at, info, slot| {
             if at == path {
                 found = Some((*info, slot.kind()));

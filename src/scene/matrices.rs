@@ -3,7 +3,7 @@
 
 use glam::{DMat3, DMat4, DVec2, DVec3, DVec4};
 
-use super::{LightSpace, Scene, TextureTransform};
+use super::{Light, LightKind, LightSpace, MAX_LIGHTS, Scene, TextureTransform};
 
 /// All matrices and view-space light data the shaders need for one frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -18,8 +18,12 @@ pub struct SceneMatrices {
     pub model_view_projection: DMat4,
     /// `TextureMatrix` as a 2D affine map (third column is the translation).
     pub texture: DMat3,
-    /// `light0Position` in view coordinates.
-    pub light_position_view: DVec3,
+    /// Each shining light in view coordinates, in scene order: a point
+    /// light's position with w = 1, a directional light's direction toward
+    /// it (not normalized) with w = 0. Only the first `light_count` are set.
+    pub lights_view: [DVec4; MAX_LIGHTS],
+    /// How many lights shine.
+    pub light_count: usize,
 }
 
 impl SceneMatrices {
@@ -29,19 +33,26 @@ impl SceneMatrices {
         let view = scene.camera.view_matrix();
         let model_view = view * model;
         let projection = scene.camera.projection(aspect);
-        let light = scene.light.position.as_dvec3();
-        let light_position_view = match scene.light.space {
-            LightSpace::View => light,
-            LightSpace::World => view.transform_point3(light),
-        };
+        let mut lights_view = [DVec4::ZERO; MAX_LIGHTS];
+        let mut light_count = 0;
+        for (slot, light) in lights_view.iter_mut().zip(scene.shining_lights()) {
+            *slot = light_in_view(light, &view);
+            light_count += 1;
+        }
         Self {
             model_view,
             normal: normal_matrix(DMat3::from_mat4(model_view)),
             projection,
             model_view_projection: projection * model_view,
             texture: texture_matrix(&scene.texture_transform),
-            light_position_view,
+            lights_view,
+            light_count,
         }
+    }
+
+    /// The shining lights in view coordinates (see `lights_view`).
+    pub fn lights(&self) -> &[DVec4] {
+        &self.lights_view[..self.light_count]
     }
 
     /// Applies the texture matrix to a surface texcoord.
@@ -52,6 +63,17 @@ impl SceneMatrices {
     /// Transforms a model-space point to clip space.
     pub fn clip(&self, position: DVec3) -> DVec4 {
         self.model_view_projection * position.extend(1.0)
+    }
+}
+
+/// A light in view coordinates: a point (w = 1) or a direction (w = 0).
+fn light_in_view(light: &Light, view: &DMat4) -> DVec4 {
+    let p = light.position.as_dvec3();
+    match (light.kind, light.space) {
+        (LightKind::Point, LightSpace::View) => p.extend(1.0),
+        (LightKind::Point, LightSpace::World) => view.transform_point3(p).extend(1.0),
+        (LightKind::Directional, LightSpace::View) => p.extend(0.0),
+        (LightKind::Directional, LightSpace::World) => view.transform_vector3(p).extend(0.0),
     }
 }
 

@@ -1,4 +1,4 @@
-//! The document a user edits: shape, two materials, light, texture transform,
+//! The document a user edits: shape, two materials, lights, texture transform,
 //! camera, shading mode and quality. Pure data: no GPU, no UI.
 //!
 //! Conventions (matrices, camera, texture transform): `docs/ARCHITECTURE.md` §3.
@@ -7,12 +7,14 @@ pub mod camera;
 pub mod field_docs;
 pub mod field_table;
 pub mod fields;
+mod light;
 mod matrices;
 mod shape;
 mod validate;
 
 pub use camera::Camera;
 pub use field_table::{MAX_SEGMENTS, MAX_TARGET_PX, MIN_TARGET_PX};
+pub use light::{Light, LightKind, LightSpace, MAX_LIGHTS, shining};
 pub use matrices::{SceneMatrices, normal_matrix, texture_matrix};
 pub use shape::{
     DEFAULT_CREASE_DEG, ModelKey, ModelRef, ModelShape, Plane, Shape, ShapeKind, ShapeMemory, Sphere, Tube, TubeFrame,
@@ -58,34 +60,6 @@ impl Material {
             specular: Vec3::new(0.25, 0.22, 0.20),
             shininess: 6.0,
         }
-    }
-}
-
-/// In which frame the light position is given.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum LightSpace {
-    /// Fixed relative to the eye, as in the seed (`light0Position` in view coordinates).
-    #[default]
-    View,
-    /// Fixed in the world: it stays put while the camera orbits.
-    World,
-}
-
-/// The single point light of the seed.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Light {
-    /// Light position (`light0Position`), in the frame given by `space`.
-    pub position: Vec3,
-    /// Light color (`light0Color`).
-    pub color: Vec3,
-    /// Whether `position` is in view or world coordinates.
-    pub space: LightSpace,
-}
-
-impl Default for Light {
-    fn default() -> Self {
-        Self { position: Vec3::new(2.0, 3.0, 2.0), color: Vec3::ONE, space: LightSpace::View }
     }
 }
 
@@ -265,8 +239,8 @@ pub struct Scene {
     pub shape_memory: ShapeMemory,
     /// Material 0 (β = 0) and material 1 (β = 1).
     pub materials: [Material; 2],
-    /// The point light.
-    pub light: Light,
+    /// The lights, 1 to [`MAX_LIGHTS`] (the seed's one point light by default).
+    pub lights: Vec<Light>,
     /// The ambient light color (`ambientLight`).
     pub ambient_light: Vec3,
     /// The texture matrix applied to the surface texcoords.
@@ -292,7 +266,7 @@ impl Default for Scene {
             shape: Shape::Tube(Tube::default()),
             shape_memory: ShapeMemory::default(),
             materials: [Material::glossy_blue(), Material::dull_red()],
-            light: Light::default(),
+            lights: vec![Light::default()],
             ambient_light: Vec3::splat(0.25),
             texture_transform: TextureTransform::default(),
             model_scale: Vec3::ONE,
@@ -313,6 +287,11 @@ impl Scene {
             ShapeKind::Plane | ShapeKind::Model => TextureTransform::tiled(3.0, 3.0),
         };
         Self { shape: Shape::default_of(kind), texture_transform, camera: Camera::framing(kind), ..Self::default() }
+    }
+
+    /// The lights that shine now (see [`shining`]).
+    pub fn shining_lights(&self) -> impl Iterator<Item = &Light> {
+        shining(&self.lights)
     }
 
     /// The radius of a sphere around the origin that contains the scaled surface.

@@ -4,8 +4,8 @@
 
 use thiserror::Error;
 
-use super::Scene;
 use super::fields;
+use super::{MAX_LIGHTS, Scene};
 
 /// One invalid value: where it is and what is wrong with it.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -30,10 +30,18 @@ fn render(problems: &[FieldProblem]) -> String {
 }
 
 impl Scene {
-    /// Checks every field; the error lists each invalid one by its path.
+    /// Checks every field and the number of lights; the error lists each
+    /// invalid one by its path.
     pub fn validate(&self) -> Result<(), InvalidScene> {
-        let problems: Vec<FieldProblem> =
-            fields::problems(self).into_iter().map(|(field, problem)| FieldProblem { field, problem }).collect();
+        let count = self.lights.len();
+        let lights = (!(1..=MAX_LIGHTS).contains(&count)).then(|| FieldProblem {
+            field: "lights".to_owned(),
+            problem: format!("must hold 1 to {MAX_LIGHTS} lights (got {count})"),
+        });
+        let problems: Vec<FieldProblem> = lights
+            .into_iter()
+            .chain(fields::problems(self).into_iter().map(|(field, problem)| FieldProblem { field, problem }))
+            .collect();
         if problems.is_empty() { Ok(()) } else { Err(InvalidScene { problems }) }
     }
 }
@@ -47,6 +55,19 @@ mod tests {
         for kind in ShapeKind::ALL {
             assert_eq!(Scene::with_shape(kind).validate(), Ok(()));
         }
+    }
+
+    #[test]
+    fn a_scene_holds_one_to_eight_lights() {
+        let mut scene = Scene::default();
+        scene.lights.clear();
+        let err = scene.validate().unwrap_err();
+        assert_eq!((err.problems[0].field.as_str(), err.problems.len()), ("lights", 1), "{err}");
+        scene.lights = vec![crate::scene::Light::default(); 9];
+        assert!(scene.validate().unwrap_err().to_string().contains("1 to 8 lights (got 9)"));
+        scene.lights.truncate(8);
+        scene.lights[7].intensity = -1.0;
+        assert_eq!(scene.validate().unwrap_err().problems[0].field, "lights[7].intensity");
     }
 
     #[test]
@@ -72,8 +93,8 @@ mod tests {
     fn zero_distance_and_infinite_light_are_rejected() {
         let mut scene = Scene::default();
         scene.camera.distance = 0.0;
-        scene.light.position.x = f32::INFINITY;
+        scene.lights[0].position.x = f32::INFINITY;
         let fields: Vec<String> = scene.validate().unwrap_err().problems.into_iter().map(|p| p.field).collect();
-        assert_eq!(fields, ["light.position.x", "camera.distance"]);
+        assert_eq!(fields, ["lights[0].position.x", "camera.distance"]);
     }
 }

@@ -6,7 +6,7 @@ use std::fmt;
 use glam::Vec3;
 
 use crate::mask::BlendLayers;
-use crate::scene::{Lighting, MaskFilter, Material, Precision, Scene, ShadingMode};
+use crate::scene::{Lighting, MAX_LIGHTS, MaskFilter, Material, Precision, Scene, ShadingMode};
 
 /// A shader switch: an effect a specialized pipeline can leave out. This is
 /// the one table of switches: pipeline keys, the WGSL `override` constants
@@ -26,6 +26,9 @@ pub enum Switch {
     /// at the untiled surface coordinate).
     Paint,
 }
+
+/// The WGSL `override` constant that sets the light loop's length ([`Features::lights`]).
+pub const LIGHT_COUNT: &str = "LIGHT_COUNT";
 
 /// How many switches there are (the length of every switch array).
 pub const SWITCH_COUNT: usize = Switch::ALL.len();
@@ -70,6 +73,9 @@ pub struct Features {
     pub specular: bool,
     /// The ambient term is added.
     pub ambient: bool,
+    /// How many lights the light loop runs over (`scene::shining`; 0 in
+    /// the β view, which lights nothing).
+    pub lights: u32,
     /// β is combined with the paint layer (sampled only where anything is painted).
     pub paint: bool,
     /// Mask filtering (irrelevant without `mask`).
@@ -92,8 +98,8 @@ fn lighting_of(scene: &Scene) -> (Lighting, Precision) {
     (q.lighting, precision)
 }
 
-fn lit(materials: &[Material], light: Vec3, term: impl Fn(&Material) -> Vec3) -> bool {
-    light != Vec3::ZERO && materials.iter().any(|m| term(m) != Vec3::ZERO)
+fn lit(materials: &[Material], light: bool, term: impl Fn(&Material) -> Vec3) -> bool {
+    light && materials.iter().any(|m| term(m) != Vec3::ZERO)
 }
 
 impl Features {
@@ -103,7 +109,8 @@ impl Features {
     ///   both materials are equal (mixing also only in two-material Phong);
     /// - the paint layer, only while anything is painted on it (then β
     ///   varies even over a constant pattern);
-    /// - specular, unless the light color or every specular that can show is zero;
+    /// - the shining lights (muted, dark and un-soloed ones left out);
+    /// - specular, unless no light shines or every specular that can show is zero;
     /// - ambient, unless the ambient light or every ambient that can show is zero;
     /// - the shading mode, the mask filter and the MSAA count as set.
     pub fn of<'a>(scene: &Scene, layers: impl Into<BlendLayers<'a>>) -> Self {
@@ -120,13 +127,15 @@ impl Features {
             ShadingMode::BlendMask => (pattern_varies, painted, false, Vec::new()),
         };
         let (lighting, precision) = lighting_of(scene);
+        let lights = if scene.shading == ShadingMode::BlendMask { 0 } else { scene.shining_lights().count() as u32 };
         Self {
             shading: scene.shading,
             mask: mask_needed,
             mix,
             paint,
-            specular: lit(&shown, scene.light.color, |m| m.specular),
-            ambient: lit(&shown, scene.ambient_light, |m| m.ambient),
+            specular: lit(&shown, lights > 0, |m| m.specular),
+            ambient: lit(&shown, scene.ambient_light != Vec3::ZERO, |m| m.ambient),
+            lights,
             filter: scene.quality.mask_filter,
             msaa: scene.quality.msaa,
             lighting,
@@ -143,6 +152,7 @@ impl Features {
             paint: true,
             specular: scene.shading != ShadingMode::BlendMask,
             ambient: scene.shading != ShadingMode::BlendMask,
+            lights: if scene.shading == ShadingMode::BlendMask { 0 } else { MAX_LIGHTS as u32 },
             filter: scene.quality.mask_filter,
             msaa: scene.quality.msaa,
             lighting: lighting_of(scene).0,
@@ -183,7 +193,12 @@ impl fmt::Display for Features {
         let filter = if self.mask { format!(" · {}", self.filter.label()) } else { String::new() };
         let lighting = if self.lighting == Lighting::PerVertex { " · per vertex" } else { "" };
         let precision = if self.precision == Precision::F16 { " · f16" } else { "" };
-        write!(f, "{mode}: {}{filter}{lighting}{precision} · {}× MSAA", self.key(), self.msaa)
+        let lights = match self.lights {
+            _ if self.shading == ShadingMode::BlendMask => String::new(),
+            1 => String::new(),
+            n => format!(" · {n} lights"),
+        };
+        write!(f, "{mode}: {}{lights}{filter}{lighting}{precision} · {}× MSAA", self.key(), self.msaa)
     }
 }
 
@@ -204,8 +219,9 @@ mod tests {
         for switch in Switch::ALL {
             assert!(wgsl.contains(&format!("override {}: bool", switch.constant())), "{switch:?}");
         }
-        let declared = wgsl.lines().filter(|l| l.trim_start().starts_with("override ")).count();
+        let declared = wgsl.lines().filter(|l| l.trim_start().starts_with("override ") && l.contains(": bool")).count();
         assert_eq!(declared, Switch::ALL.len(), "no override without a switch");
+        assert!(wgsl.contains(&format!("override {LIGHT_COUNT}: u32")), "the light loop's length");
     }
 
     #[test]
@@ -213,7 +229,31 @@ mod tests {
         let f = of(&Scene::default());
         assert!(f.mask && f.mix && f.specular && f.ambient && !f.paint);
         assert_eq!(f.key(), "mask·mix·specular·ambient");
-        assert_eq!(Features { paint: false, ..Features::full(&Scene::default()) }, f, "full, less the layer it lacks");
+        assert_eq!(f.lights, 1);
+        let full = Features::full(&Scene::default());
+        assert_eq!(Features { paint: false, lights: 1, ..full }, f, "full, less the layer and lights it lacks");
+    }
+
+    #[test]
+    fn the_light_loop_runs_over_the_lights_that_shine() {
+        let mut scene = Scene::default();
+        scene.lights = vec![crate::scene::Light::default(); 4];
+        assert_eq!(of(&scene).lights, 4);
+        scene.lights[0].muted = true;
+        scene.lights[1].intensity = 0.0;
+        assert_eq!(of(&scene).lights, 2, "muted and dark lights add nothing");
+        assert!(of(&scene).to_string().contains("· 2 lights ·"), "{}", of(&scene));
+        scene.lights[3].solo = true;
+        assert_eq!(of(&scene).lights, 1);
+        assert!(!of(&scene).to_string().contains("light"), "one light, as in the seed, is not mentioned");
+        for light in &mut scene.lights {
+            light.muted = true;
+            light.solo = false;
+        }
+        let f = of(&scene);
+        assert_eq!((f.lights, f.specular), (0, false), "everything muted: ambient only");
+        scene.shading = ShadingMode::BlendMask;
+        assert_eq!(Features::full(&scene).lights, 0, "the β view lights nothing");
     }
 
     #[test]
@@ -254,7 +294,7 @@ mod tests {
         scene.materials[1].specular = Vec3::ZERO;
         assert!(!of(&scene).specular);
         let mut dark = Scene::default();
-        dark.light.color = Vec3::ZERO;
+        dark.lights[0].color = Vec3::ZERO;
         assert!(!of(&dark).specular, "no light, no highlight");
     }
 

@@ -12,7 +12,7 @@ mod phong;
 mod raster;
 mod reference;
 
-pub use features::{Features, SWITCH_COUNT, Switch};
+pub use features::{Features, LIGHT_COUNT, SWITCH_COUNT, Switch};
 pub use phong::{
     BlendedMaterial, Lights, NORMALIZE_EPS_SQ, TangentSpaceDirs, blend, fragment_color, phong, safe_normalize,
     specular_term, vertex_stage,

@@ -4,10 +4,10 @@
 //! guards, so the GPU and the reference differ only by precision and by
 //! interpolation across triangles.
 
-use glam::{DVec3, Vec3};
+use glam::DVec3;
 
 use crate::geometry::{SurfacePoint, any_perpendicular};
-use crate::scene::{Material, Scene, SceneMatrices, ShadingMode};
+use crate::scene::{MAX_LIGHTS, Material, Scene, SceneMatrices, ShadingMode};
 
 /// Squared length below which a vector counts as zero and is not normalized.
 /// Also used by the WGSL (`NORMALIZE_EPS_SQ`), so both take the same fallbacks.
@@ -33,26 +33,44 @@ pub fn specular_term(r_dot_v: f64, shininess: f64) -> f64 {
     }
 }
 
-/// The light and view directions in tangent space (the seed's `lightDir`, `viewDir`).
+/// The light and view directions in tangent space (the seed's `lightDir`,
+/// `viewDir`), one light direction per shining light.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TangentSpaceDirs {
-    /// Light direction projected on (T, B, N).
-    pub light: DVec3,
+    /// Each shining light's direction projected on (T, B, N); the first
+    /// [`Lights::count`] are set, in scene order.
+    pub lights: [DVec3; MAX_LIGHTS],
     /// View direction projected on (T, B, N).
     pub view: DVec3,
 }
 
+impl TangentSpaceDirs {
+    /// One light's direction and the view direction (the seed's one light).
+    pub fn one(light: DVec3, view: DVec3) -> Self {
+        let mut lights = [DVec3::ZERO; MAX_LIGHTS];
+        lights[0] = light;
+        Self { lights, view }
+    }
+}
+
 /// Appendix A for one surface point: the TBN frame in view space and the
-/// projected light and view directions.
+/// projected direction of each shining light and of the eye. A point light
+/// shines from its position, a directional one from its direction; where
+/// either is zero (a light on the surface, a zero direction) the light
+/// comes along the normal.
 pub fn vertex_stage(m: &SceneMatrices, point: &SurfacePoint) -> TangentSpaceDirs {
     let p = m.model_view.transform_point3(point.position);
     let n = safe_normalize(m.normal * point.normal, DVec3::Z);
     let t = safe_normalize(m.model_view.transform_vector3(point.tangent), any_perpendicular(n));
     let b = safe_normalize(n.cross(t), any_perpendicular(n));
     let t = b.cross(n);
-    let l = safe_normalize(m.light_position_view - p, n);
-    let v = safe_normalize(-p, n);
-    TangentSpaceDirs { light: DVec3::new(l.dot(t), l.dot(b), l.dot(n)), view: DVec3::new(v.dot(t), v.dot(b), v.dot(n)) }
+    let project = |d: DVec3| DVec3::new(d.dot(t), d.dot(b), d.dot(n));
+    let mut lights = [DVec3::ZERO; MAX_LIGHTS];
+    for (dir, light) in lights.iter_mut().zip(m.lights()) {
+        let toward = if light.w > 0.0 { light.truncate() - p } else { light.truncate() };
+        *dir = project(safe_normalize(toward, n));
+    }
+    TangentSpaceDirs { lights, view: project(safe_normalize(-p, n)) }
 }
 
 /// One material after blending by β, in f64.
@@ -91,34 +109,59 @@ pub fn blend(materials: &[Material; 2], beta: f64) -> BlendedMaterial {
     }
 }
 
-/// The scene's light colors in f64.
+/// The scene's light colours in f64: the ambient light and what each
+/// shining light brings (colour × intensity), in scene order.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Lights {
     /// `ambientLight`.
     pub ambient: DVec3,
-    /// `light0Color`.
-    pub color: DVec3,
+    /// Each shining light's radiance (`light0Color` for the seed's light);
+    /// the first `count` are set.
+    pub radiance: [DVec3; MAX_LIGHTS],
+    /// How many lights shine.
+    pub count: usize,
 }
 
 impl Lights {
     /// The lights of a scene.
     pub fn of(scene: &Scene) -> Self {
-        let v = |c: Vec3| c.as_dvec3();
-        Self { ambient: v(scene.ambient_light), color: v(scene.light.color) }
+        let mut radiance = [DVec3::ZERO; MAX_LIGHTS];
+        let mut count = 0;
+        for (slot, light) in radiance.iter_mut().zip(scene.shining_lights()) {
+            *slot = light.radiance().as_dvec3();
+            count += 1;
+        }
+        Self { ambient: scene.ambient_light.as_dvec3(), radiance, count }
+    }
+
+    /// The ambient light and one light of radiance `color` (the seed's lights).
+    pub fn one(ambient: DVec3, color: DVec3) -> Self {
+        let mut radiance = [DVec3::ZERO; MAX_LIGHTS];
+        radiance[0] = color;
+        Self { ambient, radiance, count: 1 }
+    }
+
+    /// The shining lights' radiances.
+    pub fn shining(&self) -> &[DVec3] {
+        &self.radiance[..self.count]
     }
 }
 
-/// Appendix B: `I = a·ambientLight + d·light·max(Lz, 0) + s·light·pow(max(R·V, 0), n)`,
-/// with the specular term only where the light is in front of the surface
-/// (`Lz > 0`). The seed's formula adds it wherever R·V > 0, which lets a
+/// Appendix B, summed over the shining lights:
+/// `I = a·ambientLight + Σ (d·light·max(Lz, 0) + s·light·pow(max(R·V, 0), n))`,
+/// with each light's specular term only where that light is in front of
+/// the surface (`Lz > 0`). The seed's formula adds it wherever R·V > 0, which lets a
 /// highlight show on a surface lit from behind; phongmix does not.
 pub fn phong(m: &BlendedMaterial, lights: &Lights, dirs: &TangentSpaceDirs) -> DVec3 {
-    let l = safe_normalize(dirs.light, DVec3::Z);
     let v = safe_normalize(dirs.view, DVec3::Z);
-    let r = DVec3::new(-l.x, -l.y, l.z);
-    let diffuse = l.z.max(0.0);
-    let specular = if l.z > 0.0 { specular_term(v.dot(r), m.shininess) } else { 0.0 };
-    m.ambient * lights.ambient + m.diffuse * lights.color * diffuse + m.specular * lights.color * specular
+    let mut color = m.ambient * lights.ambient;
+    for (dir, radiance) in dirs.lights.iter().zip(lights.shining()) {
+        let l = safe_normalize(*dir, DVec3::Z);
+        let r = DVec3::new(-l.x, -l.y, l.z);
+        let specular = if l.z > 0.0 { specular_term(v.dot(r), m.shininess) } else { 0.0 };
+        color += m.diffuse * *radiance * l.z.max(0.0) + m.specular * *radiance * specular;
+    }
+    color
 }
 
 /// The color of one fragment in the given shading mode, evaluated exactly.
@@ -138,13 +181,13 @@ mod tests {
     use super::*;
 
     fn lights() -> Lights {
-        Lights { ambient: DVec3::splat(0.2), color: DVec3::ONE }
+        Lights::one(DVec3::splat(0.2), DVec3::ONE)
     }
 
     #[test]
     fn head_on_light_and_eye_give_ambient_plus_diffuse_plus_specular() {
         let m = BlendedMaterial { ambient: DVec3::ONE, diffuse: DVec3::ONE, specular: DVec3::ONE, shininess: 10.0 };
-        let dirs = TangentSpaceDirs { light: DVec3::Z, view: DVec3::Z };
+        let dirs = TangentSpaceDirs::one(DVec3::Z, DVec3::Z);
         assert!((phong(&m, &lights(), &dirs) - DVec3::splat(2.2)).length() < 1e-12);
     }
 
@@ -152,8 +195,8 @@ mod tests {
     fn mirror_direction_is_the_highlight() {
         let m = BlendedMaterial { ambient: DVec3::ZERO, diffuse: DVec3::ZERO, specular: DVec3::ONE, shininess: 50.0 };
         let l = DVec3::new(0.6, 0.0, 0.8);
-        let mirror = TangentSpaceDirs { light: l, view: DVec3::new(-0.6, 0.0, 0.8) };
-        let off = TangentSpaceDirs { light: l, view: DVec3::new(0.6, 0.0, 0.8) };
+        let mirror = TangentSpaceDirs::one(l, DVec3::new(-0.6, 0.0, 0.8));
+        let off = TangentSpaceDirs::one(l, DVec3::new(0.6, 0.0, 0.8));
         assert!((phong(&m, &lights(), &mirror).x - 1.0).abs() < 1e-12);
         assert!(phong(&m, &lights(), &off).x < 1e-6);
     }
@@ -163,7 +206,7 @@ mod tests {
         assert_eq!(specular_term(0.0, 0.0), 1.0);
         assert_eq!(specular_term(-0.5, 3.0), 0.0);
         let m = BlendedMaterial { ambient: DVec3::ONE, diffuse: DVec3::ONE, specular: DVec3::ONE, shininess: 0.0 };
-        let dirs = TangentSpaceDirs { light: DVec3::ZERO, view: DVec3::ZERO };
+        let dirs = TangentSpaceDirs::one(DVec3::ZERO, DVec3::ZERO);
         assert!(phong(&m, &lights(), &dirs).is_finite());
     }
 
@@ -171,11 +214,11 @@ mod tests {
     fn no_highlight_with_the_light_behind_the_surface() {
         let m = BlendedMaterial { ambient: DVec3::ZERO, diffuse: DVec3::ZERO, specular: DVec3::ONE, shininess: 4.0 };
         // Light from below: the seed's R·V = 0.8 > 0 would give a highlight.
-        let dirs = TangentSpaceDirs { light: DVec3::new(0.6, 0.0, -0.8), view: DVec3::new(-0.6, 0.0, -0.8) };
+        let dirs = TangentSpaceDirs::one(DVec3::new(0.6, 0.0, -0.8), DVec3::new(-0.6, 0.0, -0.8));
         assert_eq!(phong(&m, &lights(), &dirs), DVec3::ZERO);
         let zero = BlendedMaterial { shininess: 0.0, ..m };
         assert_eq!(phong(&zero, &lights(), &dirs), DVec3::ZERO, "shininess 0: constant only where lit");
-        let lit = TangentSpaceDirs { light: DVec3::Z, view: DVec3::X };
+        let lit = TangentSpaceDirs::one(DVec3::Z, DVec3::X);
         assert_eq!(phong(&zero, &lights(), &lit), DVec3::ONE);
     }
 

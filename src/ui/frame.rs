@@ -189,7 +189,9 @@ impl EditorApp {
                     let drawn = self.screen.drawn_mesh(&self.work.meshes);
                     let plan = self.screen.auto_view.plan;
                     let info = panels::PanelInfo { mask_thumbnail: Some(&thumbnail), drawn, plan };
-                    panels::show(ui, &mut self.work.scene, &info);
+                    if panels::show(ui, &mut self.work.scene, &info) {
+                        self.work.document.edit_apart(&self.work.scene, self.work.now);
+                    }
                 });
             });
         self.session.show_controls = show_controls;

@@ -16,7 +16,7 @@ fn a_swatch_shows_the_colour_the_viewport_renders() {
         let scene = harness.state_mut().scene_mut();
         scene.switch_shape(ShapeKind::Sphere);
         scene.camera = phongmix::scene::Camera::framing(ShapeKind::Sphere);
-        scene.light.color = Vec3::ZERO;
+        scene.lights[0].color = Vec3::ZERO;
         scene.ambient_light = Vec3::ONE;
         for m in &mut scene.materials {
             m.ambient = ambient;
@@ -149,7 +149,9 @@ fn rows_of_three_numbers_fit_the_left_panel_at_every_window_size() {
     for (w, h) in [(800.0, 600.0), (1100.0, 720.0), (1280.0, 800.0), (1920.0, 1080.0)] {
         let harness = crate::support::editor::editor_sized(w, h);
         let edge = harness.get_by_label("3D viewport").rect().min.x;
-        for label in ["Material 0 ambient blue", "Material 1 specular blue", "Light blue", "Light position z"] {
+        for label in
+            ["Material 0 ambient blue", "Material 1 specular blue", "Light 1 colour blue", "Light 1 position z"]
+        {
             let right = harness.get_by_label(label).rect().max.x;
             assert!(right <= edge, "{w}×{h}: {label} ends at {right}, past the panel's edge at {edge}");
         }

@@ -14,6 +14,7 @@ mod files;
 mod frame_cache;
 mod keys;
 mod library;
+mod lights;
 mod limits;
 mod model;
 mod paint;

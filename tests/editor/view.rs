@@ -185,15 +185,15 @@ fn the_background_choice_changes_only_where_nothing_is_drawn() {
 #[test]
 fn dragging_the_light_handle_moves_the_light_not_the_camera() {
     let mut harness = editor();
-    let (light, camera) = (harness.state().scene().light.position, harness.state().scene().camera);
-    let at = harness.get_by_label("Light handle").rect().center();
+    let (light, camera) = (harness.state().scene().lights[0].position, harness.state().scene().camera);
+    let at = harness.get_by_label("Light 1 handle").rect().center();
     crate::support::editor::drag(&mut harness, at, at + egui::vec2(48.0, 0.0));
     settle(&mut harness);
     let scene = harness.state().scene();
-    assert_ne!(scene.light.position, light, "the light moved");
+    assert_ne!(scene.lights[0].position, light, "the light moved");
     assert_eq!(scene.camera, camera, "the camera did not orbit");
     assert!(harness.state().is_dirty(), "moving the light is an edit");
-    let moved = harness.get_by_label("Light handle").rect().center();
+    let moved = harness.get_by_label("Light 1 handle").rect().center();
     assert!(moved.x > at.x + 10.0, "the handle followed the pointer: {at:?} → {moved:?}");
 }
 

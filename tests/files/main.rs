@@ -11,6 +11,7 @@ mod field_table;
 mod fuzz_crashers;
 mod gltf_accessors;
 mod hostile_input;
+mod light_format;
 mod mask_asset;
 mod model_import;
 mod model_limits;

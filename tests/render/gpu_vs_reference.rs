@@ -185,14 +185,14 @@ fn float_target_has_no_nan_or_inf_in_any_default_scene() {
 fn back_lit_plane_has_no_specular_in_f32_and_f16() {
     use phongmix::scene::{LightSpace, Precision};
     let mut scene = Scene::with_shape(ShapeKind::Plane);
-    scene.light.position = glam::Vec3::new(-0.83, 3.1, -0.2);
-    scene.light.space = LightSpace::World;
+    scene.lights[0].position = glam::Vec3::new(-0.83, 3.1, -0.2);
+    scene.lights[0].space = LightSpace::World;
     for material in &mut scene.materials {
         material.shininess = 2.0;
         material.specular = glam::Vec3::ONE;
     }
     // The premise, at the plane's centre: light behind, mirror direction towards the eye.
-    let to_light = scene.light.position.as_dvec3().normalize();
+    let to_light = scene.lights[0].position.as_dvec3().normalize();
     let to_eye = scene.camera.eye().normalize();
     let mirrored = glam::DVec3::new(-to_light.x, -to_light.y, to_light.z);
     assert!(to_light.z < 0.0 && mirrored.dot(to_eye) > 0.3, "L·N {} R·V {}", to_light.z, mirrored.dot(to_eye));

@@ -6,7 +6,7 @@ use glam::{DVec3, Vec3};
 use proptest::prelude::*;
 
 use phongmix::geometry::{self, SurfacePoint, ToroidalSpiral, angle_between, rotation_minimizing_normals};
-use phongmix::scene::{Material, Plane, Scene, SceneMatrices, Shape, Sphere, Tube, TubeFrame};
+use phongmix::scene::{Light, LightKind, Material, Plane, Scene, SceneMatrices, Shape, Sphere, Tube, TubeFrame};
 use phongmix::shading::{BlendedMaterial, Lights, phong, vertex_stage};
 
 fn tube() -> impl Strategy<Value = Shape> {
@@ -70,14 +70,20 @@ proptest! {
         position in direction(),
         normal in direction(),
         tangent in direction(),
-        light in vec3(-5.0..5.0),
+        lights in prop::collection::vec((vec3(-5.0..5.0), any::<bool>(), 0.0f32..3.0), 1..=8),
         eye_distance in 0.0f32..10.0,
         materials in (material(), material()),
         beta in -1.0f64..2.0,
         model_scale in vec3(-2.0..2.0),
     ) {
-        let mut scene = Scene::default();
-        scene.light.position = light;
+        let lights = lights
+            .iter()
+            .map(|&(position, directional, intensity)| {
+                let kind = if directional { LightKind::Directional } else { LightKind::Point };
+                Light { kind, position, intensity, ..Light::default() }
+            })
+            .collect();
+        let mut scene = Scene { lights, ..Scene::default() };
         scene.camera.distance = eye_distance.max(1e-6);
         scene.model_scale = model_scale;
         scene.materials = [materials.0, materials.1];
@@ -86,7 +92,8 @@ proptest! {
         let m = phongmix::shading::blend(&scene.materials, beta);
         let lights = Lights::of(&scene);
         let color = phong(&m, &lights, &dirs);
-        let max = |b: &BlendedMaterial| b.ambient * lights.ambient + (b.diffuse + b.specular) * lights.color;
+        let radiance: DVec3 = lights.shining().iter().sum();
+        let max = |b: &BlendedMaterial| b.ambient * lights.ambient + (b.diffuse + b.specular) * radiance;
         prop_assert!(color.is_finite(), "{color}");
         prop_assert!(color.min_element() >= 0.0, "{color}");
         prop_assert!((color - max(&m)).max_element() <= 1e-9, "{color} > {}", max(&m));

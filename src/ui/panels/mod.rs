@@ -1,17 +1,15 @@
 //! The side panel: collapsible sections that edit every part of the scene live.
 
 mod geometry;
+pub(in crate::ui) mod lights;
 mod material;
 pub(in crate::ui) mod rows;
 
 use eframe::egui;
 
 use super::widgets::grid;
-use crate::scene::field_table::{
-    AMBIENT_LIGHT, FIELD_OF_VIEW, LIGHT_COLOR, LIGHT_POSITION, MODEL_SCALE, MSAA, OFFSET_S, OFFSET_T, ROTATION,
-    TILING_S, TILING_T,
-};
-use crate::scene::{LightSpace, Lighting, MaskFilter, Precision, Scene, ShadingMode};
+use crate::scene::field_table::{FIELD_OF_VIEW, MODEL_SCALE, MSAA, OFFSET_S, OFFSET_T, ROTATION, TILING_S, TILING_T};
+use crate::scene::{Lighting, MaskFilter, Precision, Scene, ShadingMode};
 use rows::field_row;
 
 /// What the panels show besides the scene itself.
@@ -25,11 +23,14 @@ pub struct PanelInfo<'a> {
     pub plan: crate::geometry::auto::ViewPlan,
 }
 
-/// All sections, top to bottom.
-pub fn show(ui: &mut egui::Ui, scene: &mut Scene, info: &PanelInfo<'_>) {
+/// All sections, top to bottom. True when an edit of this frame is an
+/// undo step of its own (a light added, removed, soloed, muted…), never
+/// merged with the edit before it.
+pub fn show(ui: &mut egui::Ui, scene: &mut Scene, info: &PanelInfo<'_>) -> bool {
+    let mut apart = false;
     material::show(ui, scene);
     section(ui, "Texture", |ui| texture(ui, scene, info));
-    section(ui, "Light", |ui| light(ui, scene));
+    section(ui, "Lights", |ui| apart = lights::show(ui, scene));
     section(ui, "Geometry", |ui| geometry::show(ui, scene, info));
     section(ui, "Camera and model", |ui| view(ui, scene));
     section(ui, "Shading", |ui| shading(ui, scene));
@@ -39,6 +40,7 @@ pub fn show(ui: &mut egui::Ui, scene: &mut Scene, info: &PanelInfo<'_>) {
             .hint_text("What this preset is for (shown in the preset browser)");
         ui.add(edit).accessible_name("Preset description");
     });
+    apart
 }
 
 /// A collapsible section, open by default.
@@ -77,23 +79,6 @@ fn texture(ui: &mut egui::Ui, scene: &mut Scene, info: &PanelInfo<'_>) {
         ui.add(egui::Image::new(texture).fit_to_exact_size(egui::vec2(96.0, 96.0)))
             .on_hover_text("Blend mask (white = material 1)");
     }
-}
-
-fn light(ui: &mut egui::Ui, scene: &mut Scene) {
-    let defaults = Scene::with_shape(scene.shape.kind());
-    grid(ui, "light", |ui| {
-        field_row(ui, &LIGHT_POSITION, None, scene, &defaults);
-        ui.label("Moves with").on_hover_text("Whether the light follows the camera or stays put in the world");
-        ui.horizontal(|ui| {
-            ui.radio_value(&mut scene.light.space, LightSpace::View, "Camera")
-                .on_hover_text("Fixed relative to the eye, as in the assignment (view coordinates)");
-            ui.radio_value(&mut scene.light.space, LightSpace::World, "Nothing (world)")
-                .on_hover_text("Fixed in the world: it stays put while the camera orbits");
-        });
-        ui.end_row();
-        field_row(ui, &LIGHT_COLOR, None, scene, &defaults);
-        field_row(ui, &AMBIENT_LIGHT, None, scene, &defaults);
-    });
 }
 
 /// Field of view and model scale.

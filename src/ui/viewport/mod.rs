@@ -233,9 +233,11 @@ pub fn show(
     let response = response.accessible_name("3D viewport");
     let aspect = rect.width() / rect.height().max(1.0);
     // The scene is painted first (the slot is filled below, once the camera
-    // has moved), the light's handle on top; its drag is not an orbit.
+    // has moved), the lights' handles on top; their drag is not an orbit.
     let slot = ui.painter().add(egui::Shape::Noop);
-    crate::ui::viewport::light_gizmo::show(ui, rect, scene);
+    let mut selected = crate::ui::panels::lights::selected(ui.ctx(), scene.lights.len());
+    light_gizmo::show(ui, rect, scene, &mut selected);
+    crate::ui::panels::lights::select(ui.ctx(), selected);
     let moving = view_controls::camera_input(ui, &response, scene, view.tool, aspect);
     // While the camera moves the target may be smaller; the composite
     // scales it up, and the first still frame is full size again.
