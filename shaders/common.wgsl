@@ -26,11 +26,15 @@ override HAS_SPECULAR: bool = true;
 override HAS_AMBIENT: bool = true;
 // Combine beta with the surface's paint layer (sampled at the untiled uv).
 override HAS_PAINT: bool = true;
+// Look each light's shadow map up (lights with one: LightUniform.shadow.x >= 0).
+override HAS_SHADOW: bool = true;
 // How many lights shine (shading::Features::lights): the light loop's length.
 override LIGHT_COUNT: u32 = 8u;
 
 // The length of the light array (scene::MAX_LIGHTS).
 const MAX_LIGHTS: u32 = 8u;
+// Shadow-map layers at most (shading::shadows::MAX_SHADOW_VIEWS).
+const MAX_SHADOW_VIEWS: u32 = 48u;
 
 struct Material {
     ambient: vec4f,
@@ -44,6 +48,9 @@ struct LightUniform {
     position: vec4f,
     // rgb = colour * intensity
     radiance: vec4f,
+    // x: first shadow-map layer (-1: none), y: layers (1, or 6 cube faces),
+    // z: a texel's world size (at distance 1 where w = 1: perspective)
+    shadow: vec4f,
 }
 
 struct Frame {
@@ -57,6 +64,14 @@ struct Frame {
     materials: array<Material, 2>,
     // the shining lights, in scene order; the first LIGHT_COUNT are set
     lights: array<LightUniform, MAX_LIGHTS>,
+    // x: 1 for 3 x 3 lookups (PCF), 0 for one; y: a layer's texels per side;
+    // z: factor on the normal offset (1)
+    shadow_params: vec4f,
+}
+
+struct ShadowViews {
+    // view space -> each layer's clip space
+    view_to_clip: array<mat4x4f, MAX_SHADOW_VIEWS>,
 }
 
 // The light loop's length.
@@ -72,6 +87,10 @@ fn light_count() -> u32 {
 @group(0) @binding(4) var paint_coverage: texture_2d<f32>;
 // Repeats along the surface's closed axes, clamps along its open ones.
 @group(0) @binding(5) var paint_sampler: sampler;
+// The lights' shadow maps (depth from the light, 0 near .. 1 far).
+@group(0) @binding(6) var shadow_maps: texture_depth_2d_array;
+@group(0) @binding(7) var shadow_sampler: sampler_comparison;
+@group(0) @binding(8) var<uniform> shadow_views: ShadowViews;
 
 struct VertexInput {
     @location(0) position: vec3f,
@@ -101,6 +120,9 @@ fn any_perpendicular(n: vec3f) -> vec3f {
 struct TangentSpace {
     light_dirs: array<vec3f, MAX_LIGHTS>,
     view_dir: vec3f,
+    // view space, for the shadow lookups
+    position: vec3f,
+    normal: vec3f,
 }
 
 // Appendix A: the TBN frame in view space; each light's direction and the
@@ -119,7 +141,74 @@ fn tangent_space(v: VertexInput) -> TangentSpace {
         dirs[i] = vec3f(dot(l, t), dot(l, b), dot(l, n));
     }
     let e = safe_normalize(-p, n);
-    return TangentSpace(dirs, vec3f(dot(e, t), dot(e, b), dot(e, n)));
+    return TangentSpace(dirs, vec3f(dot(e, t), dot(e, b), dot(e, n)), p, n);
+}
+
+// 3 x 3 bilinear comparisons around uv (PCF), or one.
+fn shadow_lookup(uv: vec2f, layer: u32, depth: f32) -> f32 {
+    if frame.shadow_params.x < 0.5 {
+        return textureSampleCompareLevel(shadow_maps, shadow_sampler, uv, layer, depth);
+    }
+    let texel = 1.0 / frame.shadow_params.y;
+    var sum = 0.0;
+    for (var y = -1; y <= 1; y++) {
+        for (var x = -1; x <= 1; x++) {
+            let at = uv + vec2f(f32(x), f32(y)) * texel;
+            sum += textureSampleCompareLevel(shadow_maps, shadow_sampler, at, layer, depth);
+        }
+    }
+    return sum / 9.0;
+}
+
+// How much of light i reaches view-space point p with unit normal n: 1 lit,
+// 0 in its shadow. The point is moved off the surface along the normal by
+// a texel's size there, more as the light grazes (no acne), before it is
+// looked up in the first of the light's layers that holds it.
+fn shadow_visibility(i: u32, p: vec3f, n: vec3f) -> f32 {
+    let s = frame.lights[i].shadow;
+    if !HAS_SHADOW || s.x < 0.0 {
+        return 1.0;
+    }
+    let light = frame.lights[i].position;
+    let toward = select(light.xyz, light.xyz - p, light.w > 0.0);
+    let l = safe_normalize(toward, n);
+    let cos_theta = dot(n, l);
+    if cos_theta <= 0.0 {
+        return 1.0;
+    }
+    let texel = select(s.z, s.z * length(toward), s.w > 0.5);
+    let sin_theta = sqrt(max(1.0 - cos_theta * cos_theta, 0.0));
+    let offset = texel * min(1.0 + 1.5 * sin_theta / max(cos_theta, 0.1), 16.0);
+    let biased = vec4f(p + n * offset * frame.shadow_params.z, 1.0);
+    let first = u32(s.x);
+    for (var k = 0u; k < u32(s.y); k++) {
+        let clip = shadow_views.view_to_clip[first + k] * biased;
+        if clip.w <= 0.0 {
+            continue;
+        }
+        let ndc = clip.xyz / clip.w;
+        if abs(ndc.x) > 1.0 || abs(ndc.y) > 1.0 || ndc.z < 0.0 || ndc.z > 1.0 {
+            continue;
+        }
+        return shadow_lookup(vec2f(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5), first + k, ndc.z);
+    }
+    return 1.0;
+}
+
+// Every light's visibility at view-space point p with normal n (1 where
+// shadows are off).
+fn shadows_at(p: vec3f, n: vec3f) -> array<f32, MAX_LIGHTS> {
+    var out: array<f32, MAX_LIGHTS>;
+    for (var i = 0u; i < MAX_LIGHTS; i++) {
+        out[i] = 1.0;
+    }
+    if HAS_SHADOW {
+        let unit = safe_normalize(n, vec3f(0.0, 0.0, 1.0));
+        for (var i = 0u; i < light_count(); i++) {
+            out[i] = shadow_visibility(i, p, unit);
+        }
+    }
+    return out;
 }
 
 // xy: the tiled pattern's texcoord (the texture matrix applied); zw: the
@@ -171,11 +260,14 @@ struct PhongVarying {
     @location(7) light_dir5: vec3f,
     @location(8) light_dir6: vec3f,
     @location(9) light_dir7: vec3f,
+    // view space, for the shadow lookups
+    @location(10) position: vec3f,
+    @location(11) normal: vec3f,
 }
 
 fn phong_varying(clip: vec4f, tex_coord: vec4f, ts: TangentSpace) -> PhongVarying {
     let l = ts.light_dirs;
-    return PhongVarying(clip, tex_coord, ts.view_dir, l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7]);
+    return PhongVarying(clip, tex_coord, ts.view_dir, l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], ts.position, ts.normal);
 }
 
 fn light_dirs(f: PhongVarying) -> array<vec3f, MAX_LIGHTS> {

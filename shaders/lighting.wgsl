@@ -39,16 +39,18 @@ fn light_terms(m: Material, light_dir: vec3f, v: real3, radiance: vec4f) -> real
     return color;
 }
 
-// Appendix B for one blended material: the ambient term, then each light's.
-fn phong(m: Material, light_dirs: array<vec3f, MAX_LIGHTS>, view_dir: vec3f) -> real3 {
+// Appendix B for one blended material: the ambient term, then each light's
+// times how much of it reaches the point (shadow: 1 lit, 0 hidden).
+fn phong(m: Material, light_dirs: array<vec3f, MAX_LIGHTS>, view_dir: vec3f, shadow: array<f32, MAX_LIGHTS>) -> real3 {
     let v = safe_normalize_real(real3(view_dir), real3(0.0, 0.0, 1.0));
     var color = real3(0.0);
     if HAS_AMBIENT {
         color = real3(m.ambient.rgb) * real3(frame.ambient_light.rgb);
     }
     var dirs = light_dirs;
+    var reach = shadow;
     for (var i = 0u; i < light_count(); i++) {
-        color += light_terms(m, dirs[i], v, frame.lights[i].radiance);
+        color += light_terms(m, dirs[i], v, frame.lights[i].radiance) * real(reach[i]);
     }
     return color;
 }

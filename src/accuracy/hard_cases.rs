@@ -47,7 +47,8 @@ pub enum Drawn {
     Nothing(&'static str),
 }
 
-fn case(name: &'static str, handling: &'static str, scene: Scene) -> HardCase {
+/// A case with the usual bound (FLIP 0.05) and coverage (2 % drawn).
+pub(super) fn case(name: &'static str, handling: &'static str, scene: Scene) -> HardCase {
     let drawn = Drawn::AtLeast(0.02);
     let mask = BlendMask::default();
     HardCase { name, handling, scene, mask, paint: None, flip_bound: 0.05, must_refuse: false, drawn }
@@ -357,6 +358,7 @@ pub fn catalogue() -> Vec<HardCase> {
     all.extend(shading_cases());
     all.extend(scale_cases());
     all.extend(paint_cases());
+    all.extend(super::shadow_cases::shadow_cases());
     all
 }
 

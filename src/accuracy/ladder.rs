@@ -8,7 +8,7 @@ use super::{geometric, image_error};
 use crate::geometry;
 use crate::gpu::{GpuError, OffscreenRenderer};
 use crate::mask::BlendLayers;
-use crate::scene::{Lighting, MaskFilter, Precision, Quality, Scene, Shape};
+use crate::scene::{Lighting, MaskFilter, Precision, Quality, Scene, ShadowFilter, Shadows, Shape};
 use crate::shading::{ReferenceOptions, render_reference};
 
 /// Frames timed per level, after warm-up.
@@ -33,6 +33,8 @@ pub enum Dimension {
     Msaa,
     /// f32 or f16 fragment lighting.
     Precision,
+    /// Shadow maps off, or their size and filter.
+    Shadows,
     /// Several settings at once (the quality search's configurations).
     Combined,
 }
@@ -65,6 +67,9 @@ impl Level {
         if quality.lighting == Lighting::PerFragment {
             parts.push(if quality.precision == Precision::F16 { "f16" } else { "f32" }.to_owned());
         }
+        if quality.shadows != Shadows::default() {
+            parts.push(shadows_label(quality.shadows));
+        }
         Self { name: parts.join(" · "), dimension: Dimension::Combined, quality, resolution }
     }
 }
@@ -74,6 +79,37 @@ impl Level {
     pub fn apply(&self, scene: &Scene) -> Scene {
         scene.with_quality(self.quality, self.resolution)
     }
+}
+
+/// A shadow setting's name: `shadows off`, `shadows 1024² PCF`.
+pub fn shadows_label(shadows: Shadows) -> String {
+    match shadows {
+        Shadows::Off => "shadows off".to_owned(),
+        Shadows::Map { resolution, filter } => {
+            let filter = match filter {
+                ShadowFilter::Bilinear => "bilinear",
+                ShadowFilter::Pcf => "PCF",
+            };
+            format!("shadows {resolution}² {filter}")
+        }
+    }
+}
+
+/// The shadow settings the ladder and the search try for a scene that casts
+/// shadows, cheapest first (only the scene's own where it casts none).
+pub fn shadow_levels(scene: &Scene) -> Vec<Shadows> {
+    let on = Scene { quality: Quality { shadows: Shadows::default(), ..scene.quality }, ..scene.clone() };
+    if !crate::shading::shadows::casts_shadows(&on) {
+        return vec![scene.quality.shadows];
+    }
+    let map = |resolution, filter| Shadows::Map { resolution, filter };
+    vec![
+        Shadows::Off,
+        map(512, ShadowFilter::Bilinear),
+        map(1024, ShadowFilter::Pcf),
+        map(2048, ShadowFilter::Pcf),
+        map(4096, ShadowFilter::Pcf),
+    ]
 }
 
 /// Resolutions the tessellation rungs use for `shape`, coarse to fine
@@ -110,6 +146,12 @@ pub fn levels(scene: &Scene, supports_f16: bool) -> (Vec<Level>, Vec<String>) {
     }
     for msaa in [1, 4] {
         out.push(level(format!("MSAA {msaa}×"), Dimension::Msaa, Quality { msaa, ..base }, None));
+    }
+    let shadow_levels = shadow_levels(scene);
+    if shadow_levels.len() > 1 {
+        for shadows in shadow_levels {
+            out.push(level(shadows_label(shadows), Dimension::Shadows, Quality { shadows, ..base }, None));
+        }
     }
     let mut skipped = Vec::new();
     if !scene.shape.is_parametric() {
@@ -199,10 +241,12 @@ fn reference_at(
     supersample: u32,
 ) -> Result<image::RgbaImage, GpuError> {
     let mut exact = scene.clone();
+    // Exact: per fragment in f64, and shadows cast by ray wherever they fall.
     exact.quality = Quality {
         mask_filter: MaskFilter::Bilinear,
         lighting: Lighting::PerFragment,
         precision: Precision::F32,
+        shadows: Shadows::default(),
         ..exact.quality
     };
     let (n, m) = resolutions(&scene.shape).last().copied().unwrap_or(scene.shape.resolution());

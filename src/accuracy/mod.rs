@@ -6,6 +6,7 @@ pub mod hard_cases;
 pub mod ladder;
 pub mod report;
 pub mod search;
+mod shadow_cases;
 
 use image::RgbaImage;
 

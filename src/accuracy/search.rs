@@ -1,5 +1,5 @@
 //! The quality search: whole configurations (lighting, tessellation, mask
-//! filter, MSAA, precision together), measured against the f64 reference
+//! filter, MSAA, precision, shadows together), measured against the f64 reference
 //! like the ladder's levels, to meet a goal — the cheapest configuration
 //! under an error target, or the most accurate one within a frame-time
 //! budget.
@@ -65,6 +65,10 @@ pub struct SearchResult {
     pub goal: Goal,
 }
 
+/// How many axes a configuration has (lighting, resolution, filter, MSAA,
+/// precision, shadows).
+const AXES: usize = 6;
+
 /// The settings each axis offers, cheapest first.
 struct Axes {
     lighting: Vec<Lighting>,
@@ -72,6 +76,7 @@ struct Axes {
     filter: Vec<MaskFilter>,
     msaa: Vec<u32>,
     precision: Vec<Precision>,
+    shadows: Vec<crate::scene::Shadows>,
 }
 
 impl Axes {
@@ -85,14 +90,22 @@ impl Axes {
             filter: MaskFilter::ALL.to_vec(),
             msaa: vec![1, 4],
             precision,
+            shadows: ladder::shadow_levels(scene),
         }
     }
 
-    fn lengths(&self) -> [usize; 5] {
-        [self.lighting.len(), self.resolution.len(), self.filter.len(), self.msaa.len(), self.precision.len()]
+    fn lengths(&self) -> [usize; AXES] {
+        [
+            self.lighting.len(),
+            self.resolution.len(),
+            self.filter.len(),
+            self.msaa.len(),
+            self.precision.len(),
+            self.shadows.len(),
+        ]
     }
 
-    fn level(&self, at: [usize; 5]) -> Level {
+    fn level(&self, at: [usize; AXES]) -> Level {
         let lighting = self.lighting[at[0]];
         // Precision applies to per-fragment lighting only: per vertex, both
         // precisions are one configuration.
@@ -103,6 +116,7 @@ impl Axes {
             msaa: self.msaa[at[3]],
             precision,
             tessellation: crate::scene::Tessellation::Fixed,
+            shadows: self.shadows[at[5]],
         };
         Level::combined(quality, self.resolution[at[1]])
     }
@@ -246,7 +260,7 @@ pub fn search<'a>(
         }
         single_levels = m.results.len();
     }
-    let mut at = [0usize; 5];
+    let mut at = [0usize; AXES];
     let mut current = m.measure(&axes.level(at))?;
     for _ in 0..MAX_STEPS {
         let Some(now) = current else { break };

@@ -86,4 +86,23 @@ impl TriangleBvh {
         });
         best
     }
+
+    /// Whether `ray` meets any triangle at a parameter in (`t_min`, `t_max`)
+    /// (the shadow test: stops at the first such hit).
+    pub fn occluded(&self, mesh: &Mesh, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        if self.bvh.nodes.is_empty() {
+            return false;
+        }
+        let scale = ray.direction.length();
+        let d = (ray.direction / scale).as_vec3() + glam::Vec3::ZERO;
+        let bvh_ray = BvhRay::new(vec3a(ray.origin.as_vec3()), vec3a(d), 0.0, (t_max * scale * (1.0 + 1e-6)) as f32);
+        let missed = self.bvh.ray_traverse_miss(bvh_ray, |_, id| {
+            let triangle = self.bvh.primitive_indices[id] as usize;
+            let [a, b, c] = [0, 1, 2].map(|k| mesh.positions[mesh.indices[triangle * 3 + k] as usize].as_dvec3());
+            let hits = intersect(ray, a, b, c).is_some_and(|(t, ..)| t > t_min && t < t_max);
+            // Any hit in range ends the walk (0 is nearer than every limit).
+            if hits { 0.0 } else { f32::INFINITY }
+        });
+        !missed
+    }
 }

@@ -41,6 +41,15 @@ pub trait SurfaceKind {
     fn tessellation_levels(&self) -> Vec<(u32, u32)>;
     /// The index that makes picking on `mesh` fast.
     fn pick_index(&self, mesh: &Mesh) -> PickIndex;
+    /// Whether one part of the surface can hide another from a light: false
+    /// only where that never happens whatever the light (a convex or a flat
+    /// surface); conservatively true for any other.
+    fn self_shadows(&self) -> bool;
+    /// The triangles the f64 reference casts shadow rays against: a mesh
+    /// finer than any the ladder draws for a grid shape, the model itself.
+    fn occluder_mesh(&self) -> std::sync::Arc<Mesh> {
+        self.shared_mesh(None)
+    }
     /// Points of the surface the Auto planner projects (see `geometry::auto`):
     /// a grid over texture space on an exact surface, the triangles of a mesh.
     fn view_samples(&self) -> Vec<ViewSample>;
@@ -107,6 +116,18 @@ impl SurfaceKind for GridSurface {
 
     fn pick_index(&self, mesh: &Mesh) -> PickIndex {
         PickIndex::rows(mesh)
+    }
+
+    fn self_shadows(&self) -> bool {
+        // A sphere is convex and a plane flat (under any model scale too):
+        // a ray toward a light from a point that faces it meets nothing.
+        matches!(self.0, Shape::Tube(_))
+    }
+
+    fn occluder_mesh(&self) -> std::sync::Arc<Mesh> {
+        let (n, m) = self.0.resolution();
+        let fine = self.0.clone().with_resolution((n * 4).clamp(512, 4096), (m * 4).clamp(64, 128));
+        std::sync::Arc::new(Self(fine).mesh(None))
     }
 
     fn view_samples(&self) -> Vec<ViewSample> {
@@ -177,6 +198,11 @@ impl SurfaceKind for TriangleSurface {
 
     fn tessellation_levels(&self) -> Vec<(u32, u32)> {
         Vec::new()
+    }
+
+    fn self_shadows(&self) -> bool {
+        // Conservatively: a model may fold over itself.
+        true
     }
 
     fn pick_index(&self, mesh: &Mesh) -> PickIndex {

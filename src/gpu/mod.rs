@@ -15,6 +15,7 @@ mod offscreen;
 mod paint_texture;
 mod pipelines;
 mod renderer;
+mod shadow_maps;
 mod target;
 mod ui_painter;
 mod uniforms;

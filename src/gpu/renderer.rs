@@ -10,6 +10,7 @@ use super::mask_texture::{UploadedMask, mask_sampler};
 use super::mesh_buffers::{self, GpuMesh, check_mesh_size};
 use super::paint_texture::PaintTextures;
 use super::pipelines::{PipelineKey, create_pipeline};
+use super::shadow_maps::ShadowMaps;
 use super::target::RenderTarget;
 use super::uniforms::FrameUniforms;
 use super::{GpuError, PHONG_F16_WGSL, PHONG_WGSL, layout};
@@ -18,6 +19,7 @@ use crate::mask::{Addressing, BlendLayers, TexturesRevision};
 use crate::scene::{BACKGROUND, MaskFilter, Precision, Scene, SceneMatrices};
 use crate::shading::Features;
 
+mod shadows;
 mod textures;
 
 /// Counters of the work the renderer has done, for tests and the debug panel.
@@ -39,6 +41,8 @@ pub struct RenderStats {
     pub paint_bytes_uploaded: u64,
     /// Frames drawn.
     pub frames: u64,
+    /// Shadow-map layers drawn (each a depth pass over the mesh).
+    pub shadow_layers: u64,
 }
 
 /// What [`Renderer::prepare`] decided for one frame; [`Renderer::draw`]
@@ -79,6 +83,12 @@ pub struct Renderer {
     features: Option<Features>,
     /// Clear to alpha 0 (the editor composites its chosen background there).
     transparent_background: bool,
+    shadow_maps: ShadowMaps,
+    /// Keep shadow maps while what they show is unchanged (off: draw them
+    /// every frame, as when the light moves: what the ladder times).
+    cache_shadows: bool,
+    /// Factor on the shadow lookup's normal offset (1; tests inject −1).
+    shadow_offset: f32,
 }
 
 /// How the renderer picks the features a pipeline simulates.
@@ -118,6 +128,9 @@ impl Renderer {
                 layout::fragment_texture(3),
                 layout::fragment_texture(4),
                 layout::fragment_sampler(5),
+                layout::depth_array(6),
+                layout::comparison_sampler(7),
+                layout::uniform(8, wgpu::ShaderStages::VERTEX_FRAGMENT, None),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -152,7 +165,22 @@ impl Renderer {
             specialization: Specialization::ByScene,
             features: None,
             transparent_background: false,
+            shadow_maps: ShadowMaps::new(device),
+            cache_shadows: true,
+            shadow_offset: 1.0,
         }
+    }
+
+    /// Scales the shadow lookup's normal offset (1 by default). For tests:
+    /// −1 is the bug "bias sign flipped", which the comparisons must catch.
+    pub fn set_shadow_offset(&mut self, scale: f32) {
+        self.shadow_offset = scale;
+    }
+
+    /// Keeps shadow maps while what they show is unchanged (the default), or
+    /// draws them every frame (`false`: a frame's cost when a light moves).
+    pub fn set_shadow_cache(&mut self, cache: bool) {
+        self.cache_shadows = cache;
     }
 
     /// Clears the background to alpha 0 instead of 1 (its colour stays the
@@ -244,7 +272,6 @@ impl Renderer {
             self.sync_paint(layers, mipmapped)?;
             self.synced = Some(images);
         }
-        self.sync_bind_group(scene.quality.mask_filter, scene.shape.periodic());
         let mut features = match self.specialization {
             Specialization::ByScene => Features::of(scene, layers),
             Specialization::Full => Features::full(scene),
@@ -261,7 +288,10 @@ impl Renderer {
             self.pipelines.insert(key, pipeline);
             self.stats.pipeline_compiles += 1;
         }
-        let uniforms = FrameUniforms::new(scene, target.aspect(), &features, layers.pattern.uniform_value());
+        let mut shadows = self.sync_shadows(scene, &features);
+        shadows.offset_scale = self.shadow_offset;
+        self.sync_bind_group(scene.quality.mask_filter, scene.shape.periodic());
+        let uniforms = FrameUniforms::new(scene, target.aspect(), &features, layers.pattern.uniform_value(), &shadows);
         if self.uniforms != Some(uniforms) {
             self.queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&uniforms));
             self.uniforms = Some(uniforms);
@@ -321,6 +351,9 @@ impl Renderer {
         frame: &PreparedFrame,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
+        if let Some(mesh) = &self.mesh {
+            self.stats.shadow_layers += self.shadow_maps.encode(&self.queue, encoder, mesh);
+        }
         let bg = BACKGROUND.as_dvec3();
         let (view, resolve_target) = match &target.msaa_view {
             Some(msaa) => (msaa, Some(&target.color_view)),

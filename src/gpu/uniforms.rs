@@ -3,7 +3,8 @@
 use bytemuck::{Pod, Zeroable};
 use glam::{DMat3, DMat4, Vec3};
 
-use crate::scene::{MAX_LIGHTS, Material, Scene, SceneMatrices, ShadingMode};
+use crate::scene::{MAX_LIGHTS, Material, Scene, SceneMatrices, ShadingMode, ShadowFilter};
+use crate::shading::shadows::ShadowLayout;
 use crate::shading::{BlendedMaterial, Features, blend};
 
 /// One material as the WGSL `Material` struct (`specular.w` = shininess).
@@ -23,6 +24,8 @@ pub struct LightUniform {
     position: [f32; 4],
     /// rgb = colour × intensity.
     radiance: [f32; 4],
+    /// First shadow layer (−1: none), layer count, a texel's world size, perspective (1) or not.
+    shadow: [f32; 4],
 }
 
 /// The WGSL `Frame` uniform block: matrices, both materials and the lights.
@@ -36,6 +39,8 @@ pub struct FrameUniforms {
     ambient_light: [f32; 4],
     materials: [MaterialUniform; 2],
     lights: [LightUniform; MAX_LIGHTS],
+    /// x: 1 for 3 × 3 shadow lookups, y: a shadow layer's texels per side, z: normal offset factor.
+    shadow_params: [f32; 4],
 }
 
 fn vec4(v: Vec3, w: f32) -> [f32; 4] {
@@ -69,11 +74,20 @@ impl From<&BlendedMaterial> for MaterialUniform {
     }
 }
 
-/// The shining lights in scene order (the shaders read the first `LIGHT_COUNT`).
-fn lights(scene: &Scene, m: &SceneMatrices) -> [LightUniform; MAX_LIGHTS] {
+/// The shining lights in scene order (the shaders read the first
+/// `LIGHT_COUNT`), each with where its shadow layers are in `shadows`.
+fn lights(scene: &Scene, m: &SceneMatrices, shadows: &ShadowLayout) -> [LightUniform; MAX_LIGHTS] {
     let mut out = [LightUniform::zeroed(); MAX_LIGHTS];
-    for ((slot, view), light) in out.iter_mut().zip(m.lights()).zip(scene.shining_lights()) {
-        *slot = LightUniform { position: view.as_vec4().to_array(), radiance: vec4(light.radiance(), 0.0) };
+    let lights = out.iter_mut().zip(m.lights()).zip(scene.shining_lights()).zip(shadows.lights);
+    for (((slot, view), light), layers) in lights {
+        let shadow = match layers {
+            Some((first, count)) => {
+                let v = shadows.views[first as usize];
+                [first as f32, count as f32, v.texel as f32, f32::from(u8::from(v.perspective))]
+            }
+            None => [-1.0, 0.0, 0.0, 0.0],
+        };
+        *slot = LightUniform { position: view.as_vec4().to_array(), radiance: vec4(light.radiance(), 0.0), shadow };
     }
     out
 }
@@ -82,8 +96,15 @@ impl FrameUniforms {
     /// The uniforms of `scene` for a target of aspect ratio `aspect`, as the
     /// shader specialized to `features` reads them: where the mask is constant
     /// (`constant_beta`) its β rides in `ambient_light.w`, and where no mixing
-    /// runs, material 0 is the premixed material.
-    pub fn new(scene: &Scene, aspect: f64, features: &Features, constant_beta: Option<f32>) -> Self {
+    /// runs, material 0 is the premixed material; `shadows` places each
+    /// light's shadow layers.
+    pub fn new(
+        scene: &Scene,
+        aspect: f64,
+        features: &Features,
+        constant_beta: Option<f32>,
+        shadows: &ShadowLayout,
+    ) -> Self {
         let m = SceneMatrices::new(scene, aspect);
         let beta = constant_beta.unwrap_or(0.0).clamp(0.0, 1.0);
         let [m0, m1] = &scene.materials;
@@ -96,7 +117,13 @@ impl FrameUniforms {
             texture_matrix: mat3(m.texture),
             ambient_light: vec4(scene.ambient_light, beta),
             materials: [first, m1.into()],
-            lights: lights(scene, &m),
+            lights: lights(scene, &m, shadows),
+            shadow_params: [
+                f32::from(u8::from(shadows.filter == ShadowFilter::Pcf)),
+                shadows.resolution as f32,
+                shadows.offset_scale,
+                0.0,
+            ],
         }
     }
 }
@@ -107,7 +134,7 @@ mod tests {
 
     #[test]
     fn block_size_matches_the_wgsl_layout() {
-        // 2 mat4 + 2 mat3 (48 bytes each) + 1 vec4 + 2 × 3 vec4 + 8 × 2 vec4.
-        assert_eq!(std::mem::size_of::<FrameUniforms>(), 128 + 96 + 16 + 96 + 256);
+        // 2 mat4 + 2 mat3 (48 bytes each) + 1 vec4 + 2 × 3 vec4 + 8 × 3 vec4 + 1 vec4.
+        assert_eq!(std::mem::size_of::<FrameUniforms>(), 128 + 96 + 16 + 96 + 384 + 16);
     }
 }

@@ -112,6 +112,24 @@ pub const AUTO_TARGET: FieldSpec<f32> = FieldSpec {
 /// The fields under `quality.tessellation.Auto`.
 pub const AUTO: &[FieldSpec<f32>] = &[AUTO_TARGET];
 
+/// A shadow map's size (present while shadows are on).
+pub const SHADOW_RESOLUTION: FieldSpec<u32> = FieldSpec {
+    info: F::new(
+        "resolution",
+        "Shadow map size",
+        "Shadow map",
+        "Texels along each side of a light's shadow map: larger is sharper and more exact, and slower",
+    )
+    .range(512.0, 4096.0)
+    .choices(&super::Shadows::RESOLUTIONS)
+    .unit(" px")
+    .step(1.0),
+    slot: |resolution: &mut u32| Slot::Count(resolution),
+};
+
+/// The fields under `quality.shadows.Map`.
+pub const SHADOW_MAP: &[FieldSpec<u32>] = &[SHADOW_RESOLUTION];
+
 /// Where a light is (or, for a directional light, where it comes from).
 pub const LIGHT_POSITION: FieldSpec<Light> = field!(Light, Vec3, position => F::new("position", "position", "Position",
         "Where the point light is (light0Position), or the direction a directional light comes from, in the frame chosen below")

@@ -5,8 +5,8 @@
 
 use glam::Vec3;
 
-use super::{Scene, Shape, Tessellation};
-use crate::scene::field_table::{AUTO, LIGHT, MATERIAL, MODEL, PLANE, SCENE, SPHERE, TUBE};
+use super::{Scene, Shadows, Shape, Tessellation};
+use crate::scene::field_table::{AUTO, LIGHT, MATERIAL, MODEL, PLANE, SCENE, SHADOW_MAP, SPHERE, TUBE};
 
 /// Largest magnitude of a length, position or tiling factor.
 pub const MAX_MAGNITUDE: f32 = 1.0e6;
@@ -236,7 +236,8 @@ fn walk<T>(prefix: &str, table: &[FieldSpec<T>], owner: &mut T, visit: &mut Visi
 
 /// Visits every field the scene holds now (the shown shape's, every
 /// remembered shape's, both materials', each light's, the scene's own, the Auto target
-/// when Auto is on), in the order validation reports them.
+/// when Auto is on, the shadow map size when shadows are), in the order
+/// validation reports them.
 pub fn each_mut(scene: &mut Scene, visit: &mut Visit<'_>) {
     match &mut scene.shape {
         Shape::Tube(t) => walk("shape.Tube", TUBE, t, visit),
@@ -260,6 +261,9 @@ pub fn each_mut(scene: &mut Scene, visit: &mut Visit<'_>) {
     walk("", SCENE, scene, visit);
     if let Tessellation::Auto { target_px } = &mut scene.quality.tessellation {
         walk("quality.tessellation.Auto", AUTO, target_px, visit);
+    }
+    if let Shadows::Map { resolution, .. } = &mut scene.quality.shadows {
+        walk("quality.shadows.Map", SHADOW_MAP, resolution, visit);
     }
 }
 

@@ -37,7 +37,8 @@ fn is_false(value: &bool) -> bool {
     !*value
 }
 
-/// One light of the scene.
+/// One light of the scene (the seed's light by default: a white point
+/// light that casts no shadow).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Light {
@@ -54,6 +55,10 @@ pub struct Light {
     pub intensity: f32,
     /// Whether `position` is in view or world coordinates.
     pub space: LightSpace,
+    /// Casts shadows where the surface can hide part of itself from it
+    /// (absent: no; the seed's light casts none).
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub shadow: bool,
     /// Switched off for now (kept in the scene and the file).
     #[serde(default, skip_serializing_if = "is_false")]
     pub muted: bool,
@@ -71,6 +76,7 @@ impl Default for Light {
             color: Vec3::ONE,
             intensity: 1.0,
             space: LightSpace::View,
+            shadow: false,
             muted: false,
             solo: false,
         }
@@ -81,6 +87,20 @@ impl Light {
     /// What the light adds per unit of reflectance: colour × intensity.
     pub fn radiance(&self) -> Vec3 {
         self.color * self.intensity
+    }
+
+    /// The light in world coordinates: its position (w = 1) or the direction
+    /// toward it (w = 0); `view_to_world` is the camera's inverse view
+    /// (used only for a light that moves with the camera, so a light fixed
+    /// in the world is exactly where it was set, however the camera moves).
+    pub fn in_world(&self, view_to_world: &glam::DMat4) -> glam::DVec4 {
+        let p = self.position.as_dvec3();
+        match (self.kind, self.space) {
+            (LightKind::Point, LightSpace::World) => p.extend(1.0),
+            (LightKind::Directional, LightSpace::World) => p.extend(0.0),
+            (LightKind::Point, LightSpace::View) => view_to_world.transform_point3(p).extend(1.0),
+            (LightKind::Directional, LightSpace::View) => view_to_world.transform_vector3(p).extend(0.0),
+        }
     }
 }
 

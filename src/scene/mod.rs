@@ -197,6 +197,43 @@ impl Tessellation {
     }
 }
 
+/// How shadow maps are filtered (percentage-closer filtering).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum ShadowFilter {
+    /// One bilinear depth comparison (2 × 2 texels): sharp, stair-stepped edges.
+    Bilinear,
+    /// 3 × 3 bilinear comparisons: smooth edges, nine times the lookups.
+    #[default]
+    Pcf,
+}
+
+/// How shadows are drawn where a scene casts them (see `shading::shadows`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Shadows {
+    /// No shadows: every light reaches every surface that faces it.
+    Off,
+    /// A depth map rendered from each light that can cast a shadow.
+    Map {
+        /// Texels along each side of a light's map.
+        resolution: u32,
+        /// How the map is filtered.
+        filter: ShadowFilter,
+    },
+}
+
+impl Default for Shadows {
+    fn default() -> Self {
+        Shadows::Map { resolution: Self::DEFAULT_RESOLUTION, filter: ShadowFilter::Pcf }
+    }
+}
+
+impl Shadows {
+    /// The default map size.
+    pub const DEFAULT_RESOLUTION: u32 = 2048;
+    /// The map sizes offered.
+    pub const RESOLUTIONS: [u32; 4] = [512, 1024, 2048, 4096];
+}
+
 /// Quality choices that trade accuracy for time.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -214,6 +251,9 @@ pub struct Quality {
     /// The grid resolution as set, or chosen per view (format 6; absent: Fixed).
     #[serde(default)]
     pub tessellation: Tessellation,
+    /// Shadow maps (format 8; absent: the default 2048² PCF maps).
+    #[serde(default)]
+    pub shadows: Shadows,
 }
 
 impl Default for Quality {
@@ -224,6 +264,7 @@ impl Default for Quality {
             lighting: Lighting::PerFragment,
             precision: Precision::F32,
             tessellation: Tessellation::Fixed,
+            shadows: Shadows::default(),
         }
     }
 }

@@ -25,6 +25,9 @@ pub enum Switch {
     /// β combined with the surface's paint layer (a second texture, sampled
     /// at the untiled surface coordinate).
     Paint,
+    /// Each light's shadow map looked up (rendered first, where the
+    /// surface can hide part of itself from a light).
+    Shadow,
 }
 
 /// The WGSL `override` constant that sets the light loop's length ([`Features::lights`]).
@@ -35,7 +38,8 @@ pub const SWITCH_COUNT: usize = Switch::ALL.len();
 
 impl Switch {
     /// Every switch, in the order keys and constants list them.
-    pub const ALL: [Switch; 5] = [Switch::Mask, Switch::Mix, Switch::Specular, Switch::Ambient, Switch::Paint];
+    pub const ALL: [Switch; 6] =
+        [Switch::Mask, Switch::Mix, Switch::Specular, Switch::Ambient, Switch::Paint, Switch::Shadow];
 
     /// The WGSL `override` constant that carries the switch.
     pub fn constant(self) -> &'static str {
@@ -45,6 +49,7 @@ impl Switch {
             Switch::Specular => "HAS_SPECULAR",
             Switch::Ambient => "HAS_AMBIENT",
             Switch::Paint => "HAS_PAINT",
+            Switch::Shadow => "HAS_SHADOW",
         }
     }
 
@@ -56,6 +61,7 @@ impl Switch {
             Switch::Specular => "specular",
             Switch::Ambient => "ambient",
             Switch::Paint => "paint",
+            Switch::Shadow => "shadows",
         }
     }
 }
@@ -78,6 +84,8 @@ pub struct Features {
     pub lights: u32,
     /// β is combined with the paint layer (sampled only where anything is painted).
     pub paint: bool,
+    /// Shadow maps are drawn and looked up (`shading::shadows::casts_shadows`).
+    pub shadow: bool,
     /// Mask filtering (irrelevant without `mask`).
     pub filter: MaskFilter,
     /// Samples per pixel.
@@ -110,6 +118,8 @@ impl Features {
     /// - the paint layer, only while anything is painted on it (then β
     ///   varies even over a constant pattern);
     /// - the shining lights (muted, dark and un-soloed ones left out);
+    /// - shadow maps, only where the surface can hide part of itself from a
+    ///   light (not on a sphere or a plane) and shadows are on;
     /// - specular, unless no light shines or every specular that can show is zero;
     /// - ambient, unless the ambient light or every ambient that can show is zero;
     /// - the shading mode, the mask filter and the MSAA count as set.
@@ -135,6 +145,7 @@ impl Features {
             paint,
             specular: lit(&shown, lights > 0, |m| m.specular),
             ambient: lit(&shown, scene.ambient_light != Vec3::ZERO, |m| m.ambient),
+            shadow: super::shadows::casts_shadows(scene),
             lights,
             filter: scene.quality.mask_filter,
             msaa: scene.quality.msaa,
@@ -152,6 +163,7 @@ impl Features {
             paint: true,
             specular: scene.shading != ShadingMode::BlendMask,
             ambient: scene.shading != ShadingMode::BlendMask,
+            shadow: scene.shading != ShadingMode::BlendMask,
             lights: if scene.shading == ShadingMode::BlendMask { 0 } else { MAX_LIGHTS as u32 },
             filter: scene.quality.mask_filter,
             msaa: scene.quality.msaa,
@@ -168,6 +180,7 @@ impl Features {
             Switch::Specular => self.specular,
             Switch::Ambient => self.ambient,
             Switch::Paint => self.paint,
+            Switch::Shadow => self.shadow,
         }
     }
 
@@ -227,11 +240,12 @@ mod tests {
     #[test]
     fn the_seed_scene_needs_everything() {
         let f = of(&Scene::default());
-        assert!(f.mask && f.mix && f.specular && f.ambient && !f.paint);
+        assert!(f.mask && f.mix && f.specular && f.ambient && !f.paint && !f.shadow);
         assert_eq!(f.key(), "mask·mix·specular·ambient");
         assert_eq!(f.lights, 1);
         let full = Features::full(&Scene::default());
-        assert_eq!(Features { paint: false, lights: 1, ..full }, f, "full, less the layer and lights it lacks");
+        let lacks = Features { paint: false, lights: 1, shadow: false, ..full };
+        assert_eq!(lacks, f, "full, less the layer, the lights and the shadows it lacks");
     }
 
     #[test]

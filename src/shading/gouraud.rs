@@ -6,7 +6,8 @@
 
 use glam::{DVec2, DVec3};
 
-use super::phong::{BlendedMaterial, Lights, phong, vertex_stage};
+use super::phong::{BlendedMaterial, Lights, phong};
+use super::shadows::{ShadowRays, lit_stage};
 use crate::geometry::Surface;
 use crate::scene::{Scene, SceneMatrices};
 
@@ -18,14 +19,22 @@ pub struct VertexColors {
 }
 
 impl VertexColors {
-    /// Lights both materials of `scene` at every vertex of its `n × m` grid.
-    pub fn new(scene: &Scene, matrices: &SceneMatrices, lights: &Lights, (n, m): (u32, u32)) -> Self {
+    /// Lights both materials of `scene` at every vertex of its `n × m` grid
+    /// (each light's shadow, where `rays` casts them, taken at the vertex as
+    /// the GPU takes it).
+    pub fn new(
+        scene: &Scene,
+        matrices: &SceneMatrices,
+        lights: &Lights,
+        rays: Option<&ShadowRays>,
+        (n, m): (u32, u32),
+    ) -> Self {
         let surface = Surface::new(&scene.shape.clone().with_resolution(n, m));
         let materials: [BlendedMaterial; 2] = [(&scene.materials[0]).into(), (&scene.materials[1]).into()];
         let colors = (0..=n)
             .flat_map(|i| (0..=m).map(move |j| DVec2::new(f64::from(i) / f64::from(n), f64::from(j) / f64::from(m))))
             .map(|uv| {
-                let dirs = vertex_stage(matrices, &surface.eval(uv));
+                let dirs = lit_stage(matrices, rays, &surface.eval(uv));
                 materials.each_ref().map(|material| phong(material, lights, &dirs))
             })
             .collect();

@@ -11,6 +11,7 @@ mod model_reference;
 mod phong;
 mod raster;
 mod reference;
+pub mod shadows;
 
 pub use features::{Features, LIGHT_COUNT, SWITCH_COUNT, Switch};
 pub use phong::{

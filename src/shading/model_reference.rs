@@ -7,10 +7,12 @@
 //! materials at the vertices and interpolates the colours.
 
 use glam::{DVec2, DVec3};
+use rayon::prelude::*;
 
-use super::phong::{BlendedMaterial, Lights, fragment_color, phong, vertex_stage};
+use super::phong::{BlendedMaterial, Lights, fragment_color, phong};
 use super::raster::{ClipVertex, SampleHit, rasterize};
 use super::reference::{ReferenceImage, resolve};
+use super::shadows::{ShadowRays, lit_stage};
 use crate::budget::{self, BudgetError};
 use crate::geometry::{self, Mesh, SurfacePoint};
 use crate::mask::BlendLayers;
@@ -50,8 +52,9 @@ pub(super) fn render(
     let hits = rasterize(&corners, &order, sw, sh, scene.camera.near());
     drop((corners, order));
     let lights = Lights::of(scene);
+    let rays = ShadowRays::new(scene);
     let per_vertex = (scene.shading == ShadingMode::TwoMaterialPhong && scene.quality.lighting == Lighting::PerVertex)
-        .then(|| vertex_colors(scene, &matrices, &lights, &mesh));
+        .then(|| vertex_colors(scene, &matrices, &lights, rays.as_ref(), &mesh));
     let background = BACKGROUND.as_dvec3();
     let periodic = scene.shape.periodic();
     let shade = |hit: &SampleHit| {
@@ -64,9 +67,9 @@ pub(super) fn render(
             return c0.lerp(c1, beta.clamp(0.0, 1.0));
         }
         let point = point_at(&mesh, corners, weights);
-        fragment_color(scene, &lights, &vertex_stage(&matrices, &point), beta)
+        fragment_color(scene, &lights, &lit_stage(&matrices, rays.as_ref(), &point), beta)
     };
-    let samples: Vec<DVec3> = hits.iter().map(|h| h.as_ref().map_or(background, shade)).collect();
+    let samples: Vec<DVec3> = hits.par_iter().map(|h| h.as_ref().map_or(background, shade)).collect();
     Ok(resolve(&samples, width, height, ss))
 }
 
@@ -95,12 +98,18 @@ fn point_at(mesh: &Mesh, corners: [usize; 3], weights: [f64; 3]) -> SurfacePoint
 }
 
 /// Both materials lit at every vertex of `mesh` (the Gouraud path).
-fn vertex_colors(scene: &Scene, matrices: &SceneMatrices, lights: &Lights, mesh: &Mesh) -> Vec<[DVec3; 2]> {
+fn vertex_colors(
+    scene: &Scene,
+    matrices: &SceneMatrices,
+    lights: &Lights,
+    rays: Option<&ShadowRays>,
+    mesh: &Mesh,
+) -> Vec<[DVec3; 2]> {
     let materials: [BlendedMaterial; 2] = [(&scene.materials[0]).into(), (&scene.materials[1]).into()];
     (0..mesh.vertex_count())
         .map(|v| {
             let point = point_at(mesh, [v; 3], [1.0, 0.0, 0.0]);
-            let dirs = vertex_stage(matrices, &point);
+            let dirs = lit_stage(matrices, rays, &point);
             materials.each_ref().map(|material| phong(material, lights, &dirs))
         })
         .collect()

@@ -42,6 +42,9 @@ pub struct TangentSpaceDirs {
     pub lights: [DVec3; MAX_LIGHTS],
     /// View direction projected on (T, B, N).
     pub view: DVec3,
+    /// How much of each light reaches the point: 1 lit, 0 in shadow (see
+    /// `shadows::ShadowRays`); 1 unless a shadow was cast.
+    pub shadow: [f64; MAX_LIGHTS],
 }
 
 impl TangentSpaceDirs {
@@ -49,7 +52,7 @@ impl TangentSpaceDirs {
     pub fn one(light: DVec3, view: DVec3) -> Self {
         let mut lights = [DVec3::ZERO; MAX_LIGHTS];
         lights[0] = light;
-        Self { lights, view }
+        Self { lights, view, shadow: [1.0; MAX_LIGHTS] }
     }
 }
 
@@ -70,7 +73,7 @@ pub fn vertex_stage(m: &SceneMatrices, point: &SurfacePoint) -> TangentSpaceDirs
         let toward = if light.w > 0.0 { light.truncate() - p } else { light.truncate() };
         *dir = project(safe_normalize(toward, n));
     }
-    TangentSpaceDirs { lights, view: project(safe_normalize(-p, n)) }
+    TangentSpaceDirs { lights, view: project(safe_normalize(-p, n)), shadow: [1.0; MAX_LIGHTS] }
 }
 
 /// One material after blending by β, in f64.
@@ -150,16 +153,17 @@ impl Lights {
 /// Appendix B, summed over the shining lights:
 /// `I = a·ambientLight + Σ (d·light·max(Lz, 0) + s·light·pow(max(R·V, 0), n))`,
 /// with each light's specular term only where that light is in front of
-/// the surface (`Lz > 0`). The seed's formula adds it wherever R·V > 0, which lets a
+/// the surface (`Lz > 0`), and each light's terms times how much of it
+/// reaches the point (`dirs.shadow`). The seed's formula adds it wherever R·V > 0, which lets a
 /// highlight show on a surface lit from behind; phongmix does not.
 pub fn phong(m: &BlendedMaterial, lights: &Lights, dirs: &TangentSpaceDirs) -> DVec3 {
     let v = safe_normalize(dirs.view, DVec3::Z);
     let mut color = m.ambient * lights.ambient;
-    for (dir, radiance) in dirs.lights.iter().zip(lights.shining()) {
+    for ((dir, radiance), shadow) in dirs.lights.iter().zip(lights.shining()).zip(dirs.shadow) {
         let l = safe_normalize(*dir, DVec3::Z);
         let r = DVec3::new(-l.x, -l.y, l.z);
         let specular = if l.z > 0.0 { specular_term(v.dot(r), m.shininess) } else { 0.0 };
-        color += m.diffuse * *radiance * l.z.max(0.0) + m.specular * *radiance * specular;
+        color += (m.diffuse * *radiance * l.z.max(0.0) + m.specular * *radiance * specular) * shadow;
     }
     color
 }

@@ -3,10 +3,12 @@
 
 use glam::{DVec2, DVec3};
 use image::{Rgba, RgbaImage};
+use rayon::prelude::*;
 
 use super::gouraud::VertexColors;
-use super::phong::{Lights, fragment_color, vertex_stage};
+use super::phong::{Lights, fragment_color};
 use super::raster::{ClipVertex, SampleHit, rasterize};
+use super::shadows::{ShadowRays, lit_stage};
 use crate::budget::{self, BudgetError};
 use crate::geometry::{self, grid_indices};
 use crate::mask::BlendLayers;
@@ -91,8 +93,9 @@ pub fn render_reference<'a>(
     let lights = Lights::of(scene);
     let background = BACKGROUND.as_dvec3();
     let surface = geometry::Surface::new(&scene.shape);
+    let rays = ShadowRays::new(scene);
     let per_vertex = (scene.shading == ShadingMode::TwoMaterialPhong && scene.quality.lighting == Lighting::PerVertex)
-        .then(|| VertexColors::new(scene, &matrices, &lights, scene.shape.resolution()));
+        .then(|| VertexColors::new(scene, &matrices, &lights, rays.as_ref(), scene.shape.resolution()));
     let shade = |uv: DVec2| {
         let beta = layers.beta(matrices.texcoord(uv), uv, scene.quality.mask_filter, scene.shape.periodic());
         if let Some(colors) = &per_vertex {
@@ -100,10 +103,9 @@ pub fn render_reference<'a>(
             return c0.lerp(c1, beta.clamp(0.0, 1.0));
         }
         let point = surface.eval(uv);
-        let dirs = vertex_stage(&matrices, &point);
-        fragment_color(scene, &lights, &dirs, beta)
+        fragment_color(scene, &lights, &lit_stage(&matrices, rays.as_ref(), &point), beta)
     };
-    let samples: Vec<DVec3> = hits.iter().map(|h| h.map_or(background, |h| shade(h.uv))).collect();
+    let samples: Vec<DVec3> = hits.par_iter().map(|h| h.map_or(background, |h| shade(h.uv))).collect();
     Ok(resolve(&samples, width, height, ss))
 }
 

@@ -18,5 +18,6 @@ mod mask_paint;
 mod model_render;
 mod quality_search;
 mod shader;
+mod shadows;
 mod specialization;
 mod stability_props;

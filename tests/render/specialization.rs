@@ -17,8 +17,10 @@ fn combination(
     distinct: bool,
     specular: bool,
     ambient: bool,
+    shadow: bool,
 ) -> (Scene, BlendMask) {
     let mut scene = Scene { shading, ..Scene::default() };
+    scene.lights[0].shadow = shadow;
     if !distinct {
         scene.materials[1] = scene.materials[0];
     }
@@ -38,10 +40,10 @@ fn all_combinations() -> Vec<(String, Scene, BlendMask, Option<PaintLayer>)> {
     let mut out = Vec::new();
     let paint = crate::support::painted_layer(&Scene::default().shape);
     for shading in [ShadingMode::TwoMaterialPhong, ShadingMode::Modulated, ShadingMode::BlendMask] {
-        for bits in 0..32u8 {
-            let [m, d, s, a, p] = [0, 1, 2, 3, 4].map(|i| bits & (1 << i) != 0);
-            let (scene, mask) = combination(shading, m, d, s, a);
-            let name = format!("{shading:?} mask={m} distinct={d} specular={s} ambient={a} paint={p}");
+        for bits in 0..64u8 {
+            let [m, d, s, a, p, h] = [0, 1, 2, 3, 4, 5].map(|i| bits & (1 << i) != 0);
+            let (scene, mask) = combination(shading, m, d, s, a, h);
+            let name = format!("{shading:?} mask={m} distinct={d} specular={s} ambient={a} paint={p} shadow={h}");
             out.push((name, scene, mask, p.then(|| paint.clone())));
         }
     }
@@ -69,6 +71,8 @@ fn features_follow_the_combination() {
             assert_eq!(f.specular, scene.materials.iter().any(|m| m.specular != Vec3::ZERO), "{name}: {f}");
             assert_eq!(f.ambient, scene.ambient_light != Vec3::ZERO, "{name}: {f}");
         }
+        let shadowed = scene.lights[0].shadow && scene.shading != ShadingMode::BlendMask;
+        assert_eq!(f.shadow, shadowed, "{name}: shadows where the tube's light casts them: {f}");
     }
 }
 
@@ -87,7 +91,7 @@ fn specialized_pipelines_render_what_the_full_shader_renders() {
         let lit = a.pixels().filter(|p| p.0[..3].iter().any(|c| *c > 40)).count();
         assert!(lit > 500, "{name}: the tube is visible ({lit} px)");
     }
-    assert!(keys.len() >= 24, "the combinations reach many distinct pipelines: {keys:?}");
+    assert!(keys.len() >= 40, "the combinations reach many distinct pipelines: {keys:?}");
     assert_eq!(full.renderer.stats().pipeline_compiles, 3, "the full shader: one pipeline per mode");
 }
 
@@ -161,15 +165,18 @@ fn a_shape_edit_with_the_same_grid_rewrites_the_buffers_in_place() {
 #[test]
 fn each_switch_really_removes_its_effect() {
     let mask = BlendMask::default();
-    let seed = Scene::default();
+    let mut seed = Scene::default();
+    seed.lights[0].shadow = true;
     let painted = Some(crate::support::painted_layer(&seed.shape));
     let mut forced = crate::support::offscreen();
     let mut plain = crate::support::offscreen();
     let all = Features::of(&seed, layers(&mask, &painted));
     assert!(
-        all.mask && all.mix && all.specular && all.ambient && all.paint,
-        "a painted seed scene needs every switch: {all:?}"
+        all.mask && all.mix && all.specular && all.ambient && all.paint && all.shadow,
+        "a painted seed scene whose light casts shadows needs every switch: {all:?}"
     );
+    let mut no_shadow = seed.clone();
+    no_shadow.lights[0].shadow = false;
     let mut no_specular = seed.clone();
     no_specular.materials.iter_mut().for_each(|m| m.specular = Vec3::ZERO);
     let mut no_ambient = seed.clone();
@@ -186,6 +193,7 @@ fn each_switch_really_removes_its_effect() {
         ("mask", Features { mask: false, ..all }, &seed, &black, &painted),
         ("mix", Features { mix: false, ..all }, &one_material, &mask, &painted),
         ("paint", Features { paint: false, ..all }, &seed, &mask, &None),
+        ("shadow", Features { shadow: false, ..all }, &no_shadow, &mask, &painted),
     ] {
         forced.renderer.set_specialization(Specialization::Forced(features));
         let image = forced.render_rgba8(&seed, layers(&mask, &painted), SIZE).unwrap();

@@ -1,5 +1,5 @@
 //! The renderer's textures: the pattern mask, the paint layer's planes and
-//! the bind group that holds them with their samplers, each redone only
+//! the bind group that holds them with their samplers and the shadow maps, each redone only
 //! when what it holds changed.
 
 use eframe::wgpu;
@@ -61,6 +61,15 @@ impl Renderer {
                 wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::TextureView(paint) },
                 wgpu::BindGroupEntry { binding: 4, resource: wgpu::BindingResource::TextureView(coverage) },
                 wgpu::BindGroupEntry { binding: 5, resource: wgpu::BindingResource::Sampler(&paint_sampler) },
+                wgpu::BindGroupEntry {
+                    binding: 6,
+                    resource: wgpu::BindingResource::TextureView(self.shadow_maps.array_view()),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 7,
+                    resource: wgpu::BindingResource::Sampler(self.shadow_maps.sampler()),
+                },
+                wgpu::BindGroupEntry { binding: 8, resource: self.shadow_maps.lookup_buffer().as_entire_binding() },
             ],
         });
         self.bind_group = Some((group, filter, addressing));

@@ -23,13 +23,14 @@ pub(in crate::ui) fn select(ctx: &egui::Context, index: usize) {
     ctx.data_mut(|d| d.insert_temp(selection_id(), index));
 }
 
-/// The light Add puts in: a fill light at half intensity, left of the eye.
+/// The light Add puts in: a fill light at half intensity, left of the eye,
+/// casting shadows.
 fn fill_light() -> Light {
-    Light { position: glam::Vec3::new(-2.0, 1.0, 2.0), intensity: 0.5, ..Light::default() }
+    Light { position: glam::Vec3::new(-2.0, 1.0, 2.0), intensity: 0.5, shadow: true, ..Light::default() }
 }
 
 /// The section. True when a list action ran (add, duplicate, remove, solo,
-/// mute, kind, space): the caller makes it an undo step of its own.
+/// mute, kind, space, shadows): the caller makes it an undo step of its own.
 pub(super) fn show(ui: &mut egui::Ui, scene: &mut Scene) -> bool {
     let mut chosen = selected(ui.ctx(), scene.lights.len());
     let mut apart = false;
@@ -153,6 +154,16 @@ fn light_fields(ui: &mut egui::Ui, light: &mut Light, index: usize) -> bool {
         for spec in rest {
             field_row(ui, spec, Some(&name), light, &default);
         }
+        ui.label("Shadows").on_hover_text("Whether the light casts shadows");
+        let casts = ui
+            .checkbox(&mut light.shadow, "casts shadows")
+            .on_hover_text(
+                "The surface shadows itself from this light where it can (the tube's coils, a model); a sphere \
+                 or a plane never does, and no shadow map is drawn for it",
+            )
+            .accessible_name(format!("{name} casts shadows"));
+        apart |= casts.changed();
+        ui.end_row();
     });
     apart
 }

@@ -8,8 +8,10 @@ pub(in crate::ui) mod rows;
 use eframe::egui;
 
 use super::widgets::grid;
-use crate::scene::field_table::{FIELD_OF_VIEW, MODEL_SCALE, MSAA, OFFSET_S, OFFSET_T, ROTATION, TILING_S, TILING_T};
-use crate::scene::{Lighting, MaskFilter, Precision, Scene, ShadingMode};
+use crate::scene::field_table::{
+    FIELD_OF_VIEW, MODEL_SCALE, MSAA, OFFSET_S, OFFSET_T, ROTATION, SHADOW_RESOLUTION, TILING_S, TILING_T,
+};
+use crate::scene::{Lighting, MaskFilter, Precision, Scene, ShadingMode, ShadowFilter, Shadows};
 use rows::field_row;
 
 /// What the panels show besides the scene itself.
@@ -81,6 +83,37 @@ fn texture(ui: &mut egui::Ui, scene: &mut Scene, info: &PanelInfo<'_>) {
     }
 }
 
+/// The shadow maps' size and filter, or no shadows.
+fn shadows(ui: &mut egui::Ui, shadows: &mut Shadows) {
+    ui.horizontal(|ui| {
+        ui.label("Shadows").on_hover_text(
+            "Shadow maps for the lights that cast shadows, drawn only where the surface can shadow itself",
+        );
+        let shown = match *shadows {
+            Shadows::Off => "off".to_owned(),
+            Shadows::Map { resolution, .. } => format!("{resolution}²"),
+        };
+        let filter = match *shadows {
+            Shadows::Map { filter, .. } => filter,
+            Shadows::Off => ShadowFilter::default(),
+        };
+        let combo = egui::ComboBox::from_id_salt("shadow map size").selected_text(shown).show_ui(ui, |ui| {
+            ui.selectable_value(shadows, Shadows::Off, "off").on_hover_text("No shadows: lights reach every face");
+            for resolution in Shadows::RESOLUTIONS {
+                ui.selectable_value(shadows, Shadows::Map { resolution, filter }, format!("{resolution}²"))
+                    .on_hover_text(SHADOW_RESOLUTION.info.help);
+            }
+        });
+        combo.response.accessible_name(SHADOW_RESOLUTION.info.name);
+        if let Shadows::Map { filter, .. } = shadows {
+            ui.radio_value(filter, ShadowFilter::Bilinear, "bilinear")
+                .on_hover_text("One bilinear comparison: sharp, stair-stepped shadow edges");
+            ui.radio_value(filter, ShadowFilter::Pcf, "PCF 3×3")
+                .on_hover_text("Nine bilinear comparisons: smooth shadow edges");
+        }
+    });
+}
+
 /// Field of view and model scale.
 fn view(ui: &mut egui::Ui, scene: &mut Scene) {
     let defaults = Scene::with_shape(scene.shape.kind());
@@ -108,6 +141,7 @@ fn shading(ui: &mut egui::Ui, scene: &mut Scene) {
         ui.radio_value(&mut scene.quality.lighting, Lighting::PerFragment, "per fragment");
         ui.radio_value(&mut scene.quality.lighting, Lighting::PerVertex, "per vertex");
     });
+    shadows(ui, &mut scene.quality.shadows);
     ui.horizontal(|ui| {
         ui.label("Precision").on_hover_text("Number format of the lighting maths");
         ui.radio_value(&mut scene.quality.precision, Precision::F32, "f32");

@@ -19,13 +19,7 @@ const HANDLE_DISTANCE: f64 = 1.25;
 
 /// The light's position (point) or direction toward it (directional) in world coordinates.
 fn light_world(light: &Light, camera: &Camera) -> DVec3 {
-    let p = light.position.as_dvec3();
-    let to_world = camera.view_matrix().inverse();
-    match (light.space, light.kind) {
-        (LightSpace::World, _) => p,
-        (LightSpace::View, LightKind::Point) => to_world.transform_point3(p),
-        (LightSpace::View, LightKind::Directional) => to_world.transform_vector3(p),
-    }
+    light.in_world(&camera.view_matrix().inverse()).truncate()
 }
 
 fn set_light_world(light: &mut Light, camera: &Camera, world: DVec3) {
