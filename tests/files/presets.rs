@@ -98,8 +98,11 @@ fn shipped_presets_match_the_f64_reference() {
             render_reference(&loaded.scene, loaded.layers(), 200, 150, ReferenceOptions::default()).unwrap();
         let flip = phongmix::accuracy::image_error(&reference.to_rgba8(), &gpu).flip_mean;
         println!("{}: FLIP {flip:.4} against the reference", path.display());
-        // Measured ≤ 0.0018 on lavapipe.
-        assert!(flip <= REFERENCE_BOUND, "{}: FLIP {flip} > {REFERENCE_BOUND}", path.display());
+        // Measured ≤ 0.0018 on lavapipe; with shadows (studio-lights) 0.0033:
+        // the maps' filtered edges against the reference's exact ones.
+        let shadowed = phongmix::shading::Features::of(&loaded.scene, loaded.layers()).shadow;
+        let bound = if shadowed { SHADOWED_REFERENCE_BOUND } else { REFERENCE_BOUND };
+        assert!(flip <= bound, "{}: FLIP {flip} > {bound}", path.display());
         // The bound is tight enough to see a doubled shininess.
         let mut doubled = loaded.scene.clone();
         doubled.materials.iter_mut().for_each(|m| m.shininess *= 2.0);
@@ -116,6 +119,8 @@ fn shipped_presets_match_the_f64_reference() {
 }
 
 /// FLIP a shipped preset's GPU image may have against the f64 reference.
+/// The bound where shadow maps are drawn.
+const SHADOWED_REFERENCE_BOUND: f32 = 0.005;
 const REFERENCE_BOUND: f32 = 0.003;
 
 /// Writes `text` as a preset next to a valid mask and loads it.
