@@ -28,6 +28,8 @@ override HAS_AMBIENT: bool = true;
 override HAS_PAINT: bool = true;
 // Look each light's shadow map up (lights with one: LightUniform.shadow.x >= 0).
 override HAS_SHADOW: bool = true;
+// Shadow lookups per light: 1 (one bilinear comparison) or 9 (PCF 3 x 3).
+override SHADOW_TAPS: u32 = 9u;
 // How many lights shine (shading::Features::lights): the light loop's length.
 override LIGHT_COUNT: u32 = 8u;
 
@@ -67,6 +69,8 @@ struct Frame {
     // x: 1 for 3 x 3 lookups (PCF), 0 for one; y: a layer's texels per side;
     // z: factor on the normal offset (1)
     shadow_params: vec4f,
+    // the camera's view -> world rotation (picks a cube face)
+    view_to_world: mat3x3f,
 }
 
 struct ShadowViews {
@@ -146,7 +150,7 @@ fn tangent_space(v: VertexInput) -> TangentSpace {
 
 // 3 x 3 bilinear comparisons around uv (PCF), or one.
 fn shadow_lookup(uv: vec2f, layer: u32, depth: f32) -> f32 {
-    if frame.shadow_params.x < 0.5 {
+    if SHADOW_TAPS < 9u {
         return textureSampleCompareLevel(shadow_maps, shadow_sampler, uv, layer, depth);
     }
     let texel = 1.0 / frame.shadow_params.y;
@@ -163,7 +167,7 @@ fn shadow_lookup(uv: vec2f, layer: u32, depth: f32) -> f32 {
 // How much of light i reaches view-space point p with unit normal n: 1 lit,
 // 0 in its shadow. The point is moved off the surface along the normal by
 // a texel's size there, more as the light grazes (no acne), before it is
-// looked up in the first of the light's layers that holds it.
+// looked up in the light's layer (its cube face, for six).
 fn shadow_visibility(i: u32, p: vec3f, n: vec3f) -> f32 {
     let s = frame.lights[i].shadow;
     if !HAS_SHADOW || s.x < 0.0 {
@@ -180,19 +184,26 @@ fn shadow_visibility(i: u32, p: vec3f, n: vec3f) -> f32 {
     let sin_theta = sqrt(max(1.0 - cos_theta * cos_theta, 0.0));
     let offset = texel * min(1.0 + 1.5 * sin_theta / max(cos_theta, 0.1), 16.0);
     let biased = vec4f(p + n * offset * frame.shadow_params.z, 1.0);
-    let first = u32(s.x);
-    for (var k = 0u; k < u32(s.y); k++) {
-        let clip = shadow_views.view_to_clip[first + k] * biased;
-        if clip.w <= 0.0 {
-            continue;
+    // One view, or the cube face of the direction's major axis in the
+    // world (+X, -X, +Y, -Y, +Z, -Z: shading::shadows::shadow_views).
+    var layer = u32(s.x);
+    if s.y > 1.5 {
+        let d = frame.view_to_world * (biased.xyz - light.xyz);
+        let a = abs(d);
+        var face = select(5u, 4u, d.z > 0.0);
+        if a.x >= a.y && a.x >= a.z {
+            face = select(1u, 0u, d.x > 0.0);
+        } else if a.y >= a.z {
+            face = select(3u, 2u, d.y > 0.0);
         }
-        let ndc = clip.xyz / clip.w;
-        if abs(ndc.x) > 1.0 || abs(ndc.y) > 1.0 || ndc.z < 0.0 || ndc.z > 1.0 {
-            continue;
-        }
-        return shadow_lookup(vec2f(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5), first + k, ndc.z);
+        layer += face;
     }
-    return 1.0;
+    let clip = shadow_views.view_to_clip[layer] * biased;
+    let ndc = clip.xyz / clip.w;
+    if clip.w <= 0.0 || abs(ndc.x) > 1.0 || abs(ndc.y) > 1.0 || ndc.z < 0.0 || ndc.z > 1.0 {
+        return 1.0;
+    }
+    return shadow_lookup(vec2f(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5), layer, ndc.z);
 }
 
 // Every light's visibility at view-space point p with normal n (1 where

@@ -263,17 +263,33 @@ pub(crate) fn time_level(
 ) -> Result<(f64, Clock), GpuError> {
     let mut times = Vec::with_capacity(TIMED_FRAMES);
     let mut clock = Clock::WallClock;
+    // Every frame draws its shadow maps, as when a light moves.
+    offscreen.renderer.set_shadow_cache(false);
+    let timed = time_frames(offscreen, scene, mask, size, &mut times, &mut clock);
+    offscreen.renderer.set_shadow_cache(true);
+    timed?;
+    Ok((median(times), clock))
+}
+
+fn time_frames(
+    offscreen: &mut OffscreenRenderer,
+    scene: &Scene,
+    mask: BlendLayers<'_>,
+    size: (u32, u32),
+    times: &mut Vec<f64>,
+    clock: &mut Clock,
+) -> Result<(), GpuError> {
     for frame in 0..WARM_UP_FRAMES + TIMED_FRAMES {
         // A new camera angle each frame, so every frame really draws.
         let mut s = scene.clone();
         s.camera.yaw_deg += (frame % 2) as f32 * 1e-3;
         let t = offscreen.time_frame(&s, mask, size)?;
         if frame >= WARM_UP_FRAMES {
-            clock = if t.gpu.is_some() { Clock::GpuTimestamps } else { Clock::WallClock };
+            *clock = if t.gpu.is_some() { Clock::GpuTimestamps } else { Clock::WallClock };
             times.push(t.gpu.unwrap_or(t.wall).as_secs_f64() * 1e3);
         }
     }
-    Ok((median(times), clock))
+    Ok(())
 }
 
 fn mesh_build_ms(shape: &Shape) -> f64 {
@@ -355,4 +371,29 @@ pub fn pareto_front(results: &[LevelResult]) -> Vec<bool> {
             })
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::ShapeKind;
+
+    #[test]
+    fn shadow_rungs_only_where_a_light_casts_a_shadow_that_can_fall() {
+        let names = |scene: &Scene| -> Vec<String> {
+            levels(scene, false).0.into_iter().filter(|l| l.dimension == Dimension::Shadows).map(|l| l.name).collect()
+        };
+        assert!(names(&Scene::default()).is_empty(), "the seed's light casts none");
+        let mut tube = Scene::default();
+        tube.lights[0].shadow = true;
+        assert_eq!(
+            names(&tube),
+            ["shadows off", "shadows 512² bilinear", "shadows 1024² PCF", "shadows 2048² PCF", "shadows 4096² PCF"]
+        );
+        tube.quality.shadows = Shadows::Off;
+        assert_eq!(names(&tube).len(), 5, "offered while the scene has them off");
+        let mut sphere = Scene::with_shape(ShapeKind::Sphere);
+        sphere.lights[0].shadow = true;
+        assert!(names(&sphere).is_empty(), "a sphere casts none on itself");
+    }
 }

@@ -318,3 +318,22 @@ pub fn error_of<'a>(
     let image = offscreen.render_rgba8(&level.apply(scene), mask, reference.dimensions())?;
     Ok(image_error(reference, &image))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_search_walks_the_shadow_axis_where_shadows_fall() {
+        let mut tube = Scene::default();
+        assert_eq!(Axes::of(&tube, false).shadows.len(), 1, "no light casts a shadow");
+        tube.lights[0].shadow = true;
+        let axes = Axes::of(&tube, false);
+        assert_eq!(axes.shadows.len(), 5, "off, then four map settings");
+        let cheapest = axes.level([0; AXES]);
+        assert_eq!(cheapest.quality.shadows, crate::scene::Shadows::Off, "the cheapest has none");
+        let mut top = axes.lengths();
+        top.iter_mut().for_each(|len| *len -= 1);
+        assert!(axes.level(top).name.contains("shadows 4096² PCF"), "{}", axes.level(top).name);
+    }
+}

@@ -5,7 +5,7 @@ use eframe::wgpu;
 
 use super::target::DEPTH_FORMAT;
 use crate::scene::{Lighting, Precision, ShadingMode};
-use crate::shading::{Features, LIGHT_COUNT, SWITCH_COUNT, Switch};
+use crate::shading::{Features, LIGHT_COUNT, SHADOW_TAPS, SWITCH_COUNT, Switch};
 
 /// What distinguishes one pipeline from another; pipelines are cached by it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -16,6 +16,8 @@ pub struct PipelineKey {
     pub switches: [bool; SWITCH_COUNT],
     /// Length of the light loop.
     pub lights: u32,
+    /// Shadow lookups per light (1 or 9).
+    pub shadow_taps: u32,
     /// Per-fragment or per-vertex lighting.
     pub lighting: Lighting,
     /// f32 or f16 fragment lighting.
@@ -33,6 +35,7 @@ impl PipelineKey {
             shading: features.shading,
             switches: features.switches(),
             lights: features.lights,
+            shadow_taps: features.shadow_taps,
             lighting: features.lighting,
             precision: features.precision,
             format,
@@ -40,11 +43,13 @@ impl PipelineKey {
         }
     }
 
-    /// The WGSL `override` constants: the switches, then the light count.
-    fn constants(&self) -> [(&'static str, f64); SWITCH_COUNT + 1] {
+    /// The WGSL `override` constants: the switches, then the light count
+    /// and the shadow lookups per light.
+    fn constants(&self) -> [(&'static str, f64); SWITCH_COUNT + 2] {
         std::array::from_fn(|k| match Switch::ALL.get(k) {
             Some(switch) => (switch.constant(), f64::from(u8::from(self.switches[k]))),
-            None => (LIGHT_COUNT, f64::from(self.lights)),
+            None if k == SWITCH_COUNT => (LIGHT_COUNT, f64::from(self.lights)),
+            None => (SHADOW_TAPS, f64::from(self.shadow_taps)),
         })
     }
 }

@@ -343,7 +343,9 @@ impl Renderer {
     }
 
     /// [`Renderer::encode`], writing GPU timestamps at the start and end of
-    /// the pass when `timestamps` is given (the device needs `TIMESTAMP_QUERY`).
+    /// the frame when `timestamps` is given (the device needs
+    /// `TIMESTAMP_QUERY`): the start at the first shadow pass where shadow
+    /// maps are drawn, else at the scene pass.
     pub fn encode_timed(
         &mut self,
         encoder: &mut wgpu::CommandEncoder,
@@ -351,9 +353,17 @@ impl Renderer {
         frame: &PreparedFrame,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
-        if let Some(mesh) = &self.mesh {
-            self.stats.shadow_layers += self.shadow_maps.encode(&self.queue, encoder, mesh);
-        }
+        // A timed frame starts at its first shadow pass, if it draws any.
+        let begin = timestamps.as_ref().and_then(|t| Some((t.query_set, t.beginning_of_pass_write_index?)));
+        let drawn = match &self.mesh {
+            Some(mesh) => self.shadow_maps.encode(&self.queue, encoder, mesh, begin),
+            None => 0,
+        };
+        self.stats.shadow_layers += drawn;
+        let timestamps = timestamps.map(|t| wgpu::RenderPassTimestampWrites {
+            beginning_of_pass_write_index: t.beginning_of_pass_write_index.filter(|_| drawn == 0),
+            ..t
+        });
         let bg = BACKGROUND.as_dvec3();
         let (view, resolve_target) = match &target.msaa_view {
             Some(msaa) => (msaa, Some(&target.color_view)),

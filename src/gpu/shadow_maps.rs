@@ -197,8 +197,16 @@ impl ShadowMaps {
         rebind
     }
 
-    /// Draws the layers marked by [`ShadowMaps::sync`] from `mesh`; returns how many.
-    pub fn encode(&mut self, queue: &wgpu::Queue, encoder: &mut wgpu::CommandEncoder, mesh: &GpuMesh) -> u64 {
+    /// Draws the layers marked by [`ShadowMaps::sync`] from `mesh`; returns
+    /// how many. `begin`: a query set and index the first pass writes its
+    /// start time to (so a timed frame includes its shadow passes).
+    pub fn encode(
+        &mut self,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        mesh: &GpuMesh,
+        begin: Option<(&wgpu::QuerySet, u32)>,
+    ) -> u64 {
         let Some(wanted) = self.pending.take() else { return 0 };
         let mut matrices = Box::new([[[0.0f32; 4]; 4]; MAX_SHADOW_VIEWS]);
         for (slot, m) in matrices.iter_mut().zip(&wanted.model_to_clip) {
@@ -214,7 +222,13 @@ impl ShadowMaps {
                     depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
                     stencil_ops: None,
                 }),
-                timestamp_writes: None,
+                timestamp_writes: begin.filter(|_| layer == 0).map(|(query_set, index)| {
+                    wgpu::RenderPassTimestampWrites {
+                        query_set,
+                        beginning_of_pass_write_index: Some(index),
+                        end_of_pass_write_index: None,
+                    }
+                }),
                 occlusion_query_set: None,
                 multiview_mask: None,
             });

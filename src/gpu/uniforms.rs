@@ -41,6 +41,8 @@ pub struct FrameUniforms {
     lights: [LightUniform; MAX_LIGHTS],
     /// x: 1 for 3 × 3 shadow lookups, y: a shadow layer's texels per side, z: normal offset factor.
     shadow_params: [f32; 4],
+    /// The camera's view → world rotation (the shader picks a light's cube face with it).
+    view_to_world: [[f32; 4]; 3],
 }
 
 fn vec4(v: Vec3, w: f32) -> [f32; 4] {
@@ -124,6 +126,7 @@ impl FrameUniforms {
                 shadows.offset_scale,
                 0.0,
             ],
+            view_to_world: mat3(DMat3::from_mat4(scene.camera.view_matrix()).transpose()),
         }
     }
 }
@@ -134,7 +137,7 @@ mod tests {
 
     #[test]
     fn block_size_matches_the_wgsl_layout() {
-        // 2 mat4 + 2 mat3 (48 bytes each) + 1 vec4 + 2 × 3 vec4 + 8 × 3 vec4 + 1 vec4.
-        assert_eq!(std::mem::size_of::<FrameUniforms>(), 128 + 96 + 16 + 96 + 384 + 16);
+        // 2 mat4 + 2 mat3 (48 bytes each) + 1 vec4 + 2 × 3 vec4 + 8 × 3 vec4 + 1 vec4 + 1 mat3.
+        assert_eq!(std::mem::size_of::<FrameUniforms>(), 128 + 96 + 16 + 96 + 384 + 16 + 48);
     }
 }

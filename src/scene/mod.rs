@@ -229,7 +229,7 @@ impl Default for Shadows {
 
 impl Shadows {
     /// The default map size.
-    pub const DEFAULT_RESOLUTION: u32 = 2048;
+    pub const DEFAULT_RESOLUTION: u32 = 1024;
     /// The map sizes offered.
     pub const RESOLUTIONS: [u32; 4] = [512, 1024, 2048, 4096];
 }

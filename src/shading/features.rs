@@ -33,6 +33,9 @@ pub enum Switch {
 /// The WGSL `override` constant that sets the light loop's length ([`Features::lights`]).
 pub const LIGHT_COUNT: &str = "LIGHT_COUNT";
 
+/// The WGSL `override` constant that sets the shadow lookups per light ([`Features::shadow_taps`]).
+pub const SHADOW_TAPS: &str = "SHADOW_TAPS";
+
 /// How many switches there are (the length of every switch array).
 pub const SWITCH_COUNT: usize = Switch::ALL.len();
 
@@ -86,6 +89,8 @@ pub struct Features {
     pub paint: bool,
     /// Shadow maps are drawn and looked up (`shading::shadows::casts_shadows`).
     pub shadow: bool,
+    /// Shadow lookups per light: 1 (bilinear) or 9 (PCF 3 × 3); 1 without shadows.
+    pub shadow_taps: u32,
     /// Mask filtering (irrelevant without `mask`).
     pub filter: MaskFilter,
     /// Samples per pixel.
@@ -104,6 +109,14 @@ fn lighting_of(scene: &Scene) -> (Lighting, Precision) {
     let q = scene.quality;
     let precision = if q.lighting == Lighting::PerFragment { q.precision } else { Precision::F32 };
     (q.lighting, precision)
+}
+
+/// Lookups per light the scene's shadow filter asks for.
+fn shadow_taps(scene: &Scene) -> u32 {
+    match scene.quality.shadows {
+        crate::scene::Shadows::Map { filter: crate::scene::ShadowFilter::Pcf, .. } => 9,
+        _ => 1,
+    }
 }
 
 fn lit(materials: &[Material], light: bool, term: impl Fn(&Material) -> Vec3) -> bool {
@@ -146,6 +159,7 @@ impl Features {
             specular: lit(&shown, lights > 0, |m| m.specular),
             ambient: lit(&shown, scene.ambient_light != Vec3::ZERO, |m| m.ambient),
             shadow: super::shadows::casts_shadows(scene),
+            shadow_taps: shadow_taps(scene),
             lights,
             filter: scene.quality.mask_filter,
             msaa: scene.quality.msaa,
@@ -164,6 +178,7 @@ impl Features {
             specular: scene.shading != ShadingMode::BlendMask,
             ambient: scene.shading != ShadingMode::BlendMask,
             shadow: scene.shading != ShadingMode::BlendMask,
+            shadow_taps: shadow_taps(scene),
             lights: if scene.shading == ShadingMode::BlendMask { 0 } else { MAX_LIGHTS as u32 },
             filter: scene.quality.mask_filter,
             msaa: scene.quality.msaa,
@@ -235,6 +250,7 @@ mod tests {
         let declared = wgsl.lines().filter(|l| l.trim_start().starts_with("override ") && l.contains(": bool")).count();
         assert_eq!(declared, Switch::ALL.len(), "no override without a switch");
         assert!(wgsl.contains(&format!("override {LIGHT_COUNT}: u32")), "the light loop's length");
+        assert!(wgsl.contains(&format!("override {SHADOW_TAPS}: u32")), "the shadow lookups");
     }
 
     #[test]
@@ -245,6 +261,7 @@ mod tests {
         assert_eq!(f.lights, 1);
         let full = Features::full(&Scene::default());
         let lacks = Features { paint: false, lights: 1, shadow: false, ..full };
+        assert_eq!(f.shadow_taps, 9, "the default PCF (drawn only where shadows fall)");
         assert_eq!(lacks, f, "full, less the layer, the lights and the shadows it lacks");
     }
 

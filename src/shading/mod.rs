@@ -13,7 +13,7 @@ mod raster;
 mod reference;
 pub mod shadows;
 
-pub use features::{Features, LIGHT_COUNT, SWITCH_COUNT, Switch};
+pub use features::{Features, LIGHT_COUNT, SHADOW_TAPS, SWITCH_COUNT, Switch};
 pub use phong::{
     BlendedMaterial, Lights, NORMALIZE_EPS_SQ, TangentSpaceDirs, blend, fragment_color, phong, safe_normalize,
     specular_term, vertex_stage,
