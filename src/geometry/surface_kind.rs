@@ -50,6 +50,12 @@ pub trait SurfaceKind {
     fn occluder_mesh(&self) -> std::sync::Arc<Mesh> {
         self.shared_mesh(None)
     }
+    /// Bytes the occluder mesh and its BVH take, asked of the budget first.
+    fn occluder_bytes(&self) -> u64 {
+        // A model's vertex count is its corner count: three per triangle.
+        let triangles = self.vertex_count() / 3;
+        self.mesh_bytes().saturating_add(triangles.saturating_mul(BVH_BYTES_PER_TRIANGLE))
+    }
     /// Points of the surface the Auto planner projects (see `geometry::auto`):
     /// a grid over texture space on an exact surface, the triangles of a mesh.
     fn view_samples(&self) -> Vec<ViewSample>;
@@ -63,8 +69,20 @@ pub fn surface_of(shape: &Shape) -> Box<dyn SurfaceKind> {
     }
 }
 
+/// What the shadow rays' BVH holds per triangle (its triangle, index and
+/// share of the nodes), for the budget.
+const BVH_BYTES_PER_TRIANGLE: u64 = 48 + 4 + 64;
+
 /// A parametric shape: an exact surface and its (N + 1) × (M + 1) grid.
 struct GridSurface(Shape);
+
+impl GridSurface {
+    /// The grid the shadow rays test: 4 × finer than the shape's, within 512…4096 × 64…128.
+    fn occluder_shape(&self) -> Shape {
+        let (n, m) = self.0.resolution();
+        self.0.clone().with_resolution(n.saturating_mul(4).clamp(512, 4096), m.saturating_mul(4).clamp(64, 128))
+    }
+}
 
 impl SurfaceKind for GridSurface {
     fn mesh(&self, spare: Option<Mesh>) -> Mesh {
@@ -125,9 +143,14 @@ impl SurfaceKind for GridSurface {
     }
 
     fn occluder_mesh(&self) -> std::sync::Arc<Mesh> {
-        let (n, m) = self.0.resolution();
-        let fine = self.0.clone().with_resolution((n * 4).clamp(512, 4096), (m * 4).clamp(64, 128));
-        std::sync::Arc::new(Self(fine).mesh(None))
+        std::sync::Arc::new(Self(self.occluder_shape()).mesh(None))
+    }
+
+    fn occluder_bytes(&self) -> u64 {
+        let fine = Self(self.occluder_shape());
+        let (n, m) = fine.0.resolution();
+        let triangles = 2 * u64::from(n) * u64::from(m);
+        fine.mesh_bytes().saturating_add(triangles.saturating_mul(BVH_BYTES_PER_TRIANGLE))
     }
 
     fn view_samples(&self) -> Vec<ViewSample> {

@@ -52,7 +52,7 @@ pub(super) fn render(
     let hits = rasterize(&corners, &order, sw, sh, scene.camera.near());
     drop((corners, order));
     let lights = Lights::of(scene);
-    let rays = ShadowRays::new(scene);
+    let rays = ShadowRays::new(scene)?;
     let per_vertex = (scene.shading == ShadingMode::TwoMaterialPhong && scene.quality.lighting == Lighting::PerVertex)
         .then(|| vertex_colors(scene, &matrices, &lights, rays.as_ref(), &mesh));
     let background = BACKGROUND.as_dvec3();

@@ -93,7 +93,7 @@ pub fn render_reference<'a>(
     let lights = Lights::of(scene);
     let background = BACKGROUND.as_dvec3();
     let surface = geometry::Surface::new(&scene.shape);
-    let rays = ShadowRays::new(scene);
+    let rays = ShadowRays::new(scene)?;
     let per_vertex = (scene.shading == ShadingMode::TwoMaterialPhong && scene.quality.lighting == Lighting::PerVertex)
         .then(|| VertexColors::new(scene, &matrices, &lights, rays.as_ref(), scene.shape.resolution()));
     let shade = |uv: DVec2| {

@@ -9,6 +9,7 @@
 use glam::{DMat4, DVec3, DVec4};
 
 use super::phong::{TangentSpaceDirs, vertex_stage};
+use crate::budget::{self, BudgetError};
 use crate::geometry::{self, Mesh, Ray, TriangleBvh, any_perpendicular};
 use crate::scene::{MAX_LIGHTS, Scene, ShadingMode, Shadows};
 
@@ -169,18 +170,21 @@ impl std::fmt::Debug for Occluders {
 }
 
 impl Occluders {
-    /// The occluders of `scene`, if any light of it needs shadows.
-    pub fn of(scene: &Scene) -> Option<Self> {
+    /// The occluders of `scene`, if any light of it needs shadows, after
+    /// asking the memory budget for the mesh and its BVH.
+    pub fn of(scene: &Scene) -> Result<Option<Self>, BudgetError> {
         if !casts_shadows(scene) {
-            return None;
+            return Ok(None);
         }
-        let fine = geometry::surface_of(&scene.shape).occluder_mesh();
+        let surface = geometry::surface_of(&scene.shape);
+        budget::check(|| "the shadow rays' mesh and BVH".to_owned(), surface.occluder_bytes())?;
+        let fine = surface.occluder_mesh();
         let scale = scene.model_scale;
         let mut mesh = Mesh::clone(&fine);
         mesh.positions.iter_mut().for_each(|p| *p *= scale);
         let bvh = TriangleBvh::new(&mesh);
         let offset = 2e-3 * f64::from(scene.bounding_radius()).max(1e-12);
-        Some(Self { mesh: std::sync::Arc::new(mesh), bvh, offset })
+        Ok(Some(Self { mesh: std::sync::Arc::new(mesh), bvh, offset }))
     }
 
     /// 1 where `light` (world; see `Light::in_world`) reaches the surface
@@ -215,9 +219,10 @@ pub struct ShadowRays {
 }
 
 impl ShadowRays {
-    /// The shadow rays of `scene`, if any light needs them.
-    pub fn new(scene: &Scene) -> Option<Self> {
-        let occluders = Occluders::of(scene)?;
+    /// The shadow rays of `scene`, if any light needs them (the budget is
+    /// asked for their mesh first).
+    pub fn new(scene: &Scene) -> Result<Option<Self>, BudgetError> {
+        let Some(occluders) = Occluders::of(scene)? else { return Ok(None) };
         let to_world = scene.camera.view_matrix().inverse();
         let mut lights = [DVec4::ZERO; MAX_LIGHTS];
         for (slot, light) in lights.iter_mut().zip(scene.shining_lights()) {
@@ -225,7 +230,7 @@ impl ShadowRays {
         }
         let scale = scene.model_scale.as_dvec3();
         let normal = crate::scene::normal_matrix(glam::DMat3::from_diagonal(scale));
-        Some(Self { occluders, lights, shadowed: shadowed_lights(scene), scale, normal })
+        Ok(Some(Self { occluders, lights, shadowed: shadowed_lights(scene), scale, normal }))
     }
 
     /// Each shining light's visibility (1 lit, 0 hidden) at a model-space
@@ -322,7 +327,7 @@ mod tests {
     fn a_ray_through_another_coil_is_blocked_and_one_off_the_surface_is_not() {
         let mut scene = Scene { shape: crate::scene::Shape::Tube(Tube::default()), ..Scene::default() };
         scene.lights[0].shadow = true;
-        let occluders = Occluders::of(&scene).expect("the tube casts shadows");
+        let occluders = Occluders::of(&scene).unwrap().expect("the tube casts shadows");
         let surface = geometry::Surface::new(&scene.shape);
         let at = |u: f64, v: f64| surface.eval(glam::DVec2::new(u, v));
         // The centre of the tube's cross-section half the curve away.

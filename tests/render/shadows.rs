@@ -163,3 +163,20 @@ fn the_shadow_hard_cases_have_no_acne_band() {
         assert!(acne < 0.01, "{}: {:.2} % wrongly shadowed", case.name, acne * 100.0);
     }
 }
+
+/// The reference's shadow rays ask the memory budget for their mesh and
+/// BVH before building them, and a refusal names them. (In a process of
+/// its own: the budget is process-wide.)
+#[test]
+fn the_shadow_rays_mesh_is_asked_of_the_budget() {
+    let name = "the_shadow_rays_mesh_is_asked_of_the_budget";
+    crate::support::in_own_process(&crate::support::test_path(module_path!(), name), || {
+        phongmix::budget::set_limit(8 << 20);
+        let err = render_reference(&shadowed_tube(), &BlendMask::default(), 32, 32, ReferenceOptions::default())
+            .expect_err("a 2400 × 128 occluder mesh does not fit in 8 MiB");
+        assert!(err.to_string().contains("shadow rays"), "{err}");
+        let mut unshadowed = shadowed_tube();
+        unshadowed.lights.iter_mut().for_each(|l| l.shadow = false);
+        assert!(render_reference(&unshadowed, &BlendMask::default(), 32, 32, ReferenceOptions::default()).is_ok());
+    });
+}
