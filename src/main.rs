@@ -15,6 +15,7 @@ use phongmix::scene::{Scene, ShadingMode, Shape, ShapeKind};
 use phongmix::shading::{ReferenceOptions, render_reference};
 
 mod cli_bench;
+mod cli_inspect;
 
 /// Largest image side `render` accepts.
 const MAX_SIDE: u32 = 16384;
@@ -77,6 +78,19 @@ enum Command {
         /// Write each case's GPU and reference images (NN-gpu.png, NN-reference.png) into this folder.
         #[arg(long)]
         images: Option<PathBuf>,
+    },
+    /// One pixel of a view, term by term (colour, β, ambient, each light's diffuse and specular, its shadow)
+    /// in the f64 reference and on the GPU, with the surface point it shows.
+    Inspect {
+        /// The scene: a .ron file or a built-in preset's name (default: the seed's tube).
+        #[arg(long)]
+        preset: Option<PathBuf>,
+        /// The view's size as WIDTHxHEIGHT.
+        #[arg(long, default_value = "480x360", value_parser = parse_size)]
+        size: (u32, u32),
+        /// The pixel as X,Y (from the top left).
+        #[arg(long, value_parser = cli_inspect::parse_pixel)]
+        pixel: (u32, u32),
     },
     /// Write the built-in figure blend mask as a PNG.
     Mask {
@@ -165,7 +179,7 @@ fn parse_size(text: &str) -> Result<(u32, u32), String> {
 }
 
 /// The commands, for the message that a mistyped one gets.
-const COMMANDS: &str = "render, check, bench, check-hard-cases, mask";
+const COMMANDS: &str = "render, check, bench, check-hard-cases, inspect, mask";
 
 /// The editor's preset argument: a `.ron` file or a built-in preset's name;
 /// anything else is most likely a mistyped command, and is refused as a
@@ -372,6 +386,9 @@ fn run(cli: Cli) -> Result<ExitCode> {
         Some(Command::CheckHardCases { size, out, images }) => {
             let passed = check_hard_cases(size, out.as_deref(), images.as_deref())?;
             Ok(if passed { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+        }
+        Some(Command::Inspect { preset, size, pixel }) => {
+            cli_inspect::inspect(preset.as_deref(), size, pixel).map(|()| ExitCode::SUCCESS)
         }
         Some(Command::Mask { out, size }) => {
             fsio::resolve_destination(&out)?;

@@ -3,6 +3,7 @@
 pub mod geometric;
 pub mod hard_case_check;
 pub mod hard_cases;
+pub mod inspect;
 pub mod ladder;
 pub mod report;
 pub mod search;

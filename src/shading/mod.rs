@@ -15,8 +15,10 @@ pub mod shadows;
 
 pub use features::{Features, LIGHT_COUNT, SHADOW_TAPS, SWITCH_COUNT, Switch};
 pub use phong::{
-    BlendedMaterial, Lights, NORMALIZE_EPS_SQ, TangentSpaceDirs, blend, fragment_color, phong, safe_normalize,
-    specular_term, vertex_stage,
+    BlendedMaterial, Lights, NORMALIZE_EPS_SQ, PhongTerms, TangentSpaceDirs, blend, fragment_color, phong, phong_terms,
+    safe_normalize, specular_term, vertex_stage,
 };
 pub use raster::{ClipVertex, SampleHit, rasterize};
-pub use reference::{ReferenceImage, ReferenceOptions, reference_bytes, render_reference};
+pub use reference::{
+    PixelSample, ReferenceImage, ReferenceOptions, reference_bytes, reference_pixel, render_reference,
+};

@@ -157,15 +157,39 @@ impl Lights {
 /// reaches the point (`dirs.shadow`). The seed's formula adds it wherever R·V > 0, which lets a
 /// highlight show on a surface lit from behind; phongmix does not.
 pub fn phong(m: &BlendedMaterial, lights: &Lights, dirs: &TangentSpaceDirs) -> DVec3 {
+    let terms = phong_terms(m, lights, dirs);
+    let lit: DVec3 = terms.diffuse.iter().zip(&terms.specular).take(lights.count).map(|(d, s)| *d + *s).sum();
+    terms.ambient + lit
+}
+
+/// The terms [`phong`] sums: the ambient term, and each shining light's
+/// diffuse and specular terms (already times its shadow).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PhongTerms {
+    /// `a·ambientLight`.
+    pub ambient: DVec3,
+    /// Each light's `d·light·max(Lz, 0)` (the first `Lights::count`).
+    pub diffuse: [DVec3; MAX_LIGHTS],
+    /// Each light's `s·light·spec(R·V, n)` where `Lz > 0`.
+    pub specular: [DVec3; MAX_LIGHTS],
+}
+
+/// Appendix B's terms one by one (see [`phong`]).
+pub fn phong_terms(m: &BlendedMaterial, lights: &Lights, dirs: &TangentSpaceDirs) -> PhongTerms {
     let v = safe_normalize(dirs.view, DVec3::Z);
-    let mut color = m.ambient * lights.ambient;
-    for ((dir, radiance), shadow) in dirs.lights.iter().zip(lights.shining()).zip(dirs.shadow) {
+    let mut terms = PhongTerms {
+        ambient: m.ambient * lights.ambient,
+        diffuse: [DVec3::ZERO; MAX_LIGHTS],
+        specular: [DVec3::ZERO; MAX_LIGHTS],
+    };
+    for (k, (dir, radiance)) in dirs.lights.iter().zip(lights.shining()).enumerate() {
         let l = safe_normalize(*dir, DVec3::Z);
         let r = DVec3::new(-l.x, -l.y, l.z);
         let specular = if l.z > 0.0 { specular_term(v.dot(r), m.shininess) } else { 0.0 };
-        color += (m.diffuse * *radiance * l.z.max(0.0) + m.specular * *radiance * specular) * shadow;
+        terms.diffuse[k] = m.diffuse * *radiance * l.z.max(0.0) * dirs.shadow[k];
+        terms.specular[k] = m.specular * *radiance * specular * dirs.shadow[k];
     }
-    color
+    terms
 }
 
 /// The color of one fragment in the given shading mode, evaluated exactly.

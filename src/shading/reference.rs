@@ -109,6 +109,46 @@ pub fn render_reference<'a>(
     Ok(resolve(&samples, width, height, ss))
 }
 
+/// What the reference sees at one pixel's centre of a `width × height`
+/// view: the surface parameter, the exact surface point, its shaded
+/// directions (shadows filled in) and β. None where the pixel shows the
+/// background. Exact surfaces only (an imported model: None as well).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PixelSample {
+    /// The surface parameter (s, t) the pixel sees.
+    pub uv: DVec2,
+    /// The exact surface there, model space.
+    pub point: geometry::SurfacePoint,
+    /// The tangent-space directions and each light's visibility.
+    pub dirs: super::TangentSpaceDirs,
+    /// β at the point.
+    pub beta: f64,
+}
+
+/// The [`PixelSample`] at pixel `(x, y)` (row 0 at the top).
+pub fn reference_pixel<'a>(
+    scene: &Scene,
+    layers: impl Into<BlendLayers<'a>>,
+    (width, height): (u32, u32),
+    (x, y): (u32, u32),
+) -> Result<Option<PixelSample>, BudgetError> {
+    let layers = layers.into();
+    if geometry::surface_of(&scene.shape).exact().is_none() || x >= width || y >= height {
+        return Ok(None);
+    }
+    let (n, m) = scene.shape.resolution();
+    budget::check(|| format!("the f64 reference at {width}×{height}"), reference_bytes(width, height, 1, (n, m)))?;
+    let matrices = SceneMatrices::new(scene, f64::from(width) / f64::from(height));
+    let vertices = grid_vertices(scene, &matrices, n, m);
+    let hits = rasterize(&vertices, &grid_indices(n, m), width, height, scene.camera.near());
+    let Some(hit) = hits[(y * width + x) as usize] else { return Ok(None) };
+    let rays = ShadowRays::new(scene)?;
+    let point = geometry::Surface::new(&scene.shape).eval(hit.uv);
+    let dirs = lit_stage(&matrices, rays.as_ref(), &point);
+    let beta = layers.beta(matrices.texcoord(hit.uv), hit.uv, scene.quality.mask_filter, scene.shape.periodic());
+    Ok(Some(PixelSample { uv: hit.uv, point, dirs, beta }))
+}
+
 /// The `width × height` image whose pixels average their `ss × ss` samples.
 pub(super) fn resolve(samples: &[DVec3], width: u32, height: u32, ss: u32) -> ReferenceImage {
     let sw = width * ss;

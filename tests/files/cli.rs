@@ -225,3 +225,21 @@ fn the_memory_budget_goes_before_or_after_the_subcommand() {
     assert_eq!(result.status.code(), Some(1), "{text}");
     assert!(text.contains("cannot go with a subcommand"), "{text}");
 }
+
+#[test]
+fn inspect_prints_a_pixels_terms_both_ways_and_refuses_a_pixel_outside() {
+    let out = crate::support::run_phongmix(
+        &["inspect", "--preset", "seed-tube", "--size", "240x180", "--pixel", "100,100"],
+        &[],
+    );
+    let text = crate::support::stderr_and_stdout(&out);
+    assert!(out.status.success(), "{text}");
+    for expected in ["pixel (100, 100) of 240×180", "surface s =", "f64 reference", "GPU", "light 1 diffuse", "β"] {
+        assert!(text.contains(expected), "`{expected}` in:\n{text}");
+    }
+    let out = crate::support::run_phongmix(&["inspect", "--size", "240x180", "--pixel", "240,0"], &[]);
+    let text = crate::support::stderr_and_stdout(&out);
+    assert!(!out.status.success() && text.contains("outside the 240×180 view"), "{text}");
+    let out = crate::support::run_phongmix(&["inspect", "--pixel", "12"], &[]);
+    assert!(crate::support::stderr_and_stdout(&out).contains("is not X,Y"));
+}

@@ -13,6 +13,7 @@ mod geometry;
 mod gpu_limits;
 mod gpu_vs_reference;
 mod hard_cases;
+mod inspect;
 mod lights;
 mod mask_paint;
 mod model_render;

@@ -1,0 +1,228 @@
+//! The pixel inspector: what one pixel of a view shows, term by term, in
+//! the f64 reference and on the GPU — the colour, β, the ambient term and
+//! each shining light's diffuse and specular terms (with its shadow), and
+//! the surface point the pixel sees (s, t, position, normal, tangent frame).
+//!
+//! The reference's terms are Appendix B's at the exact surface point
+//! (`shading::phong_terms`), per fragment. The GPU's are read back from
+//! float renders of the same view that leave terms out: every light muted
+//! (the ambient term), one light alone without the ambient light (its
+//! terms), and that again without specular (its diffuse term); β from the
+//! β view. Exact surfaces only: an imported model's pixel is refused.
+
+use glam::{DVec2, DVec3, Vec3};
+use thiserror::Error;
+
+use crate::budget::BudgetError;
+use crate::gpu::{GpuError, OffscreenRenderer};
+use crate::mask::BlendLayers;
+use crate::scene::{BACKGROUND, Light, Lighting, Scene, ShadingMode, texture_matrix};
+use crate::shading::{BlendedMaterial, Lights, blend, phong_terms, reference_pixel};
+
+/// One light's share of a pixel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightTerms {
+    /// `d·light·max(Lz, 0)`, shadow included.
+    pub diffuse: DVec3,
+    /// `s·light·spec(R·V, n)`, shadow included.
+    pub specular: DVec3,
+    /// How much of the light reaches the point (the reference's ray: 0 or
+    /// 1; None on the GPU side, whose map lookup is inside its terms).
+    pub shadow: Option<f64>,
+}
+
+/// A pixel's colour and the terms it sums.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Terms {
+    /// The pixel's colour.
+    pub color: DVec3,
+    /// β there.
+    pub beta: f64,
+    /// `a·ambientLight` (times β in the modulated mode).
+    pub ambient: DVec3,
+    /// Each shining light's terms, in scene order.
+    pub lights: Vec<LightTerms>,
+}
+
+/// The surface point a pixel sees (model space).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceAt {
+    /// The surface parameter (s, t).
+    pub uv: DVec2,
+    /// The tiled pattern's coordinate there (the texture matrix applied).
+    pub texcoord: DVec2,
+    /// Position.
+    pub position: DVec3,
+    /// Unit normal.
+    pub normal: DVec3,
+    /// Unit tangent.
+    pub tangent: DVec3,
+    /// N × T.
+    pub bitangent: DVec3,
+}
+
+/// One pixel, both ways.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PixelInspection {
+    /// The pixel (x right, y down from the top left).
+    pub pixel: (u32, u32),
+    /// The view's size.
+    pub size: (u32, u32),
+    /// The surface point, None where the pixel shows the background.
+    pub surface: Option<SurfaceAt>,
+    /// The f64 reference's colour and terms.
+    pub reference: Terms,
+    /// The GPU's colour and terms (read back from float targets).
+    pub gpu: Terms,
+}
+
+/// Why a pixel could not be inspected.
+#[derive(Debug, Error)]
+pub enum InspectError {
+    /// The pixel is outside the view.
+    #[error("pixel ({0}, {1}) is outside the {2}×{3} view")]
+    Outside(u32, u32, u32, u32),
+    /// An imported model has no exact surface to evaluate.
+    #[error("the inspector reads exact surfaces (tube, sphere, plane); an imported model's pixels are not inspected")]
+    Model,
+    /// The reference was over the memory budget.
+    #[error(transparent)]
+    Budget(#[from] BudgetError),
+    /// The GPU could not render.
+    #[error(transparent)]
+    Gpu(#[from] GpuError),
+}
+
+/// Inspects `pixel` of `scene` seen at `size`.
+pub fn inspect<'a>(
+    offscreen: &mut OffscreenRenderer,
+    scene: &Scene,
+    layers: impl Into<BlendLayers<'a>>,
+    size: (u32, u32),
+    pixel: (u32, u32),
+) -> Result<PixelInspection, InspectError> {
+    let layers = layers.into();
+    if pixel.0 >= size.0 || pixel.1 >= size.1 {
+        return Err(InspectError::Outside(pixel.0, pixel.1, size.0, size.1));
+    }
+    if !scene.shape.is_parametric() {
+        return Err(InspectError::Model);
+    }
+    let (surface, reference) = reference_terms(scene, layers, size, pixel)?;
+    let gpu = gpu_terms(offscreen, scene, layers, size, pixel)?;
+    Ok(PixelInspection { pixel, size, surface, reference, gpu })
+}
+
+/// The reference's surface point and terms at `pixel`, per fragment.
+fn reference_terms(
+    scene: &Scene,
+    layers: BlendLayers<'_>,
+    size: (u32, u32),
+    pixel: (u32, u32),
+) -> Result<(Option<SurfaceAt>, Terms), BudgetError> {
+    let background = Terms { color: BACKGROUND.as_dvec3(), beta: 0.0, ambient: DVec3::ZERO, lights: Vec::new() };
+    let Some(sample) = reference_pixel(scene, layers, size, pixel)? else { return Ok((None, background)) };
+    let p = sample.point;
+    let normal = p.normal.normalize_or_zero();
+    let tangent = p.tangent.normalize_or_zero();
+    let texcoord = texture_matrix(&scene.texture_transform).transform_point2(sample.uv);
+    let surface =
+        SurfaceAt { uv: sample.uv, texcoord, position: p.position, normal, tangent, bitangent: normal.cross(tangent) };
+    let beta = sample.beta.clamp(0.0, 1.0);
+    let lights = Lights::of(scene);
+    let (material, factor): (BlendedMaterial, f64) = match scene.shading {
+        ShadingMode::TwoMaterialPhong => (blend(&scene.materials, beta), 1.0),
+        ShadingMode::Modulated => ((&scene.materials[0]).into(), beta),
+        ShadingMode::BlendMask => {
+            return Ok((Some(surface), Terms { color: DVec3::splat(beta), beta, ..background }));
+        }
+    };
+    let terms = phong_terms(&material, &lights, &sample.dirs);
+    let per_light: Vec<LightTerms> = (0..lights.count)
+        .map(|k| LightTerms {
+            diffuse: terms.diffuse[k] * factor,
+            specular: terms.specular[k] * factor,
+            shadow: Some(sample.dirs.shadow[k]),
+        })
+        .collect();
+    let ambient = terms.ambient * factor;
+    let color = per_light.iter().fold(ambient, |sum, l| sum + l.diffuse + l.specular);
+    Ok((Some(surface), Terms { color, beta, ambient, lights: per_light }))
+}
+
+/// The GPU's terms at `pixel`, from float renders that leave terms out.
+fn gpu_terms(
+    offscreen: &mut OffscreenRenderer,
+    scene: &Scene,
+    layers: BlendLayers<'_>,
+    size: (u32, u32),
+    pixel: (u32, u32),
+) -> Result<Terms, GpuError> {
+    let mut at = |s: &Scene| -> Result<DVec3, GpuError> {
+        let image = offscreen.render_rgba32f(s, layers, size)?;
+        let [r, g, b, _] = image.get_pixel(pixel.0, pixel.1).0;
+        Ok(Vec3::new(r, g, b).as_dvec3())
+    };
+    let color = at(scene)?;
+    let beta = at(&Scene { shading: ShadingMode::BlendMask, ..scene.clone() })?.x;
+    if scene.shading == ShadingMode::BlendMask {
+        return Ok(Terms { color, beta, ambient: DVec3::ZERO, lights: Vec::new() });
+    }
+    let mut dark = scene.clone();
+    dark.lights.iter_mut().for_each(|l| l.muted = true);
+    let ambient = at(&dark)?;
+    let shining: Vec<Light> = scene.shining_lights().copied().collect();
+    let mut lights = Vec::with_capacity(shining.len());
+    for light in shining {
+        let alone = Scene {
+            lights: vec![Light { muted: false, solo: false, ..light }],
+            ambient_light: Vec3::ZERO,
+            ..scene.clone()
+        };
+        let total = at(&alone)?;
+        let mut matte = alone;
+        matte.materials.iter_mut().for_each(|m| m.specular = Vec3::ZERO);
+        let diffuse = at(&matte)?;
+        lights.push(LightTerms { diffuse, specular: total - diffuse, shadow: None });
+    }
+    Ok(Terms { color, beta, ambient, lights })
+}
+
+/// The inspection as text: the surface point, then one row per term with
+/// the reference's value, the GPU's and their difference.
+pub fn report(inspection: &PixelInspection, scene: &Scene) -> String {
+    let (x, y) = inspection.pixel;
+    let (w, h) = inspection.size;
+    let mut out = format!("pixel ({x}, {y}) of {w}×{h}\n");
+    let Some(s) = inspection.surface else {
+        out.push_str("the background: no surface here\n");
+        return out;
+    };
+    let v = |v: DVec3| format!("({:.4}, {:.4}, {:.4})", v.x, v.y, v.z);
+    out.push_str(&format!(
+        "surface s = {:.5}, t = {:.5}; pattern coordinate ({:.4}, {:.4})\n",
+        s.uv.x, s.uv.y, s.texcoord.x, s.texcoord.y
+    ));
+    out.push_str(&format!("position {}, normal {}\n", v(s.position), v(s.normal)));
+    out.push_str(&format!("tangent {}, bitangent {}\n", v(s.tangent), v(s.bitangent)));
+    if scene.quality.lighting == Lighting::PerVertex {
+        out.push_str("(per-vertex lighting: the GPU's terms are interpolated, the reference's exact per fragment)\n");
+    }
+    let (r, g) = (&inspection.reference, &inspection.gpu);
+    out.push_str(&format!("{:<20} {:<30} {:<30} {}\n", "", "f64 reference", "GPU", "GPU − reference"));
+    let mut row =
+        |name: &str, a: DVec3, b: DVec3| out.push_str(&format!("{name:<20} {:<30} {:<30} {}\n", v(a), v(b), v(b - a)));
+    row("colour", r.color, g.color);
+    row("ambient", r.ambient, g.ambient);
+    for (k, (a, b)) in r.lights.iter().zip(&g.lights).enumerate() {
+        row(&format!("light {} diffuse", k + 1), a.diffuse, b.diffuse);
+        row(&format!("light {} specular", k + 1), a.specular, b.specular);
+    }
+    out.push_str(&format!("{:<20} {:<30.4} {:<30.4} {:+.4}\n", "β", r.beta, g.beta, g.beta - r.beta));
+    for (k, a) in r.lights.iter().enumerate() {
+        if let Some(shadow) = a.shadow.filter(|v| *v < 1.0) {
+            out.push_str(&format!("light {} is hidden here (the reference's shadow ray: {shadow})\n", k + 1));
+        }
+    }
+    out
+}

@@ -1,0 +1,76 @@
+//! The pixel inspector against the renderers it explains: the reference's
+//! colour at a pixel is the f64 reference image's pixel (to 1e-9), the
+//! GPU's is the float read-back's, and each side's terms sum to its colour.
+
+use glam::Vec3;
+
+use phongmix::accuracy::inspect::{InspectError, inspect};
+use phongmix::mask::BlendMask;
+use phongmix::scene::{Light, LightKind, LightSpace, Scene, ShadingMode, ShapeKind};
+use phongmix::shading::{ReferenceOptions, render_reference};
+
+const SIZE: (u32, u32) = (96, 72);
+
+fn scenes() -> Vec<(&'static str, Scene)> {
+    let mut tube = Scene::default();
+    tube.lights[0].shadow = true;
+    tube.lights.push(Light {
+        kind: LightKind::Directional,
+        position: Vec3::new(-0.4, 0.6, 1.0),
+        color: Vec3::new(0.9, 0.8, 0.6),
+        space: LightSpace::World,
+        shadow: true,
+        ..Light::default()
+    });
+    let modulated = Scene { shading: ShadingMode::Modulated, ..Scene::with_shape(ShapeKind::Sphere) };
+    vec![("shadowed tube", tube), ("sphere", Scene::with_shape(ShapeKind::Sphere)), ("modulated sphere", modulated)]
+}
+
+#[test]
+fn each_side_of_a_pixel_is_what_its_renderer_draws_and_its_terms_sum_to_it() {
+    let mut offscreen = crate::support::offscreen();
+    let mask = BlendMask::default();
+    for (name, scene) in scenes() {
+        let reference = render_reference(&scene, &mask, SIZE.0, SIZE.1, ReferenceOptions::default()).unwrap();
+        let gpu = offscreen.render_rgba32f(&scene, &mask, SIZE).unwrap();
+        let (mut surface, mut background) = (0, 0);
+        for (x, y) in (0..SIZE.1).step_by(9).flat_map(|y| (0..SIZE.0).step_by(11).map(move |x| (x, y))) {
+            let seen = inspect(&mut offscreen, &scene, &mask, SIZE, (x, y)).unwrap();
+            let exact = reference.pixels[(y * SIZE.0 + x) as usize];
+            assert!(
+                (seen.reference.color - exact).abs().max_element() < 1e-9,
+                "{name} ({x}, {y}): {seen:?} vs {exact}"
+            );
+            let [r, g, b, _] = gpu.get_pixel(x, y).0;
+            assert_eq!(seen.gpu.color, Vec3::new(r, g, b).as_dvec3(), "{name} ({x}, {y}): the read-back");
+            if seen.surface.is_none() {
+                background += 1;
+                continue;
+            }
+            surface += 1;
+            for (side, terms, tolerance) in [("reference", &seen.reference, 1e-12), ("GPU", &seen.gpu, 2e-3)] {
+                let sum = terms.lights.iter().fold(terms.ambient, |s, l| s + l.diffuse + l.specular);
+                let off = (sum - terms.color).abs().max_element();
+                assert!(off <= tolerance, "{name} ({x}, {y}) {side}: terms sum to {sum}, colour {}", terms.color);
+            }
+            assert_eq!(seen.reference.lights.len(), scene.shining_lights().count());
+            let beta = (seen.gpu.beta - seen.reference.beta).abs();
+            assert!(beta < 0.05 || scene.shading == ShadingMode::Modulated, "{name} ({x}, {y}): β {beta}");
+        }
+        assert!(surface >= 5 && background >= 5, "{name}: both kinds of pixel looked at ({surface}, {background})");
+    }
+}
+
+#[test]
+fn a_pixel_outside_the_view_or_on_a_model_is_refused_with_the_reason() {
+    let mut offscreen = crate::support::offscreen();
+    let mask = BlendMask::default();
+    let outside = inspect(&mut offscreen, &Scene::default(), &mask, SIZE, (SIZE.0, 0)).unwrap_err();
+    assert!(matches!(outside, InspectError::Outside(..)), "{outside}");
+    assert!(outside.to_string().contains("outside the 96×72 view"), "{outside}");
+    let model = Scene::with_shape(ShapeKind::Model);
+    let err = inspect(&mut offscreen, &model, &mask, SIZE, (1, 1)).unwrap_err();
+    assert!(err.to_string().contains("imported model"), "{err}");
+    let corner = inspect(&mut offscreen, &Scene::default(), &mask, SIZE, (0, 0)).unwrap();
+    assert_eq!((corner.surface, corner.reference.color), (None, phongmix::scene::BACKGROUND.as_dvec3()));
+}
