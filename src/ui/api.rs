@@ -182,6 +182,12 @@ impl EditorApp {
         super::windows::auto_quality::choice_is_stale(&self.windows.accuracy, &self.work)
     }
 
+    /// The Pixel inspector's last table, once an inspection is done, and
+    /// whether one is running.
+    pub fn pixel_inspection(&self) -> (Option<&str>, bool) {
+        (self.windows.inspector.text(), self.windows.inspector.busy())
+    }
+
     /// True while an image export is in progress.
     pub fn export_pending(&self) -> bool {
         self.windows.export.is_pending()

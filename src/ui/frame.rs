@@ -13,6 +13,7 @@ use super::session::RightTab;
 use super::{EditorApp, SESSION_KEY, panels, viewport};
 use crate::scene::camera::StandardView;
 use crate::ui::viewport::view_controls::{self, ViewTool};
+use crate::ui::windows::inspector;
 
 impl eframe::App for EditorApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
@@ -152,6 +153,8 @@ impl EditorApp {
         ui.checkbox(&mut session.show_browser, "Side panel (Mask, Presets)");
         ui.checkbox(&mut session.show_debug, "Renderer statistics");
         ui.checkbox(&mut session.show_accuracy, "Accuracy ladder");
+        ui.checkbox(&mut self.windows.inspector.open, "Pixel inspector")
+            .on_hover_text("Click a pixel of the view to see each term of the reference and the GPU there");
         ui.checkbox(&mut session.autosave, "Recovery copies of unsaved work")
             .on_hover_text("Copies unsaved changes every few seconds so a crash loses almost nothing (takes effect next start when turned on)");
         ui.separator();
@@ -244,6 +247,14 @@ impl EditorApp {
         if self.tool.tool == ViewTool::Paint {
             self.painting().paint_on_model(ui, &response);
         }
+        if let Some(pos) = response.interact_pointer_pos().filter(|_| response.clicked())
+            && self.windows.inspector.open
+            && self.tool.tool == ViewTool::Orbit
+        {
+            let (pixel, size) = inspector::pixel_at(pos, response.rect, ui.ctx().pixels_per_point());
+            let textures = self.work.document.textures().clone();
+            self.windows.inspector.start(ui.ctx(), drawn, textures, size, pixel);
+        }
     }
 
     /// The windows over the view and the file flow's modal and dialogs.
@@ -260,6 +271,7 @@ impl EditorApp {
             self.files().spawn_dialog(ctx, crate::ui::DialogKind::ExportImage);
         }
         shortcuts_window(ctx, &mut self.windows.show_shortcuts);
+        self.windows.inspector.window(ctx);
         if let Some(choice) = self.recovery.window(ctx, &mut self.flow.thumbnails) {
             self.answer_recovery(ctx, choice);
         }

@@ -238,3 +238,44 @@ fn a_moving_camera_renders_at_half_size_on_a_software_gpu_and_full_size_when_sti
     assert_eq!(NavigationResolution::Auto.divisor(true), 2);
     assert_eq!(NavigationResolution::Auto.divisor(false), 1);
 }
+
+/// View → Pixel inspector, then a click on the tube: the window shows the
+/// reference's and the GPU's terms at that pixel.
+#[test]
+fn the_pixel_inspector_explains_the_clicked_pixel() {
+    let mut harness = editor();
+    harness.get_by_label("View").click();
+    harness.run();
+    harness.get_by_label("Pixel inspector").click();
+    settle(&mut harness);
+    let view = harness.get_by_label("3D viewport").rect();
+    assert!(harness.query_by_label_contains("Click a pixel of the view").is_some(), "the window is open");
+    // A pixel the tube covers, from the lower right (away from the window).
+    let image = crate::support::editor::viewport_pixels(&mut harness);
+    let ppp = harness.ctx.pixels_per_point();
+    let covered = (0..image.height())
+        .rev()
+        .step_by(7)
+        .flat_map(|y| (0..image.width()).rev().step_by(7).map(move |x| (x, y)))
+        .find(|&(x, y)| image.get_pixel(x, y).0[2] > 120)
+        .expect("the tube is drawn");
+    let at = view.min + egui::vec2(covered.0 as f32, covered.1 as f32) / ppp;
+    harness.hover_at(at);
+    harness.step();
+    harness.drag_at(at);
+    harness.step();
+    harness.drop_at(at);
+    for _ in 0..400 {
+        harness.step();
+        if !harness.state().pixel_inspection().1 && harness.state().pixel_inspection().0.is_some() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let text = harness.state().pixel_inspection().0.expect("an inspection").to_owned();
+    for expected in ["surface s =", "f64 reference", "GPU", "light 1 diffuse", "ambient"] {
+        assert!(text.contains(expected), "`{expected}` in:\n{text}");
+    }
+    settle(&mut harness);
+    assert!(harness.query_by_label_contains("light 1 diffuse").is_some(), "the window shows the table");
+}

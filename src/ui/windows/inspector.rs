@@ -1,0 +1,117 @@
+//! The Pixel inspector window: while it is open, a click on the view (Orbit
+//! tool) inspects the pixel under the pointer on a worker thread (its own
+//! headless device) — the surface point and each term of the f64 reference
+//! and of the GPU (`accuracy::inspect`) — and the window shows the table.
+
+use std::sync::mpsc::{Receiver, TryRecvError};
+
+use eframe::egui;
+
+use crate::accuracy::inspect;
+use crate::gpu::OffscreenRenderer;
+use crate::mask::SceneTextures;
+use crate::scene::Scene;
+
+/// The inspector's state.
+#[derive(Default)]
+pub struct PixelInspector {
+    /// Whether the window is open (a click on the view inspects only then).
+    pub open: bool,
+    job: Option<(Receiver<Result<String, String>>, std::thread::JoinHandle<()>)>,
+    /// The last inspection's text, or why it failed.
+    shown: Option<Result<String, String>>,
+    /// The pixel and view size of the last click.
+    pixel: Option<((u32, u32), (u32, u32))>,
+}
+
+impl PixelInspector {
+    /// Inspects `pixel` of `scene` seen at `size` on a worker (a click
+    /// while one runs waits for the next).
+    pub fn start(
+        &mut self,
+        ctx: &egui::Context,
+        scene: Scene,
+        textures: SceneTextures,
+        size: (u32, u32),
+        pixel: (u32, u32),
+    ) {
+        if self.job.is_some() {
+            return;
+        }
+        let (tx, rx) = std::sync::mpsc::channel();
+        let ctx = ctx.clone();
+        let thread = std::thread::spawn(move || {
+            let textures = textures.detached();
+            let result = OffscreenRenderer::new().map_err(|e| e.to_string()).and_then(|mut offscreen| {
+                inspect::inspect(&mut offscreen, &scene, textures.layers(), size, pixel)
+                    .map(|found| inspect::report(&found, &scene))
+                    .map_err(|e| e.to_string())
+            });
+            let _ = tx.send(result);
+            ctx.request_repaint();
+        });
+        self.job = Some((rx, thread));
+        self.pixel = Some((pixel, size));
+    }
+
+    /// True while an inspection runs.
+    pub fn busy(&self) -> bool {
+        self.job.is_some()
+    }
+
+    /// The last inspection's text, once it is done.
+    pub fn text(&self) -> Option<&str> {
+        self.shown.as_ref().and_then(|r| r.as_ref().ok()).map(String::as_str)
+    }
+
+    fn poll(&mut self) {
+        let Some((rx, _)) = &self.job else { return };
+        let result = match rx.try_recv() {
+            Ok(result) => result,
+            Err(TryRecvError::Empty) => return,
+            Err(TryRecvError::Disconnected) => Err("the inspection stopped unexpectedly".to_owned()),
+        };
+        if let Some((_, thread)) = self.job.take() {
+            let _ = thread.join();
+        }
+        self.shown = Some(result);
+    }
+
+    /// The window, while open.
+    pub fn window(&mut self, ctx: &egui::Context) {
+        self.poll();
+        let mut open = self.open;
+        egui::Window::new("Pixel inspector").open(&mut open).default_width(640.0).show(ctx, |ui| {
+            ui.label("Click a pixel of the view (Orbit tool) to see what the f64 reference and the GPU compute there.");
+            if self.busy() {
+                ui.horizontal(|ui| {
+                    ui.spinner();
+                    ui.label("Inspecting…");
+                });
+                ctx.request_repaint_after(std::time::Duration::from_millis(50));
+            }
+            match &self.shown {
+                Some(Ok(text)) => {
+                    ui.add(
+                        egui::Label::new(egui::RichText::new(text).monospace()).wrap_mode(egui::TextWrapMode::Extend),
+                    )
+                    .accessible_name("Pixel inspection");
+                }
+                Some(Err(why)) => {
+                    ui.colored_label(ui.visuals().error_fg_color, why);
+                }
+                None => {}
+            }
+        });
+        self.open = open;
+    }
+}
+
+/// The pixel under `pos` of a view of `rect` at `pixels_per_point`, and the view's size in pixels.
+pub fn pixel_at(pos: egui::Pos2, rect: egui::Rect, pixels_per_point: f32) -> ((u32, u32), (u32, u32)) {
+    let size =
+        ((rect.width() * pixels_per_point).round().max(1.0), (rect.height() * pixels_per_point).round().max(1.0));
+    let at = (pos - rect.min) * pixels_per_point;
+    let clamp = |v: f32, side: f32| v.floor().clamp(0.0, side - 1.0) as u32;
+    ((clamp(at.x, size.0), clamp(at.y, size.1)), (size.0 as u32, size.1 as u32))
+}
