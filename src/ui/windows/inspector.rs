@@ -12,12 +12,16 @@ use crate::gpu::OffscreenRenderer;
 use crate::mask::SceneTextures;
 use crate::scene::Scene;
 
+/// An inspection running on its worker: the channel its table (or why it
+/// failed) comes back on, and the thread.
+type Job = (Receiver<Result<String, String>>, std::thread::JoinHandle<()>);
+
 /// The inspector's state.
 #[derive(Default)]
 pub struct PixelInspector {
     /// Whether the window is open (a click on the view inspects only then).
     pub open: bool,
-    job: Option<(Receiver<Result<String, String>>, std::thread::JoinHandle<()>)>,
+    job: Option<Job>,
     /// The last inspection's text, or why it failed.
     shown: Option<Result<String, String>>,
     /// The pixel and view size of the last click.
