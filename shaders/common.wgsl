@@ -66,8 +66,7 @@ struct Frame {
     materials: array<Material, 2>,
     // the shining lights, in scene order; the first LIGHT_COUNT are set
     lights: array<LightUniform, MAX_LIGHTS>,
-    // x: 1 for 3 x 3 lookups (PCF), 0 for one; y: a layer's texels per side;
-    // z: factor on the normal offset (1)
+    // x: a shadow layer's texels per side; y: factor on the normal offset (1)
     shadow_params: vec4f,
     // the camera's view -> world rotation (picks a cube face)
     view_to_world: mat3x3f,
@@ -153,7 +152,7 @@ fn shadow_lookup(uv: vec2f, layer: u32, depth: f32) -> f32 {
     if SHADOW_TAPS < 9u {
         return textureSampleCompareLevel(shadow_maps, shadow_sampler, uv, layer, depth);
     }
-    let texel = 1.0 / frame.shadow_params.y;
+    let texel = 1.0 / frame.shadow_params.x;
     var sum = 0.0;
     for (var y = -1; y <= 1; y++) {
         for (var x = -1; x <= 1; x++) {
@@ -183,7 +182,7 @@ fn shadow_visibility(i: u32, p: vec3f, n: vec3f) -> f32 {
     let texel = select(s.z, s.z * length(toward), s.w > 0.5);
     let sin_theta = sqrt(max(1.0 - cos_theta * cos_theta, 0.0));
     let offset = texel * min(1.0 + 1.5 * sin_theta / max(cos_theta, 0.1), 16.0);
-    let biased = vec4f(p + n * offset * frame.shadow_params.z, 1.0);
+    let biased = vec4f(p + n * offset * frame.shadow_params.y, 1.0);
     // One view, or the cube face of the direction's major axis in the
     // world (+X, -X, +Y, -Y, +Z, -Z: shading::shadows::shadow_views).
     var layer = u32(s.x);

@@ -3,7 +3,7 @@
 use bytemuck::{Pod, Zeroable};
 use glam::{DMat3, DMat4, Vec3};
 
-use crate::scene::{MAX_LIGHTS, Material, Scene, SceneMatrices, ShadingMode, ShadowFilter};
+use crate::scene::{MAX_LIGHTS, Material, Scene, SceneMatrices, ShadingMode};
 use crate::shading::shadows::ShadowLayout;
 use crate::shading::{BlendedMaterial, Features, blend};
 
@@ -39,7 +39,8 @@ pub struct FrameUniforms {
     ambient_light: [f32; 4],
     materials: [MaterialUniform; 2],
     lights: [LightUniform; MAX_LIGHTS],
-    /// x: 1 for 3 × 3 shadow lookups, y: a shadow layer's texels per side, z: normal offset factor.
+    /// x: a shadow layer's texels per side, y: the normal offset's factor (the
+    /// filter is the pipeline's `SHADOW_TAPS`).
     shadow_params: [f32; 4],
     /// The camera's view → world rotation (the shader picks a light's cube face with it).
     view_to_world: [[f32; 4]; 3],
@@ -120,12 +121,7 @@ impl FrameUniforms {
             ambient_light: vec4(scene.ambient_light, beta),
             materials: [first, m1.into()],
             lights: lights(scene, &m, shadows),
-            shadow_params: [
-                f32::from(u8::from(shadows.filter == ShadowFilter::Pcf)),
-                shadows.resolution as f32,
-                shadows.offset_scale,
-                0.0,
-            ],
+            shadow_params: [shadows.resolution as f32, shadows.offset_scale, 0.0, 0.0],
             view_to_world: mat3(DMat3::from_mat4(scene.camera.view_matrix()).transpose()),
         }
     }

@@ -107,8 +107,6 @@ pub struct ShadowLayout {
     /// Texels along a layer's side (the asked size, or smaller to fit
     /// [`SHADOW_BYTES`]).
     pub resolution: u32,
-    /// The filter asked for.
-    pub filter: crate::scene::ShadowFilter,
     /// Factor on the lookup's normal offset: 1 (a test sets −1 to prove a
     /// flipped bias is caught).
     pub offset_scale: f32,
@@ -117,18 +115,12 @@ pub struct ShadowLayout {
 impl ShadowLayout {
     /// No shadow maps.
     pub fn none() -> Self {
-        Self {
-            lights: [None; MAX_LIGHTS],
-            views: Vec::new(),
-            resolution: 1,
-            filter: Default::default(),
-            offset_scale: 1.0,
-        }
+        Self { lights: [None; MAX_LIGHTS], views: Vec::new(), resolution: 1, offset_scale: 1.0 }
     }
 
     /// The layers of `scene`'s shadowed lights.
     pub fn of(scene: &Scene) -> Self {
-        let Shadows::Map { resolution, filter } = scene.quality.shadows else { return Self::none() };
+        let Shadows::Map { resolution, .. } = scene.quality.shadows else { return Self::none() };
         let shadowed = shadowed_lights(scene);
         let to_world = scene.camera.view_matrix().inverse();
         let radius = f64::from(scene.bounding_radius());
@@ -142,7 +134,7 @@ impl ShadowLayout {
         while u64::from(resolution).pow(2) * 4 * layers as u64 > SHADOW_BYTES && resolution > 64 {
             resolution /= 2;
         }
-        let mut out = Self { resolution, filter, ..Self::none() };
+        let mut out = Self { resolution, ..Self::none() };
         for (slot, world) in out.lights.iter_mut().zip(&worlds) {
             if let Some(world) = world {
                 let views = shadow_views(*world, radius, resolution);

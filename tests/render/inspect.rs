@@ -6,22 +6,13 @@ use glam::Vec3;
 
 use phongmix::accuracy::inspect::{InspectError, inspect};
 use phongmix::mask::BlendMask;
-use phongmix::scene::{Light, LightKind, LightSpace, Scene, ShadingMode, ShapeKind};
+use phongmix::scene::{Scene, ShadingMode, ShapeKind};
 use phongmix::shading::{ReferenceOptions, render_reference};
 
 const SIZE: (u32, u32) = (96, 72);
 
 fn scenes() -> Vec<(&'static str, Scene)> {
-    let mut tube = Scene::default();
-    tube.lights[0].shadow = true;
-    tube.lights.push(Light {
-        kind: LightKind::Directional,
-        position: Vec3::new(-0.4, 0.6, 1.0),
-        color: Vec3::new(0.9, 0.8, 0.6),
-        space: LightSpace::World,
-        shadow: true,
-        ..Light::default()
-    });
+    let tube = crate::shadows::shadowed_tube();
     let modulated = Scene { shading: ShadingMode::Modulated, ..Scene::with_shape(ShapeKind::Sphere) };
     vec![("shadowed tube", tube), ("sphere", Scene::with_shape(ShapeKind::Sphere)), ("modulated sphere", modulated)]
 }

@@ -9,9 +9,8 @@
 use glam::Vec3;
 
 use phongmix::accuracy::image_error;
-use phongmix::geometry::model_samples as samples;
 use phongmix::mask::BlendMask;
-use phongmix::scene::{Light, LightKind, LightSpace, Lighting, ModelShape, Precision, Scene, Shape, ShapeKind};
+use phongmix::scene::{Light, LightKind, LightSpace, Lighting, Precision, Scene, ShapeKind};
 use phongmix::shading::{Features, ReferenceOptions, render_reference};
 
 const SIZE: u32 = 256;
@@ -44,11 +43,7 @@ fn lit(mut scene: Scene) -> Scene {
 }
 
 fn model_scene() -> Scene {
-    let stored = std::sync::Arc::new(phongmix::model::StoredModel::new(samples::torus_knot(240, 12)));
-    let mut scene = Scene::with_shape(ShapeKind::Model);
-    scene.shape = Shape::Model(ModelShape::of(&stored));
-    scene.camera = scene.framed_camera(1.0);
-    lit(scene)
+    lit(crate::support::knot_scene())
 }
 
 fn scenes() -> Vec<(&'static str, Scene)> {

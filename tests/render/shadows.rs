@@ -9,9 +9,8 @@
 use glam::Vec3;
 
 use phongmix::accuracy::image_error;
-use phongmix::geometry::model_samples as samples;
 use phongmix::mask::BlendMask;
-use phongmix::scene::{Light, LightKind, LightSpace, Lighting, ModelShape, Precision, Scene, Shape, ShapeKind};
+use phongmix::scene::{Light, LightKind, LightSpace, Lighting, Precision, Scene};
 use phongmix::shading::{Features, ReferenceOptions, render_reference};
 
 const SIZE: u32 = 256;
@@ -21,7 +20,7 @@ fn reference(scene: &Scene, mask: &BlendMask) -> image::RgbaImage {
 }
 
 /// The seed tube lit by a shadow-casting light in view space and a sun in the world.
-fn shadowed_tube() -> Scene {
+pub(crate) fn shadowed_tube() -> Scene {
     let mut scene = Scene::default();
     scene.lights[0].shadow = true;
     scene.lights.push(Light {
@@ -37,10 +36,7 @@ fn shadowed_tube() -> Scene {
 }
 
 fn shadowed_model() -> Scene {
-    let stored = std::sync::Arc::new(phongmix::model::StoredModel::new(samples::torus_knot(240, 12)));
-    let mut scene = Scene::with_shape(ShapeKind::Model);
-    scene.shape = Shape::Model(ModelShape::of(&stored));
-    scene.camera = scene.framed_camera(1.0);
+    let mut scene = crate::support::knot_scene();
     scene.lights[0].shadow = true;
     scene
 }

@@ -15,6 +15,18 @@ pub fn offscreen() -> OffscreenRenderer {
     OffscreenRenderer::new().unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// The sample torus knot (240 × 12) as an imported model, framed for a
+/// square view, in the default scene's materials and light.
+pub fn knot_scene() -> phongmix::scene::Scene {
+    use phongmix::scene::{ModelShape, Scene, Shape, ShapeKind};
+    let knot = phongmix::geometry::model_samples::torus_knot(240, 12);
+    let stored = std::sync::Arc::new(phongmix::model::StoredModel::new(knot));
+    let mut scene = Scene::with_shape(ShapeKind::Model);
+    scene.shape = Shape::Model(ModelShape::of(&stored));
+    scene.camera = scene.framed_camera(1.0);
+    scene
+}
+
 /// A folder under target/ for images a failing test leaves to look at.
 pub fn artifact_dir() -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("artifacts");
