@@ -10,7 +10,7 @@ use glam::Vec3;
 
 use phongmix::accuracy::image_error;
 use phongmix::mask::BlendMask;
-use phongmix::scene::{Light, LightKind, LightSpace, Lighting, Precision, Scene, ShapeKind};
+use phongmix::scene::{Light, LightKind, LightSpace, Scene, ShapeKind};
 use phongmix::shading::{Features, ReferenceOptions, render_reference};
 
 const SIZE: u32 = 256;
@@ -62,14 +62,9 @@ fn three_lights_match_the_reference_per_fragment_and_per_vertex() {
     let mut offscreen = crate::support::offscreen();
     let mask = BlendMask::default();
     for (name, scene) in scenes() {
-        for (quality, bound) in [("f32", 0.01), ("f16", 0.01), ("per vertex", 0.01)] {
-            let mut scene = scene.clone();
-            match quality {
-                "f16" if !offscreen.renderer.supports_f16() => continue,
-                "f16" => scene.quality.precision = Precision::F16,
-                "per vertex" => scene.quality.lighting = Lighting::PerVertex,
-                _ => {}
-            }
+        for quality in crate::support::LIGHTING_QUALITIES {
+            let bound = 0.01;
+            let Some(scene) = crate::support::at_lighting_quality(&offscreen, &scene, quality) else { continue };
             assert_eq!(Features::of(&scene, &mask).lights, 3);
             let gpu = offscreen.render_rgba8(&scene, &mask, (SIZE, SIZE)).unwrap_or_else(|e| panic!("{e}"));
             let error = image_error(&reference(&scene, &mask), &gpu).flip_mean;

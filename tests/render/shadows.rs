@@ -10,7 +10,7 @@ use glam::Vec3;
 
 use phongmix::accuracy::image_error;
 use phongmix::mask::BlendMask;
-use phongmix::scene::{Light, LightKind, LightSpace, Lighting, Precision, Scene};
+use phongmix::scene::{Light, LightKind, LightSpace, Scene};
 use phongmix::shading::{Features, ReferenceOptions, render_reference};
 
 const SIZE: u32 = 256;
@@ -61,14 +61,8 @@ fn shadows_match_the_ray_cast_reference() {
             s.lights.iter_mut().for_each(|l| l.shadow = false);
             reference(&s, &mask)
         };
-        for quality in ["f32", "f16", "per vertex"] {
-            let mut scene = scene.clone();
-            match quality {
-                "f16" if !offscreen.renderer.supports_f16() => continue,
-                "f16" => scene.quality.precision = Precision::F16,
-                "per vertex" => scene.quality.lighting = Lighting::PerVertex,
-                _ => {}
-            }
+        for quality in crate::support::LIGHTING_QUALITIES {
+            let Some(scene) = crate::support::at_lighting_quality(&offscreen, &scene, quality) else { continue };
             let gpu = offscreen.render_rgba8(&scene, &mask, (SIZE, SIZE)).unwrap_or_else(|e| panic!("{e}"));
             let exact = reference(&scene, &mask);
             let error = image_error(&exact, &gpu).flip_mean;

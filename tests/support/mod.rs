@@ -27,6 +27,28 @@ pub fn knot_scene() -> phongmix::scene::Scene {
     scene
 }
 
+/// The lighting qualities a GPU-vs-reference test tries.
+pub const LIGHTING_QUALITIES: [&str; 3] = ["f32", "f16", "per vertex"];
+
+/// `scene` at the lighting quality `name` (one of [`LIGHTING_QUALITIES`]):
+/// per fragment in f32 or f16, or per vertex; None for f16 where the
+/// adapter has no shader-f16.
+pub fn at_lighting_quality(
+    offscreen: &OffscreenRenderer,
+    scene: &phongmix::scene::Scene,
+    name: &str,
+) -> Option<phongmix::scene::Scene> {
+    use phongmix::scene::{Lighting, Precision};
+    let mut scene = scene.clone();
+    match name {
+        "f16" if !offscreen.renderer.supports_f16() => return None,
+        "f16" => scene.quality.precision = Precision::F16,
+        "per vertex" => scene.quality.lighting = Lighting::PerVertex,
+        _ => {}
+    }
+    Some(scene)
+}
+
 /// A folder under target/ for images a failing test leaves to look at.
 pub fn artifact_dir() -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("artifacts");
