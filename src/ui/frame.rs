@@ -255,6 +255,7 @@ impl EditorApp {
             let textures = self.work.document.textures().clone();
             self.windows.inspector.start(ui.ctx(), drawn, textures, size, pixel);
         }
+        self.windows.inspector.mark(ui, response.rect);
     }
 
     /// The windows over the view and the file flow's modal and dialogs.

@@ -111,6 +111,24 @@ impl PixelInspector {
     }
 }
 
+impl PixelInspector {
+    /// Marks the inspected pixel in the view (a small cross), while the
+    /// window is open and the view has the size it was inspected at.
+    pub fn mark(&self, ui: &egui::Ui, rect: egui::Rect) {
+        let ppp = ui.ctx().pixels_per_point();
+        let same_view = |size: &(u32, u32)| pixel_at(rect.min, rect, ppp).1 == *size;
+        let Some(((x, y), _)) = self.pixel.filter(|(_, size)| self.open && same_view(size)) else { return };
+        let at = rect.min + egui::vec2(x as f32 + 0.5, y as f32 + 0.5) / ppp;
+        let stroke = egui::Stroke::new(1.5, egui::Color32::from_rgb(255, 214, 90));
+        let painter = ui.painter().with_clip_rect(rect);
+        for (from, to) in [(egui::vec2(-9.0, 0.0), egui::vec2(-3.0, 0.0)), (egui::vec2(3.0, 0.0), egui::vec2(9.0, 0.0))]
+        {
+            painter.line_segment([at + from, at + to], stroke);
+            painter.line_segment([at + from.yx(), at + to.yx()], stroke);
+        }
+    }
+}
+
 /// The pixel under `pos` of a view of `rect` at `pixels_per_point`, and the view's size in pixels.
 pub fn pixel_at(pos: egui::Pos2, rect: egui::Rect, pixels_per_point: f32) -> ((u32, u32), (u32, u32)) {
     let size =
