@@ -119,38 +119,57 @@ fn list_buttons(ui: &mut egui::Ui, lights: &mut Vec<Light>, chosen: &mut usize) 
     false
 }
 
+/// A grid row: `label` (with its tooltip), then one radio button per
+/// choice (value, text, tooltip). True when the choice changed.
+fn radio_row<T: PartialEq + Copy>(
+    ui: &mut egui::Ui,
+    (label, help): (&str, &str),
+    value: &mut T,
+    choices: [(T, &str, &str); 2],
+) -> bool {
+    ui.label(label).on_hover_text(help);
+    let changed = ui
+        .horizontal(|ui| {
+            choices.iter().fold(false, |changed, (choice, text, tip)| {
+                ui.radio_value(value, *choice, *text).on_hover_text(*tip).changed() || changed
+            })
+        })
+        .inner;
+    ui.end_row();
+    changed
+}
+
 /// The selected light's kind, position, space, colour and intensity.
 fn light_fields(ui: &mut egui::Ui, light: &mut Light, index: usize) -> bool {
     let name = format!("Light {}", index + 1);
     let default = Light::default();
     let mut apart = false;
     grid(ui, &name, |ui| {
-        ui.label("Kind").on_hover_text("A point light, or a sun infinitely far away");
-        ui.horizontal(|ui| {
-            apart |= ui
-                .radio_value(&mut light.kind, LightKind::Point, "Point")
-                .on_hover_text("Shines from its position: its direction changes over the surface")
-                .changed();
-            apart |= ui
-                .radio_value(&mut light.kind, LightKind::Directional, "Directional")
-                .on_hover_text("Shines from the direction of its position, the same everywhere (a sun)")
-                .changed();
-        });
-        ui.end_row();
+        apart |= radio_row(
+            ui,
+            ("Kind", "A point light, or a sun infinitely far away"),
+            &mut light.kind,
+            [
+                (LightKind::Point, "Point", "Shines from its position: its direction changes over the surface"),
+                (
+                    LightKind::Directional,
+                    "Directional",
+                    "Shines from the direction of its position, the same everywhere (a sun)",
+                ),
+            ],
+        );
         let [position, rest @ ..] = LIGHT else { return };
         field_row(ui, position, Some(&name), light, &default);
-        ui.label("Moves with").on_hover_text("Whether the light follows the camera or stays put in the world");
-        ui.horizontal(|ui| {
-            apart |= ui
-                .radio_value(&mut light.space, LightSpace::View, "Camera")
-                .on_hover_text("Fixed relative to the eye, as in the assignment (view coordinates)")
-                .changed();
-            apart |= ui
-                .radio_value(&mut light.space, LightSpace::World, "Nothing (world)")
-                .on_hover_text("Fixed in the world: it stays put while the camera orbits")
-                .changed();
-        });
-        ui.end_row();
+        let moves = ("Moves with", "Whether the light follows the camera or stays put in the world");
+        apart |= radio_row(
+            ui,
+            moves,
+            &mut light.space,
+            [
+                (LightSpace::View, "Camera", "Fixed relative to the eye, as in the assignment (view coordinates)"),
+                (LightSpace::World, "Nothing (world)", "Fixed in the world: it stays put while the camera orbits"),
+            ],
+        );
         for spec in rest {
             field_row(ui, spec, Some(&name), light, &default);
         }
