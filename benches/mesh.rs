@@ -53,6 +53,7 @@ fn copy_of(mesh: &geometry::Mesh) -> geometry::Mesh {
         positions: mesh.positions.to_vec(),
         normals: mesh.normals.to_vec(),
         tangents: mesh.tangents.to_vec(),
+        handedness: mesh.handedness.to_vec(),
         uvs: mesh.uvs.to_vec(),
         indices: mesh.indices.to_vec(),
         resolution: mesh.resolution,
@@ -64,6 +65,7 @@ fn copy_into(mesh: &geometry::Mesh, target: &mut geometry::Mesh) {
     target.positions.copy_from_slice(&mesh.positions);
     target.normals.copy_from_slice(&mesh.normals);
     target.tangents.copy_from_slice(&mesh.tangents);
+    target.handedness.copy_from_slice(&mesh.handedness);
     target.uvs.copy_from_slice(&mesh.uvs);
     target.indices.copy_from_slice(&mesh.indices);
 }

@@ -12,8 +12,15 @@ pub struct Mesh {
     pub positions: Vec<Vec3>,
     /// `vertexNormal`, unit.
     pub normals: Vec<Vec3>,
-    /// `vertexTangent`, unit, perpendicular to the normal.
+    /// `vertexTangent`, unit, perpendicular to the normal (along ∂P/∂u).
     pub tangents: Vec<Vec3>,
+    /// Per vertex, the sign that turns `normal × tangent` into the
+    /// normal map's +Y (green) axis: +1 where `normal × tangent` points up
+    /// the texture (toward −v, as images are stored top row first), −1
+    /// where the texture is mirrored there (glTF's `TANGENT.w`). The tube,
+    /// sphere and plane are +1 everywhere; a model's comes from MikkTSpace
+    /// or its file.
+    pub handedness: Vec<f32>,
     /// `vertexTexCoord`: exactly `(i/N, j/M)`.
     pub uvs: Vec<Vec2>,
     /// Triangle list over the grid cells (drawn without face culling).

@@ -19,6 +19,7 @@ impl Mesh {
             positions: Vec::new(),
             normals: Vec::new(),
             tangents: Vec::new(),
+            handedness: Vec::new(),
             uvs: Vec::new(),
             indices: Vec::new(),
             resolution: (0, 0),
@@ -30,6 +31,10 @@ impl Mesh {
         }
         mesh.uvs.clear();
         mesh.uvs.reserve(vertices);
+        // A grid's surface (tube, sphere, plane) is right-handed everywhere:
+        // `normal × tangent` points toward −v (`geometry::PARAMETRIC_HANDEDNESS`).
+        mesh.handedness.clear();
+        mesh.handedness.resize(vertices, super::PARAMETRIC_HANDEDNESS as f32);
         mesh.resolution = (n, m);
         let mut indices = std::mem::take(&mut mesh.indices);
         if same_grid {

@@ -59,6 +59,12 @@ pub struct SurfacePoint {
     pub tangent: DVec3,
 }
 
+/// The bitangent sign of every parametric surface (tube, sphere, plane):
+/// `normal × tangent` points toward −v, up the texture as images are
+/// stored, so a normal map's green axis is the seed's bitangent (see
+/// [`Mesh::handedness`]; a test checks it against the exact surfaces).
+pub const PARAMETRIC_HANDEDNESS: f64 = 1.0;
+
 /// Vertices the mesh of `shape` has: (N + 1)(M + 1) on a grid; for a model
 /// its corners (the most derived normals and the box projection can split to).
 pub fn vertex_estimate(shape: &Shape) -> u64 {

@@ -13,7 +13,7 @@
 use rayon::prelude::*;
 use rustc_hash::FxHashMap;
 
-use glam::{DVec3, Vec2, Vec3};
+use glam::{DVec3, Vec2, Vec3, Vec4};
 
 use super::grouping::{Buckets, unique_ids};
 use super::{Mesh, mikk_tangents};
@@ -26,7 +26,7 @@ use crate::model::ModelData;
 struct Working {
     positions: Vec<Vec3>,
     normals: Option<Vec<Vec3>>,
-    tangents: Option<Vec<Vec3>>,
+    tangents: Option<Vec<Vec4>>,
     uvs: Option<Vec<Vec2>>,
     indices: Vec<u32>,
 }
@@ -53,8 +53,10 @@ pub fn model_mesh(data: &ModelData, crease_deg: f32) -> Mesh {
     }
     let normals = w.normals.take().unwrap_or_default();
     let uvs = w.uvs.take().unwrap_or_default();
-    let tangents = w.tangents.take().unwrap_or_else(|| mikk_tangents(&w.positions, &normals, &uvs, &w.indices));
-    Mesh { positions: w.positions, normals, tangents, uvs, indices: w.indices, resolution: (0, 0) }
+    let encoded = w.tangents.take().unwrap_or_else(|| mikk_tangents(&w.positions, &normals, &uvs, &w.indices));
+    let tangents = encoded.iter().map(|t| t.truncate()).collect();
+    let handedness = encoded.iter().map(|t| if t.w < 0.0 { -1.0 } else { 1.0 }).collect();
+    Mesh { positions: w.positions, normals, tangents, handedness, uvs, indices: w.indices, resolution: (0, 0) }
 }
 
 /// The drawn mesh of a stored model at `crease_deg`, prepared once and
@@ -83,9 +85,11 @@ pub fn prepared_model_mesh_facing(model: &StoredModel, crease_deg: f32, flip: bo
 }
 
 /// The other side of the surface: normals reversed and each triangle's
-/// winding with them (tangents stay perpendicular).
+/// winding with them (tangents stay perpendicular; the handedness turns
+/// so the normal map's +Y stays up the texture).
 pub fn flip_facing(mesh: &mut Mesh) {
     mesh.normals.iter_mut().for_each(|n| *n = -*n);
+    mesh.handedness.iter_mut().for_each(|h| *h = -*h);
     mesh.indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
 }
 

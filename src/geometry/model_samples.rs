@@ -59,7 +59,7 @@ pub fn torus_knot(segments_along: u32, segments_around: u32) -> ModelData {
         name: "torus-knot".to_owned(),
         positions: mesh.positions,
         normals: Some(mesh.normals),
-        tangents: Some(mesh.tangents),
+        tangents: Some(mesh.tangents.iter().zip(&mesh.handedness).map(|(t, h)| t.extend(*h)).collect()),
         uvs: Some(mesh.uvs),
         indices: mesh.indices,
         report: ImportReport::default(),

@@ -9,7 +9,7 @@
 //! it (its halo): the range's own corners come out as one run over the
 //! whole mesh gives them, the halo's are discarded.
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
 use super::any_perpendicular;
@@ -34,11 +34,13 @@ struct Arrays<'a> {
     indices: &'a [u32],
 }
 
-/// Tangents per vertex: MikkTSpace's unless the topology would make it
+/// Tangents per vertex with their handedness in `w` (phongmix's and glTF's:
+/// the normal map's +Y is `w · normal × tangent`, up the texture, see
+/// `Mesh::handedness`): MikkTSpace's unless the topology would make it
 /// quadratic (a vertex shared by thousands of faces, a fan), then face
 /// averages — O(n log n) either way. A vertex left without one (its faces
-/// have no texture-space area) gets any perpendicular of its normal.
-pub fn mikk_tangents(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], indices: &[u32]) -> Vec<Vec3> {
+/// have no texture-space area) gets any perpendicular of its normal, `w` = 1.
+pub fn mikk_tangents(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], indices: &[u32]) -> Vec<Vec4> {
     let mesh = Arrays { positions, normals, uvs, indices };
     let welds = Welds::of(mesh);
     if welds.work > MIKK_WORK_PER_CORNER * indices.len() as u64 {
@@ -46,8 +48,8 @@ pub fn mikk_tangents(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], indices
     }
     let mut tangents = mikktspace_tangents(mesh, &welds);
     for (t, n) in tangents.iter_mut().zip(normals) {
-        if !(t.is_finite() && t.length_squared() > 1e-12) {
-            *t = any_perpendicular(n.as_dvec3()).as_vec3();
+        if !(t.is_finite() && t.truncate().length_squared() > 1e-12) {
+            *t = any_perpendicular(n.as_dvec3()).as_vec3().extend(1.0);
         }
     }
     tangents
@@ -88,8 +90,8 @@ impl Welds {
 }
 
 /// MikkTSpace tangents per vertex (a vertex's last corner's, in face
-/// order, as one run writes them); zero where MikkTSpace gives none.
-fn mikktspace_tangents(mesh: Arrays, welds: &Welds) -> Vec<Vec3> {
+/// order, as one run writes them), handedness in `w`; zero where MikkTSpace gives none.
+fn mikktspace_tangents(mesh: Arrays, welds: &Welds) -> Vec<Vec4> {
     let faces = mesh.indices.len() / 3;
     in_ranges(mesh, welds, if faces < PARALLEL_MIN_FACES { faces.max(1) } else { RANGE_FACES })
 }
@@ -100,13 +102,13 @@ fn mikktspace_tangents(mesh: Arrays, welds: &Welds) -> Vec<Vec3> {
 const RANGE_FACES: usize = 16384;
 
 /// [`mikktspace_tangents`] over ranges of `per_range` faces.
-fn in_ranges(mesh: Arrays, welds: &Welds, per_range: usize) -> Vec<Vec3> {
+fn in_ranges(mesh: Arrays, welds: &Welds, per_range: usize) -> Vec<Vec4> {
     let faces = mesh.indices.len() / 3;
     let around = (faces > per_range).then(|| Buckets::of(welds.ids.len(), welds.count, |c| welds.ids[c]));
     let starts: Vec<usize> = (0..faces).step_by(per_range).collect();
     // The import's cancel request, polled before each range (on the pool's threads).
     let cancel = crate::cancel::current();
-    let results: Vec<Vec<Option<Vec3>>> = starts
+    let results: Vec<Vec<Option<Vec4>>> = starts
         .par_iter()
         .map(|&start| {
             if cancel.is_cancelled() {
@@ -120,7 +122,7 @@ fn in_ranges(mesh: Arrays, welds: &Welds, per_range: usize) -> Vec<Vec3> {
             run_mikktspace(mesh, &subset, &range)
         })
         .collect();
-    let mut tangents = vec![Vec3::ZERO; mesh.positions.len()];
+    let mut tangents = vec![Vec4::ZERO; mesh.positions.len()];
     for (start, corners) in starts.iter().zip(&results) {
         for (k, tangent) in corners.iter().enumerate() {
             if let Some(t) = tangent {
@@ -146,12 +148,12 @@ fn with_halo(welds: &Welds, around: &Buckets, range: &std::ops::Range<usize>) ->
 
 /// MikkTSpace over the faces `subset` (mesh face numbers, ascending), and
 /// the tangent it gives each corner of the faces of `range`.
-fn run_mikktspace(mesh: Arrays, subset: &[u32], range: &std::ops::Range<usize>) -> Vec<Option<Vec3>> {
+fn run_mikktspace(mesh: Arrays, subset: &[u32], range: &std::ops::Range<usize>) -> Vec<Option<Vec4>> {
     struct Run<'a> {
         mesh: Arrays<'a>,
         subset: &'a [u32],
         range: &'a std::ops::Range<usize>,
-        out: Vec<Option<Vec3>>,
+        out: Vec<Option<Vec4>>,
     }
     impl Run<'_> {
         fn vertex(&self, face: usize, vert: usize) -> usize {
@@ -179,7 +181,10 @@ fn run_mikktspace(mesh: Arrays, subset: &[u32], range: &std::ops::Range<usize>) 
             if let Some(space) = space
                 && self.range.contains(&mesh_face)
             {
-                self.out[(mesh_face - self.range.start) * 3 + vert] = Some(Vec3::from_array(space.tangent()));
+                // Its sign is glTF's `TANGENT.w`, phongmix's handedness (a
+                // test checks it against the exact surface and a mirrored mapping).
+                let tangent = Vec4::from_array(space.tangent_encoded());
+                self.out[(mesh_face - self.range.start) * 3 + vert] = Some(tangent);
             }
         }
     }
@@ -191,9 +196,11 @@ fn run_mikktspace(mesh: Arrays, subset: &[u32], range: &std::ops::Range<usize>) 
 
 /// Tangents from each face's texture-space derivative (∂P/∂u), weighted by
 /// its corner angle and summed per vertex, then made perpendicular to the
-/// normal: linear in the triangles, for topologies MikkTSpace is slow on.
-pub fn face_average_tangents(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], indices: &[u32]) -> Vec<Vec3> {
+/// normal, with the handedness of the summed ∂P/∂v in `w`: linear in the
+/// triangles, for topologies MikkTSpace is slow on.
+pub fn face_average_tangents(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], indices: &[u32]) -> Vec<Vec4> {
     let mut sums = vec![glam::DVec3::ZERO; positions.len()];
+    let mut down = vec![glam::DVec3::ZERO; positions.len()];
     for t in indices.chunks_exact(3) {
         let [a, b, c] = [0, 1, 2].map(|k| t[k] as usize);
         let p = [positions[a].as_dvec3(), positions[b].as_dvec3(), positions[c].as_dvec3()];
@@ -204,20 +211,29 @@ pub fn face_average_tangents(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2],
             continue;
         }
         let tangent = (e1 * d2.y - e2 * d1.y) / det;
-        if !tangent.is_finite() {
+        let along_v = (e2 * d1.x - e1 * d2.x) / det;
+        if !(tangent.is_finite() && along_v.is_finite()) {
             continue;
         }
         for (k, &v) in [a, b, c].iter().enumerate() {
             let angle = (p[(k + 1) % 3] - p[k]).angle_between(p[(k + 2) % 3] - p[k]);
-            sums[v] += tangent.normalize_or_zero() * if angle.is_finite() { angle } else { 0.0 };
+            let weight = if angle.is_finite() { angle } else { 0.0 };
+            sums[v] += tangent.normalize_or_zero() * weight;
+            down[v] += along_v.normalize_or_zero() * weight;
         }
     }
     sums.iter()
+        .zip(&down)
         .zip(normals)
-        .map(|(t, n)| {
+        .map(|((t, down), n)| {
             let n = n.as_dvec3();
             let t = (*t - n * n.dot(*t)).normalize_or_zero();
-            if t == glam::DVec3::ZERO { any_perpendicular(n).as_vec3() } else { t.as_vec3() }
+            if t == glam::DVec3::ZERO {
+                return any_perpendicular(n).as_vec3().extend(1.0);
+            }
+            // +1 where normal × tangent points against ∂P/∂v (up the texture).
+            let w = if n.cross(t).dot(*down) > 0.0 { -1.0 } else { 1.0 };
+            t.as_vec3().extend(w)
         })
         .collect()
 }
@@ -228,11 +244,11 @@ mod tests {
     use crate::geometry::model_samples;
 
     /// MikkTSpace once over the whole mesh, as before ranges.
-    fn whole(mesh: Arrays) -> Vec<Vec3> {
+    fn whole(mesh: Arrays) -> Vec<Vec4> {
         let faces = mesh.indices.len() / 3;
         let subset: Vec<u32> = (0..faces as u32).collect();
         let corners = run_mikktspace(mesh, &subset, &(0..faces));
-        let mut tangents = vec![Vec3::ZERO; mesh.positions.len()];
+        let mut tangents = vec![Vec4::ZERO; mesh.positions.len()];
         for (k, t) in corners.iter().enumerate() {
             if let Some(t) = t {
                 tangents[mesh.indices[k] as usize] = *t;
@@ -252,6 +268,24 @@ mod tests {
             let welds = Welds::of(arrays);
             let per_range = (mesh.indices.len() / 3).div_ceil(5);
             assert_eq!(in_ranges(arrays, &welds, per_range), whole(arrays), "{}", data.name);
+        }
+    }
+
+    #[test]
+    fn handedness_follows_the_texture_as_on_the_exact_surface_and_flips_with_a_mirrored_mapping() {
+        // The knot is the tube's own mesh: +1 everywhere on the exact surface.
+        let knot = model_samples::torus_knot(128, 16);
+        let normals = knot.normals.clone().expect("normals");
+        let mut uvs = knot.uvs.clone().expect("uvs");
+        for (name, expected) in [("as mapped", 1.0), ("v mirrored", -1.0)] {
+            for tangents in [
+                mikk_tangents(&knot.positions, &normals, &uvs, &knot.indices),
+                face_average_tangents(&knot.positions, &normals, &uvs, &knot.indices),
+            ] {
+                let agree = tangents.iter().filter(|t| t.w == expected).count();
+                assert!(agree as f64 > 0.99 * tangents.len() as f64, "{name}: {agree} of {}", tangents.len());
+            }
+            uvs.iter_mut().for_each(|uv| uv.y = 1.0 - uv.y);
         }
     }
 

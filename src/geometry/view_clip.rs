@@ -25,6 +25,7 @@ struct Vertex {
     position: DVec3,
     normal: DVec3,
     tangent: DVec3,
+    handedness: f64,
     uv: DVec2,
 }
 
@@ -35,6 +36,7 @@ impl Vertex {
             position: self.position.lerp(other.position, t),
             normal: self.normal.lerp(other.normal, t),
             tangent: self.tangent.lerp(other.tangent, t),
+            handedness: self.handedness + (other.handedness - self.handedness) * t,
             uv: self.uv.lerp(other.uv, t),
         }
     }
@@ -69,6 +71,7 @@ pub fn clip_to_view(mesh: &Mesh, clip_from_model: &DMat4, near: f64) -> Mesh {
             position,
             normal: mesh.normals[i].as_dvec3(),
             tangent: mesh.tangents[i].as_dvec3(),
+            handedness: f64::from(mesh.handedness[i]),
             uv: mesh.uvs[i].as_dvec2(),
         }
     };
@@ -117,6 +120,7 @@ fn push(mesh: &mut Mesh, v: &Vertex) {
     mesh.positions.push(v.position.as_vec3());
     mesh.normals.push(unit(v.normal));
     mesh.tangents.push(unit(v.tangent));
+    mesh.handedness.push(if v.handedness < 0.0 { -1.0 } else { 1.0 });
     mesh.uvs.push(v.uv.as_vec2());
 }
 

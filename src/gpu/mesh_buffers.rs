@@ -11,7 +11,7 @@ pub(super) struct GpuMesh {
     pub shape: Shape,
     /// The camera and aspect (bits) a view-clipped mesh was clipped for; None: the whole mesh.
     pub view: Option<(Camera, u64)>,
-    pub streams: [wgpu::Buffer; 4],
+    pub streams: [wgpu::Buffer; 5],
     pub indices: wgpu::Buffer,
     pub index_count: u32,
     pub vertex_count: usize,
@@ -43,11 +43,12 @@ pub(super) fn upload(
     whole: bool,
 ) -> Result<(), GpuError> {
     check_mesh_size(device, mesh.vertex_count(), mesh.indices.len())?;
-    let streams: [&[u8]; 4] = [
+    let streams: [&[u8]; 5] = [
         bytemuck::cast_slice(&mesh.positions),
         bytemuck::cast_slice(&mesh.normals),
         bytemuck::cast_slice(&mesh.tangents),
         bytemuck::cast_slice(&mesh.uvs),
+        bytemuck::cast_slice(&mesh.handedness),
     ];
     let indices: &[u8] = bytemuck::cast_slice(&mesh.indices);
     let fits = |m: &GpuMesh| {
@@ -90,7 +91,7 @@ pub(super) fn upload(
                 buffer
             };
             let vertex = wgpu::BufferUsages::VERTEX;
-            let [p, n, t, uv] = streams;
+            let [p, n, t, uv, h] = streams;
             *slot = Some(GpuMesh {
                 shape,
                 view: None,
@@ -99,6 +100,7 @@ pub(super) fn upload(
                     buffer("normals", n, vertex),
                     buffer("tangents", t, vertex),
                     buffer("uvs", uv, vertex),
+                    buffer("handedness", h, vertex),
                 ],
                 indices: buffer("indices", indices, wgpu::BufferUsages::INDEX),
                 index_count: mesh.indices.len() as u32,

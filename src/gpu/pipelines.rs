@@ -69,10 +69,11 @@ const POSITION: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![0 => Float
 const NORMAL: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![1 => Float32x3];
 const TANGENT: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![2 => Float32x3];
 const TEX_COORD: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![3 => Float32x2];
+const HANDEDNESS: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![4 => Float32];
 
 /// One vertex buffer per attribute stream of `geometry::Mesh`.
-fn vertex_buffers() -> [Option<wgpu::VertexBufferLayout<'static>>; 4] {
-    [(12, &POSITION), (12, &NORMAL), (12, &TANGENT), (8, &TEX_COORD)].map(|(stride, attributes)| {
+fn vertex_buffers() -> [Option<wgpu::VertexBufferLayout<'static>>; 5] {
+    [(12, &POSITION), (12, &NORMAL), (12, &TANGENT), (8, &TEX_COORD), (4, &HANDEDNESS)].map(|(stride, attributes)| {
         Some(wgpu::VertexBufferLayout { array_stride: stride, step_mode: wgpu::VertexStepMode::Vertex, attributes })
     })
 }

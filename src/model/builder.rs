@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 
 use super::{ImportReport, MAX_TRIANGLES, ModelData, ModelError, VERTEX_BYTES};
 use rayon::prelude::*;
@@ -19,8 +19,8 @@ pub struct Primitive {
     pub positions: Vec<Vec3>,
     /// Vertex normals, one per position, if the file has them.
     pub normals: Option<Vec<Vec3>>,
-    /// Vertex tangents, one per position, if the file has them.
-    pub tangents: Option<Vec<Vec3>>,
+    /// Vertex tangents with their handedness in `w`, one per position, if the file has them.
+    pub tangents: Option<Vec<Vec4>>,
     /// Texture coordinates, one per position, if the file has them.
     pub uvs: Option<Vec<Vec2>>,
     /// Triangle list into `positions`.
@@ -102,8 +102,11 @@ impl MeshBuilder {
         let d = &mut self.data;
         d.positions.try_reserve_exact(vertices).map_err(|_| refused(vertices * 12))?;
         d.indices.try_reserve_exact(indices).map_err(|_| refused(indices * 4))?;
-        for list in [&mut d.normals, &mut d.tangents].into_iter().flatten() {
-            list.try_reserve_exact(vertices).map_err(|_| refused(vertices * 12))?;
+        if let Some(normals) = &mut d.normals {
+            normals.try_reserve_exact(vertices).map_err(|_| refused(vertices * 12))?;
+        }
+        if let Some(tangents) = &mut d.tangents {
+            tangents.try_reserve_exact(vertices).map_err(|_| refused(vertices * 16))?;
         }
         if let Some(uvs) = &mut d.uvs {
             uvs.try_reserve_exact(vertices).map_err(|_| refused(vertices * 8))?;
@@ -185,7 +188,8 @@ impl MeshBuilder {
             out.push(unit(normals[i]));
         }
         if let (Some(out), Some(tangents)) = (&mut self.data.tangents, &primitive.tangents) {
-            out.push(unit(tangents[i]));
+            let t = tangents[i];
+            out.push(unit(t.truncate()).extend(if t.w < 0.0 { -1.0 } else { 1.0 }));
         }
         if let (Some(out), Some(uvs)) = (&mut self.data.uvs, &primitive.uvs) {
             out.push(uvs[i]);
@@ -329,7 +333,7 @@ mod tests {
 
     #[test]
     fn the_memory_asked_for_is_three_copies_of_vertices_and_triangles() {
-        assert_eq!(merged_bytes(10, 4), 10 * 44 * 3 + 4 * 36);
+        assert_eq!(merged_bytes(10, 4), 10 * 48 * 3 + 4 * 36);
         assert_eq!(merged_bytes(u64::MAX, 1), u64::MAX, "saturates instead of wrapping");
     }
 

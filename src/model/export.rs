@@ -66,8 +66,7 @@ fn gltf_parts(data: &ModelData, uri: Option<&str>) -> (String, Vec<u8>) {
         attributes.push(format!(r#""NORMAL":{normal}"#));
     }
     if let Some(tangents) = &data.tangents {
-        let with_w: Vec<[f32; 4]> = tangents.iter().map(|t| [t.x, t.y, t.z, 1.0]).collect();
-        let tangent = add(bytemuck::cast_slice(&with_w), n, "VEC4", 5126, 34962, String::new());
+        let tangent = add(bytemuck::cast_slice(tangents), n, "VEC4", 5126, 34962, String::new());
         attributes.push(format!(r#""TANGENT":{tangent}"#));
     }
     if let Some(uvs) = &data.uvs {

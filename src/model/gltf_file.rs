@@ -214,7 +214,10 @@ fn read_primitive(
     ModelError::stop_if_cancelled(path)?;
     let normals = reader.read_normals().map(|it| it.map(|n| normal_matrix * Vec3::from(n)));
     let normals = normals.map(|it| budget::try_collect(what("NORMAL"), it)).transpose().map_err(refused)?;
-    let tangents = reader.read_tangents().map(|it| it.map(|t| linear * Vec3::new(t[0], t[1], t[2])));
+    // A mirroring node (negative determinant) mirrors the texture's frame too.
+    let mirror = if linear.determinant() < 0.0 { -1.0 } else { 1.0 };
+    let tangents =
+        reader.read_tangents().map(|it| it.map(|t| (linear * Vec3::new(t[0], t[1], t[2])).extend(t[3] * mirror)));
     let tangents = tangents.map(|it| budget::try_collect(what("TANGENT"), it)).transpose().map_err(refused)?;
     let uvs = reader.read_tex_coords(0).map(|it| it.into_f32().map(Vec2::from));
     let uvs = uvs.map(|it| budget::try_collect(what("TEXCOORD_0"), it)).transpose().map_err(refused)?;

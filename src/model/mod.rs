@@ -21,7 +21,7 @@ mod stored;
 use std::path::Path;
 pub use stored::{StoredModel, key_of};
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 
 pub use builder::{MeshBuilder, Primitive};
 pub use error::ModelError;
@@ -35,8 +35,9 @@ pub const MAX_MODEL_BYTES: u64 = 1 << 30;
 /// Largest number of triangles a model may have (after triangulation).
 pub const MAX_TRIANGLES: u64 = 32 << 20;
 
-/// Bytes one vertex takes once imported: position, normal, tangent, uv.
-pub const VERTEX_BYTES: u64 = 3 * 12 + 8;
+/// Bytes one vertex takes once imported: position, normal, tangent, uv,
+/// and the tangent's handedness.
+pub const VERTEX_BYTES: u64 = 3 * 12 + 8 + 4;
 
 /// The file formats phongmix imports.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -120,8 +121,9 @@ pub struct ModelData {
     pub positions: Vec<Vec3>,
     /// Unit vertex normals, if every primitive had them.
     pub normals: Option<Vec<Vec3>>,
-    /// Unit vertex tangents, if every primitive had them.
-    pub tangents: Option<Vec<Vec3>>,
+    /// Unit vertex tangents with their handedness in `w` (±1, glTF's
+    /// `TANGENT`: the bitangent is `w · normal × tangent`), if every primitive had them.
+    pub tangents: Option<Vec<Vec4>>,
     /// Texture coordinates (set 0), if every primitive had them.
     pub uvs: Option<Vec<Vec2>>,
     /// Triangle list.

@@ -65,7 +65,7 @@ pub fn key_of(data: &ModelData) -> ModelKey {
     };
     floats(bytemuck::cast_slice::<Vec3, f32>(&data.positions));
     floats(data.normals.as_deref().map_or(&[], bytemuck::cast_slice::<Vec3, f32>));
-    floats(data.tangents.as_deref().map_or(&[], bytemuck::cast_slice::<Vec3, f32>));
+    floats(data.tangents.as_deref().map_or(&[], bytemuck::cast_slice::<glam::Vec4, f32>));
     floats(data.uvs.as_deref().map_or(&[], bytemuck::cast_slice::<glam::Vec2, f32>));
     data.indices.hash(&mut hasher);
     ModelKey(hasher.finish().max(1))

@@ -140,3 +140,30 @@ fn mesh_vertices_agree_with_the_exact_surface() {
         }
     }
 }
+
+/// The normal map's frame on every parametric surface: the tangent points
+/// along +u and `normal × tangent` up the texture (toward −v, rows grow
+/// down the image), so `geometry::PARAMETRIC_HANDEDNESS` (+1) is right on
+/// the tube (each frame), the sphere and the plane; the meshes carry it.
+#[test]
+fn every_parametric_surface_is_right_handed_up_its_texture() {
+    use phongmix::scene::TubeFrame;
+    let mut surfaces = shapes();
+    for frame in [TubeFrame::Frenet, TubeFrame::RotationMinimizing] {
+        surfaces.push(Shape::Tube(Tube { frame, segments_along: 120, segments_around: 12, ..Tube::default() }));
+    }
+    let eps = 1e-5;
+    for shape in surfaces {
+        let mesh = geometry::build(&shape);
+        assert!(mesh.handedness.iter().all(|h| f64::from(*h) == geometry::PARAMETRIC_HANDEDNESS));
+        assert_eq!(mesh.handedness.len(), mesh.vertex_count());
+        for (i, j) in (1..16).flat_map(|i| (1..16).map(move |j| (i, j))) {
+            let uv = DVec2::new(f64::from(i) / 16.0, f64::from(j) / 16.0);
+            let at = |d: DVec2| geometry::eval(&shape, uv + d).position;
+            let (du, dv) = (at(DVec2::X * eps) - at(-DVec2::X * eps), at(DVec2::Y * eps) - at(-DVec2::Y * eps));
+            let p = geometry::eval(&shape, uv);
+            let up = p.normal.cross(p.tangent).dot(-dv) * geometry::PARAMETRIC_HANDEDNESS;
+            assert!(up > 0.0 && p.tangent.dot(du) > 0.0, "{shape:?} at {uv}: up {up}, along {}", p.tangent.dot(du));
+        }
+    }
+}
