@@ -22,7 +22,7 @@ fn scenes() -> Vec<(&'static str, Scene)> {
     let mut seed = Scene::default();
     seed.camera.distance = 2.0;
     let mut single = seed.clone();
-    single.materials[1] = single.materials[0];
+    single.materials[1] = single.materials[0].clone();
     let mut no_specular = seed.clone();
     no_specular.materials.iter_mut().for_each(|m| m.specular = Vec3::ZERO);
     vec![("(a) single material", single), ("(b) no specular", no_specular), ("(c) full seed scene", seed)]

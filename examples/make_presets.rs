@@ -7,12 +7,82 @@ use std::path::Path;
 
 use glam::{DVec2, Vec2, Vec3};
 use phongmix::geometry::{self, Ray, paint_layer_size, surface_atlas};
-use phongmix::mask::{Brush, DEFAULT_DENSITY, MaskPattern, PaintLayer, Stroke};
+use phongmix::mask::{Brush, DEFAULT_DENSITY, MaskPattern, NormalMap, PaintLayer, Stroke};
 use phongmix::preset;
 use phongmix::scene::{Material, Scene, SceneMatrices, Shape, ShapeKind, TextureTransform, Tube};
 
 fn material(ambient: [f32; 3], diffuse: [f32; 3], specular: [f32; 3], shininess: f32) -> Material {
-    Material { ambient: ambient.into(), diffuse: diffuse.into(), specular: specular.into(), shininess }
+    Material {
+        ambient: ambient.into(),
+        diffuse: diffuse.into(),
+        specular: specular.into(),
+        shininess,
+        normal_map: Default::default(),
+    }
+}
+
+/// A small deterministic generator (xorshift), for the maps' layouts.
+struct Dice(u64);
+
+impl Dice {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// Hammered metal: overlapping round dents on a jittered `cells × cells`
+/// grid, each a paraboloid of its own radius; where dents overlap the
+/// deeper wins (the ridges a hammer leaves). Tileable.
+fn hammered(size: u32, cells: u32) -> NormalMap {
+    let mut dice = Dice(0x9e37_79b9_7f4a_7c15);
+    let cell = f64::from(size) / f64::from(cells);
+    let dents: Vec<(f64, f64, f64)> = (0..cells * cells)
+        .map(|k| {
+            let (i, j) = (f64::from(k % cells), f64::from(k / cells));
+            let (x, y) = ((i + 0.2 + 0.6 * dice.next()) * cell, (j + 0.2 + 0.6 * dice.next()) * cell);
+            (x, y, cell * (0.55 + 0.3 * dice.next()))
+        })
+        .collect();
+    let n = f64::from(size);
+    let wrap = |d: f64| d - n * (d / n).round();
+    let heights: Vec<f32> = (0..size * size)
+        .map(|t| {
+            let (x, y) = (f64::from(t % size) + 0.5, f64::from(t / size) + 0.5);
+            let depth = dents.iter().fold(0.0_f64, |deepest, &(cx, cy, r)| {
+                let d2 = wrap(x - cx).powi(2) + wrap(y - cy).powi(2);
+                deepest.max(0.35 * (r * r - d2).max(0.0) / r)
+            });
+            -depth as f32
+        })
+        .collect();
+    NormalMap::from_heights(size, size, &heights, 1.0, "hammered")
+}
+
+/// Rubber: fine value noise on a `period`-texel lattice with a finer
+/// octave, shallow. Tileable.
+fn rubber(size: u32, period: u32) -> NormalMap {
+    let mut dice = Dice(0x2545_f491_4f6c_dd1d);
+    let octave = |period: u32, dice: &mut Dice| {
+        let cells = size / period;
+        let lattice: Vec<f64> = (0..cells * cells).map(|_| dice.next()).collect();
+        let at = move |i: u32, j: u32| lattice[((j % cells) * cells + (i % cells)) as usize];
+        let smooth = |t: f64| t * t * (3.0 - 2.0 * t);
+        move |x: u32, y: u32| {
+            let (fx, fy) = (f64::from(x) / f64::from(period), f64::from(y) / f64::from(period));
+            let (i, j) = (fx.floor() as u32, fy.floor() as u32);
+            let (sx, sy) = (smooth(fx.fract()), smooth(fy.fract()));
+            let top = at(i, j) + (at(i + 1, j) - at(i, j)) * sx;
+            let bottom = at(i, j + 1) + (at(i + 1, j + 1) - at(i, j + 1)) * sx;
+            top + (bottom - top) * sy
+        }
+    };
+    let (coarse, fine) = (octave(period, &mut dice), octave(period / 4, &mut dice));
+    let heights: Vec<f32> =
+        (0..size * size).map(|t| (3.0 * coarse(t % size, t / size) + fine(t % size, t / size)) as f32).collect();
+    NormalMap::from_heights(size, size, &heights, 1.5, "rubber")
 }
 
 /// A scratch across one loop of the default tube, on its paint layer: a
@@ -122,7 +192,7 @@ fn library() -> Vec<(&'static str, Scene, MaskPattern, u32)> {
 
     let copper = material([0.19, 0.07, 0.02], [0.70, 0.27, 0.08], [0.95, 0.64, 0.54], 51.2);
     let mut single = Scene::with_shape(ShapeKind::Sphere);
-    single.materials = [copper, copper];
+    single.materials = [copper.clone(), copper];
 
     let mut high_tiling = Scene::with_shape(ShapeKind::Plane);
     high_tiling.texture_transform =
@@ -140,8 +210,21 @@ fn library() -> Vec<(&'static str, Scene, MaskPattern, u32)> {
         ..Scene::default()
     };
 
+    let mut hammered_rubber = Scene::with_shape(ShapeKind::Sphere);
+    hammered_rubber.materials = [
+        material([0.12, 0.12, 0.13], [0.36, 0.37, 0.40], [0.90, 0.90, 0.92], 60.0),
+        material([0.03, 0.03, 0.03], [0.10, 0.10, 0.11], [0.15, 0.15, 0.15], 10.0),
+    ];
+    hammered_rubber.texture_transform = TextureTransform::tiled(6.0, 3.0);
+    hammered_rubber.lights[0].position = Vec3::new(1.5, 2.0, 3.0);
+    let [metal, rub] = &mut hammered_rubber.materials;
+    metal.normal_map.image = phongmix::scene::NormalMapRef::new(std::sync::Arc::new(hammered(256, 6)));
+    rub.normal_map.image = phongmix::scene::NormalMapRef::new(std::sync::Arc::new(rubber(256, 32)));
+    rub.normal_map.strength = 1.5;
+
     vec![
         ("seed-tube", Scene::default(), MaskPattern::Figure, 256),
+        ("hammered-metal-vs-rubber", hammered_rubber, MaskPattern::Dots, 128),
         ("glossy-sphere", Scene::with_shape(ShapeKind::Sphere), MaskPattern::Figure, 256),
         ("glossy-plane", Scene::with_shape(ShapeKind::Plane), MaskPattern::Figure, 256),
         ("brushed-metal-vs-rubber", metal_rubber, MaskPattern::Dots, 128),
@@ -170,8 +253,23 @@ fn main() -> Result<(), preset::PresetError> {
         }
         let description = String::new();
         let model = model.map(str::to_owned);
-        let file =
-            preset::PresetFile { version: preset::FORMAT_VERSION, description, mask: mask_name, paint, model, scene };
+        let mut normal_maps = [None, None];
+        for (k, named) in normal_maps.iter_mut().enumerate() {
+            let Some(map) = scene.materials[k].normal_map.map() else { continue };
+            let file_name = format!("{name}.normal{k}.png");
+            std::fs::write(dir.join(&file_name), map.to_png())
+                .map_err(|e| preset::PresetError::Write(phongmix::fsio::FileError::io("write", &dir, e)))?;
+            *named = Some(file_name);
+        }
+        let file = preset::PresetFile {
+            version: preset::FORMAT_VERSION,
+            description,
+            mask: mask_name,
+            paint,
+            model,
+            normal_maps,
+            scene,
+        };
         let text = preset::to_text(&file)
             .map_err(|e| preset::PresetError::Encode { path: dir.clone(), problem: e.to_string() })?;
         let path = dir.join(format!("{name}.ron"));

@@ -28,6 +28,8 @@ override HAS_AMBIENT: bool = true;
 override HAS_PAINT: bool = true;
 // Look each light's shadow map up (lights with one: LightUniform.shadow.x >= 0).
 override HAS_SHADOW: bool = true;
+// Bend the shading normal by the materials' normal maps (shading::normal_map).
+override HAS_NORMAL_MAP: bool = true;
 // Shadow lookups per light: 1 (one bilinear comparison) or 9 (PCF 3 x 3).
 override SHADOW_TAPS: u32 = 9u;
 // How many lights shine (shading::Features::lights): the light loop's length.
@@ -39,7 +41,9 @@ const MAX_LIGHTS: u32 = 8u;
 const MAX_SHADOW_VIEWS: u32 = 48u;
 
 struct Material {
+    // w = the normal map's strength
     ambient: vec4f,
+    // w = the normal map's green sign (+1 OpenGL, -1 DirectX)
     diffuse: vec4f,
     // rgb = specular, w = shininess
     specular: vec4f,
@@ -94,12 +98,18 @@ fn light_count() -> u32 {
 @group(0) @binding(6) var shadow_maps: texture_depth_2d_array;
 @group(0) @binding(7) var shadow_sampler: sampler_comparison;
 @group(0) @binding(8) var<uniform> shadow_views: ShadowViews;
+// Each material's normal map (channels as stored; flat where it has none),
+// tiled like the pattern and filtered by its sampler.
+@group(0) @binding(9) var normal_map0: texture_2d<f32>;
+@group(0) @binding(10) var normal_map1: texture_2d<f32>;
 
 struct VertexInput {
     @location(0) position: vec3f,
     @location(1) normal: vec3f,
     @location(2) tangent: vec3f,
     @location(3) tex_coord: vec2f,
+    // +1 where normal x tangent points up the texture, -1 where mirrored
+    @location(4) handedness: f32,
 }
 
 const NORMALIZE_EPS_SQ: f32 = 1e-24;
@@ -126,6 +136,7 @@ struct TangentSpace {
     // view space, for the shadow lookups
     position: vec3f,
     normal: vec3f,
+    handedness: f32,
 }
 
 // Appendix A: the TBN frame in view space; each light's direction and the
@@ -144,7 +155,7 @@ fn tangent_space(v: VertexInput) -> TangentSpace {
         dirs[i] = vec3f(dot(l, t), dot(l, b), dot(l, n));
     }
     let e = safe_normalize(-p, n);
-    return TangentSpace(dirs, vec3f(dot(e, t), dot(e, b), dot(e, n)), p, n);
+    return TangentSpace(dirs, vec3f(dot(e, t), dot(e, b), dot(e, n)), p, n, v.handedness);
 }
 
 // 3 x 3 bilinear comparisons around uv (PCF), or one.
@@ -248,6 +259,27 @@ fn sample_beta(tex_coord: vec4f) -> f32 {
     return beta;
 }
 
+// One material's normal from its map texel c: 2c - 1 in (T, B, N), green
+// read up the image (its convention's sign, the surface's handedness), the
+// tangential part times the strength (shading::normal_map::mapped_normal).
+fn mapped_normal(c: vec3f, m: Material, handedness: f32) -> vec3f {
+    let e = c * 2.0 - 1.0;
+    let s = m.ambient.w;
+    let y = e.y * m.diffuse.w * select(-1.0, 1.0, handedness >= 0.0);
+    return safe_normalize(vec3f(s * e.x, s * y, e.z), vec3f(0.0, 0.0, 1.0));
+}
+
+// The shading normal in tangent space: +Z (the seed's), or both materials'
+// mapped normals mixed by beta and normalized (shading::normal_map::surface_normal).
+fn shading_normal(tex_coord: vec4f, beta: f32, handedness: f32) -> vec3f {
+    if !HAS_NORMAL_MAP {
+        return vec3f(0.0, 0.0, 1.0);
+    }
+    let n0 = mapped_normal(textureSample(normal_map0, mask_sampler, tex_coord.xy).rgb, frame.materials[0], handedness);
+    let n1 = mapped_normal(textureSample(normal_map1, mask_sampler, tex_coord.xy).rgb, frame.materials[1], handedness);
+    return safe_normalize(mix(n0, n1, beta), vec3f(0.0, 0.0, 1.0));
+}
+
 fn material_at(beta: f32) -> Material {
     if HAS_MIX {
         return blend(beta);
@@ -273,11 +305,20 @@ struct PhongVarying {
     // view space, for the shadow lookups
     @location(10) position: vec3f,
     @location(11) normal: vec3f,
+    @location(12) handedness: f32,
 }
 
 fn phong_varying(clip: vec4f, tex_coord: vec4f, ts: TangentSpace) -> PhongVarying {
     let l = ts.light_dirs;
-    return PhongVarying(clip, tex_coord, ts.view_dir, l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], ts.position, ts.normal);
+    return PhongVarying(clip, tex_coord, ts.view_dir, l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], ts.position, ts.normal, ts.handedness);
+}
+
+// The seed's fragment stage (appendix B) at one fragment: beta, the
+// material there, each light's direction, the shading normal, the shadows.
+fn phong_fragment(f: PhongVarying) -> real3 {
+    let beta = sample_beta(f.tex_coord);
+    let n = shading_normal(f.tex_coord, beta, f.handedness);
+    return phong(material_at(beta), light_dirs(f), f.view_dir, shadows_at(f.position, f.normal), n);
 }
 
 fn light_dirs(f: PhongVarying) -> array<vec3f, MAX_LIGHTS> {

@@ -12,7 +12,7 @@ fn vs_phong(v: VertexInput) -> PhongVarying {
 
 @fragment
 fn fs_phong(f: PhongVarying) -> @location(0) vec4f {
-    return vec4f(phong(material_at(sample_beta(f.tex_coord)), light_dirs(f), f.view_dir, shadows_at(f.position, f.normal)), 1.0);
+    return vec4f(phong_fragment(f), 1.0);
 }
 
 // The blend mask itself as grey.
@@ -32,7 +32,7 @@ struct ModulatedVarying {
 @vertex
 fn vs_modulated(v: VertexInput) -> ModulatedVarying {
     let ts = tangent_space(v);
-    let color = phong(frame.materials[0], ts.light_dirs, ts.view_dir, shadows_at(ts.position, ts.normal));
+    let color = phong(frame.materials[0], ts.light_dirs, ts.view_dir, shadows_at(ts.position, ts.normal), vec3f(0.0, 0.0, 1.0));
     return ModulatedVarying(frame.model_view_projection * vec4f(v.position, 1.0), texture_coordinate(v.tex_coord), color);
 }
 
@@ -56,10 +56,11 @@ struct GouraudVarying {
 fn vs_gouraud(v: VertexInput) -> GouraudVarying {
     let ts = tangent_space(v);
     let shadow = shadows_at(ts.position, ts.normal);
-    let c0 = phong(frame.materials[0], ts.light_dirs, ts.view_dir, shadow);
+    let flat = vec3f(0.0, 0.0, 1.0);
+    let c0 = phong(frame.materials[0], ts.light_dirs, ts.view_dir, shadow, flat);
     var c1 = c0;
     if HAS_MIX {
-        c1 = phong(frame.materials[1], ts.light_dirs, ts.view_dir, shadow);
+        c1 = phong(frame.materials[1], ts.light_dirs, ts.view_dir, shadow, flat);
     }
     return GouraudVarying(frame.model_view_projection * vec4f(v.position, 1.0), texture_coordinate(v.tex_coord), c0, c1);
 }

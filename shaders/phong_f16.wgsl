@@ -5,5 +5,5 @@
 
 @fragment
 fn fs_phong_f16(f: PhongVarying) -> @location(0) vec4f {
-    return vec4f(vec3f(phong(material_at(sample_beta(f.tex_coord)), light_dirs(f), f.view_dir, shadows_at(f.position, f.normal))), 1.0);
+    return vec4f(vec3f(phong_fragment(f)), 1.0);
 }

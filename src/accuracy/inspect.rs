@@ -59,6 +59,8 @@ pub struct SurfaceAt {
     pub tangent: DVec3,
     /// N × T.
     pub bitangent: DVec3,
+    /// The shading normal in (T, B, N): +Z, unless a normal map bends it.
+    pub shading_normal: DVec3,
 }
 
 /// One pixel, both ways.
@@ -126,8 +128,15 @@ fn reference_terms(
     let normal = p.normal.normalize_or_zero();
     let tangent = p.tangent.normalize_or_zero();
     let texcoord = texture_matrix(&scene.texture_transform).transform_point2(sample.uv);
-    let surface =
-        SurfaceAt { uv: sample.uv, texcoord, position: p.position, normal, tangent, bitangent: normal.cross(tangent) };
+    let surface = SurfaceAt {
+        uv: sample.uv,
+        texcoord,
+        position: p.position,
+        normal,
+        tangent,
+        bitangent: normal.cross(tangent),
+        shading_normal: sample.dirs.normal,
+    };
     let beta = sample.beta.clamp(0.0, 1.0);
     let lights = Lights::of(scene);
     let (material, factor): (BlendedMaterial, f64) = match scene.shading {
@@ -205,6 +214,9 @@ pub fn report(inspection: &PixelInspection, scene: &Scene) -> String {
     ));
     out.push_str(&format!("position {}, normal {}\n", v(s.position), v(s.normal)));
     out.push_str(&format!("tangent {}, bitangent {}\n", v(s.tangent), v(s.bitangent)));
+    if s.shading_normal != DVec3::Z {
+        out.push_str(&format!("shading normal in (T, B, N) {} (the normal maps, blended by β)\n", v(s.shading_normal)));
+    }
     if scene.quality.lighting == Lighting::PerVertex {
         out.push_str("(per-vertex lighting: the GPU's terms are interpolated, the reference's exact per fragment)\n");
     }

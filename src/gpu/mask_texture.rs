@@ -24,19 +24,19 @@ pub struct MaskTexture {
     levels: Vec<Level>,
 }
 
-fn level_count(width: u32, height: u32) -> u32 {
+pub(super) fn level_count(width: u32, height: u32) -> u32 {
     32 - width.max(height).leading_zeros()
 }
 
 /// Texel `(x, y)` of the level below `(w, h, values)`, averaged over its 2 × 2 block (clamped at odd edges).
-fn box_down(values: &[f32], w: u32, h: u32, x: u32, y: u32) -> f32 {
+pub(super) fn box_down(values: &[f32], w: u32, h: u32, x: u32, y: u32) -> f32 {
     let (x0, y0) = (2 * x, 2 * y);
     let (x1, y1) = ((x0 + 1).min(w - 1), (y0 + 1).min(h - 1));
     let at = |x: u32, y: u32| values[(y * w + x) as usize];
     (at(x0, y0) + at(x1, y0) + at(x0, y1) + at(x1, y1)) * 0.25
 }
 
-fn half(size: u32) -> u32 {
+pub(super) fn half(size: u32) -> u32 {
     (size / 2).max(1)
 }
 

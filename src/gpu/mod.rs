@@ -11,6 +11,7 @@ mod frame_cache;
 pub mod layout;
 mod mask_texture;
 mod mesh_buffers;
+mod normal_map_texture;
 mod offscreen;
 mod paint_texture;
 mod pipelines;

@@ -8,6 +8,7 @@ use eframe::wgpu;
 
 use super::mask_texture::{UploadedMask, mask_sampler};
 use super::mesh_buffers::{self, GpuMesh, check_mesh_size};
+use super::normal_map_texture::NormalMapTextures;
 use super::paint_texture::PaintTextures;
 use super::pipelines::{PipelineKey, create_pipeline};
 use super::shadow_maps::ShadowMaps;
@@ -39,6 +40,8 @@ pub struct RenderStats {
     pub paint_uploads: u64,
     /// Paint layer bytes sent to the GPU.
     pub paint_bytes_uploaded: u64,
+    /// Syncs that uploaded a normal map (or a material's flat stand-in).
+    pub normal_map_uploads: u64,
     /// Frames drawn.
     pub frames: u64,
     /// Shadow-map layers drawn (each a depth pass over the mesh).
@@ -72,6 +75,7 @@ pub struct Renderer {
     mesh: Option<GpuMesh>,
     mask: Option<UploadedMask>,
     paint: PaintTextures,
+    normal_maps: NormalMapTextures,
     samplers: [wgpu::Sampler; 4],
     bind_group: Option<(wgpu::BindGroup, MaskFilter, Addressing)>,
     /// The images' revision (and whether mipmapped) the textures hold: a
@@ -131,6 +135,8 @@ impl Renderer {
                 layout::depth_array(6),
                 layout::comparison_sampler(7),
                 layout::uniform(8, wgpu::ShaderStages::VERTEX_FRAGMENT, None),
+                layout::fragment_texture(9),
+                layout::fragment_texture(10),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -158,6 +164,7 @@ impl Renderer {
             mesh: None,
             mask: None,
             paint: PaintTextures::default(),
+            normal_maps: NormalMapTextures::default(),
             bind_group: None,
             synced: None,
             stats: RenderStats::default(),
@@ -272,6 +279,7 @@ impl Renderer {
             self.sync_paint(layers, mipmapped)?;
             self.synced = Some(images);
         }
+        self.sync_normal_maps(scene, mipmapped)?;
         let mut features = match self.specialization {
             Specialization::ByScene => Features::of(scene, layers),
             Specialization::Full => Features::full(scene),

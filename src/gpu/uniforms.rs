@@ -7,7 +7,8 @@ use crate::scene::{MAX_LIGHTS, Material, Scene, SceneMatrices, ShadingMode};
 use crate::shading::shadows::ShadowLayout;
 use crate::shading::{BlendedMaterial, Features, blend};
 
-/// One material as the WGSL `Material` struct (`specular.w` = shininess).
+/// One material as the WGSL `Material` struct (`specular.w` = shininess;
+/// `ambient.w` and `diffuse.w` its normal map's strength and green sign).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct MaterialUniform {
@@ -63,6 +64,17 @@ fn mat3(m: DMat3) -> [[f32; 4]; 3] {
 impl From<&Material> for MaterialUniform {
     fn from(m: &Material) -> Self {
         Self { ambient: vec4(m.ambient, 0.0), diffuse: vec4(m.diffuse, 0.0), specular: vec4(m.specular, m.shininess) }
+            .with_normal_map(m)
+    }
+}
+
+impl MaterialUniform {
+    /// This uniform with `m`'s normal-map settings (the shader reads each
+    /// material's own, also where material 0 is the premixed one).
+    fn with_normal_map(mut self, m: &Material) -> Self {
+        self.ambient[3] = m.normal_map.strength;
+        self.diffuse[3] = m.normal_map.green.sign() as f32;
+        self
     }
 }
 
@@ -112,7 +124,11 @@ impl FrameUniforms {
         let beta = constant_beta.unwrap_or(0.0).clamp(0.0, 1.0);
         let [m0, m1] = &scene.materials;
         let premixed = features.shading == ShadingMode::TwoMaterialPhong && !features.mix;
-        let first = if premixed { (&blend(&scene.materials, f64::from(beta))).into() } else { m0.into() };
+        let first = if premixed {
+            MaterialUniform::from(&blend(&scene.materials, f64::from(beta))).with_normal_map(m0)
+        } else {
+            m0.into()
+        };
         Self {
             model_view_projection: mat4(m.model_view_projection),
             model_view: mat4(m.model_view),

@@ -76,6 +76,8 @@ pub(super) enum ChannelRead {
     Luminance,
     /// The alpha channel; 1 for an image without one.
     Alpha,
+    /// Channel k of a colour image (0 red, 1 green, 2 blue); a grey image's grey.
+    Nth(usize),
 }
 
 /// One plane of `image`, each texel read by `read`, straight from the
@@ -114,6 +116,8 @@ fn texels<T: Copy + Into<f32>>(
         ChannelRead::Luminance => t[0].into() / full,
         ChannelRead::Alpha if has_alpha => t[channels - 1].into() / full,
         ChannelRead::Alpha => 1.0,
+        ChannelRead::Nth(k) if colour => t[k.min(2)].into() / full,
+        ChannelRead::Nth(_) => t[0].into() / full,
     };
     let count = raw.len() / channels;
     budget::try_collect(|| format!("a plane of {count} texels"), raw.chunks_exact(channels).map(texel))

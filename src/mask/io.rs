@@ -54,6 +54,14 @@ pub enum MaskError {
         /// Image height.
         height: u32,
     },
+    /// The image has no colour channels where its role needs three.
+    #[error("{what} `{}`: a grey image; a normal map needs red, green and blue channels", shown(path))]
+    NotColour {
+        /// What the image is for ("normal map").
+        what: &'static str,
+        /// The file.
+        path: PathBuf,
+    },
     /// Decoding would need more memory than the budget allows.
     #[error("{what} `{}`: {error}", shown(path))]
     Budget {
@@ -186,6 +194,8 @@ pub(super) enum ImageRole {
     /// A paint layer: value and coverage as f32 (8 bytes), which become
     /// the layer's planes in place (`PaintLayer::from_image`).
     PaintLayer,
+    /// A normal map: red, green and blue as f32 planes (12 bytes).
+    NormalMap,
 }
 
 impl ImageRole {
@@ -193,6 +203,7 @@ impl ImageRole {
         match self {
             ImageRole::Mask => "mask",
             ImageRole::PaintLayer => "paint layer",
+            ImageRole::NormalMap => "normal map",
         }
     }
 
@@ -200,6 +211,7 @@ impl ImageRole {
         match self {
             ImageRole::Mask => 4,
             ImageRole::PaintLayer => 8,
+            ImageRole::NormalMap => 12,
         }
     }
 }

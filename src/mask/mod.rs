@@ -7,6 +7,7 @@ mod decode;
 mod figure;
 mod history;
 mod io;
+mod normal_map;
 mod paint_brush;
 mod paint_io;
 mod paint_layer;
@@ -21,6 +22,7 @@ pub use brush_fields::BRUSH_FIELDS;
 pub use figure::figure_mask;
 pub use history::{DEFAULT_BUDGET_BYTES, MaskHistory, StrokeRecorder, TILE};
 pub use io::{ImportChannel, MAX_MASK_SIDE, MaskError};
+pub use normal_map::{FLAT_TEXEL, NormalMap, normal_map_bytes};
 pub use paint_layer::{
     BlendLayers, DEFAULT_DENSITY, DENSITY_RANGE, PaintLayer, layer_bytes, layer_density, layer_size, over_pattern,
 };

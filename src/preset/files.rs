@@ -27,13 +27,26 @@ pub const PAINT: FileSlot = FileSlot { field: "paint", tag: "paint", ext: "png",
 /// The imported model (named when the scene shows or remembers one).
 pub const MODEL: FileSlot = FileSlot { field: "model", tag: "model", ext: "glb", what: "model" };
 
+/// Each material's normal map PNG (named when the material has one).
+pub const NORMAL_MAPS: [FileSlot; 2] = [
+    FileSlot { field: "normal_maps[0]", tag: "normal0", ext: "png", what: "normal map" },
+    FileSlot { field: "normal_maps[1]", tag: "normal1", ext: "png", what: "normal map" },
+];
+
 /// Every kind of file a preset can name, in the order a save writes them.
-pub const SLOTS: [FileSlot; 3] = [MASK, PAINT, MODEL];
+pub const SLOTS: [FileSlot; 5] = [MASK, PAINT, MODEL, NORMAL_MAPS[0], NORMAL_MAPS[1]];
 
 impl PresetFile {
     /// Each file this preset names, with its slot, in [`SLOTS`] order.
     pub fn named_files(&self) -> Vec<(FileSlot, &str)> {
-        let named = [Some(self.mask.as_str()), self.paint.as_deref(), self.model.as_deref()];
+        let [normal0, normal1] = &self.normal_maps;
+        let named = [
+            Some(self.mask.as_str()),
+            self.paint.as_deref(),
+            self.model.as_deref(),
+            normal0.as_deref(),
+            normal1.as_deref(),
+        ];
         SLOTS.into_iter().zip(named).filter_map(|(slot, name)| name.map(|n| (slot, n))).collect()
     }
 }
@@ -51,11 +64,15 @@ mod tests {
             mask: "a.mask.png".into(),
             paint: None,
             model: Some("a.model.glb".into()),
+            normal_maps: [None, Some("a.normal1.png".into())],
             scene: Scene::default(),
         };
-        assert_eq!(file.named_files(), [(MASK, "a.mask.png"), (MODEL, "a.model.glb")]);
+        assert_eq!(
+            file.named_files(),
+            [(MASK, "a.mask.png"), (MODEL, "a.model.glb"), (NORMAL_MAPS[1], "a.normal1.png")]
+        );
         file.paint = Some("a.paint.png".into());
         let fields: Vec<&str> = file.named_files().iter().map(|(slot, _)| slot.field).collect();
-        assert_eq!(fields, ["mask", "paint", "model"]);
+        assert_eq!(fields, ["mask", "paint", "model", "normal_maps[1]"]);
     }
 }

@@ -25,6 +25,9 @@
 //!   lights (each point or directional, with an `intensity`, and `muted` or
 //!   `solo` where set), replaces the one `scene.light`. Versions 2 to 7 read
 //!   as one point light of intensity 1 ([`super::migrate`]).
+//! - 9: adds the optional `normal_maps` (a PNG per material, `(None,
+//!   Some("…"))`) and each material's `normal_map` settings (`green`,
+//!   `strength`). Version 8 files read unchanged (no normal maps).
 
 use std::path::Path;
 
@@ -38,7 +41,7 @@ use super::migrate::{PresetFileV1, PresetFileV7};
 use crate::scene::Scene;
 
 /// The format version this build writes, and the newest it reads.
-pub const FORMAT_VERSION: u32 = 8;
+pub const FORMAT_VERSION: u32 = 9;
 
 /// The first line of every saved preset.
 const HEADER: &str =
@@ -63,8 +66,16 @@ pub struct PresetFile {
     /// the scene's shape (or the shape it remembers) is an imported model.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub model: Option<String>,
+    /// Each material's normal map PNG (8 or 16 bit RGB), under the same
+    /// path policy; absent where a material has none.
+    #[serde(default, skip_serializing_if = "no_normal_maps")]
+    pub normal_maps: [Option<String>; 2],
     /// Everything else the image depends on.
     pub scene: Scene,
+}
+
+fn no_normal_maps(named: &[Option<String>; 2]) -> bool {
+    named.iter().all(Option::is_none)
 }
 
 #[derive(Deserialize)]
@@ -94,7 +105,8 @@ pub(super) fn deserialize<T: DeserializeOwned>(path: &Path, text: &str) -> Resul
 pub fn parse_unvalidated(path: &Path, text: &str) -> Result<PresetFile, PresetError> {
     let probe: VersionProbe = deserialize(path, text)?;
     let mut file: PresetFile = match probe.version {
-        FORMAT_VERSION => deserialize::<PresetFile>(path, text)?,
+        // Format 8 is format 9 without normal maps.
+        8 | FORMAT_VERSION => deserialize::<PresetFile>(path, text)?,
         2..super::migrate::ONE_LIGHT_UNTIL => deserialize::<PresetFileV7>(path, text)?.into(),
         1 => deserialize::<PresetFileV1>(path, text)?.into(),
         v if v > FORMAT_VERSION => {

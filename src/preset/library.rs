@@ -23,16 +23,19 @@ pub struct LibraryPreset {
     pub paint_png: Option<&'static [u8]>,
     /// The model it names (its `model` field, relative to `presets/`) and the file's bytes, if any.
     pub model: Option<(&'static str, &'static [u8])>,
+    /// The normal maps it names (its `normal_maps`, relative to `presets/`) and their bytes.
+    pub normal_maps: &'static [(&'static str, &'static [u8])],
 }
 
 macro_rules! shipped {
-    ($($name:literal $(+ $paint:ident)? $(@ $model:literal)?),* $(,)?) => {
+    ($($name:literal $(+ $paint:ident)? $(@ $model:literal)? $(% $normal:literal)*),* $(,)?) => {
         &[$(LibraryPreset {
             name: $name,
             text: include_str!(concat!("../../presets/", $name, ".ron")),
             mask_png: include_bytes!(concat!("../../presets/", $name, ".mask.png")),
             paint_png: shipped!(@paint $name $($paint)?),
             model: shipped!(@model $($model)?),
+            normal_maps: &[$(($normal, include_bytes!(concat!("../../presets/", $normal)))),*],
         }),*]
     };
     (@paint $name:literal) => { None };
@@ -47,6 +50,7 @@ pub const LIBRARY: &[LibraryPreset] = shipped![
     "candy-stripes",
     "glossy-plane",
     "glossy-sphere",
+    "hammered-metal-vs-rubber" % "hammered-metal-vs-rubber.normal0.png" % "hammered-metal-vs-rubber.normal1.png",
     "high-tiling-checker",
     "painted-box" + paint @ "models/rounded-box.obj",
     "scratched-tube" + paint,
@@ -104,8 +108,15 @@ impl LibraryPreset {
                 let data = crate::model::parse(bytes, format, Path::new(shipped)).map_err(|e| e.to_string())?;
                 Ok((crate::geometry::adopt_model(data), label.join(shipped)))
             });
-        if let Some(problem) = problem {
-            return Err(PresetError::Invalid { path: label, problems: vec![problem] });
+        let maps = super::normal_maps::attach_with(self.text, &file.normal_maps, &mut loaded.scene, |named| {
+            let (shipped, bytes) =
+                self.normal_maps.iter().find(|(name, _)| *name == named).ok_or("not a shipped map")?;
+            let map = crate::mask::NormalMap::decode_png(Path::new(shipped), bytes).map_err(|e| e.to_string())?;
+            Ok((map, label.join(shipped)))
+        });
+        let problems: Vec<_> = problem.into_iter().chain(maps.problems).collect();
+        if !problems.is_empty() {
+            return Err(PresetError::Invalid { path: label, problems });
         }
         loaded.model = model;
         Ok(loaded)

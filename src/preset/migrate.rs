@@ -53,7 +53,15 @@ impl From<PresetFileV1> for PresetFile {
             shading: s.shading,
             ..Scene::default()
         };
-        Self { version: FORMAT_VERSION, description: String::new(), mask: old.mask, paint: None, model: None, scene }
+        Self {
+            version: FORMAT_VERSION,
+            description: String::new(),
+            mask: old.mask,
+            paint: None,
+            model: None,
+            normal_maps: Default::default(),
+            scene,
+        }
     }
 }
 
@@ -113,6 +121,7 @@ impl From<PresetFileV7> for PresetFile {
             mask: old.mask,
             paint: old.paint,
             model: old.model,
+            normal_maps: Default::default(),
             scene,
         }
     }

@@ -17,6 +17,7 @@ mod manage;
 mod messages;
 mod migrate;
 mod models;
+mod normal_maps;
 mod paths;
 mod quality_file;
 pub mod recovery;
@@ -65,6 +66,11 @@ pub struct LoadedPreset {
     pub model_path: Option<PathBuf>,
     /// Why the model was left out (the scene then shows the tube), if it was.
     pub model_problem: Option<LocatedProblem>,
+    /// Where the materials' normal maps were read from (the scene's
+    /// materials hold the maps).
+    pub normal_map_paths: Vec<PathBuf>,
+    /// Why a normal map the preset names was left out (that material is flat).
+    pub normal_map_problems: Vec<LocatedProblem>,
 }
 
 impl LoadedPreset {
@@ -81,6 +87,8 @@ impl LoadedPreset {
             model: None,
             model_path: None,
             model_problem: None,
+            normal_map_paths: Vec::new(),
+            normal_map_problems: Vec::new(),
         }
     }
 
@@ -89,17 +97,18 @@ impl LoadedPreset {
         BlendLayers { pattern: &self.mask, paint: self.paint.as_ref() }
     }
 
-    /// The files it was read from (mask, paint layer and model if any), for tidying the folder.
+    /// The files it was read from (mask, paint layer, model and normal maps if any), for tidying the folder.
     pub fn files(&self) -> Vec<&Path> {
         std::iter::once(self.mask_path.as_path())
             .chain(self.paint_path.as_deref())
             .chain(self.model_path.as_deref())
+            .chain(self.normal_map_paths.iter().map(PathBuf::as_path))
             .collect()
     }
 
     /// Every problem with a file it names (the preset opened without it).
     pub fn problems(&self) -> impl Iterator<Item = &LocatedProblem> {
-        self.mask_problem.iter().chain(&self.paint_problem).chain(&self.model_problem)
+        self.mask_problem.iter().chain(&self.paint_problem).chain(&self.model_problem).chain(&self.normal_map_problems)
     }
 }
 
@@ -128,6 +137,7 @@ pub fn load(path: &Path) -> Result<LoadedPreset, PresetError> {
     };
     let mut scene = file.scene;
     let (model, model_path, model_problem) = models::attach(path, &text, file.model.as_deref(), &mut scene);
+    let normal_maps = normal_maps::attach(path, &text, &file.normal_maps, &mut scene);
     Ok(LoadedPreset {
         scene,
         mask,
@@ -139,6 +149,8 @@ pub fn load(path: &Path) -> Result<LoadedPreset, PresetError> {
         model,
         model_path,
         model_problem,
+        normal_map_paths: normal_maps.paths,
+        normal_map_problems: normal_maps.problems,
     })
 }
 
@@ -237,6 +249,7 @@ pub fn check(path: &Path) -> Result<CheckReport, PresetError> {
     }
     let mut scene = file.scene;
     report.problems.extend(models::attach(path, &text, file.model.as_deref(), &mut scene).2);
+    report.problems.extend(normal_maps::attach(path, &text, &file.normal_maps, &mut scene).problems);
     Ok(report)
 }
 

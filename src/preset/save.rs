@@ -15,7 +15,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use super::PresetError;
-use super::files::{FileSlot, MASK, MODEL, PAINT, SLOTS};
+use super::files::{FileSlot, MASK, MODEL, NORMAL_MAPS, PAINT, SLOTS};
 use super::format::{FORMAT_VERSION, PresetFile, located, to_text};
 use super::paths::stem;
 use crate::fsio::{self, FileError, Writer};
@@ -49,6 +49,10 @@ pub fn save_with<'a>(
     let mask = Layer::new(&dest, MASK, layers.pattern.to_png());
     let paint = layers.painted().map(|p| Layer::new(&dest, PAINT, p.to_png()));
     let model = model_file(path, scene)?.map(|glb| Layer::new(&dest, MODEL, glb));
+    let normal_maps: [Option<Layer>; 2] = [0, 1].map(|k| {
+        let map = scene.materials[k].normal_map.map()?;
+        Some(Layer::new(&dest, NORMAL_MAPS[k], map.to_png()))
+    });
     let description = scene.description.clone();
     let file = PresetFile {
         version: FORMAT_VERSION,
@@ -56,10 +60,12 @@ pub fn save_with<'a>(
         mask: mask.name(),
         paint: paint.as_ref().map(Layer::name),
         model: model.as_ref().map(Layer::name),
+        normal_maps: normal_maps.each_ref().map(|layer| layer.as_ref().map(Layer::name)),
         scene: scene.clone(),
     };
     let text = to_text(&file).map_err(|e| PresetError::Encode { path: path.to_owned(), problem: e.to_string() })?;
-    let files: Vec<&Layer> = std::iter::once(&mask).chain(&paint).chain(&model).collect();
+    let files: Vec<&Layer> =
+        std::iter::once(&mask).chain(&paint).chain(&model).chain(normal_maps.iter().flatten()).collect();
     for layer in &files {
         if !same_content(&layer.path, &layer.bytes) {
             writer.write(&layer.path, &layer.bytes).map_err(|e| PresetError::MaskWrite(MaskError::File(e)))?;

@@ -1,9 +1,9 @@
 //! The README's field table, printed from the field table (a test keeps
 //! the README's copy equal to it).
 
-use super::field_table::{AUTO, LIGHT, MATERIAL, MODEL, PLANE, SCENE, SHADOW_MAP, SPHERE, TUBE};
+use super::field_table::{AUTO, LIGHT, MATERIAL, MODEL, NORMAL_MAP, PLANE, SCENE, SHADOW_MAP, SPHERE, TUBE};
 use super::fields::{FieldSpec, Slot, Widget};
-use super::{Light, ModelShape, Plane, Scene, Shadows, Sphere, Tessellation, Tube};
+use super::{Light, ModelShape, NormalMapping, Plane, Scene, Shadows, Sphere, Tessellation, Tube};
 
 /// The Markdown table of every field: its path in a preset's `scene`, the
 /// editor's label, the valid range, what the editor's widget offers (a value
@@ -21,6 +21,7 @@ pub fn markdown_table() -> String {
     for (index, material) in scene.materials.iter().enumerate() {
         rows(&mut lines, &format!("materials[{index}]"), MATERIAL, material);
     }
+    rows(&mut lines, "materials[k].normal_map", NORMAL_MAP, &NormalMapping::default());
     rows(&mut lines, "lights[k]", LIGHT, &Light::default());
     rows(&mut lines, "", SCENE, &scene);
     rows(&mut lines, "quality.tessellation.Auto", AUTO, &Tessellation::DEFAULT_TARGET_PX);

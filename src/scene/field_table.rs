@@ -3,7 +3,7 @@
 
 use super::camera::MAX_PITCH_DEG;
 use super::fields::{FieldInfo as F, FieldSpec, Slot, Widget};
-use super::{Light, Material, ModelShape, Plane, Scene, Sphere, Tube};
+use super::{Light, Material, ModelShape, NormalMapping, Plane, Scene, Sphere, Tube};
 
 /// Largest segment count along any grid direction.
 pub const MAX_SEGMENTS: u32 = 1 << 16;
@@ -53,6 +53,15 @@ pub const MATERIAL: &[FieldSpec<Material>] = &[
         "How tight the highlight is (materialShininess, the Phong exponent): higher is smaller and sharper")
         .range(0.0, MAX_SHININESS).widget(Widget::LogSlider)),
 ];
+
+/// Largest normal-map strength accepted.
+pub const MAX_NORMAL_STRENGTH: f32 = 16.0;
+
+/// A material's normal-map settings (walked as `materials[i].normal_map`).
+pub const NORMAL_MAP: &[FieldSpec<NormalMapping>] =
+    &[field!(NormalMapping, Number, strength => F::new("strength", "normal strength", "Strength",
+        "How far the normal map bends the normal: 0 is flat, 1 the map as painted, more exaggerates it")
+        .range(0.0, MAX_NORMAL_STRENGTH).offered(0.0, 4.0).step(0.01))];
 
 /// The tube's fields.
 pub const TUBE: &[FieldSpec<Tube>] = &[

@@ -6,7 +6,7 @@
 use glam::Vec3;
 
 use super::{Scene, Shadows, Shape, Tessellation};
-use crate::scene::field_table::{AUTO, LIGHT, MATERIAL, MODEL, PLANE, SCENE, SHADOW_MAP, SPHERE, TUBE};
+use crate::scene::field_table::{AUTO, LIGHT, MATERIAL, MODEL, NORMAL_MAP, PLANE, SCENE, SHADOW_MAP, SPHERE, TUBE};
 
 /// Largest magnitude of a length, position or tiling factor.
 pub const MAX_MAGNITUDE: f32 = 1.0e6;
@@ -254,6 +254,7 @@ pub fn each_mut(scene: &mut Scene, visit: &mut Visit<'_>) {
     }
     for (index, material) in scene.materials.iter_mut().enumerate() {
         walk(&format!("materials[{index}]"), MATERIAL, material, visit);
+        walk(&format!("materials[{index}].normal_map"), NORMAL_MAP, &mut material.normal_map, visit);
     }
     for (index, light) in scene.lights.iter_mut().enumerate() {
         walk(&format!("lights[{index}]"), LIGHT, light, visit);

@@ -9,6 +9,7 @@ pub mod field_table;
 pub mod fields;
 mod light;
 mod matrices;
+mod normal_map;
 mod shape;
 mod validate;
 
@@ -16,6 +17,7 @@ pub use camera::Camera;
 pub use field_table::{MAX_SEGMENTS, MAX_TARGET_PX, MIN_TARGET_PX};
 pub use light::{Light, LightKind, LightSpace, MAX_LIGHTS, shining};
 pub use matrices::{SceneMatrices, normal_matrix, texture_matrix};
+pub use normal_map::{GreenConvention, NormalMapRef, NormalMapping};
 pub use shape::{
     DEFAULT_CREASE_DEG, ModelKey, ModelRef, ModelShape, Plane, Shape, ShapeKind, ShapeMemory, Sphere, Tube, TubeFrame,
 };
@@ -27,8 +29,9 @@ use serde::{Deserialize, Serialize};
 /// The color behind the surface, in every renderer (linear, non-sRGB).
 pub const BACKGROUND: Vec3 = Vec3::new(0.055, 0.06, 0.07);
 
-/// One Phong material set, as in the seed's fragment shader uniforms.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// One Phong material set, as in the seed's fragment shader uniforms, and
+/// its normal map.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Material {
     /// Reflectance of the ambient light (`materialAmbient`).
@@ -39,6 +42,9 @@ pub struct Material {
     pub specular: Vec3,
     /// Phong exponent `n` (`materialShininess`); 0 allowed.
     pub shininess: f32,
+    /// The tangent-space normal map that bends its normal, if any.
+    #[serde(default)]
+    pub normal_map: NormalMapping,
 }
 
 impl Material {
@@ -49,6 +55,7 @@ impl Material {
             diffuse: Vec3::new(0.10, 0.20, 0.75),
             specular: Vec3::new(0.90, 0.90, 0.90),
             shininess: 90.0,
+            normal_map: NormalMapping::default(),
         }
     }
 
@@ -59,6 +66,7 @@ impl Material {
             diffuse: Vec3::new(0.75, 0.12, 0.08),
             specular: Vec3::new(0.25, 0.22, 0.20),
             shininess: 6.0,
+            normal_map: NormalMapping::default(),
         }
     }
 }

@@ -28,6 +28,8 @@ pub enum Switch {
     /// Each light's shadow map looked up (rendered first, where the
     /// surface can hide part of itself from a light).
     Shadow,
+    /// The materials' normal maps bend the shading normal (`normal_map`).
+    NormalMap,
 }
 
 /// The WGSL `override` constant that sets the light loop's length ([`Features::lights`]).
@@ -41,8 +43,15 @@ pub const SWITCH_COUNT: usize = Switch::ALL.len();
 
 impl Switch {
     /// Every switch, in the order keys and constants list them.
-    pub const ALL: [Switch; 6] =
-        [Switch::Mask, Switch::Mix, Switch::Specular, Switch::Ambient, Switch::Paint, Switch::Shadow];
+    pub const ALL: [Switch; 7] = [
+        Switch::Mask,
+        Switch::Mix,
+        Switch::Specular,
+        Switch::Ambient,
+        Switch::Paint,
+        Switch::Shadow,
+        Switch::NormalMap,
+    ];
 
     /// The WGSL `override` constant that carries the switch.
     pub fn constant(self) -> &'static str {
@@ -53,6 +62,7 @@ impl Switch {
             Switch::Ambient => "HAS_AMBIENT",
             Switch::Paint => "HAS_PAINT",
             Switch::Shadow => "HAS_SHADOW",
+            Switch::NormalMap => "HAS_NORMAL_MAP",
         }
     }
 
@@ -65,6 +75,7 @@ impl Switch {
             Switch::Ambient => "ambient",
             Switch::Paint => "paint",
             Switch::Shadow => "shadows",
+            Switch::NormalMap => "normal map",
         }
     }
 }
@@ -91,6 +102,9 @@ pub struct Features {
     pub shadow: bool,
     /// Shadow lookups per light: 1 (bilinear) or 9 (PCF 3 × 3); 1 without shadows.
     pub shadow_taps: u32,
+    /// The materials' normal maps are sampled and bend the normal
+    /// (`normal_map::uses_normal_maps`).
+    pub normal_map: bool,
     /// Mask filtering (irrelevant without `mask`).
     pub filter: MaskFilter,
     /// Samples per pixel.
@@ -133,6 +147,7 @@ impl Features {
     /// - the shining lights (muted, dark and un-soloed ones left out);
     /// - shadow maps, only where the surface can hide part of itself from a
     ///   light (not on a sphere or a plane) and shadows are on;
+    /// - normal maps, only where a material has one (two-material Phong per fragment);
     /// - specular, unless no light shines or every specular that can show is zero;
     /// - ambient, unless the ambient light or every ambient that can show is zero;
     /// - the shading mode, the mask filter and the MSAA count as set.
@@ -144,9 +159,14 @@ impl Features {
         let (mask_needed, paint, mix, shown): (bool, bool, bool, Vec<Material>) = match scene.shading {
             ShadingMode::TwoMaterialPhong => {
                 let two = m0 != m1;
-                (two && pattern_varies, two && painted, two && (pattern_varies || painted), vec![*m0, *m1])
+                (
+                    two && pattern_varies,
+                    two && painted,
+                    two && (pattern_varies || painted),
+                    vec![m0.clone(), m1.clone()],
+                )
             }
-            ShadingMode::Modulated => (pattern_varies, painted, false, vec![*m0]),
+            ShadingMode::Modulated => (pattern_varies, painted, false, vec![m0.clone()]),
             ShadingMode::BlendMask => (pattern_varies, painted, false, Vec::new()),
         };
         let (lighting, precision) = lighting_of(scene);
@@ -160,6 +180,7 @@ impl Features {
             ambient: lit(&shown, scene.ambient_light != Vec3::ZERO, |m| m.ambient),
             shadow: super::shadows::casts_shadows(scene),
             shadow_taps: shadow_taps(scene),
+            normal_map: super::normal_map::uses_normal_maps(scene),
             lights,
             filter: scene.quality.mask_filter,
             msaa: scene.quality.msaa,
@@ -179,6 +200,7 @@ impl Features {
             ambient: scene.shading != ShadingMode::BlendMask,
             shadow: scene.shading != ShadingMode::BlendMask,
             shadow_taps: shadow_taps(scene),
+            normal_map: scene.shading == ShadingMode::TwoMaterialPhong && lighting_of(scene).0 == Lighting::PerFragment,
             lights: if scene.shading == ShadingMode::BlendMask { 0 } else { MAX_LIGHTS as u32 },
             filter: scene.quality.mask_filter,
             msaa: scene.quality.msaa,
@@ -196,6 +218,7 @@ impl Features {
             Switch::Ambient => self.ambient,
             Switch::Paint => self.paint,
             Switch::Shadow => self.shadow,
+            Switch::NormalMap => self.normal_map,
         }
     }
 
@@ -260,9 +283,9 @@ mod tests {
         assert_eq!(f.key(), "mask·mix·specular·ambient");
         assert_eq!(f.lights, 1);
         let full = Features::full(&Scene::default());
-        let lacks = Features { paint: false, lights: 1, shadow: false, ..full };
+        let lacks = Features { paint: false, lights: 1, shadow: false, normal_map: false, ..full };
         assert_eq!(f.shadow_taps, 9, "the default PCF (drawn only where shadows fall)");
-        assert_eq!(lacks, f, "full, less the layer, the lights and the shadows it lacks");
+        assert_eq!(lacks, f, "full, less the layer, the lights, the shadows and the normal maps it lacks");
     }
 
     #[test]
@@ -299,7 +322,7 @@ mod tests {
         assert!(f.paint && !f.mask && f.mix, "paint over a constant pattern varies β: {f}");
         assert_eq!(f.key(), "mix·specular·ambient·paint");
         let mut same = scene.clone();
-        same.materials[1] = same.materials[0];
+        same.materials[1] = same.materials[0].clone();
         assert!(!Features::of(&same, BlendLayers::new(&pattern, &painted)).paint, "nothing to blend");
     }
 
@@ -312,7 +335,7 @@ mod tests {
     #[test]
     fn equal_materials_need_no_sampling_and_no_mixing() {
         let mut scene = Scene::default();
-        scene.materials[1] = scene.materials[0];
+        scene.materials[1] = scene.materials[0].clone();
         assert!(!of(&scene).mask && !of(&scene).mix);
     }
 

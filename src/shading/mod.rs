@@ -8,6 +8,7 @@
 mod features;
 mod gouraud;
 mod model_reference;
+pub mod normal_map;
 mod phong;
 mod raster;
 mod reference;

@@ -9,6 +9,7 @@
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 
+use super::normal_map::shade_with_maps;
 use super::phong::{BlendedMaterial, Lights, fragment_color, phong};
 use super::raster::{ClipVertex, SampleHit, rasterize};
 use super::reference::{ReferenceImage, resolve};
@@ -67,7 +68,15 @@ pub(super) fn render(
             return c0.lerp(c1, beta.clamp(0.0, 1.0));
         }
         let point = point_at(&mesh, corners, weights);
-        fragment_color(scene, &lights, &lit_stage(&matrices, rays.as_ref(), &point), beta)
+        let handedness = interpolate(corners.map(|v| f64::from(mesh.handedness[v])), weights);
+        let dirs = shade_with_maps(
+            scene,
+            lit_stage(&matrices, rays.as_ref(), &point),
+            matrices.texcoord(uv),
+            beta,
+            handedness,
+        );
+        fragment_color(scene, &lights, &dirs, beta)
     };
     let samples: Vec<DVec3> = hits.par_iter().map(|h| h.as_ref().map_or(background, shade)).collect();
     Ok(resolve(&samples, width, height, ss))

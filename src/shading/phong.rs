@@ -45,6 +45,9 @@ pub struct TangentSpaceDirs {
     /// How much of each light reaches the point: 1 lit, 0 in shadow (see
     /// `shadows::ShadowRays`); 1 unless a shadow was cast.
     pub shadow: [f64; MAX_LIGHTS],
+    /// The shading normal in (T, B, N): +Z, the seed's, unless a normal map
+    /// bends it (`normal_map::surface_normal`, set per fragment).
+    pub normal: DVec3,
 }
 
 impl TangentSpaceDirs {
@@ -52,7 +55,7 @@ impl TangentSpaceDirs {
     pub fn one(light: DVec3, view: DVec3) -> Self {
         let mut lights = [DVec3::ZERO; MAX_LIGHTS];
         lights[0] = light;
-        Self { lights, view, shadow: [1.0; MAX_LIGHTS] }
+        Self { lights, view, shadow: [1.0; MAX_LIGHTS], normal: DVec3::Z }
     }
 }
 
@@ -73,7 +76,7 @@ pub fn vertex_stage(m: &SceneMatrices, point: &SurfacePoint) -> TangentSpaceDirs
         let toward = if light.w > 0.0 { light.truncate() - p } else { light.truncate() };
         *dir = project(safe_normalize(toward, n));
     }
-    TangentSpaceDirs { lights, view: project(safe_normalize(-p, n)), shadow: [1.0; MAX_LIGHTS] }
+    TangentSpaceDirs { lights, view: project(safe_normalize(-p, n)), shadow: [1.0; MAX_LIGHTS], normal: DVec3::Z }
 }
 
 /// One material after blending by β, in f64.
@@ -151,9 +154,11 @@ impl Lights {
 }
 
 /// Appendix B, summed over the shining lights:
-/// `I = a·ambientLight + Σ (d·light·max(Lz, 0) + s·light·pow(max(R·V, 0), n))`,
-/// with each light's specular term only where that light is in front of
-/// the surface (`Lz > 0`), and each light's terms times how much of it
+/// `I = a·ambientLight + Σ (d·light·max(N·L, 0) + s·light·pow(max(R·V, 0), n))`,
+/// with `R = 2(N·L)N − L` the reflection about the shading normal N
+/// (`dirs.normal`; the seed's `(−Lx, −Ly, Lz)` for N = +Z, bit for bit),
+/// each light's specular term only where that light is in front of
+/// the surface and of N (`Lz > 0`, `N·L > 0`), and each light's terms times how much of it
 /// reaches the point (`dirs.shadow`). The seed's formula adds it wherever R·V > 0, which lets a
 /// highlight show on a surface lit from behind; phongmix does not.
 pub fn phong(m: &BlendedMaterial, lights: &Lights, dirs: &TangentSpaceDirs) -> DVec3 {
@@ -168,7 +173,7 @@ pub fn phong(m: &BlendedMaterial, lights: &Lights, dirs: &TangentSpaceDirs) -> D
 pub struct PhongTerms {
     /// `a·ambientLight`.
     pub ambient: DVec3,
-    /// Each light's `d·light·max(Lz, 0)` (the first `Lights::count`).
+    /// Each light's `d·light·max(N·L, 0)` (the first `Lights::count`).
     pub diffuse: [DVec3; MAX_LIGHTS],
     /// Each light's `s·light·spec(R·V, n)` where `Lz > 0`.
     pub specular: [DVec3; MAX_LIGHTS],
@@ -177,6 +182,7 @@ pub struct PhongTerms {
 /// Appendix B's terms one by one (see [`phong`]).
 pub fn phong_terms(m: &BlendedMaterial, lights: &Lights, dirs: &TangentSpaceDirs) -> PhongTerms {
     let v = safe_normalize(dirs.view, DVec3::Z);
+    let n = dirs.normal;
     let mut terms = PhongTerms {
         ambient: m.ambient * lights.ambient,
         diffuse: [DVec3::ZERO; MAX_LIGHTS],
@@ -184,9 +190,10 @@ pub fn phong_terms(m: &BlendedMaterial, lights: &Lights, dirs: &TangentSpaceDirs
     };
     for (k, (dir, radiance)) in dirs.lights.iter().zip(lights.shining()).enumerate() {
         let l = safe_normalize(*dir, DVec3::Z);
-        let r = DVec3::new(-l.x, -l.y, l.z);
-        let specular = if l.z > 0.0 { specular_term(v.dot(r), m.shininess) } else { 0.0 };
-        terms.diffuse[k] = m.diffuse * *radiance * l.z.max(0.0) * dirs.shadow[k];
+        let n_dot_l = n.dot(l);
+        let r = 2.0 * n_dot_l * n - l;
+        let specular = if l.z > 0.0 && n_dot_l > 0.0 { specular_term(v.dot(r), m.shininess) } else { 0.0 };
+        terms.diffuse[k] = m.diffuse * *radiance * n_dot_l.max(0.0) * dirs.shadow[k];
         terms.specular[k] = m.specular * *radiance * specular * dirs.shadow[k];
     }
     terms

@@ -6,6 +6,7 @@ use image::{Rgba, RgbaImage};
 use rayon::prelude::*;
 
 use super::gouraud::VertexColors;
+use super::normal_map::shade_with_maps;
 use super::phong::{Lights, fragment_color};
 use super::raster::{ClipVertex, SampleHit, rasterize};
 use super::shadows::{ShadowRays, lit_stage};
@@ -103,7 +104,9 @@ pub fn render_reference<'a>(
             return c0.lerp(c1, beta.clamp(0.0, 1.0));
         }
         let point = surface.eval(uv);
-        fragment_color(scene, &lights, &lit_stage(&matrices, rays.as_ref(), &point), beta)
+        let dirs = lit_stage(&matrices, rays.as_ref(), &point);
+        let dirs = shade_with_maps(scene, dirs, matrices.texcoord(uv), beta, geometry::PARAMETRIC_HANDEDNESS);
+        fragment_color(scene, &lights, &dirs, beta)
     };
     let samples: Vec<DVec3> = hits.par_iter().map(|h| h.map_or(background, |h| shade(h.uv))).collect();
     Ok(resolve(&samples, width, height, ss))
@@ -144,8 +147,9 @@ pub fn reference_pixel<'a>(
     let Some(hit) = hits[(y * width + x) as usize] else { return Ok(None) };
     let rays = ShadowRays::new(scene)?;
     let point = geometry::Surface::new(&scene.shape).eval(hit.uv);
-    let dirs = lit_stage(&matrices, rays.as_ref(), &point);
     let beta = layers.beta(matrices.texcoord(hit.uv), hit.uv, scene.quality.mask_filter, scene.shape.periodic());
+    let dirs = lit_stage(&matrices, rays.as_ref(), &point);
+    let dirs = shade_with_maps(scene, dirs, matrices.texcoord(hit.uv), beta, geometry::PARAMETRIC_HANDEDNESS);
     Ok(Some(PixelSample { uv: hit.uv, point, dirs, beta }))
 }
 

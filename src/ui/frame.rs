@@ -192,8 +192,12 @@ impl EditorApp {
                     let drawn = self.screen.drawn_mesh(&self.work.meshes);
                     let plan = self.screen.auto_view.plan;
                     let info = panels::PanelInfo { mask_thumbnail: Some(&thumbnail), drawn, plan };
-                    if panels::show(ui, &mut self.work.scene, &info) {
+                    let outcome = panels::show(ui, &mut self.work.scene, &info);
+                    if outcome.apart {
                         self.work.document.edit_apart(&self.work.scene, self.work.now);
+                    }
+                    if let Some(material) = outcome.load_normal_map {
+                        self.files().spawn_dialog(ui.ctx(), crate::ui::DialogKind::ImportNormalMap(material));
                     }
                 });
             });

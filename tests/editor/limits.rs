@@ -24,7 +24,7 @@ fn over_the_budget() {
     settle(&mut harness);
     let banner = harness.state().banner().expect("a message").clone();
     assert!(banner.is_error, "{banner:?}");
-    assert!(banner.message.contains("8.5 GiB") && banner.message.contains("stays on screen"), "{}", banner.message);
+    assert!(banner.message.contains("9.0 GiB") && banner.message.contains("stays on screen"), "{}", banner.message);
     harness.get_by_label(&banner.message); // shown whole, not cut into the status bar
     // (The banner lies over the bottom of the view; the view keeps its size.)
     let after = blue(&viewport_pixels(&mut harness));

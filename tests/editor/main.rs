@@ -17,6 +17,7 @@ mod library;
 mod lights;
 mod limits;
 mod model;
+mod normal_maps;
 mod paint;
 mod recovery;
 mod recovery_crash;

@@ -42,7 +42,7 @@ fn material_edit_through_accesskit_changes_the_viewport_towards_red() {
     harness.get_by_label("Material 1 diffuse red").set_value_accesskit(1.0);
     harness.get_by_label("Material 1 ambient red").set_value_accesskit(1.0);
     harness.run();
-    let material = harness.state().scene().materials[1];
+    let material = harness.state().scene().materials[1].clone();
     assert_eq!((material.diffuse.x, material.ambient.x), (1.0, 1.0));
     let after = channel_means(&viewport_pixels(&mut harness));
     assert!(after[0] > before[0] + 1.0, "more red: {before:?} → {after:?}");

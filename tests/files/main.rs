@@ -17,6 +17,7 @@ mod model_import;
 mod model_limits;
 mod model_nodes;
 mod model_presets;
+mod normal_maps;
 mod preset_crash;
 mod preset_fuzz;
 mod preset_grammar;

@@ -165,6 +165,7 @@ fn every_field_is_located_and_validated_exactly_by_its_documented_range() {
                 mask: "m.png".into(),
                 paint: Some("m.paint.png".into()),
                 model: matches!(scene.shape, Shape::Model(_)).then(|| "m.glb".into()),
+                normal_maps: [None, Some("m.normal1.png".into())],
                 scene,
             };
             let text = preset::to_text(&file).unwrap();
@@ -173,6 +174,8 @@ fn every_field_is_located_and_validated_exactly_by_its_documented_range() {
             prop_assert!(preset::locate(&text, "paint").is_some(), "`paint` is located");
             prop_assert_eq!(&base.model, &file.model, "the model's file round trips");
             prop_assert_eq!(preset::locate(&text, "model").is_some(), file.model.is_some(), "`model` is located");
+            prop_assert_eq!(&base.normal_maps, &file.normal_maps, "the normal maps' files round trip");
+            prop_assert!(preset::locate(&text, "normal_maps[1]").is_some(), "`normal_maps[1]` is located");
             prop_assert_eq!(&base.scene, &file.scene, "round trip");
             count(0);
             for field in fields(&base.scene) {

@@ -178,16 +178,18 @@ fn out_of_range_values_are_named() {
 #[test]
 fn a_newer_version_is_refused_with_the_supported_one() {
     let dir = temp_dir("newer");
-    let text = seed_text().replace("version: 3", "version: 9");
+    let newer = FORMAT_VERSION + 1;
+    let text = seed_text().replace("version: 3", &format!("version: {newer}"));
     let err = load_text(&dir, "future", &text).map(|_| ()).unwrap_err();
-    assert!(matches!(err, PresetError::TooNew { version: 9, supported: FORMAT_VERSION, .. }), "{err}");
+    assert!(matches!(err, PresetError::TooNew { version, supported: FORMAT_VERSION, .. } if version == newer), "{err}");
     assert!(err.to_string().contains("future.ron") && err.to_string().contains("newer"), "{err}");
     // `check` says so too, at the version's line: a file it cannot read is never "ok".
     let report = phongmix::preset::check(&dir.join("future.ron")).unwrap();
     assert_eq!(report.problems.len(), 1, "{report:?}");
     assert_eq!(report.problems[0].field, "version");
     assert_eq!(report.problems[0].position.map(|p| p.line), Some(3), "{report:?}");
-    assert!(report.problems[0].problem.contains("format 9 was written by a newer phongmix"), "{report:?}");
+    let says = format!("format {newer} was written by a newer phongmix");
+    assert!(report.problems[0].problem.contains(&says), "{report:?}");
 }
 
 #[test]

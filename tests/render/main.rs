@@ -17,6 +17,7 @@ mod inspect;
 mod lights;
 mod mask_paint;
 mod model_render;
+mod normal_maps;
 mod quality_search;
 mod shader;
 mod shadows;

@@ -22,7 +22,7 @@ fn combination(
     let mut scene = Scene { shading, ..Scene::default() };
     scene.lights[0].shadow = shadow;
     if !distinct {
-        scene.materials[1] = scene.materials[0];
+        scene.materials[1] = scene.materials[0].clone();
     }
     if !specular {
         scene.materials.iter_mut().for_each(|m| m.specular = Vec3::ZERO);
@@ -108,7 +108,7 @@ fn toggling_a_feature_twice_compiles_once_and_material_edits_compile_nothing() {
     assert_eq!((edited.pipeline_compiles, edited.mesh_builds), (start.pipeline_compiles, start.mesh_builds));
     assert_eq!(edited.uniform_writes, start.uniform_writes + 1);
     assert_eq!(edited.mask_uploads, start.mask_uploads, "the mask did not change");
-    let speculars = scene.materials.map(|m| m.specular);
+    let speculars = scene.materials.each_ref().map(|m| m.specular);
     for _ in 0..2 {
         scene.materials.iter_mut().for_each(|m| m.specular = Vec3::ZERO);
         offscreen.render_rgba8(&scene, &mask, SIZE).unwrap();
@@ -186,7 +186,7 @@ fn each_switch_really_removes_its_effect() {
     // without the paint switch, the pattern alone.
     let black = BlendMask::filled(mask.width(), mask.height(), 0.0);
     let mut one_material = seed.clone();
-    one_material.materials[1] = one_material.materials[0];
+    one_material.materials[1] = one_material.materials[0].clone();
     for (switch, features, expected, expected_mask, expected_paint) in [
         ("specular", Features { specular: false, ..all }, &no_specular, &mask, &painted),
         ("ambient", Features { ambient: false, ..all }, &no_ambient, &mask, &painted),

@@ -35,8 +35,15 @@ fn vec3(range: std::ops::Range<f32>) -> impl Strategy<Value = Vec3> {
 }
 
 fn material() -> impl Strategy<Value = Material> {
-    (vec3(0.0..2.0), vec3(0.0..2.0), vec3(0.0..2.0), prop_oneof![Just(0.0f32), 0.0f32..1.0e4])
-        .prop_map(|(ambient, diffuse, specular, shininess)| Material { ambient, diffuse, specular, shininess })
+    (vec3(0.0..2.0), vec3(0.0..2.0), vec3(0.0..2.0), prop_oneof![Just(0.0f32), 0.0f32..1.0e4]).prop_map(
+        |(ambient, diffuse, specular, shininess)| Material {
+            ambient,
+            diffuse,
+            specular,
+            shininess,
+            normal_map: Default::default(),
+        },
+    )
 }
 
 /// Directions including exact zeros and near-zeros, the cases normalize must survive.

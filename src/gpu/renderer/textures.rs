@@ -8,7 +8,7 @@ use super::Renderer;
 use crate::gpu::GpuError;
 use crate::gpu::mask_texture::{self, Synced, UploadedMask};
 use crate::mask::{Addressing, BlendLayers, BlendMask};
-use crate::scene::MaskFilter;
+use crate::scene::{MaskFilter, Scene};
 
 impl Renderer {
     /// Uploads what changed in the mask: nothing, the dirty rectangle, or all of it.
@@ -39,12 +39,26 @@ impl Renderer {
         Ok(())
     }
 
+    /// Uploads a material's normal map the first time a frame shows it.
+    pub(super) fn sync_normal_maps(&mut self, scene: &Scene, mipmapped: bool) -> Result<(), GpuError> {
+        let maps = [0, 1].map(|k| scene.materials[k].normal_map.map().map(|m| m.as_ref()));
+        let done = self.normal_maps.sync(&self.device, &self.queue, maps, mipmapped)?;
+        if done.rebind {
+            self.bind_group = None;
+        }
+        if done.bytes > 0 {
+            self.stats.normal_map_uploads += 1;
+        }
+        Ok(())
+    }
+
     pub(super) fn sync_bind_group(&mut self, filter: MaskFilter, addressing: Addressing) {
         if self.bind_group.as_ref().is_some_and(|(_, f, a)| *f == filter && *a == addressing) {
             return;
         }
         let paint_sampler = self.paint.sampler(&self.device, filter, addressing).clone();
-        let (Some(UploadedMask { texture: mask, .. }), Some((paint, coverage))) = (&self.mask, self.paint.views())
+        let (Some(UploadedMask { texture: mask, .. }), Some((paint, coverage)), Some([normal0, normal1])) =
+            (&self.mask, self.paint.views(), self.normal_maps.views())
         else {
             return;
         };
@@ -70,6 +84,8 @@ impl Renderer {
                     resource: wgpu::BindingResource::Sampler(self.shadow_maps.sampler()),
                 },
                 wgpu::BindGroupEntry { binding: 8, resource: self.shadow_maps.lookup_buffer().as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 9, resource: wgpu::BindingResource::TextureView(normal0) },
+                wgpu::BindGroupEntry { binding: 10, resource: wgpu::BindingResource::TextureView(normal1) },
             ],
         });
         self.bind_group = Some((group, filter, addressing));

@@ -107,7 +107,9 @@ impl FileDesk<'_> {
             DialogKind::ExportMask if self.tool.target == PaintTarget::Surface => format!("{stem}-paint.png"),
             DialogKind::ExportMask => format!("{stem}-mask.png"),
             DialogKind::ExportImage => format!("{stem}.png"),
-            DialogKind::Open | DialogKind::ImportMask | DialogKind::ImportModel => String::new(),
+            DialogKind::Open | DialogKind::ImportMask | DialogKind::ImportModel | DialogKind::ImportNormalMap(_) => {
+                String::new()
+            }
         };
         (dir, name)
     }
@@ -180,6 +182,7 @@ impl FileDesk<'_> {
             }
             DialogKind::ExportImage => self.export.start(&path, self.work),
             DialogKind::ImportModel => self.start_import_model(ctx, &path),
+            DialogKind::ImportNormalMap(material) => self.start_import_normal_map(ctx, &path, material),
         }
     }
 }

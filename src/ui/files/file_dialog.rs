@@ -52,6 +52,8 @@ impl DialogKind {
             Self::ExportMask => "Export the layer as PNG",
             Self::ExportImage => "Export image",
             Self::ImportModel => "Import model",
+            Self::ImportNormalMap(0) => "Normal map for material 0",
+            Self::ImportNormalMap(_) => "Normal map for material 1",
         }
     }
 
@@ -63,6 +65,7 @@ impl DialogKind {
             Self::ExportMask => &["png"],
             Self::ExportImage => &["png", "jpg", "jpeg"],
             Self::ImportModel => &["obj", "gltf", "glb"],
+            Self::ImportNormalMap(_) => &["png"],
         }
     }
 
@@ -78,6 +81,7 @@ impl DialogKind {
             Self::ExportMask => "PNG images (*.png)",
             Self::ExportImage => "images (*.png, *.jpg, *.jpeg)",
             Self::ImportModel => "models (*.obj, *.gltf, *.glb)",
+            Self::ImportNormalMap(_) => "normal maps (*.png)",
         }
     }
 }

@@ -26,4 +26,6 @@ pub enum DialogKind {
     ExportImage,
     /// Pick a model (OBJ, glTF) to shade.
     ImportModel,
+    /// Pick a normal map (PNG) for material 0 or 1.
+    ImportNormalMap(usize),
 }

@@ -12,7 +12,7 @@ use eframe::egui;
 use crate::cancel::Cancel;
 use crate::fsio::shown;
 use crate::geometry::StoredModel;
-use crate::mask::{BlendMask, ImportChannel, MaskError, PaintLayer};
+use crate::mask::{BlendMask, ImportChannel, MaskError, NormalMap, PaintLayer};
 use crate::model::ModelError;
 use crate::preset::{self, LoadedPreset, PresetError};
 use crate::ui::files::FileDesk;
@@ -25,6 +25,7 @@ enum Loaded {
     Mask(Result<BlendMask, MaskError>),
     Paint(Result<PaintLayer, MaskError>),
     Model(Result<Arc<StoredModel>, ModelError>),
+    NormalMap(usize, Result<NormalMap, MaskError>),
 }
 
 /// A file being read on a worker thread. Dropping it (Cancel, another
@@ -86,6 +87,23 @@ impl FileDesk<'_> {
         self.flow.loading = Some(Loading::spawn(ctx, path, |p| Loaded::Model(crate::geometry::import_model(p))));
     }
 
+    /// Starts reading the normal map at `path` for material `material`; it
+    /// becomes that material's map as one undo step once read.
+    pub fn start_import_normal_map(&mut self, ctx: &egui::Context, path: &Path, material: usize) {
+        let loading = Loading::spawn(ctx, path, move |p| Loaded::NormalMap(material, NormalMap::load(p)));
+        self.flow.loading = Some(loading);
+    }
+
+    /// Gives material `material` the normal map `map`, as one undo step.
+    pub fn use_normal_map(&mut self, material: usize, map: NormalMap) {
+        self.work.settle();
+        let Some(target) = self.work.scene.materials.get_mut(material) else { return };
+        let message = format!("Normal map {} ({}×{}) on material {material}", map.name(), map.width(), map.height());
+        target.normal_map.image = crate::scene::NormalMapRef::new(Arc::new(map));
+        self.work.document.edit_apart(&self.work.scene, self.work.now);
+        self.say.notify(self.work.now, message);
+    }
+
     /// Applies what a worker read, once it has.
     pub(in crate::ui) fn poll_loading(&mut self) {
         let Some(loading) = &self.flow.loading else { return };
@@ -111,7 +129,8 @@ impl FileDesk<'_> {
                 self.say.error(e);
             }
             Loaded::Paint(Ok(layer)) => self.painting().replace_paint(layer),
-            Loaded::Mask(Err(e)) | Loaded::Paint(Err(e)) => {
+            Loaded::NormalMap(material, Ok(map)) => self.use_normal_map(material, map),
+            Loaded::Mask(Err(e)) | Loaded::Paint(Err(e)) | Loaded::NormalMap(_, Err(e)) => {
                 self.say.error(e);
             }
         }

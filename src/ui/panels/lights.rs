@@ -4,7 +4,7 @@
 
 use eframe::egui;
 
-use super::rows::field_row;
+use super::rows::{field_row, radio_row};
 use crate::scene::field_table::{AMBIENT_LIGHT, LIGHT};
 use crate::scene::{Light, LightKind, LightSpace, MAX_LIGHTS, Scene};
 use crate::ui::widgets::grid;
@@ -117,26 +117,6 @@ fn list_buttons(ui: &mut egui::Ui, lights: &mut Vec<Light>, chosen: &mut usize) 
         return true;
     }
     false
-}
-
-/// A grid row: `label` (with its tooltip), then one radio button per
-/// choice (value, text, tooltip). True when the choice changed.
-fn radio_row<T: PartialEq + Copy>(
-    ui: &mut egui::Ui,
-    (label, help): (&str, &str),
-    value: &mut T,
-    choices: [(T, &str, &str); 2],
-) -> bool {
-    ui.label(label).on_hover_text(help);
-    let changed = ui
-        .horizontal(|ui| {
-            choices.iter().fold(false, |changed, (choice, text, tip)| {
-                ui.radio_value(value, *choice, *text).on_hover_text(*tip).changed() || changed
-            })
-        })
-        .inner;
-    ui.end_row();
-    changed
 }
 
 /// The selected light's kind, position, space, colour and intensity.

@@ -25,14 +25,22 @@ pub struct PanelInfo<'a> {
     pub plan: crate::geometry::auto::ViewPlan,
 }
 
-/// All sections, top to bottom. True when an edit of this frame is an
-/// undo step of its own (a light added, removed, soloed, muted…), never
-/// merged with the edit before it.
-pub fn show(ui: &mut egui::Ui, scene: &mut Scene, info: &PanelInfo<'_>) -> bool {
-    let mut apart = false;
-    material::show(ui, scene);
+/// What the panels asked for this frame besides the edit itself.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PanelOutcome {
+    /// The edit is an undo step of its own (a light added, removed,
+    /// soloed, muted, a normal map cleared…), never merged with the edit before it.
+    pub apart: bool,
+    /// The material whose normal map the user wants to load (a file dialog opens).
+    pub load_normal_map: Option<usize>,
+}
+
+/// All sections, top to bottom, and what they asked for.
+pub fn show(ui: &mut egui::Ui, scene: &mut Scene, info: &PanelInfo<'_>) -> PanelOutcome {
+    let materials = material::show(ui, scene);
+    let mut apart = materials.apart;
     section(ui, "Texture", |ui| texture(ui, scene, info));
-    section(ui, "Lights", |ui| apart = lights::show(ui, scene));
+    section(ui, "Lights", |ui| apart |= lights::show(ui, scene));
     section(ui, "Geometry", |ui| geometry::show(ui, scene, info));
     section(ui, "Camera and model", |ui| view(ui, scene));
     section(ui, "Shading", |ui| shading(ui, scene));
@@ -42,7 +50,7 @@ pub fn show(ui: &mut egui::Ui, scene: &mut Scene, info: &PanelInfo<'_>) -> bool 
             .hint_text("What this preset is for (shown in the preset browser)");
         ui.add(edit).accessible_name("Preset description");
     });
-    apart
+    PanelOutcome { apart, load_normal_map: materials.load_normal_map }
 }
 
 /// A collapsible section, open by default.

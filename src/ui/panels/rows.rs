@@ -282,6 +282,26 @@ fn fine(before: f32, after: f32, lo: f32, hi: f32) -> f32 {
     ((a + 0.1 * (b - a)).exp() - 1.0).clamp(lo, hi)
 }
 
+/// A grid row: `label` (with its tooltip), then one radio button per
+/// choice (value, text, tooltip). True when the choice changed.
+pub fn radio_row<T: PartialEq + Copy>(
+    ui: &mut egui::Ui,
+    (label, help): (&str, &str),
+    value: &mut T,
+    choices: [(T, &str, &str); 2],
+) -> bool {
+    ui.label(label).on_hover_text(help);
+    let changed = ui
+        .horizontal(|ui| {
+            choices.iter().fold(false, |changed, (choice, text, tip)| {
+                ui.radio_value(value, *choice, *text).on_hover_text(*tip).changed() || changed
+            })
+        })
+        .inner;
+    ui.end_row();
+    changed
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
