@@ -118,3 +118,20 @@ fn a_map_leaning_up_the_image_faces_the_top_of_the_texture() {
     let (top, bottom) = (brightness(2.0), brightness(-2.0));
     assert!(top > bottom + 0.1, "lit from the texture's top {top}, from its bottom {bottom}");
 }
+
+/// A map is uploaded the first frame that shows it, not again while it
+/// stays (a strength edit is a uniform), and once more when it is replaced.
+#[test]
+fn a_map_uploads_once_and_a_strength_edit_uploads_nothing() {
+    let mut offscreen = crate::support::offscreen();
+    let preset = hammered();
+    let mut scene = preset.scene.clone();
+    offscreen.render_rgba8(&scene, preset.layers(), SIZE).unwrap();
+    let first = offscreen.renderer.stats().normal_map_uploads;
+    scene.materials[0].normal_map.strength = 0.5;
+    offscreen.render_rgba8(&scene, preset.layers(), SIZE).unwrap();
+    assert_eq!(offscreen.renderer.stats().normal_map_uploads, first, "nothing to upload");
+    scene.materials[0].normal_map.image = preset.scene.materials[1].normal_map.image.clone();
+    offscreen.render_rgba8(&scene, preset.layers(), SIZE).unwrap();
+    assert_eq!(offscreen.renderer.stats().normal_map_uploads, first + 1, "the replaced map, once");
+}

@@ -18,9 +18,15 @@ fn combination(
     specular: bool,
     ambient: bool,
     shadow: bool,
+    normal_map: bool,
 ) -> (Scene, BlendMask) {
     let mut scene = Scene { shading, ..Scene::default() };
     scene.lights[0].shadow = shadow;
+    if normal_map {
+        let heights: Vec<f32> = (0..256).map(|i| ((i * 7) % 13) as f32 / 13.0).collect();
+        let map = phongmix::mask::NormalMap::from_heights(16, 16, &heights, 2.0, "bumps");
+        scene.materials[0].normal_map.image = phongmix::scene::NormalMapRef::new(std::sync::Arc::new(map));
+    }
     if !distinct {
         scene.materials[1] = scene.materials[0].clone();
     }
@@ -35,15 +41,16 @@ fn combination(
 }
 
 /// Every combination of the switches, the paint layer on or off (a painted
-/// layer or none).
+/// layer or none), a normal map on material 0 or none.
 fn all_combinations() -> Vec<(String, Scene, BlendMask, Option<PaintLayer>)> {
     let mut out = Vec::new();
     let paint = crate::support::painted_layer(&Scene::default().shape);
     for shading in [ShadingMode::TwoMaterialPhong, ShadingMode::Modulated, ShadingMode::BlendMask] {
-        for bits in 0..64u8 {
-            let [m, d, s, a, p, h] = [0, 1, 2, 3, 4, 5].map(|i| bits & (1 << i) != 0);
-            let (scene, mask) = combination(shading, m, d, s, a, h);
-            let name = format!("{shading:?} mask={m} distinct={d} specular={s} ambient={a} paint={p} shadow={h}");
+        for bits in 0..128u8 {
+            let [m, d, s, a, p, h, n] = [0, 1, 2, 3, 4, 5, 6].map(|i| bits & (1 << i) != 0);
+            let (scene, mask) = combination(shading, m, d, s, a, h, n);
+            let name =
+                format!("{shading:?} mask={m} distinct={d} specular={s} ambient={a} paint={p} shadow={h} normal={n}");
             out.push((name, scene, mask, p.then(|| paint.clone())));
         }
     }
@@ -73,6 +80,8 @@ fn features_follow_the_combination() {
         }
         let shadowed = scene.lights[0].shadow && scene.shading != ShadingMode::BlendMask;
         assert_eq!(f.shadow, shadowed, "{name}: shadows where the tube's light casts them: {f}");
+        let mapped = scene.materials[0].normal_map.map().is_some() && scene.shading == ShadingMode::TwoMaterialPhong;
+        assert_eq!(f.normal_map, mapped, "{name}: the normal map where a material has one: {f}");
     }
 }
 
@@ -167,13 +176,19 @@ fn each_switch_really_removes_its_effect() {
     let mask = BlendMask::default();
     let mut seed = Scene::default();
     seed.lights[0].shadow = true;
+    let flat = seed.clone();
+    let heights: Vec<f32> = (0..256).map(|i| ((i * 7) % 13) as f32 / 13.0).collect();
+    let map = phongmix::mask::NormalMap::from_heights(16, 16, &heights, 2.0, "bumps");
+    // Both materials share the map: without mixing, material 0 (premixed) keeps it.
+    let map = phongmix::scene::NormalMapRef::new(std::sync::Arc::new(map));
+    seed.materials.iter_mut().for_each(|m| m.normal_map.image = map.clone());
     let painted = Some(crate::support::painted_layer(&seed.shape));
     let mut forced = crate::support::offscreen();
     let mut plain = crate::support::offscreen();
     let all = Features::of(&seed, layers(&mask, &painted));
     assert!(
-        all.mask && all.mix && all.specular && all.ambient && all.paint && all.shadow,
-        "a painted seed scene whose light casts shadows needs every switch: {all:?}"
+        all.mask && all.mix && all.specular && all.ambient && all.paint && all.shadow && all.normal_map,
+        "a painted, normal-mapped seed scene whose light casts shadows needs every switch: {all:?}"
     );
     let mut no_shadow = seed.clone();
     no_shadow.lights[0].shadow = false;
@@ -194,6 +209,7 @@ fn each_switch_really_removes_its_effect() {
         ("mix", Features { mix: false, ..all }, &one_material, &mask, &painted),
         ("paint", Features { paint: false, ..all }, &seed, &mask, &None),
         ("shadow", Features { shadow: false, ..all }, &no_shadow, &mask, &painted),
+        ("normal map", Features { normal_map: false, ..all }, &flat, &mask, &painted),
     ] {
         forced.renderer.set_specialization(Specialization::Forced(features));
         let image = forced.render_rgba8(&seed, layers(&mask, &painted), SIZE).unwrap();
