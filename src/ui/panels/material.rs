@@ -75,14 +75,6 @@ fn normal_map_rows(ui: &mut egui::Ui, name: &str, mapping: &mut NormalMapping) -
          blended with the other material's by β",
     );
     ui.horizontal(|ui| {
-        match mapping.map() {
-            Some(map) => {
-                ui.label(map.name()).on_hover_text(format!("{} — {}×{} texels", map.name(), map.width(), map.height()));
-            }
-            None => {
-                ui.weak("none");
-            }
-        }
         let load = ui.button("Load…").on_hover_text("Choose a normal map PNG for this material");
         if load.accessible_name(format!("{name} normal map load")).clicked() {
             action = Some(NormalMapAction::Load);
@@ -92,6 +84,16 @@ fn normal_map_rows(ui: &mut egui::Ui, name: &str, mapping: &mut NormalMapping) -
             if clear.accessible_name(format!("{name} normal map clear")).clicked() {
                 mapping.image = NormalMapRef::default();
                 action = Some(NormalMapAction::Apart);
+            }
+        }
+        // The file's name last, cut to the room left (whole in its tooltip).
+        match mapping.map() {
+            Some(map) => {
+                let about = format!("{} — {}×{} texels", map.name(), map.width(), map.height());
+                ui.add(egui::Label::new(map.name()).truncate()).on_hover_text(about);
+            }
+            None => {
+                ui.weak("none");
             }
         }
     });
