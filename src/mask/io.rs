@@ -135,21 +135,7 @@ impl BlendMask {
     /// Encodes the mask as a grey PNG: 8-bit when every value is a multiple of
     /// 1/255, else 16-bit. Values are clamped to [0, 1].
     pub fn to_png(&self) -> Vec<u8> {
-        let clamped = self.values.iter().map(|v| v.clamp(0.0, 1.0));
-        let eight_bit = clamped.clone().all(|v| ((v * 255.0).round() / 255.0 - v).abs() < 1e-6);
-        let image = if eight_bit {
-            let data = clamped.map(|v| (v * 255.0).round() as u8).collect();
-            image::GrayImage::from_raw(self.width, self.height, data).map(DynamicImage::ImageLuma8)
-        } else {
-            let data = clamped.map(|v| (v * 65535.0).round() as u16).collect();
-            image::ImageBuffer::from_raw(self.width, self.height, data).map(DynamicImage::ImageLuma16)
-        };
-        let mut out = Vec::new();
-        if let Some(image) = image {
-            // Encoding an in-memory image of matching size cannot fail.
-            let _ = image.write_to(&mut Cursor::new(&mut out), ImageFormat::Png);
-        }
-        out
+        unit_png(self.width, self.height, 1, &self.values)
     }
 
     /// Saves the mask as PNG, atomically: an existing file is replaced only once
@@ -214,6 +200,29 @@ impl ImageRole {
             ImageRole::NormalMap => 12,
         }
     }
+}
+
+/// Interleaved channel values (`channels` per texel: 1 grey, 3 RGB) as a
+/// PNG: 8-bit when every value is a multiple of 1/255, else 16-bit;
+/// values clamped to [0, 1]. Masks and normal maps are written through here.
+pub(super) fn unit_png(width: u32, height: u32, channels: usize, values: &[f32]) -> Vec<u8> {
+    let clamped = values.iter().map(|v| v.clamp(0.0, 1.0));
+    let eight_bit = clamped.clone().all(|v| ((v * 255.0).round() / 255.0 - v).abs() < 1e-6);
+    let image = match (eight_bit, channels) {
+        (true, 3) => image::RgbImage::from_raw(width, height, clamped.map(|v| (v * 255.0).round() as u8).collect())
+            .map(DynamicImage::ImageRgb8),
+        (true, _) => image::GrayImage::from_raw(width, height, clamped.map(|v| (v * 255.0).round() as u8).collect())
+            .map(DynamicImage::ImageLuma8),
+        (false, 3) => {
+            image::ImageBuffer::from_raw(width, height, clamped.map(|v| (v * 65535.0).round() as u16).collect())
+                .map(DynamicImage::ImageRgb16)
+        }
+        (false, _) => {
+            image::ImageBuffer::from_raw(width, height, clamped.map(|v| (v * 65535.0).round() as u16).collect())
+                .map(DynamicImage::ImageLuma16)
+        }
+    };
+    image.map(|i| png_bytes(&i)).unwrap_or_default()
 }
 
 /// Encodes an in-memory image as PNG (cannot fail for a buffer of matching size).

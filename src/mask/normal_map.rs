@@ -10,7 +10,7 @@ use glam::DVec3;
 use image::DynamicImage;
 
 use super::decode::{self, ChannelRead};
-use super::io::{ImageRole, decode_image, png_bytes, read_image};
+use super::io::{ImageRole, decode_image, read_image, unit_png};
 use super::sample::{REPEAT, bilinear};
 use super::{MaskError, next_revision};
 use crate::budget::{self, BudgetError};
@@ -154,17 +154,9 @@ impl NormalMap {
     /// The map as an RGB PNG: 8-bit when every channel is a multiple of
     /// 1/255 (a map read from an 8-bit file), else 16-bit.
     pub fn to_png(&self) -> Vec<u8> {
-        let all = || self.planes.iter().flatten().map(|v| v.clamp(0.0, 1.0));
-        let eight_bit = all().all(|v| ((v * 255.0).round() / 255.0 - v).abs() < 1e-6);
-        let texels = (0..self.planes[0].len()).flat_map(|i| self.planes.iter().map(move |p| p[i].clamp(0.0, 1.0)));
-        let image = if eight_bit {
-            let data = texels.map(|v| (v * 255.0).round() as u8).collect();
-            image::RgbImage::from_raw(self.width, self.height, data).map(DynamicImage::ImageRgb8)
-        } else {
-            let data = texels.map(|v| (v * 65535.0).round() as u16).collect();
-            image::ImageBuffer::from_raw(self.width, self.height, data).map(DynamicImage::ImageRgb16)
-        };
-        image.map(|i| png_bytes(&i)).unwrap_or_default()
+        let texels = self.planes[0].len();
+        let interleaved: Vec<f32> = (0..texels).flat_map(|i| self.planes.iter().map(move |p| p[i])).collect();
+        unit_png(self.width, self.height, 3, &interleaved)
     }
 }
 
@@ -208,7 +200,7 @@ mod tests {
 
     #[test]
     fn a_grey_image_is_refused_by_name() {
-        let grey = png_bytes(&DynamicImage::ImageLuma8(image::GrayImage::new(2, 2)));
+        let grey = super::super::io::png_bytes(&DynamicImage::ImageLuma8(image::GrayImage::new(2, 2)));
         let err = NormalMap::decode_png(Path::new("grey.png"), &grey).expect_err("grey is not a normal map");
         assert!(err.to_string().contains("normal map `grey.png`"), "{err}");
     }

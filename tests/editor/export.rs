@@ -5,7 +5,6 @@
 use std::time::{Duration, Instant};
 
 use crate::support::editor::{editor, settle};
-use eframe::egui;
 use egui_kittest::kittest::Queryable;
 use phongmix::ui::DialogKind;
 
@@ -33,14 +32,7 @@ fn export_image_writes_the_file_the_cli_would() {
     harness.get_by_label("Export…").click();
     settle(&mut harness);
     assert_eq!(harness.state().built_in_dialog(), Some(DialogKind::ExportImage));
-    harness.get_by_label("Folder").set_text_value_accesskit(dir.to_str().unwrap());
-    harness.get_by_label("Folder").focus();
-    harness.run();
-    harness.key_press(egui::Key::Enter);
-    harness.run();
-    harness.get_by_label("File name").set_text_value_accesskit("from-editor");
-    harness.run();
-    harness.get_by_label("Save").click();
+    crate::support::editor::answer_built_in_dialog(&mut harness, &dir, "from-editor", "Save");
     let start = Instant::now();
     while harness.state().export_pending() || harness.state().built_in_dialog().is_some() {
         assert!(start.elapsed() < Duration::from_secs(60), "the export finishes");

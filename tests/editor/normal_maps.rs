@@ -6,7 +6,6 @@
 use std::time::{Duration, Instant};
 
 use crate::support::editor::{editor, settle};
-use eframe::egui;
 use egui_kittest::kittest::Queryable;
 use phongmix::mask::NormalMap;
 use phongmix::scene::GreenConvention;
@@ -29,14 +28,7 @@ fn a_normal_map_loads_from_the_material_section_as_one_undo_step() {
     load.click();
     settle(&mut harness);
     assert_eq!(harness.state().built_in_dialog(), Some(DialogKind::ImportNormalMap(0)));
-    harness.get_by_label("Folder").set_text_value_accesskit(dir.to_str().unwrap());
-    harness.get_by_label("Folder").focus();
-    harness.run();
-    harness.key_press(egui::Key::Enter);
-    harness.run();
-    harness.get_by_label("File name").set_text_value_accesskit("dents.png");
-    harness.run();
-    harness.get_by_label("Open").click();
+    crate::support::editor::answer_built_in_dialog(&mut harness, &dir, "dents.png", "Open");
     let start = Instant::now();
     while harness.state().loading_pending() || harness.state().built_in_dialog().is_some() {
         assert!(start.elapsed() < Duration::from_secs(30), "the map loads");

@@ -4,8 +4,6 @@
 //! escaping model file opens the preset on the tube with the `model` field
 //! named; the shipped model presets load from the library.
 
-use std::path::Path;
-
 use phongmix::geometry::adopt_model;
 use phongmix::geometry::model_samples as samples;
 use phongmix::mask::BlendMask;
@@ -20,12 +18,7 @@ fn model_scene() -> Scene {
     scene
 }
 
-fn names(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> =
-        std::fs::read_dir(dir).unwrap().flatten().map(|e| e.file_name().to_string_lossy().into_owned()).collect();
-    names.sort();
-    names
-}
+use crate::support::file_names as names;
 
 #[test]
 fn a_saved_model_reads_back_as_the_same_scene_and_is_replaced_in_one_commit() {

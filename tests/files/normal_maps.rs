@@ -17,12 +17,7 @@ fn bumps(seed: u32) -> NormalMap {
     NormalMap::decode_png(Path::new("bumps.png"), &made.to_png()).unwrap()
 }
 
-fn names(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> =
-        std::fs::read_dir(dir).unwrap().flatten().map(|e| e.file_name().to_string_lossy().into()).collect();
-    names.sort();
-    names
-}
+use crate::support::file_names as names;
 
 #[test]
 fn normal_maps_and_their_settings_survive_a_save_and_go_with_it() {

@@ -101,3 +101,16 @@ pub fn drag(harness: &mut Harness<'static, EditorApp>, from: egui::Pos2, to: egu
     harness.drop_at(to);
     harness.step();
 }
+
+/// Answers the built-in file dialog that is open: goes to `folder`, types
+/// `name` and presses `verb` ("Open" or "Save").
+pub fn answer_built_in_dialog(harness: &mut Harness<'static, EditorApp>, folder: &Path, name: &str, verb: &str) {
+    harness.get_by_label("Folder").set_text_value_accesskit(folder.to_str().expect("a UTF-8 folder"));
+    harness.get_by_label("Folder").focus();
+    harness.run();
+    harness.key_press(egui::Key::Enter);
+    harness.run();
+    harness.get_by_label("File name").set_text_value_accesskit(name);
+    harness.run();
+    harness.get_by_label(verb).click();
+}
