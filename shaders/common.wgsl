@@ -32,6 +32,9 @@ override HAS_SHADOW: bool = true;
 override HAS_NORMAL_MAP: bool = true;
 // Shadow lookups per light: 1 (one bilinear comparison) or 9 (PCF 3 x 3).
 override SHADOW_TAPS: u32 = 9u;
+// Project the light and view directions on the tangent frame interpolated
+// to each fragment (scene::Lighting::PerFragmentFrame), not per vertex.
+override FRAGMENT_FRAME: bool = false;
 // How many lights shine (shading::Features::lights): the light loop's length.
 override LIGHT_COUNT: u32 = 8u;
 
@@ -133,19 +136,28 @@ fn any_perpendicular(n: vec3f) -> vec3f {
 struct TangentSpace {
     light_dirs: array<vec3f, MAX_LIGHTS>,
     view_dir: vec3f,
-    // view space, for the shadow lookups
+    // view space, for the shadow lookups and the per-fragment frame
     position: vec3f,
     normal: vec3f,
+    tangent: vec3f,
     handedness: f32,
 }
 
 // Appendix A: the TBN frame in view space; each light's direction and the
-// view direction projected onto it. A point light shines from its position,
-// a directional one from its direction; a zero vector comes along the normal.
+// view direction projected onto it.
 fn tangent_space(v: VertexInput) -> TangentSpace {
     let p = (frame.model_view * vec4f(v.position, 1.0)).xyz;
-    let n = safe_normalize(frame.normal_matrix * v.normal, vec3f(0.0, 0.0, 1.0));
-    let t0 = safe_normalize((frame.model_view * vec4f(v.tangent, 0.0)).xyz, any_perpendicular(n));
+    let n = frame.normal_matrix * v.normal;
+    return frame_space(p, n, (frame.model_view * vec4f(v.tangent, 0.0)).xyz, v.handedness);
+}
+
+// The frame at view-space point p with normal n and tangent t (neither
+// unit): each light's direction and the view direction projected onto it.
+// A point light shines from its position, a directional one from its
+// direction; a zero vector comes along the normal.
+fn frame_space(p: vec3f, normal: vec3f, tangent: vec3f, handedness: f32) -> TangentSpace {
+    let n = safe_normalize(normal, vec3f(0.0, 0.0, 1.0));
+    let t0 = safe_normalize(tangent, any_perpendicular(n));
     let b = safe_normalize(cross(n, t0), any_perpendicular(n));
     let t = cross(b, n);
     var dirs: array<vec3f, MAX_LIGHTS>;
@@ -155,7 +167,7 @@ fn tangent_space(v: VertexInput) -> TangentSpace {
         dirs[i] = vec3f(dot(l, t), dot(l, b), dot(l, n));
     }
     let e = safe_normalize(-p, n);
-    return TangentSpace(dirs, vec3f(dot(e, t), dot(e, b), dot(e, n)), p, n, v.handedness);
+    return TangentSpace(dirs, vec3f(dot(e, t), dot(e, b), dot(e, n)), p, n, t0, handedness);
 }
 
 // 3 x 3 bilinear comparisons around uv (PCF), or one.
@@ -306,11 +318,12 @@ struct PhongVarying {
     @location(10) position: vec3f,
     @location(11) normal: vec3f,
     @location(12) handedness: f32,
+    @location(13) tangent: vec3f,
 }
 
 fn phong_varying(clip: vec4f, tex_coord: vec4f, ts: TangentSpace) -> PhongVarying {
     let l = ts.light_dirs;
-    return PhongVarying(clip, tex_coord, ts.view_dir, l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], ts.position, ts.normal, ts.handedness);
+    return PhongVarying(clip, tex_coord, ts.view_dir, l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], ts.position, ts.normal, ts.handedness, ts.tangent);
 }
 
 // The seed's fragment stage (appendix B) at one fragment: beta, the
@@ -318,7 +331,14 @@ fn phong_varying(clip: vec4f, tex_coord: vec4f, ts: TangentSpace) -> PhongVaryin
 fn phong_fragment(f: PhongVarying) -> real3 {
     let beta = sample_beta(f.tex_coord);
     let n = shading_normal(f.tex_coord, beta, f.handedness);
-    return phong(material_at(beta), light_dirs(f), f.view_dir, shadows_at(f.position, f.normal), n);
+    var dirs = light_dirs(f);
+    var view = f.view_dir;
+    if FRAGMENT_FRAME {
+        let ts = frame_space(f.position, f.normal, f.tangent, f.handedness);
+        dirs = ts.light_dirs;
+        view = ts.view_dir;
+    }
+    return phong(material_at(beta), dirs, view, shadows_at(f.position, f.normal), n);
 }
 
 fn light_dirs(f: PhongVarying) -> array<vec3f, MAX_LIGHTS> {

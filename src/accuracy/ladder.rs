@@ -35,6 +35,9 @@ pub enum Dimension {
     Precision,
     /// Shadow maps off, or their size and filter.
     Shadows,
+    /// Shading samples per pixel: the frame drawn at k× the size each way
+    /// and averaged down (every sample shaded, as the reference samples).
+    Supersampling,
     /// Several settings at once (the quality search's configurations).
     Combined,
 }
@@ -50,6 +53,17 @@ pub struct Level {
     pub quality: Quality,
     /// Grid resolution `(N, M)`, None: the scene's own.
     pub resolution: Option<(u32, u32)>,
+    /// Shading samples per pixel along each axis (1: one, the editor's frame).
+    #[serde(default = "one_sample", skip_serializing_if = "is_one_sample")]
+    pub supersample: u32,
+}
+
+fn one_sample() -> u32 {
+    1
+}
+
+fn is_one_sample(k: &u32) -> bool {
+    *k == 1
 }
 
 impl Level {
@@ -58,19 +72,49 @@ impl Level {
         let mut parts = vec![match quality.lighting {
             Lighting::PerFragment => "per fragment".to_owned(),
             Lighting::PerVertex => "per vertex".to_owned(),
+            Lighting::PerFragmentFrame => "frame per fragment".to_owned(),
         }];
         if let Some((n, m)) = resolution {
             parts.push(format!("{n}×{m}"));
         }
         parts.push(quality.mask_filter.label().to_owned());
         parts.push(format!("MSAA {}×", quality.msaa));
-        if quality.lighting == Lighting::PerFragment {
+        if quality.lighting.per_fragment() {
             parts.push(if quality.precision == Precision::F16 { "f16" } else { "f32" }.to_owned());
         }
         if quality.shadows != Shadows::default() {
             parts.push(shadows_label(quality.shadows));
         }
-        Self { name: parts.join(" · "), dimension: Dimension::Combined, quality, resolution }
+        Self { name: parts.join(" · "), dimension: Dimension::Combined, quality, resolution, supersample: 1 }
+    }
+
+    /// The most accurate configuration the GPU draws: every pixel shaded
+    /// at [`REFERENCE_SUPERSAMPLE`]² samples (the reference's own), the
+    /// finest mesh, the tangent frame per fragment, f32 lighting, the mask's bilinear reconstruction at
+    /// each sample (what the reference samples), the largest PCF shadow map
+    /// where shadows fall.
+    pub fn best(scene: &Scene) -> Self {
+        let shadows = *shadow_levels(scene).last().unwrap_or(&scene.quality.shadows);
+        let quality = Quality {
+            lighting: Lighting::PerFragmentFrame,
+            mask_filter: MaskFilter::Bilinear,
+            msaa: 1,
+            precision: Precision::F32,
+            shadows,
+            ..scene.quality
+        };
+        let resolution = resolutions(&scene.shape).last().copied();
+        let k = REFERENCE_SUPERSAMPLE;
+        let name = format!("best: {k}×{k} samples · finest mesh · frame per fragment · f32");
+        Self { name, dimension: Dimension::Combined, quality, resolution, supersample: k }
+    }
+
+    /// Whether `other` draws the very same frames (the same scene quality,
+    /// mesh and samples), whatever its name: measured once.
+    pub fn draws_as(&self, other: &Level, scene: &Scene) -> bool {
+        let a = self.apply(scene);
+        let b = other.apply(scene);
+        self.supersample == other.supersample && a.quality == b.quality && a.shape == b.shape
     }
 }
 
@@ -122,7 +166,8 @@ fn resolutions(shape: &Shape) -> Vec<(u32, u32)> {
 /// own quality. Returns the levels and the ones skipped, with the reason.
 pub fn levels(scene: &Scene, supports_f16: bool) -> (Vec<Level>, Vec<String>) {
     let base = scene.quality;
-    let level = |name: String, dimension, quality, resolution| Level { name, dimension, quality, resolution };
+    let level =
+        |name: String, dimension, quality, resolution| Level { name, dimension, quality, resolution, supersample: 1 };
     let mut out = vec![
         level(
             "per-vertex lighting".into(),
@@ -134,6 +179,12 @@ pub fn levels(scene: &Scene, supports_f16: bool) -> (Vec<Level>, Vec<String>) {
             "per-fragment lighting".into(),
             Dimension::Shading,
             Quality { lighting: Lighting::PerFragment, ..base },
+            None,
+        ),
+        level(
+            "frame per fragment".into(),
+            Dimension::Shading,
+            Quality { lighting: Lighting::PerFragmentFrame, ..base },
             None,
         ),
     ];
@@ -152,6 +203,10 @@ pub fn levels(scene: &Scene, supports_f16: bool) -> (Vec<Level>, Vec<String>) {
         for shadows in shadow_levels {
             out.push(level(shadows_label(shadows), Dimension::Shadows, Quality { shadows, ..base }, None));
         }
+    }
+    for k in [2, 4] {
+        let name = format!("supersample {k}×{k}");
+        out.push(Level { supersample: k, ..level(name, Dimension::Supersampling, base, None) });
     }
     let mut skipped = Vec::new();
     if !scene.shape.is_parametric() {
@@ -172,6 +227,7 @@ pub fn levels(scene: &Scene, supports_f16: bool) -> (Vec<Level>, Vec<String>) {
     } else {
         skipped.push("f16 lighting: the adapter has no shader-f16".to_owned());
     }
+    out.push(Level::best(scene));
     (out, skipped)
 }
 
@@ -203,6 +259,9 @@ pub struct LevelResult {
     pub mesh_build_ms: Option<f64>,
     /// The FLIP error map, colored (magma).
     pub flip_map: image::RgbImage,
+    /// The earlier level that draws the very same frames, whose
+    /// measurement this is (identical configurations are measured once).
+    pub same_as: Option<String>,
 }
 
 pub(crate) fn median(mut values: Vec<f64>) -> f64 {
@@ -314,12 +373,15 @@ pub fn measure<'a>(
     let mask = mask.into();
     let size = reference.dimensions();
     let s = level.apply(scene);
-    let image = offscreen.render_rgba8(&s, mask, size)?;
+    let image = crate::gpu::render_image(offscreen, &s, mask, size, level.supersample)?;
     let error = image_error(reference, &image);
     let map = super::flip_map(reference, &image);
     let flip_map = image::RgbImage::from_raw(size.0, size.1, map.apply_color_lut(&nv_flip::magma_lut()).to_vec())
         .unwrap_or_else(|| image::RgbImage::new(size.0, size.1));
-    let (time_ms, clock) = time_level(offscreen, &s, mask, size)?;
+    // A supersampled frame is drawn at its full size (the average down is
+    // the export's CPU box filter, not timed).
+    let k = level.supersample.max(1);
+    let (time_ms, clock) = time_level(offscreen, &s, mask, (size.0 * k, size.1 * k))?;
     let tessellation = level.resolution.is_some();
     Ok(LevelResult {
         level: level.clone(),
@@ -330,6 +392,7 @@ pub fn measure<'a>(
         clock,
         mesh_build_ms: tessellation.then(|| mesh_build_ms(&s.shape)),
         flip_map,
+        same_as: None,
     })
 }
 
@@ -348,14 +411,34 @@ pub fn run<'a>(
         return Ok(Vec::new());
     }
     let reference = reference_image(scene, mask, size)?;
-    let mut results = Vec::with_capacity(levels.len());
+    let mut results: Vec<LevelResult> = Vec::with_capacity(levels.len());
     for (k, level) in levels.iter().enumerate() {
         if !progress(k + 1, levels.len() + 1, &level.name) {
             break;
         }
-        results.push(measure(offscreen, scene, mask, &reference, level)?);
+        // The same frames under another name are measured once.
+        let earlier = results.iter().find(|r| r.same_as.is_none() && r.level.draws_as(level, scene));
+        let result = match earlier {
+            Some(earlier) => measured_as(earlier, level, scene),
+            None => measure(offscreen, scene, mask, &reference, level)?,
+        };
+        results.push(result);
     }
     Ok(results)
+}
+
+/// `earlier`'s measurement under `level`'s name (the same frames), with
+/// what only `level` says: a tessellation level's geometric error and mesh time.
+fn measured_as(earlier: &LevelResult, level: &Level, scene: &Scene) -> LevelResult {
+    let shape = level.apply(scene).shape;
+    let tessellation = level.resolution.is_some();
+    LevelResult {
+        level: level.clone(),
+        same_as: Some(earlier.level.name.clone()),
+        geometric_error: tessellation.then(|| geometric::analytic_error(&shape)).or(earlier.geometric_error),
+        mesh_build_ms: tessellation.then(|| mesh_build_ms(&shape)).or(earlier.mesh_build_ms),
+        ..earlier.clone()
+    }
 }
 
 /// For each result, whether it is on the Pareto front: no other level is

@@ -25,14 +25,14 @@ fn cheapest(results: &[LevelResult]) -> f64 {
 /// error (`reference_floor_flip`) beside its own.
 pub fn csv(results: &[LevelResult], floor: &super::ImageError) -> String {
     let mut out = String::from(
-        "level,dimension,flip_mean,reference_floor_flip,rmse,geometric_error,time_ms,clock,mesh_build_ms,relative_cost,pareto\n",
+        "level,dimension,flip_mean,reference_floor_flip,rmse,geometric_error,time_ms,clock,mesh_build_ms,relative_cost,pareto,same_as\n",
     );
     let (base, front) = (cheapest(results), pareto_front(results));
     for (r, on_front) in results.iter().zip(front) {
         let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6e}"));
         let _ = writeln!(
             out,
-            "{},{:?},{:.6},{:.6},{:.6},{},{:.4},{},{},{:.3},{}",
+            "{},{:?},{:.6},{:.6},{:.6},{},{:.4},{},{},{:.3},{},{}",
             r.level.name,
             r.level.dimension,
             r.flip_mean,
@@ -43,7 +43,8 @@ pub fn csv(results: &[LevelResult], floor: &super::ImageError) -> String {
             clock_name(r.clock),
             opt(r.mesh_build_ms),
             r.time_ms / base,
-            on_front
+            on_front,
+            r.same_as.as_deref().unwrap_or("")
         );
     }
     out
@@ -60,13 +61,18 @@ pub fn markdown(results: &[LevelResult], floor: &super::ImageError, context: &st
     let mut out = format!(
         "{context}Time: median of 20 frames after 3 warm-up frames, {clock}. \
          Error: against the f64 reference (exact surface, 4×4 samples per pixel). \
-         ★ = on the Pareto front (no level is both faster and more accurate).\n\n\
+         ★ = on the Pareto front (no level is both faster and more accurate); \
+         a level that draws the same frames as an earlier one is measured once (= that level).\n\n\
          | level | FLIP mean | reference floor | RMSE | geometric error | time (ms) | cost × cheapest | mesh build (ms) |\n\
          | --- | --- | --- | --- | --- | --- | --- | --- |\n"
     );
     let (base, front) = (cheapest(results), pareto_front(results));
     for (r, on_front) in results.iter().zip(front) {
         let star = if on_front { " ★" } else { "" };
+        let star = match &r.same_as {
+            Some(earlier) => format!("{star} (= {earlier})"),
+            None => star.to_owned(),
+        };
         let geo = r.geometric_error.map_or("–".to_owned(), |g| format!("{g:.2e}"));
         let build = r.mesh_build_ms.map_or("–".to_owned(), |b| format!("{b:.2}"));
         let _ = writeln!(

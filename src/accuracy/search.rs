@@ -85,7 +85,7 @@ impl Axes {
         let resolution = if levels.is_empty() { vec![None] } else { levels.into_iter().map(Some).collect() };
         let precision = if supports_f16 { vec![Precision::F16, Precision::F32] } else { vec![Precision::F32] };
         Self {
-            lighting: vec![Lighting::PerVertex, Lighting::PerFragment],
+            lighting: vec![Lighting::PerVertex, Lighting::PerFragment, Lighting::PerFragmentFrame],
             resolution,
             filter: MaskFilter::ALL.to_vec(),
             msaa: vec![1, 4],

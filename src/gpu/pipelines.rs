@@ -5,7 +5,7 @@ use eframe::wgpu;
 
 use super::target::DEPTH_FORMAT;
 use crate::scene::{Lighting, Precision, ShadingMode};
-use crate::shading::{Features, LIGHT_COUNT, SHADOW_TAPS, SWITCH_COUNT, Switch};
+use crate::shading::{FRAGMENT_FRAME, Features, LIGHT_COUNT, SHADOW_TAPS, SWITCH_COUNT, Switch};
 
 /// What distinguishes one pipeline from another; pipelines are cached by it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -45,11 +45,12 @@ impl PipelineKey {
 
     /// The WGSL `override` constants: the switches, then the light count
     /// and the shadow lookups per light.
-    fn constants(&self) -> [(&'static str, f64); SWITCH_COUNT + 2] {
+    fn constants(&self) -> [(&'static str, f64); SWITCH_COUNT + 3] {
         std::array::from_fn(|k| match Switch::ALL.get(k) {
             Some(switch) => (switch.constant(), f64::from(u8::from(self.switches[k]))),
             None if k == SWITCH_COUNT => (LIGHT_COUNT, f64::from(self.lights)),
-            None => (SHADOW_TAPS, f64::from(self.shadow_taps)),
+            None if k == SWITCH_COUNT + 1 => (SHADOW_TAPS, f64::from(self.shadow_taps)),
+            None => (FRAGMENT_FRAME, f64::from(u8::from(self.lighting == Lighting::PerFragmentFrame))),
         })
     }
 }
@@ -58,8 +59,8 @@ impl PipelineKey {
 fn entry_points(key: &PipelineKey) -> (&'static str, &'static str) {
     match (key.shading, key.lighting, key.precision) {
         (ShadingMode::TwoMaterialPhong, Lighting::PerVertex, _) => ("vs_gouraud", "fs_gouraud"),
-        (ShadingMode::TwoMaterialPhong, Lighting::PerFragment, Precision::F16) => ("vs_phong", "fs_phong_f16"),
-        (ShadingMode::TwoMaterialPhong, Lighting::PerFragment, Precision::F32) => ("vs_phong", "fs_phong"),
+        (ShadingMode::TwoMaterialPhong, _, Precision::F16) => ("vs_phong", "fs_phong_f16"),
+        (ShadingMode::TwoMaterialPhong, _, Precision::F32) => ("vs_phong", "fs_phong"),
         (ShadingMode::Modulated, ..) => ("vs_modulated", "fs_modulated"),
         (ShadingMode::BlendMask, ..) => ("vs_phong", "fs_blend_mask"),
     }

@@ -161,6 +161,18 @@ pub enum Lighting {
     /// Per vertex for both materials, mixed per fragment by β (the seed's
     /// section 2 idea, extended to two materials; Gouraud).
     PerVertex,
+    /// Per fragment, with the tangent frame itself interpolated and the
+    /// light and view directions projected on it per fragment (the seed
+    /// projects them per vertex and interpolates the directions): what the
+    /// f64 reference does on a model's triangles, so it converges there too.
+    PerFragmentFrame,
+}
+
+impl Lighting {
+    /// Whether the lighting runs per fragment (either frame).
+    pub fn per_fragment(self) -> bool {
+        self != Lighting::PerVertex
+    }
 }
 
 /// Arithmetic precision of the fragment lighting.

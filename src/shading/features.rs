@@ -38,6 +38,10 @@ pub const LIGHT_COUNT: &str = "LIGHT_COUNT";
 /// The WGSL `override` constant that sets the shadow lookups per light ([`Features::shadow_taps`]).
 pub const SHADOW_TAPS: &str = "SHADOW_TAPS";
 
+/// The WGSL `override` constant that projects the light and view
+/// directions per fragment (`Lighting::PerFragmentFrame`).
+pub const FRAGMENT_FRAME: &str = "FRAGMENT_FRAME";
+
 /// How many switches there are (the length of every switch array).
 pub const SWITCH_COUNT: usize = Switch::ALL.len();
 
@@ -121,7 +125,7 @@ fn lighting_of(scene: &Scene) -> (Lighting, Precision) {
         return (Lighting::PerFragment, Precision::F32);
     }
     let q = scene.quality;
-    let precision = if q.lighting == Lighting::PerFragment { q.precision } else { Precision::F32 };
+    let precision = if q.lighting.per_fragment() { q.precision } else { Precision::F32 };
     (q.lighting, precision)
 }
 
@@ -200,7 +204,7 @@ impl Features {
             ambient: scene.shading != ShadingMode::BlendMask,
             shadow: scene.shading != ShadingMode::BlendMask,
             shadow_taps: shadow_taps(scene),
-            normal_map: scene.shading == ShadingMode::TwoMaterialPhong && lighting_of(scene).0 == Lighting::PerFragment,
+            normal_map: scene.shading == ShadingMode::TwoMaterialPhong && lighting_of(scene).0.per_fragment(),
             lights: if scene.shading == ShadingMode::BlendMask { 0 } else { MAX_LIGHTS as u32 },
             filter: scene.quality.mask_filter,
             msaa: scene.quality.msaa,
@@ -242,7 +246,11 @@ impl fmt::Display for Features {
             ShadingMode::BlendMask => "β view",
         };
         let filter = if self.mask { format!(" · {}", self.filter.label()) } else { String::new() };
-        let lighting = if self.lighting == Lighting::PerVertex { " · per vertex" } else { "" };
+        let lighting = match self.lighting {
+            Lighting::PerVertex => " · per vertex",
+            Lighting::PerFragmentFrame => " · frame per fragment",
+            Lighting::PerFragment => "",
+        };
         let precision = if self.precision == Precision::F16 { " · f16" } else { "" };
         let lights = match self.lights {
             _ if self.shading == ShadingMode::BlendMask => String::new(),
@@ -271,9 +279,11 @@ mod tests {
             assert!(wgsl.contains(&format!("override {}: bool", switch.constant())), "{switch:?}");
         }
         let declared = wgsl.lines().filter(|l| l.trim_start().starts_with("override ") && l.contains(": bool")).count();
-        assert_eq!(declared, Switch::ALL.len(), "no override without a switch");
+        // FRAGMENT_FRAME is the one boolean that is a quality choice, not a switch.
+        assert_eq!(declared, Switch::ALL.len() + 1, "no override without a switch");
         assert!(wgsl.contains(&format!("override {LIGHT_COUNT}: u32")), "the light loop's length");
         assert!(wgsl.contains(&format!("override {SHADOW_TAPS}: u32")), "the shadow lookups");
+        assert!(wgsl.contains(&format!("override {FRAGMENT_FRAME}: bool")), "the per-fragment frame");
     }
 
     #[test]

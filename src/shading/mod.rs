@@ -14,7 +14,7 @@ mod raster;
 mod reference;
 pub mod shadows;
 
-pub use features::{Features, LIGHT_COUNT, SHADOW_TAPS, SWITCH_COUNT, Switch};
+pub use features::{FRAGMENT_FRAME, Features, LIGHT_COUNT, SHADOW_TAPS, SWITCH_COUNT, Switch};
 pub use phong::{
     BlendedMaterial, Lights, NORMALIZE_EPS_SQ, PhongTerms, TangentSpaceDirs, blend, fragment_color, phong, phong_terms,
     safe_normalize, specular_term, vertex_stage,

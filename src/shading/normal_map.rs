@@ -20,13 +20,13 @@
 use glam::{DVec2, DVec3};
 
 use super::phong::{TangentSpaceDirs, safe_normalize};
-use crate::scene::{Lighting, MaskFilter, Material, NormalMapping, Scene, ShadingMode};
+use crate::scene::{MaskFilter, Material, NormalMapping, Scene, ShadingMode};
 
 /// Whether `scene` shades with a normal map: two-material Phong per
 /// fragment, and a material with a map.
 pub fn uses_normal_maps(scene: &Scene) -> bool {
     scene.shading == ShadingMode::TwoMaterialPhong
-        && scene.quality.lighting == Lighting::PerFragment
+        && scene.quality.lighting.per_fragment()
         && scene.materials.iter().any(|m| m.normal_map.map().is_some())
 }
 

@@ -161,6 +161,10 @@ impl EditorApp {
 
     /// The Accuracy window's panel, lent with the document it measures.
     fn accuracy_desk(&mut self) -> AccuracyDesk<'_> {
-        AccuracyDesk { accuracy: &mut self.windows.accuracy, work: &mut self.work }
+        AccuracyDesk {
+            accuracy: &mut self.windows.accuracy,
+            work: &mut self.work,
+            export: &mut self.windows.export.settings,
+        }
     }
 }

@@ -43,9 +43,11 @@ fn the_ladder_runs_in_the_background_and_a_level_applies() {
     assert_eq!(results.len(), levels.len(), "every level of this adapter was measured");
     let shot = harness.render().expect("render");
     shot.save(crate::support::artifact_dir().join("accuracy-window.png")).expect("save");
-    // Every level's row is on screen without scrolling, and a point names its level on hover.
+    // Every level measured has its row on screen without scrolling (the
+    // ones that draw the same frames as another are that row's), and a
+    // point names its level on hover.
     let screen = harness.ctx.content_rect();
-    for r in &results {
+    for r in results.iter().filter(|r| r.same_as.is_none()) {
         let row = harness.get_by_label(&format!("Apply {}", r.level.name)).rect();
         assert!(screen.contains_rect(row), "{} is visible: {row:?} in {screen:?}", r.level.name);
     }
@@ -62,7 +64,8 @@ fn the_ladder_runs_in_the_background_and_a_level_applies() {
     harness.get_by_label("FLIP 0"); // with its colour scale
     let after = crate::support::editor::viewport_pixels(&mut harness);
     let changed = before.pixels().zip(after.pixels()).filter(|(a, b)| a != b).count();
-    assert!(changed > (after.width() * after.height() / 4) as usize, "the map covers the viewport ({changed} px)");
+    // (The window, 20 rows tall, lies over the upper two thirds of the view.)
+    assert!(changed > (after.width() * after.height() / 5) as usize, "the map covers the viewport ({changed} px)");
     // Applying levels changes only the quality: the results still describe the scene.
     assert!(harness.query_by_label("The scene or the view changed since this run.").is_none());
     // Turning the view makes them an earlier view's: the map goes with it.

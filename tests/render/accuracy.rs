@@ -31,15 +31,37 @@ fn the_default_scene_ladder_behaves_as_expected() {
     let results = ladder::run(&mut offscreen, &scene, &mask, SIZE, &levels, &mut |_, _, _| true).unwrap();
     assert_eq!(results.len(), levels.len());
 
-    // The reference converges: 2×2 against 4×4 supersampling is closer than any level.
+    // The reference converges: 2×2 against 4×4 supersampling is closer than
+    // any level drawn at one shading sample per pixel.
     let (n, m) = (4096, 64);
     let coarse =
         render_reference(&scene, &mask, SIZE.0, SIZE.1, ReferenceOptions { supersample: 2, raster_grid: Some((n, m)) })
             .unwrap();
     let convergence = image_error(&ladder::reference_image(&scene, &mask, SIZE).unwrap(), &coarse.to_rgba8()).flip_mean;
-    for r in &results {
+    for r in results.iter().filter(|r| r.level.supersample == 1) {
         assert!(convergence < r.flip_mean, "reference 2×2 vs 4×4 ({convergence}) < {} ({})", r.level.name, r.flip_mean);
     }
+    // More shading samples per pixel: closer to the reference.
+    let [ss2, ss4] = ["supersample 2×2", "supersample 4×4"].map(|n| flip_of(&results, n).flip_mean);
+    assert!(ss4 < ss2 && ss2 < flip_of(&results, "per-fragment lighting").flip_mean, "{ss2} {ss4}");
+
+    // Identical frames under other names are measured once, and say so.
+    for (k, r) in results.iter().enumerate() {
+        match &r.same_as {
+            Some(earlier) => {
+                let e = flip_of(&results, earlier);
+                assert!(e.same_as.is_none() && e.level.draws_as(&r.level, &scene), "{} = {earlier}", r.level.name);
+                assert_eq!((e.flip_mean, e.time_ms), (r.flip_mean, r.time_ms), "{}: one measurement", r.level.name);
+            }
+            None => assert!(
+                !results[..k].iter().any(|o| o.same_as.is_none() && o.level.draws_as(&r.level, &scene)),
+                "{} was measured twice",
+                r.level.name
+            ),
+        }
+    }
+    let once = results.iter().filter(|r| r.same_as.is_some()).count();
+    assert!(once >= 3, "per-fragment lighting, MSAA 1×, mask bilinear and f32 lighting draw the same: {once}");
 
     // Error falls as tessellation rises until it reaches the image's sampling
     // floor (1 sample per pixel against 16); past it, it stays within 0.003.
@@ -193,4 +215,24 @@ fn the_ladder_runs_on_an_imported_model_without_tessellation_levels() {
     let (none, four) = (flip_of(&results, "MSAA 1×"), flip_of(&results, "MSAA 4×"));
     println!("torus knot: MSAA 1× FLIP {:.4}, 4× {:.4}", none.flip_mean, four.flip_mean);
     assert!(four.flip_mean < none.flip_mean, "antialiased silhouettes are closer to the reference");
+}
+
+/// The ladder reaches the reference: its best configuration (every pixel
+/// shaded at the reference's 4 × 4 samples, the finest mesh, f32) measures
+/// within twice the reference's own floor on the tube, sphere, plane and a
+/// model.
+#[test]
+fn the_best_configuration_measures_within_twice_the_reference_floor() {
+    let mut offscreen = crate::support::offscreen();
+    let mask = BlendMask::default();
+    let mut scenes: Vec<(&str, Scene)> =
+        phongmix::scene::ShapeKind::ALL.into_iter().map(|kind| (kind.name(), Scene::with_shape(kind))).collect();
+    scenes.push(("model", crate::support::knot_scene()));
+    for (name, scene) in scenes {
+        let reference = ladder::reference_image(&scene, &mask, SIZE).unwrap();
+        let floor = ladder::reference_floor(&scene, &mask, &reference).unwrap().flip_mean;
+        let best = ladder::measure(&mut offscreen, &scene, &mask, &reference, &ladder::Level::best(&scene)).unwrap();
+        println!("{name}: best FLIP {:.4} against a floor of {floor:.4} ({:.1} ms)", best.flip_mean, best.time_ms);
+        assert!(best.flip_mean <= 2.0 * floor, "{name}: best {} > 2 × floor {floor}", best.flip_mean);
+    }
 }

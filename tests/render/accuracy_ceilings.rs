@@ -57,9 +57,10 @@ fn every_ladder_level_stays_under_its_measured_ceiling() {
     }
     let results = ladder::run(&mut offscreen, &scene, &mask, (192, 144), &levels, &mut |_, _, _| true).unwrap();
     // FLIP against the 4×4 f64 reference at 192×144, measured on lavapipe.
-    const MEASURED: [(&str, f32); 17] = [
+    const MEASURED: [(&str, f32); 21] = [
         ("per-vertex lighting", 0.0242),
         ("per-fragment lighting", 0.0240),
+        ("frame per fragment", 0.0243),
         ("tessellation 64×8", 0.0514),
         ("tessellation 128×12", 0.0270),
         ("tessellation 256×16", 0.0223),
@@ -73,6 +74,9 @@ fn every_ladder_level_stays_under_its_measured_ceiling() {
         ("mask anisotropic 16×", 0.0210),
         ("MSAA 1×", 0.0240),
         ("MSAA 4×", 0.0219),
+        ("supersample 2×2", 0.0080),
+        ("supersample 4×4", 0.0054),
+        ("best: 4×4 samples · finest mesh · frame per fragment · f32", 0.0025),
         ("f32 lighting", 0.0240),
         ("f16 lighting", 0.0244),
     ];

@@ -28,10 +28,11 @@ pub fn knot_scene() -> phongmix::scene::Scene {
 }
 
 /// The lighting qualities a GPU-vs-reference test tries.
-pub const LIGHTING_QUALITIES: [&str; 3] = ["f32", "f16", "per vertex"];
+pub const LIGHTING_QUALITIES: [&str; 4] = ["f32", "f16", "per vertex", "frame per fragment"];
 
 /// `scene` at the lighting quality `name` (one of [`LIGHTING_QUALITIES`]):
-/// per fragment in f32 or f16, or per vertex; None for f16 where the
+/// per fragment in f32 or f16, per vertex, or per fragment with the frame
+/// projected per fragment; None for f16 where the
 /// adapter has no shader-f16.
 pub fn at_lighting_quality(
     offscreen: &OffscreenRenderer,
@@ -44,6 +45,7 @@ pub fn at_lighting_quality(
         "f16" if !offscreen.renderer.supports_f16() => return None,
         "f16" => scene.quality.precision = Precision::F16,
         "per vertex" => scene.quality.lighting = Lighting::PerVertex,
+        "frame per fragment" => scene.quality.lighting = Lighting::PerFragmentFrame,
         _ => {}
     }
     Some(scene)

@@ -148,6 +148,10 @@ fn shading(ui: &mut egui::Ui, scene: &mut Scene) {
         ui.label("Lighting").on_hover_text("Per pixel (exact Phong) or per vertex (Gouraud, cheaper)");
         ui.radio_value(&mut scene.quality.lighting, Lighting::PerFragment, "per fragment");
         ui.radio_value(&mut scene.quality.lighting, Lighting::PerVertex, "per vertex");
+        ui.radio_value(&mut scene.quality.lighting, Lighting::PerFragmentFrame, "frame per fragment").on_hover_text(
+            "Per fragment, with the tangent frame interpolated and the light and view directions projected \
+             per fragment (the seed projects them per vertex): exact on a coarse model",
+        );
     });
     shadows(ui, &mut scene.quality.shadows);
     ui.horizontal(|ui| {

@@ -179,12 +179,19 @@ impl AccuracyPanel {
 pub(in crate::ui) struct AccuracyDesk<'a> {
     pub(in crate::ui) accuracy: &'a mut AccuracyPanel,
     pub(in crate::ui) work: &'a mut Work,
+    /// File → Export image…'s settings: a supersampled level's samples go there.
+    pub(in crate::ui) export: &'a mut crate::ui::ExportSettings,
 }
 
 impl AccuracyDesk<'_> {
-    /// Applies a ladder level's quality (and resolution) to the scene.
+    /// Applies a ladder level's quality (and resolution) to the scene; a
+    /// supersampled level's samples per pixel become the export's (the
+    /// viewport draws one shading sample per pixel).
     pub fn apply_level(&mut self, level: &Level) {
         self.work.scene = Scene { camera: self.work.scene.camera, ..level.apply(&self.work.scene) };
+        if level.supersample > 1 {
+            self.export.supersample = level.supersample;
+        }
     }
 
     /// Starts measuring the ladder on the current scene (unless a run is on).
@@ -317,13 +324,23 @@ impl AccuracyDesk<'_> {
         }
     }
 
-    /// One row per level: Apply, its error map, name, FLIP and time; returns the level to apply.
+    /// One row per level measured: Apply, its error map, name (and the
+    /// levels that draw the same frames, in its tooltip), FLIP and time;
+    /// returns the level to apply.
     fn level_table(&mut self, ui: &mut egui::Ui) -> Option<usize> {
         let mut apply = None;
         let stale = self.accuracy_is_stale();
         egui::Grid::new("levels").striped(true).spacing([6.0, 2.0]).show(ui, |ui| {
-            for (k, r) in self.accuracy.results.iter().enumerate() {
-                let button = ui.small_button("Apply").accessible_name(format!("Apply {}", r.level.name));
+            let results = &self.accuracy.results;
+            for (k, r) in results.iter().enumerate().filter(|(_, r)| r.same_as.is_none()) {
+                let mut button = ui.small_button("Apply").accessible_name(format!("Apply {}", r.level.name));
+                if r.level.supersample > 1 {
+                    let k = r.level.supersample;
+                    button = button.on_hover_text(format!(
+                        "The view draws one shading sample per pixel; File → Export image… will use {}",
+                        k * k
+                    ));
+                }
                 if button.clicked() {
                     apply = Some(k);
                 }
@@ -331,7 +348,17 @@ impl AccuracyDesk<'_> {
                 if map.clicked() {
                     self.accuracy.overlay = Some(k);
                 }
-                ui.label(&r.level.name);
+                let alike: Vec<&str> = results
+                    .iter()
+                    .filter(|o| o.same_as.as_deref() == Some(r.level.name.as_str()))
+                    .map(|o| o.level.name.as_str())
+                    .collect();
+                if alike.is_empty() {
+                    ui.label(&r.level.name);
+                } else {
+                    let text = format!("{} (+{} alike)", r.level.name, alike.len());
+                    ui.label(text).on_hover_text(format!("The same frames, measured once: {}", alike.join(", ")));
+                }
                 ui.label(format!("FLIP {:.4}", r.flip_mean));
                 ui.label(format!("{:.2} ms", r.time_ms));
                 ui.end_row();
