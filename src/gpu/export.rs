@@ -1,7 +1,8 @@
 //! Rendering an image to a file: what `phongmix render` and the editor's
 //! File → Export image… both do, so the two write the same pixels — the
 //! GPU render at `supersample`× the size in each direction, averaged down
-//! (a box filter over the stored values, as an MSAA resolve does).
+//! (a box filter, as an MSAA resolve does) from a float target, so each
+//! pixel is rounded to 8 bits once, as the f64 reference's is.
 
 use std::path::Path;
 
@@ -57,26 +58,35 @@ pub fn render_image<'a>(
     supersample: u32,
 ) -> Result<RgbaImage, GpuError> {
     let k = supersample.clamp(1, MAX_SUPERSAMPLE);
+    if k == 1 {
+        return offscreen.render_rgba8(scene, mask, size);
+    }
     let large = (size.0.saturating_mul(k), size.1.saturating_mul(k));
-    let image = offscreen.render_rgba8(scene, mask, large)?;
-    Ok(if k == 1 { image } else { box_down(&image, k) })
+    if scene.quality.msaa > 1 {
+        // A float target is not multisampled everywhere: the 8-bit one, averaged.
+        let image = offscreen.render_rgba8(scene, mask, large)?;
+        let floats = image::DynamicImage::ImageRgba8(image).to_rgba32f();
+        return Ok(box_down(&floats, k));
+    }
+    Ok(box_down(&offscreen.render_rgba32f(scene, mask, large)?, k))
 }
 
-/// Each `k` × `k` block of `image` averaged into one pixel (rounded).
-fn box_down(image: &RgbaImage, k: u32) -> RgbaImage {
+/// Each `k` × `k` block of `image` averaged into one pixel, each channel
+/// clamped to [0, 1] and rounded to 8 bits (as `ReferenceImage::to_rgba8`).
+fn box_down(image: &image::Rgba32FImage, k: u32) -> RgbaImage {
     let (w, h) = (image.width() / k, image.height() / k);
-    let count = k * k;
+    let count = f64::from(k * k);
     RgbaImage::from_fn(w, h, |x, y| {
-        let mut sum = [0u32; 4];
+        let mut sum = [0f64; 4];
         for dy in 0..k {
             for dx in 0..k {
                 let p = image.get_pixel(x * k + dx, y * k + dy).0;
                 for (s, v) in sum.iter_mut().zip(p) {
-                    *s += u32::from(v);
+                    *s += f64::from(v);
                 }
             }
         }
-        image::Rgba(sum.map(|s| ((s + count / 2) / count) as u8))
+        image::Rgba(sum.map(|s| ((s / count).clamp(0.0, 1.0) * 255.0).round() as u8))
     })
 }
 
@@ -85,11 +95,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_box_filter_averages_each_block() {
+    fn the_box_filter_averages_each_block_and_rounds_once() {
         let image = RgbaImage::from_fn(4, 2, |x, _| {
-            if x % 2 == 0 { image::Rgba([0, 0, 0, 255]) } else { image::Rgba([255, 100, 1, 255]) }
+            if x % 2 == 0 { image::Rgba([0, 0, 0, 255]) } else { image::Rgba([255, 100, 2, 255]) }
         });
-        let down = box_down(&image, 2);
+        let down = box_down(&image::DynamicImage::ImageRgba8(image).to_rgba32f(), 2);
         assert_eq!(down.dimensions(), (2, 1));
         assert_eq!(down.get_pixel(0, 0).0, [128, 50, 1, 255]);
     }

@@ -74,9 +74,9 @@ fn every_ladder_level_stays_under_its_measured_ceiling() {
         ("mask anisotropic 16×", 0.0210),
         ("MSAA 1×", 0.0240),
         ("MSAA 4×", 0.0219),
-        ("supersample 2×2", 0.0080),
-        ("supersample 4×4", 0.0054),
-        ("best: 4×4 samples · finest mesh · frame per fragment · f32", 0.0025),
+        ("supersample 2×2", 0.0075),
+        ("supersample 4×4", 0.0046),
+        ("best: 4×4 samples · finest mesh · frame per fragment · f32", 0.0002),
         ("f32 lighting", 0.0240),
         ("f16 lighting", 0.0244),
     ];
