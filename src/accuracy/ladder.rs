@@ -262,6 +262,10 @@ pub struct LevelResult {
     /// The earlier level that draws the very same frames, whose
     /// measurement this is (identical configurations are measured once).
     pub same_as: Option<String>,
+    /// What each region (`regions::Region::ALL`: edges, highlights, β
+    /// transitions, the rest) contributes to `flip_mean` (they sum to it);
+    /// None where the view has no region map (an imported model).
+    pub regions: Option<[f32; 4]>,
 }
 
 pub(crate) fn median(mut values: Vec<f64>) -> f64 {
@@ -370,7 +374,18 @@ pub fn measure<'a>(
     reference: &image::RgbaImage,
     level: &Level,
 ) -> Result<LevelResult, GpuError> {
-    let mask = mask.into();
+    measure_in_regions(offscreen, scene, mask.into(), reference, level, None)
+}
+
+/// [`measure`], with its FLIP split over `regions` where given.
+fn measure_in_regions(
+    offscreen: &mut OffscreenRenderer,
+    scene: &Scene,
+    mask: BlendLayers<'_>,
+    reference: &image::RgbaImage,
+    level: &Level,
+    regions: Option<&super::regions::RegionMap>,
+) -> Result<LevelResult, GpuError> {
     let size = reference.dimensions();
     let s = level.apply(scene);
     let image = crate::gpu::render_image(offscreen, &s, mask, size, level.supersample)?;
@@ -391,6 +406,7 @@ pub fn measure<'a>(
         time_ms,
         clock,
         mesh_build_ms: tessellation.then(|| mesh_build_ms(&s.shape)),
+        regions: regions.map(|r| r.split(&map.to_vec())),
         flip_map,
         same_as: None,
     })
@@ -411,6 +427,7 @@ pub fn run<'a>(
         return Ok(Vec::new());
     }
     let reference = reference_image(scene, mask, size)?;
+    let regions = super::regions::RegionMap::of(scene, mask, size)?;
     let mut results: Vec<LevelResult> = Vec::with_capacity(levels.len());
     for (k, level) in levels.iter().enumerate() {
         if !progress(k + 1, levels.len() + 1, &level.name) {
@@ -420,7 +437,7 @@ pub fn run<'a>(
         let earlier = results.iter().find(|r| r.same_as.is_none() && r.level.draws_as(level, scene));
         let result = match earlier {
             Some(earlier) => measured_as(earlier, level, scene),
-            None => measure(offscreen, scene, mask, &reference, level)?,
+            None => measure_in_regions(offscreen, scene, mask, &reference, level, regions.as_ref())?,
         };
         results.push(result);
     }

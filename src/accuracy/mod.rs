@@ -5,6 +5,7 @@ pub mod hard_case_check;
 pub mod hard_cases;
 pub mod inspect;
 pub mod ladder;
+pub mod regions;
 pub mod report;
 pub mod search;
 mod shadow_cases;

@@ -25,14 +25,14 @@ fn cheapest(results: &[LevelResult]) -> f64 {
 /// error (`reference_floor_flip`) beside its own.
 pub fn csv(results: &[LevelResult], floor: &super::ImageError) -> String {
     let mut out = String::from(
-        "level,dimension,flip_mean,reference_floor_flip,rmse,geometric_error,time_ms,clock,mesh_build_ms,relative_cost,pareto,same_as\n",
+        "level,dimension,flip_mean,reference_floor_flip,rmse,geometric_error,time_ms,clock,mesh_build_ms,relative_cost,pareto,same_as,flip_edges,flip_highlights,flip_beta,flip_rest\n",
     );
     let (base, front) = (cheapest(results), pareto_front(results));
     for (r, on_front) in results.iter().zip(front) {
         let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6e}"));
         let _ = writeln!(
             out,
-            "{},{:?},{:.6},{:.6},{:.6},{},{:.4},{},{},{:.3},{},{}",
+            "{},{:?},{:.6},{:.6},{:.6},{},{:.4},{},{},{:.3},{},{},{}",
             r.level.name,
             r.level.dimension,
             r.flip_mean,
@@ -44,7 +44,8 @@ pub fn csv(results: &[LevelResult], floor: &super::ImageError) -> String {
             opt(r.mesh_build_ms),
             r.time_ms / base,
             on_front,
-            r.same_as.as_deref().unwrap_or("")
+            r.same_as.as_deref().unwrap_or(""),
+            r.regions.map_or(",,,".to_owned(), |p| p.map(|v| format!("{v:.6}")).join(","))
         );
     }
     out
@@ -85,6 +86,31 @@ pub fn markdown(results: &[LevelResult], floor: &super::ImageError, context: &st
             r.time_ms,
             r.time_ms / base
         );
+    }
+    out.push_str(&regions_table(results));
+    out
+}
+
+/// The second table: what each region contributes to each level's FLIP
+/// (they sum to it), where the view has a region map.
+fn regions_table(results: &[LevelResult]) -> String {
+    use super::regions::Region;
+    if results.iter().all(|r| r.regions.is_none()) {
+        return String::new();
+    }
+    let names: Vec<&str> = Region::ALL.iter().map(|r| r.label()).collect();
+    let mut out = format!(
+        "\nWhere the error is: the FLIP mean each region contributes (they sum to the level's): \
+         edges are silhouettes and occlusion edges, highlights where the specular terms bring \
+         over 0.1 of luminance, β transitions where β changes by over 0.05 to a neighbour.\n\n\
+         | level | {} |\n| --- |{}\n",
+        names.join(" | "),
+        " --- |".repeat(names.len())
+    );
+    for r in results.iter().filter(|r| r.same_as.is_none()) {
+        let Some(parts) = r.regions else { continue };
+        let cells: Vec<String> = parts.iter().map(|v| format!("{v:.4}")).collect();
+        let _ = writeln!(out, "| {} | {} |", r.level.name, cells.join(" | "));
     }
     out
 }

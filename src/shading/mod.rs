@@ -21,5 +21,5 @@ pub use phong::{
 };
 pub use raster::{ClipVertex, SampleHit, rasterize};
 pub use reference::{
-    PixelSample, ReferenceImage, ReferenceOptions, reference_bytes, reference_pixel, render_reference,
+    PixelSample, ReferenceImage, ReferenceOptions, pixel_samples, reference_bytes, reference_pixel, render_reference,
 };

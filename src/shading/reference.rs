@@ -135,22 +135,51 @@ pub fn reference_pixel<'a>(
     (width, height): (u32, u32),
     (x, y): (u32, u32),
 ) -> Result<Option<PixelSample>, BudgetError> {
-    let layers = layers.into();
-    if geometry::surface_of(&scene.shape).exact().is_none() || x >= width || y >= height {
+    if x >= width || y >= height {
         return Ok(None);
+    }
+    let at = (y * width + x) as usize;
+    Ok(pixel_samples_where(scene, layers.into(), (width, height), |i| i == at)?.swap_remove(at))
+}
+
+/// The [`PixelSample`] of every pixel of a `width × height` view (row 0 at
+/// the top), None where a pixel shows the background and for an imported
+/// model (no exact surface).
+pub fn pixel_samples<'a>(
+    scene: &Scene,
+    layers: impl Into<BlendLayers<'a>>,
+    size: (u32, u32),
+) -> Result<Vec<Option<PixelSample>>, BudgetError> {
+    pixel_samples_where(scene, layers.into(), size, |_| true)
+}
+
+/// [`pixel_samples`], evaluated only at the pixels `wanted` takes (by index).
+fn pixel_samples_where(
+    scene: &Scene,
+    layers: BlendLayers<'_>,
+    (width, height): (u32, u32),
+    wanted: impl Fn(usize) -> bool + Sync,
+) -> Result<Vec<Option<PixelSample>>, BudgetError> {
+    let pixels = width as usize * height as usize;
+    if geometry::surface_of(&scene.shape).exact().is_none() {
+        return Ok(vec![None; pixels]);
     }
     let (n, m) = scene.shape.resolution();
     budget::check(|| format!("the f64 reference at {width}×{height}"), reference_bytes(width, height, 1, (n, m)))?;
     let matrices = SceneMatrices::new(scene, f64::from(width) / f64::from(height));
     let vertices = grid_vertices(scene, &matrices, n, m);
     let hits = rasterize(&vertices, &grid_indices(n, m), width, height, scene.camera.near());
-    let Some(hit) = hits[(y * width + x) as usize] else { return Ok(None) };
     let rays = ShadowRays::new(scene)?;
-    let point = geometry::Surface::new(&scene.shape).eval(hit.uv);
-    let beta = layers.beta(matrices.texcoord(hit.uv), hit.uv, scene.quality.mask_filter, scene.shape.periodic());
-    let dirs = lit_stage(&matrices, rays.as_ref(), &point);
-    let dirs = shade_with_maps(scene, dirs, matrices.texcoord(hit.uv), beta, geometry::PARAMETRIC_HANDEDNESS);
-    Ok(Some(PixelSample { uv: hit.uv, point, dirs, beta }))
+    let surface = geometry::Surface::new(&scene.shape);
+    let sample = |hit: &SampleHit| {
+        let point = surface.eval(hit.uv);
+        let texcoord = matrices.texcoord(hit.uv);
+        let beta = layers.beta(texcoord, hit.uv, scene.quality.mask_filter, scene.shape.periodic());
+        let dirs = lit_stage(&matrices, rays.as_ref(), &point);
+        let dirs = shade_with_maps(scene, dirs, texcoord, beta, geometry::PARAMETRIC_HANDEDNESS);
+        PixelSample { uv: hit.uv, point, dirs, beta }
+    };
+    Ok(hits.par_iter().enumerate().map(|(i, hit)| hit.as_ref().filter(|_| wanted(i)).map(sample)).collect())
 }
 
 /// The `width × height` image whose pixels average their `ss × ss` samples.

@@ -60,6 +60,24 @@ fn the_default_scene_ladder_behaves_as_expected() {
             ),
         }
     }
+    // The split by region sums to the whole, and each setting fixes its own
+    // region: MSAA the edges, supersampling the β transitions.
+    for r in &results {
+        let parts = r.regions.unwrap_or_else(|| panic!("{}: split by region", r.level.name));
+        let sum: f32 = parts.iter().sum();
+        assert!(
+            (sum - r.flip_mean).abs() <= 1e-4 + 1e-3 * r.flip_mean,
+            "{}: {parts:?} vs {}",
+            r.level.name,
+            r.flip_mean
+        );
+    }
+    let [one, msaa, ss4] =
+        ["per-fragment lighting", "MSAA 4×", "supersample 4×4"].map(|n| flip_of(&results, n).regions.unwrap());
+    assert!(msaa[0] < 0.9 * one[0], "MSAA lowers the edges' error: {msaa:?} vs {one:?}");
+    assert!(ss4[2] < 0.5 * one[2], "supersampling lowers the β transitions': {ss4:?} vs {one:?}");
+    let map = phongmix::accuracy::regions::RegionMap::of(&scene, &mask, SIZE).unwrap().expect("an exact surface");
+    assert!(map.shares().iter().all(|s| *s > 0.0), "the seed's view has every region: {:?}", map.shares());
     let once = results.iter().filter(|r| r.same_as.is_some()).count();
     assert!(once >= 3, "per-fragment lighting, MSAA 1×, mask bilinear and f32 lighting draw the same: {once}");
 

@@ -359,7 +359,15 @@ impl AccuracyDesk<'_> {
                     let text = format!("{} (+{} alike)", r.level.name, alike.len());
                     ui.label(text).on_hover_text(format!("The same frames, measured once: {}", alike.join(", ")));
                 }
-                ui.label(format!("FLIP {:.4}", r.flip_mean));
+                let flip = ui.label(format!("FLIP {:.4}", r.flip_mean));
+                if let Some(parts) = r.regions {
+                    let split: Vec<String> = crate::accuracy::regions::Region::ALL
+                        .iter()
+                        .zip(parts)
+                        .map(|(region, v)| format!("{} {v:.4}", region.label()))
+                        .collect();
+                    flip.on_hover_text(format!("Where the error is: {}", split.join(", ")));
+                }
                 ui.label(format!("{:.2} ms", r.time_ms));
                 ui.end_row();
             }
