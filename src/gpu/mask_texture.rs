@@ -51,7 +51,12 @@ impl MaskTexture {
     ) -> Result<(Self, u64), GpuError> {
         let limit = device.limits().max_texture_dimension_2d;
         if mask.width() > limit || mask.height() > limit {
-            return Err(GpuError::MaskTooLarge { width: mask.width(), height: mask.height(), limit });
+            return Err(GpuError::MaskTooLarge {
+                what: "blend mask",
+                width: mask.width(),
+                height: mask.height(),
+                limit,
+            });
         }
         let size = wgpu::Extent3d { width: mask.width(), height: mask.height(), depth_or_array_layers: 1 };
         let mip_level_count = if mipmapped { level_count(mask.width(), mask.height()) } else { 1 };

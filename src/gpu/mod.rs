@@ -82,9 +82,11 @@ pub enum GpuError {
         /// The device's `max_buffer_size`.
         limit: u64,
     },
-    /// The blend mask is larger than the device's texture limit.
-    #[error("the blend mask is {width}×{height}; this GPU allows at most {limit} texels per side")]
+    /// An image (the blend mask, a normal map) is larger than the device's texture limit.
+    #[error("the {what} is {width}×{height}; this GPU allows at most {limit} texels per side")]
     MaskTooLarge {
+        /// What the image is ("blend mask", "normal map").
+        what: &'static str,
         /// Mask width.
         width: u32,
         /// Mask height.

@@ -83,7 +83,7 @@ fn upload(
     let (width, height) = (map.width(), map.height());
     let limit = device.limits().max_texture_dimension_2d;
     if width > limit || height > limit {
-        return Err(GpuError::MaskTooLarge { width, height, limit });
+        return Err(GpuError::MaskTooLarge { what: "normal map", width, height, limit });
     }
     let mip_level_count = if mipmapped { level_count(width, height) } else { 1 };
     let texture = device.create_texture(&wgpu::TextureDescriptor {

@@ -78,9 +78,10 @@ fn no_normal_maps(named: &[Option<String>; 2]) -> bool {
     named.iter().all(Option::is_none)
 }
 
+/// A file's `version` alone, read before its layout (presets, quality files).
 #[derive(Deserialize)]
-struct VersionProbe {
-    version: u32,
+pub(super) struct VersionProbe {
+    pub(super) version: u32,
 }
 
 /// Deepest nesting a preset may have (the real format needs 6 levels).

@@ -48,6 +48,13 @@ impl QualityFile {
 /// with its line:column and field, naming the file.
 pub fn load_quality(path: &Path) -> Result<QualityFile, PresetError> {
     let text = super::read_text(path)?;
+    // A newer file is refused as such before its (newer) layout is read.
+    let probe: super::format::VersionProbe = deserialize(path, &text)?;
+    if probe.version > QUALITY_FILE_VERSION {
+        let position = locate(&text, "version");
+        let (version, supported) = (probe.version, QUALITY_FILE_VERSION);
+        return Err(PresetError::TooNew { path: path.to_owned(), version, supported, position });
+    }
     let file: QualityFile = deserialize(path, &text)?;
     let mut problems = Vec::new();
     let mut fail = |field: &str, problem: String| {

@@ -115,6 +115,14 @@ fn bench_writes_a_configuration_that_render_applies_and_a_bad_one_is_named() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&refused.stderr);
     assert!(!refused.status.success() && stderr.contains("broken.ron") && stderr.contains("quality.msaa"), "{stderr}");
+    // A file written by a newer phongmix is refused as such, at its version.
+    let newer = dir.path().join("newer.ron");
+    std::fs::write(&newer, regex_free_replace(&text, "version: 1", "version: 999")).unwrap();
+    let message = phongmix::preset::load_quality(&newer).unwrap_err().to_string();
+    assert!(
+        message.contains("newer.ron") && message.contains("format version 999 is newer than this phongmix supports"),
+        "{message}"
+    );
     assert!(
         phongmix::preset::load_quality(&dir.path().join("missing.ron"))
             .unwrap_err()
