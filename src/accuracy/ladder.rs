@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
+pub(crate) use super::timing::time_level;
 use super::{geometric, image_error};
 use crate::geometry;
 use crate::gpu::{GpuError, OffscreenRenderer};
@@ -107,6 +108,12 @@ impl Level {
         let k = REFERENCE_SUPERSAMPLE;
         let name = format!("best: {k}×{k} samples · finest mesh · frame per fragment · f32");
         Self { name, dimension: Dimension::Combined, quality, resolution, supersample: k }
+    }
+
+    /// The size a frame of this level is drawn (and timed) at for an image of `size`.
+    pub fn timed_size(&self, size: (u32, u32)) -> (u32, u32) {
+        let k = self.supersample.max(1);
+        (size.0 * k, size.1 * k)
     }
 
     /// Whether `other` draws the very same frames (the same scene quality,
@@ -253,6 +260,9 @@ pub struct LevelResult {
     pub geometric_error: Option<f64>,
     /// Median frame time, ms.
     pub time_ms: f64,
+    /// How far the timing rounds' medians spread: (largest − smallest) /
+    /// `time_ms` (0 where the level was timed in one go).
+    pub time_spread: f64,
     /// The clock that measured `time_ms`.
     pub clock: Clock,
     /// Median CPU time of building the mesh, ms (tessellation levels).
@@ -317,44 +327,6 @@ fn reference_at(
     Ok(render_reference(&exact, mask, size.0, size.1, options)?.to_rgba8())
 }
 
-/// The median frame time of `scene` at `size` (ms) and the clock that measured it.
-pub(crate) fn time_level(
-    offscreen: &mut OffscreenRenderer,
-    scene: &Scene,
-    mask: BlendLayers<'_>,
-    size: (u32, u32),
-) -> Result<(f64, Clock), GpuError> {
-    let mut times = Vec::with_capacity(TIMED_FRAMES);
-    let mut clock = Clock::WallClock;
-    // Every frame draws its shadow maps, as when a light moves.
-    offscreen.renderer.set_shadow_cache(false);
-    let timed = time_frames(offscreen, scene, mask, size, &mut times, &mut clock);
-    offscreen.renderer.set_shadow_cache(true);
-    timed?;
-    Ok((median(times), clock))
-}
-
-fn time_frames(
-    offscreen: &mut OffscreenRenderer,
-    scene: &Scene,
-    mask: BlendLayers<'_>,
-    size: (u32, u32),
-    times: &mut Vec<f64>,
-    clock: &mut Clock,
-) -> Result<(), GpuError> {
-    for frame in 0..WARM_UP_FRAMES + TIMED_FRAMES {
-        // A new camera angle each frame, so every frame really draws.
-        let mut s = scene.clone();
-        s.camera.yaw_deg += (frame % 2) as f32 * 1e-3;
-        let t = offscreen.time_frame(&s, mask, size)?;
-        if frame >= WARM_UP_FRAMES {
-            *clock = if t.gpu.is_some() { Clock::GpuTimestamps } else { Clock::WallClock };
-            times.push(t.gpu.unwrap_or(t.wall).as_secs_f64() * 1e3);
-        }
-    }
-    Ok(())
-}
-
 fn mesh_build_ms(shape: &Shape) -> f64 {
     let times = (0..5)
         .map(|_| {
@@ -374,7 +346,7 @@ pub fn measure<'a>(
     reference: &image::RgbaImage,
     level: &Level,
 ) -> Result<LevelResult, GpuError> {
-    measure_in_regions(offscreen, scene, mask.into(), reference, level, None)
+    measure_in_regions(offscreen, scene, mask.into(), reference, level, None, true)
 }
 
 /// [`measure`], with its FLIP split over `regions` where given.
@@ -385,6 +357,7 @@ fn measure_in_regions(
     reference: &image::RgbaImage,
     level: &Level,
     regions: Option<&super::regions::RegionMap>,
+    timed: bool,
 ) -> Result<LevelResult, GpuError> {
     let size = reference.dimensions();
     let s = level.apply(scene);
@@ -394,9 +367,9 @@ fn measure_in_regions(
     let flip_map = image::RgbImage::from_raw(size.0, size.1, map.apply_color_lut(&nv_flip::magma_lut()).to_vec())
         .unwrap_or_else(|| image::RgbImage::new(size.0, size.1));
     // A supersampled frame is drawn at its full size (the average down is
-    // the export's CPU box filter, not timed).
-    let k = level.supersample.max(1);
-    let (time_ms, clock) = time_level(offscreen, &s, mask, (size.0 * k, size.1 * k))?;
+    // the export's CPU box filter, not timed). The ladder times in rounds.
+    let (time_ms, clock) =
+        if timed { time_level(offscreen, &s, mask, level.timed_size(size))? } else { (0.0, Clock::WallClock) };
     let tessellation = level.resolution.is_some();
     Ok(LevelResult {
         level: level.clone(),
@@ -404,6 +377,7 @@ fn measure_in_regions(
         rmse: error.rmse,
         geometric_error: tessellation.then(|| geometric::analytic_error(&s.shape)),
         time_ms,
+        time_spread: 0.0,
         clock,
         mesh_build_ms: tessellation.then(|| mesh_build_ms(&s.shape)),
         regions: regions.map(|r| r.split(&map.to_vec())),
@@ -423,24 +397,29 @@ pub fn run<'a>(
     progress: &mut dyn FnMut(usize, usize, &str) -> bool,
 ) -> Result<Vec<LevelResult>, GpuError> {
     let mask = mask.into();
-    if !progress(0, levels.len() + 1, "f64 reference") {
+    let total = levels.len() + 1 + super::timing::ROUNDS;
+    if !progress(0, total, "f64 reference") {
         return Ok(Vec::new());
     }
     let reference = reference_image(scene, mask, size)?;
     let regions = super::regions::RegionMap::of(scene, mask, size)?;
     let mut results: Vec<LevelResult> = Vec::with_capacity(levels.len());
     for (k, level) in levels.iter().enumerate() {
-        if !progress(k + 1, levels.len() + 1, &level.name) {
-            break;
+        if !progress(k + 1, total, &level.name) {
+            return Ok(results);
         }
         // The same frames under another name are measured once.
         let earlier = results.iter().find(|r| r.same_as.is_none() && r.level.draws_as(level, scene));
         let result = match earlier {
             Some(earlier) => measured_as(earlier, level, scene),
-            None => measure_in_regions(offscreen, scene, mask, &reference, level, regions.as_ref())?,
+            None => measure_in_regions(offscreen, scene, mask, &reference, level, regions.as_ref(), false)?,
         };
         results.push(result);
     }
+    let first_round = levels.len() + 1;
+    super::timing::time_in_rounds(offscreen, scene, mask, size, &mut results, &mut |round| {
+        progress(first_round + round, total, &format!("timing, round {} of {}", round + 1, super::timing::ROUNDS))
+    })?;
     Ok(results)
 }
 

@@ -9,6 +9,7 @@ pub mod regions;
 pub mod report;
 pub mod search;
 mod shadow_cases;
+mod timing;
 
 use image::RgbaImage;
 

@@ -25,14 +25,14 @@ fn cheapest(results: &[LevelResult]) -> f64 {
 /// error (`reference_floor_flip`) beside its own.
 pub fn csv(results: &[LevelResult], floor: &super::ImageError) -> String {
     let mut out = String::from(
-        "level,dimension,flip_mean,reference_floor_flip,rmse,geometric_error,time_ms,clock,mesh_build_ms,relative_cost,pareto,same_as,flip_edges,flip_highlights,flip_beta,flip_rest\n",
+        "level,dimension,flip_mean,reference_floor_flip,rmse,geometric_error,time_ms,clock,mesh_build_ms,relative_cost,pareto,same_as,flip_edges,flip_highlights,flip_beta,flip_rest,time_spread\n",
     );
     let (base, front) = (cheapest(results), pareto_front(results));
     for (r, on_front) in results.iter().zip(front) {
         let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6e}"));
         let _ = writeln!(
             out,
-            "{},{:?},{:.6},{:.6},{:.6},{},{:.4},{},{},{:.3},{},{},{}",
+            "{},{:?},{:.6},{:.6},{:.6},{},{:.4},{},{},{:.3},{},{},{},{:.4}",
             r.level.name,
             r.level.dimension,
             r.flip_mean,
@@ -45,7 +45,8 @@ pub fn csv(results: &[LevelResult], floor: &super::ImageError) -> String {
             r.time_ms / base,
             on_front,
             r.same_as.as_deref().unwrap_or(""),
-            r.regions.map_or(",,,".to_owned(), |p| p.map(|v| format!("{v:.6}")).join(","))
+            r.regions.map_or(",,,".to_owned(), |p| p.map(|v| format!("{v:.6}")).join(",")),
+            r.time_spread
         );
     }
     out
@@ -60,7 +61,8 @@ pub fn markdown(results: &[LevelResult], floor: &super::ImageError, context: &st
     });
     let context = if context.is_empty() { String::new() } else { format!("{context}\n\n") };
     let mut out = format!(
-        "{context}Time: median of 20 frames after 3 warm-up frames, {clock}. \
+        "{context}Time: median of 20 frames in 4 interleaved rounds (each level 5 frames a round, \
+         after warm-up), {clock}; ± the spread of the rounds' medians. \
          Error: against the f64 reference (exact surface, 4×4 samples per pixel). \
          ★ = on the Pareto front (no level is both faster and more accurate); \
          a level that draws the same frames as an earlier one is measured once (= that level).\n\n\
@@ -78,12 +80,13 @@ pub fn markdown(results: &[LevelResult], floor: &super::ImageError, context: &st
         let build = r.mesh_build_ms.map_or("–".to_owned(), |b| format!("{b:.2}"));
         let _ = writeln!(
             out,
-            "| {}{star} | {:.4} | {:.4} | {:.4} | {geo} | {:.2} | {:.2} | {build} |",
+            "| {}{star} | {:.4} | {:.4} | {:.4} | {geo} | {:.2} ±{:.0}% | {:.2} | {build} |",
             r.level.name,
             r.flip_mean,
             floor.flip_mean,
             r.rmse,
             r.time_ms,
+            r.time_spread * 100.0,
             r.time_ms / base
         );
     }

@@ -98,6 +98,7 @@ fn the_default_scene_ladder_behaves_as_expected() {
     assert!(front.iter().any(|on| *on) && !front.iter().all(|on| *on));
     for r in &results {
         assert!(r.time_ms > 0.0 && r.time_ms.is_finite(), "{}: measured time", r.level.name);
+        assert!(r.time_spread >= 0.0 && r.time_spread.is_finite(), "{}: the rounds' spread", r.level.name);
         assert_eq!(r.flip_map.dimensions(), SIZE);
     }
 }

@@ -290,7 +290,7 @@ impl AccuracyDesk<'_> {
             ladder::Clock::WallClock => "wall clock (submit + wait)",
         };
         ui.weak(format!(
-            "Time: median of {} frames, {clock}. Red: the Pareto front. Click a point to apply it.",
+            "Time: median of {} frames in interleaved rounds, {clock}. Red: the Pareto front. Click a point to apply it.",
             ladder::TIMED_FRAMES
         ));
         if let Some(floor) = self.accuracy.floor {
@@ -368,7 +368,8 @@ impl AccuracyDesk<'_> {
                         .collect();
                     flip.on_hover_text(format!("Where the error is: {}", split.join(", ")));
                 }
-                ui.label(format!("{:.2} ms", r.time_ms));
+                ui.label(format!("{:.2} ms ±{:.0}%", r.time_ms, r.time_spread * 100.0))
+                    .on_hover_text("The spread of the timing rounds' medians: how far one figure can be trusted");
                 ui.end_row();
             }
         });

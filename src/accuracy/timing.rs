@@ -1,0 +1,114 @@
+//! Frame times a user can trust: a level is timed over many frames after
+//! warm-up, and the ladder times its levels in interleaved rounds (every
+//! level a few frames per round, round after round), so a slow spell of
+//! the machine lands on all levels alike instead of on whichever ran then;
+//! the spread of the rounds' medians says how far one figure can be trusted.
+
+use super::ladder::{Clock, LevelResult, TIMED_FRAMES, WARM_UP_FRAMES, median};
+use crate::gpu::{GpuError, OffscreenRenderer};
+use crate::mask::BlendLayers;
+use crate::scene::Scene;
+
+/// Timing rounds of the ladder.
+pub const ROUNDS: usize = 4;
+/// Timed frames per level per round ([`ROUNDS`] × this = [`TIMED_FRAMES`]).
+const FRAMES_PER_ROUND: usize = TIMED_FRAMES / ROUNDS;
+
+/// The median frame time of `scene` at `size` (ms) and the clock that measured it.
+pub(crate) fn time_level(
+    offscreen: &mut OffscreenRenderer,
+    scene: &Scene,
+    mask: BlendLayers<'_>,
+    size: (u32, u32),
+) -> Result<(f64, Clock), GpuError> {
+    let (times, clock) =
+        without_shadow_cache(offscreen, |o| frames(o, scene, mask, size, WARM_UP_FRAMES, TIMED_FRAMES))?;
+    Ok((median(times), clock))
+}
+
+/// Times every result not measured as another's (`same_as`) in
+/// [`ROUNDS`] interleaved rounds and sets its `time_ms` (the median of all
+/// its frames), `time_spread` and `clock`; the others take their earlier
+/// level's. `round(k)` is called before each round and may return false to
+/// stop (the times so far stand).
+pub(crate) fn time_in_rounds(
+    offscreen: &mut OffscreenRenderer,
+    scene: &Scene,
+    mask: BlendLayers<'_>,
+    size: (u32, u32),
+    results: &mut [LevelResult],
+    round: &mut dyn FnMut(usize) -> bool,
+) -> Result<(), GpuError> {
+    let timed: Vec<usize> = (0..results.len()).filter(|&i| results[i].same_as.is_none()).collect();
+    let mut all = vec![Vec::new(); results.len()];
+    let mut medians = vec![Vec::new(); results.len()];
+    without_shadow_cache(offscreen, |o| {
+        for k in 0..ROUNDS {
+            if !round(k) {
+                break;
+            }
+            for &i in &timed {
+                let level = &results[i].level;
+                // The first frame after another level's re-uploads its mesh: warm up each round.
+                let warm = if k == 0 { WARM_UP_FRAMES } else { 1 };
+                let (times, clock) =
+                    frames(o, &level.apply(scene), mask, level.timed_size(size), warm, FRAMES_PER_ROUND)?;
+                medians[i].push(median(times.clone()));
+                all[i].extend(times);
+                results[i].clock = clock;
+            }
+        }
+        Ok(((), Clock::WallClock))
+    })?;
+    for &i in &timed {
+        if all[i].is_empty() {
+            continue;
+        }
+        let time = median(std::mem::take(&mut all[i]));
+        let (lo, hi) = medians[i].iter().fold((f64::INFINITY, 0.0_f64), |(lo, hi), m| (lo.min(*m), hi.max(*m)));
+        results[i].time_ms = time;
+        results[i].time_spread = if time > 0.0 { (hi - lo) / time } else { 0.0 };
+    }
+    for i in 0..results.len() {
+        let Some(earlier) = results[i].same_as.clone() else { continue };
+        if let Some(e) = results.iter().find(|r| r.level.name == earlier).map(|e| (e.time_ms, e.time_spread, e.clock)) {
+            (results[i].time_ms, results[i].time_spread, results[i].clock) = e;
+        }
+    }
+    Ok(())
+}
+
+/// Runs `timing` with shadow maps redrawn every frame (as when a light moves).
+fn without_shadow_cache<T>(
+    offscreen: &mut OffscreenRenderer,
+    timing: impl FnOnce(&mut OffscreenRenderer) -> Result<(T, Clock), GpuError>,
+) -> Result<(T, Clock), GpuError> {
+    offscreen.renderer.set_shadow_cache(false);
+    let timed = timing(offscreen);
+    offscreen.renderer.set_shadow_cache(true);
+    timed
+}
+
+/// `count` frame times (ms) of `scene` at `size` after `warm` untimed frames, and their clock.
+fn frames(
+    offscreen: &mut OffscreenRenderer,
+    scene: &Scene,
+    mask: BlendLayers<'_>,
+    size: (u32, u32),
+    warm: usize,
+    count: usize,
+) -> Result<(Vec<f64>, Clock), GpuError> {
+    let mut times = Vec::with_capacity(count);
+    let mut clock = Clock::WallClock;
+    for frame in 0..warm + count {
+        // A new camera angle each frame, so every frame really draws.
+        let mut s = scene.clone();
+        s.camera.yaw_deg += (frame % 2) as f32 * 1e-3;
+        let t = offscreen.time_frame(&s, mask, size)?;
+        if frame >= warm {
+            clock = if t.gpu.is_some() { Clock::GpuTimestamps } else { Clock::WallClock };
+            times.push(t.gpu.unwrap_or(t.wall).as_secs_f64() * 1e3);
+        }
+    }
+    Ok((times, clock))
+}
