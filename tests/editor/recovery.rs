@@ -348,7 +348,11 @@ fn a_copy_waits_for_a_pause_but_never_longer_than_the_bound() {
     let at = first as f64 * 0.05;
     assert!(at > phongmix::ui::BOUND_SECONDS - 1.0, "no copy while the user keeps going, before the bound ({at} s)");
     wait_idle(&mut harness);
-    // One more change, then the user stops: the copy comes once the pause is long enough.
+    // One more change (made as a user makes it, with the pointer moving: the
+    // pause counts from the last input, and waiting for the copy above took
+    // a machine-dependent number of frames), then the user stops: the copy
+    // comes once the pause is long enough.
+    harness.hover_at(egui::pos2(620.0, 410.0));
     harness.state_mut().scene_mut().materials[0].shininess = 99.0;
     harness.step();
     let mut frames = 0;
