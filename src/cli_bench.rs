@@ -77,15 +77,14 @@ fn ladder_report(
     for reason in &skipped {
         eprintln!("skipped: {reason}");
     }
-    let bar = progress_bar(levels.len() + 2);
-    let results = ladder::run(offscreen, scene, layers, size, &levels, &mut |done, _, name| {
-        bar.set_position(done as u64);
-        bar.set_message(name.to_owned());
-        true
-    })?;
-    bar.set_message("the reference's own error (8×8 samples per pixel)");
-    let reference = ladder::reference_image(scene, layers, size)?;
-    let floor = ladder::reference_floor(scene, layers, &reference)?;
+    let bar = progress_bar(0);
+    let (results, floor) =
+        ladder::run_with_floor(offscreen, scene, layers, size, &levels, &mut |done, total, name| {
+            bar.set_length(total as u64);
+            bar.set_position(done as u64);
+            bar.set_message(name.to_owned());
+            true
+        })?;
     bar.finish_with_message("done");
     let mut md = report::markdown(&results, &floor, &format!("{context}\n\n{}", report::floor_line(&floor)));
     for reason in &skipped {

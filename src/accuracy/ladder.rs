@@ -402,6 +402,42 @@ pub fn run<'a>(
         return Ok(Vec::new());
     }
     let reference = reference_image(scene, mask, size)?;
+    run_against(offscreen, scene, mask, &reference, levels, &mut |done, _, name| progress(done, total, name))
+}
+
+/// [`run`], then the reference's own floor, from one reference image
+/// (rendered once for both); `progress` counts every step, the floor's too.
+pub fn run_with_floor<'a>(
+    offscreen: &mut OffscreenRenderer,
+    scene: &Scene,
+    mask: impl Into<BlendLayers<'a>>,
+    size: (u32, u32),
+    levels: &[Level],
+    progress: &mut dyn FnMut(usize, usize, &str) -> bool,
+) -> Result<(Vec<LevelResult>, super::ImageError), GpuError> {
+    let mask = mask.into();
+    let total = levels.len() + 2 + super::timing::ROUNDS;
+    if !progress(0, total, "f64 reference") {
+        return Ok((Vec::new(), super::ImageError { flip_mean: 0.0, rmse: 0.0 }));
+    }
+    let reference = reference_image(scene, mask, size)?;
+    let results =
+        run_against(offscreen, scene, mask, &reference, levels, &mut |done, _, name| progress(done, total, name))?;
+    progress(total - 1, total, "the reference's own error (8×8 samples per pixel)");
+    let floor = reference_floor(scene, mask, &reference)?;
+    Ok((results, floor))
+}
+
+/// Every level against `reference` (`progress` as in [`run`], from 1).
+fn run_against(
+    offscreen: &mut OffscreenRenderer,
+    scene: &Scene,
+    mask: BlendLayers<'_>,
+    reference: &image::RgbaImage,
+    levels: &[Level],
+    progress: &mut dyn FnMut(usize, usize, &str) -> bool,
+) -> Result<Vec<LevelResult>, GpuError> {
+    let (total, size) = (levels.len() + 1 + super::timing::ROUNDS, reference.dimensions());
     let regions = super::regions::RegionMap::of(scene, mask, size)?;
     let mut results: Vec<LevelResult> = Vec::with_capacity(levels.len());
     for (k, level) in levels.iter().enumerate() {
@@ -412,7 +448,7 @@ pub fn run<'a>(
         let earlier = results.iter().find(|r| r.same_as.is_none() && r.level.draws_as(level, scene));
         let result = match earlier {
             Some(earlier) => measured_as(earlier, level, scene),
-            None => measure_in_regions(offscreen, scene, mask, &reference, level, regions.as_ref(), false)?,
+            None => measure_in_regions(offscreen, scene, mask, reference, level, regions.as_ref(), false)?,
         };
         results.push(result);
     }

@@ -51,10 +51,7 @@ fn measure(
         return Ok(Outcome { results: found.results, skipped: Vec::new(), floor: found.floor, search });
     }
     let (levels, skipped) = ladder::levels(scene, offscreen.renderer.supports_f16());
-    let results = ladder::run(offscreen, scene, layers, size, &levels, progress)?;
-    progress(levels.len() + 1, levels.len() + 2, "the reference's own error (8×8 samples per pixel)");
-    let reference = ladder::reference_image(scene, layers, size)?;
-    let floor = ladder::reference_floor(scene, layers, &reference)?;
+    let (results, floor) = ladder::run_with_floor(offscreen, scene, layers, size, &levels, progress)?;
     Ok(Outcome { results, skipped, floor, search: None })
 }
 
