@@ -9,6 +9,7 @@ pub mod allocator;
 pub mod budget;
 pub mod cancel;
 pub mod editor;
+pub mod export;
 pub mod fsio;
 pub mod geometry;
 pub mod gpu;

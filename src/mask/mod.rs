@@ -28,7 +28,7 @@ pub use paint_layer::{
 };
 pub use patterns::MaskPattern;
 pub use region::TexelRect;
-pub use sample::{Addressing, REPEAT};
+pub use sample::{Addressing, REPEAT, bilinear};
 pub use surface_atlas::SurfaceAtlas;
 pub use textures::{SceneTextures, TexturesRevision};
 

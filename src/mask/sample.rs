@@ -58,7 +58,7 @@ impl BlendMask {
 /// the bilinear interpolation between the four texel centres around it;
 /// each axis repeating or clamped to the edge. Masks and paint layers (whose
 /// texels are premultiplied on the fly) sample through here.
-pub(super) fn bilinear(
+pub fn bilinear(
     (width, height): (u32, u32),
     uv: DVec2,
     nearest: bool,

@@ -107,21 +107,27 @@ pub fn to_gltf_external(data: &ModelData, bin_name: &str) -> (String, Vec<u8>) {
 /// The model as one binary glTF (`.glb`).
 pub fn to_glb(data: &ModelData) -> Vec<u8> {
     let (json, bin) = gltf_parts(data, None);
-    let mut json = json.into_bytes();
-    while !json.len().is_multiple_of(4) {
-        json.push(b' ');
-    }
-    let total = 12 + 8 + json.len() + 8 + bin.len();
+    glb_container(json.as_bytes(), &bin)
+}
+
+/// A binary glTF of `json` and its binary chunk `bin`: the 12-byte header
+/// and two chunks, each padded to 4 bytes (JSON with spaces, binary with zeros).
+pub fn glb_container(json: &[u8], bin: &[u8]) -> Vec<u8> {
+    let pad = |len: usize| len.next_multiple_of(4) - len;
+    let (json_len, bin_len) = (json.len() + pad(json.len()), bin.len() + pad(bin.len()));
+    let total = 12 + 8 + json_len + 8 + bin_len;
     let mut out = Vec::with_capacity(total);
     out.extend_from_slice(b"glTF");
     out.extend_from_slice(&2u32.to_le_bytes());
     out.extend_from_slice(&(total as u32).to_le_bytes());
-    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
+    out.extend_from_slice(&(json_len as u32).to_le_bytes());
     out.extend_from_slice(b"JSON");
-    out.extend_from_slice(&json);
-    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+    out.extend_from_slice(json);
+    out.extend(std::iter::repeat_n(b' ', pad(json.len())));
+    out.extend_from_slice(&(bin_len as u32).to_le_bytes());
     out.extend_from_slice(b"BIN\0");
-    out.extend_from_slice(&bin);
+    out.extend_from_slice(bin);
+    out.extend(std::iter::repeat_n(0, pad(bin.len())));
     out
 }
 
