@@ -11,8 +11,8 @@ use phongmix::accuracy::report;
 use phongmix::accuracy::search::{self, Goal};
 use phongmix::fsio::{self, shown};
 use phongmix::gpu::OffscreenRenderer;
-use phongmix::mask::{BlendLayers, BlendMask};
-use phongmix::preset::{self, QUALITY_FILE_VERSION, QualityFile};
+use phongmix::mask::BlendLayers;
+use phongmix::preset::{QUALITY_FILE_VERSION, QualityFile};
 use phongmix::scene::Scene;
 
 fn progress_bar(length: usize) -> indicatif::ProgressBar {
@@ -26,13 +26,7 @@ fn progress_bar(length: usize) -> indicatif::ProgressBar {
 
 /// The ladder (no goal) or the search for `goal` on a preset (default: the seed's tube).
 pub fn bench(preset_path: Option<&Path>, size: (u32, u32), out: &Path, goal: Option<Goal>) -> Result<()> {
-    let (scene, mask, paint) = match preset_path {
-        Some(path) => {
-            let loaded = preset::load_file_or_built_in(path)?;
-            (loaded.scene, loaded.mask, loaded.paint)
-        }
-        None => (Scene::default(), BlendMask::default(), None),
-    };
+    let (scene, mask, paint) = crate::cli_scene::load(preset_path)?;
     let layers = BlendLayers { pattern: &mask, paint: paint.as_ref() };
     std::fs::create_dir_all(out.join("flip")).with_context(|| format!("cannot create `{}`", shown(out)))?;
     for name in ["results.csv", "report.md", "accuracy.png", "quality.ron"] {

@@ -7,19 +7,10 @@ use anyhow::Result;
 
 use phongmix::accuracy::inspect;
 use phongmix::gpu::OffscreenRenderer;
-use phongmix::mask::BlendMask;
-use phongmix::preset;
-use phongmix::scene::Scene;
 
 /// Prints the inspection of `pixel` of the preset (default: the seed's tube) at `size`.
 pub fn inspect(preset_path: Option<&Path>, size: (u32, u32), pixel: (u32, u32)) -> Result<()> {
-    let (scene, mask, paint) = match preset_path {
-        Some(path) => {
-            let loaded = preset::load_file_or_built_in(path)?;
-            (loaded.scene, loaded.mask, loaded.paint)
-        }
-        None => (Scene::default(), BlendMask::default(), None),
-    };
+    let (scene, mask, paint) = crate::cli_scene::load(preset_path)?;
     let layers = phongmix::mask::BlendLayers { pattern: &mask, paint: paint.as_ref() };
     let mut offscreen = OffscreenRenderer::new()?;
     let inspection = inspect::inspect(&mut offscreen, &scene, layers, size, pixel)?;

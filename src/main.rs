@@ -15,7 +15,9 @@ use phongmix::scene::{Scene, ShadingMode, Shape, ShapeKind};
 use phongmix::shading::{ReferenceOptions, render_reference};
 
 mod cli_bench;
+mod cli_export;
 mod cli_inspect;
+mod cli_scene;
 
 /// Largest image side `render` accepts.
 const MAX_SIDE: u32 = 16384;
@@ -92,6 +94,9 @@ enum Command {
         #[arg(long, value_parser = cli_inspect::parse_pixel)]
         pixel: (u32, u32),
     },
+    /// Export the material: baked maps and material.json into a folder, or a
+    /// glTF binary (.glb) with a PBR material fitted to the Phong material.
+    Export(cli_export::ExportArgs),
     /// Write the built-in figure blend mask as a PNG.
     Mask {
         /// Output file.
@@ -179,7 +184,7 @@ fn parse_size(text: &str) -> Result<(u32, u32), String> {
 }
 
 /// The commands, for the message that a mistyped one gets.
-const COMMANDS: &str = "render, check, bench, check-hard-cases, inspect, mask";
+const COMMANDS: &str = "render, check, bench, check-hard-cases, inspect, export, mask";
 
 /// The editor's preset argument: a `.ron` file or a built-in preset's name;
 /// anything else is most likely a mistyped command, and is refused as a
@@ -390,6 +395,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
         Some(Command::Inspect { preset, size, pixel }) => {
             cli_inspect::inspect(preset.as_deref(), size, pixel).map(|()| ExitCode::SUCCESS)
         }
+        Some(Command::Export(args)) => cli_export::export(&args).map(|()| ExitCode::SUCCESS),
         Some(Command::Mask { out, size }) => {
             fsio::resolve_destination(&out)?;
             figure_mask(size).save(&out)?;
