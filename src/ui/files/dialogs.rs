@@ -107,6 +107,8 @@ impl FileDesk<'_> {
             DialogKind::ExportMask if self.tool.target == PaintTarget::Surface => format!("{stem}-paint.png"),
             DialogKind::ExportMask => format!("{stem}-mask.png"),
             DialogKind::ExportImage => format!("{stem}.png"),
+            DialogKind::ExportMaterial => format!("{stem}.glb"),
+            DialogKind::ExportMaterialMaps => crate::export::maps::SIDECAR.to_owned(),
             DialogKind::Open | DialogKind::ImportMask | DialogKind::ImportModel | DialogKind::ImportNormalMap(_) => {
                 String::new()
             }
@@ -181,6 +183,14 @@ impl FileDesk<'_> {
                 self.painting().export_layer(&path);
             }
             DialogKind::ExportImage => self.export.start(&path, self.work),
+            DialogKind::ExportMaterial => {
+                let path = if path.extension().is_some() { path } else { path.with_extension("glb") };
+                self.export.start_material(crate::export::Destination::Glb(path), self.work);
+            }
+            DialogKind::ExportMaterialMaps => {
+                let folder = path.parent().map_or_else(|| PathBuf::from("."), Path::to_owned);
+                self.export.start_material(crate::export::Destination::Maps(folder), self.work);
+            }
             DialogKind::ImportModel => self.start_import_model(ctx, &path),
             DialogKind::ImportNormalMap(material) => self.start_import_normal_map(ctx, &path, material),
         }

@@ -54,6 +54,8 @@ impl DialogKind {
             Self::ImportModel => "Import model",
             Self::ImportNormalMap(0) => "Normal map for material 0",
             Self::ImportNormalMap(_) => "Normal map for material 1",
+            Self::ExportMaterial => "Export material as glTF",
+            Self::ExportMaterialMaps => "Export material maps (into material.json's folder)",
         }
     }
 
@@ -66,12 +68,17 @@ impl DialogKind {
             Self::ExportImage => &["png", "jpg", "jpeg"],
             Self::ImportModel => &["obj", "gltf", "glb"],
             Self::ImportNormalMap(_) => &["png"],
+            Self::ExportMaterial => &["glb"],
+            Self::ExportMaterialMaps => &["json"],
         }
     }
 
     /// True for the dialogs that choose a new file's name.
     pub fn saves(self) -> bool {
-        matches!(self, Self::SaveAs | Self::ExportMask | Self::ExportImage)
+        matches!(
+            self,
+            Self::SaveAs | Self::ExportMask | Self::ExportImage | Self::ExportMaterial | Self::ExportMaterialMaps
+        )
     }
 
     fn filter_label(self) -> &'static str {
@@ -82,6 +89,8 @@ impl DialogKind {
             Self::ExportImage => "images (*.png, *.jpg, *.jpeg)",
             Self::ImportModel => "models (*.obj, *.gltf, *.glb)",
             Self::ImportNormalMap(_) => "normal maps (*.png)",
+            Self::ExportMaterial => "glTF binaries (*.glb)",
+            Self::ExportMaterialMaps => "the maps' sidecar (material.json)",
         }
     }
 }

@@ -28,4 +28,8 @@ pub enum DialogKind {
     ImportModel,
     /// Pick a normal map (PNG) for material 0 or 1.
     ImportNormalMap(usize),
+    /// Choose the .glb to export the material to.
+    ExportMaterial,
+    /// Choose the folder for the baked maps (by naming its material.json).
+    ExportMaterialMaps,
 }

@@ -381,6 +381,14 @@ impl FileDesk<'_> {
             if ui.button("Export image…").on_hover_text("Render the view to a PNG or JPEG file").clicked() {
                 self.export.open_for(self.work.viewport_aspect);
             }
+            let glb = "Bake the material after the mask and write it as a glTF binary (.glb) whose PBR material is fitted to it";
+            if ui.button("Export material…").on_hover_text(glb).clicked() {
+                self.spawn_dialog(&ctx, DialogKind::ExportMaterial);
+            }
+            let maps = "Bake the material after the mask into PNG maps and material.json, in the folder you choose";
+            if ui.button("Export material maps…").on_hover_text(maps).clicked() {
+                self.spawn_dialog(&ctx, DialogKind::ExportMaterialMaps);
+            }
             ui.separator();
             if ui.button("Quit").clicked() {
                 ctx.send_viewport_cmd(egui::ViewportCommand::Close);

@@ -51,6 +51,26 @@ fn export(scene: &Scene, layers: BlendLayers<'_>, path: &Path, settings: ExportS
     Ok(format!("Exported {} ({w}×{h}, {spp} samples per pixel)", shown(path)))
 }
 
+/// Bakes and writes the material; the message to show when done.
+fn export_material(
+    scene: &Scene,
+    layers: BlendLayers<'_>,
+    destination: &crate::export::Destination,
+) -> Result<String, String> {
+    use crate::export::Destination;
+    let summary =
+        crate::export::export(scene, layers, crate::export::BakeSize::Auto, destination).map_err(|e| e.to_string())?;
+    let (w, h) = summary.size;
+    Ok(match (destination, summary.fit) {
+        (Destination::Glb(path), Some(fit)) => {
+            format!("Exported {} ({w}×{h} texels; FLIP {:.3} from the Phong views)", shown(path), fit.fitted_flip)
+        }
+        (Destination::Glb(path) | Destination::Maps(path), _) => {
+            format!("Exported the material maps into {} ({w}×{h} texels)", shown(path))
+        }
+    })
+}
+
 impl ImageExport {
     /// Starts exporting the view of `work` to `path` (PNG unless the name
     /// says JPEG) on a worker thread; the status bar says when it is written.
@@ -61,6 +81,16 @@ impl ImageExport {
         let (tx, rx) = std::sync::mpsc::channel();
         std::thread::spawn(move || {
             let _ = tx.send(export(&scene, textures.layers(), &path, settings));
+        });
+        self.job = Some(rx);
+    }
+
+    /// Starts exporting the material of `work` to `destination` on a worker thread.
+    pub(in crate::ui) fn start_material(&mut self, destination: crate::export::Destination, work: &Work) {
+        let (scene, textures) = (work.scene.clone(), work.document.textures().clone());
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let _ = tx.send(export_material(&scene, textures.layers(), &destination));
         });
         self.job = Some(rx);
     }
