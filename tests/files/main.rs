@@ -7,6 +7,7 @@
 mod support;
 
 mod cli;
+mod export;
 mod field_table;
 mod fuzz_crashers;
 mod gltf_accessors;
