@@ -8,6 +8,7 @@ pub mod accuracy;
 pub mod allocator;
 pub mod budget;
 pub mod cancel;
+pub mod compare;
 pub mod editor;
 pub mod export;
 pub mod fsio;

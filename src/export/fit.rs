@@ -141,7 +141,8 @@ struct ViewLight {
 pub fn fit(scene: &Scene, layers: BlendLayers<'_>, baked: &BakedMaterial) -> Result<FitReport, BudgetError> {
     let views = fit_views(scene, layers)?;
     let score = |c: Conversion| -> (f32, Vec<f32>) {
-        let per_view: Vec<f32> = views.iter().map(|v| flip_mean(&v.phong, &pbr_image(v, baked, &c))).collect();
+        let per_view: Vec<f32> =
+            views.iter().map(|v| crate::compare::image_error(&v.phong, &pbr_image(v, baked, &c)).flip_mean).collect();
         (per_view.iter().sum::<f32>() / per_view.len().max(1) as f32, per_view)
     };
     let (initial_flip, _) = score(Conversion::INITIAL);
@@ -260,15 +261,6 @@ fn pbr_radiance(view: &View, baked: &BakedMaterial, conversion: &Conversion, s: 
     let position = view.model_view.transform_point3(s.point.position);
     let lights: Vec<(DVec4, DVec3, f64)> = view.lights.iter().map(|l| (l.at, l.illuminance, l.reference)).collect();
     pbr_radiance_at(&material, normal, s, position, &lights)
-}
-
-/// FLIP's mean of `test` against `reference` (same size), at nv-flip's default viewing distance.
-fn flip_mean(reference: &RgbaImage, test: &RgbaImage) -> f32 {
-    let rgb = |image: &RgbaImage| image.pixels().flat_map(|p| [p.0[0], p.0[1], p.0[2]]).collect::<Vec<u8>>();
-    let (w, h) = reference.dimensions();
-    let r = nv_flip::FlipImageRgb8::with_data(w, h, &rgb(reference));
-    let t = nv_flip::FlipImageRgb8::with_data(w, h, &rgb(test));
-    nv_flip::FlipPool::from_image(&nv_flip::flip(r, t, nv_flip::DEFAULT_PIXELS_PER_DEGREE)).mean()
 }
 
 fn to_image(colours: &[DVec3]) -> RgbaImage {
