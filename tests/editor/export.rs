@@ -33,13 +33,7 @@ fn export_image_writes_the_file_the_cli_would() {
     settle(&mut harness);
     assert_eq!(harness.state().built_in_dialog(), Some(DialogKind::ExportImage));
     crate::support::editor::answer_built_in_dialog(&mut harness, &dir, "from-editor", "Save");
-    let start = Instant::now();
-    while harness.state().export_pending() || harness.state().built_in_dialog().is_some() {
-        assert!(start.elapsed() < Duration::from_secs(60), "the export finishes");
-        std::thread::sleep(Duration::from_millis(20));
-        harness.step();
-    }
-    settle(&mut harness);
+    finish_export(&mut harness);
     harness.get_by_label_contains("Exported"); // said in the status bar, not only kept in the state
     let exported = dir.join("from-editor.png");
     assert!(harness.state().notice().is_some_and(|n| n.contains("Exported")), "{:?}", harness.state().banner());
