@@ -121,7 +121,8 @@ impl Document {
             .collect();
         let tangent = self.accessor(bytemuck::cast_slice(&tangents), n, "VEC4", 5126, 34962);
         let uv = self.accessor(bytemuck::cast_slice(&mesh.uvs), n, "VEC2", 5126, 34962);
-        self.accessor(bytemuck::cast_slice(&mesh.indices), mesh.indices.len(), "SCALAR", 5125, 34963);
+        let indices = counter_clockwise(mesh);
+        self.accessor(bytemuck::cast_slice(&indices), indices.len(), "SCALAR", 5125, 34963);
         json!({"POSITION": position, "NORMAL": normal, "TANGENT": tangent, "TEXCOORD_0": uv})
     }
 
@@ -163,7 +164,7 @@ impl Document {
             "emissiveFactor": [1.0, 1.0, 1.0],
             "extensions": {
                 "KHR_materials_specular": {"specularColorTexture": {"index": specular}},
-                "KHR_materials_ior": {"ior": c.ior},
+                "KHR_materials_ior": {"ior": c.ior()},
             },
         });
         if let Some(normals) = &baked.normal {
@@ -218,6 +219,24 @@ impl Document {
         self.light_count = self.light_defs.len();
         (in_camera, in_world)
     }
+}
+
+/// The mesh's triangles wound counter-clockwise about their vertex normals,
+/// as glTF's front faces are: phongmix draws without culling and ignores
+/// the winding, but a double-sided glTF material reverses the normal of a
+/// face seen from its back, so a clockwise triangle would be shaded from
+/// the wrong side.
+fn counter_clockwise(mesh: &Mesh) -> Vec<u32> {
+    let mut indices = mesh.indices.clone();
+    for t in indices.chunks_exact_mut(3) {
+        let [a, b, c] = [t[0], t[1], t[2]].map(|i| i as usize);
+        let face = (mesh.positions[b] - mesh.positions[a]).cross(mesh.positions[c] - mesh.positions[a]);
+        let normal = mesh.normals[a] + mesh.normals[b] + mesh.normals[c];
+        if face.dot(normal) < 0.0 {
+            t.swap(1, 2);
+        }
+    }
+    indices
 }
 
 fn bounds(points: &[Vec3]) -> (Vec3, Vec3) {
