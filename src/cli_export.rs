@@ -62,7 +62,7 @@ fn summary_text(summary: &ExportSummary) -> String {
              FLIP against the Phong render: {:.4} mean ({:.4} before the fit; {:.4} in the preset's own view)\n",
             fit.per_view.len(),
             fit.evaluations,
-            c.ior,
+            c.ior(),
             c.roughness_scale,
             c.roughness_power,
             fit.fitted_flip,

@@ -7,10 +7,11 @@
 //! sRGB, which is how phongmix shows it), metallic 0, emissive = ambient ×
 //! ambientLight (the only term Phong adds without a light), specular F0 =
 //! `((ior − 1)/(ior + 1))²` × the specular colour (`KHR_materials_specular`'s
-//! colour texture and `KHR_materials_ior`), and perceptual roughness
+//! colour texture and `KHR_materials_ior`; the fit works on that F0, the
+//! file holds its ior), and perceptual roughness
 //! `r = clamp(a · (2/(4n + 2))^(b/4), 0.03, 1)`: Phong's `pow(R·V, n)` is
 //! close to Blinn's `pow(N·H, 4n)`, whose Beckmann-equivalent α is
-//! `√(2/(4n + 2))`, and `r = √α`. The fit chooses `ior`, `a` and `b`.
+//! `√(2/(4n + 2))`, and `r = √α`. The fit chooses F0 (in [`F0_RANGE`]), `a` and `b`.
 //!
 //! **The measurement**: the scene's own camera and the camera turned 40°
 //! to either side, each with the scene's lights and with each light
@@ -35,17 +36,18 @@ use crate::shading::{BlendedMaterial, Lights, PixelSample, fragment_color, pixel
 pub const FIT_SIZE: (u32, u32) = (160, 120);
 /// The smallest roughness exported (a mirror-smooth GGX lobe is a point).
 pub const MIN_ROUGHNESS: f64 = 0.03;
-/// The index of refraction's range: three.js, the independent renderer the
-/// export is checked with, clamps `ior` to it.
-pub const IOR_RANGE: (f64, f64) = (1.0, 2.333);
+/// The range of the dielectric's F0 (for a white specular colour) the fit
+/// may choose: 0 (no specular) to 0.9, an index of refraction of about 38.
+pub const F0_RANGE: (f64, f64) = (0.0, 0.9);
 /// Nelder–Mead steps at most.
 const MAX_STEPS: usize = 60;
 
 /// The fitted parameters of the Phong → PBR mapping (see the module docs).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Conversion {
-    /// `KHR_materials_ior`'s index of refraction.
-    pub ior: f64,
+    /// F0 of a white specular colour, `((ior − 1)/(ior + 1))²`; the file
+    /// stores it as `KHR_materials_ior`'s index ([`Conversion::ior`]).
+    pub f0: f64,
     /// `a`, the roughness scale.
     pub roughness_scale: f64,
     /// `b`, the roughness exponent.
@@ -54,7 +56,13 @@ pub struct Conversion {
 
 impl Conversion {
     /// The unfitted mapping: glTF's default ior and the Blinn–Beckmann equivalence.
-    pub const INITIAL: Self = Self { ior: 1.5, roughness_scale: 1.0, roughness_power: 1.0 };
+    pub const INITIAL: Self = Self { f0: 0.04, roughness_scale: 1.0, roughness_power: 1.0 };
+
+    /// The index of refraction whose F0 is `f0`.
+    pub fn ior(&self) -> f64 {
+        let root = self.f0.clamp(F0_RANGE.0, F0_RANGE.1).sqrt();
+        (1.0 + root) / (1.0 - root)
+    }
 
     /// The perceptual roughness for Phong exponent `shininess`.
     pub fn roughness(&self, shininess: f64) -> f64 {
@@ -68,7 +76,7 @@ impl Conversion {
         PbrMaterial {
             base_color: pbr::decode(m.diffuse),
             roughness: self.roughness(m.shininess),
-            f0: (pbr::decode(m.specular) * pbr::ior_f0(self.ior)).min(DVec3::ONE),
+            f0: (pbr::decode(m.specular) * pbr::ior_f0(self.ior())).min(DVec3::ONE),
             emissive: pbr::decode(m.ambient * ambient_light),
         }
     }
@@ -76,18 +84,18 @@ impl Conversion {
     /// Within the ranges the file and its readers accept.
     fn clamped(self) -> Self {
         Self {
-            ior: self.ior.clamp(IOR_RANGE.0, IOR_RANGE.1),
+            f0: self.f0.clamp(F0_RANGE.0, F0_RANGE.1),
             roughness_scale: self.roughness_scale.clamp(0.1, 4.0),
             roughness_power: self.roughness_power.clamp(0.2, 3.0),
         }
     }
 
     fn to_array(self) -> [f64; 3] {
-        [self.ior, self.roughness_scale, self.roughness_power]
+        [self.f0, self.roughness_scale, self.roughness_power]
     }
 
-    fn from_array([ior, roughness_scale, roughness_power]: [f64; 3]) -> Self {
-        Self { ior, roughness_scale, roughness_power }.clamped()
+    fn from_array([f0, roughness_scale, roughness_power]: [f64; 3]) -> Self {
+        Self { f0, roughness_scale, roughness_power }.clamped()
     }
 }
 
@@ -120,6 +128,7 @@ pub fn light_scale(kind: LightKind, reference_distance: f64) -> f64 {
 
 /// One fit view: its samples, the Phong image and each light's glTF illuminance.
 struct View {
+    size: (u32, u32),
     samples: Vec<Option<PixelSample>>,
     phong: RgbaImage,
     model_view: glam::DMat4,
@@ -154,14 +163,16 @@ pub fn fit(scene: &Scene, layers: BlendLayers<'_>, baked: &BakedMaterial) -> Res
 }
 
 /// The Phong render and the glTF-PBR render of `scene`'s own view (view 0
-/// of the fit) with `conversion`, at [`FIT_SIZE`]: what the fit compares.
+/// of the fit) with `conversion`, at `size`: what the fit compares, and
+/// what an independent glTF renderer of the export should show.
 pub fn own_view_images(
     scene: &Scene,
     layers: BlendLayers<'_>,
     baked: &BakedMaterial,
     conversion: &Conversion,
+    size: (u32, u32),
 ) -> Result<(RgbaImage, RgbaImage), BudgetError> {
-    let view = view(&fit_scene(scene), layers)?;
+    let view = view(&fit_scene(scene), layers, size)?;
     let pbr = pbr_image(&view, baked, conversion);
     Ok((view.phong, pbr))
 }
@@ -190,20 +201,20 @@ fn fit_views(scene: &Scene, layers: BlendLayers<'_>) -> Result<Vec<View>, Budget
             if mirrored {
                 s.lights.iter_mut().for_each(|l| l.position.x = -l.position.x);
             }
-            views.push(view(&s, layers)?);
+            views.push(view(&s, layers, FIT_SIZE)?);
         }
     }
     Ok(views)
 }
 
-fn view(scene: &Scene, layers: BlendLayers<'_>) -> Result<View, BudgetError> {
-    let samples = pixel_samples(scene, layers, FIT_SIZE)?;
+fn view(scene: &Scene, layers: BlendLayers<'_>, size: (u32, u32)) -> Result<View, BudgetError> {
+    let samples = pixel_samples(scene, layers, size)?;
     let lights = Lights::of(scene);
     let colours: Vec<DVec3> = samples
         .par_iter()
         .map(|s| s.map_or(BACKGROUND.as_dvec3(), |s| fragment_color(scene, &lights, &s.dirs, s.beta)))
         .collect();
-    let matrices = SceneMatrices::new(scene, f64::from(FIT_SIZE.0) / f64::from(FIT_SIZE.1));
+    let matrices = SceneMatrices::new(scene, f64::from(size.0) / f64::from(size.1));
     let target = matrices.model_view.transform_point3(scene.camera.target.as_dvec3());
     let view_lights = crate::scene::shining(&scene.lights)
         .zip(matrices.lights())
@@ -214,8 +225,9 @@ fn view(scene: &Scene, layers: BlendLayers<'_>) -> Result<View, BudgetError> {
         })
         .collect();
     Ok(View {
+        size,
         samples,
-        phong: to_image(&colours),
+        phong: to_image(&colours, size),
         model_view: matrices.model_view,
         lights: view_lights,
         ambient_light: scene.ambient_light.as_dvec3(),
@@ -229,7 +241,7 @@ fn pbr_image(view: &View, baked: &BakedMaterial, conversion: &Conversion) -> Rgb
         .par_iter()
         .map(|s| s.as_ref().map_or(BACKGROUND.as_dvec3(), |s| pbr::encode(pbr_radiance(view, baked, conversion, s))))
         .collect();
-    to_image(&colours)
+    to_image(&colours, view.size)
 }
 
 /// Linear radiance toward the eye at one sample.
@@ -263,8 +275,7 @@ fn pbr_radiance(view: &View, baked: &BakedMaterial, conversion: &Conversion, s: 
     pbr_radiance_at(&material, normal, s, position, &lights)
 }
 
-fn to_image(colours: &[DVec3]) -> RgbaImage {
-    let (w, h) = FIT_SIZE;
+fn to_image(colours: &[DVec3], (w, h): (u32, u32)) -> RgbaImage {
     RgbaImage::from_fn(w, h, |x, y| {
         let c = colours[(y * w + x) as usize];
         let q = |v: f64| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
@@ -275,7 +286,7 @@ fn to_image(colours: &[DVec3]) -> RgbaImage {
 /// Minimizes `f` from `start` by Nelder–Mead (a simplex of 4 points in the
 /// 3 parameters): the best point and how many times `f` ran.
 fn nelder_mead(f: impl Fn([f64; 3]) -> f64, start: [f64; 3]) -> ([f64; 3], usize) {
-    let steps = [0.3, 0.3, 0.3];
+    let steps = [0.15, 0.3, 0.3];
     let mut simplex: Vec<([f64; 3], f64)> = (0..4)
         .map(|k| {
             let mut p = start;
