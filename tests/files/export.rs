@@ -185,6 +185,13 @@ fn glb_parts(bytes: &[u8]) -> (serde_json::Value, Vec<u8>) {
     (json, bytes[bin_at + 8..bin_at + 8 + word(bin_at)].to_vec())
 }
 
+/// The bytes of accessor `k` of a GLB (tightly packed, as phongmix writes them).
+fn accessor_bytes<'a>(json: &serde_json::Value, bin: &'a [u8], k: usize) -> &'a [u8] {
+    let view = &json["bufferViews"][json["accessors"][k]["bufferView"].as_u64().unwrap() as usize];
+    let (at, len) = (view["byteOffset"].as_u64().unwrap() as usize, view["byteLength"].as_u64().unwrap() as usize);
+    &bin[at..at + len]
+}
+
 /// The image `name` embedded in a GLB.
 fn glb_image(json: &serde_json::Value, bin: &[u8], name: &str) -> image::RgbImage {
     let image = json["images"].as_array().unwrap().iter().find(|i| i["name"] == name).unwrap();
@@ -210,7 +217,9 @@ fn the_glb_round_trips_its_mesh_and_maps() {
     assert_eq!(glb_image(&json, &bin, "specularColor"), image::open(maps.join("specular.png")).unwrap().to_rgb8());
     let material = &json["materials"][0];
     assert_eq!(material["pbrMetallicRoughness"]["metallicFactor"], 0.0);
-    assert!((material["extensions"]["KHR_materials_ior"]["ior"].as_f64().unwrap() - fit.conversion.ior).abs() < 1e-12);
+    assert!(
+        (material["extensions"]["KHR_materials_ior"]["ior"].as_f64().unwrap() - fit.conversion.ior()).abs() < 1e-12
+    );
 
     let model = phongmix::model::load(&glb).unwrap();
     let mesh = phongmix::geometry::build(&scene.shape);
@@ -254,6 +263,20 @@ fn the_glb_round_trips_its_mesh_and_maps() {
         tangents.iter().all(|t| f64::from(t.w) == phongmix::geometry::PARAMETRIC_HANDEDNESS),
         "handedness comes back in w"
     );
+    // glTF's front faces are counter-clockwise: each triangle, as the file
+    // holds it, winds about its own normals.
+    let floats = |k: usize| -> Vec<glam::Vec3> { bytemuck::pod_collect_to_vec(accessor_bytes(&json, &bin, k)) };
+    let (positions, normals) = (floats(0), floats(1));
+    let indices: Vec<u32> = bytemuck::pod_collect_to_vec(accessor_bytes(&json, &bin, 4));
+    let clockwise = indices
+        .chunks_exact(3)
+        .filter(|t| {
+            let [a, b, c] = [t[0], t[1], t[2]].map(|i| i as usize);
+            let face = (positions[b] - positions[a]).cross(positions[c] - positions[a]);
+            face.dot(normals[a] + normals[b] + normals[c]) < 0.0
+        })
+        .count();
+    assert_eq!(clockwise, 0, "triangles wound against their normals");
 }
 
 /// Where `scripts/test` installs the Khronos validator.
@@ -295,5 +318,59 @@ fn every_shipped_preset_exports_a_glb_the_khronos_validator_passes() {
     assert_eq!(reports.len(), files.len());
     for report in &reports {
         assert_eq!((report["errors"].as_u64(), report["warnings"].as_u64()), (Some(0), Some(0)), "{report:#}");
+    }
+}
+
+/// The stated bound: three.js (in headless Chromium) renders an exported
+/// GLB within this FLIP mean of phongmix's own f64 glTF-PBR render of it.
+const THREE_FLIP: f32 = 0.05;
+
+#[test]
+fn three_js_renders_the_glb_as_phongmix_s_gltf_reference_does() {
+    let modules = node_modules();
+    for package in ["three", "playwright-core"] {
+        assert!(
+            modules.join(package).is_dir(),
+            "{package} is not in {}: run scripts/test, which installs it",
+            modules.display()
+        );
+    }
+    let dir = temp_dir("export-three");
+    let size = (320, 240);
+    // Exact surfaces: the glTF reference of a model's own view is not built (the fit uses a sphere for models).
+    let names = ["seed-tube", "glossy-sphere", "glossy-plane", "hammered-metal-vs-rubber", "candy-stripes"];
+    let mut references = Vec::new();
+    let mut files = Vec::new();
+    for name in names {
+        let loaded = phongmix::preset::load_file_or_built_in(Path::new(name)).unwrap();
+        let layers = BlendLayers { pattern: &loaded.mask, paint: loaded.paint.as_ref() };
+        let baked =
+            export::bake(&loaded.scene, layers, export::bake_size(&loaded.scene, layers, BakeSize::Auto)).unwrap();
+        let fit = export::fit::fit(&loaded.scene, layers, &baked).unwrap();
+        let glb = dir.join(format!("{name}.glb"));
+        std::fs::write(&glb, export::glb::write_glb(&loaded.scene, &baked, &fit.conversion).unwrap()).unwrap();
+        let (_, reference) =
+            export::fit::own_view_images(&loaded.scene, layers, &baked, &fit.conversion, size).unwrap();
+        reference.save(dir.join(format!("{name}.reference.png"))).unwrap();
+        references.push(reference);
+        files.push(glb);
+    }
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/render-gltf.mjs");
+    let background = phongmix::scene::BACKGROUND;
+    let out = std::process::Command::new("node")
+        .arg(script)
+        .arg(format!("{}x{}", size.0, size.1))
+        .arg(format!("{},{},{}", background.x, background.y, background.z))
+        .arg(&dir)
+        .args(&files)
+        .env("NODE_PATH", &modules)
+        .output()
+        .expect("run node (scripts/test installs it)");
+    assert!(out.status.success(), "{}", stderr_and_stdout(&out));
+    for (name, reference) in names.iter().zip(&references) {
+        let three = image::open(dir.join(format!("{name}.png"))).unwrap().to_rgba8();
+        let error = phongmix::accuracy::image_error(reference, &three).flip_mean;
+        println!("{name}: three.js vs phongmix's glTF reference: FLIP {error:.4}");
+        assert!(error <= THREE_FLIP, "{name}: three.js is FLIP {error} from the glTF reference (bound {THREE_FLIP})");
     }
 }
