@@ -113,19 +113,24 @@ pub fn render_reference<'a>(
 }
 
 /// What the reference sees at one pixel's centre of a `width × height`
-/// view: the surface parameter, the exact surface point, its shaded
-/// directions (shadows filled in) and β. None where the pixel shows the
-/// background. Exact surfaces only (an imported model: None as well).
+/// view: the surface parameter, the surface point (the exact surface's, or
+/// an imported model's triangle interpolated as its reference shades it),
+/// its shaded directions (shadows filled in), β and the tangent frame's
+/// handedness. None where the pixel shows the background.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PixelSample {
     /// The surface parameter (s, t) the pixel sees.
     pub uv: DVec2,
-    /// The exact surface there, model space.
+    /// The surface there, model space.
     pub point: geometry::SurfacePoint,
     /// The tangent-space directions and each light's visibility.
     pub dirs: super::TangentSpaceDirs,
     /// β at the point.
     pub beta: f64,
+    /// The sign that turns `normal × tangent` into the normal map's +Y
+    /// (`geometry::PARAMETRIC_HANDEDNESS` on the tube, sphere and plane; a
+    /// model's interpolated per vertex).
+    pub handedness: f64,
 }
 
 /// The [`PixelSample`] at pixel `(x, y)` (row 0 at the top).
@@ -143,8 +148,7 @@ pub fn reference_pixel<'a>(
 }
 
 /// The [`PixelSample`] of every pixel of a `width × height` view (row 0 at
-/// the top), None where a pixel shows the background and for an imported
-/// model (no exact surface).
+/// the top), None where a pixel shows the background.
 pub fn pixel_samples<'a>(
     scene: &Scene,
     layers: impl Into<BlendLayers<'a>>,
@@ -160,9 +164,8 @@ fn pixel_samples_where(
     (width, height): (u32, u32),
     wanted: impl Fn(usize) -> bool + Sync,
 ) -> Result<Vec<Option<PixelSample>>, BudgetError> {
-    let pixels = width as usize * height as usize;
     if geometry::surface_of(&scene.shape).exact().is_none() {
-        return Ok(vec![None; pixels]);
+        return super::model_reference::pixel_samples(scene, &layers, (width, height), wanted);
     }
     let (n, m) = scene.shape.resolution();
     budget::check(|| format!("the f64 reference at {width}×{height}"), reference_bytes(width, height, 1, (n, m)))?;
@@ -177,7 +180,7 @@ fn pixel_samples_where(
         let beta = layers.beta(texcoord, hit.uv, scene.quality.mask_filter, scene.shape.periodic());
         let dirs = lit_stage(&matrices, rays.as_ref(), &point);
         let dirs = shade_with_maps(scene, dirs, texcoord, beta, geometry::PARAMETRIC_HANDEDNESS);
-        PixelSample { uv: hit.uv, point, dirs, beta }
+        PixelSample { uv: hit.uv, point, dirs, beta, handedness: geometry::PARAMETRIC_HANDEDNESS }
     };
     Ok(hits.par_iter().enumerate().map(|(i, hit)| hit.as_ref().filter(|_| wanted(i)).map(sample)).collect())
 }
