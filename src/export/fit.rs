@@ -17,9 +17,8 @@
 //! to either side, each with the scene's lights and with each light
 //! mirrored left–right (6 views at [`FIT_SIZE`]); a point light falls off
 //! with distance as glTF says, its intensity set so that it matches Phong
-//! at the camera's target ([`light_scale`]). An imported model is fitted
-//! on the sphere carrying its bake (the model reference shades triangles,
-//! not an exact surface the fit could sample).
+//! at the camera's target ([`light_scale`]). An imported model is sampled
+//! as its reference shades it (its triangles, attributes interpolated).
 
 use glam::{DVec3, DVec4};
 use image::{Rgba, RgbaImage};
@@ -29,7 +28,7 @@ use super::bake::BakedMaterial;
 use super::pbr::{self, PbrMaterial};
 use crate::budget::BudgetError;
 use crate::mask::BlendLayers;
-use crate::scene::{BACKGROUND, LightKind, Quality, Scene, SceneMatrices, ShadingMode, Shape};
+use crate::scene::{BACKGROUND, LightKind, Quality, Scene, SceneMatrices, ShadingMode};
 use crate::shading::{BlendedMaterial, Lights, PixelSample, fragment_color, pixel_samples};
 
 /// Width × height of each fit view.
@@ -177,16 +176,11 @@ pub fn own_view_images(
     Ok((view.phong, pbr))
 }
 
-/// The scene the fit samples: two-material Phong per fragment at default
-/// quality; a model's stand-in is the sphere.
+/// The scene the fit samples: two-material Phong per fragment at default quality.
 fn fit_scene(scene: &Scene) -> Scene {
     let mut fitted = scene.clone();
     fitted.shading = ShadingMode::TwoMaterialPhong;
     fitted.quality = Quality::default();
-    if matches!(fitted.shape, Shape::Model(_)) {
-        fitted.shape = Scene::with_shape(crate::scene::ShapeKind::Sphere).shape;
-        fitted.camera = crate::scene::Camera::framing(crate::scene::ShapeKind::Sphere);
-    }
     fitted
 }
 
@@ -268,7 +262,10 @@ pub(crate) fn pbr_radiance_at(
 }
 
 fn pbr_radiance(view: &View, baked: &BakedMaterial, conversion: &Conversion, s: &PixelSample) -> DVec3 {
-    let (phong, normal) = baked.sample(s.uv);
+    // The bake's normal is in the glTF frame (+Y along normal × tangent · w);
+    // the sample's directions are in (T, N × T, N).
+    let (phong, baked_normal) = baked.sample(s.uv);
+    let normal = DVec3::new(baked_normal.x, baked_normal.y * s.handedness, baked_normal.z);
     let material = conversion.material(&phong, view.ambient_light);
     let position = view.model_view.transform_point3(s.point.position);
     let lights: Vec<(DVec4, DVec3, f64)> = view.lights.iter().map(|l| (l.at, l.illuminance, l.reference)).collect();
