@@ -1,6 +1,7 @@
 // Renders GLB files with three.js (an independent glTF renderer) in headless
 // Chromium (Playwright, SwiftShader WebGL): each file's first camera, its
 // KHR_lights_punctual lights, no tone mapping, sRGB output, no antialiasing,
+// anisotropic texture filtering (the device's most),
 // over a background colour given as display values. Writes OUT_DIR/<name>.png
 // for each FILE.glb and prints one JSON line per file: {"file", "png"}.
 //
@@ -31,6 +32,13 @@ window.renderGlb = async (url, width, height, rgb) => {
   renderer.toneMapping = THREE.NoToneMapping;
   document.body.appendChild(renderer.domElement);
   const gltf = await new GLTFLoader().loadAsync(url);
+  // Anisotropic filtering where the device has it: minified textures
+  // averaged over their footprint, not blurred to an isotropic mip.
+  const anisotropy = renderer.capabilities.getMaxAnisotropy();
+  gltf.scene.traverse((o) => {
+    if (!o.isMesh) return;
+    for (const value of Object.values(o.material)) if (value && value.isTexture) value.anisotropy = anisotropy;
+  });
   const scene = new THREE.Scene();
   scene.add(gltf.scene);
   scene.background = new THREE.Color().setRGB(rgb[0], rgb[1], rgb[2], THREE.SRGBColorSpace);

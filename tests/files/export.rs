@@ -337,11 +337,10 @@ fn three_js_renders_the_glb_as_phongmix_s_gltf_reference_does() {
     }
     let dir = temp_dir("export-three");
     let size = (320, 240);
-    // Exact surfaces: the glTF reference of a model's own view is not built (the fit uses a sphere for models).
-    let names = ["seed-tube", "glossy-sphere", "glossy-plane", "hammered-metal-vs-rubber", "candy-stripes"];
+    let names: Vec<&str> = phongmix::preset::LIBRARY.iter().map(|p| p.name).collect();
     let mut references = Vec::new();
     let mut files = Vec::new();
-    for name in names {
+    for &name in &names {
         let loaded = phongmix::preset::load_file_or_built_in(Path::new(name)).unwrap();
         let layers = BlendLayers { pattern: &loaded.mask, paint: loaded.paint.as_ref() };
         let baked =
@@ -349,8 +348,11 @@ fn three_js_renders_the_glb_as_phongmix_s_gltf_reference_does() {
         let fit = export::fit::fit(&loaded.scene, layers, &baked).unwrap();
         let glb = dir.join(format!("{name}.glb"));
         std::fs::write(&glb, export::glb::write_glb(&loaded.scene, &baked, &fit.conversion).unwrap()).unwrap();
-        let (_, reference) =
-            export::fit::own_view_images(&loaded.scene, layers, &baked, &fit.conversion, size).unwrap();
+        // A GLB has no shadows (glTF has no shadow flag): its reference casts none either.
+        let mut unshadowed = loaded.scene.clone();
+        unshadowed.lights.iter_mut().for_each(|l| l.shadow = false);
+        // One sample per pixel, as three.js draws without antialiasing.
+        let (_, reference) = export::fit::own_view_images(&unshadowed, layers, &baked, &fit.conversion, size).unwrap();
         reference.save(dir.join(format!("{name}.reference.png"))).unwrap();
         references.push(reference);
         files.push(glb);
