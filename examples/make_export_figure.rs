@@ -21,7 +21,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out = args.next().unwrap_or_else(|| "docs/export.png".to_owned());
     let mut names: Vec<String> = args.collect();
     if names.is_empty() {
-        names = ["seed-tube", "hammered-metal-vs-rubber", "candy-stripes"].map(String::from).to_vec();
+        names = ["seed-tube", "hammered-metal-vs-rubber", "torus-knot"].map(String::from).to_vec();
     }
     println!("| preset | ior | roughness a | roughness b | FLIP before the fit | FLIP fitted | own view |");
     println!("|---|---|---|---|---|---|---|");
