@@ -3,12 +3,13 @@
 //! each shining light's diffuse and specular terms (with its shadow), and
 //! the surface point the pixel sees (s, t, position, normal, tangent frame).
 //!
-//! The reference's terms are Appendix B's at the exact surface point
-//! (`shading::phong_terms`), per fragment. The GPU's are read back from
+//! The reference's terms are Appendix B's at the surface point the
+//! reference shades (`shading::phong_terms`), per fragment: the exact
+//! surface's, or an imported model's triangle interpolated in f64. The GPU's are read back from
 //! float renders of the same view that leave terms out: every light muted
 //! (the ambient term), one light alone without the ambient light (its
 //! terms), and that again without specular (its diffuse term); β from the
-//! β view. Exact surfaces only: an imported model's pixel is refused.
+//! β view.
 
 use glam::{DVec2, DVec3, Vec3};
 use thiserror::Error;
@@ -84,9 +85,6 @@ pub enum InspectError {
     /// The pixel is outside the view.
     #[error("pixel ({0}, {1}) is outside the {2}×{3} view")]
     Outside(u32, u32, u32, u32),
-    /// An imported model has no exact surface to evaluate.
-    #[error("the inspector reads exact surfaces (tube, sphere, plane); an imported model's pixels are not inspected")]
-    Model,
     /// The reference was over the memory budget.
     #[error(transparent)]
     Budget(#[from] BudgetError),
@@ -106,9 +104,6 @@ pub fn inspect<'a>(
     let layers = layers.into();
     if pixel.0 >= size.0 || pixel.1 >= size.1 {
         return Err(InspectError::Outside(pixel.0, pixel.1, size.0, size.1));
-    }
-    if !scene.shape.is_parametric() {
-        return Err(InspectError::Model);
     }
     let (surface, reference) = reference_terms(scene, layers, size, pixel)?;
     let gpu = gpu_terms(offscreen, scene, layers, size, pixel)?;

@@ -59,7 +59,7 @@ pub struct LevelResult {
     pub same_as: Option<String>,
     /// What each region (`regions::Region::ALL`: edges, highlights, β
     /// transitions, the rest) contributes to `flip_mean` (they sum to it);
-    /// None where the view has no region map (an imported model).
+    /// None where the measurement was not split (the quality search's, which `measure` takes).
     pub regions: Option<[f32; 4]>,
 }
 
@@ -243,7 +243,7 @@ fn run_against(
         let earlier = results.iter().find(|r| r.same_as.is_none() && r.level.draws_as(level, scene));
         let result = match earlier {
             Some(earlier) => measured_as(earlier, level, scene),
-            None => measure_in_regions(offscreen, scene, mask, reference, level, regions.as_ref(), false)?,
+            None => measure_in_regions(offscreen, scene, mask, reference, level, Some(&regions), false)?,
         };
         results.push(result);
     }

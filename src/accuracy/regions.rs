@@ -64,16 +64,9 @@ const BETA_STEP: f64 = 0.05;
 const EDGE_PIXELS: f64 = 4.0;
 
 impl RegionMap {
-    /// The regions of `scene` seen at `size`; None for an imported model
-    /// (no exact surface to sample).
-    pub fn of<'a>(
-        scene: &Scene,
-        layers: impl Into<BlendLayers<'a>>,
-        size: (u32, u32),
-    ) -> Result<Option<Self>, BudgetError> {
-        if !scene.shape.is_parametric() {
-            return Ok(None);
-        }
+    /// The regions of `scene` seen at `size` (an imported model's from its
+    /// triangles, as its reference samples them).
+    pub fn of<'a>(scene: &Scene, layers: impl Into<BlendLayers<'a>>, size: (u32, u32)) -> Result<Self, BudgetError> {
         let samples = pixel_samples(scene, layers, size)?;
         let matrices = SceneMatrices::new(scene, f64::from(size.0) / f64::from(size.1));
         let lights = Lights::of(scene);
@@ -112,7 +105,7 @@ impl RegionMap {
                 }
             })
             .collect();
-        Ok(Some(Self { width: size.0, height: size.1, regions }))
+        Ok(Self { width: size.0, height: size.1, regions })
     }
 
     /// What each region contributes to the mean of `flip` (one value per

@@ -76,8 +76,12 @@ fn the_default_scene_ladder_behaves_as_expected() {
         ["per-fragment lighting", "MSAA 4×", "supersample 4×4"].map(|n| flip_of(&results, n).regions.unwrap());
     assert!(msaa[0] < 0.9 * one[0], "MSAA lowers the edges' error: {msaa:?} vs {one:?}");
     assert!(ss4[2] < 0.5 * one[2], "supersampling lowers the β transitions': {ss4:?} vs {one:?}");
-    let map = phongmix::accuracy::regions::RegionMap::of(&scene, &mask, SIZE).unwrap().expect("an exact surface");
+    let map = phongmix::accuracy::regions::RegionMap::of(&scene, &mask, SIZE).unwrap();
     assert!(map.shares().iter().all(|s| *s > 0.0), "the seed's view has every region: {:?}", map.shares());
+    // An imported model's pixels are sampled from its triangles: its view splits too.
+    let knot = crate::support::knot_scene();
+    let shares = phongmix::accuracy::regions::RegionMap::of(&knot, &mask, SIZE).unwrap().shares();
+    assert!(shares.iter().all(|s| *s > 0.0), "the knot's view has every region: {shares:?}");
     let once = results.iter().filter(|r| r.same_as.is_some()).count();
     assert!(once >= 3, "per-fragment lighting, MSAA 1×, mask bilinear and f32 lighting draw the same: {once}");
 

@@ -1,6 +1,7 @@
 //! The pixel inspector against the renderers it explains: the reference's
 //! colour at a pixel is the f64 reference image's pixel (to 1e-9), the
-//! GPU's is the float read-back's, and each side's terms sum to its colour.
+//! GPU's is the float read-back's, and each side's terms sum to its colour,
+//! on exact surfaces and on an imported model.
 
 use glam::Vec3;
 
@@ -14,7 +15,12 @@ const SIZE: (u32, u32) = (96, 72);
 fn scenes() -> Vec<(&'static str, Scene)> {
     let tube = crate::shadows::shadowed_tube();
     let modulated = Scene { shading: ShadingMode::Modulated, ..Scene::with_shape(ShapeKind::Sphere) };
-    vec![("shadowed tube", tube), ("sphere", Scene::with_shape(ShapeKind::Sphere)), ("modulated sphere", modulated)]
+    vec![
+        ("shadowed tube", tube),
+        ("sphere", Scene::with_shape(ShapeKind::Sphere)),
+        ("modulated sphere", modulated),
+        ("knot model", crate::support::knot_scene()),
+    ]
 }
 
 #[test]
@@ -53,15 +59,12 @@ fn each_side_of_a_pixel_is_what_its_renderer_draws_and_its_terms_sum_to_it() {
 }
 
 #[test]
-fn a_pixel_outside_the_view_or_on_a_model_is_refused_with_the_reason() {
+fn a_pixel_outside_the_view_is_refused_with_the_reason() {
     let mut offscreen = crate::support::offscreen();
     let mask = BlendMask::default();
     let outside = inspect(&mut offscreen, &Scene::default(), &mask, SIZE, (SIZE.0, 0)).unwrap_err();
     assert!(matches!(outside, InspectError::Outside(..)), "{outside}");
     assert!(outside.to_string().contains("outside the 96×72 view"), "{outside}");
-    let model = Scene::with_shape(ShapeKind::Model);
-    let err = inspect(&mut offscreen, &model, &mask, SIZE, (1, 1)).unwrap_err();
-    assert!(err.to_string().contains("imported model"), "{err}");
     let corner = inspect(&mut offscreen, &Scene::default(), &mask, SIZE, (0, 0)).unwrap();
     assert_eq!((corner.surface, corner.reference.color), (None, phongmix::scene::BACKGROUND.as_dvec3()));
 }
