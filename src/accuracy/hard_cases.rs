@@ -302,8 +302,8 @@ fn stamped(shape: &Shape, at: (f32, f32), radius: f32) -> PaintLayer {
     let mut layer = PaintLayer::empty(w, h);
     // Refused by a tiny memory budget: the case is drawn unpainted (and fails its coverage).
     if let Ok(atlas) = geometry::surface_atlas(shape, &layer) {
-        let brush = Brush { radius, hardness: 0.8, strength: 1.0, value: 1.0, eraser: false };
-        layer.paint_on_surface(&atlas, &brush, &[at], &mut |_, _| {});
+        let brush = Brush { radius, hardness: 0.8, ..Brush::default() };
+        layer.paint_stroke_on_surface(&atlas, &brush, &[at]);
     }
     layer
 }

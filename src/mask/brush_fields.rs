@@ -31,16 +31,75 @@ pub const BRUSH_FIELDS: &[FieldSpec<Brush>] = &[
         slot: |b: &mut Brush| Slot::Number(&mut b.hardness),
     },
     FieldSpec {
-        info: F::new("strength", "Brush strength", "Strength", "How far one stamp moves β toward the value")
-            .range(0.0, 1.0)
-            .widget(Widget::Slider),
-        slot: |b: &mut Brush| Slot::Number(&mut b.strength),
+        info: F::new(
+            "flow",
+            "Brush flow",
+            "Flow",
+            "How much one dab adds to the stroke; overlapping dabs build up to the opacity",
+        )
+        .range(0.0, 1.0)
+        .widget(Widget::Slider),
+        slot: |b: &mut Brush| Slot::Number(&mut b.flow),
+    },
+    FieldSpec {
+        info: F::new(
+            "opacity",
+            "Brush opacity",
+            "Opacity",
+            "The most one stroke reaches, however often it overlaps itself",
+        )
+        .range(0.0, 1.0)
+        .widget(Widget::Slider),
+        slot: |b: &mut Brush| Slot::Number(&mut b.opacity),
     },
     FieldSpec {
         info: F::new("value", "Brush value", "Value β", "The β the brush paints: 0 = material 0, 1 = material 1")
             .range(0.0, 1.0)
             .widget(Widget::Slider),
         slot: |b: &mut Brush| Slot::Number(&mut b.value),
+    },
+    FieldSpec {
+        info: F::new("spacing", "Brush spacing", "Spacing", "Distance between dabs along a stroke, in radii")
+            .range(0.02, 4.0)
+            .unit(" × radius")
+            .widget(Widget::LogSlider),
+        slot: |b: &mut Brush| Slot::Number(&mut b.spacing),
+    },
+    FieldSpec {
+        info: F::new(
+            "stabilizer",
+            "Brush stabilizer",
+            "Stabilizer",
+            "Lazy mouse: the brush trails the pointer on a string this many radii long (0 = off); \
+             the string shows while painting",
+        )
+        .range(0.0, 10.0)
+        .unit(" × radius")
+        .widget(Widget::Slider),
+        slot: |b: &mut Brush| Slot::Number(&mut b.stabilizer),
+    },
+    FieldSpec {
+        info: F::new(
+            "jitter_size",
+            "Brush size jitter",
+            "Size jitter",
+            "Each dab's radius shrinks by up to this fraction",
+        )
+        .range(0.0, 1.0)
+        .widget(Widget::Slider),
+        slot: |b: &mut Brush| Slot::Number(&mut b.jitter_size),
+    },
+    FieldSpec {
+        info: F::new(
+            "jitter_position",
+            "Brush position jitter",
+            "Position jitter",
+            "Each dab moves up to this many radii off the stroke",
+        )
+        .range(0.0, 2.0)
+        .unit(" × radius")
+        .widget(Widget::Slider),
+        slot: |b: &mut Brush| Slot::Number(&mut b.jitter_position),
     },
 ];
 

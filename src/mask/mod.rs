@@ -14,10 +14,16 @@ mod paint_layer;
 mod patterns;
 mod region;
 mod sample;
+mod smear;
+mod stroke;
+mod stroke_layer;
 mod surface_atlas;
+mod symmetry;
 mod textures;
 
-pub use brush::{Brush, RADIUS_RANGE, SPACING_FRACTION, Stroke, blend_toward, falloff};
+pub use brush::{
+    Brush, BrushMode, FalloffCurve, PressureUse, RADIUS_RANGE, SPACING_FRACTION, blend_toward, dab_bounds, falloff,
+};
 pub use brush_fields::BRUSH_FIELDS;
 pub use figure::figure_mask;
 pub use history::{DEFAULT_BUDGET_BYTES, MaskHistory, StrokeRecorder, TILE};
@@ -29,7 +35,10 @@ pub use paint_layer::{
 pub use patterns::MaskPattern;
 pub use region::TexelRect;
 pub use sample::{Addressing, REPEAT, bilinear};
+pub use stroke::{Dab, PointerSample, StrokeEngine};
+pub use stroke_layer::StrokeLayer;
 pub use surface_atlas::SurfaceAtlas;
+pub use symmetry::Symmetry;
 pub use textures::{SceneTextures, TexturesRevision};
 
 use std::collections::VecDeque;

@@ -13,8 +13,11 @@
 use glam::Vec3;
 
 use super::TexelRect;
-use super::brush::{Brush, Falloff, blend_toward};
+use super::brush::{Brush, Falloff};
 use super::paint_layer::PaintLayer;
+use super::smear::{DabTexels, Grid, Smear};
+use super::stroke::Dab;
+use super::stroke_layer::StrokeLayer;
 use super::surface_atlas::SurfaceAtlas;
 
 /// The texels one stamp covers: per row (unwrapped), the run of columns
@@ -52,48 +55,64 @@ impl Footprint {
 }
 
 impl PaintLayer {
-    /// Paints stamps of `brush` at `centers` (texel coordinates, unwrapped)
-    /// on the surface of `atlas`. The brush's radius is in texels of the
-    /// longest row; the eraser removes coverage. `before_stamp` sees both
-    /// planes (value, coverage) and each stamp's footprint before it is
-    /// applied (the undo history saves the tiles under it).
+    /// Lays `dabs` of `brush` (texel coordinates, unwrapped) into `stroke`
+    /// on the surface of `atlas`. A dab's radius is in texels of the
+    /// longest row; the eraser removes coverage; blur and smudge smear what
+    /// is there. `before_stamp` sees both planes (value, coverage) and each
+    /// dab's footprint before it is applied (the undo history saves the
+    /// tiles under it).
     pub fn paint_on_surface(
         &mut self,
         atlas: &SurfaceAtlas,
         brush: &Brush,
-        centers: &[(f32, f32)],
+        dabs: &[Dab],
+        stroke: &mut StrokeLayer,
         before_stamp: &mut impl FnMut([&[f32]; 2], (i64, i64, i64, i64)),
     ) {
-        if centers.is_empty() || !atlas.fits(self) {
-            return;
-        }
-        let radius = brush.radius.max(1e-3) * atlas.texel_size();
-        if !(radius > 0.0 && radius.is_finite()) {
-            return;
-        }
-        let stamps: Vec<(Stamp, Footprint)> = centers
-            .iter()
-            .map(|c| atlas.within_one_period(*c))
-            .map(|c| {
-                let stamp = Stamp::new(brush, atlas.position_at(c), radius);
-                let footprint = stamp.footprint(atlas, c, radius);
-                (stamp, footprint)
-            })
-            .filter(|(_, f)| !f.runs.is_empty())
-            .collect();
         let (w, h) = (self.width(), self.height());
-        let rect = stamps.iter().fold(TexelRect::default(), |r, (_, f)| r.union(f.dirty_rect(w, h)));
+        if dabs.is_empty() || !atlas.fits(self) || !stroke.fits(w, h) {
+            return;
+        }
+        let stamps: Vec<(Dab, Stamp, Footprint)> = dabs
+            .iter()
+            .filter_map(|dab| {
+                let radius = dab.radius.max(1e-3) * atlas.texel_size();
+                let center = atlas.within_one_period(dab.center);
+                if !(radius > 0.0 && radius.is_finite() && center.0.is_finite() && center.1.is_finite()) {
+                    return None;
+                }
+                let stamp = Stamp::new(brush, atlas.position_at(center), radius);
+                let footprint = stamp.footprint(atlas, center, radius);
+                (!footprint.runs.is_empty()).then_some((*dab, stamp, footprint))
+            })
+            .collect();
+        let rect = stamps.iter().fold(TexelRect::default(), |r, (_, _, f)| r.union(f.dirty_rect(w, h)));
         if rect.is_empty() {
             return;
         }
+        let grid = Grid { width: w, height: h, addressing: atlas.addressing };
         let [paint, coverage] = self.planes_mut();
         let (paint, coverage) = (paint.values_mut_within(rect), coverage.values_mut_within(rect));
-        for (stamp, footprint) in &stamps {
+        let mut texels = DabTexels::default();
+        for (dab, stamp, footprint) in &stamps {
             before_stamp([paint, coverage], footprint.bounds());
+            texels.clear();
             for &(y, a, b) in &footprint.runs {
-                stamp.apply(atlas, &Row::new(atlas, y), (a, b), paint, coverage);
+                stamp.weigh(atlas, &Row::new(atlas, y), (a, b), dab.flow, &mut texels);
+            }
+            match Smear::of(brush, dab) {
+                Some(smear) => texels.smear(smear, grid, [paint, coverage]),
+                None => texels.add_to(stroke, dab.opacity, brush.composite(true), [paint, coverage]),
             }
         }
+    }
+}
+
+impl PaintLayer {
+    /// One whole stroke of `brush` with dabs at `centers` on the surface of `atlas`, unrecorded.
+    pub fn paint_stroke_on_surface(&mut self, atlas: &SurfaceAtlas, brush: &Brush, centers: &[(f32, f32)]) {
+        let mut stroke = StrokeLayer::new(self.width(), self.height());
+        self.paint_on_surface(atlas, brush, &brush.dabs_at(centers), &mut stroke, &mut |_, _| {});
     }
 }
 
@@ -102,20 +121,11 @@ struct Stamp {
     center: Vec3,
     inv_radius_sq: f32,
     falloff: Falloff,
-    strength: f32,
-    /// The value painted (None: the eraser, which keeps values and lowers coverage).
-    value: Option<f32>,
 }
 
 impl Stamp {
     fn new(brush: &Brush, center: Vec3, radius: f32) -> Self {
-        Self {
-            center,
-            inv_radius_sq: 1.0 / (radius * radius),
-            falloff: Falloff::new(brush.hardness),
-            strength: brush.strength.clamp(0.0, 1.0),
-            value: (!brush.eraser).then(|| brush.target()),
-        }
+        Self { center, inv_radius_sq: 1.0 / (radius * radius), falloff: brush.weight() }
     }
 
     /// The runs of texels within the stamp, row by row.
@@ -176,42 +186,26 @@ impl Stamp {
         (Some((first, last + 1)), x)
     }
 
-    /// Applies the stamp to the columns `a..b` (unwrapped) of `row`, all inside it.
-    /// Paint goes over what is there ("over" compositing on straight
-    /// values): coverage c' = c + (1 − c)·a, value v' = (v·c·(1 − a) + w·a) / c'.
-    /// The eraser only lowers coverage, c' = c·(1 − a), keeping the value.
-    /// Both are rounded to the 16-bit grid the file stores.
-    fn apply(&self, atlas: &SurfaceAtlas, row: &Row, (a, b): (i64, i64), value: &mut [f32], coverage: &mut [f32]) {
-        // a..b lies within one period: at most two runs, split at the seam.
+    /// The weights (falloff of the surface distance × `flow`) of the
+    /// columns `a..b` (unwrapped, all inside) of `row`, appended to
+    /// `texels` as at most two runs split at the seam.
+    fn weigh(&self, atlas: &SurfaceAtlas, row: &Row, (a, b): (i64, i64), flow: f32, texels: &mut DabTexels) {
         let (a, b) = (row.index(a) - row.start, row.index(b - 1) - row.start + 1);
         let runs = if a < b { [(a, b), (0, 0)] } else { [(a, row.width as usize), (0, b)] };
         let c = self.center;
+        let y = (row.start / row.width.max(1) as usize) as u32;
         for (start, end) in runs {
             let range = row.start + start..row.start + end;
-            let (xs, ys, zs) = (&atlas.xs[range.clone()], &atlas.ys[range.clone()], &atlas.zs[range.clone()]);
-            let (value, coverage) = (&mut value[range.clone()], &mut coverage[range]);
-            let n = xs.len().min(ys.len()).min(zs.len()).min(value.len()).min(coverage.len());
-            let amount = |k: usize| {
-                let (dx, dy, dz) = (xs[k] - c.x, ys[k] - c.y, zs[k] - c.z);
-                let d = ((dx * dx + dy * dy + dz * dz) * self.inv_radius_sq).min(1.0).sqrt();
-                self.falloff.inside(d) * self.strength
-            };
-            match self.value {
-                Some(w) => {
-                    for k in 0..n {
-                        // v' = (v·c·(1 − a) + w·a) / c' = v + (w − v)·a / c'.
-                        let (a, c) = (amount(k), coverage[k]);
-                        let toward = a / (c + (1.0 - c) * a).max(1e-30);
-                        value[k] = blend_toward(value[k], w, toward);
-                        coverage[k] = blend_toward(c, 1.0, a);
-                    }
-                }
-                None => {
-                    for (k, c) in coverage[..n].iter_mut().enumerate() {
-                        *c = blend_toward(*c, 0.0, amount(k));
-                    }
-                }
-            }
+            let (xs, ys, zs) = (&atlas.xs[range.clone()], &atlas.ys[range.clone()], &atlas.zs[range]);
+            texels.push_run(
+                y,
+                start as u32,
+                xs.iter().zip(ys).zip(zs).map(|((x, y), z)| {
+                    let (dx, dy, dz) = (x - c.x, y - c.y, z - c.z);
+                    let d = ((dx * dx + dy * dy + dz * dz) * self.inv_radius_sq).min(1.0).sqrt();
+                    self.falloff.inside(d) * flow
+                }),
+            );
         }
     }
 }

@@ -27,6 +27,8 @@ pub struct SurfaceAtlas {
     pub(super) column_step: f32,
     /// Model units per texel: the longest row's length over the width.
     pub(super) texel_size: f32,
+    /// Texels by position, for symmetric painting (built on first use).
+    pub(super) nearest: super::symmetry::NearestCell,
 }
 
 impl SurfaceAtlas {
@@ -105,7 +107,7 @@ impl SurfaceAtlas {
         let xs = positions.iter().map(|p| p.x).collect();
         let ys = positions.iter().map(|p| p.y).collect();
         let zs = positions.iter().map(|p| p.z).collect();
-        Self { width, height, addressing, xs, ys, zs, row_step, column_step, texel_size }
+        Self { width, height, addressing, xs, ys, zs, row_step, column_step, texel_size, nearest: Default::default() }
     }
 
     /// The surface point at texel index `k` (row-major).

@@ -7,17 +7,20 @@ use std::sync::Arc;
 
 use crate::editor::{Document, HistoryLost};
 use crate::geometry::{MeshCache, ShapeMesh};
-use crate::mask::{BlendMask, Stroke, StrokeRecorder, TexturesRevision};
+use crate::mask::{BlendMask, StrokeEngine, StrokeLayer, StrokeRecorder, SurfaceAtlas, TexturesRevision};
 use crate::scene::{Scene, Shape};
 use crate::ui::painting::PaintTarget;
 
-/// A stroke being painted: its stamps so far, what they covered (for its
-/// undo step), the last point and the layer it began on.
+/// A stroke being painted: its engine, its own layer (what it laid so
+/// far), what it covered (for its undo step), the last pointer point, the
+/// layer it began on and, on the paint layer, the surface it paints.
 pub(in crate::ui) struct StrokeInProgress {
-    pub(in crate::ui) stroke: Stroke,
+    pub(in crate::ui) engine: StrokeEngine,
+    pub(in crate::ui) layer: StrokeLayer,
     pub(in crate::ui) recorder: StrokeRecorder,
     pub(in crate::ui) last: (f32, f32),
     pub(in crate::ui) target: PaintTarget,
+    pub(in crate::ui) atlas: Option<Arc<SurfaceAtlas>>,
 }
 
 /// The working copy and the document it becomes.

@@ -3,11 +3,12 @@
 
 use glam::{DVec2, Vec2};
 use phongmix::geometry::{self, Ray, pick};
-use phongmix::mask::{BlendMask, Brush, DEFAULT_BUDGET_BYTES, MaskHistory, Stroke};
+use phongmix::mask::{BlendMask, Brush, DEFAULT_BUDGET_BYTES, MaskHistory, PointerSample, StrokeEngine, StrokeLayer};
 use phongmix::scene::{Scene, SceneMatrices, ShapeKind, TextureTransform};
 
 /// A pseudo-random walk of `stamps` stamp centers across a `side²` mask.
-fn random_stroke(seed: u64, side: f32, stamps: usize, spacing: f32) -> Vec<(f32, f32)> {
+fn random_stroke(seed: u64, side: f32, stamps: usize, brush: &Brush) -> Vec<(f32, f32)> {
+    let spacing = brush.spacing();
     let mut state = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407) | 1;
     let mut next = || {
         state ^= state << 13;
@@ -16,12 +17,13 @@ fn random_stroke(seed: u64, side: f32, stamps: usize, spacing: f32) -> Vec<(f32,
         (state % 10_000) as f32 / 10_000.0
     };
     let start = (next() * side, next() * side);
-    let (mut stroke, mut centers) = Stroke::begin(start);
+    let (mut stroke, first) = StrokeEngine::begin(brush, PointerSample::mouse(start), seed);
+    let mut centers: Vec<(f32, f32)> = first.iter().map(|d| d.center).collect();
     let mut at = start;
     while centers.len() < stamps {
         let angle = next() * std::f32::consts::TAU;
         at = (at.0 + angle.cos() * spacing * 8.0, at.1 + angle.sin() * spacing * 8.0);
-        centers.extend(stroke.to(at, spacing));
+        centers.extend(stroke.to(brush, PointerSample::mouse(at)).iter().map(|d| d.center));
     }
     centers.truncate(stamps);
     centers
@@ -34,11 +36,12 @@ fn a_hundred_strokes_on_2048_squared_fit_in_64_mb_and_undo_bit_exactly() {
     let mut mask = BlendMask::from_values(2048, 2048, noise);
     let original = mask.clone();
     let mut history = MaskHistory::default();
-    let brush = Brush { radius: 32.0, hardness: 0.5, strength: 0.8, value: 1.0, eraser: false };
+    let brush = Brush { radius: 32.0, hardness: 0.5, flow: 0.8, ..Brush::default() };
     for k in 0..100 {
-        let centers = random_stroke(k, 2048.0, 100 + (k as usize * 37) % 100, brush.spacing());
+        let centers = random_stroke(k, 2048.0, 100 + (k as usize * 37) % 100, &brush);
         let mut recorder = history.begin_stroke(&mask);
-        mask.paint(&brush, &centers, &mut |v, f| recorder.before_stamp(v, f));
+        let mut stroke = StrokeLayer::new(2048, 2048);
+        mask.paint(&brush, &brush.dabs_at(&centers), &mut stroke, &mut |v, f| recorder.before_stamp(v, f));
         history.commit(recorder, &mask);
     }
     let bytes = history.bytes();
@@ -115,12 +118,12 @@ fn a_small_stroke_uploads_only_its_rectangle() {
     offscreen.render_rgba8(&scene, &mask, (64, 48)).unwrap();
     let before = offscreen.renderer.stats();
     let brush = Brush { radius: 8.0, ..Brush::default() };
-    let centers = random_stroke(7, 1000.0, 3, brush.spacing())
+    let centers = random_stroke(7, 1000.0, 3, &brush)
         .iter()
         .map(|(x, y)| (x.clamp(20.0, 1000.0), y.clamp(20.0, 1000.0)))
         .collect::<Vec<_>>();
-    let rect = brush.dirty_rect(&centers, 1024, 1024);
-    mask.paint(&brush, &centers, &mut |_, _| {});
+    let rect = brush.dirty_rect(&brush.dabs_at(&centers), 1024, 1024);
+    mask.paint_stroke(&brush, &centers);
     offscreen.render_rgba8(&scene, &mask, (64, 48)).unwrap();
     let uploaded = offscreen.renderer.stats().mask_bytes_uploaded - before.mask_bytes_uploaded;
     assert_eq!(uploaded, rect.area() * 2, "{rect:?}");

@@ -244,19 +244,19 @@ fn the_paint_layer_uploads_only_what_a_stroke_changed() {
         "empty: no layer"
     );
     let atlas = surface_atlas(&scene.shape, &paint).expect("within the memory budget");
-    let brush = Brush { radius: 6.0, hardness: 1.0, strength: 1.0, value: 1.0, eraser: false };
-    paint.paint_on_surface(&atlas, &brush, &[(500.0, 24.0)], &mut |_, _| {});
+    let brush = Brush { radius: 6.0, hardness: 1.0, ..Brush::default() };
+    paint.paint_stroke_on_surface(&atlas, &brush, &[(500.0, 24.0)]);
     offscreen.render_rgba8(&scene, BlendLayers::new(&mask, &paint), SIZE).unwrap();
     let first = offscreen.renderer.stats();
     assert_eq!(first.paint_bytes_uploaded, 2 * 1024 * 48 * 2, "the first stroke uploads both planes");
-    paint.paint_on_surface(&atlas, &brush, &[(700.0, 24.0)], &mut |_, _| {});
+    paint.paint_stroke_on_surface(&atlas, &brush, &[(700.0, 24.0)]);
     offscreen.render_rgba8(&scene, BlendLayers::new(&mask, &paint), SIZE).unwrap();
     let second = offscreen.renderer.stats().paint_bytes_uploaded - first.paint_bytes_uploaded;
     let whole = first.paint_bytes_uploaded - start.paint_bytes_uploaded;
     assert!(second > 0 && second * 100 < whole, "one stamp's rectangle on each plane: {second} of {whole} bytes");
     assert!(offscreen.renderer.features().is_some_and(|f| f.paint));
-    let eraser = Brush { radius: 20.0, eraser: true, ..brush };
-    paint.paint_on_surface(&atlas, &eraser, &[(500.0, 24.0), (700.0, 24.0)], &mut |_, _| {});
+    let eraser = Brush { radius: 20.0, mode: phongmix::mask::BrushMode::Erase, ..brush };
+    paint.paint_stroke_on_surface(&atlas, &eraser, &[(500.0, 24.0), (700.0, 24.0)]);
     assert!(paint.is_empty());
     let erased = offscreen.render_rgba8(&scene, BlendLayers::new(&mask, &paint), SIZE).unwrap();
     assert!(offscreen.renderer.features().is_some_and(|f| !f.paint), "erased: the layer is off again");

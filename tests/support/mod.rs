@@ -63,17 +63,18 @@ pub fn artifact_dir() -> PathBuf {
 /// one in the middle, painted with the real brush on the real surface.
 pub fn painted_layer(shape: &phongmix::scene::Shape) -> phongmix::mask::PaintLayer {
     use phongmix::geometry::{paint_layer_size, surface_atlas, surface_lengths};
-    use phongmix::mask::{Brush, PaintLayer, Stroke};
+    use phongmix::mask::{Brush, PaintLayer, PointerSample, StrokeEngine};
     let (w, h) = paint_layer_size(shape, 256.0 / surface_lengths(shape).0);
     let mut layer = PaintLayer::empty(w, h);
     let atlas = surface_atlas(shape, &layer).expect("within the memory budget");
     let (wf, hf) = (w as f32, h as f32);
-    let hard = Brush { radius: 0.03 * wf, hardness: 0.8, strength: 1.0, value: 0.9, eraser: false };
-    let (mut stroke, mut centers) = Stroke::begin((wf - 0.06 * wf, 0.55 * hf));
-    centers.extend(stroke.to((wf + 0.06 * wf, 0.6 * hf), hard.spacing()));
-    layer.paint_on_surface(&atlas, &hard, &centers, &mut |_, _| {});
-    let soft = Brush { radius: 0.04 * wf, hardness: 0.2, strength: 0.5, value: 0.2, eraser: false };
-    layer.paint_on_surface(&atlas, &soft, &[(0.3 * wf, 0.0), (0.55 * wf, 0.45 * hf)], &mut |_, _| {});
+    let hard = Brush { radius: 0.03 * wf, hardness: 0.8, value: 0.9, ..Brush::default() };
+    let (mut stroke, mut dabs) = StrokeEngine::begin(&hard, PointerSample::mouse((wf - 0.06 * wf, 0.55 * hf)), 1);
+    dabs.extend(stroke.to(&hard, PointerSample::mouse((wf + 0.06 * wf, 0.6 * hf))));
+    let centers: Vec<(f32, f32)> = dabs.iter().map(|d| d.center).collect();
+    layer.paint_stroke_on_surface(&atlas, &hard, &centers);
+    let soft = Brush { radius: 0.04 * wf, hardness: 0.2, flow: 0.5, value: 0.2, ..Brush::default() };
+    layer.paint_stroke_on_surface(&atlas, &soft, &[(0.3 * wf, 0.0), (0.55 * wf, 0.45 * hf)]);
     assert!(!layer.is_empty());
     layer
 }

@@ -1,9 +1,11 @@
 use super::*;
-use crate::mask::Brush;
+use crate::mask::{Brush, BrushMode, Dab, StrokeLayer};
 
 fn stroke(history: &mut MaskHistory, mask: &mut BlendMask, brush: &Brush, centers: &[(f32, f32)]) -> u64 {
     let mut recorder = history.begin_stroke(mask);
-    mask.paint(brush, centers, &mut |v, f| recorder.before_stamp(v, f));
+    let dabs: Vec<Dab> = centers.iter().map(|c| Dab::at(brush, *c)).collect();
+    let mut layer = StrokeLayer::new(mask.width(), mask.height());
+    mask.paint(brush, &dabs, &mut layer, &mut |v, f| recorder.before_stamp(v, f));
     history.commit(recorder, mask)
 }
 
@@ -12,10 +14,10 @@ fn undo_and_redo_are_bit_exact() {
     let mut mask = BlendMask::from_values(100, 70, (0..7000).map(|i| (i as f32 * 0.37).sin() * 0.7 + 0.2).collect());
     let original = mask.clone();
     let mut history = MaskHistory::default();
-    let brush = Brush { radius: 9.0, hardness: 0.3, strength: 0.6, value: 0.8, eraser: false };
+    let brush = Brush { radius: 9.0, hardness: 0.3, flow: 0.6, value: 0.8, ..Brush::default() };
     stroke(&mut history, &mut mask, &brush, &[(10.0, 10.0), (14.0, 12.0), (99.0, 69.0)]);
     let after_one = mask.clone();
-    stroke(&mut history, &mut mask, &Brush { eraser: true, ..brush }, &[(50.0, 35.0)]);
+    stroke(&mut history, &mut mask, &Brush { mode: BrushMode::Erase, ..brush }, &[(50.0, 35.0)]);
     let after_two = mask.clone();
     assert!(history.undo(&mut mask));
     assert_eq!(mask.values(), after_one.values());

@@ -22,11 +22,14 @@ fn plane(uv: DVec2) -> DVec3 {
 }
 
 fn hard(radius: f32) -> Brush {
-    Brush { radius, hardness: 1.0, strength: 1.0, value: 1.0, eraser: false }
+    Brush { radius, hardness: 1.0, ..Brush::default() }
 }
 
+/// One stroke of `brush` with dabs at `centers`.
 fn stamp(layer: &mut PaintLayer, atlas: &SurfaceAtlas, brush: &Brush, centers: &[(f32, f32)]) {
-    layer.paint_on_surface(atlas, brush, centers, &mut |_, _| {});
+    let dabs: Vec<Dab> = centers.iter().map(|c| Dab::at(brush, *c)).collect();
+    let mut stroke = StrokeLayer::new(layer.width(), layer.height());
+    layer.paint_on_surface(atlas, brush, &dabs, &mut stroke, &mut |_, _| {});
 }
 
 /// How many texels are painted where they should not be or not where they
@@ -74,7 +77,7 @@ fn a_stamp_across_the_seam_paints_both_sides_once() {
     let (w, h) = (512, 64);
     let atlas = SurfaceAtlas::new(w, h, (true, true), torus);
     let mut layer = PaintLayer::empty(w, h);
-    let brush = Brush { strength: 0.5, ..hard(6.0) };
+    let brush = Brush { flow: 0.5, ..hard(6.0) };
     stamp(&mut layer, &atlas, &brush, &[(0.0, 0.0)]);
     let c = |x, y| layer.coverage().texel(x, y);
     assert_eq!(c(0, 0), c(w - 1, 0), "symmetric about u = 0");
@@ -107,7 +110,7 @@ fn a_stamp_on_twisting_rows_is_still_exactly_the_disc() {
 fn a_soft_stamp_covers_each_texel_by_the_falloff_of_its_distance_on_the_surface() {
     let (w, h) = (256, 128);
     let atlas = SurfaceAtlas::new(w, h, (true, false), sphere);
-    let brush = Brush { radius: 9.0, hardness: 0.2, strength: 0.7, value: 1.0, eraser: false };
+    let brush = Brush { radius: 9.0, hardness: 0.2, flow: 0.7, ..Brush::default() };
     // Off the equator and off the seam: every coordinate of the centre is non-zero.
     let center_uv = (37.0, 29.0);
     let mut layer = PaintLayer::empty(w, h);
@@ -118,7 +121,7 @@ fn a_soft_stamp_covers_each_texel_by_the_falloff_of_its_distance_on_the_surface(
     let mut covered = 0;
     for (k, &got) in layer.coverage().values().iter().enumerate() {
         let weight = crate::mask::falloff(atlas.position(k).distance(center) / radius, brush.hardness);
-        let expected = crate::mask::blend_toward(0.0, 1.0, weight * brush.strength);
+        let expected = crate::mask::blend_toward(0.0, 1.0, weight * brush.flow);
         assert!((got - expected).abs() < 1e-4, "texel {k}: {got} vs {expected}");
         covered += usize::from(got > 0.0);
     }
@@ -152,9 +155,10 @@ fn a_stroke_across_the_seam_leaves_no_gap() {
     // The pointer's next pick is just past the seam, at u ≈ 0: unwrapped next to the start.
     let next = atlas.unwrap_near((20.0, 32.0), start);
     assert_eq!(next, (w as f32 + 20.0, 32.0));
-    let (mut stroke, mut centers) = crate::mask::Stroke::begin(start);
-    centers.extend(stroke.to(next, brush.spacing()));
-    stamp(&mut layer, &atlas, &brush, &centers);
+    let (mut engine, mut dabs) = crate::mask::StrokeEngine::begin(&brush, crate::mask::PointerSample::mouse(start), 1);
+    dabs.extend(engine.to(&brush, crate::mask::PointerSample::mouse(next)));
+    let mut stroke = StrokeLayer::new(w, h);
+    layer.paint_on_surface(&atlas, &brush, &dabs, &mut stroke, &mut |_, _| {});
     for x in (w - 20..w).chain(0..20) {
         assert_eq!(layer.coverage().texel(x, 32), 1.0, "texel {x} on the stroke");
     }
@@ -178,17 +182,17 @@ fn the_eraser_removes_coverage_and_keeps_the_value() {
     let mut layer = PaintLayer::empty(w, h);
     stamp(&mut layer, &atlas, &Brush { value: 0.4, ..hard(8.0) }, &[(64.0, 32.0)]);
     assert!((layer.value_at(64, 32) - 0.4).abs() < 1e-4);
-    let soft = Brush { eraser: true, strength: 0.5, ..hard(8.0) };
+    let soft = Brush { mode: crate::mask::BrushMode::Erase, flow: 0.5, ..hard(8.0) };
     stamp(&mut layer, &atlas, &soft, &[(64.0, 32.0)]);
     assert!((layer.coverage().texel(64, 32) - 0.5).abs() < 1e-4);
     assert!((layer.value_at(64, 32) - 0.4).abs() < 1e-4, "erasing keeps the value, lowers the coverage");
-    stamp(&mut layer, &atlas, &Brush { value: 1.0, strength: 0.5, ..hard(8.0) }, &[(64.0, 32.0)]);
+    stamp(&mut layer, &atlas, &Brush { value: 1.0, flow: 0.5, ..hard(8.0) }, &[(64.0, 32.0)]);
     let (v, c) = (layer.value_at(64, 32), layer.coverage().texel(64, 32));
     assert!(
         (c - 0.75).abs() < 1e-4 && (v - (0.4 * 0.5 * 0.5 + 0.5) / 0.75).abs() < 1e-4,
         "paint over paint: {v} at {c}"
     );
-    stamp(&mut layer, &atlas, &Brush { eraser: true, ..hard(8.0) }, &[(64.0, 32.0)]);
+    stamp(&mut layer, &atlas, &Brush { mode: crate::mask::BrushMode::Erase, ..hard(8.0) }, &[(64.0, 32.0)]);
     assert!(layer.is_empty(), "erased back to nothing");
 }
 
@@ -199,7 +203,8 @@ fn the_undo_footprint_covers_every_texel_a_stamp_changes() {
     for center in [(10.0, 1.0), (250.0, 64.0), (128.0, 127.0)] {
         let mut layer = PaintLayer::empty(w, h);
         let mut footprints = Vec::new();
-        layer.paint_on_surface(&atlas, &hard(9.0), &[center], &mut |_, f| footprints.push(f));
+        let (brush, mut stroke) = (hard(9.0), StrokeLayer::new(w, h));
+        layer.paint_on_surface(&atlas, &brush, &[Dab::at(&brush, center)], &mut stroke, &mut |_, f| footprints.push(f));
         let (x0, y0, x1, y1) = footprints[0];
         for (k, c) in layer.coverage().values().iter().enumerate() {
             if *c > 0.0 {

@@ -9,8 +9,6 @@ use crate::mask::{BlendMask, DENSITY_RANGE, ImportChannel, layer_bytes};
 use crate::ui::files::DialogKind;
 use crate::ui::painting::mask_canvas::{self, CanvasImage};
 use crate::ui::painting::{PaintTarget, PaintTool, Painting, StrokeEvent};
-use crate::ui::panels::rows::field_row;
-use crate::ui::viewport::view_controls::ViewTool;
 
 /// Sizes offered for a new mask.
 const NEW_SIZES: [u32; 5] = [256, 512, 1024, 2048, 4096];
@@ -126,24 +124,6 @@ impl Painting<'_> {
                     ui.close();
                 }
             });
-        }
-    }
-
-    fn brush_settings(&mut self, ui: &mut egui::Ui) {
-        let defaults = crate::mask::Brush::default();
-        egui::Grid::new("brush").num_columns(2).show(ui, |ui| {
-            for spec in crate::mask::BRUSH_FIELDS {
-                field_row(ui, spec, None, &mut self.tool.brush, &defaults);
-            }
-        });
-        let b = &mut self.tool.brush;
-        ui.checkbox(&mut b.eraser, "Eraser (the pattern: β toward 0; the paint layer: removes paint)");
-        let mut on_model = self.tool.tool == ViewTool::Paint;
-        let response = ui
-            .checkbox(&mut on_model, "Paint on the model")
-            .on_hover_text("Left drag in the 3D view paints; right drag orbits (also the viewport's Paint button, P)");
-        if response.changed() {
-            self.tool.tool = if on_model { ViewTool::Paint } else { ViewTool::Orbit };
         }
     }
 

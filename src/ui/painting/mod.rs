@@ -4,24 +4,22 @@
 //! pattern (through the texture matrix: it repeats), whole-layer
 //! operations, and their place in the one undo timeline.
 
+mod brush_panel;
 pub(in crate::ui) mod layer_ops;
 pub(in crate::ui) mod mask_canvas;
 pub(in crate::ui) mod mask_panel;
 pub(in crate::ui) mod mask_view;
+mod strokes;
 use std::sync::Arc;
 
 use glam::DVec2;
 
 use crate::geometry::{Ray, ShapeMesh};
-use crate::mask::{Brush, ImportChannel, Stroke, SurfaceAtlas};
+use crate::mask::{Brush, ImportChannel, SurfaceAtlas, Symmetry};
 use crate::scene::{Scene, SceneMatrices, Shape};
 use crate::ui::messages::Messages;
 use crate::ui::viewport::view_controls::ViewTool;
-use crate::ui::work::{StrokeInProgress, Work};
-
-/// A move longer than this many brush radii starts a new run of stamps
-/// instead of joining the points (the pointer jumped to another strand).
-const JUMP_RADII: f32 = 8.0;
+use crate::ui::work::Work;
 
 /// Which layer the brush, the canvas and the layer operations act on.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -39,6 +37,14 @@ pub enum PaintTarget {
 pub struct PaintTool {
     /// Brush settings.
     pub brush: Brush,
+    /// Symmetric copies of each dab on the surface (the paint layer only).
+    pub symmetry: Symmetry,
+    /// The pen's pressure now (1 for a mouse), from the pointer's touch events.
+    pub pressure: f32,
+    /// Where the last stroke ended, on which layer (a Shift-click draws a line from there).
+    pub(in crate::ui) last_end: Option<(PaintTarget, (f32, f32))>,
+    /// Strokes painted so far (each seeds its jitter).
+    strokes: u64,
     /// The layer painted on.
     pub target: PaintTarget,
     /// The paint layer's texel density (texels per model unit) the Mask tab offers.
@@ -67,6 +73,10 @@ impl Default for PaintTool {
     fn default() -> Self {
         Self {
             brush: Brush::default(),
+            symmetry: Symmetry { mirror: [false; 3], repeats: 1 },
+            pressure: 1.0,
+            last_end: None,
+            strokes: 0,
             target: PaintTarget::Surface,
             density: crate::mask::DEFAULT_DENSITY,
             tool: ViewTool::Orbit,
@@ -87,6 +97,8 @@ impl Default for PaintTool {
 pub enum StrokeEvent {
     /// Press at a point of the target layer (texels, unwrapped).
     Begin((f32, f32)),
+    /// Shift-press: a straight line from where the last stroke ended to this point.
+    Line((f32, f32)),
     /// Drag to a point of the target layer.
     Move((f32, f32)),
     /// Release.
@@ -157,20 +169,6 @@ impl PaintTool {
     }
 }
 
-/// The stamp centres of a stroke moving from `last` to `p` (a jump longer
-/// than [`JUMP_RADII`] radii starts a new run there); `last` becomes `p`.
-fn stroke_to(stroke: &mut Stroke, last: &mut (f32, f32), p: (f32, f32), brush: &Brush) -> Vec<(f32, f32)> {
-    let jump = (p.0 - last.0).hypot(p.1 - last.1) > JUMP_RADII * brush.radius.max(1.0);
-    *last = p;
-    if jump {
-        let (fresh, centers) = Stroke::begin(p);
-        *stroke = fresh;
-        centers
-    } else {
-        stroke.to(p, brush.spacing())
-    }
-}
-
 /// What painting works on: the tool, the document room its strokes and
 /// layer operations edit, and where it reports.
 pub(in crate::ui) struct Painting<'a> {
@@ -196,102 +194,5 @@ impl PaintTool {
         let (lo, hi) = crate::mask::RADIUS_RANGE;
         let r = &mut self.brush.radius;
         *r = (*r * 1.25_f32.powi(steps)).clamp(lo, hi);
-    }
-}
-
-impl Painting<'_> {
-    /// Chooses the layer the brush, the canvas and the layer operations act on.
-    pub fn set_paint_target(&mut self, target: PaintTarget) {
-        self.work.end_stroke();
-        self.tool.target = target;
-    }
-
-    /// Applies a stroke event to the target layer; a stroke is one undo step.
-    pub fn stroke(&mut self, event: StrokeEvent) {
-        // A stroke stays on the layer it began on.
-        let target = match event {
-            StrokeEvent::Begin(_) => self.tool.target,
-            _ => self.work.stroke.as_ref().map_or(self.tool.target, |s| s.target),
-        };
-        match target {
-            PaintTarget::Surface => self.surface_stroke(event),
-            PaintTarget::Pattern => self.pattern_stroke(event),
-        }
-    }
-
-    fn pattern_stroke(&mut self, event: StrokeEvent) {
-        let brush = self.tool.brush;
-        match event {
-            StrokeEvent::Begin(p) => {
-                self.work.end_stroke();
-                self.work.take_edits();
-                let (stroke, centers) = Stroke::begin(p);
-                let mut recorder = self.work.document.begin_stroke();
-                self.work.document.mask_for_stroke().paint(&brush, &centers, &mut |v, f| recorder.before_stamp(v, f));
-                self.work.stroke = Some(StrokeInProgress { stroke, recorder, last: p, target: PaintTarget::Pattern });
-            }
-            StrokeEvent::Move(p) => {
-                let Some(StrokeInProgress { stroke, recorder, last, .. }) = &mut self.work.stroke else { return };
-                let centers = stroke_to(stroke, last, p, &brush);
-                self.work.document.mask_for_stroke().paint(&brush, &centers, &mut |v, f| recorder.before_stamp(v, f));
-            }
-            StrokeEvent::End => self.work.end_stroke(),
-        }
-    }
-
-    /// The paint layer's size once a stroke begins, the size a stroke's
-    /// points are measured in: an empty layer made for another shape is
-    /// refitted to this one first, at the document's density (as opened or
-    /// last applied); a painted one keeps its size.
-    pub(in crate::ui) fn paint_size_for_stroke(&mut self) -> (u32, u32) {
-        let paint = self.work.document.paint();
-        let size = (paint.width(), paint.height());
-        if !paint.is_empty() {
-            return size;
-        }
-        let lengths = self.tool.lengths(&self.work.scene.shape);
-        crate::geometry::capped_layer_size(lengths, self.tool.density)
-    }
-
-    /// A stroke on the surface's paint layer: points unwrapped across the
-    /// closed seams, stamps round on the surface.
-    fn surface_stroke(&mut self, event: StrokeEvent) {
-        let brush = self.tool.brush;
-        let recorder = match event {
-            StrokeEvent::Begin(_) => {
-                self.work.end_stroke();
-                self.work.take_edits();
-                let fit = self.paint_size_for_stroke();
-                Some(self.work.document.begin_paint_stroke(fit))
-            }
-            _ => None,
-        };
-        let atlas = match self.tool.atlas(&self.work.scene.shape, self.work.document.paint()) {
-            Ok(atlas) => atlas,
-            Err(e) => {
-                self.work.end_stroke();
-                if let Some(recorder) = recorder {
-                    self.work.document.commit_stroke(recorder);
-                }
-                self.say.error(e);
-                return;
-            }
-        };
-        match event {
-            StrokeEvent::Begin(p) => {
-                let Some(mut recorder) = recorder else { return };
-                let (stroke, centers) = Stroke::begin(p);
-                let layer = self.work.document.paint_for_stroke();
-                layer.paint_on_surface(&atlas, &brush, &centers, &mut |v, f| recorder.before_stamp_planes(&v, f));
-                self.work.stroke = Some(StrokeInProgress { stroke, recorder, last: p, target: PaintTarget::Surface });
-            }
-            StrokeEvent::Move(p) => {
-                let Some(StrokeInProgress { stroke, recorder, last, .. }) = &mut self.work.stroke else { return };
-                let centers = stroke_to(stroke, last, atlas.unwrap_near(p, *last), &brush);
-                let layer = self.work.document.paint_for_stroke();
-                layer.paint_on_surface(&atlas, &brush, &centers, &mut |v, f| recorder.before_stamp_planes(&v, f));
-            }
-            StrokeEvent::End => self.work.end_stroke(),
-        }
     }
 }
