@@ -86,7 +86,11 @@ pub fn capped_layer_size(lengths: (f64, f64), density: f64) -> (u32, u32) {
 /// The positions of `shape` at the texel centres of `layer` (model space),
 /// after asking the memory budget for them (12 bytes per texel).
 pub fn surface_atlas(shape: &Shape, layer: &PaintLayer) -> Result<SurfaceAtlas, BudgetError> {
-    let (w, h) = (layer.width(), layer.height());
+    surface_atlas_sized(shape, (layer.width(), layer.height()))
+}
+
+/// [`surface_atlas`] for a layer of `(w, h)` texels (one about to be made).
+pub fn surface_atlas_sized(shape: &Shape, (w, h): (u32, u32)) -> Result<SurfaceAtlas, BudgetError> {
     crate::budget::check(
         || format!("the surface's positions at a {w}×{h} paint layer"),
         u64::from(w) * u64::from(h) * 12,

@@ -116,6 +116,26 @@ impl PaintLayer {
     }
 }
 
+impl SurfaceAtlas {
+    /// The outline of the texels a dab of `radius` texels at `center`
+    /// (texels, unwrapped) paints: the outer edges of its rows' runs, in
+    /// order around it (texel coordinates within one period), so the brush
+    /// outline shows the footprint actually painted. Empty off the surface.
+    pub fn footprint_outline(&self, radius: f32, center: (f32, f32)) -> Vec<(f32, f32)> {
+        let r = radius.max(1e-3) * self.texel_size();
+        let c = self.within_one_period(center);
+        if !(r > 0.0 && r.is_finite() && c.0.is_finite() && c.1.is_finite()) {
+            return Vec::new();
+        }
+        let stamp = Stamp::new(&Brush::default(), self.position_at(c), r);
+        let mut runs = stamp.footprint(self, c, r).runs;
+        runs.sort_by_key(|run| run.0);
+        let left = runs.iter().map(|&(y, a, _)| (a as f32, y as f32 + 0.5));
+        let right = runs.iter().rev().map(|&(y, _, b)| (b as f32, y as f32 + 0.5));
+        left.chain(right).collect()
+    }
+}
+
 /// One stamp's constants.
 struct Stamp {
     center: Vec3,

@@ -8,6 +8,7 @@ mod support;
 
 mod accuracy;
 mod auto;
+mod brush;
 mod export;
 mod fields;
 mod files;

@@ -215,3 +215,27 @@ fn the_undo_footprint_covers_every_texel_a_stamp_changes() {
         }
     }
 }
+
+#[test]
+fn the_footprint_outline_encloses_exactly_the_rows_and_ends_a_dab_paints() {
+    let (w, h) = (256, 128);
+    let atlas = SurfaceAtlas::new(w, h, (true, false), sphere);
+    for center in [(37.0, 29.0), (250.0, 64.0), (128.0, 2.0)] {
+        let mut layer = PaintLayer::empty(w, h);
+        stamp(&mut layer, &atlas, &hard(9.0), &[center]);
+        let outline = atlas.footprint_outline(9.0, center);
+        let rows = outline.len() / 2;
+        let painted_rows = (0..h).filter(|&y| (0..w).any(|x| layer.coverage().texel(x, y) > 0.0)).count();
+        assert_eq!(rows, painted_rows, "{center:?}: one left and one right end per painted row");
+        for &(x, y) in &outline[..rows] {
+            let (x, y) = ((x as i64).rem_euclid(i64::from(w)) as u32, y as u32);
+            assert!(layer.coverage().texel(x, y) > 0.0, "{center:?}: the left end ({x}, {y}) is painted");
+            let before = (i64::from(x) - 1).rem_euclid(i64::from(w)) as u32;
+            let whole_row = (0..w).all(|k| layer.coverage().texel(k, y) > 0.0);
+            assert!(
+                whole_row || layer.coverage().texel(before, y) == 0.0,
+                "{center:?}: and the texel before it is not"
+            );
+        }
+    }
+}

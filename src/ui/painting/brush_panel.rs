@@ -25,11 +25,12 @@ impl Painting<'_> {
         let defaults = crate::mask::Brush::default();
         egui::Grid::new("brush").num_columns(2).show(ui, |ui| {
             ui.label("Falloff").on_hover_text("The edge's shape beyond the hard core");
-            egui::ComboBox::from_id_salt("falloff").selected_text(b.falloff.label()).show_ui(ui, |ui| {
+            let combo = egui::ComboBox::from_id_salt("falloff").selected_text(b.falloff.label()).show_ui(ui, |ui| {
                 for curve in FalloffCurve::ALL {
                     ui.selectable_value(&mut b.falloff, curve, curve.label());
                 }
             });
+            combo.response.accessible_name("Brush falloff");
             ui.end_row();
             for spec in crate::mask::BRUSH_FIELDS {
                 field_row(ui, spec, None, b, &defaults);
@@ -38,7 +39,7 @@ impl Painting<'_> {
         ui.horizontal(|ui| {
             let help = "Pen pressure (a tablet's, where the system reports it as touch force; a mouse presses \
                         fully). egui does not report pen tilt.";
-            ui.label("Pressure →").on_hover_text(help);
+            ui.label("Pressure scales").on_hover_text(help);
             ui.checkbox(&mut b.pressure.size, "size").on_hover_text(help);
             ui.checkbox(&mut b.pressure.opacity, "opacity").on_hover_text(help);
         });

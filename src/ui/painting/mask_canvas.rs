@@ -57,7 +57,7 @@ pub fn show(
     view: &mut CanvasView,
     images: &[CanvasImage<'_>],
     layer_size: (u32, u32),
-    brush_radius: f32,
+    outline: &dyn Fn((f32, f32)) -> Vec<(f32, f32)>,
 ) -> Vec<StrokeEvent> {
     let aspect = layer_size.1 as f32 / layer_size.0.max(1) as f32;
     // As wide as the panel; as tall as the layer's shape asks, within limits.
@@ -103,29 +103,43 @@ pub fn show(
         let p = view.to_layer(rect, pos, aspect);
         (p.x * layer_size.0 as f32, p.y * layer_size.1 as f32)
     };
-    let events = stroke_events(&response, texel);
+    let line = ui.input(|i| i.modifiers.shift);
+    let events = stroke_events(&response, texel, line);
     if let Some(pos) = response.hover_pos() {
-        let radius = brush_radius / layer_size.0.max(1) as f32 * s.x;
-        painter.circle_stroke(pos, radius.max(1.0), egui::Stroke::new(1.0, egui::Color32::YELLOW));
+        // The footprint a dab here paints, drawn where its texels are (the
+        // outline comes back within one period: shifted to the pointer's copy).
+        let at = texel(pos);
+        let size = egui::vec2(layer_size.0.max(1) as f32, layer_size.1.max(1) as f32);
+        let points: Vec<egui::Pos2> = outline(at)
+            .into_iter()
+            .map(|(x, y)| {
+                let shift = ((at.0 - x) / size.x).round() * size.x;
+                let p = egui::vec2(x + shift, y) / size;
+                rect.center() + (p - view.center) * s
+            })
+            .collect();
+        painter.add(egui::Shape::closed_line(points, egui::Stroke::new(1.0, egui::Color32::YELLOW)));
     }
     events
 }
 
 /// What the left button did this frame, at layer texels `texel(pos)`.
-fn stroke_events(response: &egui::Response, texel: impl Fn(egui::Pos2) -> (f32, f32)) -> Vec<StrokeEvent> {
+/// A press with Shift held begins with a line from the last stroke's end.
+fn stroke_events(response: &egui::Response, texel: impl Fn(egui::Pos2) -> (f32, f32), line: bool) -> Vec<StrokeEvent> {
     let mut events = Vec::new();
+    let begin = |p| if line { StrokeEvent::Line(p) } else { StrokeEvent::Begin(p) };
     let primary = |r: &egui::Response| r.interact_pointer_pos().filter(|_| r.dragged_by(egui::PointerButton::Primary));
     if response.drag_started_by(egui::PointerButton::Primary)
         && let Some(pos) = response.interact_pointer_pos()
     {
-        events.push(StrokeEvent::Begin(texel(pos)));
+        events.push(begin(texel(pos)));
     } else if let Some(pos) = primary(response) {
         events.push(StrokeEvent::Move(texel(pos)));
     }
     if response.clicked_by(egui::PointerButton::Primary)
         && let Some(pos) = response.interact_pointer_pos()
     {
-        events.push(StrokeEvent::Begin(texel(pos)));
+        events.push(begin(texel(pos)));
         events.push(StrokeEvent::End);
     }
     if response.drag_stopped_by(egui::PointerButton::Primary) {

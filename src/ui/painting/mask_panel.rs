@@ -3,12 +3,11 @@
 //! model in the 3D view.
 
 use eframe::egui;
-use glam::DVec2;
 
 use crate::mask::{BlendMask, DENSITY_RANGE, ImportChannel, layer_bytes};
 use crate::ui::files::DialogKind;
 use crate::ui::painting::mask_canvas::{self, CanvasImage};
-use crate::ui::painting::{PaintTarget, PaintTool, Painting, StrokeEvent};
+use crate::ui::painting::{PaintTarget, Painting, StrokeEvent};
 
 /// Sizes offered for a new mask.
 const NEW_SIZES: [u32; 5] = [256, 512, 1024, 2048, 4096];
@@ -161,52 +160,8 @@ impl Painting<'_> {
             .inner
     }
 
-    /// Painting in the 3D view: left drag paints where the surface is under
-    /// the pointer; the brush outline follows the pointer.
-    pub(in crate::ui) fn paint_on_model(&mut self, ui: &egui::Ui, response: &egui::Response) {
-        let rect = response.rect;
-        let aspect = f64::from(rect.width() / rect.height().max(1.0));
-        let ndc = |pos: egui::Pos2| {
-            DVec2::new(
-                f64::from((pos.x - rect.min.x) / rect.width()) * 2.0 - 1.0,
-                1.0 - f64::from((pos.y - rect.min.y) / rect.height()) * 2.0,
-            )
-        };
-        let pick = |app: &mut Self, pos: egui::Pos2| {
-            let mesh = app.work.meshes.request(&app.work.scene.shape).ok()?;
-            let target = (app.tool.target, app.target_size());
-            PaintTool::pick(&mesh, &app.work.scene, target, aspect, ndc(pos))
-        };
-        let primary = egui::PointerButton::Primary;
-        if let Some(pos) = response.interact_pointer_pos() {
-            let pressed = response.drag_started_by(primary) || response.clicked_by(primary);
-            if (pressed || response.dragged_by(primary))
-                && let Some(point) = pick(self, pos)
-            {
-                let event =
-                    if self.work.stroke.is_some() { StrokeEvent::Move(point) } else { StrokeEvent::Begin(point) };
-                self.stroke(event);
-            }
-        }
-        if response.drag_stopped_by(primary) || response.clicked_by(primary) {
-            self.stroke(StrokeEvent::End);
-        }
-        if let Some(pos) = response.hover_pos()
-            && let (Some(a), Some(b)) = (pick(self, pos), pick(self, pos + egui::vec2(1.0, 0.0)))
-        {
-            // Texels per point on screen, from the neighbouring point's texel
-            // (across the paint layer's seam: the nearer copy).
-            let width = self.target_size().0 as f32;
-            let dx = (a.0 - b.0).abs();
-            let dx = if self.tool.target == PaintTarget::Surface { dx.min((width - dx).abs()) } else { dx };
-            let per_point = dx.hypot(a.1 - b.1).max(1e-6);
-            let radius = (self.tool.brush.radius / per_point).clamp(1.0, rect.width());
-            ui.painter().with_clip_rect(rect).circle_stroke(pos, radius, egui::Stroke::new(1.0, egui::Color32::YELLOW));
-        }
-    }
-
     /// The size in texels of the layer the tool paints.
-    fn target_size(&mut self) -> (u32, u32) {
+    pub(super) fn target_size(&mut self) -> (u32, u32) {
         match self.tool.target {
             PaintTarget::Pattern => (self.work.document.mask().width(), self.work.document.mask().height()),
             PaintTarget::Surface => self.paint_size_for_stroke(),
@@ -216,14 +171,24 @@ impl Painting<'_> {
     /// The canvas of the target layer: the pattern as a tile, or the paint
     /// layer over the whole surface with the pattern faint beneath it.
     fn canvas(&mut self, ui: &mut egui::Ui) -> Vec<StrokeEvent> {
+        self.tool.read_pressure(ui);
         let pattern = self.tool.mask_image.sync(ui.ctx(), self.work.document.mask());
-        let radius = self.tool.brush.radius;
+        let radius = self.tool.dab_radius();
         let size = self.target_size();
         match self.tool.target {
             PaintTarget::Pattern => {
                 let images =
                     [CanvasImage { texture: &pattern, repeats: egui::Vec2::splat(1.0), tint: egui::Color32::WHITE }];
-                mask_canvas::show(ui, &mut self.tool.canvas[1], &images, size, radius)
+                // A pattern dab is a disc in the pattern's texels.
+                let disc = |c: (f32, f32)| {
+                    (0..48)
+                        .map(|k| {
+                            let a = std::f32::consts::TAU * k as f32 / 48.0;
+                            (c.0 + radius * a.cos(), c.1 + radius * a.sin())
+                        })
+                        .collect()
+                };
+                mask_canvas::show(ui, &mut self.tool.canvas[1], &images, size, &disc)
             }
             PaintTarget::Surface => {
                 let paint = self.tool.paint_image.sync(ui.ctx(), self.work.document.paint());
@@ -236,7 +201,11 @@ impl Painting<'_> {
                     },
                     CanvasImage { texture: &paint, repeats: egui::Vec2::splat(1.0), tint: egui::Color32::WHITE },
                 ];
-                mask_canvas::show(ui, &mut self.tool.canvas[0], &images, size, radius)
+                // A paint-layer dab is round on the surface: its footprint's rows.
+                let atlas = self.tool.atlas(&self.work.scene.shape, size).ok();
+                let footprint =
+                    |c: (f32, f32)| atlas.as_ref().map_or_else(Vec::new, |a| a.footprint_outline(radius, c));
+                mask_canvas::show(ui, &mut self.tool.canvas[0], &images, size, &footprint)
             }
         }
     }

@@ -9,6 +9,7 @@ pub(in crate::ui) mod layer_ops;
 pub(in crate::ui) mod mask_canvas;
 pub(in crate::ui) mod mask_panel;
 pub(in crate::ui) mod mask_view;
+mod on_model;
 mod strokes;
 use std::sync::Arc;
 
@@ -45,6 +46,8 @@ pub struct PaintTool {
     pub(in crate::ui) last_end: Option<(PaintTarget, (f32, f32))>,
     /// Strokes painted so far (each seeds its jitter).
     strokes: u64,
+    /// The brush outline the 3D view drew this frame (screen points).
+    pub(in crate::ui) outline: Vec<eframe::egui::Pos2>,
     /// The layer painted on.
     pub target: PaintTarget,
     /// The paint layer's texel density (texels per model unit) the Mask tab offers.
@@ -77,6 +80,7 @@ impl Default for PaintTool {
             pressure: 1.0,
             last_end: None,
             strokes: 0,
+            outline: Vec::new(),
             target: PaintTarget::Surface,
             density: crate::mask::DEFAULT_DENSITY,
             tool: ViewTool::Orbit,
@@ -150,18 +154,17 @@ impl PaintTool {
         }
     }
 
-    /// The surface atlas of `shape` at the paint layer's `size`, built once per shape and size.
+    /// The surface atlas of `shape` for a paint layer of `size`, built once per shape and size.
     pub(in crate::ui) fn atlas(
         &mut self,
         shape: &Shape,
-        layer: &crate::mask::PaintLayer,
+        size: (u32, u32),
     ) -> Result<Arc<SurfaceAtlas>, crate::budget::BudgetError> {
-        let size = (layer.width(), layer.height());
         match &self.atlas {
             Some((s, z, atlas)) if s == shape && *z == size => Ok(Arc::clone(atlas)),
             _ => {
                 self.atlas = None;
-                let atlas = Arc::new(crate::geometry::surface_atlas(shape, layer)?);
+                let atlas = Arc::new(crate::geometry::surface_atlas_sized(shape, size)?);
                 self.atlas = Some((shape.clone(), size, Arc::clone(&atlas)));
                 Ok(atlas)
             }
@@ -187,6 +190,34 @@ impl PaintTool {
     /// Switches between the Orbit and Paint tools (P).
     pub(in crate::ui) fn toggle_tool(&mut self) {
         self.tool = if self.tool == ViewTool::Paint { ViewTool::Orbit } else { ViewTool::Paint };
+    }
+
+    /// The brush outline the 3D view drew in its last frame (screen points;
+    /// empty when the pointer was off the surface or not painting).
+    pub fn brush_outline(&self) -> &[eframe::egui::Pos2] {
+        &self.outline
+    }
+
+    /// The radius a dab would have now, in texels (pen pressure scaling it where asked).
+    pub(in crate::ui) fn dab_radius(&self) -> f32 {
+        let b = &self.brush;
+        b.radius * if b.pressure.size { self.pressure.max(0.05) } else { 1.0 }
+    }
+
+    /// Takes the pen's pressure from this frame's touch events (a mouse presses fully).
+    pub(in crate::ui) fn read_pressure(&mut self, ui: &eframe::egui::Ui) {
+        use eframe::egui::Event;
+        let force = ui.input(|i| {
+            let touch = i.events.iter().rev().find_map(|e| match e {
+                Event::Touch { force, .. } => Some(force.unwrap_or(1.0)),
+                _ => None,
+            });
+            let pointer = i.events.iter().any(|e| matches!(e, Event::PointerMoved(_) | Event::PointerButton { .. }));
+            touch.or(pointer.then_some(1.0))
+        });
+        if let Some(force) = force {
+            self.pressure = force.clamp(0.0, 1.0);
+        }
     }
 
     /// Grows the brush by 1.25× per step (`]`), shrinks it for negative steps (`[`).

@@ -58,7 +58,8 @@ impl Painting<'_> {
             PaintTarget::Surface => {
                 let fit = self.paint_size_for_stroke();
                 let recorder = self.work.document.begin_paint_stroke(fit);
-                match self.tool.atlas(&self.work.scene.shape, self.work.document.paint()) {
+                let paint = self.work.document.paint();
+                match self.tool.atlas(&self.work.scene.shape, (paint.width(), paint.height())) {
                     Ok(atlas) => (recorder, Some(atlas)),
                     Err(e) => {
                         self.work.document.commit_stroke(recorder);

@@ -1,0 +1,102 @@
+//! The brush in the editor: the outline drawn in the 3D view is the
+//! footprint a dab there actually paints, on the tube, the sphere, the
+//! plane and an imported cube (each shipped preset dropped on the window).
+
+use std::path::Path;
+
+use crate::support::editor::{drop_file, editor, settle, viewport_pixels};
+use eframe::egui;
+use egui_kittest::kittest::Queryable;
+use image::RgbaImage;
+
+type Editor = egui_kittest::Harness<'static, phongmix::ui::EditorApp>;
+
+/// The bounding box (pixels) of what differs between two renders (lavapipe
+/// renders the same frame bit-identically: any difference is the dab).
+fn changed_box(before: &RgbaImage, after: &RgbaImage) -> Option<egui::Rect> {
+    let differs = |p: &image::Rgba<u8>, q: &image::Rgba<u8>| (0..3).any(|c| p.0[c] != q.0[c]);
+    after
+        .enumerate_pixels()
+        .filter(|(x, y, p)| differs(p, before.get_pixel(*x, *y)))
+        .map(|(x, y, _)| egui::Rect::from_min_size(egui::pos2(x as f32, y as f32), egui::vec2(1.0, 1.0)))
+        .reduce(|a, b| a.union(b))
+}
+
+/// Hovers `at` until the outline is drawn there; returns it in viewport pixels.
+fn outline_at(harness: &mut Editor, at: egui::Pos2) -> egui::Rect {
+    harness.hover_at(at);
+    harness.step();
+    harness.step();
+    let viewport = harness.get_by_label("3D viewport").rect();
+    let ppp = harness.ctx.pixels_per_point();
+    let outline = harness.state().paint_tool().brush_outline().to_vec();
+    assert!(outline.len() > 8, "an outline under the pointer ({} points)", outline.len());
+    let bounds = outline.iter().fold(egui::Rect::NOTHING, |r, p| r.union(egui::Rect::from_min_max(*p, *p)));
+    egui::Rect::from_min_max(
+        ((bounds.min - viewport.min) * ppp).to_pos2(),
+        ((bounds.max - viewport.min) * ppp).to_pos2(),
+    )
+}
+
+#[test]
+fn the_outline_on_the_model_is_the_footprint_a_dab_paints() {
+    for preset in ["seed-tube.ron", "glossy-sphere.ron", "glossy-plane.ron", "painted-box.ron"] {
+        let mut harness = editor();
+        drop_file(&mut harness, &Path::new(env!("CARGO_MANIFEST_DIR")).join("presets").join(preset));
+        harness.get_by_label("Mask").click();
+        settle(&mut harness);
+        harness.get_by_label("Clear").click();
+        harness.get_by_label("Paint on the model").click();
+        harness.get_by_label("Brush radius").set_value_accesskit(30.0);
+        harness.get_by_label("Brush value").set_value_accesskit(0.5);
+        harness.get_by_label("Brush hardness").set_value_accesskit(1.0);
+        settle(&mut harness);
+        let viewport = harness.get_by_label("3D viewport").rect();
+        // The point nearest the middle with the surface under it and around it.
+        let candidates = (0..40).flat_map(|r| (0..8).map(move |k| (r, k)));
+        let at = candidates
+            .map(|(r, k)| {
+                let angle = k as f32 * std::f32::consts::FRAC_PI_4;
+                viewport.center() + egui::vec2(angle.cos(), angle.sin()) * (r as f32 * 6.0)
+            })
+            .find(|&p| {
+                harness.hover_at(p);
+                harness.step();
+                harness.state().paint_tool().brush_outline().len() > 8
+            })
+            .unwrap_or_else(|| panic!("{preset}: no surface near the middle of the view"));
+        let outline = outline_at(&mut harness, at);
+        // Renders with the pointer (its arrow, the outline) away from the dab.
+        let away = viewport.left_top() + egui::vec2(2.0, 2.0);
+        harness.hover_at(away);
+        settle(&mut harness);
+        let before = viewport_pixels(&mut harness);
+        harness.drag_at(at);
+        harness.step();
+        harness.drop_at(at);
+        settle(&mut harness);
+        assert!(!harness.state().paint_layer().is_empty(), "{preset}: the click painted");
+        harness.hover_at(away);
+        settle(&mut harness);
+        let after = viewport_pixels(&mut harness);
+        if std::env::var_os("BRUSH_DEBUG").is_some() {
+            let dir = Path::new(env!("CARGO_TARGET_TMPDIR"));
+            after.save(dir.join(format!("{preset}.after.png"))).ok();
+            before.save(dir.join(format!("{preset}.before.png"))).ok();
+        }
+        let painted = changed_box(&before, &after).unwrap_or_else(|| panic!("{preset}: the dab shows"));
+        let tolerance = 3.0;
+        for (edge, a, b) in [
+            ("left", painted.min.x, outline.min.x),
+            ("top", painted.min.y, outline.min.y),
+            ("right", painted.max.x, outline.max.x),
+            ("bottom", painted.max.y, outline.max.y),
+        ] {
+            assert!(
+                (a - b).abs() <= tolerance + 0.02 * outline.width().max(outline.height()),
+                "{preset}: the painted {edge} edge at {a} px, the outline's at {b} px \
+                 (painted {painted:?}, outline {outline:?})"
+            );
+        }
+    }
+}
