@@ -96,5 +96,20 @@ fn paint_layer(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, pattern, paint_layer);
+fn generators(c: &mut Criterion) {
+    let tube = Shape::default_of(ShapeKind::Tube);
+    let size = default_paint_layer_size(&tube);
+    let atlas = phongmix::geometry::surface_atlas_sized(&tube, size).expect("within the memory budget");
+    let mut group = c.benchmark_group(format!("generators on the default tube's {}×{} paint layer", size.0, size.1));
+    group.sample_size(10);
+    group.bench_function("ambient occlusion", |b| {
+        b.iter(|| phongmix::geometry::occlusion_field(&tube, &atlas, 1.0).len())
+    });
+    group.bench_function("noise", |b| {
+        b.iter(|| phongmix::mask::surface_field(&atlas, &phongmix::mask::Generator::Noise { scale: 4.0, seed: 1 }))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, pattern, paint_layer, generators);
 criterion_main!(benches);

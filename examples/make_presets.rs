@@ -7,7 +7,7 @@ use std::path::Path;
 
 use glam::{DVec2, Vec2, Vec3};
 use phongmix::geometry::{self, Ray, paint_layer_size, surface_atlas};
-use phongmix::mask::{Brush, DEFAULT_DENSITY, MaskPattern, NormalMap, PaintLayer, Stroke};
+use phongmix::mask::{Brush, DEFAULT_DENSITY, MaskPattern, NormalMap, PaintLayer, PointerSample, StrokeEngine};
 use phongmix::preset;
 use phongmix::scene::{Material, Scene, SceneMatrices, Shape, ShapeKind, TextureTransform, Tube};
 
@@ -99,16 +99,17 @@ fn scratch(scene: &Scene) -> PaintLayer {
         return layer;
     };
     let (u0, v0) = ((hit.uv.x * f64::from(w)) as f32, (hit.uv.y * f64::from(h)) as f32);
-    let brush = Brush { radius: 6.0, hardness: 0.7, strength: 1.0, value: 1.0, eraser: false };
+    let brush = Brush { radius: 6.0, hardness: 0.7, ..Brush::default() };
     let points: Vec<(f32, f32)> = (0..=100)
         .map(|k| k as f32 / 100.0)
         .map(|t| (u0 + (t - 0.5) * 0.09 * w as f32, v0 + 0.1 * h as f32 * (t * 7.0).sin()))
         .collect();
-    let (mut stroke, mut centers) = Stroke::begin(points[0]);
+    let (mut stroke, mut dabs) = StrokeEngine::begin(&brush, PointerSample::mouse(points[0]), 1);
     for p in &points[1..] {
-        centers.extend(stroke.to(*p, brush.spacing()));
+        dabs.extend(stroke.to(&brush, PointerSample::mouse(*p)));
     }
-    layer.paint_on_surface(&atlas, &brush, &centers, &mut |_, _| {});
+    let mut layer_stroke = phongmix::mask::StrokeLayer::new(w, h);
+    layer.paint_on_surface(&atlas, &brush, &dabs, &mut layer_stroke, &mut |_, _| {});
     layer
 }
 
@@ -132,7 +133,7 @@ fn band(scene: &Scene) -> PaintLayer {
     let mesh = geometry::build(&scene.shape);
     let index = geometry::PickIndex::new(&mesh);
     let matrices = SceneMatrices::new(scene, 4.0 / 3.0);
-    let brush = Brush { radius: 10.0, hardness: 0.6, strength: 1.0, value: 1.0, eraser: false };
+    let brush = Brush { radius: 10.0, hardness: 0.6, ..Brush::default() };
     let points: Vec<(f32, f32)> = (0..=160)
         .map(|k| f64::from(k) / 160.0)
         .filter_map(|t| {
@@ -143,19 +144,18 @@ fn band(scene: &Scene) -> PaintLayer {
         })
         .collect();
     let mut last = points[0];
-    let (mut stroke, mut centers) = Stroke::begin(last);
+    let (mut stroke, mut dabs) = StrokeEngine::begin(&brush, PointerSample::mouse(last), 1);
     for &p in &points[1..] {
         let jump = (p.0 - last.0).hypot(p.1 - last.1) > 4.0 * brush.radius;
         if jump {
-            let (fresh, first) = Stroke::begin(p);
-            stroke = fresh;
-            centers.extend(first);
+            dabs.extend(stroke.jump(&brush, PointerSample::mouse(p)));
         } else {
-            centers.extend(stroke.to(p, brush.spacing()));
+            dabs.extend(stroke.to(&brush, PointerSample::mouse(p)));
         }
         last = p;
     }
-    layer.paint_on_surface(&atlas, &brush, &centers, &mut |_, _| {});
+    let mut layer_stroke = phongmix::mask::StrokeLayer::new(w, h);
+    layer.paint_on_surface(&atlas, &brush, &dabs, &mut layer_stroke, &mut |_, _| {});
     layer
 }
 

@@ -6,6 +6,7 @@
 
 pub mod auto;
 mod curve;
+mod faces;
 mod frame;
 mod grouping;
 mod mesh;
@@ -15,6 +16,7 @@ mod model_import;
 mod model_mesh;
 pub mod model_samples;
 mod model_tangents;
+mod occlusion;
 mod paint_space;
 mod pick;
 mod pick_bvh;
@@ -28,13 +30,15 @@ mod view_clip;
 pub use crate::model::StoredModel;
 pub use crate::scene::DEFAULT_CREASE_DEG;
 pub use curve::ToroidalSpiral;
+pub use faces::face_texels;
 pub use frame::{Frame, any_perpendicular, frenet_frame};
 pub use mesh::{Mesh, grid_indices};
 pub use mesh_cache::{BACKGROUND_BUILD_VERTICES, MeshCache, ShapeMesh};
-pub use model_atlas::{UvCoverage, model_atlas, rasterize_uvs};
+pub use model_atlas::{UvCoverage, model_atlas, rasterize_uvs, triangle_texels};
 pub use model_import::{adopt_model, import_model};
 pub use model_mesh::{flip_facing, inward_share, model_mesh, prepared_model_mesh, prepared_model_mesh_facing};
 pub use model_tangents::{face_average_tangents, mikk_tangents, uses_mikktspace};
+pub use occlusion::occlusion_field;
 pub use paint_space::{
     MAX_DEFAULT_TEXELS, capped_layer_size, default_paint_layer_size, paint_layer_size, surface_atlas,
     surface_atlas_sized, surface_lengths,

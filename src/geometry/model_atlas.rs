@@ -137,6 +137,32 @@ pub fn rasterize_uvs(
     (texels, coverage)
 }
 
+/// The texels (row-major) of a `(width, height)` layer whose centres lie
+/// in the texture-space triangle `uv` (0–1).
+pub fn triangle_texels(uv: [DVec2; 3], (width, height): (u32, u32)) -> Vec<u32> {
+    let size = DVec2::new(f64::from(width), f64::from(height));
+    let p = uv.map(|c| c.clamp(DVec2::ZERO, DVec2::ONE) * size);
+    let area = (p[1] - p[0]).perp_dot(p[2] - p[0]);
+    if area.abs() < 1e-12 {
+        return Vec::new();
+    }
+    let lo = p[0].min(p[1]).min(p[2]).floor().max(DVec2::ZERO);
+    let hi = p[0].max(p[1]).max(p[2]).ceil().min(size);
+    let mut texels = Vec::new();
+    for y in lo.y as usize..hi.y as usize {
+        let Some((x0, x1)) = row_span(&p, y as f64 + 0.5, lo.x, hi.x) else { continue };
+        for x in x0..x1 {
+            let c = DVec2::new(x as f64 + 0.5, y as f64 + 0.5);
+            let b1 = (c - p[0]).perp_dot(p[2] - p[0]) / area;
+            let b2 = (p[1] - p[0]).perp_dot(c - p[0]) / area;
+            if b1 >= -1e-9 && b2 >= -1e-9 && 1.0 - b1 - b2 >= -1e-9 {
+                texels.push((y * width as usize + x) as u32);
+            }
+        }
+    }
+    texels
+}
+
 /// The texel columns `x0..x1` of the row at height `yc` that the triangle
 /// `p` may cover (one texel of margin each side; the barycentric test
 /// decides), within `lo..hi`.

@@ -29,11 +29,13 @@ pub enum BrushMode {
     Blur,
     /// Drags β along the stroke.
     Smudge,
+    /// A click fills a region, an island or a face (see `fill`).
+    Fill,
 }
 
 impl BrushMode {
     /// Every mode, in the Mask tab's order.
-    pub const ALL: [Self; 4] = [Self::Paint, Self::Erase, Self::Blur, Self::Smudge];
+    pub const ALL: [Self; 5] = [Self::Paint, Self::Erase, Self::Blur, Self::Smudge, Self::Fill];
 
     /// The mode's name in the editor.
     pub fn label(self) -> &'static str {
@@ -42,6 +44,7 @@ impl BrushMode {
             Self::Erase => "Erase",
             Self::Blur => "Blur",
             Self::Smudge => "Smudge",
+            Self::Fill => "Fill",
         }
     }
 }

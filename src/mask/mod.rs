@@ -5,6 +5,8 @@ mod brush;
 mod brush_fields;
 mod decode;
 mod figure;
+mod fill;
+mod generate;
 mod history;
 mod io;
 mod normal_map;
@@ -26,6 +28,8 @@ pub use brush::{
 };
 pub use brush_fields::BRUSH_FIELDS;
 pub use figure::figure_mask;
+pub use fill::{FillBy, beta_region, flood};
+pub use generate::{Generator, Levels, mean_curvature, perlin, surface_field};
 pub use history::{DEFAULT_BUDGET_BYTES, MaskHistory, StrokeRecorder, TILE};
 pub use io::{ImportChannel, MAX_MASK_SIDE, MaskError};
 pub use normal_map::{FLAT_TEXEL, NormalMap, normal_map_bytes};

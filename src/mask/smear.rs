@@ -54,7 +54,7 @@ impl Smear {
                 let back = ((dab.center.0 - dab.from.0).round() as i64, (dab.center.1 - dab.from.1).round() as i64);
                 Some(Self::Smudge { back })
             }
-            BrushMode::Paint | BrushMode::Erase => None,
+            BrushMode::Paint | BrushMode::Erase | BrushMode::Fill => None,
         }
     }
 }

@@ -110,6 +110,21 @@ impl SurfaceAtlas {
         Self { width, height, addressing, xs, ys, zs, row_step, column_step, texel_size, nearest: Default::default() }
     }
 
+    /// The layer size this atlas was made for.
+    pub fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
+    /// Which of its axes close on themselves.
+    pub fn addressing(&self) -> Addressing {
+        self.addressing
+    }
+
+    /// Whether the surface covers texel index `k` (a model's island may not).
+    pub fn covers(&self, k: usize) -> bool {
+        self.xs.get(k).is_some_and(|x| *x < UNREACHABLE * 0.5)
+    }
+
     /// The surface point at texel index `k` (row-major).
     pub fn position(&self, k: usize) -> Vec3 {
         Vec3::new(self.xs[k], self.ys[k], self.zs[k])

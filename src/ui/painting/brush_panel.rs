@@ -18,6 +18,7 @@ impl Painting<'_> {
                     BrushMode::Erase => "The pattern: β toward 0; the paint layer: removes paint",
                     BrushMode::Blur => "Softens β under the brush",
                     BrushMode::Smudge => "Drags β along the stroke",
+                    BrushMode::Fill => "A click fills the region, texture island or face under it with the value",
                 };
                 ui.selectable_value(&mut b.mode, mode, mode.label()).on_hover_text(help);
             }
@@ -43,6 +44,9 @@ impl Painting<'_> {
             ui.checkbox(&mut b.pressure.size, "size").on_hover_text(help);
             ui.checkbox(&mut b.pressure.opacity, "opacity").on_hover_text(help);
         });
+        if b.mode == BrushMode::Fill {
+            self.fill_settings(ui);
+        }
         self.symmetry_settings(ui);
         let mut on_model = self.tool.tool == ViewTool::Paint;
         let response = ui
@@ -52,6 +56,22 @@ impl Painting<'_> {
             self.tool.tool = if on_model { ViewTool::Paint } else { ViewTool::Orbit };
         }
         ui.weak("Shift-click: a straight line from the last stroke's end");
+    }
+
+    fn fill_settings(&mut self, ui: &mut egui::Ui) {
+        let surface = self.tool.target == PaintTarget::Surface;
+        ui.horizontal(|ui| {
+            for by in crate::mask::FillBy::ALL {
+                let enabled = surface || by == crate::mask::FillBy::Region;
+                ui.add_enabled_ui(enabled, |ui| {
+                    ui.selectable_value(&mut self.tool.fill_by, by, by.label())
+                        .on_disabled_hover_text("On the surface's paint layer: the pattern has no faces or islands");
+                });
+            }
+        });
+        ui.add(egui::Slider::new(&mut self.tool.fill_tolerance, 0.0..=1.0).text("tolerance"))
+            .on_hover_text("A region of β takes the connected texels within this much of the clicked β")
+            .accessible_name("Fill tolerance");
     }
 
     /// Mirror planes and repeats along the length; the surface's paint layer only.

@@ -134,6 +134,7 @@ impl Painting<'_> {
                 let dialog = self.mask_operations(ui);
                 ui.separator();
                 self.brush_settings(ui);
+                self.generator_section(ui);
                 ui.separator();
                 let events = self.canvas(ui);
                 for event in events {

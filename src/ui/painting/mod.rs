@@ -5,6 +5,8 @@
 //! operations, and their place in the one undo timeline.
 
 mod brush_panel;
+mod fills;
+pub(in crate::ui) mod generate_panel;
 pub(in crate::ui) mod layer_ops;
 pub(in crate::ui) mod mask_canvas;
 pub(in crate::ui) mod mask_panel;
@@ -44,6 +46,12 @@ pub struct PaintTool {
     pub pressure: f32,
     /// Where the last stroke ended, on which layer (a Shift-click draws a line from there).
     pub(in crate::ui) last_end: Option<(PaintTarget, (f32, f32))>,
+    /// What a fill covers.
+    pub fill_by: crate::mask::FillBy,
+    /// How far from the clicked β a region of β reaches.
+    pub fill_tolerance: f32,
+    /// The generator section's settings and its last raw field.
+    pub(in crate::ui) generator: crate::ui::painting::generate_panel::GeneratorState,
     /// Strokes painted so far (each seeds its jitter).
     strokes: u64,
     /// The brush outline the 3D view drew this frame (screen points).
@@ -80,6 +88,9 @@ impl Default for PaintTool {
             pressure: 1.0,
             last_end: None,
             strokes: 0,
+            fill_by: crate::mask::FillBy::Region,
+            fill_tolerance: 0.1,
+            generator: Default::default(),
             outline: Vec::new(),
             target: PaintTarget::Surface,
             density: crate::mask::DEFAULT_DENSITY,

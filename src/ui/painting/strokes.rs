@@ -50,6 +50,10 @@ impl Painting<'_> {
 
     /// Starts a stroke at `p` (a line from the last stroke's end when `line`).
     fn begin(&mut self, p: (f32, f32), line: bool) {
+        if self.tool.brush.mode == crate::mask::BrushMode::Fill {
+            self.fill_at(p);
+            return;
+        }
         let target = self.tool.target;
         self.work.end_stroke();
         self.work.take_edits();

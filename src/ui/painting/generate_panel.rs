@@ -1,0 +1,205 @@
+//! The Mask tab's generators: β from noise, height, curvature or ambient
+//! occlusion of the surface, through levels (black, white, threshold,
+//! invert). Preview computes the raw field once; the levels then update
+//! the preview live; Apply writes it to the paint layer (or, for noise, to
+//! the pattern, as noise on a torus so the tile repeats seamlessly) as one
+//! undo step.
+
+use eframe::egui;
+
+use crate::mask::{BlendMask, Generator, Levels, PaintLayer, SurfaceAtlas, surface_field};
+use crate::ui::painting::{PaintTarget, Painting};
+
+/// A raw field and what it was made for: the generator, the target layer and its size.
+type RawField = (Generator, PaintTarget, (u32, u32), Vec<f32>);
+
+/// The generator section's settings and its last raw field.
+pub(in crate::ui) struct GeneratorState {
+    generator: Generator,
+    levels: Levels,
+    /// The raw field, for the generator, target and layer size it was made for.
+    raw: Option<RawField>,
+    preview: Option<egui::TextureHandle>,
+}
+
+impl Default for GeneratorState {
+    fn default() -> Self {
+        Self {
+            generator: Generator::Noise { scale: 4.0, seed: 1 },
+            levels: Levels::default(),
+            raw: None,
+            preview: None,
+        }
+    }
+}
+
+impl Painting<'_> {
+    /// The Generate β section.
+    pub(in crate::ui) fn generator_section(&mut self, ui: &mut egui::Ui) {
+        egui::CollapsingHeader::new("Generate β").id_salt("generate").show(ui, |ui| {
+            let surface = self.tool.target == PaintTarget::Surface;
+            let state = &mut self.tool.generator;
+            let kinds = [
+                Generator::Noise { scale: 4.0, seed: 1 },
+                Generator::Height { axis: 2 },
+                Generator::Curvature { range: 4.0 },
+                Generator::Occlusion { reach: 1.0 },
+            ];
+            ui.horizontal(|ui| {
+                for kind in kinds {
+                    let enabled = surface || matches!(kind, Generator::Noise { .. });
+                    let current = std::mem::discriminant(&state.generator) == std::mem::discriminant(&kind);
+                    let button = ui.add_enabled(enabled, egui::Button::selectable(current, kind.label()));
+                    if button.on_disabled_hover_text("Needs a surface: on the paint layer").clicked() && !current {
+                        state.generator = kind;
+                    }
+                }
+            });
+            generator_parameters(ui, &mut state.generator);
+            levels_rows(ui, &mut state.levels);
+            let size = self.generator_size();
+            ui.horizontal(|ui| {
+                if ui.button("Preview").on_hover_text("Computes the field (occlusion takes a moment)").clicked() {
+                    self.compute_field(size);
+                }
+                let ready =
+                    self.tool.generator.raw.as_ref().is_some_and(|r| {
+                        r.0 == self.tool.generator.generator && r.1 == self.tool.target && r.2 == size
+                    });
+                if ui
+                    .add_enabled(ready, egui::Button::new("Apply"))
+                    .on_hover_text("Writes it to the layer (one undo step)")
+                    .clicked()
+                {
+                    self.apply_field();
+                }
+            });
+            self.show_preview(ui);
+        });
+    }
+
+    /// The layer size the generator writes.
+    fn generator_size(&mut self) -> (u32, u32) {
+        match self.tool.target {
+            PaintTarget::Pattern => (self.work.document.mask().width(), self.work.document.mask().height()),
+            PaintTarget::Surface => self.paint_size_for_stroke(),
+        }
+    }
+
+    fn compute_field(&mut self, size: (u32, u32)) {
+        let generator = self.tool.generator.generator;
+        let atlas = match self.tool.target {
+            PaintTarget::Surface => match self.tool.atlas(&self.work.scene.shape, size) {
+                Ok(atlas) => atlas,
+                Err(e) => {
+                    self.say.error(e);
+                    return;
+                }
+            },
+            PaintTarget::Pattern => std::sync::Arc::new(tile_torus(size)),
+        };
+        let field = match generator {
+            Generator::Occlusion { reach } => crate::geometry::occlusion_field(&self.work.scene.shape, &atlas, reach),
+            _ => surface_field(&atlas, &generator).unwrap_or_default(),
+        };
+        self.tool.generator.raw = Some((generator, self.tool.target, size, field));
+        self.tool.generator.preview = None;
+    }
+
+    fn show_preview(&mut self, ui: &mut egui::Ui) {
+        let state = &mut self.tool.generator;
+        let Some((_, _, (w, h), raw)) = &state.raw else { return };
+        let levels = state.levels;
+        // Downsampled to at most 512 texels a side: the preview is a thumbnail.
+        let step = ((*w).max(*h) as usize).div_ceil(512).max(1);
+        let (pw, ph) = ((*w as usize).div_ceil(step), (*h as usize).div_ceil(step));
+        let pixels: Vec<egui::Color32> = (0..pw * ph)
+            .map(|k| {
+                let (x, y) = ((k % pw) * step, (k / pw) * step);
+                egui::Color32::from_gray((levels.apply(raw[y * *w as usize + x]) * 255.0) as u8)
+            })
+            .collect();
+        let image = egui::ColorImage { size: [pw, ph], pixels, source_size: egui::vec2(pw as f32, ph as f32) };
+        let texture = match &mut state.preview {
+            Some(t) => {
+                t.set(image, egui::TextureOptions::LINEAR);
+                t.clone()
+            }
+            None => ui.ctx().load_texture("generated β", image, egui::TextureOptions::LINEAR),
+        };
+        state.preview = Some(texture.clone());
+        let width = ui.available_width();
+        let height = (width * ph as f32 / pw as f32).clamp(24.0, 200.0);
+        ui.add(egui::Image::new(&texture).fit_to_exact_size(egui::vec2(width, height)))
+            .on_hover_text("The generated β");
+    }
+
+    fn apply_field(&mut self) {
+        let Some((_, target, (w, h), raw)) = &self.tool.generator.raw else { return };
+        let levels = self.tool.generator.levels;
+        let beta: Vec<f32> = raw.iter().map(|v| levels.apply(*v)).collect();
+        match target {
+            PaintTarget::Pattern => self.replace_mask(BlendMask::from_values(*w, *h, beta)),
+            PaintTarget::Surface => {
+                let (w, h) = (*w, *h);
+                let atlas = self.tool.atlas(&self.work.scene.shape, (w, h)).ok();
+                let coverage: Vec<f32> =
+                    (0..beta.len()).map(|k| f32::from(atlas.as_ref().is_none_or(|a| a.covers(k)))).collect();
+                self.replace_paint(PaintLayer::from_straight(w, h, &beta, &coverage));
+            }
+        }
+    }
+}
+
+/// The pattern's tile as a torus: noise on it repeats seamlessly in both directions.
+fn tile_torus((w, h): (u32, u32)) -> SurfaceAtlas {
+    use std::f64::consts::TAU;
+    SurfaceAtlas::new(w, h, (true, true), |uv| {
+        let (s, t) = (TAU * uv.x, TAU * uv.y);
+        // The tile's height is the small circle (circumference 1); its width
+        // the large one (circumference 1–3): noise scale is about features per tile.
+        let (big, small) = (2.0 / TAU, 1.0 / TAU);
+        let r = big + small * t.cos();
+        glam::DVec3::new(r * s.cos(), r * s.sin(), small * t.sin())
+    })
+}
+
+fn generator_parameters(ui: &mut egui::Ui, generator: &mut Generator) {
+    match generator {
+        Generator::Noise { scale, seed } => {
+            ui.add(egui::Slider::new(scale, 0.1..=100.0).logarithmic(true).text("scale (features per unit)"))
+                .accessible_name("Noise scale");
+            ui.add(egui::DragValue::new(seed).prefix("seed ")).accessible_name("Noise seed");
+        }
+        Generator::Height { axis } => {
+            ui.horizontal(|ui| {
+                for (k, name) in ["X", "Y", "Z"].iter().enumerate() {
+                    ui.radio_value(axis, k as u8, *name);
+                }
+            });
+        }
+        Generator::Curvature { range } => {
+            ui.add(egui::Slider::new(range, 0.01..=100.0).logarithmic(true).text("range (1/units)"))
+                .on_hover_text("Mean curvature ± this maps to 0…1; flat is 0.5")
+                .accessible_name("Curvature range");
+        }
+        Generator::Occlusion { reach } => {
+            ui.add(egui::Slider::new(reach, 0.01..=10.0).logarithmic(true).text("reach (units)"))
+                .on_hover_text("How far a ray looks for the surface occluding it")
+                .accessible_name("Occlusion reach");
+        }
+    }
+}
+
+fn levels_rows(ui: &mut egui::Ui, levels: &mut Levels) {
+    ui.add(egui::Slider::new(&mut levels.black, 0.0..=1.0).text("black")).accessible_name("Levels black");
+    ui.add(egui::Slider::new(&mut levels.white, 0.0..=1.0).text("white")).accessible_name("Levels white");
+    ui.horizontal(|ui| {
+        let mut hard = levels.threshold.is_some();
+        ui.checkbox(&mut hard, "threshold");
+        let mut t = levels.threshold.unwrap_or(0.5);
+        ui.add_enabled(hard, egui::Slider::new(&mut t, 0.0..=1.0)).accessible_name("Levels threshold");
+        levels.threshold = hard.then_some(t);
+        ui.checkbox(&mut levels.invert, "invert");
+    });
+}
