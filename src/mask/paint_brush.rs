@@ -40,17 +40,7 @@ impl Footprint {
         if self.runs.is_empty() {
             return TexelRect::default();
         }
-        let (x0, y0, x1, y1) = self.bounds();
-        let axis = |lo: i64, hi: i64, size: u32| {
-            let size_i = i64::from(size);
-            if hi - lo >= size_i || lo.div_euclid(size_i) != (hi - 1).div_euclid(size_i) {
-                (0, size)
-            } else {
-                (lo.rem_euclid(size_i) as u32, (hi - lo) as u32)
-            }
-        };
-        let ((x, w), (y, h)) = (axis(x0, x1, width), axis(y0, y1, height));
-        TexelRect { x, y, width: w, height: h }
+        super::brush::wrapped_rect(self.bounds(), width, height)
     }
 }
 

@@ -37,6 +37,8 @@ fn dragging_on_the_canvas_paints_the_mask_and_the_viewport_in_that_frame() {
     let before_mask = harness.state().mask().clone();
     let before = viewport_pixels(&mut harness);
     assert_eq!(before_mask.texel(128, 140), 1.0, "the star's middle is material 1");
+    harness.get_by_label("Mask canvas").scroll_to_me();
+    settle(&mut harness);
     let canvas = harness.get_by_label("Mask canvas").rect();
     let (from, to) = (
         canvas.center() - egui::vec2(canvas.width() * 0.2, 0.0),
@@ -268,6 +270,8 @@ fn dragging_on_the_canvas_paints_the_paint_layer_by_default() {
     harness.get_by_label("Mask").click();
     settle(&mut harness);
     let pattern = harness.state().mask().clone();
+    harness.get_by_label("Mask canvas").scroll_to_me();
+    settle(&mut harness);
     let canvas = harness.get_by_label("Mask canvas").rect();
     let (from, to) = (canvas.center() - egui::vec2(20.0, 0.0), canvas.center() + egui::vec2(20.0, 0.0));
     harness.hover_at(from);

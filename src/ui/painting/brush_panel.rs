@@ -33,7 +33,32 @@ impl Painting<'_> {
             });
             combo.response.accessible_name("Brush falloff");
             ui.end_row();
-            for spec in crate::mask::BRUSH_FIELDS {
+            for spec in &crate::mask::BRUSH_FIELDS[..5] {
+                field_row(ui, spec, None, b, &defaults);
+            }
+        });
+        egui::CollapsingHeader::new("Stroke, pressure and symmetry").id_salt("stroke settings").show(ui, |ui| {
+            self.stroke_settings(ui);
+        });
+        if self.tool.brush.mode == BrushMode::Fill {
+            self.fill_settings(ui);
+        }
+        let mut on_model = self.tool.tool == ViewTool::Paint;
+        let response = ui
+            .checkbox(&mut on_model, "Paint on the model")
+            .on_hover_text("Left drag in the 3D view paints; right drag orbits (also the viewport's Paint button, P)");
+        if response.changed() {
+            self.tool.tool = if on_model { ViewTool::Paint } else { ViewTool::Orbit };
+        }
+        ui.weak("Shift-click: a straight line from the last stroke's end");
+    }
+
+    /// Spacing, stabilizer, jitter, pressure and symmetry (folded by default).
+    fn stroke_settings(&mut self, ui: &mut egui::Ui) {
+        let defaults = crate::mask::Brush::default();
+        let b = &mut self.tool.brush;
+        egui::Grid::new("stroke").num_columns(2).show(ui, |ui| {
+            for spec in &crate::mask::BRUSH_FIELDS[5..] {
                 field_row(ui, spec, None, b, &defaults);
             }
         });
@@ -44,18 +69,7 @@ impl Painting<'_> {
             ui.checkbox(&mut b.pressure.size, "size").on_hover_text(help);
             ui.checkbox(&mut b.pressure.opacity, "opacity").on_hover_text(help);
         });
-        if b.mode == BrushMode::Fill {
-            self.fill_settings(ui);
-        }
         self.symmetry_settings(ui);
-        let mut on_model = self.tool.tool == ViewTool::Paint;
-        let response = ui
-            .checkbox(&mut on_model, "Paint on the model")
-            .on_hover_text("Left drag in the 3D view paints; right drag orbits (also the viewport's Paint button, P)");
-        if response.changed() {
-            self.tool.tool = if on_model { ViewTool::Paint } else { ViewTool::Orbit };
-        }
-        ui.weak("Shift-click: a straight line from the last stroke's end");
     }
 
     fn fill_settings(&mut self, ui: &mut egui::Ui) {
