@@ -38,7 +38,7 @@ pub use model_atlas::{UvCoverage, model_atlas, rasterize_uvs, triangle_texels};
 pub use model_import::{adopt_model, import_model};
 pub use model_mesh::{flip_facing, inward_share, model_mesh, prepared_model_mesh, prepared_model_mesh_facing};
 pub use model_tangents::{face_average_tangents, mikk_tangents, uses_mikktspace};
-pub use occlusion::occlusion_field;
+pub use occlusion::{generator_field, occlusion_field};
 pub use paint_space::{
     MAX_DEFAULT_TEXELS, capped_layer_size, default_paint_layer_size, paint_layer_size, surface_atlas,
     surface_atlas_sized, surface_lengths,

@@ -2,14 +2,15 @@
 //! the occlusion generator: the share of a cosine-weighted hemisphere of
 //! rays from the surface point that leave without meeting the surface
 //! within a reach (the tube's coils occlude each other). Rays are cast on
-//! a grid of at most [`MAX_POINTS`] texels on both cores, against a BVH of
+//! a grid of at most [`MAX_POINTS`] texels on every core, against a BVH of
 //! the drawn mesh, and the result is bilinearly spread to every texel
 //! (occlusion varies slowly).
 
-use glam::{DVec2, DVec3, Vec3};
+use glam::{DVec3, Vec3};
+use rayon::prelude::*;
 
 use super::{Ray, TriangleBvh};
-use crate::mask::SurfaceAtlas;
+use crate::mask::{Generator, SurfaceAtlas, surface_field};
 use crate::scene::Shape;
 
 /// Most surface points rays are cast from.
@@ -23,9 +24,9 @@ pub fn occlusion_field(shape: &Shape, atlas: &SurfaceAtlas, reach: f32) -> Vec<f
     let (w, h) = (w as usize, h as usize);
     let stride = ((w * h) as f64 / MAX_POINTS as f64).sqrt().ceil().max(1.0) as usize;
     let (cw, ch) = (w.div_ceil(stride), h.div_ceil(stride));
-    let mesh = super::surface_of(shape).shared_mesh(None);
+    let surface = super::surface_of(shape);
+    let (mesh, exact) = (surface.shared_mesh(None), surface.exact());
     let bvh = TriangleBvh::new(&mesh);
-    let exact = super::surface_of(shape).exact();
     let point = |cx: usize, cy: usize| -> f32 {
         let (x, y) = ((cx * stride).min(w - 1), (cy * stride).min(h - 1));
         let k = y * w + x;
@@ -33,7 +34,7 @@ pub fn occlusion_field(shape: &Shape, atlas: &SurfaceAtlas, reach: f32) -> Vec<f
             return 1.0;
         }
         let p = atlas.position(k).as_dvec3();
-        let uv = DVec2::new((x as f64 + 0.5) / w as f64, (y as f64 + 0.5) / h as f64);
+        let uv = crate::mask::texel_uv((x, y), (w, h));
         let open = |n: DVec3| open_share(&bvh, &mesh, p, n, f64::from(reach), (x * 7919 + y * 104_729) as u32);
         match exact.as_ref() {
             Some(surface) => open(surface.eval(uv).normal),
@@ -42,18 +43,21 @@ pub fn occlusion_field(shape: &Shape, atlas: &SurfaceAtlas, reach: f32) -> Vec<f
         }
     };
     let mut coarse = vec![1.0f32; cw * ch];
-    let rows_per_part = ch.div_ceil(2).max(1);
-    std::thread::scope(|scope| {
-        for (part, chunk) in coarse.chunks_mut(rows_per_part * cw).enumerate() {
-            let point = &point;
-            scope.spawn(move || {
-                for (i, v) in chunk.iter_mut().enumerate() {
-                    *v = point(i % cw, part * rows_per_part + i / cw);
-                }
-            });
+    coarse.par_chunks_mut(cw.max(1)).enumerate().for_each(|(cy, row)| {
+        for (cx, v) in row.iter_mut().enumerate() {
+            *v = point(cx, cy);
         }
     });
     spread(&coarse, (cw, ch), stride, (w, h))
+}
+
+/// The raw field of `generator` on `shape` at the texels of `atlas`: the
+/// surface's own fields (`mask::surface_field`), occlusion from rays here.
+pub fn generator_field(shape: &Shape, atlas: &SurfaceAtlas, generator: &Generator) -> Vec<f32> {
+    match *generator {
+        Generator::Occlusion { reach } => occlusion_field(shape, atlas, reach),
+        _ => surface_field(atlas, generator).unwrap_or_default(),
+    }
 }
 
 /// The share of `RAYS` cosine-weighted rays about `normal` from `p` that

@@ -11,7 +11,7 @@ use super::surface_atlas::SurfaceAtlas;
 use super::{BlendMask, TexelRect};
 
 /// What a fill covers.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum FillBy {
     /// The connected texels whose β is within the tolerance of the seed's.
     #[default]
@@ -85,7 +85,7 @@ pub fn flood(
 }
 
 /// The bucket fill's region: texels connected to `seed` whose β is within
-/// `tolerance` of the seed's.
+/// `tolerance` of the seed's (a NaN β is within none: a wall).
 pub fn beta_region(
     beta: &[f32],
     size: (u32, u32),

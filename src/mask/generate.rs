@@ -9,7 +9,7 @@ use glam::Vec3;
 use super::surface_atlas::SurfaceAtlas;
 
 /// Which field a generator makes.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Generator {
     /// Perlin noise of the surface point: `scale` features per model unit, four octaves.
     Noise {
@@ -49,7 +49,7 @@ impl Generator {
 
 /// Levels: the raw field's `black`…`white` stretched to 0–1, then an
 /// optional hard threshold and inversion.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Levels {
     /// The raw value that becomes 0.
     pub black: f32,

@@ -41,7 +41,7 @@ pub use region::TexelRect;
 pub use sample::{Addressing, REPEAT, bilinear};
 pub use stroke::{Dab, PointerSample, StrokeEngine};
 pub use stroke_layer::StrokeLayer;
-pub use surface_atlas::SurfaceAtlas;
+pub use surface_atlas::{SurfaceAtlas, texel_uv};
 pub use symmetry::Symmetry;
 pub use textures::{SceneTextures, TexturesRevision};
 

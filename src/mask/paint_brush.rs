@@ -203,12 +203,11 @@ impl Stamp {
         let (a, b) = (row.index(a) - row.start, row.index(b - 1) - row.start + 1);
         let runs = if a < b { [(a, b), (0, 0)] } else { [(a, row.width as usize), (0, b)] };
         let c = self.center;
-        let y = (row.start / row.width.max(1) as usize) as u32;
         for (start, end) in runs {
             let range = row.start + start..row.start + end;
             let (xs, ys, zs) = (&atlas.xs[range.clone()], &atlas.ys[range.clone()], &atlas.zs[range]);
             texels.push_run(
-                y,
+                row.y,
                 start as u32,
                 xs.iter().zip(ys).zip(zs).map(|((x, y), z)| {
                     let (dx, dy, dz) = (x - c.x, y - c.y, z - c.z);
@@ -276,18 +275,17 @@ fn last_inside(d: &impl Fn(i64) -> f32, inside: i64, limit: i64, guess: i64) -> 
     known_in
 }
 
-/// One row of the layer: where it starts in the planes, and how a column wraps.
+/// One row of the layer: its index, where it starts in the planes, and how a column wraps.
 struct Row {
+    y: u32,
     start: usize,
     width: i64,
 }
 
 impl Row {
     fn new(atlas: &SurfaceAtlas, y: i64) -> Self {
-        Self {
-            start: y.rem_euclid(i64::from(atlas.height)) as usize * atlas.width as usize,
-            width: i64::from(atlas.width),
-        }
+        let y = y.rem_euclid(i64::from(atlas.height)) as u32;
+        Self { y, start: y as usize * atlas.width as usize, width: i64::from(atlas.width) }
     }
 
     /// The plane index of column `x` (unwrapped, within one period of the

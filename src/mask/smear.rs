@@ -65,6 +65,9 @@ impl Smear {
 pub(super) struct DabTexels {
     runs: Vec<(u32, u32, u32)>,
     weights: Vec<f32>,
+    /// Blur and smudge's new values (index, weight, premultiplied value,
+    /// coverage), kept between dabs so a stroke allocates once.
+    smeared: Vec<(usize, f32, f32, f32)>,
 }
 
 impl DabTexels {
@@ -103,14 +106,15 @@ impl DabTexels {
 
     /// Blurs or smudges the texels on `grid`; `planes[1]` is the paint
     /// layer's coverage (empty for the pattern).
-    pub(super) fn smear(&self, smear: Smear, grid: Grid, planes: [&mut [f32]; 2]) {
+    pub(super) fn smear(&mut self, smear: Smear, grid: Grid, planes: [&mut [f32]; 2]) {
         let [values, coverage] = planes;
         let layered = !coverage.is_empty();
         // Premultiplied on the paint layer: what a texel contributes is value × coverage.
         let sample = |values: &[f32], coverage: &[f32], k: usize| {
             if layered { (values[k] * coverage[k], coverage[k]) } else { (values[k], 1.0) }
         };
-        let mut new = Vec::with_capacity(self.weights.len());
+        let mut new = std::mem::take(&mut self.smeared);
+        new.clear();
         for ((y, x0), weights) in self.each() {
             for (k, &w) in weights.iter().enumerate() {
                 let (x, y) = (i64::from(x0) + k as i64, i64::from(y));
@@ -128,7 +132,7 @@ impl DabTexels {
                 new.push((grid.index(x, y), w, pm, c));
             }
         }
-        for (k, w, pm, c) in new {
+        for &(k, w, pm, c) in &new {
             if layered {
                 let (pm0, c0) = sample(values, coverage, k);
                 let (pm1, c1) = (pm0 + (pm - pm0) * w.clamp(0.0, 1.0), blend_toward(c0, c, w));
@@ -140,6 +144,7 @@ impl DabTexels {
                 values[k] = blend_toward(values[k], pm, w);
             }
         }
+        self.smeared = new;
     }
 }
 

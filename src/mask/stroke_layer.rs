@@ -45,6 +45,7 @@ struct StrokeTile {
 /// The stroke's coverage over a `width × height` layer (see the module docs).
 pub struct StrokeLayer {
     width: u32,
+    height: u32,
     tiles_x: u32,
     /// Per tile of the layer, its index in `tiles` or `NONE`.
     slots: Vec<u32>,
@@ -55,12 +56,12 @@ impl StrokeLayer {
     /// An empty stroke over a `width × height` layer.
     pub fn new(width: u32, height: u32) -> Self {
         let (tiles_x, tiles_y) = (width.div_ceil(TILE), height.div_ceil(TILE));
-        Self { width, tiles_x, slots: vec![NONE; tiles_x as usize * tiles_y as usize], tiles: Vec::new() }
+        Self { width, height, tiles_x, slots: vec![NONE; tiles_x as usize * tiles_y as usize], tiles: Vec::new() }
     }
 
-    /// Whether the stroke was made for a layer `width` texels wide with this many tiles.
+    /// Whether the stroke was made for a `width × height` layer.
     pub fn fits(&self, width: u32, height: u32) -> bool {
-        self.width == width && self.slots.len() == (width.div_ceil(TILE) * height.div_ceil(TILE)) as usize
+        (self.width, self.height) == (width, height)
     }
 
     /// Tiles the stroke has touched.
@@ -122,10 +123,9 @@ impl StrokeLayer {
             return self.slots[tile] as usize;
         }
         let (tx, ty) = ((x / TILE) * TILE, (y / TILE) * TILE);
-        let height = (planes[0].len() / self.width.max(1) as usize) as u32;
         let save = |plane: &[f32]| {
             let mut saved = vec![0.0f32; TILE_TEXELS].into_boxed_slice();
-            for row in ty..(ty + TILE).min(height) {
+            for row in ty..(ty + TILE).min(self.height) {
                 let n = (TILE.min(self.width - tx)) as usize;
                 let from = (row * self.width + tx) as usize;
                 if let Some(src) = plane.get(from..from + n) {

@@ -3,6 +3,7 @@
 //! centres are — what makes stamps round on the surface (see `paint_brush`).
 
 use glam::{DVec2, DVec3, Vec3};
+use rayon::prelude::*;
 
 use super::paint_layer::PaintLayer;
 use super::sample::Addressing;
@@ -37,18 +38,10 @@ impl SurfaceAtlas {
     pub fn new(width: u32, height: u32, addressing: Addressing, position: impl Fn(DVec2) -> DVec3 + Sync) -> Self {
         let (w, h) = (width as usize, height as usize);
         let mut positions = vec![Vec3::ZERO; w * h];
-        let rows_per_part = h.div_ceil(2).max(1);
-        std::thread::scope(|scope| {
-            for (part, chunk) in positions.chunks_mut(rows_per_part * w).enumerate() {
-                let position = &position;
-                scope.spawn(move || {
-                    for (k, p) in chunk.iter_mut().enumerate() {
-                        let (x, y) = (k % w, part * rows_per_part + k / w);
-                        let uv = DVec2::new((x as f64 + 0.5) / w as f64, (y as f64 + 0.5) / h as f64);
-                        let q = position(uv);
-                        *p = if q.is_finite() { q.as_vec3() } else { Vec3::ZERO };
-                    }
-                });
+        positions.par_chunks_mut(w.max(1)).enumerate().for_each(|(y, row)| {
+            for (x, p) in row.iter_mut().enumerate() {
+                let q = position(texel_uv((x, y), (w, h)));
+                *p = if q.is_finite() { q.as_vec3() } else { Vec3::ZERO };
             }
         });
         let at = |x: usize, y: usize| positions[y * w + x];
@@ -204,6 +197,11 @@ impl SurfaceAtlas {
         let step = self.row_step[y.rem_euclid(i64::from(self.height)) as usize];
         span(center, std::f32::consts::PI * radius / step.max(1e-12), self.width, self.addressing.0)
     }
+}
+
+/// The texture coordinate of texel `(x, y)`'s centre on a `(w, h)` layer.
+pub fn texel_uv((x, y): (usize, usize), (w, h): (usize, usize)) -> DVec2 {
+    DVec2::new((x as f64 + 0.5) / w as f64, (y as f64 + 0.5) / h as f64)
 }
 
 /// Texels `lo..hi` (unwrapped) within `reach` texels of `center` on an axis

@@ -2,9 +2,7 @@
 //! or the face under it set to the brush's value at its opacity, as one
 //! undo step on the target layer.
 
-use glam::DVec2;
-
-use crate::mask::{FillBy, PaintLayer, REPEAT, beta_region};
+use crate::mask::{FillBy, PaintLayer, REPEAT, beta_region, texel_uv};
 use crate::scene::{MaskFilter, SceneMatrices};
 use crate::ui::painting::{PaintTarget, Painting};
 
@@ -43,24 +41,22 @@ impl Painting<'_> {
         let mut layer =
             if (paint.width(), paint.height()) == size { (**paint).clone() } else { PaintLayer::empty(size.0, size.1) };
         let seed = wrapped(p, size);
-        let uv_of = |k: usize| {
-            DVec2::new(
-                ((k % size.0 as usize) as f64 + 0.5) / f64::from(size.0),
-                ((k / size.0 as usize) as f64 + 0.5) / f64::from(size.1),
-            )
-        };
+        let w = size.0 as usize;
+        let uv_of = |k: usize| texel_uv((k % w, k / w), (w, size.1 as usize));
         let region = match self.tool.fill_by {
             FillBy::Region => {
                 let matrices = SceneMatrices::new(&self.work.scene, 1.0);
                 let pattern = self.work.document.mask();
-                let shown = layer.visible_beta(|k| {
+                let mut shown = layer.visible_beta(|k| {
                     pattern.sample_addressed(matrices.texcoord(uv_of(k)), MaskFilter::Nearest, REPEAT) as f32
                 });
-                let addressing = atlas.addressing();
-                beta_region(&shown, size, addressing, seed, self.tool.fill_tolerance)
-                    .into_iter()
-                    .filter(|k| atlas.covers(*k as usize))
-                    .collect()
+                // No surface there: a region never reaches (nor crosses) it.
+                for (k, beta) in shown.iter_mut().enumerate() {
+                    if !atlas.covers(k) {
+                        *beta = f32::NAN;
+                    }
+                }
+                beta_region(&shown, size, atlas.addressing(), seed, self.tool.fill_tolerance)
             }
             FillBy::Island => atlas.island(seed),
             FillBy::Face => match self.work.meshes.request(&self.work.scene.shape) {

@@ -7,7 +7,7 @@
 
 use eframe::egui;
 
-use crate::mask::{BlendMask, Generator, Levels, PaintLayer, SurfaceAtlas, surface_field};
+use crate::mask::{BlendMask, Generator, Levels, PaintLayer, SurfaceAtlas};
 use crate::ui::painting::{PaintTarget, Painting};
 
 /// A raw field and what it was made for: the generator, the target layer and its size.
@@ -19,7 +19,8 @@ pub(in crate::ui) struct GeneratorState {
     levels: Levels,
     /// The raw field, for the generator, target and layer size it was made for.
     raw: Option<RawField>,
-    preview: Option<egui::TextureHandle>,
+    /// The thumbnail of the raw field through the levels it was made with.
+    preview: Option<(Levels, egui::TextureHandle)>,
 }
 
 impl Default for GeneratorState {
@@ -57,7 +58,7 @@ impl Painting<'_> {
             });
             generator_parameters(ui, &mut state.generator);
             levels_rows(ui, &mut state.levels);
-            let size = self.generator_size();
+            let size = self.target_size();
             ui.horizontal(|ui| {
                 if ui.button("Preview").on_hover_text("Computes the field (occlusion takes a moment)").clicked() {
                     self.compute_field(size);
@@ -78,14 +79,6 @@ impl Painting<'_> {
         });
     }
 
-    /// The layer size the generator writes.
-    fn generator_size(&mut self) -> (u32, u32) {
-        match self.tool.target {
-            PaintTarget::Pattern => (self.work.document.mask().width(), self.work.document.mask().height()),
-            PaintTarget::Surface => self.paint_size_for_stroke(),
-        }
-    }
-
     fn compute_field(&mut self, size: (u32, u32)) {
         let generator = self.tool.generator.generator;
         let atlas = match self.tool.target {
@@ -98,18 +91,22 @@ impl Painting<'_> {
             },
             PaintTarget::Pattern => std::sync::Arc::new(tile_torus(size)),
         };
-        let field = match generator {
-            Generator::Occlusion { reach } => crate::geometry::occlusion_field(&self.work.scene.shape, &atlas, reach),
-            _ => surface_field(&atlas, &generator).unwrap_or_default(),
-        };
+        let field = crate::geometry::generator_field(&self.work.scene.shape, &atlas, &generator);
         self.tool.generator.raw = Some((generator, self.tool.target, size, field));
         self.tool.generator.preview = None;
     }
 
+    /// The thumbnail, remade only when the field or the levels changed.
     fn show_preview(&mut self, ui: &mut egui::Ui) {
         let state = &mut self.tool.generator;
         let Some((_, _, (w, h), raw)) = &state.raw else { return };
         let levels = state.levels;
+        if let Some((made_with, texture)) = &state.preview
+            && *made_with == levels
+        {
+            let texture = texture.clone();
+            return thumbnail(ui, &texture);
+        }
         // Downsampled to at most 512 texels a side: the preview is a thumbnail.
         let step = ((*w).max(*h) as usize).div_ceil(512).max(1);
         let (pw, ph) = ((*w as usize).div_ceil(step), (*h as usize).div_ceil(step));
@@ -120,18 +117,15 @@ impl Painting<'_> {
             })
             .collect();
         let image = egui::ColorImage { size: [pw, ph], pixels, source_size: egui::vec2(pw as f32, ph as f32) };
-        let texture = match &mut state.preview {
-            Some(t) => {
+        let texture = match state.preview.take() {
+            Some((_, mut t)) => {
                 t.set(image, egui::TextureOptions::LINEAR);
-                t.clone()
+                t
             }
             None => ui.ctx().load_texture("generated β", image, egui::TextureOptions::LINEAR),
         };
-        state.preview = Some(texture.clone());
-        let width = ui.available_width();
-        let height = (width * ph as f32 / pw as f32).clamp(24.0, 200.0);
-        ui.add(egui::Image::new(&texture).fit_to_exact_size(egui::vec2(width, height)))
-            .on_hover_text("The generated β");
+        state.preview = Some((levels, texture.clone()));
+        thumbnail(ui, &texture);
     }
 
     fn apply_field(&mut self) {
@@ -149,6 +143,14 @@ impl Painting<'_> {
             }
         }
     }
+}
+
+/// The preview as wide as the panel, at its own aspect within limits.
+fn thumbnail(ui: &mut egui::Ui, texture: &egui::TextureHandle) {
+    let [pw, ph] = texture.size();
+    let width = ui.available_width();
+    let height = (width * ph as f32 / pw.max(1) as f32).clamp(24.0, 200.0);
+    ui.add(egui::Image::new(texture).fit_to_exact_size(egui::vec2(width, height))).on_hover_text("The generated β");
 }
 
 /// The pattern's tile as a torus: noise on it repeats seamlessly in both directions.

@@ -7,7 +7,7 @@ use eframe::egui;
 use crate::mask::{BlendMask, DENSITY_RANGE, ImportChannel, layer_bytes};
 use crate::ui::files::DialogKind;
 use crate::ui::painting::mask_canvas::{self, CanvasImage};
-use crate::ui::painting::{PaintTarget, Painting, StrokeEvent};
+use crate::ui::painting::{PaintTarget, Painting, StrokeEvent, rim};
 
 /// Sizes offered for a new mask.
 const NEW_SIZES: [u32; 5] = [256, 512, 1024, 2048, 4096];
@@ -181,14 +181,7 @@ impl Painting<'_> {
                 let images =
                     [CanvasImage { texture: &pattern, repeats: egui::Vec2::splat(1.0), tint: egui::Color32::WHITE }];
                 // A pattern dab is a disc in the pattern's texels.
-                let disc = |c: (f32, f32)| {
-                    (0..48)
-                        .map(|k| {
-                            let a = std::f32::consts::TAU * k as f32 / 48.0;
-                            (c.0 + radius * a.cos(), c.1 + radius * a.sin())
-                        })
-                        .collect()
-                };
+                let disc = |c: (f32, f32)| rim(radius).map(|(dx, dy)| (c.0 + dx, c.1 + dy)).collect();
                 mask_canvas::show(ui, &mut self.tool.canvas[1], &images, size, &disc)
             }
             PaintTarget::Surface => {

@@ -15,11 +15,8 @@ mod on_model;
 mod strokes;
 use std::sync::Arc;
 
-use glam::DVec2;
-
-use crate::geometry::{Ray, ShapeMesh};
 use crate::mask::{Brush, ImportChannel, SurfaceAtlas, Symmetry};
-use crate::scene::{Scene, SceneMatrices, Shape};
+use crate::scene::Shape;
 use crate::ui::messages::Messages;
 use crate::ui::viewport::view_controls::ViewTool;
 use crate::ui::work::Work;
@@ -120,29 +117,18 @@ pub enum StrokeEvent {
     End,
 }
 
-impl PaintTool {
-    /// The point of the `target` layer, `size` texels (texels, unwrapped),
-    /// of `mesh` (the shape's shared mesh, the one the viewport draws) under
-    /// normalized device coordinates `ndc` of a view with aspect `aspect`,
-    /// or None off the surface: the pattern through the texture matrix, the
-    /// paint layer at the surface's own coordinate.
-    pub fn pick(
-        mesh: &ShapeMesh,
-        scene: &Scene,
-        (target, size): (PaintTarget, (u32, u32)),
-        aspect: f64,
-        ndc: DVec2,
-    ) -> Option<(f32, f32)> {
-        let matrices = SceneMatrices::new(scene, aspect);
-        let ray = Ray::through(matrices.model_view_projection, ndc)?;
-        let hit = mesh.pick_index().pick(&mesh.mesh, &ray)?;
-        let st = match target {
-            PaintTarget::Pattern => matrices.texcoord(hit.uv),
-            PaintTarget::Surface => hit.uv,
-        };
-        Some(((st.x * f64::from(size.0)) as f32, (st.y * f64::from(size.1)) as f32))
-    }
+/// Points on the rim of a pattern dab's outline.
+const RIM_POINTS: usize = 48;
 
+/// Offsets (texels) of points around a disc of `radius`: a pattern dab's outline.
+pub(in crate::ui) fn rim(radius: f32) -> impl Iterator<Item = (f32, f32)> {
+    (0..RIM_POINTS).map(move |k| {
+        let angle = std::f32::consts::TAU * k as f32 / RIM_POINTS as f32;
+        (radius * angle.cos(), radius * angle.sin())
+    })
+}
+
+impl PaintTool {
     /// The texel density (texels per model unit) of a paint layer `width`
     /// texels wide on `shape` (its lengths measured once per shape).
     pub(in crate::ui) fn density(&mut self, shape: &Shape, width: u32) -> f64 {

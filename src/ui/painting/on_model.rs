@@ -8,10 +8,7 @@ use glam::{DMat3, DVec2, DVec3};
 
 use crate::geometry::Ray;
 use crate::scene::SceneMatrices;
-use crate::ui::painting::{PaintTarget, Painting, StrokeEvent};
-
-/// Points on the rim of a pattern dab's outline.
-const RIM_POINTS: usize = 48;
+use crate::ui::painting::{PaintTarget, Painting, StrokeEvent, rim};
 
 /// How the viewport maps model space to the screen.
 struct ViewMapping {
@@ -133,10 +130,9 @@ impl Painting<'_> {
                 let Some(back) = (linear.determinant().abs() > 1e-30).then(|| linear.inverse()) else {
                     return Vec::new();
                 };
-                (0..RIM_POINTS)
-                    .map(|k| {
-                        let angle = std::f64::consts::TAU * k as f64 / RIM_POINTS as f64;
-                        let d_st = DVec2::new(angle.cos(), angle.sin()) * f64::from(radius) / pattern;
+                rim(radius)
+                    .map(|(dx, dy)| {
+                        let d_st = DVec2::new(f64::from(dx), f64::from(dy)) / pattern;
                         let at = (uv + back.transform_vector2(d_st)) * size;
                         (at.x as f32, at.y as f32)
                     })

@@ -3,6 +3,7 @@
 //! symmetry copies them on the surface, and they are laid into the
 //! stroke's own layer on the target layer — one undo step per stroke.
 
+use std::borrow::Cow;
 use std::sync::Arc;
 
 use crate::mask::{Dab, PointerSample, StrokeEngine, StrokeLayer, SurfaceAtlas};
@@ -73,10 +74,7 @@ impl Painting<'_> {
                 }
             }
         };
-        let (w, h) = match target {
-            PaintTarget::Pattern => (self.work.document.mask().width(), self.work.document.mask().height()),
-            PaintTarget::Surface => (self.work.document.paint().width(), self.work.document.paint().height()),
-        };
+        let (w, h) = self.target_size();
         let start = match self.tool.last_end {
             Some((t, end)) if line && t == target => end,
             _ => p,
@@ -136,6 +134,10 @@ impl Painting<'_> {
 }
 
 /// `dabs` with their symmetric copies on `atlas`'s surface.
-fn symmetric(symmetry: &crate::mask::Symmetry, atlas: &Arc<SurfaceAtlas>, dabs: &[Dab]) -> Vec<Dab> {
-    if symmetry.is_on() { dabs.iter().flat_map(|d| symmetry.copies(atlas, d)).collect() } else { dabs.to_vec() }
+fn symmetric<'a>(symmetry: &crate::mask::Symmetry, atlas: &Arc<SurfaceAtlas>, dabs: &'a [Dab]) -> Cow<'a, [Dab]> {
+    if symmetry.is_on() {
+        Cow::Owned(dabs.iter().flat_map(|d| symmetry.copies(atlas, d)).collect())
+    } else {
+        Cow::Borrowed(dabs)
+    }
 }
