@@ -1,9 +1,10 @@
 //! Brush costs: on a 2048² pattern mask, one dab of radius 32 and a
 //! 200-dab stroke (with the undo recorder saving the touched tiles); on the
 //! default tube's paint layer (dabs round on the surface), the same, a
-//! 200-dab stroke with symmetry ×4 (mirror X and Y: each dab and three
-//! images), building the surface atlas and its nearest-texel index; and the
-//! generators on the default tube's paint layer.
+//! 200-dab stroke with symmetry ×4 (4 repeats along the tube) and mirrored
+//! across X and Y (each dab and the images the surface has), building the
+//! surface atlas and its nearest-texel index; and the generators on the
+//! default tube's paint layer.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use phongmix::geometry::{default_paint_layer_size, surface_atlas};
@@ -66,11 +67,19 @@ fn paint_layer(c: &mut Criterion) {
         let dabs = line(&brush, (100.0, h as f32 * 0.3), h as f32 * 0.3);
         if symmetry.is_on() { dabs.iter().flat_map(|d| symmetry.copies(&atlas, d)).collect() } else { dabs }
     };
+    // The tube's own symmetry: 4 repeats along its length (its mirror images
+    // exist only where the spiral happens to be symmetric).
+    let repeats = Symmetry { mirror: [false; 3], repeats: 4 };
+    assert_eq!(stroke_of(repeats).len(), 800, "200 dabs ×4");
     let mirror = Symmetry { mirror: [true, true, false], repeats: 1 };
-    // The index is built once per atlas, on the first symmetric dab (measured below).
+    // The index is built once per atlas, on the first mirrored dab (measured below).
     let _ = stroke_of(mirror);
-    for (name, symmetry) in [("200-dab stroke, radius 16", Symmetry::default()), ("200-dab stroke ×4 symmetry", mirror)]
-    {
+    let runs = [
+        ("200-dab stroke, radius 16", Symmetry::default()),
+        ("200-dab stroke ×4 symmetry (4 repeats)", repeats),
+        ("200-dab stroke, mirror X and Y", mirror),
+    ];
+    for (name, symmetry) in runs {
         group.bench_function(name, |b| {
             b.iter(|| {
                 let dabs = stroke_of(symmetry);

@@ -167,17 +167,28 @@ impl Falloff {
         Self { hardness, inv_ramp: if hardness < 1.0 { 1.0 / (1.0 - hardness) } else { 0.0 }, curve }
     }
 
+    /// The ramp parameter at `d` radii: 0 in the hard core, 1 at the rim.
+    #[inline]
+    fn ramp(self, d: f32) -> f32 {
+        ((d - self.hardness) * self.inv_ramp).clamp(0.0, 1.0)
+    }
+
     /// The weight at `d` radii from the centre (0 from the rim on).
     #[inline]
     pub(super) fn at(self, d: f32) -> f32 {
-        if d >= 1.0 { 0.0 } else { self.inside(d) }
+        if d >= 1.0 { 0.0 } else { self.curve.at(self.ramp(d)) }
     }
 
-    /// [`Falloff::at`] for a texel known to be inside the disc (d < 1); the
-    /// ramp parameter is clamped to [0, 1].
-    #[inline]
-    pub(super) fn inside(self, d: f32) -> f32 {
-        self.curve.at(((d - self.hardness) * self.inv_ramp).clamp(0.0, 1.0))
+    /// Turns distances `d` (in radii, all < 1) into weights × `flow`, in place;
+    /// one loop per curve (the curve is not chosen per texel, so each vectorizes).
+    pub(super) fn weigh_in_place(self, d: &mut [f32], flow: f32) {
+        let ramp = |d: f32| self.ramp(d);
+        match self.curve {
+            FalloffCurve::Smooth => d.iter_mut().for_each(|v| *v = FalloffCurve::Smooth.at(ramp(*v)) * flow),
+            FalloffCurve::Linear => d.iter_mut().for_each(|v| *v = FalloffCurve::Linear.at(ramp(*v)) * flow),
+            FalloffCurve::Sharp => d.iter_mut().for_each(|v| *v = FalloffCurve::Sharp.at(ramp(*v)) * flow),
+            FalloffCurve::Dome => d.iter_mut().for_each(|v| *v = FalloffCurve::Dome.at(ramp(*v)) * flow),
+        }
     }
 }
 
@@ -278,14 +289,12 @@ fn pattern_texels(brush: &Brush, dab: &Dab, (width, height): (u32, u32), texels:
         let (mut x, dy2) = (x_lo, dy * dy);
         for (start, run) in wrapped_runs(x_lo, x_hi, width) {
             let dx0 = x as f32 + 0.5 - center.0;
-            texels.push_run(
-                y.rem_euclid(i64::from(height)) as u32,
-                start,
-                (0..run).map(|k| {
-                    let dx = dx0 + k as f32;
-                    weight.inside(((dx * dx + dy2).sqrt() * inv_r).min(1.0)) * dab.flow
-                }),
-            );
+            let out = texels.push_run_to_fill(y.rem_euclid(i64::from(height)) as u32, start, run as usize);
+            for (k, d) in out.iter_mut().enumerate() {
+                let dx = dx0 + k as f32;
+                *d = ((dx * dx + dy2).sqrt() * inv_r).min(1.0);
+            }
+            weight.weigh_in_place(out, dab.flow);
             x += i64::from(run);
         }
     }

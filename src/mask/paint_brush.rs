@@ -206,15 +206,13 @@ impl Stamp {
         for (start, end) in runs {
             let range = row.start + start..row.start + end;
             let (xs, ys, zs) = (&atlas.xs[range.clone()], &atlas.ys[range.clone()], &atlas.zs[range]);
-            texels.push_run(
-                row.y,
-                start as u32,
-                xs.iter().zip(ys).zip(zs).map(|((x, y), z)| {
-                    let (dx, dy, dz) = (x - c.x, y - c.y, z - c.z);
-                    let d = ((dx * dx + dy * dy + dz * dz) * self.inv_radius_sq).min(1.0).sqrt();
-                    self.falloff.inside(d) * flow
-                }),
-            );
+            let out = texels.push_run_to_fill(row.y, start as u32, end - start);
+            // Distances first (one tight loop over the planes), then the falloff.
+            for (((w, x), y), z) in out.iter_mut().zip(xs).zip(ys).zip(zs) {
+                let (dx, dy, dz) = (x - c.x, y - c.y, z - c.z);
+                *w = ((dx * dx + dy * dy + dz * dz) * self.inv_radius_sq).min(1.0).sqrt();
+            }
+            self.falloff.weigh_in_place(out, flow);
         }
     }
 }

@@ -76,14 +76,15 @@ impl DabTexels {
         self.weights.clear();
     }
 
-    /// Appends the run of texels `x .. x + weights.len()` of row `y`.
-    pub(super) fn push_run(&mut self, y: u32, x: u32, weights: impl Iterator<Item = f32>) {
+    /// Appends a run of `length` texels from `x` on row `y` and hands out
+    /// its weights (zero) to fill in place.
+    pub(super) fn push_run_to_fill(&mut self, y: u32, x: u32, length: usize) -> &mut [f32] {
         let before = self.weights.len();
-        self.weights.extend(weights);
-        let length = (self.weights.len() - before) as u32;
         if length > 0 {
-            self.runs.push((y, x, length));
+            self.runs.push((y, x, length as u32));
         }
+        self.weights.resize(before + length, 0.0);
+        &mut self.weights[before..]
     }
 
     /// The runs with their weights.
@@ -162,7 +163,7 @@ mod tests {
         let mut values = vec![0.0f32; 64];
         values[3 * 8 + 3] = 1.0;
         let mut texels = DabTexels::default();
-        texels.push_run(3, 2, [1.0, 1.0, 1.0].into_iter());
+        texels.push_run_to_fill(3, 2, 3).fill(1.0);
         texels.smear(Smear::Blur, grid(w, h), [&mut values, &mut []]);
         assert!((values[3 * 8 + 3] - 1.0 / 9.0).abs() < 1e-4, "the peak spreads: {}", values[27]);
         assert!((values[3 * 8 + 2] - 1.0 / 9.0).abs() < 1e-4, "from the old values, not the new: {}", values[26]);
@@ -176,7 +177,7 @@ mod tests {
         let (w, h) = (8u32, 1u32);
         let mut values: Vec<f32> = (0..8).map(|x| x as f32 / 7.0).collect();
         let mut texels = DabTexels::default();
-        texels.push_run(0, 4, [1.0].into_iter());
+        texels.push_run_to_fill(0, 4, 1).fill(1.0);
         texels.smear(Smear::Smudge { back: (2, 0) }, grid(w, h), [&mut values, &mut []]);
         assert!((values[4] - 2.0 / 7.0).abs() < 1e-4, "texel 4 takes texel 2's β: {}", values[4]);
         // On the paint layer, smudging unpainted texels over paint thins its coverage, not its value.
@@ -184,7 +185,7 @@ mod tests {
         texels.smear(Smear::Smudge { back: (3, 0) }, grid(w, h), [&mut values, &mut coverage]);
         assert_eq!(coverage[4], 1.0, "paint dragged onto texel 4");
         let mut half = DabTexels::default();
-        half.push_run(0, 2, [0.5].into_iter());
+        half.push_run_to_fill(0, 2, 1).fill(0.5);
         half.smear(Smear::Smudge { back: (1, 0) }, grid(w, h), [&mut values, &mut coverage]);
         assert!((coverage[2] - 0.5).abs() < 1e-4 && (values[2] - 0.8).abs() < 1e-4, "{} {}", coverage[2], values[2]);
     }

@@ -42,6 +42,23 @@ struct StrokeTile {
     base: [Box<[f32]>; 2],
 }
 
+impl StrokeTile {
+    /// Adds `weights` to the stroke's coverage of texels `t` at `opacity`
+    /// and returns the amounts shown there, α × the largest opacity that reached each.
+    /// (The run lies within one tile row: at most `TILE` texels.)
+    fn accumulate(&mut self, t: std::ops::Range<usize>, weights: &[f32], opacity: f32) -> [f32; TILE as usize] {
+        let (alpha, reached) = (&mut self.alpha[t.clone()], &mut self.opacity[t]);
+        let mut shown = [0.0; TILE as usize];
+        for (((alpha, reached), shown), &w) in alpha.iter_mut().zip(reached).zip(shown.iter_mut()).zip(weights) {
+            let w = w.clamp(0.0, 1.0);
+            *alpha += (1.0 - *alpha) * w;
+            *reached = if w > 0.0 { reached.max(opacity) } else { *reached };
+            *shown = *alpha * *reached;
+        }
+        shown
+    }
+}
+
 /// The stroke's coverage over a `width × height` layer (see the module docs).
 pub struct StrokeLayer {
     width: u32,
@@ -91,24 +108,30 @@ impl StrokeLayer {
             let tile = &mut self.tiles[slot];
             let start = ((y % TILE) * TILE + x % TILE) as usize;
             let row = (y * self.width + x) as usize;
-            for (k, &w) in run.iter().enumerate() {
-                let (t, i) = (start + k, row + k);
-                let alpha = tile.alpha[t] + (1.0 - tile.alpha[t]) * w.clamp(0.0, 1.0);
-                tile.alpha[t] = alpha;
-                if w > 0.0 {
-                    tile.opacity[t] = tile.opacity[t].max(opacity);
-                }
-                let a = alpha * tile.opacity[t];
-                let (v0, c0) = (tile.base[0][t], tile.base[1][t]);
-                match composite {
-                    Composite::Pattern { target } => values[i] = blend_toward(v0, target, a),
-                    Composite::Over { target } => {
-                        let c = blend_toward(c0, 1.0, a);
-                        // v' = (v·c·(1 − a) + w·a) / c' = v + (w − v)·a / c'.
-                        values[i] = blend_toward(v0, target, a / (c0 + (1.0 - c0) * a).max(1e-30));
-                        coverage[i] = c;
+            let n = run.len();
+            let (t, i) = (start..start + n, row..row + n);
+            let shown = tile.accumulate(t.clone(), run, opacity);
+            let a = &shown[..n];
+            let (v0, c0) = (&tile.base[0][t.clone()], &tile.base[1][t]);
+            // One loop per composite (no branch per texel: they vectorize).
+            match composite {
+                Composite::Pattern { target } => {
+                    for ((v, &b), &a) in values[i].iter_mut().zip(v0).zip(a) {
+                        *v = blend_toward(b, target, a);
                     }
-                    Composite::Erase => coverage[i] = blend_toward(c0, 0.0, a),
+                }
+                Composite::Over { target } => {
+                    let planes = values[i.clone()].iter_mut().zip(&mut coverage[i]);
+                    for (((v, c), (&v0, &c0)), &a) in planes.zip(v0.iter().zip(c0)).zip(a) {
+                        // v' = (v·c·(1 − a) + w·a) / c' = v + (w − v)·a / c'.
+                        *v = blend_toward(v0, target, a / (c0 + (1.0 - c0) * a).max(1e-30));
+                        *c = blend_toward(c0, 1.0, a);
+                    }
+                }
+                Composite::Erase => {
+                    for ((c, &c0), &a) in coverage[i].iter_mut().zip(c0).zip(a) {
+                        *c = blend_toward(c0, 0.0, a);
+                    }
                 }
             }
             x += in_tile as u32;
