@@ -6,12 +6,14 @@
 //! however often it overlaps itself, while flow builds up within it.
 //!
 //! Only the tiles a stroke touches are stored (α, the opacity reached, the
-//! base values), `TILE` × `TILE` texels each, as the undo history does.
+//! base values), `TILE` × `TILE` texels each (smaller than the undo
+//! history's: a new tile costs 16 bytes a texel, and a dab's edge touches
+//! fewer of them).
 
 use super::brush::blend_toward;
 
 /// Side of a stroke tile, in texels.
-const TILE: u32 = 64;
+const TILE: u32 = 32;
 const TILE_TEXELS: usize = (TILE * TILE) as usize;
 /// Marks a tile the stroke has not touched.
 const NONE: u32 = u32::MAX;
@@ -112,7 +114,8 @@ impl StrokeLayer {
             let (t, i) = (start..start + n, row..row + n);
             let shown = tile.accumulate(t.clone(), run, opacity);
             let a = &shown[..n];
-            let (v0, c0) = (&tile.base[0][t.clone()], &tile.base[1][t]);
+            // The pattern has no coverage plane: its tiles keep none.
+            let (v0, c0) = (&tile.base[0][t.clone()], tile.base[1].get(t).unwrap_or_default());
             // One loop per composite (no branch per texel: they vectorize).
             match composite {
                 Composite::Pattern { target } => {
@@ -147,6 +150,9 @@ impl StrokeLayer {
         }
         let (tx, ty) = ((x / TILE) * TILE, (y / TILE) * TILE);
         let save = |plane: &[f32]| {
+            if plane.is_empty() {
+                return Box::default();
+            }
             let mut saved = vec![0.0f32; TILE_TEXELS].into_boxed_slice();
             for row in ty..(ty + TILE).min(self.height) {
                 let n = (TILE.min(self.width - tx)) as usize;
