@@ -100,3 +100,31 @@ fn the_outline_on_the_model_is_the_footprint_a_dab_paints() {
         }
     }
 }
+
+/// After a shape change, a painted layer made for the old surface is
+/// offered a refit (its stamps would come out stretched); the refit is one
+/// undo step, and a layer that fits offers none.
+#[test]
+fn a_painted_layer_made_for_another_surface_is_offered_a_refit() {
+    let mut harness = editor();
+    drop_file(&mut harness, &Path::new(env!("CARGO_MANIFEST_DIR")).join("presets").join("painted-box.ron"));
+    harness.get_by_label("Mask").click();
+    settle(&mut harness);
+    assert!(harness.query_by_label("Refit to this surface").is_none(), "the box's own layer fits the box");
+    let before = harness.state().paint_layer().clone();
+    harness.state_mut().scene_mut().shape = phongmix::scene::Shape::default_of(phongmix::scene::ShapeKind::Tube);
+    settle(&mut harness);
+    harness.get_by_label("Refit to this surface").click();
+    settle(&mut harness);
+    let after = harness.state().paint_layer().clone();
+    let tube = phongmix::scene::Shape::default_of(phongmix::scene::ShapeKind::Tube);
+    let (w, h) = (after.width(), after.height());
+    let (lw, lh) = phongmix::geometry::surface_lengths(&tube);
+    let texel_aspect = (lw / f64::from(w)) / (lh / f64::from(h));
+    assert!((texel_aspect - 1.0).abs() < 0.05, "square texels on the tube: {w} × {h} ({texel_aspect})");
+    assert!(!after.is_empty(), "the paint is resampled, not dropped");
+    assert!(harness.query_by_label("Refit to this surface").is_none(), "and fits now");
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    settle(&mut harness);
+    assert_eq!(*harness.state().paint_layer(), before, "one undo step brings the box's layer back");
+}

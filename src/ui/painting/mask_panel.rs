@@ -46,6 +46,33 @@ impl Painting<'_> {
         });
     }
 
+    /// A painted layer made for another surface (after a shape change) has
+    /// texels that are not square on this one: stamps come out stretched.
+    /// Offers to resample it to this surface at the document's density (one
+    /// undo step), on the Density… row so nothing below moves.
+    fn refit_offer(&mut self, ui: &mut egui::Ui) {
+        let paint = self.work.document.paint();
+        let (w, h) = (paint.width(), paint.height());
+        if paint.is_empty() {
+            return;
+        }
+        let (fw, fh) = self.tool.layer_size(&self.work.scene.shape, self.tool.density);
+        let stretch = ((f64::from(w) / f64::from(h.max(1))) / (f64::from(fw) / f64::from(fh.max(1)))).ln().abs();
+        if stretch <= 1.1f64.ln() {
+            return;
+        }
+        let help = format!(
+            "This paint layer ({w} × {h}) was made for another surface: its texels are {:.1}× longer one way \
+             than the other here, so stamps come out stretched. Refit resamples it to {fw} × {fh} (one undo step).",
+            stretch.exp()
+        );
+        let button = egui::Button::new(egui::RichText::new("Refit to this surface").color(ui.visuals().warn_fg_color));
+        if ui.add(button).on_hover_text(help).clicked() {
+            let density = self.tool.density;
+            self.set_paint_density(density);
+        }
+    }
+
     /// Clear, Invert, Fill and the layer's menus; returns the file dialog asked for.
     fn mask_operations(&mut self, ui: &mut egui::Ui) -> Option<DialogKind> {
         let mut dialog = None;
@@ -56,6 +83,7 @@ impl Painting<'_> {
         ui.horizontal(|ui| {
             if surface {
                 self.density_menu(ui);
+                self.refit_offer(ui);
             } else {
                 self.new_mask_menu(ui);
             }
