@@ -59,9 +59,9 @@ pub const BRUSH_FIELDS: &[FieldSpec<Brush>] = &[
         slot: |b: &mut Brush| Slot::Number(&mut b.value),
     },
     FieldSpec {
-        info: F::new("spacing", "Brush spacing", "Spacing", "Distance between dabs along a stroke, in radii")
+        info: F::new("spacing", "Brush spacing", "Spacing", "Distance between dabs along a stroke, in radii (r)")
             .range(0.02, 4.0)
-            .unit(" × radius")
+            .unit(" × r")
             .widget(Widget::LogSlider),
         slot: |b: &mut Brush| Slot::Number(&mut b.spacing),
     },
@@ -70,11 +70,11 @@ pub const BRUSH_FIELDS: &[FieldSpec<Brush>] = &[
             "stabilizer",
             "Brush stabilizer",
             "Stabilizer",
-            "Lazy mouse: the brush trails the pointer on a string this many radii long (0 = off); \
+            "Lazy mouse: the brush trails the pointer on a string this many radii (r) long (0 = off); \
              the string shows while painting",
         )
         .range(0.0, 10.0)
-        .unit(" × radius")
+        .unit(" × r")
         .widget(Widget::Slider),
         slot: |b: &mut Brush| Slot::Number(&mut b.stabilizer),
     },
@@ -93,11 +93,11 @@ pub const BRUSH_FIELDS: &[FieldSpec<Brush>] = &[
         info: F::new(
             "jitter_position",
             "Brush position jitter",
-            "Position jitter",
-            "Each dab moves up to this many radii off the stroke",
+            "Scatter",
+            "Position jitter: each dab moves up to this many radii (r) off the stroke",
         )
         .range(0.0, 2.0)
-        .unit(" × radius")
+        .unit(" × r")
         .widget(Widget::Slider),
         slot: |b: &mut Brush| Slot::Number(&mut b.jitter_position),
     },

@@ -79,11 +79,6 @@ fn the_outline_on_the_model_is_the_footprint_a_dab_paints() {
         harness.hover_at(away);
         settle(&mut harness);
         let after = viewport_pixels(&mut harness);
-        if std::env::var_os("BRUSH_DEBUG").is_some() {
-            let dir = Path::new(env!("CARGO_TARGET_TMPDIR"));
-            after.save(dir.join(format!("{preset}.after.png"))).ok();
-            before.save(dir.join(format!("{preset}.before.png"))).ok();
-        }
         let painted = changed_box(&before, &after).unwrap_or_else(|| panic!("{preset}: the dab shows"));
         let tolerance = 3.0;
         for (edge, a, b) in [
@@ -127,4 +122,22 @@ fn a_painted_layer_made_for_another_surface_is_offered_a_refit() {
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     settle(&mut harness);
     assert_eq!(*harness.state().paint_layer(), before, "one undo step brings the box's layer back");
+}
+
+/// Opening one of the brush's folded sections (stroke engine, generators)
+/// or picking another mode never widens the panel: the view keeps its place.
+#[test]
+fn the_brush_sections_open_without_moving_the_view() {
+    for steps in [&["Stroke, pressure and symmetry"][..], &["Generate β", "Occlusion"], &["Smudge"]] {
+        let mut harness = editor();
+        harness.get_by_label("Mask").click();
+        settle(&mut harness);
+        let viewport = harness.get_by_label("3D viewport").rect();
+        for step in steps {
+            harness.get_by_label(step).scroll_to_me();
+            harness.get_by_label(step).click();
+            settle(&mut harness);
+            assert_eq!(harness.get_by_label("3D viewport").rect(), viewport, "after {step}");
+        }
+    }
 }

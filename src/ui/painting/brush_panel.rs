@@ -37,9 +37,9 @@ impl Painting<'_> {
                 field_row(ui, spec, None, b, &defaults);
             }
         });
-        egui::CollapsingHeader::new("Stroke, pressure and symmetry").id_salt("stroke settings").show(ui, |ui| {
-            self.stroke_settings(ui);
-        });
+        egui::CollapsingHeader::new("Stroke, pressure and symmetry")
+            .id_salt("stroke settings")
+            .show(ui, |ui| self.stroke_settings(ui));
         if self.tool.brush.mode == BrushMode::Fill {
             self.fill_settings(ui);
         }

@@ -10,6 +10,9 @@ use eframe::egui;
 use crate::mask::{BlendMask, Generator, Levels, PaintLayer, SurfaceAtlas};
 use crate::ui::painting::{PaintTarget, Painting};
 
+/// The width of the generator section's sliders (points).
+const GENERATOR_SLIDER: f32 = 140.0;
+
 /// A raw field and what it was made for: the generator, the target layer and its size.
 type RawField = (Generator, PaintTarget, (u32, u32), Vec<f32>);
 
@@ -37,7 +40,10 @@ impl Default for GeneratorState {
 impl Painting<'_> {
     /// The Generate β section.
     pub(in crate::ui) fn generator_section(&mut self, ui: &mut egui::Ui) {
-        egui::CollapsingHeader::new("Generate β").id_salt("generate").show(ui, |ui| {
+        egui::CollapsingHeader::new("Generate β").id_salt("generate").show_unindented(ui, |ui| {
+            // Fixed, narrow sliders: no row outgrows the panel's narrowest width,
+            // and none follows the panel's width back (no layout feedback).
+            ui.spacing_mut().slider_width = GENERATOR_SLIDER;
             let surface = self.tool.target == PaintTarget::Surface;
             let state = &mut self.tool.generator;
             let kinds = [
@@ -46,7 +52,8 @@ impl Painting<'_> {
                 Generator::Curvature { range: 4.0 },
                 Generator::Occlusion { reach: 1.0 },
             ];
-            ui.horizontal(|ui| {
+            // Wrapped: a narrow panel takes them on two rows instead of growing.
+            ui.horizontal_wrapped(|ui| {
                 for kind in kinds {
                     let enabled = surface || matches!(kind, Generator::Noise { .. });
                     let current = std::mem::discriminant(&state.generator) == std::mem::discriminant(&kind);
@@ -169,7 +176,8 @@ fn tile_torus((w, h): (u32, u32)) -> SurfaceAtlas {
 fn generator_parameters(ui: &mut egui::Ui, generator: &mut Generator) {
     match generator {
         Generator::Noise { scale, seed } => {
-            ui.add(egui::Slider::new(scale, 0.1..=100.0).logarithmic(true).text("scale (features per unit)"))
+            ui.add(egui::Slider::new(scale, 0.1..=100.0).logarithmic(true).text("scale"))
+                .on_hover_text("Features per model unit")
                 .accessible_name("Noise scale");
             ui.add(egui::DragValue::new(seed).prefix("seed ")).accessible_name("Noise seed");
         }
@@ -181,13 +189,13 @@ fn generator_parameters(ui: &mut egui::Ui, generator: &mut Generator) {
             });
         }
         Generator::Curvature { range } => {
-            ui.add(egui::Slider::new(range, 0.01..=100.0).logarithmic(true).text("range (1/units)"))
-                .on_hover_text("Mean curvature ± this maps to 0…1; flat is 0.5")
+            ui.add(egui::Slider::new(range, 0.01..=100.0).logarithmic(true).text("range"))
+                .on_hover_text("Mean curvature ± this (1 / model units) maps to 0…1; flat is 0.5")
                 .accessible_name("Curvature range");
         }
         Generator::Occlusion { reach } => {
-            ui.add(egui::Slider::new(reach, 0.01..=10.0).logarithmic(true).text("reach (units)"))
-                .on_hover_text("How far a ray looks for the surface occluding it")
+            ui.add(egui::Slider::new(reach, 0.01..=10.0).logarithmic(true).text("reach"))
+                .on_hover_text("How far (model units) a ray looks for the surface occluding it")
                 .accessible_name("Occlusion reach");
         }
     }
@@ -200,8 +208,9 @@ fn levels_rows(ui: &mut egui::Ui, levels: &mut Levels) {
         let mut hard = levels.threshold.is_some();
         ui.checkbox(&mut hard, "threshold");
         let mut t = levels.threshold.unwrap_or(0.5);
+        ui.spacing_mut().slider_width = GENERATOR_SLIDER - 60.0;
         ui.add_enabled(hard, egui::Slider::new(&mut t, 0.0..=1.0)).accessible_name("Levels threshold");
         levels.threshold = hard.then_some(t);
-        ui.checkbox(&mut levels.invert, "invert");
     });
+    ui.checkbox(&mut levels.invert, "invert");
 }

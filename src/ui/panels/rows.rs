@@ -127,7 +127,15 @@ fn real(
         Widget::Slider | Widget::LogSlider => {
             // The number box is as wide as the offered range's widest value,
             // so a value growing from 16 to 1024 moves nothing beside it.
-            let widest = [lo, hi].map(|v| format!("{v:.1}{}", info.unit));
+            // egui shows more decimals the narrower the range: 0.250 on 0–1.
+            let decimals = if hi - lo <= 1.5 {
+                3
+            } else if hi - lo <= 15.0 {
+                2
+            } else {
+                1
+            };
+            let widest = [lo, hi].map(|v| format!("{v:.decimals$}{}", info.unit));
             let font = egui::TextStyle::Button.resolve(ui.style());
             let text = |t: &String| ui.painter().layout_no_wrap(t.clone(), font.clone(), egui::Color32::WHITE).size().x;
             let number = widest.iter().map(text).fold(0.0, f32::max) + 2.0 * ui.spacing().button_padding.x + 4.0;
