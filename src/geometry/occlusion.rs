@@ -20,13 +20,19 @@ const RAYS: usize = 16;
 
 /// The occlusion field (1 = open, 0 = enclosed) of `shape` at the texels of `atlas`.
 pub fn occlusion_field(shape: &Shape, atlas: &SurfaceAtlas, reach: f32) -> Vec<f32> {
+    let surface = super::surface_of(shape);
+    mesh_occlusion(&surface.shared_mesh(None), surface.exact().as_ref(), atlas, reach)
+}
+
+/// [`occlusion_field`] of `mesh` (normals from `exact` where the surface
+/// has one, else from the atlas turned to the side the mesh's normals face).
+fn mesh_occlusion(mesh: &super::Mesh, exact: Option<&super::Surface>, atlas: &SurfaceAtlas, reach: f32) -> Vec<f32> {
     let (w, h) = atlas.size();
     let (w, h) = (w as usize, h as usize);
     let stride = ((w * h) as f64 / MAX_POINTS as f64).sqrt().ceil().max(1.0) as usize;
     let (cw, ch) = (w.div_ceil(stride), h.div_ceil(stride));
-    let surface = super::surface_of(shape);
-    let (mesh, exact) = (surface.shared_mesh(None), surface.exact());
-    let bvh = TriangleBvh::new(&mesh);
+    let bvh = TriangleBvh::new(mesh);
+    let near = f64::from(atlas.texel_size()) * 2.0;
     let point = |cx: usize, cy: usize| -> f32 {
         let (x, y) = ((cx * stride).min(w - 1), (cy * stride).min(h - 1));
         let k = y * w + x;
@@ -35,11 +41,16 @@ pub fn occlusion_field(shape: &Shape, atlas: &SurfaceAtlas, reach: f32) -> Vec<f
         }
         let p = atlas.position(k).as_dvec3();
         let uv = crate::mask::texel_uv((x, y), (w, h));
-        let open = |n: DVec3| open_share(&bvh, &mesh, p, n, f64::from(reach), (x * 7919 + y * 104_729) as u32);
-        match exact.as_ref() {
+        let open = |n: DVec3| open_share(&bvh, mesh, p, n, f64::from(reach), (x * 7919 + y * 104_729) as u32);
+        match exact {
             Some(surface) => open(surface.eval(uv).normal),
-            // A mesh's texel normal from its neighbours, facing the more open side.
-            None => texel_normal(atlas, (x, y)).map_or(1.0, |n| open(n).max(open(-n))),
+            // A mesh's texel normal from its neighbours, turned the way the
+            // mesh's own normals face there (the more open side where no
+            // triangle answers: a texel grown past an island's edge).
+            None => texel_normal(atlas, (x, y)).map_or(1.0, |n| match facing(&bvh, mesh, p, n, near) {
+                Some(n) => open(n),
+                None => open(n).max(open(-n)),
+            }),
         }
     };
     let mut coarse = vec![1.0f32; cw * ch];
@@ -80,6 +91,21 @@ fn open_share(bvh: &TriangleBvh, mesh: &super::Mesh, p: DVec3, normal: DVec3, re
         })
         .count();
     open as f32 / RAYS as f32
+}
+
+/// `n` turned to the side the mesh's normals face at `p`: the triangle a
+/// short ray back along `n` meets within `near` of `p` says which; None
+/// where none does or its normals lie in the surface.
+fn facing(bvh: &TriangleBvh, mesh: &super::Mesh, p: DVec3, n: DVec3, near: f64) -> Option<DVec3> {
+    let ray = Ray { origin: p + n * near, direction: -n };
+    let (t, corners, u, v) = bvh.nearest(mesh, &ray)?;
+    if t > 2.0 * near {
+        return None;
+    }
+    let normal = |i: u32| mesh.normals.get(i as usize).map_or(DVec3::ZERO, |n| n.as_dvec3());
+    let [a, b, c] = corners.map(normal);
+    let side = (a * (1.0 - u - v) + b * u + c * v).dot(n);
+    (side.abs() > 1e-9).then(|| if side < 0.0 { -n } else { n })
 }
 
 /// The surface normal at texel `(x, y)` from its neighbours' positions.
@@ -130,5 +156,45 @@ mod tests {
         let field = occlusion_field(&sphere, &atlas, 1.0);
         let least = field.iter().copied().fold(1.0, f32::min);
         assert!(least > 0.9, "a convex surface occludes nothing (least {least})");
+    }
+
+    /// A unit box without its lid (z = 1), its normals facing in, each of
+    /// its five faces in its own cell of the texture square; the bottom's
+    /// texels are the first cell's.
+    fn open_box() -> crate::geometry::Mesh {
+        let mut mesh = crate::geometry::Mesh::default();
+        let faces: [(Vec3, Vec3, Vec3); 5] = [
+            (Vec3::ZERO, Vec3::X, Vec3::Y),
+            (Vec3::ZERO, Vec3::X, Vec3::Z),
+            (Vec3::Y, Vec3::X, Vec3::Z),
+            (Vec3::ZERO, Vec3::Y, Vec3::Z),
+            (Vec3::X, Vec3::Y, Vec3::Z),
+        ];
+        for (cell, (origin, u, v)) in faces.into_iter().enumerate() {
+            let inward = (Vec3::splat(0.5) - (origin + (u + v) * 0.5)).normalize();
+            let cell = glam::Vec2::new((cell % 3) as f32, (cell / 3) as f32) / 3.0;
+            let base = mesh.positions.len() as u32;
+            for (a, b) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)] {
+                let uv = cell + glam::Vec2::new(0.02 + a * 0.29, 0.02 + b * 0.29);
+                mesh.push(origin + u * a + v * b, inward, u, uv);
+            }
+            mesh.indices.extend([0, 1, 2, 2, 1, 3].map(|i| base + i));
+        }
+        mesh
+    }
+
+    #[test]
+    fn a_models_occlusion_faces_the_way_its_normals_do() {
+        let mesh = open_box();
+        let (atlas, _) = crate::geometry::model_atlas(&mesh, 96, 96).expect("within the memory budget");
+        let field = mesh_occlusion(&mesh, None, &atlas, 4.0);
+        let bottom: Vec<f32> =
+            (0..96 * 96).filter(|k| atlas.covers(*k) && (k % 96) < 32 && k / 96 < 32).map(|k| field[k]).collect();
+        assert!(bottom.len() > 400, "the bottom has texels ({})", bottom.len());
+        let mean = bottom.iter().sum::<f32>() / bottom.len() as f32;
+        // Facing in (up, toward the open lid) the walls hide much of the sky;
+        // facing out (down) it would be wholly open.
+        assert!(mean < 0.8, "the inside of the box is occluded (mean {mean})");
+        assert!(mean > 0.2, "and sees the sky through the lid (mean {mean})");
     }
 }
