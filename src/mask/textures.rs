@@ -36,6 +36,16 @@ impl SceneTextures {
         Self { pattern: Arc::new(pattern), paint: Arc::new(paint) }
     }
 
+    /// The bundle with `pattern` in place of its pattern (the paint layer shared).
+    pub fn with_pattern(&self, pattern: BlendMask) -> Self {
+        Self { pattern: Arc::new(pattern), paint: self.paint.clone() }
+    }
+
+    /// The bundle with `paint` in place of its paint layer (the pattern shared).
+    pub fn with_paint(&self, paint: PaintLayer) -> Self {
+        Self { pattern: self.pattern.clone(), paint: Arc::new(paint) }
+    }
+
     /// The tiled pattern mask.
     pub fn pattern(&self) -> &Arc<BlendMask> {
         &self.pattern

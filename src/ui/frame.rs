@@ -227,7 +227,9 @@ impl EditorApp {
 
     /// The viewport, its banner, toolbar and error map, and painting on the model.
     fn central(&mut self, ui: &mut egui::Ui) {
-        let drawn = self.screen.auto_view.drawn_scene(&self.work.scene, self.work.document.layers());
+        // Shared images (Arcs): the clone copies no pixels.
+        let textures = self.tool.generator.view_textures(self.work.document.textures()).clone();
+        let drawn = self.screen.auto_view.drawn_scene(&self.work.scene, textures.layers());
         let mesh = self.work.scene_mesh(&drawn.shape);
         if self.work.meshes.is_building() {
             ui.ctx().request_repaint_after(std::time::Duration::from_millis(30));
@@ -238,7 +240,7 @@ impl EditorApp {
             moving_divisor: self.session.navigation.divisor(self.screen.software_adapter),
             plan: self.screen.auto_view.plan,
         };
-        let response = viewport::show(ui, &mut self.work.scene, self.work.document.textures(), mesh, &view);
+        let response = viewport::show(ui, &mut self.work.scene, &textures, mesh, &view);
         self.say.show_banner(ui, response.rect);
         self.work.viewport_aspect = response.rect.width() / response.rect.height().max(1.0);
         self.screen.auto_view.set_viewport(response.rect, ui.ctx().pixels_per_point());

@@ -141,3 +141,102 @@ fn the_brush_sections_open_without_moving_the_view() {
         }
     }
 }
+
+/// Texels of the paint layer a stroke across the canvas covers, the pen
+/// pressing at `force` (a touch event beside each pointer move, as a
+/// tablet's driver sends them), pressure scaling the dab's size.
+fn texels_painted_at(force: f32) -> usize {
+    let mut harness = editor();
+    harness.get_by_label("Mask").click();
+    settle(&mut harness);
+    harness.get_by_label("Stroke, pressure and symmetry").scroll_to_me();
+    harness.get_by_label("Stroke, pressure and symmetry").click();
+    settle(&mut harness);
+    harness.get_by_label("size").scroll_to_me();
+    harness.get_by_label("size").click();
+    harness.get_by_label("Brush radius").set_value_accesskit(20.0);
+    settle(&mut harness);
+    assert!(harness.state().paint_tool().brush.pressure.size, "pressure scales the size");
+    harness.get_by_label("Mask canvas").scroll_to_me();
+    settle(&mut harness);
+    let canvas = harness.get_by_label("Mask canvas").rect();
+    let (from, to) = (canvas.center() - egui::vec2(30.0, 0.0), canvas.center() + egui::vec2(30.0, 0.0));
+    let touch = |harness: &mut Editor, pos: egui::Pos2, phase: egui::TouchPhase| {
+        harness.input_mut().events.push(egui::Event::Touch {
+            device_id: egui::TouchDeviceId(1),
+            id: egui::TouchId(1),
+            phase,
+            pos,
+            force: Some(force),
+        });
+    };
+    harness.hover_at(from);
+    touch(&mut harness, from, egui::TouchPhase::Start);
+    harness.drag_at(from);
+    harness.step();
+    for k in 1..=8 {
+        let at = from + (to - from) * (k as f32 / 8.0);
+        touch(&mut harness, at, egui::TouchPhase::Move);
+        harness.hover_at(at);
+        harness.step();
+    }
+    touch(&mut harness, to, egui::TouchPhase::End);
+    harness.drop_at(to);
+    settle(&mut harness);
+    harness.state().paint_layer().coverage().values().iter().filter(|c| **c > 0.0).count()
+}
+
+/// Pen pressure, read from the touch force egui reports, scales the dab:
+/// a light stroke covers a fraction of a full-pressure one.
+#[test]
+fn a_lighter_pen_paints_a_narrower_stroke() {
+    let (light, full) = (texels_painted_at(0.25), texels_painted_at(1.0));
+    assert!(light > 0, "a light stroke paints");
+    assert!(light * 2 < full, "a quarter pressure paints a narrower stroke: {light} vs {full} texels");
+}
+
+/// The generator's preview shows in the 3D view before anything is written:
+/// the levels change it live, Apply writes exactly what was shown (one undo
+/// step), Discard and closing the section show the document again.
+#[test]
+fn the_generated_mask_is_previewed_in_the_view_and_applied_as_shown() {
+    let mut harness = editor();
+    harness.get_by_label("Mask").click();
+    settle(&mut harness);
+    let document = viewport_pixels(&mut harness);
+    harness.get_by_label("Generate β").scroll_to_me();
+    harness.get_by_label("Generate β").click();
+    settle(&mut harness);
+    harness.get_by_label("Preview").scroll_to_me();
+    harness.get_by_label("Preview").click();
+    settle(&mut harness);
+    assert!(harness.state().paint_tool().previews_generated(), "the view previews");
+    let previewed = viewport_pixels(&mut harness);
+    assert!(changed_box(&document, &previewed).is_some(), "the view shows the generated β");
+    assert!(harness.state().paint_layer().is_empty(), "and nothing is written yet");
+    harness.get_by_label("invert").click();
+    settle(&mut harness);
+    let inverted = viewport_pixels(&mut harness);
+    assert!(changed_box(&previewed, &inverted).is_some(), "the levels change the view live");
+    harness.get_by_label("Apply").click();
+    settle(&mut harness);
+    assert!(!harness.state().paint_tool().previews_generated(), "Apply ends the preview");
+    assert!(!harness.state().paint_layer().is_empty(), "Apply writes the layer");
+    assert_eq!(viewport_pixels(&mut harness), inverted, "exactly as it was shown");
+    harness.get_by_label("invert").click();
+    harness.get_by_label("Preview").click();
+    settle(&mut harness);
+    assert_eq!(viewport_pixels(&mut harness), previewed, "previewed again, not inverted");
+    harness.get_by_label("Discard").click();
+    settle(&mut harness);
+    assert_eq!(viewport_pixels(&mut harness), inverted, "Discard shows the layer as applied");
+    harness.get_by_label("Preview").click();
+    settle(&mut harness);
+    harness.get_by_label("Generate β").click();
+    settle(&mut harness);
+    assert_eq!(viewport_pixels(&mut harness), inverted, "a closed section previews nothing");
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    settle(&mut harness);
+    assert!(harness.state().paint_layer().is_empty(), "one undo step takes the generated layer back");
+    assert_eq!(viewport_pixels(&mut harness), document);
+}

@@ -1,13 +1,14 @@
 //! The Mask tab's generators: β from noise, height, curvature or ambient
 //! occlusion of the surface, through levels (black, white, threshold,
 //! invert). Preview computes the raw field once; the levels then update
-//! the preview live; Apply writes it to the paint layer (or, for noise, to
-//! the pattern, as noise on a torus so the tile repeats seamlessly) as one
-//! undo step.
+//! the preview live, in the section's thumbnail and in the 3D view (while
+//! the section is open, until Apply, Discard or an edit of the layers);
+//! Apply writes it to the paint layer (or, for noise, to the pattern, as
+//! noise on a torus so the tile repeats seamlessly) as one undo step.
 
 use eframe::egui;
 
-use crate::mask::{BlendMask, Generator, Levels, PaintLayer, SurfaceAtlas};
+use crate::mask::{BlendMask, Generator, Levels, PaintLayer, SceneTextures, SurfaceAtlas, TexturesRevision};
 use crate::ui::painting::{PaintTarget, Painting};
 
 /// The width of the generator section's sliders (points).
@@ -24,6 +25,38 @@ pub(in crate::ui) struct GeneratorState {
     raw: Option<RawField>,
     /// The thumbnail of the raw field through the levels it was made with.
     preview: Option<(Levels, egui::TextureHandle)>,
+    /// Whether the 3D view shows the generated β (from Preview until Apply,
+    /// Discard or an edit of the document's layers).
+    showing: bool,
+    /// Set each frame the section is drawn open: the view previews only then.
+    on_screen: bool,
+    /// The document's images with the target layer generated: the levels
+    /// and the document's revision they were made from.
+    live: Option<(Levels, TexturesRevision, SceneTextures)>,
+}
+
+/// What the generated β replaces: the pattern, or the paint layer.
+enum Generated {
+    Pattern(BlendMask),
+    Paint(PaintLayer),
+}
+
+impl GeneratorState {
+    /// The images the 3D view draws this frame: `document`'s, or while the
+    /// generator previews (its section open), the bundle with the generated
+    /// layer in place of the target.
+    pub(in crate::ui) fn view_textures<'a>(&'a mut self, document: &'a SceneTextures) -> &'a SceneTextures {
+        let open = std::mem::take(&mut self.on_screen);
+        match &self.live {
+            Some((_, base, textures)) if open && self.showing && *base == document.revision() => textures,
+            _ => document,
+        }
+    }
+
+    /// Whether the 3D view shows the generated β now.
+    pub(in crate::ui) fn previewing(&self) -> bool {
+        self.showing && self.live.is_some()
+    }
 }
 
 impl Default for GeneratorState {
@@ -33,6 +66,9 @@ impl Default for GeneratorState {
             levels: Levels::default(),
             raw: None,
             preview: None,
+            showing: false,
+            on_screen: false,
+            live: None,
         }
     }
 }
@@ -81,9 +117,43 @@ impl Painting<'_> {
                 {
                     self.apply_field();
                 }
+                let showing = self.tool.generator.showing;
+                if ui
+                    .add_enabled(showing, egui::Button::new("Discard"))
+                    .on_hover_text("Ends the preview; the layer stays as it was")
+                    .clicked()
+                {
+                    self.tool.generator.showing = false;
+                }
             });
             self.show_preview(ui);
+            self.refresh_live(size);
         });
+    }
+
+    /// Keeps the 3D view's preview bundle in step with the levels and the
+    /// document; an edit of the document's layers ends the preview.
+    fn refresh_live(&mut self, size: (u32, u32)) {
+        let state = &mut self.tool.generator;
+        state.on_screen = true;
+        let document = self.work.document.textures().revision();
+        let levels = state.levels;
+        let current =
+            state.raw.as_ref().is_some_and(|r| r.0 == state.generator && r.1 == self.tool.target && r.2 == size);
+        match &state.live {
+            _ if !state.showing || !current => state.live = None,
+            Some((_, base, _)) if *base != document => state.showing = false,
+            Some((made_with, ..)) if *made_with == levels => {}
+            _ => {
+                let Some(generated) = self.generated() else { return };
+                let textures = self.work.document.textures();
+                let textures = match generated {
+                    Generated::Pattern(mask) => textures.with_pattern(mask),
+                    Generated::Paint(paint) => textures.with_paint(paint),
+                };
+                self.tool.generator.live = Some((levels, document, textures));
+            }
+        }
     }
 
     fn compute_field(&mut self, size: (u32, u32)) {
@@ -99,8 +169,9 @@ impl Painting<'_> {
             PaintTarget::Pattern => std::sync::Arc::new(tile_torus(size)),
         };
         let field = crate::geometry::generator_field(&self.work.scene.shape, &atlas, &generator);
-        self.tool.generator.raw = Some((generator, self.tool.target, size, field));
-        self.tool.generator.preview = None;
+        let state = &mut self.tool.generator;
+        state.raw = Some((generator, self.tool.target, size, field));
+        (state.preview, state.live, state.showing) = (None, None, true);
     }
 
     /// The thumbnail, remade only when the field or the levels changed.
@@ -136,19 +207,30 @@ impl Painting<'_> {
     }
 
     fn apply_field(&mut self) {
-        let Some((_, target, (w, h), raw)) = &self.tool.generator.raw else { return };
+        self.tool.generator.showing = false;
+        match self.generated() {
+            Some(Generated::Pattern(mask)) => self.replace_mask(mask),
+            Some(Generated::Paint(paint)) => self.replace_paint(paint),
+            None => {}
+        }
+    }
+
+    /// The target layer made from the raw field through the levels: the
+    /// pattern, or a paint layer painted where the surface covers it.
+    fn generated(&mut self) -> Option<Generated> {
+        let (_, target, (w, h), raw) = self.tool.generator.raw.as_ref()?;
         let levels = self.tool.generator.levels;
         let beta: Vec<f32> = raw.iter().map(|v| levels.apply(*v)).collect();
-        match target {
-            PaintTarget::Pattern => self.replace_mask(BlendMask::from_values(*w, *h, beta)),
+        Some(match target {
+            PaintTarget::Pattern => Generated::Pattern(BlendMask::from_values(*w, *h, beta)),
             PaintTarget::Surface => {
                 let (w, h) = (*w, *h);
                 let atlas = self.tool.atlas(&self.work.scene.shape, (w, h)).ok();
                 let coverage: Vec<f32> =
                     (0..beta.len()).map(|k| f32::from(atlas.as_ref().is_none_or(|a| a.covers(k)))).collect();
-                self.replace_paint(PaintLayer::from_straight(w, h, &beta, &coverage));
+                Generated::Paint(PaintLayer::from_straight(w, h, &beta, &coverage))
             }
-        }
+        })
     }
 }
 

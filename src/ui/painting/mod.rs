@@ -195,6 +195,11 @@ impl PaintTool {
         &self.outline
     }
 
+    /// Whether the 3D view shows a generated β that is not yet applied.
+    pub fn previews_generated(&self) -> bool {
+        self.generator.previewing()
+    }
+
     /// The radius a dab would have now, in texels (pen pressure scaling it where asked).
     pub(in crate::ui) fn dab_radius(&self) -> f32 {
         let b = &self.brush;
