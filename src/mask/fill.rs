@@ -2,7 +2,9 @@
 //! within a tolerance of the seed's β), of a texture-space island (the
 //! texels a model's texture coordinates cover, connected), or of one face —
 //! set to a value at an opacity. Regions are 4-connected on the layer's
-//! grid and cross its closed seams.
+//! grid and cross its closed seams; a region of β on a surface also
+//! crosses the surface's own seams (a model's texture islands meeting on
+//! the surface, the sphere's poles) through the texels near each other there.
 
 use super::brush::blend_toward;
 use super::paint_layer::PaintLayer;
@@ -39,11 +41,18 @@ impl FillBy {
 /// The texels (row-major indices) 4-connected to `seed` on a `width ×
 /// height` grid (wrapping on the closed axes of `addressing`) for which
 /// `include` holds; empty when the seed does not.
-pub fn flood(
+pub fn flood(size: (u32, u32), addressing: Addressing, seed: (u32, u32), include: impl Fn(usize) -> bool) -> Vec<u32> {
+    flood_across(size, addressing, seed, include, |_, _| {})
+}
+
+/// [`flood`], texel `k` also meeting the texels `across(k, out)` lists (a
+/// surface's seams).
+fn flood_across(
     (width, height): (u32, u32),
     addressing: Addressing,
     seed: (u32, u32),
     include: impl Fn(usize) -> bool,
+    mut across: impl FnMut(usize, &mut Vec<usize>),
 ) -> Vec<u32> {
     let (w, h) = (width as usize, height as usize);
     if seed.0 >= width || seed.1 >= height {
@@ -54,7 +63,7 @@ pub fn flood(
         return Vec::new();
     }
     let mut seen = vec![false; w * h];
-    let (mut region, mut stack) = (Vec::new(), vec![start]);
+    let (mut region, mut stack, mut far) = (Vec::new(), vec![start], Vec::new());
     seen[start] = true;
     while let Some(k) = stack.pop() {
         region.push(k as u32);
@@ -73,8 +82,10 @@ pub fn flood(
             step(y, h, addressing.1, true).map(|ny| ny * w + x),
             step(y, h, addressing.1, false).map(|ny| ny * w + x),
         ];
-        for n in neighbours.into_iter().flatten() {
-            if !seen[n] && include(n) {
+        far.clear();
+        across(k, &mut far);
+        for n in neighbours.into_iter().flatten().chain(far.iter().copied()) {
+            if n < seen.len() && !seen[n] && include(n) {
                 seen[n] = true;
                 stack.push(n);
             }
@@ -98,10 +109,44 @@ pub fn beta_region(
     flood(size, addressing, seed, |k| beta.get(k).is_some_and(|b| (b - at).abs() <= tolerance))
 }
 
+/// How near (texel sizes) two texels on the surface are to meet across a seam.
+const SEAM_REACH: f32 = 2.0;
+
 impl SurfaceAtlas {
     /// The texels of the texture-space island under `seed`: connected texels the surface covers.
     pub fn island(&self, seed: (u32, u32)) -> Vec<u32> {
         flood((self.width, self.height), self.addressing, seed, |k| self.xs[k] < 1e29)
+    }
+
+    /// The bucket fill's region on this surface: [`beta_region`] of the
+    /// visible `beta` (uncovered texels are walls), also crossing the
+    /// surface's seams: a texel at the edge of its island meets the texels
+    /// within [`SEAM_REACH`] texels of it on the surface.
+    pub fn beta_region(&self, beta: &[f32], seed: (u32, u32), tolerance: f32) -> Vec<u32> {
+        let size = (self.width, self.height);
+        let Some(&at) = beta.get(seed.1 as usize * size.0 as usize + seed.0 as usize) else { return Vec::new() };
+        let tolerance = tolerance.clamp(0.0, 1.0) + 1e-6;
+        let include = |k: usize| self.covers(k) && beta.get(k).is_some_and(|b| (b - at).abs() <= tolerance);
+        let reach = self.texel_size * SEAM_REACH;
+        flood_across(size, self.addressing, seed, include, |k, out| {
+            if self.at_island_edge(k) {
+                self.nearest_index().within(self, self.position(k), reach, out);
+            }
+        })
+    }
+
+    /// Whether texel `k` has a 4-neighbour the surface does not cover (or
+    /// the layer's open edge).
+    fn at_island_edge(&self, k: usize) -> bool {
+        let (w, h) = (self.width as usize, self.height as usize);
+        let (x, y) = (k % w, k / w);
+        let (open_x, open_y) = (!self.addressing.0, !self.addressing.1);
+        let wrap = |v: usize, d: isize, n: usize| (v as isize + d).rem_euclid(n as isize) as usize;
+        (open_x && (x == 0 || x + 1 == w))
+            || (open_y && (y == 0 || y + 1 == h))
+            || [(-1, 0), (1, 0), (0, -1), (0, 1)]
+                .into_iter()
+                .any(|(dx, dy)| !self.covers(wrap(y, dy, h) * w + wrap(x, dx, w)))
     }
 }
 
@@ -244,5 +289,39 @@ mod tests {
         assert_eq!(island.len(), 12);
         assert!(island.iter().all(|k| k % 8 > 4));
         assert!(atlas.island((3, 0)).is_empty(), "an uncovered texel is no island");
+    }
+
+    /// A 16 × 8 square of surface cut in two texture islands 10 texels
+    /// apart on a 32 × 12 layer: texels (2..10, 2..10) hold its left half,
+    /// (20..28, 2..10) its right half.
+    fn two_islands() -> SurfaceAtlas {
+        let texels: Vec<Option<glam::Vec3>> = (0..32 * 12)
+            .map(|k| {
+                let (x, y) = (k % 32, k / 32);
+                let at = |u: usize| Some(glam::Vec3::new(u as f32 + 0.5, (y - 2) as f32 + 0.5, 0.0));
+                match (x, y) {
+                    (2..10, 2..10) => at(x - 2),
+                    (20..28, 2..10) => at(x - 20 + 8),
+                    _ => None,
+                }
+            })
+            .collect();
+        SurfaceAtlas::from_texels(32, 12, &texels)
+    }
+
+    #[test]
+    fn a_region_of_beta_crosses_the_surfaces_seams_and_an_island_does_not() {
+        let atlas = two_islands();
+        let covered: Vec<u32> = (0..32 * 12).filter(|k| atlas.covers(*k as usize)).collect();
+        let even = vec![0.5; 32 * 12];
+        assert_eq!(atlas.beta_region(&even, (3, 5), 0.0), covered, "both halves of the square");
+        assert_eq!(atlas.island((3, 5)).len(), covered.len() / 2, "the texture island is one half");
+        // The right half's β differs: the region stops at the seam.
+        let split: Vec<f32> = (0..32 * 12).map(|k| if k % 32 >= 20 { 1.0 } else { 0.5 }).collect();
+        assert_eq!(atlas.beta_region(&split, (3, 5), 0.1), atlas.island((3, 5)), "only the left half");
+        // From the other side the same, and only texels the surface covers.
+        let near_seam = atlas.beta_region(&even, (25, 5), 0.0);
+        assert!(near_seam.iter().all(|k| atlas.covers(*k as usize)));
+        assert_eq!(near_seam, covered, "from either side");
     }
 }

@@ -128,6 +128,27 @@ impl NearestIndex {
     }
 }
 
+impl NearestIndex {
+    /// The texels within `radius` (at most the index's cell) of `p`, into `out`.
+    pub(super) fn within(&self, atlas: &SurfaceAtlas, p: Vec3, radius: f32, out: &mut Vec<usize>) {
+        if !p.is_finite() {
+            return;
+        }
+        let (home, r2) = (cell_of(p, self.cell), radius.min(self.cell).powi(2));
+        for dz in -1..=1 {
+            for dy in -1..=1 {
+                for dx in -1..=1 {
+                    let c = home + IVec3::new(dx, dy, dz);
+                    let key = (c.x, c.y, c.z);
+                    let start = self.texels.partition_point(|(k, _)| (k.x, k.y, k.z) < key);
+                    let cell = self.texels[start..].iter().take_while(|(k, _)| (k.x, k.y, k.z) == key);
+                    out.extend(cell.map(|&(_, t)| t as usize).filter(|&t| atlas.position(t).distance_squared(p) <= r2));
+                }
+            }
+        }
+    }
+}
+
 fn cell_of(p: Vec3, cell: f32) -> IVec3 {
     (p / cell).floor().as_ivec3()
 }

@@ -47,16 +47,10 @@ impl Painting<'_> {
             FillBy::Region => {
                 let matrices = SceneMatrices::new(&self.work.scene, 1.0);
                 let pattern = self.work.document.mask();
-                let mut shown = layer.visible_beta(|k| {
+                let shown = layer.visible_beta(|k| {
                     pattern.sample_addressed(matrices.texcoord(uv_of(k)), MaskFilter::Nearest, REPEAT) as f32
                 });
-                // No surface there: a region never reaches (nor crosses) it.
-                for (k, beta) in shown.iter_mut().enumerate() {
-                    if !atlas.covers(k) {
-                        *beta = f32::NAN;
-                    }
-                }
-                beta_region(&shown, size, atlas.addressing(), seed, self.tool.fill_tolerance)
+                atlas.beta_region(&shown, seed, self.tool.fill_tolerance)
             }
             FillBy::Island => atlas.island(seed),
             FillBy::Face => match self.work.meshes.request(&self.work.scene.shape) {
