@@ -211,13 +211,7 @@ fn parse_budget(text: &str) -> Result<u64, String> {
 /// default scene of the chosen shape.
 fn scene_of(args: &RenderArgs) -> Result<(Scene, BlendMask, Option<PaintLayer>)> {
     let (mut scene, mask, paint) = match &args.preset {
-        Some(path) => {
-            let loaded = preset::load_file_or_built_in(path)?;
-            for problem in loaded.problems() {
-                eprintln!("phongmix: warning: {}:{problem}", shown(path));
-            }
-            (loaded.scene, loaded.mask, loaded.paint)
-        }
+        Some(path) => cli_scene::load(Some(path))?,
         None => {
             let kind = match args.shape {
                 _ if args.mesh.is_some() => ShapeKind::Model,

@@ -72,9 +72,10 @@ impl<R: std::io::BufRead> std::io::BufRead for Polled<R> {
     }
 }
 
-/// The text tobj is given: point (`p`) and line (`l`) elements left out and
-/// counted (they are not surfaces; tobj would read a polyline of three or
-/// more points as a face), and a one-component texture coordinate (`vt u`,
+/// The text tobj is given: point (`p`) and line (`l`) elements, and faces
+/// of fewer than three corners, left out and counted (they are not
+/// surfaces; tobj would read a polyline of three or more points as a
+/// face, and drop a two-corner face without a word), and a one-component texture coordinate (`vt u`,
 /// valid OBJ) given its v = 0. Lines keep their numbers, so messages still
 /// name the file's own line.
 struct Prepared {
@@ -89,6 +90,8 @@ fn prepare(bytes: &[u8]) -> Prepared {
         let mut words = line.split_whitespace();
         match words.next() {
             Some("l" | "p") => true,
+            // A face of one or two corners is a point or a line, not a surface.
+            Some("f") => words.count() < 3,
             Some("vt") => words.count() == 1,
             _ => false,
         }
@@ -147,9 +150,9 @@ fn located(error: tobj::LoadError, bytes: &[u8], path: &Path) -> ModelError {
     let text = String::from_utf8_lossy(bytes);
     let found = match error {
         E::FaceVertexOutOfBounds | E::FaceTexCoordOutOfBounds | E::FaceNormalOutOfBounds => first_bad_face(&text),
-        E::PositionParseError => first_unparsable(&text, "v"),
-        E::NormalParseError => first_unparsable(&text, "vn"),
-        E::TexcoordParseError => first_unparsable(&text, "vt"),
+        E::PositionParseError | E::ColorParseError | E::ScalingByZeroError => first_bad_element(&text, "v"),
+        E::NormalParseError => first_bad_element(&text, "vn"),
+        E::TexcoordParseError => first_bad_element(&text, "vt"),
         E::FaceParseError => first_unreadable_corner(&text),
         _ => None,
     };
@@ -234,14 +237,32 @@ fn first_unreadable_corner(text: &str) -> Option<(usize, String)> {
     })
 }
 
-/// The first `keyword` line whose numbers do not parse: (line, problem).
-fn first_unparsable(text: &str, keyword: &str) -> Option<(usize, String)> {
+/// The first `keyword` line (`v`, `vt`, `vn`) that is not that element:
+/// a value that is not a number, too few or too many of them, or a w of
+/// 0: (line, problem).
+fn first_bad_element(text: &str, keyword: &str) -> Option<(usize, String)> {
+    let (element, wants, allowed): (&str, &str, &[usize]) = match keyword {
+        "v" => ("a vertex position", "3 (x y z), 4 (with w) or 6 (with a colour)", &[3, 4, 6]),
+        "vt" => ("a texture coordinate", "1 to 3 (u v w)", &[1, 2, 3]),
+        _ => ("a normal", "3 (x y z)", &[3]),
+    };
     text.lines().enumerate().find_map(|(number, line)| {
         let mut words = line.split_whitespace();
-        (words.next() == Some(keyword) && words.any(|w| w.parse::<f32>().is_err())).then(|| {
-            let shown: String = line.chars().take(60).collect();
-            (number + 1, format!("`{}` has a value that is not a number", shown.escape_debug()))
-        })
+        if words.next() != Some(keyword) {
+            return None;
+        }
+        let values: Vec<&str> = words.collect();
+        let shown = || line.chars().take(60).collect::<String>().escape_debug().to_string();
+        let problem = if values.iter().any(|w| w.parse::<f32>().is_err()) {
+            format!("`{}` has a value that is not a number", shown())
+        } else if !allowed.contains(&values.len()) {
+            format!("`{}` has {} numbers; {element} has {wants}", shown(), values.len())
+        } else if keyword == "v" && values.len() == 4 && values[3].parse::<f32>().is_ok_and(|w| w == 0.0) {
+            format!("`{}` has w = 0: the position is divided by w", shown())
+        } else {
+            return None;
+        };
+        Some((number + 1, problem))
     })
 }
 
@@ -256,6 +277,31 @@ mod tests {
         assert_eq!(data.triangle_count(), 1, "only the face is a surface");
         assert_eq!(data.report.skipped_primitives, 2);
         assert!(data.report.notes.iter().any(|n| n.contains("2 point or line")), "{:?}", data.report.notes);
+    }
+
+    #[test]
+    fn an_element_with_the_wrong_count_of_numbers_names_its_line() {
+        let face = "f 1 2 3\n";
+        for (lists, expected) in [
+            ("v 0 0 0\nv 1 0\nv 0 1 0\n", "line 2: `v 1 0` has 2 numbers; a vertex position has 3"),
+            ("v 0 0 0\nv 1 0 0 1 1\nv 0 1 0\n", "line 2: `v 1 0 0 1 1` has 5 numbers"),
+            ("v 0 0 0\nv 1 0 0\nv 0 1 0 0\n", "line 3: `v 0 1 0 0` has w = 0"),
+            ("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0\n", "line 4: `vn 0 0` has 2 numbers; a normal has 3"),
+            ("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt\n", "line 4: `vt` has 0 numbers; a texture coordinate has 1 to 3"),
+            ("v 0 0 0\nv 1 0 0\nv 0 1 z\n", "line 3: `v 0 1 z` has a value that is not a number"),
+        ] {
+            let text = format!("{lists}{face}");
+            let message = super::parse(text.as_bytes(), Path::new("n.obj")).unwrap_err().to_string();
+            assert!(message.contains("n.obj") && message.contains(expected), "{text}: {message}");
+        }
+    }
+
+    #[test]
+    fn faces_of_one_or_two_corners_are_left_out_and_counted() {
+        let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\nf 3\nf 1 2 3\n";
+        let data = super::parse(text.as_bytes(), Path::new("short.obj")).expect("a model");
+        assert_eq!(data.triangle_count(), 1);
+        assert_eq!(data.report.skipped_primitives, 2, "{:?}", data.report.notes);
     }
 
     #[test]

@@ -87,18 +87,51 @@ pub(super) struct VersionProbe {
 /// Deepest nesting a preset may have (the real format needs 6 levels).
 pub(super) const MAX_NESTING: usize = 64;
 
-/// Deserializes `text` as `T`, reporting the first problem with its position and field path.
+/// Deserializes preset `text` as `T`, reporting the first problem with its position and field path.
 pub(super) fn deserialize<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T, PresetError> {
+    deserialize_as(FileKind::Preset, path, text)
+}
+
+/// [`deserialize`] for a file of `kind` (whose fields its messages name).
+pub(super) fn deserialize_as<T: DeserializeOwned>(kind: FileKind, path: &Path, text: &str) -> Result<T, PresetError> {
     let syntax = |problem| PresetError::Syntax { path: path.to_owned(), problem };
+    let problem = |field: String, e: &ron::error::SpannedError| messages::syntax_problem(kind, text, field, e);
     let options = ron::Options::default().with_recursion_limit(MAX_NESTING);
-    let mut de = ron::Deserializer::from_str_with_options(text, &options)
-        .map_err(|e| syntax(messages::syntax_problem(text, String::new(), &e)))?;
+    let mut de =
+        ron::Deserializer::from_str_with_options(text, &options).map_err(|e| syntax(problem(String::new(), &e)))?;
     let value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let field = messages::field_path(e.path());
-        syntax(messages::syntax_problem(text, field, &de.span_error(e.into_inner())))
+        syntax(problem(field, &de.span_error(e.into_inner())))
     })?;
-    de.end().map_err(|e| syntax(messages::syntax_problem(text, String::new(), &de.span_error(e))))?;
+    de.end().map_err(|e| syntax(problem(String::new(), &de.span_error(e))))?;
     Ok(value)
+}
+
+/// Which RON file phongmix reads: its messages name it and its fields.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum FileKind {
+    /// A preset (`scene.…` holds the scene's fields).
+    Preset,
+    /// A quality file (`quality.…` is the scene's quality; `resolution` a grid's N × M).
+    Quality,
+}
+
+impl FileKind {
+    /// What the user calls the file.
+    pub(super) fn name(self) -> &'static str {
+        match self {
+            Self::Preset => "preset",
+            Self::Quality => "quality file",
+        }
+    }
+
+    /// The scene field (the field table's path) at the file's `path`, if it is one.
+    pub(super) fn scene_path(self, path: &str) -> Option<&str> {
+        match self {
+            Self::Preset => path.strip_prefix("scene."),
+            Self::Quality => path.starts_with("quality.").then_some(path),
+        }
+    }
 }
 
 /// Parses a preset text of any supported version without validating its

@@ -6,24 +6,43 @@
 use ron::error::SpannedError;
 
 use super::error::LocatedProblem;
-use super::format::MAX_NESTING;
+use super::format::{FileKind, MAX_NESTING};
 use super::locate::TextPosition;
 use crate::scene::fields::{self, FieldInfo, Kind};
 
 /// A syntax or type problem at `error`'s span, in the file's own terms;
 /// `field` is the path the deserializer had reached.
-pub(super) fn syntax_problem(text: &str, field: String, error: &SpannedError) -> LocatedProblem {
+pub(super) fn syntax_problem(kind: FileKind, text: &str, field: String, error: &SpannedError) -> LocatedProblem {
     let at = value_start(text, position(error.span.start));
     let field = axes(&newtype_shape(text, &field));
+    if ends_before(text, at) {
+        let problem = format!("the {} ends before this is closed: a `)` or `]` is missing", kind.name());
+        return LocatedProblem { field, position: Some(at), problem };
+    }
     if is_number_error(&error.code)
         && let Some(token) = token_at(text, at)
     {
         let numeric = field_of(&field, &token);
-        if let Some(problem) = number_problem(&numeric, &token) {
+        if let Some(problem) = number_problem(kind, &numeric, &token) {
             return LocatedProblem { field: numeric, position: Some(token.start), problem };
         }
     }
-    LocatedProblem { field, position: Some(at), problem: words(&error.code) }
+    LocatedProblem { field, position: Some(at), problem: words(kind, &error.code) }
+}
+
+/// Whether nothing but white space and comments follows the value at `at`.
+fn ends_before(text: &str, at: TextPosition) -> bool {
+    let rest: String = text
+        .lines()
+        .skip(at.line - 1)
+        .enumerate()
+        .map(|(k, line)| match k {
+            0 => line.chars().skip(at.col - 1).skip_while(|c| is_token_char(*c)).collect(),
+            _ => line.to_owned(),
+        })
+        .map(|line| line.split("//").next().unwrap_or_default().to_owned())
+        .collect();
+    rest.trim().is_empty()
 }
 
 /// `scene.shape[0]…` (how the parser reaches inside `Tube((…))`) as
@@ -86,7 +105,7 @@ fn is_number_error(code: &ron::Error) -> bool {
 }
 
 /// The parser's message for `code`, without the program's type names.
-fn words(code: &ron::Error) -> String {
+fn words(kind: FileKind, code: &ron::Error) -> String {
     use ron::Error as E;
     let listed = |names: &[&str]| {
         let quoted: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
@@ -95,8 +114,12 @@ fn words(code: &ron::Error) -> String {
     match code {
         E::ExceededRecursionLimit => format!("nested more than {MAX_NESTING} levels deep"),
         E::ExpectedDifferentStructName { found, .. } => {
-            format!("a preset is written without a type name: found `{found}` before its `(`")
+            format!("a {} is written without a type name: found `{found}` before its `(`", kind.name())
         }
+        E::ExpectedIdentifier => "expected a name here (one of the values this field takes)".to_owned(),
+        E::ExpectedInteger => "expected a whole number".to_owned(),
+        E::ExpectedFloat => "expected a number".to_owned(),
+        E::ExpectedComma => "expected a `,` between two values (or the `)` that closes them)".to_owned(),
         E::NoSuchEnumVariant { expected, found, .. } => format!("`{found}` is not one of {}", listed(expected)),
         E::NoSuchStructField { expected, found, .. } => {
             format!("unknown field `{found}`; the fields here are {}", listed(expected))
@@ -106,24 +129,42 @@ fn words(code: &ron::Error) -> String {
         E::ExpectedDifferentLength { expected, found } => {
             format!("expected {}, found {found}", expected.replace("f32 values", "numbers"))
         }
-        code => user_terms(&code.to_string()),
+        code => user_terms(kind, &code.to_string()),
     }
 }
 
 /// Replaces the program's internal type names in a parser message by what
-/// the file calls those values.
-fn user_terms(message: &str) -> String {
-    const TERMS: [(&str, &str); 8] = [
-        ("VersionProbe", "preset"),
-        ("PresetFileV1", "preset"),
+/// the file calls those values (a format's `V7` suffix and all).
+fn user_terms(kind: FileKind, message: &str) -> String {
+    let terms: [(&str, &str); 7] = [
+        ("VersionProbe", kind.name()),
         ("PresetFile", "preset"),
         ("QualityFile", "quality file"),
-        ("SceneV1", "scene"),
-        ("LightV1", "light"),
-        ("`Scene`", "`scene`"),
+        ("Quality", "quality"),
+        ("Scene", "scene"),
+        ("Light", "light"),
         ("any valid RON value", "a value"),
     ];
-    TERMS.iter().fold(message.to_owned(), |m, (internal, term)| m.replace(internal, term))
+    let mut out = message.to_owned();
+    for (internal, term) in terms {
+        let mut replaced = String::with_capacity(out.len());
+        let mut rest = out.as_str();
+        while let Some(at) = rest.find(internal) {
+            replaced.push_str(&rest[..at]);
+            replaced.push_str(term);
+            rest = &rest[at + internal.len()..];
+            // A format's version suffix: `SceneV7` is the scene.
+            if let Some(digits) = rest.strip_prefix('V') {
+                let version = digits.chars().take_while(char::is_ascii_digit).count();
+                if version > 0 {
+                    rest = &digits[version..];
+                }
+            }
+        }
+        replaced.push_str(rest);
+        out = replaced;
+    }
+    out
 }
 
 /// The value written around a position: where it starts, its text, and
@@ -185,12 +226,16 @@ fn field_of(path: &str, token: &Token) -> String {
 }
 
 /// What a numeric field wants and what the file has, when `path` is one.
-fn number_problem(path: &str, token: &Token) -> Option<String> {
+fn number_problem(kind: FileKind, path: &str, token: &Token) -> Option<String> {
     let found = &token.text;
     if path == "version" {
         return Some(format!("must be a whole number (the format version); found `{found}`"));
     }
-    let scene_path = path.strip_prefix("scene.")?;
+    if kind == FileKind::Quality && path.starts_with("resolution") {
+        let max = crate::scene::MAX_SEGMENTS;
+        return Some(format!("must be two whole numbers (N, M), each from 3 to {max}; found `{found}`"));
+    }
+    let scene_path = kind.scene_path(path)?;
     let (info, whole) = field_kind(scene_path)?;
     let radix =
         if found.trim_start_matches(['+', '-']).starts_with("0x") || found.contains("0b") || found.contains("0o") {
