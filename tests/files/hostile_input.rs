@@ -388,3 +388,36 @@ fn a_file_under_the_old_mask_name_that_no_text_named_is_kept() {
     preset::save(&path, &Scene::default(), &BlendMask::filled(4, 4, 0.0)).unwrap();
     assert!(!dir.join("doc.mask.png").exists(), "the old text's mask is replaced");
 }
+
+/// A file the preset names that cannot be used — over the memory budget,
+/// or missing — stops the CLI's commands with exit 1 and names the preset,
+/// the field and the file: the output would not be the preset's look.
+#[test]
+fn a_file_the_preset_names_that_cannot_be_used_stops_the_cli() {
+    let dir = temp_dir("named-files");
+    let presets = Path::new(env!("CARGO_MANIFEST_DIR")).join("presets");
+    for name in ["scratched-tube.ron", "scratched-tube.mask.png", "scratched-tube.paint.png"] {
+        std::fs::copy(presets.join(name), dir.join(name)).unwrap();
+    }
+    let (preset, out) = (dir.join("scratched-tube.ron"), dir.join("out.png"));
+    let (preset, out) = (preset.to_str().unwrap(), out.to_str().unwrap());
+    let result =
+        phongmix(&["render", "--preset", preset, "--size", "8x8", "--out", out], &[("PHONGMIX_MEMORY_BUDGET", "3M")]);
+    let text = stderr_and_stdout(&result);
+    assert!(!result.status.success(), "{text}");
+    assert!(
+        text.contains("scratched-tube.ron") && text.contains("field `paint`") && text.contains("budget of 3.0 MiB")
+    );
+    assert!(!Path::new(out).exists(), "nothing written: {text}");
+    std::fs::remove_file(dir.join("scratched-tube.paint.png")).unwrap();
+    for command in [
+        &["render", "--preset", preset, "--size", "8x8", "--out", out][..],
+        &["inspect", "--preset", preset, "--pixel", "1,1"],
+    ] {
+        let result = phongmix(command, &[]);
+        let text = stderr_and_stdout(&result);
+        assert!(!result.status.success(), "{command:?}: {text}");
+        assert!(text.contains("field `paint`") && text.contains("scratched-tube.paint.png"), "{command:?}: {text}");
+        assert!(text.contains("could not be used"), "{command:?}: {text}");
+    }
+}
