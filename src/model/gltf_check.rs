@@ -186,8 +186,17 @@ pub(super) fn check_accessor(
             return Err(at.fail(format!("its {size}-byte values do not fit the view's byteStride {stride}")));
         }
         let view_offset = root.buffer_views[view.value()].byte_offset.map_or(0, |o| o.0);
-        if !(view_offset + offset).is_multiple_of(unit) {
-            return Err(at.fail(format!("its data starts at byte {}, not a multiple of {unit}", view_offset + offset)));
+        // A vertex attribute's every element starts on 4 bytes (glTF 2.0
+        // §3.6.2.4): its offset and stride, packed or not, multiples of 4.
+        let align = if use_ == Use::Indices { unit } else { 4 };
+        if !(view_offset + offset).is_multiple_of(align) {
+            return Err(at.fail(format!("its data starts at byte {}, not a multiple of {align}", view_offset + offset)));
+        }
+        if !stride.is_multiple_of(align) {
+            return Err(at.fail(format!(
+                "its {size}-byte elements are packed {stride} bytes apart; a vertex attribute's elements start \
+                 on 4 bytes (give its buffer view a byteStride that is a multiple of 4)"
+            )));
         }
         let needed =
             (count - 1).checked_mul(stride).and_then(|s| s.checked_add(offset)).and_then(|s| s.checked_add(size));
@@ -204,7 +213,7 @@ pub(super) fn check_accessor(
         }
     }
     if let Some(sparse) = &accessor.sparse {
-        check_sparse(root, sparse, count, size, buffers, &at)?;
+        check_sparse(root, sparse, count, (unit, size), buffers, &at)?;
     }
     // The reader makes the whole array (zeros where there is no view): asked first.
     let array = budget::product(&[count, size.max(16)]);
@@ -247,12 +256,13 @@ fn check_view(
 }
 
 /// A sparse accessor: its count within the accessor's, its indices and
-/// values inside their views, every index below the accessor's count.
+/// values inside their views and aligned to their components, the
+/// indices strictly increasing and below the accessor's count.
 fn check_sparse(
     root: &json::Root,
     sparse: &json::accessor::sparse::Sparse,
     count: u64,
-    size: u64,
+    (unit, size): (u64, u64),
     buffers: &[Vec<u8>],
     at: &At,
 ) -> Result<(), ModelError> {
@@ -272,11 +282,15 @@ fn check_sparse(
         }
     };
     let parts = [
-        ("indices", sparse.indices.buffer_view.value(), sparse.indices.byte_offset.0, index_size),
-        ("values", sparse.values.buffer_view.value(), sparse.values.byte_offset.0, size),
+        ("indices", sparse.indices.buffer_view.value(), sparse.indices.byte_offset.0, (index_size, index_size)),
+        ("values", sparse.values.buffer_view.value(), sparse.values.byte_offset.0, (unit, size)),
     ];
-    for (part, view, offset, element) in parts {
+    for (part, view, offset, (unit, element)) in parts {
         check_view(root, view, Use::Indices, buffers, at)?;
+        let start = root.buffer_views[view].byte_offset.map_or(0, |o| o.0).saturating_add(offset);
+        if !start.is_multiple_of(unit) {
+            return Err(at.fail(format!("its sparse {part} start at byte {start}, not a multiple of {unit}")));
+        }
         let needed = n.checked_mul(element).and_then(|b| b.checked_add(offset));
         let length = root.buffer_views[view].byte_length.0;
         if needed.is_none_or(|needed| needed > length) {
@@ -293,6 +307,12 @@ fn check_sparse(
     };
     if let Some(k) = (0..n as usize).find(|&k| read(k) >= count) {
         return Err(at.fail(format!("sparse index {} (entry {k}) is past its {count} values", read(k))));
+    }
+    if let Some(k) = (1..n as usize).find(|&k| read(k) <= read(k - 1)) {
+        let (index, previous) = (read(k), read(k - 1));
+        return Err(at.fail(format!(
+            "its sparse indices do not strictly increase: entry {k} is {index}, after {previous} (glTF requires it)"
+        )));
     }
     Ok(())
 }

@@ -161,6 +161,41 @@ fn each_accessor_rule_refuses_its_violation_naming_the_accessor() {
             "sparse count 4 is not between 1 and its count 3",
         ),
         (
+            "sparse indices out of order",
+            gltf(
+                &sparse("3", "5121").replace(r#""sparse":{"count":1"#, r#""sparse":{"count":2"#),
+                INDICES,
+                UVS,
+                POSITION_VIEW,
+                INDEX_VIEW,
+            )
+            .replace(r#"{"buffer":0,"byteOffset":68,"byteLength":1}"#, r#"{"buffer":0,"byteOffset":68,"byteLength":2}"#)
+            .replace(
+                r#"{"buffer":0,"byteOffset":72,"byteLength":12}"#,
+                r#"{"buffer":0,"byteOffset":60,"byteLength":24}"#,
+            ),
+            "its sparse indices do not strictly increase: entry 1 is 0, after 1",
+        ),
+        (
+            "sparse values off their components' alignment",
+            gltf(&sparse("3", "5121"), INDICES, UVS, POSITION_VIEW, INDEX_VIEW).replace(
+                r#"{"buffer":0,"byteOffset":72,"byteLength":12}"#,
+                r#"{"buffer":0,"byteOffset":70,"byteLength":12}"#,
+            ),
+            "its sparse values start at byte 70, not a multiple of 4",
+        ),
+        (
+            "byte texture coordinates packed 2 bytes apart",
+            gltf(
+                POSITION,
+                INDICES,
+                &UVS.replace("5126", "5121").replace(r#""type""#, r#""normalized":true,"type""#),
+                POSITION_VIEW,
+                INDEX_VIEW,
+            ),
+            "its 2-byte elements are packed 2 bytes apart",
+        ),
+        (
             "sparse index past the count",
             gltf(&sparse("1", "5121"), INDICES, UVS, POSITION_VIEW, INDEX_VIEW),
             "sparse index 1 (entry 0) is past its 1 values",
