@@ -168,7 +168,11 @@ fn derive_normals(w: &mut Working, crease_deg: f32) {
     let mut class = vec![0u32; w.indices.len()];
     let mut sums: Vec<DVec3> = Vec::new();
     let mut seeds: Vec<DVec3> = Vec::new();
-    for group in buckets.iter() {
+    for (k, group) in buckets.iter().enumerate() {
+        // A cancelled import stops here (its mesh is dropped whole).
+        if k % 16_384 == 0 && crate::cancel::requested() {
+            return;
+        }
         let first_cluster = sums.len();
         seeds.clear();
         for &corner in group {

@@ -199,9 +199,8 @@ impl MeshBuilder {
     /// Drops (and counts) each triangle whose three corner positions, in the
     /// same winding, an earlier triangle has: O(n log n), sorting a hash
     /// per triangle (on all cores) and comparing the corners only where
-    /// hashes are equal.
+    /// hashes are equal (so the hash need only be fast, not strong).
     fn drop_duplicate_triangles(&mut self) {
-        use std::hash::{DefaultHasher, Hash, Hasher};
         let positions = &self.data.positions;
         let key = |t: &[u32]| {
             let corners = [0, 1, 2].map(|k| positions[t[k] as usize].to_array().map(f32::to_bits));
@@ -213,9 +212,11 @@ impl MeshBuilder {
             .par_iter()
             .enumerate()
             .map(|(i, t)| {
-                let mut hasher = DefaultHasher::new();
-                key(t).hash(&mut hasher);
-                (hasher.finish(), i)
+                let hash = key(t)
+                    .as_flattened()
+                    .iter()
+                    .fold(0u64, |h, &word| (h.rotate_left(5) ^ u64::from(word)).wrapping_mul(0x517c_c1b7_2722_0a95));
+                (hash, i)
             })
             .collect();
         hashed.par_sort_unstable();

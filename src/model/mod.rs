@@ -16,6 +16,8 @@ pub mod export;
 mod gltf_check;
 mod gltf_file;
 mod obj_file;
+mod obj_reader;
+mod obj_weld;
 mod stored;
 
 use std::path::Path;

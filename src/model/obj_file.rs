@@ -1,178 +1,94 @@
-//! Wavefront OBJ through `tobj`: polygons triangulated, one index per
-//! corner, materials ignored (phongmix's own two materials shade it).
+//! Wavefront OBJ: read on every core (`obj_reader`), polygons
+//! triangulated as fans, materials ignored (phongmix's own two materials
+//! shade it); a malformed file is read again line by line here, so its
+//! message names the line and the element.
 
 use std::path::Path;
 
 use glam::{Vec2, Vec3};
 
 use super::builder::{MeshBuilder, Primitive};
+use super::obj_reader::{self, NONE, ObjObject, ObjText, Stop};
 use super::{ModelData, ModelError};
 use crate::budget;
 
 /// Parses OBJ text read from `path`.
 pub(super) fn parse(bytes: &[u8], path: &Path) -> Result<ModelData, ModelError> {
-    let options = tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
-    let prepared = prepare(bytes);
-    let text = prepared.text.as_deref().map_or(bytes, str::as_bytes);
-    // tobj resolves a relative (negative) index and bounds-checks an
-    // index by arithmetic that wraps (an index below the first, or past
-    // usize::MAX / 3, slips through to a panic): where a face has either,
-    // the corners are checked by line before tobj sees them.
-    if risky_indices(text)
-        && let Some((line, problem)) = first_bad_face(&String::from_utf8_lossy(text))
-    {
-        return Err(ModelError::malformed(path, format!("line {line}"), problem));
-    }
-    let mut reader = Polled(std::io::Cursor::new(text));
-    let parsed = tobj::load_obj_buf(&mut reader, &options, |_| Err(tobj::LoadError::OpenFileFailed));
-    ModelError::stop_if_cancelled(path)?;
-    let (objects, _) = parsed.map_err(|e| located(e, text, path))?;
-    // tobj drops a texture coordinate or normal index past those defined
-    // (none at all) without a word: where an attribute came out missing
-    // and the faces name some, the corners are checked by line.
-    let lacking = objects.iter().any(|o| o.mesh.texcoords.is_empty() || o.mesh.normals.is_empty());
-    if lacking
-        && text.contains(&b'/')
-        && let Some((line, problem)) = first_bad_face(&String::from_utf8_lossy(text))
-    {
-        return Err(ModelError::malformed(path, format!("line {line}"), problem));
-    }
+    let text = match obj_reader::read(bytes) {
+        Ok(text) => text,
+        Err(Stop::Cancelled) => return Err(ModelError::Cancelled { path: path.to_owned() }),
+        Err(Stop::Budget(cause)) => return Err(ModelError::Budget { path: path.to_owned(), cause }),
+        Err(Stop::Malformed) => return Err(diagnose(bytes, path)),
+    };
     let mut builder = MeshBuilder::new(path);
-    for _ in 0..prepared.left_out {
+    for _ in 0..text.left_out {
         builder.skip_primitive();
     }
-    for (k, object) in objects.into_iter().enumerate() {
+    for (k, object) in text.objects.iter().enumerate() {
         ModelError::stop_if_cancelled(path)?;
-        let primitive = primitive(k, object).map_err(|cause| ModelError::Budget { path: path.to_owned(), cause })?;
+        let primitive =
+            primitive(k, object, &text).map_err(|cause| ModelError::Budget { path: path.to_owned(), cause })?;
         builder.add(primitive)?;
     }
     Ok(builder.finish())
 }
 
-/// The text for tobj, read through a check of the import's cancel request:
-/// once cancelled, the next read fails and tobj stops.
-struct Polled<R>(R);
-
-impl<R: std::io::Read> std::io::Read for Polled<R> {
-    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
-        self.0.read(buf)
-    }
-}
-
-impl<R: std::io::BufRead> std::io::BufRead for Polled<R> {
-    fn fill_buf(&mut self) -> std::io::Result<&[u8]> {
-        if crate::cancel::requested() {
-            return Err(std::io::Error::other("cancelled"));
-        }
-        self.0.fill_buf()
-    }
-
-    fn consume(&mut self, amount: usize) {
-        self.0.consume(amount);
-    }
-}
-
-/// The text tobj is given: point (`p`) and line (`l`) elements, and faces
-/// of fewer than three corners, left out and counted (they are not
-/// surfaces; tobj would read a polyline of three or more points as a
-/// face, and drop a two-corner face without a word), and a one-component texture coordinate (`vt u`,
-/// valid OBJ) given its v = 0. Lines keep their numbers, so messages still
-/// name the file's own line.
-struct Prepared {
-    /// The rewritten text; None when the file needed no change.
-    text: Option<String>,
-    /// Point and line elements left out.
-    left_out: u32,
-}
-
-fn prepare(bytes: &[u8]) -> Prepared {
-    let needs = |line: &str| {
-        let mut words = line.split_whitespace();
-        match words.next() {
-            Some("l" | "p") => true,
-            // A face of one or two corners is a point or a line, not a surface.
-            Some("f") => words.count() < 3,
-            Some("vt") => words.count() == 1,
-            _ => false,
-        }
-    };
-    let source = String::from_utf8_lossy(bytes);
-    // A cancelled import stops scanning (tobj's first read then stops it).
-    let scanning = |(k, _): &(usize, &str)| k % 65536 != 0 || !crate::cancel::requested();
-    if !source.lines().enumerate().take_while(scanning).any(|(_, line)| needs(line)) {
-        return Prepared { text: None, left_out: 0 };
-    }
-    let mut text = String::with_capacity(source.len() + 64);
-    let mut left_out = 0;
-    for line in source.lines() {
-        if needs(line) {
-            if line.trim_start().starts_with("vt") {
-                text.push_str(line);
-                text.push_str(" 0");
-            } else {
-                left_out += 1;
-            }
-        } else {
-            text.push_str(line);
-        }
-        text.push('\n');
-    }
-    Prepared { text: Some(text), left_out }
-}
-
-/// One object as a primitive; its arrays reserved fallibly.
-fn primitive(k: usize, object: tobj::Model) -> Result<Primitive, budget::BudgetError> {
-    let mesh = object.mesh;
-    let element = if object.name.is_empty() || object.name == "unnamed_object" {
+/// One object as a primitive, its arrays reserved fallibly; an attribute
+/// only some of its corners give is treated as absent.
+fn primitive(k: usize, object: &ObjObject, text: &ObjText) -> Result<Primitive, budget::BudgetError> {
+    let element = if object.name == "unnamed_object" {
         format!("object {k}")
     } else {
         format!("object `{}`", object.name.escape_debug())
     };
     let what = |array: &str| format!("{element}'s {array}");
-    let positions: Vec<Vec3> =
-        budget::try_collect(|| what("positions"), mesh.positions.chunks_exact(3).map(Vec3::from_slice))?;
-    let count = positions.len();
-    // tobj gives an attribute only some faces had as a short list: treat it as absent.
-    let normals = (mesh.normals.len() == count * 3)
-        .then(|| budget::try_collect(|| what("normals"), mesh.normals.chunks_exact(3).map(Vec3::from_slice)))
-        .transpose()?;
-    let uvs = (mesh.texcoords.len() == count * 2)
+    let vertices = &object.vertices;
+    let positions =
+        budget::try_collect(|| what("positions"), vertices.iter().map(|c| Vec3::from(text.positions[c[0] as usize])))?;
+    let normals = vertices
+        .iter()
+        .all(|c| c[2] != NONE)
         .then(|| {
-            budget::try_collect(|| what("texture coordinates"), mesh.texcoords.chunks_exact(2).map(Vec2::from_slice))
+            budget::try_collect(|| what("normals"), vertices.iter().map(|c| Vec3::from(text.normals[c[2] as usize])))
         })
         .transpose()?;
-    Ok(Primitive { element, normals, tangents: None, uvs, positions, indices: mesh.indices })
+    let uvs = vertices
+        .iter()
+        .all(|c| c[1] != NONE)
+        .then(|| {
+            budget::try_collect(
+                || what("texture coordinates"),
+                vertices.iter().map(|c| Vec2::from(text.uvs[c[1] as usize])),
+            )
+        })
+        .transpose()?;
+    let indices = budget::try_collect(|| what("indices"), object.indices.iter().copied())?;
+    Ok(Primitive { element, normals, tangents: None, uvs, positions, indices })
 }
 
-/// tobj's error with the line it concerns, found by a second look at the text.
-fn located(error: tobj::LoadError, bytes: &[u8], path: &Path) -> ModelError {
-    use tobj::LoadError as E;
+/// The message for a file the reader found malformed: the first line
+/// that breaks one of its rules (the same rules, read in file order).
+fn diagnose(bytes: &[u8], path: &Path) -> ModelError {
     let text = String::from_utf8_lossy(bytes);
-    let found = match error {
-        E::FaceVertexOutOfBounds | E::FaceTexCoordOutOfBounds | E::FaceNormalOutOfBounds => first_bad_face(&text),
-        E::PositionParseError | E::ColorParseError | E::ScalingByZeroError => first_bad_element(&text, "v"),
-        E::NormalParseError => first_bad_element(&text, "vn"),
-        E::TexcoordParseError => first_bad_element(&text, "vt"),
-        E::FaceParseError => first_unreadable_corner(&text),
-        _ => None,
-    };
+    let found = [
+        first_bad_element(&text, "v"),
+        first_bad_element(&text, "vt"),
+        first_bad_element(&text, "vn"),
+        first_unreadable_corner(&text),
+        first_bad_face(&text),
+    ]
+    .into_iter()
+    .flatten()
+    .min_by_key(|(line, _)| *line);
     match found {
         Some((line, problem)) => ModelError::malformed(path, format!("line {line}"), problem),
-        None => ModelError::malformed(path, "file", error.to_string()),
+        None => ModelError::malformed(path, "file", "is not an OBJ file phongmix can read"),
     }
 }
 
-/// Whether a face line has a relative (negative) index or one of ten or
-/// more digits: a byte scan of the `f` lines, cheap beside tobj's parse.
-fn risky_indices(text: &[u8]) -> bool {
-    let scanning = |(k, _): &(usize, &[u8])| k % 65536 != 0 || !crate::cancel::requested();
-    text.split(|&b| b == b'\n').enumerate().take_while(scanning).any(|(_, line)| {
-        let line = line.trim_ascii_start();
-        line.len() > 1
-            && line[0] == b'f'
-            && line[1].is_ascii_whitespace()
-            && (line.contains(&b'-') || line.split(|b| !b.is_ascii_digit()).any(|digits| digits.len() >= 10))
-    })
+/// A line's words as text, up to a `#` comment.
+fn line_words(line: &str) -> impl Iterator<Item = &str> {
+    line.split('#').next().unwrap_or_default().split_whitespace()
 }
 
 /// The first face corner that refers past the vertices, texture
@@ -182,7 +98,7 @@ fn first_bad_face(text: &str) -> Option<(usize, String)> {
     let names = ["vertex", "texture coordinate", "normal"];
     let mut defined = [0i64; 3];
     for (number, line) in text.lines().enumerate() {
-        let mut words = line.split_whitespace();
+        let mut words = line_words(line);
         let Some(keyword) = words.next() else { continue };
         if let Some(kind) = kinds.iter().position(|k| *k == keyword) {
             defined[kind] += 1;
@@ -224,7 +140,7 @@ fn first_unreadable_corner(text: &str) -> Option<(usize, String)> {
         }
     };
     text.lines().enumerate().find_map(|(number, line)| {
-        let mut words = line.split_whitespace();
+        let mut words = line_words(line);
         if words.next() != Some("f") {
             return None;
         }
@@ -247,7 +163,7 @@ fn first_bad_element(text: &str, keyword: &str) -> Option<(usize, String)> {
         _ => ("a normal", "3 (x y z)", &[3]),
     };
     text.lines().enumerate().find_map(|(number, line)| {
-        let mut words = line.split_whitespace();
+        let mut words = line_words(line);
         if words.next() != Some(keyword) {
             return None;
         }
