@@ -110,6 +110,20 @@ pub fn inspect<'a>(
     Ok(PixelInspection { pixel, size, surface, reference, gpu })
 }
 
+/// The f64 reference's side of [`inspect`] alone (no GPU: quick enough
+/// to follow the pointer): the surface point and the reference's terms.
+pub fn inspect_reference<'a>(
+    scene: &Scene,
+    layers: impl Into<BlendLayers<'a>>,
+    size: (u32, u32),
+    pixel: (u32, u32),
+) -> Result<(Option<SurfaceAt>, Terms), InspectError> {
+    if pixel.0 >= size.0 || pixel.1 >= size.1 {
+        return Err(InspectError::Outside(pixel.0, pixel.1, size.0, size.1));
+    }
+    Ok(reference_terms(scene, layers.into(), size, pixel)?)
+}
+
 /// The reference's surface point and terms at `pixel`, per fragment.
 fn reference_terms(
     scene: &Scene,
@@ -217,19 +231,56 @@ pub fn report(inspection: &PixelInspection, scene: &Scene) -> String {
     }
     let (r, g) = (&inspection.reference, &inspection.gpu);
     out.push_str(&format!("{:<20} {:<30} {:<30} {}\n", "", "f64 reference", "GPU", "GPU − reference"));
-    let mut row =
-        |name: &str, a: DVec3, b: DVec3| out.push_str(&format!("{name:<20} {:<30} {:<30} {}\n", v(a), v(b), v(b - a)));
-    row("colour", r.color, g.color);
-    row("ambient", r.ambient, g.ambient);
+    let row = |out: &mut String, name: &str, a: DVec3, b: DVec3| {
+        out.push_str(&format!("{name:<20} {:<30} {:<30} {}\n", v(a), v(b), v(b - a)));
+    };
+    let scalar = |out: &mut String, name: &str, a: f64, b: f64| {
+        out.push_str(&format!("{name:<20} {a:<30.4} {b:<30.4} {:+.4}\n", b - a));
+    };
+    row(&mut out, "colour", r.color, g.color);
+    row(&mut out, "ambient", r.ambient, g.ambient);
     for (k, (a, b)) in r.lights.iter().zip(&g.lights).enumerate() {
-        row(&format!("light {} diffuse", k + 1), a.diffuse, b.diffuse);
-        row(&format!("light {} specular", k + 1), a.specular, b.specular);
+        row(&mut out, &format!("light {} diffuse", k + 1), a.diffuse, b.diffuse);
+        row(&mut out, &format!("light {} specular", k + 1), a.specular, b.specular);
     }
-    out.push_str(&format!("{:<20} {:<30.4} {:<30.4} {:+.4}\n", "β", r.beta, g.beta, g.beta - r.beta));
+    scalar(&mut out, "β", r.beta, g.beta);
+    if scene.shading == ShadingMode::TwoMaterialPhong {
+        // The material mix each side shades with: the materials blended by its β.
+        let (a, b) = (blend(&scene.materials, r.beta), blend(&scene.materials, g.beta));
+        row(&mut out, "mix ambient", a.ambient, b.ambient);
+        row(&mut out, "mix diffuse", a.diffuse, b.diffuse);
+        row(&mut out, "mix specular", a.specular, b.specular);
+        scalar(&mut out, "mix shininess", a.shininess, b.shininess);
+    }
     for (k, a) in r.lights.iter().enumerate() {
         if let Some(shadow) = a.shadow.filter(|v| *v < 1.0) {
             out.push_str(&format!("light {} is hidden here (the reference's shadow ray: {shadow})\n", k + 1));
         }
+    }
+    out
+}
+
+/// The reference's side at a pixel as a few lines (what the pointer is over).
+pub fn reference_summary(surface: Option<&SurfaceAt>, terms: &Terms, scene: &Scene) -> String {
+    let Some(s) = surface else { return "the background: no surface here".to_owned() };
+    let v = |v: DVec3| format!("({:.4}, {:.4}, {:.4})", v.x, v.y, v.z);
+    let mut out = format!(
+        "s = {:.5}, t = {:.5}, normal {}\ncolour {}, β {:.4}",
+        s.uv.x,
+        s.uv.y,
+        v(s.normal),
+        v(terms.color),
+        terms.beta
+    );
+    if scene.shading == ShadingMode::TwoMaterialPhong {
+        let mix = blend(&scene.materials, terms.beta);
+        out.push_str(&format!(
+            "\nmix: ambient {}, diffuse {}, specular {}, shininess {:.3}",
+            v(mix.ambient),
+            v(mix.diffuse),
+            v(mix.specular),
+            mix.shininess
+        ));
     }
     out
 }

@@ -121,7 +121,7 @@ impl SurfaceAtlas {
     /// The bucket fill's region on this surface: [`beta_region`] of the
     /// visible `beta` (uncovered texels are walls), also crossing the
     /// surface's seams: a texel at the edge of its island meets the texels
-    /// within [`SEAM_REACH`] texels of it on the surface.
+    /// within two texels of it on the surface.
     pub fn beta_region(&self, beta: &[f32], seed: (u32, u32), tolerance: f32) -> Vec<u32> {
         let size = (self.width, self.height);
         let Some(&at) = beta.get(seed.1 as usize * size.0 as usize + seed.0 as usize) else { return Vec::new() };

@@ -3,6 +3,7 @@
 //!
 //! Conventions (matrices, camera, texture transform): `docs/ARCHITECTURE.md` §3.
 
+mod asset_ref;
 pub mod camera;
 pub mod field_docs;
 pub mod field_table;
@@ -13,6 +14,7 @@ mod normal_map;
 mod shape;
 mod validate;
 
+pub use asset_ref::{Asset, AssetRef};
 pub use camera::Camera;
 pub use field_table::{MAX_SEGMENTS, MAX_TARGET_PX, MIN_TARGET_PX};
 pub use light::{Light, LightKind, LightSpace, MAX_LIGHTS, shining};

@@ -41,38 +41,18 @@ impl GreenConvention {
 }
 
 /// The normal map a material shows, if any: none until a file is loaded.
-#[derive(Clone, Default)]
-pub struct NormalMapRef(Option<Arc<NormalMap>>);
+pub type NormalMapRef = super::AssetRef<NormalMap>;
 
-impl NormalMapRef {
-    /// A reference to `map`.
-    pub fn new(map: Arc<NormalMap>) -> Self {
-        Self(Some(map))
+impl super::Asset for NormalMap {
+    type Key = u64;
+    const KIND: &'static str = "NormalMapRef";
+
+    fn content_key(&self) -> u64 {
+        self.key()
     }
 
-    /// The map, if one is loaded.
-    pub fn get(&self) -> Option<&Arc<NormalMap>> {
-        self.0.as_ref()
-    }
-
-    /// The content hash of the map (0 for none).
-    pub fn key(&self) -> u64 {
-        self.0.as_ref().map_or(0, |m| m.key())
-    }
-}
-
-impl PartialEq for NormalMapRef {
-    fn eq(&self, other: &Self) -> bool {
-        self.key() == other.key()
-    }
-}
-
-impl std::fmt::Debug for NormalMapRef {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match &self.0 {
-            Some(map) => write!(f, "NormalMapRef({}, {:016x})", map.name(), map.key()),
-            None => f.write_str("NormalMapRef(none)"),
-        }
+    fn asset_name(&self) -> &str {
+        self.name()
     }
 }
 

@@ -101,33 +101,18 @@ pub struct ModelKey(pub u64);
 /// The imported model a shape shows, held by the shape itself (shared, not
 /// copied): none until a file is loaded. Two are equal when they hold the
 /// same content (the same key).
-#[derive(Clone, Default)]
-pub struct ModelRef(Option<Arc<StoredModel>>);
+pub type ModelRef = super::AssetRef<StoredModel>;
 
-impl ModelRef {
-    /// The model, if one is loaded.
-    pub fn get(&self) -> Option<&Arc<StoredModel>> {
-        self.0.as_ref()
+impl super::Asset for StoredModel {
+    type Key = ModelKey;
+    const KIND: &'static str = "ModelRef";
+
+    fn content_key(&self) -> ModelKey {
+        self.key
     }
 
-    /// The content hash of the model held (0 for none).
-    pub fn key(&self) -> ModelKey {
-        self.0.as_ref().map_or(ModelKey(0), |m| m.key)
-    }
-}
-
-impl PartialEq for ModelRef {
-    fn eq(&self, other: &Self) -> bool {
-        self.key() == other.key()
-    }
-}
-
-impl std::fmt::Debug for ModelRef {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match &self.0 {
-            Some(model) => write!(f, "ModelRef({}, {:016x})", model.data.name, model.key.0),
-            None => f.write_str("ModelRef(none)"),
-        }
+    fn asset_name(&self) -> &str {
+        &self.data.name
     }
 }
 
@@ -155,7 +140,7 @@ pub struct ModelShape {
 impl ModelShape {
     /// The shape that shades `model`, with the default crease angle.
     pub fn of(model: &Arc<StoredModel>) -> Self {
-        Self { model: ModelRef(Some(Arc::clone(model))), radius: model.radius, ..Self::default() }
+        Self { model: ModelRef::new(Arc::clone(model)), radius: model.radius, ..Self::default() }
     }
 }
 

@@ -188,6 +188,11 @@ impl EditorApp {
         (self.windows.inspector.text(), self.windows.inspector.busy())
     }
 
+    /// The pixel inspector's line for the pixel under the pointer (the f64 reference), once looked up.
+    pub fn pixel_hover(&self) -> Option<&str> {
+        self.windows.inspector.hover_text()
+    }
+
     /// True while an image export is in progress.
     pub fn export_pending(&self) -> bool {
         self.windows.export.is_pending()

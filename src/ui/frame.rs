@@ -253,12 +253,18 @@ impl EditorApp {
         if self.tool.tool == ViewTool::Paint {
             self.painting().paint_on_model(ui, &response);
         }
+        if let Some(pos) = response.hover_pos().filter(|_| !response.dragged())
+            && self.windows.inspector.open
+            && self.tool.tool == ViewTool::Orbit
+        {
+            let (pixel, size) = inspector::pixel_at(pos, response.rect, ui.ctx().pixels_per_point());
+            self.windows.inspector.hover(ui.ctx(), &drawn, &textures, size, pixel);
+        }
         if let Some(pos) = response.interact_pointer_pos().filter(|_| response.clicked())
             && self.windows.inspector.open
             && self.tool.tool == ViewTool::Orbit
         {
             let (pixel, size) = inspector::pixel_at(pos, response.rect, ui.ctx().pixels_per_point());
-            let textures = self.work.document.textures().clone();
             self.windows.inspector.start(ui.ctx(), drawn, textures, size, pixel);
         }
         self.windows.inspector.mark(ui, response.rect);

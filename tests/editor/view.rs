@@ -262,6 +262,18 @@ fn the_pixel_inspector_explains_the_clicked_pixel() {
     let at = view.min + egui::vec2(covered.0 as f32, covered.1 as f32) / ppp;
     harness.hover_at(at);
     harness.step();
+    // Under the pointer, before any click: the reference's colour, β and material mix.
+    for _ in 0..400 {
+        harness.step();
+        if harness.state().pixel_hover().is_some() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let hover = harness.state().pixel_hover().expect("the pixel under the pointer is looked up").to_owned();
+    for expected in ["s = ", "colour (", "β ", "mix: ambient", "shininess"] {
+        assert!(hover.contains(expected), "`{expected}` in:\n{hover}");
+    }
     harness.drag_at(at);
     harness.step();
     harness.drop_at(at);
@@ -273,7 +285,9 @@ fn the_pixel_inspector_explains_the_clicked_pixel() {
         std::thread::sleep(std::time::Duration::from_millis(10));
     }
     let text = harness.state().pixel_inspection().0.expect("an inspection").to_owned();
-    for expected in ["surface s =", "f64 reference", "GPU", "light 1 diffuse", "ambient"] {
+    for expected in
+        ["surface s =", "f64 reference", "GPU", "light 1 diffuse", "ambient", "mix diffuse", "mix shininess"]
+    {
         assert!(text.contains(expected), "`{expected}` in:\n{text}");
     }
     settle(&mut harness);

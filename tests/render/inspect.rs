@@ -33,6 +33,8 @@ fn each_side_of_a_pixel_is_what_its_renderer_draws_and_its_terms_sum_to_it() {
         let (mut surface, mut background) = (0, 0);
         for (x, y) in (0..SIZE.1).step_by(9).flat_map(|y| (0..SIZE.0).step_by(11).map(move |x| (x, y))) {
             let seen = inspect(&mut offscreen, &scene, &mask, SIZE, (x, y)).unwrap();
+            let alone = phongmix::accuracy::inspect::inspect_reference(&scene, &mask, SIZE, (x, y)).unwrap();
+            assert_eq!((alone.0, &alone.1), (seen.surface, &seen.reference), "{name} ({x}, {y}): the hover's side");
             let exact = reference.pixels[(y * SIZE.0 + x) as usize];
             assert!(
                 (seen.reference.color - exact).abs().max_element() < 1e-9,
@@ -51,6 +53,13 @@ fn each_side_of_a_pixel_is_what_its_renderer_draws_and_its_terms_sum_to_it() {
                 assert!(off <= tolerance, "{name} ({x}, {y}) {side}: terms sum to {sum}, colour {}", terms.color);
             }
             assert_eq!(seen.reference.lights.len(), scene.shining_lights().count());
+            if scene.shading == ShadingMode::TwoMaterialPhong {
+                let report = phongmix::accuracy::inspect::report(&seen, &scene);
+                let mix = phongmix::shading::blend(&scene.materials, seen.reference.beta);
+                let shown = format!("{:.4}", mix.diffuse.x);
+                let line = report.lines().find(|l| l.starts_with("mix diffuse")).expect("the material mix");
+                assert!(line.contains(&shown), "{name} ({x}, {y}): the reference's mix in {line}");
+            }
             let beta = (seen.gpu.beta - seen.reference.beta).abs();
             assert!(beta < 0.05 || scene.shading == ShadingMode::Modulated, "{name} ({x}, {y}): β {beta}");
         }

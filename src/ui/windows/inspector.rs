@@ -1,7 +1,8 @@
-//! The Pixel inspector window: while it is open, a click on the view (Orbit
-//! tool) inspects the pixel under the pointer on a worker thread (its own
-//! headless device) — the surface point and each term of the f64 reference
-//! and of the GPU (`accuracy::inspect`) — and the window shows the table.
+//! The Pixel inspector window: while it is open, the pixel under the
+//! pointer (Orbit tool) is followed by the f64 reference on a worker (the
+//! surface point, colour, β and the material mix), and a click inspects it
+//! fully on another (its own headless device): each term of the f64
+//! reference and of the GPU (`accuracy::inspect`), shown as a table.
 
 use std::sync::mpsc::{Receiver, TryRecvError};
 
@@ -26,6 +27,19 @@ pub struct PixelInspector {
     shown: Option<Result<String, String>>,
     /// The pixel and view size of the last click.
     pixel: Option<((u32, u32), (u32, u32))>,
+    /// The reference at the pixel under the pointer, on its worker.
+    hover_job: Option<Job>,
+    /// The pixel the pointer was last looked up at, and what was found.
+    hovered: Option<Hovered>,
+}
+
+/// A pixel under the pointer, looked up or being looked up.
+struct Hovered {
+    pixel: (u32, u32),
+    /// The view's size then.
+    size: (u32, u32),
+    /// The reference's summary there, or why it failed; None while it runs.
+    found: Option<Result<String, String>>,
 }
 
 impl PixelInspector {
@@ -58,6 +72,53 @@ impl PixelInspector {
         self.pixel = Some((pixel, size));
     }
 
+    /// Looks up the reference at `pixel` under the pointer on a worker
+    /// (the latest pixel, once the previous lookup is done).
+    pub fn hover(
+        &mut self,
+        ctx: &egui::Context,
+        scene: &Scene,
+        textures: &SceneTextures,
+        size: (u32, u32),
+        pixel: (u32, u32),
+    ) {
+        self.poll_hover();
+        if self.hover_job.is_some() || self.hovered.as_ref().is_some_and(|h| (h.pixel, h.size) == (pixel, size)) {
+            return;
+        }
+        let (tx, rx) = std::sync::mpsc::channel();
+        let (ctx, scene, textures) = (ctx.clone(), scene.clone(), textures.clone());
+        let thread = std::thread::spawn(move || {
+            let found = inspect::inspect_reference(&scene, textures.layers(), size, pixel)
+                .map(|(surface, terms)| inspect::reference_summary(surface.as_ref(), &terms, &scene))
+                .map_err(|e| e.to_string());
+            let _ = tx.send(found);
+            ctx.request_repaint();
+        });
+        self.hover_job = Some((rx, thread));
+        self.hovered = Some(Hovered { pixel, size, found: None });
+    }
+
+    /// What the reference shows under the pointer, once looked up.
+    pub fn hover_text(&self) -> Option<&str> {
+        self.hovered.as_ref().and_then(|h| h.found.as_ref()?.as_ref().ok()).map(String::as_str)
+    }
+
+    fn poll_hover(&mut self) {
+        let Some((rx, _)) = &self.hover_job else { return };
+        let found = match rx.try_recv() {
+            Ok(found) => found,
+            Err(TryRecvError::Empty) => return,
+            Err(TryRecvError::Disconnected) => Err("the lookup stopped unexpectedly".to_owned()),
+        };
+        if let Some((_, thread)) = self.hover_job.take() {
+            let _ = thread.join();
+        }
+        if let Some(hovered) = &mut self.hovered {
+            hovered.found = Some(found);
+        }
+    }
+
     /// True while an inspection runs.
     pub fn busy(&self) -> bool {
         self.job.is_some()
@@ -84,9 +145,23 @@ impl PixelInspector {
     /// The window, while open.
     pub fn window(&mut self, ctx: &egui::Context) {
         self.poll();
+        self.poll_hover();
         let mut open = self.open;
         egui::Window::new("Pixel inspector").open(&mut open).default_width(640.0).show(ctx, |ui| {
-            ui.label("Click a pixel of the view (Orbit tool) to see what the f64 reference and the GPU compute there.");
+            ui.label(
+                "Under the pointer: the f64 reference. Click a pixel of the view (Orbit tool) to see what the \
+                 f64 reference and the GPU compute there, term by term.",
+            );
+            if let Some(Hovered { pixel, found, .. }) = &self.hovered {
+                let text = match found {
+                    Some(Ok(summary)) => format!("pixel ({}, {}): {summary}", pixel.0, pixel.1),
+                    Some(Err(why)) => why.clone(),
+                    None => format!("pixel ({}, {}): …", pixel.0, pixel.1),
+                };
+                ui.add(egui::Label::new(egui::RichText::new(text).monospace()).wrap_mode(egui::TextWrapMode::Extend))
+                    .accessible_name("Under the pointer");
+                ui.separator();
+            }
             if self.busy() {
                 ui.horizontal(|ui| {
                     ui.spinner();
