@@ -70,7 +70,8 @@ fn weighted_percentile(values: &mut [(f64, f64)], percentile: f64) -> f64 {
 /// per texture coordinate are `texel_maps` (the tiled mask, the paint
 /// layer): the densest of them decides. `previous` is the filter chosen
 /// last (its thresholds are halved, so a view near one does not flicker).
-/// Back-facing samples count only where `two_sided` (an open surface).
+/// Back-facing samples count only where `two_sided` (an open surface), and
+/// samples hidden behind the surface itself not at all.
 pub fn plan(
     samples: &[ViewSample],
     view: &ScreenView,
@@ -81,7 +82,8 @@ pub fn plan(
     let mut density = Vec::new();
     let mut stretch = Vec::new();
     let (mut total, mut minified, mut stretched) = (0.0, 0.0, 0.0);
-    for s in samples {
+    let seen = super::visibility::seen(samples, view);
+    for (s, _) in samples.iter().zip(seen).filter(|(_, seen)| *seen) {
         let Some(jacobian) = view.texture_jacobian(s, two_sided) else { continue };
         let weight = jacobian.determinant().abs() * s.area;
         if !(weight.is_finite() && weight > 0.0) {
@@ -190,6 +192,23 @@ mod tests {
         let away: Vec<ViewSample> = even.iter().map(|s| ViewSample { normal: -s.normal, ..*s }).collect();
         assert_eq!(plan(&away, &view, &map, None, false).filter, MaskFilter::Bilinear);
         assert_eq!(plan(&away, &view, &map, None, true).filter, MaskFilter::Trilinear);
+    }
+
+    #[test]
+    fn a_surface_hidden_behind_another_counts_for_nothing() {
+        let map = [DMat2::from_diagonal(DVec2::splat(256.0))];
+        // In front, magnified; straight behind it, minified: only the front is seen.
+        let (view, front) = facing_samples((4.0, 4.0));
+        let (_, behind) = facing_samples((0.1, 0.1));
+        let away = front[0].normal;
+        let behind: Vec<ViewSample> =
+            behind.iter().map(|s| ViewSample { position: s.position - away * 0.5, ..*s }).collect();
+        let both: Vec<ViewSample> = front.iter().chain(&behind).copied().collect();
+        let seen = super::super::visibility::seen(&both, &view);
+        assert_eq!(seen, [[true; 5], [false; 5]].concat(), "the back plane is hidden");
+        assert_eq!(plan(&both, &view, &map, None, false), plan(&front, &view, &map, None, false));
+        // Alone, the back plane is seen (and minified).
+        assert_eq!(plan(&behind, &view, &map, None, false).filter, MaskFilter::Trilinear);
     }
 
     #[test]

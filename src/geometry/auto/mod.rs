@@ -12,6 +12,7 @@
 mod filter;
 pub mod samples;
 mod tessellation;
+mod visibility;
 
 use std::sync::Arc;
 
