@@ -48,6 +48,10 @@ pub struct LevelResult {
     /// How far the timing rounds' medians spread: (largest − smallest) /
     /// `time_ms` (0 where the level was timed in one go).
     pub time_spread: f64,
+    /// Median CPU time of the whole process per frame, all its threads (a
+    /// software adapter's rasterizer threads too), ms; None where the
+    /// system does not say (no `/proc`) or the level was timed in one go.
+    pub cpu_ms: Option<f64>,
     /// The clock that measured `time_ms`.
     pub clock: Clock,
     /// Median CPU time of building the mesh, ms (tessellation levels).
@@ -163,6 +167,7 @@ fn measure_in_regions(
         geometric_error: tessellation.then(|| geometric::analytic_error(&s.shape)),
         time_ms,
         time_spread: 0.0,
+        cpu_ms: None,
         clock,
         mesh_build_ms: tessellation.then(|| mesh_build_ms(&s.shape)),
         regions: regions.map(|r| r.split(&map.to_vec())),

@@ -25,14 +25,14 @@ fn cheapest(results: &[LevelResult]) -> f64 {
 /// error (`reference_floor_flip`) beside its own.
 pub fn csv(results: &[LevelResult], floor: &super::ImageError) -> String {
     let mut out = String::from(
-        "level,dimension,flip_mean,reference_floor_flip,rmse,geometric_error,time_ms,clock,mesh_build_ms,relative_cost,pareto,same_as,flip_edges,flip_highlights,flip_beta,flip_rest,time_spread\n",
+        "level,dimension,flip_mean,reference_floor_flip,rmse,geometric_error,time_ms,clock,mesh_build_ms,relative_cost,pareto,same_as,flip_edges,flip_highlights,flip_beta,flip_rest,time_spread,cpu_ms\n",
     );
     let (base, front) = (cheapest(results), pareto_front(results));
     for (r, on_front) in results.iter().zip(front) {
         let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6e}"));
         let _ = writeln!(
             out,
-            "{},{:?},{:.6},{:.6},{:.6},{},{:.4},{},{},{:.3},{},{},{},{:.4}",
+            "{},{:?},{:.6},{:.6},{:.6},{},{:.4},{},{},{:.3},{},{},{},{:.4},{}",
             r.level.name,
             r.level.dimension,
             r.flip_mean,
@@ -46,7 +46,8 @@ pub fn csv(results: &[LevelResult], floor: &super::ImageError) -> String {
             on_front,
             r.same_as.as_deref().unwrap_or(""),
             r.regions.map_or(",,,".to_owned(), |p| p.map(|v| format!("{v:.6}")).join(",")),
-            r.time_spread
+            r.time_spread,
+            r.cpu_ms.map_or(String::new(), |c| format!("{c:.4}"))
         );
     }
     out
@@ -62,12 +63,13 @@ pub fn markdown(results: &[LevelResult], floor: &super::ImageError, context: &st
     let context = if context.is_empty() { String::new() } else { format!("{context}\n\n") };
     let mut out = format!(
         "{context}Time: median of 20 frames in 4 interleaved rounds (each level 5 frames a round, \
-         after warm-up), {clock}; ± the spread of the rounds' medians. \
+         after warm-up), {clock}; ± the spread of the rounds' medians; CPU: the whole process's \
+         CPU time per frame, all threads (a software adapter's rasterizer too). \
          Error: against the f64 reference (exact surface, 4×4 samples per pixel). \
          ★ = on the Pareto front (no level is both faster and more accurate); \
          a level that draws the same frames as an earlier one is measured once (= that level).\n\n\
-         | level | FLIP mean | reference floor | RMSE | geometric error | time (ms) | cost × cheapest | mesh build (ms) |\n\
-         | --- | --- | --- | --- | --- | --- | --- | --- |\n"
+         | level | FLIP mean | reference floor | RMSE | geometric error | time (ms) | CPU (ms) | cost × cheapest | mesh build (ms) |\n\
+         | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n"
     );
     let (base, front) = (cheapest(results), pareto_front(results));
     for (r, on_front) in results.iter().zip(front) {
@@ -78,9 +80,10 @@ pub fn markdown(results: &[LevelResult], floor: &super::ImageError, context: &st
         };
         let geo = r.geometric_error.map_or("–".to_owned(), |g| format!("{g:.2e}"));
         let build = r.mesh_build_ms.map_or("–".to_owned(), |b| format!("{b:.2}"));
+        let cpu = r.cpu_ms.map_or("–".to_owned(), |c| format!("{c:.2}"));
         let _ = writeln!(
             out,
-            "| {}{star} | {:.4} | {:.4} | {:.4} | {geo} | {:.2} ±{:.0}% | {:.2} | {build} |",
+            "| {}{star} | {:.4} | {:.4} | {:.4} | {geo} | {:.2} ±{:.0}% | {cpu} | {:.2} | {build} |",
             r.level.name,
             r.flip_mean,
             floor.flip_mean,

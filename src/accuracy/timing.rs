@@ -3,6 +3,8 @@
 //! level a few frames per round, round after round), so a slow spell of
 //! the machine lands on all levels alike instead of on whichever ran then;
 //! the spread of the rounds' medians says how far one figure can be trusted.
+//! Beside each frame's GPU (or wall) time, the whole process's CPU time
+//! for it (all threads: what a software adapter really costs).
 
 use super::ladder::{Clock, LevelResult, TIMED_FRAMES, WARM_UP_FRAMES, median};
 use crate::gpu::{GpuError, OffscreenRenderer};
@@ -21,9 +23,12 @@ pub(crate) fn time_level(
     mask: BlendLayers<'_>,
     size: (u32, u32),
 ) -> Result<(f64, Clock), GpuError> {
-    let (times, clock) =
-        without_shadow_cache(offscreen, |o| frames(o, scene, mask, size, WARM_UP_FRAMES, TIMED_FRAMES))?;
-    Ok((median(times), clock))
+    let (timed, clock) = without_shadow_cache(offscreen, |o| {
+        let timed = frames(o, scene, mask, size, WARM_UP_FRAMES, TIMED_FRAMES)?;
+        let clock = timed.clock;
+        Ok((timed, clock))
+    })?;
+    Ok((median(timed.times), clock))
 }
 
 /// Times every result not measured as another's (`same_as`) in
@@ -41,6 +46,7 @@ pub(crate) fn time_in_rounds(
 ) -> Result<(), GpuError> {
     let timed: Vec<usize> = (0..results.len()).filter(|&i| results[i].same_as.is_none()).collect();
     let mut all = vec![Vec::new(); results.len()];
+    let mut cpu = vec![Vec::new(); results.len()];
     let mut medians = vec![Vec::new(); results.len()];
     without_shadow_cache(offscreen, |o| {
         for k in 0..ROUNDS {
@@ -51,11 +57,11 @@ pub(crate) fn time_in_rounds(
                 let level = &results[i].level;
                 // The first frame after another level's re-uploads its mesh: warm up each round.
                 let warm = if k == 0 { WARM_UP_FRAMES } else { 1 };
-                let (times, clock) =
-                    frames(o, &level.apply(scene), mask, level.timed_size(size), warm, FRAMES_PER_ROUND)?;
-                medians[i].push(median(times.clone()));
-                all[i].extend(times);
-                results[i].clock = clock;
+                let timed = frames(o, &level.apply(scene), mask, level.timed_size(size), warm, FRAMES_PER_ROUND)?;
+                medians[i].push(median(timed.times.clone()));
+                all[i].extend(timed.times);
+                cpu[i].extend(timed.cpu);
+                results[i].clock = timed.clock;
             }
         }
         Ok(((), Clock::WallClock))
@@ -68,11 +74,13 @@ pub(crate) fn time_in_rounds(
         let (lo, hi) = medians[i].iter().fold((f64::INFINITY, 0.0_f64), |(lo, hi), m| (lo.min(*m), hi.max(*m)));
         results[i].time_ms = time;
         results[i].time_spread = if time > 0.0 { (hi - lo) / time } else { 0.0 };
+        results[i].cpu_ms = (!cpu[i].is_empty()).then(|| median(std::mem::take(&mut cpu[i])));
     }
     for i in 0..results.len() {
         let Some(earlier) = results[i].same_as.clone() else { continue };
-        if let Some(e) = results.iter().find(|r| r.level.name == earlier).map(|e| (e.time_ms, e.time_spread, e.clock)) {
-            (results[i].time_ms, results[i].time_spread, results[i].clock) = e;
+        if let Some(e) = results.iter().find(|r| r.level.name == earlier) {
+            let e = (e.time_ms, e.time_spread, e.clock, e.cpu_ms);
+            (results[i].time_ms, results[i].time_spread, results[i].clock, results[i].cpu_ms) = e;
         }
     }
     Ok(())
@@ -89,7 +97,15 @@ fn without_shadow_cache<T>(
     timed
 }
 
-/// `count` frame times (ms) of `scene` at `size` after `warm` untimed frames, and their clock.
+/// Frames timed: each one's time (ms), the whole process's CPU time for
+/// each (ms; empty where the system does not say), and the clock.
+struct Timed {
+    times: Vec<f64>,
+    cpu: Vec<f64>,
+    clock: Clock,
+}
+
+/// `count` frames of `scene` at `size` timed after `warm` untimed ones.
 fn frames(
     offscreen: &mut OffscreenRenderer,
     scene: &Scene,
@@ -97,18 +113,31 @@ fn frames(
     size: (u32, u32),
     warm: usize,
     count: usize,
-) -> Result<(Vec<f64>, Clock), GpuError> {
-    let mut times = Vec::with_capacity(count);
-    let mut clock = Clock::WallClock;
+) -> Result<Timed, GpuError> {
+    let mut timed = Timed { times: Vec::with_capacity(count), cpu: Vec::with_capacity(count), clock: Clock::WallClock };
     for frame in 0..warm + count {
         // A new camera angle each frame, so every frame really draws.
         let mut s = scene.clone();
         s.camera.yaw_deg += (frame % 2) as f32 * 1e-3;
+        let before = process_cpu();
         let t = offscreen.time_frame(&s, mask, size)?;
+        let spent = before.zip(process_cpu()).map(|(a, b)| b.saturating_sub(a));
         if frame >= warm {
-            clock = if t.gpu.is_some() { Clock::GpuTimestamps } else { Clock::WallClock };
-            times.push(t.gpu.unwrap_or(t.wall).as_secs_f64() * 1e3);
+            timed.clock = if t.gpu.is_some() { Clock::GpuTimestamps } else { Clock::WallClock };
+            timed.times.push(t.gpu.unwrap_or(t.wall).as_secs_f64() * 1e3);
+            timed.cpu.extend(spent.map(|d| d.as_secs_f64() * 1e3));
         }
     }
-    Ok((times, clock))
+    Ok(timed)
+}
+
+/// The CPU time every thread of this process has run (Linux's per-thread
+/// `schedstat`, in nanoseconds); None where the system does not say.
+pub fn process_cpu() -> Option<std::time::Duration> {
+    let mut total = 0u64;
+    for task in std::fs::read_dir("/proc/self/task").ok()?.flatten() {
+        let Ok(text) = std::fs::read_to_string(task.path().join("schedstat")) else { continue };
+        total += text.split_whitespace().next().and_then(|ns| ns.parse::<u64>().ok()).unwrap_or(0);
+    }
+    Some(std::time::Duration::from_nanos(total))
 }

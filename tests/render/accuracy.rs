@@ -103,6 +103,9 @@ fn the_default_scene_ladder_behaves_as_expected() {
     for r in &results {
         assert!(r.time_ms > 0.0 && r.time_ms.is_finite(), "{}: measured time", r.level.name);
         assert!(r.time_spread >= 0.0 && r.time_spread.is_finite(), "{}: the rounds' spread", r.level.name);
+        // Lavapipe renders on this process's threads: each frame costs it CPU time.
+        let cpu = r.cpu_ms.expect("Linux says each thread's CPU time");
+        assert!(cpu > 0.0 && cpu.is_finite(), "{}: whole-process CPU per frame {cpu}", r.level.name);
         assert_eq!(r.flip_map.dimensions(), SIZE);
     }
 }

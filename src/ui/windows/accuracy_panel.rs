@@ -365,8 +365,11 @@ impl AccuracyDesk<'_> {
                         .collect();
                     flip.on_hover_text(format!("Where the error is: {}", split.join(", ")));
                 }
-                ui.label(format!("{:.2} ms ±{:.0}%", r.time_ms, r.time_spread * 100.0))
-                    .on_hover_text("The spread of the timing rounds' medians: how far one figure can be trusted");
+                let cpu = r.cpu_ms.map_or(String::new(), |c| format!(" · CPU {c:.1} ms"));
+                ui.label(format!("{:.2} ms ±{:.0}%{cpu}", r.time_ms, r.time_spread * 100.0)).on_hover_text(
+                    "± the spread of the timing rounds' medians: how far one figure can be trusted. CPU: the \
+                     whole process's CPU time per frame, all threads (on a software adapter, the rendering itself)",
+                );
                 ui.end_row();
             }
         });
