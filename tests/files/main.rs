@@ -19,6 +19,7 @@ mod model_limits;
 mod model_nodes;
 mod model_presets;
 mod normal_maps;
+mod obj_grammar;
 mod preset_crash;
 mod preset_fuzz;
 mod preset_grammar;
