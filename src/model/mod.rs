@@ -219,9 +219,13 @@ pub fn parse(bytes: &[u8], format: ModelFormat, path: &Path) -> Result<ModelData
     ModelError::stop_if_cancelled(path)?;
     let data = data?;
     if data.indices.is_empty() {
-        let why = match data.report.skipped() {
-            Some(skipped) => format!("{skipped}; nothing left to shade"),
-            None => "has no triangles to shade".to_owned(),
+        let left_out = data.report.skipped_primitives;
+        let why = match (data.report.skipped(), left_out) {
+            (Some(skipped), _) => format!("{skipped}; nothing left to shade"),
+            (None, 0) => "has no triangles to shade".to_owned(),
+            (None, n) => {
+                format!("has no triangles to shade ({n} point, line or other non-surface element(s) left out)")
+            }
         };
         return Err(ModelError::malformed(path, "file", &why));
     }

@@ -218,6 +218,12 @@ mod tests {
         let data = super::parse(text.as_bytes(), Path::new("short.obj")).expect("a model");
         assert_eq!(data.triangle_count(), 1);
         assert_eq!(data.report.skipped_primitives, 2, "{:?}", data.report.notes);
+        // Nothing but lines: the file is refused, saying what was left out.
+        let message =
+            crate::model::parse(b"v 0 0 0\nv 1 0 0\nf 1 2\n", crate::model::ModelFormat::Obj, Path::new("l.obj"))
+                .unwrap_err()
+                .to_string();
+        assert!(message.contains("no triangles") && message.contains("1 point, line"), "{message}");
     }
 
     #[test]
