@@ -62,8 +62,8 @@ pub fn markdown(results: &[LevelResult], floor: &super::ImageError, context: &st
     });
     let context = if context.is_empty() { String::new() } else { format!("{context}\n\n") };
     let mut out = format!(
-        "{context}Time: median of 20 frames in 4 interleaved rounds (each level 5 frames a round, \
-         after warm-up), {clock}; ± the spread of the rounds' medians; CPU: the whole process's \
+        "{context}Time: median of up to 20 frames in 4 interleaved rounds (each level up to 5 frames \
+         a round after warm-up, fewer where its frames are slow: about 50 ms of frames a round), {clock}; ± the spread of the rounds' medians; CPU: the whole process's \
          CPU time per frame, all threads (a software adapter's rasterizer too). \
          Error: against the f64 reference (exact surface, 4×4 samples per pixel). \
          ★ = on the Pareto front (no level is both faster and more accurate); \

@@ -13,8 +13,13 @@ use crate::scene::Scene;
 
 /// Timing rounds of the ladder.
 pub const ROUNDS: usize = 4;
-/// Timed frames per level per round ([`ROUNDS`] × this = [`TIMED_FRAMES`]).
-const FRAMES_PER_ROUND: usize = TIMED_FRAMES / ROUNDS;
+/// Most timed frames per level per round ([`ROUNDS`] × this = [`TIMED_FRAMES`]).
+pub const FRAMES_PER_ROUND: usize = TIMED_FRAMES / ROUNDS;
+/// About how much of its frames' time each level is given per round (ms):
+/// a level slower than this is timed one frame a round, a fast one up to
+/// [`FRAMES_PER_ROUND`] (so a 200 ms configuration does not hold the
+/// ladder up for seconds).
+pub const ROUND_BUDGET_MS: f64 = 50.0;
 
 /// The median frame time of `scene` at `size` (ms) and the clock that measured it.
 pub(crate) fn time_level(
@@ -48,6 +53,7 @@ pub(crate) fn time_in_rounds(
     let mut all = vec![Vec::new(); results.len()];
     let mut cpu = vec![Vec::new(); results.len()];
     let mut medians = vec![Vec::new(); results.len()];
+    let mut counts = vec![FRAMES_PER_ROUND; results.len()];
     without_shadow_cache(offscreen, |o| {
         for k in 0..ROUNDS {
             if !round(k) {
@@ -55,9 +61,15 @@ pub(crate) fn time_in_rounds(
             }
             for &i in &timed {
                 let level = &results[i].level;
-                // The first frame after another level's re-uploads its mesh: warm up each round.
-                let warm = if k == 0 { WARM_UP_FRAMES } else { 1 };
-                let timed = frames(o, &level.apply(scene), mask, level.timed_size(size), warm, FRAMES_PER_ROUND)?;
+                let (drawn, at) = (level.apply(scene), level.timed_size(size));
+                if k == 0 {
+                    // The warm-up's frames say how many fit the round's budget.
+                    let warm = frames(o, &drawn, mask, at, 0, WARM_UP_FRAMES)?;
+                    counts[i] = frames_within_budget(median(warm.times));
+                }
+                // The first frame after another level's re-uploads its mesh: warm up each later round.
+                let warm = usize::from(k > 0);
+                let timed = frames(o, &drawn, mask, at, warm, counts[i])?;
                 medians[i].push(median(timed.times.clone()));
                 all[i].extend(timed.times);
                 cpu[i].extend(timed.cpu);
@@ -84,6 +96,12 @@ pub(crate) fn time_in_rounds(
         }
     }
     Ok(())
+}
+
+/// How many frames of `estimate_ms` each fit [`ROUND_BUDGET_MS`] (1 to [`FRAMES_PER_ROUND`]).
+fn frames_within_budget(estimate_ms: f64) -> usize {
+    let fit = ROUND_BUDGET_MS / estimate_ms.max(1e-3);
+    (fit.floor() as usize).clamp(1, FRAMES_PER_ROUND)
 }
 
 /// Runs `timing` with shadow maps redrawn every frame (as when a light moves).
