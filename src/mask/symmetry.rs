@@ -100,26 +100,13 @@ impl NearestIndex {
     /// The texel coordinates of the centre of the texel nearest `p` within
     /// the reach, or None where the surface has none.
     fn nearest(&self, atlas: &SurfaceAtlas, p: Vec3) -> Option<(f32, f32)> {
-        if !p.is_finite() {
-            return None;
-        }
-        let home = cell_of(p, self.cell);
         let mut best: Option<(f32, u32)> = None;
-        for dz in -1..=1 {
-            for dy in -1..=1 {
-                for dx in -1..=1 {
-                    let c = home + IVec3::new(dx, dy, dz);
-                    let key = (c.x, c.y, c.z);
-                    let start = self.texels.partition_point(|(k, _)| (k.x, k.y, k.z) < key);
-                    for &(_, texel) in self.texels[start..].iter().take_while(|(k, _)| (k.x, k.y, k.z) == key) {
-                        let d = atlas.position(texel as usize).distance_squared(p);
-                        if best.is_none_or(|(b, _)| d < b) {
-                            best = Some((d, texel));
-                        }
-                    }
-                }
+        self.around(p, |texel| {
+            let d = atlas.position(texel as usize).distance_squared(p);
+            if best.is_none_or(|(b, _)| d < b) {
+                best = Some((d, texel));
             }
-        }
+        });
         let (d, texel) = best?;
         (d.sqrt() <= self.cell).then(|| {
             let w = atlas.width as usize;
@@ -131,18 +118,29 @@ impl NearestIndex {
 impl NearestIndex {
     /// The texels within `radius` (at most the index's cell) of `p`, into `out`.
     pub(super) fn within(&self, atlas: &SurfaceAtlas, p: Vec3, radius: f32, out: &mut Vec<usize>) {
+        let r2 = radius.min(self.cell).powi(2);
+        self.around(p, |texel| {
+            if atlas.position(texel as usize).distance_squared(p) <= r2 {
+                out.push(texel as usize);
+            }
+        });
+    }
+
+    /// Every texel in the 27 cells around `p`'s (none for a non-finite `p`).
+    fn around(&self, p: Vec3, mut visit: impl FnMut(u32)) {
         if !p.is_finite() {
             return;
         }
-        let (home, r2) = (cell_of(p, self.cell), radius.min(self.cell).powi(2));
+        let home = cell_of(p, self.cell);
         for dz in -1..=1 {
             for dy in -1..=1 {
                 for dx in -1..=1 {
                     let c = home + IVec3::new(dx, dy, dz);
                     let key = (c.x, c.y, c.z);
                     let start = self.texels.partition_point(|(k, _)| (k.x, k.y, k.z) < key);
-                    let cell = self.texels[start..].iter().take_while(|(k, _)| (k.x, k.y, k.z) == key);
-                    out.extend(cell.map(|&(_, t)| t as usize).filter(|&t| atlas.position(t).distance_squared(p) <= r2));
+                    for &(_, texel) in self.texels[start..].iter().take_while(|(k, _)| (k.x, k.y, k.z) == key) {
+                        visit(texel);
+                    }
                 }
             }
         }

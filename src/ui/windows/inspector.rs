@@ -105,15 +105,7 @@ impl PixelInspector {
     }
 
     fn poll_hover(&mut self) {
-        let Some((rx, _)) = &self.hover_job else { return };
-        let found = match rx.try_recv() {
-            Ok(found) => found,
-            Err(TryRecvError::Empty) => return,
-            Err(TryRecvError::Disconnected) => Err("the lookup stopped unexpectedly".to_owned()),
-        };
-        if let Some((_, thread)) = self.hover_job.take() {
-            let _ = thread.join();
-        }
+        let Some(found) = finished(&mut self.hover_job) else { return };
         if let Some(hovered) = &mut self.hovered {
             hovered.found = Some(found);
         }
@@ -130,16 +122,9 @@ impl PixelInspector {
     }
 
     fn poll(&mut self) {
-        let Some((rx, _)) = &self.job else { return };
-        let result = match rx.try_recv() {
-            Ok(result) => result,
-            Err(TryRecvError::Empty) => return,
-            Err(TryRecvError::Disconnected) => Err("the inspection stopped unexpectedly".to_owned()),
-        };
-        if let Some((_, thread)) = self.job.take() {
-            let _ = thread.join();
+        if let Some(result) = finished(&mut self.job) {
+            self.shown = Some(result);
         }
-        self.shown = Some(result);
     }
 
     /// The window, while open.
@@ -202,6 +187,20 @@ impl PixelInspector {
             painter.line_segment([at + from.yx(), at + to.yx()], stroke);
         }
     }
+}
+
+/// What `job` sent, once it is done (its thread joined and the job gone).
+fn finished(job: &mut Option<Job>) -> Option<Result<String, String>> {
+    let (rx, _) = job.as_ref()?;
+    let result = match rx.try_recv() {
+        Ok(result) => result,
+        Err(TryRecvError::Empty) => return None,
+        Err(TryRecvError::Disconnected) => Err("the worker stopped unexpectedly".to_owned()),
+    };
+    if let Some((_, thread)) = job.take() {
+        let _ = thread.join();
+    }
+    Some(result)
 }
 
 /// The pixel under `pos` of a view of `rect` at `pixels_per_point`, and the view's size in pixels.
