@@ -137,9 +137,10 @@ fn frames(
         // A new camera angle each frame, so every frame really draws.
         let mut s = scene.clone();
         s.camera.yaw_deg += (frame % 2) as f32 * 1e-3;
-        let before = process_cpu();
+        // The process's CPU time is read around timed frames only (the read costs ~0.1 ms).
+        let before = (frame >= warm).then(process_cpu).flatten();
         let t = offscreen.time_frame(&s, mask, size)?;
-        let spent = before.zip(process_cpu()).map(|(a, b)| b.saturating_sub(a));
+        let spent = before.and_then(|a| Some(process_cpu()?.saturating_sub(a)));
         if frame >= warm {
             timed.clock = if t.gpu.is_some() { Clock::GpuTimestamps } else { Clock::WallClock };
             timed.times.push(t.gpu.unwrap_or(t.wall).as_secs_f64() * 1e3);

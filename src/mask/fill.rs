@@ -104,9 +104,16 @@ pub fn beta_region(
     seed: (u32, u32),
     tolerance: f32,
 ) -> Vec<u32> {
-    let Some(&at) = beta.get(seed.1 as usize * size.0 as usize + seed.0 as usize) else { return Vec::new() };
+    let Some(similar) = similar_to_seed(beta, size, seed, tolerance) else { return Vec::new() };
+    flood(size, addressing, seed, similar)
+}
+
+/// Whether a texel's β is within `tolerance` of the seed's (a NaN β is
+/// within none); None when the seed is outside `beta`.
+fn similar_to_seed(beta: &[f32], size: (u32, u32), seed: (u32, u32), tolerance: f32) -> Option<impl Fn(usize) -> bool> {
+    let at = *beta.get(seed.1 as usize * size.0 as usize + seed.0 as usize)?;
     let tolerance = tolerance.clamp(0.0, 1.0) + 1e-6;
-    flood(size, addressing, seed, |k| beta.get(k).is_some_and(|b| (b - at).abs() <= tolerance))
+    Some(move |k: usize| beta.get(k).is_some_and(|b| (b - at).abs() <= tolerance))
 }
 
 /// How near (texel sizes) two texels on the surface are to meet across a seam.
@@ -124,9 +131,8 @@ impl SurfaceAtlas {
     /// within two texels of it on the surface.
     pub fn beta_region(&self, beta: &[f32], seed: (u32, u32), tolerance: f32) -> Vec<u32> {
         let size = (self.width, self.height);
-        let Some(&at) = beta.get(seed.1 as usize * size.0 as usize + seed.0 as usize) else { return Vec::new() };
-        let tolerance = tolerance.clamp(0.0, 1.0) + 1e-6;
-        let include = |k: usize| self.covers(k) && beta.get(k).is_some_and(|b| (b - at).abs() <= tolerance);
+        let Some(similar) = similar_to_seed(beta, size, seed, tolerance) else { return Vec::new() };
+        let include = |k: usize| self.covers(k) && similar(k);
         let reach = self.texel_size * SEAM_REACH;
         flood_across(size, self.addressing, seed, include, |k, out| {
             if self.at_island_edge(k) {
