@@ -32,6 +32,10 @@ override HAS_SHADOW: bool = true;
 override HAS_NORMAL_MAP: bool = true;
 // Shadow lookups per light: 1 (one bilinear comparison) or 9 (PCF 3 x 3).
 override SHADOW_TAPS: u32 = 9u;
+// Read each light's visibility from the surface's shadow cache (baked from
+// the maps by fs_shadow_bake at the surface's uv) instead of looking the
+// maps up: one filtered fetch per four lights (gpu::shadow_cache).
+override SHADOW_CACHE: bool = false;
 // Project the light and view directions on the tangent frame interpolated
 // to each fragment (scene::Lighting::PerFragmentFrame), not per vertex.
 override FRAGMENT_FRAME: bool = false;
@@ -105,6 +109,10 @@ fn light_count() -> u32 {
 // tiled like the pattern and filtered by its sampler.
 @group(0) @binding(9) var normal_map0: texture_2d<f32>;
 @group(0) @binding(10) var normal_map1: texture_2d<f32>;
+// The shadow cache: lights 4k .. 4k + 3's visibility in layer k's channels,
+// at the surface's own uv; bilinear, addressed like the paint layer.
+@group(0) @binding(11) var shadow_cache: texture_2d_array<f32>;
+@group(0) @binding(12) var shadow_cache_sampler: sampler;
 
 struct VertexInput {
     @location(0) position: vec3f,
@@ -228,9 +236,24 @@ fn shadow_visibility(i: u32, p: vec3f, n: vec3f) -> f32 {
     return shadow_lookup(vec2f(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5), layer, ndc.z);
 }
 
-// Every light's visibility at view-space point p with normal n (1 where
-// shadows are off).
-fn shadows_at(p: vec3f, n: vec3f) -> array<f32, MAX_LIGHTS> {
+// Every light's visibility at view-space point p with normal n and surface
+// uv (1 where shadows are off): from the shadow cache where the frame has
+// one, else from the maps.
+fn shadows_at(p: vec3f, n: vec3f, uv: vec2f) -> array<f32, MAX_LIGHTS> {
+    if HAS_SHADOW && SHADOW_CACHE {
+        let low = textureSampleLevel(shadow_cache, shadow_cache_sampler, uv, 0, 0.0);
+        var high = vec4f(1.0);
+        if light_count() > 4u {
+            high = textureSampleLevel(shadow_cache, shadow_cache_sampler, uv, 1, 0.0);
+        }
+        return array(low.x, low.y, low.z, low.w, high.x, high.y, high.z, high.w);
+    }
+    return shadows_direct(p, n);
+}
+
+// Every light's visibility at view-space point p with normal n, looked up
+// in its shadow map (1 where shadows are off).
+fn shadows_direct(p: vec3f, n: vec3f) -> array<f32, MAX_LIGHTS> {
     var out: array<f32, MAX_LIGHTS>;
     for (var i = 0u; i < MAX_LIGHTS; i++) {
         out[i] = 1.0;
@@ -338,7 +361,7 @@ fn phong_fragment(f: PhongVarying) -> real3 {
         dirs = ts.light_dirs;
         view = ts.view_dir;
     }
-    return phong(material_at(beta), dirs, view, shadows_at(f.position, f.normal), n);
+    return phong(material_at(beta), dirs, view, shadows_at(f.position, f.normal, f.tex_coord.zw), n);
 }
 
 fn light_dirs(f: PhongVarying) -> array<vec3f, MAX_LIGHTS> {

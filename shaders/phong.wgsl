@@ -32,7 +32,7 @@ struct ModulatedVarying {
 @vertex
 fn vs_modulated(v: VertexInput) -> ModulatedVarying {
     let ts = tangent_space(v);
-    let color = phong(frame.materials[0], ts.light_dirs, ts.view_dir, shadows_at(ts.position, ts.normal), vec3f(0.0, 0.0, 1.0));
+    let color = phong(frame.materials[0], ts.light_dirs, ts.view_dir, shadows_at(ts.position, ts.normal, v.tex_coord), vec3f(0.0, 0.0, 1.0));
     return ModulatedVarying(frame.model_view_projection * vec4f(v.position, 1.0), texture_coordinate(v.tex_coord), color);
 }
 
@@ -55,7 +55,7 @@ struct GouraudVarying {
 @vertex
 fn vs_gouraud(v: VertexInput) -> GouraudVarying {
     let ts = tangent_space(v);
-    let shadow = shadows_at(ts.position, ts.normal);
+    let shadow = shadows_at(ts.position, ts.normal, v.tex_coord);
     let flat = vec3f(0.0, 0.0, 1.0);
     let c0 = phong(frame.materials[0], ts.light_dirs, ts.view_dir, shadow, flat);
     var c1 = c0;
@@ -71,4 +71,31 @@ fn fs_gouraud(f: GouraudVarying) -> @location(0) vec4f {
         return vec4f(mix(f.color0, f.color1, sample_beta(f.tex_coord)), 1.0);
     }
     return vec4f(f.color0, 1.0);
+}
+
+// ---- the shadow cache (gpu::shadow_cache) ----
+// The surface drawn at its own uv into the cache's layer `layer`: each
+// texel holds lights 4 layer .. 4 layer + 3's visibility there, looked up
+// in their maps exactly as a fragment on screen does.
+
+struct ShadowBakeVarying {
+    @builtin(position) clip: vec4f,
+    // view space, as PhongVarying's
+    @location(0) position: vec3f,
+    @location(1) normal: vec3f,
+    @location(2) @interpolate(flat) layer: u32,
+}
+
+@vertex
+fn vs_shadow_bake(v: VertexInput, @builtin(instance_index) layer: u32) -> ShadowBakeVarying {
+    let p = (frame.model_view * vec4f(v.position, 1.0)).xyz;
+    let at = vec4f(v.tex_coord.x * 2.0 - 1.0, 1.0 - v.tex_coord.y * 2.0, 0.5, 1.0);
+    return ShadowBakeVarying(at, p, frame.normal_matrix * v.normal, layer);
+}
+
+@fragment
+fn fs_shadow_bake(f: ShadowBakeVarying) -> @location(0) vec4f {
+    let s = shadows_direct(f.position, f.normal);
+    let k = min(f.layer, 1u) * 4u;
+    return vec4f(s[k], s[k + 1u], s[k + 2u], s[k + 3u]);
 }

@@ -13,3 +13,4 @@ mod shadow_cases;
 mod timing;
 
 pub use crate::compare::{ImageError, flip_map, image_error};
+pub use timing::process_cpu;

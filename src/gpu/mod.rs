@@ -16,6 +16,7 @@ mod offscreen;
 mod paint_texture;
 mod pipelines;
 mod renderer;
+mod shadow_cache;
 mod shadow_maps;
 mod target;
 mod ui_painter;

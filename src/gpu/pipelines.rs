@@ -5,7 +5,7 @@ use eframe::wgpu;
 
 use super::target::DEPTH_FORMAT;
 use crate::scene::{Lighting, Precision, ShadingMode};
-use crate::shading::{FRAGMENT_FRAME, Features, LIGHT_COUNT, SHADOW_TAPS, SWITCH_COUNT, Switch};
+use crate::shading::{FRAGMENT_FRAME, Features, LIGHT_COUNT, SHADOW_CACHE, SHADOW_TAPS, SWITCH_COUNT, Switch};
 
 /// What distinguishes one pipeline from another; pipelines are cached by it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -18,6 +18,8 @@ pub struct PipelineKey {
     pub lights: u32,
     /// Shadow lookups per light (1 or 9).
     pub shadow_taps: u32,
+    /// Shadows read from the shadow cache, not the maps.
+    pub shadow_cache: bool,
     /// Per-fragment or per-vertex lighting.
     pub lighting: Lighting,
     /// f32 or f16 fragment lighting.
@@ -36,6 +38,7 @@ impl PipelineKey {
             switches: features.switches(),
             lights: features.lights,
             shadow_taps: features.shadow_taps,
+            shadow_cache: features.shadow_cache,
             lighting: features.lighting,
             precision: features.precision,
             format,
@@ -43,13 +46,14 @@ impl PipelineKey {
         }
     }
 
-    /// The WGSL `override` constants: the switches, then the light count
-    /// and the shadow lookups per light.
-    fn constants(&self) -> [(&'static str, f64); SWITCH_COUNT + 3] {
+    /// The WGSL `override` constants: the switches, then the light count,
+    /// the shadow lookups per light, the shadow cache and the per-fragment frame.
+    fn constants(&self) -> [(&'static str, f64); SWITCH_COUNT + 4] {
         std::array::from_fn(|k| match Switch::ALL.get(k) {
             Some(switch) => (switch.constant(), f64::from(u8::from(self.switches[k]))),
             None if k == SWITCH_COUNT => (LIGHT_COUNT, f64::from(self.lights)),
             None if k == SWITCH_COUNT + 1 => (SHADOW_TAPS, f64::from(self.shadow_taps)),
+            None if k == SWITCH_COUNT + 2 => (SHADOW_CACHE, f64::from(u8::from(self.shadow_cache))),
             None => (FRAGMENT_FRAME, f64::from(u8::from(self.lighting == Lighting::PerFragmentFrame))),
         })
     }
@@ -122,6 +126,47 @@ pub fn create_pipeline(
             compilation_options,
             targets: &[Some(wgpu::ColorTargetState {
                 format: key.format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+/// The shadow cache's bake pipeline (`vs_shadow_bake`, `fs_shadow_bake`) for
+/// `lights` shining lights looked up `taps` times each: the surface drawn
+/// at its uv into one RGBA8 cache layer, no depth test.
+pub fn create_bake_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    shader: &wgpu::ShaderModule,
+    (lights, taps): (u32, u32),
+) -> wgpu::RenderPipeline {
+    let buffers = vertex_buffers();
+    let constants =
+        [(Switch::Shadow.constant(), 1.0), (LIGHT_COUNT, f64::from(lights)), (SHADOW_TAPS, f64::from(taps))];
+    let compilation_options =
+        wgpu::PipelineCompilationOptions { constants: &constants, zero_initialize_workgroup_memory: true };
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("phongmix shadow cache bake"),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module: shader,
+            entry_point: Some("vs_shadow_bake"),
+            compilation_options: compilation_options.clone(),
+            buffers: &buffers,
+        },
+        primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+        depth_stencil: None,
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: shader,
+            entry_point: Some("fs_shadow_bake"),
+            compilation_options,
+            targets: &[Some(wgpu::ColorTargetState {
+                format: super::shadow_cache::FORMAT,
                 blend: None,
                 write_mask: wgpu::ColorWrites::ALL,
             })],

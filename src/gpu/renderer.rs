@@ -11,6 +11,7 @@ use super::mesh_buffers::{self, GpuMesh, check_mesh_size};
 use super::normal_map_texture::NormalMapTextures;
 use super::paint_texture::PaintTextures;
 use super::pipelines::{PipelineKey, create_pipeline};
+use super::shadow_cache::ShadowCache;
 use super::shadow_maps::ShadowMaps;
 use super::target::RenderTarget;
 use super::uniforms::FrameUniforms;
@@ -46,6 +47,8 @@ pub struct RenderStats {
     pub frames: u64,
     /// Shadow-map layers drawn (each a depth pass over the mesh).
     pub shadow_layers: u64,
+    /// Shadow-cache layers baked (each a pass over the mesh at its uv).
+    pub shadow_cache_layers: u64,
 }
 
 /// What [`Renderer::prepare`] decided for one frame; [`Renderer::draw`]
@@ -78,6 +81,9 @@ pub struct Renderer {
     normal_maps: NormalMapTextures,
     samplers: [wgpu::Sampler; 4],
     bind_group: Option<(wgpu::BindGroup, MaskFilter, Addressing)>,
+    /// The frame's bindings with a stand-in for the shadow cache: the
+    /// cache's bake reads the maps through it while it writes the cache.
+    bake_group: Option<wgpu::BindGroup>,
     /// The images' revision (and whether mipmapped) the textures hold: a
     /// frame with the same has no texture to look at.
     synced: Option<(TexturesRevision, bool)>,
@@ -88,6 +94,7 @@ pub struct Renderer {
     /// Clear to alpha 0 (the editor composites its chosen background there).
     transparent_background: bool,
     shadow_maps: ShadowMaps,
+    shadow_cache: ShadowCache,
     /// Keep shadow maps while what they show is unchanged (off: draw them
     /// every frame, as when the light moves: what the ladder times).
     cache_shadows: bool,
@@ -137,6 +144,8 @@ impl Renderer {
                 layout::uniform(8, wgpu::ShaderStages::VERTEX_FRAGMENT, None),
                 layout::fragment_texture(9),
                 layout::fragment_texture(10),
+                layout::float_array(11),
+                layout::filtering_sampler(12),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -166,6 +175,7 @@ impl Renderer {
             paint: PaintTextures::default(),
             normal_maps: NormalMapTextures::default(),
             bind_group: None,
+            bake_group: None,
             synced: None,
             stats: RenderStats::default(),
             meshes: MeshCache::default(),
@@ -173,6 +183,7 @@ impl Renderer {
             features: None,
             transparent_background: false,
             shadow_maps: ShadowMaps::new(device),
+            shadow_cache: ShadowCache::new(device),
             cache_shadows: true,
             shadow_offset: 1.0,
         }
@@ -288,6 +299,8 @@ impl Renderer {
         if !self.supports_f16() {
             features.precision = Precision::F32;
         }
+        let mut shadows = self.sync_shadows(scene, &mut features);
+        shadows.offset_scale = self.shadow_offset;
         self.features = Some(features);
         let key = PipelineKey::new(&features, target.format, target.sample_count);
         if !self.pipelines.contains_key(&key) {
@@ -296,8 +309,6 @@ impl Renderer {
             self.pipelines.insert(key, pipeline);
             self.stats.pipeline_compiles += 1;
         }
-        let mut shadows = self.sync_shadows(scene, &features);
-        shadows.offset_scale = self.shadow_offset;
         self.sync_bind_group(scene.quality.mask_filter, scene.shape.periodic());
         let uniforms = FrameUniforms::new(scene, target.aspect(), &features, layers.pattern.uniform_value(), &shadows);
         if self.uniforms != Some(uniforms) {
@@ -368,6 +379,7 @@ impl Renderer {
             None => 0,
         };
         self.stats.shadow_layers += drawn;
+        self.encode_shadow_cache(encoder);
         let timestamps = timestamps.map(|t| wgpu::RenderPassTimestampWrites {
             beginning_of_pass_write_index: t.beginning_of_pass_write_index.filter(|_| drawn == 0),
             ..t

@@ -37,6 +37,8 @@ pub(super) struct ShadowMaps {
     drawn: Option<Drawn>,
     /// The layers to draw at the next encode (None: they hold what the frame needs).
     pending: Option<Drawn>,
+    /// Counts the redraws asked for: the same number, the same maps.
+    revision: u64,
 }
 
 fn depth_texture(
@@ -155,6 +157,7 @@ impl ShadowMaps {
             size: (1, 1),
             drawn: None,
             pending: None,
+            revision: 0,
         }
     }
 
@@ -194,7 +197,14 @@ impl ShadowMaps {
             resolution: layout.resolution,
         };
         self.pending = (layers > 0 && (!cache || self.drawn.as_ref() != Some(&wanted))).then_some(wanted);
+        self.revision += u64::from(self.pending.is_some());
         rebind
+    }
+
+    /// Which maps the frame reads (a new number each time they are
+    /// redrawn) and whether the next encode redraws them.
+    pub fn revision(&self) -> (u64, bool) {
+        (self.revision, self.pending.is_some())
     }
 
     /// Draws the layers marked by [`ShadowMaps::sync`] from `mesh`; returns

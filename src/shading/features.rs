@@ -38,6 +38,10 @@ pub const LIGHT_COUNT: &str = "LIGHT_COUNT";
 /// The WGSL `override` constant that sets the shadow lookups per light ([`Features::shadow_taps`]).
 pub const SHADOW_TAPS: &str = "SHADOW_TAPS";
 
+/// The WGSL `override` constant that reads shadows from the shadow cache
+/// (`gpu` bakes it where the maps stay the same; [`Features::shadow_cache`]).
+pub const SHADOW_CACHE: &str = "SHADOW_CACHE";
+
 /// The WGSL `override` constant that projects the light and view
 /// directions per fragment (`Lighting::PerFragmentFrame`).
 pub const FRAGMENT_FRAME: &str = "FRAGMENT_FRAME";
@@ -106,6 +110,12 @@ pub struct Features {
     pub shadow: bool,
     /// Shadow lookups per light: 1 (bilinear) or 9 (PCF 3 × 3); 1 without shadows.
     pub shadow_taps: u32,
+    /// The shadows are read from the surface's shadow cache, baked from the
+    /// maps, instead of looked up in them: not an effect of the scene but
+    /// how the renderer computes one, so [`Features::of`] and
+    /// [`Features::full`] leave it off and the renderer turns it on for a
+    /// frame whose maps it need not redraw (`shading::shadow_cache`).
+    pub shadow_cache: bool,
     /// The materials' normal maps are sampled and bend the normal
     /// (`normal_map::uses_normal_maps`).
     pub normal_map: bool,
@@ -184,6 +194,7 @@ impl Features {
             ambient: lit(&shown, scene.ambient_light != Vec3::ZERO, |m| m.ambient),
             shadow: super::shadows::casts_shadows(scene),
             shadow_taps: shadow_taps(scene),
+            shadow_cache: false,
             normal_map: super::normal_map::uses_normal_maps(scene),
             lights,
             filter: scene.quality.mask_filter,
@@ -204,6 +215,7 @@ impl Features {
             ambient: scene.shading != ShadingMode::BlendMask,
             shadow: scene.shading != ShadingMode::BlendMask,
             shadow_taps: shadow_taps(scene),
+            shadow_cache: false,
             normal_map: scene.shading == ShadingMode::TwoMaterialPhong && lighting_of(scene).0.per_fragment(),
             lights: if scene.shading == ShadingMode::BlendMask { 0 } else { MAX_LIGHTS as u32 },
             filter: scene.quality.mask_filter,
@@ -231,9 +243,14 @@ impl Features {
         Switch::ALL.map(|s| self.switch(s))
     }
 
-    /// The names of the effects that are on, e.g. `mask·mix·specular·ambient`.
+    /// The names of the effects that are on, e.g. `mask·mix·specular·ambient`
+    /// (`shadows (cached)` where the frame reads the shadow cache).
     pub fn key(&self) -> String {
-        let on: Vec<&str> = Switch::ALL.iter().filter(|s| self.switch(**s)).map(|s| s.name()).collect();
+        let name = |s: &Switch| match s {
+            Switch::Shadow if self.shadow_cache => "shadows (cached)",
+            _ => s.name(),
+        };
+        let on: Vec<&str> = Switch::ALL.iter().filter(|s| self.switch(**s)).map(name).collect();
         if on.is_empty() { "diffuse only".to_owned() } else { on.join("·") }
     }
 }
@@ -279,8 +296,10 @@ mod tests {
             assert!(wgsl.contains(&format!("override {}: bool", switch.constant())), "{switch:?}");
         }
         let declared = wgsl.lines().filter(|l| l.trim_start().starts_with("override ") && l.contains(": bool")).count();
-        // FRAGMENT_FRAME is the one boolean that is a quality choice, not a switch.
-        assert_eq!(declared, Switch::ALL.len() + 1, "no override without a switch");
+        // FRAGMENT_FRAME (a quality choice) and SHADOW_CACHE (how shadows are
+        // computed) are the booleans that are not switches.
+        assert_eq!(declared, Switch::ALL.len() + 2, "no override without a switch");
+        assert!(wgsl.contains(&format!("override {SHADOW_CACHE}: bool")), "the shadow cache");
         assert!(wgsl.contains(&format!("override {LIGHT_COUNT}: u32")), "the light loop's length");
         assert!(wgsl.contains(&format!("override {SHADOW_TAPS}: u32")), "the shadow lookups");
         assert!(wgsl.contains(&format!("override {FRAGMENT_FRAME}: bool")), "the per-fragment frame");

@@ -12,9 +12,10 @@ pub mod normal_map;
 mod phong;
 mod raster;
 mod reference;
+pub mod shadow_cache;
 pub mod shadows;
 
-pub use features::{FRAGMENT_FRAME, Features, LIGHT_COUNT, SHADOW_TAPS, SWITCH_COUNT, Switch};
+pub use features::{FRAGMENT_FRAME, Features, LIGHT_COUNT, SHADOW_CACHE, SHADOW_TAPS, SWITCH_COUNT, Switch};
 pub use phong::{
     BlendedMaterial, Lights, NORMALIZE_EPS_SQ, PhongTerms, TangentSpaceDirs, blend, fragment_color, phong, phong_terms,
     safe_normalize, specular_term, vertex_stage,

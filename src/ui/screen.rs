@@ -96,11 +96,15 @@ impl Screen {
         self.with_viewport(|v| v.status().error).flatten()
     }
 
-    /// Writes this frame's CPU time to the frame log, when one is kept.
+    /// Writes this frame's CPU time to the frame log, when one is kept,
+    /// with how many scene images the viewport has drawn so far (a frame
+    /// that changes nothing in the scene draws none).
     pub(in crate::ui) fn log_frame(&mut self, frame: &eframe::Frame) {
-        if let (Some(log), Some(cpu)) = (&mut self.frame_log, frame.info().cpu_usage) {
+        let Some(cpu) = frame.info().cpu_usage.filter(|_| self.frame_log.is_some()) else { return };
+        let images = self.with_viewport(|v| v.status().stats.frames).unwrap_or(0);
+        if let Some(log) = &mut self.frame_log {
             use std::io::Write;
-            let _ = writeln!(log, "{:.3}", cpu * 1000.0);
+            let _ = writeln!(log, "{:.3} {images}", cpu * 1000.0);
         }
     }
 

@@ -20,6 +20,7 @@ mod model_render;
 mod normal_maps;
 mod quality_search;
 mod shader;
+mod shadow_cache;
 mod shadows;
 mod specialization;
 mod stability_props;

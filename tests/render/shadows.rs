@@ -42,7 +42,7 @@ fn shadowed_model() -> Scene {
 }
 
 /// The share of pixels lit in one image and at least `step` darker in the other.
-fn darkened_share(lit: &image::RgbaImage, other: &image::RgbaImage, step: u8) -> f64 {
+pub(crate) fn darkened_share(lit: &image::RgbaImage, other: &image::RgbaImage, step: u8) -> f64 {
     let darker = lit.pixels().zip(other.pixels()).filter(|(a, b)| {
         let sum = |p: &image::Rgba<u8>| p.0[..3].iter().map(|c| u32::from(*c)).sum::<u32>();
         sum(a) > sum(b) + 3 * u32::from(step)

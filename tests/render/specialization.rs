@@ -90,6 +90,10 @@ fn specialized_pipelines_render_what_the_full_shader_renders() {
     let mut specialized = crate::support::offscreen();
     let mut full = crate::support::offscreen();
     full.renderer.set_specialization(Specialization::Full);
+    // Compared pixel for pixel with the full shader, which looks the shadow
+    // maps up: so do the specialized frames (the cache's own tests hold it
+    // to the maps).
+    specialized.renderer.set_shadow_cache(false);
     let mut keys = std::collections::HashSet::new();
     for (name, scene, mask, paint) in all_combinations() {
         let a = specialized.render_rgba8(&scene, layers(&mask, &paint), SIZE).unwrap();
@@ -185,6 +189,9 @@ fn each_switch_really_removes_its_effect() {
     let painted = Some(crate::support::painted_layer(&seed.shape));
     let mut forced = crate::support::offscreen();
     let mut plain = crate::support::offscreen();
+    // Like the forced frames, the plain ones look the maps up (the shadow
+    // cache's own tests hold it to the maps).
+    plain.renderer.set_shadow_cache(false);
     let all = Features::of(&seed, layers(&mask, &painted));
     assert!(
         all.mask && all.mix && all.specular && all.ambient && all.paint && all.shadow && all.normal_map,

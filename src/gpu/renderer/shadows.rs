@@ -1,8 +1,13 @@
-//! The renderer's shadow maps: where each light's layers are this frame,
-//! and whether they must be drawn again.
+//! The renderer's shadow maps and shadow cache: where each light's layers
+//! are this frame, whether they must be drawn again, and whether the frame
+//! reads its shadows from the cache.
 
-use super::Renderer;
-use crate::scene::Scene;
+use eframe::wgpu;
+
+use super::{Renderer, Specialization};
+use crate::gpu::pipelines::create_bake_pipeline;
+use crate::gpu::shadow_cache::MapsState;
+use crate::scene::{LightSpace, Scene};
 use crate::shading::Features;
 use crate::shading::shadows::ShadowLayout;
 
@@ -10,7 +15,11 @@ impl Renderer {
     /// The frame's shadow layout (none unless `features` look shadows up),
     /// with the layers made ready: a new texture rebinds the frame's bind
     /// group, and changed views mark the layers to be drawn at `encode`.
-    pub(super) fn sync_shadows(&mut self, scene: &Scene, features: &Features) -> ShadowLayout {
+    /// Where the maps stay as they are and the surface holds a shadow cache,
+    /// the frame reads the cache (`features.shadow_cache`), baked first if
+    /// it does not show these maps yet.
+    pub(super) fn sync_shadows(&mut self, scene: &Scene, features: &mut Features) -> ShadowLayout {
+        features.shadow_cache = false;
         if !features.shadow {
             return ShadowLayout::none();
         }
@@ -21,6 +30,28 @@ impl Renderer {
         if self.shadow_maps.sync(&self.device, &self.queue, &layout, mesh, self.cache_shadows) {
             self.bind_group = None;
         }
+        let (revision, redrawn) = self.shadow_maps.revision();
+        let world_fixed = scene.shining_lights().filter(|l| l.shadow).all(|l| l.space == LightSpace::World);
+        let maps = MapsState { revision, redrawn, world_fixed };
+        let lookups = (features.shadow_taps, self.shadow_offset);
+        // Only a frame specialized by the scene: the full and forced shaders
+        // look the maps up, as the features they are given say.
+        let enabled = self.cache_shadows && self.mesh.is_some() && self.specialization == Specialization::ByScene;
+        let (cached, rebind) = self.shadow_cache.sync(&self.device, scene, &layout, maps, lookups, enabled);
+        if rebind {
+            self.bind_group = None;
+        }
+        features.shadow_cache = cached;
         layout
+    }
+
+    /// Records the shadow cache's bake, if this frame needs one.
+    pub(super) fn encode_shadow_cache(&mut self, encoder: &mut wgpu::CommandEncoder) {
+        let (Some(mesh), Some(group)) = (&self.mesh, &self.bake_group) else { return };
+        let (device, layout, shader) = (&self.device, &self.pipeline_layout, &self.shader);
+        let baked = self
+            .shadow_cache
+            .encode(encoder, mesh, group, |lights, taps| create_bake_pipeline(device, layout, shader, (lights, taps)));
+        self.stats.shadow_cache_layers += baked;
     }
 }

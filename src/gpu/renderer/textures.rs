@@ -62,32 +62,39 @@ impl Renderer {
         else {
             return;
         };
-        let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("phongmix frame"),
-            layout: &self.bind_group_layout,
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: self.uniform_buffer.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&mask.view) },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: wgpu::BindingResource::Sampler(&self.samplers[super::filter_index(filter)]),
-                },
-                wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::TextureView(paint) },
-                wgpu::BindGroupEntry { binding: 4, resource: wgpu::BindingResource::TextureView(coverage) },
-                wgpu::BindGroupEntry { binding: 5, resource: wgpu::BindingResource::Sampler(&paint_sampler) },
-                wgpu::BindGroupEntry {
-                    binding: 6,
-                    resource: wgpu::BindingResource::TextureView(self.shadow_maps.array_view()),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 7,
-                    resource: wgpu::BindingResource::Sampler(self.shadow_maps.sampler()),
-                },
-                wgpu::BindGroupEntry { binding: 8, resource: self.shadow_maps.lookup_buffer().as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 9, resource: wgpu::BindingResource::TextureView(normal0) },
-                wgpu::BindGroupEntry { binding: 10, resource: wgpu::BindingResource::TextureView(normal1) },
-            ],
-        });
-        self.bind_group = Some((group, filter, addressing));
+        let cache_sampler = self.shadow_cache.sampler(&self.device, addressing);
+        let group = |cache: &wgpu::TextureView| {
+            self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("phongmix frame"),
+                layout: &self.bind_group_layout,
+                entries: &[
+                    wgpu::BindGroupEntry { binding: 0, resource: self.uniform_buffer.as_entire_binding() },
+                    wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&mask.view) },
+                    wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: wgpu::BindingResource::Sampler(&self.samplers[super::filter_index(filter)]),
+                    },
+                    wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::TextureView(paint) },
+                    wgpu::BindGroupEntry { binding: 4, resource: wgpu::BindingResource::TextureView(coverage) },
+                    wgpu::BindGroupEntry { binding: 5, resource: wgpu::BindingResource::Sampler(&paint_sampler) },
+                    wgpu::BindGroupEntry {
+                        binding: 6,
+                        resource: wgpu::BindingResource::TextureView(self.shadow_maps.array_view()),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 7,
+                        resource: wgpu::BindingResource::Sampler(self.shadow_maps.sampler()),
+                    },
+                    wgpu::BindGroupEntry { binding: 8, resource: self.shadow_maps.lookup_buffer().as_entire_binding() },
+                    wgpu::BindGroupEntry { binding: 9, resource: wgpu::BindingResource::TextureView(normal0) },
+                    wgpu::BindGroupEntry { binding: 10, resource: wgpu::BindingResource::TextureView(normal1) },
+                    wgpu::BindGroupEntry { binding: 11, resource: wgpu::BindingResource::TextureView(cache) },
+                    wgpu::BindGroupEntry { binding: 12, resource: wgpu::BindingResource::Sampler(&cache_sampler) },
+                ],
+            })
+        };
+        let (frame, bake) = (group(self.shadow_cache.array_view()), group(self.shadow_cache.stand_in()));
+        self.bind_group = Some((frame, filter, addressing));
+        self.bake_group = Some(bake);
     }
 }

@@ -1,0 +1,255 @@
+//! The shadow cache (`shading::shadow_cache`): each light's visibility baked
+//! from its shadow maps into an RGBA8 texture over the surface's own uv,
+//! four lights a layer, and read by the frame with one filtered fetch per
+//! layer, and kept while the maps and the lights' layout stay the same: a
+//! camera orbiting lights fixed in the world never looks a map up per
+//! pixel. It is baked on a frame whose maps are not redrawn, or right
+//! after the maps on a frame that redraws them after a still one where
+//! every shadowed light is fixed in the world (opening a scene, one light
+//! edit: the orbit that follows needs no bake). A frame that redraws the
+//! maps again (a light dragged, a light moving with the camera) looks them
+//! up directly, as without a cache.
+
+use std::collections::HashMap;
+
+use eframe::wgpu;
+
+use super::mask_texture;
+use super::mesh_buffers::GpuMesh;
+use crate::geometry;
+use crate::mask::Addressing;
+use crate::scene::{MAX_LIGHTS, MaskFilter, Scene, Shape};
+use crate::shading::shadow_cache::{cache_size, holds_cache};
+use crate::shading::shadows::ShadowLayout;
+
+/// Texel format of a cache layer (visibility needs no more than 8 bits).
+pub(super) const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+/// Lights a layer holds (one per channel).
+const LIGHTS_PER_LAYER: u32 = 4;
+
+/// The frame's shadow maps, as the cache sees them.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct MapsState {
+    /// `ShadowMaps::revision`: a new number, new maps.
+    pub revision: u64,
+    /// The maps are redrawn this frame.
+    pub redrawn: bool,
+    /// Every shadowed light is fixed in the world (the camera moving
+    /// leaves the maps as they are).
+    pub world_fixed: bool,
+}
+
+/// What a bake shows: the maps it was looked up in, which lights have
+/// them and how they are filtered and offset, and the cache's extent.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct Baked {
+    /// `ShadowMaps::revision` of the maps.
+    pub maps: u64,
+    /// Each shining light's layers in the maps.
+    pub lights: [Option<(u32, u32)>; MAX_LIGHTS],
+    /// Shining lights (the channels written).
+    pub light_count: u32,
+    /// Lookups per light.
+    pub taps: u32,
+    /// The normal offset's factor, as bits.
+    pub offset: u32,
+    /// Width, height and layers of the cache.
+    pub size: (u32, u32, u32),
+}
+
+/// The cache's texture, bake pipelines and what it holds.
+pub(super) struct ShadowCache {
+    texture: wgpu::Texture,
+    array_view: wgpu::TextureView,
+    layer_views: Vec<wgpu::TextureView>,
+    size: (u32, u32, u32),
+    /// A 1 × 1 layer bound where the cache itself cannot be (while baking).
+    stand_in: wgpu::TextureView,
+    samplers: HashMap<Addressing, wgpu::Sampler>,
+    /// Bake pipelines by (lights, lookups per light).
+    pipelines: HashMap<(u32, u32), wgpu::RenderPipeline>,
+    /// The surface lengths of the last shape asked about.
+    lengths: Option<(Shape, (f64, f64))>,
+    baked: Option<Baked>,
+    /// The bake to record at the next encode.
+    pending: Option<Baked>,
+    /// The last frame redrew the maps.
+    last_redrawn: bool,
+}
+
+fn layers_texture(
+    device: &wgpu::Device,
+    (width, height, layers): (u32, u32, u32),
+) -> (wgpu::Texture, wgpu::TextureView, Vec<wgpu::TextureView>) {
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("phongmix shadow cache"),
+        size: wgpu::Extent3d { width, height, depth_or_array_layers: layers },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: FORMAT,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+        view_formats: &[],
+    });
+    let array_view = texture.create_view(&wgpu::TextureViewDescriptor {
+        dimension: Some(wgpu::TextureViewDimension::D2Array),
+        ..Default::default()
+    });
+    let layer_views = (0..layers)
+        .map(|layer| {
+            texture.create_view(&wgpu::TextureViewDescriptor {
+                dimension: Some(wgpu::TextureViewDimension::D2),
+                base_array_layer: layer,
+                array_layer_count: Some(1),
+                ..Default::default()
+            })
+        })
+        .collect();
+    (texture, array_view, layer_views)
+}
+
+impl ShadowCache {
+    /// An empty cache (a 1 × 1 layer that no frame reads).
+    pub fn new(device: &wgpu::Device) -> Self {
+        let (texture, array_view, layer_views) = layers_texture(device, (1, 1, 1));
+        let (_, stand_in, _) = layers_texture(device, (1, 1, 1));
+        Self {
+            texture,
+            array_view,
+            layer_views,
+            size: (1, 1, 1),
+            stand_in,
+            samplers: HashMap::new(),
+            pipelines: HashMap::new(),
+            lengths: None,
+            baked: None,
+            pending: None,
+            last_redrawn: false,
+        }
+    }
+
+    /// Whether this frame of `scene` reads its shadows from the cache, and
+    /// makes the cache ready: a new texture if its extent changed (the
+    /// second value: rebind it), a bake marked for `encode` if what it must
+    /// show changed. It does not where caching is off, the surface holds
+    /// no cache, or the maps are redrawn this frame as they were the last
+    /// (or with a light that moves with the camera).
+    pub fn sync(
+        &mut self,
+        device: &wgpu::Device,
+        scene: &Scene,
+        layout: &ShadowLayout,
+        maps: MapsState,
+        taps_offset: (u32, f32),
+        enabled: bool,
+    ) -> (bool, bool) {
+        self.pending = None;
+        let after_still = !std::mem::replace(&mut self.last_redrawn, maps.redrawn);
+        let settled = !maps.redrawn || (after_still && maps.world_fixed);
+        if !enabled || !settled || layout.views.is_empty() || !holds_cache(&scene.shape) {
+            return (false, false);
+        }
+        let lengths = self.lengths(&scene.shape);
+        let scale = f64::from(scene.model_scale.max_element());
+        let (w, h) = cache_size(lengths, scale, f64::from(scene.bounding_radius()), layout.resolution);
+        let side = device.limits().max_texture_dimension_2d;
+        let (w, h) = (w.min(side), h.min(side));
+        let light_count = scene.shining_lights().count() as u32;
+        let size = (w, h, light_count.div_ceil(LIGHTS_PER_LAYER).max(1));
+        let mut rebind = false;
+        if self.size != size {
+            (self.texture, self.array_view, self.layer_views) = layers_texture(device, size);
+            self.size = size;
+            self.baked = None;
+            rebind = true;
+        }
+        let wanted = Baked {
+            maps: maps.revision,
+            lights: layout.lights,
+            light_count,
+            taps: taps_offset.0,
+            offset: taps_offset.1.to_bits(),
+            size,
+        };
+        if self.baked.as_ref() != Some(&wanted) {
+            self.pending = Some(wanted);
+        }
+        (true, rebind)
+    }
+
+    fn lengths(&mut self, shape: &Shape) -> (f64, f64) {
+        match &self.lengths {
+            Some((s, lengths)) if s == shape => *lengths,
+            _ => {
+                let lengths = geometry::surface_lengths(shape);
+                self.lengths = Some((shape.clone(), lengths));
+                lengths
+            }
+        }
+    }
+
+    /// Records the bake [`ShadowCache::sync`] marked, if any, drawing `mesh`
+    /// with `group` (the frame's bindings with the stand-in for the cache);
+    /// returns the layers baked. `pipeline` builds the bake pipeline for
+    /// (lights, lookups per light) the first time it is needed.
+    pub fn encode(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        mesh: &GpuMesh,
+        group: &wgpu::BindGroup,
+        pipeline: impl FnOnce(u32, u32) -> wgpu::RenderPipeline,
+    ) -> u64 {
+        let Some(wanted) = self.pending.take() else { return 0 };
+        let pipeline = self
+            .pipelines
+            .entry((wanted.light_count, wanted.taps))
+            .or_insert_with(|| pipeline(wanted.light_count, wanted.taps));
+        for (layer, view) in self.layer_views.iter().enumerate() {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("phongmix shadow cache"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::WHITE),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, group, &[]);
+            for (slot, buffer) in mesh.streams.iter().enumerate() {
+                pass.set_vertex_buffer(slot as u32, buffer.slice(..));
+            }
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            let layer = layer as u32;
+            pass.draw_indexed(0..mesh.index_count, 0, layer..layer + 1);
+        }
+        let baked = self.layer_views.len() as u64;
+        self.baked = Some(wanted);
+        baked
+    }
+
+    /// The cache's layers, for the frame's bind group.
+    pub fn array_view(&self) -> &wgpu::TextureView {
+        &self.array_view
+    }
+
+    /// A layer to bind in the cache's place while it is the bake's target.
+    pub fn stand_in(&self) -> &wgpu::TextureView {
+        &self.stand_in
+    }
+
+    /// The bilinear sampler that reads the cache, addressed like the paint layer.
+    pub fn sampler(&mut self, device: &wgpu::Device, addressing: Addressing) -> wgpu::Sampler {
+        self.samplers
+            .entry(addressing)
+            .or_insert_with(|| mask_texture::sampler(device, MaskFilter::Bilinear, addressing))
+            .clone()
+    }
+}
