@@ -22,12 +22,12 @@ fn world_lit_tube() -> Scene {
     scene
 }
 
-/// Five lights, only the last casting a shadow: its visibility lives in the
-/// cache's second layer.
-fn fifth_light_shadowed() -> Scene {
+/// Eight lights, only the last casting a shadow: its visibility lives in
+/// the last channel of the cache's second layer.
+fn last_light_shadowed() -> Scene {
     let mut scene = Scene::default();
-    let dim = Light { intensity: 0.15, space: LightSpace::World, ..Light::default() };
-    scene.lights = vec![dim; 4];
+    let dim = Light { intensity: 0.08, space: LightSpace::World, ..Light::default() };
+    scene.lights = vec![dim; 7];
     scene.lights.push(Light {
         kind: LightKind::Directional,
         position: Vec3::new(-0.4, 0.6, 1.0),
@@ -57,7 +57,7 @@ fn reference(scene: &Scene) -> image::RgbaImage {
 
 #[test]
 fn the_cached_shadows_are_the_maps_shadows() {
-    for (name, scene) in [("two lights", world_lit_tube()), ("the fifth light", fifth_light_shadowed())] {
+    for (name, scene) in [("two lights", world_lit_tube()), ("the eighth light", last_light_shadowed())] {
         let (direct, cached) = direct_and_cached(&scene);
         let exact = reference(&scene);
         let unshadowed = {
