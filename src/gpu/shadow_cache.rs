@@ -16,6 +16,7 @@ use eframe::wgpu;
 
 use super::mask_texture;
 use super::mesh_buffers::GpuMesh;
+use super::shadow_maps::{Layers, layered_texture};
 use crate::geometry;
 use crate::mask::Addressing;
 use crate::scene::{MAX_LIGHTS, MaskFilter, Scene, Shape};
@@ -77,35 +78,8 @@ pub(super) struct ShadowCache {
     last_redrawn: bool,
 }
 
-fn layers_texture(
-    device: &wgpu::Device,
-    (width, height, layers): (u32, u32, u32),
-) -> (wgpu::Texture, wgpu::TextureView, Vec<wgpu::TextureView>) {
-    let texture = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("phongmix shadow cache"),
-        size: wgpu::Extent3d { width, height, depth_or_array_layers: layers },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: FORMAT,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-        view_formats: &[],
-    });
-    let array_view = texture.create_view(&wgpu::TextureViewDescriptor {
-        dimension: Some(wgpu::TextureViewDimension::D2Array),
-        ..Default::default()
-    });
-    let layer_views = (0..layers)
-        .map(|layer| {
-            texture.create_view(&wgpu::TextureViewDescriptor {
-                dimension: Some(wgpu::TextureViewDimension::D2),
-                base_array_layer: layer,
-                array_layer_count: Some(1),
-                ..Default::default()
-            })
-        })
-        .collect();
-    (texture, array_view, layer_views)
+fn layers_texture(device: &wgpu::Device, size: (u32, u32, u32)) -> Layers {
+    layered_texture(device, "phongmix shadow cache", FORMAT, size)
 }
 
 impl ShadowCache {

@@ -41,18 +41,24 @@ pub(super) struct ShadowMaps {
     revision: u64,
 }
 
-fn depth_texture(
+/// A texture of `layers` layers of `format`, drawn into and sampled: its
+/// array view (for a bind group) and one view per layer (to draw into).
+pub(super) type Layers = (wgpu::Texture, wgpu::TextureView, Vec<wgpu::TextureView>);
+
+/// [`Layers`] of `width` × `height` texels in `format`, named `label`.
+pub(super) fn layered_texture(
     device: &wgpu::Device,
-    resolution: u32,
-    layers: u32,
-) -> (wgpu::Texture, wgpu::TextureView, Vec<wgpu::TextureView>) {
+    label: &str,
+    format: wgpu::TextureFormat,
+    (width, height, layers): (u32, u32, u32),
+) -> Layers {
     let texture = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("phongmix shadow maps"),
-        size: wgpu::Extent3d { width: resolution, height: resolution, depth_or_array_layers: layers },
+        label: Some(label),
+        size: wgpu::Extent3d { width, height, depth_or_array_layers: layers },
         mip_level_count: 1,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
-        format: wgpu::TextureFormat::Depth32Float,
+        format,
         usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
         view_formats: &[],
     });
@@ -71,6 +77,10 @@ fn depth_texture(
         })
         .collect();
     (texture, array_view, layer_views)
+}
+
+fn depth_texture(device: &wgpu::Device, resolution: u32, layers: u32) -> Layers {
+    layered_texture(device, "phongmix shadow maps", wgpu::TextureFormat::Depth32Float, (resolution, resolution, layers))
 }
 
 fn matrices_buffer(device: &wgpu::Device, label: &str) -> wgpu::Buffer {
