@@ -10,13 +10,17 @@
 //! the report is each variant's median and its ratio to the one-light
 //! scene. `cargo bench --bench lights`.
 
-use std::time::{Duration, Instant};
+#[path = "support/mod.rs"]
+mod support;
+
+use std::time::Instant;
 
 use glam::Vec3;
 use phongmix::accuracy::process_cpu;
 use phongmix::gpu::{COLOR_FORMAT, OffscreenRenderer};
 use phongmix::mask::BlendMask;
 use phongmix::scene::{Light, LightKind, LightSpace, Scene};
+use support::median_ms;
 
 const ROUNDS: usize = 24;
 const WARM_UP: usize = 4;
@@ -53,11 +57,6 @@ fn scenes() -> Vec<(&'static str, Scene)> {
     ]
 }
 
-fn median(mut times: Vec<Duration>) -> f64 {
-    times.sort();
-    times[times.len() / 2].as_secs_f64() * 1e3
-}
-
 fn main() {
     if std::env::args().any(|a| a == "--list") {
         return;
@@ -89,12 +88,12 @@ fn main() {
     println!("{}; {}×{}, median of {ROUNDS} rotating rounds", offscreen.context.adapter_summary(), SIZE.0, SIZE.1);
     println!("| scene | features | frame (wall) | × one light | process CPU | × one light |");
     println!("| --- | --- | --- | --- | --- | --- |");
-    let (base, base_cpu) = (median(times[0].clone()), median(cpu[0].clone()));
+    let (base, base_cpu) = (median_ms(times[0].clone()), median_ms(cpu[0].clone()));
     for (i, (((name, scene), t), c)) in scenes.iter().zip(times).zip(cpu).enumerate() {
         let renderer = if i == last { &mut redrawing } else { &mut offscreen };
         renderer.draw(scene, &mask, SIZE, COLOR_FORMAT).map(|_| ()).expect("draw");
         let key = renderer.renderer.features().map(|f| f.to_string()).unwrap_or_default();
-        let (m, c) = (median(t), median(c));
+        let (m, c) = (median_ms(t), median_ms(c));
         println!("| {name} | {key} | {m:.1} ms | {:.2}× | {c:.1} ms | {:.2}× |", m / base, c / base_cpu);
     }
 }

@@ -7,12 +7,16 @@
 //! same renderer and target (alternating which goes first); the report is the
 //! median of each and their ratio. `cargo bench --bench specialization`.
 
+#[path = "support/mod.rs"]
+mod support;
+
 use std::time::{Duration, Instant};
 
 use glam::Vec3;
 use phongmix::gpu::{COLOR_FORMAT, OffscreenRenderer, Specialization};
 use phongmix::mask::BlendMask;
 use phongmix::scene::Scene;
+use support::median_ms;
 
 const ROUNDS: usize = 40;
 const WARM_UP: usize = 5;
@@ -38,11 +42,6 @@ fn frame(
     let start = Instant::now();
     offscreen.draw(scene, mask, SIZE, COLOR_FORMAT).map(|_| ()).expect("draw");
     start.elapsed()
-}
-
-fn median(mut times: Vec<Duration>) -> f64 {
-    times.sort();
-    times[times.len() / 2].as_secs_f64() * 1e3
 }
 
 fn main() {
@@ -74,7 +73,7 @@ fn main() {
         offscreen.renderer.set_specialization(Specialization::ByScene);
         offscreen.draw(&scene, &mask, SIZE, COLOR_FORMAT).map(|_| ()).expect("draw");
         let key = offscreen.renderer.features().map(|f| f.key()).unwrap_or_default();
-        let (a, b) = (median(specialized), median(full));
+        let (a, b) = (median_ms(specialized), median_ms(full));
         println!("| {name} | {key} | {a:.1} ms | {b:.1} ms | {:.2}× |", a / b);
     }
 }

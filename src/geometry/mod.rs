@@ -40,7 +40,7 @@ pub use model_mesh::{flip_facing, inward_share, model_mesh, prepared_model_mesh,
 pub use model_tangents::{face_average_tangents, mikk_tangents, uses_mikktspace};
 pub use occlusion::{generator_field, occlusion_field};
 pub use paint_space::{
-    MAX_DEFAULT_TEXELS, capped_layer_size, default_paint_layer_size, paint_layer_size, surface_atlas,
+    MAX_DEFAULT_TEXELS, SurfaceLengths, capped_layer_size, default_paint_layer_size, paint_layer_size, surface_atlas,
     surface_atlas_sized, surface_lengths,
 };
 pub use pick::{PickHit, PickIndex, Ray, pick};

@@ -21,6 +21,22 @@ pub fn surface_lengths(shape: &Shape) -> (f64, f64) {
     super::surface_of(shape).paint_lengths()
 }
 
+/// [`surface_lengths`] of the last shape asked about: measured again only
+/// when the shape changes (about 3 ms for the tube), for the paint layer's
+/// sizing and the shadow cache's extent.
+#[derive(Clone, Debug, Default)]
+pub struct SurfaceLengths(Option<(Shape, (f64, f64))>);
+
+impl SurfaceLengths {
+    /// `shape`'s [`surface_lengths`], measured once per shape.
+    pub fn of(&mut self, shape: &Shape) -> (f64, f64) {
+        match &self.0 {
+            Some((s, lengths)) if s == shape => *lengths,
+            _ => self.0.insert((shape.clone(), surface_lengths(shape))).1,
+        }
+    }
+}
+
 /// [`surface_lengths`] of a parametric surface, measured along its lines.
 pub(super) fn grid_lengths(surface: &Surface) -> (f64, f64) {
     let (n, m) = LENGTH_SAMPLES;

@@ -19,7 +19,7 @@ use super::mesh_buffers::GpuMesh;
 use super::shadow_maps::{Layers, layered_texture};
 use crate::geometry;
 use crate::mask::Addressing;
-use crate::scene::{MAX_LIGHTS, MaskFilter, Scene, Shape};
+use crate::scene::{MAX_LIGHTS, MaskFilter, Scene};
 use crate::shading::shadow_cache::{cache_size, holds_cache};
 use crate::shading::shadows::ShadowLayout;
 
@@ -70,7 +70,7 @@ pub(super) struct ShadowCache {
     /// Bake pipelines by (lights, lookups per light).
     pipelines: HashMap<(u32, u32), wgpu::RenderPipeline>,
     /// The surface lengths of the last shape asked about.
-    lengths: Option<(Shape, (f64, f64))>,
+    lengths: geometry::SurfaceLengths,
     baked: Option<Baked>,
     /// The bake to record at the next encode.
     pending: Option<Baked>,
@@ -95,7 +95,7 @@ impl ShadowCache {
             stand_in,
             samplers: HashMap::new(),
             pipelines: HashMap::new(),
-            lengths: None,
+            lengths: Default::default(),
             baked: None,
             pending: None,
             last_redrawn: false,
@@ -123,7 +123,7 @@ impl ShadowCache {
         if !enabled || !settled || layout.views.is_empty() || !holds_cache(&scene.shape) {
             return (false, false);
         }
-        let lengths = self.lengths(&scene.shape);
+        let lengths = self.lengths.of(&scene.shape);
         let scale = f64::from(scene.model_scale.max_element());
         let (w, h) = cache_size(lengths, scale, f64::from(scene.bounding_radius()), layout.resolution);
         let side = device.limits().max_texture_dimension_2d;
@@ -149,17 +149,6 @@ impl ShadowCache {
             self.pending = Some(wanted);
         }
         (true, rebind)
-    }
-
-    fn lengths(&mut self, shape: &Shape) -> (f64, f64) {
-        match &self.lengths {
-            Some((s, lengths)) if s == shape => *lengths,
-            _ => {
-                let lengths = geometry::surface_lengths(shape);
-                self.lengths = Some((shape.clone(), lengths));
-                lengths
-            }
-        }
     }
 
     /// Records the bake [`ShadowCache::sync`] marked, if any, drawing `mesh`

@@ -74,7 +74,7 @@ pub struct PaintTool {
     /// The surface's positions at the paint layer's texels, for the shape and size it was made for.
     atlas: Option<(Shape, (u32, u32), Arc<SurfaceAtlas>)>,
     /// The surface's longest row and column (model units), for the shape they were measured on.
-    lengths: Option<(Shape, (f64, f64))>,
+    lengths: crate::geometry::SurfaceLengths,
 }
 
 impl Default for PaintTool {
@@ -99,7 +99,7 @@ impl Default for PaintTool {
             paint_image: Default::default(),
             mask_image: Default::default(),
             atlas: None,
-            lengths: None,
+            lengths: Default::default(),
         }
     }
 }
@@ -141,14 +141,7 @@ impl PaintTool {
     }
 
     pub(in crate::ui) fn lengths(&mut self, shape: &Shape) -> (f64, f64) {
-        match &self.lengths {
-            Some((s, lengths)) if s == shape => *lengths,
-            _ => {
-                let lengths = crate::geometry::surface_lengths(shape);
-                self.lengths = Some((shape.clone(), lengths));
-                lengths
-            }
-        }
+        self.lengths.of(shape)
     }
 
     /// The surface atlas of `shape` for a paint layer of `size`, built once per shape and size.
