@@ -5,17 +5,32 @@
 
 use rayon::prelude::*;
 
-/// An id per item, equal exactly where the keys are equal, and how many
-/// distinct keys there are.
+/// An id per item, equal exactly where the keys are equal, numbered in the
+/// order the items first use them (so what is near in the items' order is
+/// near in the ids'; sorted keys would scatter it), and how many distinct
+/// keys there are.
 pub(super) fn unique_ids<K: Ord + Copy + Send + Sync>(keys: &[K]) -> (Vec<u32>, usize) {
     let mut sorted: Vec<(K, u32)> = keys.par_iter().enumerate().map(|(i, &k)| (k, i as u32)).collect();
     sorted.par_sort_unstable_by(|a, b| a.0.cmp(&b.0));
-    let mut ids = vec![0u32; keys.len()];
+    let mut run_ids = vec![0u32; keys.len()];
     let mut count = 0usize;
     for run in sorted.chunk_by(|a, b| a.0 == b.0) {
-        run.iter().for_each(|&(_, i)| ids[i as usize] = count as u32);
+        run.iter().for_each(|&(_, i)| run_ids[i as usize] = count as u32);
         count += 1;
     }
+    let mut renumbered = vec![u32::MAX; count];
+    let mut next = 0u32;
+    let ids = run_ids
+        .iter()
+        .map(|&run| {
+            let id = &mut renumbered[run as usize];
+            if *id == u32::MAX {
+                *id = next;
+                next += 1;
+            }
+            *id
+        })
+        .collect();
     (ids, count)
 }
 
@@ -65,6 +80,7 @@ mod tests {
     fn equal_keys_share_an_id_and_buckets_keep_corner_order() {
         let (ids, count) = unique_ids(&[7, 3, 7, 9, 3]);
         assert_eq!(count, 3);
+        assert_eq!(ids, [0, 1, 0, 2, 1], "numbered in first-use order");
         assert_eq!((ids[0], ids[1], ids[3]), (ids[2], ids[4], ids[3]));
         assert!(ids[0] != ids[1] && ids[1] != ids[3] && ids[0] != ids[3]);
         let buckets = Buckets::of(6, 3, |c| [2, 0, 2, 1, 0, 2][c]);

@@ -11,6 +11,7 @@ mod frame;
 mod grouping;
 mod mesh;
 mod mesh_cache;
+mod mikktspace;
 mod model_atlas;
 mod model_import;
 mod model_mesh;

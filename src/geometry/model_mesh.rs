@@ -117,16 +117,28 @@ pub fn inward_share(data: &ModelData) -> f64 {
 
 /// Gives each corner the vertex of (its old vertex, `class[corner]`),
 /// creating one per distinct pair, and returns each new vertex's pair.
+///
+/// Most old vertices keep one class: its first (class, new vertex) sits in
+/// an array by old vertex, and only the pairs after it go through a map.
 fn split(w: &mut Working, class: &[u32]) -> Vec<(u32, u32)> {
-    let mut made: FxHashMap<(u32, u32), u32> =
-        FxHashMap::with_capacity_and_hasher(w.positions.len(), Default::default());
+    let mut first: Vec<(u32, u32)> = vec![(u32::MAX, u32::MAX); w.positions.len()];
+    let mut more: FxHashMap<(u32, u32), u32> = FxHashMap::default();
     let mut origin = Vec::with_capacity(w.positions.len());
     for (corner, index) in w.indices.iter_mut().enumerate() {
         let pair = (*index, class[corner]);
-        *index = *made.entry(pair).or_insert_with(|| {
+        let mut make = || {
             origin.push(pair);
             origin.len() as u32 - 1
-        });
+        };
+        let slot = &mut first[pair.0 as usize];
+        *index = if slot.1 == u32::MAX {
+            *slot = (pair.1, make());
+            slot.1
+        } else if slot.0 == pair.1 {
+            slot.1
+        } else {
+            *more.entry(pair).or_insert_with(make)
+        };
     }
     w.positions = gather(&w.positions, &origin);
     w.normals = w.normals.as_deref().map(|list| gather(list, &origin));

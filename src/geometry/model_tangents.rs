@@ -1,29 +1,20 @@
-//! Tangents of an imported model: MikkTSpace (`bevy_mikktspace`), the basis
-//! every baker and engine agrees on, run on all cores; face averages where
-//! the topology would make MikkTSpace quadratic.
-//!
-//! MikkTSpace's tangent at a corner depends only on the faces around that
-//! corner's vertex (as it welds vertices: equal position, normal and
-//! texture coordinate). So the faces are cut into ranges, and each range
-//! runs MikkTSpace on itself plus the faces that share a welded vertex with
-//! it (its halo): the range's own corners come out as one run over the
-//! whole mesh gives them, the halo's are discarded.
+//! Tangents of an imported model: MikkTSpace (phongmix's own run of it on
+//! all cores, `super::mikktspace`), the basis every baker and engine
+//! agrees on; face averages where the topology would make MikkTSpace
+//! quadratic.
 
 use glam::{Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
 use super::any_perpendicular;
-use super::grouping::{Buckets, unique_ids};
+use super::grouping::unique_ids;
+use super::mikktspace::{Input, corner_tangents};
 
 /// MikkTSpace's work grows with the square of the corners that share one
 /// vertex (its sub-groups compare every face around a vertex with every
 /// other); above this many times the corner count it would take, the
 /// tangents come from [`face_average_tangents`] instead (linear).
 const MIKK_WORK_PER_CORNER: u64 = 64;
-
-/// Below this many faces MikkTSpace runs once (a range's halo and the
-/// threads cost more than they save).
-const PARALLEL_MIN_FACES: usize = 1 << 15;
 
 /// A mesh's arrays, as the tangent passes read them.
 #[derive(Clone, Copy)]
@@ -46,7 +37,7 @@ pub fn mikk_tangents(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], indices
     if welds.work > MIKK_WORK_PER_CORNER * indices.len() as u64 {
         return face_average_tangents(positions, normals, uvs, indices);
     }
-    let mut tangents = mikktspace_tangents(mesh, &welds);
+    let mut tangents = vertex_tangents(mesh, &welds);
     for (t, n) in tangents.iter_mut().zip(normals) {
         if !(t.is_finite() && t.truncate().length_squared() > 1e-12) {
             *t = any_perpendicular(n.as_dvec3()).as_vec3().extend(1.0);
@@ -63,7 +54,8 @@ pub fn uses_mikktspace(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], indic
 }
 
 /// The vertices MikkTSpace welds (vertices with equal position, normal
-/// and texture coordinate): one id per corner, and Σ k² over them (k the
+/// and texture coordinate, compared as f32 values: −0 is 0, and a vertex
+/// with a NaN equals none): one id per corner, and Σ k² over them (k the
 /// corners sharing each), the measure of its work.
 struct Welds {
     ids: Vec<u32>,
@@ -78,7 +70,15 @@ impl Welds {
             .into_par_iter()
             .map(|i| {
                 let (p, n, t) = (mesh.positions[i], mesh.normals[i], mesh.uvs[i]);
-                [p.x, p.y, p.z, n.x, n.y, n.z, t.x, t.y].map(f32::to_bits)
+                let values = [p.x, p.y, p.z, n.x, n.y, n.z, t.x, t.y];
+                if values.iter().any(|v| v.is_nan()) {
+                    // NaN bits in every slot but the last: no finite vertex has them.
+                    let mut key = [u32::MAX; 8];
+                    key[7] = i as u32;
+                    return key;
+                }
+                // Adding 0 turns −0 into 0, as `==` sees them.
+                values.map(|v| (v + 0.0).to_bits())
             })
             .collect();
         let (vertex_ids, count) = unique_ids(&keys);
@@ -90,108 +90,24 @@ impl Welds {
 }
 
 /// MikkTSpace tangents per vertex (a vertex's last corner's, in face
-/// order, as one run writes them), handedness in `w`; zero where MikkTSpace gives none.
-fn mikktspace_tangents(mesh: Arrays, welds: &Welds) -> Vec<Vec4> {
-    let faces = mesh.indices.len() / 3;
-    in_ranges(mesh, welds, if faces < PARALLEL_MIN_FACES { faces.max(1) } else { RANGE_FACES })
-}
-
-/// Faces per range: MikkTSpace's time per face grows with the faces it is
-/// given, so ranges this small (with their halos) are faster in total than
-/// one per core, and a cancelled import stops within one range's time.
-const RANGE_FACES: usize = 16384;
-
-/// [`mikktspace_tangents`] over ranges of `per_range` faces.
-fn in_ranges(mesh: Arrays, welds: &Welds, per_range: usize) -> Vec<Vec4> {
-    let faces = mesh.indices.len() / 3;
-    let around = (faces > per_range).then(|| Buckets::of(welds.ids.len(), welds.count, |c| welds.ids[c]));
-    let starts: Vec<usize> = (0..faces).step_by(per_range).collect();
-    // The import's cancel request, polled before each range (on the pool's threads).
-    let cancel = crate::cancel::current();
-    let results: Vec<Vec<Option<Vec4>>> = starts
-        .par_iter()
-        .map(|&start| {
-            if cancel.is_cancelled() {
-                return Vec::new();
-            }
-            let range = start..(start + per_range).min(faces);
-            let subset = match &around {
-                Some(around) => with_halo(welds, around, &range),
-                None => (0..faces as u32).collect(),
-            };
-            run_mikktspace(mesh, &subset, &range)
-        })
-        .collect();
+/// order, as a run over the mesh writes them), handedness in `w`; zero
+/// where MikkTSpace gives none.
+fn vertex_tangents(mesh: Arrays, welds: &Welds) -> Vec<Vec4> {
+    let input = Input {
+        positions: mesh.positions,
+        normals: mesh.normals,
+        uvs: mesh.uvs,
+        indices: mesh.indices,
+        welded: &welds.ids,
+        welded_count: welds.count,
+    };
     let mut tangents = vec![Vec4::ZERO; mesh.positions.len()];
-    for (start, corners) in starts.iter().zip(&results) {
-        for (k, tangent) in corners.iter().enumerate() {
-            if let Some(t) = tangent {
-                tangents[mesh.indices[start * 3 + k] as usize] = *t;
-            }
+    for (corner, tangent) in corner_tangents(input).into_iter().enumerate() {
+        if tangent.w != 0.0 {
+            tangents[mesh.indices[corner] as usize] = tangent;
         }
     }
     tangents
-}
-
-/// The faces of `range` and every face sharing a welded vertex with one of
-/// them (found through `around`, the corners of each welded vertex), in
-/// the mesh's order.
-fn with_halo(welds: &Welds, around: &Buckets, range: &std::ops::Range<usize>) -> Vec<u32> {
-    let mut subset: Vec<u32> = welds.ids[range.start * 3..range.end * 3]
-        .iter()
-        .flat_map(|&w| around.bucket(w as usize).iter().map(|&corner| corner / 3))
-        .collect();
-    subset.sort_unstable();
-    subset.dedup();
-    subset
-}
-
-/// MikkTSpace over the faces `subset` (mesh face numbers, ascending), and
-/// the tangent it gives each corner of the faces of `range`.
-fn run_mikktspace(mesh: Arrays, subset: &[u32], range: &std::ops::Range<usize>) -> Vec<Option<Vec4>> {
-    struct Run<'a> {
-        mesh: Arrays<'a>,
-        subset: &'a [u32],
-        range: &'a std::ops::Range<usize>,
-        out: Vec<Option<Vec4>>,
-    }
-    impl Run<'_> {
-        fn vertex(&self, face: usize, vert: usize) -> usize {
-            self.mesh.indices[self.subset[face] as usize * 3 + vert] as usize
-        }
-    }
-    impl bevy_mikktspace::Geometry for Run<'_> {
-        fn num_faces(&self) -> usize {
-            self.subset.len()
-        }
-        fn num_vertices_of_face(&self, _face: usize) -> usize {
-            3
-        }
-        fn position(&self, face: usize, vert: usize) -> [f32; 3] {
-            self.mesh.positions[self.vertex(face, vert)].to_array()
-        }
-        fn normal(&self, face: usize, vert: usize) -> [f32; 3] {
-            self.mesh.normals[self.vertex(face, vert)].to_array()
-        }
-        fn tex_coord(&self, face: usize, vert: usize) -> [f32; 2] {
-            self.mesh.uvs[self.vertex(face, vert)].to_array()
-        }
-        fn set_tangent(&mut self, space: Option<bevy_mikktspace::TangentSpace>, face: usize, vert: usize) {
-            let mesh_face = self.subset[face] as usize;
-            if let Some(space) = space
-                && self.range.contains(&mesh_face)
-            {
-                // Its sign is glTF's `TANGENT.w`, phongmix's handedness (a
-                // test checks it against the exact surface and a mirrored mapping).
-                let tangent = Vec4::from_array(space.tangent_encoded());
-                self.out[(mesh_face - self.range.start) * 3 + vert] = Some(tangent);
-            }
-        }
-    }
-    let mut run = Run { mesh, subset, range, out: vec![None; range.len() * 3] };
-    // An error means no face has texture-space area: every vertex falls back.
-    let _ = bevy_mikktspace::generate_tangents(&mut run);
-    run.out
 }
 
 /// Tangents from each face's texture-space derivative (∂P/∂u), weighted by
@@ -241,33 +157,100 @@ pub fn face_average_tangents(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2],
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::model_samples;
+    use crate::geometry::{Mesh, model_samples};
 
-    /// MikkTSpace once over the whole mesh, as before ranges.
-    fn whole(mesh: Arrays) -> Vec<Vec4> {
-        let faces = mesh.indices.len() / 3;
-        let subset: Vec<u32> = (0..faces as u32).collect();
-        let corners = run_mikktspace(mesh, &subset, &(0..faces));
-        let mut tangents = vec![Vec4::ZERO; mesh.positions.len()];
-        for (k, t) in corners.iter().enumerate() {
-            if let Some(t) = t {
-                tangents[mesh.indices[k] as usize] = *t;
+    /// `bevy_mikktspace` over the whole mesh: the port phongmix's run follows.
+    fn reference(mesh: Arrays) -> Vec<Vec4> {
+        struct Run<'a>(Arrays<'a>, Vec<Vec4>);
+        impl bevy_mikktspace::Geometry for Run<'_> {
+            fn num_faces(&self) -> usize {
+                self.0.indices.len() / 3
+            }
+            fn num_vertices_of_face(&self, _face: usize) -> usize {
+                3
+            }
+            fn position(&self, face: usize, vert: usize) -> [f32; 3] {
+                self.0.positions[self.0.indices[face * 3 + vert] as usize].to_array()
+            }
+            fn normal(&self, face: usize, vert: usize) -> [f32; 3] {
+                self.0.normals[self.0.indices[face * 3 + vert] as usize].to_array()
+            }
+            fn tex_coord(&self, face: usize, vert: usize) -> [f32; 2] {
+                self.0.uvs[self.0.indices[face * 3 + vert] as usize].to_array()
+            }
+            fn set_tangent(&mut self, space: Option<bevy_mikktspace::TangentSpace>, face: usize, vert: usize) {
+                if let Some(space) = space {
+                    self.1[self.0.indices[face * 3 + vert] as usize] = Vec4::from_array(space.tangent_encoded());
+                }
             }
         }
-        tangents
+        let mut run = Run(mesh, vec![Vec4::ZERO; mesh.positions.len()]);
+        let _ = bevy_mikktspace::generate_tangents(&mut run);
+        run.1
+    }
+
+    /// Meshes that exercise every rule: a smooth knot, a creased box, a
+    /// knot with mirrored and collapsed texture coordinates, shared and
+    /// zero-area faces, and a duplicated vertex that welds.
+    fn hard_meshes() -> Vec<(String, Mesh)> {
+        let mut meshes: Vec<(String, Mesh)> =
+            [model_samples::torus_knot(256, 48), model_samples::rounded_box(1.0, 0.2, 6)]
+                .into_iter()
+                .map(|data| (data.name.clone(), super::super::model_mesh(&data, 30.0)))
+                .collect();
+        let mut odd = super::super::model_mesh(&model_samples::torus_knot(64, 12), 30.0);
+        let vertices = odd.positions.len();
+        for (k, uv) in odd.uvs.iter_mut().enumerate() {
+            match k % 7 {
+                0 => uv.x = 1.0 - uv.x,          // mirrored here and there
+                3 => *uv = Vec2::new(0.25, 0.5), // collapsed
+                _ => {}
+            }
+        }
+        // A degenerate face (two corners at one position), a face repeated,
+        // a vertex duplicated (welds with its original), a zero-area sliver.
+        odd.positions.push(odd.positions[0]);
+        odd.normals.push(odd.normals[0]);
+        odd.uvs.push(odd.uvs[0]);
+        let [a, b, c] = [odd.indices[0], odd.indices[1], odd.indices[2]];
+        odd.indices.extend([a, a, b, vertices as u32, b, c, a, b, c, b, c, b]);
+        meshes.push(("odd knot".into(), odd));
+        // Every face with a texture-space derivative (the vertex-by-vertex
+        // path), and an edge four faces share: a face repeated and reversed.
+        let mut shared = super::super::model_mesh(&model_samples::torus_knot(64, 12), 30.0);
+        let [a, b, c] = [shared.indices[30], shared.indices[31], shared.indices[32]];
+        shared.indices.extend([a, b, c, a, c, b]);
+        meshes.push(("knot with a shared edge".into(), shared));
+        // Two faces running one edge the same way (inconsistent winding, same
+        // texture orientation): MikkTSpace does not join them. Again with a
+        // face of no texture-space area beside them (the whole-mesh walk).
+        let folded = |sliver: bool| {
+            let positions = vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::new(0.0, -1.0, 0.5), Vec3::new(3.0, 0.0, 0.0)];
+            let uvs = vec![Vec2::ZERO, Vec2::new(1.0, 0.5), Vec2::Y, Vec2::new(0.2, 1.0), Vec2::ZERO];
+            let mut indices = vec![0, 1, 2, 0, 1, 3];
+            if sliver {
+                indices.extend([1, 4, 0]);
+            }
+            Mesh { normals: vec![Vec3::Z; 5], positions, uvs, indices, ..Mesh::default() }
+        };
+        meshes.push(("folded pair".into(), folded(false)));
+        meshes.push(("folded pair beside a sliver".into(), folded(true)));
+        meshes
     }
 
     #[test]
-    fn ranges_with_their_halos_give_what_one_run_over_the_whole_mesh_gives() {
-        // The knot (smooth, one piece) and the box (creases split its
-        // vertices; faces of one side fall into several ranges).
-        for data in [model_samples::torus_knot(256, 48), model_samples::rounded_box(1.0, 0.2, 6)] {
-            let mesh = super::super::model_mesh(&data, 30.0);
+    fn tangents_are_mikktspace_as_bevy_mikktspace_computes_them() {
+        for (name, mesh) in hard_meshes() {
             let arrays =
                 Arrays { positions: &mesh.positions, normals: &mesh.normals, uvs: &mesh.uvs, indices: &mesh.indices };
-            let welds = Welds::of(arrays);
-            let per_range = (mesh.indices.len() / 3).div_ceil(5);
-            assert_eq!(in_ranges(arrays, &welds, per_range), whole(arrays), "{}", data.name);
+            let ours = vertex_tangents(arrays, &Welds::of(arrays));
+            let theirs = reference(arrays);
+            let mut worst = 0.0f32;
+            for (v, (a, b)) in ours.iter().zip(&theirs).enumerate() {
+                assert_eq!(a.w, b.w, "{name}: handedness at vertex {v}: {a} vs {b}");
+                worst = worst.max((*a - *b).abs().max_element());
+            }
+            assert!(worst <= 1e-6, "{name}: tangents differ by up to {worst}");
         }
     }
 
