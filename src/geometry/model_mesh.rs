@@ -7,7 +7,7 @@
 //! - Texture coordinates: a box projection laid out as a 3 × 2 atlas (one
 //!   cell per axis direction, so no two faces share texels and painting
 //!   stays unambiguous), scaled by the model's largest extent.
-//! - Tangents: MikkTSpace (`bevy_mikktspace`), the tangent basis every
+//! - Tangents: MikkTSpace (`geometry::mikktspace`), the tangent basis every
 //!   baker and engine agrees on.
 
 use rayon::prelude::*;

@@ -16,6 +16,7 @@ pub mod export;
 mod gltf_check;
 mod gltf_file;
 mod obj_file;
+mod obj_number;
 mod obj_reader;
 mod obj_weld;
 mod stored;

@@ -11,6 +11,7 @@
 
 use rayon::prelude::*;
 
+use super::obj_number::parse_f32;
 use crate::budget::{self, BudgetError};
 
 /// A corner's 0-based indices: position, texture coordinate, normal ([`NONE`]: absent).
@@ -144,21 +145,25 @@ fn keyword(line: &[u8]) -> (&[u8], &[u8]) {
     let end = line.iter().position(u8::is_ascii_whitespace).unwrap_or(line.len());
     let (word, rest) = line.split_at(end);
     // A comment right after the keyword (`v# …`) ends it.
-    match memchr::memchr(b'#', word) {
+    match word.iter().position(|&b| b == b'#') {
         Some(hash) => (&word[..hash], &[]),
         None => (word, rest),
     }
 }
 
-/// The words after the keyword, up to a `#` comment, as text (None: not UTF-8).
-fn words(rest: &[u8]) -> Option<std::str::SplitAsciiWhitespace<'_>> {
-    let rest = memchr::memchr(b'#', rest).map_or(rest, |hash| &rest[..hash]);
-    Some(std::str::from_utf8(rest).ok()?.split_ascii_whitespace())
+/// The words after the keyword, up to a `#` comment (split at ASCII white
+/// space, as `str::split_ascii_whitespace` splits; a word that is not
+/// UTF-8 is no number and no corner). `comments`: whether the chunk has a
+/// `#` anywhere (most files have none, and then no line is searched for one).
+fn words(rest: &[u8], comments: bool) -> impl Iterator<Item = &[u8]> {
+    let rest = if comments { memchr::memchr(b'#', rest).map_or(rest, |hash| &rest[..hash]) } else { rest };
+    rest.split(u8::is_ascii_whitespace).filter(|w| !w.is_empty())
 }
 
 /// The first pass: how many positions, texture coordinates, normals and
 /// triangle corners a chunk defines.
 fn count(text: &[u8]) -> Counts {
+    let comments = memchr::memchr(b'#', text).is_some();
     let mut counts = [0; 4];
     for line in lines(text) {
         match keyword(line) {
@@ -166,8 +171,7 @@ fn count(text: &[u8]) -> Counts {
             (b"vt", _) => counts[1] += 1,
             (b"vn", _) => counts[2] += 1,
             (b"f", rest) => {
-                let rest = memchr::memchr(b'#', rest).map_or(rest, |hash| &rest[..hash]);
-                let corners = rest.split(u8::is_ascii_whitespace).filter(|w| !w.is_empty()).count();
+                let corners = words(rest, comments).count();
                 counts[3] += 3 * corners.saturating_sub(2);
             }
             _ => {}
@@ -198,21 +202,22 @@ fn parse_chunk(text: &[u8], counts: &Counts, base: &Counts, cancel: &crate::canc
         ..Chunk::default()
     };
     let mut face = Vec::new();
+    let comments = memchr::memchr(b'#', text).is_some();
     for (k, line) in lines(text).enumerate() {
         if k % POLL_LINES == 0 && cancel.is_cancelled() {
             return Err(Stop::Cancelled);
         }
         let (keyword, rest) = keyword(line);
         match keyword {
-            b"v" => chunk.positions.push(position(words(rest).ok_or(Stop::Malformed)?)?),
-            b"vt" => chunk.uvs.push(texcoord(words(rest).ok_or(Stop::Malformed)?)?),
-            b"vn" => chunk.normals.push(normal(words(rest).ok_or(Stop::Malformed)?)?),
+            b"v" => chunk.positions.push(position(words(rest, comments))?),
+            b"vt" => chunk.uvs.push(texcoord(words(rest, comments))?),
+            b"vn" => chunk.normals.push(normal(words(rest, comments))?),
             b"f" => {
                 let defined =
                     [base[0] + chunk.positions.len(), base[1] + chunk.uvs.len(), base[2] + chunk.normals.len()];
                 face.clear();
-                for word in words(rest).ok_or(Stop::Malformed)? {
-                    face.push(corner(word.as_bytes(), defined).ok_or(Stop::Malformed)?);
+                for word in words(rest, comments) {
+                    face.push(corner(word, defined).ok_or(Stop::Malformed)?);
                 }
                 if face.len() < 3 {
                     chunk.left_out += 1;
@@ -230,17 +235,17 @@ fn parse_chunk(text: &[u8], counts: &Counts, base: &Counts, cancel: &crate::canc
 }
 
 /// Up to 7 numbers into `out`: how many (None: one is no number, or more than 7).
-fn numbers<'a>(words: impl Iterator<Item = &'a str>, out: &mut [f32; 7]) -> Option<usize> {
+fn numbers<'a>(words: impl Iterator<Item = &'a [u8]>, out: &mut [f32; 7]) -> Option<usize> {
     let mut n = 0;
     for word in words {
-        *out.get_mut(n)? = word.parse().ok()?;
+        *out.get_mut(n)? = parse_f32(word)?;
         n += 1;
     }
     Some(n)
 }
 
 /// `v x y z`, `v x y z w` (divided by w ≠ 0) or `v x y z r g b`.
-fn position<'a>(words: impl Iterator<Item = &'a str>) -> Result<[f32; 3], Stop> {
+fn position<'a>(words: impl Iterator<Item = &'a [u8]>) -> Result<[f32; 3], Stop> {
     let mut v = [0.0; 7];
     match numbers(words, &mut v) {
         Some(3 | 6) => Ok([v[0], v[1], v[2]]),
@@ -250,7 +255,7 @@ fn position<'a>(words: impl Iterator<Item = &'a str>) -> Result<[f32; 3], Stop> 
 }
 
 /// `vt u`, `vt u v` or `vt u v w`.
-fn texcoord<'a>(words: impl Iterator<Item = &'a str>) -> Result<[f32; 2], Stop> {
+fn texcoord<'a>(words: impl Iterator<Item = &'a [u8]>) -> Result<[f32; 2], Stop> {
     let mut v = [0.0; 7];
     match numbers(words, &mut v) {
         Some(1..=3) => Ok([v[0], v[1]]),
@@ -259,7 +264,7 @@ fn texcoord<'a>(words: impl Iterator<Item = &'a str>) -> Result<[f32; 2], Stop> 
 }
 
 /// `vn x y z`.
-fn normal<'a>(words: impl Iterator<Item = &'a str>) -> Result<[f32; 3], Stop> {
+fn normal<'a>(words: impl Iterator<Item = &'a [u8]>) -> Result<[f32; 3], Stop> {
     let mut v = [0.0; 7];
     match numbers(words, &mut v) {
         Some(3) => Ok([v[0], v[1], v[2]]),

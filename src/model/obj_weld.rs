@@ -48,7 +48,8 @@ pub(super) fn weld(corners: &[Corner]) -> Result<(Vec<Corner>, Vec<u32>), Budget
         first[k as usize] = f;
     }
     let mut indices: Vec<u32> = budget::try_filled(what, corners.len(), 0)?;
-    let mut vertices = Vec::new();
+    let distinct = first.iter().enumerate().filter(|&(k, &f)| f as usize == k).count();
+    let mut vertices = budget::try_vec(what, distinct)?;
     for k in 0..corners.len() {
         let f = first[k] as usize;
         indices[k] = if f == k {
