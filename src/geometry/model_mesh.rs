@@ -54,6 +54,9 @@ pub fn model_mesh(data: &ModelData, crease_deg: f32) -> Mesh {
     let normals = w.normals.take().unwrap_or_default();
     let uvs = w.uvs.take().unwrap_or_default();
     let encoded = w.tangents.take().unwrap_or_else(|| mikk_tangents(&w.positions, &normals, &uvs, &w.indices));
+    if crate::cancel::requested() {
+        return Mesh::default();
+    }
     let tangents = encoded.iter().map(|t| t.truncate()).collect();
     let handedness = encoded.iter().map(|t| if t.w < 0.0 { -1.0 } else { 1.0 }).collect();
     Mesh { positions: w.positions, normals, tangents, handedness, uvs, indices: w.indices, resolution: (0, 0) }
@@ -170,12 +173,18 @@ const MAX_SEEDS: usize = 64;
 
 fn derive_normals(w: &mut Working, crease_deg: f32) {
     let faces = face_geometry(&w.positions, &w.indices);
+    if crate::cancel::requested() {
+        return;
+    }
     let cos_crease = f64::from(crease_deg.clamp(0.0, 180.0)).to_radians().cos();
     // Corners grouped by position (so seams in the texture coordinates do
     // not crease the shading), in face order within a position, then
     // clustered by face normal around each group's first face.
     let keys: Vec<[u32; 3]> = w.positions.par_iter().map(|p| [p.x, p.y, p.z].map(f32::to_bits)).collect();
     let (position_ids, groups) = unique_ids(&keys);
+    if crate::cancel::requested() {
+        return;
+    }
     let buckets = Buckets::of(w.indices.len(), groups, |c| position_ids[w.indices[c] as usize]);
     let mut class = vec![0u32; w.indices.len()];
     let mut sums: Vec<DVec3> = Vec::new();

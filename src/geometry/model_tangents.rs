@@ -34,6 +34,9 @@ struct Arrays<'a> {
 pub fn mikk_tangents(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], indices: &[u32]) -> Vec<Vec4> {
     let mesh = Arrays { positions, normals, uvs, indices };
     let welds = Welds::of(mesh);
+    if crate::cancel::requested() {
+        return Vec::new();
+    }
     if welds.work > MIKK_WORK_PER_CORNER * indices.len() as u64 {
         return face_average_tangents(positions, normals, uvs, indices);
     }

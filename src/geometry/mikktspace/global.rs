@@ -20,9 +20,14 @@ pub(super) fn corner_tangents(mesh: &Input, good: &[u32], triangles: &mut [Trian
     }
     let groups = Groups::build(triangles, &neighbours, &welded);
     let triangles = &*triangles;
+    // The import's cancel request, polled for each group (on the pool's threads).
+    let cancel = crate::cancel::current();
     let spaces: Vec<GroupTangent> = (0..groups.heads.len())
         .into_par_iter()
         .map_init(Scratch::default, |scratch, g| {
+            if cancel.is_cancelled() {
+                return GroupTangent::One(Vec4::ZERO);
+            }
             group_tangent(groups.members(g), groups.heads[g], mesh, triangles, scratch)
         })
         .collect();

@@ -25,8 +25,10 @@ pub(super) fn corner_tangents(mesh: &Input, good: &[u32], triangles: &[Triangle]
     let around = Buckets::of(good.len() * 3, mesh.welded_count, welded);
     let mut result = vec![Vec4::ZERO; around.order.len()];
     let tasks = split_by_vertices(&around, &mut result);
+    // The import's cancel request, polled before each task (on the pool's threads).
+    let cancel = crate::cancel::current();
     tasks.into_par_iter().for_each_init(Around::default, |around_vertex, (vertices, slots)| {
-        if crate::cancel::requested() {
+        if cancel.is_cancelled() {
             return;
         }
         let base = around.offsets[vertices.start] as usize;

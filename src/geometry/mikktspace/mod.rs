@@ -127,6 +127,9 @@ pub(in crate::geometry) fn corner_tangents(mesh: Input) -> Vec<Vec4> {
     let (good, degenerate): (Vec<u32>, Vec<u32>) =
         (0..faces as u32).into_par_iter().partition(|&f| !is_degenerate(&mesh, f as usize));
     let mut triangles: Vec<Triangle> = good.par_iter().map(|&f| triangle(&mesh, f as usize)).collect();
+    if crate::cancel::requested() {
+        return Vec::new();
+    }
     let mut out = if triangles.iter().any(|t| t.group_with_any) {
         global::corner_tangents(&mesh, &good, &mut triangles)
     } else {
