@@ -10,6 +10,7 @@
 //! distance to the cell's two triangles.
 
 use glam::{DVec2, DVec3};
+use rayon::prelude::*;
 
 use crate::geometry::auto::ScreenView;
 use crate::geometry::auto::samples::second_derivatives;
@@ -21,7 +22,6 @@ pub fn analytic_error(shape: &Shape) -> f64 {
     let surface = Surface::new(shape);
     let (n, m) = shape.resolution();
     let (h, k) = (1.0 / f64::from(n), 1.0 / f64::from(m));
-    let mut worst = 0.0f64;
     // Each edge's error is evaluated at its own midpoint: the edge along s
     // at (i + ½, j), the edge around at (i, j + ½), the anti-diagonal at the
     // cell centre.
@@ -29,18 +29,21 @@ pub fn analytic_error(shape: &Shape) -> f64 {
         let (ss, st, tt) = second_derivatives(&surface, uv);
         combine(ss, st, tt).dot(surface.eval(uv).normal).abs()
     };
-    for i in 0..n {
-        for j in 0..m {
-            let (s, t) = (f64::from(i) * h, f64::from(j) * k);
-            let along = normal_error(DVec2::new(s + h / 2.0, t), &|ss, _, _| ss * h * h / 8.0);
-            let around = normal_error(DVec2::new(s, t + k / 2.0), &|_, _, tt| tt * k * k / 8.0);
-            let diagonal = normal_error(DVec2::new(s + h / 2.0, t + k / 2.0), &|ss, st, tt| {
-                (ss * h * h - 2.0 * st * h * k + tt * k * k) / 8.0
-            });
-            worst = worst.max(along).max(around).max(diagonal);
-        }
-    }
-    worst
+    // Rows on all cores (the finest ladder mesh has 4096 × 64 cells).
+    (0..n)
+        .into_par_iter()
+        .map(|i| {
+            (0..m).fold(0.0f64, |worst, j| {
+                let (s, t) = (f64::from(i) * h, f64::from(j) * k);
+                let along = normal_error(DVec2::new(s + h / 2.0, t), &|ss, _, _| ss * h * h / 8.0);
+                let around = normal_error(DVec2::new(s, t + k / 2.0), &|_, _, tt| tt * k * k / 8.0);
+                let diagonal = normal_error(DVec2::new(s + h / 2.0, t + k / 2.0), &|ss, st, tt| {
+                    (ss * h * h - 2.0 * st * h * k + tt * k * k) / 8.0
+                });
+                worst.max(along).max(around).max(diagonal)
+            })
+        })
+        .reduce(|| 0.0, f64::max)
 }
 
 /// Distance from `p` to triangle (a, b, c) (Ericson, "Real-Time Collision Detection" 5.1.5).

@@ -54,6 +54,7 @@ pub(crate) fn time_in_rounds(
     let mut cpu = vec![Vec::new(); results.len()];
     let mut medians = vec![Vec::new(); results.len()];
     let mut counts = vec![FRAMES_PER_ROUND; results.len()];
+    let mut slow = vec![false; results.len()];
     without_shadow_cache(offscreen, |o| {
         for k in 0..ROUNDS {
             if !round(k) {
@@ -64,11 +65,15 @@ pub(crate) fn time_in_rounds(
                 let (drawn, at) = (level.apply(scene), level.timed_size(size));
                 if k == 0 {
                     // The warm-up's frames say how many fit the round's budget.
-                    let warm = frames(o, &drawn, mask, at, 0, WARM_UP_FRAMES)?;
-                    counts[i] = frames_within_budget(median(warm.times));
+                    let warm = warm_up(o, &drawn, mask, at)?;
+                    slow[i] = warm.iter().sum::<f64>() / warm.len().max(1) as f64 >= ROUND_BUDGET_MS;
+                    counts[i] = frames_within_budget(median(warm));
                 }
-                // The first frame after another level's re-uploads its mesh: warm up each later round.
-                let warm = usize::from(k > 0);
+                // The first frame after another level's re-uploads its mesh: warm up each
+                // later round, but for a frame slower than the round's budget (the upload
+                // is outside the GPU timestamps around the render pass, and a few
+                // per cent of such a frame's CPU time).
+                let warm = usize::from(k > 0 && !slow[i]);
                 let timed = frames(o, &drawn, mask, at, warm, counts[i])?;
                 medians[i].push(median(timed.times.clone()));
                 all[i].extend(timed.times);
@@ -96,6 +101,21 @@ pub(crate) fn time_in_rounds(
         }
     }
     Ok(())
+}
+
+/// Warm-up frames' times (ms): up to [`WARM_UP_FRAMES`], fewer once they
+/// have taken [`ROUND_BUDGET_MS`] (a frame that slow is warm after one).
+fn warm_up(
+    offscreen: &mut OffscreenRenderer,
+    scene: &Scene,
+    mask: BlendLayers<'_>,
+    size: (u32, u32),
+) -> Result<Vec<f64>, GpuError> {
+    let mut times = Vec::with_capacity(WARM_UP_FRAMES);
+    while times.len() < WARM_UP_FRAMES && times.iter().sum::<f64>() < ROUND_BUDGET_MS {
+        times.extend(frames(offscreen, scene, mask, size, 0, 1)?.times);
+    }
+    Ok(times)
 }
 
 /// How many frames of `estimate_ms` each fit [`ROUND_BUDGET_MS`] (1 to [`FRAMES_PER_ROUND`]).
