@@ -5,10 +5,10 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 
-use phongmix::accuracy::ImageError;
 use phongmix::accuracy::ladder::{self, LevelResult};
 use phongmix::accuracy::report;
 use phongmix::accuracy::search::{self, Goal};
+use phongmix::accuracy::{ImageError, ReferenceMemo};
 use phongmix::fsio::{self, shown};
 use phongmix::gpu::OffscreenRenderer;
 use phongmix::mask::BlendLayers;
@@ -72,13 +72,20 @@ fn ladder_report(
         eprintln!("skipped: {reason}");
     }
     let bar = progress_bar(0);
-    let (results, floor) =
-        ladder::run_with_floor(offscreen, scene, layers, size, &levels, &mut |done, total, name| {
+    let (results, floor) = ladder::run_with_floor(
+        offscreen,
+        scene,
+        layers,
+        size,
+        &levels,
+        &mut ReferenceMemo::default(),
+        &mut |done, total, name| {
             bar.set_length(total as u64);
             bar.set_position(done as u64);
             bar.set_message(name.to_owned());
             true
-        })?;
+        },
+    )?;
     bar.finish_with_message("done");
     let mut md = report::markdown(&results, &floor, &format!("{context}\n\n{}", report::floor_line(&floor)));
     for reason in &skipped {

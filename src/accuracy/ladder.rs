@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use super::levels::resolutions;
 pub use super::levels::{Dimension, Level, levels, shadow_levels, shadows_label};
 pub(crate) use super::timing::time_level;
-use super::{geometric, image_error};
+use super::{ReferenceMemo, geometric, image_error};
 use crate::geometry;
 use crate::gpu::{GpuError, OffscreenRenderer};
 use crate::mask::BlendLayers;
@@ -186,20 +186,24 @@ pub fn run<'a>(
     levels: &[Level],
     progress: &mut dyn FnMut(usize, usize, &str) -> bool,
 ) -> Result<Vec<LevelResult>, GpuError> {
-    Ok(run_from_one_reference(offscreen, scene, mask.into(), size, levels, false, progress)?.0)
+    let mut memo = ReferenceMemo::default();
+    Ok(run_from_one_reference(offscreen, scene, mask.into(), size, levels, (false, &mut memo), progress)?.0)
 }
 
 /// [`run`], then the reference's own floor, from one reference image
-/// (rendered once for both); `progress` counts every step, the floor's too.
+/// (rendered once for both, and taken from `memo` when an earlier run kept
+/// it for the same scene, images and size); `progress` counts every step,
+/// the floor's too.
 pub fn run_with_floor<'a>(
     offscreen: &mut OffscreenRenderer,
     scene: &Scene,
     mask: impl Into<BlendLayers<'a>>,
     size: (u32, u32),
     levels: &[Level],
+    memo: &mut ReferenceMemo,
     progress: &mut dyn FnMut(usize, usize, &str) -> bool,
 ) -> Result<(Vec<LevelResult>, super::ImageError), GpuError> {
-    let (results, floor) = run_from_one_reference(offscreen, scene, mask.into(), size, levels, true, progress)?;
+    let (results, floor) = run_from_one_reference(offscreen, scene, mask.into(), size, levels, (true, memo), progress)?;
     Ok((results, floor.unwrap_or(super::ImageError { flip_mean: 0.0, rmse: 0.0 })))
 }
 
@@ -211,21 +215,21 @@ fn run_from_one_reference(
     mask: BlendLayers<'_>,
     size: (u32, u32),
     levels: &[Level],
-    with_floor: bool,
+    (with_floor, memo): (bool, &mut ReferenceMemo),
     progress: &mut dyn FnMut(usize, usize, &str) -> bool,
 ) -> Result<(Vec<LevelResult>, Option<super::ImageError>), GpuError> {
     let total = levels.len() + 1 + super::timing::ROUNDS + usize::from(with_floor);
     if !progress(0, total, "f64 reference") {
         return Ok((Vec::new(), None));
     }
-    let reference = reference_image(scene, mask, size)?;
+    let reference = memo.reference(scene, mask, size, || reference_image(scene, mask, size))?;
     let results =
         run_against(offscreen, scene, mask, &reference, levels, &mut |done, _, name| progress(done, total, name))?;
     if !with_floor {
         return Ok((results, None));
     }
     progress(total - 1, total, "the reference's own error (8×8 samples per pixel)");
-    Ok((results, Some(reference_floor(scene, mask, &reference)?)))
+    Ok((results, Some(memo.floor(|| reference_floor(scene, mask, &reference))?)))
 }
 
 /// Every level against `reference` (`progress` as in [`run`], from 1).

@@ -6,6 +6,7 @@ pub mod hard_cases;
 pub mod inspect;
 pub mod ladder;
 pub mod levels;
+mod reference_memo;
 pub mod regions;
 pub mod report;
 pub mod search;
@@ -13,4 +14,5 @@ mod shadow_cases;
 mod timing;
 
 pub use crate::compare::{ImageError, flip_map, image_error};
+pub use reference_memo::ReferenceMemo;
 pub use timing::process_cpu;

@@ -262,3 +262,34 @@ fn the_best_configuration_measures_within_twice_the_reference_floor() {
         assert!(best.flip_mean <= 2.0 * floor, "{name}: best {} > 2 × floor {floor}", best.flip_mean);
     }
 }
+
+#[test]
+fn a_second_run_of_the_same_scene_reuses_the_reference_and_a_changed_one_does_not() {
+    let (scene, mask) = (Scene::default(), BlendMask::default());
+    let mut offscreen = crate::support::offscreen();
+    let (levels, _) = ladder::levels(&scene, offscreen.renderer.supports_f16());
+    let levels = &levels[..2];
+    let size = (48, 36);
+    let mut memo = phongmix::accuracy::ReferenceMemo::default();
+    let mut run = |scene: &Scene, mask: &BlendMask, memo: &mut phongmix::accuracy::ReferenceMemo| {
+        ladder::run_with_floor(&mut offscreen, scene, mask, size, levels, memo, &mut |_, _, _| true).unwrap()
+    };
+    let (first, floor) = run(&scene, &mask, &mut memo);
+    let (again, floor_again) = run(&scene, &mask, &mut memo);
+    assert_eq!(memo.computed(), 1, "the same scene, images and size: one reference");
+    assert_eq!(floor, floor_again, "the floor is kept with it");
+    for (a, b) in first.iter().zip(&again) {
+        assert_eq!(a.flip_mean, b.flip_mean, "{}: the same reference, the same error", a.level.name);
+    }
+    // Another light, other images (a new revision), another size: each renders again.
+    let mut lit = scene.clone();
+    lit.lights[0].color = glam::Vec3::new(1.0, 0.5, 0.25);
+    run(&lit, &mask, &mut memo);
+    assert_eq!(memo.computed(), 2);
+    let repainted = BlendMask::default();
+    run(&lit, &repainted, &mut memo);
+    assert_eq!(memo.computed(), 3, "a mask of another revision");
+    let (_, lit_floor) = run(&lit, &repainted, &mut memo);
+    assert_eq!(memo.computed(), 3);
+    assert_ne!(lit_floor, floor, "the floor is the lit scene's, not the first one's");
+}

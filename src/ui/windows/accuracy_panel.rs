@@ -3,15 +3,15 @@
 //! button, plots FLIP error against frame time with the Pareto front, applies
 //! a level on click, and overlays a level's FLIP map on the viewport.
 
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, TryRecvError};
+use std::sync::{Arc, Mutex};
 
 use eframe::egui;
 
-use crate::accuracy::ImageError;
 use crate::accuracy::ladder::{self, Level, LevelResult};
 use crate::accuracy::search::{self, Goal};
+use crate::accuracy::{ImageError, ReferenceMemo};
 use crate::gpu::OffscreenRenderer;
 use crate::mask::{BlendLayers, SceneTextures, TexturesRevision};
 use crate::scene::Scene;
@@ -43,6 +43,7 @@ fn measure(
     layers: BlendLayers<'_>,
     size: (u32, u32),
     goal: Option<Goal>,
+    memo: &mut ReferenceMemo,
     progress: &mut dyn FnMut(usize, usize, &str) -> bool,
 ) -> Result<Outcome, crate::gpu::GpuError> {
     if let Some(goal) = goal {
@@ -51,7 +52,7 @@ fn measure(
         return Ok(Outcome { results: found.results, skipped: Vec::new(), floor: found.floor, search });
     }
     let (levels, skipped) = ladder::levels(scene, offscreen.renderer.supports_f16());
-    let (results, floor) = ladder::run_with_floor(offscreen, scene, layers, size, &levels, progress)?;
+    let (results, floor) = ladder::run_with_floor(offscreen, scene, layers, size, &levels, memo, progress)?;
     Ok(Outcome { results, skipped, floor, search: None })
 }
 
@@ -92,11 +93,24 @@ pub struct AccuracyPanel {
     legend: Option<egui::TextureHandle>,
     /// The reference's own error in the last run.
     floor: Option<ImageError>,
+    /// The last run's reference and floor, reused by the next run of the same scene.
+    memo: Arc<Mutex<ReferenceMemo>>,
     /// Auto quality: the goal, the search's last choice and what it applied.
     pub(in crate::ui) auto: crate::ui::windows::auto_quality::AutoQuality,
 }
 
-fn spawn(ctx: egui::Context, scene: Scene, textures: SceneTextures, size: (u32, u32), goal: Option<Goal>) -> Job {
+/// What a run is asked to measure: the scene, its images, the size, the
+/// goal (None: the ladder) and the reference kept from the last run.
+struct Ask {
+    scene: Scene,
+    textures: SceneTextures,
+    size: (u32, u32),
+    goal: Option<Goal>,
+    memo: Arc<Mutex<ReferenceMemo>>,
+}
+
+fn spawn(ctx: egui::Context, ask: Ask) -> Job {
+    let Ask { scene, textures, size, goal, memo } = ask;
     let (tx, rx) = std::sync::mpsc::channel();
     let cancel = Arc::new(AtomicBool::new(false));
     let stop = Arc::clone(&cancel);
@@ -107,7 +121,10 @@ fn spawn(ctx: egui::Context, scene: Scene, textures: SceneTextures, size: (u32, 
                 ctx.request_repaint();
                 !stop.load(Ordering::Relaxed)
             };
-            measure(&mut offscreen, &scene, textures.layers(), size, goal, &mut progress).map_err(|e| e.to_string())
+            // One run at a time: the lock is the run's.
+            let mut memo = memo.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+            measure(&mut offscreen, &scene, textures.layers(), size, goal, &mut memo, &mut progress)
+                .map_err(|e| e.to_string())
         });
         let _ = tx.send(Message::Done(result));
         ctx.request_repaint();
@@ -204,7 +221,8 @@ impl AccuracyDesk<'_> {
             self.accuracy.size = (MEASURE_WIDTH, height);
             let (scene, textures, size) =
                 (self.work.scene.clone(), self.work.document.textures().clone(), self.accuracy.size);
-            self.accuracy.job = Some(spawn(ctx.clone(), scene, textures, size, goal));
+            let memo = Arc::clone(&self.accuracy.memo);
+            self.accuracy.job = Some(spawn(ctx.clone(), Ask { scene, textures, size, goal, memo }));
             self.accuracy.measured = Some((self.work.scene.clone(), self.work.textures_revision()));
         }
     }
