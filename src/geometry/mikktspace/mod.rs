@@ -39,18 +39,27 @@ const LINEAR_THRESHOLD: f32 = -1.0;
 /// coordinate share one id).
 #[derive(Clone, Copy)]
 pub(in crate::geometry) struct Input<'a> {
+    /// Per-vertex positions, unit normals and texture coordinates.
     pub positions: &'a [Vec3],
+    /// See `positions`.
     pub normals: &'a [Vec3],
+    /// See `positions`.
     pub uvs: &'a [Vec2],
+    /// Three vertex numbers a triangle.
     pub indices: &'a [u32],
+    /// Each corner's welded vertex (one id per distinct position, normal
+    /// and texture coordinate), and how many there are.
     pub welded: &'a [u32],
+    /// See `welded`.
     pub welded_count: usize,
 }
 
 impl Input<'_> {
+    /// The position at a corner (a face's corners are 3f, 3f + 1, 3f + 2).
     pub(super) fn position(&self, corner: usize) -> Vec3 {
         self.positions[self.indices[corner] as usize]
     }
+    /// The unit normal at a corner.
     pub(super) fn normal(&self, corner: usize) -> Vec3 {
         self.normals[self.indices[corner] as usize]
     }
@@ -64,8 +73,9 @@ impl Input<'_> {
 pub(super) struct Triangle {
     /// Mesh face number.
     pub face: u32,
-    /// ∂P/∂s and ∂P/∂t, normalized, times the orientation's sign.
+    /// ∂P/∂s, normalized, times the orientation's sign.
     pub s: Vec3,
+    /// ∂P/∂t, likewise.
     pub t: Vec3,
     /// No usable texture-space derivative: joins whichever group reaches it.
     pub group_with_any: bool,
