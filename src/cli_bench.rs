@@ -104,12 +104,19 @@ fn search_report(
 ) -> Result<Measured> {
     let bar = progress_bar(0);
     bar.set_message("f64 reference (4×4 and 8×8 samples per pixel)");
-    let found = search::search(offscreen, scene, layers, size, goal, &mut |done, most, name| {
-        bar.set_position(done as u64);
-        bar.set_length(most as u64);
-        bar.set_message(name.to_owned());
-        true
-    })?;
+    let found = search::search(
+        offscreen,
+        scene,
+        layers,
+        (size, goal),
+        &mut ReferenceMemo::default(),
+        &mut |done, most, name| {
+            bar.set_position(done as u64);
+            bar.set_length(most as u64);
+            bar.set_message(name.to_owned());
+            true
+        },
+    )?;
     bar.finish_with_message("done");
     let md = report::search_markdown(&found, scene, context);
     let quality = found.chosen.map(|k| {

@@ -15,7 +15,7 @@
 //! in interleaved rounds, and the medians decide.
 
 use super::ladder::{self, Level, LevelResult};
-use super::{ImageError, image_error};
+use super::{ImageError, ReferenceMemo, image_error};
 use crate::geometry;
 use crate::gpu::{GpuError, OffscreenRenderer};
 use crate::mask::BlendLayers;
@@ -235,19 +235,21 @@ fn best_step(results: &[LevelResult], current: usize, candidates: &[usize], goal
 /// Searches configurations of `scene` for `goal` at `size`; `progress(done,
 /// most, name)` (renders done, at most how many there will be) is called
 /// before each measurement and may return false to stop
-/// (the choice is then made among what was measured).
+/// (the choice is then made among what was measured). The reference and
+/// its floor come from `memo` when an earlier run kept them for the same
+/// scene, images and size (and are kept there for the next).
 pub fn search<'a>(
     offscreen: &mut OffscreenRenderer,
     scene: &Scene,
     mask: impl Into<BlendLayers<'a>>,
-    size: (u32, u32),
-    goal: Goal,
+    (size, goal): ((u32, u32), Goal),
+    memo: &mut ReferenceMemo,
     progress: &mut dyn FnMut(usize, usize, &str) -> bool,
 ) -> Result<SearchResult, GpuError> {
     let mask = mask.into();
     let supports_f16 = offscreen.renderer.supports_f16();
-    let reference = ladder::reference_image(scene, mask, size)?;
-    let floor = ladder::reference_floor(scene, mask, &reference)?;
+    let reference = memo.reference(scene, mask, size, || ladder::reference_image(scene, mask, size))?;
+    let floor = memo.floor(|| ladder::reference_floor(scene, mask, &reference))?;
     let (levels, _) = ladder::levels(scene, supports_f16);
     let axes = Axes::of(scene, supports_f16);
     let most = most_renders(levels.len(), &axes);

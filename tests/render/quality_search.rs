@@ -7,24 +7,38 @@
 
 use crate::support::phongmix;
 
-use phongmix::accuracy::ladder;
 use phongmix::accuracy::search::{self, Goal, SearchResult};
+use phongmix::accuracy::{ReferenceMemo, ladder};
 use phongmix::mask::BlendMask;
 use phongmix::scene::Scene;
 
 const SIZE: (u32, u32) = (160, 120);
 
 fn run(goal: Goal) -> (SearchResult, Scene, BlendMask) {
+    let (found, scene, mask, _) = run_kept(goal);
+    (found, scene, mask)
+}
+
+/// [`run`], with the memo the search kept its reference in.
+fn run_kept(goal: Goal) -> (SearchResult, Scene, BlendMask, ReferenceMemo) {
     let mut offscreen = crate::support::offscreen();
     let (scene, mask) = (Scene::default(), BlendMask::default());
-    let found = search::search(&mut offscreen, &scene, &mask, SIZE, goal, &mut |_, _, _| true).unwrap();
-    (found, scene, mask)
+    let mut memo = ReferenceMemo::default();
+    let found = search::search(&mut offscreen, &scene, &mask, (SIZE, goal), &mut memo, &mut |_, _, _| true).unwrap();
+    (found, scene, mask, memo)
 }
 
 #[test]
 fn the_chosen_configuration_meets_its_target_and_beats_every_single_setting_level() {
     let target = 0.03;
-    let (found, scene, mask) = run(Goal::TargetFlip(target));
+    let (found, scene, mask, mut memo) = run_kept(Goal::TargetFlip(target));
+    // A ladder run after it on the same scene takes the search's reference and floor.
+    let mut offscreen = crate::support::offscreen();
+    let (levels, _) = ladder::levels(&scene, offscreen.renderer.supports_f16());
+    let (_, floor) =
+        ladder::run_with_floor(&mut offscreen, &scene, &mask, SIZE, &levels[..1], &mut memo, &mut |_, _, _| true)
+            .unwrap();
+    assert_eq!((memo.computed(), floor), (1, found.floor), "one reference for the search and the ladder");
     let chosen = &found.results[found.chosen.expect("a choice")];
     println!(
         "chosen {} FLIP {:.4} {:.2} ms of {} measured",

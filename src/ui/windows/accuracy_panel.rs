@@ -47,7 +47,7 @@ fn measure(
     progress: &mut dyn FnMut(usize, usize, &str) -> bool,
 ) -> Result<Outcome, crate::gpu::GpuError> {
     if let Some(goal) = goal {
-        let found = search::search(offscreen, scene, layers, size, goal, progress)?;
+        let found = search::search(offscreen, scene, layers, (size, goal), memo, progress)?;
         let search = Some((goal, found.chosen, found.met));
         return Ok(Outcome { results: found.results, skipped: Vec::new(), floor: found.floor, search });
     }
