@@ -24,6 +24,16 @@ fn progress_bar(length: usize) -> indicatif::ProgressBar {
     bar
 }
 
+/// A run's `progress(done, total, name)` shown on `bar` (never cancels).
+fn shown_on(bar: &indicatif::ProgressBar) -> impl FnMut(usize, usize, &str) -> bool + '_ {
+    |done, total, name| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+        bar.set_message(name.to_owned());
+        true
+    }
+}
+
 /// The ladder (no goal) or the search for `goal` on a preset (default: the seed's tube).
 pub fn bench(preset_path: Option<&Path>, size: (u32, u32), out: &Path, goal: Option<Goal>) -> Result<()> {
     let (scene, mask, paint) = crate::cli_scene::load(preset_path)?;
@@ -79,12 +89,7 @@ fn ladder_report(
         size,
         &levels,
         &mut ReferenceMemo::default(),
-        &mut |done, total, name| {
-            bar.set_length(total as u64);
-            bar.set_position(done as u64);
-            bar.set_message(name.to_owned());
-            true
-        },
+        &mut shown_on(&bar),
     )?;
     bar.finish_with_message("done");
     let mut md = report::markdown(&results, &floor, &format!("{context}\n\n{}", report::floor_line(&floor)));
@@ -104,19 +109,8 @@ fn search_report(
 ) -> Result<Measured> {
     let bar = progress_bar(0);
     bar.set_message("f64 reference (4×4 and 8×8 samples per pixel)");
-    let found = search::search(
-        offscreen,
-        scene,
-        layers,
-        (size, goal),
-        &mut ReferenceMemo::default(),
-        &mut |done, most, name| {
-            bar.set_position(done as u64);
-            bar.set_length(most as u64);
-            bar.set_message(name.to_owned());
-            true
-        },
-    )?;
+    let found =
+        search::search(offscreen, scene, layers, (size, goal), &mut ReferenceMemo::default(), &mut shown_on(&bar))?;
     bar.finish_with_message("done");
     let md = report::search_markdown(&found, scene, context);
     let quality = found.chosen.map(|k| {
