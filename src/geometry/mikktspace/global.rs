@@ -6,6 +6,7 @@
 use glam::Vec4;
 use rayon::prelude::*;
 
+use super::local::Around;
 use super::{GroupTangent, Input, NONE, Scratch, Triangle, group_tangent};
 use crate::geometry::grouping::Buckets;
 
@@ -41,51 +42,23 @@ pub(super) fn corner_tangents(mesh: &Input, good: &[u32], triangles: &mut [Trian
 }
 
 /// Each good triangle's neighbour across each edge (edge k runs from corner
-/// k to k + 1): the first later face in face order on the same welded edge,
-/// running it the other way, not yet paired. The edges are bucketed by
-/// their smaller welded vertex (a counting sort, in face order), and each
-/// bucket sorted by the other end.
+/// k to k + 1), as the faces around each welded vertex pair them
+/// ([`Around::pair`]: the one pairing rule both paths use): edge k is
+/// corner k's outgoing edge.
 fn neighbours(count: usize, welded_count: usize, welded: &impl Fn(usize, usize) -> u32) -> Vec<[u32; 3]> {
-    let ends = |e: usize| (welded(e / 3, e % 3), welded(e / 3, (e % 3 + 1) % 3));
-    let by_low = Buckets::of(count * 3, welded_count, |e| {
-        let (a, b) = ends(e);
-        a.min(b)
-    });
+    let welded = |corner: usize| welded(corner / 3, corner % 3);
+    let around = Buckets::of(count * 3, welded_count, welded);
     let mut neighbours = vec![[NONE; 3]; count];
-    let mut bucket: Vec<(u32, u32)> = Vec::new();
-    for edges in by_low.iter() {
-        bucket.clear();
-        bucket.extend(edges.iter().map(|&e| {
-            let (a, b) = ends(e as usize);
-            (a.max(b), e)
-        }));
-        bucket.sort_unstable();
-        for run in bucket.chunk_by(|a, b| a.0 == b.0) {
-            pair_faces(run, &ends, &mut neighbours);
+    let mut faces = Around::default();
+    for corners in around.iter() {
+        faces.pair(corners, &welded);
+        for (&corner, &partner) in corners.iter().zip(&faces.outgoing) {
+            if partner != NONE {
+                neighbours[corner as usize / 3][corner as usize % 3] = corners[partner as usize] / 3;
+            }
         }
     }
     neighbours
-}
-
-/// Pairs the faces of one welded edge (`run`: edge numbers g·3 + k, in face order).
-fn pair_faces(run: &[(u32, u32)], ends: &impl Fn(usize) -> (u32, u32), neighbours: &mut [[u32; 3]]) {
-    let slot = |e: u32| (e as usize / 3, e as usize % 3);
-    for (i, &(_, a)) in run.iter().enumerate() {
-        let (fa, ka) = slot(a);
-        if neighbours[fa][ka] != NONE {
-            continue;
-        }
-        let (from, to) = ends(a as usize);
-        let partner = run[i + 1..].iter().map(|&(_, b)| b).find(|&b| {
-            let (fb, kb) = slot(b);
-            neighbours[fb][kb] == NONE && ends(b as usize) == (to, from)
-        });
-        if let Some(b) = partner {
-            let (fb, kb) = slot(b);
-            neighbours[fa][ka] = fb as u32;
-            neighbours[fb][kb] = fa as u32;
-        }
-    }
 }
 
 /// MikkTSpace's groups: the faces around one welded vertex, connected

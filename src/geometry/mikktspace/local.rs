@@ -64,11 +64,11 @@ fn split_by_vertices<'a>(around: &Buckets, result: &'a mut [Vec4]) -> Vec<(Range
 
 /// One worker's buffers for the faces around one vertex (reused).
 #[derive(Default)]
-struct Around {
+pub(super) struct Around {
     /// (the edge's other welded end, the corner's place, outgoing from the vertex).
     edges: Vec<(u32, u32, bool)>,
     /// The neighbour across each corner's outgoing and incoming edge (places).
-    outgoing: Vec<u32>,
+    pub(super) outgoing: Vec<u32>,
     incoming: Vec<u32>,
     assigned: Vec<u32>,
     members: Vec<u32>,
@@ -122,7 +122,7 @@ impl Around {
     /// Pairs the faces around the vertex across each edge: on one welded
     /// edge, each face not yet paired with the first later face (in face
     /// order) that runs it the other way and is not paired either.
-    fn pair(&mut self, corners: &[u32], welded: &impl Fn(usize) -> u32) {
+    pub(super) fn pair(&mut self, corners: &[u32], welded: &impl Fn(usize) -> u32) {
         self.edges.clear();
         for (place, &corner) in corners.iter().enumerate() {
             let (face, k) = (corner as usize / 3 * 3, corner as usize % 3);
