@@ -30,9 +30,9 @@ fn import(c: &mut Criterion) {
     bare.normals = None;
     bare.tangents = None;
     group.bench_function("derive normals (30° crease) and MikkTSpace tangents", |b| {
-        b.iter(|| model_mesh(&bare, 30.0).vertex_count())
+        b.iter(|| model_mesh(&bare, 30.0).expect("within the memory budget").vertex_count())
     });
-    let mesh = model_mesh(&knot, 30.0);
+    let mesh = model_mesh(&knot, 30.0).expect("within the memory budget");
     group.bench_function("BVH build", |b| b.iter(|| TriangleBvh::new(&mesh)));
     group.finish();
     hostile(c, &bare);
@@ -45,16 +45,18 @@ fn hostile(c: &mut Criterion, knot: &model::ModelData) {
     let mut group = c.benchmark_group("hostile models, 1/4 M triangles");
     group.sample_size(10);
     let quarter = model::ModelData { indices: knot.indices[..TRIANGLES as usize * 3].to_vec(), ..knot.clone() };
-    group.bench_function("knot: derive normals and tangents", |b| b.iter(|| model_mesh(&quarter, 30.0).vertex_count()));
+    group.bench_function("knot: derive normals and tangents", |b| {
+        b.iter(|| model_mesh(&quarter, 30.0).expect("within the memory budget").vertex_count())
+    });
     let fan = samples::one_vertex_fan(TRIANGLES);
     group.bench_function("one-vertex fan: derive normals and tangents", |b| {
-        b.iter(|| model_mesh(&fan, 30.0).vertex_count())
+        b.iter(|| model_mesh(&fan, 30.0).expect("within the memory budget").vertex_count())
     });
     let bomb = samples::face_bomb_obj(TRIANGLES);
     group.bench_function("face bomb (one face repeated): parse and derive", |b| {
         b.iter(|| {
             let data = model::parse(bomb.as_bytes(), ModelFormat::Obj, Path::new("bomb.obj")).expect("parses");
-            model_mesh(&data, 30.0).vertex_count()
+            model_mesh(&data, 30.0).expect("within the memory budget").vertex_count()
         })
     });
     group.finish();

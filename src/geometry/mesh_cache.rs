@@ -209,7 +209,8 @@ mod tests {
         let shape = Shape::Model(crate::scene::ModelShape::of(&stored));
         let mut cache = MeshCache::default();
         let entry = cache.get(&shape).unwrap();
-        let prepared = crate::geometry::prepared_model_mesh(&stored, crate::scene::DEFAULT_CREASE_DEG);
+        let prepared = crate::geometry::prepared_model_mesh(&stored, crate::scene::DEFAULT_CREASE_DEG)
+            .expect("within the memory budget");
         assert!(Arc::ptr_eq(&entry.mesh, &prepared), "one drawn mesh on the CPU, shared");
     }
 

@@ -37,7 +37,10 @@ pub use mesh::{Mesh, grid_indices};
 pub use mesh_cache::{BACKGROUND_BUILD_VERTICES, MeshCache, ShapeMesh};
 pub use model_atlas::{UvCoverage, model_atlas, rasterize_uvs, triangle_texels};
 pub use model_import::{adopt_model, import_model};
-pub use model_mesh::{flip_facing, inward_share, model_mesh, prepared_model_mesh, prepared_model_mesh_facing};
+pub use model_mesh::{
+    derivation_bytes, flip_facing, inward_share, is_prepared, model_mesh, prepared_model_mesh,
+    prepared_model_mesh_facing,
+};
 pub use model_tangents::{face_average_tangents, mikk_tangents, uses_mikktspace};
 pub use occlusion::{generator_field, occlusion_field};
 pub use paint_space::{

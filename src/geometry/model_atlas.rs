@@ -62,11 +62,20 @@ impl UvCoverage {
     }
 }
 
+/// Bytes per texel [`model_atlas`] holds at its peak (see there).
+const ATLAS_BYTES_PER_TEXEL: u64 = 40;
+
 /// The paint atlas of `mesh` at a `width × height` layer, after asking the
 /// memory budget, with what its texture coordinates cover.
 pub fn model_atlas(mesh: &Mesh, width: u32, height: u32) -> Result<(SurfaceAtlas, UvCoverage), BudgetError> {
     let texels = u64::from(width) * u64::from(height);
-    budget::check(|| format!("the model's positions at a {width}×{height} paint layer"), texels * 20)?;
+    // Per texel at the peak: the rasterized position (16 bytes) with the
+    // atlas built from it (12 for the positions, 12 for their x, y, z
+    // planes); the gutter pass's copy (16) and strict flags (1) come before.
+    budget::check(
+        || format!("the model's positions at a {width}×{height} paint layer"),
+        texels * ATLAS_BYTES_PER_TEXEL,
+    )?;
     let (texels, coverage) = rasterize_uvs(&mesh.positions, &mesh.uvs, &mesh.indices, (width, height));
     Ok((SurfaceAtlas::from_texels(width, height, &texels), coverage))
 }

@@ -24,13 +24,18 @@ pub fn import_model(path: &Path) -> Result<Arc<StoredModel>, ModelError> {
     ModelError::stop_if_cancelled(path)?;
     let model = adopt_model(data);
     ModelError::stop_if_cancelled(path)?;
+    // Already prepared by `adopt_model` unless the budget refused it: then
+    // this asks again and the refusal is the import's error.
+    prepared_model_mesh(&model, DEFAULT_CREASE_DEG)
+        .map_err(|cause| ModelError::Budget { path: path.to_owned(), cause })?;
     Ok(model)
 }
 
 /// Checks a model already read (overlapping texture coordinates and ones
 /// outside 0–1 become warnings in its report), centres it (as every import
 /// is), makes it a [`StoredModel`] (its key and bounds) and prepares its
-/// drawn mesh at the default crease angle.
+/// drawn mesh at the default crease angle when the memory budget allows
+/// (when it does not, the next use of the mesh asks again and says so).
 pub fn adopt_model(mut data: ModelData) -> Arc<StoredModel> {
     data.centre();
     match &data.uvs {
@@ -53,7 +58,7 @@ pub fn adopt_model(mut data: ModelData) -> Arc<StoredModel> {
     let stored = Arc::new(StoredModel::new(data));
     // A cancelled import is dropped whole: nothing to prepare for it.
     if !crate::cancel::requested() {
-        prepared_model_mesh(&stored, DEFAULT_CREASE_DEG);
+        let _refused_now_asked_again_on_use = prepared_model_mesh(&stored, DEFAULT_CREASE_DEG);
     }
     stored
 }

@@ -20,6 +20,7 @@ use super::{Mesh, mikk_tangents};
 use std::sync::Arc;
 
 use super::StoredModel;
+use crate::budget::{self, BudgetError};
 use crate::model::ModelData;
 
 /// A mesh in the making: attributes present so far, and the triangles.
@@ -31,9 +32,37 @@ struct Working {
     indices: Vec<u32>,
 }
 
+/// Working memory [`model_mesh`] needs beyond its input, at most: the
+/// arrays of the normal, box-projection and tangent passes and the mesh
+/// they make. Measured peaks (1 M-triangle knot and the same triangles as
+/// an unwelded soup, VmHWM) were 204 and 323 bytes per triangle; this
+/// asks 224 per triangle and 64 per vertex of the file (256 and 416).
+/// A file with normals, texture coordinates and tangents derives nothing:
+/// its mesh is a copy of its arrays.
+pub fn derivation_bytes(data: &ModelData) -> u64 {
+    let (triangles, vertices) = (data.indices.len() as u64 / 3, data.positions.len() as u64);
+    if data.normals.is_some() && data.uvs.is_some() && data.tangents.is_some() {
+        return budget::product(&[vertices, crate::model::VERTEX_BYTES])
+            .saturating_add(budget::product(&[triangles, 12]));
+    }
+    budget::product(&[triangles, 224]).saturating_add(budget::product(&[vertices, 64]))
+}
+
 /// The mesh phongmix draws for `data`, with normals derived at
-/// `crease_deg` when the file has none.
-pub fn model_mesh(data: &ModelData, crease_deg: f32) -> Mesh {
+/// `crease_deg` when the file has none. Its whole working set
+/// ([`derivation_bytes`]) is asked of the memory budget first and probed
+/// on the allocator, so a model too large for this machine is an error
+/// with the numbers before any of its arrays exists.
+pub fn model_mesh(data: &ModelData, crease_deg: f32) -> Result<Mesh, BudgetError> {
+    let triangles = data.triangle_count();
+    budget::check(
+        || format!("deriving the drawn mesh (normals, tangents) of a model of {triangles} triangles"),
+        derivation_bytes(data),
+    )?;
+    Ok(derive(data, crease_deg))
+}
+
+fn derive(data: &ModelData, crease_deg: f32) -> Mesh {
     let mut w = Working {
         positions: data.positions.clone(),
         normals: data.normals.clone(),
@@ -64,27 +93,34 @@ pub fn model_mesh(data: &ModelData, crease_deg: f32) -> Mesh {
 
 /// The drawn mesh of a stored model at `crease_deg`, prepared once and
 /// shared (the renderer's copy, picking and the paint atlas all start here).
-pub fn prepared_model_mesh(model: &StoredModel, crease_deg: f32) -> Arc<Mesh> {
+pub fn prepared_model_mesh(model: &StoredModel, crease_deg: f32) -> Result<Arc<Mesh>, BudgetError> {
     prepared_model_mesh_facing(model, crease_deg, false)
 }
 
 /// [`prepared_model_mesh`], with its normals and winding reversed when
 /// `flip` (the Geometry panel's "Flip normals").
-pub fn prepared_model_mesh_facing(model: &StoredModel, crease_deg: f32, flip: bool) -> Arc<Mesh> {
+pub fn prepared_model_mesh_facing(model: &StoredModel, crease_deg: f32, flip: bool) -> Result<Arc<Mesh>, BudgetError> {
     let key = (crease_deg.to_bits(), flip);
     let mut slot = model.prepared.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
     if let Some((made, mesh)) = slot.as_ref()
         && *made == key
     {
-        return Arc::clone(mesh);
+        return Ok(Arc::clone(mesh));
     }
-    let mut mesh = model_mesh(&model.data, crease_deg);
+    let mut mesh = model_mesh(&model.data, crease_deg)?;
     if flip {
         flip_facing(&mut mesh);
     }
     let mesh = Arc::new(mesh);
     *slot = Some((key, Arc::clone(&mesh)));
-    mesh
+    Ok(mesh)
+}
+
+/// Whether `model`'s drawn mesh at `crease_deg` (flipped when `flip`) is
+/// the one already prepared, so asking for it derives nothing.
+pub fn is_prepared(model: &StoredModel, crease_deg: f32, flip: bool) -> bool {
+    let slot = model.prepared.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    slot.as_ref().is_some_and(|(made, _)| *made == (crease_deg.to_bits(), flip))
 }
 
 /// The other side of the surface: normals reversed and each triangle's

@@ -199,9 +199,12 @@ mod tests {
         let mut meshes: Vec<(String, Mesh)> =
             [model_samples::torus_knot(256, 48), model_samples::rounded_box(1.0, 0.2, 6)]
                 .into_iter()
-                .map(|data| (data.name.clone(), super::super::model_mesh(&data, 30.0)))
+                .map(|data| {
+                    (data.name.clone(), super::super::model_mesh(&data, 30.0).expect("within the memory budget"))
+                })
                 .collect();
-        let mut odd = super::super::model_mesh(&model_samples::torus_knot(64, 12), 30.0);
+        let mut odd =
+            super::super::model_mesh(&model_samples::torus_knot(64, 12), 30.0).expect("within the memory budget");
         let vertices = odd.positions.len();
         for (k, uv) in odd.uvs.iter_mut().enumerate() {
             match k % 7 {
@@ -220,7 +223,8 @@ mod tests {
         meshes.push(("odd knot".into(), odd));
         // Every face with a texture-space derivative (the vertex-by-vertex
         // path), and an edge four faces share: a face repeated and reversed.
-        let mut shared = super::super::model_mesh(&model_samples::torus_knot(64, 12), 30.0);
+        let mut shared =
+            super::super::model_mesh(&model_samples::torus_knot(64, 12), 30.0).expect("within the memory budget");
         let [a, b, c] = [shared.indices[30], shared.indices[31], shared.indices[32]];
         shared.indices.extend([a, b, c, a, c, b]);
         meshes.push(("knot with a shared edge".into(), shared));

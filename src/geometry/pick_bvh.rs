@@ -3,10 +3,10 @@
 //! triangles a ray may hit; each is then tested in f64 as the grid index
 //! tests its rows, so both indices answer the same hit for the same triangle.
 
+use obvhs::aabb::Aabb;
 use obvhs::bvh2::Bvh2;
 use obvhs::ploc::{PlocBuilder, PlocSearchDistance, SortPrecision};
 use obvhs::ray::{Ray as BvhRay, RayHit};
-use obvhs::triangle::Triangle;
 
 use super::Mesh;
 use super::pick::{Best, Ray, intersect};
@@ -30,12 +30,14 @@ impl TriangleBvh {
     /// Builds the BVH of `mesh`'s triangles.
     pub fn new(mesh: &Mesh) -> Self {
         use rayon::prelude::*;
-        let triangles: Vec<Triangle> = mesh
+        // Each triangle's box, not the triangle: the build reads only boxes,
+        // and a third less memory to fill is a third fewer page faults.
+        let triangles: Vec<Aabb> = mesh
             .indices
             .par_chunks_exact(3)
             .map(|t| {
-                let [v0, v1, v2] = [t[0], t[1], t[2]].map(|i| vec3a(mesh.positions[i as usize]));
-                Triangle { v0, v1, v2 }
+                let [a, b, c] = [t[0], t[1], t[2]].map(|i| mesh.positions[i as usize]);
+                Aabb::new(vec3a(a.min(b).min(c)), vec3a(a.max(b).max(c)))
             })
             .collect();
         // A binary BVH straight from PLOC: picking traces a few rays per

@@ -172,21 +172,24 @@ impl TriangleSurface {
     fn stored(&self) -> Option<std::sync::Arc<crate::model::StoredModel>> {
         self.0.model.get().cloned()
     }
+
+    /// The model's drawn mesh at this shape's crease angle and facing.
+    fn prepared(&self) -> Option<std::sync::Arc<Mesh>> {
+        let stored = self.stored()?;
+        prepared_model_mesh_facing(&stored, self.0.crease_angle_deg, self.0.flip_normals).ok()
+    }
 }
 
 impl SurfaceKind for TriangleSurface {
     fn shared_mesh(&self, _spare: Option<Mesh>) -> std::sync::Arc<Mesh> {
-        let prepared = |m: std::sync::Arc<crate::model::StoredModel>| {
-            prepared_model_mesh_facing(&m, self.0.crease_angle_deg, self.0.flip_normals)
-        };
-        self.stored().map_or_else(|| std::sync::Arc::new(Mesh::default()), prepared)
+        // A shape without its model (no file loaded) draws nothing; so does
+        // one whose derivation the budget refused (the mesh cache asked the
+        // same bytes through `mesh_bytes` first and reported the refusal).
+        self.prepared().unwrap_or_default()
     }
 
     fn mesh(&self, _spare: Option<Mesh>) -> Mesh {
-        // A shape without its model (no file loaded) draws nothing.
-        self.stored()
-            .map(|m| (*prepared_model_mesh_facing(&m, self.0.crease_angle_deg, self.0.flip_normals)).clone())
-            .unwrap_or_default()
+        self.prepared().map(|mesh| (*mesh).clone()).unwrap_or_default()
     }
 
     fn vertex_count(&self) -> u64 {
@@ -195,8 +198,12 @@ impl SurfaceKind for TriangleSurface {
     }
 
     fn mesh_bytes(&self) -> u64 {
-        let triangles = self.stored().map_or(0, |m| m.data.triangle_count() as u64);
-        self.vertex_count() * crate::model::VERTEX_BYTES + triangles * 12
+        let Some(stored) = self.stored() else { return 0 };
+        let triangles = stored.data.triangle_count() as u64;
+        let drawn = self.vertex_count() * crate::model::VERTEX_BYTES + triangles * 12;
+        // A crease angle or facing not prepared yet is derived first.
+        let derived = !super::is_prepared(&stored, self.0.crease_angle_deg, self.0.flip_normals);
+        drawn + if derived { super::derivation_bytes(&stored.data) } else { 0 }
     }
 
     fn mesh_name(&self) -> String {
@@ -215,7 +222,7 @@ impl SurfaceKind for TriangleSurface {
         let Some(stored) = self.stored() else {
             return Ok(SurfaceAtlas::from_texels(width, height, &vec![None; width as usize * height as usize]));
         };
-        let mesh = prepared_model_mesh_facing(&stored, self.0.crease_angle_deg, self.0.flip_normals);
+        let mesh = prepared_model_mesh_facing(&stored, self.0.crease_angle_deg, self.0.flip_normals)?;
         super::model_atlas(&mesh, width, height).map(|(atlas, _)| atlas)
     }
 
@@ -233,13 +240,7 @@ impl SurfaceKind for TriangleSurface {
     }
 
     fn view_samples(&self) -> Vec<ViewSample> {
-        self.stored().map_or_else(Vec::new, |stored| {
-            super::auto::samples::triangle_samples(&prepared_model_mesh_facing(
-                &stored,
-                self.0.crease_angle_deg,
-                self.0.flip_normals,
-            ))
-        })
+        self.prepared().map_or_else(Vec::new, |mesh| super::auto::samples::triangle_samples(&mesh))
     }
 }
 

@@ -90,7 +90,8 @@ fn a_stroke_on_the_model_paints_through_its_texture_coordinates() {
     let (w, h) = (layer.width(), layer.height());
     let Shape::Model(model) = harness.state().scene().shape.clone() else { panic!("a model") };
     let stored = model.model.get().expect("the scene holds its model");
-    let mesh = phongmix::geometry::prepared_model_mesh(stored, model.crease_angle_deg);
+    let mesh =
+        phongmix::geometry::prepared_model_mesh(stored, model.crease_angle_deg).expect("within the memory budget");
     let (texels, _) = phongmix::geometry::rasterize_uvs(&mesh.positions, &mesh.uvs, &mesh.indices, (w, h));
     let painted: Vec<glam::Vec3> = (0..h)
         .flat_map(|y| (0..w).map(move |x| (x, y)))

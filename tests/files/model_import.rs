@@ -86,13 +86,13 @@ fn missing_normals_are_derived_and_split_at_the_crease_angle() {
         indices,
         report: Default::default(),
     };
-    let sharp = model_mesh(&cube, 30.0);
+    let sharp = model_mesh(&cube, 30.0).expect("within the memory budget");
     // 90° edges exceed 30°: every corner splits into 3 (one per face), each normal a face axis.
     assert_eq!(sharp.vertex_count(), 24, "8 corners × 3 faces");
     for n in &sharp.normals {
         assert!((n.abs().max_element() - 1.0).abs() < 1e-6, "flat face normal, got {n}");
     }
-    let smooth = model_mesh(&cube, 180.0);
+    let smooth = model_mesh(&cube, 180.0).expect("within the memory budget");
     // Smoothed, each corner's normal is the diagonal (angle-weighted: all three faces weigh 90°).
     for (p, n) in smooth.positions.iter().zip(&smooth.normals) {
         assert!(n.distance(p.normalize()) < 1e-5, "{p}: {n}");
@@ -131,7 +131,7 @@ fn worst_tangent_error(m: u32) -> f64 {
         indices: analytic.indices.clone(),
         report: Default::default(),
     };
-    let derived = model_mesh(&data, 30.0);
+    let derived = model_mesh(&data, 30.0).expect("within the memory budget");
     let mut worst = 0.0f64;
     let mut checked = 0;
     for (k, uv) in derived.uvs.iter().enumerate() {
@@ -158,7 +158,7 @@ fn non_finite_vertices_and_degenerate_triangles_are_skipped_and_counted() {
     assert_eq!(data.triangle_count(), 2);
     assert!(data.positions.iter().all(|p| p.is_finite()));
     assert!(data.normals.is_none() && data.uvs.is_none());
-    let mesh = model_mesh(&data, 30.0);
+    let mesh = model_mesh(&data, 30.0).expect("within the memory budget");
     assert!(mesh.normals.iter().chain(&mesh.tangents).all(|v| v.is_finite() && (v.length() - 1.0).abs() < 1e-4));
 }
 

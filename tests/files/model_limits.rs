@@ -59,6 +59,36 @@ fn a_model_over_the_budget_is_refused_with_the_numbers() {
     assert!(text.contains("million.glb") && text.contains("MiB") && text.contains("budget of 64.0 MiB"), "{text}");
 }
 
+/// A model whose arrays fit the budget but whose derived normals and
+/// tangents would not is refused before the derivation starts, with the
+/// numbers and the file's name (the derivation's working set is asked
+/// whole: about 250 bytes per triangle, several times the file's arrays).
+#[test]
+fn a_model_whose_derivation_is_over_the_budget_is_refused_with_the_numbers() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("model-limits");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bare-knot.glb");
+    let mut bare = samples::torus_knot(512, 64);
+    (bare.normals, bare.tangents) = (None, None);
+    let derived = phongmix::geometry::derivation_bytes(&bare);
+    std::fs::write(&path, export::to_glb(&bare)).unwrap();
+    let text = refused_render(&["--size", "32x32"], &path, "bare.png", "12M");
+    assert!(derived > 12 << 20, "the derivation ({derived} bytes) is what the budget refuses");
+    assert!(text.contains("bare-knot.glb") && text.contains("deriving the drawn mesh"), "{text}");
+    assert!(text.contains("65536 triangles") && text.contains("budget of 12.0 MiB"), "{text}");
+    // Under a budget that holds it, the same file renders.
+    let out = dir.join("bare-ok.png");
+    let ok = Command::new(env!("CARGO_BIN_EXE_phongmix"))
+        .args(["render", "--size", "32x32", "--mesh"])
+        .arg(&path)
+        .arg("--out")
+        .arg(&out)
+        .env("PHONGMIX_MEMORY_BUDGET", "64M")
+        .output()
+        .unwrap();
+    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
+}
+
 #[test]
 fn a_model_reference_over_the_budget_is_refused_with_the_numbers() {
     // A small model: the samples (4096² × 4² of them), not the mesh, are what the budget refuses.
@@ -93,7 +123,7 @@ fn a_face_bomb_and_a_one_vertex_fan_import_without_quadratic_work() {
     let knot_uvs = knot.uvs.clone().unwrap();
     let knot_normals = knot.normals.clone().unwrap();
     assert!(phongmix::geometry::uses_mikktspace(&knot.positions, &knot_normals, &knot_uvs, &knot.indices));
-    let mesh = phongmix::geometry::model_mesh(&fan, 30.0);
+    let mesh = phongmix::geometry::model_mesh(&fan, 30.0).expect("within the memory budget");
     for (t, n) in mesh.tangents.iter().zip(&mesh.normals) {
         assert!(t.is_finite() && (t.length() - 1.0).abs() < 1e-3 && t.dot(*n).abs() < 1e-3, "{t} at {n}");
     }
@@ -142,7 +172,8 @@ fn an_inward_model_is_named_and_flip_normals_turns_it_outward() {
     let stored = phongmix::geometry::adopt_model(inside_out);
     assert!(stored.data.report.warnings.iter().any(|w| w.contains("normals face inward")), "{:?}", stored.data.report);
     let outward = |flip: bool| {
-        let mesh = phongmix::geometry::prepared_model_mesh_facing(&stored, 30.0, flip);
+        let mesh =
+            phongmix::geometry::prepared_model_mesh_facing(&stored, 30.0, flip).expect("within the memory budget");
         let facing_out = mesh.normals.iter().zip(&mesh.positions).filter(|(n, p)| n.dot(**p) > 0.0).count();
         facing_out as f64 / mesh.normals.len() as f64
     };

@@ -117,7 +117,7 @@ fn a_mirroring_node_keeps_faces_and_normals_outside() {
         }
         let json = export::to_gltf(&original).replace(r#""nodes":[{"mesh":0}]"#, mirrored);
         let data = model::load(&write(dir.path(), "mirrored.gltf", json)).unwrap();
-        let mesh = phongmix::geometry::model_mesh(&data, 30.0);
+        let mesh = phongmix::geometry::model_mesh(&data, 30.0).expect("within the memory budget");
         let mut outward = 0;
         for t in mesh.indices.chunks_exact(3) {
             let [a, b, c] = [t[0], t[1], t[2]].map(|i| mesh.positions[i as usize]);
