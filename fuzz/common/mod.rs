@@ -69,8 +69,10 @@ pub fn import_model(bytes: &[u8], format: ModelFormat, name: &str) {
     match model::parse(bytes, format, &path) {
         Ok(data) => {
             let stored = phongmix::geometry::adopt_model(data);
-            let mesh = phongmix::geometry::prepared_model_mesh(&stored, phongmix::geometry::DEFAULT_CREASE_DEG);
-            let _ = phongmix::geometry::PickIndex::new(&mesh);
+            match phongmix::geometry::prepared_model_mesh(&stored, phongmix::geometry::DEFAULT_CREASE_DEG) {
+                Ok(mesh) => drop(phongmix::geometry::PickIndex::new(&mesh)),
+                Err(e) => drop(e.to_string()),
+            }
             let _ = stored.data.report.banner();
         }
         Err(e) => drop(e.to_string()),

@@ -277,17 +277,94 @@ fn measured_as(earlier: &LevelResult, level: &Level, scene: &Scene) -> LevelResu
     }
 }
 
+/// The least relative difference two frame times must show to count as
+/// different on the Pareto front. One level's median moved by up to 20 %
+/// between runs here (a software adapter beside other work), two levels'
+/// ratio less; a tolerance fixed in advance keeps the front independent of
+/// how one run's rounds happened to spread.
+pub const TIME_TOLERANCE: f64 = 0.25;
+
 /// For each result, whether it is on the Pareto front: no other level is
-/// both faster and more accurate (FLIP).
+/// more accurate (FLIP) without being measurably slower, or as accurate
+/// and measurably faster. Times within [`TIME_TOLERANCE`] of each other
+/// count as equal, so the front ranks only differences the timing can tell
+/// apart, and a second run of the same ladder ranks it the same.
 pub fn pareto_front(results: &[LevelResult]) -> Vec<bool> {
-    results
-        .iter()
-        .map(|r| {
-            !results.iter().any(|o| {
-                o.time_ms <= r.time_ms
-                    && o.flip_mean <= r.flip_mean
-                    && (o.time_ms < r.time_ms || o.flip_mean < r.flip_mean)
-            })
-        })
-        .collect()
+    results.iter().map(|r| !results.iter().any(|o| dominates(o, r))).collect()
+}
+
+/// Whether `o` is better than `r` beyond the timing's noise (see [`pareto_front`]).
+fn dominates(o: &LevelResult, r: &LevelResult) -> bool {
+    let tolerance = 1.0 + TIME_TOLERANCE;
+    let not_slower = o.time_ms <= r.time_ms * tolerance;
+    let faster = o.time_ms * tolerance < r.time_ms;
+    (o.flip_mean < r.flip_mean && not_slower) || (o.flip_mean <= r.flip_mean && faster)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn result(name: &str, flip_mean: f32, time_ms: f64, time_spread: f64) -> LevelResult {
+        LevelResult {
+            level: Level::combined(crate::scene::Quality::default(), None),
+            flip_mean,
+            rmse: 0.0,
+            geometric_error: None,
+            time_ms,
+            time_spread,
+            cpu_ms: None,
+            clock: Clock::WallClock,
+            mesh_build_ms: None,
+            flip_map: image::RgbImage::new(1, 1),
+            same_as: Some(name.to_owned()),
+            regions: None,
+        }
+    }
+
+    fn front(results: &[LevelResult]) -> Vec<String> {
+        let on = pareto_front(results);
+        results.iter().zip(on).filter(|(_, on)| *on).filter_map(|(r, _)| r.same_as.clone()).collect()
+    }
+
+    /// Two runs whose times move by up to ±8 % each rank the same front
+    /// (no two of these levels' times lie within that of the tolerance);
+    /// times it cannot tell apart (f16 and f32, 4 % apart) count as equal,
+    /// so the more accurate of the two is the one on the front, where the
+    /// exact rule puts f16 on it or not by chance.
+    #[test]
+    fn jitter_within_the_timing_noise_leaves_the_front_as_it_was() {
+        let levels = [
+            ("coarse", 0.030, 2.0),
+            ("f16", 0.020, 5.0),
+            ("f32", 0.019, 5.2),
+            ("msaa", 0.017, 9.0),
+            ("ss", 0.004, 40.0),
+        ];
+        let run = |jitter: &dyn Fn(usize) -> f64| -> Vec<LevelResult> {
+            levels.iter().enumerate().map(|(k, &(n, f, t))| result(n, f, t * jitter(k), 0.06)).collect()
+        };
+        let first = front(&run(&|_| 1.0));
+        assert_eq!(first, ["coarse", "f32", "msaa", "ss"], "f32 is 4 % slower than f16: not measurably");
+        for seed in 0..64u32 {
+            let jitter =
+                |k: usize| 1.0 + 0.08 * (f64::from((seed.wrapping_mul(2_654_435_761) >> (k * 3)) % 9) / 4.0 - 1.0);
+            assert_eq!(front(&run(&jitter)), first, "seed {seed}");
+        }
+        // The exact rule puts f16 on the front when it runs a little faster than f32, and not otherwise.
+        let exact = |r: &[LevelResult]| {
+            r.iter().filter(|x| !r.iter().any(|o| o.time_ms < x.time_ms && o.flip_mean < x.flip_mean)).count()
+        };
+        let counts: Vec<usize> =
+            (0..2).map(|k| exact(&run(&|i| if i == 2 { 1.0 - 0.05 * k as f64 } else { 1.0 }))).collect();
+        assert_ne!(counts[0], counts[1]);
+        // 25 % apart is a tie (the more accurate wins); 30 % apart is a choice.
+        let tied = [result("a", 0.02, 4.0, 0.0), result("b", 0.01, 5.0, 0.0)];
+        assert_eq!(front(&tied), ["b"]);
+        let told_apart = [result("a", 0.02, 4.0, 0.0), result("b", 0.01, 5.2, 0.0)];
+        assert_eq!(front(&told_apart), ["a", "b"]);
+        // The same frames under two names (`same_as`) are both on it or both off.
+        let twins = [result("a", 0.02, 4.0, 0.0), result("a'", 0.02, 4.0, 0.0)];
+        assert_eq!(front(&twins), ["a", "a'"]);
+    }
 }

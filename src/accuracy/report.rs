@@ -66,7 +66,8 @@ pub fn markdown(results: &[LevelResult], floor: &super::ImageError, context: &st
          a round after warm-up, fewer where its frames are slow: about 50 ms of frames a round), {clock}; ± the spread of the rounds' medians; CPU: the whole process's \
          CPU time per frame, all threads (a software adapter's rasterizer too). \
          Error: against the f64 reference (exact surface, 4×4 samples per pixel). \
-         ★ = on the Pareto front (no level is both faster and more accurate); \
+         ★ = on the Pareto front (no level is more accurate and not measurably slower: times within 25 % \
+         count as equal, so a second run ranks the front the same); \
          a level that draws the same frames as an earlier one is measured once (= that level).\n\n\
          | level | FLIP mean | reference floor | RMSE | geometric error | time (ms) | CPU (ms) | cost × cheapest | mesh build (ms) |\n\
          | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n"
