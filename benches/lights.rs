@@ -49,24 +49,37 @@ fn scenes() -> Vec<(&'static str, Scene)> {
     three.lights = three_lights(false);
     let mut shadowed = one.clone();
     shadowed.lights = three_lights(true);
+    let mut following = shadowed.clone();
+    following.lights[0].space = LightSpace::View;
     vec![
         ("one light (the seed)", one),
         ("three lights, no shadows", three),
         ("three shadowed lights, orbiting", shadowed.clone()),
         ("three shadowed lights, their maps redrawn", shadowed),
+        ("the same, one moving with the camera, orbiting", following),
     ]
+}
+
+/// Which renderer draws scene `i`: each shadowed variant after the
+/// orbiting one has its own, so its maps stay its own between its frames
+/// (0: the shared one; 1: the one with its cache off; 2: the one whose
+/// light follows the camera).
+fn renderer_of(i: usize) -> usize {
+    i.saturating_sub(2)
 }
 
 fn main() {
     if std::env::args().any(|a| a == "--list") {
         return;
     }
-    let (Ok(mut offscreen), Ok(mut redrawing)) = (OffscreenRenderer::new(), OffscreenRenderer::new()) else {
+    let (Ok(offscreen), Ok(mut redrawing), Ok(following)) =
+        (OffscreenRenderer::new(), OffscreenRenderer::new(), OffscreenRenderer::new())
+    else {
         eprintln!("no GPU adapter: skipping");
         return;
     };
     redrawing.renderer.set_shadow_cache(false);
-    let last = scenes().len() - 1;
+    let mut renderers = [offscreen, redrawing, following];
     let mask = BlendMask::default();
     let scenes = scenes();
     let mut times = vec![Vec::new(); scenes.len()];
@@ -76,7 +89,7 @@ fn main() {
             let i = (k + round) % scenes.len();
             let mut scene = scenes[i].1.clone();
             scene.camera.yaw_deg += (round % 4) as f32 * 0.25; // a new camera: every frame really draws
-            let renderer = if i == last { &mut redrawing } else { &mut offscreen };
+            let renderer = &mut renderers[renderer_of(i)];
             let (start, cpu_start) = (Instant::now(), process_cpu().unwrap_or_default());
             renderer.draw(&scene, &mask, SIZE, COLOR_FORMAT).map(|_| ()).expect("draw");
             if round >= WARM_UP {
@@ -85,12 +98,12 @@ fn main() {
             }
         }
     }
-    println!("{}; {}×{}, median of {ROUNDS} rotating rounds", offscreen.context.adapter_summary(), SIZE.0, SIZE.1);
+    println!("{}; {}×{}, median of {ROUNDS} rotating rounds", renderers[0].context.adapter_summary(), SIZE.0, SIZE.1);
     println!("| scene | features | frame (wall) | × one light | process CPU | × one light |");
     println!("| --- | --- | --- | --- | --- | --- |");
     let (base, base_cpu) = (median_ms(times[0].clone()), median_ms(cpu[0].clone()));
     for (i, (((name, scene), t), c)) in scenes.iter().zip(times).zip(cpu).enumerate() {
-        let renderer = if i == last { &mut redrawing } else { &mut offscreen };
+        let renderer = &mut renderers[renderer_of(i)];
         renderer.draw(scene, &mask, SIZE, COLOR_FORMAT).map(|_| ()).expect("draw");
         let key = renderer.renderer.features().map(|f| f.to_string()).unwrap_or_default();
         let (m, c) = (median_ms(t), median_ms(c));

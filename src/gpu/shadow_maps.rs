@@ -2,7 +2,8 @@
 //! a shadow (`shading::shadows::ShadowLayout`), drawn from the scene's mesh
 //! before the frame's pass, and drawn again only when what they show
 //! changed: the mesh, a light's view of it (a light in view space moves with
-//! the camera; one in the world does not), or the map size.
+//! the camera; one in the world does not: only the moved light's layers
+//! are drawn again), or the map size.
 
 use eframe::wgpu;
 
@@ -35,8 +36,9 @@ pub(super) struct ShadowMaps {
     /// (resolution, layers) of the texture.
     size: (u32, u32),
     drawn: Option<Drawn>,
-    /// The layers to draw at the next encode (None: they hold what the frame needs).
-    pending: Option<Drawn>,
+    /// What the layers are to hold after the next encode, and which of them
+    /// it draws (None: they hold what the frame needs).
+    pending: Option<(Drawn, Vec<bool>)>,
     /// Counts the redraws asked for: the same number, the same maps.
     revision: u64,
 }
@@ -206,9 +208,29 @@ impl ShadowMaps {
             model_to_clip: layout.views.iter().map(|v| f32s(v.world_to_clip * model)).collect(),
             resolution: layout.resolution,
         };
-        self.pending = (layers > 0 && (!cache || self.drawn.as_ref() != Some(&wanted))).then_some(wanted);
+        let stale = self.stale_layers(&wanted, cache);
+        self.pending = (layers > 0 && stale.contains(&true)).then_some((wanted, stale));
         self.revision += u64::from(self.pending.is_some());
         rebind
+    }
+
+    /// Which layers must be drawn to hold `wanted`: only those whose view
+    /// changed while the mesh and size stay (a light moving with the
+    /// camera redraws its own map, not a world light's), every one when
+    /// either changed or with `cache` off.
+    fn stale_layers(&self, wanted: &Drawn, cache: bool) -> Vec<bool> {
+        let count = wanted.model_to_clip.len();
+        match &self.drawn {
+            Some(drawn)
+                if cache
+                    && drawn.mesh == wanted.mesh
+                    && drawn.resolution == wanted.resolution
+                    && drawn.model_to_clip.len() == count =>
+            {
+                drawn.model_to_clip.iter().zip(&wanted.model_to_clip).map(|(was, is)| was != is).collect()
+            }
+            _ => vec![true; count],
+        }
     }
 
     /// Which maps the frame reads (a new number each time they are
@@ -227,13 +249,15 @@ impl ShadowMaps {
         mesh: &GpuMesh,
         begin: Option<(&wgpu::QuerySet, u32)>,
     ) -> u64 {
-        let Some(wanted) = self.pending.take() else { return 0 };
+        let Some((wanted, stale)) = self.pending.take() else { return 0 };
+        let first = stale.iter().position(|s| *s);
         let mut matrices = Box::new([[[0.0f32; 4]; 4]; MAX_SHADOW_VIEWS]);
         for (slot, m) in matrices.iter_mut().zip(&wanted.model_to_clip) {
             *slot = *m;
         }
         queue.write_buffer(&self.depth_buffer, 0, bytemuck::cast_slice(matrices.as_slice()));
-        for (layer, view) in self.layer_views.iter().enumerate().take(wanted.model_to_clip.len()) {
+        let layers = self.layer_views.iter().enumerate().take(wanted.model_to_clip.len());
+        for (layer, view) in layers.filter(|(layer, _)| stale[*layer]) {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("phongmix shadow map"),
                 color_attachments: &[],
@@ -242,7 +266,7 @@ impl ShadowMaps {
                     depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
                     stencil_ops: None,
                 }),
-                timestamp_writes: begin.filter(|_| layer == 0).map(|(query_set, index)| {
+                timestamp_writes: begin.filter(|_| Some(layer) == first).map(|(query_set, index)| {
                     wgpu::RenderPassTimestampWrites {
                         query_set,
                         beginning_of_pass_write_index: Some(index),
@@ -259,9 +283,8 @@ impl ShadowMaps {
             let layer = layer as u32;
             pass.draw_indexed(0..mesh.index_count, 0, layer..layer + 1);
         }
-        let drawn = wanted.model_to_clip.len() as u64;
         self.drawn = Some(wanted);
-        drawn
+        stale.iter().filter(|s| **s).count() as u64
     }
 
     /// The layers, for the frame's bind group.

@@ -112,7 +112,8 @@ fn the_shadow_hard_cases_hold_through_the_cache() {
 
 /// Lights fixed in the world: the first frame draws the maps and bakes
 /// the cache, and orbiting then redraws and bakes nothing. One light edit
-/// after a still frame redraws and bakes again at once; dragging a light
+/// after a still frame redraws that light's map (not the other's) and
+/// bakes again at once; dragging a light
 /// (the maps redrawn frame after frame) looks them up until it stops. A
 /// light that moves with the camera, a model, or caching off never bake.
 #[test]
@@ -131,15 +132,15 @@ fn the_cache_is_baked_once_per_change_of_the_maps() {
         assert_eq!(frame(&mut offscreen, &scene), ((2, 1), true), "orbit: nothing redrawn");
     }
     scene.lights[1].position.x += 0.2;
-    assert_eq!(frame(&mut offscreen, &scene), ((4, 2), true), "one light edit: the maps and the cache");
+    assert_eq!(frame(&mut offscreen, &scene), ((3, 2), true), "one light edit: its map alone, and the cache");
     scene.lights[1].position.x += 0.2;
-    assert_eq!(frame(&mut offscreen, &scene), ((6, 2), false), "dragged on: the maps, looked up");
+    assert_eq!(frame(&mut offscreen, &scene), ((4, 2), false), "dragged on: its map, looked up");
     scene.lights[1].position.x += 0.2;
-    assert_eq!(frame(&mut offscreen, &scene), ((8, 2), false), "dragged on: the maps, looked up");
+    assert_eq!(frame(&mut offscreen, &scene), ((5, 2), false), "dragged on: its map, looked up");
     scene.materials[0].diffuse *= 0.5;
-    assert_eq!(frame(&mut offscreen, &scene), ((8, 3), true), "the drag ends: the cache is baked");
+    assert_eq!(frame(&mut offscreen, &scene), ((5, 3), true), "the drag ends: the cache is baked");
     scene.camera.yaw_deg += 10.0;
-    assert_eq!(frame(&mut offscreen, &scene), ((8, 3), true), "and kept");
+    assert_eq!(frame(&mut offscreen, &scene), ((5, 3), true), "and kept");
 
     let mut view_lit = super::shadows::shadowed_tube();
     view_lit.lights.truncate(1);

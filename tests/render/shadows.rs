@@ -120,7 +120,7 @@ fn shadow_passes_run_only_where_shadows_fall_and_only_when_they_change() {
     assert_eq!(count(&offscreen) - start, layers, "a still frame draws no map");
     scene.camera.yaw_deg += 10.0;
     offscreen.render_rgba8(&scene, &mask, (64, 64)).unwrap();
-    assert_eq!(count(&offscreen) - start, layers + 2, "orbiting: both maps (the view light moved)");
+    assert_eq!(count(&offscreen) - start, layers + 1, "orbiting: the view light's map alone (the world light's stays)");
     scene.lights[0].muted = true;
     offscreen.render_rgba8(&scene, &mask, (64, 64)).unwrap();
     let after = count(&offscreen);
