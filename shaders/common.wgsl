@@ -179,19 +179,37 @@ fn frame_space(p: vec3f, normal: vec3f, tangent: vec3f, handedness: f32) -> Tang
 }
 
 // 3 x 3 bilinear comparisons around uv (PCF), or one.
+//
+// The nine taps at whole-texel offsets weigh the 4 x 4 texels under them
+// (1 - f, 1, 1, f) / 3 along each axis (f: uv's fraction between texel
+// centres), and the same weights come from two bilinear taps per axis:
+// one over the first two texels, placed where its own weights are in the
+// ratio (1 - f) : 1, scaled by 2 - f; one over the last two, ratio 1 : f,
+// scaled by 1 + f. So four taps give the nine's result (to the filter's
+// sub-texel precision) at under half the lookups.
 fn shadow_lookup(uv: vec2f, layer: u32, depth: f32) -> f32 {
     if SHADOW_TAPS < 9u {
         return textureSampleCompareLevel(shadow_maps, shadow_sampler, uv, layer, depth);
     }
-    let texel = 1.0 / frame.shadow_params.x;
+    let size = frame.shadow_params.x;
+    let t = uv * size - 0.5;
+    let base = floor(t);
+    let f = t - base;
+    // Per axis: the two taps' positions (texel space, centres at k + 0.5) and weights.
+    let first = base - 1.0 + 1.0 / (2.0 - f) + 0.5;
+    let second = base + 1.0 + f / (1.0 + f) + 0.5;
+    let w_first = 2.0 - f;
+    let w_second = 1.0 + f;
     var sum = 0.0;
-    for (var y = -1; y <= 1; y++) {
-        for (var x = -1; x <= 1; x++) {
-            let at = uv + vec2f(f32(x), f32(y)) * texel;
-            sum += textureSampleCompareLevel(shadow_maps, shadow_sampler, at, layer, depth);
-        }
-    }
+    sum += w_first.x * w_first.y * shadow_tap(vec2f(first.x, first.y) / size, layer, depth);
+    sum += w_second.x * w_first.y * shadow_tap(vec2f(second.x, first.y) / size, layer, depth);
+    sum += w_first.x * w_second.y * shadow_tap(vec2f(first.x, second.y) / size, layer, depth);
+    sum += w_second.x * w_second.y * shadow_tap(vec2f(second.x, second.y) / size, layer, depth);
     return sum / 9.0;
+}
+
+fn shadow_tap(uv: vec2f, layer: u32, depth: f32) -> f32 {
+    return textureSampleCompareLevel(shadow_maps, shadow_sampler, uv, layer, depth);
 }
 
 // How much of light i reaches view-space point p with unit normal n: 1 lit,

@@ -224,7 +224,7 @@ impl Tessellation {
 pub enum ShadowFilter {
     /// One bilinear depth comparison (2 × 2 texels): sharp, stair-stepped edges.
     Bilinear,
-    /// 3 × 3 bilinear comparisons: smooth edges, nine times the lookups.
+    /// 3 × 3 bilinear comparisons (taken as four weighted taps): smooth edges, four times the lookups.
     #[default]
     Pcf,
 }

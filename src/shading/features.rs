@@ -108,7 +108,7 @@ pub struct Features {
     pub paint: bool,
     /// Shadow maps are drawn and looked up (`shading::shadows::casts_shadows`).
     pub shadow: bool,
-    /// Shadow lookups per light: 1 (bilinear) or 9 (PCF 3 × 3); 1 without shadows.
+    /// Shadow lookups per light: 1 (bilinear) or 9 (PCF 3 × 3, taken as four weighted bilinear taps); 1 without shadows.
     pub shadow_taps: u32,
     /// The shadows are read from the surface's shadow cache, baked from the
     /// maps, instead of looked up in them: not an effect of the scene but

@@ -340,4 +340,42 @@ mod tests {
         assert_eq!(occluders.visibility(p, n, (p + n * 0.05).extend(1.0)), 1.0, "a light just off the surface");
         assert_eq!(occluders.visibility(p, n, (p - n).extend(1.0)), 1.0, "facing away: no ray is cast");
     }
+
+    /// The shader's PCF (shaders/common.wgsl `shadow_lookup`) takes the nine
+    /// bilinear comparisons at whole-texel offsets as four bilinear taps
+    /// placed and weighted so each texel under the footprint gets the same
+    /// weight: this is that placement along one axis, held to the nine's
+    /// weights at every fraction.
+    #[test]
+    fn four_pcf_taps_weigh_the_texels_as_nine_do() {
+        // Weights on texels base−1 .. base+2 of a bilinear tap at texel-space position x.
+        let tap = |x: f64, base: f64| {
+            let (cell, g) = (x.floor(), x - x.floor());
+            let mut w = [0.0; 4];
+            for (k, weight) in [(cell, 1.0 - g), (cell + 1.0, g)] {
+                let slot = k - (base - 1.0);
+                if (0.0..4.0).contains(&slot) {
+                    w[slot as usize] += weight;
+                }
+            }
+            w
+        };
+        for step in 0..=64 {
+            let f = f64::from(step) / 64.0;
+            let base = 7.0;
+            let t = base + f; // the lookup's position between texel centres
+            let mut nine = [0.0; 4];
+            for k in [-1.0, 0.0, 1.0] {
+                tap(t + k, base).iter().enumerate().for_each(|(i, w)| nine[i] += w / 3.0);
+            }
+            let (first, second) = (base - 1.0 + 1.0 / (2.0 - f), base + 1.0 + f / (1.0 + f));
+            let mut four = [0.0; 4];
+            for (x, weight) in [(first, 2.0 - f), (second, 1.0 + f)] {
+                tap(x, base).iter().enumerate().for_each(|(i, w)| four[i] += w * weight / 3.0);
+            }
+            for i in 0..4 {
+                assert!((nine[i] - four[i]).abs() < 1e-12, "f {f}: texel {i}: {nine:?} vs {four:?}");
+            }
+        }
+    }
 }
