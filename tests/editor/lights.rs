@@ -70,6 +70,8 @@ fn the_selected_lights_fields_edit_that_light_and_eight_is_the_most() {
     click(&mut harness, "Add light");
     // The new light is selected: its row is "Light 2 …".
     assert!(harness.query_by_label("Light 2 intensity").is_some(), "the selected light's fields");
+    let added = harness.state().scene().lights[1];
+    assert_eq!(added.space, phongmix::scene::LightSpace::World, "a rig light stays put while the camera orbits");
     click(&mut harness, "Select light 1");
     assert!(harness.query_by_label("Light 1 intensity").is_some());
     click(&mut harness, "Directional");

@@ -26,7 +26,15 @@ pub(in crate::ui) fn select(ctx: &egui::Context, index: usize) {
 /// The light Add puts in: a fill light at half intensity, left of the eye,
 /// casting shadows.
 fn fill_light() -> Light {
-    Light { position: glam::Vec3::new(-2.0, 1.0, 2.0), intensity: 0.5, shadow: true, ..Light::default() }
+    // Fixed in the world, as a studio rig's lights are while the camera
+    // turns around the material (and then its shadows are cached).
+    Light {
+        position: glam::Vec3::new(-2.0, 1.0, 2.0),
+        intensity: 0.5,
+        shadow: true,
+        space: LightSpace::World,
+        ..Light::default()
+    }
 }
 
 /// The section. True when a list action ran (add, duplicate, remove, solo,
@@ -87,7 +95,7 @@ fn list_buttons(ui: &mut egui::Ui, lights: &mut Vec<Light>, chosen: &mut usize) 
     let full = format!("A scene holds at most {MAX_LIGHTS} lights");
     let add = ui
         .add_enabled(room, egui::Button::new("Add"))
-        .on_hover_text("A new fill light at half intensity")
+        .on_hover_text("A new fill light at half intensity, fixed in the world")
         .accessible_name("Add light");
     let add = if room { add } else { add.on_disabled_hover_text(&full) };
     if add.clicked() {
