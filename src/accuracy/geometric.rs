@@ -13,7 +13,7 @@ use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 
 use crate::geometry::auto::ScreenView;
-use crate::geometry::auto::samples::second_derivatives;
+use crate::geometry::auto::samples::{DIFF_STEP, second_derivatives};
 use crate::geometry::{Mesh, Surface};
 use crate::scene::Shape;
 
@@ -22,12 +22,26 @@ pub fn analytic_error(shape: &Shape) -> f64 {
     let surface = Surface::new(shape);
     let (n, m) = shape.resolution();
     let (h, k) = (1.0 / f64::from(n), 1.0 / f64::from(m));
+    let d = DIFF_STEP;
+    let at = |uv: DVec2, du: f64, dv: f64| surface.eval(uv + DVec2::new(du, dv)).position;
     // Each edge's error is evaluated at its own midpoint: the edge along s
-    // at (i + ½, j), the edge around at (i, j + ½), the anti-diagonal at the
-    // cell centre.
-    let normal_error = |uv: DVec2, combine: &dyn Fn(DVec3, DVec3, DVec3) -> DVec3| {
+    // at (i + ½, j) needs only P_ss, the edge around at (i, j + ½) only
+    // P_tt (three points each), the anti-diagonal at the cell centre all
+    // three (the nine-point stencil of `second_derivatives`, whose central
+    // differences these are, term for term); the normal is the centre's.
+    let along = |uv: DVec2| {
+        let centre = surface.eval(uv);
+        let ss = (at(uv, d, 0.0) - 2.0 * centre.position + at(uv, -d, 0.0)) / (d * d);
+        (ss * h * h / 8.0).dot(centre.normal).abs()
+    };
+    let around = |uv: DVec2| {
+        let centre = surface.eval(uv);
+        let tt = (at(uv, 0.0, d) - 2.0 * centre.position + at(uv, 0.0, -d)) / (d * d);
+        (tt * k * k / 8.0).dot(centre.normal).abs()
+    };
+    let diagonal = |uv: DVec2| {
         let (ss, st, tt) = second_derivatives(&surface, uv);
-        combine(ss, st, tt).dot(surface.eval(uv).normal).abs()
+        ((ss * h * h - 2.0 * st * h * k + tt * k * k) / 8.0).dot(surface.eval(uv).normal).abs()
     };
     // Rows on all cores (the finest ladder mesh has 4096 × 64 cells).
     (0..n)
@@ -35,12 +49,12 @@ pub fn analytic_error(shape: &Shape) -> f64 {
         .map(|i| {
             (0..m).fold(0.0f64, |worst, j| {
                 let (s, t) = (f64::from(i) * h, f64::from(j) * k);
-                let along = normal_error(DVec2::new(s + h / 2.0, t), &|ss, _, _| ss * h * h / 8.0);
-                let around = normal_error(DVec2::new(s, t + k / 2.0), &|_, _, tt| tt * k * k / 8.0);
-                let diagonal = normal_error(DVec2::new(s + h / 2.0, t + k / 2.0), &|ss, st, tt| {
-                    (ss * h * h - 2.0 * st * h * k + tt * k * k) / 8.0
-                });
-                worst.max(along).max(around).max(diagonal)
+                let edges = [
+                    along(DVec2::new(s + h / 2.0, t)),
+                    around(DVec2::new(s, t + k / 2.0)),
+                    diagonal(DVec2::new(s + h / 2.0, t + k / 2.0)),
+                ];
+                edges.into_iter().fold(worst, f64::max)
             })
         })
         .reduce(|| 0.0, f64::max)
