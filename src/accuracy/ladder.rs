@@ -135,7 +135,27 @@ pub fn measure<'a>(
     reference: &image::RgbaImage,
     level: &Level,
 ) -> Result<LevelResult, GpuError> {
-    measure_in_regions(offscreen, scene, mask.into(), reference, level, None, true)
+    measure_in_regions(offscreen, scene, mask.into(), reference, level, (None, &mut MeshFigures::default()), true)
+}
+
+/// A tessellation's analytic geometric error and mesh build time (ms) by
+/// grid resolution, computed once in a run of one scene (the combined
+/// "best" level draws the finest level's mesh; a level measured as
+/// another's may have the grid of a third).
+#[derive(Default)]
+struct MeshFigures(Vec<((u32, u32), (f64, f64))>);
+
+impl MeshFigures {
+    /// `shape`'s figures (its grid's, in this run's scene).
+    fn of(&mut self, shape: &Shape) -> (f64, f64) {
+        let grid = shape.resolution();
+        if let Some((_, figures)) = self.0.iter().find(|(g, _)| *g == grid) {
+            return *figures;
+        }
+        let figures = (geometric::analytic_error(shape), mesh_build_ms(shape));
+        self.0.push((grid, figures));
+        figures
+    }
 }
 
 /// [`measure`], with its FLIP split over `regions` where given.
@@ -145,7 +165,7 @@ fn measure_in_regions(
     mask: BlendLayers<'_>,
     reference: &image::RgbaImage,
     level: &Level,
-    regions: Option<&super::regions::RegionMap>,
+    (regions, figures): (Option<&super::regions::RegionMap>, &mut MeshFigures),
     timed: bool,
 ) -> Result<LevelResult, GpuError> {
     let size = reference.dimensions();
@@ -159,17 +179,17 @@ fn measure_in_regions(
     // the export's CPU box filter, not timed). The ladder times in rounds.
     let (time_ms, clock) =
         if timed { time_level(offscreen, &s, mask, level.timed_size(size))? } else { (0.0, Clock::WallClock) };
-    let tessellation = level.resolution.is_some();
+    let mesh = level.resolution.map(|_| figures.of(&s.shape));
     Ok(LevelResult {
         level: level.clone(),
         flip_mean: error.flip_mean,
         rmse: error.rmse,
-        geometric_error: tessellation.then(|| geometric::analytic_error(&s.shape)),
+        geometric_error: mesh.map(|(error, _)| error),
         time_ms,
         time_spread: 0.0,
         cpu_ms: None,
         clock,
-        mesh_build_ms: tessellation.then(|| mesh_build_ms(&s.shape)),
+        mesh_build_ms: mesh.map(|(_, ms)| ms),
         regions: regions.map(|r| r.split(&map.to_vec())),
         flip_map,
         same_as: None,
@@ -244,6 +264,7 @@ fn run_against(
     let (total, size) = (levels.len() + 1 + super::timing::ROUNDS, reference.dimensions());
     let regions = super::regions::RegionMap::of(scene, mask, size)?;
     let mut results: Vec<LevelResult> = Vec::with_capacity(levels.len());
+    let mut figures = MeshFigures::default();
     for (k, level) in levels.iter().enumerate() {
         if !progress(k + 1, total, &level.name) {
             return Ok(results);
@@ -251,8 +272,10 @@ fn run_against(
         // The same frames under another name are measured once.
         let earlier = results.iter().find(|r| r.same_as.is_none() && r.level.draws_as(level, scene));
         let result = match earlier {
-            Some(earlier) => measured_as(earlier, level, scene),
-            None => measure_in_regions(offscreen, scene, mask, reference, level, Some(&regions), false)?,
+            Some(earlier) => measured_as(earlier, level, scene, &mut figures),
+            None => {
+                measure_in_regions(offscreen, scene, mask, reference, level, (Some(&regions), &mut figures), false)?
+            }
         };
         results.push(result);
     }
@@ -265,14 +288,13 @@ fn run_against(
 
 /// `earlier`'s measurement under `level`'s name (the same frames), with
 /// what only `level` says: a tessellation level's geometric error and mesh time.
-fn measured_as(earlier: &LevelResult, level: &Level, scene: &Scene) -> LevelResult {
-    let shape = level.apply(scene).shape;
-    let tessellation = level.resolution.is_some();
+fn measured_as(earlier: &LevelResult, level: &Level, scene: &Scene, figures: &mut MeshFigures) -> LevelResult {
+    let mesh = level.resolution.map(|_| figures.of(&level.apply(scene).shape));
     LevelResult {
         level: level.clone(),
         same_as: Some(earlier.level.name.clone()),
-        geometric_error: tessellation.then(|| geometric::analytic_error(&shape)).or(earlier.geometric_error),
-        mesh_build_ms: tessellation.then(|| mesh_build_ms(&shape)).or(earlier.mesh_build_ms),
+        geometric_error: mesh.map(|(error, _)| error).or(earlier.geometric_error),
+        mesh_build_ms: mesh.map(|(_, ms)| ms).or(earlier.mesh_build_ms),
         ..earlier.clone()
     }
 }
