@@ -21,6 +21,6 @@ mod write;
 pub use display::shown;
 pub use error::FileError;
 pub use policy::inside_folder_of;
-pub use read::{MAX_PRESET_BYTES, open_regular, read_capped, read_regular};
+pub use read::{MAX_PRESET_BYTES, open_regular, read_capped, read_capped_into, read_regular};
 pub use write::{Op, Writer, resolve_destination};
 pub(crate) use write::{folder, remove_stale_temporaries};

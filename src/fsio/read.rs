@@ -34,21 +34,42 @@ pub fn open_regular(path: &Path) -> Result<(File, u64), FileError> {
 /// Reads the rest of `file` (opened from `path`), refusing more than
 /// `max_bytes` in all: the read is bounded, so a file that grows meanwhile
 /// cannot exceed the cap. `what` names the kind of file in the message.
-pub fn read_capped(mut file: impl Read, path: &Path, what: &str, max_bytes: u64) -> Result<Vec<u8>, FileError> {
+pub fn read_capped(file: impl Read, path: &Path, what: &str, max_bytes: u64) -> Result<Vec<u8>, FileError> {
     let mut bytes = Vec::new();
-    (&mut file)
-        .take(max_bytes.saturating_add(1))
-        .read_to_end(&mut bytes)
-        .map_err(|e| FileError::io("read", path, e))?;
-    if bytes.len() as u64 > max_bytes {
-        return Err(FileError::TooLarge {
-            path: path.to_owned(),
-            size: bytes.len() as u64,
-            limit: max_bytes,
-            what: what.to_owned(),
-        });
-    }
+    read_capped_into(&mut bytes, file, (path, what, max_bytes), &mut || true)?;
     Ok(bytes)
+}
+
+/// Bytes read at a time by [`read_capped_into`]: a stop asked between two
+/// reads is seen within one's time (a few ms from the page cache).
+const READ_CHUNK_BYTES: u64 = 8 << 20;
+
+/// [`read_capped`] appending to `bytes` (which the caller may have
+/// reserved fallibly), in chunks, asking `go_on` before each: false when
+/// it said stop (what was read so far stays in `bytes`).
+pub fn read_capped_into(
+    bytes: &mut Vec<u8>,
+    mut file: impl Read,
+    (path, what, max_bytes): (&Path, &str, u64),
+    go_on: &mut dyn FnMut() -> bool,
+) -> Result<bool, FileError> {
+    let mut capped = (&mut file).take(max_bytes.saturating_add(1));
+    let start = bytes.len();
+    loop {
+        if !go_on() {
+            return Ok(false);
+        }
+        let before = bytes.len();
+        (&mut capped).take(READ_CHUNK_BYTES).read_to_end(bytes).map_err(|e| FileError::io("read", path, e))?;
+        if bytes.len() == before {
+            break;
+        }
+    }
+    let size = (bytes.len() - start) as u64;
+    if size > max_bytes {
+        return Err(FileError::TooLarge { path: path.to_owned(), size, limit: max_bytes, what: what.to_owned() });
+    }
+    Ok(true)
 }
 
 /// Reads the regular file at `path` ([`open_regular`]), at most `max_bytes`

@@ -205,33 +205,14 @@ pub fn load(path: &Path) -> Result<ModelData, ModelError> {
     parse(&bytes, format, path)
 }
 
-/// Bytes read from the model file at a time: a cancel between two reads
-/// is seen within one's time (a few ms from the page cache).
-const READ_CHUNK_BYTES: u64 = 8 << 20;
-
 /// The model file's bytes (`size` of them when it was opened), read into an
-/// array reserved fallibly at once and in chunks that poll the import's
-/// cancel; a file that grew past [`MAX_MODEL_BYTES`] meanwhile is refused.
+/// array reserved fallibly at once, in chunks that poll the import's cancel.
 fn read_model_file(file: std::fs::File, path: &Path, size: u64) -> Result<Vec<u8>, ModelError> {
-    use std::io::Read;
     let budget = |cause| ModelError::Budget { path: path.to_owned(), cause };
     let mut bytes = budget::try_vec(|| "reading the model file".to_owned(), size as usize + 1).map_err(budget)?;
-    let mut reader = file.take(MAX_MODEL_BYTES + 1);
-    loop {
-        ModelError::stop_if_cancelled(path)?;
-        let before = bytes.len();
-        (&mut reader)
-            .take(READ_CHUNK_BYTES)
-            .read_to_end(&mut bytes)
-            .map_err(|e| fsio::FileError::io("read", path, e))?;
-        if bytes.len() == before {
-            break;
-        }
-    }
-    if bytes.len() as u64 > MAX_MODEL_BYTES {
-        let size = bytes.len() as u64;
-        let what = "model file".to_owned();
-        return Err(fsio::FileError::TooLarge { path: path.to_owned(), size, limit: MAX_MODEL_BYTES, what }.into());
+    let cap = (path, "model file", MAX_MODEL_BYTES);
+    if !fsio::read_capped_into(&mut bytes, file, cap, &mut || !crate::cancel::requested())? {
+        return Err(ModelError::Cancelled { path: path.to_owned() });
     }
     Ok(bytes)
 }
