@@ -327,14 +327,14 @@ fn dominates(o: &LevelResult, r: &LevelResult) -> bool {
 mod tests {
     use super::*;
 
-    fn result(name: &str, flip_mean: f32, time_ms: f64, time_spread: f64) -> LevelResult {
+    fn result(name: &str, flip_mean: f32, time_ms: f64) -> LevelResult {
         LevelResult {
             level: Level::combined(crate::scene::Quality::default(), None),
             flip_mean,
             rmse: 0.0,
             geometric_error: None,
             time_ms,
-            time_spread,
+            time_spread: 0.0,
             cpu_ms: None,
             clock: Clock::WallClock,
             mesh_build_ms: None,
@@ -364,7 +364,7 @@ mod tests {
             ("ss", 0.004, 40.0),
         ];
         let run = |jitter: &dyn Fn(usize) -> f64| -> Vec<LevelResult> {
-            levels.iter().enumerate().map(|(k, &(n, f, t))| result(n, f, t * jitter(k), 0.06)).collect()
+            levels.iter().enumerate().map(|(k, &(n, f, t))| result(n, f, t * jitter(k))).collect()
         };
         let first = front(&run(&|_| 1.0));
         assert_eq!(first, ["coarse", "f32", "msaa", "ss"], "f32 is 4 % slower than f16: not measurably");
@@ -381,12 +381,12 @@ mod tests {
             (0..2).map(|k| exact(&run(&|i| if i == 2 { 1.0 - 0.05 * k as f64 } else { 1.0 }))).collect();
         assert_ne!(counts[0], counts[1]);
         // 25 % apart is a tie (the more accurate wins); 30 % apart is a choice.
-        let tied = [result("a", 0.02, 4.0, 0.0), result("b", 0.01, 5.0, 0.0)];
+        let tied = [result("a", 0.02, 4.0), result("b", 0.01, 5.0)];
         assert_eq!(front(&tied), ["b"]);
-        let told_apart = [result("a", 0.02, 4.0, 0.0), result("b", 0.01, 5.2, 0.0)];
+        let told_apart = [result("a", 0.02, 4.0), result("b", 0.01, 5.2)];
         assert_eq!(front(&told_apart), ["a", "b"]);
         // The same frames under two names (`same_as`) are both on it or both off.
-        let twins = [result("a", 0.02, 4.0, 0.0), result("a'", 0.02, 4.0, 0.0)];
+        let twins = [result("a", 0.02, 4.0), result("a'", 0.02, 4.0)];
         assert_eq!(front(&twins), ["a", "a'"]);
     }
 }
