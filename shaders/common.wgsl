@@ -59,7 +59,9 @@ struct Material {
 struct LightUniform {
     // view space: a position (w = 1) or the direction toward the light (w = 0)
     position: vec4f,
-    // rgb = colour * intensity
+    // rgb = colour * intensity; w = 1: where the frame reads the shadow
+    // cache, this light is looked up in its maps all the same (they are
+    // drawn again frame after frame)
     radiance: vec4f,
     // x: first shadow-map layer (-1: none), y: layers (1, or 6 cube faces),
     // z: a texel's world size (at distance 1 where w = 1: perspective)
@@ -256,7 +258,7 @@ fn shadow_visibility(i: u32, p: vec3f, n: vec3f) -> f32 {
 
 // Every light's visibility at view-space point p with normal n and surface
 // uv (1 where shadows are off): from the shadow cache where the frame has
-// one, else from the maps.
+// one (but for the lights marked to be looked up), else from the maps.
 fn shadows_at(p: vec3f, n: vec3f, uv: vec2f) -> array<f32, MAX_LIGHTS> {
     if HAS_SHADOW && SHADOW_CACHE {
         let low = textureSampleLevel(shadow_cache, shadow_cache_sampler, uv, 0, 0.0);
@@ -264,7 +266,14 @@ fn shadows_at(p: vec3f, n: vec3f, uv: vec2f) -> array<f32, MAX_LIGHTS> {
         if light_count() > 4u {
             high = textureSampleLevel(shadow_cache, shadow_cache_sampler, uv, 1, 0.0);
         }
-        return array(low.x, low.y, low.z, low.w, high.x, high.y, high.z, high.w);
+        var out = array(low.x, low.y, low.z, low.w, high.x, high.y, high.z, high.w);
+        let unit = safe_normalize(n, vec3f(0.0, 0.0, 1.0));
+        for (var i = 0u; i < light_count(); i++) {
+            if frame.lights[i].radiance.w > 0.5 {
+                out[i] = shadow_visibility(i, p, unit);
+            }
+        }
+        return out;
     }
     return shadows_direct(p, n);
 }

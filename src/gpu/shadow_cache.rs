@@ -3,12 +3,14 @@
 //! four lights a layer, and read by the frame with one filtered fetch per
 //! layer, and kept while the maps and the lights' layout stay the same: a
 //! camera orbiting lights fixed in the world never looks a map up per
-//! pixel. It is baked on a frame whose maps are not redrawn, or right
-//! after the maps on a frame that redraws them after a still one where
-//! every shadowed light is fixed in the world (opening a scene, one light
-//! edit: the orbit that follows needs no bake). A frame that redraws the
-//! maps again (a light dragged, a light moving with the camera) looks them
-//! up directly, as without a cache.
+//! pixel. Each light is decided on its own: it is read from the cache on
+//! a frame that does not redraw its maps, or that redraws them right after
+//! a still one while it is fixed in the world (opening a scene, one light
+//! edit: the orbit that follows needs no bake). A light whose maps are
+//! drawn again frame after frame (one dragged, one moving with the camera)
+//! is looked up in them directly, per pixel, beside the others' cached
+//! visibility; the cache is baked again only when a light read from it
+//! shows other maps than it holds.
 
 use std::collections::HashMap;
 
@@ -16,7 +18,7 @@ use eframe::wgpu;
 
 use super::mask_texture;
 use super::mesh_buffers::GpuMesh;
-use super::shadow_maps::{Layers, layered_texture};
+use super::shadow_maps::{Layers, LightMaps, layered_texture};
 use crate::geometry;
 use crate::mask::Addressing;
 use crate::scene::{MAX_LIGHTS, MaskFilter, Scene};
@@ -28,26 +30,29 @@ pub(super) const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// Lights a layer holds (one per channel).
 const LIGHTS_PER_LAYER: u32 = 4;
 
-/// The frame's shadow maps, as the cache sees them.
+/// A shadowed light's maps this frame, as the cache sees them.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct MapsState {
-    /// `ShadowMaps::revision`: a new number, new maps.
-    pub revision: u64,
-    /// The maps are redrawn this frame.
-    pub redrawn: bool,
-    /// Every shadowed light is fixed in the world (the camera moving
-    /// leaves the maps as they are).
+pub(super) struct LightState {
+    /// Which maps it has and whether they are drawn again this frame.
+    pub maps: LightMaps,
+    /// Fixed in the world: the camera moving leaves its maps as they are.
     pub world_fixed: bool,
 }
 
-/// What a bake shows: the maps it was looked up in, which lights have
-/// them and how they are filtered and offset, and the cache's extent.
+/// The frame's shining lights in scene order: each shadowed one's maps
+/// (None for a light without them).
+pub(super) type MapsState = [Option<LightState>; MAX_LIGHTS];
+
+/// Per shining light, true where the frame looks its shadows up in the
+/// maps rather than reading them from the cache.
+pub(super) type DirectLights = [bool; MAX_LIGHTS];
+
+/// What a bake shows: for each light, its layers and the maps they were
+/// looked up in; how they are filtered and offset; the cache's extent.
 #[derive(Clone, Debug, PartialEq)]
 pub(super) struct Baked {
-    /// `ShadowMaps::revision` of the maps.
-    pub maps: u64,
-    /// Each shining light's layers in the maps.
-    pub lights: [Option<(u32, u32)>; MAX_LIGHTS],
+    /// Each shining light's layers and the revision of its maps baked.
+    pub lights: [Option<((u32, u32), u64)>; MAX_LIGHTS],
     /// Shining lights (the channels written).
     pub light_count: u32,
     /// Lookups per light.
@@ -74,12 +79,24 @@ pub(super) struct ShadowCache {
     baked: Option<Baked>,
     /// The bake to record at the next encode.
     pending: Option<Baked>,
-    /// The last frame redrew the maps.
-    last_redrawn: bool,
+    /// Per shining light, whether the last frame redrew its maps.
+    last_redrawn: [bool; MAX_LIGHTS],
 }
 
 fn layers_texture(device: &wgpu::Device, size: (u32, u32, u32)) -> Layers {
     layered_texture(device, "phongmix shadow cache", FORMAT, size)
+}
+
+impl Baked {
+    /// Whether this bake serves a frame wanting `wanted`: the same
+    /// filtering, offset and extent, and the same maps for every light the
+    /// frame reads from it (a light looked up in its maps may differ).
+    fn shows(&self, wanted: &Baked, direct: &DirectLights) -> bool {
+        let same_light = |((was, is), direct): ((&Option<_>, &Option<_>), &bool)| *direct || was == is;
+        (self.light_count, self.taps, self.offset, self.size)
+            == (wanted.light_count, wanted.taps, wanted.offset, wanted.size)
+            && self.lights.iter().zip(&wanted.lights).zip(direct).all(same_light)
+    }
 }
 
 impl ShadowCache {
@@ -98,16 +115,18 @@ impl ShadowCache {
             lengths: Default::default(),
             baked: None,
             pending: None,
-            last_redrawn: false,
+            last_redrawn: [false; MAX_LIGHTS],
         }
     }
 
-    /// Whether this frame of `scene` reads its shadows from the cache, and
-    /// makes the cache ready: a new texture if its extent changed (the
-    /// second value: rebind it), a bake marked for `encode` if what it must
-    /// show changed. It does not where caching is off, the surface holds
-    /// no cache, or the maps are redrawn this frame as they were the last
-    /// (or with a light that moves with the camera).
+    /// Which lights of this frame of `scene` are looked up in their maps
+    /// where the frame reads the cache (None: it does not), and makes the
+    /// cache ready: a new texture if its extent changed (the second value:
+    /// rebind it), a bake marked for `encode` if a light read from it shows
+    /// other maps than it holds. The frame does not read it where caching
+    /// is off, the surface holds no cache, or every shadowed light is
+    /// looked up (its maps redrawn this frame as they were the last, or
+    /// after a still one while it moves with the camera).
     pub fn sync(
         &mut self,
         device: &wgpu::Device,
@@ -116,20 +135,15 @@ impl ShadowCache {
         maps: MapsState,
         taps_offset: (u32, f32),
         enabled: bool,
-    ) -> (bool, bool) {
+    ) -> (Option<DirectLights>, bool) {
         self.pending = None;
-        let after_still = !std::mem::replace(&mut self.last_redrawn, maps.redrawn);
-        let settled = !maps.redrawn || (after_still && maps.world_fixed);
-        if !enabled || !settled || layout.views.is_empty() || !holds_cache(&scene.shape) {
-            return (false, false);
+        let direct = self.direct_lights(&maps);
+        let cached = maps.iter().zip(&direct).filter(|(m, d)| m.is_some() && !**d).count();
+        if !enabled || cached == 0 || layout.views.is_empty() || !holds_cache(&scene.shape) {
+            return (None, false);
         }
-        let lengths = self.lengths.of(&scene.shape);
-        let scale = f64::from(scene.model_scale.max_element());
-        let (w, h) = cache_size(lengths, scale, f64::from(scene.bounding_radius()), layout.resolution);
-        let side = device.limits().max_texture_dimension_2d;
-        let (w, h) = (w.min(side), h.min(side));
         let light_count = scene.shining_lights().count() as u32;
-        let size = (w, h, light_count.div_ceil(LIGHTS_PER_LAYER).max(1));
+        let size = self.size_for(device, scene, layout.resolution, light_count);
         let mut rebind = false;
         if self.size != size {
             (self.texture, self.array_view, self.layer_views) = layers_texture(device, size);
@@ -137,18 +151,37 @@ impl ShadowCache {
             self.baked = None;
             rebind = true;
         }
-        let wanted = Baked {
-            maps: maps.revision,
-            lights: layout.lights,
-            light_count,
-            taps: taps_offset.0,
-            offset: taps_offset.1.to_bits(),
-            size,
-        };
-        if self.baked.as_ref() != Some(&wanted) {
+        let mut lights = [None; MAX_LIGHTS];
+        for ((slot, layers), light) in lights.iter_mut().zip(layout.lights).zip(&maps) {
+            *slot = layers.zip(light.map(|l| l.maps.revision));
+        }
+        let wanted = Baked { lights, light_count, taps: taps_offset.0, offset: taps_offset.1.to_bits(), size };
+        if !self.baked.as_ref().is_some_and(|baked| baked.shows(&wanted, &direct)) {
             self.pending = Some(wanted);
         }
-        (true, rebind)
+        (Some(direct), rebind)
+    }
+
+    /// Per light, whether this frame looks it up in its maps: they are drawn
+    /// again, and not just after a still frame for a light fixed in the world.
+    fn direct_lights(&mut self, maps: &MapsState) -> DirectLights {
+        let mut direct = [false; MAX_LIGHTS];
+        for ((direct, last), light) in direct.iter_mut().zip(&mut self.last_redrawn).zip(maps) {
+            let redrawn = light.is_some_and(|l| l.maps.redrawn);
+            let after_still = !std::mem::replace(last, redrawn);
+            *direct = light.is_some_and(|l| redrawn && !(after_still && l.world_fixed));
+        }
+        direct
+    }
+
+    /// The cache's (width, height, layers) for `scene` whose maps are
+    /// `resolution` texels wide, lit by `light_count` shining lights.
+    fn size_for(&mut self, device: &wgpu::Device, scene: &Scene, resolution: u32, light_count: u32) -> (u32, u32, u32) {
+        let lengths = self.lengths.of(&scene.shape);
+        let scale = f64::from(scene.model_scale.max_element());
+        let (w, h) = cache_size(lengths, scale, f64::from(scene.bounding_radius()), resolution);
+        let side = device.limits().max_texture_dimension_2d;
+        (w.min(side), h.min(side), light_count.div_ceil(LIGHTS_PER_LAYER).max(1))
     }
 
     /// Records the bake [`ShadowCache::sync`] marked, if any, drawing `mesh`

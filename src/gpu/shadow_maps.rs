@@ -41,6 +41,17 @@ pub(super) struct ShadowMaps {
     pending: Option<(Drawn, Vec<bool>)>,
     /// Counts the redraws asked for: the same number, the same maps.
     revision: u64,
+    /// Per layer, the revision that last drew it.
+    layer_revisions: Vec<u64>,
+}
+
+/// One light's maps, as the shadow cache sees them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) struct LightMaps {
+    /// The last revision that drew one of its layers: a new number, new maps.
+    pub revision: u64,
+    /// One of its layers is drawn again this frame.
+    pub redrawn: bool,
 }
 
 /// A texture of `layers` layers of `format`, drawn into and sampled: its
@@ -170,6 +181,7 @@ impl ShadowMaps {
             drawn: None,
             pending: None,
             revision: 0,
+            layer_revisions: Vec::new(),
         }
     }
 
@@ -209,8 +221,16 @@ impl ShadowMaps {
             resolution: layout.resolution,
         };
         let stale = self.stale_layers(&wanted, cache);
-        self.pending = (layers > 0 && stale.contains(&true)).then_some((wanted, stale));
-        self.revision += u64::from(self.pending.is_some());
+        self.layer_revisions.resize(stale.len(), 0);
+        if layers > 0 && stale.contains(&true) {
+            self.revision += 1;
+            for (drawn_at, _) in self.layer_revisions.iter_mut().zip(&stale).filter(|(_, s)| **s) {
+                *drawn_at = self.revision;
+            }
+            self.pending = Some((wanted, stale));
+        } else {
+            self.pending = None;
+        }
         rebind
     }
 
@@ -233,10 +253,14 @@ impl ShadowMaps {
         }
     }
 
-    /// Which maps the frame reads (a new number each time they are
-    /// redrawn) and whether the next encode redraws them.
-    pub fn revision(&self) -> (u64, bool) {
-        (self.revision, self.pending.is_some())
+    /// The maps of the light whose layers are `(first, count)`: which
+    /// revision drew them last and whether the next encode draws them again.
+    pub fn light_maps(&self, (first, count): (u32, u32)) -> LightMaps {
+        let range = first as usize..(first + count) as usize;
+        let revision = self.layer_revisions.get(range.clone()).and_then(|r| r.iter().max().copied()).unwrap_or(0);
+        let redrawn =
+            self.pending.as_ref().is_some_and(|(_, stale)| stale.get(range).is_some_and(|s| s.contains(&true)));
+        LightMaps { revision, redrawn }
     }
 
     /// Draws the layers marked by [`ShadowMaps::sync`] from `mesh`; returns

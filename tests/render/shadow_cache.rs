@@ -113,9 +113,10 @@ fn the_shadow_hard_cases_hold_through_the_cache() {
 /// Lights fixed in the world: the first frame draws the maps and bakes
 /// the cache, and orbiting then redraws and bakes nothing. One light edit
 /// after a still frame redraws that light's map (not the other's) and
-/// bakes again at once; dragging a light
-/// (the maps redrawn frame after frame) looks them up until it stops. A
-/// light that moves with the camera, a model, or caching off never bake.
+/// bakes again at once; dragging a light (its map redrawn frame after
+/// frame) looks it alone up until it stops, the other read from the
+/// cache, which is baked again when the drag ends. A lone light that
+/// moves with the camera, a model, or caching off never bake.
 #[test]
 fn the_cache_is_baked_once_per_change_of_the_maps() {
     let mask = BlendMask::default();
@@ -134,9 +135,9 @@ fn the_cache_is_baked_once_per_change_of_the_maps() {
     scene.lights[1].position.x += 0.2;
     assert_eq!(frame(&mut offscreen, &scene), ((3, 2), true), "one light edit: its map alone, and the cache");
     scene.lights[1].position.x += 0.2;
-    assert_eq!(frame(&mut offscreen, &scene), ((4, 2), false), "dragged on: its map, looked up");
+    assert_eq!(frame(&mut offscreen, &scene), ((4, 2), true), "dragged on: its map, it alone looked up");
     scene.lights[1].position.x += 0.2;
-    assert_eq!(frame(&mut offscreen, &scene), ((5, 2), false), "dragged on: its map, looked up");
+    assert_eq!(frame(&mut offscreen, &scene), ((5, 2), true), "dragged on: the other still from the cache");
     scene.materials[0].diffuse *= 0.5;
     assert_eq!(frame(&mut offscreen, &scene), ((5, 3), true), "the drag ends: the cache is baked");
     scene.camera.yaw_deg += 10.0;
@@ -162,4 +163,32 @@ fn the_cache_is_baked_once_per_change_of_the_maps() {
     offscreen.renderer.set_shadow_cache(false);
     frame(&mut offscreen, &scene);
     assert_eq!(frame(&mut offscreen, &scene), ((4, 0), false), "caching off: maps every frame, no cache");
+}
+
+/// A light moving with the camera beside one fixed in the world, while
+/// the camera orbits: the world light is read from the cache baked on the
+/// first frame, the moving one looked up in its map, drawn anew each
+/// frame; each frame shows what the maps alone show.
+#[test]
+fn a_light_moving_with_the_camera_is_looked_up_beside_the_cached_ones() {
+    let mut scene = super::shadows::shadowed_tube();
+    assert_eq!(scene.lights.iter().map(|l| l.space).collect::<Vec<_>>(), [LightSpace::View, LightSpace::World]);
+    let mask = BlendMask::default();
+    let (mut offscreen, mut direct) = (crate::support::offscreen(), crate::support::offscreen());
+    direct.renderer.set_shadow_cache(false);
+    for k in 0..4 {
+        let cached = offscreen.render_rgba8(&scene, &mask, (SIZE, SIZE)).unwrap();
+        let stats = offscreen.renderer.stats();
+        assert_eq!(
+            (stats.shadow_layers, stats.shadow_cache_layers),
+            (2 + k, 1),
+            "frame {k}: the moving light's map alone"
+        );
+        assert!(offscreen.renderer.features().unwrap().shadow_cache, "frame {k}: the world light from the cache");
+        let looked_up = direct.render_rgba8(&scene, &mask, (SIZE, SIZE)).unwrap();
+        let error = image_error(&looked_up, &cached).flip_mean;
+        println!("frame {k}: against the maps alone FLIP {error:.5}");
+        assert!(error <= 0.001, "frame {k}: FLIP {error} against the maps alone");
+        scene.camera.yaw_deg += 20.0;
+    }
 }

@@ -6,8 +6,8 @@ use eframe::wgpu;
 
 use super::{Renderer, Specialization};
 use crate::gpu::pipelines::create_bake_pipeline;
-use crate::gpu::shadow_cache::MapsState;
-use crate::scene::{LightSpace, Scene};
+use crate::gpu::shadow_cache::{LightState, MapsState};
+use crate::scene::{LightSpace, MAX_LIGHTS, Scene};
 use crate::shading::Features;
 use crate::shading::shadows::ShadowLayout;
 
@@ -15,9 +15,10 @@ impl Renderer {
     /// The frame's shadow layout (none unless `features` look shadows up),
     /// with the layers made ready: a new texture rebinds the frame's bind
     /// group, and changed views mark the layers to be drawn at `encode`.
-    /// Where the maps stay as they are and the surface holds a shadow cache,
-    /// the frame reads the cache (`features.shadow_cache`), baked first if
-    /// it does not show these maps yet.
+    /// Where some shadowed light's maps stay as they are and the surface
+    /// holds a shadow cache, the frame reads the cache (`features.shadow_cache`),
+    /// baked first if it does not show these maps yet, and looks up only
+    /// the lights whose maps are drawn again (`ShadowLayout::direct`).
     pub(super) fn sync_shadows(&mut self, scene: &Scene, features: &mut Features) -> ShadowLayout {
         features.shadow_cache = false;
         if !features.shadow {
@@ -30,19 +31,23 @@ impl Renderer {
         if self.shadow_maps.sync(&self.device, &self.queue, &layout, mesh, self.cache_shadows) {
             self.bind_group = None;
         }
-        let (revision, redrawn) = self.shadow_maps.revision();
-        let world_fixed = scene.shining_lights().filter(|l| l.shadow).all(|l| l.space == LightSpace::World);
-        let maps = MapsState { revision, redrawn, world_fixed };
+        let mut maps: MapsState = [None; MAX_LIGHTS];
+        for ((slot, layers), light) in maps.iter_mut().zip(layout.lights).zip(scene.shining_lights()) {
+            *slot = layers.map(|layers| LightState {
+                maps: self.shadow_maps.light_maps(layers),
+                world_fixed: light.space == LightSpace::World,
+            });
+        }
         let lookups = (features.shadow_taps, self.shadow_offset);
         // Only a frame specialized by the scene: the full and forced shaders
         // look the maps up, as the features they are given say.
         let enabled = self.cache_shadows && self.mesh.is_some() && self.specialization == Specialization::ByScene;
-        let (cached, rebind) = self.shadow_cache.sync(&self.device, scene, &layout, maps, lookups, enabled);
+        let (direct, rebind) = self.shadow_cache.sync(&self.device, scene, &layout, maps, lookups, enabled);
         if rebind {
             self.bind_group = None;
         }
-        features.shadow_cache = cached;
-        layout
+        features.shadow_cache = direct.is_some();
+        ShadowLayout { direct: direct.unwrap_or_default(), ..layout }
     }
 
     /// Records the shadow cache's bake, if this frame needs one.
