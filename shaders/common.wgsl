@@ -36,6 +36,13 @@ override SHADOW_TAPS: u32 = 9u;
 // the maps by fs_shadow_bake at the surface's uv) instead of looking the
 // maps up: one filtered fetch per four lights (gpu::shadow_cache).
 override SHADOW_CACHE: bool = false;
+// The lights each fragment looks up in their shadow maps (bit i: light i):
+// those with maps, or, where the frame reads the shadow cache, those looked
+// up beside it, whose maps are drawn again frame after frame. A constant,
+// so the unrolled light loop drops the others' lookups: a lavapipe lane
+// runs every branch its neighbours take, and a uniform's flag would leave
+// each light looked up only to be ignored.
+override SHADOW_LOOKUPS: u32 = 255u;
 // Project the light and view directions on the tangent frame interpolated
 // to each fragment (scene::Lighting::PerFragmentFrame), not per vertex.
 override FRAGMENT_FRAME: bool = false;
@@ -59,9 +66,7 @@ struct Material {
 struct LightUniform {
     // view space: a position (w = 1) or the direction toward the light (w = 0)
     position: vec4f,
-    // rgb = colour * intensity; w = 1: where the frame reads the shadow
-    // cache, this light is looked up in its maps all the same (they are
-    // drawn again frame after frame)
+    // rgb = colour * intensity
     radiance: vec4f,
     // x: first shadow-map layer (-1: none), y: layers (1, or 6 cube faces),
     // z: a texel's world size (at distance 1 where w = 1: perspective)
@@ -266,30 +271,34 @@ fn shadows_at(p: vec3f, n: vec3f, uv: vec2f) -> array<f32, MAX_LIGHTS> {
         if light_count() > 4u {
             high = textureSampleLevel(shadow_cache, shadow_cache_sampler, uv, 1, 0.0);
         }
-        var out = array(low.x, low.y, low.z, low.w, high.x, high.y, high.z, high.w);
-        let unit = safe_normalize(n, vec3f(0.0, 0.0, 1.0));
-        for (var i = 0u; i < light_count(); i++) {
-            if frame.lights[i].radiance.w > 0.5 {
-                out[i] = shadow_visibility(i, p, unit);
-            }
-        }
-        return out;
+        let cached = array(low.x, low.y, low.z, low.w, high.x, high.y, high.z, high.w);
+        return looked_up(cached, p, n);
     }
     return shadows_direct(p, n);
 }
 
+// `shadows` with the lights of SHADOW_LOOKUPS looked up in their maps at
+// view-space point p with normal n.
+fn looked_up(shadows: array<f32, MAX_LIGHTS>, p: vec3f, n: vec3f) -> array<f32, MAX_LIGHTS> {
+    var out = shadows;
+    let unit = safe_normalize(n, vec3f(0.0, 0.0, 1.0));
+    for (var i = 0u; i < light_count(); i++) {
+        if (SHADOW_LOOKUPS & (1u << i)) != 0u {
+            out[i] = shadow_visibility(i, p, unit);
+        }
+    }
+    return out;
+}
+
 // Every light's visibility at view-space point p with normal n, looked up
-// in its shadow map (1 where shadows are off).
+// in its shadow map (1 where shadows are off or it has none).
 fn shadows_direct(p: vec3f, n: vec3f) -> array<f32, MAX_LIGHTS> {
     var out: array<f32, MAX_LIGHTS>;
     for (var i = 0u; i < MAX_LIGHTS; i++) {
         out[i] = 1.0;
     }
     if HAS_SHADOW {
-        let unit = safe_normalize(n, vec3f(0.0, 0.0, 1.0));
-        for (var i = 0u; i < light_count(); i++) {
-            out[i] = shadow_visibility(i, p, unit);
-        }
+        return looked_up(out, p, n);
     }
     return out;
 }

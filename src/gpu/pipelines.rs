@@ -5,7 +5,9 @@ use eframe::wgpu;
 
 use super::target::DEPTH_FORMAT;
 use crate::scene::{Lighting, Precision, ShadingMode};
-use crate::shading::{FRAGMENT_FRAME, Features, LIGHT_COUNT, SHADOW_CACHE, SHADOW_TAPS, SWITCH_COUNT, Switch};
+use crate::shading::{
+    FRAGMENT_FRAME, Features, LIGHT_COUNT, SHADOW_CACHE, SHADOW_LOOKUPS, SHADOW_TAPS, SWITCH_COUNT, Switch,
+};
 
 /// What distinguishes one pipeline from another; pipelines are cached by it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -20,6 +22,8 @@ pub struct PipelineKey {
     pub shadow_taps: u32,
     /// Shadows read from the shadow cache, not the maps.
     pub shadow_cache: bool,
+    /// Lights a fragment looks up in their shadow maps.
+    pub shadow_lookups: u32,
     /// Per-fragment or per-vertex lighting.
     pub lighting: Lighting,
     /// f32 or f16 fragment lighting.
@@ -39,6 +43,7 @@ impl PipelineKey {
             lights: features.lights,
             shadow_taps: features.shadow_taps,
             shadow_cache: features.shadow_cache,
+            shadow_lookups: if features.shadow { features.shadow_lookups } else { 0 },
             lighting: features.lighting,
             precision: features.precision,
             format,
@@ -47,13 +52,15 @@ impl PipelineKey {
     }
 
     /// The WGSL `override` constants: the switches, then the light count,
-    /// the shadow lookups per light, the shadow cache and the per-fragment frame.
-    fn constants(&self) -> [(&'static str, f64); SWITCH_COUNT + 4] {
+    /// the shadow lookups per light, the shadow cache, the lights looked up
+    /// beside it and the per-fragment frame.
+    fn constants(&self) -> [(&'static str, f64); SWITCH_COUNT + 5] {
         std::array::from_fn(|k| match Switch::ALL.get(k) {
             Some(switch) => (switch.constant(), f64::from(u8::from(self.switches[k]))),
             None if k == SWITCH_COUNT => (LIGHT_COUNT, f64::from(self.lights)),
             None if k == SWITCH_COUNT + 1 => (SHADOW_TAPS, f64::from(self.shadow_taps)),
             None if k == SWITCH_COUNT + 2 => (SHADOW_CACHE, f64::from(u8::from(self.shadow_cache))),
+            None if k == SWITCH_COUNT + 3 => (SHADOW_LOOKUPS, f64::from(self.shadow_lookups)),
             None => (FRAGMENT_FRAME, f64::from(u8::from(self.lighting == Lighting::PerFragmentFrame))),
         })
     }
@@ -136,17 +143,22 @@ pub fn create_pipeline(
 }
 
 /// The shadow cache's bake pipeline (`vs_shadow_bake`, `fs_shadow_bake`) for
-/// `lights` shining lights looked up `taps` times each: the surface drawn
+/// `lights` shining lights, `lookups` of them with maps, each looked up
+/// `taps` times: the surface drawn
 /// at its uv into one RGBA8 cache layer, no depth test.
 pub fn create_bake_pipeline(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
     shader: &wgpu::ShaderModule,
-    (lights, taps): (u32, u32),
+    (lights, taps, lookups): (u32, u32, u32),
 ) -> wgpu::RenderPipeline {
     let buffers = vertex_buffers();
-    let constants =
-        [(Switch::Shadow.constant(), 1.0), (LIGHT_COUNT, f64::from(lights)), (SHADOW_TAPS, f64::from(taps))];
+    let constants = [
+        (Switch::Shadow.constant(), 1.0),
+        (LIGHT_COUNT, f64::from(lights)),
+        (SHADOW_TAPS, f64::from(taps)),
+        (SHADOW_LOOKUPS, f64::from(lookups)),
+    ];
     let compilation_options =
         wgpu::PipelineCompilationOptions { constants: &constants, zero_initialize_workgroup_memory: true };
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {

@@ -22,6 +22,7 @@ use super::shadow_maps::{Layers, LightMaps, layered_texture};
 use crate::geometry;
 use crate::mask::Addressing;
 use crate::scene::{MAX_LIGHTS, MaskFilter, Scene};
+use crate::shading::light_bits;
 use crate::shading::shadow_cache::{cache_size, holds_cache};
 use crate::shading::shadows::ShadowLayout;
 
@@ -72,8 +73,8 @@ pub(super) struct ShadowCache {
     /// A 1 × 1 layer bound where the cache itself cannot be (while baking).
     stand_in: wgpu::TextureView,
     samplers: HashMap<Addressing, wgpu::Sampler>,
-    /// Bake pipelines by (lights, lookups per light).
-    pipelines: HashMap<(u32, u32), wgpu::RenderPipeline>,
+    /// Bake pipelines by (lights, lookups per light, lights with maps as bits).
+    pipelines: HashMap<(u32, u32, u32), wgpu::RenderPipeline>,
     /// The surface lengths of the last shape asked about.
     lengths: geometry::SurfaceLengths,
     baked: Option<Baked>,
@@ -187,19 +188,17 @@ impl ShadowCache {
     /// Records the bake [`ShadowCache::sync`] marked, if any, drawing `mesh`
     /// with `group` (the frame's bindings with the stand-in for the cache);
     /// returns the layers baked. `pipeline` builds the bake pipeline for
-    /// (lights, lookups per light) the first time it is needed.
+    /// (lights, lookups per light, lights with maps) the first time it is needed.
     pub fn encode(
         &mut self,
         encoder: &mut wgpu::CommandEncoder,
         mesh: &GpuMesh,
         group: &wgpu::BindGroup,
-        pipeline: impl FnOnce(u32, u32) -> wgpu::RenderPipeline,
+        pipeline: impl FnOnce((u32, u32, u32)) -> wgpu::RenderPipeline,
     ) -> u64 {
         let Some(wanted) = self.pending.take() else { return 0 };
-        let pipeline = self
-            .pipelines
-            .entry((wanted.light_count, wanted.taps))
-            .or_insert_with(|| pipeline(wanted.light_count, wanted.taps));
+        let key = (wanted.light_count, wanted.taps, light_bits(wanted.lights.map(|l| l.is_some())));
+        let pipeline = self.pipelines.entry(key).or_insert_with(|| pipeline(key));
         for (layer, view) in self.layer_views.iter().enumerate() {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("phongmix shadow cache"),

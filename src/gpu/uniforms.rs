@@ -23,8 +23,7 @@ pub struct MaterialUniform {
 pub struct LightUniform {
     /// View space: a position with w = 1, or a direction toward the light with w = 0.
     position: [f32; 4],
-    /// rgb = colour × intensity; w = 1 where a frame reading the shadow
-    /// cache looks this light up in its maps (`ShadowLayout::direct`).
+    /// rgb = colour × intensity.
     radiance: [f32; 4],
     /// First shadow layer (−1: none), layer count, a texel's world size, perspective (1) or not.
     shadow: [f32; 4],
@@ -94,8 +93,8 @@ impl From<&BlendedMaterial> for MaterialUniform {
 /// `LIGHT_COUNT`), each with where its shadow layers are in `shadows`.
 fn lights(scene: &Scene, m: &SceneMatrices, shadows: &ShadowLayout) -> [LightUniform; MAX_LIGHTS] {
     let mut out = [LightUniform::zeroed(); MAX_LIGHTS];
-    let lights = out.iter_mut().zip(m.lights()).zip(scene.shining_lights()).zip(shadows.lights).zip(shadows.direct);
-    for ((((slot, view), light), layers), direct) in lights {
+    let lights = out.iter_mut().zip(m.lights()).zip(scene.shining_lights()).zip(shadows.lights);
+    for (((slot, view), light), layers) in lights {
         let shadow = match layers {
             Some((first, count)) => {
                 let v = shadows.views[first as usize];
@@ -103,11 +102,7 @@ fn lights(scene: &Scene, m: &SceneMatrices, shadows: &ShadowLayout) -> [LightUni
             }
             None => [-1.0, 0.0, 0.0, 0.0],
         };
-        *slot = LightUniform {
-            position: view.as_vec4().to_array(),
-            radiance: vec4(light.radiance(), f32::from(u8::from(direct))),
-            shadow,
-        };
+        *slot = LightUniform { position: view.as_vec4().to_array(), radiance: vec4(light.radiance(), 0.0), shadow };
     }
     out
 }

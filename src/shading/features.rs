@@ -41,6 +41,9 @@ pub const SHADOW_TAPS: &str = "SHADOW_TAPS";
 /// The WGSL `override` constant that reads shadows from the shadow cache
 /// (`gpu` bakes it where the maps stay the same; [`Features::shadow_cache`]).
 pub const SHADOW_CACHE: &str = "SHADOW_CACHE";
+/// Name of the WGSL `override` naming the lights a fragment looks up in
+/// their shadow maps, a bit each ([`Features::shadow_lookups`]).
+pub const SHADOW_LOOKUPS: &str = "SHADOW_LOOKUPS";
 
 /// The WGSL `override` constant that projects the light and view
 /// directions per fragment (`Lighting::PerFragmentFrame`).
@@ -116,6 +119,12 @@ pub struct Features {
     /// [`Features::full`] leave it off and the renderer turns it on for a
     /// frame whose maps it need not redraw (`shading::shadow_cache`).
     pub shadow_cache: bool,
+    /// The lights a fragment looks up in their shadow maps, bit i for light
+    /// i: those with maps, or, where the frame reads the shadow cache, those
+    /// beside it whose maps are drawn again frame after frame (one moving
+    /// with the camera, one dragged; set by the renderer). A light without
+    /// a map costs no lookup.
+    pub shadow_lookups: u32,
     /// The materials' normal maps are sampled and bend the normal
     /// (`normal_map::uses_normal_maps`).
     pub normal_map: bool,
@@ -195,6 +204,7 @@ impl Features {
             shadow: super::shadows::casts_shadows(scene),
             shadow_taps: shadow_taps(scene),
             shadow_cache: false,
+            shadow_lookups: light_bits(super::shadows::shadowed_lights(scene)),
             normal_map: super::normal_map::uses_normal_maps(scene),
             lights,
             filter: scene.quality.mask_filter,
@@ -216,6 +226,7 @@ impl Features {
             shadow: scene.shading != ShadingMode::BlendMask,
             shadow_taps: shadow_taps(scene),
             shadow_cache: false,
+            shadow_lookups: if scene.shading == ShadingMode::BlendMask { 0 } else { light_bits([true; MAX_LIGHTS]) },
             normal_map: scene.shading == ShadingMode::TwoMaterialPhong && lighting_of(scene).0.per_fragment(),
             lights: if scene.shading == ShadingMode::BlendMask { 0 } else { MAX_LIGHTS as u32 },
             filter: scene.quality.mask_filter,
@@ -244,15 +255,24 @@ impl Features {
     }
 
     /// The names of the effects that are on, e.g. `mask·mix·specular·ambient`
-    /// (`shadows (cached)` where the frame reads the shadow cache).
+    /// (`shadows (cached)` where the frame reads the shadow cache,
+    /// `shadows (cached, 1 looked up)` where it looks a light up beside it).
     pub fn key(&self) -> String {
         let name = |s: &Switch| match s {
-            Switch::Shadow if self.shadow_cache => "shadows (cached)",
-            _ => s.name(),
+            Switch::Shadow if self.shadow_cache && self.shadow_lookups > 0 => {
+                format!("shadows (cached, {} looked up)", self.shadow_lookups.count_ones())
+            }
+            Switch::Shadow if self.shadow_cache => "shadows (cached)".to_owned(),
+            _ => s.name().to_owned(),
         };
-        let on: Vec<&str> = Switch::ALL.iter().filter(|s| self.switch(**s)).map(name).collect();
+        let on: Vec<String> = Switch::ALL.iter().filter(|s| self.switch(**s)).map(name).collect();
         if on.is_empty() { "diffuse only".to_owned() } else { on.join("·") }
     }
+}
+
+/// Bit i set where `lights[i]` (a [`Features::shadow_lookups`] set).
+pub fn light_bits(lights: [bool; MAX_LIGHTS]) -> u32 {
+    lights.iter().rev().fold(0, |bits, on| (bits << 1) | u32::from(*on))
 }
 
 impl fmt::Display for Features {
@@ -300,6 +320,7 @@ mod tests {
         // computed) are the booleans that are not switches.
         assert_eq!(declared, Switch::ALL.len() + 2, "no override without a switch");
         assert!(wgsl.contains(&format!("override {SHADOW_CACHE}: bool")), "the shadow cache");
+        assert!(wgsl.contains(&format!("override {SHADOW_LOOKUPS}: u32")), "the lights looked up");
         assert!(wgsl.contains(&format!("override {LIGHT_COUNT}: u32")), "the light loop's length");
         assert!(wgsl.contains(&format!("override {SHADOW_TAPS}: u32")), "the shadow lookups");
         assert!(wgsl.contains(&format!("override {FRAGMENT_FRAME}: bool")), "the per-fragment frame");
@@ -312,9 +333,22 @@ mod tests {
         assert_eq!(f.key(), "mask·mix·specular·ambient");
         assert_eq!(f.lights, 1);
         let full = Features::full(&Scene::default());
-        let lacks = Features { paint: false, lights: 1, shadow: false, normal_map: false, ..full };
+        let lacks = Features { paint: false, lights: 1, shadow: false, shadow_lookups: 0, normal_map: false, ..full };
         assert_eq!(f.shadow_taps, 9, "the default PCF (drawn only where shadows fall)");
         assert_eq!(lacks, f, "full, less the layer, the lights, the shadows and the normal maps it lacks");
+    }
+
+    #[test]
+    fn only_the_lights_with_shadow_maps_are_looked_up() {
+        let mut scene = Scene::default();
+        scene.lights = vec![crate::scene::Light::default(); 3];
+        scene.lights[1].shadow = true;
+        let f = of(&scene);
+        assert!(f.shadow, "the tube shadows itself");
+        assert_eq!((f.lights, f.shadow_lookups), (3, 0b10), "three lights, the second with maps");
+        scene.lights[1].intensity = 0.0;
+        assert_eq!(of(&scene).shadow_lookups, 0, "a light that does not shine casts no shadow");
+        assert_eq!(Features::full(&scene).shadow_lookups, 0xff, "the full shader: any light");
     }
 
     #[test]

@@ -15,7 +15,9 @@ mod reference;
 pub mod shadow_cache;
 pub mod shadows;
 
-pub use features::{FRAGMENT_FRAME, Features, LIGHT_COUNT, SHADOW_CACHE, SHADOW_TAPS, SWITCH_COUNT, Switch};
+pub use features::{
+    FRAGMENT_FRAME, Features, LIGHT_COUNT, SHADOW_CACHE, SHADOW_LOOKUPS, SHADOW_TAPS, SWITCH_COUNT, Switch, light_bits,
+};
 pub use phong::{
     BlendedMaterial, Lights, NORMALIZE_EPS_SQ, PhongTerms, TangentSpaceDirs, blend, fragment_color, phong, phong_terms,
     safe_normalize, specular_term, vertex_stage,

@@ -110,22 +110,12 @@ pub struct ShadowLayout {
     /// Factor on the lookup's normal offset: 1 (a test sets −1 to prove a
     /// flipped bias is caught).
     pub offset_scale: f32,
-    /// Per shining light, true where a frame that reads the shadow cache
-    /// looks this light up in its maps instead (its maps are drawn again
-    /// frame after frame: the renderer decides).
-    pub direct: [bool; MAX_LIGHTS],
 }
 
 impl ShadowLayout {
     /// No shadow maps.
     pub fn none() -> Self {
-        Self {
-            lights: [None; MAX_LIGHTS],
-            views: Vec::new(),
-            resolution: 1,
-            offset_scale: 1.0,
-            direct: [false; MAX_LIGHTS],
-        }
+        Self { lights: [None; MAX_LIGHTS], views: Vec::new(), resolution: 1, offset_scale: 1.0 }
     }
 
     /// The layers of `scene`'s shadowed lights.

@@ -8,8 +8,8 @@ use super::{Renderer, Specialization};
 use crate::gpu::pipelines::create_bake_pipeline;
 use crate::gpu::shadow_cache::{LightState, MapsState};
 use crate::scene::{LightSpace, MAX_LIGHTS, Scene};
-use crate::shading::Features;
 use crate::shading::shadows::ShadowLayout;
+use crate::shading::{Features, light_bits};
 
 impl Renderer {
     /// The frame's shadow layout (none unless `features` look shadows up),
@@ -18,7 +18,7 @@ impl Renderer {
     /// Where some shadowed light's maps stay as they are and the surface
     /// holds a shadow cache, the frame reads the cache (`features.shadow_cache`),
     /// baked first if it does not show these maps yet, and looks up only
-    /// the lights whose maps are drawn again (`ShadowLayout::direct`).
+    /// the lights whose maps are drawn again (`features.shadow_lookups`).
     pub(super) fn sync_shadows(&mut self, scene: &Scene, features: &mut Features) -> ShadowLayout {
         features.shadow_cache = false;
         if !features.shadow {
@@ -47,16 +47,18 @@ impl Renderer {
             self.bind_group = None;
         }
         features.shadow_cache = direct.is_some();
-        ShadowLayout { direct: direct.unwrap_or_default(), ..layout }
+        if let Some(direct) = direct {
+            features.shadow_lookups = light_bits(direct);
+        }
+        layout
     }
 
     /// Records the shadow cache's bake, if this frame needs one.
     pub(super) fn encode_shadow_cache(&mut self, encoder: &mut wgpu::CommandEncoder) {
         let (Some(mesh), Some(group)) = (&self.mesh, &self.bake_group) else { return };
         let (device, layout, shader) = (&self.device, &self.pipeline_layout, &self.shader);
-        let baked = self
-            .shadow_cache
-            .encode(encoder, mesh, group, |lights, taps| create_bake_pipeline(device, layout, shader, (lights, taps)));
+        let baked =
+            self.shadow_cache.encode(encoder, mesh, group, |key| create_bake_pipeline(device, layout, shader, key));
         self.stats.shadow_cache_layers += baked;
     }
 }
