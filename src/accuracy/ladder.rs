@@ -17,7 +17,7 @@ use crate::shading::{ReferenceOptions, render_reference};
 /// Frames timed per level, after warm-up.
 pub const TIMED_FRAMES: usize = 20;
 /// Frames drawn before timing.
-pub const WARM_UP_FRAMES: usize = 3;
+pub const WARM_UP_FRAMES: usize = 2;
 /// Samples per pixel side of the reference.
 pub const REFERENCE_SUPERSAMPLE: u32 = 4;
 /// Samples per pixel side of the finer reference its own error is measured against.
@@ -139,26 +139,41 @@ pub fn measure<'a>(
 }
 
 /// A tessellation's analytic geometric error and mesh build time (ms) by
-/// grid resolution, computed once in a run of one scene (the combined
+/// grid resolution, each computed once in a run of one scene (the combined
 /// "best" level draws the finest level's mesh; a level measured as
 /// another's may have the grid of a third).
 #[derive(Default)]
-struct MeshFigures(Vec<((u32, u32), (f64, f64))>);
+struct MeshFigures {
+    errors: Vec<((u32, u32), f64)>,
+    build_times: Vec<((u32, u32), f64)>,
+}
 
 impl MeshFigures {
-    /// `shape`'s figures (its grid's, in this run's scene).
-    fn of(&mut self, shape: &Shape) -> (f64, f64) {
-        let grid = shape.resolution();
-        if let Some((_, figures)) = self.0.iter().find(|(g, _)| *g == grid) {
-            return *figures;
-        }
-        let figures = (geometric::analytic_error(shape), mesh_build_ms(shape));
-        self.0.push((grid, figures));
-        figures
+    /// `shape`'s analytic geometric error (its grid's, in this run's scene).
+    fn error(&mut self, shape: &Shape) -> f64 {
+        once_per_grid(&mut self.errors, shape, geometric::analytic_error)
+    }
+
+    /// `shape`'s mesh build time, ms: timed on a quiet machine, not while
+    /// the reference's floor renders beside the levels.
+    fn build_ms(&mut self, shape: &Shape) -> f64 {
+        once_per_grid(&mut self.build_times, shape, mesh_build_ms)
     }
 }
 
-/// [`measure`], with its FLIP split over `regions` where given.
+/// `figure(shape)`, kept in `kept` by `shape`'s grid.
+fn once_per_grid(kept: &mut Vec<((u32, u32), f64)>, shape: &Shape, figure: impl FnOnce(&Shape) -> f64) -> f64 {
+    let grid = shape.resolution();
+    if let Some((_, value)) = kept.iter().find(|(g, _)| *g == grid) {
+        return *value;
+    }
+    let value = figure(shape);
+    kept.push((grid, value));
+    value
+}
+
+/// [`measure`], with its FLIP split over `regions` where given; the frame
+/// and mesh build times only where `timed` (the ladder times them later).
 fn measure_in_regions(
     offscreen: &mut OffscreenRenderer,
     scene: &Scene,
@@ -179,17 +194,17 @@ fn measure_in_regions(
     // the export's CPU box filter, not timed). The ladder times in rounds.
     let (time_ms, clock) =
         if timed { time_level(offscreen, &s, mask, level.timed_size(size))? } else { (0.0, Clock::WallClock) };
-    let mesh = level.resolution.map(|_| figures.of(&s.shape));
+    let geometric_error = level.resolution.map(|_| figures.error(&s.shape));
     Ok(LevelResult {
         level: level.clone(),
         flip_mean: error.flip_mean,
         rmse: error.rmse,
-        geometric_error: mesh.map(|(error, _)| error),
+        geometric_error,
         time_ms,
         time_spread: 0.0,
         cpu_ms: None,
         clock,
-        mesh_build_ms: mesh.map(|(_, ms)| ms),
+        mesh_build_ms: level.resolution.filter(|_| timed).map(|_| figures.build_ms(&s.shape)),
         regions: regions.map(|r| r.split(&map.to_vec())),
         flip_map,
         same_as: None,
@@ -243,23 +258,41 @@ fn run_from_one_reference(
         return Ok((Vec::new(), None));
     }
     let reference = memo.reference(scene, mask, size, || reference_image(scene, mask, size))?;
-    let results =
-        run_against(offscreen, scene, mask, &reference, levels, &mut |done, _, name| progress(done, total, name))?;
+    let kept_floor = memo.kept_floor();
+    let mut floor = None;
+    let results = std::thread::scope(|s| {
+        // The reference's floor renders beside the levels (not timed), and
+        // is done before the timing rounds start.
+        let mut worker =
+            (with_floor && kept_floor.is_none()).then(|| s.spawn(|| reference_floor(scene, mask, &reference)));
+        let mut settle = || {
+            if let Some(worker) = worker.take() {
+                floor = Some(worker.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)));
+            }
+        };
+        let progress = &mut |done, _, name: &str| progress(done, total, name);
+        let results = run_against(offscreen, scene, mask, &reference, levels, (progress, &mut settle));
+        settle();
+        results
+    })?;
     if !with_floor {
         return Ok((results, None));
     }
     progress(total - 1, total, "the reference's own error (8×8 samples per pixel)");
-    Ok((results, Some(memo.floor(|| reference_floor(scene, mask, &reference))?)))
+    let floor = memo.floor(|| floor.unwrap_or_else(|| reference_floor(scene, mask, &reference)))?;
+    Ok((results, Some(floor)))
 }
 
-/// Every level against `reference` (`progress` as in [`run`], from 1).
+/// Every level against `reference` (`progress` as in [`run`], from 1);
+/// `settle` is called once the levels are drawn, before anything is timed
+/// (it waits for work beside them).
 fn run_against(
     offscreen: &mut OffscreenRenderer,
     scene: &Scene,
     mask: BlendLayers<'_>,
     reference: &image::RgbaImage,
     levels: &[Level],
-    progress: &mut dyn FnMut(usize, usize, &str) -> bool,
+    (progress, settle): (&mut dyn FnMut(usize, usize, &str) -> bool, &mut dyn FnMut()),
 ) -> Result<Vec<LevelResult>, GpuError> {
     let (total, size) = (levels.len() + 1 + super::timing::ROUNDS, reference.dimensions());
     let regions = super::regions::RegionMap::of(scene, mask, size)?;
@@ -279,6 +312,8 @@ fn run_against(
         };
         results.push(result);
     }
+    settle();
+    time_mesh_builds(&mut results, scene, &mut figures);
     let first_round = levels.len() + 1;
     super::timing::time_in_rounds(offscreen, scene, mask, size, &mut results, &mut |round| {
         progress(first_round + round, total, &format!("timing, round {} of {}", round + 1, super::timing::ROUNDS))
@@ -289,13 +324,22 @@ fn run_against(
 /// `earlier`'s measurement under `level`'s name (the same frames), with
 /// what only `level` says: a tessellation level's geometric error and mesh time.
 fn measured_as(earlier: &LevelResult, level: &Level, scene: &Scene, figures: &mut MeshFigures) -> LevelResult {
-    let mesh = level.resolution.map(|_| figures.of(&level.apply(scene).shape));
+    let error = level.resolution.map(|_| figures.error(&level.apply(scene).shape));
     LevelResult {
         level: level.clone(),
         same_as: Some(earlier.level.name.clone()),
-        geometric_error: mesh.map(|(error, _)| error).or(earlier.geometric_error),
-        mesh_build_ms: mesh.map(|(_, ms)| ms).or(earlier.mesh_build_ms),
+        geometric_error: error.or(earlier.geometric_error),
         ..earlier.clone()
+    }
+}
+
+/// Each result's mesh build time, where its level draws a mesh of its own
+/// grid or its earlier level's does.
+fn time_mesh_builds(results: &mut [LevelResult], scene: &Scene, figures: &mut MeshFigures) {
+    for result in results.iter_mut() {
+        let drawn = result.level.apply(scene);
+        let meshed = result.level.resolution.is_some() || result.geometric_error.is_some();
+        result.mesh_build_ms = meshed.then(|| figures.build_ms(&drawn.shape));
     }
 }
 

@@ -56,6 +56,11 @@ impl ReferenceMemo {
         Ok(image)
     }
 
+    /// The floor kept for the reference last asked for, if it was measured.
+    pub(super) fn kept_floor(&self) -> Option<ImageError> {
+        self.kept.as_ref().and_then(|(_, _, floor)| *floor)
+    }
+
     /// The floor of the reference last asked for: kept, or `measure`'s (then kept).
     pub(super) fn floor(
         &mut self,

@@ -12,14 +12,14 @@ use crate::mask::BlendLayers;
 use crate::scene::Scene;
 
 /// Timing rounds of the ladder.
-pub const ROUNDS: usize = 4;
-/// Most timed frames per level per round ([`ROUNDS`] × this = [`TIMED_FRAMES`]).
+pub const ROUNDS: usize = 3;
+/// Most timed frames per level per round ([`ROUNDS`] × this: about [`TIMED_FRAMES`]).
 pub const FRAMES_PER_ROUND: usize = TIMED_FRAMES / ROUNDS;
 /// About how much of its frames' time each level is given per round (ms):
 /// a level slower than this is timed one frame a round, a fast one up to
 /// [`FRAMES_PER_ROUND`] (so a 200 ms configuration does not hold the
 /// ladder up for seconds).
-pub const ROUND_BUDGET_MS: f64 = 50.0;
+pub const ROUND_BUDGET_MS: f64 = 40.0;
 
 /// The median frame time of `scene` at `size` (ms) and the clock that measured it.
 pub(crate) fn time_level(
