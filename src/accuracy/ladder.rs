@@ -283,6 +283,9 @@ fn run_from_one_reference(
     Ok((results, Some(floor)))
 }
 
+/// A run's `progress(done, total, name)`: false cancels.
+type Progress<'a> = dyn FnMut(usize, usize, &str) -> bool + 'a;
+
 /// Every level against `reference` (`progress` as in [`run`], from 1);
 /// `settle` is called once the levels are drawn, before anything is timed
 /// (it waits for work beside them).
@@ -292,7 +295,7 @@ fn run_against(
     mask: BlendLayers<'_>,
     reference: &image::RgbaImage,
     levels: &[Level],
-    (progress, settle): (&mut dyn FnMut(usize, usize, &str) -> bool, &mut dyn FnMut()),
+    (progress, settle): (&mut Progress<'_>, &mut dyn FnMut()),
 ) -> Result<Vec<LevelResult>, GpuError> {
     let (total, size) = (levels.len() + 1 + super::timing::ROUNDS, reference.dimensions());
     let regions = super::regions::RegionMap::of(scene, mask, size)?;
