@@ -84,7 +84,8 @@ struct Frame {
     materials: array<Material, 2>,
     // the shining lights, in scene order; the first LIGHT_COUNT are set
     lights: array<LightUniform, MAX_LIGHTS>,
-    // x: a shadow layer's texels per side; y: factor on the normal offset (1)
+    // x: a shadow layer's texels per side; y: factor on the normal offset (1);
+    // zw: a shadow cache texel's size in uv (the bake's gutter step)
     shadow_params: vec4f,
     // the camera's view -> world rotation (picks a cube face)
     view_to_world: mat3x3f,

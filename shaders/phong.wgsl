@@ -86,11 +86,21 @@ struct ShadowBakeVarying {
     @location(2) @interpolate(flat) layer: u32,
 }
 
+// Instance k of layer l is l * 9 + k: k < 8 draws the surface shifted a
+// texel toward one of its eight neighbours (a gutter round a model's
+// islands, so the frame's bilinear fetch at an island's edge reads the
+// edge's visibility, not the clear colour); k = 8, drawn last, in place.
+const GUTTER_SHIFTS = array(
+    vec2f(-1.0, -1.0), vec2f(0.0, -1.0), vec2f(1.0, -1.0), vec2f(-1.0, 0.0),
+    vec2f(1.0, 0.0), vec2f(-1.0, 1.0), vec2f(0.0, 1.0), vec2f(1.0, 1.0), vec2f(0.0, 0.0),
+);
+
 @vertex
-fn vs_shadow_bake(v: VertexInput, @builtin(instance_index) layer: u32) -> ShadowBakeVarying {
+fn vs_shadow_bake(v: VertexInput, @builtin(instance_index) instance: u32) -> ShadowBakeVarying {
     let p = (frame.model_view * vec4f(v.position, 1.0)).xyz;
-    let at = vec4f(v.tex_coord.x * 2.0 - 1.0, 1.0 - v.tex_coord.y * 2.0, 0.5, 1.0);
-    return ShadowBakeVarying(at, p, frame.normal_matrix * v.normal, layer);
+    let uv = v.tex_coord + GUTTER_SHIFTS[instance % 9u] * frame.shadow_params.zw;
+    let at = vec4f(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, 0.5, 1.0);
+    return ShadowBakeVarying(at, p, frame.normal_matrix * v.normal, instance / 9u);
 }
 
 @fragment

@@ -146,6 +146,23 @@ pub fn rasterize_uvs(
     (texels, coverage)
 }
 
+/// Texels along a side of the raster [`uv_one_to_one`] decides on.
+const CHART_CHECK_SIDE: u32 = 256;
+
+/// Whether `mesh`'s texture coordinates give each surface point a place of
+/// its own in the unit square: no texel centre (of 256 × 256) strictly
+/// inside two triangles, none outside 0–1, some covered. Overlaps smaller
+/// than a texel go unseen; a mesh whose triangles would visit more than
+/// [`MAX_VISITS_PER_TEXEL`] texels each on average (over about half a
+/// million) is not checked and counts as not one-to-one, as does one
+/// checked while an import is cancelled.
+pub fn uv_one_to_one(mesh: &Mesh) -> bool {
+    let side = (CHART_CHECK_SIDE, CHART_CHECK_SIDE);
+    let (_, coverage) = rasterize_uvs(&mesh.positions, &mesh.uvs, &mesh.indices, side);
+    let whole = !coverage.stopped && !crate::cancel::requested();
+    whole && coverage.covered > 0 && coverage.overlapping == 0 && coverage.outside == 0
+}
+
 /// The texels (row-major) of a `(width, height)` layer whose centres lie
 /// in the texture-space triangle `uv` (0–1).
 pub fn triangle_texels(uv: [DVec2; 3], (width, height): (u32, u32)) -> Vec<u32> {

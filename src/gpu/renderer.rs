@@ -348,6 +348,7 @@ impl Renderer {
             geometry::clip_to_view(&shared.mesh, &matrices.model_view_projection, scene.camera.near())
         });
         let mesh = clipped.as_ref().unwrap_or(&shared.mesh);
+        self.shadow_cache.learn_surface(&shape, &shared.mesh);
         mesh_buffers::upload(&self.device, &self.queue, &mut self.mesh, shape, mesh, view.is_none())?;
         if let Some(gpu) = &mut self.mesh {
             gpu.view = view;

@@ -21,15 +21,21 @@ use super::mesh_buffers::GpuMesh;
 use super::shadow_maps::{Layers, LightMaps, layered_texture};
 use crate::geometry;
 use crate::mask::Addressing;
+use crate::mesh::Mesh;
+use crate::scene::Shape;
 use crate::scene::{MAX_LIGHTS, MaskFilter, Scene};
 use crate::shading::light_bits;
-use crate::shading::shadow_cache::{cache_size, holds_cache};
+use crate::shading::shadow_cache::{cache_size, holds_cache, needs_gutter};
 use crate::shading::shadows::ShadowLayout;
 
 /// Texel format of a cache layer (visibility needs no more than 8 bits).
 pub(super) const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// Lights a layer holds (one per channel).
 const LIGHTS_PER_LAYER: u32 = 4;
+/// Instances a layer's bake draws where the surface needs a gutter: the
+/// surface shifted a texel each way (eight), then in place, over them
+/// (`vs_shadow_bake`).
+const GUTTER_INSTANCES: u32 = 9;
 
 /// A shadowed light's maps this frame, as the cache sees them.
 #[derive(Clone, Copy, Debug)]
@@ -62,6 +68,8 @@ pub(super) struct Baked {
     pub offset: u32,
     /// Width, height and layers of the cache.
     pub size: (u32, u32, u32),
+    /// A gutter drawn around the surface's texture-space islands.
+    pub gutter: bool,
 }
 
 /// The cache's texture, bake pipelines and what it holds.
@@ -82,6 +90,9 @@ pub(super) struct ShadowCache {
     pending: Option<Baked>,
     /// Per shining light, whether the last frame redrew its maps.
     last_redrawn: [bool; MAX_LIGHTS],
+    /// The shape last drawn and whether it holds a cache (`holds_cache`,
+    /// found once per shape).
+    surface: Option<(Shape, bool)>,
 }
 
 fn layers_texture(device: &wgpu::Device, size: (u32, u32, u32)) -> Layers {
@@ -117,6 +128,7 @@ impl ShadowCache {
             baked: None,
             pending: None,
             last_redrawn: [false; MAX_LIGHTS],
+            surface: None,
         }
     }
 
@@ -140,7 +152,8 @@ impl ShadowCache {
         self.pending = None;
         let direct = self.direct_lights(&maps);
         let cached = maps.iter().zip(&direct).filter(|(m, d)| m.is_some() && !**d).count();
-        if !enabled || cached == 0 || layout.views.is_empty() || !holds_cache(&scene.shape) {
+        let holds = self.surface.as_ref().is_some_and(|(shape, holds)| *shape == scene.shape && *holds);
+        if !enabled || cached == 0 || layout.views.is_empty() || !holds {
             return (None, false);
         }
         let light_count = scene.shining_lights().count() as u32;
@@ -156,7 +169,8 @@ impl ShadowCache {
         for ((slot, layers), light) in lights.iter_mut().zip(layout.lights).zip(&maps) {
             *slot = layers.zip(light.map(|l| l.maps.revision));
         }
-        let wanted = Baked { lights, light_count, taps: taps_offset.0, offset: taps_offset.1.to_bits(), size };
+        let (taps, offset, gutter) = (taps_offset.0, taps_offset.1.to_bits(), needs_gutter(&scene.shape));
+        let wanted = Baked { lights, light_count, taps, offset, size, gutter };
         if !self.baked.as_ref().is_some_and(|baked| baked.shows(&wanted, &direct)) {
             self.pending = Some(wanted);
         }
@@ -222,12 +236,27 @@ impl ShadowCache {
                 pass.set_vertex_buffer(slot as u32, buffer.slice(..));
             }
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-            let layer = layer as u32;
-            pass.draw_indexed(0..mesh.index_count, 0, layer..layer + 1);
+            // Instance k of layer l is l × 9 + k; the last of each is in place.
+            let end = (layer as u32 + 1) * GUTTER_INSTANCES;
+            let count = if wanted.gutter { GUTTER_INSTANCES } else { 1 };
+            pass.draw_indexed(0..mesh.index_count, 0, end - count..end);
         }
         let baked = self.layer_views.len() as u64;
         self.baked = Some(wanted);
         baked
+    }
+
+    /// Learns whether `shape`, drawn as `mesh`, holds a cache (once per
+    /// shape: a model's texture coordinates are checked).
+    pub fn learn_surface(&mut self, shape: &Shape, mesh: &Mesh) {
+        if self.surface.as_ref().is_none_or(|(known, _)| known != shape) {
+            self.surface = Some((shape.clone(), holds_cache(shape, mesh)));
+        }
+    }
+
+    /// A cache texel's size in uv, (1 / width, 1 / height): the bake's gutter step.
+    pub fn texel(&self) -> (f32, f32) {
+        (1.0 / self.size.0 as f32, 1.0 / self.size.1 as f32)
     }
 
     /// The cache's layers, for the frame's bind group.

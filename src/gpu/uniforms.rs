@@ -41,7 +41,8 @@ pub struct FrameUniforms {
     materials: [MaterialUniform; 2],
     lights: [LightUniform; MAX_LIGHTS],
     /// x: a shadow layer's texels per side, y: the normal offset's factor (the
-    /// filter is the pipeline's `SHADOW_TAPS`).
+    /// filter is the pipeline's `SHADOW_TAPS`), zw: a shadow cache texel's
+    /// size in uv (the bake's gutter step).
     shadow_params: [f32; 4],
     /// The camera's view → world rotation (the shader picks a light's cube face with it).
     view_to_world: [[f32; 4]; 3],
@@ -137,7 +138,12 @@ impl FrameUniforms {
             ambient_light: vec4(scene.ambient_light, beta),
             materials: [first, m1.into()],
             lights: lights(scene, &m, shadows),
-            shadow_params: [shadows.resolution as f32, shadows.offset_scale, 0.0, 0.0],
+            shadow_params: [
+                shadows.resolution as f32,
+                shadows.offset_scale,
+                shadows.cache_texel.0,
+                shadows.cache_texel.1,
+            ],
             view_to_world: mat3(DMat3::from_mat4(scene.camera.view_matrix()).transpose()),
         }
     }

@@ -5,6 +5,8 @@
 //! looking its maps up per pixel. This says which surfaces can hold one and
 //! how many texels it takes.
 
+use crate::geometry;
+use crate::mesh::Mesh;
 use crate::scene::Shape;
 
 /// Most texels one cache layer holds (4 bytes each: 8 MiB a layer).
@@ -16,12 +18,22 @@ pub const CACHE_TEXELS: u64 = 2 << 20;
 /// the maps on the seed tube; at one map texel the same, for 4× the bake).
 const TEXELS_PER_MAP_TEXEL: f64 = 0.5;
 
-/// Whether `shape`'s texture coordinates give each surface point its own
-/// texel, leaving no texel of the unit square uncovered (the parametric
-/// surfaces). A model's may overlap or leave gaps between islands: its
-/// shadows are looked up in the maps.
-pub fn holds_cache(shape: &Shape) -> bool {
-    shape.is_parametric()
+/// Whether `shape`, drawn as `mesh`, gives each surface point a texel of
+/// its own: a parametric surface does (its uv covers the unit square once);
+/// a model does where its texture coordinates are one-to-one
+/// (`geometry::uv_one_to_one`: islands that overlap, as mirrored halves
+/// do, or reach outside 0–1 would read one another's shadows), and the
+/// bake draws a gutter around its islands (`gpu::shadow_cache`). Otherwise
+/// its shadows are looked up in the maps.
+pub fn holds_cache(shape: &Shape, mesh: &Mesh) -> bool {
+    shape.is_parametric() || (matches!(shape, Shape::Model(_)) && geometry::uv_one_to_one(mesh))
+}
+
+/// Whether the bake of `shape` draws a gutter around its texture-space
+/// islands: a model's islands have edges inside the unit square, which the
+/// frame's bilinear fetch reads across; a parametric surface's uv has none.
+pub fn needs_gutter(shape: &Shape) -> bool {
+    !shape.is_parametric()
 }
 
 /// The cache's width and height for a surface whose longest row and column
@@ -64,9 +76,24 @@ mod tests {
     }
 
     #[test]
-    fn only_parametric_surfaces_hold_a_cache() {
-        use crate::scene::ShapeKind;
-        assert!(holds_cache(&Shape::default_of(ShapeKind::Tube)));
-        assert!(!holds_cache(&Shape::default_of(ShapeKind::Model)), "a model's islands may overlap");
+    fn a_model_holds_a_cache_where_its_texture_coordinates_are_one_to_one() {
+        use crate::model::StoredModel;
+        use crate::scene::{ModelShape, ShapeKind};
+        let tube = Shape::default_of(ShapeKind::Tube);
+        assert!(holds_cache(&tube, &geometry::build(&tube)), "parametric");
+        let of = |data: crate::model::ModelData| {
+            let stored = std::sync::Arc::new(StoredModel::new(data));
+            let shape = Shape::Model(ModelShape::of(&stored));
+            let mesh = geometry::build(&shape);
+            holds_cache(&shape, &mesh)
+        };
+        let knot = geometry::model_samples::torus_knot(120, 8);
+        assert!(of(knot.clone()), "the knot's uv covers the square once");
+        let mut mirrored = knot.clone();
+        mirrored.uvs.iter_mut().flatten().for_each(|uv| uv.x = 1.0 - (2.0 * uv.x - 1.0).abs());
+        assert!(!of(mirrored), "two halves on the same texels");
+        let mut tiled = knot;
+        tiled.uvs.iter_mut().flatten().for_each(|uv| uv.x *= 2.0);
+        assert!(!of(tiled), "texture coordinates outside 0–1");
     }
 }

@@ -110,12 +110,21 @@ pub struct ShadowLayout {
     /// Factor on the lookup's normal offset: 1 (a test sets −1 to prove a
     /// flipped bias is caught).
     pub offset_scale: f32,
+    /// A shadow cache texel's size in uv (the bake's gutter step; set by
+    /// the renderer where the frame has a cache).
+    pub cache_texel: (f32, f32),
 }
 
 impl ShadowLayout {
     /// No shadow maps.
     pub fn none() -> Self {
-        Self { lights: [None; MAX_LIGHTS], views: Vec::new(), resolution: 1, offset_scale: 1.0 }
+        Self {
+            lights: [None; MAX_LIGHTS],
+            views: Vec::new(),
+            resolution: 1,
+            offset_scale: 1.0,
+            cache_texel: (0.0, 0.0),
+        }
     }
 
     /// The layers of `scene`'s shadowed lights.

@@ -38,6 +38,28 @@ fn last_light_shadowed() -> Scene {
     scene
 }
 
+/// The torus knot model (its texture coordinates one-to-one) under a
+/// shadowed light fixed in the world.
+fn world_lit_knot() -> Scene {
+    let mut scene = crate::support::knot_scene();
+    scene.lights[0].shadow = true;
+    scene.lights[0].space = LightSpace::World;
+    scene
+}
+
+/// The knot with its texture coordinates folded onto the square's left
+/// half (the two halves of the surface on the same texels, as a mirrored
+/// model's are).
+fn folded_knot() -> Scene {
+    use phongmix::scene::{ModelShape, Shape};
+    let mut knot = phongmix::geometry::model_samples::torus_knot(240, 12);
+    knot.uvs.iter_mut().flatten().for_each(|uv| uv.x = 1.0 - (2.0 * uv.x - 1.0).abs());
+    let stored = std::sync::Arc::new(phongmix::model::StoredModel::new(knot));
+    let mut scene = world_lit_knot();
+    scene.shape = Shape::Model(ModelShape::of(&stored));
+    scene
+}
+
 /// `scene` with its shadows looked up in the maps (caching off), and read
 /// from the cache (baked on the first frame: its lights are in the world).
 fn direct_and_cached(scene: &Scene) -> (image::RgbaImage, image::RgbaImage) {
@@ -57,7 +79,9 @@ fn reference(scene: &Scene) -> image::RgbaImage {
 
 #[test]
 fn the_cached_shadows_are_the_maps_shadows() {
-    for (name, scene) in [("two lights", world_lit_tube()), ("the eighth light", last_light_shadowed())] {
+    let cases =
+        [("two lights", world_lit_tube()), ("the eighth light", last_light_shadowed()), ("a model", world_lit_knot())];
+    for (name, scene) in cases {
         let (direct, cached) = direct_and_cached(&scene);
         let exact = reference(&scene);
         let unshadowed = {
@@ -115,8 +139,10 @@ fn the_shadow_hard_cases_hold_through_the_cache() {
 /// after a still frame redraws that light's map (not the other's) and
 /// bakes again at once; dragging a light (its map redrawn frame after
 /// frame) looks it alone up until it stops, the other read from the
-/// cache, which is baked again when the drag ends. A lone light that
-/// moves with the camera, a model, or caching off never bake.
+/// cache, which is baked again when the drag ends. A model whose texture
+/// coordinates are one-to-one bakes as the tube does; a lone light that
+/// moves with the camera, a model whose texture coordinates overlap, or
+/// caching off never bake.
 #[test]
 fn the_cache_is_baked_once_per_change_of_the_maps() {
     let mask = BlendMask::default();
@@ -151,13 +177,16 @@ fn the_cache_is_baked_once_per_change_of_the_maps() {
         assert_eq!(frame(&mut offscreen, &view_lit), ((k + 1, 0), false), "a light moving with the camera");
     }
 
-    let mut model = crate::support::knot_scene();
-    model.lights[0].shadow = true;
-    model.lights[0].space = LightSpace::World;
+    let mut model = world_lit_knot();
     let mut offscreen = crate::support::offscreen();
-    frame(&mut offscreen, &model);
+    assert_eq!(frame(&mut offscreen, &model), ((1, 1), true), "a model whose uv is one-to-one: baked");
     model.camera.yaw_deg += 10.0;
-    assert_eq!(frame(&mut offscreen, &model), ((1, 0), false), "a model's uv may overlap: no cache");
+    assert_eq!(frame(&mut offscreen, &model), ((1, 1), true), "and kept while orbiting");
+    let mut folded = folded_knot();
+    let mut offscreen = crate::support::offscreen();
+    frame(&mut offscreen, &folded);
+    folded.camera.yaw_deg += 10.0;
+    assert_eq!(frame(&mut offscreen, &folded), ((1, 0), false), "a model whose uv overlaps: no cache");
 
     let mut offscreen = crate::support::offscreen();
     offscreen.renderer.set_shadow_cache(false);

@@ -50,7 +50,7 @@ impl Renderer {
         if let Some(direct) = direct {
             features.shadow_lookups = light_bits(direct);
         }
-        layout
+        ShadowLayout { cache_texel: self.shadow_cache.texel(), ..layout }
     }
 
     /// Records the shadow cache's bake, if this frame needs one.
