@@ -21,7 +21,16 @@ pub const FRAMES_PER_ROUND: usize = TIMED_FRAMES / ROUNDS;
 /// ladder up for seconds).
 pub const ROUND_BUDGET_MS: f64 = 40.0;
 
-/// The median frame time of `scene` at `size` (ms) and the clock that measured it.
+/// About how much of its frames' time one level timed in one go is given
+/// (ms): up to [`TIMED_FRAMES`] frames, at least [`MIN_TIMED_FRAMES`] (the
+/// quality search times dozens of configurations this way, and times its
+/// closest candidates again in rounds before it chooses).
+pub const LEVEL_BUDGET_MS: f64 = 150.0;
+/// Fewest frames a level timed in one go is timed over.
+pub const MIN_TIMED_FRAMES: usize = 3;
+
+/// The median frame time of `scene` at `size` (ms) and the clock that
+/// measured it: as many frames as fit [`LEVEL_BUDGET_MS`] after warm-up.
 pub(crate) fn time_level(
     offscreen: &mut OffscreenRenderer,
     scene: &Scene,
@@ -29,7 +38,9 @@ pub(crate) fn time_level(
     size: (u32, u32),
 ) -> Result<(f64, Clock), GpuError> {
     let (timed, clock) = without_shadow_cache(offscreen, |o| {
-        let timed = frames(o, scene, mask, size, WARM_UP_FRAMES, TIMED_FRAMES)?;
+        let warm = warm_up(o, scene, mask, size)?;
+        let fit = (LEVEL_BUDGET_MS / median(warm).max(1e-3)).floor() as usize;
+        let timed = frames(o, scene, mask, size, 0, fit.clamp(MIN_TIMED_FRAMES, TIMED_FRAMES))?;
         let clock = timed.clock;
         Ok((timed, clock))
     })?;
