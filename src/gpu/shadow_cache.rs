@@ -101,12 +101,12 @@ fn layers_texture(device: &wgpu::Device, size: (u32, u32, u32)) -> Layers {
 
 impl Baked {
     /// Whether this bake serves a frame wanting `wanted`: the same
-    /// filtering, offset and extent, and the same maps for every light the
+    /// filtering, offset, extent and gutter, and the same maps for every light the
     /// frame reads from it (a light looked up in its maps may differ).
     fn shows(&self, wanted: &Baked, direct: &DirectLights) -> bool {
         let same_light = |((was, is), direct): ((&Option<_>, &Option<_>), &bool)| *direct || was == is;
-        (self.light_count, self.taps, self.offset, self.size)
-            == (wanted.light_count, wanted.taps, wanted.offset, wanted.size)
+        (self.light_count, self.taps, self.offset, self.size, self.gutter)
+            == (wanted.light_count, wanted.taps, wanted.offset, wanted.size, wanted.gutter)
             && self.lights.iter().zip(&wanted.lights).zip(direct).all(same_light)
     }
 }
