@@ -153,7 +153,7 @@ const CHART_CHECK_SIDE: u32 = 256;
 /// its own in the unit square: no texel centre (of 256 × 256) strictly
 /// inside two triangles, none outside 0–1, some covered. Overlaps smaller
 /// than a texel go unseen; a mesh whose triangles would visit more than
-/// [`MAX_VISITS_PER_TEXEL`] texels each on average (over about half a
+/// `MAX_VISITS_PER_TEXEL` texels each on average (over about half a
 /// million) is not checked and counts as not one-to-one, as does one
 /// checked while an import is cancelled.
 pub fn uv_one_to_one(mesh: &Mesh) -> bool {
