@@ -54,6 +54,10 @@ pub struct LevelResult {
     pub cpu_ms: Option<f64>,
     /// The clock that measured `time_ms`.
     pub clock: Clock,
+    /// The Pareto front ranks this level by `cpu_ms`, not `time_ms`: it
+    /// was timed on a software adapter, where the rasterizer is the CPU
+    /// ([`LevelResult::cost_ms`]).
+    pub ranked_by_cpu: bool,
     /// Median CPU time of building the mesh, ms (tessellation levels).
     pub mesh_build_ms: Option<f64>,
     /// The FLIP error map, colored (magma).
@@ -204,6 +208,7 @@ fn measure_in_regions(
         time_spread: 0.0,
         cpu_ms: None,
         clock,
+        ranked_by_cpu: false,
         mesh_build_ms: level.resolution.filter(|_| timed).map(|_| figures.build_ms(&s.shape)),
         regions: regions.map(|r| r.split(&map.to_vec())),
         flip_map,
@@ -354,20 +359,45 @@ fn time_mesh_builds(results: &mut [LevelResult], scene: &Scene, figures: &mut Me
 pub const TIME_TOLERANCE: f64 = 0.25;
 
 /// For each result, whether it is on the Pareto front: no other level is
-/// more accurate (FLIP) without being measurably slower, or as accurate
-/// and measurably faster. Times within [`TIME_TOLERANCE`] of each other
-/// count as equal, so the front ranks only differences the timing can tell
-/// apart, and a second run of the same ladder ranks it the same.
+/// more accurate (FLIP) without being measurably costlier, or as accurate
+/// and measurably cheaper ([`LevelResult::cost_ms`]). Costs within
+/// [`TIME_TOLERANCE`] of each other count as equal, and FLIP means within
+/// [`FLIP_TOLERANCE`], so the front ranks only differences the
+/// measurements can tell apart, and a second run of the same ladder ranks
+/// it the same.
 pub fn pareto_front(results: &[LevelResult]) -> Vec<bool> {
     results.iter().map(|r| !results.iter().any(|o| dominates(o, r))).collect()
 }
 
-/// Whether `o` is better than `r` beyond the timing's noise (see [`pareto_front`]).
+/// The least relative difference two FLIP means must show to count as
+/// different on the Pareto front: the seed tube's one-sample levels lie
+/// within 0.0004 of each other (0.0183 and 0.0184), a fifth of the
+/// reference's own floor (0.0020), so which of them is "more accurate" is
+/// not a measurement.
+pub const FLIP_TOLERANCE: f32 = 0.02;
+
+impl LevelResult {
+    /// What the Pareto front counts this level's frame as costing, ms: on a
+    /// software adapter the whole process's CPU time per frame (what the
+    /// user's machine pays there, and steadier than the frame's clock
+    /// against the machine's other work: six ladders ranked one front by
+    /// it, five by the frame times), else the frame time.
+    pub fn cost_ms(&self) -> f64 {
+        match self.cpu_ms {
+            Some(cpu) if self.ranked_by_cpu => cpu,
+            _ => self.time_ms,
+        }
+    }
+}
+
+/// Whether `o` is better than `r` beyond the measurements' noise (see [`pareto_front`]).
 fn dominates(o: &LevelResult, r: &LevelResult) -> bool {
     let tolerance = 1.0 + TIME_TOLERANCE;
-    let not_slower = o.time_ms <= r.time_ms * tolerance;
-    let faster = o.time_ms * tolerance < r.time_ms;
-    (o.flip_mean < r.flip_mean && not_slower) || (o.flip_mean <= r.flip_mean && faster)
+    let not_slower = o.cost_ms() <= r.cost_ms() * tolerance;
+    let faster = o.cost_ms() * tolerance < r.cost_ms();
+    let more_accurate = o.flip_mean < r.flip_mean * (1.0 - FLIP_TOLERANCE);
+    let as_accurate = o.flip_mean <= r.flip_mean * (1.0 + FLIP_TOLERANCE);
+    (more_accurate && not_slower) || (as_accurate && faster)
 }
 
 #[cfg(test)]
@@ -384,11 +414,32 @@ mod tests {
             time_spread: 0.0,
             cpu_ms: None,
             clock: Clock::WallClock,
+            ranked_by_cpu: false,
             mesh_build_ms: None,
             flip_map: image::RgbImage::new(1, 1),
             same_as: Some(name.to_owned()),
             regions: None,
         }
+    }
+
+    #[test]
+    fn flip_means_within_the_tolerance_are_as_accurate_and_a_software_adapter_ranks_by_cpu() {
+        // 0.0183 against 0.0184 is no measurable difference: the cheaper one alone.
+        let near = [result("mesh", 0.0184, 2.0), result("lighting", 0.0183, 8.0)];
+        assert_eq!(front(&near), ["mesh"]);
+        let apart = [result("mesh", 0.0184, 2.0), result("msaa", 0.0170, 8.0)];
+        assert_eq!(front(&apart), ["mesh", "msaa"], "8 % more accurate is a choice");
+        // Frame times 1.3× apart but CPU times 1.05× apart: on a software
+        // adapter the CPU decides, and the more accurate costs the same.
+        let on_cpu = |name: &str, flip, time, cpu| LevelResult {
+            cpu_ms: Some(cpu),
+            ranked_by_cpu: true,
+            ..result(name, flip, time)
+        };
+        let software = [on_cpu("aniso", 0.0171, 11.0, 20.0), on_cpu("ss", 0.0059, 14.3, 21.0)];
+        assert_eq!(front(&software), ["ss"]);
+        let gpu = software.clone().map(|r| LevelResult { ranked_by_cpu: false, ..r });
+        assert_eq!(front(&gpu), ["aniso", "ss"], "by the frame times, 1.3× apart");
     }
 
     fn front(results: &[LevelResult]) -> Vec<String> {

@@ -66,8 +66,9 @@ pub fn markdown(results: &[LevelResult], floor: &super::ImageError, context: &st
          a round after warm-up, fewer where its frames are slow: about {budget} ms of frames a round), {clock}; ± the spread of the rounds' medians; CPU: the whole process's \
          CPU time per frame, all threads (a software adapter's rasterizer too). \
          Error: against the f64 reference (exact surface, 4×4 samples per pixel). \
-         ★ = on the Pareto front (no level is more accurate and not measurably slower: times within {tolerance} % \
-         count as equal, so a second run ranks the front the same); \
+         ★ = on the Pareto front (no level is more accurate and not measurably costlier — the cost is the CPU column on a \
+         software adapter, else the time; costs within {tolerance} % and FLIP means within {flip_tolerance} % count as equal, \
+         so a second run ranks the front the same); \
          a level that draws the same frames as an earlier one is measured once (= that level).\n\n\
          | level | FLIP mean | reference floor | RMSE | geometric error | time (ms) | CPU (ms) | cost × cheapest | mesh build (ms) |\n\
          | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
@@ -76,6 +77,7 @@ pub fn markdown(results: &[LevelResult], floor: &super::ImageError, context: &st
         frames = super::timing::ROUNDS * super::timing::FRAMES_PER_ROUND,
         budget = super::timing::ROUND_BUDGET_MS,
         tolerance = super::ladder::TIME_TOLERANCE * 100.0,
+        flip_tolerance = super::ladder::FLIP_TOLERANCE * 100.0,
     );
     let (base, front) = (cheapest(results), pareto_front(results));
     for (r, on_front) in results.iter().zip(front) {

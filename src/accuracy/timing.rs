@@ -66,6 +66,7 @@ pub(crate) fn time_in_rounds(
     let mut medians = vec![Vec::new(); results.len()];
     let mut counts = vec![FRAMES_PER_ROUND; results.len()];
     let mut slow = vec![false; results.len()];
+    let software = offscreen.context.is_software();
     without_shadow_cache(offscreen, |o| {
         for k in 0..ROUNDS {
             if !round(k) {
@@ -103,12 +104,14 @@ pub(crate) fn time_in_rounds(
         results[i].time_ms = time;
         results[i].time_spread = if time > 0.0 { (hi - lo) / time } else { 0.0 };
         results[i].cpu_ms = (!cpu[i].is_empty()).then(|| median(std::mem::take(&mut cpu[i])));
+        results[i].ranked_by_cpu = software && results[i].cpu_ms.is_some();
     }
     for i in 0..results.len() {
         let Some(earlier) = results[i].same_as.clone() else { continue };
         if let Some(e) = results.iter().find(|r| r.level.name == earlier) {
-            let e = (e.time_ms, e.time_spread, e.clock, e.cpu_ms);
-            (results[i].time_ms, results[i].time_spread, results[i].clock, results[i].cpu_ms) = e;
+            let e = (e.time_ms, e.time_spread, e.clock, e.cpu_ms, e.ranked_by_cpu);
+            let r = &mut results[i];
+            (r.time_ms, r.time_spread, r.clock, r.cpu_ms, r.ranked_by_cpu) = e;
         }
     }
     Ok(())

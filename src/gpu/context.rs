@@ -39,6 +39,12 @@ impl GpuContext {
         Ok(Self { adapter, device, queue })
     }
 
+    /// Whether the adapter is a software rasterizer (lavapipe, llvmpipe):
+    /// its frames are the process's CPU time.
+    pub fn is_software(&self) -> bool {
+        self.adapter.get_info().device_type == wgpu::DeviceType::Cpu
+    }
+
     /// "name (backend)" of the adapter, for status lines and reports.
     pub fn adapter_summary(&self) -> String {
         let info = self.adapter.get_info();
