@@ -35,7 +35,7 @@ pub use faces::face_texels;
 pub use frame::{Frame, any_perpendicular, frenet_frame};
 pub use mesh::{Mesh, grid_indices};
 pub use mesh_cache::{BACKGROUND_BUILD_VERTICES, MeshCache, ShapeMesh};
-pub use model_atlas::{UvCoverage, model_atlas, rasterize_uvs, triangle_texels, uv_one_to_one};
+pub use model_atlas::{CHART_CHECK_TRIANGLES, UvCoverage, model_atlas, rasterize_uvs, triangle_texels, uv_one_to_one};
 pub use model_import::{adopt_model, import_model};
 pub use model_mesh::{
     derivation_bytes, flip_facing, inward_share, is_prepared, model_mesh, prepared_model_mesh,

@@ -146,19 +146,30 @@ pub fn rasterize_uvs(
     (texels, coverage)
 }
 
-/// Texels along a side of the raster [`uv_one_to_one`] decides on.
-const CHART_CHECK_SIDE: u32 = 256;
+/// Fewest and most texels along a side of the raster [`uv_one_to_one`]
+/// decides on (at most 17 MiB of raster).
+const CHART_CHECK_SIDES: (f64, f64) = (256.0, 1024.0);
+/// Most triangles a mesh [`uv_one_to_one`] checks may have.
+pub const CHART_CHECK_TRIANGLES: usize = 1 << 18;
 
 /// Whether `mesh`'s texture coordinates give each surface point a place of
-/// its own in the unit square: no texel centre (of 256 × 256) strictly
-/// inside two triangles, none outside 0–1, some covered. Overlaps smaller
-/// than a texel go unseen; a mesh whose triangles would visit more than
-/// `MAX_VISITS_PER_TEXEL` texels each on average (over about half a
-/// million) is not checked and counts as not one-to-one, as does one
-/// checked while an import is cancelled.
+/// its own in the unit square: no texel centre strictly inside two
+/// triangles, none outside 0–1, some covered. The raster is about two
+/// texels a side per √triangle (256 to 1024 a side), so a dense mesh's
+/// triangles do not pile onto the same texels; overlaps smaller than a
+/// texel go unseen. A mesh whose rasterization stops at
+/// `MAX_VISITS_PER_TEXEL` visits a texel on average (triangles piled on
+/// one another) counts as not one-to-one, as does one checked while an
+/// import is cancelled. A mesh of more than [`CHART_CHECK_TRIANGLES`] is
+/// not checked (the check costs about 140 ms at that size, once per
+/// shape) and counts as not one-to-one.
 pub fn uv_one_to_one(mesh: &Mesh) -> bool {
-    let side = (CHART_CHECK_SIDE, CHART_CHECK_SIDE);
-    let (_, coverage) = rasterize_uvs(&mesh.positions, &mesh.uvs, &mesh.indices, side);
+    if mesh.indices.len() / 3 > CHART_CHECK_TRIANGLES {
+        return false;
+    }
+    let triangles = (mesh.indices.len() / 3) as f64;
+    let side = (2.0 * triangles.sqrt()).clamp(CHART_CHECK_SIDES.0, CHART_CHECK_SIDES.1) as u32;
+    let (_, coverage) = rasterize_uvs(&mesh.positions, &mesh.uvs, &mesh.indices, (side, side));
     let whole = !coverage.stopped && !crate::cancel::requested();
     whole && coverage.covered > 0 && coverage.overlapping == 0 && coverage.outside == 0
 }

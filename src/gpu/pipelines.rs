@@ -22,7 +22,7 @@ pub struct PipelineKey {
     pub shadow_taps: u32,
     /// Shadows read from the shadow cache, not the maps.
     pub shadow_cache: bool,
-    /// Lights a fragment looks up in their shadow maps.
+    /// Lights a fragment looks up in their shadow maps, a bit each.
     pub shadow_lookups: u32,
     /// Per-fragment or per-vertex lighting.
     pub lighting: Lighting,
@@ -143,8 +143,8 @@ pub fn create_pipeline(
 }
 
 /// The shadow cache's bake pipeline (`vs_shadow_bake`, `fs_shadow_bake`) for
-/// `lights` shining lights, `lookups` of them with maps, each looked up
-/// `taps` times: the surface drawn
+/// `lights` shining lights, those of bit set `lookups` with maps, each
+/// looked up `taps` times: the surface drawn
 /// at its uv into one RGBA8 cache layer, no depth test.
 pub fn create_bake_pipeline(
     device: &wgpu::Device,
