@@ -33,10 +33,7 @@ fn corner(i: u32) -> vec2f {
 
 /// Seconds of CPU this process has used (user + system, all threads).
 fn process_cpu() -> f64 {
-    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
-    let fields: Vec<&str> = stat.rsplit(')').next().unwrap_or("").split_whitespace().collect();
-    let tick = |i: usize| fields.get(i).and_then(|f| f.parse::<f64>().ok()).unwrap_or(0.0);
-    (tick(11) + tick(12)) / 100.0
+    phongmix::accuracy::process_cpu().unwrap_or_default().as_secs_f64()
 }
 
 fn main() {

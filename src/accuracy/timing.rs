@@ -171,7 +171,7 @@ fn frames(
         // A new camera angle each frame, so every frame really draws.
         let mut s = scene.clone();
         s.camera.yaw_deg += (frame % 2) as f32 * 1e-3;
-        // The process's CPU time is read around timed frames only (the read costs ~0.1 ms).
+        // The process's CPU clock is read around timed frames only.
         let before = (frame >= warm).then(process_cpu).flatten();
         let t = offscreen.time_frame(&s, mask, size)?;
         let spent = before.and_then(|a| Some(process_cpu()?.saturating_sub(a)));
@@ -184,13 +184,18 @@ fn frames(
     Ok(timed)
 }
 
-/// The CPU time every thread of this process has run (Linux's per-thread
-/// `schedstat`, in nanoseconds); None where the system does not say.
+/// The CPU time every thread of this process has run, those that have
+/// ended included (the process's CPU clock, in nanoseconds); None where the
+/// system does not keep one. Summing the live threads' own clocks instead
+/// would lose a thread that ends between two reads: another test's renderer
+/// dropped mid-frame made a frame cost nothing.
 pub fn process_cpu() -> Option<std::time::Duration> {
-    let mut total = 0u64;
-    for task in std::fs::read_dir("/proc/self/task").ok()?.flatten() {
-        let Ok(text) = std::fs::read_to_string(task.path().join("schedstat")) else { continue };
-        total += text.split_whitespace().next().and_then(|ns| ns.parse::<u64>().ok()).unwrap_or(0);
+    #[cfg(unix)]
+    {
+        let t = rustix::time::clock_gettime(rustix::time::ClockId::ProcessCPUTime);
+        let (secs, nanos) = (u64::try_from(t.tv_sec).ok()?, u32::try_from(t.tv_nsec).ok()?);
+        Some(std::time::Duration::new(secs, nanos))
     }
-    Some(std::time::Duration::from_nanos(total))
+    #[cfg(not(unix))]
+    None
 }
