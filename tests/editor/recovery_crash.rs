@@ -25,26 +25,34 @@ const CHILD_DIR: &str = "PHONGMIX_RECOVERY_CRASH_CHILD";
 const KILLS: usize = 32;
 const PROGRESS: &str = "recovery-child:";
 
-/// FNV-1a over everything a state is made of.
-fn fnv(hash: &mut u64, bytes: &[u8]) {
-    for b in bytes {
-        *hash = (*hash ^ u64::from(*b)).wrapping_mul(0x100_0000_01b3);
+/// FNV-1a over everything a state is made of, a 64-bit word at a time.
+fn fnv(hash: &mut u64, words: impl IntoIterator<Item = u64>) {
+    for w in words {
+        *hash = (*hash ^ w).wrapping_mul(0x100_0000_01b3);
     }
 }
 
+/// Unit values as their files hold them: clamped, scaled to 16 bits and
+/// rounded, four to a word. An 8-bit mask PNG (values k / 255) reads back
+/// as the same 16-bit numbers (k · 257), so a state and its copy read from
+/// disk hash alike without an encode and decode per state.
+fn stored(values: &[f32]) -> impl Iterator<Item = u64> + '_ {
+    let quantize = |v: &f32| u64::from((v.clamp(0.0, 1.0) * 65535.0).round() as u16);
+    values.chunks(4).map(move |c| c.iter().enumerate().fold(0, |w, (i, v)| w | quantize(v) << (16 * i)))
+}
+
 /// One document state, as its files hold it: the content's text and the
-/// mask and paint layer as their 16-bit PNGs decode.
+/// mask and paint layer as 16-bit numbers.
 fn digest(content: &Scene, mask: &BlendMask, paint: &PaintLayer) -> u64 {
     let mut hash = 0xcbf2_9ce4_8422_2325;
-    fnv(&mut hash, ron::to_string(content).expect("a scene writes as RON").as_bytes());
-    let mask = BlendMask::decode_png(Path::new("mask"), &mask.to_png()).expect("own PNG");
-    mask.values().iter().for_each(|v| fnv(&mut hash, &v.to_bits().to_le_bytes()));
+    let text = ron::to_string(content).expect("a scene writes as RON");
+    fnv(&mut hash, text.bytes().map(u64::from));
+    fnv(&mut hash, stored(mask.values()));
     if paint.is_empty() {
-        fnv(&mut hash, b"nothing painted");
+        fnv(&mut hash, b"nothing painted".iter().copied().map(u64::from));
     } else {
-        let paint = PaintLayer::decode_png(Path::new("paint"), &paint.to_png()).expect("own PNG");
-        paint.values().values().iter().for_each(|v| fnv(&mut hash, &v.to_bits().to_le_bytes()));
-        paint.coverage().values().iter().for_each(|v| fnv(&mut hash, &v.to_bits().to_le_bytes()));
+        fnv(&mut hash, stored(paint.values().values()));
+        fnv(&mut hash, stored(paint.coverage().values()));
     }
     hash
 }
