@@ -262,6 +262,17 @@ impl EditorApp {
         self.flow.presets_dir = dir;
     }
 
+    /// Keeps the browser's rendered thumbnails in `dir` between sessions
+    /// (none: renders them each session); [`EditorApp::new`] uses the user's cache folder.
+    pub fn set_thumbnail_cache(&mut self, dir: Option<PathBuf>) {
+        self.flow.thumbnails.set_cache(dir.map(crate::ui::files::thumbnail_cache::ThumbnailCache::new));
+    }
+
+    /// The browser thumbnails rendered so far (those read from the cache not counted).
+    pub fn thumbnails_rendered(&self) -> usize {
+        self.flow.thumbnails.rendered()
+    }
+
     /// Chooses the built-in dialogs for the rest of the session, saying why.
     pub fn use_built_in_dialogs(&mut self, why: &str) {
         self.flow.use_built_in_dialogs(why);

@@ -32,7 +32,7 @@ mod widgets;
 mod windows;
 mod work;
 
-pub use files::browser::{BrowserAction, PresetRef};
+pub use files::browser::{BrowserAction, PresetRef, THUMBNAIL_SIZE};
 pub use files::dialogs::{DialogSource, NativeDialogFn};
 pub use files::{Banner, DialogKind, Pending};
 pub use frame_cache::FrameCacheStats;
@@ -101,11 +101,14 @@ impl EditorApp {
     /// The editor as the `phongmix` binary starts it: `preset` if given, else
     /// the file open in the last session (restored from eframe storage), else the default scene.
     pub fn new(cc: &eframe::CreationContext<'_>, preset: Option<PathBuf>) -> Self {
-        Self::with_recovery_root(cc, preset, recovery::default_root())
+        let mut app = Self::with_recovery_root(cc, preset, recovery::default_root());
+        app.flow.thumbnails.set_cache(files::thumbnail_cache::ThumbnailCache::user());
+        app
     }
 
     /// [`EditorApp::new`] keeping its recovery copies under `root` (tests: a
-    /// temporary folder, never the user's own).
+    /// temporary folder, never the user's own), and its thumbnails nowhere
+    /// until [`EditorApp::set_thumbnail_cache`] names a folder.
     pub fn with_recovery_root(cc: &eframe::CreationContext<'_>, preset: Option<PathBuf>, root: PathBuf) -> Self {
         let session: Session = cc.storage.and_then(|s| eframe::get_value(s, SESSION_KEY)).unwrap_or_default();
         let mut app = Self::with_scene(cc, Scene::default(), BlendMask::default());

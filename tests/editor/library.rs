@@ -179,6 +179,54 @@ fn thumbnails_are_rendered_at_the_screens_pixels() {
     harness.get_by_label(description);
 }
 
+/// The part of the window showing the browser thumbnail of the row named `name`.
+fn thumbnail_pixels(harness: &mut Harness<'static, EditorApp>, name: &str) -> image::RgbaImage {
+    let row = harness.get_by_label(name).rect();
+    let image = harness.render().unwrap_or_else(|e| panic!("render: {e}"));
+    let (w, h) = (phongmix::ui::THUMBNAIL_SIZE.0, phongmix::ui::THUMBNAIL_SIZE.1);
+    let x = (row.min.x as u32).saturating_sub(w + 4);
+    image::imageops::crop_imm(&image, x, row.min.y as u32, w, h).to_image()
+}
+
+/// Thumbnails are kept by what they show: a second session on the same
+/// cache renders none of the library's and shows the same pixels; a preset
+/// of the user's saved with other content is rendered again.
+#[test]
+fn thumbnails_are_kept_by_content_between_sessions() {
+    let cache = crate::support::temp_dir("editor-thumbnails-kept");
+    let session = |cache: &Path| {
+        let mut harness = editor();
+        let before = harness.state().thumbnails_rendered();
+        harness.state_mut().set_thumbnail_cache(Some(cache.to_owned()));
+        settle(&mut harness);
+        let rendered = harness.state().thumbnails_rendered() - before;
+        (harness, rendered)
+    };
+    let (mut first, rendered) = session(&cache);
+    assert_eq!(rendered, phongmix::preset::LIBRARY.len(), "an empty cache: every library thumbnail is rendered");
+    let (mut second, rendered) = session(&cache);
+    assert_eq!(rendered, 0, "the next session reads them all back");
+    for built_in in phongmix::preset::LIBRARY.iter().take(3) {
+        let shown = PresetRef::BuiltIn(built_in.name);
+        assert_eq!(first.state().thumbnail_texture_size(&shown), second.state().thumbnail_texture_size(&shown));
+        assert_eq!(first.state().preset_description(&shown), second.state().preset_description(&shown));
+    }
+    let (a, b) = (thumbnail_pixels(&mut first, "seed-tube"), thumbnail_pixels(&mut second, "seed-tube"));
+    assert!(a.pixels().any(|p| p.0 != a.get_pixel(0, 0).0), "the crop shows a picture");
+    assert!(a == b, "the kept thumbnail shows what the rendered one did");
+
+    let mine = second.state().presets_dir().join("look.ron");
+    let saved = |harness: &mut Harness<'static, EditorApp>| {
+        assert!(harness.state_mut().save_to(&mine));
+        let before = harness.state().thumbnails_rendered();
+        settle(harness);
+        harness.state().thumbnails_rendered() - before
+    };
+    assert_eq!(saved(&mut second), 1, "a new preset of the user's is rendered");
+    second.state_mut().scene_mut().materials[0].diffuse.x = 1.0;
+    assert_eq!(saved(&mut second), 1, "saved with other content, it is rendered again");
+}
+
 /// A folder of thousands of presets lists off the UI thread and shows at
 /// most 2 000 rows, saying how many there are; typing part of a name
 /// narrows them.

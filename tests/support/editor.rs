@@ -10,7 +10,10 @@ use egui_kittest::kittest::Queryable;
 use image::RgbaImage;
 use phongmix::ui::EditorApp;
 
-/// The editor as the binary starts it (no preset, no stored session), settled.
+/// The editor as the binary starts it (no preset, no stored session),
+/// settled. Its browser thumbnails are kept in this test process's own
+/// cache, as the binary keeps them in the user's: the first editor renders
+/// them, the others read them back.
 pub fn editor() -> Harness<'static, EditorApp> {
     editor_sized(1100.0, 720.0)
 }
@@ -25,8 +28,15 @@ pub fn editor_sized(width: f32, height: f32) -> Harness<'static, EditorApp> {
         .wgpu()
         .build_eframe(|cc| EditorApp::with_recovery_root(cc, None, recovery_root()));
     harness.state_mut().set_presets_dir(presets_dir());
+    harness.state_mut().set_thumbnail_cache(Some(thumbnail_cache()));
     settle(&mut harness);
     harness
+}
+
+/// The thumbnail cache of this test process (empty when it starts).
+pub fn thumbnail_cache() -> PathBuf {
+    static DIR: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    DIR.get_or_init(|| crate::support::temp_dir(&format!("thumbnail-cache-{}", std::process::id()))).clone()
 }
 
 /// A fresh recovery folder for one editor of this test process (never the user's own).

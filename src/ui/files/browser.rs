@@ -1,7 +1,8 @@
 //! The preset browser: the built-in library (read-only, inside the binary),
 //! the user's own presets (duplicate, rename, delete) and recent files, each
 //! with a thumbnail rendered offscreen by the shared `Renderer` on a worker
-//! thread at the screen's pixels per point.
+//! thread at the screen's pixels per point, or read back from the
+//! thumbnail cache when nothing it shows has changed.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -11,6 +12,7 @@ use eframe::egui;
 
 use crate::gpu::OffscreenRenderer;
 use crate::preset::{self, LIBRARY, LoadedPreset, PresetError};
+use crate::ui::files::thumbnail_cache::{self, ThumbnailCache};
 
 /// Thumbnail size in points (rendered at the screen's pixels per point).
 pub const THUMBNAIL_SIZE: (u32, u32) = (96, 72);
@@ -58,7 +60,15 @@ enum Thumb {
 }
 
 type Request = (PresetRef, (u32, u32));
-type Rendered = (PresetRef, Result<(image::RgbaImage, String), String>);
+type Rendered = (PresetRef, Result<Made, String>);
+
+/// A thumbnail the worker made: its pixels, the preset's description, and
+/// whether it was rendered (else read from the cache).
+struct Made {
+    image: image::RgbaImage,
+    description: String,
+    rendered: bool,
+}
 
 /// The thread that renders thumbnails, with its own headless device.
 struct Worker {
@@ -96,25 +106,41 @@ pub struct Thumbnails {
     /// Thumbnails were asked for on the first frame, before the worker
     /// (and its own GPU device) may start.
     deferred: bool,
+    /// Where rendered thumbnails are kept between sessions (none: not kept).
+    cache: Option<ThumbnailCache>,
+    /// Thumbnails rendered so far (not read from the cache).
+    rendered: usize,
 }
 
-fn render_one(
-    renderer: &mut Result<OffscreenRenderer, String>,
-    request: &Request,
-) -> Result<(image::RgbaImage, String), String> {
+/// Makes one thumbnail: from the cache when it holds this content at this
+/// size, else rendered (the device is started on the first render) and kept.
+fn make_one(
+    renderer: &mut Option<Result<OffscreenRenderer, String>>,
+    cache: Option<&ThumbnailCache>,
+    (preset, size): &Request,
+) -> Result<Made, String> {
+    let loaded = preset.load().map_err(|e| e.to_string())?;
+    let key = cache.map(|_| thumbnail_cache::key(&loaded, *size));
+    let description = loaded.scene.description.clone();
+    if let Some(image) = cache.zip(key).and_then(|(cache, key)| cache.get(key, *size)) {
+        return Ok(Made { image, description, rendered: false });
+    }
+    let renderer = renderer.get_or_insert_with(|| OffscreenRenderer::new().map_err(|e| e.to_string()));
     let renderer = renderer.as_mut().map_err(|e| e.clone())?;
-    let loaded = request.0.load().map_err(|e| e.to_string())?;
-    let image = renderer.render_rgba8(&loaded.scene, loaded.layers(), request.1).map_err(|e| e.to_string())?;
-    Ok((image, loaded.scene.description))
+    let image = renderer.render_rgba8(&loaded.scene, loaded.layers(), *size).map_err(|e| e.to_string())?;
+    if let Some((cache, key)) = cache.zip(key) {
+        cache.put(key, &image);
+    }
+    Ok(Made { image, description, rendered: true })
 }
 
-fn spawn_worker(ctx: egui::Context) -> Worker {
+fn spawn_worker(ctx: egui::Context, cache: Option<ThumbnailCache>) -> Worker {
     let (request_tx, request_rx) = std::sync::mpsc::channel::<Request>();
     let (result_tx, result_rx) = std::sync::mpsc::channel();
     let thread = std::thread::spawn(move || {
-        let mut renderer = OffscreenRenderer::new().map_err(|e| e.to_string());
+        let mut renderer = None;
         for request in request_rx {
-            let image = render_one(&mut renderer, &request);
+            let image = make_one(&mut renderer, cache.as_ref(), &request);
             if result_tx.send((request.0, image)).is_err() {
                 break;
             }
@@ -131,6 +157,21 @@ pub fn thumbnail_pixels(pixels_per_point: f32) -> (u32, u32) {
 }
 
 impl Thumbnails {
+    /// Keeps rendered thumbnails in `cache` from now on (none: not kept);
+    /// a worker of another cache ends and the thumbnails are made again.
+    pub fn set_cache(&mut self, cache: Option<ThumbnailCache>) {
+        if cache != self.cache {
+            self.cache = cache;
+            self.worker = None;
+            self.thumbs.clear();
+        }
+    }
+
+    /// Thumbnails rendered so far (those read from the cache not counted).
+    pub fn rendered(&self) -> usize {
+        self.rendered
+    }
+
     /// Forgets the thumbnail of `path` (it was saved) so it is rendered again.
     pub fn invalidate(&mut self, path: &Path) {
         self.thumbs.remove(&PresetRef::File(path.to_owned()));
@@ -167,11 +208,12 @@ impl Thumbnails {
         }
         let Some(worker) = &self.worker else { return };
         let wanted = thumbnail_pixels(ppp);
-        for (preset, image) in worker.results.try_iter() {
-            let thumb = match image {
+        for (preset, made) in worker.results.try_iter() {
+            self.rendered += made.as_ref().is_ok_and(|m| m.rendered) as usize;
+            let thumb = match made {
                 // Rendered for an earlier screen scale: its new request is on the way.
-                Ok((image, _)) if image.dimensions() != wanted => continue,
-                Ok((image, description)) => {
+                Ok(made) if made.image.dimensions() != wanted => continue,
+                Ok(Made { image, description, .. }) => {
                     let size = [image.width() as usize, image.height() as usize];
                     let color = egui::ColorImage::from_rgba_unmultiplied(size, image.as_raw());
                     let name = format!("thumbnail {preset:?}");
@@ -193,7 +235,7 @@ impl Thumbnails {
             ui.ctx().request_repaint();
         } else if !self.thumbs.contains_key(preset) {
             self.deferred = false;
-            let worker = self.worker.get_or_insert_with(|| spawn_worker(ui.ctx().clone()));
+            let worker = self.worker.get_or_insert_with(|| spawn_worker(ui.ctx().clone(), self.cache.clone()));
             let request = (preset.clone(), thumbnail_pixels(self.pixels_per_point));
             if worker.requests.as_ref().is_some_and(|r| r.send(request).is_ok()) {
                 self.thumbs.insert(preset.clone(), Thumb::Pending);

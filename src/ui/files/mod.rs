@@ -8,6 +8,7 @@ pub(in crate::ui) mod file_dialog;
 pub(in crate::ui) mod folder_listing;
 pub(in crate::ui) mod kinds;
 pub(in crate::ui) mod loading;
+pub(in crate::ui) mod thumbnail_cache;
 pub(in crate::ui) mod watch;
 pub use kinds::{Banner, DialogKind};
 use std::path::{Path, PathBuf};
