@@ -6,12 +6,22 @@
 //! reference the exact visibility of a light, by casting a ray against a
 //! mesh finer than any the GPU draws.
 
-use glam::{DMat4, DVec3, DVec4};
+use std::sync::{Arc, Mutex};
+
+use glam::{DMat4, DVec3, DVec4, Vec3};
 
 use super::phong::{TangentSpaceDirs, vertex_stage};
 use crate::budget::{self, BudgetError};
 use crate::geometry::{self, Mesh, Ray, TriangleBvh, any_perpendicular};
-use crate::scene::{MAX_LIGHTS, Scene, ShadingMode, Shadows};
+use crate::scene::{MAX_LIGHTS, Scene, ShadingMode, Shadows, Shape};
+
+/// The occluders built last, with the geometry (shape and model scale)
+/// they were built from. The per-pixel reference (the pixel inspector's
+/// hover and click, the CLI's `inspect`) asks for one scene's occluders
+/// pixel after pixel: its mesh and BVH are built once, not per pixel.
+/// They stay held (tens of MB for a fine tube) until another geometry's
+/// replace them.
+static LAST_BUILT: Mutex<Option<((Shape, Vec3), Occluders)>> = Mutex::new(None);
 
 /// A point light farther than this many bounding radii from the centre
 /// gets one perspective view; nearer, six cube faces.
@@ -157,9 +167,10 @@ impl ShadowLayout {
 
 /// The surface as shadow rays see it: a fine mesh in world space (model
 /// scale applied) and its BVH.
+#[derive(Clone)]
 pub struct Occluders {
-    mesh: std::sync::Arc<Mesh>,
-    bvh: TriangleBvh,
+    mesh: Arc<Mesh>,
+    bvh: Arc<TriangleBvh>,
     /// How far a ray starts off the surface, world units.
     offset: f64,
 }
@@ -177,15 +188,28 @@ impl Occluders {
         if !casts_shadows(scene) {
             return Ok(None);
         }
+        let geometry = (scene.shape.clone(), scene.model_scale);
+        let last = LAST_BUILT.lock().ok().and_then(|last| last.clone());
+        if let Some((_, occluders)) = last.filter(|(built_for, _)| *built_for == geometry) {
+            return Ok(Some(occluders));
+        }
+        let occluders = Self::build(scene)?;
+        if let Ok(mut last) = LAST_BUILT.lock() {
+            *last = Some((geometry, occluders.clone()));
+        }
+        Ok(Some(occluders))
+    }
+
+    fn build(scene: &Scene) -> Result<Self, BudgetError> {
         let surface = geometry::surface_of(&scene.shape);
         budget::check(|| "the shadow rays' mesh and BVH".to_owned(), surface.occluder_bytes())?;
         let fine = surface.occluder_mesh();
         let scale = scene.model_scale;
         let mut mesh = Mesh::clone(&fine);
         mesh.positions.iter_mut().for_each(|p| *p *= scale);
-        let bvh = TriangleBvh::new(&mesh);
+        let bvh = Arc::new(TriangleBvh::new(&mesh));
         let offset = 2e-3 * f64::from(scene.bounding_radius()).max(1e-12);
-        Ok(Some(Self { mesh: std::sync::Arc::new(mesh), bvh, offset }))
+        Ok(Self { mesh: Arc::new(mesh), bvh, offset })
     }
 
     /// 1 where `light` (world; see `Light::in_world`) reaches the surface
@@ -348,6 +372,27 @@ mod tests {
         assert_eq!(occluders.visibility(p, n, (centre - p).extend(0.0)), 0.0, "a sun that way too");
         assert_eq!(occluders.visibility(p, n, (p + n * 0.05).extend(1.0)), 1.0, "a light just off the surface");
         assert_eq!(occluders.visibility(p, n, (p - n).extend(1.0)), 1.0, "facing away: no ray is cast");
+    }
+
+    #[test]
+    fn one_geometry_builds_its_occluders_once_and_another_its_own() {
+        // A tube no other test draws, so no other test's scene comes between two asks.
+        let tube = Tube { radius: 0.2345, ..Tube::default() };
+        let mut scene = Scene { shape: crate::scene::Shape::Tube(tube), ..Scene::default() };
+        scene.lights[0].shadow = true;
+        let bvh = |scene: &Scene| Occluders::of(scene).unwrap().expect("the tube casts shadows").bvh;
+        // Tests on other threads may build theirs between two asks: one quiet pair is enough.
+        let reused = (0..5).any(|_| Arc::ptr_eq(&bvh(&scene), &bvh(&scene)));
+        assert!(reused, "the same geometry asks again: the same BVH");
+        let mut moved = scene.clone();
+        moved.camera.yaw_deg += 40.0;
+        moved.lights[0].color = Vec3::new(0.2, 0.9, 0.4);
+        assert!((0..5).any(|_| Arc::ptr_eq(&bvh(&scene), &bvh(&moved))), "the camera and lights are not geometry");
+        let mut scaled = scene.clone();
+        scaled.model_scale = Vec3::new(1.0, 2.0, 1.0);
+        assert!(!Arc::ptr_eq(&bvh(&scene), &bvh(&scaled)), "a scaled model is other geometry");
+        let thicker = Scene { shape: crate::scene::Shape::Tube(Tube { radius: 0.3, ..tube }), ..scene.clone() };
+        assert!(!Arc::ptr_eq(&bvh(&scene), &bvh(&thicker)), "another tube");
     }
 
     /// The shader's PCF (shaders/common.wgsl `shadow_lookup`) takes the nine
