@@ -160,8 +160,7 @@ mod tests {
         let mut mask = BlendMask::default();
         mask.values_mut()[7] = 1.0 - mask.values()[7];
         assert_ne!(k, key(&preset(Scene::default(), mask), (96, 72)), "one texel of the mask");
-        let mut described = Scene::default();
-        described.description = "another text".into();
+        let described = Scene { description: "another text".into(), ..Scene::default() };
         assert_eq!(k, key(&preset(described, BlendMask::default()), (96, 72)), "the description is not drawn");
     }
 
