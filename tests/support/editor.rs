@@ -25,7 +25,7 @@ pub fn editor_sized(width: f32, height: f32) -> Harness<'static, EditorApp> {
         .with_step_dt(0.05)
         .with_max_steps(24)
         .with_render_every_step(true)
-        .wgpu()
+        .renderer(crate::support::renderer::KeptTargetRenderer::new())
         .build_eframe(|cc| EditorApp::with_recovery_root(cc, None, recovery_root()));
     harness.state_mut().set_presets_dir(presets_dir());
     harness.state_mut().set_thumbnail_cache(Some(thumbnail_cache()));

@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod editor;
+pub mod renderer;
 
 use std::path::PathBuf;
 use std::process::{Command, Output, Stdio};
