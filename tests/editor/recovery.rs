@@ -13,7 +13,7 @@ use phongmix::preset;
 use phongmix::preset::recovery::{RecoveryFolder, Snapshot};
 use phongmix::ui::{EditorApp, RecoveryChoice};
 
-use crate::support::editor::{presets_dir, settle};
+use crate::support::editor::settle;
 
 fn temp_dir(name: &str) -> PathBuf {
     crate::support::temp_dir(&format!("editor-recovery-{name}"))
@@ -26,8 +26,7 @@ fn editor_on(root: &Path) -> Harness<'static, EditorApp> {
         .with_size(egui::vec2(1100.0, 720.0))
         .with_step_dt(0.05)
         .with_max_steps(24)
-        .build_eframe(move |cc| EditorApp::with_recovery_root(cc, None, root));
-    harness.state_mut().set_presets_dir(presets_dir());
+        .build_eframe(move |cc| crate::support::editor::app(cc, root));
     harness.state_mut().set_autosave_timing(0.1, 5.0);
     settle(&mut harness);
     harness

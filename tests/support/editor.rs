@@ -26,11 +26,20 @@ pub fn editor_sized(width: f32, height: f32) -> Harness<'static, EditorApp> {
         .with_max_steps(24)
         .with_render_every_step(true)
         .renderer(crate::support::renderer::KeptTargetRenderer::new())
-        .build_eframe(|cc| EditorApp::with_recovery_root(cc, None, recovery_root()));
-    harness.state_mut().set_presets_dir(presets_dir());
-    harness.state_mut().set_thumbnail_cache(Some(thumbnail_cache()));
+        .build_eframe(|cc| app(cc, recovery_root()));
     settle(&mut harness);
     harness
+}
+
+/// The editor a test harness starts: copies kept under `recovery_root`,
+/// this test process's own "My presets" folder and thumbnail cache — set
+/// before its first frames, so no thumbnail is made for another folder or
+/// cache (the browser would wait for that worker's render to end).
+pub fn app(cc: &mut eframe::CreationContext<'_>, recovery_root: PathBuf) -> EditorApp {
+    let mut app = EditorApp::with_recovery_root(cc, None, recovery_root);
+    app.set_presets_dir(presets_dir());
+    app.set_thumbnail_cache(Some(thumbnail_cache()));
+    app
 }
 
 /// The thumbnail cache of this test process (empty when it starts).
