@@ -72,11 +72,16 @@ impl Conversion {
 
     /// The PBR material for one blended Phong material under `ambient_light`.
     pub fn material(&self, m: &BlendedMaterial, ambient_light: DVec3) -> PbrMaterial {
+        self.material_of(&LinearMaterial::of(m, ambient_light))
+    }
+
+    /// The PBR material of a Phong material already in linear light.
+    pub fn material_of(&self, m: &LinearMaterial) -> PbrMaterial {
         PbrMaterial {
-            base_color: pbr::decode(m.diffuse),
+            base_color: m.base_color,
             roughness: self.roughness(m.shininess),
-            f0: (pbr::decode(m.specular) * pbr::ior_f0(self.ior())).min(DVec3::ONE),
-            emissive: pbr::decode(m.ambient * ambient_light),
+            f0: (m.specular * pbr::ior_f0(self.ior())).min(DVec3::ONE),
+            emissive: m.emissive,
         }
     }
 
@@ -95,6 +100,33 @@ impl Conversion {
 
     fn from_array([f0, roughness_scale, roughness_power]: [f64; 3]) -> Self {
         Self { f0, roughness_scale, roughness_power }.clamped()
+    }
+}
+
+/// The part of a blended Phong material's PBR conversion that no fitted
+/// parameter changes (its colours decoded to linear light): worked out
+/// once per sample, not once per conversion the fit tries.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinearMaterial {
+    /// The diffuse colour, linear: the base colour.
+    pub base_color: DVec3,
+    /// The specular colour, linear (× the conversion's F0).
+    pub specular: DVec3,
+    /// Ambient × ambient light, linear: the emissive colour.
+    pub emissive: DVec3,
+    /// The Phong exponent (the conversion's roughness comes from it).
+    pub shininess: f64,
+}
+
+impl LinearMaterial {
+    /// `m` under `ambient_light`, decoded.
+    pub fn of(m: &BlendedMaterial, ambient_light: DVec3) -> Self {
+        Self {
+            base_color: pbr::decode(m.diffuse),
+            specular: pbr::decode(m.specular),
+            emissive: pbr::decode(m.ambient * ambient_light),
+            shininess: m.shininess,
+        }
     }
 }
 
@@ -148,9 +180,14 @@ struct ViewLight {
 /// Fits the conversion for `scene`'s material, baked in `baked`.
 pub fn fit(scene: &Scene, layers: BlendLayers<'_>, baked: &BakedMaterial) -> Result<FitReport, BudgetError> {
     let views = fit_views(scene, layers)?;
+    let points: Vec<Vec<Option<FitPoint>>> = views.iter().map(|v| fit_points(v, baked)).collect();
+    // The views are compared side by side (FLIP runs on one core per image).
     let score = |c: Conversion| -> (f32, Vec<f32>) {
-        let per_view: Vec<f32> =
-            views.iter().map(|v| crate::compare::image_error(&v.phong, &pbr_image(v, baked, &c)).flip_mean).collect();
+        let per_view: Vec<f32> = views
+            .par_iter()
+            .zip(&points)
+            .map(|(v, p)| crate::compare::image_error(&v.phong, &pbr_image(v, p, &c)).flip_mean)
+            .collect();
         (per_view.iter().sum::<f32>() / per_view.len().max(1) as f32, per_view)
     };
     let (initial_flip, _) = score(Conversion::INITIAL);
@@ -172,7 +209,7 @@ pub fn own_view_images(
     size: (u32, u32),
 ) -> Result<(RgbaImage, RgbaImage), BudgetError> {
     let view = view(&fit_scene(scene), layers, size)?;
-    let pbr = pbr_image(&view, baked, conversion);
+    let pbr = pbr_image(&view, &fit_points(&view, baked), conversion);
     Ok((view.phong, pbr))
 }
 
@@ -228,12 +265,47 @@ fn view(scene: &Scene, layers: BlendLayers<'_>, size: (u32, u32)) -> Result<View
     })
 }
 
-/// The glTF-PBR render of one view with `conversion` applied to the bake.
-fn pbr_image(view: &View, baked: &BakedMaterial, conversion: &Conversion) -> RgbaImage {
+/// What one sample of a view shows of the bake, whatever the conversion:
+/// its material in linear light, its normal (T, N × T, N) and its
+/// view-space position.
+struct FitPoint {
+    material: LinearMaterial,
+    normal: DVec3,
+    position: DVec3,
+}
+
+/// Each sample's [`FitPoint`] (None: the background).
+fn fit_points(view: &View, baked: &BakedMaterial) -> Vec<Option<FitPoint>> {
+    view.samples
+        .par_iter()
+        .map(|s| {
+            let s = s.as_ref()?;
+            // The bake's normal is in the glTF frame (+Y along normal × tangent · w);
+            // the sample's directions are in (T, N × T, N).
+            let (phong, baked_normal) = baked.sample(s.uv);
+            Some(FitPoint {
+                material: LinearMaterial::of(&phong, view.ambient_light),
+                normal: DVec3::new(baked_normal.x, baked_normal.y * s.handedness, baked_normal.z),
+                position: view.model_view.transform_point3(s.point.position),
+            })
+        })
+        .collect()
+}
+
+/// The glTF-PBR render of one view (its samples' `points`) with `conversion`.
+fn pbr_image(view: &View, points: &[Option<FitPoint>], conversion: &Conversion) -> RgbaImage {
+    let lights: Vec<(DVec4, DVec3, f64)> = view.lights.iter().map(|l| (l.at, l.illuminance, l.reference)).collect();
     let colours: Vec<DVec3> = view
         .samples
         .par_iter()
-        .map(|s| s.as_ref().map_or(BACKGROUND.as_dvec3(), |s| pbr::encode(pbr_radiance(view, baked, conversion, s))))
+        .zip(points)
+        .map(|(s, p)| match (s, p) {
+            (Some(s), Some(p)) => {
+                let material = conversion.material_of(&p.material);
+                pbr::encode(pbr_radiance_at(&material, p.normal, s, p.position, &lights))
+            }
+            _ => BACKGROUND.as_dvec3(),
+        })
         .collect();
     to_image(&colours, view.size)
 }
@@ -259,17 +331,6 @@ pub(crate) fn pbr_radiance_at(
         radiance += pbr::reflected(material, normal, v, l) * illuminance * falloff * sample.dirs.shadow[k];
     }
     radiance
-}
-
-fn pbr_radiance(view: &View, baked: &BakedMaterial, conversion: &Conversion, s: &PixelSample) -> DVec3 {
-    // The bake's normal is in the glTF frame (+Y along normal × tangent · w);
-    // the sample's directions are in (T, N × T, N).
-    let (phong, baked_normal) = baked.sample(s.uv);
-    let normal = DVec3::new(baked_normal.x, baked_normal.y * s.handedness, baked_normal.z);
-    let material = conversion.material(&phong, view.ambient_light);
-    let position = view.model_view.transform_point3(s.point.position);
-    let lights: Vec<(DVec4, DVec3, f64)> = view.lights.iter().map(|l| (l.at, l.illuminance, l.reference)).collect();
-    pbr_radiance_at(&material, normal, s, position, &lights)
 }
 
 fn to_image(colours: &[DVec3], (w, h): (u32, u32)) -> RgbaImage {
