@@ -15,8 +15,8 @@ use glam::{DVec2, DVec3, Vec3};
 use thiserror::Error;
 
 use crate::budget::BudgetError;
-use crate::gpu::{GpuError, OffscreenRenderer};
-use crate::mask::BlendLayers;
+use crate::gpu::{DrawSettings, GpuError, OffscreenRenderer};
+use crate::mask::{BlendLayers, TexturesRevision};
 use crate::scene::{BACKGROUND, Light, Lighting, Scene, ShadingMode, texture_matrix};
 use crate::shading::{BlendedMaterial, Lights, blend, phong_terms, reference_pixel};
 
@@ -93,7 +93,85 @@ pub enum InspectError {
     Gpu(#[from] GpuError),
 }
 
-/// Inspects `pixel` of `scene` seen at `size`.
+/// Most bytes [`Inspector`] keeps a view's float renders in (a larger
+/// view, or one with many lights, is rendered again for each pixel).
+pub const KEPT_VIEW_BYTES: usize = 128 << 20;
+
+/// Inspects pixels, keeping the float renders the GPU's terms of the last
+/// view were read from: another pixel of the same view (the same scene,
+/// images, size and renderer settings) is read from them, not drawn
+/// 3 + 2 × lights times again.
+#[derive(Default)]
+pub struct Inspector {
+    kept: Option<KeptView>,
+}
+
+/// What a view's float renders were drawn from.
+type ViewKey = (Scene, TexturesRevision, (u32, u32), DrawSettings);
+
+/// A view's float renders, in [`term_scenes`]' order.
+struct KeptView {
+    key: ViewKey,
+    images: Vec<image::Rgba32FImage>,
+}
+
+impl Inspector {
+    /// Inspects `pixel` of `scene` seen at `size`, drawing with `offscreen`.
+    pub fn inspect<'a>(
+        &mut self,
+        offscreen: &mut OffscreenRenderer,
+        scene: &Scene,
+        layers: impl Into<BlendLayers<'a>>,
+        size: (u32, u32),
+        pixel: (u32, u32),
+    ) -> Result<PixelInspection, InspectError> {
+        let layers = layers.into();
+        if pixel.0 >= size.0 || pixel.1 >= size.1 {
+            return Err(InspectError::Outside(pixel.0, pixel.1, size.0, size.1));
+        }
+        let (surface, reference) = reference_terms(scene, layers, size, pixel)?;
+        let gpu = self.gpu_terms(offscreen, scene, layers, size, pixel)?;
+        Ok(PixelInspection { pixel, size, surface, reference, gpu })
+    }
+
+    /// The GPU's terms at `pixel`, from float renders that leave terms out
+    /// (the kept ones where they are this view's).
+    fn gpu_terms(
+        &mut self,
+        offscreen: &mut OffscreenRenderer,
+        scene: &Scene,
+        layers: BlendLayers<'_>,
+        size: (u32, u32),
+        pixel: (u32, u32),
+    ) -> Result<Terms, GpuError> {
+        let key = (scene.clone(), layers.revision(), size, offscreen.renderer.draw_settings());
+        let at = |image: &image::Rgba32FImage| {
+            let [r, g, b, _] = image.get_pixel(pixel.0, pixel.1).0;
+            Vec3::new(r, g, b).as_dvec3()
+        };
+        if let Some(kept) = self.kept.as_ref().filter(|k| k.key == key) {
+            return Ok(terms_of(scene, &kept.images.iter().map(at).collect::<Vec<_>>()));
+        }
+        self.kept = None;
+        let scenes = term_scenes(scene);
+        let bytes = scenes.len() * 16 * size.0 as usize * size.1 as usize;
+        let mut images = Vec::with_capacity(scenes.len());
+        let mut values = Vec::with_capacity(scenes.len());
+        for s in &scenes {
+            let image = offscreen.render_rgba32f(s, layers, size)?;
+            values.push(at(&image));
+            if bytes <= KEPT_VIEW_BYTES {
+                images.push(image);
+            }
+        }
+        if bytes <= KEPT_VIEW_BYTES {
+            self.kept = Some(KeptView { key, images });
+        }
+        Ok(terms_of(scene, &values))
+    }
+}
+
+/// Inspects `pixel` of `scene` seen at `size` (nothing kept for the next).
 pub fn inspect<'a>(
     offscreen: &mut OffscreenRenderer,
     scene: &Scene,
@@ -101,13 +179,7 @@ pub fn inspect<'a>(
     size: (u32, u32),
     pixel: (u32, u32),
 ) -> Result<PixelInspection, InspectError> {
-    let layers = layers.into();
-    if pixel.0 >= size.0 || pixel.1 >= size.1 {
-        return Err(InspectError::Outside(pixel.0, pixel.1, size.0, size.1));
-    }
-    let (surface, reference) = reference_terms(scene, layers, size, pixel)?;
-    let gpu = gpu_terms(offscreen, scene, layers, size, pixel)?;
-    Ok(PixelInspection { pixel, size, surface, reference, gpu })
+    Inspector::default().inspect(offscreen, scene, layers, size, pixel)
 }
 
 /// The f64 reference's side of [`inspect`] alone (no GPU: quick enough
@@ -168,42 +240,42 @@ fn reference_terms(
     Ok((Some(surface), Terms { color, beta, ambient, lights: per_light }))
 }
 
-/// The GPU's terms at `pixel`, from float renders that leave terms out.
-fn gpu_terms(
-    offscreen: &mut OffscreenRenderer,
-    scene: &Scene,
-    layers: BlendLayers<'_>,
-    size: (u32, u32),
-    pixel: (u32, u32),
-) -> Result<Terms, GpuError> {
-    let mut at = |s: &Scene| -> Result<DVec3, GpuError> {
-        let image = offscreen.render_rgba32f(s, layers, size)?;
-        let [r, g, b, _] = image.get_pixel(pixel.0, pixel.1).0;
-        Ok(Vec3::new(r, g, b).as_dvec3())
-    };
-    let color = at(scene)?;
-    let beta = at(&Scene { shading: ShadingMode::BlendMask, ..scene.clone() })?.x;
+/// The views the GPU's terms are read from: the scene, its β view and,
+/// unless it shows β, every light muted (the ambient term), then for each
+/// shining light that light alone without the ambient light (its terms)
+/// and that again without specular (its diffuse term).
+fn term_scenes(scene: &Scene) -> Vec<Scene> {
+    let mut scenes = vec![scene.clone(), Scene { shading: ShadingMode::BlendMask, ..scene.clone() }];
     if scene.shading == ShadingMode::BlendMask {
-        return Ok(Terms { color, beta, ambient: DVec3::ZERO, lights: Vec::new() });
+        return scenes;
     }
     let mut dark = scene.clone();
     dark.lights.iter_mut().for_each(|l| l.muted = true);
-    let ambient = at(&dark)?;
-    let shining: Vec<Light> = scene.shining_lights().copied().collect();
-    let mut lights = Vec::with_capacity(shining.len());
-    for light in shining {
+    scenes.push(dark);
+    for light in scene.shining_lights() {
         let alone = Scene {
-            lights: vec![Light { muted: false, solo: false, ..light }],
+            lights: vec![Light { muted: false, solo: false, ..*light }],
             ambient_light: Vec3::ZERO,
             ..scene.clone()
         };
-        let total = at(&alone)?;
-        let mut matte = alone;
+        let mut matte = alone.clone();
         matte.materials.iter_mut().for_each(|m| m.specular = Vec3::ZERO);
-        let diffuse = at(&matte)?;
-        lights.push(LightTerms { diffuse, specular: total - diffuse, shadow: None });
+        scenes.extend([alone, matte]);
     }
-    Ok(Terms { color, beta, ambient, lights })
+    scenes
+}
+
+/// The GPU's terms from the pixel's value in each of [`term_scenes`].
+fn terms_of(scene: &Scene, values: &[DVec3]) -> Terms {
+    let (color, beta) = (values[0], values[1].x);
+    if scene.shading == ShadingMode::BlendMask {
+        return Terms { color, beta, ambient: DVec3::ZERO, lights: Vec::new() };
+    }
+    let lights = values[3..]
+        .chunks_exact(2)
+        .map(|pair| LightTerms { diffuse: pair[1], specular: pair[0] - pair[1], shadow: None })
+        .collect();
+    Terms { color, beta, ambient: values[2], lights }
 }
 
 /// The inspection as text: the surface point, then one row per term with

@@ -28,7 +28,7 @@ pub use export::{ImageKind, MAX_SUPERSAMPLE, render_image};
 pub use frame_cache::{FrameCache, PixelRect, intersect, outward_pixels};
 pub use offscreen::{FrameTime, OffscreenRenderer};
 pub use pipelines::PipelineKey;
-pub use renderer::{PreparedFrame, RenderStats, Renderer, Specialization};
+pub use renderer::{DrawSettings, PreparedFrame, RenderStats, Renderer, Specialization};
 pub use target::{COLOR_FORMAT, DEPTH_FORMAT, FLOAT_COLOR_FORMAT, RenderTarget};
 pub use ui_painter::{UI_VERTEX_SIZE, UiDraw, UiFrame, UiPainter, UiShading};
 pub use uniforms::FrameUniforms;

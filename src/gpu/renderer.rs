@@ -113,6 +113,15 @@ pub enum Specialization {
     Forced(Features),
 }
 
+/// The settings that change what a renderer draws: two renderers (of one
+/// adapter) with equal settings draw a frame alike.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DrawSettings {
+    specialization: Specialization,
+    transparent_background: bool,
+    shadow_offset: f32,
+}
+
 fn filter_index(filter: MaskFilter) -> usize {
     MaskFilter::ALL.iter().position(|f| *f == filter).unwrap_or(1)
 }
@@ -213,6 +222,15 @@ impl Renderer {
         self.specialization = specialization;
         self.features = None;
         self.uniforms = None;
+    }
+
+    /// What the renderer's settings make of a frame (a kept image is stale once they change).
+    pub fn draw_settings(&self) -> DrawSettings {
+        DrawSettings {
+            specialization: self.specialization,
+            transparent_background: self.transparent_background,
+            shadow_offset: self.shadow_offset,
+        }
     }
 
     /// Whether the device runs the half-precision shader (`shader-f16`).

@@ -5,7 +5,7 @@
 
 use glam::Vec3;
 
-use phongmix::accuracy::inspect::{InspectError, inspect};
+use phongmix::accuracy::inspect::{InspectError, Inspector, inspect};
 use phongmix::mask::BlendMask;
 use phongmix::scene::{Scene, ShadingMode, ShapeKind};
 use phongmix::shading::{ReferenceOptions, render_reference};
@@ -26,13 +26,14 @@ fn scenes() -> Vec<(&'static str, Scene)> {
 #[test]
 fn each_side_of_a_pixel_is_what_its_renderer_draws_and_its_terms_sum_to_it() {
     let mut offscreen = crate::support::offscreen();
+    let mut inspector = Inspector::default();
     let mask = BlendMask::default();
     for (name, scene) in scenes() {
         let reference = render_reference(&scene, &mask, SIZE.0, SIZE.1, ReferenceOptions::default()).unwrap();
         let gpu = offscreen.render_rgba32f(&scene, &mask, SIZE).unwrap();
         let (mut surface, mut background) = (0, 0);
         for (x, y) in (0..SIZE.1).step_by(9).flat_map(|y| (0..SIZE.0).step_by(11).map(move |x| (x, y))) {
-            let seen = inspect(&mut offscreen, &scene, &mask, SIZE, (x, y)).unwrap();
+            let seen = inspector.inspect(&mut offscreen, &scene, &mask, SIZE, (x, y)).unwrap();
             let alone = phongmix::accuracy::inspect::inspect_reference(&scene, &mask, SIZE, (x, y)).unwrap();
             assert_eq!((alone.0, &alone.1), (seen.surface, &seen.reference), "{name} ({x}, {y}): the hover's side");
             let exact = reference.pixels[(y * SIZE.0 + x) as usize];
@@ -65,6 +66,47 @@ fn each_side_of_a_pixel_is_what_its_renderer_draws_and_its_terms_sum_to_it() {
         }
         assert!(surface >= 5 && background >= 5, "{name}: both kinds of pixel looked at ({surface}, {background})");
     }
+}
+
+/// A kept view answers every pixel as a fresh inspection does, without
+/// drawing; a changed scene, image, size or renderer setting is drawn again.
+#[test]
+fn another_pixel_of_the_same_view_is_read_from_the_kept_renders() {
+    let mut offscreen = crate::support::offscreen();
+    let mut inspector = Inspector::default();
+    let scene = crate::shadows::shadowed_tube();
+    let mut mask = BlendMask::default();
+    let frames = |o: &phongmix::gpu::OffscreenRenderer| o.renderer.stats().frames;
+    let first = inspector.inspect(&mut offscreen, &scene, &mask, SIZE, (48, 36)).unwrap();
+    for pixel in [(48, 36), (10, 60), (70, 20)] {
+        let drawn = frames(&offscreen);
+        let kept = inspector.inspect(&mut offscreen, &scene, &mask, SIZE, pixel).unwrap();
+        assert_eq!(frames(&offscreen), drawn, "{pixel:?}: read from the kept renders");
+        assert_eq!(kept, inspect(&mut offscreen, &scene, &mask, SIZE, pixel).unwrap(), "{pixel:?}: as a fresh one");
+    }
+    assert_eq!(inspector.inspect(&mut offscreen, &scene, &mask, SIZE, (48, 36)).unwrap(), first);
+    let mut changes = 0;
+    let mut drawn_again = |inspector: &mut Inspector,
+                           offscreen: &mut phongmix::gpu::OffscreenRenderer,
+                           scene: &Scene,
+                           mask: &BlendMask,
+                           size: (u32, u32)| {
+        let before = frames(offscreen);
+        inspector.inspect(offscreen, scene, mask, size, (48, 36)).unwrap();
+        changes += 1;
+        assert!(frames(offscreen) > before, "change {changes} is drawn again");
+    };
+    let turned = Scene {
+        camera: phongmix::scene::Camera { yaw_deg: scene.camera.yaw_deg + 10.0, ..scene.camera },
+        ..scene.clone()
+    };
+    drawn_again(&mut inspector, &mut offscreen, &turned, &mask, SIZE);
+    drawn_again(&mut inspector, &mut offscreen, &scene, &mask, SIZE);
+    mask.values_mut()[0] = 0.5;
+    drawn_again(&mut inspector, &mut offscreen, &scene, &mask, SIZE);
+    drawn_again(&mut inspector, &mut offscreen, &scene, &mask, (SIZE.0 + 1, SIZE.1));
+    offscreen.renderer.set_specialization(phongmix::gpu::Specialization::Full);
+    drawn_again(&mut inspector, &mut offscreen, &scene, &mask, (SIZE.0 + 1, SIZE.1));
 }
 
 #[test]

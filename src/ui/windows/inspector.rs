@@ -1,8 +1,9 @@
 //! The Pixel inspector window: while it is open, the pixel under the
 //! pointer (Orbit tool) is followed by the f64 reference on a worker (the
 //! surface point, colour, β and the material mix), and a click inspects it
-//! fully on another (its own headless device): each term of the f64
-//! reference and of the GPU (`accuracy::inspect`), shown as a table.
+//! fully on another (its own headless device, kept between clicks, with
+//! the last view's renders): each term of the f64 reference and of the GPU
+//! (`accuracy::inspect`), shown as a table.
 
 use std::sync::mpsc::{Receiver, TryRecvError};
 
@@ -31,6 +32,10 @@ pub struct PixelInspector {
     hover_job: Option<Job>,
     /// The pixel the pointer was last looked up at, and what was found.
     hovered: Option<Hovered>,
+    /// The clicks' headless renderer (started on the first) and the
+    /// inspector keeping the last view's renders: another click on the
+    /// same view draws nothing, one on another view compiles nothing.
+    gpu: std::sync::Arc<std::sync::Mutex<(Option<OffscreenRenderer>, inspect::Inspector)>>,
 }
 
 /// A pixel under the pointer, looked up or being looked up.
@@ -58,10 +63,19 @@ impl PixelInspector {
         }
         let (tx, rx) = std::sync::mpsc::channel();
         let ctx = ctx.clone();
+        let gpu = self.gpu.clone();
         let thread = std::thread::spawn(move || {
             let textures = textures.detached();
-            let result = OffscreenRenderer::new().map_err(|e| e.to_string()).and_then(|mut offscreen| {
-                inspect::inspect(&mut offscreen, &scene, textures.layers(), size, pixel)
+            // One click at a time: the lock is never waited for.
+            let mut gpu = gpu.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+            let (offscreen, inspector) = &mut *gpu;
+            let started = match offscreen {
+                Some(offscreen) => Ok(offscreen),
+                None => OffscreenRenderer::new().map(|o| offscreen.insert(o)).map_err(|e| e.to_string()),
+            };
+            let result = started.and_then(|offscreen| {
+                inspector
+                    .inspect(offscreen, &scene, textures.layers(), size, pixel)
                     .map(|found| inspect::report(&found, &scene))
                     .map_err(|e| e.to_string())
             });
