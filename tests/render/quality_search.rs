@@ -14,12 +14,7 @@ use phongmix::scene::Scene;
 
 const SIZE: (u32, u32) = (160, 120);
 
-fn run(goal: Goal) -> (SearchResult, Scene, BlendMask) {
-    let (found, scene, mask, _) = run_kept(goal);
-    (found, scene, mask)
-}
-
-/// [`run`], with the memo the search kept its reference in.
+/// A search of the default scene, with the memo it kept its reference in.
 fn run_kept(goal: Goal) -> (SearchResult, Scene, BlendMask, ReferenceMemo) {
     let mut offscreen = crate::support::offscreen();
     let (scene, mask) = (Scene::default(), BlendMask::default());
@@ -74,18 +69,26 @@ fn the_chosen_configuration_meets_its_target_and_beats_every_single_setting_leve
 
 #[test]
 fn a_time_budget_gets_the_most_accurate_configuration_that_fits() {
-    let (probe, _, _) = run(Goal::TargetFlip(1.0));
+    // Three searches of one scene on one renderer, sharing its reference (as the editor's do).
+    let mut offscreen = crate::support::offscreen();
+    let (scene, mask) = (Scene::default(), BlendMask::default());
+    let mut memo = ReferenceMemo::default();
+    let mut run = |goal| {
+        search::search(&mut offscreen, &scene, &mask, (SIZE, goal), &mut memo, &mut |_, _, _| true).unwrap()
+    };
+    let probe = run(Goal::TargetFlip(1.0));
     let cheapest = probe.results.iter().map(|r| r.time_ms).fold(f64::INFINITY, f64::min);
     let budget = cheapest * 3.0;
-    let (found, _, _) = run(Goal::BudgetMs(budget));
+    let found = run(Goal::BudgetMs(budget));
     let chosen = &found.results[found.chosen.unwrap()];
     assert!(found.met && chosen.time_ms <= budget, "{} ms over {budget}", chosen.time_ms);
     for r in found.results.iter().filter(|r| r.time_ms <= budget) {
         assert!(chosen.flip_mean <= r.flip_mean, "{} is more accurate within the budget", r.level.name);
     }
     // An impossible target is reported as not met, with the closest configuration.
-    let (unreachable, _, _) = run(Goal::TargetFlip(1e-6));
+    let unreachable = run(Goal::TargetFlip(1e-6));
     assert!(!unreachable.met && unreachable.chosen.is_some());
+    assert_eq!(memo.computed(), 1, "one reference for the three searches");
 }
 
 #[test]
