@@ -8,7 +8,24 @@ use egui_kittest::kittest::Queryable;
 use phongmix::accuracy::ladder;
 use phongmix::scene::Scene;
 
-fn open_window(harness: &mut egui_kittest::Harness<'static, phongmix::ui::EditorApp>) {
+type Editor = egui_kittest::Harness<'static, phongmix::ui::EditorApp>;
+
+/// Steps the editor every 100 ms while its measurement runs in the
+/// background (the window's progress repaints about that often; more
+/// frames would only take the cores from the measurement), calling
+/// `each` with the step's time after every step; fails after `limit`.
+fn while_running(harness: &mut Editor, limit: Duration, mut each: impl FnMut(&mut Editor, Duration)) {
+    let start = Instant::now();
+    while harness.state().accuracy().is_running() {
+        assert!(start.elapsed() < limit, "the measurement finishes within {limit:?}");
+        let step = Instant::now();
+        harness.step();
+        each(harness, step.elapsed());
+        std::thread::sleep(Duration::from_millis(100));
+    }
+}
+
+fn open_window(harness: &mut Editor) {
     harness.get_by_label("View").click();
     harness.run();
     harness.get_by_label("Accuracy ladder").click();
@@ -22,16 +39,11 @@ fn the_ladder_runs_in_the_background_and_a_level_applies() {
     harness.get_by_label("Measure the quality ladder").click();
     harness.step();
     assert!(harness.state().accuracy().is_running());
-    let start = Instant::now();
     let mut frames = 0;
-    while harness.state().accuracy().is_running() {
-        assert!(start.elapsed() < Duration::from_secs(300), "the ladder finishes");
-        let frame = Instant::now();
-        harness.step();
-        assert!(frame.elapsed() < Duration::from_secs(2), "the UI keeps drawing while it measures");
+    while_running(&mut harness, Duration::from_secs(300), |_, step| {
+        assert!(step < Duration::from_secs(2), "the UI keeps drawing while it measures");
         frames += 1;
-        std::thread::sleep(Duration::from_millis(20));
-    }
+    });
     settle(&mut harness);
     assert!(frames > 5, "frames were drawn during the run ({frames})");
     let supports_f16 = crate::support::offscreen().renderer.supports_f16();
@@ -93,12 +105,7 @@ fn a_run_can_be_cancelled() {
     harness.step();
     harness.step();
     harness.get_by_label("Cancel").click();
-    let start = Instant::now();
-    while harness.state().accuracy().is_running() {
-        assert!(start.elapsed() < Duration::from_secs(60), "cancel stops the run");
-        harness.step();
-        std::thread::sleep(Duration::from_millis(20));
-    }
+    while_running(&mut harness, Duration::from_secs(60), |_, _| {});
     let (levels, _) = ladder::levels(&Scene::default(), true);
     assert!(harness.state().accuracy().results().len() < levels.len(), "stopped early");
 }
@@ -111,12 +118,7 @@ fn auto_quality_applies_its_choice_as_one_undo_step_and_says_when_it_is_stale() 
     harness.get_by_label("Find and apply").click();
     harness.step();
     assert!(harness.state().accuracy().is_running(), "the search runs in the background");
-    let start = Instant::now();
-    while harness.state().accuracy().is_running() {
-        assert!(start.elapsed() < Duration::from_secs(300), "the search finishes");
-        harness.step();
-        std::thread::sleep(Duration::from_millis(20));
-    }
+    while_running(&mut harness, Duration::from_secs(300), |_, _| {});
     settle(&mut harness);
     let choice = harness.state().auto_choice().expect("a choice").clone();
     println!("chose {} (FLIP {:.4}, {:.2} ms)", choice.name, choice.flip_mean, choice.time_ms);
@@ -151,14 +153,10 @@ fn an_unreachable_target_offers_the_closest_and_leaves_the_scene_as_it_was() {
     let before = harness.state().scene().clone();
     let ctx = harness.ctx.clone();
     harness.state_mut().find_quality_for_flip(&ctx, 1e-6);
-    let start = Instant::now();
     let mut counted = false;
-    while harness.state().accuracy().is_running() {
-        assert!(start.elapsed() < Duration::from_secs(300), "the search finishes");
-        harness.step();
+    while_running(&mut harness, Duration::from_secs(300), |harness, _| {
         counted |= harness.query_by_label_contains("of at most").is_some();
-        std::thread::sleep(Duration::from_millis(20));
-    }
+    });
     settle(&mut harness);
     assert!(counted, "progress counts the renders against at most how many there will be");
     let choice = harness.state().auto_choice().expect("the closest is named").clone();

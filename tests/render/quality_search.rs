@@ -73,9 +73,8 @@ fn a_time_budget_gets_the_most_accurate_configuration_that_fits() {
     let mut offscreen = crate::support::offscreen();
     let (scene, mask) = (Scene::default(), BlendMask::default());
     let mut memo = ReferenceMemo::default();
-    let mut run = |goal| {
-        search::search(&mut offscreen, &scene, &mask, (SIZE, goal), &mut memo, &mut |_, _, _| true).unwrap()
-    };
+    let mut run =
+        |goal| search::search(&mut offscreen, &scene, &mask, (SIZE, goal), &mut memo, &mut |_, _, _| true).unwrap();
     let probe = run(Goal::TargetFlip(1.0));
     let cheapest = probe.results.iter().map(|r| r.time_ms).fold(f64::INFINITY, f64::min);
     let budget = cheapest * 3.0;
