@@ -286,6 +286,54 @@ fn node_modules() -> PathBuf {
         .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("target/npm/node_modules"))
 }
 
+/// Every shipped preset exported once (bake, fit, GLB) for the tests that
+/// hand the files to other tools, with phongmix's own f64 glTF-PBR render
+/// of each at [`THREE_SIZE`] (unshadowed: glTF has no shadow flag).
+struct ShippedExports {
+    dir: PathBuf,
+    names: Vec<&'static str>,
+    files: Vec<PathBuf>,
+    references: Vec<image::RgbaImage>,
+}
+
+/// The size three.js renders each export at.
+const THREE_SIZE: (u32, u32) = (320, 240);
+
+/// [`ShippedExports`], made by whichever test asks first.
+fn shipped_exports() -> &'static ShippedExports {
+    static EXPORTS: std::sync::OnceLock<ShippedExports> = std::sync::OnceLock::new();
+    EXPORTS.get_or_init(|| {
+        use rayon::prelude::*;
+        let dir = temp_dir("export-shipped");
+        let names: Vec<&str> = phongmix::preset::LIBRARY.iter().map(|p| p.name).collect();
+        // The presets side by side: their bakes and fits use every core only in part.
+        let made: Vec<(PathBuf, image::RgbaImage)> = names
+            .par_iter()
+            .map(|&name| {
+                let loaded = phongmix::preset::load_file_or_built_in(Path::new(name)).unwrap();
+                let layers = BlendLayers { pattern: &loaded.mask, paint: loaded.paint.as_ref() };
+                let size = export::bake_size(&loaded.scene, layers, BakeSize::Auto);
+                let baked = export::bake(&loaded.scene, layers, size).unwrap();
+                let fit = export::fit::fit(&loaded.scene, layers, &baked).unwrap();
+                let glb = dir.join(format!("{name}.glb"));
+                std::fs::write(&glb, export::glb::write_glb(&loaded.scene, &baked, &fit.conversion).unwrap()).unwrap();
+                let mut unshadowed = loaded.scene.clone();
+                unshadowed.lights.iter_mut().for_each(|l| l.shadow = false);
+                // One sample per pixel, as three.js draws without antialiasing.
+                let (_, reference) =
+                    export::fit::own_view_images(&unshadowed, layers, &baked, &fit.conversion, THREE_SIZE).unwrap();
+                reference.save(dir.join(format!("{name}.reference.png"))).unwrap();
+                (glb, reference)
+            })
+            .collect();
+        let (files, references) = made.into_iter().unzip();
+        ShippedExports { dir, names, files, references }
+    })
+}
+
+/// Every shipped preset's GLB at its default bake size, and one written by
+/// `phongmix export` at a size of its own, pass the Khronos validator with
+/// no error and no warning.
 #[test]
 fn every_shipped_preset_exports_a_glb_the_khronos_validator_passes() {
     let modules = node_modules();
@@ -294,17 +342,14 @@ fn every_shipped_preset_exports_a_glb_the_khronos_validator_passes() {
         "the Khronos glTF validator is not at {}: run scripts/test, which installs it",
         modules.display()
     );
-    let dir = temp_dir("export-validator");
-    let mut files = Vec::new();
-    for preset in phongmix::preset::LIBRARY {
-        let file = dir.join(format!("{}.glb", preset.name));
-        let run = run_phongmix(
-            &["export", "--preset", preset.name, "--out", file.to_str().unwrap(), "--size", "256x128"],
-            &[],
-        );
-        assert!(run.status.success(), "{}: {}", preset.name, stderr_and_stdout(&run));
-        files.push(file);
-    }
+    let mut files = shipped_exports().files.clone();
+    let by_cli = temp_dir("export-validator").join("painted-box.glb");
+    let run = run_phongmix(
+        &["export", "--preset", "painted-box", "--out", by_cli.to_str().unwrap(), "--size", "256x128"],
+        &[],
+    );
+    assert!(run.status.success(), "{}", stderr_and_stdout(&run));
+    files.push(by_cli);
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/validate-gltf.mjs");
     let out = std::process::Command::new("node")
         .arg(script)
@@ -335,44 +380,28 @@ fn three_js_renders_the_glb_as_phongmix_s_gltf_reference_does() {
             modules.display()
         );
     }
+    let shipped = shipped_exports();
     let dir = temp_dir("export-three");
-    let size = (320, 240);
-    let names: Vec<&str> = phongmix::preset::LIBRARY.iter().map(|p| p.name).collect();
-    let mut references = Vec::new();
-    let mut files = Vec::new();
-    for &name in &names {
-        let loaded = phongmix::preset::load_file_or_built_in(Path::new(name)).unwrap();
-        let layers = BlendLayers { pattern: &loaded.mask, paint: loaded.paint.as_ref() };
-        let baked =
-            export::bake(&loaded.scene, layers, export::bake_size(&loaded.scene, layers, BakeSize::Auto)).unwrap();
-        let fit = export::fit::fit(&loaded.scene, layers, &baked).unwrap();
-        let glb = dir.join(format!("{name}.glb"));
-        std::fs::write(&glb, export::glb::write_glb(&loaded.scene, &baked, &fit.conversion).unwrap()).unwrap();
-        // A GLB has no shadows (glTF has no shadow flag): its reference casts none either.
-        let mut unshadowed = loaded.scene.clone();
-        unshadowed.lights.iter_mut().for_each(|l| l.shadow = false);
-        // One sample per pixel, as three.js draws without antialiasing.
-        let (_, reference) = export::fit::own_view_images(&unshadowed, layers, &baked, &fit.conversion, size).unwrap();
-        reference.save(dir.join(format!("{name}.reference.png"))).unwrap();
-        references.push(reference);
-        files.push(glb);
-    }
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/render-gltf.mjs");
     let background = phongmix::scene::BACKGROUND;
     let out = std::process::Command::new("node")
         .arg(script)
-        .arg(format!("{}x{}", size.0, size.1))
+        .arg(format!("{}x{}", THREE_SIZE.0, THREE_SIZE.1))
         .arg(format!("{},{},{}", background.x, background.y, background.z))
         .arg(&dir)
-        .args(&files)
+        .args(&shipped.files)
         .env("NODE_PATH", &modules)
         .output()
         .expect("run node (scripts/test installs it)");
     assert!(out.status.success(), "{}", stderr_and_stdout(&out));
-    for (name, reference) in names.iter().zip(&references) {
+    for (name, reference) in shipped.names.iter().zip(&shipped.references) {
         let three = image::open(dir.join(format!("{name}.png"))).unwrap().to_rgba8();
         let error = phongmix::accuracy::image_error(reference, &three).flip_mean;
         println!("{name}: three.js vs phongmix's glTF reference: FLIP {error:.4}");
-        assert!(error <= THREE_FLIP, "{name}: three.js is FLIP {error} from the glTF reference (bound {THREE_FLIP})");
+        assert!(
+            error <= THREE_FLIP,
+            "{name}: three.js is FLIP {error} from the glTF reference ({})",
+            shipped.dir.display()
+        );
     }
 }
