@@ -13,7 +13,7 @@ pub fn inspect(preset_path: Option<&Path>, size: (u32, u32), pixel: (u32, u32)) 
     let (scene, mask, paint) = crate::cli_scene::load(preset_path)?;
     let layers = phongmix::mask::BlendLayers { pattern: &mask, paint: paint.as_ref() };
     let mut offscreen = OffscreenRenderer::new()?;
-    let inspection = inspect::inspect(&mut offscreen, &scene, layers, size, pixel)?;
+    let inspection = inspect::Inspector::default().inspect(&mut offscreen, &scene, layers, size, pixel)?;
     print!("{}", inspect::report(&inspection, &scene));
     Ok(())
 }

@@ -171,18 +171,7 @@ impl Inspector {
     }
 }
 
-/// Inspects `pixel` of `scene` seen at `size` (nothing kept for the next).
-pub fn inspect<'a>(
-    offscreen: &mut OffscreenRenderer,
-    scene: &Scene,
-    layers: impl Into<BlendLayers<'a>>,
-    size: (u32, u32),
-    pixel: (u32, u32),
-) -> Result<PixelInspection, InspectError> {
-    Inspector::default().inspect(offscreen, scene, layers, size, pixel)
-}
-
-/// The f64 reference's side of [`inspect`] alone (no GPU: quick enough
+/// The f64 reference's side of [`Inspector::inspect`] alone (no GPU: quick enough
 /// to follow the pointer): the surface point and the reference's terms.
 pub fn inspect_reference<'a>(
     scene: &Scene,

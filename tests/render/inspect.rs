@@ -5,7 +5,7 @@
 
 use glam::Vec3;
 
-use phongmix::accuracy::inspect::{InspectError, Inspector, inspect};
+use phongmix::accuracy::inspect::{InspectError, Inspector};
 use phongmix::mask::BlendMask;
 use phongmix::scene::{Scene, ShadingMode, ShapeKind};
 use phongmix::shading::{ReferenceOptions, render_reference};
@@ -82,7 +82,8 @@ fn another_pixel_of_the_same_view_is_read_from_the_kept_renders() {
         let drawn = frames(&offscreen);
         let kept = inspector.inspect(&mut offscreen, &scene, &mask, SIZE, pixel).unwrap();
         assert_eq!(frames(&offscreen), drawn, "{pixel:?}: read from the kept renders");
-        assert_eq!(kept, inspect(&mut offscreen, &scene, &mask, SIZE, pixel).unwrap(), "{pixel:?}: as a fresh one");
+        let fresh = Inspector::default().inspect(&mut offscreen, &scene, &mask, SIZE, pixel).unwrap();
+        assert_eq!(kept, fresh, "{pixel:?}: as a fresh one");
     }
     assert_eq!(inspector.inspect(&mut offscreen, &scene, &mask, SIZE, (48, 36)).unwrap(), first);
     let mut changes = 0;
@@ -113,9 +114,10 @@ fn another_pixel_of_the_same_view_is_read_from_the_kept_renders() {
 fn a_pixel_outside_the_view_is_refused_with_the_reason() {
     let mut offscreen = crate::support::offscreen();
     let mask = BlendMask::default();
-    let outside = inspect(&mut offscreen, &Scene::default(), &mask, SIZE, (SIZE.0, 0)).unwrap_err();
+    let outside =
+        Inspector::default().inspect(&mut offscreen, &Scene::default(), &mask, SIZE, (SIZE.0, 0)).unwrap_err();
     assert!(matches!(outside, InspectError::Outside(..)), "{outside}");
     assert!(outside.to_string().contains("outside the 96×72 view"), "{outside}");
-    let corner = inspect(&mut offscreen, &Scene::default(), &mask, SIZE, (0, 0)).unwrap();
+    let corner = Inspector::default().inspect(&mut offscreen, &Scene::default(), &mask, SIZE, (0, 0)).unwrap();
     assert_eq!((corner.surface, corner.reference.color), (None, phongmix::scene::BACKGROUND.as_dvec3()));
 }
