@@ -154,17 +154,17 @@ impl Inspector {
         }
         self.kept = None;
         let scenes = term_scenes(scene);
-        let bytes = scenes.len() * 16 * size.0 as usize * size.1 as usize;
-        let mut images = Vec::with_capacity(scenes.len());
+        let keep = scenes.len() * 16 * size.0 as usize * size.1 as usize <= KEPT_VIEW_BYTES;
+        let mut images = Vec::with_capacity(if keep { scenes.len() } else { 0 });
         let mut values = Vec::with_capacity(scenes.len());
         for s in &scenes {
             let image = offscreen.render_rgba32f(s, layers, size)?;
             values.push(at(&image));
-            if bytes <= KEPT_VIEW_BYTES {
+            if keep {
                 images.push(image);
             }
         }
-        if bytes <= KEPT_VIEW_BYTES {
+        if keep {
             self.kept = Some(KeptView { key, images });
         }
         Ok(terms_of(scene, &values))
