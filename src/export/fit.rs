@@ -70,12 +70,8 @@ impl Conversion {
         if r.is_finite() { r.clamp(MIN_ROUGHNESS, 1.0) } else { 1.0 }
     }
 
-    /// The PBR material for one blended Phong material under `ambient_light`.
-    pub fn material(&self, m: &BlendedMaterial, ambient_light: DVec3) -> PbrMaterial {
-        self.material_of(&LinearMaterial::of(m, ambient_light))
-    }
-
-    /// The PBR material of a Phong material already in linear light.
+    /// The PBR material of a blended Phong material, in linear light
+    /// ([`LinearMaterial::of`]).
     pub fn material_of(&self, m: &LinearMaterial) -> PbrMaterial {
         PbrMaterial {
             base_color: m.base_color,
