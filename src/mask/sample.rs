@@ -74,11 +74,22 @@ pub fn bilinear(
     let fy = uv.y * f64::from(height) - 0.5;
     let (x0, y0) = (fx.floor(), fy.floor());
     let (wx, wy) = (fx - x0, fy - y0);
-    let (xa, xb) = (texel_index(x0, width, wrap_u), texel_index(x0 + 1.0, width, wrap_u));
-    let (ya, yb) = (texel_index(y0, height, wrap_v), texel_index(y0 + 1.0, height, wrap_v));
+    let (xa, xb) = texel_pair(x0, width, wrap_u);
+    let (ya, yb) = texel_pair(y0, height, wrap_v);
     let top = texel(xa, ya) * (1.0 - wx) + texel(xb, ya) * wx;
     let bottom = texel(xa, yb) * (1.0 - wx) + texel(xb, yb) * wx;
     top * (1.0 - wy) + bottom * wy
+}
+
+/// The texels of integer-valued `k` and `k + 1` on an axis of `size`
+/// texels (one remainder for both when the axis wraps).
+fn texel_pair(k: f64, size: u32, wrap: bool) -> (u32, u32) {
+    if wrap {
+        let a = wrap_index(k, size);
+        (a, if a + 1 == size { 0 } else { a + 1 })
+    } else {
+        (texel_index(k, size, false), texel_index(k + 1.0, size, false))
+    }
 }
 
 /// The texel of integer-valued `k` on an axis of `size` texels: wrapped, or clamped to the edge.
@@ -88,10 +99,19 @@ fn texel_index(k: f64, size: u32, wrap: bool) -> u32 {
 
 /// `k mod size` for any finite (possibly huge or negative) integer-valued `k`.
 fn wrap_index(k: f64, size: u32) -> u32 {
+    // Integer-valued and within ±2^62 (every texel index short of extreme
+    // tiling): exact integer arithmetic. f64's `%` is a software loop here
+    // (compiler_builtins' fmod), a tenth of the export's time.
+    if k.abs() < WRAP_EXACT {
+        return (k as i64).rem_euclid(i64::from(size)) as u32;
+    }
     let r = k.rem_euclid(f64::from(size));
     // rem_euclid can round up to `size` for tiny negative k.
     (r as u32).min(size - 1)
 }
+
+/// Below this magnitude an integer-valued f64 converts to i64 exactly.
+const WRAP_EXACT: f64 = (1u64 << 62) as f64;
 
 #[cfg(test)]
 mod tests {
@@ -116,6 +136,20 @@ mod tests {
         assert_eq!(m.sample_bilinear(DVec2::new(0.25, 0.5)), 0.5);
         // across the wrap: between texel 3 (1.0) and texel 0 (0.0)
         assert_eq!(m.sample_bilinear(DVec2::new(1.0, 0.5)), 0.5);
+    }
+
+    #[test]
+    fn wrapped_indices_agree_with_float_remainders_at_every_magnitude() {
+        for size in [1, 3, 4, 1000, 8192] {
+            for k in [0.0_f64, 1.0, -1.0, 4.0, -4.0, 8191.0, -8193.0, 1e15, -1e15, 4.5e18, -4.7e18, 1e30, -1e30] {
+                let want = (k.rem_euclid(f64::from(size)) as u32).min(size - 1);
+                assert_eq!(wrap_index(k, size), want, "k = {k}, size = {size}");
+                if k.abs() < 1e15 {
+                    let next = texel_index(k + 1.0, size, true);
+                    assert_eq!(texel_pair(k, size, true), (want, next), "k = {k}, size = {size}");
+                }
+            }
+        }
     }
 
     #[test]
