@@ -40,6 +40,12 @@ pub const MIN_ROUGHNESS: f64 = 0.03;
 pub const F0_RANGE: (f64, f64) = (0.0, 0.9);
 /// Nelder–Mead steps at most.
 const MAX_STEPS: usize = 60;
+/// The fit has converged once the simplex's best and worst points are
+/// within this of each other (mean FLIP): the smallest difference the
+/// export's report shows (four decimals). Measured on the shipped presets,
+/// the steps after that moved the fitted FLIP by less than 1e-4 and were a
+/// third of the fit's tries.
+const CONVERGED_FLIP: f64 = 1e-4;
 
 /// The fitted parameters of the Phong → PBR mapping (see the module docs).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -354,7 +360,7 @@ fn nelder_mead(f: impl Fn([f64; 3]) -> f64, start: [f64; 3]) -> ([f64; 3], usize
     let at = |a: [f64; 3], b: [f64; 3], t: f64| [0, 1, 2].map(|i| a[i] + t * (b[i] - a[i]));
     for _ in 0..MAX_STEPS {
         simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
-        if simplex[3].1 - simplex[0].1 < 1e-5 {
+        if simplex[3].1 - simplex[0].1 < CONVERGED_FLIP {
             break;
         }
         let centroid = [0, 1, 2].map(|i| simplex[..3].iter().map(|(p, _)| p[i]).sum::<f64>() / 3.0);
