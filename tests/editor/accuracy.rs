@@ -149,6 +149,13 @@ fn auto_quality_applies_its_choice_as_one_undo_step_and_says_when_it_is_stale() 
 #[test]
 fn an_unreachable_target_offers_the_closest_and_leaves_the_scene_as_it_was() {
     let mut harness = editor();
+    // A goal no configuration meets makes the search measure every one it
+    // can reach. What this test holds is how the window handles such a
+    // goal, not the search itself (tests/render/quality_search.rs): the
+    // glossy plane, with no tessellation axis, reaches 32 configurations
+    // where the default tube reaches 45 (7 s for this test instead of 19).
+    assert!(harness.state_mut().open_built_in_preset("glossy-plane"));
+    settle(&mut harness);
     open_window(&mut harness);
     let before = harness.state().scene().clone();
     let ctx = harness.ctx.clone();

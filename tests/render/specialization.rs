@@ -10,16 +10,15 @@ use phongmix::shading::Features;
 
 const SIZE: (u32, u32) = (160, 120);
 
-/// A scene and mask with the given effects switched on or off.
+/// A scene with the given effects switched on or off.
 fn combination(
     shading: ShadingMode,
-    varying_mask: bool,
     distinct: bool,
     specular: bool,
     ambient: bool,
     shadow: bool,
     normal_map: bool,
-) -> (Scene, BlendMask) {
+) -> Scene {
     let mut scene = Scene { shading, ..Scene::default() };
     scene.lights[0].shadow = shadow;
     if normal_map {
@@ -36,8 +35,7 @@ fn combination(
     if !ambient {
         scene.ambient_light = Vec3::ZERO;
     }
-    let mask = if varying_mask { BlendMask::default() } else { BlendMask::filled(8, 8, 0.35) };
-    (scene, mask)
+    scene
 }
 
 /// Every combination of the switches, the paint layer on or off (a painted
@@ -45,10 +43,13 @@ fn combination(
 fn all_combinations() -> Vec<(String, Scene, BlendMask, Option<PaintLayer>)> {
     let mut out = Vec::new();
     let paint = crate::support::painted_layer(&Scene::default().shape);
+    // The figure mask, drawn once (each of the 384 combinations used to draw its own).
+    let figure = BlendMask::default();
     for shading in [ShadingMode::TwoMaterialPhong, ShadingMode::Modulated, ShadingMode::BlendMask] {
         for bits in 0..128u8 {
             let [m, d, s, a, p, h, n] = [0, 1, 2, 3, 4, 5, 6].map(|i| bits & (1 << i) != 0);
-            let (scene, mask) = combination(shading, m, d, s, a, h, n);
+            let scene = combination(shading, d, s, a, h, n);
+            let mask = if m { figure.clone() } else { BlendMask::filled(8, 8, 0.35) };
             let name =
                 format!("{shading:?} mask={m} distinct={d} specular={s} ambient={a} paint={p} shadow={h} normal={n}");
             out.push((name, scene, mask, p.then(|| paint.clone())));
