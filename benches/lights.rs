@@ -8,7 +8,7 @@
 //! Each round draws every variant back to back on the same renderer and
 //! target, the order rotating each round (the machines drift over seconds);
 //! the report is each variant's median and its ratio to the one-light
-//! scene. `cargo bench --bench lights`.
+//! scene. `cargo bench -p phongmix-benches --bench lights`.
 
 #[path = "support/mod.rs"]
 mod support;

@@ -5,7 +5,7 @@
 //! Machines here are noisy and drift over seconds, so instead of timing one
 //! variant after the other, each round draws both variants back to back on the
 //! same renderer and target (alternating which goes first); the report is the
-//! median of each and their ratio. `cargo bench --bench specialization`.
+//! median of each and their ratio. `cargo bench -p phongmix-benches --bench specialization`.
 
 #[path = "support/mod.rs"]
 mod support;
