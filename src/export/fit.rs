@@ -42,9 +42,9 @@ pub const F0_RANGE: (f64, f64) = (0.0, 0.9);
 const MAX_STEPS: usize = 60;
 /// The fit has converged once the simplex's best and worst points are
 /// within this of each other (mean FLIP): the smallest difference the
-/// export's report shows (four decimals). Measured on the shipped presets,
-/// the steps after that moved the fitted FLIP by less than 1e-4 and were a
-/// third of the fit's tries.
+/// export's report shows (four decimals). Logged on five shipped presets,
+/// the steps after that moved the fitted FLIP by less than 1e-4 and were
+/// a tenth to a half of the fit's tries.
 const CONVERGED_FLIP: f64 = 1e-4;
 
 /// The fitted parameters of the Phong → PBR mapping (see the module docs).
