@@ -25,6 +25,12 @@ pub trait SurfaceKind {
     fn vertex_count(&self) -> u64;
     /// Bytes that mesh takes on the CPU (the GPU holds a copy of the same size).
     fn mesh_bytes(&self) -> u64;
+    /// Bytes building that mesh needs for a while beside it, on the CPU
+    /// alone (a model's derivation of normals and tangents); 0 where
+    /// nothing is derived.
+    fn mesh_work_bytes(&self) -> u64 {
+        0
+    }
     /// What the memory budget's message calls the mesh.
     fn mesh_name(&self) -> String;
     /// The exact surface behind the mesh, which the reference shades and the
@@ -54,7 +60,8 @@ pub trait SurfaceKind {
     fn occluder_bytes(&self) -> u64 {
         // A model's vertex count is its corner count: three per triangle.
         let triangles = self.vertex_count() / 3;
-        self.mesh_bytes().saturating_add(triangles.saturating_mul(BVH_BYTES_PER_TRIANGLE))
+        let mesh = self.mesh_bytes().saturating_add(self.mesh_work_bytes());
+        mesh.saturating_add(triangles.saturating_mul(BVH_BYTES_PER_TRIANGLE))
     }
     /// Points of the surface the Auto planner projects (see `geometry::auto`):
     /// a grid over texture space on an exact surface, the triangles of a mesh.
@@ -184,7 +191,7 @@ impl SurfaceKind for TriangleSurface {
     fn shared_mesh(&self, _spare: Option<Mesh>) -> std::sync::Arc<Mesh> {
         // A shape without its model (no file loaded) draws nothing; so does
         // one whose derivation the budget refused (the mesh cache asked the
-        // same bytes through `mesh_bytes` first and reported the refusal).
+        // same bytes through `mesh_work_bytes` first and reported the refusal).
         self.prepared().unwrap_or_default()
     }
 
@@ -200,10 +207,14 @@ impl SurfaceKind for TriangleSurface {
     fn mesh_bytes(&self) -> u64 {
         let Some(stored) = self.stored() else { return 0 };
         let triangles = stored.data.triangle_count() as u64;
-        let drawn = self.vertex_count() * crate::model::VERTEX_BYTES + triangles * 12;
+        self.vertex_count() * crate::model::VERTEX_BYTES + triangles * 12
+    }
+
+    fn mesh_work_bytes(&self) -> u64 {
+        let Some(stored) = self.stored() else { return 0 };
         // A crease angle or facing not prepared yet is derived first.
         let derived = !super::is_prepared(&stored, self.0.crease_angle_deg, self.0.flip_normals);
-        drawn + if derived { super::derivation_bytes(&stored.data) } else { 0 }
+        if derived { super::derivation_bytes(&stored.data) } else { 0 }
     }
 
     fn mesh_name(&self) -> String {

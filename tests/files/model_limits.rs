@@ -6,7 +6,9 @@ use std::path::PathBuf;
 use std::process::Command;
 
 use phongmix::geometry::model_samples as samples;
+use phongmix::mask::BlendMask;
 use phongmix::model::{self, export};
+use phongmix::scene::{ModelShape, Scene, Shape, ShapeKind};
 
 fn big_model() -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("model-limits");
@@ -87,6 +89,42 @@ fn a_model_whose_derivation_is_over_the_budget_is_refused_with_the_numbers() {
         .output()
         .unwrap();
     assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
+}
+
+/// The mesh is asked of the budget twice (the CPU's copy and the GPU's),
+/// its derivation once: the GPU never holds the derivation's working set.
+/// A preset whose crease angle the model was not prepared at derives its
+/// normals before drawing; under a budget between that ask and one
+/// counting the derivation twice, it renders.
+#[test]
+fn a_models_derivation_is_asked_of_the_budget_once() {
+    let dir = crate::support::temp_dir("model-limits-derivation-once");
+    let mut bare = samples::torus_knot(512, 64);
+    (bare.normals, bare.tangents) = (None, None);
+    let derived = phongmix::geometry::derivation_bytes(&bare);
+    let corners = bare.indices.len() as u64;
+    let drawn = corners * phongmix::model::VERTEX_BYTES + corners / 3 * 12;
+    let (asked, twice) = (2 * drawn + derived, 2 * (drawn + derived));
+    let budget_mib = asked.div_ceil(1 << 20) + 1;
+    assert!(budget_mib << 20 < twice, "the budget ({budget_mib} MiB) lies under the double count ({twice} bytes)");
+    let model = ModelShape::of(&phongmix::geometry::adopt_model(bare));
+    let shape = ModelShape { crease_angle_deg: 33.0, ..model };
+    let mut scene = Scene::with_shape(ShapeKind::Model);
+    scene.shape = Shape::Model(shape.clone());
+    scene.shape_memory.model = Some(shape);
+    let preset = dir.join("knot.ron");
+    phongmix::preset::save(&preset, &scene, &BlendMask::default()).unwrap();
+    let out = dir.join("knot.png");
+    let run = Command::new(env!("CARGO_BIN_EXE_phongmix"))
+        .args(["render", "--size", "32x32", "--preset"])
+        .arg(&preset)
+        .arg("--out")
+        .arg(&out)
+        .env("PHONGMIX_MEMORY_BUDGET", format!("{budget_mib}M"))
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(out.exists());
 }
 
 #[test]
