@@ -33,21 +33,32 @@ fn a_million_triangles_import_within_the_budget() {
     assert_eq!(data.report.skipped_triangles, 0);
 }
 
+/// Runs `phongmix render ARGS SOURCE… --out OUT` under the memory budget
+/// `budget` (e.g. "64M"). `source` names what it draws: `--mesh FILE` or
+/// `--preset FILE`.
+fn render_under(
+    args: &[&str],
+    source: [&std::ffi::OsStr; 2],
+    out: &std::path::Path,
+    budget: &str,
+) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_phongmix"))
+        .arg("render")
+        .args(args)
+        .args(source)
+        .arg("--out")
+        .arg(out)
+        .env("PHONGMIX_MEMORY_BUDGET", budget)
+        .output()
+        .unwrap()
+}
+
 /// Runs `phongmix render ARGS --mesh MODEL --out OUT` under `budget`, expecting a
 /// refusal that writes nothing; returns what it said.
 fn refused_render(args: &[&str], model: &std::path::Path, out: &str, budget: &str) -> String {
     let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("model-limits").join(out);
     let _ = std::fs::remove_file(&out);
-    let result = Command::new(env!("CARGO_BIN_EXE_phongmix"))
-        .arg("render")
-        .args(args)
-        .arg("--mesh")
-        .arg(model)
-        .arg("--out")
-        .arg(&out)
-        .env("PHONGMIX_MEMORY_BUDGET", budget)
-        .output()
-        .unwrap();
+    let result = render_under(args, ["--mesh".as_ref(), model.as_os_str()], &out, budget);
     let text = String::from_utf8_lossy(&result.stderr).into_owned();
     println!("{text}");
     assert!(!result.status.success(), "{text}");
@@ -79,15 +90,7 @@ fn a_model_whose_derivation_is_over_the_budget_is_refused_with_the_numbers() {
     assert!(text.contains("bare-knot.glb") && text.contains("deriving the drawn mesh"), "{text}");
     assert!(text.contains("65536 triangles") && text.contains("budget of 12.0 MiB"), "{text}");
     // Under a budget that holds it, the same file renders.
-    let out = dir.join("bare-ok.png");
-    let ok = Command::new(env!("CARGO_BIN_EXE_phongmix"))
-        .args(["render", "--size", "32x32", "--mesh"])
-        .arg(&path)
-        .arg("--out")
-        .arg(&out)
-        .env("PHONGMIX_MEMORY_BUDGET", "64M")
-        .output()
-        .unwrap();
+    let ok = render_under(&["--size", "32x32"], ["--mesh".as_ref(), path.as_os_str()], &dir.join("bare-ok.png"), "64M");
     assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
 }
 
@@ -115,14 +118,8 @@ fn a_models_derivation_is_asked_of_the_budget_once() {
     let preset = dir.join("knot.ron");
     phongmix::preset::save(&preset, &scene, &BlendMask::default()).unwrap();
     let out = dir.join("knot.png");
-    let run = Command::new(env!("CARGO_BIN_EXE_phongmix"))
-        .args(["render", "--size", "32x32", "--preset"])
-        .arg(&preset)
-        .arg("--out")
-        .arg(&out)
-        .env("PHONGMIX_MEMORY_BUDGET", format!("{budget_mib}M"))
-        .output()
-        .unwrap();
+    let run =
+        render_under(&["--size", "32x32"], ["--preset".as_ref(), preset.as_os_str()], &out, &format!("{budget_mib}M"));
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     assert!(out.exists());
 }
