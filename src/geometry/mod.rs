@@ -84,13 +84,9 @@ pub fn vertex_estimate(shape: &Shape) -> u64 {
 /// GPU's, and once what building it needs beside them (a model's
 /// derivation, which the GPU never holds).
 pub fn check_mesh_budget(shape: &Shape) -> Result<(), crate::budget::BudgetError> {
-    crate::budget::check(|| surface_of(shape).mesh_name(), mesh_budget_bytes(shape))
-}
-
-/// The bytes [`check_mesh_budget`] asks for `shape`.
-fn mesh_budget_bytes(shape: &Shape) -> u64 {
     let surface = surface_of(shape);
-    surface.mesh_bytes().saturating_mul(2).saturating_add(surface.mesh_work_bytes())
+    let needed = surface.mesh_bytes().saturating_mul(2).saturating_add(surface.mesh_work_bytes());
+    crate::budget::check(|| surface.mesh_name(), needed)
 }
 
 /// Builds the mesh of `shape` at its own resolution.
